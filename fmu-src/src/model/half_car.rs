@@ -1,0 +1,195 @@
+//! The equations of motion (model-spec §5): the 6-DOF MRBD model and the
+//! 4-DOF bolted (WOMRBD) model, sharing one state layout.
+//!
+//! Sign convention: z up, pitch θ nose-down positive, x forward from each
+//! body's CG, so a point at x on a body moves z − x·θ. A positive element
+//! force pushes the upper body up and the lower body down.
+
+use super::mre::MreCoefficients;
+use super::road::{RoadPoint, SineRoad};
+use super::vehicle::VehicleParameters;
+
+/// State vector: positions, velocities, and the dissipated mount energy.
+/// The bolted model leaves the battery slots (z_b, θ_b) at zero.
+pub const N_STATES: usize = 13;
+pub type State = [f64; N_STATES];
+
+/// Position indices; the velocity of position i is at `i + N_DOF`.
+pub const Z_U1: usize = 0;
+pub const Z_U2: usize = 1;
+pub const Z_S: usize = 2;
+pub const THETA_S: usize = 3;
+pub const Z_B: usize = 4;
+pub const THETA_B: usize = 5;
+pub const N_DOF: usize = 6;
+pub const ENERGY: usize = 12;
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Mount {
+    /// Battery bolted to the chassis (WOMRBD, 4 DOF).
+    Bolted,
+    /// Battery on the MRE dampers (MRBD, 6 DOF).
+    Mre,
+}
+
+/// Road input at both tyres.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct RoadInput {
+    pub front: RoadPoint,
+    pub rear: RoadPoint,
+}
+
+/// Every element's deflection, rate and force at one instant.
+/// Index 0 is front, 1 is rear.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Elements {
+    /// Road minus wheel [m] and its rate [m/s]; force on the wheel [N].
+    pub tyre_deflection: [f64; 2],
+    pub tyre_rate: [f64; 2],
+    pub tyre_force: [f64; 2],
+    /// Wheel minus chassis attachment [m]; force on the chassis [N].
+    pub suspension_deflection: [f64; 2],
+    pub suspension_rate: [f64; 2],
+    pub suspension_force: [f64; 2],
+    /// Chassis attachment minus battery attachment [m]; force on the battery
+    /// [N]. Zero for the bolted model (its bolt reactions are in `Response`).
+    pub mount_deflection: [f64; 2],
+    pub mount_rate: [f64; 2],
+    pub mount_force: [f64; 2],
+}
+
+/// Accelerations of the six positions and the forces behind them.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Response {
+    pub acceleration: [f64; N_DOF],
+    pub elements: Elements,
+    /// Force on the battery at each attachment, upward: the MRE mount force,
+    /// or the bolt reaction when bolted.
+    pub battery_force: [f64; 2],
+    /// Power dissipated by the mounts [W].
+    pub mount_power: f64,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct HalfCar {
+    pub vehicle: VehicleParameters,
+    pub mount: Mount,
+    /// Pads per mount.
+    pub n_pad: f64,
+    /// Coefficients of the front and rear mount at their present currents.
+    pub mre: [MreCoefficients; 2],
+    pub road: SineRoad,
+}
+
+impl HalfCar {
+    /// The battery's vertical position, velocity, pitch and pitch rate.
+    /// When bolted, they follow the chassis at x_b.
+    pub fn battery_motion(&self, y: &State) -> [f64; 4] {
+        match self.mount {
+            Mount::Mre => [y[Z_B], y[Z_B + N_DOF], y[THETA_B], y[THETA_B + N_DOF]],
+            Mount::Bolted => {
+                let x_b = self.vehicle.bolted_battery_x();
+                let (zs, ths, vs, ws) = (y[Z_S], y[THETA_S], y[Z_S + N_DOF], y[THETA_S + N_DOF]);
+                [zs - x_b * ths, vs - x_b * ws, ths, ws]
+            }
+        }
+    }
+
+    pub fn elements(&self, y: &State, road: &RoadInput) -> Elements {
+        let p = &self.vehicle;
+        let v = |i: usize| y[i + N_DOF];
+        let mut e = Elements::default();
+
+        let roads = [road.front, road.rear];
+        let wheels = [Z_U1, Z_U2];
+        let (k_t, c_t) = ([p.k_t1, p.k_t2], [p.c_t1, p.c_t2]);
+        for i in 0..2 {
+            e.tyre_deflection[i] = roads[i].z - y[wheels[i]];
+            e.tyre_rate[i] = roads[i].v - v(wheels[i]);
+            e.tyre_force[i] = k_t[i] * e.tyre_deflection[i] + c_t[i] * e.tyre_rate[i];
+        }
+
+        // Chassis attachments of the suspensions: front at +l_f, rear at −l_r.
+        let x_susp = [p.l_f, -p.l_r];
+        let (k_s, c_s) = ([p.k_s1, p.k_s2], [p.c_s1, p.c_s2]);
+        for i in 0..2 {
+            e.suspension_deflection[i] = y[wheels[i]] - (y[Z_S] - x_susp[i] * y[THETA_S]);
+            e.suspension_rate[i] = v(wheels[i]) - (v(Z_S) - x_susp[i] * v(THETA_S));
+            e.suspension_force[i] = k_s[i] * e.suspension_deflection[i] + c_s[i] * e.suspension_rate[i];
+        }
+
+        if self.mount == Mount::Mre {
+            // Mounts on the chassis at −r_f and −r_r; on the battery at +r_1 and −r_2.
+            let x_chassis = [-p.r_f, -p.r_r];
+            let x_battery = [p.r_1, -p.r_2];
+            for i in 0..2 {
+                e.mount_deflection[i] = (y[Z_S] - x_chassis[i] * y[THETA_S]) - (y[Z_B] - x_battery[i] * y[THETA_B]);
+                e.mount_rate[i] = (v(Z_S) - x_chassis[i] * v(THETA_S)) - (v(Z_B) - x_battery[i] * v(THETA_B));
+                e.mount_force[i] = self.n_pad * self.mre[i].force(e.mount_deflection[i], e.mount_rate[i]);
+            }
+        }
+        e
+    }
+
+    /// Accelerations from the equations of motion.
+    pub fn response(&self, y: &State, road: &RoadInput) -> Response {
+        let p = &self.vehicle;
+        let e = self.elements(y, road);
+        let [fs1, fs2] = e.suspension_force;
+        let [f1, f2] = e.mount_force;
+        let mut a = [0.0; N_DOF];
+        a[Z_U1] = (e.tyre_force[0] - fs1) / p.m_u1;
+        a[Z_U2] = (e.tyre_force[1] - fs2) / p.m_u2;
+        let chassis_force = fs1 + fs2 - f1 - f2;
+        let chassis_moment = -p.l_f * fs1 + p.l_r * fs2 - p.r_f * f1 - p.r_r * f2;
+        let battery_force;
+        let mut mount_power = 0.0;
+        match self.mount {
+            Mount::Mre => {
+                a[Z_S] = chassis_force / p.m_s;
+                a[THETA_S] = chassis_moment / p.i_s;
+                a[Z_B] = (f1 + f2) / p.m_b;
+                a[THETA_B] = (-p.r_1 * f1 + p.r_2 * f2) / p.i_b;
+                battery_force = [f1, f2];
+                for i in 0..2 {
+                    mount_power += self.n_pad * self.mre[i].c0 * e.mount_rate[i] * e.mount_rate[i];
+                }
+            }
+            Mount::Bolted => {
+                // Chassis and battery as one rigid body: solve the coupled 2×2 mass matrix.
+                let x_b = p.bolted_battery_x();
+                let m_zz = p.m_s + p.m_b;
+                let m_zt = -p.m_b * x_b;
+                let m_tt = p.i_s + p.i_b + p.m_b * x_b * x_b;
+                let det = m_zz * m_tt - m_zt * m_zt;
+                a[Z_S] = (m_tt * chassis_force - m_zt * chassis_moment) / det;
+                a[THETA_S] = (m_zz * chassis_moment - m_zt * chassis_force) / det;
+                // The bolt reactions are what the battery needs to follow the chassis.
+                let a_b = a[Z_S] - x_b * a[THETA_S];
+                let alpha_b = a[THETA_S];
+                let (fz, m) = (p.m_b * a_b, p.i_b * alpha_b);
+                // F1 + F2 = fz, −r1·F1 + r2·F2 = m
+                let span = p.r_1 + p.r_2;
+                battery_force = [(p.r_2 * fz - m) / span, (p.r_1 * fz + m) / span];
+            }
+        }
+        Response { acceleration: a, elements: e, battery_force, mount_power }
+    }
+
+    /// The time derivative of the state.
+    pub fn derivative(&self, y: &State, road: &RoadInput, dy: &mut State) {
+        let r = self.response(y, road);
+        for i in 0..N_DOF {
+            dy[i] = y[i + N_DOF];
+            dy[i + N_DOF] = r.acceleration[i];
+        }
+        if self.mount == Mount::Bolted {
+            // The battery slots stay at rest; its motion is derived from the chassis.
+            for i in [Z_B, THETA_B] {
+                dy[i] = 0.0;
+                dy[i + N_DOF] = 0.0;
+            }
+        }
+        dy[ENERGY] = r.mount_power;
+    }
+}

@@ -1,0 +1,302 @@
+//! Adaptive Dormand–Prince 5(4) (Hairer, Nørsett & Wanner, "Solving ODEs I",
+//! II.5) for smooth, non-stiff systems. It integrates exactly to a given end
+//! time, carries its step size across calls (so small communication steps do
+//! not shrink it) and reuses the last stage (FSAL) until told the system
+//! changed. It never allocates.
+
+/// A system y' = f(t, y) with N states.
+pub trait Ode<const N: usize> {
+    fn rhs(&self, t: f64, y: &[f64; N], dy: &mut [f64; N]);
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Tolerance {
+    pub relative: f64,
+    pub absolute: f64,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub enum IntegratorError {
+    /// The step size fell below what floating point can resolve at `t`.
+    StepSizeUnderflow { t: f64, h: f64 },
+    /// The right-hand side stayed non-finite however small the step.
+    NonFinite { t: f64 },
+    TooManySteps { t: f64 },
+}
+
+impl std::fmt::Display for IntegratorError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Self::StepSizeUnderflow { t, h } => write!(f, "step size underflow (h = {h:e} s) at t = {t} s"),
+            Self::NonFinite { t } => write!(f, "the state became non-finite at t = {t} s"),
+            Self::TooManySteps { t } => write!(f, "more than {MAX_STEPS} internal steps in one call, at t = {t} s"),
+        }
+    }
+}
+
+/// Guards against an endless loop; 20 s at the default tolerance takes ~2·10⁴.
+const MAX_STEPS: u64 = 10_000_000;
+
+// Butcher tableau of DOPRI5.
+const C2: f64 = 1.0 / 5.0;
+const C3: f64 = 3.0 / 10.0;
+const C4: f64 = 4.0 / 5.0;
+const C5: f64 = 8.0 / 9.0;
+const A21: f64 = 1.0 / 5.0;
+const A31: f64 = 3.0 / 40.0;
+const A32: f64 = 9.0 / 40.0;
+const A41: f64 = 44.0 / 45.0;
+const A42: f64 = -56.0 / 15.0;
+const A43: f64 = 32.0 / 9.0;
+const A51: f64 = 19372.0 / 6561.0;
+const A52: f64 = -25360.0 / 2187.0;
+const A53: f64 = 64448.0 / 6561.0;
+const A54: f64 = -212.0 / 729.0;
+const A61: f64 = 9017.0 / 3168.0;
+const A62: f64 = -355.0 / 33.0;
+const A63: f64 = 46732.0 / 5247.0;
+const A64: f64 = 49.0 / 176.0;
+const A65: f64 = -5103.0 / 18656.0;
+const A71: f64 = 35.0 / 384.0;
+const A73: f64 = 500.0 / 1113.0;
+const A74: f64 = 125.0 / 192.0;
+const A75: f64 = -2187.0 / 6784.0;
+const A76: f64 = 11.0 / 84.0;
+// Difference between the 5th- and the embedded 4th-order weights.
+const E1: f64 = 71.0 / 57600.0;
+const E3: f64 = -71.0 / 16695.0;
+const E4: f64 = 71.0 / 1920.0;
+const E5: f64 = -17253.0 / 339200.0;
+const E6: f64 = 22.0 / 525.0;
+const E7: f64 = -1.0 / 40.0;
+
+const SAFETY: f64 = 0.9;
+const MIN_FACTOR: f64 = 0.2;
+const MAX_FACTOR: f64 = 5.0;
+
+/// Counters, for benchmarks and tests.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct Statistics {
+    pub rhs_evaluations: u64,
+    pub accepted_steps: u64,
+    pub rejected_steps: u64,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct Dopri5<const N: usize> {
+    /// Step size to try next; 0 until the first step has been chosen.
+    h: f64,
+    /// f(t, y) at the current point, valid while the system is unchanged.
+    k1: Option<[f64; N]>,
+    pub stats: Statistics,
+}
+
+impl<const N: usize> Default for Dopri5<N> {
+    fn default() -> Self {
+        Self { h: 0.0, k1: None, stats: Statistics::default() }
+    }
+}
+
+fn error_norm<const N: usize>(err: &[f64; N], y0: &[f64; N], y1: &[f64; N], tol: &Tolerance) -> f64 {
+    let mut sum = 0.0;
+    for i in 0..N {
+        let scale = tol.absolute + tol.relative * y0[i].abs().max(y1[i].abs());
+        let r = err[i] / scale;
+        sum += r * r;
+    }
+    (sum / N as f64).sqrt()
+}
+
+impl<const N: usize> Dopri5<N> {
+    /// Forget the cached derivative: the system changed discontinuously
+    /// (new parameter, road kink, restored state). The step size is kept.
+    pub fn invalidate(&mut self) {
+        self.k1 = None;
+    }
+
+    /// Forget everything, as after a reset.
+    pub fn restart(&mut self) {
+        self.h = 0.0;
+        self.k1 = None;
+    }
+
+    /// Hairer's starting step size (algorithm of II.4).
+    fn initial_step<S: Ode<N>>(&mut self, sys: &S, t: f64, y: &[f64; N], f0: &[f64; N], tol: &Tolerance, span: f64) -> f64 {
+        let zero = [0.0; N];
+        let d0 = error_norm(y, &zero, y, tol);
+        let d1 = error_norm(f0, &zero, y, tol);
+        let h0 = if d0 < 1e-5 || d1 < 1e-5 { 1e-6 } else { 0.01 * d0 / d1 }.min(span);
+        let mut y1 = [0.0; N];
+        for i in 0..N {
+            y1[i] = y[i] + h0 * f0[i];
+        }
+        let mut f1 = [0.0; N];
+        sys.rhs(t + h0, &y1, &mut f1);
+        self.stats.rhs_evaluations += 1;
+        let mut df = [0.0; N];
+        for i in 0..N {
+            df[i] = f1[i] - f0[i];
+        }
+        let d2 = error_norm(&df, &zero, y, tol) / h0;
+        let h1 = if d1.max(d2) <= 1e-15 { (h0 * 1e-3).max(1e-6) } else { (0.01 / d1.max(d2)).powf(0.2) };
+        (100.0 * h0).min(h1).min(span)
+    }
+
+    /// Advances `y` from `t0` to exactly `t1`. On error `y` is unchanged.
+    pub fn integrate<S: Ode<N>>(&mut self, sys: &S, t0: f64, y: &mut [f64; N], t1: f64, tol: &Tolerance) -> Result<(), IntegratorError> {
+        let mut t = t0;
+        let mut yc = *y;
+        let mut k1 = match self.k1 {
+            Some(k) => k,
+            None => {
+                let mut k = [0.0; N];
+                sys.rhs(t, &yc, &mut k);
+                self.stats.rhs_evaluations += 1;
+                k
+            }
+        };
+        if self.h <= 0.0 {
+            self.h = self.initial_step(sys, t, &yc, &k1, tol, t1 - t0);
+        }
+        let (mut k2, mut k3, mut k4, mut k5, mut k6, mut k7) = ([0.0; N], [0.0; N], [0.0; N], [0.0; N], [0.0; N], [0.0; N]);
+        let mut ys = [0.0; N];
+        let mut y_new = [0.0; N];
+        let mut err = [0.0; N];
+        let mut steps = 0u64;
+        while t < t1 {
+            steps += 1;
+            if steps > MAX_STEPS {
+                return Err(IntegratorError::TooManySteps { t });
+            }
+            // Land exactly on t1; stretch a step by up to 1 % rather than leave a sliver.
+            let remaining = t1 - t;
+            let last = self.h * 1.01 >= remaining;
+            let h = if last { remaining } else { self.h };
+            if h <= 4.0 * f64::EPSILON * t.abs().max(1.0) && !last {
+                return Err(IntegratorError::StepSizeUnderflow { t, h });
+            }
+
+            for i in 0..N {
+                ys[i] = yc[i] + h * A21 * k1[i];
+            }
+            sys.rhs(t + C2 * h, &ys, &mut k2);
+            for i in 0..N {
+                ys[i] = yc[i] + h * (A31 * k1[i] + A32 * k2[i]);
+            }
+            sys.rhs(t + C3 * h, &ys, &mut k3);
+            for i in 0..N {
+                ys[i] = yc[i] + h * (A41 * k1[i] + A42 * k2[i] + A43 * k3[i]);
+            }
+            sys.rhs(t + C4 * h, &ys, &mut k4);
+            for i in 0..N {
+                ys[i] = yc[i] + h * (A51 * k1[i] + A52 * k2[i] + A53 * k3[i] + A54 * k4[i]);
+            }
+            sys.rhs(t + C5 * h, &ys, &mut k5);
+            for i in 0..N {
+                ys[i] = yc[i] + h * (A61 * k1[i] + A62 * k2[i] + A63 * k3[i] + A64 * k4[i] + A65 * k5[i]);
+            }
+            let t_new = if last { t1 } else { t + h };
+            sys.rhs(t_new, &ys, &mut k6);
+            for i in 0..N {
+                y_new[i] = yc[i] + h * (A71 * k1[i] + A73 * k3[i] + A74 * k4[i] + A75 * k5[i] + A76 * k6[i]);
+            }
+            sys.rhs(t_new, &y_new, &mut k7);
+            self.stats.rhs_evaluations += 6;
+            for i in 0..N {
+                err[i] = h * (E1 * k1[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] + E7 * k7[i]);
+            }
+            let norm = error_norm(&err, &yc, &y_new, tol);
+
+            if !norm.is_finite() {
+                // Something blew up inside the step: retry much smaller.
+                self.stats.rejected_steps += 1;
+                self.h = h * MIN_FACTOR;
+                if self.h <= 4.0 * f64::EPSILON * t.abs().max(1.0) {
+                    return Err(IntegratorError::NonFinite { t });
+                }
+                continue;
+            }
+            let factor = (SAFETY * norm.powf(-0.2)).clamp(MIN_FACTOR, MAX_FACTOR);
+            if norm <= 1.0 {
+                self.stats.accepted_steps += 1;
+                t = t_new;
+                yc = y_new;
+                k1 = k7;
+                // A step shortened to land on t1 says nothing about the
+                // step size the dynamics allow: keep the unshortened one.
+                let proposed = h * factor;
+                self.h = if last { self.h.max(proposed) } else { proposed };
+            } else {
+                self.stats.rejected_steps += 1;
+                self.h = h * factor.min(1.0);
+                if self.h <= 4.0 * f64::EPSILON * t.abs().max(1.0) {
+                    return Err(IntegratorError::StepSizeUnderflow { t, h: self.h });
+                }
+            }
+        }
+        if yc.iter().any(|v| !v.is_finite()) {
+            return Err(IntegratorError::NonFinite { t });
+        }
+        *y = yc;
+        self.k1 = Some(k1);
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Undamped oscillator x'' = −ω²x, exact solution cos(ωt).
+    struct Oscillator(f64);
+    impl Ode<2> for Oscillator {
+        fn rhs(&self, _t: f64, y: &[f64; 2], dy: &mut [f64; 2]) {
+            dy[0] = y[1];
+            dy[1] = -self.0 * self.0 * y[0];
+        }
+    }
+
+    #[test]
+    fn meets_the_tolerance_on_an_oscillator() {
+        let w = 2.0 * std::f64::consts::PI * 5.0;
+        let tol = Tolerance { relative: 1e-10, absolute: 1e-12 };
+        let mut solver = Dopri5::default();
+        let mut y = [1.0, 0.0];
+        solver.integrate(&Oscillator(w), 0.0, &mut y, 2.0, &tol).ok();
+        let exact = (w * 2.0).cos();
+        assert!((y[0] - exact).abs() < 1e-8, "error {}", (y[0] - exact).abs());
+    }
+
+    #[test]
+    fn communication_points_do_not_change_the_answer() {
+        let w = 2.0 * std::f64::consts::PI * 3.0;
+        let tol = Tolerance { relative: 1e-10, absolute: 1e-12 };
+        let (mut a, mut b) = (Dopri5::default(), Dopri5::default());
+        let (mut ya, mut yb) = ([1.0, 0.0], [1.0, 0.0]);
+        a.integrate(&Oscillator(w), 0.0, &mut ya, 1.0, &tol).ok();
+        for n in 0..1000 {
+            let (t0, t1) = (f64::from(n) * 1e-3, f64::from(n + 1) * 1e-3);
+            b.integrate(&Oscillator(w), t0, &mut yb, t1, &tol).ok();
+        }
+        assert!((ya[0] - yb[0]).abs() < 1e-9);
+        // Step-size carry-over: 1000 short calls cost at most ~1000 steps, not more.
+        assert!(b.stats.accepted_steps <= 1100, "{:?}", b.stats);
+    }
+
+    struct Blowup;
+    impl Ode<1> for Blowup {
+        fn rhs(&self, t: f64, _y: &[f64; 1], dy: &mut [f64; 1]) {
+            dy[0] = if t > 0.5 { f64::NAN } else { 1.0 };
+        }
+    }
+
+    #[test]
+    fn a_non_finite_system_is_an_error_and_keeps_the_state() {
+        let tol = Tolerance { relative: 1e-8, absolute: 1e-10 };
+        let mut solver = Dopri5::default();
+        let mut y = [0.0];
+        let result = solver.integrate(&Blowup, 0.0, &mut y, 1.0, &tol);
+        assert!(result.is_err());
+        assert_eq!(y, [0.0]);
+    }
+}

@@ -1,0 +1,173 @@
+//! A running simulation: the half-car, its state and time, and the
+//! integrator. `advance` is what one fmi2DoStep does.
+
+use super::half_car::{HalfCar, Mount, Response, RoadInput, State, ENERGY, N_STATES, THETA_S, Z_S, Z_U1, Z_U2};
+use super::integrator::{Dopri5, IntegratorError, Ode, Statistics, Tolerance};
+use super::mre::ParameterSet;
+use super::parameters::ModelParameters;
+
+/// The system the integrator sees over one segment of road: the rear tyre
+/// is either on the flat approach or on the sine for the whole segment.
+struct Segment<'a> {
+    car: &'a HalfCar,
+    t_start: f64,
+    rear_on_road: bool,
+}
+
+impl Segment<'_> {
+    fn road(&self, t: f64) -> RoadInput {
+        let tau = t - self.t_start;
+        RoadInput { front: self.car.road.front(tau), rear: self.car.road.rear(tau, self.rear_on_road) }
+    }
+}
+
+impl Ode<N_STATES> for Segment<'_> {
+    fn rhs(&self, t: f64, y: &State, dy: &mut State) {
+        self.car.derivative(y, &self.road(t), dy);
+    }
+}
+
+/// Everything the FMU reports at one instant.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Outputs {
+    /// Battery CG: displacement [m], velocity [m/s], acceleration [m/s²],
+    /// pitch [rad], pitch rate [rad/s].
+    pub battery: [f64; 5],
+    /// Chassis CG: displacement [m], velocity [m/s], acceleration [m/s²], pitch [rad].
+    pub chassis: [f64; 4],
+    /// Front and rear wheel displacement [m].
+    pub wheel: [f64; 2],
+    /// Road height under the front and rear tyre [m].
+    pub road: [f64; 2],
+    pub mount_deflection: [f64; 2],
+    pub mount_deflection_rate: [f64; 2],
+    /// Force on the battery, upward [N] (bolt reactions when bolted).
+    pub mount_force: [f64; 2],
+    pub mount_current: [f64; 2],
+    pub mount_power: f64,
+    pub mount_energy: f64,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct Simulation {
+    car: HalfCar,
+    parameter_set: ParameterSet,
+    current: f64,
+    /// The time at which the front tyre reaches the sine (the start time).
+    t_start: f64,
+    t: f64,
+    y: State,
+    solver: Dopri5<N_STATES>,
+    tolerance: Tolerance,
+}
+
+impl Simulation {
+    /// A simulation at rest at time `t_start`.
+    pub fn new(parameters: &ModelParameters, t_start: f64) -> Result<Self, String> {
+        parameters.check()?;
+        Ok(Self {
+            car: parameters.half_car(),
+            parameter_set: parameters.parameter_set,
+            current: parameters.current,
+            t_start,
+            t: t_start,
+            y: [0.0; N_STATES],
+            solver: Dopri5::default(),
+            // Absolute tolerance on the scale of 1 mm, 1 mrad, 1 mm/s and 1 mJ.
+            tolerance: Tolerance { relative: parameters.tolerance, absolute: parameters.tolerance * 1e-3 },
+        })
+    }
+
+    pub fn time(&self) -> f64 {
+        self.t
+    }
+
+    pub fn state(&self) -> &State {
+        &self.y
+    }
+
+    pub fn car(&self) -> &HalfCar {
+        &self.car
+    }
+
+    pub fn statistics(&self) -> Statistics {
+        self.solver.stats
+    }
+
+    /// Sets the coil current of both mounts [A]; it acts from now on.
+    pub fn set_current(&mut self, current: f64) {
+        if current != self.current {
+            self.current = current;
+            let c = self.parameter_set.at_current(current);
+            self.car.mre = [c, c];
+            self.solver.invalidate();
+        }
+    }
+
+    /// The rear tyre's entry onto the sine, as absolute time.
+    pub fn rear_entry_time(&self) -> Option<f64> {
+        self.car.road.rear_entry_time().map(|dt| self.t_start + dt)
+    }
+
+    fn segment(&self, from: f64) -> Segment<'_> {
+        let rear_on_road = self.rear_entry_time().is_some_and(|te| from >= te);
+        Segment { car: &self.car, t_start: self.t_start, rear_on_road }
+    }
+
+    /// Integrates from the present time to `t_end`, stopping exactly at the
+    /// rear tyre's entry if it lies inside. On error the state and time are
+    /// those of the last successful call.
+    pub fn advance(&mut self, t_end: f64) -> Result<(), IntegratorError> {
+        let mut y = self.y;
+        let mut t = self.t;
+        let mut solver = self.solver.clone();
+        if let Some(te) = self.rear_entry_time().filter(|&te| t < te && te < t_end) {
+            solver.integrate(&self.segment(t), t, &mut y, te, &self.tolerance)?;
+            t = te;
+            // The rear road velocity jumps here: the cached derivative is stale.
+            solver.invalidate();
+        }
+        let segment = self.segment(t);
+        solver.integrate(&segment, t, &mut y, t_end, &self.tolerance)?;
+        self.y = y;
+        self.t = t_end;
+        self.solver = solver;
+        Ok(())
+    }
+
+    /// Road input at the present time, as the next segment sees it.
+    pub fn road_input(&self) -> RoadInput {
+        self.segment(self.t).road(self.t)
+    }
+
+    pub fn response(&self) -> Response {
+        self.car.response(&self.y, &self.road_input())
+    }
+
+    pub fn outputs(&self) -> Outputs {
+        let y = &self.y;
+        let road = self.road_input();
+        let r = self.car.response(y, &road);
+        let [zb, vb, thb, wb] = self.car.battery_motion(y);
+        let a = &r.acceleration;
+        let x_b = self.car.vehicle.bolted_battery_x();
+        let a_b = match self.car.mount {
+            Mount::Mre => a[super::half_car::Z_B],
+            Mount::Bolted => a[Z_S] - x_b * a[THETA_S],
+        };
+        let current = if self.car.mount == Mount::Mre { self.current } else { 0.0 };
+        let n = super::half_car::N_DOF;
+        Outputs {
+            battery: [zb, vb, a_b, thb, wb],
+            chassis: [y[Z_S], y[Z_S + n], a[Z_S], y[THETA_S]],
+            wheel: [y[Z_U1], y[Z_U2]],
+            road: [road.front.z, road.rear.z],
+            mount_deflection: r.elements.mount_deflection,
+            mount_deflection_rate: r.elements.mount_rate,
+            mount_force: r.battery_force,
+            mount_current: [current; 2],
+            mount_power: r.mount_power,
+            mount_energy: y[ENERGY],
+        }
+    }
+}

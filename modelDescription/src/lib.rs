@@ -1,0 +1,21 @@
+#![cfg_attr(test, allow(clippy::unwrap_used, clippy::expect_used, clippy::panic))]
+//! The single source of truth for the interface of the `MRBDHalfCar` FMU.
+//!
+//! [`variables::VARIABLES`] lists every scalar variable with its value
+//! reference, name, type, causality, variability, initial, start, bounds,
+//! units and description. The FMU binary dispatches `fmi2Get*`/`fmi2Set*`
+//! through this table and the packaging tool writes `modelDescription.xml`
+//! from it (feature `xml`), so the two cannot drift apart.
+
+pub mod guid;
+pub mod interface;
+pub mod units;
+pub mod variables;
+#[cfg(feature = "xml")]
+pub mod xml;
+
+pub use interface::{Capabilities, CAPABILITIES, DEFAULT_EXPERIMENT, LOG_CATEGORIES, MODEL_IDENTIFIER};
+pub use variables::{
+    find_by_name, variable, Causality, Initial, Var, VarType, Variability, Variable, ENUMERATIONS,
+    VARIABLES,
+};

@@ -1,0 +1,406 @@
+//! Writes `modelDescription.xml` (FMI 2.0) from the variable table.
+//! The serde types mirror the XML schema; attributes carry serde's `@` prefix.
+
+use crate::interface::{self, CAPABILITIES, DEFAULT_EXPERIMENT, LOG_CATEGORIES};
+use crate::units::UNITS;
+use crate::variables::{Causality, Initial, VarType, Variability, Variable, ENUMERATIONS, VARIABLES};
+use serde::Serialize;
+
+#[derive(Serialize)]
+#[serde(rename = "fmiModelDescription")]
+struct ModelDescription {
+    #[serde(rename = "@fmiVersion")]
+    fmi_version: &'static str,
+    #[serde(rename = "@modelName")]
+    model_name: &'static str,
+    #[serde(rename = "@guid")]
+    guid: String,
+    #[serde(rename = "@description")]
+    description: String,
+    #[serde(rename = "@author")]
+    author: &'static str,
+    #[serde(rename = "@version")]
+    version: &'static str,
+    #[serde(rename = "@generationTool")]
+    generation_tool: String,
+    #[serde(rename = "@generationDateAndTime")]
+    generation_date_and_time: String,
+    #[serde(rename = "@variableNamingConvention")]
+    variable_naming_convention: &'static str,
+    #[serde(rename = "@numberOfEventIndicators")]
+    number_of_event_indicators: u32,
+    #[serde(rename = "CoSimulation")]
+    co_simulation: CoSimulation,
+    #[serde(rename = "UnitDefinitions")]
+    unit_definitions: UnitDefinitions,
+    #[serde(rename = "TypeDefinitions")]
+    type_definitions: TypeDefinitions,
+    #[serde(rename = "LogCategories")]
+    log_categories: LogCategories,
+    #[serde(rename = "DefaultExperiment")]
+    default_experiment: DefaultExperiment,
+    #[serde(rename = "ModelVariables")]
+    model_variables: ModelVariables,
+    #[serde(rename = "ModelStructure")]
+    model_structure: ModelStructure,
+}
+
+#[derive(Serialize)]
+struct CoSimulation {
+    #[serde(rename = "@modelIdentifier")]
+    model_identifier: &'static str,
+    #[serde(rename = "@needsExecutionTool")]
+    needs_execution_tool: bool,
+    #[serde(rename = "@canHandleVariableCommunicationStepSize")]
+    can_handle_variable_communication_step_size: bool,
+    #[serde(rename = "@canInterpolateInputs")]
+    can_interpolate_inputs: bool,
+    #[serde(rename = "@maxOutputDerivativeOrder")]
+    max_output_derivative_order: u32,
+    #[serde(rename = "@canRunAsynchronuously")]
+    can_run_asynchronuously: bool,
+    #[serde(rename = "@canBeInstantiatedOnlyOncePerProcess")]
+    can_be_instantiated_only_once_per_process: bool,
+    #[serde(rename = "@canNotUseMemoryManagementFunctions")]
+    can_not_use_memory_management_functions: bool,
+    #[serde(rename = "@canGetAndSetFMUstate")]
+    can_get_and_set_fmu_state: bool,
+    #[serde(rename = "@canSerializeFMUstate")]
+    can_serialize_fmu_state: bool,
+    #[serde(rename = "@providesDirectionalDerivative")]
+    provides_directional_derivative: bool,
+}
+
+#[derive(Serialize)]
+struct UnitDefinitions {
+    #[serde(rename = "Unit")]
+    units: Vec<UnitXml>,
+}
+
+#[derive(Serialize)]
+struct UnitXml {
+    #[serde(rename = "@name")]
+    name: &'static str,
+    #[serde(rename = "BaseUnit")]
+    base_unit: BaseUnitXml,
+    #[serde(rename = "DisplayUnit")]
+    display_units: Vec<DisplayUnitXml>,
+}
+
+#[derive(Serialize)]
+struct BaseUnitXml {
+    #[serde(rename = "@kg", skip_serializing_if = "is_zero")]
+    kg: i8,
+    #[serde(rename = "@m", skip_serializing_if = "is_zero")]
+    m: i8,
+    #[serde(rename = "@s", skip_serializing_if = "is_zero")]
+    s: i8,
+    #[serde(rename = "@A", skip_serializing_if = "is_zero")]
+    a: i8,
+    #[serde(rename = "@rad", skip_serializing_if = "is_zero")]
+    rad: i8,
+}
+
+fn is_zero(x: &i8) -> bool {
+    *x == 0
+}
+
+#[derive(Serialize)]
+struct DisplayUnitXml {
+    #[serde(rename = "@name")]
+    name: &'static str,
+    #[serde(rename = "@factor")]
+    factor: f64,
+}
+
+#[derive(Serialize)]
+struct TypeDefinitions {
+    #[serde(rename = "SimpleType")]
+    types: Vec<SimpleType>,
+}
+
+#[derive(Serialize)]
+struct SimpleType {
+    #[serde(rename = "@name")]
+    name: &'static str,
+    #[serde(rename = "@description")]
+    description: &'static str,
+    #[serde(rename = "Enumeration")]
+    enumeration: EnumerationXml,
+}
+
+#[derive(Serialize)]
+struct EnumerationXml {
+    #[serde(rename = "Item")]
+    items: Vec<ItemXml>,
+}
+
+#[derive(Serialize)]
+struct ItemXml {
+    #[serde(rename = "@name")]
+    name: &'static str,
+    #[serde(rename = "@value")]
+    value: i32,
+    #[serde(rename = "@description")]
+    description: &'static str,
+}
+
+#[derive(Serialize)]
+struct LogCategories {
+    #[serde(rename = "Category")]
+    categories: Vec<CategoryXml>,
+}
+
+#[derive(Serialize)]
+struct CategoryXml {
+    #[serde(rename = "@name")]
+    name: &'static str,
+    #[serde(rename = "@description")]
+    description: &'static str,
+}
+
+#[derive(Serialize)]
+struct DefaultExperiment {
+    #[serde(rename = "@startTime")]
+    start_time: f64,
+    #[serde(rename = "@stopTime")]
+    stop_time: f64,
+    #[serde(rename = "@tolerance")]
+    tolerance: f64,
+    #[serde(rename = "@stepSize")]
+    step_size: f64,
+}
+
+#[derive(Serialize)]
+struct ModelVariables {
+    #[serde(rename = "ScalarVariable")]
+    variables: Vec<ScalarVariable>,
+}
+
+#[derive(Serialize)]
+struct ScalarVariable {
+    #[serde(rename = "@name")]
+    name: &'static str,
+    #[serde(rename = "@valueReference")]
+    value_reference: u32,
+    #[serde(rename = "@description")]
+    description: &'static str,
+    #[serde(rename = "@causality")]
+    causality: &'static str,
+    #[serde(rename = "@variability")]
+    variability: &'static str,
+    #[serde(rename = "@initial", skip_serializing_if = "Option::is_none")]
+    initial: Option<&'static str>,
+    #[serde(rename = "Real", skip_serializing_if = "Option::is_none")]
+    real: Option<RealXml>,
+    #[serde(rename = "Integer", skip_serializing_if = "Option::is_none")]
+    integer: Option<IntegerXml>,
+    #[serde(rename = "Enumeration", skip_serializing_if = "Option::is_none")]
+    enumeration: Option<EnumerationVarXml>,
+}
+
+#[derive(Serialize)]
+struct RealXml {
+    #[serde(rename = "@unit", skip_serializing_if = "Option::is_none")]
+    unit: Option<&'static str>,
+    #[serde(rename = "@displayUnit", skip_serializing_if = "Option::is_none")]
+    display_unit: Option<&'static str>,
+    #[serde(rename = "@min", skip_serializing_if = "Option::is_none")]
+    min: Option<f64>,
+    #[serde(rename = "@max", skip_serializing_if = "Option::is_none")]
+    max: Option<f64>,
+    #[serde(rename = "@start", skip_serializing_if = "Option::is_none")]
+    start: Option<f64>,
+}
+
+#[derive(Serialize)]
+struct IntegerXml {
+    #[serde(rename = "@min", skip_serializing_if = "Option::is_none")]
+    min: Option<i32>,
+    #[serde(rename = "@max", skip_serializing_if = "Option::is_none")]
+    max: Option<i32>,
+    #[serde(rename = "@start", skip_serializing_if = "Option::is_none")]
+    start: Option<i32>,
+}
+
+#[derive(Serialize)]
+struct EnumerationVarXml {
+    #[serde(rename = "@declaredType")]
+    declared_type: &'static str,
+    #[serde(rename = "@start", skip_serializing_if = "Option::is_none")]
+    start: Option<i32>,
+}
+
+#[derive(Serialize)]
+struct ModelStructure {
+    #[serde(rename = "Outputs")]
+    outputs: Unknowns,
+    #[serde(rename = "InitialUnknowns")]
+    initial_unknowns: Unknowns,
+}
+
+#[derive(Serialize)]
+struct Unknowns {
+    #[serde(rename = "Unknown")]
+    unknowns: Vec<UnknownXml>,
+}
+
+/// `dependencies` is left out: an output depends on the hidden state, and
+/// "absent" is the standard's way of saying "may depend on all knowns".
+#[derive(Serialize)]
+struct UnknownXml {
+    #[serde(rename = "@index")]
+    index: usize,
+}
+
+fn causality(c: Causality) -> &'static str {
+    match c {
+        Causality::Parameter => "parameter",
+        Causality::Output => "output",
+    }
+}
+
+fn variability(v: Variability) -> &'static str {
+    match v {
+        Variability::Fixed => "fixed",
+        Variability::Tunable => "tunable",
+        Variability::Continuous => "continuous",
+    }
+}
+
+fn initial(i: Initial) -> &'static str {
+    match i {
+        Initial::Exact => "exact",
+        Initial::Calculated => "calculated",
+    }
+}
+
+/// Integer-valued attributes are held as f64 in the table; they are exact.
+fn as_int(x: Option<f64>) -> Option<i32> {
+    x.map(|v| v as i32)
+}
+
+fn scalar_variable(v: &Variable) -> ScalarVariable {
+    let (mut real, mut integer, mut enumeration) = (None, None, None);
+    match v.var_type {
+        VarType::Real => {
+            real = Some(RealXml { unit: v.unit, display_unit: v.display_unit, min: v.min, max: v.max, start: v.start })
+        }
+        VarType::Integer => integer = Some(IntegerXml { min: as_int(v.min), max: as_int(v.max), start: as_int(v.start) }),
+        VarType::Enumeration(name) => {
+            enumeration = Some(EnumerationVarXml { declared_type: name, start: as_int(v.start) })
+        }
+    }
+    ScalarVariable {
+        name: v.name,
+        value_reference: v.vr(),
+        description: v.description,
+        causality: causality(v.causality),
+        variability: variability(v.variability),
+        initial: v.initial.map(initial),
+        real,
+        integer,
+        enumeration,
+    }
+}
+
+fn model_description(guid: String, generation_date_and_time: &str) -> ModelDescription {
+    let c = CAPABILITIES;
+    let outputs: Vec<UnknownXml> = VARIABLES
+        .iter()
+        .enumerate()
+        .filter(|(_, v)| v.causality == Causality::Output)
+        .map(|(i, _)| UnknownXml { index: i + 1 })
+        .collect();
+    // Every output is initial="calculated", so each is also an initial unknown.
+    let initial_unknowns: Vec<UnknownXml> = outputs.iter().map(|u| UnknownXml { index: u.index }).collect();
+    ModelDescription {
+        fmi_version: "2.0",
+        model_name: interface::MODEL_IDENTIFIER,
+        guid,
+        description: interface::MODEL_DESCRIPTION.to_string(),
+        author: "mrbd-fmu",
+        version: env!("CARGO_PKG_VERSION"),
+        generation_tool: format!("mrbd-fmu packaging {}", env!("CARGO_PKG_VERSION")),
+        generation_date_and_time: generation_date_and_time.to_string(),
+        variable_naming_convention: "structured",
+        number_of_event_indicators: 0,
+        co_simulation: CoSimulation {
+            model_identifier: interface::MODEL_IDENTIFIER,
+            needs_execution_tool: c.needs_execution_tool,
+            can_handle_variable_communication_step_size: c.can_handle_variable_communication_step_size,
+            can_interpolate_inputs: c.can_interpolate_inputs,
+            max_output_derivative_order: c.max_output_derivative_order,
+            can_run_asynchronuously: c.can_run_asynchronuously,
+            can_be_instantiated_only_once_per_process: c.can_be_instantiated_only_once_per_process,
+            can_not_use_memory_management_functions: c.can_not_use_memory_management_functions,
+            can_get_and_set_fmu_state: c.can_get_and_set_fmu_state,
+            can_serialize_fmu_state: c.can_serialize_fmu_state,
+            provides_directional_derivative: c.provides_directional_derivative,
+        },
+        unit_definitions: UnitDefinitions {
+            units: UNITS
+                .iter()
+                .map(|u| UnitXml {
+                    name: u.name,
+                    base_unit: BaseUnitXml { kg: u.base[0], m: u.base[1], s: u.base[2], a: u.base[3], rad: u.base[7] },
+                    display_units: u.display.iter().map(|d| DisplayUnitXml { name: d.name, factor: d.factor }).collect(),
+                })
+                .collect(),
+        },
+        type_definitions: TypeDefinitions {
+            types: ENUMERATIONS
+                .iter()
+                .map(|e| SimpleType {
+                    name: e.name,
+                    description: e.description,
+                    enumeration: EnumerationXml {
+                        items: e.items.iter().map(|&(name, value, description)| ItemXml { name, value, description }).collect(),
+                    },
+                })
+                .collect(),
+        },
+        log_categories: LogCategories {
+            categories: LOG_CATEGORIES.iter().map(|&(name, description)| CategoryXml { name, description }).collect(),
+        },
+        default_experiment: DefaultExperiment {
+            start_time: DEFAULT_EXPERIMENT.start_time,
+            stop_time: DEFAULT_EXPERIMENT.stop_time,
+            tolerance: DEFAULT_EXPERIMENT.tolerance,
+            step_size: DEFAULT_EXPERIMENT.step_size,
+        },
+        model_variables: ModelVariables { variables: VARIABLES.iter().map(scalar_variable).collect() },
+        model_structure: ModelStructure {
+            outputs: Unknowns { unknowns: outputs },
+            initial_unknowns: Unknowns { unknowns: initial_unknowns },
+        },
+    }
+}
+
+/// The complete `modelDescription.xml`. `generation_date_and_time` must be
+/// an xs:dateTime such as `2026-12-12T10:00:00Z`.
+pub fn model_description_xml(generation_date_and_time: &str) -> Result<String, quick_xml::SeError> {
+    let md = model_description(crate::guid::guid(), generation_date_and_time);
+    let mut body = String::new();
+    let mut ser = quick_xml::se::Serializer::new(&mut body);
+    ser.indent(' ', 2);
+    md.serialize(ser)?;
+    Ok(format!("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n{body}\n"))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn xml_lists_every_variable_with_its_reference() -> Result<(), quick_xml::SeError> {
+        let xml = model_description_xml("2026-01-01T00:00:00Z")?;
+        for v in VARIABLES {
+            let needle = format!("name=\"{}\" valueReference=\"{}\"", v.name, v.vr());
+            assert!(xml.contains(&needle), "missing {needle}");
+        }
+        assert!(xml.contains("variableNamingConvention=\"structured\""));
+        assert!(xml.contains(&crate::guid::guid()));
+        Ok(())
+    }
+}
