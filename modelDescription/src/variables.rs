@@ -172,7 +172,8 @@ impl Variable {
     }
 }
 
-/// A fixed Real parameter with a unit.
+/// A fixed Real parameter with a unit (one table row, hence the arguments).
+#[allow(clippy::too_many_arguments)]
 const fn param(
     var: Var,
     name: &'static str,

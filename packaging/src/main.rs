@@ -1,1 +1,61 @@
-fn main(){}
+//! `cargo run --release -p packaging`: builds the FMU's cdylib and writes
+//! `target/fmu/MRBDHalfCar.fmu`.
+
+mod archive;
+mod build;
+mod documentation;
+mod timestamp;
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+const USAGE: &str = "usage: cargo run --release -p packaging [-- --out <file.fmu>]\n\
+Builds the MRBDHalfCar cdylib in release mode and packs it with its\n\
+modelDescription.xml and documentation into an FMI 2.0 Co-Simulation FMU\n\
+(default: target/fmu/MRBDHalfCar.fmu).";
+
+fn workspace_root() -> PathBuf {
+    // packaging/ sits directly under the workspace root.
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).parent().map(PathBuf::from).unwrap_or_default()
+}
+
+fn target_dir(root: &std::path::Path) -> PathBuf {
+    std::env::var_os("CARGO_TARGET_DIR").map(PathBuf::from).unwrap_or_else(|| root.join("target"))
+}
+
+fn run() -> Result<PathBuf, String> {
+    let root = workspace_root();
+    let target = target_dir(&root);
+    let mut out = target.join("fmu").join(format!("{}.fmu", model_description::MODEL_IDENTIFIER));
+    let mut args = std::env::args().skip(1);
+    while let Some(arg) = args.next() {
+        match arg.as_str() {
+            "--out" => out = PathBuf::from(args.next().ok_or("--out needs a file name")?),
+            "-h" | "--help" => {
+                println!("{USAGE}");
+                std::process::exit(0);
+            }
+            other => return Err(format!("unknown argument {other:?}\n{USAGE}")),
+        }
+    }
+    eprintln!("packaging: building the cdylib (cargo build --release -p mrbd-fmu)");
+    let library = build::build_cdylib(&root, &target)?;
+    let generated = timestamp::generation_date_and_time();
+    let xml = model_description::xml::model_description_xml(&generated).map_err(|e| format!("writing modelDescription.xml: {e}"))?;
+    let html = documentation::index_html(&model_description::guid::guid());
+    archive::write_fmu(&out, &xml, &library, &html)?;
+    Ok(out)
+}
+
+fn main() -> ExitCode {
+    match run() {
+        Ok(path) => {
+            println!("packaging: wrote {}", path.display());
+            ExitCode::SUCCESS
+        }
+        Err(message) => {
+            eprintln!("packaging: error: {message}");
+            ExitCode::FAILURE
+        }
+    }
+}

@@ -179,10 +179,8 @@ impl HalfCar {
     /// The time derivative of the state.
     pub fn derivative(&self, y: &State, road: &RoadInput, dy: &mut State) {
         let r = self.response(y, road);
-        for i in 0..N_DOF {
-            dy[i] = y[i + N_DOF];
-            dy[i + N_DOF] = r.acceleration[i];
-        }
+        dy[..N_DOF].copy_from_slice(&y[N_DOF..2 * N_DOF]);
+        dy[N_DOF..2 * N_DOF].copy_from_slice(&r.acceleration);
         if self.mount == Mount::Bolted {
             // The battery slots stay at rest; its motion is derived from the chassis.
             for i in [Z_B, THETA_B] {

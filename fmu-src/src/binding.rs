@@ -1,0 +1,163 @@
+//! Where the variable table meets the model: which field each value
+//! reference reads or writes. The match statements are exhaustive over
+//! parameters and outputs, and a test checks them against the table, so a
+//! variable cannot be declared without being wired (or the other way round).
+
+use crate::model::{ModelParameters, Mount, Outputs, ParameterSet};
+use model_description::Var;
+
+/// The Real parameter behind `var`, if it is one.
+pub fn real_parameter(p: &mut ModelParameters, var: Var) -> Option<&mut f64> {
+    let v = &mut p.vehicle;
+    Some(match var {
+        Var::Speed => &mut p.speed,
+        Var::Current => &mut p.current,
+        Var::RoadAmplitude => &mut p.road_amplitude,
+        Var::RoadWavelength => &mut p.road_wavelength,
+        Var::SolverTolerance => &mut p.tolerance,
+        Var::VehicleMs => &mut v.m_s,
+        Var::VehicleMu1 => &mut v.m_u1,
+        Var::VehicleMu2 => &mut v.m_u2,
+        Var::VehicleMb => &mut v.m_b,
+        Var::VehicleIs => &mut v.i_s,
+        Var::VehicleIb => &mut v.i_b,
+        Var::VehicleLf => &mut v.l_f,
+        Var::VehicleLr => &mut v.l_r,
+        Var::VehicleRf => &mut v.r_f,
+        Var::VehicleRr => &mut v.r_r,
+        Var::VehicleR1 => &mut v.r_1,
+        Var::VehicleR2 => &mut v.r_2,
+        Var::VehicleKs1 => &mut v.k_s1,
+        Var::VehicleKs2 => &mut v.k_s2,
+        Var::VehicleCs1 => &mut v.c_s1,
+        Var::VehicleCs2 => &mut v.c_s2,
+        Var::VehicleKt1 => &mut v.k_t1,
+        Var::VehicleKt2 => &mut v.k_t2,
+        Var::VehicleCt1 => &mut v.c_t1,
+        Var::VehicleCt2 => &mut v.c_t2,
+        _ => return None,
+    })
+}
+
+fn mount_value(m: Mount) -> i32 {
+    match m {
+        Mount::Bolted => 1,
+        Mount::Mre => 2,
+    }
+}
+
+/// The Integer or Enumeration parameter behind `var`, if it is one.
+pub fn integer_parameter(p: &ModelParameters, var: Var) -> Option<i32> {
+    match var {
+        Var::Mount => Some(mount_value(p.mount)),
+        Var::MreParameterSet => Some(p.parameter_set.value()),
+        Var::MreNPad => Some(p.n_pad),
+        _ => None,
+    }
+}
+
+/// Writes an Integer or Enumeration parameter; the value has been checked
+/// against the table (range, enumeration items) before.
+pub fn set_integer_parameter(p: &mut ModelParameters, var: Var, value: i32) -> Result<(), String> {
+    match var {
+        Var::Mount => {
+            p.mount = match value {
+                1 => Mount::Bolted,
+                2 => Mount::Mre,
+                _ => return Err(format!("mount = {value} is not 1 (bolted) or 2 (mre)")),
+            }
+        }
+        Var::MreParameterSet => {
+            p.parameter_set = ParameterSet::from_value(value)
+                .ok_or_else(|| format!("mre.parameterSet = {value} is not 1, 2 or 3"))?
+        }
+        Var::MreNPad => p.n_pad = value,
+        _ => return Err(format!("{var:?} is not an Integer parameter")),
+    }
+    Ok(())
+}
+
+/// The output behind `var`, if it is one.
+pub fn output(o: &Outputs, var: Var) -> Option<f64> {
+    Some(match var {
+        Var::BatteryZ => o.battery[0],
+        Var::BatteryV => o.battery[1],
+        Var::BatteryA => o.battery[2],
+        Var::BatteryTheta => o.battery[3],
+        Var::BatteryOmega => o.battery[4],
+        Var::ChassisZ => o.chassis[0],
+        Var::ChassisV => o.chassis[1],
+        Var::ChassisA => o.chassis[2],
+        Var::ChassisTheta => o.chassis[3],
+        Var::WheelFrontZ => o.wheel[0],
+        Var::WheelRearZ => o.wheel[1],
+        Var::RoadFrontZ => o.road[0],
+        Var::RoadRearZ => o.road[1],
+        Var::MountFrontDeflection => o.mount_deflection[0],
+        Var::MountRearDeflection => o.mount_deflection[1],
+        Var::MountFrontDeflectionRate => o.mount_deflection_rate[0],
+        Var::MountRearDeflectionRate => o.mount_deflection_rate[1],
+        Var::MountFrontForce => o.mount_force[0],
+        Var::MountRearForce => o.mount_force[1],
+        Var::MountFrontCurrent => o.mount_current[0],
+        Var::MountRearCurrent => o.mount_current[1],
+        Var::MountPower => o.mount_power,
+        Var::MountEnergy => o.mount_energy,
+        _ => return None,
+    })
+}
+
+/// Parameters at the table's start values: the FMU's defaults come from
+/// the table, not from the model's `Default`.
+pub fn parameters_from_table() -> Result<ModelParameters, String> {
+    let mut p = ModelParameters::default();
+    for v in model_description::VARIABLES.iter().filter(|v| v.is_parameter()) {
+        let start = v.start.ok_or_else(|| format!("{} has no start value", v.name))?;
+        if let Some(slot) = real_parameter(&mut p, v.var) {
+            *slot = start;
+        } else {
+            set_integer_parameter(&mut p, v.var, start as i32)?;
+        }
+    }
+    Ok(p)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use model_description::{Causality, VarType, VARIABLES};
+
+    #[test]
+    fn every_variable_is_wired_to_exactly_one_field_of_its_type() {
+        let mut p = ModelParameters::default();
+        let o = Outputs::default();
+        for v in VARIABLES {
+            let real = real_parameter(&mut p, v.var).is_some();
+            let int = integer_parameter(&p, v.var).is_some();
+            let out = output(&o, v.var).is_some();
+            match (v.causality, v.var_type) {
+                (Causality::Parameter, VarType::Real) => assert!(real && !int && !out, "{}", v.name),
+                (Causality::Parameter, _) => assert!(!real && int && !out, "{}", v.name),
+                (Causality::Output, VarType::Real) => assert!(!real && !int && out, "{}", v.name),
+                (Causality::Output, _) => panic!("{}: only Real outputs are wired", v.name),
+            }
+        }
+    }
+
+    #[test]
+    fn table_start_values_are_the_model_defaults() {
+        // The model's defaults come from the paper and model-spec; the table
+        // must declare the same numbers.
+        let from_table = parameters_from_table().unwrap();
+        let defaults = ModelParameters::default();
+        assert_eq!(from_table.mount, defaults.mount);
+        assert_eq!(from_table.parameter_set, defaults.parameter_set);
+        assert_eq!(from_table.n_pad, defaults.n_pad);
+        let (mut a, mut b) = (from_table.clone(), defaults.clone());
+        for v in VARIABLES {
+            if let (Some(x), Some(y)) = (real_parameter(&mut a, v.var).map(|r| *r), real_parameter(&mut b, v.var).map(|r| *r)) {
+                assert!((x - y).abs() <= 1e-15 * y.abs(), "{}: table {x}, model {y}", v.name);
+            }
+        }
+    }
+}

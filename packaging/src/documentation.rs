@@ -1,0 +1,152 @@
+//! `documentation/index.html`: what the model is, its variables (from the
+//! same table as the XML), its sign conventions and how to use it.
+
+use model_description::variables::{Causality, VarType, Variability};
+use model_description::{ENUMERATIONS, VARIABLES};
+
+fn escape(text: &str) -> String {
+    text.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;")
+}
+
+fn number(x: Option<f64>) -> String {
+    x.map_or(String::new(), |v| format!("{v}"))
+}
+
+fn variable_rows(causality: Causality) -> String {
+    let mut rows = String::new();
+    for v in VARIABLES.iter().filter(|v| v.causality == causality) {
+        let kind = match v.var_type {
+            VarType::Real => "Real".to_string(),
+            VarType::Integer => "Integer".to_string(),
+            VarType::Enumeration(e) => format!("Enumeration {e}"),
+        };
+        let variability = match v.variability {
+            Variability::Fixed => "fixed",
+            Variability::Tunable => "tunable",
+            Variability::Continuous => "continuous",
+        };
+        let unit = match (v.unit, v.display_unit) {
+            (Some(u), Some(d)) => format!("{u} (shown in {d})"),
+            (Some(u), None) => u.to_string(),
+            _ => String::new(),
+        };
+        rows.push_str(&format!(
+            "<tr><td><code>{}</code></td><td>{}</td><td>{kind}</td><td>{variability}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
+            escape(v.name),
+            v.vr(),
+            escape(&unit),
+            number(v.start),
+            number(v.min),
+            number(v.max),
+            escape(v.description)
+        ));
+    }
+    rows
+}
+
+fn enumeration_list() -> String {
+    let mut html = String::new();
+    for e in ENUMERATIONS {
+        html.push_str(&format!("<li><code>{}</code>: {}<ul>", e.name, escape(e.description)));
+        for (name, value, description) in e.items {
+            html.push_str(&format!("<li>{value} = <code>{name}</code>: {}</li>", escape(description)));
+        }
+        html.push_str("</ul></li>\n");
+    }
+    html
+}
+
+pub fn index_html(guid: &str) -> String {
+    let head = "<tr><th>name</th><th>value reference</th><th>type</th><th>variability</th><th>unit</th>\
+                <th>start</th><th>min</th><th>max</th><th>description</th></tr>";
+    format!(
+        r#"<!DOCTYPE html>
+<html lang="en"><head><meta charset="utf-8"><title>MRBDHalfCar</title>
+<style>body{{font-family:sans-serif;max-width:70em;margin:2em auto;line-height:1.45}}
+table{{border-collapse:collapse;font-size:90%}}td,th{{border:1px solid #bbb;padding:2px 6px;vertical-align:top}}
+code,pre{{background:#f4f4f4}}pre{{padding:.6em}}</style></head><body>
+<h1>MRBDHalfCar &mdash; FMI 2.0 Co-Simulation</h1>
+<p>A half-car electric vehicle on a sinusoidal road whose battery pack sits on semi-active
+magnetorheological-elastomer (MRE) battery-pack dampers (MRBD, 6 degrees of freedom), or is bolted
+to the chassis (WOMRBD, 4 degrees of freedom). The model follows the paper "Design and Dynamic Modeling of
+Magnetorheological Elastomer Battery Pack Dampers for Electric Vehicles" as made self-consistent by the
+project's model specification; where they differ, the specification is implemented. GUID <code>{guid}</code>.</p>
+
+<h2>Model</h2>
+<ul>
+<li>Degrees of freedom: front and rear wheel heave z<sub>u1</sub>, z<sub>u2</sub>; chassis heave z<sub>s</sub> and
+pitch &theta;<sub>s</sub>; battery heave z<sub>b</sub> and pitch &theta;<sub>b</sub> (the last two only with <code>mount</code> = mre).
+Motions are measured from static equilibrium; gravity is not modelled; all states start at zero.</li>
+<li>Each mount has <code>mre.nPad</code> pads, each with force F = k0&middot;&delta; + c0&middot;&delta;' + &alpha;&middot;sinh(&beta;&middot;&delta;).</li>
+<li>Current rule on [0, 2] A: k0, c0 and &beta; are linear through the 1 A and 2 A values of Table 1;
+&alpha;(I) = &alpha;<sub>1</sub>&middot;I<sup>p</sup> with p = log<sub>2</sub>(&alpha;<sub>2</sub>/&alpha;<sub>1</sub>), so there is no field stiffening at 0 A.</li>
+<li>Table 1 is read in the test rig's units (N/mm, N&middot;s/mm, N, 1/mm) and converted to SI; only this reading
+reproduces the paper's Table 3. With these physical units the battery modes lie at about 2&ndash;6 Hz, so at the
+paper's excitation frequencies (1.4&ndash;4.2 Hz) the MRE mounts do <em>not</em> reduce battery motion compared with
+the bolted pack; they isolate above about 8 Hz. The set <code>paper_units</code> takes the printed numbers as SI;
+it reproduces the paper's vehicle-level figures but is not physical (the pack would sag about 4 m), and the FMU
+logs a warning when it is used.</li>
+<li>Road: z<sub>r</sub>(x) = A&middot;sin(2&pi;x/&lambda;) for x &ge; 0, flat before. The front tyre reaches the sine at
+the start time, the rear tyre L/v later (L = l_f + l_r); road velocities are exact derivatives. At speed 0 the
+vehicle stands still and nothing moves.</li>
+<li>Chassis pitch inertia default I_s = m_s&middot;l_f&middot;l_r and battery pitch inertia I_b = m_b&middot;(1.5&sup2; + 0.2&sup2;)/12
+(values the paper does not give).</li>
+<li>When bolted, the battery CG sits on the chassis at x_b = &minus;(r_f + r_r)/2, and the reported mount forces are the
+two bolt reactions.</li>
+<li>Dissipated power is the viscous part n_pad&middot;&Sigma;c0&middot;&delta;'&sup2;; the k0 and sinh terms are elastic.</li>
+</ul>
+
+<h2>Sign conventions</h2>
+<ul>
+<li>z is up; pitch &theta; is positive nose-down; x is forward from each body's own CG, so a point at x moves z &minus; x&middot;&theta;.</li>
+<li>Front wheel at x = +l_f, rear wheel at x = &minus;l_r; both mounts are behind the chassis CG, at x = &minus;r_f and &minus;r_r.
+On the battery the front attachment is at +r_1 and the rear one at &minus;r_2.</li>
+<li>Mount deflection = chassis attachment minus battery attachment. Mount force is the force on the battery, upward
+positive (it pushes the chassis down by the same amount).</li>
+</ul>
+
+<h2>Numerics</h2>
+<p>An adaptive Dormand&ndash;Prince 5(4) integrator with error control runs inside each <code>fmi2DoStep</code>, with
+relative tolerance <code>solver.tolerance</code> (default 1e-10). It stops exactly at the rear tyre's entry onto the
+road and carries its step size across communication steps, so results do not depend on the communication step
+size. The importer's tolerance from <code>fmi2SetupExperiment</code> is not used.</p>
+
+<h2>Using it from fmpy</h2>
+<pre>from fmpy import simulate_fmu
+result = simulate_fmu("MRBDHalfCar.fmu", stop_time=20.0, output_interval=1e-3,
+                      start_values={{"speed": 30 / 3.6, "mount": 2, "current": 1.0}},
+                      output=["battery.z", "battery.a", "mount.front.force"])
+print(result["time"][-1], result["battery.z"][-1])</pre>
+<p><code>current</code> is tunable: set it between steps (e.g. with <code>fmpy.fmi2.FMU2Slave.setReal</code>) and the new
+value acts from the next <code>fmi2DoStep</code> on. All other parameters are fixed after initialisation. A value
+outside a variable's range, NaN or infinity is refused with <code>fmi2Error</code> and a log message naming the variable.</p>
+
+<h2>Behaviour at the interface</h2>
+<ul>
+<li>Every one of the 34 FMI 2.0 Co-Simulation functions is exported. FMU state get/set/free is supported;
+serialisation, directional derivatives, input and output derivatives and asynchronous stepping are not, and
+return <code>fmi2Error</code> with a message.</li>
+<li>Any <code>fmi2Error</code> moves the instance to the error state, where only reading values, fmi2Terminate,
+fmi2Reset, fmi2SetFMUstate and fmi2FreeInstance are accepted.</li>
+<li>Log categories <code>logStatusWarning</code>, <code>logStatusError</code> and <code>logStatusFatal</code> are on from
+instantiation; <code>logEvents</code> and <code>logAll</code> (one line per step) with debug logging.</li>
+</ul>
+
+<h2>Enumerations</h2>
+<ul>
+{enums}</ul>
+
+<h2>Parameters</h2>
+<table>{head}
+{parameters}</table>
+
+<h2>Outputs</h2>
+<table>{head}
+{outputs}</table>
+</body></html>
+"#,
+        enums = enumeration_list(),
+        parameters = variable_rows(Causality::Parameter),
+        outputs = variable_rows(Causality::Output),
+    )
+}
