@@ -1,6 +1,6 @@
 """Independent reference model of the half car with MRE battery-pack dampers.
 
-Implements /work/shared/model-spec.md sections 1-8 with numpy and scipy only,
+Implements ../shared/model-spec.md (beside the repository) sections 1-8 with numpy and scipy only,
 written without looking at the FMU sources so the two can validate each other.
 
 Everything is SI: m, s, kg, N, rad, A, J, W. Motions are measured from static

@@ -1,0 +1,139 @@
+"""The packaged .fmu as an importer sees it: archive layout, modelDescription
+contents, the exported C symbols and the published interface contract."""
+
+import ctypes
+import re
+import zipfile
+from datetime import datetime
+
+import pytest
+from fmpy.validation import validate_fmu
+
+FMI2_CS_FUNCTIONS = """
+fmi2GetTypesPlatform fmi2GetVersion fmi2SetDebugLogging fmi2Instantiate fmi2FreeInstance
+fmi2SetupExperiment fmi2EnterInitializationMode fmi2ExitInitializationMode fmi2Terminate fmi2Reset
+fmi2GetReal fmi2GetInteger fmi2GetBoolean fmi2GetString fmi2SetReal fmi2SetInteger fmi2SetBoolean
+fmi2SetString fmi2GetFMUstate fmi2SetFMUstate fmi2FreeFMUstate fmi2SerializedFMUstateSize
+fmi2SerializeFMUstate fmi2DeSerializeFMUstate fmi2GetDirectionalDerivative
+fmi2SetRealInputDerivatives fmi2GetRealOutputDerivatives fmi2DoStep fmi2CancelStep fmi2GetStatus
+fmi2GetRealStatus fmi2GetIntegerStatus fmi2GetBooleanStatus fmi2GetStringStatus
+""".split()
+
+# The contract with users (issue 2): name -> (type, unit, display unit, start, variability).
+PARAMETERS = {
+    "speed": ("Real", "m/s", "km/h", 20 / 3.6, "fixed"),
+    "current": ("Real", "A", None, 2.0, "tunable"),
+    "mount": ("Enumeration", None, None, 2, "fixed"),
+    "mre.parameterSet": ("Enumeration", None, None, 1, "fixed"),
+    "mre.nPad": ("Integer", None, None, 2, "fixed"),
+    "road.amplitude": ("Real", "m", "mm", 0.035, "fixed"),
+    "road.wavelength": ("Real", "m", None, 2.0, "fixed"),
+}
+VEHICLE = "m_s m_u1 m_u2 m_b I_s I_b l_f l_r r_f r_r r_1 r_2 k_s1 k_s2 c_s1 c_s2 k_t1 k_t2 c_t1 c_t2".split()
+OUTPUTS = """battery.z battery.v battery.a battery.theta chassis.z chassis.a chassis.theta
+wheel.front.z wheel.rear.z road.front.z road.rear.z mount.front.deflection mount.rear.deflection
+mount.front.force mount.rear.force mount.front.current mount.rear.current mount.power mount.energy""".split()
+
+
+def test_fmpy_validation_reports_no_problems(fmu_path):
+    assert validate_fmu(str(fmu_path)) == []
+
+
+def test_archive_layout(fmu_path):
+    names = set(zipfile.ZipFile(fmu_path).namelist())
+    assert {"modelDescription.xml", "binaries/linux64/MRBDHalfCar.so", "documentation/index.html"} <= names
+
+
+def test_all_34_functions_are_exported(unzipdir):
+    lib = ctypes.CDLL(f"{unzipdir}/binaries/linux64/MRBDHalfCar.so")
+    missing = [f for f in FMI2_CS_FUNCTIONS if not hasattr(lib, f)]
+    assert len(FMI2_CS_FUNCTIONS) == 34
+    assert missing == []
+
+
+def test_header_and_default_experiment(model_description):
+    md = model_description
+    assert md.fmiVersion == "2.0"
+    assert md.variableNamingConvention == "structured"
+    assert md.coSimulation.modelIdentifier == "MRBDHalfCar"
+    assert md.modelExchange is None
+    de = md.defaultExperiment
+    assert (float(de.startTime), float(de.stopTime), float(de.stepSize)) == (0.0, 20.0, 1e-3)
+    # xs:dateTime, here always in UTC.
+    assert re.fullmatch(r"\d{4}-\d{2}-\d{2}T\d{2}:\d{2}:\d{2}Z", md.generationDateAndTime)
+    datetime.strptime(md.generationDateAndTime, "%Y-%m-%dT%H:%M:%SZ")
+    assert re.fullmatch(r"\{[0-9a-f]{8}-[0-9a-f]{4}-[0-9a-f]{4}-[0-9a-f]{4}-[0-9a-f]{12}\}", md.guid)
+
+
+def test_capability_flags_match_what_the_binary_does(model_description):
+    cs = model_description.coSimulation
+    assert cs.canHandleVariableCommunicationStepSize
+    assert cs.canGetAndSetFMUstate
+    assert not cs.canSerializeFMUstate
+    assert not cs.providesDirectionalDerivative
+    assert not cs.canInterpolateInputs
+    assert not cs.canRunAsynchronuously
+    assert not cs.canBeInstantiatedOnlyOncePerProcess
+
+
+def test_public_interface_contract(model_description):
+    v = {x.name: x for x in model_description.modelVariables}
+    for name, (kind, unit, display, start, variability) in PARAMETERS.items():
+        x = v[name]
+        assert (x.type, x.causality, x.variability) == (kind, "parameter", variability), name
+        assert x.unit == unit and x.displayUnit == display, name
+        assert float(x.start) == pytest.approx(start, rel=1e-15), name
+    assert float(v["speed"].min) == 0.0
+    assert (float(v["current"].min), float(v["current"].max)) == (0.0, 2.0)
+    mount_items = {i.name: int(i.value) for i in v["mount"].declaredType.items}
+    assert mount_items == {"bolted": 1, "mre": 2}
+    set_items = {i.name: int(i.value) for i in v["mre.parameterSet"].declaredType.items}
+    assert set_items == {"optimized": 1, "yu2016": 2, "paper_units": 3}
+    for name in VEHICLE:
+        x = v[f"vehicle.{name}"]
+        assert (x.causality, x.variability, x.type) == ("parameter", "fixed", "Real"), name
+    assert float(v["vehicle.I_s"].start) == pytest.approx(850 * 1.13 * 1.12)
+    assert float(v["vehicle.I_b"].start) == pytest.approx(200 * (1.5**2 + 0.2**2) / 12)
+    for name in OUTPUTS:
+        x = v[name]
+        assert (x.causality, x.variability, x.type) == ("output", "continuous", "Real"), name
+
+
+def test_every_variable_is_described_and_every_real_has_a_defined_unit(model_description):
+    units = {u.name: u for u in model_description.unitDefinitions}
+    for x in model_description.modelVariables:
+        assert x.description, x.name
+        if x.type == "Real" and x.name != "solver.tolerance":
+            assert x.unit in units, x.name
+        if x.displayUnit:
+            assert x.displayUnit in [d.name for d in units[x.unit].displayUnits], x.name
+    km_h = [d for d in units["m/s"].displayUnits if d.name == "km/h"][0]
+    assert km_h.factor == 3.6
+
+
+def test_model_structure_lists_every_output_and_initial_unknown(model_description):
+    outputs = [x for x in model_description.modelVariables if x.causality == "output"]
+    listed = [u.variable for u in model_description.outputs]
+    assert listed == outputs
+    assert [u.variable for u in model_description.initialUnknowns] == outputs
+
+
+def test_documentation_covers_every_variable(fmu_path, model_description):
+    html = zipfile.ZipFile(fmu_path).read("documentation/index.html").decode()
+    for x in model_description.modelVariables:
+        assert f"<code>{x.name}</code>" in html, x.name
+    for topic in ("Sign conventions", "fmpy", "paper_units", "nose-down"):
+        assert topic in html
+
+
+def test_a_wrong_guid_is_refused_with_a_message(unzipdir, model_description):
+    from fmpy.fmi2 import FMU2Slave
+
+    import fmu_driver
+
+    fmu = FMU2Slave(guid="{00000000-0000-0000-0000-000000000000}", unzipDirectory=unzipdir,
+                    modelIdentifier="MRBDHalfCar", instanceName="wrong-guid")
+    with pytest.raises(Exception, match="Failed to instantiate"):
+        fmu.instantiate(callbacks=fmu_driver._CALLBACKS)
+    texts = [m[3] for m in fmu_driver.MESSAGES if m[0] == "wrong-guid"]
+    assert any("does not match" in t and model_description.guid in t for t in texts), texts
