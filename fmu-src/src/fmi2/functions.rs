@@ -242,56 +242,67 @@ pub unsafe extern "C" fn fmi2Reset(c: fmi2Component) -> fmi2Status {
 
 // ------------------------------------------------------ getters and setters
 
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetReal(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *mut fmi2Real) -> fmi2Status {
+/// The frame of every fmi2Get*: checks the two arrays, then reads into `value`.
+unsafe fn get_values<T>(
+    c: fmi2Component,
+    function: &'static str,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *mut T,
+    read: impl FnOnce(&mut Instance, &[u32], &mut [T]) -> Outcome,
+) -> fmi2Status {
     unsafe {
-        call(c, "fmi2GetReal", |inst| {
+        call(c, function, |inst| {
             let refs = ptr::slice(vr, nvr, "vr").map_err(Failure::Error)?;
             let values = ptr::slice_mut(value, nvr, "value").map_err(Failure::Error)?;
-            inst.get_real(refs, values)
+            read(inst, refs, values)
         })
     }
+}
+
+/// The frame of every fmi2Set*: checks the two arrays, then writes from `value`.
+unsafe fn set_values<T>(
+    c: fmi2Component,
+    function: &'static str,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *const T,
+    write: impl FnOnce(&mut Instance, &[u32], &[T]) -> Outcome,
+) -> fmi2Status {
+    unsafe {
+        call(c, function, |inst| {
+            let refs = ptr::slice(vr, nvr, "vr").map_err(Failure::Error)?;
+            let values = ptr::slice(value, nvr, "value").map_err(Failure::Error)?;
+            write(inst, refs, values)
+        })
+    }
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetReal(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *mut fmi2Real) -> fmi2Status {
+    unsafe { get_values(c, "fmi2GetReal", vr, nvr, value, |inst, refs, values| inst.get_real(refs, values)) }
 }
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetInteger(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *mut fmi2Integer) -> fmi2Status {
-    unsafe {
-        call(c, "fmi2GetInteger", |inst| {
-            let refs = ptr::slice(vr, nvr, "vr").map_err(Failure::Error)?;
-            let values = ptr::slice_mut(value, nvr, "value").map_err(Failure::Error)?;
-            inst.get_integer(refs, values)
-        })
-    }
+    unsafe { get_values(c, "fmi2GetInteger", vr, nvr, value, |inst, refs, values| inst.get_integer(refs, values)) }
 }
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetBoolean(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *mut fmi2Boolean) -> fmi2Status {
-    unsafe {
-        call(c, "fmi2GetBoolean", |inst| {
-            let refs = ptr::slice(vr, nvr, "vr").map_err(Failure::Error)?;
-            ptr::slice_mut(value, nvr, "value").map_err(Failure::Error)?;
-            inst.no_variables_of(refs, "Boolean")
-        })
-    }
+    unsafe { get_values(c, "fmi2GetBoolean", vr, nvr, value, |inst, refs, _| inst.no_variables_of(refs, "Boolean")) }
 }
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetString(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *mut fmi2String) -> fmi2Status {
-    unsafe {
-        call(c, "fmi2GetString", |inst| {
-            let refs = ptr::slice(vr, nvr, "vr").map_err(Failure::Error)?;
-            ptr::slice_mut(value, nvr, "value").map_err(Failure::Error)?;
-            inst.no_variables_of(refs, "String")
-        })
-    }
+    unsafe { get_values(c, "fmi2GetString", vr, nvr, value, |inst, refs, _| inst.no_variables_of(refs, "String")) }
 }
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2SetReal(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *const fmi2Real) -> fmi2Status {
     unsafe {
-        call(c, "fmi2SetReal", |inst| {
-            let refs = ptr::slice(vr, nvr, "vr").map_err(Failure::Error)?;
-            let values: Vec<Value> = ptr::slice(value, nvr, "value").map_err(Failure::Error)?.iter().map(|&x| Value::Real(x)).collect();
+        set_values(c, "fmi2SetReal", vr, nvr, value, |inst, refs, values| {
+            let values: Vec<Value> = values.iter().map(|&x| Value::Real(x)).collect();
             inst.set(refs, &values, "Real")
         })
     }
@@ -300,9 +311,8 @@ pub unsafe extern "C" fn fmi2SetReal(c: fmi2Component, vr: *const fmi2ValueRefer
 #[no_mangle]
 pub unsafe extern "C" fn fmi2SetInteger(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *const fmi2Integer) -> fmi2Status {
     unsafe {
-        call(c, "fmi2SetInteger", |inst| {
-            let refs = ptr::slice(vr, nvr, "vr").map_err(Failure::Error)?;
-            let values: Vec<Value> = ptr::slice(value, nvr, "value").map_err(Failure::Error)?.iter().map(|&x| Value::Integer(x)).collect();
+        set_values(c, "fmi2SetInteger", vr, nvr, value, |inst, refs, values| {
+            let values: Vec<Value> = values.iter().map(|&x| Value::Integer(x)).collect();
             inst.set(refs, &values, "Integer")
         })
     }
@@ -310,24 +320,12 @@ pub unsafe extern "C" fn fmi2SetInteger(c: fmi2Component, vr: *const fmi2ValueRe
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2SetBoolean(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *const fmi2Boolean) -> fmi2Status {
-    unsafe {
-        call(c, "fmi2SetBoolean", |inst| {
-            let refs = ptr::slice(vr, nvr, "vr").map_err(Failure::Error)?;
-            ptr::slice(value, nvr, "value").map_err(Failure::Error)?;
-            inst.no_variables_of(refs, "Boolean")
-        })
-    }
+    unsafe { set_values(c, "fmi2SetBoolean", vr, nvr, value, |inst, refs, _| inst.no_variables_of(refs, "Boolean")) }
 }
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2SetString(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *const fmi2String) -> fmi2Status {
-    unsafe {
-        call(c, "fmi2SetString", |inst| {
-            let refs = ptr::slice(vr, nvr, "vr").map_err(Failure::Error)?;
-            ptr::slice(value, nvr, "value").map_err(Failure::Error)?;
-            inst.no_variables_of(refs, "String")
-        })
-    }
+    unsafe { set_values(c, "fmi2SetString", vr, nvr, value, |inst, refs, _| inst.no_variables_of(refs, "String")) }
 }
 
 // ------------------------------------------------------------ FMU state
