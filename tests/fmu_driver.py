@@ -1,35 +1,10 @@
 """Steps the packaged FMU through fmpy's FMU2Slave, call by call, so tests
 can change parameters between steps and read the FMU's log messages."""
 
-from ctypes import byref
-
 import numpy as np
-from fmpy.fmi2 import (
-    FMU2Slave,
-    calloc,
-    fmi2CallbackAllocateMemoryTYPE,
-    fmi2CallbackFreeMemoryTYPE,
-    fmi2CallbackFunctions,
-    fmi2CallbackLoggerTYPE,
-    free,
-)
-from fmpy.logging import addLoggerProxy
+from fmpy.fmi2 import FMU2Slave
 
-#: Every message any instance logged: (instance name, status, category, text).
-MESSAGES = []
-
-
-def _collect(_env, instance_name, status, category, message):
-    MESSAGES.append((instance_name.decode(), status, category.decode(), message.decode()))
-
-
-# One callback struct for all instances: fmpy's native proxy, which formats
-# the variadic "%s" arguments, forwards to a single Python logger.
-_CALLBACKS = fmi2CallbackFunctions()
-_CALLBACKS.logger = fmi2CallbackLoggerTYPE(_collect)
-_CALLBACKS.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
-_CALLBACKS.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
-addLoggerProxy(byref(_CALLBACKS))
+import fmi_logging
 
 ENUM_OR_INT = ("Enumeration", "Integer")
 
@@ -47,13 +22,13 @@ class Driver:
             modelIdentifier=model_description.coSimulation.modelIdentifier,
             instanceName=name,
         )
-        self.fmu.instantiate(callbacks=_CALLBACKS, loggingOn=logging_on)
+        self.fmu.instantiate(callbacks=fmi_logging.callbacks(), loggingOn=logging_on)
         self.time = 0.0
         self.freed = False
 
     def messages(self):
         """Texts this instance has logged so far."""
-        return [m[3] for m in MESSAGES if m[0] == self.name]
+        return fmi_logging.messages_of(self.name)
 
     def set(self, **values):
         """Sets variables by name (use a dict for dotted names)."""

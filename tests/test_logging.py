@@ -4,11 +4,11 @@ events and per-step lines only when asked for."""
 import pytest
 from fmpy.fmi1 import FMICallException
 
-import fmu_driver
+from fmi_logging import MESSAGES
 
 
 def categories_of(d):
-    return [m[2] for m in fmu_driver.MESSAGES if m[0] == d.name]
+    return [m[2] for m in MESSAGES if m[0] == d.name]
 
 
 def test_events_are_logged_only_with_debug_logging(make_instance):
@@ -41,6 +41,6 @@ def test_categories_can_be_chosen_by_name(make_instance):
 def test_paper_units_logs_a_warning(make_instance):
     d = make_instance("paper-units")
     d.initialize({"mre.parameterSet": 3})
-    warnings = [m for m in fmu_driver.MESSAGES if m[0] == d.name and m[2] == "logStatusWarning"]
+    warnings = [m for m in MESSAGES if m[0] == d.name and m[2] == "logStatusWarning"]
     assert len(warnings) == 1 and warnings[0][1] == 1  # fmi2Warning
     assert "paper_units" in warnings[0][3] and "sag" in warnings[0][3]

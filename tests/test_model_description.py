@@ -129,11 +129,11 @@ def test_documentation_covers_every_variable(fmu_path, model_description):
 def test_a_wrong_guid_is_refused_with_a_message(unzipdir, model_description):
     from fmpy.fmi2 import FMU2Slave
 
-    import fmu_driver
+    import fmi_logging
 
     fmu = FMU2Slave(guid="{00000000-0000-0000-0000-000000000000}", unzipDirectory=unzipdir,
                     modelIdentifier="MRBDHalfCar", instanceName="wrong-guid")
     with pytest.raises(Exception, match="Failed to instantiate"):
-        fmu.instantiate(callbacks=fmu_driver._CALLBACKS)
-    texts = [m[3] for m in fmu_driver.MESSAGES if m[0] == "wrong-guid"]
+        fmu.instantiate(callbacks=fmi_logging.callbacks())
+    texts = fmi_logging.messages_of("wrong-guid")
     assert any("does not match" in t and model_description.guid in t for t in texts), texts

@@ -132,21 +132,6 @@ def _print_stderr(text: str) -> None:
     print(f"  {text}", file=sys.stderr)
 
 
-def _fmi2_logger(log):
-    """FMI 2 logger callback that hands '[FMU LEVEL] message' to log(str).
-
-    Keeps FMU messages off stdout (fmpy's default logger prints there).
-    """
-    labels = ["OK", "WARNING", "DISCARD", "ERROR", "FATAL", "PENDING"]
-
-    def logger(component, instance_name, status, category, message):
-        label = labels[status] if 0 <= status < len(labels) else str(status)
-        text = message.decode("utf-8", "replace") if isinstance(message, bytes) else str(message)
-        log(f"[FMU {label}] {text}")
-
-    return logger
-
-
 def run_scenario(fmu, scenario: Scenario, parameter_set: str = "optimized",
                  stop_time: float = 20.0, output_interval: float = 1e-3,
                  model_description=None, log=None) -> np.ndarray:
@@ -163,13 +148,16 @@ def run_scenario(fmu, scenario: Scenario, parameter_set: str = "optimized",
     output variable of the FMU, in SI units.
     """
     import fmpy
+    from fmpy.fmi2 import FMU2Slave
+
+    import fmi_logging
 
     if parameter_set not in PARAMETER_SETS:
         raise ValueError(f"unknown parameter set {parameter_set!r}; "
                          f"choose one of {', '.join(PARAMETER_SETS)}")
-    fmu = str(fmu)
+    fmu = Path(fmu)
     if model_description is None:
-        model_description = fmpy.read_model_description(fmu)
+        model_description = fmpy.read_model_description(str(fmu))
     start_values = {
         "speed": scenario.speed_ms,
         "mount": scenario.mount,
@@ -178,16 +166,38 @@ def run_scenario(fmu, scenario: Scenario, parameter_set: str = "optimized",
     if scenario.current_a is not None:
         start_values["current"] = scenario.current_a
     names = [name for name, _ in output_variables(model_description)]
-    return fmpy.simulate_fmu(
-        fmu,
-        start_time=0.0,
-        stop_time=stop_time,
-        output_interval=output_interval,
-        start_values=start_values,
-        output=names,
-        model_description=model_description,
-        logger=_fmi2_logger(log if log is not None else _print_stderr),
-    )
+    log = log if log is not None else _print_stderr
+    labels = ["OK", "WARNING", "DISCARD", "ERROR", "FATAL", "PENDING"]
+
+    def sink(entry):
+        instance, status, _category, text = entry
+        if instance == scenario.name:
+            label = labels[status] if 0 <= status < len(labels) else str(status)
+            log(f"[FMU {label}] {text}")
+
+    with tempfile.TemporaryDirectory(prefix="mrbd_fmu_") as tmp:
+        unzipdir = str(fmu) if fmu.is_dir() else fmpy.extract(str(fmu), unzipdir=tmp)
+        # Our own instance with the project's one long-lived logger struct
+        # (see fmi_logging for why simulate_fmu(logger=...) is not used).
+        instance = FMU2Slave(guid=model_description.guid, unzipDirectory=unzipdir,
+                             modelIdentifier=model_description.coSimulation.modelIdentifier,
+                             instanceName=scenario.name)
+        fmi_logging.add_sink(sink)
+        try:
+            instance.instantiate(callbacks=fmi_logging.callbacks())
+            return fmpy.simulate_fmu(
+                unzipdir,
+                start_time=0.0,
+                stop_time=stop_time,
+                output_interval=output_interval,
+                start_values=start_values,
+                output=names,
+                model_description=model_description,
+                fmu_instance=instance,
+            )
+        finally:
+            fmi_logging.remove_sink(sink)
+            instance.freeInstance()
 
 
 def write_csv(path, result: np.ndarray, units: dict[str, str]) -> Path:
