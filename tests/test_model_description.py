@@ -69,7 +69,7 @@ def test_capability_flags_match_what_the_binary_does(model_description):
     cs = model_description.coSimulation
     assert cs.canHandleVariableCommunicationStepSize
     assert cs.canGetAndSetFMUstate
-    assert not cs.canSerializeFMUstate
+    assert cs.canSerializeFMUstate
     assert not cs.providesDirectionalDerivative
     assert not cs.canInterpolateInputs
     assert not cs.canRunAsynchronuously

@@ -31,7 +31,7 @@ pub const CAPABILITIES: Capabilities = Capabilities {
     // Instances live on the Rust heap; the importer's allocator is never used.
     can_not_use_memory_management_functions: true,
     can_get_and_set_fmu_state: true,
-    can_serialize_fmu_state: false,
+    can_serialize_fmu_state: true,
     provides_directional_derivative: false,
     needs_execution_tool: false,
 };

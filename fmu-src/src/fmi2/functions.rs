@@ -10,7 +10,8 @@
 //! error, never dereferenced.
 #![allow(clippy::missing_safety_doc, clippy::too_many_arguments, non_upper_case_globals)]
 
-use super::instance::{Failure, Instance, Outcome, Snapshot, Value};
+use super::instance::{Failure, Instance, Outcome, Value};
+use super::snapshot::Snapshot;
 use super::logger::{Category, Logger};
 use super::ptr;
 use super::state::{self, State};
@@ -389,21 +390,56 @@ pub unsafe extern "C" fn fmi2FreeFMUstate(c: fmi2Component, fmu_state: *mut fmi2
     }
 }
 
-const NO_SERIALIZATION: &str = "serialising the FMU state is not supported (canSerializeFMUstate=\"false\")";
-
-#[no_mangle]
-pub unsafe extern "C" fn fmi2SerializedFMUstateSize(c: fmi2Component, _s: fmi2FMUstate, _size: *mut usize) -> fmi2Status {
-    unsafe { unsupported(c, "fmi2SerializedFMUstateSize", NO_SERIALIZATION) }
+/// The snapshot behind `s`, or an error naming the argument.
+unsafe fn known_snapshot<'a>(s: fmi2FMUstate) -> Outcome<&'a mut Snapshot> {
+    unsafe { snapshot(s) }.ok_or_else(|| Failure::Error("FMUstate is NULL or not a state of this FMU".to_string()))
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi2SerializeFMUstate(c: fmi2Component, _s: fmi2FMUstate, _bytes: *mut fmi2Byte, _size: usize) -> fmi2Status {
-    unsafe { unsupported(c, "fmi2SerializeFMUstate", NO_SERIALIZATION) }
+pub unsafe extern "C" fn fmi2SerializedFMUstateSize(c: fmi2Component, s: fmi2FMUstate, size: *mut usize) -> fmi2Status {
+    unsafe {
+        call(c, "fmi2SerializedFMUstateSize", |_| {
+            let bytes = known_snapshot(s)?.to_bytes(model_guid()).map_err(Failure::Error)?;
+            ptr::write(size, bytes.len()).map_err(Failure::Error)
+        })
+    }
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi2DeSerializeFMUstate(c: fmi2Component, _bytes: *const fmi2Byte, _size: usize, _s: *mut fmi2FMUstate) -> fmi2Status {
-    unsafe { unsupported(c, "fmi2DeSerializeFMUstate", NO_SERIALIZATION) }
+pub unsafe extern "C" fn fmi2SerializeFMUstate(c: fmi2Component, s: fmi2FMUstate, out: *mut fmi2Byte, size: usize) -> fmi2Status {
+    unsafe {
+        call(c, "fmi2SerializeFMUstate", |_| {
+            let bytes = known_snapshot(s)?.to_bytes(model_guid()).map_err(Failure::Error)?;
+            if size < bytes.len() {
+                return fail(format!("the buffer holds {size} bytes but the state needs {}", bytes.len()));
+            }
+            let target = ptr::slice_mut(out.cast::<u8>(), bytes.len(), "serializedState").map_err(Failure::Error)?;
+            target.copy_from_slice(&bytes);
+            Ok(())
+        })
+    }
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi2DeSerializeFMUstate(c: fmi2Component, bytes: *const fmi2Byte, size: usize, s: *mut fmi2FMUstate) -> fmi2Status {
+    unsafe {
+        call(c, "fmi2DeSerializeFMUstate", |_| {
+            if s.is_null() {
+                return fail("FMUstate is NULL");
+            }
+            if bytes.is_null() {
+                return fail("serializedState is NULL");
+            }
+            let data = ptr::slice(bytes.cast::<u8>(), size, "serializedState").map_err(Failure::Error)?;
+            let restored = Snapshot::from_bytes(data, model_guid()).map_err(|m| Failure::Error(format!("cannot read the state: {m}")))?;
+            match snapshot(*s) {
+                // An existing state of ours is overwritten, as fmi2GetFMUstate does.
+                Some(existing) => *existing = restored,
+                None => *s = Box::into_raw(Box::new(restored)).cast(),
+            }
+            Ok(())
+        })
+    }
 }
 
 #[no_mangle]

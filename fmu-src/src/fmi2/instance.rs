@@ -3,6 +3,7 @@
 //! in `functions.rs`.
 
 use super::logger::Logger;
+use super::snapshot::Snapshot;
 use super::state::State;
 use crate::binding;
 use crate::model::{ModelParameters, Outputs, ParameterSet, Simulation};
@@ -10,7 +11,6 @@ use model_description::{variable, Causality, Variability, Variable};
 
 /// Marks a live instance; a freed or foreign pointer will not carry it.
 pub const INSTANCE_MAGIC: u64 = 0x4d52_4244_4861_6c66; // "MRBDHalf"
-const SNAPSHOT_MAGIC: u64 = 0x4d52_4244_5374_6174; // "MRBDStat"
 
 /// Why a call failed, and how badly.
 #[derive(Debug)]
@@ -30,27 +30,6 @@ fn error<T>(message: impl Into<String>) -> Outcome<T> {
 pub enum Value {
     Real(f64),
     Integer(i32),
-}
-
-/// A copy of everything that evolves, for fmi2GetFMUstate/fmi2SetFMUstate.
-#[derive(Clone)]
-pub struct Snapshot {
-    magic: u64,
-    state: State,
-    parameters: ModelParameters,
-    start_time: f64,
-    stop_time: Option<f64>,
-    simulation: Option<Simulation>,
-}
-
-impl Snapshot {
-    pub fn is_valid(&self) -> bool {
-        self.magic == SNAPSHOT_MAGIC
-    }
-
-    pub fn invalidate(&mut self) {
-        self.magic = 0;
-    }
 }
 
 pub struct Instance {
@@ -298,14 +277,7 @@ impl Instance {
     }
 
     pub fn snapshot(&self) -> Snapshot {
-        Snapshot {
-            magic: SNAPSHOT_MAGIC,
-            state: self.state,
-            parameters: self.parameters.clone(),
-            start_time: self.start_time,
-            stop_time: self.stop_time,
-            simulation: self.simulation.clone(),
-        }
+        Snapshot::new(self.state, self.parameters.clone(), self.start_time, self.stop_time, self.simulation.clone())
     }
 
     pub fn restore(&mut self, s: &Snapshot) {

@@ -72,7 +72,11 @@ impl Logger {
         if !self.is_enabled(category) {
             return;
         }
-        let Some(callback) = self.callback else { return };
+        let Some(callback) = self.callback else {
+            // No logger from the importer: a message must still reach someone.
+            eprintln!("{} [{}] {message}", self.instance_name.to_string_lossy(), self.category_names[category as usize].to_string_lossy());
+            return;
+        };
         let text = c_string(message);
         // SAFETY: the callback is the importer's logger, called as the
         // standard prescribes; every pointer passed lives across the call.

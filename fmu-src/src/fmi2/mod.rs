@@ -5,5 +5,6 @@ pub mod functions;
 pub mod instance;
 pub mod logger;
 pub mod ptr;
+pub mod snapshot;
 pub mod state;
 pub mod types;

@@ -120,6 +120,35 @@ impl<const N: usize> Dopri5<N> {
         self.k1 = None;
     }
 
+    /// The integrator's memory as numbers (step size, cached derivative,
+    /// counters), so an FMU state can be serialised without pointers.
+    pub fn save(&self, out: &mut Vec<f64>) {
+        out.push(self.h);
+        out.push(if self.k1.is_some() { 1.0 } else { 0.0 });
+        out.extend_from_slice(&self.k1.unwrap_or([0.0; N]));
+        let s = &self.stats;
+        out.extend([s.rhs_evaluations, s.accepted_steps, s.rejected_steps].map(|n| n as f64));
+    }
+
+    /// The inverse of [`Dopri5::save`]; none if the numbers run out or are invalid.
+    pub fn restore(values: &mut impl Iterator<Item = f64>) -> Option<Self> {
+        let h = values.next().filter(|h| h.is_finite() && *h >= 0.0)?;
+        let has_k1 = values.next()?;
+        let mut k1 = [0.0; N];
+        for k in k1.iter_mut() {
+            *k = values.next()?;
+        }
+        // Counters are whole numbers below 2^53, exact as f64.
+        let mut count = || values.next().filter(|n| (0.0..9.0e15).contains(n) && n.fract() == 0.0).map(|n| n as u64);
+        let stats = Statistics { rhs_evaluations: count()?, accepted_steps: count()?, rejected_steps: count()? };
+        let k1 = match has_k1 {
+            0.0 => None,
+            1.0 => Some(k1),
+            _ => return None,
+        };
+        Some(Self { h, k1, stats })
+    }
+
     /// Hairer's starting step size (algorithm of II.4).
     fn initial_step<S: Ode<N>>(&mut self, sys: &S, t: f64, y: &[f64; N], f0: &[f64; N], tol: &Tolerance, span: f64) -> f64 {
         let zero = [0.0; N];
@@ -132,7 +161,7 @@ impl<const N: usize> Dopri5<N> {
         }
         let mut f1 = [0.0; N];
         sys.rhs(t + h0, &y1, &mut f1);
-        self.stats.rhs_evaluations += 1;
+        self.stats.rhs_evaluations = self.stats.rhs_evaluations.saturating_add(1);
         let mut df = [0.0; N];
         for i in 0..N {
             df[i] = f1[i] - f0[i];
@@ -151,7 +180,7 @@ impl<const N: usize> Dopri5<N> {
             None => {
                 let mut k = [0.0; N];
                 sys.rhs(t, &yc, &mut k);
-                self.stats.rhs_evaluations += 1;
+                self.stats.rhs_evaluations = self.stats.rhs_evaluations.saturating_add(1);
                 k
             }
         };
@@ -201,7 +230,7 @@ impl<const N: usize> Dopri5<N> {
                 y_new[i] = yc[i] + h * (A71 * k1[i] + A73 * k3[i] + A74 * k4[i] + A75 * k5[i] + A76 * k6[i]);
             }
             sys.rhs(t_new, &y_new, &mut k7);
-            self.stats.rhs_evaluations += 6;
+            self.stats.rhs_evaluations = self.stats.rhs_evaluations.saturating_add(6);
             for i in 0..N {
                 err[i] = h * (E1 * k1[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] + E7 * k7[i]);
             }
@@ -209,7 +238,7 @@ impl<const N: usize> Dopri5<N> {
 
             if !norm.is_finite() {
                 // Something blew up inside the step: retry much smaller.
-                self.stats.rejected_steps += 1;
+                self.stats.rejected_steps = self.stats.rejected_steps.saturating_add(1);
                 self.h = h * MIN_FACTOR;
                 if self.h <= 4.0 * f64::EPSILON * t.abs().max(1.0) {
                     return Err(IntegratorError::NonFinite { t });
@@ -218,7 +247,7 @@ impl<const N: usize> Dopri5<N> {
             }
             let factor = (SAFETY * norm.powf(-0.2)).clamp(MIN_FACTOR, MAX_FACTOR);
             if norm <= 1.0 {
-                self.stats.accepted_steps += 1;
+                self.stats.accepted_steps = self.stats.accepted_steps.saturating_add(1);
                 t = t_new;
                 yc = y_new;
                 k1 = k7;
@@ -227,7 +256,7 @@ impl<const N: usize> Dopri5<N> {
                 let proposed = h * factor;
                 self.h = if last { self.h.max(proposed) } else { proposed };
             } else {
-                self.stats.rejected_steps += 1;
+                self.stats.rejected_steps = self.stats.rejected_steps.saturating_add(1);
                 self.h = h * factor.min(1.0);
                 if self.h <= 4.0 * f64::EPSILON * t.abs().max(1.0) {
                     return Err(IntegratorError::StepSizeUnderflow { t, h: self.h });

@@ -78,6 +78,36 @@ impl Simulation {
         })
     }
 
+    /// Everything that evolves, as numbers; with the parameters this is the
+    /// whole simulation (the half-car is rebuilt from them).
+    pub fn save(&self, out: &mut Vec<f64>) {
+        out.extend([self.current, self.t_start, self.t]);
+        out.extend_from_slice(&self.y);
+        self.solver.save(out);
+    }
+
+    /// The inverse of [`Simulation::save`], for the same parameters.
+    pub fn restore(parameters: &ModelParameters, values: &mut impl Iterator<Item = f64>) -> Result<Self, String> {
+        let mut sim = Self::new(parameters, 0.0)?;
+        let truncated = || "the saved simulation is truncated or invalid".to_string();
+        let mut next = || values.next().ok_or_else(truncated);
+        let current = next()?;
+        if !(0.0..=super::mre::I_MAX).contains(&current) {
+            return Err(format!("the saved current {current} A is outside [0, {}] A", super::mre::I_MAX));
+        }
+        sim.set_current(current);
+        sim.t_start = next()?;
+        sim.t = next()?;
+        for y in sim.y.iter_mut() {
+            *y = next()?;
+        }
+        if !(sim.t_start.is_finite() && sim.t.is_finite() && sim.y.iter().all(|v| v.is_finite())) {
+            return Err("the saved time or state is not finite".to_string());
+        }
+        sim.solver = Dopri5::restore(values).ok_or_else(truncated)?;
+        Ok(sim)
+    }
+
     pub fn time(&self) -> f64 {
         self.t
     }

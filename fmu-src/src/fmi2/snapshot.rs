@@ -1,0 +1,162 @@
+//! FMU states: an in-memory copy for fmi2GetFMUstate/fmi2SetFMUstate, and
+//! its byte form for fmi2SerializeFMUstate/fmi2DeSerializeFMUstate.
+//!
+//! Byte layout (little-endian): magic "MRBDFMUS", format version (u32),
+//! total length (u64), GUID length (u32) and GUID, then the payload as f64
+//! words, then an FNV-1a 64 checksum of everything before it. No pointers.
+
+use super::state::State;
+use crate::binding;
+use crate::model::{ModelParameters, Simulation};
+use model_description::VARIABLES;
+
+const MAGIC: u64 = 0x4d52_4244_5374_6174; // "MRBDStat", marks a live in-memory state
+const BYTES_MAGIC: &[u8; 8] = b"MRBDFMUS";
+const FORMAT_VERSION: u32 = 1;
+const STATES: [State; 8] = [
+    State::Instantiated,
+    State::InitializationMode,
+    State::StepComplete,
+    State::StepFailed,
+    State::StepCanceled,
+    State::Terminated,
+    State::Error,
+    State::Fatal,
+];
+
+/// A copy of everything that evolves in an instance.
+#[derive(Clone)]
+pub struct Snapshot {
+    magic: u64,
+    pub state: State,
+    pub parameters: ModelParameters,
+    pub start_time: f64,
+    pub stop_time: Option<f64>,
+    pub simulation: Option<Simulation>,
+}
+
+fn fnv1a_64(bytes: &[u8]) -> u64 {
+    bytes.iter().fold(0xcbf2_9ce4_8422_2325, |h, b| (h ^ u64::from(*b)).wrapping_mul(0x0000_0100_0000_01b3))
+}
+
+impl Snapshot {
+    pub fn new(
+        state: State,
+        parameters: ModelParameters,
+        start_time: f64,
+        stop_time: Option<f64>,
+        simulation: Option<Simulation>,
+    ) -> Self {
+        Self { magic: MAGIC, state, parameters, start_time, stop_time, simulation }
+    }
+
+    pub fn is_valid(&self) -> bool {
+        self.magic == MAGIC
+    }
+
+    /// Marks a freed state, so that a second free of the same pointer is caught.
+    pub fn invalidate(&mut self) {
+        self.magic = 0;
+    }
+
+    fn payload(&self) -> Result<Vec<f64>, String> {
+        let mut words = vec![STATES.iter().position(|s| *s == self.state).unwrap_or(0) as f64, self.start_time];
+        words.extend([f64::from(u8::from(self.stop_time.is_some())), self.stop_time.unwrap_or(0.0)]);
+        let mut p = self.parameters.clone();
+        for v in VARIABLES.iter().filter(|v| v.is_parameter()) {
+            let value = match binding::real_parameter(&mut p, v.var) {
+                Some(x) => *x,
+                None => f64::from(binding::integer_parameter(&p, v.var).ok_or_else(|| format!("{} is not wired", v.name))?),
+            };
+            words.push(value);
+        }
+        words.push(f64::from(u8::from(self.simulation.is_some())));
+        if let Some(sim) = &self.simulation {
+            sim.save(&mut words);
+        }
+        Ok(words)
+    }
+
+    pub fn to_bytes(&self, guid: &str) -> Result<Vec<u8>, String> {
+        let words = self.payload()?;
+        let length = 8 + 4 + 8 + 4 + guid.len() + 8 * words.len() + 8;
+        let mut bytes = Vec::with_capacity(length);
+        bytes.extend_from_slice(BYTES_MAGIC);
+        bytes.extend_from_slice(&FORMAT_VERSION.to_le_bytes());
+        bytes.extend_from_slice(&(length as u64).to_le_bytes());
+        bytes.extend_from_slice(&(guid.len() as u32).to_le_bytes());
+        bytes.extend_from_slice(guid.as_bytes());
+        for w in words {
+            bytes.extend_from_slice(&w.to_le_bytes());
+        }
+        let checksum = fnv1a_64(&bytes);
+        bytes.extend_from_slice(&checksum.to_le_bytes());
+        Ok(bytes)
+    }
+
+    /// Parses bytes written by [`Snapshot::to_bytes`], checking every field.
+    pub fn from_bytes(bytes: &[u8], guid: &str) -> Result<Self, String> {
+        let take = |at: usize, n: usize| bytes.get(at..at + n).ok_or_else(|| format!("truncated: {} bytes", bytes.len()));
+        if take(0, 8)? != BYTES_MAGIC {
+            return Err("not a serialised MRBDHalfCar state (wrong magic bytes)".to_string());
+        }
+        let u32_at = |at| take(at, 4).map(|b| u32::from_le_bytes([b[0], b[1], b[2], b[3]]));
+        let u64_at = |at| take(at, 8).map(|b| u64::from_le_bytes(b.try_into().unwrap_or_default()));
+        let version = u32_at(8)?;
+        if version != FORMAT_VERSION {
+            return Err(format!("format version {version} is not supported (this FMU reads version {FORMAT_VERSION})"));
+        }
+        let length = u64_at(12)?;
+        if length != bytes.len() as u64 {
+            return Err(format!("the state declares {length} bytes but {} were given", bytes.len()));
+        }
+        let body_end = bytes.len() - 8;
+        if u64_at(body_end)? != fnv1a_64(&bytes[..body_end]) {
+            return Err("checksum mismatch: the bytes are corrupt".to_string());
+        }
+        let guid_len = u32_at(20)? as usize;
+        let saved_guid = take(24, guid_len)?;
+        if saved_guid != guid.as_bytes() {
+            return Err(format!(
+                "the state belongs to another FMU or build (GUID {}, this one is {guid})",
+                String::from_utf8_lossy(saved_guid)
+            ));
+        }
+        let words_at = 24 + guid_len;
+        if words_at > body_end || !(body_end - words_at).is_multiple_of(8) {
+            return Err("the payload is not a whole number of values".to_string());
+        }
+        let mut words = bytes[words_at..body_end].chunks_exact(8).map(|c| f64::from_le_bytes(c.try_into().unwrap_or_default()));
+        Self::from_payload(&mut words)
+    }
+
+    fn from_payload(words: &mut impl Iterator<Item = f64>) -> Result<Self, String> {
+        let truncated = || "the payload is truncated".to_string();
+        let state_index = words.next().ok_or_else(truncated)?;
+        let state = STATES.get(state_index as usize).copied().filter(|_| state_index.fract() == 0.0).ok_or("invalid lifecycle state")?;
+        let start_time = words.next().filter(|t| t.is_finite()).ok_or("invalid start time")?;
+        let has_stop = words.next().ok_or_else(truncated)?;
+        let stop = words.next().ok_or_else(truncated)?;
+        let stop_time = (has_stop == 1.0).then_some(stop);
+        let mut parameters = ModelParameters::default();
+        for v in VARIABLES.iter().filter(|v| v.is_parameter()) {
+            let value = words.next().ok_or_else(truncated)?;
+            match binding::real_parameter(&mut parameters, v.var) {
+                Some(slot) => *slot = value,
+                None => binding::set_integer_parameter(&mut parameters, v.var, value as i32)?,
+            }
+        }
+        let simulation = match words.next().ok_or_else(truncated)? {
+            0.0 => None,
+            1.0 => Some(Simulation::restore(&parameters, words)?),
+            _ => return Err("invalid simulation flag".to_string()),
+        };
+        if words.next().is_some() {
+            return Err("unexpected data after the state".to_string());
+        }
+        if state != State::Instantiated && state != State::InitializationMode {
+            parameters.check()?;
+        }
+        Ok(Self::new(state, parameters, start_time, stop_time, simulation))
+    }
+}

@@ -1,0 +1,291 @@
+//! The C ABI under stress, called in-process as an importer would: FMU
+//! state serialisation round trips, random and corrupted inputs, and many
+//! instances on many threads.
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
+
+use model_description::{Causality, Var, VarType, VARIABLES};
+use std::ffi::{c_int, CString};
+use MRBDHalfCar::fmi2::functions::*;
+use MRBDHalfCar::fmi2::types::*;
+
+/// xorshift64*: a tiny deterministic generator, enough to drive fuzzing.
+struct Rng(u64);
+impl Rng {
+    fn next(&mut self) -> u64 {
+        self.0 ^= self.0 >> 12;
+        self.0 ^= self.0 << 25;
+        self.0 ^= self.0 >> 27;
+        self.0.wrapping_mul(0x2545_f491_4f6c_dd1d)
+    }
+    fn below(&mut self, n: u64) -> u64 {
+        self.next() % n
+    }
+    fn real(&mut self) -> f64 {
+        match self.below(8) {
+            0 => f64::NAN,
+            1 => f64::INFINITY * if self.below(2) == 0 { 1.0 } else { -1.0 },
+            2 => f64::from_bits(self.next()),
+            3 => 0.0,
+            _ => (self.below(2_000_001) as f64 - 1e6) * 1e-4,
+        }
+    }
+}
+
+const NO_LOGGER: fmi2CallbackFunctions = fmi2CallbackFunctions {
+    logger: None,
+    allocateMemory: None,
+    freeMemory: None,
+    stepFinished: None,
+    componentEnvironment: std::ptr::null_mut(),
+};
+
+fn guid() -> CString {
+    CString::new(model_description::guid::guid()).unwrap()
+}
+
+unsafe fn instantiate(name: &str) -> fmi2Component {
+    let name = CString::new(name).unwrap();
+    let c = unsafe { fmi2Instantiate(name.as_ptr(), fmi2CoSimulation, guid().as_ptr(), std::ptr::null(), &NO_LOGGER, 0, 0) };
+    assert!(!c.is_null());
+    c
+}
+
+/// An initialised instance of the default scenario at a given speed.
+unsafe fn started(name: &str, speed: f64) -> fmi2Component {
+    unsafe {
+        let c = instantiate(name);
+        assert_eq!(fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), fmi2Status::OK);
+        let vr = Var::Speed.vr();
+        assert_eq!(fmi2SetReal(c, &vr, 1, &speed), fmi2Status::OK);
+        assert_eq!(fmi2EnterInitializationMode(c), fmi2Status::OK);
+        assert_eq!(fmi2ExitInitializationMode(c), fmi2Status::OK);
+        c
+    }
+}
+
+fn output_refs() -> Vec<u32> {
+    VARIABLES.iter().filter(|v| v.causality == Causality::Output).map(|v| v.vr()).collect()
+}
+
+/// Steps `c` from `t0` in `n` steps of `h` and returns all outputs after each.
+unsafe fn run(c: fmi2Component, t0: f64, n: u32, h: f64) -> Vec<f64> {
+    let refs = output_refs();
+    let mut all = vec![];
+    for k in 0..n {
+        let t = t0 + f64::from(k) * h;
+        assert_eq!(unsafe { fmi2DoStep(c, t, h, 0) }, fmi2Status::OK);
+        let mut values = vec![0.0; refs.len()];
+        assert_eq!(unsafe { fmi2GetReal(c, refs.as_ptr(), refs.len(), values.as_mut_ptr()) }, fmi2Status::OK);
+        all.extend(values);
+    }
+    all
+}
+
+unsafe fn serialize(c: fmi2Component, state: fmi2FMUstate) -> Vec<u8> {
+    unsafe {
+        let mut size = 0usize;
+        assert_eq!(fmi2SerializedFMUstateSize(c, state, &mut size), fmi2Status::OK);
+        let mut bytes = vec![0u8; size];
+        assert_eq!(fmi2SerializeFMUstate(c, state, bytes.as_mut_ptr().cast(), size), fmi2Status::OK);
+        bytes
+    }
+}
+
+#[test]
+fn a_restored_state_continues_bit_identically_in_place_and_in_a_new_instance() {
+    unsafe {
+        let c = started("replay", 20.0 / 3.6);
+        run(c, 0.0, 500, 1e-2); // to t = 5 s
+        let mut state: fmi2FMUstate = std::ptr::null_mut();
+        assert_eq!(fmi2GetFMUstate(c, &mut state), fmi2Status::OK);
+        let first = run(c, 5.0, 500, 1e-2);
+        assert_eq!(fmi2SetFMUstate(c, state), fmi2Status::OK);
+        let again = run(c, 5.0, 500, 1e-2);
+        assert_eq!(first, again);
+
+        let bytes = serialize(c, state);
+        let fresh = instantiate("fresh");
+        let mut restored: fmi2FMUstate = std::ptr::null_mut();
+        assert_eq!(fmi2DeSerializeFMUstate(fresh, bytes.as_ptr().cast(), bytes.len(), &mut restored), fmi2Status::OK);
+        assert_eq!(fmi2SetFMUstate(fresh, restored), fmi2Status::OK);
+        let elsewhere = run(fresh, 5.0, 500, 1e-2);
+        assert_eq!(first, elsewhere);
+        // Serialising the restored state gives the same bytes.
+        assert_eq!(serialize(fresh, restored), bytes);
+
+        for (inst, mut s) in [(c, state), (fresh, restored)] {
+            assert_eq!(fmi2FreeFMUstate(inst, &mut s), fmi2Status::OK);
+            assert!(s.is_null());
+        }
+        fmi2FreeInstance(c);
+        fmi2FreeInstance(fresh);
+    }
+}
+
+/// Re-seals mutated bytes (length and checksum) so the fuzzer reaches the parser.
+fn reseal(bytes: &mut [u8]) {
+    if bytes.len() < 28 {
+        return;
+    }
+    let n = bytes.len() as u64;
+    bytes[12..20].copy_from_slice(&n.to_le_bytes());
+    let end = bytes.len() - 8;
+    let sum = bytes[..end].iter().fold(0xcbf2_9ce4_8422_2325u64, |h, b| (h ^ u64::from(*b)).wrapping_mul(0x0000_0100_0000_01b3));
+    bytes[end..].copy_from_slice(&sum.to_le_bytes());
+}
+
+#[test]
+fn corrupted_truncated_and_foreign_state_bytes_are_refused_without_crashing() {
+    unsafe {
+        let c = started("fuzz-state", 30.0 / 3.6);
+        run(c, 0.0, 100, 1e-2);
+        let mut state: fmi2FMUstate = std::ptr::null_mut();
+        assert_eq!(fmi2GetFMUstate(c, &mut state), fmi2Status::OK);
+        let good = serialize(c, state);
+        let mut rng = Rng(0x9e37_79b9_7f4a_7c15);
+        let (mut refused, mut accepted) = (0, 0);
+        for case in 0..20_000 {
+            let mut bytes = good.clone();
+            match case % 5 {
+                0 => bytes.truncate(rng.below(good.len() as u64) as usize),
+                1 => {
+                    let i = rng.below(bytes.len() as u64) as usize;
+                    bytes[i] ^= 1 << rng.below(8);
+                }
+                2 => bytes = (0..rng.below(600)).map(|_| rng.next() as u8).collect(),
+                _ => {
+                    // Past the checksum: random words in the payload.
+                    for _ in 0..1 + rng.below(4) {
+                        let i = 24 + 38 + 8 * rng.below(((good.len() - 70) / 8) as u64) as usize;
+                        bytes[i..i + 8].copy_from_slice(&rng.real().to_le_bytes());
+                    }
+                    reseal(&mut bytes);
+                }
+            }
+            let fresh = instantiate("fuzz-target");
+            let mut restored: fmi2FMUstate = std::ptr::null_mut();
+            let status = fmi2DeSerializeFMUstate(fresh, bytes.as_ptr().cast(), bytes.len(), &mut restored);
+            match status {
+                fmi2Status::OK => {
+                    accepted += 1;
+                    // Whatever was accepted must be usable or refused cleanly, never crash.
+                    if fmi2SetFMUstate(fresh, restored) == fmi2Status::OK {
+                        let t = 1.0;
+                        let s = fmi2DoStep(fresh, t, 1e-2, 0);
+                        assert!(matches!(s, fmi2Status::OK | fmi2Status::Error), "{s:?}");
+                    }
+                    fmi2FreeFMUstate(fresh, &mut restored);
+                }
+                fmi2Status::Error => refused += 1,
+                other => panic!("case {case}: {other:?}"),
+            }
+            fmi2FreeInstance(fresh);
+        }
+        eprintln!("state fuzzing: 20000 cases, {refused} refused, {accepted} accepted");
+        assert!(refused > 10_000, "{refused}");
+        fmi2FreeFMUstate(c, &mut state);
+        fmi2FreeInstance(c);
+    }
+}
+
+#[test]
+fn random_get_and_set_calls_never_crash_and_errors_are_sticky() {
+    unsafe {
+        let mut rng = Rng(0x1234_5678_9abc_def1);
+        let mut statuses = [0usize; 6];
+        for round in 0..400 {
+            let c = if round % 2 == 0 { instantiate("fuzz-vars") } else { started("fuzz-vars", 10.0) };
+            for _ in 0..50 {
+                let vr = rng.below(VARIABLES.len() as u64 + 20) as u32;
+                let status = match rng.below(6) {
+                    0 => {
+                        let x = rng.real();
+                        fmi2SetReal(c, &vr, 1, &x)
+                    }
+                    1 => {
+                        let x = rng.next() as c_int;
+                        fmi2SetInteger(c, &vr, 1, &x)
+                    }
+                    2 => {
+                        let mut x = 0.0;
+                        fmi2GetReal(c, &vr, 1, &mut x)
+                    }
+                    3 => {
+                        let mut x: c_int = 0;
+                        fmi2GetInteger(c, &vr, 1, &mut x)
+                    }
+                    4 => {
+                        // Invalid sizes, or valid ones short enough to keep the test fast.
+                        let h = rng.real();
+                        fmi2DoStep(c, 0.0, if h > 0.0 && h.is_finite() { h.min(0.1) } else { h }, 0)
+                    }
+                    _ => fmi2SetReal(c, &vr, 1, std::ptr::null()),
+                };
+                statuses[status as usize] += 1;
+                if status == fmi2Status::Error {
+                    // After an error only a few calls are accepted; a step is not.
+                    assert_eq!(fmi2DoStep(c, 0.0, 1e-3, 0), fmi2Status::Error);
+                    assert_eq!(fmi2Reset(c), fmi2Status::OK);
+                    if round % 2 == 1 {
+                        assert_eq!(fmi2EnterInitializationMode(c), fmi2Status::OK);
+                        assert_eq!(fmi2ExitInitializationMode(c), fmi2Status::OK);
+                    }
+                }
+                assert!(matches!(status, fmi2Status::OK | fmi2Status::Error), "{status:?}");
+            }
+            fmi2FreeInstance(c);
+        }
+        eprintln!("variable fuzzing: 20000 calls, {} OK, {} errors", statuses[0], statuses[3]);
+        assert!(statuses[0] > 500 && statuses[3] > 1000, "{statuses:?}");
+    }
+}
+
+#[test]
+fn sixty_four_instances_on_threads_equal_sequential_runs() {
+    let speeds: Vec<f64> = (0..64).map(|i| 1.0 + f64::from(i) * 0.15).collect();
+    let one = |speed: f64| unsafe {
+        let c = started("thread", speed);
+        let out = run(c, 0.0, 200, 1e-2);
+        fmi2FreeInstance(c);
+        out
+    };
+    let sequential: Vec<Vec<f64>> = speeds.iter().map(|&s| one(s)).collect();
+    let threaded: Vec<Vec<f64>> = std::thread::scope(|scope| {
+        let handles: Vec<_> = speeds.chunks(8).map(|chunk| scope.spawn(move || chunk.iter().map(|&s| one(s)).collect::<Vec<_>>())).collect();
+        handles.into_iter().flat_map(|h| h.join().unwrap()).collect()
+    });
+    assert_eq!(sequential, threaded);
+}
+
+#[test]
+fn integer_and_enumeration_types_are_told_apart_from_reals() {
+    unsafe {
+        let c = instantiate("types");
+        for v in VARIABLES {
+            let vr = v.vr();
+            let (mut x, mut i) = (0.0, 0 as c_int);
+            let real = fmi2GetReal(c, &vr, 1, &mut x);
+            fmi2Reset(c);
+            let int = fmi2GetInteger(c, &vr, 1, &mut i);
+            fmi2Reset(c);
+            // Reading before initialisation is not allowed at all.
+            assert_eq!((real, int), (fmi2Status::Error, fmi2Status::Error), "{}", v.name);
+        }
+        let s = started("types-2", 5.0);
+        for v in VARIABLES {
+            let vr = v.vr();
+            let (mut x, mut i) = (0.0, 0 as c_int);
+            let expect_real = v.var_type == VarType::Real;
+            assert_eq!(fmi2GetReal(s, &vr, 1, &mut x) == fmi2Status::OK, expect_real, "{}", v.name);
+            if !expect_real {
+                fmi2Reset(s);
+                fmi2SetupExperiment(s, 0, 0.0, 0.0, 0, 0.0);
+                fmi2EnterInitializationMode(s);
+                assert_eq!(fmi2GetInteger(s, &vr, 1, &mut i), fmi2Status::OK, "{}", v.name);
+                fmi2ExitInitializationMode(s);
+            }
+        }
+        fmi2FreeInstance(c);
+        fmi2FreeInstance(s);
+    }
+}
