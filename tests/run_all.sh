@@ -7,6 +7,12 @@ cd "$root"
 start=$(date +%s)
 
 bash validation/ensure_venv.sh
+echo "== importers for tests/test_importers.py: libcosim, ecos, fmu-manipulation-toolbox"
+bash tests/importers/install.sh
+if ! command -v valgrind >/dev/null && [ "$(id -u)" = 0 ] && command -v apt-get >/dev/null; then
+    echo "== installing valgrind for the leak check"
+    apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq valgrind >/dev/null
+fi
 
 if cargo clippy --version >/dev/null 2>&1; then
     echo "== cargo clippy (warnings are errors)"
@@ -20,6 +26,9 @@ cargo test --workspace --all-features
 
 echo "== packaging"
 cargo run --release --quiet -p packaging
+
+echo "== leak check: 1000 instantiate/initialise/100 steps/free cycles under valgrind"
+bash tests/leak/leak_check.sh 1000
 
 echo "== pytest"
 .venv/bin/python -m pytest tests validation

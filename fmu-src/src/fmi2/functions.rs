@@ -21,7 +21,6 @@ use std::any::Any;
 use std::ffi::{c_char, c_int};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::ptr::null_mut;
-use std::sync::OnceLock;
 
 fn panic_message(payload: &(dyn Any + Send)) -> String {
     payload
@@ -98,9 +97,10 @@ pub extern "C" fn fmi2GetVersion() -> *const c_char {
 
 // ------------------------------------------------------------- lifecycle
 
-fn model_guid() -> &'static str {
-    static GUID: OnceLock<String> = OnceLock::new();
-    GUID.get_or_init(guid::guid)
+/// Computed per call (microseconds): a cached String would outlive
+/// dlclose of the library and show up as a leak.
+fn model_guid() -> String {
+    guid::guid()
 }
 
 unsafe fn instantiate(
@@ -131,11 +131,12 @@ unsafe fn instantiate(
     }
     // SAFETY: as above.
     let given = unsafe { ptr::text(fmu_guid) };
-    if given.as_deref() != Some(model_guid()) {
+    let expected = model_guid();
+    if given.as_deref() != Some(expected.as_str()) {
         return refuse(format!(
             "GUID {} does not match this binary's {}: the modelDescription.xml belongs to another build",
             given.unwrap_or_else(|| "NULL".to_string()),
-            model_guid()
+            expected
         ));
     }
     match Instance::new(logger.clone()) {
@@ -399,7 +400,7 @@ unsafe fn known_snapshot<'a>(s: fmi2FMUstate) -> Outcome<&'a mut Snapshot> {
 pub unsafe extern "C" fn fmi2SerializedFMUstateSize(c: fmi2Component, s: fmi2FMUstate, size: *mut usize) -> fmi2Status {
     unsafe {
         call(c, "fmi2SerializedFMUstateSize", |_| {
-            let bytes = known_snapshot(s)?.to_bytes(model_guid()).map_err(Failure::Error)?;
+            let bytes = known_snapshot(s)?.to_bytes(&model_guid()).map_err(Failure::Error)?;
             ptr::write(size, bytes.len()).map_err(Failure::Error)
         })
     }
@@ -409,7 +410,7 @@ pub unsafe extern "C" fn fmi2SerializedFMUstateSize(c: fmi2Component, s: fmi2FMU
 pub unsafe extern "C" fn fmi2SerializeFMUstate(c: fmi2Component, s: fmi2FMUstate, out: *mut fmi2Byte, size: usize) -> fmi2Status {
     unsafe {
         call(c, "fmi2SerializeFMUstate", |_| {
-            let bytes = known_snapshot(s)?.to_bytes(model_guid()).map_err(Failure::Error)?;
+            let bytes = known_snapshot(s)?.to_bytes(&model_guid()).map_err(Failure::Error)?;
             if size < bytes.len() {
                 return fail(format!("the buffer holds {size} bytes but the state needs {}", bytes.len()));
             }
@@ -431,7 +432,7 @@ pub unsafe extern "C" fn fmi2DeSerializeFMUstate(c: fmi2Component, bytes: *const
                 return fail("serializedState is NULL");
             }
             let data = ptr::slice(bytes.cast::<u8>(), size, "serializedState").map_err(Failure::Error)?;
-            let restored = Snapshot::from_bytes(data, model_guid()).map_err(|m| Failure::Error(format!("cannot read the state: {m}")))?;
+            let restored = Snapshot::from_bytes(data, &model_guid()).map_err(|m| Failure::Error(format!("cannot read the state: {m}")))?;
             match snapshot(*s) {
                 // An existing state of ours is overwritten, as fmi2GetFMUstate does.
                 Some(existing) => *existing = restored,

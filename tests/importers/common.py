@@ -1,0 +1,110 @@
+"""What every importer check shares: the scenario, how a result is stored,
+how it is compared with fmpy's, and how a tool's output is read.
+
+Each importer runs in its own Python process (see run_in_subprocess) and
+leaves its result in an .npz file with the arrays 'time' and one per name in
+OUTPUTS; its log is what that process printed.
+"""
+
+import re
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+HERE = Path(__file__).resolve().parent
+
+# The FMU's DefaultExperiment: 0..20 s at a 1 ms communication step. The
+# parameters are left at their start values (20 km/h, MRE mount, 2 A).
+STOP_TIME = 20.0
+STEP = 1e-3
+N_STEPS = 20000
+OUTPUTS = ("battery.z", "battery.a", "mount.front.force", "mount.rear.force")
+
+#: The agreement the issue asks for: max |diff| / max |fmpy| below this.
+TOLERANCE = 1e-9
+
+# A line is a complaint when it contains one of these (any case, anywhere in a
+# word). Tools mark problems differently ("[warning]", "WARN", "[ERROR]",
+# "panicked", "Traceback") and ecos relays the FMU's own errors at its *debug*
+# level as "... fmi2Error fmi2SetReal: ...", so match substrings, not one
+# tool's level format. A clean run of every importer contains none of them.
+_COMPLAINT = re.compile(r"warn|error|fatal|critical|panic|exception|traceback|fail|discard|\berr\b",
+                        re.IGNORECASE)
+_ANSI = re.compile(r"\x1b\[[0-9;]*[A-Za-z]")
+
+
+def save_result(path, time_points, columns):
+    """Write one importer's samples: time_points, and columns[name] for name in OUTPUTS."""
+    np.savez(path, time=np.asarray(time_points, dtype=float),
+             **{name: np.asarray(columns[name], dtype=float) for name in OUTPUTS})
+
+
+def load_result(path):
+    with np.load(path) as data:
+        return {name: data[name] for name in ("time",) + OUTPUTS}
+
+
+def run_in_subprocess(script, fmu_path, workdir, timeout=600):
+    """Run `python script FMU OUT.npz` in workdir; returns (result, log, seconds).
+
+    A process of its own, because the importers' native libraries write their
+    logs straight to file descriptors 1 and 2 (which only a subprocess
+    captures completely), a native crash must not take pytest down, and fmpy
+    keeps one process-wide logger pointer that must not be shared.
+    """
+    workdir = Path(workdir)
+    workdir.mkdir(parents=True, exist_ok=True)
+    out = workdir / "result.npz"
+    start = time.monotonic()
+    fmu_path = Path(fmu_path).resolve()  # the process runs in workdir
+    proc = subprocess.run([sys.executable, str(HERE / script), str(fmu_path), str(out)],
+                          cwd=workdir, capture_output=True, text=True, errors="replace", timeout=timeout)
+    seconds = time.monotonic() - start
+    log = proc.stdout + proc.stderr
+    if proc.returncode != 0:
+        raise AssertionError(f"{script} exited with {proc.returncode}:\n{tail(log)}")
+    return load_result(out), log, seconds
+
+
+def complaints(log):
+    """The lines of log that report a warning or an error."""
+    lines = (_ANSI.sub("", line).rstrip() for line in log.splitlines())
+    return [line for line in lines if _COMPLAINT.search(line)]
+
+
+def tail(text, lines=40):
+    return "\n".join(text.splitlines()[-lines:])
+
+
+def check_covers_the_run(result, first_time):
+    """The importer reported every step from first_time to STOP_TIME."""
+    t = result["time"]
+    expected = int(round((STOP_TIME - first_time) / STEP)) + 1
+    assert len(t) == expected, f"{len(t)} samples, expected {expected}"
+    assert abs(t[0] - first_time) < 1e-9 and abs(t[-1] - STOP_TIME) < 1e-9, (t[0], t[-1])
+    assert np.all(np.abs(np.diff(t) - STEP) < 1e-9), "time points are not on the 1 ms grid"
+
+
+def peak_relative_diffs(result, reference):
+    """For each output: max |result - reference| / max |reference|, taken at
+    the importer's time points (matched to fmpy's by index on the 1 ms grid)."""
+    idx = np.rint(result["time"] / STEP).astype(int)
+    assert np.all(np.abs(reference["time"][idx] - result["time"]) < 1e-9), "time points differ"
+    diffs = {}
+    for name in OUTPUTS:
+        ref = reference[name]
+        peak = np.max(np.abs(ref))
+        assert peak > 0, f"fmpy's {name} is identically 0"
+        diffs[name] = float(np.max(np.abs(result[name] - ref[idx])) / peak)
+    return diffs
+
+
+def assert_agrees(result, reference, importer):
+    diffs = peak_relative_diffs(result, reference)
+    report = ", ".join(f"{n} {d:.1e}" for n, d in diffs.items())
+    print(f"{importer}: max |diff| / max |fmpy| = {max(diffs.values()):.2e} ({report})")
+    bad = {n: d for n, d in diffs.items() if not d < TOLERANCE}
+    assert not bad, f"{importer} differs from fmpy by more than {TOLERANCE:g} of the peak: {report}"

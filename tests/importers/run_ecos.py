@@ -1,0 +1,45 @@
+"""ecos (through ecospy) on the FMU's default experiment.
+
+Usage: python run_ecos.py FMU OUT.npz
+ecos writes its log to stdout as "[timestamp] [ecos] [level] text".
+
+The FMU runs in-process: ecos's own CSV writer (and the `ecos simulate`
+command) print only six decimals, too few to compare to 1e-9 of the peak, so
+the outputs are read with get_real after each step instead.
+"""
+
+import sys
+
+from ecospy import EcosLib, EcosSimulation, EcosSimulationStructure
+
+from common import N_STEPS, OUTPUTS, STEP, save_result
+
+INSTANCE = "car"
+
+
+def simulate(fmu_path):
+    # "debug", because ecos relays the FMU's own messages, errors included
+    # ("fmi2Error fmi2SetReal: ..."), at its debug level: "info" would hide them.
+    EcosLib.set_log_level("debug")
+    print(f"ecos library {EcosLib.version()}", flush=True)
+    with EcosSimulationStructure() as structure:
+        structure.add_model(INSTANCE, str(fmu_path))
+        with EcosSimulation(structure=structure, step_size=STEP) as sim:
+            # No parameter set: the FMU's own start values are the scenario.
+            assert sim.init(), f"init failed: {EcosLib.get_last_error()}"
+            times, rows = [sim.get_time()], [read_outputs(sim)]
+            for _ in range(N_STEPS):
+                times.append(sim.step(1))
+                rows.append(read_outputs(sim))
+            sim.terminate()
+    columns = {name: [row[i] for row in rows] for i, name in enumerate(OUTPUTS)}
+    return times, columns
+
+
+def read_outputs(sim):
+    return [sim.get_real(f"{INSTANCE}::{name}") for name in OUTPUTS]
+
+
+if __name__ == "__main__":
+    fmu, out = sys.argv[1:3]
+    save_result(out, *simulate(fmu))

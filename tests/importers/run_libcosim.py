@@ -1,0 +1,54 @@
+"""OSP libcosim (through libcosimpy) on the FMU's default experiment.
+
+Usage: python run_libcosim.py FMU OUT.npz
+libcosim writes its log (and the FMU's messages, relayed by FMI Library) to
+stdout as "[timestamp] [thread] [level] text".
+"""
+
+import sys
+
+from libcosimpy.CosimEnums import CosimExecutionState
+from libcosimpy.CosimExecution import CosimExecution
+from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
+from libcosimpy.CosimObserver import CosimObserver
+from libcosimpy.CosimSlave import CosimLocalSlave
+
+from common import N_STEPS, OUTPUTS, STEP, save_result
+
+NANOSECONDS = 1_000_000_000  # libcosim's time unit
+
+
+def value_references(execution, slave):
+    by_name = {v.name.decode(): v.reference for v in execution.slave_variables(slave)}
+    missing = [n for n in OUTPUTS if n not in by_name]
+    assert not missing, f"libcosim does not see the outputs {missing}"
+    return [by_name[n] for n in OUTPUTS]
+
+
+def simulate(fmu_path):
+    # INFO and above: every warning and error is kept, but not the debug
+    # trace of each FMI call and the FMU's one logAll line per step.
+    log_output_level(CosimLogLevel.INFO)
+    execution = CosimExecution.from_step_size(step_size=round(STEP * NANOSECONDS))
+    slave = execution.add_local_slave(CosimLocalSlave(fmu_path=str(fmu_path), instance_name="car"))
+    assert slave >= 0, "libcosim could not load the FMU"
+    observer = CosimObserver.create_last_value()
+    assert execution.add_observer(observer)
+    refs = value_references(execution, slave)
+
+    # No initial values: the FMU's own start values are the scenario. libcosim
+    # initialises the FMU in its first step, so the first sample is at 1 ms.
+    times, rows = [], []
+    for _ in range(N_STEPS):
+        assert execution.step(1), f"step failed: {execution.status()}"
+        times.append(execution.status().current_time / NANOSECONDS)
+        rows.append(observer.last_real_values(slave, refs))
+    status = execution.status()
+    assert status.state != CosimExecutionState.ERROR.value and status.error_code == 0, status
+    columns = {name: [row[i] for row in rows] for i, name in enumerate(OUTPUTS)}
+    return times, columns
+
+
+if __name__ == "__main__":
+    fmu, out = sys.argv[1:3]
+    save_result(out, *simulate(fmu))

@@ -1,0 +1,99 @@
+/* Leak check driver: loads the FMU's shared library with dlopen and runs
+ * N cycles of instantiate, initialise, 100 steps (with outputs read), FMU
+ * state get/serialise/deserialise/free, and free. Run under valgrind by
+ * tests/leak/leak_check.sh. Usage: driver <library.so> <guid> <cycles> */
+#include <dlfcn.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+
+typedef void *fmi2Component;
+typedef void *fmi2FMUstate;
+typedef unsigned int fmi2ValueReference;
+typedef int fmi2Status;
+
+typedef struct {
+    void (*logger)(void *, const char *, fmi2Status, const char *, const char *, ...);
+    void *(*allocateMemory)(size_t, size_t);
+    void (*freeMemory)(void *);
+    void (*stepFinished)(void *, fmi2Status);
+    void *componentEnvironment;
+} fmi2CallbackFunctions;
+
+static unsigned long messages = 0;
+
+/* Formats like a real importer would, so the "%s" contract is exercised. */
+static void logger(void *env, const char *name, fmi2Status status, const char *category, const char *format, ...) {
+    char buffer[1024];
+    va_list args;
+    va_start(args, format);
+    vsnprintf(buffer, sizeof buffer, format, args);
+    va_end(args);
+    (void)env; (void)name; (void)status; (void)category;
+    messages++;
+}
+
+#define LOAD(type, name)                                          \
+    __typeof__(type) name = (__typeof__(type))dlsym(lib, #name);  \
+    if (!name) { fprintf(stderr, "missing %s\n", #name); return 2; }
+
+int main(int argc, char **argv) {
+    if (argc != 4) {
+        fprintf(stderr, "usage: %s <library.so> <guid> <cycles>\n", argv[0]);
+        return 2;
+    }
+    void *lib = dlopen(argv[1], RTLD_NOW | RTLD_LOCAL);
+    if (!lib) { fprintf(stderr, "%s\n", dlerror()); return 2; }
+    LOAD(fmi2Component (*)(const char *, int, const char *, const char *, const fmi2CallbackFunctions *, int, int), fmi2Instantiate)
+    LOAD(fmi2Status (*)(fmi2Component, int, double, double, int, double), fmi2SetupExperiment)
+    LOAD(fmi2Status (*)(fmi2Component), fmi2EnterInitializationMode)
+    LOAD(fmi2Status (*)(fmi2Component), fmi2ExitInitializationMode)
+    LOAD(fmi2Status (*)(fmi2Component, double, double, int), fmi2DoStep)
+    LOAD(fmi2Status (*)(fmi2Component, const fmi2ValueReference *, size_t, double *), fmi2GetReal)
+    LOAD(fmi2Status (*)(fmi2Component, const fmi2ValueReference *, size_t, const double *), fmi2SetReal)
+    LOAD(fmi2Status (*)(fmi2Component, fmi2FMUstate *), fmi2GetFMUstate)
+    LOAD(fmi2Status (*)(fmi2Component, fmi2FMUstate), fmi2SetFMUstate)
+    LOAD(fmi2Status (*)(fmi2Component, fmi2FMUstate *), fmi2FreeFMUstate)
+    LOAD(fmi2Status (*)(fmi2Component, fmi2FMUstate, size_t *), fmi2SerializedFMUstateSize)
+    LOAD(fmi2Status (*)(fmi2Component, fmi2FMUstate, char *, size_t), fmi2SerializeFMUstate)
+    LOAD(fmi2Status (*)(fmi2Component, const char *, size_t, fmi2FMUstate *), fmi2DeSerializeFMUstate)
+    LOAD(fmi2Status (*)(fmi2Component), fmi2Terminate)
+    LOAD(void (*)(fmi2Component), fmi2FreeInstance)
+
+    const int cycles = atoi(argv[3]);
+    fmi2CallbackFunctions callbacks = {logger, NULL, NULL, NULL, NULL};
+    fmi2ValueReference outputs[23];
+    for (int i = 0; i < 23; i++) outputs[i] = 28 + i; /* battery.z ... mount.energy */
+    double values[23], bad_current = 3.0;
+    fmi2ValueReference current = 1;
+    int failures = 0;
+    for (int cycle = 0; cycle < cycles; cycle++) {
+        fmi2Component c = fmi2Instantiate("leak", 1, argv[2], NULL, &callbacks, 0, cycle % 2);
+        if (!c) { fprintf(stderr, "instantiate failed\n"); return 1; }
+        failures += fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0) != 0;
+        failures += fmi2EnterInitializationMode(c) != 0;
+        failures += fmi2ExitInitializationMode(c) != 0;
+        for (int n = 0; n < 100; n++) {
+            failures += fmi2DoStep(c, n * 1e-3, 1e-3, 1) != 0;
+            failures += fmi2GetReal(c, outputs, 23, values) != 0;
+        }
+        fmi2FMUstate state = NULL, copy = NULL;
+        size_t size = 0;
+        failures += fmi2GetFMUstate(c, &state) != 0;
+        failures += fmi2SerializedFMUstateSize(c, state, &size) != 0;
+        char *bytes = malloc(size);
+        failures += fmi2SerializeFMUstate(c, state, bytes, size) != 0;
+        failures += fmi2DeSerializeFMUstate(c, bytes, size, &copy) != 0;
+        failures += fmi2SetFMUstate(c, copy) != 0;
+        free(bytes);
+        fmi2FreeFMUstate(c, &state);
+        fmi2FreeFMUstate(c, &copy);
+        /* An error path too: it logs and moves the instance to the error state. */
+        if (cycle % 10 == 0) failures += fmi2SetReal(c, &current, 1, &bad_current) != 3;
+        else failures += fmi2Terminate(c) != 0;
+        fmi2FreeInstance(c);
+    }
+    dlclose(lib);
+    printf("%d cycles, %lu log messages, %d unexpected statuses\n", cycles, messages, failures);
+    return failures != 0;
+}

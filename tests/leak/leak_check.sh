@@ -1,0 +1,19 @@
+#!/usr/bin/env bash
+# Leak check: runs tests/leak/driver.c under valgrind memcheck against the
+# packaged FMU's binary. Fails on definite or indirect leaks, invalid reads or
+# writes, or any other memcheck error. Usage: leak_check.sh [cycles, default 1000]
+set -euo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
+cycles="${1:-1000}"
+fmu="$root/target/fmu/MRBDHalfCar.fmu"
+work="$root/target/leak-check"
+[ -f "$fmu" ] || { echo "error: $fmu missing; run cargo run --release -p packaging" >&2; exit 1; }
+command -v valgrind >/dev/null || { echo "error: valgrind is not installed (apt-get install -y valgrind)" >&2; exit 1; }
+mkdir -p "$work"
+(cd "$work" && rm -rf fmu && mkdir fmu && cd fmu && unzip -q "$fmu")
+gcc -O1 -g -Wall -Wextra -Werror -o "$work/driver" "$root/tests/leak/driver.c" -ldl
+guid="$(unzip -p "$fmu" modelDescription.xml | grep -o 'guid="[^"]*"' | head -1 | cut -d'"' -f2)"
+# The generated outputs vr list in driver.c must match the table: 23 outputs from vr 28.
+valgrind --tool=memcheck --leak-check=full --show-leak-kinds=definite,indirect \
+    --errors-for-leak-kinds=definite,indirect --error-exitcode=1 \
+    "$work/driver" "$work/fmu/binaries/linux64/MRBDHalfCar.so" "$guid" "$cycles" 2>&1 | tee "$work/valgrind.log" | grep -E "cycles|ERROR SUMMARY|definitely|indirectly|possibly|in use at exit|All heap blocks"

@@ -1,0 +1,181 @@
+"""The packaged FMU in other importers: each simulates the default experiment
+(20 s at 1 ms, the FMU's start values: 20 km/h, MRE mount, 2 A) and must
+match fmpy's result to 1e-9 of the peak, and print no warning or error.
+
+Several of these tools print errors but exit 0, so their output is read.
+Install the importers with `bash tests/importers/install.sh`; the glue of each
+one is in tests/importers/.
+"""
+
+import importlib.util
+import shutil
+import zipfile
+
+import numpy as np
+from fmpy import read_model_description
+import pytest
+
+from importers import fmutool_check
+from importers.common import STEP, assert_agrees, check_covers_the_run, complaints, run_in_subprocess, tail
+from importers.fmi_sim import FMI_SIM, run_fmi_sim
+from importers.libcosim_log import SPURIOUS, drop_enumeration_warnings, drop_spurious_time_start_errors
+
+INSTALL_HINT = "run `bash tests/importers/install.sh`"
+
+
+def require_module(name):
+    """Skip when the importer's package is not installed at all; any failure
+    after that (a missing system library, a crash) fails the test."""
+    if importlib.util.find_spec(name) is None:
+        pytest.skip(f"{name} is not installed: {INSTALL_HINT}")
+
+
+def assert_quiet(log, importer):
+    found = complaints(log)
+    assert not found, f"{importer} printed warnings or errors:\n" + "\n".join(found)
+
+
+def check_importer(importer, result, log, reference, first_time):
+    """The importer covered the run, agrees with fmpy and printed no complaint.
+    Agreement is checked (and its figure printed) even when the log is not clean."""
+    check_covers_the_run(result, first_time)
+    try:
+        assert_agrees(result, reference, importer)
+    finally:
+        assert_quiet(log, importer)
+
+
+@pytest.fixture(scope="module")
+def fmpy_run(fmu_path, tmp_path_factory):
+    """fmpy's simulate_fmu on the default experiment: the reference of every test."""
+    return run_in_subprocess("run_fmpy.py", fmu_path, tmp_path_factory.mktemp("fmpy"))
+
+
+@pytest.fixture(scope="module")
+def reference(fmpy_run):
+    return fmpy_run[0]
+
+
+def test_default_experiment_is_the_issue_scenario(model_description):
+    experiment = model_description.defaultExperiment
+    assert float(experiment.startTime) == 0 and float(experiment.stopTime) == 20
+    assert float(experiment.stepSize) == STEP
+    start = {v.name: v.start for v in model_description.modelVariables}
+    assert float(start["speed"]) * 3.6 == pytest.approx(20)
+    assert int(start["mount"]) == 2  # mre
+    assert float(start["current"]) == 2
+
+
+def test_fmpy(fmpy_run):
+    result, log, seconds = fmpy_run
+    print(f"fmpy: {seconds:.1f} s")
+    assert_quiet(log, "fmpy")
+    check_covers_the_run(result, first_time=0.0)
+    for name, values in result.items():
+        assert np.all(np.isfinite(values)), name
+    assert np.ptp(result["battery.z"]) > 1e-3  # not a trivially quiet run
+
+
+def test_libcosim(fmu_path, reference, tmp_path):
+    require_module("libcosimpy")
+    result, log, seconds = run_in_subprocess("run_libcosim.py", fmu_path, tmp_path)
+    print(f"libcosim: {seconds:.1f} s")
+    # The one line the issue lets through (FMI Library's wrong demand for a
+    # start value on the time variable); see importers/libcosim_log.py.
+    log = drop_spurious_time_start_errors(log, fmu_path)
+    # libcosim ignores Enumeration variables (a documented limitation of the
+    # tool); accept its warning for exactly the FMU's Enumeration parameters.
+    log, ignored = drop_enumeration_warnings(log)
+    enumerations = {v.name for v in read_model_description(str(fmu_path)).modelVariables if v.type == "Enumeration"}
+    assert set(ignored) <= enumerations and enumerations == {"mount", "mre.parameterSet"}, ignored
+    # libcosim initialises the FMU in its first step: its first sample is at 1 ms.
+    check_importer("libcosim", result, log, reference, first_time=STEP)
+
+
+def test_ecos(fmu_path, reference, tmp_path):
+    require_module("ecospy")
+    result, log, seconds = run_in_subprocess("run_ecos.py", fmu_path, tmp_path)
+    print(f"ecos: {seconds:.1f} s")
+    check_importer("ecos", result, log, reference, first_time=0.0)
+
+
+def test_fmutool_check_reports_no_error(fmu_path):
+    if fmutool_check.executable() is None:
+        pytest.skip(f"fmutool (fmu-manipulation-toolbox) is not installed: {INSTALL_HINT}")
+    code, output = fmutool_check.run(fmu_path)
+    print(output)
+    found = fmutool_check.problems(output)
+    assert not found, "fmutool -check:\n" + "\n".join(found)
+    assert code == 0, f"fmutool -check exited with {code}:\n{tail(output)}"
+
+
+def test_fmi_sim(fmu_path, reference, tmp_path):
+    if shutil.which(FMI_SIM) is None:
+        pytest.skip(f"{FMI_SIM} is not installed: `cargo install fmi-sim --locked` "
+                    "(or tests/importers/install.sh --with-fmi-sim)")
+    result, log, seconds = run_fmi_sim(fmu_path, tmp_path)
+    print(f"fmi-sim: {seconds:.1f} s")
+    check_importer("fmi-sim", result, log, reference, first_time=0.0)
+
+
+# The log reading itself, on lines these tools printed here.
+COMPLAINTS = [
+    "[WARNING] mre.parameterSet = paper_units takes Table 1's N/mm numbers as N/m",  # fmpy
+    "[2026-12-12 10:53:35.975080] [0x00007f45ff007b80] [warning] FMI 2.0 Enumeration variable type "
+    "not supported, variable with name mount will be ignored",  # libcosim
+    "[2026-12-12 11:01:36.559] [ecos] [debug] [/x/MRBDHalfCar.fmu] fmi2Error fmi2SetReal: current = 5 A "
+    "is outside its range [0, 2] A",  # ecos relays FMU errors at debug level
+    "WARN [logger] mre.parameterSet = paper_units takes Table 1's N/mm numbers as N/m",  # fmi-sim
+    "ERROR [logger] fmi2SetupExperiment: illegal call in state error",  # fmi-sim
+    "thread 'main' panicked at src/main.rs:1:1:",
+    "Traceback (most recent call last):",
+]
+CLEAN = [
+    "[2026-12-12 10:55:05.259667] [0x00007fbdda216b80] [info]    [FMI Library: FMILIB] Loading 'linux64' "
+    "binary with 'default' platform types",
+    "[2026-12-12 10:55:06.498] [ecos] [debug] Initialized.",
+    "ecos library v0.7.2",
+    "INFO [logger] step to t = 0.001 s",
+    "Recorded outputs at time 0.001",
+]
+
+
+def test_complaints_are_found_in_every_tool_format():
+    assert complaints("\n".join(COMPLAINTS + CLEAN)) == COMPLAINTS
+
+
+def test_only_the_time_variable_start_error_is_dropped(tmp_path):
+    md = """<?xml version="1.0" encoding="UTF-8"?>
+<fmiModelDescription fmiVersion="2.0" modelName="m" guid="{0}">
+  <ModelVariables>
+    <ScalarVariable name="time" valueReference="0" causality="independent" variability="continuous">
+      <Real unit="s"/>
+    </ScalarVariable>
+    <ScalarVariable name="p" valueReference="1" causality="parameter" variability="fixed" initial="exact">
+      <Real/>
+    </ScalarVariable>
+  </ModelVariables>
+</fmiModelDescription>
+"""
+    fmu = tmp_path / "m.fmu"
+    with zipfile.ZipFile(fmu, "w") as z:
+        z.writestr("modelDescription.xml", md)
+    where = "[info]    [FMI Library: FMI2XML] [Line:{}] Detected during parsing:"
+    error = "[error]   [FMI Library: FMI2XML] " + SPURIOUS
+    log = "\n".join([where.format(5), error, where.format(8), error, where.format(5), error])
+    # Lines 5 and 8 are the <Real> elements of 'time' and of the parameter 'p'.
+    assert complaints(drop_spurious_time_start_errors(log, fmu)) == [error]
+
+
+def test_fmutool_output_is_read():
+    clean = ("INFO     | FMU Manipulation Toolbox version 2.0\n"
+             "INFO     | This FMU seems to be compliant with FMI-2.0.\n"
+             "INFO     |      => FMU Semantic Checks\n"
+             "INFO     | No semantic error against the FMI-2 standard.\n")
+    assert fmutool_check.problems(clean) == []
+    bad = clean.replace("INFO     | No semantic", "ERROR    | 1 semantic error(s). No semantic")
+    assert fmutool_check.problems(bad) == [
+        "ERROR    | 1 semantic error(s). No semantic error against the FMI-2 standard.",
+        "missing: No semantic error against the FMI-2 standard."]
+    assert fmutool_check.problems(clean + "Traceback (most recent call last):\n") == [
+        "unexpected output: Traceback (most recent call last):"]
