@@ -3,7 +3,8 @@
 //! parameters and outputs, and a test checks them against the table, so a
 //! variable cannot be declared without being wired (or the other way round).
 
-use crate::model::{ModelParameters, Mount, Outputs, ParameterSet};
+use crate::model::linear::LinearModel;
+use crate::model::{HalfCar, ModelParameters, Mount, Outputs, ParameterSet};
 use model_description::Var;
 
 /// The Real parameter behind `var`, if it is one.
@@ -107,6 +108,40 @@ pub fn output(o: &Outputs, var: Var) -> Option<f64> {
     })
 }
 
+/// Frequencies [Hz] and damping ratios of up to six modes, zero-padded
+/// (the bolted model has four).
+pub type ModeTable = [[f64; 6]; 2];
+
+pub fn mode_table(car: &HalfCar) -> Result<ModeTable, String> {
+    let modes = LinearModel::new(car).modes().ok_or("the mass matrix is not positive definite")?;
+    let mut table = [[0.0; 6]; 2];
+    for (i, m) in modes.iter().take(6).enumerate() {
+        table[0][i] = m.frequency;
+        table[1][i] = m.damping_ratio;
+    }
+    Ok(table)
+}
+
+/// The calculated parameter behind `var`, if it is one.
+pub fn calculated(modes: &ModeTable, var: Var) -> Option<f64> {
+    let (row, index) = match var {
+        Var::ModesFrequency1 => (0, 0),
+        Var::ModesFrequency2 => (0, 1),
+        Var::ModesFrequency3 => (0, 2),
+        Var::ModesFrequency4 => (0, 3),
+        Var::ModesFrequency5 => (0, 4),
+        Var::ModesFrequency6 => (0, 5),
+        Var::ModesDampingRatio1 => (1, 0),
+        Var::ModesDampingRatio2 => (1, 1),
+        Var::ModesDampingRatio3 => (1, 2),
+        Var::ModesDampingRatio4 => (1, 3),
+        Var::ModesDampingRatio5 => (1, 4),
+        Var::ModesDampingRatio6 => (1, 5),
+        _ => return None,
+    };
+    Some(modes[row][index])
+}
+
 /// Parameters at the table's start values: the FMU's defaults come from
 /// the table, not from the model's `Default`.
 pub fn parameters_from_table() -> Result<ModelParameters, String> {
@@ -131,16 +166,21 @@ mod tests {
     fn every_variable_is_wired_to_exactly_one_field_of_its_type() {
         let mut p = ModelParameters::default();
         let o = Outputs::default();
+        let modes = [[0.0; 6]; 2];
         for v in VARIABLES {
             let real = real_parameter(&mut p, v.var).is_some();
             let int = integer_parameter(&p, v.var).is_some();
             let out = output(&o, v.var).is_some();
-            match (v.causality, v.var_type) {
-                (Causality::Parameter, VarType::Real) => assert!(real && !int && !out, "{}", v.name),
-                (Causality::Parameter, _) => assert!(!real && int && !out, "{}", v.name),
-                (Causality::Output, VarType::Real) => assert!(!real && !int && out, "{}", v.name),
-                (Causality::Output, _) => panic!("{}: only Real outputs are wired", v.name),
-            }
+            let calc = calculated(&modes, v.var).is_some();
+            let wired = [real, int, out, calc];
+            let expected = match (v.causality, v.var_type) {
+                (Causality::Parameter, VarType::Real) => [true, false, false, false],
+                (Causality::Parameter, _) => [false, true, false, false],
+                (Causality::Output, VarType::Real) => [false, false, true, false],
+                (Causality::CalculatedParameter, VarType::Real) => [false, false, false, true],
+                _ => panic!("{}: only Real outputs and calculated parameters are wired", v.name),
+            };
+            assert_eq!(wired, expected, "{}", v.name);
         }
     }
 

@@ -41,6 +41,8 @@ pub const UNITS: &[Unit] = &[
     Unit { name: "kg.m2", base: base(1, 2, 0, 0, 0), display: &[] },
     Unit { name: "N/m", base: base(1, 0, -2, 0, 0), display: &[] },
     Unit { name: "N.s/m", base: base(1, 0, -1, 0, 0), display: &[] },
+    Unit { name: "Hz", base: base(0, 0, -1, 0, 0), display: &[] },
+    Unit { name: "1", base: base(0, 0, 0, 0, 0), display: &[] },
 ];
 
 pub fn unit(name: &str) -> Option<&'static Unit> {

@@ -7,6 +7,8 @@
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Causality {
     Parameter,
+    /// Computed from the parameters (the linear modes).
+    CalculatedParameter,
     Output,
 }
 
@@ -130,6 +132,18 @@ pub enum Var {
     MountRearCurrent,
     MountPower,
     MountEnergy,
+    ModesFrequency1,
+    ModesFrequency2,
+    ModesFrequency3,
+    ModesFrequency4,
+    ModesFrequency5,
+    ModesFrequency6,
+    ModesDampingRatio1,
+    ModesDampingRatio2,
+    ModesDampingRatio3,
+    ModesDampingRatio4,
+    ModesDampingRatio5,
+    ModesDampingRatio6,
 }
 
 impl Var {
@@ -247,6 +261,27 @@ const fn choice(var: Var, name: &'static str, e: &'static Enumeration, start: i3
     }
 }
 
+/// A linear-analysis result, recomputed when a parameter (or `current`) changes.
+const fn mode(var: Var, name: &'static str, unit: &'static str, description: &'static str) -> Variable {
+    Variable {
+        var,
+        name,
+        var_type: VarType::Real,
+        causality: Causality::CalculatedParameter,
+        variability: Variability::Tunable,
+        initial: Some(Initial::Calculated),
+        start: None,
+        min: None,
+        max: None,
+        unit: Some(unit),
+        display_unit: None,
+        description,
+    }
+}
+
+const FREQUENCY: &str = "Undamped natural frequency of the linearised model (sinh linearised at 0), ascending; 0 for entries 5-6 when bolted";
+const DAMPING: &str = "Damping ratio -Re(s)/|s| of the damped eigenvalue matched (by MAC) to the mode of the same index; 0 for entries 5-6 when bolted";
+
 const MM: Option<&str> = Some("mm");
 const DEG: Option<&str> = Some("deg");
 
@@ -354,6 +389,18 @@ pub const VARIABLES: &[Variable] = &[
     output(Var::MountPower, "mount.power", "W", None,
         "Power dissipated by the mounts: n_pad * sum c0 * deflectionRate^2"),
     output(Var::MountEnergy, "mount.energy", "J", None, "Energy dissipated by the mounts since the start"),
+    mode(Var::ModesFrequency1, "modes.frequency[1]", "Hz", FREQUENCY),
+    mode(Var::ModesFrequency2, "modes.frequency[2]", "Hz", FREQUENCY),
+    mode(Var::ModesFrequency3, "modes.frequency[3]", "Hz", FREQUENCY),
+    mode(Var::ModesFrequency4, "modes.frequency[4]", "Hz", FREQUENCY),
+    mode(Var::ModesFrequency5, "modes.frequency[5]", "Hz", FREQUENCY),
+    mode(Var::ModesFrequency6, "modes.frequency[6]", "Hz", FREQUENCY),
+    mode(Var::ModesDampingRatio1, "modes.dampingRatio[1]", "1", DAMPING),
+    mode(Var::ModesDampingRatio2, "modes.dampingRatio[2]", "1", DAMPING),
+    mode(Var::ModesDampingRatio3, "modes.dampingRatio[3]", "1", DAMPING),
+    mode(Var::ModesDampingRatio4, "modes.dampingRatio[4]", "1", DAMPING),
+    mode(Var::ModesDampingRatio5, "modes.dampingRatio[5]", "1", DAMPING),
+    mode(Var::ModesDampingRatio6, "modes.dampingRatio[6]", "1", DAMPING),
 ];
 
 /// The variable with value reference `vr`, if there is one.
@@ -375,7 +422,7 @@ mod tests {
         for (i, v) in VARIABLES.iter().enumerate() {
             assert_eq!(v.vr() as usize, i, "{} is out of place", v.name);
         }
-        assert_eq!(VARIABLES.len(), Var::MountEnergy as usize + 1);
+        assert_eq!(VARIABLES.len(), Var::ModesDampingRatio6 as usize + 1);
     }
 
     #[test]

@@ -256,6 +256,7 @@ struct UnknownXml {
 fn causality(c: Causality) -> &'static str {
     match c {
         Causality::Parameter => "parameter",
+        Causality::CalculatedParameter => "calculatedParameter",
         Causality::Output => "output",
     }
 }
@@ -312,8 +313,14 @@ fn model_description(guid: String, generation_date_and_time: &str) -> ModelDescr
         .filter(|(_, v)| v.causality == Causality::Output)
         .map(|(i, _)| UnknownXml { index: i + 1 })
         .collect();
-    // Every output is initial="calculated", so each is also an initial unknown.
-    let initial_unknowns: Vec<UnknownXml> = outputs.iter().map(|u| UnknownXml { index: u.index }).collect();
+    // Outputs and calculated parameters are all initial="calculated", so
+    // each is an initial unknown.
+    let initial_unknowns: Vec<UnknownXml> = VARIABLES
+        .iter()
+        .enumerate()
+        .filter(|(_, v)| matches!(v.causality, Causality::Output | Causality::CalculatedParameter))
+        .map(|(i, _)| UnknownXml { index: i + 1 })
+        .collect();
     ModelDescription {
         fmi_version: "2.0",
         model_name: interface::MODEL_IDENTIFIER,

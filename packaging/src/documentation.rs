@@ -143,10 +143,17 @@ instantiation; <code>logEvents</code> and <code>logAll</code> (one line per step
 <h2>Outputs</h2>
 <table>{head}
 {outputs}</table>
+
+<h2>Calculated parameters</h2>
+<p>The linear modes (spec &sect;8: sinh linearised at &delta; = 0, so each pad's stiffness is k0 + &alpha;&middot;&beta;), valid from
+fmi2ExitInitializationMode on and recomputed when <code>current</code> changes.</p>
+<table>{head}
+{calculated}</table>
 </body></html>
 "#,
         enums = enumeration_list(),
         parameters = variable_rows(Causality::Parameter),
         outputs = variable_rows(Causality::Output),
+        calculated = variable_rows(Causality::CalculatedParameter),
     )
 }

@@ -43,6 +43,8 @@ pub struct Instance {
     simulation: Option<Simulation>,
     /// Outputs at the present time, computed once per step on first read.
     outputs: Option<Outputs>,
+    /// The linear modes for the present parameters, computed on first read.
+    modes: Option<binding::ModeTable>,
 }
 
 impl Instance {
@@ -57,6 +59,7 @@ impl Instance {
             stop_time: None,
             simulation: None,
             outputs: None,
+            modes: None,
         })
     }
 
@@ -67,6 +70,7 @@ impl Instance {
         self.stop_time = None;
         self.simulation = None;
         self.outputs = None;
+        self.modes = None;
         self.state = State::Instantiated;
         self.logger.event("reset to the instantiated state with default parameters");
         Ok(())
@@ -139,8 +143,10 @@ impl Instance {
 
     /// Checks that `value` may be written to `v` now, without writing it.
     fn check_set(&self, v: &Variable, value: Value) -> Outcome {
-        if v.causality != Causality::Parameter {
-            return error(format!("{} is an output and cannot be set", v.name));
+        match v.causality {
+            Causality::Parameter => {}
+            Causality::CalculatedParameter => return error(format!("{} is calculated and cannot be set", v.name)),
+            Causality::Output => return error(format!("{} is an output and cannot be set", v.name)),
         }
         if self.state == State::StepComplete && v.variability != Variability::Tunable {
             return error(format!("{} is a fixed parameter and cannot be set after initialisation", v.name));
@@ -176,6 +182,7 @@ impl Instance {
             self.check_set(v, value)?;
             vars.push(v);
         }
+        self.modes = None;
         for (v, &value) in vars.into_iter().zip(values) {
             match value {
                 Value::Real(x) => {
@@ -207,11 +214,33 @@ impl Instance {
         Ok(o)
     }
 
+    /// The linear modes of the system as it is now configured.
+    fn modes(&mut self) -> Outcome<binding::ModeTable> {
+        if let Some(m) = self.modes {
+            return Ok(m);
+        }
+        let table = match &self.simulation {
+            Some(sim) => binding::mode_table(sim.car()),
+            None => {
+                self.parameters.check().map_err(Failure::Error)?;
+                binding::mode_table(&self.parameters.half_car())
+            }
+        }
+        .map_err(Failure::Error)?;
+        self.modes = Some(table);
+        Ok(table)
+    }
+
     pub fn get_real(&mut self, refs: &[u32], values: &mut [f64]) -> Outcome {
         for (&vr, value) in refs.iter().zip(values.iter_mut()) {
             let v = Self::lookup(vr, "Real")?;
             *value = match binding::real_parameter(&mut self.parameters, v.var) {
                 Some(x) => *x,
+                None if v.causality == Causality::CalculatedParameter => {
+                    let modes = self.modes()?;
+                    binding::calculated(&modes, v.var)
+                        .ok_or_else(|| Failure::Fatal(format!("{} is not wired to a model field", v.name)))?
+                }
                 None => {
                     let outputs = self.outputs()?;
                     binding::output(&outputs, v.var)
@@ -287,5 +316,6 @@ impl Instance {
         self.stop_time = s.stop_time;
         self.simulation = s.simulation.clone();
         self.outputs = None;
+        self.modes = None;
     }
 }

@@ -81,15 +81,152 @@ impl LinearModel {
     }
 }
 
+/// Complex amplitudes of all coordinates for the road sine of unit
+/// amplitude at `omega` [rad/s], the rear input delayed by the wheelbase.
+fn road_response(car: &HalfCar, omega: f64) -> Option<DVector<Complex<f64>>> {
+    let delay = if car.road.speed > 0.0 { car.road.wheelbase / car.road.speed } else { 0.0 };
+    let rear = Complex::new(0.0, -omega * delay).exp();
+    LinearModel::new(car).response(omega, [Complex::new(1.0, 0.0), rear])
+}
+
+/// The battery's vertical amplitude among the coordinates.
+fn battery_of(car: &HalfCar, z: &DVector<Complex<f64>>) -> Complex<f64> {
+    match car.mount {
+        Mount::Mre => z[4],
+        Mount::Bolted => z[2] - z[3] * car.vehicle.bolted_battery_x(),
+    }
+}
+
 /// Battery vertical response to the road sine of unit amplitude at angular
 /// frequency `omega`, with the rear input delayed by the wheelbase.
 pub fn battery_response(car: &HalfCar, omega: f64) -> Option<Complex<f64>> {
-    let lin = LinearModel::new(car);
-    let delay = if car.road.speed > 0.0 { car.road.wheelbase / car.road.speed } else { 0.0 };
-    let rear = Complex::new(0.0, -omega * delay).exp();
-    let z = lin.response(omega, [Complex::new(1.0, 0.0), rear])?;
-    Some(match car.mount {
-        Mount::Mre => z[4],
-        Mount::Bolted => z[2] - z[3] * car.vehicle.bolted_battery_x(),
-    })
+    road_response(car, omega).map(|z| battery_of(car, &z))
+}
+
+/// One vibration mode of the linearised model.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Mode {
+    /// Undamped natural frequency [Hz], from K·φ = λ·M·φ (Eq. 35).
+    pub frequency: f64,
+    /// ζ = −Re(s)/|s| of the damped eigenvalue s matched to this mode.
+    pub damping_ratio: f64,
+    /// Mass-normalised mode shape over the coordinates.
+    pub shape: DVector<f64>,
+}
+
+/// A damped eigenvalue s and the position part of its eigenvector.
+type DampedMode = (Complex<f64>, DVector<Complex<f64>>);
+
+impl LinearModel {
+    /// Undamped modes in ascending frequency, each with the damping ratio of
+    /// its damped counterpart. None if M is not positive definite.
+    pub fn modes(&self) -> Option<Vec<Mode>> {
+        let n = self.mass.nrows();
+        // K φ = λ M φ with M = L Lᵀ becomes the symmetric (L⁻¹ K L⁻ᵀ) ψ = λ ψ.
+        let l = self.mass.clone().cholesky()?.l();
+        let l_inv = l.clone().try_inverse()?;
+        let a = &l_inv * &self.stiffness * l_inv.transpose();
+        let a = (&a + a.transpose()) * 0.5;
+        let eigen = a.symmetric_eigen();
+        let mut order: Vec<usize> = (0..n).collect();
+        order.sort_by(|&i, &j| eigen.eigenvalues[i].total_cmp(&eigen.eigenvalues[j]));
+        let undamped: Vec<(f64, DVector<f64>)> = order
+            .iter()
+            .map(|&i| {
+                let omega = eigen.eigenvalues[i].max(0.0).sqrt();
+                let shape = l_inv.transpose() * eigen.eigenvectors.column(i);
+                (omega / (2.0 * std::f64::consts::PI), shape)
+            })
+            .collect();
+        let damped = self.damped_eigenvalues()?;
+        let ratios = match_damping_ratios(&undamped, &damped, &self.mass);
+        Some(
+            undamped
+                .into_iter()
+                .zip(ratios)
+                .map(|((frequency, shape), damping_ratio)| Mode { frequency, damping_ratio, shape })
+                .collect(),
+        )
+    }
+
+    /// Eigenvalues s of the first-order system [q, q']' = A·[q, q'] with
+    /// A = [[0, I], [−M⁻¹K, −M⁻¹C]], one of each conjugate pair (Im ≥ 0),
+    /// with their eigenvectors' position part.
+    fn damped_eigenvalues(&self) -> Option<Vec<DampedMode>> {
+        let n = self.mass.nrows();
+        let m_inv = self.mass.clone().try_inverse()?;
+        let mut a = DMatrix::zeros(2 * n, 2 * n);
+        a.view_mut((0, n), (n, n)).copy_from(&DMatrix::identity(n, n));
+        a.view_mut((n, 0), (n, n)).copy_from(&(-&m_inv * &self.stiffness));
+        a.view_mut((n, n), (n, n)).copy_from(&(-&m_inv * &self.damping));
+        let values = a.complex_eigenvalues();
+        let a_c = a.map(|v| Complex::new(v, 0.0));
+        let mut out = vec![];
+        for s in values.iter().filter(|s| s.im >= 0.0) {
+            // The eigenvector from the null space of (A − sI), by inverse iteration.
+            let shifted = &a_c - DMatrix::identity(2 * n, 2 * n) * (*s + Complex::new(1e-9 * (1.0 + s.norm()), 0.0));
+            let lu = shifted.lu();
+            let mut v = DVector::from_element(2 * n, Complex::new(1.0, 0.0));
+            for _ in 0..3 {
+                v = lu.solve(&v)?;
+                let norm = v.norm();
+                v /= Complex::new(norm, 0.0);
+            }
+            out.push((*s, v.rows(0, n).into_owned()));
+        }
+        Some(out)
+    }
+}
+
+/// Assigns each undamped mode the damped eigenvalue whose position vector
+/// best matches its shape (largest total M-weighted MAC), trying every assignment: with
+/// at most six modes that is 720 permutations. Modes without a partner (an
+/// overdamped pair has two real eigenvalues) get ζ = 1.
+fn match_damping_ratios(undamped: &[(f64, DVector<f64>)], damped: &[DampedMode], mass: &DMatrix<f64>) -> Vec<f64> {
+    let n = undamped.len();
+    let m_c = mass.map(|v| Complex::new(v, 0.0));
+    let score = |i: usize, j: usize| -> f64 {
+        let phi = undamped[i].1.map(|v| Complex::new(v, 0.0));
+        let psi = &damped[j].1;
+        let dot = (phi.adjoint() * &m_c * psi)[(0, 0)].norm();
+        let norm = ((phi.adjoint() * &m_c * &phi)[(0, 0)].norm() * (psi.adjoint() * &m_c * psi)[(0, 0)].norm()).sqrt();
+        // The modal assurance criterion (MAC).
+        if norm > 0.0 { (dot / norm).powi(2) } else { 0.0 }
+    };
+    let mut best: (f64, Vec<usize>) = (f64::NEG_INFINITY, vec![]);
+    let mut perm: Vec<usize> = (0..damped.len()).collect();
+    permutations(&mut perm, 0, &mut |p| {
+        let total: f64 = (0..n.min(p.len())).map(|i| score(i, p[i])).sum();
+        if total > best.0 {
+            best = (total, p.to_vec());
+        }
+    });
+    (0..n)
+        .map(|i| match best.1.get(i).map(|&j| damped[j].0) {
+            Some(s) if s.norm() > 0.0 => -s.re / s.norm(),
+            _ => 1.0,
+        })
+        .collect()
+}
+
+fn permutations(items: &mut Vec<usize>, k: usize, visit: &mut impl FnMut(&[usize])) {
+    if k == items.len() {
+        visit(items);
+        return;
+    }
+    for i in k..items.len() {
+        items.swap(k, i);
+        permutations(items, k + 1, visit);
+        items.swap(k, i);
+    }
+}
+
+/// Battery transmissibility at frequency `f` [Hz] (Eq. 37–40): road-referenced
+/// |Z_b| / √(|Z_r1|² + |Z_r2|²), which tends to 1/√2 as f → 0, and
+/// wheel-referenced |Z_b| / √(|Z_u1|² + |Z_u2|²) as in the paper's wording.
+pub fn transmissibility(car: &HalfCar, f: f64) -> Option<(f64, f64)> {
+    let z = road_response(car, 2.0 * std::f64::consts::PI * f)?;
+    let zb = battery_of(car, &z).norm();
+    let wheels = (z[0].norm_sqr() + z[1].norm_sqr()).sqrt();
+    Some((zb / 2f64.sqrt(), zb / wheels))
 }
