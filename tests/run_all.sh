@@ -24,8 +24,8 @@ fi
 echo "== cargo test"
 cargo test --workspace --all-features
 
-echo "== packaging"
-cargo run --release --quiet -p packaging
+echo "== packaging (with the reference results inside)"
+bash validation/build_fmu.sh
 
 echo "== leak check: 1000 instantiate/initialise/100 steps/free cycles under valgrind"
 bash tests/leak/leak_check.sh 1000

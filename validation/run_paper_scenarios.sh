@@ -6,5 +6,5 @@ set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$root"
 bash validation/ensure_venv.sh
-cargo run --release --quiet -p packaging
+bash validation/build_fmu.sh
 .venv/bin/python validation/paper_scenarios.py "$@"

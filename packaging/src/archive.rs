@@ -16,11 +16,15 @@ fn platform_folder() -> Result<&'static str, String> {
     }
 }
 
-pub fn write_fmu(out: &Path, xml: &str, library: &Path, html: &str) -> Result<(), String> {
+/// The binary's path inside the archive, `binaries/<platform>/<id>.<ext>`.
+pub fn binary_entry(library: &Path) -> Result<String, String> {
     let id = model_description::MODEL_IDENTIFIER;
-    let binary = std::fs::read(library).map_err(|e| format!("reading {}: {e}", library.display()))?;
     let extension = library.extension().and_then(|e| e.to_str()).unwrap_or("so");
-    let binary_path = format!("binaries/{}/{id}.{extension}", platform_folder()?);
+    Ok(format!("binaries/{}/{id}.{extension}", platform_folder()?))
+}
+
+/// Writes the archive with `entries` (path inside the archive, content).
+pub fn write_fmu(out: &Path, entries: &[(String, Vec<u8>)]) -> Result<(), String> {
     if let Some(dir) = out.parent() {
         std::fs::create_dir_all(dir).map_err(|e| format!("creating {}: {e}", dir.display()))?;
     }
@@ -29,13 +33,8 @@ pub fn write_fmu(out: &Path, xml: &str, library: &Path, html: &str) -> Result<()
     let file = std::fs::File::create(&partial).map_err(|e| format!("creating {}: {e}", partial.display()))?;
     let mut zip = zip::ZipWriter::new(file);
     let options = SimpleFileOptions::default().compression_method(CompressionMethod::Deflated);
-    let entries: [(&str, &[u8]); 3] = [
-        ("modelDescription.xml", xml.as_bytes()),
-        (&binary_path, &binary),
-        ("documentation/index.html", html.as_bytes()),
-    ];
     for (name, data) in entries {
-        zip.start_file(name, options).map_err(|e| format!("adding {name}: {e}"))?;
+        zip.start_file(name.as_str(), options).map_err(|e| format!("adding {name}: {e}"))?;
         zip.write_all(data).map_err(|e| format!("writing {name}: {e}"))?;
     }
     zip.finish().map_err(|e| format!("finishing the archive: {e}"))?;

@@ -4,15 +4,19 @@
 mod archive;
 mod build;
 mod documentation;
+mod reference_results;
 mod timestamp;
 
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-const USAGE: &str = "usage: cargo run --release -p packaging [-- --out <file.fmu>]\n\
+const USAGE: &str = "usage: cargo run --release -p packaging [-- options]\n\
 Builds the MRBDHalfCar cdylib in release mode and packs it with its\n\
-modelDescription.xml and documentation into an FMI 2.0 Co-Simulation FMU\n\
-(default: target/fmu/MRBDHalfCar.fmu).";
+modelDescription.xml and documentation into an FMI 2.0 Co-Simulation FMU.\n\
+  --out FILE                 the .fmu to write (default target/fmu/MRBDHalfCar.fmu)\n\
+  --validation-html FILE     add FILE as documentation/validation.html\n\
+  --reference-results DIR    add DIR/MRBDHalfCar_out.csv (from validation/reference_results.py)\n\
+                             under extra/org.fmi-standard.fmi-ls-ref/ with its manifest";
 
 fn workspace_root() -> PathBuf {
     // packaging/ sits directly under the workspace root.
@@ -27,10 +31,13 @@ fn run() -> Result<PathBuf, String> {
     let root = workspace_root();
     let target = target_dir(&root);
     let mut out = target.join("fmu").join(format!("{}.fmu", model_description::MODEL_IDENTIFIER));
+    let (mut validation_html, mut reference_dir) = (None, None);
     let mut args = std::env::args().skip(1);
     while let Some(arg) = args.next() {
         match arg.as_str() {
             "--out" => out = PathBuf::from(args.next().ok_or("--out needs a file name")?),
+            "--validation-html" => validation_html = Some(PathBuf::from(args.next().ok_or("--validation-html needs a file")?)),
+            "--reference-results" => reference_dir = Some(PathBuf::from(args.next().ok_or("--reference-results needs a folder")?)),
             "-h" | "--help" => {
                 println!("{USAGE}");
                 std::process::exit(0);
@@ -43,7 +50,20 @@ fn run() -> Result<PathBuf, String> {
     let generated = timestamp::generation_date_and_time();
     let xml = model_description::xml::model_description_xml(&generated).map_err(|e| format!("writing modelDescription.xml: {e}"))?;
     let html = documentation::index_html(&model_description::guid::guid());
-    archive::write_fmu(&out, &xml, &library, &html)?;
+    let binary = std::fs::read(&library).map_err(|e| format!("reading {}: {e}", library.display()))?;
+    let mut entries = vec![
+        ("modelDescription.xml".to_string(), xml.into_bytes()),
+        (archive::binary_entry(&library)?, binary),
+        ("documentation/index.html".to_string(), html.into_bytes()),
+    ];
+    if let Some(path) = validation_html {
+        let report = std::fs::read(&path).map_err(|e| format!("reading {}: {e}", path.display()))?;
+        entries.push(("documentation/validation.html".to_string(), report));
+    }
+    if let Some(dir) = reference_dir {
+        entries.extend(reference_results::entries(&dir)?);
+    }
+    archive::write_fmu(&out, &entries)?;
     Ok(out)
 }
 

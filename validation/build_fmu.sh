@@ -1,0 +1,10 @@
+#!/usr/bin/env bash
+# Builds target/fmu/MRBDHalfCar.fmu with the independent reference's results
+# inside (extra/org.fmi-standard.fmi-ls-ref/). Needs the venv
+# (validation/ensure_venv.sh). Extra arguments go to the packaging tool,
+# e.g. --validation-html validation/out/validation.html.
+set -euo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+cd "$root"
+.venv/bin/python validation/reference_results.py --out target/reference-results
+cargo run --release --quiet -p packaging -- --reference-results target/reference-results "$@"
