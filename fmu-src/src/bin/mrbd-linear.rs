@@ -16,12 +16,14 @@ const USAGE: &str = "usage: mrbd-linear [options]
   --speed-kmh V                   vehicle speed in km/h (default 20); sets the wheelbase delay
   --set NAME=VALUE                any FMU parameter by name, in SI, e.g. --set vehicle.k_t1=90000
   --csv FILE                      write T_b(f) to FILE
-  --points N                      grid points from 0.1 to 50 Hz, log-spaced (default 400)";
+  --points N                      grid points from 0.1 to 50 Hz, log-spaced (default 400)
+  --frequencies F1,F2,...         write T_b at these frequencies [Hz] instead of the grid";
 
 struct Options {
     parameters: ModelParameters,
     csv: Option<String>,
     points: usize,
+    frequencies: Option<Vec<f64>>,
 }
 
 fn enum_value(name: &str, value: &str) -> Result<i32, String> {
@@ -50,7 +52,7 @@ fn set(p: &mut ModelParameters, name: &str, value: f64) -> Result<(), String> {
 }
 
 fn parse(args: &[String]) -> Result<Options, String> {
-    let mut o = Options { parameters: binding::parameters_from_table()?, csv: None, points: 400 };
+    let mut o = Options { parameters: binding::parameters_from_table()?, csv: None, points: 400, frequencies: None };
     let mut it = args.iter();
     while let Some(flag) = it.next() {
         let mut value = || it.next().cloned().ok_or_else(|| format!("{flag} needs a value"));
@@ -72,6 +74,10 @@ fn parse(args: &[String]) -> Result<Options, String> {
                 set(&mut o.parameters, name, number(v.to_string())?)?
             }
             "--csv" => o.csv = Some(value()?),
+            "--frequencies" => {
+                let list: Result<Vec<f64>, String> = value()?.split(',').map(|f| number(f.trim().to_string())).collect();
+                o.frequencies = Some(list?.into_iter().filter(|f| *f > 0.0).collect());
+            }
             "--points" => o.points = value()?.parse().ok().filter(|n| *n >= 2).ok_or("--points needs an integer >= 2")?,
             "-h" | "--help" => return Err(USAGE.to_string()),
             other => return Err(format!("unknown option {other}\n{USAGE}")),
@@ -99,15 +105,18 @@ fn run(o: &Options) -> Result<(), String> {
     if let Some(path) = &o.csv {
         let mut out = String::from("frequency [Hz],road_transmissibility [1],wheel_transmissibility [1]\n");
         let (f0, f1) = (0.1f64, 50.0f64);
-        for k in 0..o.points {
-            let f = f0 * (f1 / f0).powf(k as f64 / (o.points - 1) as f64);
+        let grid: Vec<f64> = match &o.frequencies {
+            Some(list) => list.clone(),
+            None => (0..o.points).map(|k| f0 * (f1 / f0).powf(k as f64 / (o.points - 1) as f64)).collect(),
+        };
+        for &f in &grid {
             let (road, wheel) = transmissibility(&car, f).ok_or_else(|| format!("singular system at {f} Hz"))?;
             out.push_str(&format!("{f:.17e},{road:.17e},{wheel:.17e}\n"));
         }
         std::fs::File::create(path)
             .and_then(|mut file| file.write_all(out.as_bytes()))
             .map_err(|e| format!("writing {path}: {e}"))?;
-        println!("wrote T_b(f) at {} points, 0.1-50 Hz, to {path}", o.points);
+        println!("wrote T_b(f) at {} frequencies to {path}", grid.len());
     }
     Ok(())
 }
