@@ -113,9 +113,11 @@ def test_every_variable_is_described_and_every_real_has_a_defined_unit(model_des
 
 def test_model_structure_lists_every_output_and_initial_unknown(model_description):
     outputs = [x for x in model_description.modelVariables if x.causality == "output"]
+    calculated = [x for x in model_description.modelVariables if x.causality == "calculatedParameter"]
     listed = [u.variable for u in model_description.outputs]
     assert listed == outputs
-    assert [u.variable for u in model_description.initialUnknowns] == outputs
+    assert len(calculated) == 12
+    assert [u.variable for u in model_description.initialUnknowns] == outputs + calculated
 
 
 def test_documentation_covers_every_variable(fmu_path, model_description):

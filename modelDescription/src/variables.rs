@@ -177,6 +177,27 @@ impl Variable {
         self.causality == Causality::Parameter
     }
 
+    /// Whether `x` is a value this variable may hold: finite, within
+    /// [min, max], and an item of its enumeration. The error names the
+    /// variable, the value and the allowed range with units.
+    pub fn check_value(&self, x: f64) -> Result<(), String> {
+        let unit = self.unit.map_or(String::new(), |u| format!(" {u}"));
+        if !x.is_finite() {
+            return Err(format!("{} = {x} is not a finite number", self.name));
+        }
+        if let Some(e) = self.enumeration() {
+            if x.fract() != 0.0 || !e.contains(x as i32) {
+                let items: Vec<String> = e.items.iter().map(|(n, i, _)| format!("{i} ({n})")).collect();
+                return Err(format!("{} = {x} is not one of {}", self.name, items.join(", ")));
+            }
+        }
+        if self.min.is_some_and(|m| x < m) || self.max.is_some_and(|m| x > m) {
+            let bound = |b: Option<f64>| b.map_or("..".to_string(), |b| b.to_string());
+            return Err(format!("{} = {x}{unit} is outside its range [{}, {}]{unit}", self.name, bound(self.min), bound(self.max)));
+        }
+        Ok(())
+    }
+
     /// The enumeration behind an Enumeration-typed variable.
     pub fn enumeration(&self) -> Option<&'static Enumeration> {
         match self.var_type {

@@ -39,11 +39,7 @@ fn enum_value(name: &str, value: &str) -> Result<i32, String> {
 /// Sets a parameter by its FMU name, checked against the table's bounds.
 fn set(p: &mut ModelParameters, name: &str, value: f64) -> Result<(), String> {
     let v = find_by_name(name).filter(|v| v.is_parameter()).ok_or_else(|| format!("no parameter named {name}"))?;
-    if !value.is_finite() || v.min.is_some_and(|m| value < m) || v.max.is_some_and(|m| value > m) {
-        let bound = |b: Option<f64>| b.map_or("..".to_string(), |b| b.to_string());
-        let unit = v.unit.unwrap_or("");
-        return Err(format!("{name} = {value} {unit} is not finite or outside [{}, {}] {unit}", bound(v.min), bound(v.max)));
-    }
+    v.check_value(value)?;
     match v.var_type {
         VarType::Real => *binding::real_parameter(p, v.var).ok_or("unwired parameter")? = value,
         _ => binding::set_integer_parameter(p, v.var, value as i32)?,

@@ -111,6 +111,8 @@ unsafe fn instantiate(
     logging_on: fmi2Boolean,
 ) -> Option<Box<Instance>> {
     if functions.is_null() {
+        // Without callbacks there is no logger: say it where a person can see it.
+        eprintln!("fmi2Instantiate: functions is NULL; an FMU needs the importer's callback functions");
         return None;
     }
     // Copied: some importers pass a struct that lives on their stack.

@@ -155,23 +155,7 @@ impl Instance {
             Value::Real(x) => x,
             Value::Integer(i) => f64::from(i),
         };
-        let unit = v.unit.map_or(String::new(), |u| format!(" {u}"));
-        if !x.is_finite() {
-            return error(format!("{} = {x} is not a finite number", v.name));
-        }
-        if let Some(e) = v.enumeration() {
-            if !e.contains(x as i32) {
-                let items: Vec<String> = e.items.iter().map(|(n, i, _)| format!("{i} ({n})")).collect();
-                return error(format!("{} = {x} is not one of {}", v.name, items.join(", ")));
-            }
-        }
-        let below = v.min.is_some_and(|m| x < m);
-        let above = v.max.is_some_and(|m| x > m);
-        if below || above {
-            let fmt = |b: Option<f64>| b.map_or("..".to_string(), |b| b.to_string());
-            return error(format!("{} = {x}{unit} is outside its range [{}, {}]{unit}", v.name, fmt(v.min), fmt(v.max)));
-        }
-        Ok(())
+        v.check_value(x).map_err(Failure::Error)
     }
 
     /// Writes values after checking all of them: either all are set or none.

@@ -133,14 +133,24 @@ impl Snapshot {
     fn from_payload(words: &mut impl Iterator<Item = f64>) -> Result<Self, String> {
         let truncated = || "the payload is truncated".to_string();
         let state_index = words.next().ok_or_else(truncated)?;
-        let state = STATES.get(state_index as usize).copied().filter(|_| state_index.fract() == 0.0).ok_or("invalid lifecycle state")?;
+        // Only states fmi2GetFMUstate can be called in, and this FMU reaches.
+        let state = STATES
+            .get(state_index as usize)
+            .copied()
+            .filter(|s| state_index.fract() == 0.0 && !matches!(s, State::Fatal | State::StepFailed | State::StepCanceled))
+            .ok_or("invalid lifecycle state")?;
         let start_time = words.next().filter(|t| t.is_finite()).ok_or("invalid start time")?;
         let has_stop = words.next().ok_or_else(truncated)?;
         let stop = words.next().ok_or_else(truncated)?;
-        let stop_time = (has_stop == 1.0).then_some(stop);
+        let stop_time = match has_stop {
+            0.0 => None,
+            1.0 if stop.is_finite() && stop >= start_time => Some(stop),
+            _ => return Err("invalid stop time".to_string()),
+        };
         let mut parameters = ModelParameters::default();
         for v in VARIABLES.iter().filter(|v| v.is_parameter()) {
             let value = words.next().ok_or_else(truncated)?;
+            v.check_value(value)?;
             match binding::real_parameter(&mut parameters, v.var) {
                 Some(slot) => *slot = value,
                 None => binding::set_integer_parameter(&mut parameters, v.var, value as i32)?,

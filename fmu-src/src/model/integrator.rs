@@ -168,7 +168,10 @@ impl<const N: usize> Dopri5<N> {
         }
         let d2 = error_norm(&df, &zero, y, tol) / h0;
         let h1 = if d1.max(d2) <= 1e-15 { (h0 * 1e-3).max(1e-6) } else { (0.01 / d1.max(d2)).powf(0.2) };
-        (100.0 * h0).min(h1).min(span)
+        let h = (100.0 * h0).min(h1).min(span);
+        // A derivative that overflows at the trial point gives h = 0; start
+        // small instead and let the step control report what goes wrong.
+        if h > 0.0 { h } else { h0 }
     }
 
     /// Advances `y` from `t0` to exactly `t1`. On error `y` is unchanged.
@@ -184,6 +187,9 @@ impl<const N: usize> Dopri5<N> {
                 k
             }
         };
+        if k1.iter().any(|v| !v.is_finite()) {
+            return Err(IntegratorError::NonFinite { t });
+        }
         if self.h <= 0.0 {
             self.h = self.initial_step(sys, t, &yc, &k1, tol, t1 - t0);
         }

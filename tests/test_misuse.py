@@ -1,0 +1,1329 @@
+"""Misuse of the FMI 2.0 Co-Simulation C ABI, case by case, through ctypes.
+
+Every case checks three things: the return code (or the NULL/non-NULL
+component of fmi2Instantiate), the message the FMU logs (an exact substring of
+"<function name>: <reason>"), and that the process survives: a fresh instance
+is instantiated, initialised and stepped after each case.
+
+The expected behaviour comes from the FMI 2.0 standard (the Co-Simulation
+state table of section 4.2.4, restricted to the states this FMU can reach)
+and from the project's issue, not from the FMU's own tables: a case that
+fails here is a finding about the FMU.
+
+All instances log through the one process-wide callback struct of
+validation/fmi_logging.py; the few cases that need no logger at all pass a
+struct whose logger is NULL (nothing is registered with fmpy for it).
+"""
+
+import ctypes as C
+import itertools
+import math
+import random
+import struct
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Callable, Optional
+
+import numpy as np
+import pytest
+from fmpy.fmi2 import (
+    calloc,
+    fmi2CallbackAllocateMemoryTYPE,
+    fmi2CallbackFreeMemoryTYPE,
+    fmi2CallbackFunctions,
+    free,
+)
+
+import fmi_logging
+from fmi_logging import MESSAGES
+
+OK, WARNING, DISCARD, ERROR, FATAL = 0, 1, 2, 3, 4
+MODEL_EXCHANGE, CO_SIMULATION = 0, 1
+DO_STEP_STATUS, PENDING_STATUS, LAST_SUCCESSFUL_TIME, TERMINATED = 0, 1, 2, 3
+NAN, INF = math.nan, math.inf
+
+# Value references: the position in modelDescription/src/variables.rs
+# (checked against the packaged modelDescription.xml below).
+SPEED, CURRENT, MOUNT, PARAMETER_SET, N_PAD = 0, 1, 2, 3, 4
+TOLERANCE, M_S, R_1, R_2, K_T1 = 7, 8, 18, 19, 24
+BATTERY_Z, CHASSIS_Z, MOUNT_FRONT_CURRENT, MODES_FREQUENCY_1 = 28, 33, 47, 51
+UNKNOWN_VR = 9999
+EXPECTED_VRS = {
+    "speed": SPEED, "current": CURRENT, "mount": MOUNT, "mre.parameterSet": PARAMETER_SET,
+    "mre.nPad": N_PAD, "solver.tolerance": TOLERANCE, "vehicle.m_s": M_S, "vehicle.r_1": R_1,
+    "vehicle.r_2": R_2, "vehicle.k_t1": K_T1, "battery.z": BATTERY_Z, "chassis.z": CHASSIS_Z,
+    "mount.front.current": MOUNT_FRONT_CURRENT, "modes.frequency[1]": MODES_FREQUENCY_1,
+}
+
+# --------------------------------------------------------------- the C ABI
+
+c_component = C.c_void_p
+c_state = C.c_void_p
+p_uint = C.POINTER(C.c_uint)
+p_double = C.POINTER(C.c_double)
+p_int = C.POINTER(C.c_int)
+p_string = C.POINTER(C.c_char_p)
+p_state = C.POINTER(C.c_void_p)
+p_callbacks = C.POINTER(fmi2CallbackFunctions)
+
+SIGNATURES = {
+    # name: (restype, argtypes)
+    "fmi2GetTypesPlatform": (C.c_char_p, []),
+    "fmi2GetVersion": (C.c_char_p, []),
+    "fmi2Instantiate": (c_component, [C.c_char_p, C.c_int, C.c_char_p, C.c_char_p, p_callbacks, C.c_int, C.c_int]),
+    "fmi2FreeInstance": (None, [c_component]),
+    "fmi2SetDebugLogging": (C.c_int, [c_component, C.c_int, C.c_size_t, p_string]),
+    "fmi2SetupExperiment": (C.c_int, [c_component, C.c_int, C.c_double, C.c_double, C.c_int, C.c_double]),
+    "fmi2EnterInitializationMode": (C.c_int, [c_component]),
+    "fmi2ExitInitializationMode": (C.c_int, [c_component]),
+    "fmi2Terminate": (C.c_int, [c_component]),
+    "fmi2Reset": (C.c_int, [c_component]),
+    "fmi2GetReal": (C.c_int, [c_component, p_uint, C.c_size_t, p_double]),
+    "fmi2GetInteger": (C.c_int, [c_component, p_uint, C.c_size_t, p_int]),
+    "fmi2GetBoolean": (C.c_int, [c_component, p_uint, C.c_size_t, p_int]),
+    "fmi2GetString": (C.c_int, [c_component, p_uint, C.c_size_t, p_string]),
+    "fmi2SetReal": (C.c_int, [c_component, p_uint, C.c_size_t, p_double]),
+    "fmi2SetInteger": (C.c_int, [c_component, p_uint, C.c_size_t, p_int]),
+    "fmi2SetBoolean": (C.c_int, [c_component, p_uint, C.c_size_t, p_int]),
+    "fmi2SetString": (C.c_int, [c_component, p_uint, C.c_size_t, p_string]),
+    "fmi2GetFMUstate": (C.c_int, [c_component, p_state]),
+    "fmi2SetFMUstate": (C.c_int, [c_component, c_state]),
+    "fmi2FreeFMUstate": (C.c_int, [c_component, p_state]),
+    "fmi2SerializedFMUstateSize": (C.c_int, [c_component, c_state, C.POINTER(C.c_size_t)]),
+    "fmi2SerializeFMUstate": (C.c_int, [c_component, c_state, C.c_void_p, C.c_size_t]),
+    "fmi2DeSerializeFMUstate": (C.c_int, [c_component, C.c_void_p, C.c_size_t, p_state]),
+    "fmi2GetDirectionalDerivative": (C.c_int, [c_component, p_uint, C.c_size_t, p_uint, C.c_size_t, p_double, p_double]),
+    "fmi2SetRealInputDerivatives": (C.c_int, [c_component, p_uint, C.c_size_t, p_int, p_double]),
+    "fmi2GetRealOutputDerivatives": (C.c_int, [c_component, p_uint, C.c_size_t, p_int, p_double]),
+    "fmi2DoStep": (C.c_int, [c_component, C.c_double, C.c_double, C.c_int]),
+    "fmi2CancelStep": (C.c_int, [c_component]),
+    "fmi2GetStatus": (C.c_int, [c_component, C.c_int, p_int]),
+    "fmi2GetRealStatus": (C.c_int, [c_component, C.c_int, p_double]),
+    "fmi2GetIntegerStatus": (C.c_int, [c_component, C.c_int, p_int]),
+    "fmi2GetBooleanStatus": (C.c_int, [c_component, C.c_int, p_int]),
+    "fmi2GetStringStatus": (C.c_int, [c_component, C.c_int, p_string]),
+}
+
+
+@pytest.fixture(scope="session")
+def lib(unzipdir):
+    so = Path(unzipdir) / "binaries" / "linux64" / "MRBDHalfCar.so"
+    lib = C.CDLL(str(so))
+    for name, (restype, argtypes) in SIGNATURES.items():
+        f = getattr(lib, name)
+        f.restype = restype
+        f.argtypes = argtypes
+    return lib
+
+
+@pytest.fixture(scope="session")
+def guid(model_description):
+    return model_description.guid
+
+
+def uints(*xs):
+    return (C.c_uint * len(xs))(*xs)
+
+
+def doubles(*xs):
+    return (C.c_double * len(xs))(*xs)
+
+
+def ints(*xs):
+    return (C.c_int * len(xs))(*xs)
+
+
+def strings(*xs):
+    return (C.c_char_p * len(xs))(*[None if x is None else x.encode() for x in xs])
+
+
+# Callback structs without a logger: the FMU must then write to stderr.
+# Module-level so that they outlive every instance that copied them.
+NO_LOGGER = fmi2CallbackFunctions()
+NO_LOGGER.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
+NO_LOGGER.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
+
+_names = itertools.count()
+
+
+def unique_name(tag):
+    return f"misuse-{next(_names)}-{tag}"
+
+
+class Inst:
+    """One instance made through the raw C ABI."""
+
+    def __init__(self, lib, guid, tag="case", callbacks=None, logging_on=0):
+        self.lib = lib
+        self.name = unique_name(tag)
+        cb = fmi_logging.callbacks() if callbacks is None else callbacks
+        self.c = lib.fmi2Instantiate(self.name.encode(), CO_SIMULATION, guid.encode(), None, C.byref(cb), 0, logging_on)
+        assert self.c, f"fmi2Instantiate({self.name}) returned NULL: {self.all_logged()}"
+        self.time = 0.0
+        self.freed = False
+        self.mark()
+
+    # -- messages
+    def mark(self):
+        self._mark = len(MESSAGES)
+
+    def logged(self):
+        """(instance, status, category, text) logged by this instance since mark()."""
+        return [m for m in MESSAGES[self._mark:] if m[0] == self.name]
+
+    def all_logged(self):
+        return [m[3] for m in MESSAGES if m[0] == self.name]
+
+    # -- lifecycle
+    def setup(self, start=0.0, stop=None):
+        return self.lib.fmi2SetupExperiment(self.c, 0, 0.0, start, int(stop is not None), 0.0 if stop is None else stop)
+
+    def enter(self):
+        return self.lib.fmi2EnterInitializationMode(self.c)
+
+    def exit(self):
+        return self.lib.fmi2ExitInitializationMode(self.c)
+
+    def step(self, h, at=None):
+        status = self.lib.fmi2DoStep(self.c, self.time if at is None else at, h, 1)
+        if status == OK:
+            self.time += h
+        return status
+
+    def terminate(self):
+        return self.lib.fmi2Terminate(self.c)
+
+    def reset(self):
+        return self.lib.fmi2Reset(self.c)
+
+    def free(self):
+        if not self.freed:
+            self.lib.fmi2FreeInstance(self.c)
+            self.freed = True
+
+    # -- values
+    def set_real(self, vrs, values):
+        return self.lib.fmi2SetReal(self.c, uints(*vrs), len(vrs), doubles(*values))
+
+    def set_integer(self, vrs, values):
+        return self.lib.fmi2SetInteger(self.c, uints(*vrs), len(vrs), ints(*values))
+
+    def get_real(self, vrs):
+        out = doubles(*([0.0] * len(vrs)))
+        status = self.lib.fmi2GetReal(self.c, uints(*vrs), len(vrs), out)
+        return status, list(out)
+
+    def get_integer(self, vrs):
+        out = ints(*([0] * len(vrs)))
+        status = self.lib.fmi2GetInteger(self.c, uints(*vrs), len(vrs), out)
+        return status, list(out)
+
+    def real_status(self, kind=LAST_SUCCESSFUL_TIME):
+        value = C.c_double(-1.0)
+        return self.lib.fmi2GetRealStatus(self.c, kind, C.byref(value)), value.value
+
+    # -- FMU states
+    def get_state(self):
+        s = C.c_void_p()
+        return self.lib.fmi2GetFMUstate(self.c, C.byref(s)), s
+
+    def free_state(self, s):
+        return self.lib.fmi2FreeFMUstate(self.c, C.byref(s))
+
+    def serialize(self, s):
+        size = C.c_size_t()
+        assert self.lib.fmi2SerializedFMUstateSize(self.c, s, C.byref(size)) == OK
+        buf = C.create_string_buffer(size.value)
+        assert self.lib.fmi2SerializeFMUstate(self.c, s, buf, size.value) == OK
+        return buf.raw
+
+    def deserialize(self, data):
+        s = C.c_void_p()
+        buf = C.create_string_buffer(data, len(data))
+        return self.lib.fmi2DeSerializeFMUstate(self.c, buf, len(data), C.byref(s)), s
+
+
+@pytest.fixture
+def make(lib, guid):
+    """Factory for raw instances; frees them after the test."""
+    made = []
+
+    def factory(tag="case", **kwargs):
+        inst = Inst(lib, guid, tag, **kwargs)
+        made.append(inst)
+        return inst
+
+    yield factory
+    for inst in made:
+        inst.free()
+
+
+def assert_fresh_instance_works(lib, guid):
+    """The process survived and the FMU still works: a new instance runs."""
+    inst = Inst(lib, guid, "survivor")
+    try:
+        assert inst.setup() == OK
+        assert inst.enter() == OK
+        assert inst.exit() == OK
+        assert inst.step(0.01) == OK
+        status, (z,) = inst.get_real([BATTERY_Z])
+        assert status == OK and math.isfinite(z)
+        assert [m for m in inst.logged() if m[1] >= ERROR] == []
+    finally:
+        inst.free()
+
+
+def bring_to(inst, state, stop=None):
+    """Puts a fresh instance into `state` with valid calls.
+
+    stepComplete is at t = 0; "stepped" is stepComplete at t = 1 s (four steps
+    of 0.25 s, so the time is exact and the outputs are not zero); terminated
+    and error are reached from "stepped", error by a step of size -1 s."""
+    if state == "instantiated":
+        return
+    assert inst.setup(stop=stop) == OK
+    assert inst.enter() == OK
+    if state == "initializationMode":
+        return
+    assert inst.exit() == OK
+    if state == "stepComplete":
+        return
+    for _ in range(4):
+        assert inst.step(0.25) == OK
+    assert inst.time == 1.0
+    if state == "stepped":
+        return
+    if state == "terminated":
+        assert inst.terminate() == OK
+        return
+    if state == "error":
+        assert inst.step(-1.0) == ERROR
+        return
+    raise ValueError(state)
+
+
+def function_of(message):
+    return message.split(":", 1)[0]
+
+
+def assert_logged(inst, message, status=ERROR, function=None):
+    """`message` (an exact substring) was logged since mark(), as
+    "<function>: <reason>", with the status returned; categories follow.
+    `function` defaults to the message's own prefix."""
+    logged = inst.logged()
+    hits = [m for m in logged if message in m[3]]
+    assert hits, f"expected a message containing {message!r}; logged: {[m[3] for m in logged]}"
+    text = hits[0][3]
+    assert text.startswith((function or function_of(message)) + ": "), text
+    assert hits[0][1] == status, f"logged with status {hits[0][1]}, returned {status}: {text}"
+    category = {WARNING: "logStatusWarning", ERROR: "logStatusError", FATAL: "logStatusFatal"}.get(status)
+    if category:
+        assert hits[0][2] == category, hits[0]
+
+
+def assert_no_error_logged(inst):
+    bad = [m[3] for m in inst.logged() if m[1] >= ERROR]
+    assert bad == [], bad
+
+
+# ------------------------------------------------------------------ cases
+
+
+@dataclass
+class Case:
+    state: str
+    call: Callable[[Inst], int]
+    status: int
+    message: Optional[str] = None
+    #: Run right after instantiation, before bring_to (e.g. to set a parameter).
+    pre: Optional[Callable[[Inst], None]] = None
+    #: Extra checks after the call.
+    post: Optional[Callable[[Inst], None]] = None
+    stop: Optional[float] = None
+
+
+def run_case(make, lib, guid, case):
+    inst = make(case.state)
+    if case.pre:
+        case.pre(inst)
+    bring_to(inst, case.state, stop=case.stop)
+    inst.mark()
+    status = case.call(inst)
+    assert status == case.status, f"returned {status}, expected {case.status}; logged: {[m[3] for m in inst.logged()]}"
+    if case.message is None:
+        assert_no_error_logged(inst)
+    else:
+        assert_logged(inst, case.message, case.status)
+    if case.post:
+        case.post(inst)
+    assert_fresh_instance_works(lib, guid)
+
+
+# -- 1. the state machine ---------------------------------------------------
+# FMI 2.0 section 4.2.4, for the states this FMU reaches (it never returns
+# fmi2Pending or fmi2Discard, so stepInProgress/stepFailed/stepCanceled do not
+# occur). Terminate after an error is allowed as the issue asks.
+STATES = ("instantiated", "initializationMode", "stepComplete", "terminated", "error")
+ALL = set(STATES)
+READABLE = {"initializationMode", "stepComplete", "terminated", "error"}
+SETTABLE = {"instantiated", "initializationMode", "stepComplete"}
+
+ALLOWED_BY_THE_STANDARD = {
+    "fmi2SetDebugLogging": ALL,
+    "fmi2SetupExperiment": {"instantiated"},
+    "fmi2EnterInitializationMode": {"instantiated"},
+    "fmi2ExitInitializationMode": {"initializationMode"},
+    "fmi2Terminate": {"stepComplete", "error"},
+    "fmi2Reset": ALL,
+    "fmi2GetReal": READABLE,
+    "fmi2GetInteger": READABLE,
+    "fmi2SetReal": SETTABLE,
+    "fmi2SetInteger": SETTABLE,
+    "fmi2GetFMUstate": ALL,
+    "fmi2DoStep": {"stepComplete"},
+    "fmi2CancelStep": set(),  # no asynchronous steps: never a step to cancel
+    "fmi2GetRealStatus": {"stepComplete", "terminated"},
+    "fmi2GetBooleanStatus": {"stepComplete", "terminated"},
+}
+
+
+def get_state_and_free(i):
+    status, s = i.get_state()
+    if status == OK:
+        assert i.free_state(s) == OK
+    return status
+
+
+def run_after_reset(i):
+    """After fmi2Reset the instance is as new: it initialises and steps."""
+    i.mark()
+    i.time = 0.0
+    assert i.setup() == OK and i.enter() == OK and i.exit() == OK
+    assert i.step(0.01) == OK
+    assert_no_error_logged(i)
+
+
+VALID_CALLS = {
+    "fmi2SetDebugLogging": lambda i: i.lib.fmi2SetDebugLogging(i.c, 0, 0, None),
+    "fmi2SetupExperiment": lambda i: i.setup(0.0, 10.0),
+    "fmi2EnterInitializationMode": lambda i: i.enter(),
+    "fmi2ExitInitializationMode": lambda i: i.exit(),
+    "fmi2Terminate": lambda i: i.terminate(),
+    "fmi2Reset": lambda i: i.reset(),
+    "fmi2GetReal": lambda i: i.get_real([BATTERY_Z, SPEED])[0],
+    "fmi2GetInteger": lambda i: i.get_integer([MOUNT])[0],
+    "fmi2SetReal": lambda i: i.set_real([CURRENT], [1.5]),
+    "fmi2SetInteger": lambda i: i.set_integer([MOUNT], [1]),
+    "fmi2GetFMUstate": get_state_and_free,
+    "fmi2DoStep": lambda i: i.step(0.01),
+    "fmi2CancelStep": lambda i: i.lib.fmi2CancelStep(i.c),
+    "fmi2GetRealStatus": lambda i: i.real_status()[0],
+    "fmi2GetBooleanStatus": lambda i: i.lib.fmi2GetBooleanStatus(i.c, TERMINATED, C.byref(C.c_int(7))),
+}
+
+# Cells that are neither plain OK nor "illegal call".
+SPECIAL_CELLS = {
+    ("fmi2SetInteger", "stepComplete"): (ERROR, "fmi2SetInteger: mount is a fixed parameter and cannot be set after initialisation"),
+}
+# fmi2GetRealStatus in the error state is tested with the integrator failure below.
+NOT_IN_MATRIX = {("fmi2GetRealStatus", "error")}
+
+
+def state_machine_cases():
+    for function, allowed in ALLOWED_BY_THE_STANDARD.items():
+        for state in STATES:
+            if (function, state) in NOT_IN_MATRIX:
+                continue
+            post = run_after_reset if function == "fmi2Reset" else None
+            if (function, state) in SPECIAL_CELLS:
+                status, message = SPECIAL_CELLS[(function, state)]
+                verdict = "special"
+            elif state in allowed:
+                status, message, verdict = OK, None, "allowed"
+            else:
+                status, message, verdict = ERROR, f"{function}: illegal call in state {state}", "illegal"
+            yield pytest.param(Case(state, VALID_CALLS[function], status, message, post=post),
+                               id=f"{function}-in-{state}-{verdict}")
+
+
+@pytest.mark.parametrize("case", list(state_machine_cases()))
+def test_state_machine(make, lib, guid, case):
+    run_case(make, lib, guid, case)
+
+
+def speed_is_default(i):
+    status, (speed,) = i.get_real([SPEED])
+    assert status == OK and speed == pytest.approx(20 / 3.6), speed
+
+
+def current_output_is(value):
+    def check(i):
+        assert i.step(0.01) == OK
+        status, (current,) = i.get_real([MOUNT_FRONT_CURRENT])
+        assert status == OK and current == value
+
+    return check
+
+
+def refuses_everything_but_the_allowed(i):
+    """After an fmi2Error: DoStep and setters are refused, getters, Terminate,
+    Reset and FreeInstance work."""
+    i.mark()
+    assert i.step(0.01) == ERROR
+    assert_logged(i, "fmi2DoStep: illegal call in state error")
+    assert i.set_real([CURRENT], [1.0]) == ERROR
+    assert_logged(i, "fmi2SetReal: illegal call in state error")
+    assert i.get_real([BATTERY_Z])[0] == OK
+    assert i.get_integer([MOUNT])[0] == OK
+    assert i.terminate() == OK
+    assert i.reset() == OK
+    run_after_reset(i)
+
+
+def restore_after_error(i):
+    """The standard's recovery path: fmi2SetFMUstate to the state saved at
+    t = 1 s, before the error; stepping works again."""
+    assert i.lib.fmi2SetFMUstate(i.c, i.saved) == OK
+    i.time = 1.0
+    assert i.step(0.25) == OK
+    assert i.free_state(i.saved) == OK
+
+
+def save_state(i):
+    status, i.saved = i.get_state()
+    assert status == OK
+
+
+def save_state_at_one_second_then_fail(i):
+    bring_to(i, "stepped")
+    save_state(i)
+    return i.step(0.0)
+
+
+LIFECYCLE_CASES = [
+    pytest.param(Case("stepComplete", lambda i: i.exit(), ERROR,
+                      "fmi2ExitInitializationMode: illegal call in state stepComplete"),
+                 id="ExitInitializationMode-twice"),
+    pytest.param(Case("initializationMode", lambda i: i.enter(), ERROR,
+                      "fmi2EnterInitializationMode: illegal call in state initializationMode"),
+                 id="EnterInitializationMode-twice"),
+    pytest.param(Case("stepped", lambda i: i.setup(0.0, 10.0), ERROR,
+                      "fmi2SetupExperiment: illegal call in state stepComplete"), id="SetupExperiment-after-init"),
+    pytest.param(Case("stepped", lambda i: i.set_real([SPEED], [10.0]), ERROR,
+                      "fmi2SetReal: speed is a fixed parameter and cannot be set after initialisation"),
+                 id="fixed-Real-parameter-after-init"),
+    pytest.param(Case("stepped", lambda i: i.set_integer([N_PAD], [3]), ERROR,
+                      "fmi2SetInteger: mre.nPad is a fixed parameter and cannot be set after initialisation"),
+                 id="fixed-Integer-parameter-after-init"),
+    pytest.param(Case("initializationMode", lambda i: i.set_real([SPEED], [10.0]), OK),
+                 id="fixed-parameter-in-initializationMode-ok"),
+    pytest.param(Case("stepped", lambda i: i.set_real([CURRENT], [0.5]), OK, post=current_output_is(0.5)),
+                 id="tunable-current-between-steps-ok"),
+    pytest.param(Case("stepped", lambda i: i.set_real([CURRENT], [0.0]), OK, post=current_output_is(0.0)),
+                 id="tunable-current-to-its-min-ok"),
+    pytest.param(Case("terminated", lambda i: i.step(0.25), ERROR, "fmi2DoStep: illegal call in state terminated"),
+                 id="DoStep-after-Terminate"),
+    pytest.param(Case("terminated", lambda i: i.set_real([CURRENT], [1.0]), ERROR,
+                      "fmi2SetReal: illegal call in state terminated"), id="SetReal-after-Terminate"),
+    pytest.param(Case("terminated", lambda i: i.get_real([BATTERY_Z])[0], OK), id="GetReal-after-Terminate-ok"),
+    pytest.param(Case("stepped", lambda i: i.lib.fmi2CancelStep(i.c), ERROR,
+                      "fmi2CancelStep: illegal call in state stepComplete"), id="CancelStep-between-steps"),
+    pytest.param(Case("error", lambda i: OK, OK, post=refuses_everything_but_the_allowed),
+                 id="after-an-error-only-the-allowed-calls-work"),
+    pytest.param(Case("instantiated", save_state_at_one_second_then_fail, ERROR,
+                      "fmi2DoStep: communicationStepSize = 0 s must be finite and > 0", post=restore_after_error),
+                 id="SetFMUstate-recovers-from-an-error"),
+]
+
+
+@pytest.mark.parametrize("case", LIFECYCLE_CASES)
+def test_lifecycle(make, lib, guid, case):
+    run_case(make, lib, guid, case)
+
+
+# -- 2. bad input -------------------------------------------------------------
+
+
+def null_vr(function, array):
+    return lambda i: getattr(i.lib, function)(i.c, None, 2, array(0, 0))
+
+
+def null_value(function, vrs):
+    return lambda i: getattr(i.lib, function)(i.c, uints(*vrs), 2, None)
+
+
+def set_all_or_nothing(i):
+    return i.set_real([SPEED, CURRENT], [10.0, 3.0])
+
+
+def set_m_s_zero(i):
+    assert i.set_real([M_S], [0.0]) == OK
+
+
+def set_k_t1_huge(i):
+    assert i.set_real([K_T1], [1e308]) == OK
+
+
+def set_r_zero(i):
+    assert i.set_real([R_1, R_2], [0.0, 0.0]) == OK
+
+
+BAD_INPUT_CASES = [
+    # NULL arrays with nvr > 0
+    pytest.param(Case("stepped", null_vr("fmi2GetReal", doubles), ERROR, "fmi2GetReal: vr is NULL but 2 values were announced"),
+                 id="GetReal-NULL-vr"),
+    pytest.param(Case("stepped", null_value("fmi2GetReal", [BATTERY_Z, CHASSIS_Z]), ERROR,
+                      "fmi2GetReal: value is NULL but 2 values were announced"), id="GetReal-NULL-value"),
+    pytest.param(Case("instantiated", null_vr("fmi2SetReal", doubles), ERROR, "fmi2SetReal: vr is NULL but 2 values were announced"),
+                 id="SetReal-NULL-vr"),
+    pytest.param(Case("instantiated", null_value("fmi2SetReal", [SPEED, CURRENT]), ERROR,
+                      "fmi2SetReal: value is NULL but 2 values were announced"), id="SetReal-NULL-value"),
+    pytest.param(Case("stepped", null_vr("fmi2GetInteger", ints), ERROR,
+                      "fmi2GetInteger: vr is NULL but 2 values were announced"), id="GetInteger-NULL-vr"),
+    pytest.param(Case("stepped", null_value("fmi2GetInteger", [MOUNT, N_PAD]), ERROR,
+                      "fmi2GetInteger: value is NULL but 2 values were announced"), id="GetInteger-NULL-value"),
+    pytest.param(Case("instantiated", null_vr("fmi2SetInteger", ints), ERROR,
+                      "fmi2SetInteger: vr is NULL but 2 values were announced"), id="SetInteger-NULL-vr"),
+    pytest.param(Case("instantiated", null_value("fmi2SetInteger", [MOUNT, N_PAD]), ERROR,
+                      "fmi2SetInteger: value is NULL but 2 values were announced"), id="SetInteger-NULL-value"),
+    pytest.param(Case("stepped", lambda i: i.lib.fmi2GetReal(i.c, None, 0, None), OK), id="GetReal-nvr-0-NULL-arrays-ok"),
+    pytest.param(Case("instantiated", lambda i: i.lib.fmi2SetReal(i.c, None, 0, None), OK), id="SetReal-nvr-0-NULL-arrays-ok"),
+    # unknown value references
+    pytest.param(Case("stepped", lambda i: i.get_real([BATTERY_Z, UNKNOWN_VR])[0], ERROR,
+                      "fmi2GetReal: unknown value reference 9999"), id="GetReal-unknown-vr"),
+    pytest.param(Case("instantiated", lambda i: i.set_real([UNKNOWN_VR], [1.0]), ERROR,
+                      "fmi2SetReal: unknown value reference 9999"), id="SetReal-unknown-vr"),
+    pytest.param(Case("stepped", lambda i: i.get_integer([UNKNOWN_VR])[0], ERROR,
+                      "fmi2GetInteger: unknown value reference 9999"), id="GetInteger-unknown-vr"),
+    pytest.param(Case("stepped", lambda i: i.lib.fmi2GetBoolean(i.c, uints(UNKNOWN_VR), 1, ints(0)), ERROR,
+                      "fmi2GetBoolean: unknown value reference 9999"), id="GetBoolean-unknown-vr"),
+    pytest.param(Case("instantiated", lambda i: i.lib.fmi2SetString(i.c, uints(UNKNOWN_VR), 1, strings("x")), ERROR,
+                      "fmi2SetString: unknown value reference 9999"), id="SetString-unknown-vr"),
+    # a value reference of the wrong type
+    pytest.param(Case("instantiated", lambda i: i.set_integer([SPEED], [10]), ERROR,
+                      "fmi2SetInteger: value reference 0 (speed) is of type Real, not Integer"), id="SetInteger-on-a-Real"),
+    pytest.param(Case("instantiated", lambda i: i.set_real([MOUNT], [1.0]), ERROR,
+                      "fmi2SetReal: value reference 2 (mount) is of type Integer, not Real"), id="SetReal-on-an-Enumeration"),
+    pytest.param(Case("stepped", lambda i: i.get_real([N_PAD])[0], ERROR,
+                      "fmi2GetReal: value reference 4 (mre.nPad) is of type Integer, not Real"), id="GetReal-on-an-Integer"),
+    pytest.param(Case("stepped", lambda i: i.get_integer([BATTERY_Z])[0], ERROR,
+                      "fmi2GetInteger: value reference 28 (battery.z) is of type Real, not Integer"), id="GetInteger-on-a-Real"),
+    pytest.param(Case("stepped", lambda i: i.lib.fmi2GetBoolean(i.c, uints(SPEED), 1, ints(0)), ERROR,
+                      "fmi2GetBoolean: value reference 0 (speed) is of type Real, not Boolean"), id="GetBoolean-on-a-Real"),
+    pytest.param(Case("stepped", lambda i: i.lib.fmi2GetString(i.c, uints(MOUNT), 1, strings(None)), ERROR,
+                      "fmi2GetString: value reference 2 (mount) is of type Integer, not String"), id="GetString-on-an-Enumeration"),
+    pytest.param(Case("instantiated", lambda i: i.lib.fmi2SetBoolean(i.c, uints(SPEED), 1, ints(1)), ERROR,
+                      "fmi2SetBoolean: value reference 0 (speed) is of type Real, not Boolean"), id="SetBoolean-on-a-Real"),
+    pytest.param(Case("instantiated", lambda i: i.set_real([BATTERY_Z], [0.0]), ERROR,
+                      "fmi2SetReal: battery.z is an output and cannot be set"), id="SetReal-on-an-output"),
+    pytest.param(Case("stepped", lambda i: i.set_real([MODES_FREQUENCY_1], [1.0]), ERROR,
+                      "fmi2SetReal: modes.frequency[1] is calculated and cannot be set"), id="SetReal-on-a-calculatedParameter"),
+    # non-finite values
+    pytest.param(Case("instantiated", lambda i: i.set_real([SPEED], [NAN]), ERROR,
+                      "fmi2SetReal: speed = NaN is not a finite number"), id="speed-NaN"),
+    pytest.param(Case("instantiated", lambda i: i.set_real([SPEED], [INF]), ERROR,
+                      "fmi2SetReal: speed = inf is not a finite number"), id="speed-plus-Inf"),
+    pytest.param(Case("instantiated", lambda i: i.set_real([K_T1], [-INF]), ERROR,
+                      "fmi2SetReal: vehicle.k_t1 = -inf is not a finite number"), id="k_t1-minus-Inf"),
+    pytest.param(Case("stepped", lambda i: i.set_real([CURRENT], [NAN]), ERROR,
+                      "fmi2SetReal: current = NaN is not a finite number"), id="current-NaN-between-steps"),
+    # outside min/max, not an enumeration item
+    pytest.param(Case("instantiated", lambda i: i.set_real([CURRENT], [3.0]), ERROR,
+                      "fmi2SetReal: current = 3 A is outside its range [0, 2] A"), id="current-3A"),
+    pytest.param(Case("stepped", lambda i: i.set_real([CURRENT], [3.0]), ERROR,
+                      "fmi2SetReal: current = 3 A is outside its range [0, 2] A"), id="current-3A-between-steps"),
+    pytest.param(Case("stepped", lambda i: i.set_real([CURRENT], [-0.5]), ERROR,
+                      "fmi2SetReal: current = -0.5 A is outside its range [0, 2] A"), id="current-negative-between-steps"),
+    pytest.param(Case("instantiated", lambda i: i.set_real([SPEED], [-1.0]), ERROR,
+                      "fmi2SetReal: speed = -1 m/s is outside its range [0, ..] m/s"), id="speed-minus-1"),
+    pytest.param(Case("instantiated", lambda i: i.set_integer([N_PAD], [0]), ERROR,
+                      "fmi2SetInteger: mre.nPad = 0 is outside its range [1, ..]"), id="nPad-0"),
+    pytest.param(Case("instantiated", lambda i: i.set_integer([MOUNT], [3]), ERROR,
+                      "fmi2SetInteger: mount = 3 is not one of 1 (bolted), 2 (mre)"), id="mount-not-an-item"),
+    pytest.param(Case("instantiated", lambda i: i.set_integer([PARAMETER_SET], [0]), ERROR,
+                      "fmi2SetInteger: mre.parameterSet = 0 is not one of 1 (optimized), 2 (yu2016), 3 (paper_units)"),
+                 id="parameterSet-not-an-item"),
+    pytest.param(Case("instantiated", lambda i: i.set_real([TOLERANCE], [1.0]), ERROR,
+                      "fmi2SetReal: solver.tolerance = 1 is outside its range ["), id="tolerance-above-max"),
+    pytest.param(Case("instantiated", set_all_or_nothing, ERROR, "fmi2SetReal: current = 3 A is outside its range [0, 2] A",
+                      post=speed_is_default), id="SetReal-is-all-or-nothing"),
+    # values each in range that make no vehicle
+    pytest.param(Case("initializationMode", lambda i: i.exit(), ERROR,
+                      "fmi2ExitInitializationMode: vehicle.m_s must be > 0 (got 0)", pre=set_m_s_zero),
+                 id="ExitInitializationMode-with-zero-mass"),
+    pytest.param(Case("initializationMode", lambda i: i.exit(), ERROR,
+                      "fmi2ExitInitializationMode: vehicle.r_1 + vehicle.r_2 must be > 0", pre=set_r_zero),
+                 id="ExitInitializationMode-with-a-point-battery"),
+    pytest.param(Case("initializationMode", lambda i: i.get_real([MODES_FREQUENCY_1])[0], ERROR,
+                      "fmi2GetReal: vehicle.m_s must be > 0 (got 0)", pre=set_m_s_zero),
+                 id="GetReal-modes-with-zero-mass"),
+    # fmi2DoStep arguments
+    pytest.param(Case("stepped", lambda i: i.step(0.0), ERROR,
+                      "fmi2DoStep: communicationStepSize = 0 s must be finite and > 0"), id="DoStep-h-0"),
+    pytest.param(Case("stepped", lambda i: i.step(-0.01), ERROR,
+                      "fmi2DoStep: communicationStepSize = -0.01 s must be finite and > 0"), id="DoStep-h-negative"),
+    pytest.param(Case("stepped", lambda i: i.step(NAN), ERROR,
+                      "fmi2DoStep: communicationStepSize = NaN s must be finite and > 0"), id="DoStep-h-NaN"),
+    pytest.param(Case("stepped", lambda i: i.step(INF), ERROR,
+                      "fmi2DoStep: communicationStepSize = inf s must be finite and > 0"), id="DoStep-h-Inf"),
+    pytest.param(Case("stepped", lambda i: i.step(0.01, at=2.0), ERROR,
+                      "fmi2DoStep: currentCommunicationPoint = 2 s does not match the instance's time 1 s"),
+                 id="DoStep-communication-point-ahead"),
+    pytest.param(Case("stepped", lambda i: i.step(0.01, at=0.75), ERROR,
+                      "fmi2DoStep: currentCommunicationPoint = 0.75 s does not match the instance's time 1 s"),
+                 id="DoStep-communication-point-behind"),
+    pytest.param(Case("stepped", lambda i: i.step(0.01, at=NAN), ERROR,
+                      "fmi2DoStep: currentCommunicationPoint = NaN s does not match the instance's time 1 s"),
+                 id="DoStep-communication-point-NaN"),
+    pytest.param(Case("stepped", lambda i: i.step(0.01, at=1.0 + 1e-12), OK), id="DoStep-communication-point-ulps-off-ok"),
+    pytest.param(Case("stepped", lambda i: i.step(0.5), ERROR, "fmi2DoStep: a step to t = 1.5 s goes past stopTime = 1.25 s",
+                      stop=1.25), id="DoStep-past-stopTime"),
+    pytest.param(Case("stepped", lambda i: i.step(0.25), OK, stop=1.25), id="DoStep-to-exactly-stopTime-ok"),
+    # fmi2SetupExperiment arguments
+    pytest.param(Case("instantiated", lambda i: i.setup(2.0, 1.0), ERROR,
+                      "fmi2SetupExperiment: stopTime = 1 must be finite and >= startTime = 2"), id="SetupExperiment-stop-before-start"),
+    pytest.param(Case("instantiated", lambda i: i.setup(NAN), ERROR, "fmi2SetupExperiment: startTime = NaN is not finite"),
+                 id="SetupExperiment-start-NaN"),
+    pytest.param(Case("instantiated", lambda i: i.setup(0.0, INF), ERROR,
+                      "fmi2SetupExperiment: stopTime = inf must be finite and >= startTime = 0"), id="SetupExperiment-stop-Inf"),
+    pytest.param(Case("instantiated", lambda i: i.lib.fmi2SetupExperiment(i.c, 0, NAN, 0.0, 0, NAN), OK),
+                 id="SetupExperiment-undefined-NaN-stop-and-tolerance-ok"),
+    # status queries
+    pytest.param(Case("stepped", lambda i: i.real_status(DO_STEP_STATUS)[0], ERROR,
+                      "fmi2GetRealStatus: status kind 0 is not a Real status; fmi2LastSuccessfulTime (2) is"),
+                 id="GetRealStatus-wrong-kind"),
+    pytest.param(Case("stepped", lambda i: i.lib.fmi2GetRealStatus(i.c, LAST_SUCCESSFUL_TIME, None), ERROR,
+                      "fmi2GetRealStatus: the output pointer is NULL"), id="GetRealStatus-NULL-value"),
+    pytest.param(Case("stepped", lambda i: i.lib.fmi2GetBooleanStatus(i.c, LAST_SUCCESSFUL_TIME, C.byref(C.c_int())), ERROR,
+                      "fmi2GetBooleanStatus: status kind 2 is not a Boolean status; fmi2Terminated (3) is"),
+                 id="GetBooleanStatus-wrong-kind"),
+]
+
+
+@pytest.mark.parametrize("case", BAD_INPUT_CASES)
+def test_bad_input(make, lib, guid, case):
+    run_case(make, lib, guid, case)
+
+
+def test_last_successful_time_is_the_instance_time(make):
+    i = make("status")
+    bring_to(i, "stepped")
+    assert i.real_status() == (OK, 1.0)
+    status = C.c_int(7)
+    assert i.lib.fmi2GetBooleanStatus(i.c, TERMINATED, C.byref(status)) == OK and status.value == 0
+
+
+# NULL instance: fmi2Error, no crash, and nothing logged (there is no logger).
+NULL_INSTANCE_CALLS = {
+    "fmi2SetDebugLogging": lambda lib: lib.fmi2SetDebugLogging(None, 1, 0, None),
+    "fmi2SetupExperiment": lambda lib: lib.fmi2SetupExperiment(None, 0, 0.0, 0.0, 0, 0.0),
+    "fmi2EnterInitializationMode": lambda lib: lib.fmi2EnterInitializationMode(None),
+    "fmi2ExitInitializationMode": lambda lib: lib.fmi2ExitInitializationMode(None),
+    "fmi2Terminate": lambda lib: lib.fmi2Terminate(None),
+    "fmi2Reset": lambda lib: lib.fmi2Reset(None),
+    "fmi2GetReal": lambda lib: lib.fmi2GetReal(None, uints(BATTERY_Z), 1, doubles(0.0)),
+    "fmi2SetReal": lambda lib: lib.fmi2SetReal(None, uints(CURRENT), 1, doubles(1.0)),
+    "fmi2GetInteger": lambda lib: lib.fmi2GetInteger(None, uints(MOUNT), 1, ints(0)),
+    "fmi2SetInteger": lambda lib: lib.fmi2SetInteger(None, uints(MOUNT), 1, ints(1)),
+    "fmi2GetFMUstate": lambda lib: lib.fmi2GetFMUstate(None, C.byref(C.c_void_p())),
+    "fmi2SetFMUstate": lambda lib: lib.fmi2SetFMUstate(None, None),
+    "fmi2DoStep": lambda lib: lib.fmi2DoStep(None, 0.0, 0.01, 1),
+    "fmi2CancelStep": lambda lib: lib.fmi2CancelStep(None),
+    "fmi2GetRealStatus": lambda lib: lib.fmi2GetRealStatus(None, LAST_SUCCESSFUL_TIME, C.byref(C.c_double())),
+    "fmi2GetStatus": lambda lib: lib.fmi2GetStatus(None, DO_STEP_STATUS, C.byref(C.c_int())),
+}
+
+
+@pytest.mark.parametrize("function", NULL_INSTANCE_CALLS)
+def test_null_instance(lib, guid, function):
+    before = len(MESSAGES)
+    assert NULL_INSTANCE_CALLS[function](lib) == ERROR
+    assert MESSAGES[before:] == []
+    assert_fresh_instance_works(lib, guid)
+
+
+@pytest.mark.parametrize("memory", ["zeros", "random"])
+@pytest.mark.parametrize("function", ["fmi2DoStep", "fmi2GetReal", "fmi2FreeInstance"])
+def test_foreign_component_pointer(lib, guid, function, memory):
+    """Not NULL, but no instance either (no magic number): refused, nothing logged."""
+    c = foreign(memory)
+    before = len(MESSAGES)
+    if function == "fmi2DoStep":
+        assert lib.fmi2DoStep(c, 0.0, 0.01, 1) == ERROR
+    elif function == "fmi2GetReal":
+        assert lib.fmi2GetReal(c, uints(BATTERY_Z), 1, doubles(0.0)) == ERROR
+    else:
+        lib.fmi2FreeInstance(c)
+    assert MESSAGES[before:] == []
+    assert_fresh_instance_works(lib, guid)
+
+
+def test_free_instance_null(lib, guid):
+    lib.fmi2FreeInstance(None)
+    assert_fresh_instance_works(lib, guid)
+
+
+def test_types_platform_and_version(lib):
+    assert lib.fmi2GetTypesPlatform() == b"default"
+    assert lib.fmi2GetVersion() == b"2.0"
+
+
+def test_value_references_match_the_model_description(model_description):
+    vrs = {v.name: v.valueReference for v in model_description.modelVariables}
+    assert {name: vrs[name] for name in EXPECTED_VRS} == EXPECTED_VRS
+    assert UNKNOWN_VR not in vrs.values()
+    assert output_vrs(model_description) == list(range(BATTERY_Z, BATTERY_Z + len(output_vrs(model_description))))
+
+
+def test_first_value_reference_past_the_table(make, lib, guid, model_description):
+    past = len(model_description.modelVariables)
+    run_case(make, lib, guid, Case("instantiated", lambda i: i.set_integer([past], [1]), ERROR,
+                                   f"fmi2SetInteger: unknown value reference {past}"))
+
+
+# -- fmi2Instantiate -----------------------------------------------------------
+
+GOOD = object()  # placeholder for the model's GUID
+
+
+@dataclass
+class InstantiateCase:
+    name: Optional[str] = "inst"
+    fmu_type: int = CO_SIMULATION
+    guid: object = GOOD
+    resource: Optional[str] = "file:///tmp/MRBDHalfCar/resources"
+    callbacks: str = "shared"  # "shared", "null", "no-logger"
+    visible: int = 0
+    logging_on: int = 0
+    ok: bool = True
+    message: Optional[str] = None  # logged (or printed to stderr without a logger)
+
+
+INSTANTIATE_CASES = [
+    pytest.param(InstantiateCase(), id="valid"),
+    pytest.param(InstantiateCase(resource=None), id="resourceLocation-NULL-ok"),
+    pytest.param(InstantiateCase(resource="file:///tmp/with%20space/resources"), id="resourceLocation-percent-20-ok"),
+    pytest.param(InstantiateCase(resource="file:///"), id="resourceLocation-file-root-ok"),
+    pytest.param(InstantiateCase(resource=""), id="resourceLocation-empty-ok"),
+    pytest.param(InstantiateCase(visible=1, logging_on=1), id="visible-and-loggingOn-ok"),
+    pytest.param(InstantiateCase(guid="{00000000-0000-0000-0000-000000000000}", ok=False,
+                                 message="fmi2Instantiate: GUID {00000000-0000-0000-0000-000000000000} does not match this binary's {"),
+                 id="wrong-GUID"),
+    pytest.param(InstantiateCase(guid=None, ok=False, message="fmi2Instantiate: GUID NULL does not match this binary's {"),
+                 id="NULL-GUID"),
+    pytest.param(InstantiateCase(name=None, ok=False, message="fmi2Instantiate: instanceName must be a non-empty string"),
+                 id="NULL-instanceName"),
+    pytest.param(InstantiateCase(name="", ok=False, message="fmi2Instantiate: instanceName must be a non-empty string"),
+                 id="empty-instanceName"),
+    pytest.param(InstantiateCase(fmu_type=MODEL_EXCHANGE, ok=False,
+                                 message="fmi2Instantiate: fmuType = 0: this FMU supports Co-Simulation (1) only"),
+                 id="ModelExchange-fmuType"),
+    pytest.param(InstantiateCase(fmu_type=7, ok=False,
+                                 message="fmi2Instantiate: fmuType = 7: this FMU supports Co-Simulation (1) only"),
+                 id="fmuType-out-of-the-enum"),
+    pytest.param(InstantiateCase(callbacks="no-logger"), id="NULL-logger-in-the-struct-ok"),
+    pytest.param(InstantiateCase(callbacks="no-logger", guid="{bad}", ok=False,
+                                 message="fmi2Instantiate: GUID {bad} does not match this binary's {"),
+                 id="NULL-logger-and-wrong-GUID-to-stderr"),
+    # Nobody to log to: the message goes to stderr, as with a NULL logger.
+    pytest.param(InstantiateCase(callbacks="null", ok=False, message="fmi2Instantiate: "),
+                 id="NULL-callback-functions"),
+]
+
+
+@pytest.mark.parametrize("case", INSTANTIATE_CASES)
+def test_instantiate(lib, guid, capfd, case):
+    callbacks = {"shared": C.byref(fmi_logging.callbacks()), "null": None, "no-logger": C.byref(NO_LOGGER)}[case.callbacks]
+    name = None if case.name is None else unique_name(case.name) if case.name else ""
+    given_guid = guid if case.guid is GOOD else case.guid
+    capfd.readouterr()
+    before = len(MESSAGES)
+    c = lib.fmi2Instantiate(None if name is None else name.encode(), case.fmu_type,
+                            None if given_guid is None else given_guid.encode(),
+                            None if case.resource is None else case.resource.encode(),
+                            callbacks, case.visible, case.logging_on)
+    try:
+        logged = MESSAGES[before:]
+        err = capfd.readouterr().err
+        if case.ok:
+            assert c, f"fmi2Instantiate returned NULL: {logged} {err}"
+            assert [m for m in logged if m[1] >= ERROR] == []
+            # The instance works.
+            assert lib.fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0) == OK
+            assert lib.fmi2EnterInitializationMode(c) == OK
+            assert lib.fmi2ExitInitializationMode(c) == OK
+            assert lib.fmi2DoStep(c, 0.0, 0.01, 1) == OK
+        else:
+            assert not c, "fmi2Instantiate should have returned NULL"
+            if case.callbacks == "shared":
+                hits = [m for m in logged if case.message in m[3]]
+                assert hits, f"expected {case.message!r}; logged: {logged}"
+                assert hits[0][0] == (name or "") and hits[0][1] == ERROR and hits[0][2] == "logStatusError"
+                assert hits[0][3].startswith("fmi2Instantiate: ")
+            else:
+                assert logged == []
+                lines = [line for line in err.splitlines() if case.message in line]
+                assert lines, f"expected {case.message!r} on stderr, got {err!r}"
+                if case.callbacks == "null":
+                    assert "NULL" in lines[0], lines[0]
+    finally:
+        if c:
+            lib.fmi2FreeInstance(c)
+    assert_fresh_instance_works(lib, guid)
+
+
+def test_null_logger_sends_messages_to_stderr(lib, guid, make, capfd):
+    i = make("nolog", callbacks=NO_LOGGER)
+    capfd.readouterr()
+    assert i.step(0.01) == ERROR
+    err = capfd.readouterr().err
+    assert f"{i.name} [logStatusError] fmi2DoStep: illegal call in state instantiated" in err, err
+    assert i.logged() == []
+    # Reset, then a normal run with a NULL logger is silent and works.
+    assert i.reset() == OK
+    capfd.readouterr()
+    bring_to(i, "stepped")
+    assert capfd.readouterr().err == ""
+    assert_fresh_instance_works(lib, guid)
+
+
+# -- integrator failure --------------------------------------------------------
+# vehicle.k_t1 = 1e308 is in range (min 0, no max) but the first trial step
+# overflows the tyre force: the state becomes non-finite at once.
+
+def output_vrs(model_description):
+    return [v.valueReference for v in model_description.modelVariables if v.causality == "output"]
+
+
+@pytest.fixture(scope="session")
+def outputs(model_description):
+    return output_vrs(model_description)
+
+
+def fail_at_start(make, outputs):
+    i = make("blowup")
+    set_k_t1_huge(i)
+    bring_to(i, "stepComplete")
+    status, before = i.get_real(outputs)
+    assert status == OK
+    i.mark()
+    return i, before, i.step(0.01)
+
+
+# The same failure in the middle of a run, where the kept state is not zero:
+# a state saved at t = 1 s is edited to have k_t1 = 1e308 (the checksum
+# recomputed) and restored. Byte layout as in fmu-src/src/fmi2/snapshot.rs.
+
+def fnv1a_64(data):
+    h = 0xCBF29CE484222325
+    for b in data:
+        h = ((h ^ b) * 0x100000001B3) & 0xFFFFFFFFFFFFFFFF
+    return h
+
+
+def reseal(data):
+    body = bytes(data[:-8])
+    return body + struct.pack("<Q", fnv1a_64(body))
+
+
+def payload_offset(data):
+    (guid_len,) = struct.unpack_from("<I", data, 20)
+    return 24 + guid_len
+
+
+def patch_word(data, index, value):
+    """Payload word `index` (f64) set to `value`, checksum recomputed."""
+    b = bytearray(data)
+    struct.pack_into("<d", b, payload_offset(data) + 8 * index, value)
+    return reseal(b)
+
+
+def payload(data):
+    return struct.unpack_from(f"<{(len(data) - payload_offset(data) - 8) // 8}d", data, payload_offset(data))
+
+
+# Payload words: 0 lifecycle state (index into instantiated, initializationMode,
+# stepComplete, ...), 1 start time, 2-3 stop time (defined flag, value), then
+# the parameters in value-reference order (they are the first variables),
+# then the has-simulation flag, current, t_start, t, the states, the solver.
+PARAMETER_WORD = 4
+LAYOUT = {}
+
+
+def has_simulation_word():
+    return PARAMETER_WORD + LAYOUT["parameters"]
+
+
+def current_word():
+    return has_simulation_word() + 1
+
+
+@pytest.fixture(scope="module", autouse=True)
+def layout(model_description):
+    parameters = [v.valueReference for v in model_description.modelVariables if v.causality == "parameter"]
+    assert parameters == list(range(len(parameters)))
+    LAYOUT["parameters"] = len(parameters)
+
+
+def test_serialized_layout_is_as_assumed(make):
+    """The white-box edits above rely on this layout (snapshot.rs)."""
+    i = make("layout")
+    bring_to(i, "stepped")
+    status, s = i.get_state()
+    assert status == OK
+    data = i.serialize(s)
+    assert i.free_state(s) == OK
+    w = payload(data)
+    assert data[:8] == b"MRBDFMUS" and struct.unpack_from("<IQ", data, 8) == (1, len(data))
+    assert w[:4] == (2.0, 0.0, 0.0, 0.0)  # stepComplete, start 0, no stop time
+    assert w[PARAMETER_WORD + SPEED] == 20 / 3.6 and w[PARAMETER_WORD + K_T1] == 90_000.0
+    assert w[PARAMETER_WORD + MOUNT] == 2.0 and w[PARAMETER_WORD + N_PAD] == 2.0
+    h = has_simulation_word()
+    assert w[h:h + 4] == (1.0, 2.0, 0.0, 1.0)  # simulation, current 2 A, t_start 0, t 1 s
+
+
+def fail_mid_run(make, outputs):
+    i = make("blowup-mid")
+    bring_to(i, "stepped")
+    status, s = i.get_state()
+    assert status == OK
+    edited = patch_word(i.serialize(s), PARAMETER_WORD + K_T1, 1e308)
+    assert i.free_state(s) == OK
+    status, s = i.deserialize(edited)
+    assert status == OK, [m[3] for m in i.logged()]
+    assert i.lib.fmi2SetFMUstate(i.c, s) == OK
+    assert i.free_state(s) == OK
+    status, before = i.get_real(outputs)
+    assert status == OK
+    i.mark()
+    return i, before, i.step(0.25)
+
+
+# Each failure with the message it must give: the time, the reason, and
+# that the last good state is kept.
+FAILURES = {
+    "at-start": (fail_at_start, "fmi2DoStep: integration from t = 0 s to 0.01 s failed: "
+                 "the state became non-finite at t = 0 s; the state at t = 0 s is kept"),
+    "mid-run": (fail_mid_run, "fmi2DoStep: integration from t = 1 s to 1.25 s failed: "
+                "the state became non-finite at t = 1 s; the state at t = 1 s is kept"),
+}
+
+
+@pytest.mark.parametrize("when", FAILURES)
+@pytest.mark.parametrize("aspect", ["message", "status-query-follows-the-standard", "outputs-unchanged"])
+def test_non_finite_state(make, lib, guid, outputs, when, aspect):
+    fail, message = FAILURES[when]
+    i, before, status = fail(make, outputs)
+    assert status == ERROR
+    if aspect == "message":
+        assert_logged(i, message)
+    elif aspect == "status-query-follows-the-standard":
+        # FMI 2.0 allows fmi2GetRealStatus only in stepComplete, stepFailed
+        # and terminated; after fmi2Error the kept time is in the message.
+        i.mark()
+        assert i.real_status()[0] == ERROR
+        assert_logged(i, "fmi2GetRealStatus: illegal call in state error")
+    elif aspect == "outputs-unchanged":
+        status, after = i.get_real(outputs)
+        assert status == OK
+        assert np.array(after).tobytes() == np.array(before).tobytes()
+        assert when == "at-start" or np.any(np.array(before) != 0.0)
+    assert_fresh_instance_works(lib, guid)
+
+
+# -- 3. unsupported optional functions -----------------------------------------
+
+ASYNC = 'fmi2DoStep never runs asynchronously (canRunAsynchronuously="false"), so there is no such status'
+UNSUPPORTED = {
+    "fmi2GetDirectionalDerivative": (
+        lambda i: i.lib.fmi2GetDirectionalDerivative(i.c, uints(BATTERY_Z), 1, uints(SPEED), 1, doubles(1.0), doubles(0.0)),
+        'fmi2GetDirectionalDerivative: directional derivatives are not provided (providesDirectionalDerivative="false")'),
+    "fmi2GetDirectionalDerivative-NULL-arrays": (
+        lambda i: i.lib.fmi2GetDirectionalDerivative(i.c, None, 3, None, 3, None, None),
+        "fmi2GetDirectionalDerivative: directional derivatives are not provided"),
+    "fmi2SetRealInputDerivatives": (
+        lambda i: i.lib.fmi2SetRealInputDerivatives(i.c, uints(CURRENT), 1, ints(1), doubles(0.1)),
+        'fmi2SetRealInputDerivatives: the FMU has no inputs to interpolate (canInterpolateInputs="false")'),
+    "fmi2SetRealInputDerivatives-NULL-arrays": (
+        lambda i: i.lib.fmi2SetRealInputDerivatives(i.c, None, 5, None, None),
+        "fmi2SetRealInputDerivatives: the FMU has no inputs to interpolate"),
+    "fmi2GetRealOutputDerivatives": (
+        lambda i: i.lib.fmi2GetRealOutputDerivatives(i.c, uints(BATTERY_Z), 1, ints(1), doubles(0.0)),
+        'fmi2GetRealOutputDerivatives: output derivatives are not provided (maxOutputDerivativeOrder="0")'),
+    "fmi2GetStatus": (
+        lambda i: i.lib.fmi2GetStatus(i.c, DO_STEP_STATUS, C.byref(C.c_int())), f"fmi2GetStatus: {ASYNC}"),
+    "fmi2GetStatus-NULL-value": (
+        lambda i: i.lib.fmi2GetStatus(i.c, PENDING_STATUS, None), f"fmi2GetStatus: {ASYNC}"),
+    "fmi2GetIntegerStatus": (
+        lambda i: i.lib.fmi2GetIntegerStatus(i.c, DO_STEP_STATUS, C.byref(C.c_int())),
+        "fmi2GetIntegerStatus: FMI 2.0 defines no Integer status"),
+    "fmi2GetStringStatus": (
+        lambda i: i.lib.fmi2GetStringStatus(i.c, PENDING_STATUS, C.byref(C.c_char_p())), f"fmi2GetStringStatus: {ASYNC}"),
+}
+
+
+@pytest.mark.parametrize("function", UNSUPPORTED)
+def test_unsupported_function(make, lib, guid, function):
+    call, message = UNSUPPORTED[function]
+    run_case(make, lib, guid, Case("stepped", call, ERROR, message))
+
+
+# -- 4. FMU state misuse ---------------------------------------------------------
+
+FOREIGN_SIZE = 1 << 16
+_FOREIGN = {
+    "zeros": C.create_string_buffer(FOREIGN_SIZE),
+    "random": C.create_string_buffer(random.Random(1).randbytes(FOREIGN_SIZE), FOREIGN_SIZE),
+}
+
+
+def foreign(kind):
+    return C.cast(_FOREIGN[kind], C.c_void_p)
+
+
+def serialized(i):
+    status, s = i.get_state()
+    assert status == OK
+    data = i.serialize(s)
+    assert i.free_state(s) == OK
+    return data
+
+
+def deserialize_edited(edit):
+    def call(i):
+        data = edit(serialized(i))
+        status, s = i.deserialize(data)
+        if status == OK:
+            i.free_state(s)
+        return status
+
+    return call
+
+
+def flip(data, at):
+    b = bytearray(data)
+    b[at] ^= 0x01
+    return bytes(b)
+
+
+def with_version(data, version):
+    b = bytearray(data)
+    struct.pack_into("<I", b, 8, version)
+    return bytes(b)
+
+
+def with_other_guid(data):
+    b = bytearray(data)
+    at = 24 + 1  # the first hex digit after "{"
+    b[at] = ord("0") if b[at] != ord("0") else ord("1")
+    return reseal(b)
+
+
+def free_twice_same_variable(i):
+    status, s = i.get_state()
+    assert status == OK
+    assert i.free_state(s) == OK
+    assert s.value is None  # the FMU sets the importer's pointer to NULL
+    return i.free_state(s)
+
+
+def free_twice_copied_pointer(i):
+    status, s = i.get_state()
+    assert status == OK
+    copy = C.c_void_p(s.value)
+    assert i.free_state(s) == OK
+    return i.free_state(copy)
+
+
+def serialize_into(size_delta):
+    def call(i):
+        status, s = i.get_state()
+        assert status == OK
+        need = C.c_size_t()
+        assert i.lib.fmi2SerializedFMUstateSize(i.c, s, C.byref(need)) == OK
+        i.needed = need.value
+        buf = C.create_string_buffer(max(need.value + size_delta, 1))
+        status = i.lib.fmi2SerializeFMUstate(i.c, s, buf, need.value + size_delta)
+        assert i.free_state(s) == OK
+        return status
+
+    return call
+
+
+def serialize_small_message(i):
+    assert_logged(i, f"fmi2SerializeFMUstate: the buffer holds {i.needed - 1} bytes but the state needs {i.needed}")
+
+
+def serialize_null_buffer(i):
+    status, s = i.get_state()
+    assert status == OK
+    size = C.c_size_t()
+    assert i.lib.fmi2SerializedFMUstateSize(i.c, s, C.byref(size)) == OK
+    i.needed = size.value
+    status = i.lib.fmi2SerializeFMUstate(i.c, s, None, size.value)
+    assert i.free_state(s) == OK
+    return status
+
+
+def serialize_null_message(i):
+    assert_logged(i, f"fmi2SerializeFMUstate: serializedState is NULL but {i.needed} values were announced")
+
+
+def deserialize_bytes(data):
+    def call(i):
+        status, s = i.deserialize(data)
+        if status == OK:
+            i.free_state(s)
+        return status
+
+    return call
+
+
+def deserialize_truncated(i):
+    data = serialized(i)
+    i.size = len(data)
+    status, _ = i.deserialize(data[:-1])
+    return status
+
+
+def truncated_message(i):
+    assert_logged(i, f"fmi2DeSerializeFMUstate: cannot read the state: the state declares {i.size} bytes but {i.size - 1} were given")
+
+
+def deserialize_random_of_the_right_size(i):
+    data = serialized(i)
+    return deserialize_bytes(random.Random(2).randbytes(len(data)))(i)
+
+
+def state_is_still_usable(i):
+    """A refused state operation leaves the instance's own states intact: a
+    state taken now can be restored (fmi2SetFMUstate is allowed in error)."""
+    status, s = i.get_state()
+    assert status == OK
+    assert i.lib.fmi2SetFMUstate(i.c, s) == OK
+    assert i.free_state(s) == OK
+
+
+DESER = "fmi2DeSerializeFMUstate: cannot read the state: "
+STATE_CASES = [
+    pytest.param(Case("stepped", lambda i: i.lib.fmi2SetFMUstate(i.c, None), ERROR,
+                      "fmi2SetFMUstate: FMUstate is NULL or not a state of this FMU"), id="SetFMUstate-NULL"),
+    pytest.param(Case("stepped", lambda i: i.lib.fmi2SetFMUstate(i.c, foreign("zeros")), ERROR,
+                      "fmi2SetFMUstate: FMUstate is NULL or not a state of this FMU", post=state_is_still_usable),
+                 id="SetFMUstate-foreign-zeroed-memory"),
+    pytest.param(Case("stepped", lambda i: i.lib.fmi2SetFMUstate(i.c, foreign("random")), ERROR,
+                      "fmi2SetFMUstate: FMUstate is NULL or not a state of this FMU"), id="SetFMUstate-foreign-random-memory"),
+    pytest.param(Case("stepped", lambda i: i.lib.fmi2GetFMUstate(i.c, None), ERROR, "fmi2GetFMUstate: FMUstate is NULL"),
+                 id="GetFMUstate-NULL-pointer"),
+    pytest.param(Case("stepped", lambda i: i.lib.fmi2GetFMUstate(i.c, C.byref(C.c_void_p(foreign("zeros").value))), ERROR,
+                      "fmi2GetFMUstate: *FMUstate is not a state of this FMU"), id="GetFMUstate-into-a-foreign-state"),
+    pytest.param(Case("stepped", free_twice_same_variable, OK), id="FreeFMUstate-twice-same-variable-ok"),
+    pytest.param(Case("stepped", free_twice_copied_pointer, ERROR, "fmi2FreeFMUstate: *FMUstate is not a state of this FMU"),
+                 id="FreeFMUstate-twice-copied-pointer"),
+    pytest.param(Case("stepped", lambda i: i.lib.fmi2FreeFMUstate(i.c, C.byref(C.c_void_p(foreign("random").value))), ERROR,
+                      "fmi2FreeFMUstate: *FMUstate is not a state of this FMU"), id="FreeFMUstate-foreign"),
+    pytest.param(Case("stepped", lambda i: i.lib.fmi2FreeFMUstate(i.c, None), OK), id="FreeFMUstate-NULL-ok"),
+    pytest.param(Case("stepped", lambda i: i.lib.fmi2SerializedFMUstateSize(i.c, None, C.byref(C.c_size_t())), ERROR,
+                      "fmi2SerializedFMUstateSize: FMUstate is NULL or not a state of this FMU"), id="SerializedFMUstateSize-NULL-state"),
+    pytest.param(Case("stepped", lambda i: i.lib.fmi2SerializedFMUstateSize(i.c, foreign("zeros"), C.byref(C.c_size_t())), ERROR,
+                      "fmi2SerializedFMUstateSize: FMUstate is NULL or not a state of this FMU"),
+                 id="SerializedFMUstateSize-foreign-state"),
+    pytest.param(Case("stepped", serialize_into(-1), ERROR, "fmi2SerializeFMUstate: the buffer holds ", post=serialize_small_message),
+                 id="SerializeFMUstate-buffer-one-byte-short"),
+    pytest.param(Case("stepped", serialize_into(0), OK), id="SerializeFMUstate-exact-buffer-ok"),
+    pytest.param(Case("stepped", serialize_null_buffer, ERROR, "fmi2SerializeFMUstate: serializedState is NULL",
+                      post=serialize_null_message), id="SerializeFMUstate-NULL-buffer"),
+    pytest.param(Case("stepped", lambda i: i.lib.fmi2SerializeFMUstate(i.c, foreign("random"), C.create_string_buffer(4096), 4096),
+                      ERROR, "fmi2SerializeFMUstate: FMUstate is NULL or not a state of this FMU"), id="SerializeFMUstate-foreign-state"),
+    pytest.param(Case("stepped", deserialize_truncated, ERROR, DESER + "the state declares ", post=truncated_message),
+                 id="DeSerializeFMUstate-one-byte-short"),
+    pytest.param(Case("stepped", deserialize_edited(lambda d: d[:5]), ERROR, DESER + "truncated: 5 bytes"),
+                 id="DeSerializeFMUstate-5-bytes"),
+    pytest.param(Case("stepped", deserialize_edited(lambda d: d[:16]), ERROR, DESER + "truncated: 16 bytes"),
+                 id="DeSerializeFMUstate-16-bytes"),
+    pytest.param(Case("stepped", deserialize_edited(lambda d: d + b"\0"), ERROR, DESER + "the state declares "),
+                 id="DeSerializeFMUstate-one-byte-too-many"),
+    pytest.param(Case("stepped", deserialize_edited(lambda d: flip(d, len(d) // 2)), ERROR,
+                      DESER + "checksum mismatch: the bytes are corrupt"), id="DeSerializeFMUstate-flipped-payload-byte"),
+    pytest.param(Case("stepped", deserialize_edited(lambda d: flip(d, len(d) - 1)), ERROR,
+                      DESER + "checksum mismatch: the bytes are corrupt"), id="DeSerializeFMUstate-flipped-checksum-byte"),
+    pytest.param(Case("stepped", deserialize_edited(lambda d: flip(d, 30)), ERROR,
+                      DESER + "checksum mismatch: the bytes are corrupt"), id="DeSerializeFMUstate-flipped-GUID-byte"),
+    pytest.param(Case("stepped", deserialize_edited(lambda d: flip(d, 0)), ERROR,
+                      DESER + "not a serialised MRBDHalfCar state (wrong magic bytes)"), id="DeSerializeFMUstate-flipped-magic-byte"),
+    pytest.param(Case("stepped", deserialize_edited(lambda d: flip(d, 12)), ERROR, DESER + "the state declares "),
+                 id="DeSerializeFMUstate-flipped-length-byte"),
+    pytest.param(Case("stepped", deserialize_random_of_the_right_size, ERROR,
+                      DESER + "not a serialised MRBDHalfCar state (wrong magic bytes)"), id="DeSerializeFMUstate-random-bytes"),
+    pytest.param(Case("stepped", deserialize_edited(lambda d: with_version(d, 2)), ERROR,
+                      DESER + "format version 2 is not supported (this FMU reads version 1)"), id="DeSerializeFMUstate-format-version-2"),
+    pytest.param(Case("stepped", deserialize_edited(lambda d: with_version(d, 0)), ERROR,
+                      DESER + "format version 0 is not supported (this FMU reads version 1)"), id="DeSerializeFMUstate-format-version-0"),
+    pytest.param(Case("stepped", deserialize_edited(with_other_guid), ERROR,
+                      DESER + "the state belongs to another FMU or build (GUID {"), id="DeSerializeFMUstate-other-GUID-resealed"),
+    pytest.param(Case("stepped", deserialize_edited(lambda d: patch_word(d, 0, 12.0)), ERROR, DESER + "invalid lifecycle state"),
+                 id="DeSerializeFMUstate-invalid-lifecycle-state-resealed"),
+    pytest.param(Case("stepped", deserialize_edited(lambda d: patch_word(d, current_word(), 5.0)), ERROR,
+                      DESER + "the saved current 5 A is outside [0, 2] A"), id="DeSerializeFMUstate-current-5A-resealed"),
+    pytest.param(Case("stepped", deserialize_edited(lambda d: patch_word(d, has_simulation_word(), 0.5)), ERROR,
+                      DESER + "invalid simulation flag"), id="DeSerializeFMUstate-invalid-flag-resealed"),
+    pytest.param(Case("stepped", deserialize_edited(lambda d: patch_word(d, PARAMETER_WORD + M_S, NAN)), ERROR,
+                      DESER + "vehicle.m_s = NaN is not a finite number"), id="DeSerializeFMUstate-NaN-mass-resealed"),
+    # GetFMUstate is refused in the fatal state, so no genuine state is fatal;
+    # one that says so would leave an instance that only fmi2FreeInstance accepts.
+    pytest.param(Case("stepped", deserialize_edited(lambda d: patch_word(d, 0, 7.0)), ERROR, DESER + "invalid lifecycle state"),
+                 id="DeSerializeFMUstate-fatal-lifecycle-resealed"),
+    # A defined but NaN stop time would silently switch off the stop-time check
+    # (fmi2SetupExperiment refuses it).
+    pytest.param(Case("stepped", deserialize_edited(lambda d: patch_word(patch_word(d, 2, 1.0), 3, NAN)), ERROR, DESER),
+                 id="DeSerializeFMUstate-NaN-stopTime-resealed"),
+    pytest.param(Case("stepped", deserialize_bytes(b""), ERROR, DESER + "truncated: 0 bytes"), id="DeSerializeFMUstate-zero-length"),
+    pytest.param(Case("stepped", lambda i: i.lib.fmi2DeSerializeFMUstate(i.c, None, 606, C.byref(C.c_void_p())), ERROR,
+                      "fmi2DeSerializeFMUstate: serializedState is NULL"), id="DeSerializeFMUstate-NULL-bytes"),
+    pytest.param(Case("stepped", lambda i: i.lib.fmi2DeSerializeFMUstate(i.c, C.create_string_buffer(8), 8, None), ERROR,
+                      "fmi2DeSerializeFMUstate: FMUstate is NULL"), id="DeSerializeFMUstate-NULL-state-pointer"),
+    pytest.param(Case("stepped", deserialize_edited(lambda d: d), OK), id="DeSerializeFMUstate-intact-bytes-ok"),
+]
+
+
+@pytest.mark.parametrize("case", STATE_CASES)
+def test_fmu_state_misuse(make, lib, guid, case):
+    run_case(make, lib, guid, case)
+
+
+# -- 5. debug logging ----------------------------------------------------------
+
+DEBUG_CASES = [
+    pytest.param(Case("stepped", lambda i: i.lib.fmi2SetDebugLogging(i.c, 1, 1, strings("noSuchCategory")), ERROR,
+                      'fmi2SetDebugLogging: unknown log category "noSuchCategory"; declared: logStatusWarning, '
+                      "logStatusError, logStatusFatal, logEvents, logAll"), id="unknown-category"),
+    pytest.param(Case("instantiated", lambda i: i.lib.fmi2SetDebugLogging(i.c, 1, 1, strings("")), ERROR,
+                      'fmi2SetDebugLogging: unknown log category ""'), id="empty-category-name"),
+    pytest.param(Case("stepped", lambda i: i.lib.fmi2SetDebugLogging(i.c, 1, 2, None), ERROR,
+                      "fmi2SetDebugLogging: categories is NULL but 2 values were announced"), id="NULL-categories-with-n-2"),
+    pytest.param(Case("stepped", lambda i: i.lib.fmi2SetDebugLogging(i.c, 1, 2, strings("logEvents", None)), ERROR,
+                      "fmi2SetDebugLogging: a category name is NULL"), id="NULL-category-name-in-the-array"),
+    pytest.param(Case("stepped", lambda i: i.lib.fmi2SetDebugLogging(i.c, 1, 2, strings("logEvents", "logAll")), OK),
+                 id="known-categories-ok"),
+    pytest.param(Case("stepped", lambda i: i.lib.fmi2SetDebugLogging(i.c, 0, 0, None), OK), id="all-off-NULL-with-n-0-ok"),
+]
+
+
+@pytest.mark.parametrize("case", DEBUG_CASES)
+def test_debug_logging(make, lib, guid, case):
+    run_case(make, lib, guid, case)
+
+
+# -- 6. fmi2FreeInstance twice (last: the second call sees a dangling pointer) ----
+
+
+def test_zz_free_instance_twice_does_not_crash(lib, guid):
+    i = Inst(lib, guid, "free-twice")
+    bring_to(i, "stepped")
+    lib.fmi2FreeInstance(i.c)
+    # The magic number was cleared before the memory was freed, so the second
+    # call must recognise the pointer as no instance and do nothing. (The
+    # pointer is dangling: this is the one case that touches freed memory.)
+    lib.fmi2FreeInstance(i.c)
+    i.freed = True
+    assert_fresh_instance_works(lib, guid)
