@@ -161,6 +161,11 @@ impl Snapshot {
             1.0 => Some(Simulation::restore(&parameters, words)?),
             _ => return Err("invalid simulation flag".to_string()),
         };
+        if let Some(sim) = &simulation {
+            if sim.start_time() != start_time || sim.time() < start_time || stop_time.is_some_and(|stop| sim.time() > stop) {
+                return Err(format!("the saved time {} s lies outside the experiment [{start_time}, {stop_time:?}] s", sim.time()));
+            }
+        }
         if words.next().is_some() {
             return Err("unexpected data after the state".to_string());
         }

@@ -108,6 +108,11 @@ impl Simulation {
         Ok(sim)
     }
 
+    /// When the front tyre reached the sine: the experiment's start time.
+    pub fn start_time(&self) -> f64 {
+        self.t_start
+    }
+
     pub fn time(&self) -> f64 {
         self.t
     }
