@@ -123,9 +123,12 @@ outside a variable's range, NaN or infinity is refused with <code>fmi2Error</cod
 
 <h2>Behaviour at the interface</h2>
 <ul>
-<li>Every one of the 34 FMI 2.0 Co-Simulation functions is exported. FMU state get/set/free is supported;
-serialisation, directional derivatives, input and output derivatives and asynchronous stepping are not, and
-return <code>fmi2Error</code> with a message.</li>
+<li>Every one of the 34 FMI 2.0 Co-Simulation functions is exported. FMU states can be saved, restored
+and serialised: the bytes hold no pointers and carry a format version, the GUID, their length and a
+checksum; a restored state continues bit-identically, also in another process. Directional derivatives,
+input and output derivatives and asynchronous stepping are not provided and return <code>fmi2Error</code>
+with a message.</li>
+<li>Without a logger callback, messages go to the standard error stream.</li>
 <li>Any <code>fmi2Error</code> moves the instance to the error state, where only reading values, fmi2Terminate,
 fmi2Reset, fmi2SetFMUstate and fmi2FreeInstance are accepted.</li>
 <li>Log categories <code>logStatusWarning</code>, <code>logStatusError</code> and <code>logStatusFatal</code> are on from
