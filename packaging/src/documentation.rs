@@ -56,7 +56,14 @@ fn enumeration_list() -> String {
     html
 }
 
-pub fn index_html(guid: &str) -> String {
+/// `with_validation`: the archive also carries documentation/validation.html.
+pub fn index_html(guid: &str, with_validation: bool) -> String {
+    let validation = if with_validation {
+        "<p>How this FMU compares with the paper and with the independent reference: \
+         <a href=\"validation.html\">validation report</a>.</p>"
+    } else {
+        ""
+    };
     let head = "<tr><th>name</th><th>value reference</th><th>type</th><th>variability</th><th>unit</th>\
                 <th>start</th><th>min</th><th>max</th><th>description</th></tr>";
     format!(
@@ -71,6 +78,7 @@ magnetorheological-elastomer (MRE) battery-pack dampers (MRBD, 6 degrees of free
 to the chassis (WOMRBD, 4 degrees of freedom). The model follows the paper "Design and Dynamic Modeling of
 Magnetorheological Elastomer Battery Pack Dampers for Electric Vehicles" as made self-consistent by the
 project's model specification; where they differ, the specification is implemented. GUID <code>{guid}</code>.</p>
+{validation}
 
 <h2>Model</h2>
 <ul>
@@ -155,6 +163,7 @@ fmi2ExitInitializationMode on and recomputed when <code>current</code> changes.<
 </body></html>
 "#,
         enums = enumeration_list(),
+        validation = validation,
         parameters = variable_rows(Causality::Parameter),
         outputs = variable_rows(Causality::Output),
         calculated = variable_rows(Causality::CalculatedParameter),

@@ -49,7 +49,7 @@ fn run() -> Result<PathBuf, String> {
     let library = build::build_cdylib(&root, &target)?;
     let generated = timestamp::generation_date_and_time();
     let xml = model_description::xml::model_description_xml(&generated).map_err(|e| format!("writing modelDescription.xml: {e}"))?;
-    let html = documentation::index_html(&model_description::guid::guid());
+    let html = documentation::index_html(&model_description::guid::guid(), validation_html.is_some());
     let binary = std::fs::read(&library).map_err(|e| format!("reading {}: {e}", library.display()))?;
     let mut entries = vec![
         ("modelDescription.xml".to_string(), xml.into_bytes()),
