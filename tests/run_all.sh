@@ -7,6 +7,8 @@ cd "$root"
 start=$(date +%s)
 
 bash validation/ensure_venv.sh
+echo "== cross toolchains for the win64 and portable linux64 binaries"
+bash packaging/install_toolchains.sh
 echo "== importers for tests/test_importers.py: libcosim, ecos, fmu-manipulation-toolbox"
 bash tests/importers/install.sh
 if ! command -v valgrind >/dev/null && [ "$(id -u)" = 0 ] && command -v apt-get >/dev/null; then

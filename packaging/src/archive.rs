@@ -5,24 +5,6 @@ use std::path::Path;
 use zip::write::SimpleFileOptions;
 use zip::CompressionMethod;
 
-/// `binaries/<platform>/` of the host the library was built for.
-fn platform_folder() -> Result<&'static str, String> {
-    match (std::env::consts::OS, std::env::consts::ARCH) {
-        ("linux", "x86_64") => Ok("linux64"),
-        ("linux", "x86") => Ok("linux32"),
-        ("windows", "x86_64") => Ok("win64"),
-        ("macos", _) => Ok("darwin64"),
-        (os, arch) => Err(format!("no FMI 2.0 platform folder for {os}/{arch}")),
-    }
-}
-
-/// The binary's path inside the archive, `binaries/<platform>/<id>.<ext>`.
-pub fn binary_entry(library: &Path) -> Result<String, String> {
-    let id = model_description::MODEL_IDENTIFIER;
-    let extension = library.extension().and_then(|e| e.to_str()).unwrap_or("so");
-    Ok(format!("binaries/{}/{id}.{extension}", platform_folder()?))
-}
-
 /// Writes the archive with `entries` (path inside the archive, content).
 pub fn write_fmu(out: &Path, entries: &[(String, Vec<u8>)]) -> Result<(), String> {
     if let Some(dir) = out.parent() {

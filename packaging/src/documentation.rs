@@ -2,6 +2,7 @@
 //! same table as the XML), its sign conventions and how to use it.
 
 use model_description::variables::{Causality, VarType, Variability};
+use crate::build::Platform;
 use model_description::{ENUMERATIONS, VARIABLES};
 
 fn escape(text: &str) -> String {
@@ -57,7 +58,14 @@ fn enumeration_list() -> String {
 }
 
 /// `with_validation`: the archive also carries documentation/validation.html.
-pub fn index_html(guid: &str, with_validation: bool) -> String {
+fn binary_list(binaries: &[(Platform, String)]) -> String {
+    binaries
+        .iter()
+        .map(|(p, how)| format!("<li><code>binaries/{}/</code>: built by {}; its imports and exports checked at packaging</li>", p.folder(), escape(how)))
+        .collect()
+}
+
+pub fn index_html(guid: &str, with_validation: bool, binaries: &[(Platform, String)]) -> String {
     let validation = if with_validation {
         "<p>How this FMU compares with the paper and with the independent reference: \
          <a href=\"validation.html\">validation report</a>.</p>"
@@ -129,6 +137,12 @@ print(result["time"][-1], result["battery.z"][-1])</pre>
 value acts from the next <code>fmi2DoStep</code> on. All other parameters are fixed after initialisation. A value
 outside a variable's range, NaN or infinity is refused with <code>fmi2Error</code> and a log message naming the variable.</p>
 
+<h2>Binaries</h2>
+<ul>
+{binaries}</ul>
+<p>The win64 DLL imports only Windows system DLLs and is tested under Wine against the linux64 build;
+a linux64 binary built by cargo-zigbuild needs glibc 2.17 or newer.</p>
+
 <h2>Behaviour at the interface</h2>
 <ul>
 <li>Every one of the 34 FMI 2.0 Co-Simulation functions is exported. FMU states can be saved, restored
@@ -164,6 +178,7 @@ fmi2ExitInitializationMode on and recomputed when <code>current</code> changes.<
 "#,
         enums = enumeration_list(),
         validation = validation,
+        binaries = binary_list(binaries),
         parameters = variable_rows(Causality::Parameter),
         outputs = variable_rows(Causality::Output),
         calculated = variable_rows(Causality::CalculatedParameter),

@@ -2,18 +2,21 @@
 //! `target/fmu/MRBDHalfCar.fmu`.
 
 mod archive;
+mod binary_checks;
 mod build;
 mod documentation;
 mod reference_results;
 mod timestamp;
 
-use std::path::PathBuf;
+use build::{Built, Platform};
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 const USAGE: &str = "usage: cargo run --release -p packaging [-- options]\n\
 Builds the MRBDHalfCar cdylib in release mode and packs it with its\n\
 modelDescription.xml and documentation into an FMI 2.0 Co-Simulation FMU.\n\
   --out FILE                 the .fmu to write (default target/fmu/MRBDHalfCar.fmu)\n\
+  --platforms LIST           e.g. linux64,win64 (default: every platform whose toolchain is installed)\n\
   --validation-html FILE     add FILE as documentation/validation.html\n\
   --reference-results DIR    add DIR/MRBDHalfCar_out.csv (from validation/reference_results.py)\n\
                              under extra/org.fmi-standard.fmi-ls-ref/ with its manifest";
@@ -31,12 +34,16 @@ fn run() -> Result<PathBuf, String> {
     let root = workspace_root();
     let target = target_dir(&root);
     let mut out = target.join("fmu").join(format!("{}.fmu", model_description::MODEL_IDENTIFIER));
-    let (mut validation_html, mut reference_dir) = (None, None);
+    let (mut validation_html, mut reference_dir, mut platforms) = (None, None, None);
     let mut args = std::env::args().skip(1);
     while let Some(arg) = args.next() {
         match arg.as_str() {
             "--out" => out = PathBuf::from(args.next().ok_or("--out needs a file name")?),
             "--validation-html" => validation_html = Some(PathBuf::from(args.next().ok_or("--validation-html needs a file")?)),
+            "--platforms" => {
+                let list = args.next().ok_or("--platforms needs a list such as linux64,win64")?;
+                platforms = Some(list.split(',').map(|p| Platform::parse(p.trim())).collect::<Result<Vec<_>, _>>()?);
+            }
             "--reference-results" => reference_dir = Some(PathBuf::from(args.next().ok_or("--reference-results needs a folder")?)),
             "-h" | "--help" => {
                 println!("{USAGE}");
@@ -45,17 +52,20 @@ fn run() -> Result<PathBuf, String> {
             other => return Err(format!("unknown argument {other:?}\n{USAGE}")),
         }
     }
-    eprintln!("packaging: building the cdylib (cargo build --release -p mrbd-fmu)");
-    let library = build::build_cdylib(&root, &target)?;
+    let built = build_platforms(&root, &target, platforms)?;
     let generated = timestamp::generation_date_and_time();
     let xml = model_description::xml::model_description_xml(&generated).map_err(|e| format!("writing modelDescription.xml: {e}"))?;
-    let html = documentation::index_html(&model_description::guid::guid(), validation_html.is_some());
-    let binary = std::fs::read(&library).map_err(|e| format!("reading {}: {e}", library.display()))?;
+    let binaries: Vec<(Platform, String)> = built.iter().map(|b| (b.platform, b.how.clone())).collect();
+    let html = documentation::index_html(&model_description::guid::guid(), validation_html.is_some(), &binaries);
     let mut entries = vec![
         ("modelDescription.xml".to_string(), xml.into_bytes()),
-        (archive::binary_entry(&library)?, binary),
         ("documentation/index.html".to_string(), html.into_bytes()),
     ];
+    for b in &built {
+        let binary = std::fs::read(&b.library).map_err(|e| format!("reading {}: {e}", b.library.display()))?;
+        let id = model_description::MODEL_IDENTIFIER;
+        entries.push((format!("binaries/{}/{id}.{}", b.platform.folder(), b.platform.extension()), binary));
+    }
     if let Some(path) = validation_html {
         let report = std::fs::read(&path).map_err(|e| format!("reading {}: {e}", path.display()))?;
         entries.push(("documentation/validation.html".to_string(), report));
@@ -65,6 +75,40 @@ fn run() -> Result<PathBuf, String> {
     }
     archive::write_fmu(&out, &entries)?;
     Ok(out)
+}
+
+/// Builds and checks each requested platform; by default every platform
+/// whose toolchain is installed, saying which were skipped and why.
+fn build_platforms(root: &Path, target: &Path, requested: Option<Vec<Platform>>) -> Result<Vec<Built>, String> {
+    let path = build::tool_path(root);
+    let chosen = match requested {
+        Some(list) => {
+            for &p in &list {
+                build::toolchain(p, &path).map_err(|why| format!("{} was requested but {why}", p.folder()))?;
+            }
+            list
+        }
+        None => Platform::ALL
+            .into_iter()
+            .filter(|&p| match build::toolchain(p, &path) {
+                Ok(()) => true,
+                Err(why) => {
+                    eprintln!("packaging: skipping {}: {why}", p.folder());
+                    false
+                }
+            })
+            .collect(),
+    };
+    let mut built = vec![];
+    for platform in chosen {
+        let start = std::time::Instant::now();
+        eprintln!("packaging: building {}", platform.folder());
+        let b = build::build(platform, root, target)?;
+        let summary = binary_checks::check(&b).map_err(|e| format!("{} failed its check: {e}", platform.folder()))?;
+        eprintln!("packaging: {} built by {} in {:.1} s; {summary}", platform.folder(), b.how, start.elapsed().as_secs_f64());
+        built.push(b);
+    }
+    Ok(built)
 }
 
 fn main() -> ExitCode {
