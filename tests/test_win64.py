@@ -1,0 +1,110 @@
+"""The FMU's win64 binary (binaries/win64/MRBDHalfCar.dll, cross-built with
+mingw-w64): its PE import and export tables, and its results under Wine
+against the linux64 binary's through the same C driver
+(tests/win64/run_wine_test.sh). Skipped, with the reason, when the FMU has
+no win64 binary yet or when mingw-w64 or Wine is not installed."""
+
+import os
+import re
+import shutil
+import subprocess
+import sys
+import zipfile
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+SCRIPT = ROOT / "tests" / "win64" / "run_wine_test.sh"
+DLL = "binaries/win64/MRBDHalfCar.dll"
+OBJDUMP = "x86_64-w64-mingw32-objdump"
+SKIP_EXIT = 77
+TOLERANCE = 1e-12
+
+# The 34 functions of the FMI 2.0 Co-Simulation API (the same list as in
+# test_model_description.py): the DLL must export these and nothing else.
+FMI2_CS_FUNCTIONS = """
+fmi2GetTypesPlatform fmi2GetVersion fmi2SetDebugLogging fmi2Instantiate fmi2FreeInstance
+fmi2SetupExperiment fmi2EnterInitializationMode fmi2ExitInitializationMode fmi2Terminate fmi2Reset
+fmi2GetReal fmi2GetInteger fmi2GetBoolean fmi2GetString fmi2SetReal fmi2SetInteger fmi2SetBoolean
+fmi2SetString fmi2GetFMUstate fmi2SetFMUstate fmi2FreeFMUstate fmi2SerializedFMUstateSize
+fmi2SerializeFMUstate fmi2DeSerializeFMUstate fmi2GetDirectionalDerivative
+fmi2SetRealInputDerivatives fmi2GetRealOutputDerivatives fmi2DoStep fmi2CancelStep fmi2GetStatus
+fmi2GetRealStatus fmi2GetIntegerStatus fmi2GetBooleanStatus fmi2GetStringStatus
+""".split()
+
+# DLLs every Windows 10/11 installation has. Anything else, notably the
+# mingw-w64 runtime (libgcc_s_seh-1.dll, libwinpthread-1.dll,
+# libstdc++-6.dll, ...), would make the FMU fail to load on a clean machine.
+SYSTEM_DLLS = {
+    "kernel32.dll", "kernelbase.dll", "ntdll.dll", "msvcrt.dll", "ucrtbase.dll", "advapi32.dll",
+    "bcrypt.dll", "bcryptprimitives.dll", "userenv.dll", "ws2_32.dll", "user32.dll", "shell32.dll",
+    "ole32.dll", "oleaut32.dll", "secur32.dll", "crypt32.dll", "synchronization.dll",
+}
+SYSTEM_DLL_PATTERNS = (re.compile(r"api-ms-win-[a-z0-9-]+\.dll"),)
+
+
+def _objdump(dll):
+    if shutil.which(OBJDUMP) is None:
+        pytest.skip(f"{OBJDUMP} not found (apt-get install binutils-mingw-w64-x86-64)")
+    return subprocess.run([OBJDUMP, "-p", str(dll)], check=True, capture_output=True, text=True).stdout
+
+
+def _wine():
+    if shutil.which("wine64"):
+        return shutil.which("wine64")
+    return "/usr/lib/wine/wine64" if os.access("/usr/lib/wine/wine64", os.X_OK) else None
+
+
+@pytest.fixture(scope="module")
+def win64_dll(fmu_path, unzipdir):
+    if DLL not in zipfile.ZipFile(fmu_path).namelist():
+        pytest.skip(f"{fmu_path.name} has no {DLL} (the packaging tool does not add the win64 binary yet)")
+    return Path(unzipdir) / DLL
+
+
+def test_dll_imports_only_system_dlls(win64_dll):
+    imports = re.findall(r"^\s*DLL Name:\s*(\S+)", _objdump(win64_dll), re.M)
+    assert imports, "objdump found no import table"
+    foreign = [
+        d for d in imports
+        if d.lower() not in SYSTEM_DLLS and not any(p.fullmatch(d.lower()) for p in SYSTEM_DLL_PATTERNS)
+    ]
+    assert foreign == [], f"imports non-system DLLs {foreign} (all imports: {imports})"
+
+
+def test_dll_exports_exactly_the_34_fmi2_functions(win64_dll):
+    text = _objdump(win64_dll)
+    table = text.split("[Ordinal/Name Pointer] Table", 1)
+    assert len(table) == 2, "objdump found no export name table"
+    exports = []
+    for line in table[1].splitlines()[1:]:
+        m = re.match(r"^\s*\[\s*\d+\]\s+(\S+)\s*$", line)
+        if not m:
+            break
+        exports.append(m.group(1))
+    assert len(FMI2_CS_FUNCTIONS) == 34
+    assert sorted(exports) == sorted(FMI2_CS_FUNCTIONS), (
+        f"extra: {sorted(set(exports) - set(FMI2_CS_FUNCTIONS))}, "
+        f"missing: {sorted(set(FMI2_CS_FUNCTIONS) - set(exports))}"
+    )
+
+
+def test_win64_results_under_wine_match_linux64(fmu_path, win64_dll, unzipdir):
+    if shutil.which("x86_64-w64-mingw32-gcc") is None:
+        pytest.skip("x86_64-w64-mingw32-gcc not found (apt-get install gcc-mingw-w64-x86-64)")
+    if _wine() is None:
+        pytest.skip("wine64 not found (apt-get install wine64)")
+    so = Path(unzipdir) / "binaries" / "linux64" / "MRBDHalfCar.so"
+    run = subprocess.run(
+        ["bash", str(SCRIPT), "--fmu", str(fmu_path), "--so", str(so), "--dll", str(win64_dll)],
+        capture_output=True, text=True, timeout=900, env={**os.environ, "PYTHON": sys.executable},
+    )
+    report = run.stdout + run.stderr
+    if run.returncode == SKIP_EXIT:
+        pytest.skip(next((l for l in report.splitlines() if l.startswith("SKIP")), "skipped by run_wine_test.sh"))
+    print(report)
+    assert run.returncode == 0, report
+    m = re.search(r"max relative difference \(to each output's peak\): (\S+)", report)
+    assert m, report
+    assert float(m.group(1)) <= TOLERANCE, report

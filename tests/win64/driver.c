@@ -1,0 +1,160 @@
+/* Cross-platform FMI 2.0 Co-Simulation driver for the win64 check
+ * (tests/win64/run_wine_test.sh). The same source builds natively (gcc,
+ * dlopen) and for Windows (x86_64-w64-mingw32-gcc -static, LoadLibrary /
+ * GetProcAddress), so the Linux .so and the Windows .dll are driven through
+ * identical calls and their outputs can be compared number for number.
+ *
+ * It instantiates the FMU, runs setupExperiment and initialisation, takes
+ * 2000 fmi2DoStep calls of h = 1 ms (the communication point is n*h, never
+ * accumulated), reads every listed output with fmi2GetReal after
+ * initialisation and after every step, and writes a CSV (time, outputs)
+ * with %.17g, which round-trips every double exactly. Any status other than
+ * fmi2OK is reported and makes the exit code non-zero.
+ *
+ * Usage: driver <library.so|library.dll> <guid> <outputs.txt> <out.csv>
+ * outputs.txt: one output per line, "<valueReference> <name>" (the test
+ * writes it from the causality="output" variables of modelDescription.xml). */
+#ifdef _WIN32
+/* C99 printf from mingw-w64 (linked statically), not msvcrt's. */
+#define __USE_MINGW_ANSI_STDIO 1
+#include <windows.h>
+#else
+#include <dlfcn.h>
+#endif
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+typedef void *fmi2Component;
+typedef unsigned int fmi2ValueReference;
+typedef int fmi2Status; /* fmi2OK = 0, fmi2Warning, fmi2Discard, fmi2Error, fmi2Fatal, fmi2Pending */
+typedef int fmi2Boolean;
+
+typedef struct {
+    void (*logger)(void *, const char *, fmi2Status, const char *, const char *, ...);
+    void *(*allocateMemory)(size_t, size_t);
+    void (*freeMemory)(void *);
+    void (*stepFinished)(void *, fmi2Status);
+    void *componentEnvironment;
+} fmi2CallbackFunctions;
+
+typedef fmi2Component (*fmi2InstantiateTYPE)(const char *, int, const char *, const char *,
+                                             const fmi2CallbackFunctions *, fmi2Boolean, fmi2Boolean);
+typedef fmi2Status (*fmi2SetupExperimentTYPE)(fmi2Component, fmi2Boolean, double, double, fmi2Boolean, double);
+typedef fmi2Status (*fmi2ComponentTYPE)(fmi2Component);
+typedef fmi2Status (*fmi2DoStepTYPE)(fmi2Component, double, double, fmi2Boolean);
+typedef fmi2Status (*fmi2GetRealTYPE)(fmi2Component, const fmi2ValueReference *, size_t, double *);
+typedef void (*fmi2FreeInstanceTYPE)(fmi2Component);
+typedef void (*generic_fn)(void);
+
+#define STEPS 2000
+#define STEP_SIZE 1e-3
+#define MAX_OUTPUTS 256
+
+static unsigned long messages = 0;
+
+/* Formats like a real importer would (the FMU passes "%s" as the format). */
+static void logger(void *env, const char *name, fmi2Status status, const char *category, const char *format, ...) {
+    char buffer[2048];
+    va_list args;
+    va_start(args, format);
+    vsnprintf(buffer, sizeof buffer, format, args);
+    va_end(args);
+    (void)env;
+    messages++;
+    if (status != 0) fprintf(stderr, "[%s] %s (status %d): %s\n", category ? category : "", name ? name : "", status, buffer);
+}
+
+#ifdef _WIN32
+typedef HMODULE library;
+static library open_library(const char *path) {
+    /* The DLL's own directory is searched for its dependencies, as FMU importers do. */
+    return LoadLibraryExA(path, NULL, LOAD_WITH_ALTERED_SEARCH_PATH);
+}
+static generic_fn symbol(library lib, const char *name) { return (generic_fn)(void *)GetProcAddress(lib, name); }
+static void report_open_error(const char *path) { fprintf(stderr, "LoadLibrary(%s) failed: error %lu\n", path, (unsigned long)GetLastError()); }
+static void close_library(library lib) { FreeLibrary(lib); }
+#else
+typedef void *library;
+static library open_library(const char *path) { return dlopen(path, RTLD_NOW | RTLD_LOCAL); }
+static generic_fn symbol(library lib, const char *name) {
+    generic_fn f;
+    void *p = dlsym(lib, name);
+    memcpy(&f, &p, sizeof f); /* POSIX: object and function pointers share a representation */
+    return f;
+}
+static void report_open_error(const char *path) { fprintf(stderr, "dlopen(%s) failed: %s\n", path, dlerror()); }
+static void close_library(library lib) { dlclose(lib); }
+#endif
+
+#define LOAD(name)                                                            \
+    name##TYPE name = (name##TYPE)symbol(lib, #name);                         \
+    if (!name) { fprintf(stderr, "missing export %s\n", #name); return 2; }
+#define LOAD_AS(type, name)                                                   \
+    type name = (type)symbol(lib, #name);                                     \
+    if (!name) { fprintf(stderr, "missing export %s\n", #name); return 2; }
+
+static int failures = 0;
+static int check(fmi2Status status, const char *what, long step) {
+    if (status != 0) {
+        fprintf(stderr, "%s returned status %d (step %ld)\n", what, status, step);
+        failures++;
+    }
+    return status;
+}
+
+int main(int argc, char **argv) {
+    if (argc != 5) {
+        fprintf(stderr, "usage: %s <library.so|library.dll> <guid> <outputs.txt> <out.csv>\n", argv[0]);
+        return 2;
+    }
+    static fmi2ValueReference vrs[MAX_OUTPUTS];
+    static char names[MAX_OUTPUTS][128];
+    size_t n_outputs = 0;
+    FILE *list = fopen(argv[3], "r");
+    if (!list) { perror(argv[3]); return 2; }
+    unsigned int vr;
+    while (n_outputs < MAX_OUTPUTS && fscanf(list, "%u %127s", &vr, names[n_outputs]) == 2) vrs[n_outputs++] = vr;
+    fclose(list);
+    if (n_outputs == 0) { fprintf(stderr, "no outputs in %s\n", argv[3]); return 2; }
+
+    library lib = open_library(argv[1]);
+    if (!lib) { report_open_error(argv[1]); return 2; }
+    LOAD(fmi2Instantiate)
+    LOAD(fmi2SetupExperiment)
+    LOAD_AS(fmi2ComponentTYPE, fmi2EnterInitializationMode)
+    LOAD_AS(fmi2ComponentTYPE, fmi2ExitInitializationMode)
+    LOAD_AS(fmi2ComponentTYPE, fmi2Terminate)
+    LOAD(fmi2DoStep)
+    LOAD(fmi2GetReal)
+    LOAD(fmi2FreeInstance)
+
+    FILE *out = fopen(argv[4], "w");
+    if (!out) { perror(argv[4]); return 2; }
+    fprintf(out, "time");
+    for (size_t i = 0; i < n_outputs; i++) fprintf(out, ",%s", names[i]);
+    fprintf(out, "\n");
+
+    fmi2CallbackFunctions callbacks = {logger, NULL, NULL, NULL, NULL};
+    fmi2Component c = fmi2Instantiate("win64check", 1 /* fmi2CoSimulation */, argv[2], NULL, &callbacks, 0, 0);
+    if (!c) { fprintf(stderr, "fmi2Instantiate failed\n"); return 1; }
+    check(fmi2SetupExperiment(c, 0, 0.0, 0.0, 1, STEPS * STEP_SIZE), "fmi2SetupExperiment", -1);
+    check(fmi2EnterInitializationMode(c), "fmi2EnterInitializationMode", -1);
+    check(fmi2ExitInitializationMode(c), "fmi2ExitInitializationMode", -1);
+
+    double values[MAX_OUTPUTS];
+    for (long n = 0; n <= STEPS && failures == 0; n++) {
+        if (n > 0 && check(fmi2DoStep(c, (n - 1) * STEP_SIZE, STEP_SIZE, 1), "fmi2DoStep", n) != 0) break;
+        if (check(fmi2GetReal(c, vrs, n_outputs, values), "fmi2GetReal", n) != 0) break;
+        fprintf(out, "%.17g", n * STEP_SIZE);
+        for (size_t i = 0; i < n_outputs; i++) fprintf(out, ",%.17g", values[i]);
+        fprintf(out, "\n");
+    }
+    if (failures == 0) check(fmi2Terminate(c), "fmi2Terminate", -1);
+    fmi2FreeInstance(c);
+    close_library(lib);
+    if (fclose(out) != 0) { perror(argv[4]); return 2; }
+    printf("%d steps, %zu outputs, %lu log messages, %d non-OK statuses\n", STEPS, n_outputs, messages, failures);
+    return failures != 0;
+}
