@@ -21,17 +21,7 @@ OBJDUMP = "x86_64-w64-mingw32-objdump"
 SKIP_EXIT = 77
 TOLERANCE = 1e-12
 
-# The 34 functions of the FMI 2.0 Co-Simulation API (the same list as in
-# test_model_description.py): the DLL must export these and nothing else.
-FMI2_CS_FUNCTIONS = """
-fmi2GetTypesPlatform fmi2GetVersion fmi2SetDebugLogging fmi2Instantiate fmi2FreeInstance
-fmi2SetupExperiment fmi2EnterInitializationMode fmi2ExitInitializationMode fmi2Terminate fmi2Reset
-fmi2GetReal fmi2GetInteger fmi2GetBoolean fmi2GetString fmi2SetReal fmi2SetInteger fmi2SetBoolean
-fmi2SetString fmi2GetFMUstate fmi2SetFMUstate fmi2FreeFMUstate fmi2SerializedFMUstateSize
-fmi2SerializeFMUstate fmi2DeSerializeFMUstate fmi2GetDirectionalDerivative
-fmi2SetRealInputDerivatives fmi2GetRealOutputDerivatives fmi2DoStep fmi2CancelStep fmi2GetStatus
-fmi2GetRealStatus fmi2GetIntegerStatus fmi2GetBooleanStatus fmi2GetStringStatus
-""".split()
+from test_model_description import FMI2_CS_FUNCTIONS  # the DLL must export these and nothing else
 
 # DLLs every Windows 10/11 installation has. Anything else, notably the
 # mingw-w64 runtime (libgcc_s_seh-1.dll, libwinpthread-1.dll,

@@ -26,18 +26,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-typedef void *fmi2Component;
-typedef unsigned int fmi2ValueReference;
-typedef int fmi2Status; /* fmi2OK = 0, fmi2Warning, fmi2Discard, fmi2Error, fmi2Fatal, fmi2Pending */
-typedef int fmi2Boolean;
-
-typedef struct {
-    void (*logger)(void *, const char *, fmi2Status, const char *, const char *, ...);
-    void *(*allocateMemory)(size_t, size_t);
-    void (*freeMemory)(void *);
-    void (*stepFinished)(void *, fmi2Status);
-    void *componentEnvironment;
-} fmi2CallbackFunctions;
+#include "../fmi2_abi.h"
 
 typedef fmi2Component (*fmi2InstantiateTYPE)(const char *, int, const char *, const char *,
                                              const fmi2CallbackFunctions *, fmi2Boolean, fmi2Boolean);
