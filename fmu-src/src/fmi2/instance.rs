@@ -65,13 +65,7 @@ impl Instance {
 
     /// Back to the state right after fmi2Instantiate; the logger settings stay.
     pub fn reset(&mut self) -> Outcome {
-        self.parameters = binding::parameters_from_table().map_err(Failure::Fatal)?;
-        self.start_time = 0.0;
-        self.stop_time = None;
-        self.simulation = None;
-        self.outputs = None;
-        self.modes = None;
-        self.state = State::Instantiated;
+        *self = Self::new(self.logger.clone())?;
         self.logger.event("reset to the instantiated state with default parameters");
         Ok(())
     }
