@@ -190,12 +190,14 @@ def test_report_end_to_end_on_a_short_run(fmu_path, tmp_path, capsys):
     assert md.startswith("# MRBDHalfCar: validation against the paper")
     assert "## Summary" in md and "## Comparison table" in md and "## Modes" in md
     images = re.findall(r"!\[[^\]]*\]\(([^)]+)\)", md)
-    assert len(images) == 12
+    # The mrbd-sweep section adds its figures only where the example study was run.
+    paper_figures = [name for name in images if not name.startswith("sweep_")]
+    assert len(paper_figures) == 12
     for name in images:
         assert "/" not in name and (tmp_path / name).is_file()
     # Self-contained HTML: every image is a data URI, nothing is fetched.
     srcs = re.findall(r'<img[^>]* src="([^"]+)"', html)
-    assert len(srcs) == 12 and all(s.startswith("data:image/png;base64,") for s in srcs)
+    assert len(srcs) == len(images) and all(s.startswith("data:image/png;base64,") for s in srcs)
     assert not re.search(r'(src|href)="(https?:|file:)', html)
     for value in ("94.88", "51.4", "0.086", "2249.9"):
         assert value in md

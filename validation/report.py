@@ -643,6 +643,8 @@ def build_document(R, args, prog, fmu, exe, md_info) -> Doc:
                  "labels MRBD 1A / MRBD 2A suggest for its Figs. 8-12.")
     d.ul(notes)
 
+    sweep_section(d, args.out.resolve())
+
     d.h(2, "Run times")
     d.table(["step", "wall time [s]"], [[t, f"{s:.2f}"] for t, s in prog.times])
     for rd in pr.UNIT_READINGS:
@@ -652,6 +654,17 @@ def build_document(R, args, prog, fmu, exe, md_info) -> Doc:
     d.p("Reproduce: `bash validation/run_validation.sh` (builds the FMU, writes this report, "
         "re-packages the FMU with it as documentation/validation.html).")
     return d
+
+
+def sweep_section(d, out_dir):
+    """The example parameter study (validation/studies/isolation_map.toml), if its
+    results exist in validation/output/sweeps/isolation_map/; else nothing."""
+    try:
+        from sweep import report_section
+    except ImportError as e:
+        print(f"  sweep section skipped: {e}", flush=True)
+        return
+    report_section.add(d, out_dir)
 
 
 def parse_args(argv=None):

@@ -14,6 +14,8 @@ echo "== venv"
 bash validation/ensure_venv.sh
 echo "== packaging the FMU (cargo run --release -p packaging, via validation/build_fmu.sh)"
 bash validation/build_fmu.sh
+echo "== example parameter study (mrbd-sweep, validation/studies/isolation_map.toml; --resume reuses finished cases)"
+.venv/bin/python validation/mrbd_sweep.py validation/studies/isolation_map.toml --resume
 echo "== validation report"
 .venv/bin/python validation/report.py --out validation/out "$@"
 echo "== re-packaging the FMU with documentation/validation.html"

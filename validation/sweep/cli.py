@@ -1,0 +1,143 @@
+"""mrbd-sweep: run a parameter study over the MRBDHalfCar FMU on Dask.
+
+    .venv/bin/python validation/mrbd_sweep.py STUDY.toml [options]
+
+By default the cases run on a new Dask LocalCluster with one single-threaded
+worker process per core; --scheduler tcp://host:8786 (or --scheduler-file)
+runs them on an existing cluster instead, --serial in this process without
+Dask. Results: <out>/results/part-*.parquet (one row per case), figures in
+<out>/plots/, a run summary in <out>/summary.json.
+"""
+
+import argparse
+import sys
+from pathlib import Path
+
+from . import study as study_mod
+from .engine import SweepError, run_study
+from .plots import make_plots
+from .store import load_results
+
+REPO_ROOT = Path(__file__).resolve().parents[2]
+DEFAULT_FMU = REPO_ROOT / "target" / "fmu" / "MRBDHalfCar.fmu"
+DEFAULT_OUT_ROOT = REPO_ROOT / "validation" / "output" / "sweeps"
+
+
+def parse_args(argv=None):
+    p = argparse.ArgumentParser(
+        prog="mrbd-sweep", description="Run a parameter study over the MRBDHalfCar FMU on Dask.",
+        epilog="Study file format: validation/sweep/study.py; examples: validation/studies/.")
+    p.add_argument("study", type=Path, help="study file (TOML)")
+    p.add_argument("--fmu", type=Path, default=DEFAULT_FMU, help=f"the .fmu (default {DEFAULT_FMU})")
+    p.add_argument("--out", type=Path, default=None,
+                   help=f"output folder (default {DEFAULT_OUT_ROOT}/<study name>)")
+    where = p.add_mutually_exclusive_group()
+    where.add_argument("--scheduler", metavar="ADDRESS",
+                       help="address of an existing Dask scheduler, e.g. tcp://host:8786")
+    where.add_argument("--scheduler-file", type=Path, metavar="FILE",
+                       help="scheduler file of an existing Dask cluster (dask scheduler "
+                            "--scheduler-file, dask-jobqueue, dask-mpi)")
+    where.add_argument("--serial", action="store_true",
+                       help="run the cases one after the other in this process, without Dask")
+    p.add_argument("--workers", type=int, default=None,
+                   help="LocalCluster worker processes (default: one per core)")
+    p.add_argument("--threads-per-worker", type=int, default=1,
+                   help="threads per LocalCluster worker (default 1)")
+    state = p.add_mutually_exclusive_group()
+    state.add_argument("--resume", action="store_true",
+                       help="keep the results in the output folder and run only missing cases")
+    state.add_argument("--overwrite", action="store_true",
+                       help="delete the results in the output folder first")
+    p.add_argument("--retry-failed", action="store_true",
+                   help="with --resume: run failed cases again too")
+    p.add_argument("--allow-other-fmu", action="store_true",
+                   help="with --resume: accept rows computed with another build of the FMU")
+    p.add_argument("--max-cases", type=int, default=None, metavar="N",
+                   help="stop after N cases (complete the set later with --resume)")
+    p.add_argument("--batch-size", type=int, default=64,
+                   help="cases per Parquet part file (default 64; a part is also written "
+                        "every 30 s)")
+    p.add_argument("--max-in-flight", type=int, default=None,
+                   help="tasks submitted to Dask at a time (default max(4 x threads, 64))")
+    p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    p.add_argument("--no-plots", action="store_true", help="do not draw the study's figures")
+    p.add_argument("--plots-only", action="store_true",
+                   help="only redraw the figures from the results already in the output folder")
+    p.add_argument("--dry-run", action="store_true",
+                   help="list the cases and their ids, run nothing")
+    args = p.parse_args(argv)
+    if args.retry_failed and not args.resume:
+        p.error("--retry-failed needs --resume")
+    if args.workers is not None and args.workers < 1:
+        p.error("--workers must be >= 1")
+    return args
+
+
+def _print_table_summary(table, study, out=print):
+    rows = table.select([c for c in table.column_names if not c.startswith("ts:")]).to_pylist()
+    ok = [r for r in rows if r["status"] == "ok"]
+    out(f"rows: {len(rows)} ({len(ok)} ok, {len(rows) - len(ok)} failed)")
+    for m in study.metrics:
+        vals = [r[m] for r in ok if r.get(m) is not None]
+        if vals:
+            out(f"  {m:<16} min {min(vals):.4g}  max {max(vals):.4g}")
+
+
+def main(argv=None) -> int:
+    args = parse_args(argv)
+    try:
+        study = study_mod.load(args.study)
+    except (OSError, study_mod.StudyError) as e:
+        print(f"error: {e}", file=sys.stderr)
+        return 2
+    out_dir = (args.out or DEFAULT_OUT_ROOT / study.name).resolve()
+
+    if args.dry_run:
+        import fmpy
+        cases = study.cases(fmpy.read_model_description(str(args.fmu)))
+        for c in cases:
+            print(c.case_id, c.variant, c.params)
+        print(f"{len(cases)} cases", file=sys.stderr)
+        return 0
+
+    code = 0
+    if not args.plots_only:
+        try:
+            s = run_study(study, args.fmu, out_dir, scheduler=args.scheduler,
+                          scheduler_file=args.scheduler_file, n_workers=args.workers,
+                          threads_per_worker=args.threads_per_worker, serial=args.serial,
+                          resume=args.resume, overwrite=args.overwrite,
+                          max_cases=args.max_cases, batch_size=args.batch_size,
+                          max_in_flight=args.max_in_flight, retry_failed=args.retry_failed,
+                          allow_other_fmu=args.allow_other_fmu, progress=not args.no_progress)
+        except (SweepError, study_mod.StudyError) as e:
+            print(f"error: {e}", file=sys.stderr)
+            return 2
+        print(f"ran {s.ok + s.failed} of {s.submitted} submitted cases ({s.ok} ok, {s.failed} "
+              f"failed) on {s.workers} worker(s) / {s.threads} thread(s), mode {s.mode}: "
+              f"{s.run_s:.2f} s, {s.cases_per_s:.2f} cases/s (cluster ready in "
+              f"{s.cluster_start_s:.1f} s); {s.already_done} were already done")
+        for cid, params, err in s.failures:
+            print(f"  failed {cid} {params}: {err}")
+        if s.interrupted:
+            code = 130
+        remaining = s.total_cases - s.already_done - s.ok - s.failed
+        if remaining > 0:
+            print(f"{remaining} cases are still missing: run again with --resume")
+
+    import fmpy
+    cases = study.cases(fmpy.read_model_description(str(args.fmu)))
+    table = load_results(out_dir, cases)
+    if table is None or table.num_rows == 0:
+        print(f"no results in {out_dir}")
+        return code or (1 if args.plots_only else 0)
+    _print_table_summary(table, study)
+    print(f"results: {out_dir / 'results'} ({table.num_rows} of {len(cases)} cases)")
+    if not args.no_plots:
+        for path, _spec in make_plots(study, table, out_dir / "plots"):
+            print(f"figure:  {path}")
+    return code
+
+
+if __name__ == "__main__":
+    sys.exit(main())
