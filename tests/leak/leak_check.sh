@@ -10,9 +10,10 @@ work="$root/target/leak-check"
 [ -f "$fmu" ] || { echo "error: $fmu missing; run cargo run --release -p packaging" >&2; exit 1; }
 command -v valgrind >/dev/null || { echo "error: valgrind is not installed (apt-get install -y valgrind)" >&2; exit 1; }
 mkdir -p "$work"
-(cd "$work" && rm -rf fmu && mkdir fmu && cd fmu && unzip -q "$fmu")
+# Python's zipfile rather than unzip, which a minimal Debian may lack.
+rm -rf "$work/fmu" && "$root/.venv/bin/python" -m zipfile -e "$fmu" "$work/fmu"
 gcc -O1 -g -Wall -Wextra -Werror -o "$work/driver" "$root/tests/leak/driver.c" -ldl
-guid="$(unzip -p "$fmu" modelDescription.xml | grep -o 'guid="[^"]*"' | head -1 | cut -d'"' -f2)"
+guid="$("$root/.venv/bin/python" -c 'import sys, zipfile, re; print(re.search(r"guid=\"([^\"]*)\"", zipfile.ZipFile(sys.argv[1]).read("modelDescription.xml").decode()).group(1))' "$fmu")"
 # The generated outputs vr list in driver.c must match the table: 23 outputs from vr 28.
 valgrind --tool=memcheck --leak-check=full --show-leak-kinds=definite,indirect \
     --errors-for-leak-kinds=definite,indirect --error-exitcode=1 \

@@ -54,7 +54,7 @@ command -v "$python" >/dev/null || { echo "error: $python not found" >&2; exit 2
 [ -f "$fmu" ] || { echo "error: $fmu missing; run cargo run --release -p packaging" >&2; exit 2; }
 mkdir -p "$work/bin"
 rm -rf "$work/fmu" && mkdir -p "$work/fmu"
-(cd "$work/fmu" && unzip -q "$fmu")
+"$python" -m zipfile -e "$fmu" "$work/fmu"  # not unzip: a minimal Debian may lack it
 [ -n "$so" ] || so="$work/fmu/binaries/linux64/MRBDHalfCar.so"
 if [ -z "$dll" ]; then
     if [ -f "$work/fmu/binaries/win64/MRBDHalfCar.dll" ]; then
