@@ -1135,15 +1135,21 @@ def free_twice_copied_pointer(i):
     return i.free_state(copy)
 
 
+def state_and_size(i):
+    """A fresh FMU state and the byte size it serialises to (kept on i.needed)."""
+    status, s = i.get_state()
+    assert status == OK
+    need = C.c_size_t()
+    assert i.lib.fmi2SerializedFMUstateSize(i.c, s, C.byref(need)) == OK
+    i.needed = need.value
+    return s
+
+
 def serialize_into(size_delta):
     def call(i):
-        status, s = i.get_state()
-        assert status == OK
-        need = C.c_size_t()
-        assert i.lib.fmi2SerializedFMUstateSize(i.c, s, C.byref(need)) == OK
-        i.needed = need.value
-        buf = C.create_string_buffer(max(need.value + size_delta, 1))
-        status = i.lib.fmi2SerializeFMUstate(i.c, s, buf, need.value + size_delta)
+        s = state_and_size(i)
+        buf = C.create_string_buffer(max(i.needed + size_delta, 1))
+        status = i.lib.fmi2SerializeFMUstate(i.c, s, buf, i.needed + size_delta)
         assert i.free_state(s) == OK
         return status
 
@@ -1155,12 +1161,8 @@ def serialize_small_message(i):
 
 
 def serialize_null_buffer(i):
-    status, s = i.get_state()
-    assert status == OK
-    size = C.c_size_t()
-    assert i.lib.fmi2SerializedFMUstateSize(i.c, s, C.byref(size)) == OK
-    i.needed = size.value
-    status = i.lib.fmi2SerializeFMUstate(i.c, s, None, size.value)
+    s = state_and_size(i)
+    status = i.lib.fmi2SerializeFMUstate(i.c, s, None, i.needed)
     assert i.free_state(s) == OK
     return status
 
