@@ -945,7 +945,8 @@ def payload(data):
 # Payload words: 0 lifecycle state (index into instantiated, initializationMode,
 # stepComplete, ...), 1 start time, 2-3 stop time (defined flag, value), then
 # the parameters in value-reference order (they are the first variables),
-# then the has-simulation flag, current, t_start, t, the states, the solver.
+# then the has-simulation flag, current, t_start, t, the integrator time,
+# the horizon, the states at t and at the integrator time, the solver.
 PARAMETER_WORD = 4
 LAYOUT = {}
 
@@ -974,7 +975,7 @@ def test_serialized_layout_is_as_assumed(make):
     data = i.serialize(s)
     assert i.free_state(s) == OK
     w = payload(data)
-    assert data[:8] == b"MRBDFMUS" and struct.unpack_from("<IQ", data, 8) == (1, len(data))
+    assert data[:8] == b"MRBDFMUS" and struct.unpack_from("<IQ", data, 8) == (2, len(data))
     assert w[:4] == (2.0, 0.0, 0.0, 0.0)  # stepComplete, start 0, no stop time
     assert w[PARAMETER_WORD + SPEED] == 20 / 3.6 and w[PARAMETER_WORD + K_T1] == 90_000.0
     assert w[PARAMETER_WORD + MOUNT] == 2.0 and w[PARAMETER_WORD + N_PAD] == 2.0
@@ -1004,8 +1005,10 @@ def fail_mid_run(make, outputs):
 FAILURES = {
     "at-start": (fail_at_start, "fmi2DoStep: integration from t = 0 s to 0.01 s failed: "
                  "the state became non-finite at t = 0 s; the state at t = 0 s is kept"),
+    # The integrator may be a little past the communication point (dense
+    # output), so the failure's own time is only known to start with "1".
     "mid-run": (fail_mid_run, "fmi2DoStep: integration from t = 1 s to 1.25 s failed: "
-                "the state became non-finite at t = 1 s; the state at t = 1 s is kept"),
+                "the state became non-finite at t = 1"),
 }
 
 
@@ -1257,10 +1260,10 @@ STATE_CASES = [
                  id="DeSerializeFMUstate-flipped-length-byte"),
     pytest.param(Case("stepped", deserialize_random_of_the_right_size, ERROR,
                       DESER + "not a serialised MRBDHalfCar state (wrong magic bytes)"), id="DeSerializeFMUstate-random-bytes"),
-    pytest.param(Case("stepped", deserialize_edited(lambda d: with_version(d, 2)), ERROR,
-                      DESER + "format version 2 is not supported (this FMU reads version 1)"), id="DeSerializeFMUstate-format-version-2"),
+    pytest.param(Case("stepped", deserialize_edited(lambda d: with_version(d, 3)), ERROR,
+                      DESER + "format version 3 is not supported (this FMU reads version 2)"), id="DeSerializeFMUstate-format-version-3"),
     pytest.param(Case("stepped", deserialize_edited(lambda d: with_version(d, 0)), ERROR,
-                      DESER + "format version 0 is not supported (this FMU reads version 1)"), id="DeSerializeFMUstate-format-version-0"),
+                      DESER + "format version 0 is not supported (this FMU reads version 2)"), id="DeSerializeFMUstate-format-version-0"),
     pytest.param(Case("stepped", deserialize_edited(with_other_guid), ERROR,
                       DESER + "the state belongs to another FMU or build (GUID {"), id="DeSerializeFMUstate-other-GUID-resealed"),
     pytest.param(Case("stepped", deserialize_edited(lambda d: patch_word(d, 0, 12.0)), ERROR, DESER + "invalid lifecycle state"),

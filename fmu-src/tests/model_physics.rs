@@ -211,3 +211,32 @@ fn the_integrator_stops_at_the_rear_wheel_entry() {
     let road = through.road_input();
     assert!(road.rear.v > 0.0);
 }
+
+#[test]
+fn communication_points_only_sample_the_solution() {
+    // The integrator steps by its error control and interpolates at the
+    // communication points, across the rear-wheel entry too (0.405 s here):
+    // 10, 2 and 0.5 ms steps must report the same states at common points.
+    let p = ModelParameters::default();
+    let sample = |h: f64| {
+        let mut sim = Simulation::new(&p, 0.0).unwrap();
+        let per_sample = (0.01 / h).round() as u32;
+        let mut out = vec![];
+        for n in 1..=300u32 {
+            for k in 1..=per_sample {
+                sim.advance(f64::from(n - 1) * 0.01 + f64::from(k) * h).unwrap();
+            }
+            out.push(*sim.state());
+        }
+        (out, sim.statistics())
+    };
+    let (coarse, coarse_stats) = sample(0.01);
+    let scale: f64 = coarse.iter().flatten().fold(0.0, |m, v| m.max(v.abs()));
+    for h in [0.002, 0.0005] {
+        let (fine, stats) = sample(h);
+        let worst = coarse.iter().flatten().zip(fine.iter().flatten()).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+        assert!(worst <= 1e-8 * scale, "{h} s steps: worst difference {worst} (scale {scale})");
+        // Same steps whatever the communication step: only sampling differs.
+        assert!(stats.accepted_steps <= coarse_stats.accepted_steps + 2, "{stats:?} vs {coarse_stats:?}");
+    }
+}

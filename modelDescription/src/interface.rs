@@ -61,5 +61,5 @@ pub const DEFAULT_EXPERIMENT: DefaultExperiment = DefaultExperiment {
     start_time: 0.0,
     stop_time: 20.0,
     step_size: 1e-3,
-    tolerance: 1e-10,
+    tolerance: 1e-8,
 };

@@ -351,7 +351,7 @@ pub const VARIABLES: &[Variable] = &[
         causality: Causality::Parameter,
         variability: Variability::Fixed,
         initial: Some(Initial::Exact),
-        start: Some(1e-10),
+        start: Some(1e-8),
         min: Some(1e-14),
         max: Some(1e-3),
         unit: None,

@@ -123,9 +123,13 @@ positive (it pushes the chassis down by the same amount).</li>
 
 <h2>Numerics</h2>
 <p>An adaptive Dormand&ndash;Prince 5(4) integrator with error control runs inside each <code>fmi2DoStep</code>, with
-relative tolerance <code>solver.tolerance</code> (default 1e-10). It stops exactly at the rear tyre's entry onto the
-road and carries its step size across communication steps, so results do not depend on the communication step
-size. The importer's tolerance from <code>fmi2SetupExperiment</code> is not used.</p>
+relative tolerance <code>solver.tolerance</code> (default 1e-8: battery acceleration within about 1e-8 of its peak
+of the exact solution; each factor 10 tighter costs about 1.6 times the CPU time). It takes the steps its error
+control chooses, independently of the communication points, and interpolates the state at each communication
+point from the step that covers it (Dormand&ndash;Prince dense output), so small communication steps cost almost
+nothing extra and results do not depend on the communication step size. It stops exactly at the rear tyre's entry
+onto the road and never steps past the stop time. The importer's tolerance from
+<code>fmi2SetupExperiment</code> is not used.</p>
 
 <h2>Using it from fmpy</h2>
 <pre>from fmpy import simulate_fmu

@@ -90,7 +90,10 @@ impl Instance {
     }
 
     pub fn exit_initialization_mode(&mut self) -> Outcome {
-        let simulation = Simulation::new(&self.parameters, self.start_time).map_err(Failure::Error)?;
+        let mut simulation = Simulation::new(&self.parameters, self.start_time).map_err(Failure::Error)?;
+        if let Some(stop) = self.stop_time {
+            simulation.set_horizon(stop);
+        }
         let p = &self.parameters;
         if p.parameter_set == ParameterSet::PaperUnits && p.mount == crate::model::Mount::Mre {
             self.logger.warning(

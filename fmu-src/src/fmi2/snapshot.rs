@@ -12,7 +12,8 @@ use model_description::VARIABLES;
 
 const MAGIC: u64 = 0x4d52_4244_5374_6174; // "MRBDStat", marks a live in-memory state
 const BYTES_MAGIC: &[u8; 8] = b"MRBDFMUS";
-const FORMAT_VERSION: u32 = 1;
+// 2: the integrator's own time and state and its dense-output step.
+const FORMAT_VERSION: u32 = 2;
 const STATES: [State; 8] = [
     State::Instantiated,
     State::InitializationMode,

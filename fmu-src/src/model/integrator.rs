@@ -1,8 +1,9 @@
 //! Adaptive Dormand–Prince 5(4) (Hairer, Nørsett & Wanner, "Solving ODEs I",
 //! II.5) for smooth, non-stiff systems. It integrates exactly to a given end
 //! time, carries its step size across calls (so small communication steps do
-//! not shrink it) and reuses the last stage (FSAL) until told the system
-//! changed. It never allocates.
+//! not shrink it), reuses the last stage (FSAL) until told the system
+//! changed, and interpolates inside its last step (dense output), so the
+//! solution between communication points costs nothing. It never allocates.
 
 /// A system y' = f(t, y) with N states.
 pub trait Ode<const N: usize> {
@@ -22,6 +23,8 @@ pub enum IntegratorError {
     /// The right-hand side stayed non-finite however small the step.
     NonFinite { t: f64 },
     TooManySteps { t: f64 },
+    /// A communication point outside the last step: a bug, never expected.
+    NoInterpolant { t: f64 },
 }
 
 impl std::fmt::Display for IntegratorError {
@@ -29,13 +32,14 @@ impl std::fmt::Display for IntegratorError {
         match self {
             Self::StepSizeUnderflow { t, h } => write!(f, "step size underflow (h = {h:e} s) at t = {t} s"),
             Self::NonFinite { t } => write!(f, "the state became non-finite at t = {t} s"),
+            Self::NoInterpolant { t } => write!(f, "internal error: no interpolant covers t = {t} s"),
             Self::TooManySteps { t } => write!(f, "more than {MAX_STEPS} internal steps in one call, at t = {t} s"),
         }
     }
 }
 
 /// Guards against an endless loop; 20 s at the default tolerance takes ~2·10⁴.
-const MAX_STEPS: u64 = 10_000_000;
+pub const MAX_STEPS: u64 = 10_000_000;
 
 // Butcher tableau of DOPRI5.
 const C2: f64 = 1.0 / 5.0;
@@ -88,12 +92,14 @@ pub struct Dopri5<const N: usize> {
     h: f64,
     /// f(t, y) at the current point, valid while the system is unchanged.
     k1: Option<[f64; N]>,
+    /// The continuous extension of the last accepted step.
+    dense: Option<DenseStep<N>>,
     pub stats: Statistics,
 }
 
 impl<const N: usize> Default for Dopri5<N> {
     fn default() -> Self {
-        Self { h: 0.0, k1: None, stats: Statistics::default() }
+        Self { h: 0.0, k1: None, dense: None, stats: Statistics::default() }
     }
 }
 
@@ -109,7 +115,9 @@ fn error_norm<const N: usize>(err: &[f64; N], y0: &[f64; N], y1: &[f64; N], tol:
 
 impl<const N: usize> Dopri5<N> {
     /// Forget the cached derivative: the system changed discontinuously
-    /// (new parameter, road kink, restored state). The step size is kept.
+    /// (new parameter, road kink, restored state). The step size is kept,
+    /// and so is the interpolant of the last step: it still describes the
+    /// past up to the discontinuity.
     pub fn invalidate(&mut self) {
         self.k1 = None;
     }
@@ -118,6 +126,7 @@ impl<const N: usize> Dopri5<N> {
     pub fn restart(&mut self) {
         self.h = 0.0;
         self.k1 = None;
+        self.dense = None;
     }
 
     /// The integrator's memory as numbers (step size, cached derivative,
@@ -128,6 +137,13 @@ impl<const N: usize> Dopri5<N> {
         out.extend_from_slice(&self.k1.unwrap_or([0.0; N]));
         let s = &self.stats;
         out.extend([s.rhs_evaluations, s.accepted_steps, s.rejected_steps].map(|n| n as f64));
+        match &self.dense {
+            Some(d) => {
+                out.push(1.0);
+                d.save(out);
+            }
+            None => out.push(0.0),
+        }
     }
 
     /// The inverse of [`Dopri5::save`]; none if the numbers run out or are invalid.
@@ -146,7 +162,12 @@ impl<const N: usize> Dopri5<N> {
             1.0 => Some(k1),
             _ => return None,
         };
-        Some(Self { h, k1, stats })
+        let dense = match values.next()? {
+            0.0 => None,
+            1.0 => Some(DenseStep::restore(values)?),
+            _ => return None,
+        };
+        Some(Self { h, k1, dense, stats })
     }
 
     /// Hairer's starting step size (algorithm of II.4).
@@ -176,61 +197,78 @@ impl<const N: usize> Dopri5<N> {
 
     /// Advances `y` from `t0` to exactly `t1`. On error `y` is unchanged.
     pub fn integrate<S: Ode<N>>(&mut self, sys: &S, t0: f64, y: &mut [f64; N], t1: f64, tol: &Tolerance) -> Result<(), IntegratorError> {
-        let mut t = t0;
-        let mut yc = *y;
-        let mut k1 = match self.k1 {
-            Some(k) => k,
-            None => {
-                let mut k = [0.0; N];
-                sys.rhs(t, &yc, &mut k);
-                self.stats.rhs_evaluations = self.stats.rhs_evaluations.saturating_add(1);
-                k
-            }
-        };
-        if k1.iter().any(|v| !v.is_finite()) {
-            return Err(IntegratorError::NonFinite { t });
-        }
-        if self.h <= 0.0 {
-            self.h = self.initial_step(sys, t, &yc, &k1, tol, t1 - t0);
-        }
-        let (mut k2, mut k3, mut k4, mut k5, mut k6, mut k7) = ([0.0; N], [0.0; N], [0.0; N], [0.0; N], [0.0; N], [0.0; N]);
-        let mut ys = [0.0; N];
-        let mut y_new = [0.0; N];
-        let mut err = [0.0; N];
+        let (mut t, mut yc) = (t0, *y);
         let mut steps = 0u64;
         while t < t1 {
             steps += 1;
             if steps > MAX_STEPS {
                 return Err(IntegratorError::TooManySteps { t });
             }
-            // Land exactly on t1; stretch a step by up to 1 % rather than leave a sliver.
-            let remaining = t1 - t;
+            self.step(sys, &mut t, &mut yc, t1, tol)?;
+        }
+        *y = yc;
+        Ok(())
+    }
+
+    /// Takes one accepted step from (`t`, `y`) at the step size the error
+    /// control allows, but never past `t_limit` (landing on it exactly when
+    /// it is within reach). Afterwards [`Dopri5::interpolate`] covers the
+    /// step. On error `t` and `y` are unchanged.
+    pub fn step<S: Ode<N>>(&mut self, sys: &S, t: &mut f64, y: &mut [f64; N], t_limit: f64, tol: &Tolerance) -> Result<(), IntegratorError> {
+        let t0 = *t;
+        let yc = *y;
+        let k1 = match self.k1 {
+            Some(k) => k,
+            None => {
+                let mut k = [0.0; N];
+                sys.rhs(t0, &yc, &mut k);
+                self.stats.rhs_evaluations = self.stats.rhs_evaluations.saturating_add(1);
+                k
+            }
+        };
+        if k1.iter().any(|v| !v.is_finite()) {
+            return Err(IntegratorError::NonFinite { t: t0 });
+        }
+        if self.h <= 0.0 {
+            self.h = self.initial_step(sys, t0, &yc, &k1, tol, t_limit - t0);
+        }
+        let (mut k2, mut k3, mut k4, mut k5, mut k6, mut k7) = ([0.0; N], [0.0; N], [0.0; N], [0.0; N], [0.0; N], [0.0; N]);
+        let mut ys = [0.0; N];
+        let mut y_new = [0.0; N];
+        let mut err = [0.0; N];
+        let mut rejected = 0u64;
+        loop {
+            if rejected > MAX_STEPS {
+                return Err(IntegratorError::TooManySteps { t: t0 });
+            }
+            // Land exactly on t_limit; stretch a step by up to 1 % rather than leave a sliver.
+            let remaining = t_limit - t0;
             let last = self.h * 1.01 >= remaining;
             let h = if last { remaining } else { self.h };
-            if h <= 4.0 * f64::EPSILON * t.abs().max(1.0) && !last {
-                return Err(IntegratorError::StepSizeUnderflow { t, h });
+            if h <= 4.0 * f64::EPSILON * t0.abs().max(1.0) && !last {
+                return Err(IntegratorError::StepSizeUnderflow { t: t0, h });
             }
 
             for i in 0..N {
                 ys[i] = yc[i] + h * A21 * k1[i];
             }
-            sys.rhs(t + C2 * h, &ys, &mut k2);
+            sys.rhs(t0 + C2 * h, &ys, &mut k2);
             for i in 0..N {
                 ys[i] = yc[i] + h * (A31 * k1[i] + A32 * k2[i]);
             }
-            sys.rhs(t + C3 * h, &ys, &mut k3);
+            sys.rhs(t0 + C3 * h, &ys, &mut k3);
             for i in 0..N {
                 ys[i] = yc[i] + h * (A41 * k1[i] + A42 * k2[i] + A43 * k3[i]);
             }
-            sys.rhs(t + C4 * h, &ys, &mut k4);
+            sys.rhs(t0 + C4 * h, &ys, &mut k4);
             for i in 0..N {
                 ys[i] = yc[i] + h * (A51 * k1[i] + A52 * k2[i] + A53 * k3[i] + A54 * k4[i]);
             }
-            sys.rhs(t + C5 * h, &ys, &mut k5);
+            sys.rhs(t0 + C5 * h, &ys, &mut k5);
             for i in 0..N {
                 ys[i] = yc[i] + h * (A61 * k1[i] + A62 * k2[i] + A63 * k3[i] + A64 * k4[i] + A65 * k5[i]);
             }
-            let t_new = if last { t1 } else { t + h };
+            let t_new = if last { t_limit } else { t0 + h };
             sys.rhs(t_new, &ys, &mut k6);
             for i in 0..N {
                 y_new[i] = yc[i] + h * (A71 * k1[i] + A73 * k3[i] + A74 * k4[i] + A75 * k5[i] + A76 * k6[i]);
@@ -245,36 +283,112 @@ impl<const N: usize> Dopri5<N> {
             if !norm.is_finite() {
                 // Something blew up inside the step: retry much smaller.
                 self.stats.rejected_steps = self.stats.rejected_steps.saturating_add(1);
+                rejected += 1;
                 self.h = h * MIN_FACTOR;
-                if self.h <= 4.0 * f64::EPSILON * t.abs().max(1.0) {
-                    return Err(IntegratorError::NonFinite { t });
+                if self.h <= 4.0 * f64::EPSILON * t0.abs().max(1.0) {
+                    return Err(IntegratorError::NonFinite { t: t0 });
                 }
                 continue;
             }
             let factor = (SAFETY * norm.powf(-0.2)).clamp(MIN_FACTOR, MAX_FACTOR);
-            if norm <= 1.0 {
-                self.stats.accepted_steps = self.stats.accepted_steps.saturating_add(1);
-                t = t_new;
-                yc = y_new;
-                k1 = k7;
-                // A step shortened to land on t1 says nothing about the
-                // step size the dynamics allow: keep the unshortened one.
-                let proposed = h * factor;
-                self.h = if last { self.h.max(proposed) } else { proposed };
-            } else {
+            if norm > 1.0 {
                 self.stats.rejected_steps = self.stats.rejected_steps.saturating_add(1);
+                rejected += 1;
                 self.h = h * factor.min(1.0);
-                if self.h <= 4.0 * f64::EPSILON * t.abs().max(1.0) {
-                    return Err(IntegratorError::StepSizeUnderflow { t, h: self.h });
+                if self.h <= 4.0 * f64::EPSILON * t0.abs().max(1.0) {
+                    return Err(IntegratorError::StepSizeUnderflow { t: t0, h: self.h });
                 }
+                continue;
             }
+            if y_new.iter().any(|v| !v.is_finite()) {
+                return Err(IntegratorError::NonFinite { t: t_new });
+            }
+            self.stats.accepted_steps = self.stats.accepted_steps.saturating_add(1);
+            self.dense = Some(DenseStep::new(t0, h, &yc, &y_new, [&k1, &k3, &k4, &k5, &k6, &k7]));
+            *t = t_new;
+            *y = y_new;
+            self.k1 = Some(k7);
+            // A step shortened to land on t_limit says nothing about the
+            // step size the dynamics allow: keep the unshortened one.
+            let proposed = h * factor;
+            self.h = if last { self.h.max(proposed) } else { proposed };
+            return Ok(());
         }
-        if yc.iter().any(|v| !v.is_finite()) {
-            return Err(IntegratorError::NonFinite { t });
+    }
+
+    /// The solution at `t` inside the last accepted step, from its
+    /// continuous extension (4th order, error on the scale of the tolerance).
+    /// None before the first step or outside the last step.
+    pub fn interpolate(&self, t: f64) -> Option<[f64; N]> {
+        self.dense.as_ref().filter(|d| d.covers(t)).map(|d| d.at(t))
+    }
+}
+
+/// Hairer's continuous extension of one DOPRI5 step (contd5 in DOPRI5.f):
+/// y(t0 + θh) = r0 + θ(r1 + (1−θ)(r2 + θ(r3 + (1−θ)r4))).
+#[derive(Debug, Clone, PartialEq)]
+pub struct DenseStep<const N: usize> {
+    t0: f64,
+    h: f64,
+    r: [[f64; N]; 5],
+}
+
+const D1: f64 = -12715105075.0 / 11282082432.0;
+const D3: f64 = 87487479700.0 / 32700410799.0;
+const D4: f64 = -10690763975.0 / 1880347072.0;
+const D5: f64 = 701980252875.0 / 199316789632.0;
+const D6: f64 = -1453857185.0 / 822651844.0;
+const D7: f64 = 69997945.0 / 29380423.0;
+
+impl<const N: usize> DenseStep<N> {
+    /// From the step's start and end and its stages k1, k3, k4, k5, k6, k7.
+    fn new(t0: f64, h: f64, y0: &[f64; N], y1: &[f64; N], k: [&[f64; N]; 6]) -> Self {
+        let [k1, k3, k4, k5, k6, k7] = k;
+        let mut r = [[0.0; N]; 5];
+        for i in 0..N {
+            let dy = y1[i] - y0[i];
+            let bspl = h * k1[i] - dy;
+            r[0][i] = y0[i];
+            r[1][i] = dy;
+            r[2][i] = bspl;
+            r[3][i] = dy - h * k7[i] - bspl;
+            r[4][i] = h * (D1 * k1[i] + D3 * k3[i] + D4 * k4[i] + D5 * k5[i] + D6 * k6[i] + D7 * k7[i]);
         }
-        *y = yc;
-        self.k1 = Some(k1);
-        Ok(())
+        Self { t0, h, r }
+    }
+
+    fn covers(&self, t: f64) -> bool {
+        // A few ulps of slack for communication points accumulated by importers.
+        let slack = 4.0 * f64::EPSILON * t.abs().max(1.0);
+        t >= self.t0 - slack && t <= self.t0 + self.h + slack
+    }
+
+    fn at(&self, t: f64) -> [f64; N] {
+        let theta = (t - self.t0) / self.h;
+        let theta1 = 1.0 - theta;
+        let r = &self.r;
+        let mut y = [0.0; N];
+        for i in 0..N {
+            y[i] = r[0][i] + theta * (r[1][i] + theta1 * (r[2][i] + theta * (r[3][i] + theta1 * r[4][i])));
+        }
+        y
+    }
+
+    fn save(&self, out: &mut Vec<f64>) {
+        out.extend([self.t0, self.h]);
+        for r in &self.r {
+            out.extend_from_slice(r);
+        }
+    }
+
+    fn restore(values: &mut impl Iterator<Item = f64>) -> Option<Self> {
+        let t0 = values.next().filter(|t| t.is_finite())?;
+        let h = values.next().filter(|h| h.is_finite() && *h > 0.0)?;
+        let mut r = [[0.0; N]; 5];
+        for v in r.iter_mut().flatten() {
+            *v = values.next().filter(|v| v.is_finite())?;
+        }
+        Some(Self { t0, h, r })
     }
 }
 
@@ -316,6 +430,27 @@ mod tests {
         assert!((ya[0] - yb[0]).abs() < 1e-9);
         // Step-size carry-over: 1000 short calls cost at most ~1000 steps, not more.
         assert!(b.stats.accepted_steps <= 1100, "{:?}", b.stats);
+    }
+
+    #[test]
+    fn dense_output_is_accurate_inside_a_step() {
+        let w = 2.0 * std::f64::consts::PI * 3.0;
+        let tol = Tolerance { relative: 1e-10, absolute: 1e-12 };
+        let mut solver = Dopri5::default();
+        let (mut t, mut y) = (0.0, [1.0, 0.0]);
+        let mut worst = 0.0_f64;
+        while t < 1.0 {
+            let t0 = t;
+            solver.step(&Oscillator(w), &mut t, &mut y, f64::INFINITY, &tol).ok();
+            for f in [0.25, 0.5, 0.75] {
+                let ti = t0 + f * (t - t0);
+                let yi = solver.interpolate(ti).unwrap_or([f64::NAN; 2]);
+                worst = worst.max((yi[0] - (w * ti).cos()).abs());
+            }
+        }
+        assert!(worst < 1e-8, "interpolation error {worst}");
+        assert!(worst > 0.0);
+        assert!(solver.interpolate(t + 1e-3).is_none(), "no extrapolation past the step");
     }
 
     struct Blowup;

@@ -26,8 +26,9 @@ impl MreCoefficients {
 
     /// Pad force [N] at deflection `d` [m] and deflection rate `d_dot` [m/s].
     /// Eq. 4's Z = (1 − e^{−2βδ}) / (2e^{−βδ}) is exactly sinh(βδ).
+    #[inline]
     pub fn force(&self, d: f64, d_dot: f64) -> f64 {
-        self.k0 * d + self.c0 * d_dot + self.alpha * (self.beta * d).sinh()
+        self.k0 * d + self.c0 * d_dot + self.alpha * fast_sinh(self.beta * d)
     }
 
     /// Elastic energy stored in the pad [J]: the integral of the
@@ -45,6 +46,16 @@ impl MreCoefficients {
     pub fn small_signal_stiffness(&self) -> f64 {
         self.k0 + self.alpha * self.beta
     }
+}
+
+/// sinh from one exp: libm's sinh is several times slower and this is the
+/// hottest call of the right-hand side. Near 0 the difference cancels to an
+/// absolute error of ~1e-16, far below anything α·sinh contributes to the
+/// force; large arguments overflow to ±inf as sinh does.
+#[inline]
+fn fast_sinh(u: f64) -> f64 {
+    let e = u.exp();
+    0.5 * (e - 1.0 / e)
 }
 
 /// Which column pair of Table 1 is used, and in which units it is read.
@@ -115,6 +126,20 @@ impl ParameterSet {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn fast_sinh_matches_libm_to_rounding() {
+        let mut worst = 0.0_f64;
+        for i in -4000..=4000 {
+            let u = f64::from(i) * 5e-3 + 1e-7;
+            let err = (fast_sinh(u) - u.sinh()).abs() / u.sinh().abs().max(1.0);
+            worst = worst.max(err);
+        }
+        assert!(worst < 1e-15, "worst {worst}");
+        assert_eq!(fast_sinh(800.0), f64::INFINITY);
+        assert_eq!(fast_sinh(-800.0), f64::NEG_INFINITY);
+        assert_eq!(fast_sinh(0.0), 0.0);
+    }
 
     fn close(a: f64, b: f64, rel: f64) -> bool {
         (a - b).abs() <= rel * b.abs().max(1e-300)

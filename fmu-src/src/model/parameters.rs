@@ -34,7 +34,7 @@ impl Default for ModelParameters {
             n_pad: 2,
             road_amplitude: 0.035,
             road_wavelength: 2.0,
-            tolerance: 1e-10,
+            tolerance: 1e-8,
             vehicle: VehicleParameters::default(),
         }
     }

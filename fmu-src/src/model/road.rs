@@ -22,17 +22,41 @@ pub struct RoadPoint {
 }
 
 impl SineRoad {
-    /// The profile at distance `x` along the sine, taken as on the road.
-    fn on_road(&self, x: f64) -> RoadPoint {
-        let k = 2.0 * std::f64::consts::PI / self.wavelength;
-        let (s, c) = (k * x).sin_cos();
+    fn wavenumber(&self) -> f64 {
+        2.0 * std::f64::consts::PI / self.wavelength
+    }
+
+    /// The profile at phase `s`, `c` = sin, cos of k·x, for wavenumber `k`.
+    #[inline]
+    fn point(&self, k: f64, s: f64, c: f64) -> RoadPoint {
         RoadPoint { z: self.amplitude * s, v: self.amplitude * k * self.speed * c }
     }
 
     /// Under the front tyre at time `t` [s] after the start. It reaches the
     /// sine at t = 0.
     pub fn front(&self, t: f64) -> RoadPoint {
-        self.on_road(self.speed * t)
+        let k = self.wavenumber();
+        let (s, c) = (k * self.speed * t).sin_cos();
+        self.point(k, s, c)
+    }
+
+    /// The rear tyre's phase lag k·L as (sin, cos), for [`SineRoad::both`].
+    pub fn rear_lag(&self) -> (f64, f64) {
+        (self.wavenumber() * self.wheelbase).sin_cos()
+    }
+
+    /// Both tyres at once; the rear (when on the sine, `rear_lag` given)
+    /// from the front's phase by the angle difference formula: one sin_cos
+    /// per right-hand side instead of two.
+    #[inline]
+    pub fn both(&self, t: f64, rear_lag: Option<(f64, f64)>) -> [RoadPoint; 2] {
+        let k = self.wavenumber();
+        let (s, c) = (k * self.speed * t).sin_cos();
+        let front = self.point(k, s, c);
+        match rear_lag {
+            Some((sl, cl)) => [front, self.point(k, s * cl - c * sl, c * cl + s * sl)],
+            None => [front, RoadPoint::default()],
+        }
     }
 
     /// Under the rear tyre. Whether it is on the sine is decided by the
@@ -41,7 +65,9 @@ impl SineRoad {
     /// the segment before it must still see the flat approach.
     pub fn rear(&self, t: f64, rear_on_road: bool) -> RoadPoint {
         if rear_on_road {
-            self.on_road(self.speed * t - self.wheelbase)
+            let k = self.wavenumber();
+            let (s, c) = (k * (self.speed * t - self.wheelbase)).sin_cos();
+            self.point(k, s, c)
         } else {
             RoadPoint::default()
         }
@@ -68,6 +94,10 @@ mod tests {
         let (f, r) = (road.front(t), road.rear(t + delay, true));
         assert!((f.z - r.z).abs() < 1e-15 && (f.v - r.v).abs() < 1e-12);
         assert_eq!(road.rear(t, false), RoadPoint::default());
+        let [bf, br] = road.both(t, Some(road.rear_lag()));
+        assert!((bf.z - f.z).abs() < 1e-16 && (br.z - road.rear(t, true).z).abs() < 1e-15);
+        assert!((br.v - road.rear(t, true).v).abs() < 1e-13);
+        assert_eq!(road.both(t, None)[1], RoadPoint::default());
     }
 
     #[test]

@@ -2,7 +2,7 @@
 //! integrator. `advance` is what one fmi2DoStep does.
 
 use super::half_car::{HalfCar, Mount, Response, RoadInput, State, ENERGY, N_STATES, THETA_S, Z_S, Z_U1, Z_U2};
-use super::integrator::{Dopri5, IntegratorError, Ode, Statistics, Tolerance};
+use super::integrator::{Dopri5, IntegratorError, Ode, Statistics, Tolerance, MAX_STEPS as MAX_STEPS_PER_CALL};
 use super::mre::ParameterSet;
 use super::parameters::ModelParameters;
 
@@ -11,13 +11,14 @@ use super::parameters::ModelParameters;
 struct Segment<'a> {
     car: &'a HalfCar,
     t_start: f64,
-    rear_on_road: bool,
+    /// The rear tyre's phase lag (sin, cos) when it is on the sine.
+    rear_lag: Option<(f64, f64)>,
 }
 
 impl Segment<'_> {
     fn road(&self, t: f64) -> RoadInput {
-        let tau = t - self.t_start;
-        RoadInput { front: self.car.road.front(tau), rear: self.car.road.rear(tau, self.rear_on_road) }
+        let [front, rear] = self.car.road.both(t - self.t_start, self.rear_lag);
+        RoadInput { front, rear }
     }
 }
 
@@ -55,8 +56,17 @@ pub struct Simulation {
     current: f64,
     /// The time at which the front tyre reaches the sine (the start time).
     t_start: f64,
+    /// The communication point: time and state the FMU reports.
     t: f64,
     y: State,
+    /// Where the integrator is: at or past `t`, which lies inside its last
+    /// step and is interpolated from it. Steps follow the error control,
+    /// not the communication points.
+    t_solver: f64,
+    y_solver: State,
+    /// Never step past this (the stop time): the model is not asked about
+    /// a future the experiment does not have.
+    horizon: f64,
     solver: Dopri5<N_STATES>,
     tolerance: Tolerance,
 }
@@ -72,6 +82,9 @@ impl Simulation {
             t_start,
             t: t_start,
             y: [0.0; N_STATES],
+            t_solver: t_start,
+            y_solver: [0.0; N_STATES],
+            horizon: f64::INFINITY,
             solver: Dopri5::default(),
             // Absolute tolerance on the scale of 1 mm, 1 mrad, 1 mm/s and 1 mJ.
             tolerance: Tolerance { relative: parameters.tolerance, absolute: parameters.tolerance * 1e-3 },
@@ -81,8 +94,9 @@ impl Simulation {
     /// Everything that evolves, as numbers; with the parameters this is the
     /// whole simulation (the half-car is rebuilt from them).
     pub fn save(&self, out: &mut Vec<f64>) {
-        out.extend([self.current, self.t_start, self.t]);
+        out.extend([self.current, self.t_start, self.t, self.t_solver, self.horizon]);
         out.extend_from_slice(&self.y);
+        out.extend_from_slice(&self.y_solver);
         self.solver.save(out);
     }
 
@@ -98,11 +112,17 @@ impl Simulation {
         sim.set_current(current);
         sim.t_start = next()?;
         sim.t = next()?;
-        for y in sim.y.iter_mut() {
+        sim.t_solver = next()?;
+        sim.horizon = next()?;
+        for y in sim.y.iter_mut().chain(sim.y_solver.iter_mut()) {
             *y = next()?;
         }
-        if !(sim.t_start.is_finite() && sim.t.is_finite() && sim.y.iter().all(|v| v.is_finite())) {
+        let finite = [sim.t_start, sim.t, sim.t_solver].iter().chain(&sim.y).chain(&sim.y_solver).all(|v| v.is_finite());
+        if !finite || sim.horizon.is_nan() {
             return Err("the saved time or state is not finite".to_string());
+        }
+        if !(sim.t <= sim.t_solver && sim.t_solver <= sim.horizon.max(sim.t)) {
+            return Err("the saved integrator time is inconsistent with the communication time".to_string());
         }
         sim.solver = Dopri5::restore(values).ok_or_else(truncated)?;
         Ok(sim)
@@ -135,8 +155,21 @@ impl Simulation {
             self.current = current;
             let c = self.parameter_set.at_current(current);
             self.car.mre = [c, c];
-            self.solver.invalidate();
+            self.restart_at_communication_point();
         }
+    }
+
+    /// The system changed at the communication point: integrate on from
+    /// there, not from where the integrator had got to.
+    fn restart_at_communication_point(&mut self) {
+        self.t_solver = self.t;
+        self.y_solver = self.y;
+        self.solver.invalidate();
+    }
+
+    /// The integrator will not step past `stop` (the experiment's stop time).
+    pub fn set_horizon(&mut self, stop: f64) {
+        self.horizon = stop;
     }
 
     /// The rear tyre's entry onto the sine, as absolute time.
@@ -146,26 +179,42 @@ impl Simulation {
 
     fn segment(&self, from: f64) -> Segment<'_> {
         let rear_on_road = self.rear_entry_time().is_some_and(|te| from >= te);
-        Segment { car: &self.car, t_start: self.t_start, rear_on_road }
+        Segment { car: &self.car, t_start: self.t_start, rear_lag: rear_on_road.then(|| self.car.road.rear_lag()) }
     }
 
-    /// Integrates from the present time to `t_end`, stopping exactly at the
-    /// rear tyre's entry if it lies inside. On error the state and time are
-    /// those of the last successful call.
+    /// Moves the communication point to `t_end`. The integrator takes the
+    /// steps its error control chooses, stopping exactly at the rear tyre's
+    /// entry (the road's kink) and at the horizon, and the state at `t_end`
+    /// is interpolated inside the step that covers it. On error the state
+    /// and time are those of the last successful call.
     pub fn advance(&mut self, t_end: f64) -> Result<(), IntegratorError> {
-        let mut y = self.y;
-        let mut t = self.t;
-        let mut solver = self.solver.clone();
-        if let Some(te) = self.rear_entry_time().filter(|&te| t < te && te < t_end) {
-            solver.integrate(&self.segment(t), t, &mut y, te, &self.tolerance)?;
-            t = te;
-            // The rear road velocity jumps here: the cached derivative is stale.
-            solver.invalidate();
+        let (mut t, mut y, mut solver) = (self.t_solver, self.y_solver, self.solver.clone());
+        let entry = self.rear_entry_time();
+        let mut steps = 0u64;
+        while t < t_end {
+            steps += 1;
+            if steps > MAX_STEPS_PER_CALL {
+                return Err(IntegratorError::TooManySteps { t });
+            }
+            let kink = entry.filter(|&te| t < te);
+            // The horizon may sit a few ulps before t_end (importers' rounding).
+            let horizon = self.horizon.max(t_end);
+            let limit = kink.map_or(horizon, |te| te.min(horizon));
+            solver.step(&self.segment(t), &mut t, &mut y, limit, &self.tolerance)?;
+            if kink == Some(t) {
+                // The rear road velocity jumps here: the cached derivative is stale.
+                solver.invalidate();
+            }
         }
-        let segment = self.segment(t);
-        solver.integrate(&segment, t, &mut y, t_end, &self.tolerance)?;
-        self.y = y;
+        self.y = if t == t_end {
+            y
+        } else {
+            // t_end lies inside the last step taken.
+            solver.interpolate(t_end).ok_or(IntegratorError::NoInterpolant { t: t_end })?
+        };
         self.t = t_end;
+        self.t_solver = t;
+        self.y_solver = y;
         self.solver = solver;
         Ok(())
     }
