@@ -1,7 +1,7 @@
 //! The instantiation token (GUID): a hash of the interface, so it is stable
 //! across builds and changes whenever a variable, type or capability changes.
 
-use crate::{interface, units, variables};
+use crate::{interface, units, variables, ModelInterface};
 
 /// FNV-1a, 128 bit: tiny, deterministic across platforms and Rust releases
 /// (unlike `std`'s `DefaultHasher`), and good enough for a change detector.
@@ -12,9 +12,9 @@ fn fnv1a_128(bytes: &[u8]) -> u128 {
 }
 
 /// Everything an importer can see of the interface, as one canonical text.
-fn interface_text() -> String {
-    let mut text = format!("{}\n{:?}\n", interface::MODEL_IDENTIFIER, interface::CAPABILITIES);
-    for v in variables::VARIABLES {
+fn interface_text(model: &ModelInterface) -> String {
+    let mut text = format!("{}\n{:?}\n", model.identifier, model.capabilities);
+    for v in model.variables {
         text.push_str(&format!("{v:?}\n"));
     }
     for e in variables::ENUMERATIONS {
@@ -30,8 +30,8 @@ fn interface_text() -> String {
 }
 
 /// The GUID in registry format, `{xxxxxxxx-xxxx-xxxx-xxxx-xxxxxxxxxxxx}`.
-pub fn guid() -> String {
-    let h = fnv1a_128(interface_text().as_bytes());
+pub fn guid(model: &ModelInterface) -> String {
+    let h = fnv1a_128(interface_text(model).as_bytes());
     let hex = format!("{h:032x}");
     format!("{{{}-{}-{}-{}-{}}}", &hex[0..8], &hex[8..12], &hex[12..16], &hex[16..20], &hex[20..32])
 }
@@ -49,8 +49,10 @@ mod tests {
 
     #[test]
     fn guid_is_stable_and_well_formed() {
-        let g = guid();
-        assert_eq!(g, guid());
+        let g = guid(&crate::HALF_CAR);
+        assert_eq!(g, guid(&crate::HALF_CAR));
+        assert_ne!(g, guid(&crate::PACK));
+        assert_ne!(guid(&crate::PACK), guid(&crate::BODY));
         assert_eq!(g.len(), 38);
         assert!(g.starts_with('{') && g.ends_with('}'));
     }

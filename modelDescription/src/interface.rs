@@ -1,14 +1,94 @@
-//! Model-level facts shared by the binary and the XML: identifier,
-//! capability flags, log categories and the default experiment.
+//! Model-level facts shared by the binary and the XML: the three FMUs of
+//! the workspace with their identifiers, variable tables, capability flags,
+//! log categories and default experiments.
 
-pub const MODEL_IDENTIFIER: &str = "MRBDHalfCar";
-pub const MODEL_DESCRIPTION: &str = "Half-car (6-DOF) electric vehicle whose battery pack sits on \
-semi-active magnetorheological-elastomer dampers (MRBD), or is bolted to the chassis (4-DOF WOMRBD), \
-driven over a sinusoidal road";
+use crate::variables::{Causality, Var, Variable, BODY_VARIABLES, HALF_CAR_VARIABLES, PACK_VARIABLES};
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ModelKind {
+    /// The whole half-car with its battery pack (MRBDHalfCar).
+    HalfCar,
+    /// The battery pack on its mounts, driven by the chassis motion (MRBDPack).
+    Pack,
+    /// The half-car without the pack, loaded by the pack's force and moment (HalfCarBody).
+    Body,
+}
+
+#[derive(Debug)]
+pub struct ModelInterface {
+    pub kind: ModelKind,
+    pub identifier: &'static str,
+    pub description: &'static str,
+    pub variables: &'static [Variable],
+    pub capabilities: Capabilities,
+}
+
+impl ModelInterface {
+    /// The variable with value reference `vr`, if there is one.
+    pub fn variable(&self, vr: u32) -> Option<&'static Variable> {
+        self.variables.get(vr as usize)
+    }
+
+    /// The value reference of a quantity in this FMU.
+    pub fn vr(&self, var: Var) -> Option<u32> {
+        self.variables.iter().position(|v| v.var == var).map(|i| i as u32)
+    }
+
+    pub fn find(&self, name: &str) -> Option<&'static Variable> {
+        self.variables.iter().find(|v| v.name == name)
+    }
+
+    /// Whether `var` is an input of this FMU.
+    pub fn is_input(&self, var: Var) -> bool {
+        self.variables.iter().any(|v| v.var == var && v.causality == Causality::Input)
+    }
+
+    /// The inputs an output depends on algebraically in this FMU.
+    pub fn feedthrough<'a>(&'a self, output: &'a Variable) -> impl Iterator<Item = Var> + 'a {
+        output.feedthrough.iter().copied().filter(|&v| self.is_input(v))
+    }
+}
+
+pub const HALF_CAR: ModelInterface = ModelInterface {
+    kind: ModelKind::HalfCar,
+    identifier: "MRBDHalfCar",
+    description: "Half-car (6-DOF) electric vehicle whose battery pack sits on semi-active \
+magnetorheological-elastomer dampers (MRBD), or is bolted to the chassis (4-DOF WOMRBD), driven over a \
+sinusoidal road or by road inputs; passive, semi-active or externally commanded coil currents",
+    variables: HALF_CAR_VARIABLES,
+    capabilities: Capabilities { max_output_derivative_order: 1, can_interpolate_inputs: true, ..CAPABILITIES },
+};
+
+pub const PACK: ModelInterface = ModelInterface {
+    kind: ModelKind::Pack,
+    identifier: "MRBDPack",
+    description: "The battery pack of MRBDHalfCar on its two MRE mounts, driven by the motion of the chassis \
+CG; returns the force and moment on the chassis, for coupling to your own chassis model",
+    variables: PACK_VARIABLES,
+    capabilities: Capabilities {
+        max_output_derivative_order: 1,
+        can_interpolate_inputs: true,
+        provides_directional_derivative: true,
+        ..CAPABILITIES
+    },
+};
+
+pub const BODY: ModelInterface = ModelInterface {
+    kind: ModelKind::Body,
+    identifier: "HalfCarBody",
+    description: "The half-car of MRBDHalfCar without its battery pack (chassis and two wheels on the \
+sinusoidal road), loaded by the pack's force and moment; stands in for a user's vehicle model",
+    variables: BODY_VARIABLES,
+    capabilities: Capabilities { max_output_derivative_order: 1, can_interpolate_inputs: true, ..CAPABILITIES },
+};
+
+pub const MODELS: [&ModelInterface; 3] = [&HALF_CAR, &PACK, &BODY];
+
+pub const MODEL_IDENTIFIER: &str = HALF_CAR.identifier;
 
 /// Capability flags of the `<CoSimulation>` element. The ABI reads the same
 /// constants to decide what it supports, so the declaration stays truthful.
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Capabilities {
     pub can_handle_variable_communication_step_size: bool,
     pub can_interpolate_inputs: bool,
@@ -22,6 +102,7 @@ pub struct Capabilities {
     pub needs_execution_tool: bool,
 }
 
+/// The flags every FMU of the workspace shares; each model adjusts some.
 pub const CAPABILITIES: Capabilities = Capabilities {
     can_handle_variable_communication_step_size: true,
     can_interpolate_inputs: false,

@@ -1,5 +1,6 @@
 #![cfg_attr(test, allow(clippy::unwrap_used, clippy::expect_used, clippy::panic))]
-//! The single source of truth for the interface of the `MRBDHalfCar` FMU.
+//! The single source of truth for the interfaces of the workspace's FMUs
+//! (`MRBDHalfCar`, `MRBDPack`, `HalfCarBody`).
 //!
 //! [`variables::VARIABLES`] lists every scalar variable with its value
 //! reference, name, type, causality, variability, initial, start, bounds,
@@ -14,7 +15,10 @@ pub mod variables;
 #[cfg(feature = "xml")]
 pub mod xml;
 
-pub use interface::{Capabilities, CAPABILITIES, DEFAULT_EXPERIMENT, LOG_CATEGORIES, MODEL_IDENTIFIER};
+pub use interface::{
+    Capabilities, ModelInterface, ModelKind, BODY, CAPABILITIES, DEFAULT_EXPERIMENT, HALF_CAR, LOG_CATEGORIES,
+    MODELS, MODEL_IDENTIFIER, PACK,
+};
 pub use variables::{
     find_by_name, variable, Causality, Initial, Var, VarType, Variability, Variable, ENUMERATIONS,
     VARIABLES,

@@ -43,6 +43,12 @@ pub const UNITS: &[Unit] = &[
     Unit { name: "N.s/m", base: base(1, 0, -1, 0, 0), display: &[] },
     Unit { name: "Hz", base: base(0, 0, -1, 0, 0), display: &[] },
     Unit { name: "1", base: base(0, 0, 0, 0, 0), display: &[] },
+    Unit { name: "1/s", base: base(0, 0, -1, 0, 0), display: &[] },
+    Unit { name: "s", base: base(0, 0, 1, 0, 0), display: &[DisplayUnit { name: "ms", factor: 1000.0 }] },
+    Unit { name: "N.m", base: base(1, 2, -2, 0, 0), display: &[] },
+    Unit { name: "N2", base: base(2, 2, -4, 0, 0), display: &[] },
+    // control.sigma1: rho_hat' [1/(kg.s)] = sigma1 * S [m/s] * U [m/s2] / rho_hat [1/kg]
+    Unit { name: "s2/(kg2.m2)", base: base(-2, -2, 2, 0, 0), display: &[] },
 ];
 
 pub fn unit(name: &str) -> Option<&'static Unit> {

@@ -1,12 +1,16 @@
-//! The variable table. Its order is the value-reference order: `VARIABLES[vr]`
-//! describes value reference `vr`, and the XML lists the variables in the
-//! same order, so the ModelStructure index of a variable is `vr + 1`.
-//! Value references are unique across all types, so a reference passed to
-//! the getter of the wrong type is detected.
+//! The variable tables of the three FMUs. A table's order is its
+//! value-reference order: `table[vr]` describes value reference `vr`, and
+//! the XML lists the variables in the same order, so the ModelStructure
+//! index of a variable is `vr + 1`. Value references are unique across all
+//! types, so a reference passed to the getter of the wrong type is detected.
+//! A [`Var`] names a quantity of the model; the same quantity can be an
+//! output of one FMU and an input of another (the chassis motion).
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Causality {
     Parameter,
+    /// Set by the importer between steps (continuous).
+    Input,
     /// Computed from the parameters (the linear modes).
     CalculatedParameter,
     Output,
@@ -75,9 +79,30 @@ pub const PARAMETER_SET_TYPE: Enumeration = Enumeration {
     ],
 };
 
-pub const ENUMERATIONS: &[&Enumeration] = &[&MOUNT_TYPE, &PARAMETER_SET_TYPE];
+pub const ROAD_SOURCE_TYPE: Enumeration = Enumeration {
+    name: "RoadSource",
+    description: "What drives the tyres",
+    items: &[
+        ("internal", 1, "The sinusoidal road of road.amplitude and road.wavelength at speed"),
+        ("external", 2, "The inputs road.front.z/v and road.rear.z/v"),
+    ],
+};
 
-/// Identifies a variable; its discriminant is the value reference.
+pub const CONTROL_MODE_TYPE: Enumeration = Enumeration {
+    name: "ControlMode",
+    description: "Where the coil currents of the MRE mounts come from",
+    items: &[
+        ("passive", 1, "The parameter current, the same on both mounts"),
+        ("semiActive", 2, "The adaptive sliding-mode controller with the clipped on-off law (model-spec 9)"),
+        ("external", 3, "The inputs mount.front.currentCommand and mount.rear.currentCommand, clamped to [0, 2] A"),
+    ],
+};
+
+pub const ENUMERATIONS: &[&Enumeration] = &[&MOUNT_TYPE, &PARAMETER_SET_TYPE, &ROAD_SOURCE_TYPE, &CONTROL_MODE_TYPE];
+
+/// Identifies a quantity of the model. The MRBDHalfCar table lists them in
+/// this order (so for it the discriminant is the value reference); the
+/// other FMUs list subsets in their own order.
 #[repr(u32)]
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Var {
@@ -120,8 +145,8 @@ pub enum Var {
     ChassisTheta,
     WheelFrontZ,
     WheelRearZ,
-    RoadFrontZ,
-    RoadRearZ,
+    RoadFrontHeight,
+    RoadRearHeight,
     MountFrontDeflection,
     MountRearDeflection,
     MountFrontDeflectionRate,
@@ -144,12 +169,31 @@ pub enum Var {
     ModesDampingRatio4,
     ModesDampingRatio5,
     ModesDampingRatio6,
-}
-
-impl Var {
-    pub fn vr(self) -> u32 {
-        self as u32
-    }
+    RoadSource,
+    ControlMode,
+    ControlLambda,
+    ControlK,
+    ControlGamma,
+    ControlBoundaryLayer,
+    ControlSigma1,
+    ControlSigma2,
+    ControlInitialMassRatio,
+    ControlEpsilonH,
+    ControlCoilTimeConstant,
+    RoadFrontZ,
+    RoadRearZ,
+    RoadFrontV,
+    RoadRearV,
+    MountFrontCurrentCommand,
+    MountRearCurrentCommand,
+    ChassisOmega,
+    ControlSurface,
+    ControlForceDemand,
+    ControlFrontCurrentCommand,
+    ControlRearCurrentCommand,
+    // Only in MRBDPack (outputs) and HalfCarBody (inputs).
+    PackForce,
+    PackMoment,
 }
 
 #[derive(Debug)]
@@ -166,11 +210,16 @@ pub struct Variable {
     pub unit: Option<&'static str>,
     pub display_unit: Option<&'static str>,
     pub description: &'static str,
+    /// For an output: the quantities it depends on algebraically (direct
+    /// feedthrough) where they are inputs of the FMU; in an FMU where they
+    /// are not inputs the dependency does not exist.
+    pub feedthrough: &'static [Var],
 }
 
 impl Variable {
-    pub fn vr(&self) -> u32 {
-        self.var.vr()
+    /// The same row with direct feedthrough from `inputs`.
+    const fn fed_by(self, inputs: &'static [Var]) -> Self {
+        Self { feedthrough: inputs, ..self }
     }
 
     pub fn is_parameter(&self) -> bool {
@@ -232,6 +281,7 @@ const fn param(
         unit: Some(unit),
         display_unit,
         description,
+        feedthrough: &[],
     }
 }
 
@@ -261,6 +311,7 @@ const fn output(
         unit: Some(unit),
         display_unit,
         description,
+        feedthrough: &[],
     }
 }
 
@@ -279,6 +330,7 @@ const fn choice(var: Var, name: &'static str, e: &'static Enumeration, start: i3
         unit: None,
         display_unit: None,
         description,
+        feedthrough: &[],
     }
 }
 
@@ -297,6 +349,7 @@ const fn mode(var: Var, name: &'static str, unit: &'static str, description: &'s
         unit: Some(unit),
         display_unit: None,
         description,
+        feedthrough: &[],
     }
 }
 
@@ -306,10 +359,53 @@ const DAMPING: &str = "Damping ratio -Re(s)/|s| of the damped eigenvalue matched
 const MM: Option<&str> = Some("mm");
 const DEG: Option<&str> = Some("deg");
 
-pub const VARIABLES: &[Variable] = &[
-    param(Var::Speed, "speed", "m/s", Some("km/h"), 20.0 / 3.6, 0.0, None,
-        "Vehicle speed over the road; 0 means the vehicle stands still"),
+/// A continuous Real input (start 0: the system at rest).
+const fn input(var: Var, name: &'static str, unit: &'static str, display_unit: Option<&'static str>, description: &'static str) -> Variable {
     Variable {
+        var,
+        name,
+        var_type: VarType::Real,
+        causality: Causality::Input,
+        variability: Variability::Continuous,
+        initial: None,
+        start: Some(0.0),
+        min: None,
+        max: None,
+        unit: Some(unit),
+        display_unit,
+        description,
+        feedthrough: &[],
+    }
+}
+
+/// A tunable controller gain (model-spec 9 gives the defaults).
+const fn gain(var: Var, name: &'static str, unit: Option<&'static str>, start: f64, min: f64, description: &'static str) -> Variable {
+    Variable {
+        var,
+        name,
+        var_type: VarType::Real,
+        causality: Causality::Parameter,
+        variability: Variability::Tunable,
+        initial: Some(Initial::Exact),
+        start: Some(start),
+        min: Some(min),
+        max: None,
+        unit,
+        display_unit: None,
+        description,
+        feedthrough: &[],
+    }
+}
+
+// Inputs of MRBDPack that outputs depend on algebraically.
+const CHASSIS_MOTION: &[Var] = &[Var::ChassisZ, Var::ChassisTheta, Var::ChassisV, Var::ChassisOmega];
+const CHASSIS_POSITION: &[Var] = &[Var::ChassisZ, Var::ChassisTheta];
+const CHASSIS_RATE: &[Var] = &[Var::ChassisV, Var::ChassisOmega];
+
+// One row per quantity; the tables below pick rows.
+pub const SPEED: Variable = param(Var::Speed, "speed", "m/s", Some("km/h"), 20.0 / 3.6, 0.0, None,
+        "Vehicle speed over the road; 0 means the vehicle stands still");
+pub const CURRENT: Variable = Variable {
         var: Var::Current,
         name: "current",
         var_type: VarType::Real,
@@ -322,11 +418,12 @@ pub const VARIABLES: &[Variable] = &[
         unit: Some("A"),
         display_unit: None,
         description: "Coil current of both MRE mounts; tunable: a new value takes effect at the next fmi2DoStep",
-    },
-    choice(Var::Mount, "mount", &MOUNT_TYPE, 2, "Battery attachment: bolted (4 DOF) or on MRE dampers (6 DOF)"),
-    choice(Var::MreParameterSet, "mre.parameterSet", &PARAMETER_SET_TYPE, 1,
-        "MRE parameter set of Table 1 and the units it is read in"),
-    Variable {
+        feedthrough: &[],
+    };
+pub const MOUNT: Variable = choice(Var::Mount, "mount", &MOUNT_TYPE, 2, "Battery attachment: bolted (4 DOF) or on MRE dampers (6 DOF)");
+pub const MRE_PARAMETER_SET: Variable = choice(Var::MreParameterSet, "mre.parameterSet", &PARAMETER_SET_TYPE, 1,
+        "MRE parameter set of Table 1 and the units it is read in");
+pub const MRE_N_PAD: Variable = Variable {
         var: Var::MreNPad,
         name: "mre.nPad",
         var_type: VarType::Integer,
@@ -339,12 +436,13 @@ pub const VARIABLES: &[Variable] = &[
         unit: None,
         display_unit: None,
         description: "MRE pads per mount (the paper's four corner dampers lumped left and right)",
-    },
-    param(Var::RoadAmplitude, "road.amplitude", "m", MM, 0.035, 0.0, None,
-        "Amplitude A of the sinusoidal road z_r(x) = A sin(2 pi x / wavelength)"),
-    param(Var::RoadWavelength, "road.wavelength", "m", None, 2.0, 1e-6, None,
-        "Wavelength of the sinusoidal road"),
-    Variable {
+        feedthrough: &[],
+    };
+pub const ROAD_AMPLITUDE: Variable = param(Var::RoadAmplitude, "road.amplitude", "m", MM, 0.035, 0.0, None,
+        "Amplitude A of the sinusoidal road z_r(x) = A sin(2 pi x / wavelength)");
+pub const ROAD_WAVELENGTH: Variable = param(Var::RoadWavelength, "road.wavelength", "m", None, 2.0, 1e-6, None,
+        "Wavelength of the sinusoidal road");
+pub const SOLVER_TOLERANCE: Variable = Variable {
         var: Var::SolverTolerance,
         name: "solver.tolerance",
         var_type: VarType::Real,
@@ -357,74 +455,262 @@ pub const VARIABLES: &[Variable] = &[
         unit: None,
         display_unit: None,
         description: "Relative error tolerance of the internal adaptive Dormand-Prince 5(4) integrator",
-    },
-    vehicle(Var::VehicleMs, "vehicle.m_s", "kg", 850.0, "Chassis (sprung) mass"),
-    vehicle(Var::VehicleMu1, "vehicle.m_u1", "kg", 30.0, "Front wheel (unsprung) mass"),
-    vehicle(Var::VehicleMu2, "vehicle.m_u2", "kg", 30.0, "Rear wheel (unsprung) mass"),
-    vehicle(Var::VehicleMb, "vehicle.m_b", "kg", 200.0, "Battery pack mass"),
-    vehicle(Var::VehicleIs, "vehicle.I_s", "kg.m2", 850.0 * 1.13 * 1.12,
-        "Chassis pitch inertia; default m_s*l_f*l_r (not given in the paper)"),
-    vehicle(Var::VehicleIb, "vehicle.I_b", "kg.m2", 200.0 * (1.5 * 1.5 + 0.2 * 0.2) / 12.0,
-        "Battery pitch inertia; default a 1.5 m x 0.2 m box (not given in the paper)"),
-    vehicle(Var::VehicleLf, "vehicle.l_f", "m", 1.13, "Distance from the chassis CG forward to the front wheel"),
-    vehicle(Var::VehicleLr, "vehicle.l_r", "m", 1.12, "Distance from the chassis CG back to the rear wheel"),
-    vehicle(Var::VehicleRf, "vehicle.r_f", "m", 0.887, "Distance from the chassis CG back to the front mount"),
-    vehicle(Var::VehicleRr, "vehicle.r_r", "m", 1.392, "Distance from the chassis CG back to the rear mount"),
-    vehicle(Var::VehicleR1, "vehicle.r_1", "m", 0.265, "Distance from the battery CG forward to its front attachment"),
-    vehicle(Var::VehicleR2, "vehicle.r_2", "m", 0.265, "Distance from the battery CG back to its rear attachment"),
-    vehicle(Var::VehicleKs1, "vehicle.k_s1", "N/m", 16_000.0, "Front suspension stiffness"),
-    vehicle(Var::VehicleKs2, "vehicle.k_s2", "N/m", 16_000.0, "Rear suspension stiffness"),
-    vehicle(Var::VehicleCs1, "vehicle.c_s1", "N.s/m", 2_500.0, "Front suspension damping"),
-    vehicle(Var::VehicleCs2, "vehicle.c_s2", "N.s/m", 1_500.0, "Rear suspension damping"),
-    vehicle(Var::VehicleKt1, "vehicle.k_t1", "N/m", 90_000.0, "Front tyre stiffness"),
-    vehicle(Var::VehicleKt2, "vehicle.k_t2", "N/m", 160_000.0, "Rear tyre stiffness"),
-    vehicle(Var::VehicleCt1, "vehicle.c_t1", "N.s/m", 180.0, "Front tyre damping"),
-    vehicle(Var::VehicleCt2, "vehicle.c_t2", "N.s/m", 130.0, "Rear tyre damping"),
-    output(Var::BatteryZ, "battery.z", "m", MM, "Battery CG vertical displacement from static equilibrium, up positive"),
-    output(Var::BatteryV, "battery.v", "m/s", Some("mm/s"), "Battery CG vertical velocity, up positive"),
-    output(Var::BatteryA, "battery.a", "m/s2", None, "Battery CG vertical acceleration (from the equations of motion)"),
-    output(Var::BatteryTheta, "battery.theta", "rad", DEG, "Battery pitch angle, nose-down positive"),
-    output(Var::BatteryOmega, "battery.omega", "rad/s", None, "Battery pitch rate, nose-down positive"),
-    output(Var::ChassisZ, "chassis.z", "m", MM, "Chassis CG vertical displacement, up positive"),
-    output(Var::ChassisV, "chassis.v", "m/s", Some("mm/s"), "Chassis CG vertical velocity, up positive"),
-    output(Var::ChassisA, "chassis.a", "m/s2", None, "Chassis CG vertical acceleration (from the equations of motion)"),
-    output(Var::ChassisTheta, "chassis.theta", "rad", DEG, "Chassis pitch angle, nose-down positive"),
-    output(Var::WheelFrontZ, "wheel.front.z", "m", MM, "Front wheel vertical displacement, up positive"),
-    output(Var::WheelRearZ, "wheel.rear.z", "m", MM, "Rear wheel vertical displacement, up positive"),
-    output(Var::RoadFrontZ, "road.front.z", "m", MM, "Road height under the front tyre"),
-    output(Var::RoadRearZ, "road.rear.z", "m", MM, "Road height under the rear tyre (0 until it reaches the sine)"),
-    output(Var::MountFrontDeflection, "mount.front.deflection", "m", MM,
-        "Front mount deflection: chassis attachment minus battery attachment (0 when bolted)"),
-    output(Var::MountRearDeflection, "mount.rear.deflection", "m", MM,
-        "Rear mount deflection: chassis attachment minus battery attachment (0 when bolted)"),
-    output(Var::MountFrontDeflectionRate, "mount.front.deflectionRate", "m/s", Some("mm/s"),
-        "Time derivative of the front mount deflection"),
-    output(Var::MountRearDeflectionRate, "mount.rear.deflectionRate", "m/s", Some("mm/s"),
-        "Time derivative of the rear mount deflection"),
-    output(Var::MountFrontForce, "mount.front.force", "N",
-        None, "Front mount force on the battery, upward positive (the bolt reaction when bolted)"),
-    output(Var::MountRearForce, "mount.rear.force", "N",
-        None, "Rear mount force on the battery, upward positive (the bolt reaction when bolted)"),
-    output(Var::MountFrontCurrent, "mount.front.current", "A", None, "Coil current of the front mount (0 when bolted)"),
-    output(Var::MountRearCurrent, "mount.rear.current", "A", None, "Coil current of the rear mount (0 when bolted)"),
-    output(Var::MountPower, "mount.power", "W", None,
-        "Power dissipated by the mounts: n_pad * sum c0 * deflectionRate^2"),
-    output(Var::MountEnergy, "mount.energy", "J", None, "Energy dissipated by the mounts since the start"),
-    mode(Var::ModesFrequency1, "modes.frequency[1]", "Hz", FREQUENCY),
-    mode(Var::ModesFrequency2, "modes.frequency[2]", "Hz", FREQUENCY),
-    mode(Var::ModesFrequency3, "modes.frequency[3]", "Hz", FREQUENCY),
-    mode(Var::ModesFrequency4, "modes.frequency[4]", "Hz", FREQUENCY),
-    mode(Var::ModesFrequency5, "modes.frequency[5]", "Hz", FREQUENCY),
-    mode(Var::ModesFrequency6, "modes.frequency[6]", "Hz", FREQUENCY),
-    mode(Var::ModesDampingRatio1, "modes.dampingRatio[1]", "1", DAMPING),
-    mode(Var::ModesDampingRatio2, "modes.dampingRatio[2]", "1", DAMPING),
-    mode(Var::ModesDampingRatio3, "modes.dampingRatio[3]", "1", DAMPING),
-    mode(Var::ModesDampingRatio4, "modes.dampingRatio[4]", "1", DAMPING),
-    mode(Var::ModesDampingRatio5, "modes.dampingRatio[5]", "1", DAMPING),
-    mode(Var::ModesDampingRatio6, "modes.dampingRatio[6]", "1", DAMPING),
+        feedthrough: &[],
+    };
+pub const VEHICLE_MS: Variable = vehicle(Var::VehicleMs, "vehicle.m_s", "kg", 850.0, "Chassis (sprung) mass");
+pub const VEHICLE_MU1: Variable = vehicle(Var::VehicleMu1, "vehicle.m_u1", "kg", 30.0, "Front wheel (unsprung) mass");
+pub const VEHICLE_MU2: Variable = vehicle(Var::VehicleMu2, "vehicle.m_u2", "kg", 30.0, "Rear wheel (unsprung) mass");
+pub const VEHICLE_MB: Variable = vehicle(Var::VehicleMb, "vehicle.m_b", "kg", 200.0, "Battery pack mass");
+pub const VEHICLE_IS: Variable = vehicle(Var::VehicleIs, "vehicle.I_s", "kg.m2", 850.0 * 1.13 * 1.12,
+        "Chassis pitch inertia; default m_s*l_f*l_r (not given in the paper)");
+pub const VEHICLE_IB: Variable = vehicle(Var::VehicleIb, "vehicle.I_b", "kg.m2", 200.0 * (1.5 * 1.5 + 0.2 * 0.2) / 12.0,
+        "Battery pitch inertia; default a 1.5 m x 0.2 m box (not given in the paper)");
+pub const VEHICLE_LF: Variable = vehicle(Var::VehicleLf, "vehicle.l_f", "m", 1.13, "Distance from the chassis CG forward to the front wheel");
+pub const VEHICLE_LR: Variable = vehicle(Var::VehicleLr, "vehicle.l_r", "m", 1.12, "Distance from the chassis CG back to the rear wheel");
+pub const VEHICLE_RF: Variable = vehicle(Var::VehicleRf, "vehicle.r_f", "m", 0.887, "Distance from the chassis CG back to the front mount");
+pub const VEHICLE_RR: Variable = vehicle(Var::VehicleRr, "vehicle.r_r", "m", 1.392, "Distance from the chassis CG back to the rear mount");
+pub const VEHICLE_R1: Variable = vehicle(Var::VehicleR1, "vehicle.r_1", "m", 0.265, "Distance from the battery CG forward to its front attachment");
+pub const VEHICLE_R2: Variable = vehicle(Var::VehicleR2, "vehicle.r_2", "m", 0.265, "Distance from the battery CG back to its rear attachment");
+pub const VEHICLE_KS1: Variable = vehicle(Var::VehicleKs1, "vehicle.k_s1", "N/m", 16_000.0, "Front suspension stiffness");
+pub const VEHICLE_KS2: Variable = vehicle(Var::VehicleKs2, "vehicle.k_s2", "N/m", 16_000.0, "Rear suspension stiffness");
+pub const VEHICLE_CS1: Variable = vehicle(Var::VehicleCs1, "vehicle.c_s1", "N.s/m", 2_500.0, "Front suspension damping");
+pub const VEHICLE_CS2: Variable = vehicle(Var::VehicleCs2, "vehicle.c_s2", "N.s/m", 1_500.0, "Rear suspension damping");
+pub const VEHICLE_KT1: Variable = vehicle(Var::VehicleKt1, "vehicle.k_t1", "N/m", 90_000.0, "Front tyre stiffness");
+pub const VEHICLE_KT2: Variable = vehicle(Var::VehicleKt2, "vehicle.k_t2", "N/m", 160_000.0, "Rear tyre stiffness");
+pub const VEHICLE_CT1: Variable = vehicle(Var::VehicleCt1, "vehicle.c_t1", "N.s/m", 180.0, "Front tyre damping");
+pub const VEHICLE_CT2: Variable = vehicle(Var::VehicleCt2, "vehicle.c_t2", "N.s/m", 130.0, "Rear tyre damping");
+pub const BATTERY_Z: Variable = output(Var::BatteryZ, "battery.z", "m", MM, "Battery CG vertical displacement from static equilibrium, up positive");
+pub const BATTERY_V: Variable = output(Var::BatteryV, "battery.v", "m/s", Some("mm/s"), "Battery CG vertical velocity, up positive");
+pub const BATTERY_A: Variable = output(Var::BatteryA, "battery.a", "m/s2", None, "Battery CG vertical acceleration (from the equations of motion)")
+    .fed_by(CHASSIS_MOTION);
+pub const BATTERY_THETA: Variable = output(Var::BatteryTheta, "battery.theta", "rad", DEG, "Battery pitch angle, nose-down positive");
+pub const BATTERY_OMEGA: Variable = output(Var::BatteryOmega, "battery.omega", "rad/s", None, "Battery pitch rate, nose-down positive");
+pub const CHASSIS_Z: Variable = output(Var::ChassisZ, "chassis.z", "m", MM, "Chassis CG vertical displacement, up positive");
+pub const CHASSIS_V: Variable = output(Var::ChassisV, "chassis.v", "m/s", Some("mm/s"), "Chassis CG vertical velocity, up positive");
+pub const CHASSIS_A: Variable = output(Var::ChassisA, "chassis.a", "m/s2", None, "Chassis CG vertical acceleration (from the equations of motion)")
+    .fed_by(&[Var::PackForce, Var::PackMoment]);
+pub const CHASSIS_THETA: Variable = output(Var::ChassisTheta, "chassis.theta", "rad", DEG, "Chassis pitch angle, nose-down positive");
+pub const WHEEL_FRONT_Z: Variable = output(Var::WheelFrontZ, "wheel.front.z", "m", MM, "Front wheel vertical displacement, up positive");
+pub const WHEEL_REAR_Z: Variable = output(Var::WheelRearZ, "wheel.rear.z", "m", MM, "Rear wheel vertical displacement, up positive");
+pub const MOUNT_FRONT_DEFLECTION: Variable = output(Var::MountFrontDeflection, "mount.front.deflection", "m", MM,
+        "Front mount deflection: chassis attachment minus battery attachment (0 when bolted)")
+    .fed_by(CHASSIS_POSITION);
+pub const MOUNT_REAR_DEFLECTION: Variable = output(Var::MountRearDeflection, "mount.rear.deflection", "m", MM,
+        "Rear mount deflection: chassis attachment minus battery attachment (0 when bolted)")
+    .fed_by(CHASSIS_POSITION);
+pub const MOUNT_FRONT_DEFLECTION_RATE: Variable = output(Var::MountFrontDeflectionRate, "mount.front.deflectionRate", "m/s", Some("mm/s"),
+        "Time derivative of the front mount deflection")
+    .fed_by(CHASSIS_RATE);
+pub const MOUNT_REAR_DEFLECTION_RATE: Variable = output(Var::MountRearDeflectionRate, "mount.rear.deflectionRate", "m/s", Some("mm/s"),
+        "Time derivative of the rear mount deflection")
+    .fed_by(CHASSIS_RATE);
+pub const MOUNT_FRONT_FORCE: Variable = output(Var::MountFrontForce, "mount.front.force", "N",
+        None, "Front mount force on the battery, upward positive (the bolt reaction when bolted)")
+    .fed_by(CHASSIS_MOTION);
+pub const MOUNT_REAR_FORCE: Variable = output(Var::MountRearForce, "mount.rear.force", "N",
+        None, "Rear mount force on the battery, upward positive (the bolt reaction when bolted)")
+    .fed_by(CHASSIS_MOTION);
+pub const MOUNT_FRONT_CURRENT: Variable = output(Var::MountFrontCurrent, "mount.front.current", "A", None, "Coil current of the front mount (0 when bolted)");
+pub const MOUNT_REAR_CURRENT: Variable = output(Var::MountRearCurrent, "mount.rear.current", "A", None, "Coil current of the rear mount (0 when bolted)");
+pub const MOUNT_POWER: Variable = output(Var::MountPower, "mount.power", "W", None,
+        "Power dissipated by the mounts: n_pad * sum c0 * deflectionRate^2")
+    .fed_by(CHASSIS_RATE);
+pub const MOUNT_ENERGY: Variable = output(Var::MountEnergy, "mount.energy", "J", None, "Energy dissipated by the mounts since the start");
+pub const MODES_FREQUENCY_1: Variable = mode(Var::ModesFrequency1, "modes.frequency[1]", "Hz", FREQUENCY);
+pub const MODES_FREQUENCY_2: Variable = mode(Var::ModesFrequency2, "modes.frequency[2]", "Hz", FREQUENCY);
+pub const MODES_FREQUENCY_3: Variable = mode(Var::ModesFrequency3, "modes.frequency[3]", "Hz", FREQUENCY);
+pub const MODES_FREQUENCY_4: Variable = mode(Var::ModesFrequency4, "modes.frequency[4]", "Hz", FREQUENCY);
+pub const MODES_FREQUENCY_5: Variable = mode(Var::ModesFrequency5, "modes.frequency[5]", "Hz", FREQUENCY);
+pub const MODES_FREQUENCY_6: Variable = mode(Var::ModesFrequency6, "modes.frequency[6]", "Hz", FREQUENCY);
+pub const MODES_DAMPING_RATIO_1: Variable = mode(Var::ModesDampingRatio1, "modes.dampingRatio[1]", "1", DAMPING);
+pub const MODES_DAMPING_RATIO_2: Variable = mode(Var::ModesDampingRatio2, "modes.dampingRatio[2]", "1", DAMPING);
+pub const MODES_DAMPING_RATIO_3: Variable = mode(Var::ModesDampingRatio3, "modes.dampingRatio[3]", "1", DAMPING);
+pub const MODES_DAMPING_RATIO_4: Variable = mode(Var::ModesDampingRatio4, "modes.dampingRatio[4]", "1", DAMPING);
+pub const MODES_DAMPING_RATIO_5: Variable = mode(Var::ModesDampingRatio5, "modes.dampingRatio[5]", "1", DAMPING);
+pub const MODES_DAMPING_RATIO_6: Variable = mode(Var::ModesDampingRatio6, "modes.dampingRatio[6]", "1", DAMPING);
+
+pub const ROAD_FRONT_HEIGHT: Variable = output(Var::RoadFrontHeight, "road.front.height", "m", MM,
+    "Road height under the front tyre as the model uses it (the sine, or the extrapolated input)")
+    .fed_by(&[Var::RoadFrontZ]);
+pub const ROAD_REAR_HEIGHT: Variable = output(Var::RoadRearHeight, "road.rear.height", "m", MM,
+    "Road height under the rear tyre as the model uses it (0 until the rear tyre reaches the sine)")
+    .fed_by(&[Var::RoadRearZ]);
+pub const ROAD_SOURCE: Variable = choice(Var::RoadSource, "road.source", &ROAD_SOURCE_TYPE, 1,
+    "What drives the tyres: the internal sine or the road.* inputs");
+pub const CONTROL_MODE: Variable = choice(Var::ControlMode, "control.mode", &CONTROL_MODE_TYPE, 1,
+    "Source of the coil currents: the parameter current, the semi-active controller, or the inputs");
+pub const CONTROL_LAMBDA: Variable = gain(Var::ControlLambda, "control.lambda", Some("1/s"), 10.0, 0.0,
+    "Sliding surface slope lambda_ss: S = battery.v + lambda_ss * battery.z");
+pub const CONTROL_K: Variable = gain(Var::ControlK, "control.k", Some("1/s"), 10.0, 0.0, "Surface feedback gain k of U");
+pub const CONTROL_GAMMA: Variable = gain(Var::ControlGamma, "control.Gamma", Some("m/s2"), 1.0, 0.0,
+    "Switching gain Gamma of the tanh(S/boundaryLayer) term of U");
+pub const CONTROL_BOUNDARY_LAYER: Variable = gain(Var::ControlBoundaryLayer, "control.boundaryLayer", Some("m/s"), 0.01, 1e-9,
+    "Boundary layer phi_bl of the switching term");
+pub const CONTROL_SIGMA1: Variable = gain(Var::ControlSigma1, "control.sigma1", Some("s2/(kg2.m2)"), 1e-7, 0.0,
+    "Adaptation rate of rho_hat (rho_hat' = -sigma1*S*U/rho_hat, SI units)");
+pub const CONTROL_SIGMA2: Variable = gain(Var::ControlSigma2, "control.sigma2", None, 1.0, 0.0,
+    "Adaptation rate of g_hat (g_hat' = sigma2*S*phi, SI units)");
+pub const CONTROL_INITIAL_MASS_RATIO: Variable = gain(Var::ControlInitialMassRatio, "control.initialMassRatio", Some("1"), 1.2, 1e-3,
+    "rho_hat(0) = 1/(initialMassRatio * m_b); rho_hat is kept >= 0.2/m_b");
+pub const CONTROL_EPSILON_H: Variable = gain(Var::ControlEpsilonH, "control.epsilonH", Some("N2"), 1e3, 1e-12,
+    "Smoothing of the on-off law: H(u) = (1 + tanh(u/epsilonH))/2");
+pub const CONTROL_COIL_TIME_CONSTANT: Variable = gain(Var::ControlCoilTimeConstant, "control.coilTimeConstant", Some("s"), 0.01, 1e-5,
+    "Coil lag tau_coil: tau_coil * I' = I_cmd - I (semiActive and external modes)");
+pub const ROAD_FRONT_Z: Variable = input(Var::RoadFrontZ, "road.front.z", "m", MM,
+    "Road height under the front tyre when road.source = external; extrapolated in a step with road.front.v or its derivative");
+pub const ROAD_REAR_Z: Variable = input(Var::RoadRearZ, "road.rear.z", "m", MM,
+    "Road height under the rear tyre when road.source = external; extrapolated in a step with road.rear.v or its derivative");
+pub const ROAD_FRONT_V: Variable = input(Var::RoadFrontV, "road.front.v", "m/s", Some("mm/s"),
+    "Vertical velocity of the road under the front tyre when road.source = external");
+pub const ROAD_REAR_V: Variable = input(Var::RoadRearV, "road.rear.v", "m/s", Some("mm/s"),
+    "Vertical velocity of the road under the rear tyre when road.source = external");
+pub const MOUNT_FRONT_CURRENT_COMMAND: Variable = input(Var::MountFrontCurrentCommand, "mount.front.currentCommand", "A", None,
+    "Commanded coil current of the front mount when control.mode = external; clamped to [0, 2] A");
+pub const MOUNT_REAR_CURRENT_COMMAND: Variable = input(Var::MountRearCurrentCommand, "mount.rear.currentCommand", "A", None,
+    "Commanded coil current of the rear mount when control.mode = external; clamped to [0, 2] A");
+pub const CHASSIS_OMEGA: Variable = output(Var::ChassisOmega, "chassis.omega", "rad/s", None, "Chassis pitch rate, nose-down positive");
+pub const CONTROL_SURFACE: Variable = output(Var::ControlSurface, "control.surface", "m/s", None,
+    "Sliding surface S = battery.v + lambda_ss * battery.z");
+pub const CONTROL_FORCE_DEMAND: Variable = output(Var::ControlForceDemand, "control.forceDemand", "N", None,
+    "Total mount force on the battery the controller asks for, F_c = -U/rho_hat (0 unless semiActive)");
+pub const CONTROL_FRONT_CURRENT_COMMAND: Variable = output(Var::ControlFrontCurrentCommand, "control.front.currentCommand", "A", None,
+    "Current commanded to the front coil: I_max*H((F_c/2 - F_1)*F_1) when semiActive, the clamped input when external, current when passive")
+    .fed_by(&[Var::ChassisZ, Var::ChassisTheta, Var::ChassisV, Var::ChassisOmega, Var::MountFrontCurrentCommand]);
+pub const CONTROL_REAR_CURRENT_COMMAND: Variable = output(Var::ControlRearCurrentCommand, "control.rear.currentCommand", "A", None,
+    "Current commanded to the rear coil (as control.front.currentCommand)")
+    .fed_by(&[Var::ChassisZ, Var::ChassisTheta, Var::ChassisV, Var::ChassisOmega, Var::MountRearCurrentCommand]);
+
+// The chassis motion as the MRBDPack sees it: inputs.
+pub const CHASSIS_Z_INPUT: Variable = input(Var::ChassisZ, "chassis.z", "m", MM,
+    "Chassis CG vertical displacement, up positive; extrapolated in a step with chassis.v or its derivative");
+pub const CHASSIS_THETA_INPUT: Variable = input(Var::ChassisTheta, "chassis.theta", "rad", DEG,
+    "Chassis pitch angle, nose-down positive; extrapolated in a step with chassis.omega or its derivative");
+pub const CHASSIS_V_INPUT: Variable = input(Var::ChassisV, "chassis.v", "m/s", Some("mm/s"), "Chassis CG vertical velocity, up positive");
+pub const CHASSIS_OMEGA_INPUT: Variable = input(Var::ChassisOmega, "chassis.omega", "rad/s", None, "Chassis pitch rate, nose-down positive");
+pub const PACK_FORCE: Variable = output(Var::PackForce, "pack.force", "N", None,
+    "Force of the pack on the chassis, upward positive: -(mount.front.force + mount.rear.force)")
+    .fed_by(CHASSIS_MOTION);
+pub const PACK_MOMENT: Variable = output(Var::PackMoment, "pack.moment", "N.m", None,
+    "Moment of the pack on the chassis about its CG, nose-down positive: -r_f*F_1 - r_r*F_2")
+    .fed_by(CHASSIS_MOTION);
+pub const PACK_FORCE_INPUT: Variable = input(Var::PackForce, "pack.force", "N", None,
+    "Force of the battery pack on the chassis, upward positive (MRBDPack's pack.force)");
+pub const PACK_MOMENT_INPUT: Variable = input(Var::PackMoment, "pack.moment", "N.m", None,
+    "Moment of the battery pack on the chassis about its CG, nose-down positive (MRBDPack's pack.moment)");
+
+pub const PACK_VARIABLES: &[Variable] = &[
+    CURRENT, MRE_PARAMETER_SET, MRE_N_PAD, SOLVER_TOLERANCE, VEHICLE_MB, VEHICLE_IB, VEHICLE_RF, VEHICLE_RR,
+    VEHICLE_R1, VEHICLE_R2, CONTROL_MODE, CONTROL_LAMBDA, CONTROL_K, CONTROL_GAMMA, CONTROL_BOUNDARY_LAYER,
+    CONTROL_SIGMA1, CONTROL_SIGMA2, CONTROL_INITIAL_MASS_RATIO, CONTROL_EPSILON_H, CONTROL_COIL_TIME_CONSTANT,
+    CHASSIS_Z_INPUT, CHASSIS_THETA_INPUT, CHASSIS_V_INPUT, CHASSIS_OMEGA_INPUT,
+    MOUNT_FRONT_CURRENT_COMMAND, MOUNT_REAR_CURRENT_COMMAND,
+    PACK_FORCE, PACK_MOMENT, BATTERY_Z, BATTERY_V, BATTERY_A, BATTERY_THETA, BATTERY_OMEGA,
+    MOUNT_FRONT_DEFLECTION, MOUNT_REAR_DEFLECTION, MOUNT_FRONT_DEFLECTION_RATE, MOUNT_REAR_DEFLECTION_RATE,
+    MOUNT_FRONT_FORCE, MOUNT_REAR_FORCE, MOUNT_FRONT_CURRENT, MOUNT_REAR_CURRENT, MOUNT_POWER, MOUNT_ENERGY,
+    CONTROL_SURFACE, CONTROL_FORCE_DEMAND, CONTROL_FRONT_CURRENT_COMMAND, CONTROL_REAR_CURRENT_COMMAND,
 ];
 
-/// The variable with value reference `vr`, if there is one.
+pub const BODY_VARIABLES: &[Variable] = &[
+    SPEED, ROAD_AMPLITUDE, ROAD_WAVELENGTH, SOLVER_TOLERANCE, VEHICLE_MS, VEHICLE_MU1, VEHICLE_MU2, VEHICLE_IS,
+    VEHICLE_LF, VEHICLE_LR, VEHICLE_KS1, VEHICLE_KS2, VEHICLE_CS1, VEHICLE_CS2, VEHICLE_KT1, VEHICLE_KT2,
+    VEHICLE_CT1, VEHICLE_CT2,
+    PACK_FORCE_INPUT, PACK_MOMENT_INPUT,
+    CHASSIS_Z, CHASSIS_THETA, CHASSIS_V, CHASSIS_OMEGA, CHASSIS_A, WHEEL_FRONT_Z, WHEEL_REAR_Z,
+    ROAD_FRONT_HEIGHT, ROAD_REAR_HEIGHT,
+];
+
+/// The MRBDHalfCar table under its historical name.
+pub const VARIABLES: &[Variable] = HALF_CAR_VARIABLES;
+
+pub const HALF_CAR_VARIABLES: &[Variable] = &[
+    SPEED,
+    CURRENT,
+    MOUNT,
+    MRE_PARAMETER_SET,
+    MRE_N_PAD,
+    ROAD_AMPLITUDE,
+    ROAD_WAVELENGTH,
+    SOLVER_TOLERANCE,
+    VEHICLE_MS,
+    VEHICLE_MU1,
+    VEHICLE_MU2,
+    VEHICLE_MB,
+    VEHICLE_IS,
+    VEHICLE_IB,
+    VEHICLE_LF,
+    VEHICLE_LR,
+    VEHICLE_RF,
+    VEHICLE_RR,
+    VEHICLE_R1,
+    VEHICLE_R2,
+    VEHICLE_KS1,
+    VEHICLE_KS2,
+    VEHICLE_CS1,
+    VEHICLE_CS2,
+    VEHICLE_KT1,
+    VEHICLE_KT2,
+    VEHICLE_CT1,
+    VEHICLE_CT2,
+    BATTERY_Z,
+    BATTERY_V,
+    BATTERY_A,
+    BATTERY_THETA,
+    BATTERY_OMEGA,
+    CHASSIS_Z,
+    CHASSIS_V,
+    CHASSIS_A,
+    CHASSIS_THETA,
+    WHEEL_FRONT_Z,
+    WHEEL_REAR_Z,
+    ROAD_FRONT_HEIGHT,
+    ROAD_REAR_HEIGHT,
+    MOUNT_FRONT_DEFLECTION,
+    MOUNT_REAR_DEFLECTION,
+    MOUNT_FRONT_DEFLECTION_RATE,
+    MOUNT_REAR_DEFLECTION_RATE,
+    MOUNT_FRONT_FORCE,
+    MOUNT_REAR_FORCE,
+    MOUNT_FRONT_CURRENT,
+    MOUNT_REAR_CURRENT,
+    MOUNT_POWER,
+    MOUNT_ENERGY,
+    MODES_FREQUENCY_1,
+    MODES_FREQUENCY_2,
+    MODES_FREQUENCY_3,
+    MODES_FREQUENCY_4,
+    MODES_FREQUENCY_5,
+    MODES_FREQUENCY_6,
+    MODES_DAMPING_RATIO_1,
+    MODES_DAMPING_RATIO_2,
+    MODES_DAMPING_RATIO_3,
+    MODES_DAMPING_RATIO_4,
+    MODES_DAMPING_RATIO_5,
+    MODES_DAMPING_RATIO_6,
+    ROAD_SOURCE,
+    CONTROL_MODE,
+    CONTROL_LAMBDA,
+    CONTROL_K,
+    CONTROL_GAMMA,
+    CONTROL_BOUNDARY_LAYER,
+    CONTROL_SIGMA1,
+    CONTROL_SIGMA2,
+    CONTROL_INITIAL_MASS_RATIO,
+    CONTROL_EPSILON_H,
+    CONTROL_COIL_TIME_CONSTANT,
+    ROAD_FRONT_Z,
+    ROAD_REAR_Z,
+    ROAD_FRONT_V,
+    ROAD_REAR_V,
+    MOUNT_FRONT_CURRENT_COMMAND,
+    MOUNT_REAR_CURRENT_COMMAND,
+    CHASSIS_OMEGA,
+    CONTROL_SURFACE,
+    CONTROL_FORCE_DEMAND,
+    CONTROL_FRONT_CURRENT_COMMAND,
+    CONTROL_REAR_CURRENT_COMMAND,
+];
+
+/// The MRBDHalfCar variable with value reference `vr`, if there is one.
 pub fn variable(vr: u32) -> Option<&'static Variable> {
     VARIABLES.get(vr as usize)
 }
@@ -438,26 +724,32 @@ mod tests {
     use super::*;
     use std::collections::HashSet;
 
+    const TABLES: [&[Variable]; 3] = [HALF_CAR_VARIABLES, PACK_VARIABLES, BODY_VARIABLES];
+
     #[test]
-    fn table_position_is_value_reference() {
-        for (i, v) in VARIABLES.iter().enumerate() {
-            assert_eq!(v.vr() as usize, i, "{} is out of place", v.name);
+    fn the_half_car_lists_quantities_in_declaration_order() {
+        // Value references of MRBDHalfCar stay those of earlier releases.
+        for (i, v) in HALF_CAR_VARIABLES.iter().enumerate() {
+            assert_eq!(v.var as usize, i, "{} is out of place", v.name);
         }
-        assert_eq!(VARIABLES.len(), Var::ModesDampingRatio6 as usize + 1);
+        assert_eq!(HALF_CAR_VARIABLES.len(), Var::ControlRearCurrentCommand as usize + 1);
     }
 
     #[test]
-    fn names_are_unique_and_described() {
-        let mut seen = HashSet::new();
-        for v in VARIABLES {
-            assert!(seen.insert(v.name), "duplicate name {}", v.name);
-            assert!(!v.description.is_empty(), "{} has no description", v.name);
+    fn names_and_quantities_are_unique_and_described() {
+        for table in TABLES {
+            let (mut names, mut vars) = (HashSet::new(), HashSet::new());
+            for v in table {
+                assert!(names.insert(v.name), "duplicate name {}", v.name);
+                assert!(vars.insert(v.var), "duplicate quantity {:?}", v.var);
+                assert!(!v.description.is_empty(), "{} has no description", v.name);
+            }
         }
     }
 
     #[test]
     fn parameters_have_starts_within_bounds_and_units_exist() {
-        for v in VARIABLES {
+        for v in TABLES.iter().flat_map(|t| t.iter()) {
             if v.is_parameter() {
                 let s = v.start.unwrap_or(f64::NAN);
                 assert!(s.is_finite(), "{} needs a start", v.name);

@@ -1,9 +1,9 @@
 //! Writes `modelDescription.xml` (FMI 2.0) from the variable table.
 //! The serde types mirror the XML schema; attributes carry serde's `@` prefix.
 
-use crate::interface::{self, CAPABILITIES, DEFAULT_EXPERIMENT, LOG_CATEGORIES};
+use crate::interface::{ModelInterface, DEFAULT_EXPERIMENT, LOG_CATEGORIES};
 use crate::units::UNITS;
-use crate::variables::{Causality, Initial, VarType, Variability, Variable, ENUMERATIONS, VARIABLES};
+use crate::variables::{Causality, Initial, VarType, Variability, Variable, ENUMERATIONS};
 use serde::Serialize;
 
 #[derive(Serialize)]
@@ -245,17 +245,21 @@ struct Unknowns {
     unknowns: Vec<UnknownXml>,
 }
 
-/// `dependencies` is left out: an output depends on the hidden state, and
-/// "absent" is the standard's way of saying "may depend on all knowns".
+/// For an output, `dependencies` lists the inputs it depends on
+/// algebraically (empty: only on the FMU's internal state). Initial
+/// unknowns leave it out, the standard's "may depend on all knowns".
 #[derive(Serialize)]
 struct UnknownXml {
     #[serde(rename = "@index")]
     index: usize,
+    #[serde(rename = "@dependencies", skip_serializing_if = "Option::is_none")]
+    dependencies: Option<String>,
 }
 
 fn causality(c: Causality) -> &'static str {
     match c {
         Causality::Parameter => "parameter",
+        Causality::Input => "input",
         Causality::CalculatedParameter => "calculatedParameter",
         Causality::Output => "output",
     }
@@ -281,7 +285,7 @@ fn as_int(x: Option<f64>) -> Option<i32> {
     x.map(|v| v as i32)
 }
 
-fn scalar_variable(v: &Variable) -> ScalarVariable {
+fn scalar_variable(vr: usize, v: &Variable) -> ScalarVariable {
     let (mut real, mut integer, mut enumeration) = (None, None, None);
     match v.var_type {
         VarType::Real => {
@@ -294,7 +298,7 @@ fn scalar_variable(v: &Variable) -> ScalarVariable {
     }
     ScalarVariable {
         name: v.name,
-        value_reference: v.vr(),
+        value_reference: vr as u32,
         description: v.description,
         causality: causality(v.causality),
         variability: variability(v.variability),
@@ -305,27 +309,33 @@ fn scalar_variable(v: &Variable) -> ScalarVariable {
     }
 }
 
-fn model_description(guid: String, generation_date_and_time: &str) -> ModelDescription {
-    let c = CAPABILITIES;
-    let outputs: Vec<UnknownXml> = VARIABLES
+fn model_description(model: &ModelInterface, guid: String, generation_date_and_time: &str) -> ModelDescription {
+    let c = model.capabilities;
+    let index = |var| model.vr(var).map_or(0, |vr| vr as usize + 1);
+    let outputs: Vec<UnknownXml> = model
+        .variables
         .iter()
         .enumerate()
         .filter(|(_, v)| v.causality == Causality::Output)
-        .map(|(i, _)| UnknownXml { index: i + 1 })
+        .map(|(i, v)| {
+            let inputs: Vec<String> = model.feedthrough(v).map(|var| index(var).to_string()).collect();
+            UnknownXml { index: i + 1, dependencies: Some(inputs.join(" ")) }
+        })
         .collect();
     // Outputs and calculated parameters are all initial="calculated", so
     // each is an initial unknown.
-    let initial_unknowns: Vec<UnknownXml> = VARIABLES
+    let initial_unknowns: Vec<UnknownXml> = model
+        .variables
         .iter()
         .enumerate()
         .filter(|(_, v)| matches!(v.causality, Causality::Output | Causality::CalculatedParameter))
-        .map(|(i, _)| UnknownXml { index: i + 1 })
+        .map(|(i, _)| UnknownXml { index: i + 1, dependencies: None })
         .collect();
     ModelDescription {
         fmi_version: "2.0",
-        model_name: interface::MODEL_IDENTIFIER,
+        model_name: model.identifier,
         guid,
-        description: interface::MODEL_DESCRIPTION.to_string(),
+        description: model.description.to_string(),
         author: "mrbd-fmu",
         version: env!("CARGO_PKG_VERSION"),
         generation_tool: format!("mrbd-fmu packaging {}", env!("CARGO_PKG_VERSION")),
@@ -333,7 +343,7 @@ fn model_description(guid: String, generation_date_and_time: &str) -> ModelDescr
         variable_naming_convention: "structured",
         number_of_event_indicators: 0,
         co_simulation: CoSimulation {
-            model_identifier: interface::MODEL_IDENTIFIER,
+            model_identifier: model.identifier,
             needs_execution_tool: c.needs_execution_tool,
             can_handle_variable_communication_step_size: c.can_handle_variable_communication_step_size,
             can_interpolate_inputs: c.can_interpolate_inputs,
@@ -376,7 +386,9 @@ fn model_description(guid: String, generation_date_and_time: &str) -> ModelDescr
             tolerance: DEFAULT_EXPERIMENT.tolerance,
             step_size: DEFAULT_EXPERIMENT.step_size,
         },
-        model_variables: ModelVariables { variables: VARIABLES.iter().map(scalar_variable).collect() },
+        model_variables: ModelVariables {
+            variables: model.variables.iter().enumerate().map(|(vr, v)| scalar_variable(vr, v)).collect(),
+        },
         model_structure: ModelStructure {
             outputs: Unknowns { unknowns: outputs },
             initial_unknowns: Unknowns { unknowns: initial_unknowns },
@@ -386,8 +398,8 @@ fn model_description(guid: String, generation_date_and_time: &str) -> ModelDescr
 
 /// The complete `modelDescription.xml`. `generation_date_and_time` must be
 /// an xs:dateTime such as `2026-12-12T10:00:00Z`.
-pub fn model_description_xml(generation_date_and_time: &str) -> Result<String, quick_xml::SeError> {
-    let md = model_description(crate::guid::guid(), generation_date_and_time);
+pub fn model_description_xml(model: &ModelInterface, generation_date_and_time: &str) -> Result<String, quick_xml::SeError> {
+    let md = model_description(model, crate::guid::guid(model), generation_date_and_time);
     let mut body = String::new();
     let mut ser = quick_xml::se::Serializer::new(&mut body);
     ser.indent(' ', 2);
@@ -401,13 +413,26 @@ mod tests {
 
     #[test]
     fn xml_lists_every_variable_with_its_reference() -> Result<(), quick_xml::SeError> {
-        let xml = model_description_xml("2026-01-01T00:00:00Z")?;
-        for v in VARIABLES {
-            let needle = format!("name=\"{}\" valueReference=\"{}\"", v.name, v.vr());
-            assert!(xml.contains(&needle), "missing {needle}");
+        for model in crate::MODELS {
+            let xml = model_description_xml(model, "2026-01-01T00:00:00Z")?;
+            for (vr, v) in model.variables.iter().enumerate() {
+                let needle = format!("name=\"{}\" valueReference=\"{vr}\"", v.name);
+                assert!(xml.contains(&needle), "missing {needle}");
+            }
+            assert!(xml.contains("variableNamingConvention=\"structured\""));
+            assert!(xml.contains(&crate::guid::guid(model)));
         }
-        assert!(xml.contains("variableNamingConvention=\"structured\""));
-        assert!(xml.contains(&crate::guid::guid()));
+        Ok(())
+    }
+
+    #[test]
+    fn the_pack_declares_its_direct_feedthrough() -> Result<(), quick_xml::SeError> {
+        let pack = &crate::PACK;
+        let xml = model_description_xml(pack, "2026-01-01T00:00:00Z")?;
+        let idx = |name| pack.find(name).and_then(|v| pack.vr(v.var)).map_or(0, |vr| vr + 1);
+        let chassis = ["chassis.z", "chassis.theta", "chassis.v", "chassis.omega"].map(|n| idx(n).to_string()).join(" ");
+        assert!(xml.contains(&format!("<Unknown index=\"{}\" dependencies=\"{chassis}\"/>", idx("pack.force"))), "{xml}");
+        assert!(xml.contains(&format!("<Unknown index=\"{}\" dependencies=\"\"/>", idx("battery.z"))));
         Ok(())
     }
 }
