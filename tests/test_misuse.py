@@ -772,7 +772,9 @@ def test_value_references_match_the_model_description(model_description):
     vrs = {v.name: v.valueReference for v in model_description.modelVariables}
     assert {name: vrs[name] for name in EXPECTED_VRS} == EXPECTED_VRS
     assert UNKNOWN_VR not in vrs.values()
-    assert output_vrs(model_description) == list(range(BATTERY_Z, BATTERY_Z + len(output_vrs(model_description))))
+    # The outputs of earlier releases keep their references; newer ones follow the table's end.
+    first = output_vrs(model_description)[:MODES_FREQUENCY_1 - BATTERY_Z]
+    assert first == list(range(BATTERY_Z, MODES_FREQUENCY_1))
 
 
 def test_first_value_reference_past_the_table(make, lib, guid, model_description):
@@ -807,9 +809,9 @@ INSTANTIATE_CASES = [
     pytest.param(InstantiateCase(resource=""), id="resourceLocation-empty-ok"),
     pytest.param(InstantiateCase(visible=1, logging_on=1), id="visible-and-loggingOn-ok"),
     pytest.param(InstantiateCase(guid="{00000000-0000-0000-0000-000000000000}", ok=False,
-                                 message="fmi2Instantiate: GUID {00000000-0000-0000-0000-000000000000} does not match this binary's {"),
+                                 message="fmi2Instantiate: GUID {00000000-0000-0000-0000-000000000000} does not match this binary's (MRBDHalfCar {"),
                  id="wrong-GUID"),
-    pytest.param(InstantiateCase(guid=None, ok=False, message="fmi2Instantiate: GUID NULL does not match this binary's {"),
+    pytest.param(InstantiateCase(guid=None, ok=False, message="fmi2Instantiate: GUID NULL does not match this binary's (MRBDHalfCar {"),
                  id="NULL-GUID"),
     pytest.param(InstantiateCase(name=None, ok=False, message="fmi2Instantiate: instanceName must be a non-empty string"),
                  id="NULL-instanceName"),
@@ -823,7 +825,7 @@ INSTANTIATE_CASES = [
                  id="fmuType-out-of-the-enum"),
     pytest.param(InstantiateCase(callbacks="no-logger"), id="NULL-logger-in-the-struct-ok"),
     pytest.param(InstantiateCase(callbacks="no-logger", guid="{bad}", ok=False,
-                                 message="fmi2Instantiate: GUID {bad} does not match this binary's {"),
+                                 message="fmi2Instantiate: GUID {bad} does not match this binary's (MRBDHalfCar {"),
                  id="NULL-logger-and-wrong-GUID-to-stderr"),
     # Nobody to log to: the message goes to stderr, as with a NULL logger.
     pytest.param(InstantiateCase(callbacks="null", ok=False, message="fmi2Instantiate: "),
@@ -944,7 +946,7 @@ def payload(data):
 
 # Payload words: 0 lifecycle state (index into instantiated, initializationMode,
 # stepComplete, ...), 1 start time, 2-3 stop time (defined flag, value), then
-# the parameters in value-reference order (they are the first variables),
+# the parameters in value-reference order (the first 28 are vr 0-27),
 # then the has-simulation flag, current, t_start, t, the integrator time,
 # the horizon, the states at t and at the integrator time, the solver.
 PARAMETER_WORD = 4
@@ -961,8 +963,10 @@ def current_word():
 
 @pytest.fixture(scope="module", autouse=True)
 def layout(model_description):
+    # The snapshot holds every parameter in value-reference order; the ones
+    # edited here (vehicle and MRE) come first, at word PARAMETER_WORD + vr.
     parameters = [v.valueReference for v in model_description.modelVariables if v.causality == "parameter"]
-    assert parameters == list(range(len(parameters)))
+    assert parameters[:K_T1 + 4] == list(range(K_T1 + 4))
     LAYOUT["parameters"] = len(parameters)
 
 
@@ -1044,15 +1048,6 @@ UNSUPPORTED = {
     "fmi2GetDirectionalDerivative-NULL-arrays": (
         lambda i: i.lib.fmi2GetDirectionalDerivative(i.c, None, 3, None, 3, None, None),
         "fmi2GetDirectionalDerivative: directional derivatives are not provided"),
-    "fmi2SetRealInputDerivatives": (
-        lambda i: i.lib.fmi2SetRealInputDerivatives(i.c, uints(CURRENT), 1, ints(1), doubles(0.1)),
-        'fmi2SetRealInputDerivatives: the FMU has no inputs to interpolate (canInterpolateInputs="false")'),
-    "fmi2SetRealInputDerivatives-NULL-arrays": (
-        lambda i: i.lib.fmi2SetRealInputDerivatives(i.c, None, 5, None, None),
-        "fmi2SetRealInputDerivatives: the FMU has no inputs to interpolate"),
-    "fmi2GetRealOutputDerivatives": (
-        lambda i: i.lib.fmi2GetRealOutputDerivatives(i.c, uints(BATTERY_Z), 1, ints(1), doubles(0.0)),
-        'fmi2GetRealOutputDerivatives: output derivatives are not provided (maxOutputDerivativeOrder="0")'),
     "fmi2GetStatus": (
         lambda i: i.lib.fmi2GetStatus(i.c, DO_STEP_STATUS, C.byref(C.c_int())), f"fmi2GetStatus: {ASYNC}"),
     "fmi2GetStatus-NULL-value": (
@@ -1069,6 +1064,39 @@ UNSUPPORTED = {
 def test_unsupported_function(make, lib, guid, function):
     call, message = UNSUPPORTED[function]
     run_case(make, lib, guid, Case("stepped", call, ERROR, message))
+
+
+# Input and output derivatives exist (order 1); misuse is refused by name.
+DERIVATIVE_MISUSE = {
+    "input-derivative-of-a-parameter": (
+        lambda i: i.lib.fmi2SetRealInputDerivatives(i.c, uints(CURRENT), 1, ints(1), doubles(0.1)),
+        "fmi2SetRealInputDerivatives: current is not an input: fmi2SetRealInputDerivatives applies to Real inputs only"),
+    "input-derivative-NULL-arrays": (
+        lambda i: i.lib.fmi2SetRealInputDerivatives(i.c, None, 5, None, None),
+        "fmi2SetRealInputDerivatives: vr is NULL but 5 values were announced"),
+    "output-derivative-of-order-2": (
+        lambda i: i.lib.fmi2GetRealOutputDerivatives(i.c, uints(BATTERY_Z), 1, ints(2), doubles(0.0)),
+        'fmi2GetRealOutputDerivatives: order = 2 for battery.z: this FMU provides first derivatives only'),
+    "output-derivative-of-a-parameter": (
+        lambda i: i.lib.fmi2GetRealOutputDerivatives(i.c, uints(SPEED), 1, ints(1), doubles(0.0)),
+        "fmi2GetRealOutputDerivatives: speed is not an output"),
+}
+
+
+@pytest.mark.parametrize("case", DERIVATIVE_MISUSE)
+def test_derivative_misuse(make, lib, guid, case):
+    call, message = DERIVATIVE_MISUSE[case]
+    run_case(make, lib, guid, Case("stepped", call, ERROR, message))
+
+
+def test_output_derivative_of_battery_z_is_battery_v(make):
+    i = make("output-derivative")
+    bring_to(i, "stepped")
+    rate = doubles(0.0)
+    assert i.lib.fmi2GetRealOutputDerivatives(i.c, uints(BATTERY_Z), 1, ints(1), rate) == OK
+    status, (v,) = i.get_real([BATTERY_Z + 1])
+    assert status == OK and abs(v) > 1e-3
+    assert abs(rate[0] - v) <= 1e-8 * abs(v)
 
 
 # -- 4. FMU state misuse ---------------------------------------------------------

@@ -31,7 +31,7 @@ PARAMETERS = {
 }
 VEHICLE = "m_s m_u1 m_u2 m_b I_s I_b l_f l_r r_f r_r r_1 r_2 k_s1 k_s2 c_s1 c_s2 k_t1 k_t2 c_t1 c_t2".split()
 OUTPUTS = """battery.z battery.v battery.a battery.theta chassis.z chassis.a chassis.theta
-wheel.front.z wheel.rear.z road.front.z road.rear.z mount.front.deflection mount.rear.deflection
+wheel.front.z wheel.rear.z road.front.height road.rear.height mount.front.deflection mount.rear.deflection
 mount.front.force mount.rear.force mount.front.current mount.rear.current mount.power mount.energy""".split()
 
 
@@ -70,8 +70,10 @@ def test_capability_flags_match_what_the_binary_does(model_description):
     assert cs.canHandleVariableCommunicationStepSize
     assert cs.canGetAndSetFMUstate
     assert cs.canSerializeFMUstate
+    # Directional derivatives are MRBDPack's (tests/test_cosimulation.py);
+    # the half-car interpolates its road and current-command inputs.
     assert not cs.providesDirectionalDerivative
-    assert not cs.canInterpolateInputs
+    assert cs.canInterpolateInputs and cs.maxOutputDerivativeOrder == 1
     assert not cs.canRunAsynchronuously
     assert not cs.canBeInstantiatedOnlyOncePerProcess
 
@@ -103,7 +105,8 @@ def test_every_variable_is_described_and_every_real_has_a_defined_unit(model_des
     units = {u.name: u for u in model_description.unitDefinitions}
     for x in model_description.modelVariables:
         assert x.description, x.name
-        if x.type == "Real" and x.name != "solver.tolerance":
+        # control.sigma2 multiplies a regressor of mixed units: it has none.
+        if x.type == "Real" and x.name not in ("solver.tolerance", "control.sigma2"):
             assert x.unit in units, x.name
         if x.displayUnit:
             assert x.displayUnit in [d.name for d in units[x.unit].displayUnits], x.name
@@ -117,7 +120,13 @@ def test_model_structure_lists_every_output_and_initial_unknown(model_descriptio
     listed = [u.variable for u in model_description.outputs]
     assert listed == outputs
     assert len(calculated) == 12
-    assert [u.variable for u in model_description.initialUnknowns] == outputs + calculated
+    assert {u.variable.name for u in model_description.initialUnknowns} == {x.name for x in outputs + calculated}
+    # Direct feedthrough: only the road heights (from the road inputs) and
+    # the current commands (from the command inputs) depend on inputs.
+    fed = {u.variable.name: sorted(d.name for d in u.dependencies) for u in model_description.outputs if u.dependencies}
+    assert fed == {"road.front.height": ["road.front.z"], "road.rear.height": ["road.rear.z"],
+                   "control.front.currentCommand": ["mount.front.currentCommand"],
+                   "control.rear.currentCommand": ["mount.rear.currentCommand"]}
 
 
 def test_documentation_covers_every_variable(fmu_path, model_description):

@@ -160,7 +160,7 @@ def test_standstill_keeps_everything_at_rest(fmu_path, model_description):
     outputs = [v.name for v in model_description.modelVariables if v.causality == "output"]
     result = simulate(fmu_path, {"speed": 0.0}, stop_time=2.0, outputs=outputs)
     for name in outputs:
-        expected = 2.0 if name.endswith(".current") else 0.0
+        expected = 2.0 if name.endswith((".current", ".currentCommand")) else 0.0
         assert np.all(result[name] == expected), name
 
 

@@ -182,10 +182,10 @@ def test_road_profile_and_rear_entry():
     t = np.sort(np.concatenate([np.linspace(0, 2, 401), [t_in]]))
     r = rm.simulate(t)
     k = 2 * math.pi / 2.0
-    assert np.allclose(r["road.front.z"], 0.035 * np.sin(k * V20 * t), rtol=0, atol=1e-15)
+    assert np.allclose(r["road.front.height"], 0.035 * np.sin(k * V20 * t), rtol=0, atol=1e-15)
     rear = np.where(t >= t_in, 0.035 * np.sin(k * (V20 * t - L)), 0.0)
-    assert np.allclose(r["road.rear.z"], rear, rtol=0, atol=1e-15)
-    assert np.all(r["road.rear.z"][t < t_in] == 0.0)
+    assert np.allclose(r["road.rear.height"], rear, rtol=0, atol=1e-15)
+    assert np.all(r["road.rear.height"][t < t_in] == 0.0)
     # The output grid must not change the integration path.
     r2 = rm.simulate(np.array([0.3, 1.0, 2.0]))
     for key in ("battery.z", "chassis.theta", "mount.energy"):

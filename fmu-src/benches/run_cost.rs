@@ -17,12 +17,13 @@ fn run(mount: c_int, current: f64, outputs: &[u32], values: &mut [f64]) -> (f64,
         stepFinished: None,
         componentEnvironment: std::ptr::null_mut(),
     };
-    let guid = std::ffi::CString::new(model_description::guid::guid()).unwrap();
+    let guid = std::ffi::CString::new(model_description::guid::guid(&model_description::HALF_CAR)).unwrap();
     unsafe {
         let c = fmi2Instantiate(c"bench".as_ptr(), fmi2CoSimulation, guid.as_ptr(), std::ptr::null(), &callbacks, 0, 0);
         assert!(!c.is_null());
         fmi2SetupExperiment(c, 0, 0.0, 0.0, 1, 20.0);
-        let (mount_vr, current_vr) = (model_description::Var::Mount.vr(), model_description::Var::Current.vr());
+        let vr = |var| model_description::HALF_CAR.vr(var).unwrap();
+        let (mount_vr, current_vr) = (vr(model_description::Var::Mount), vr(model_description::Var::Current));
         fmi2SetInteger(c, &mount_vr, 1, &mount);
         fmi2SetReal(c, &current_vr, 1, &current);
         fmi2EnterInitializationMode(c);
@@ -42,7 +43,7 @@ fn run(mount: c_int, current: f64, outputs: &[u32], values: &mut [f64]) -> (f64,
 }
 
 fn main() {
-    let outputs: Vec<u32> = VARIABLES.iter().filter(|v| v.causality == Causality::Output).map(|v| v.vr()).collect();
+    let outputs: Vec<u32> = (0u32..).zip(VARIABLES).filter(|(_, v)| v.causality == Causality::Output).map(|(vr, _)| vr).collect();
     let mut values = vec![0.0; outputs.len()];
     for (label, mount, current) in [("MRE 2 A", 2, 2.0), ("MRE 1 A", 2, 1.0), ("bolted", 1, 2.0)] {
         let mut times: Vec<f64> = (0..7).map(|_| run(mount, current, &outputs, &mut values).0).collect();

@@ -3,14 +3,26 @@
 //! parameters and outputs, and a test checks them against the table, so a
 //! variable cannot be declared without being wired (or the other way round).
 
+use crate::model::control::ControlMode;
+use crate::model::inputs::Input;
 use crate::model::linear::LinearModel;
 use crate::model::{HalfCar, ModelParameters, Mount, Outputs, ParameterSet};
-use model_description::Var;
+use model_description::{ModelInterface, Var};
 
 /// The Real parameter behind `var`, if it is one.
 pub fn real_parameter(p: &mut ModelParameters, var: Var) -> Option<&mut f64> {
     let v = &mut p.vehicle;
+    let g = &mut p.gains;
     Some(match var {
+        Var::ControlLambda => &mut g.lambda,
+        Var::ControlK => &mut g.k,
+        Var::ControlGamma => &mut g.gamma,
+        Var::ControlBoundaryLayer => &mut g.boundary_layer,
+        Var::ControlSigma1 => &mut g.sigma1,
+        Var::ControlSigma2 => &mut g.sigma2,
+        Var::ControlInitialMassRatio => &mut g.initial_mass_ratio,
+        Var::ControlEpsilonH => &mut g.epsilon_h,
+        Var::ControlCoilTimeConstant => &mut g.coil_time_constant,
         Var::Speed => &mut p.speed,
         Var::Current => &mut p.current,
         Var::RoadAmplitude => &mut p.road_amplitude,
@@ -53,6 +65,8 @@ pub fn integer_parameter(p: &ModelParameters, var: Var) -> Option<i32> {
         Var::Mount => Some(mount_value(p.mount)),
         Var::MreParameterSet => Some(p.parameter_set.value()),
         Var::MreNPad => Some(p.n_pad),
+        Var::RoadSource => Some(if p.external_road { 2 } else { 1 }),
+        Var::ControlMode => Some(p.control.value()),
         _ => None,
     }
 }
@@ -73,6 +87,10 @@ pub fn set_integer_parameter(p: &mut ModelParameters, var: Var, value: i32) -> R
                 .ok_or_else(|| format!("mre.parameterSet = {value} is not 1, 2 or 3"))?
         }
         Var::MreNPad => p.n_pad = value,
+        Var::RoadSource => p.external_road = value == 2,
+        Var::ControlMode => {
+            p.control = ControlMode::from_value(value).ok_or_else(|| format!("control.mode = {value} is not 1, 2 or 3"))?
+        }
         _ => return Err(format!("{var:?} is not an Integer parameter")),
     }
     Ok(())
@@ -90,10 +108,11 @@ pub fn output(o: &Outputs, var: Var) -> Option<f64> {
         Var::ChassisV => o.chassis[1],
         Var::ChassisA => o.chassis[2],
         Var::ChassisTheta => o.chassis[3],
+        Var::ChassisOmega => o.chassis[4],
         Var::WheelFrontZ => o.wheel[0],
         Var::WheelRearZ => o.wheel[1],
-        Var::RoadFrontZ => o.road[0],
-        Var::RoadRearZ => o.road[1],
+        Var::RoadFrontHeight => o.road[0],
+        Var::RoadRearHeight => o.road[1],
         Var::MountFrontDeflection => o.mount_deflection[0],
         Var::MountRearDeflection => o.mount_deflection[1],
         Var::MountFrontDeflectionRate => o.mount_deflection_rate[0],
@@ -104,6 +123,31 @@ pub fn output(o: &Outputs, var: Var) -> Option<f64> {
         Var::MountRearCurrent => o.mount_current[1],
         Var::MountPower => o.mount_power,
         Var::MountEnergy => o.mount_energy,
+        Var::ControlSurface => o.control[0],
+        Var::ControlForceDemand => o.control[1],
+        Var::ControlFrontCurrentCommand => o.current_command[0],
+        Var::ControlRearCurrentCommand => o.current_command[1],
+        Var::PackForce => o.pack[0],
+        Var::PackMoment => o.pack[1],
+        _ => return None,
+    })
+}
+
+/// The model input behind an input quantity.
+pub fn input(var: Var) -> Option<Input> {
+    Some(match var {
+        Var::RoadFrontZ => Input::RoadFrontZ,
+        Var::RoadRearZ => Input::RoadRearZ,
+        Var::RoadFrontV => Input::RoadFrontV,
+        Var::RoadRearV => Input::RoadRearV,
+        Var::MountFrontCurrentCommand => Input::CommandFront,
+        Var::MountRearCurrentCommand => Input::CommandRear,
+        Var::ChassisZ => Input::ChassisZ,
+        Var::ChassisTheta => Input::ChassisTheta,
+        Var::ChassisV => Input::ChassisV,
+        Var::ChassisOmega => Input::ChassisOmega,
+        Var::PackForce => Input::PackForce,
+        Var::PackMoment => Input::PackMoment,
         _ => return None,
     })
 }
@@ -142,11 +186,20 @@ pub fn calculated(modes: &ModeTable, var: Var) -> Option<f64> {
     Some(modes[row][index])
 }
 
+pub fn subsystem(model: &ModelInterface) -> crate::model::half_car::Subsystem {
+    use crate::model::half_car::Subsystem;
+    match model.kind {
+        model_description::ModelKind::HalfCar => Subsystem::Full,
+        model_description::ModelKind::Pack => Subsystem::Pack,
+        model_description::ModelKind::Body => Subsystem::Body,
+    }
+}
+
 /// Parameters at the table's start values: the FMU's defaults come from
 /// the table, not from the model's `Default`.
-pub fn parameters_from_table() -> Result<ModelParameters, String> {
-    let mut p = ModelParameters::default();
-    for v in model_description::VARIABLES.iter().filter(|v| v.is_parameter()) {
+pub fn parameters_from_table(model: &ModelInterface) -> Result<ModelParameters, String> {
+    let mut p = ModelParameters { subsystem: subsystem(model), ..Default::default() };
+    for v in model.variables.iter().filter(|v| v.is_parameter()) {
         let start = v.start.ok_or_else(|| format!("{} has no start value", v.name))?;
         if let Some(slot) = real_parameter(&mut p, v.var) {
             *slot = start;
@@ -160,27 +213,33 @@ pub fn parameters_from_table() -> Result<ModelParameters, String> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use model_description::{Causality, VarType, VARIABLES};
+    use model_description::{Causality, VarType, MODELS, VARIABLES};
 
     #[test]
     fn every_variable_is_wired_to_exactly_one_field_of_its_type() {
         let mut p = ModelParameters::default();
         let o = Outputs::default();
         let modes = [[0.0; 6]; 2];
-        for v in VARIABLES {
-            let real = real_parameter(&mut p, v.var).is_some();
-            let int = integer_parameter(&p, v.var).is_some();
-            let out = output(&o, v.var).is_some();
-            let calc = calculated(&modes, v.var).is_some();
-            let wired = [real, int, out, calc];
-            let expected = match (v.causality, v.var_type) {
-                (Causality::Parameter, VarType::Real) => [true, false, false, false],
-                (Causality::Parameter, _) => [false, true, false, false],
-                (Causality::Output, VarType::Real) => [false, false, true, false],
-                (Causality::CalculatedParameter, VarType::Real) => [false, false, false, true],
-                _ => panic!("{}: only Real outputs and calculated parameters are wired", v.name),
-            };
-            assert_eq!(wired, expected, "{}", v.name);
+        for model in MODELS {
+            for v in model.variables {
+                let real = real_parameter(&mut p, v.var).is_some();
+                let int = integer_parameter(&p, v.var).is_some();
+                let out = output(&o, v.var).is_some();
+                let calc = calculated(&modes, v.var).is_some();
+                let inp = input(v.var).is_some();
+                let expected = match (v.causality, v.var_type) {
+                    (Causality::Parameter, VarType::Real) => [true, false, false, false],
+                    (Causality::Parameter, _) => [false, true, false, false],
+                    (Causality::Output, VarType::Real) => [false, false, true, false],
+                    (Causality::CalculatedParameter, VarType::Real) => [false, false, false, true],
+                    (Causality::Input, VarType::Real) => {
+                        assert!(inp, "{} is not wired to a model input", v.name);
+                        [false, false, out, false]
+                    }
+                    _ => panic!("{}: only Real inputs, outputs and calculated parameters are wired", v.name),
+                };
+                assert_eq!([real, int, out, calc], expected, "{}: {}", model.identifier, v.name);
+            }
         }
     }
 
@@ -188,7 +247,7 @@ mod tests {
     fn table_start_values_are_the_model_defaults() {
         // The model's defaults come from the paper and model-spec; the table
         // must declare the same numbers.
-        let from_table = parameters_from_table().unwrap();
+        let from_table = parameters_from_table(&model_description::HALF_CAR).unwrap();
         let defaults = ModelParameters::default();
         assert_eq!(from_table.mount, defaults.mount);
         assert_eq!(from_table.parameter_set, defaults.parameter_set);

@@ -40,7 +40,7 @@ const NO_LOGGER: fmi2CallbackFunctions = fmi2CallbackFunctions {
 };
 
 fn guid() -> CString {
-    CString::new(model_description::guid::guid()).unwrap()
+    CString::new(model_description::guid::guid(&model_description::HALF_CAR)).unwrap()
 }
 
 unsafe fn instantiate(name: &str) -> fmi2Component {
@@ -55,7 +55,7 @@ unsafe fn started(name: &str, speed: f64) -> fmi2Component {
     unsafe {
         let c = instantiate(name);
         assert_eq!(fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), fmi2Status::OK);
-        let vr = Var::Speed.vr();
+        let vr = model_description::HALF_CAR.vr(Var::Speed).unwrap();
         assert_eq!(fmi2SetReal(c, &vr, 1, &speed), fmi2Status::OK);
         assert_eq!(fmi2EnterInitializationMode(c), fmi2Status::OK);
         assert_eq!(fmi2ExitInitializationMode(c), fmi2Status::OK);
@@ -64,7 +64,7 @@ unsafe fn started(name: &str, speed: f64) -> fmi2Component {
 }
 
 fn output_refs() -> Vec<u32> {
-    VARIABLES.iter().filter(|v| v.causality == Causality::Output).map(|v| v.vr()).collect()
+    (0u32..).zip(VARIABLES).filter(|(_, v)| v.causality == Causality::Output).map(|(vr, _)| vr).collect()
 }
 
 /// Steps `c` from `t0` in `n` steps of `h` and returns all outputs after each.
@@ -261,8 +261,7 @@ fn sixty_four_instances_on_threads_equal_sequential_runs() {
 fn integer_and_enumeration_types_are_told_apart_from_reals() {
     unsafe {
         let c = instantiate("types");
-        for v in VARIABLES {
-            let vr = v.vr();
+        for (vr, v) in (0u32..).zip(VARIABLES) {
             let (mut x, mut i) = (0.0, 0 as c_int);
             let real = fmi2GetReal(c, &vr, 1, &mut x);
             fmi2Reset(c);
@@ -272,8 +271,7 @@ fn integer_and_enumeration_types_are_told_apart_from_reals() {
             assert_eq!((real, int), (fmi2Status::Error, fmi2Status::Error), "{}", v.name);
         }
         let s = started("types-2", 5.0);
-        for v in VARIABLES {
-            let vr = v.vr();
+        for (vr, v) in (0u32..).zip(VARIABLES) {
             let (mut x, mut i) = (0.0, 0 as c_int);
             let expect_real = v.var_type == VarType::Real;
             assert_eq!(fmi2GetReal(s, &vr, 1, &mut x) == fmi2Status::OK, expect_real, "{}", v.name);

@@ -2,7 +2,7 @@
 //! matrices, conservation of energy and the frequency response.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
-use MRBDHalfCar::model::half_car::{HalfCar, RoadInput, State, N_DOF, N_STATES};
+use MRBDHalfCar::model::half_car::{HalfCar, RoadInput, State, N_DOF, N_PASSIVE_STATES, N_STATES};
 use MRBDHalfCar::model::integrator::{Dopri5, Ode, Tolerance};
 use MRBDHalfCar::model::linear::{battery_response, LinearModel};
 use MRBDHalfCar::model::{ModelParameters, Mount, ParameterSet, Simulation};
@@ -57,6 +57,9 @@ fn matrices_are_symmetric_and_are_the_jacobian_of_the_equations_of_motion() {
 }
 
 /// The half-car plus two quadratures: road input work and total dissipation.
+/// The model's states plus road work and dissipation in tyres and suspensions.
+const AUDIT: usize = N_STATES + 2;
+
 struct EnergyAudit<'a> {
     car: &'a HalfCar,
     rear_on_road: bool,
@@ -68,8 +71,8 @@ impl EnergyAudit<'_> {
     }
 }
 
-impl Ode<15> for EnergyAudit<'_> {
-    fn rhs(&self, t: f64, y: &[f64; 15], dy: &mut [f64; 15]) {
+impl Ode<AUDIT> for EnergyAudit<'_> {
+    fn rhs(&self, t: f64, y: &[f64; AUDIT], dy: &mut [f64; AUDIT]) {
         let mut s = [0.0; N_STATES];
         s.copy_from_slice(&y[..N_STATES]);
         let road = self.road(t);
@@ -78,8 +81,8 @@ impl Ode<15> for EnergyAudit<'_> {
         dy[..N_STATES].copy_from_slice(&ds);
         let e = self.car.elements(&s, &road);
         let p = &self.car.vehicle;
-        dy[13] = e.tyre_force[0] * road.front.v + e.tyre_force[1] * road.rear.v;
-        dy[14] = p.c_t1 * e.tyre_rate[0].powi(2)
+        dy[N_STATES] = e.tyre_force[0] * road.front.v + e.tyre_force[1] * road.rear.v;
+        dy[N_STATES + 1] = p.c_t1 * e.tyre_rate[0].powi(2)
             + p.c_t2 * e.tyre_rate[1].powi(2)
             + p.c_s1 * e.suspension_rate[0].powi(2)
             + p.c_s2 * e.suspension_rate[1].powi(2)
@@ -87,7 +90,7 @@ impl Ode<15> for EnergyAudit<'_> {
     }
 }
 
-fn stored_energy(car: &HalfCar, y: &[f64; 15], road: &RoadInput) -> f64 {
+fn stored_energy(car: &HalfCar, y: &[f64; AUDIT], road: &RoadInput) -> f64 {
     let mut s = [0.0; N_STATES];
     s.copy_from_slice(&y[..N_STATES]);
     let lin = LinearModel::new(car);
@@ -120,8 +123,8 @@ fn road_work_equals_stored_plus_dissipated_energy() {
             let car = p.half_car();
             let entry = car.road.rear_entry_time().unwrap();
             let tol = Tolerance { relative: 1e-11, absolute: 1e-14 };
-            let mut solver = Dopri5::<15>::default();
-            let mut y = [0.0; 15];
+            let mut solver = Dopri5::<AUDIT>::default();
+            let mut y = [0.0; AUDIT];
             let first = EnergyAudit { car: &car, rear_on_road: false };
             solver.integrate(&first, 0.0, &mut y, entry, &tol).unwrap();
             solver.invalidate();
@@ -129,7 +132,7 @@ fn road_work_equals_stored_plus_dissipated_energy() {
             let t_end = 6.0;
             solver.integrate(&second, entry, &mut y, t_end, &tol).unwrap();
             let stored = stored_energy(&car, &y, &second.road(t_end));
-            let (work, dissipated) = (y[13], y[14]);
+            let (work, dissipated) = (y[N_STATES], y[N_STATES + 1]);
             let residual = (work - stored - dissipated).abs() / work.abs();
             eprintln!("energy balance {mount:?} {set:?}: work {work:.6} J, residual {residual:.2e}");
             assert!(work > 1.0, "{work}");
@@ -188,7 +191,9 @@ fn standstill_stays_at_rest() {
     let p = ModelParameters { speed: 0.0, ..Default::default() };
     let mut sim = Simulation::new(&p, 0.0).unwrap();
     sim.advance(5.0).unwrap();
-    assert!(sim.state().iter().all(|&v| v == 0.0));
+    // Nothing moves; the controller's states keep their initial values.
+    assert!(sim.state()[..N_PASSIVE_STATES].iter().all(|&v| v == 0.0));
+    assert_eq!(sim.state()[N_PASSIVE_STATES..], sim.car().initial_state()[N_PASSIVE_STATES..]);
     assert_eq!(sim.rear_entry_time(), None);
 }
 

@@ -3,7 +3,7 @@
 
 use model_description::variables::{Causality, VarType, Variability};
 use crate::build::Platform;
-use model_description::{ENUMERATIONS, VARIABLES};
+use model_description::{ModelInterface, ModelKind, ENUMERATIONS};
 
 fn escape(text: &str) -> String {
     text.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;")
@@ -13,9 +13,9 @@ fn number(x: Option<f64>) -> String {
     x.map_or(String::new(), |v| format!("{v}"))
 }
 
-fn variable_rows(causality: Causality) -> String {
+fn variable_rows(model: &ModelInterface, causality: Causality) -> String {
     let mut rows = String::new();
-    for v in VARIABLES.iter().filter(|v| v.causality == causality) {
+    for (vr, v) in model.variables.iter().enumerate().filter(|(_, v)| v.causality == causality) {
         let kind = match v.var_type {
             VarType::Real => "Real".to_string(),
             VarType::Integer => "Integer".to_string(),
@@ -34,7 +34,7 @@ fn variable_rows(causality: Causality) -> String {
         rows.push_str(&format!(
             "<tr><td><code>{}</code></td><td>{}</td><td>{kind}</td><td>{variability}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
             escape(v.name),
-            v.vr(),
+            vr,
             escape(&unit),
             number(v.start),
             number(v.min),
@@ -65,7 +65,26 @@ fn binary_list(binaries: &[(Platform, String)]) -> String {
         .collect()
 }
 
-pub fn index_html(guid: &str, with_validation: bool, binaries: &[(Platform, String)]) -> String {
+/// What this FMU is for, before the model description they share.
+fn role(model: &ModelInterface) -> &'static str {
+    match model.kind {
+        ModelKind::HalfCar => "<p>The whole half-car. With <code>road.source</code> = external the tyres follow the road inputs; \
+with <code>control.mode</code> = semiActive the adaptive sliding-mode controller of the specification (&sect;9) sets the coil \
+currents through the clipped on-off law and a first-order coil lag; with external they follow the current-command inputs.</p>",
+        ModelKind::Pack => "<p><b>MRBDPack</b> is the battery pack on its two MRE mounts, for attaching to your own chassis \
+model: give it the chassis CG motion (<code>chassis.z</code>, <code>chassis.theta</code>, <code>chassis.v</code>, \
+<code>chassis.omega</code>) and apply <code>pack.force</code> and <code>pack.moment</code> to the chassis at its CG. \
+Coupled with HalfCarBody it reproduces MRBDHalfCar. Inside a step the positions are extrapolated with the \
+velocity inputs (or with their derivatives from fmi2SetRealInputDerivatives) and the velocities with their \
+derivatives; fmi2GetRealOutputDerivatives gives the rates of the force and moment, and \
+fmi2GetDirectionalDerivative their sensitivities to the inputs.</p>",
+        ModelKind::Body => "<p><b>HalfCarBody</b> is the half-car without its battery pack (chassis and two wheels on the \
+sinusoidal road), loaded at the chassis CG by <code>pack.force</code> (up) and <code>pack.moment</code> (nose-down); it \
+stands in for a user's vehicle model. fmi2GetRealOutputDerivatives gives the chassis velocities and accelerations.</p>",
+    }
+}
+
+pub fn index_html(model: &ModelInterface, guid: &str, with_validation: bool, binaries: &[(Platform, String)]) -> String {
     let validation = if with_validation {
         "<p>How this FMU compares with the paper and with the independent reference: \
          <a href=\"validation.html\">validation report</a>.</p>"
@@ -76,11 +95,12 @@ pub fn index_html(guid: &str, with_validation: bool, binaries: &[(Platform, Stri
                 <th>start</th><th>min</th><th>max</th><th>description</th></tr>";
     format!(
         r#"<!DOCTYPE html>
-<html lang="en"><head><meta charset="utf-8"><title>MRBDHalfCar</title>
+<html lang="en"><head><meta charset="utf-8"><title>{id}</title>
 <style>body{{font-family:sans-serif;max-width:70em;margin:2em auto;line-height:1.45}}
 table{{border-collapse:collapse;font-size:90%}}td,th{{border:1px solid #bbb;padding:2px 6px;vertical-align:top}}
 code,pre{{background:#f4f4f4}}pre{{padding:.6em}}</style></head><body>
-<h1>MRBDHalfCar &mdash; FMI 2.0 Co-Simulation</h1>
+<h1>{id} &mdash; FMI 2.0 Co-Simulation</h1>
+{role}
 <p>A half-car electric vehicle on a sinusoidal road whose battery pack sits on semi-active
 magnetorheological-elastomer (MRE) battery-pack dampers (MRBD, 6 degrees of freedom), or is bolted
 to the chassis (WOMRBD, 4 degrees of freedom). The model follows the paper "Design and Dynamic Modeling of
@@ -151,9 +171,10 @@ a linux64 binary built by cargo-zigbuild needs glibc 2.17 or newer.</p>
 <ul>
 <li>Every one of the 34 FMI 2.0 Co-Simulation functions is exported. FMU states can be saved, restored
 and serialised: the bytes hold no pointers and carry a format version, the GUID, their length and a
-checksum; a restored state continues bit-identically, also in another process. Directional derivatives,
-input and output derivatives and asynchronous stepping are not provided and return <code>fmi2Error</code>
-with a message.</li>
+checksum; a restored state continues bit-identically, also in another process. Input derivatives
+(order 1) make an input a straight line over the following steps until its value is set again; output
+derivatives (order 1) are central differences along the solution (~1e-9 relative); directional
+derivatives (MRBDPack) are central differences in the inputs. Asynchronous stepping is not provided.</li>
 <li>Without a logger callback, messages go to the standard error stream.</li>
 <li>Any <code>fmi2Error</code> moves the instance to the error state, where only reading values, fmi2Terminate,
 fmi2Reset, fmi2SetFMUstate and fmi2FreeInstance are accepted.</li>
@@ -169,6 +190,10 @@ instantiation; <code>logEvents</code> and <code>logAll</code> (one line per step
 <table>{head}
 {parameters}</table>
 
+<h2>Inputs</h2>
+<table>{head}
+{inputs}</table>
+
 <h2>Outputs</h2>
 <table>{head}
 {outputs}</table>
@@ -183,8 +208,11 @@ fmi2ExitInitializationMode on and recomputed when <code>current</code> changes.<
         enums = enumeration_list(),
         validation = validation,
         binaries = binary_list(binaries),
-        parameters = variable_rows(Causality::Parameter),
-        outputs = variable_rows(Causality::Output),
-        calculated = variable_rows(Causality::CalculatedParameter),
+        id = model.identifier,
+        role = role(model),
+        inputs = variable_rows(model, Causality::Input),
+        parameters = variable_rows(model, Causality::Parameter),
+        outputs = variable_rows(model, Causality::Output),
+        calculated = variable_rows(model, Causality::CalculatedParameter),
     )
 }

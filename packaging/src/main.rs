@@ -1,5 +1,6 @@
 //! `cargo run --release -p packaging`: builds the FMU's cdylib and writes
-//! `target/fmu/MRBDHalfCar.fmu`.
+//! `target/fmu/MRBDHalfCar.fmu`, and beside it `MRBDPack.fmu` and
+//! `HalfCarBody.fmu` (the same binary under their model identifiers).
 
 mod archive;
 mod binary_checks;
@@ -53,19 +54,7 @@ fn run() -> Result<PathBuf, String> {
         }
     }
     let built = build_platforms(&root, &target, platforms)?;
-    let generated = timestamp::generation_date_and_time();
-    let xml = model_description::xml::model_description_xml(&generated).map_err(|e| format!("writing modelDescription.xml: {e}"))?;
-    let binaries: Vec<(Platform, String)> = built.iter().map(|b| (b.platform, b.how.clone())).collect();
-    let html = documentation::index_html(&model_description::guid::guid(), validation_html.is_some(), &binaries);
-    let mut entries = vec![
-        ("modelDescription.xml".to_string(), xml.into_bytes()),
-        ("documentation/index.html".to_string(), html.into_bytes()),
-    ];
-    for b in &built {
-        let binary = std::fs::read(&b.library).map_err(|e| format!("reading {}: {e}", b.library.display()))?;
-        let id = model_description::MODEL_IDENTIFIER;
-        entries.push((format!("binaries/{}/{id}.{}", b.platform.folder(), b.platform.extension()), binary));
-    }
+    let mut entries = fmu_entries(&model_description::HALF_CAR, &built, validation_html.is_some())?;
     if let Some(path) = validation_html {
         let report = std::fs::read(&path).map_err(|e| format!("reading {}: {e}", path.display()))?;
         entries.push(("documentation/validation.html".to_string(), report));
@@ -74,7 +63,32 @@ fn run() -> Result<PathBuf, String> {
         entries.extend(reference_results::entries(&dir)?);
     }
     archive::write_fmu(&out, &entries)?;
+    // The coupling FMUs go beside it.
+    let folder = out.parent().map(PathBuf::from).unwrap_or_default();
+    for model in [&model_description::PACK, &model_description::BODY] {
+        let path = folder.join(format!("{}.fmu", model.identifier));
+        archive::write_fmu(&path, &fmu_entries(model, &built, false)?)?;
+        println!("packaging: wrote {}", path.display());
+    }
     Ok(out)
+}
+
+/// modelDescription.xml, documentation and binaries of one FMU.
+fn fmu_entries(model: &model_description::ModelInterface, built: &[Built], with_validation: bool) -> Result<Vec<(String, Vec<u8>)>, String> {
+    let generated = timestamp::generation_date_and_time();
+    let xml = model_description::xml::model_description_xml(model, &generated)
+        .map_err(|e| format!("writing modelDescription.xml of {}: {e}", model.identifier))?;
+    let binaries: Vec<(Platform, String)> = built.iter().map(|b| (b.platform, b.how.clone())).collect();
+    let html = documentation::index_html(model, &model_description::guid::guid(model), with_validation, &binaries);
+    let mut entries = vec![
+        ("modelDescription.xml".to_string(), xml.into_bytes()),
+        ("documentation/index.html".to_string(), html.into_bytes()),
+    ];
+    for b in built {
+        let binary = std::fs::read(&b.library).map_err(|e| format!("reading {}: {e}", b.library.display()))?;
+        entries.push((format!("binaries/{}/{}.{}", b.platform.folder(), model.identifier, b.platform.extension()), binary));
+    }
+    Ok(entries)
 }
 
 /// Builds and checks each requested platform; by default every platform

@@ -48,7 +48,7 @@ fn set(p: &mut ModelParameters, name: &str, value: f64) -> Result<(), String> {
 }
 
 fn parse(args: &[String]) -> Result<Options, String> {
-    let mut o = Options { parameters: binding::parameters_from_table()?, csv: None, points: 400, frequencies: None };
+    let mut o = Options { parameters: binding::parameters_from_table(&model_description::HALF_CAR)?, csv: None, points: 400, frequencies: None };
     let mut it = args.iter();
     while let Some(flag) = it.next() {
         let mut value = || it.next().cloned().ok_or_else(|| format!("{flag} needs a value"));

@@ -16,7 +16,7 @@ use super::logger::{Category, Logger};
 use super::ptr;
 use super::state::{self, State};
 use super::types::*;
-use model_description::guid;
+use model_description::{guid, ModelInterface, MODELS};
 use std::any::Any;
 use std::ffi::{c_char, c_int};
 use std::panic::{catch_unwind, AssertUnwindSafe};
@@ -99,8 +99,14 @@ pub extern "C" fn fmi2GetVersion() -> *const c_char {
 
 /// Computed per call (microseconds): a cached String would outlive
 /// dlclose of the library and show up as a leak.
-fn model_guid() -> String {
-    guid::guid()
+fn model_guid(model: &ModelInterface) -> String {
+    guid::guid(model)
+}
+
+/// The one binary serves all the workspace's FMUs (copied under each
+/// model identifier); the GUID in the importer's XML says which.
+fn model_of(given: Option<&str>) -> Option<&'static ModelInterface> {
+    MODELS.into_iter().find(|m| given == Some(model_guid(m).as_str()))
 }
 
 unsafe fn instantiate(
@@ -133,15 +139,15 @@ unsafe fn instantiate(
     }
     // SAFETY: as above.
     let given = unsafe { ptr::text(fmu_guid) };
-    let expected = model_guid();
-    if given.as_deref() != Some(expected.as_str()) {
+    let Some(model) = model_of(given.as_deref()) else {
+        let known: Vec<String> = MODELS.iter().map(|m| format!("{} {}", m.identifier, model_guid(m))).collect();
         return refuse(format!(
-            "GUID {} does not match this binary's {}: the modelDescription.xml belongs to another build",
+            "GUID {} does not match this binary's ({}): the modelDescription.xml belongs to another build",
             given.unwrap_or_else(|| "NULL".to_string()),
-            expected
+            known.join(", ")
         ));
-    }
-    match Instance::new(logger.clone()) {
+    };
+    match Instance::new(model, logger.clone()) {
         Ok(inst) => Some(Box::new(inst)),
         Err(Failure::Error(m) | Failure::Fatal(m)) => refuse(m),
     }
@@ -401,8 +407,8 @@ unsafe fn known_snapshot<'a>(s: fmi2FMUstate) -> Outcome<&'a mut Snapshot> {
 #[no_mangle]
 pub unsafe extern "C" fn fmi2SerializedFMUstateSize(c: fmi2Component, s: fmi2FMUstate, size: *mut usize) -> fmi2Status {
     unsafe {
-        call(c, "fmi2SerializedFMUstateSize", |_| {
-            let bytes = known_snapshot(s)?.to_bytes(&model_guid()).map_err(Failure::Error)?;
+        call(c, "fmi2SerializedFMUstateSize", |inst| {
+            let bytes = known_snapshot(s)?.to_bytes(&model_guid(inst.model)).map_err(Failure::Error)?;
             ptr::write(size, bytes.len()).map_err(Failure::Error)
         })
     }
@@ -411,8 +417,8 @@ pub unsafe extern "C" fn fmi2SerializedFMUstateSize(c: fmi2Component, s: fmi2FMU
 #[no_mangle]
 pub unsafe extern "C" fn fmi2SerializeFMUstate(c: fmi2Component, s: fmi2FMUstate, out: *mut fmi2Byte, size: usize) -> fmi2Status {
     unsafe {
-        call(c, "fmi2SerializeFMUstate", |_| {
-            let bytes = known_snapshot(s)?.to_bytes(&model_guid()).map_err(Failure::Error)?;
+        call(c, "fmi2SerializeFMUstate", |inst| {
+            let bytes = known_snapshot(s)?.to_bytes(&model_guid(inst.model)).map_err(Failure::Error)?;
             if size < bytes.len() {
                 return fail(format!("the buffer holds {size} bytes but the state needs {}", bytes.len()));
             }
@@ -426,7 +432,7 @@ pub unsafe extern "C" fn fmi2SerializeFMUstate(c: fmi2Component, s: fmi2FMUstate
 #[no_mangle]
 pub unsafe extern "C" fn fmi2DeSerializeFMUstate(c: fmi2Component, bytes: *const fmi2Byte, size: usize, s: *mut fmi2FMUstate) -> fmi2Status {
     unsafe {
-        call(c, "fmi2DeSerializeFMUstate", |_| {
+        call(c, "fmi2DeSerializeFMUstate", |inst| {
             if s.is_null() {
                 return fail("FMUstate is NULL");
             }
@@ -434,7 +440,7 @@ pub unsafe extern "C" fn fmi2DeSerializeFMUstate(c: fmi2Component, bytes: *const
                 return fail("serializedState is NULL");
             }
             let data = ptr::slice(bytes.cast::<u8>(), size, "serializedState").map_err(Failure::Error)?;
-            let restored = Snapshot::from_bytes(data, &model_guid()).map_err(|m| Failure::Error(format!("cannot read the state: {m}")))?;
+            let restored = Snapshot::from_bytes(data, inst.model).map_err(|m| Failure::Error(format!("cannot read the state: {m}")))?;
             match snapshot(*s) {
                 // An existing state of ours is overwritten, as fmi2GetFMUstate does.
                 Some(existing) => *existing = restored,
@@ -448,14 +454,25 @@ pub unsafe extern "C" fn fmi2DeSerializeFMUstate(c: fmi2Component, bytes: *const
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
     c: fmi2Component,
-    _unknown_refs: *const fmi2ValueReference,
-    _n_unknown: usize,
-    _known_refs: *const fmi2ValueReference,
-    _n_known: usize,
-    _dv_known: *const fmi2Real,
-    _dv_unknown: *mut fmi2Real,
+    unknown_refs: *const fmi2ValueReference,
+    n_unknown: usize,
+    known_refs: *const fmi2ValueReference,
+    n_known: usize,
+    dv_known: *const fmi2Real,
+    dv_unknown: *mut fmi2Real,
 ) -> fmi2Status {
-    unsafe { unsupported(c, "fmi2GetDirectionalDerivative", "directional derivatives are not provided (providesDirectionalDerivative=\"false\")") }
+    unsafe {
+        call(c, "fmi2GetDirectionalDerivative", |inst| {
+            if !inst.model.capabilities.provides_directional_derivative {
+                return fail("directional derivatives are not provided (providesDirectionalDerivative=\"false\")");
+            }
+            let unknowns = ptr::slice(unknown_refs, n_unknown, "vUnknown_ref").map_err(Failure::Error)?;
+            let knowns = ptr::slice(known_refs, n_known, "vKnown_ref").map_err(Failure::Error)?;
+            let seed = ptr::slice(dv_known, n_known, "dvKnown").map_err(Failure::Error)?;
+            let result = ptr::slice_mut(dv_unknown, n_unknown, "dvUnknown").map_err(Failure::Error)?;
+            inst.directional_derivative(unknowns, knowns, seed, result)
+        })
+    }
 }
 
 // ------------------------------------------------------- co-simulation
@@ -463,23 +480,37 @@ pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
 #[no_mangle]
 pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
     c: fmi2Component,
-    _vr: *const fmi2ValueReference,
-    _nvr: usize,
-    _order: *const fmi2Integer,
-    _value: *const fmi2Real,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    order: *const fmi2Integer,
+    value: *const fmi2Real,
 ) -> fmi2Status {
-    unsafe { unsupported(c, "fmi2SetRealInputDerivatives", "the FMU has no inputs to interpolate (canInterpolateInputs=\"false\")") }
+    unsafe {
+        call(c, "fmi2SetRealInputDerivatives", |inst| {
+            let refs = ptr::slice(vr, nvr, "vr").map_err(Failure::Error)?;
+            let orders = ptr::slice(order, nvr, "order").map_err(Failure::Error)?;
+            let values = ptr::slice(value, nvr, "value").map_err(Failure::Error)?;
+            inst.set_input_derivatives(refs, orders, values)
+        })
+    }
 }
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(
     c: fmi2Component,
-    _vr: *const fmi2ValueReference,
-    _nvr: usize,
-    _order: *const fmi2Integer,
-    _value: *mut fmi2Real,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    order: *const fmi2Integer,
+    value: *mut fmi2Real,
 ) -> fmi2Status {
-    unsafe { unsupported(c, "fmi2GetRealOutputDerivatives", "output derivatives are not provided (maxOutputDerivativeOrder=\"0\")") }
+    unsafe {
+        call(c, "fmi2GetRealOutputDerivatives", |inst| {
+            let refs = ptr::slice(vr, nvr, "vr").map_err(Failure::Error)?;
+            let orders = ptr::slice(order, nvr, "order").map_err(Failure::Error)?;
+            let values = ptr::slice_mut(value, nvr, "value").map_err(Failure::Error)?;
+            inst.output_derivatives(refs, orders, values)
+        })
+    }
 }
 
 #[no_mangle]

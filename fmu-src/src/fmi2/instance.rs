@@ -6,8 +6,9 @@ use super::logger::Logger;
 use super::snapshot::Snapshot;
 use super::state::State;
 use crate::binding;
+use crate::model::inputs::{Input, Inputs};
 use crate::model::{ModelParameters, Outputs, ParameterSet, Simulation};
-use model_description::{variable, Causality, Variability, Variable};
+use model_description::{Causality, ModelInterface, Var, Variability, Variable};
 
 /// Marks a live instance; a freed or foreign pointer will not carry it.
 pub const INSTANCE_MAGIC: u64 = 0x4d52_4244_4861_6c66; // "MRBDHalf"
@@ -34,6 +35,8 @@ pub enum Value {
 
 pub struct Instance {
     pub magic: u64,
+    /// Which of the workspace's FMUs this instance is.
+    pub model: &'static ModelInterface,
     pub logger: Logger,
     pub state: State,
     parameters: ModelParameters,
@@ -45,13 +48,18 @@ pub struct Instance {
     outputs: Option<Outputs>,
     /// The linear modes for the present parameters, computed on first read.
     modes: Option<binding::ModeTable>,
+    /// Inputs set before the simulation exists.
+    inputs: Inputs,
+    /// Whether the clamping of a current command has been reported.
+    warned_clamp: bool,
 }
 
 impl Instance {
-    pub fn new(logger: Logger) -> Outcome<Self> {
-        let parameters = binding::parameters_from_table().map_err(Failure::Fatal)?;
+    pub fn new(model: &'static ModelInterface, logger: Logger) -> Outcome<Self> {
+        let parameters = binding::parameters_from_table(model).map_err(Failure::Fatal)?;
         Ok(Self {
             magic: INSTANCE_MAGIC,
+            model,
             logger,
             state: State::Instantiated,
             parameters,
@@ -60,12 +68,14 @@ impl Instance {
             simulation: None,
             outputs: None,
             modes: None,
+            inputs: Inputs::new(0.0),
+            warned_clamp: false,
         })
     }
 
     /// Back to the state right after fmi2Instantiate; the logger settings stay.
     pub fn reset(&mut self) -> Outcome {
-        *self = Self::new(self.logger.clone())?;
+        *self = Self::new(self.model, self.logger.clone())?;
         self.logger.event("reset to the instantiated state with default parameters");
         Ok(())
     }
@@ -94,6 +104,7 @@ impl Instance {
         if let Some(stop) = self.stop_time {
             simulation.set_horizon(stop);
         }
+        simulation.set_inputs(&self.inputs);
         let p = &self.parameters;
         if p.parameter_set == ParameterSet::PaperUnits && p.mount == crate::model::Mount::Mre {
             self.logger.warning(
@@ -124,8 +135,8 @@ impl Instance {
 
     /// The variable behind a value reference, checked to be served by the
     /// getter/setter family `accessor` ("Real", "Integer", ...).
-    fn lookup(vr: u32, accessor: &str) -> Outcome<&'static Variable> {
-        let Some(v) = variable(vr) else {
+    fn lookup(&self, vr: u32, accessor: &str) -> Outcome<&'static Variable> {
+        let Some(v) = self.model.variable(vr) else {
             return error(format!("unknown value reference {vr}"));
         };
         if v.var_type.accessor() != accessor {
@@ -142,29 +153,30 @@ impl Instance {
     fn check_set(&self, v: &Variable, value: Value) -> Outcome {
         match v.causality {
             Causality::Parameter => {}
+            Causality::Input => return v.check_value(as_f64(value)).map_err(Failure::Error),
             Causality::CalculatedParameter => return error(format!("{} is calculated and cannot be set", v.name)),
             Causality::Output => return error(format!("{} is an output and cannot be set", v.name)),
         }
         if self.state == State::StepComplete && v.variability != Variability::Tunable {
             return error(format!("{} is a fixed parameter and cannot be set after initialisation", v.name));
         }
-        let x = match value {
-            Value::Real(x) => x,
-            Value::Integer(i) => f64::from(i),
-        };
-        v.check_value(x).map_err(Failure::Error)
+        v.check_value(as_f64(value)).map_err(Failure::Error)
     }
 
     /// Writes values after checking all of them: either all are set or none.
     pub fn set(&mut self, refs: &[u32], values: &[Value], accessor: &str) -> Outcome {
         let mut vars = Vec::with_capacity(refs.len());
         for (&vr, &value) in refs.iter().zip(values) {
-            let v = Self::lookup(vr, accessor)?;
+            let v = self.lookup(vr, accessor)?;
             self.check_set(v, value)?;
             vars.push(v);
         }
         self.modes = None;
         for (v, &value) in vars.into_iter().zip(values) {
+            if v.causality == Causality::Input {
+                self.set_input(v, as_f64(value))?;
+                continue;
+            }
             match value {
                 Value::Real(x) => {
                     let slot = binding::real_parameter(&mut self.parameters, v.var)
@@ -173,9 +185,121 @@ impl Instance {
                 }
                 Value::Integer(i) => binding::set_integer_parameter(&mut self.parameters, v.var, i).map_err(Failure::Error)?,
             }
-            if let (Some(sim), model_description::Var::Current) = (self.simulation.as_mut(), v.var) {
-                sim.set_current(self.parameters.current);
+            if let Some(sim) = self.simulation.as_mut() {
+                if v.var == Var::Current {
+                    sim.set_current(self.parameters.current);
+                } else {
+                    // The other tunable parameters are the controller's gains.
+                    sim.set_gains(self.parameters.gains);
+                }
                 self.outputs = None;
+            }
+        }
+        Ok(())
+    }
+
+    /// The model input behind an input variable.
+    fn model_input(v: &Variable) -> Outcome<Input> {
+        binding::input(v.var).ok_or_else(|| Failure::Fatal(format!("{} is not wired to a model input", v.name)))
+    }
+
+    fn set_input(&mut self, v: &Variable, x: f64) -> Outcome {
+        let input = Self::model_input(v)?;
+        if matches!(input, Input::CommandFront | Input::CommandRear) && !(0.0..=crate::model::mre::I_MAX).contains(&x) && !self.warned_clamp {
+            self.warned_clamp = true;
+            self.logger.warning(&format!(
+                "{} = {x} A is outside [0, {}] A and is clamped (reported once per instance)",
+                v.name,
+                crate::model::mre::I_MAX
+            ));
+        }
+        match self.simulation.as_mut() {
+            Some(sim) => sim.set_input(input, x),
+            None => self.inputs.set(input, x, self.start_time),
+        }
+        self.outputs = None;
+        Ok(())
+    }
+
+    /// The input variables behind `refs`, each once with order 1.
+    fn derivative_targets(&self, refs: &[u32], orders: &[i32], causality: Causality, function: &str) -> Outcome<Vec<&'static Variable>> {
+        let mut vars = Vec::with_capacity(refs.len());
+        for (&vr, &order) in refs.iter().zip(orders) {
+            let v = self.lookup(vr, "Real")?;
+            if v.causality != causality {
+                return error(format!("{} is not an {}: {function} applies to Real {}s only", v.name, causality_name(causality), causality_name(causality)));
+            }
+            if order != 1 {
+                return error(format!("order = {order} for {}: this FMU provides first derivatives only (maxOutputDerivativeOrder=\"1\")", v.name));
+            }
+            vars.push(v);
+        }
+        Ok(vars)
+    }
+
+    pub fn set_input_derivatives(&mut self, refs: &[u32], orders: &[i32], values: &[f64]) -> Outcome {
+        let vars = self.derivative_targets(refs, orders, Causality::Input, "fmi2SetRealInputDerivatives")?;
+        if let Some((v, x)) = vars.iter().zip(values).find(|(_, x)| !x.is_finite()) {
+            return error(format!("the derivative of {} = {x} is not finite", v.name));
+        }
+        for (v, &x) in vars.iter().zip(values) {
+            let input = Self::model_input(v)?;
+            match self.simulation.as_mut() {
+                Some(sim) => sim.set_input_derivative(input, x),
+                None => self.inputs.set_derivative(input, x),
+            }
+        }
+        self.outputs = None;
+        Ok(())
+    }
+
+    pub fn output_derivatives(&mut self, refs: &[u32], orders: &[i32], values: &mut [f64]) -> Outcome {
+        let vars = self.derivative_targets(refs, orders, Causality::Output, "fmi2GetRealOutputDerivatives")?;
+        let Some(sim) = self.simulation.as_ref() else {
+            return Err(Failure::Fatal("no simulation in this state".to_string()));
+        };
+        let rates = sim.output_derivatives();
+        for (v, value) in vars.iter().zip(values.iter_mut()) {
+            *value = binding::output(&rates, v.var).ok_or_else(|| Failure::Fatal(format!("{} is not wired to a model field", v.name)))?;
+        }
+        Ok(())
+    }
+
+    /// Σ_k ∂unknown/∂known_k · seed_k, with knowns the inputs and unknowns
+    /// the outputs (the outputs depend on the inputs algebraically).
+    pub fn directional_derivative(&mut self, unknowns: &[u32], knowns: &[u32], seed: &[f64], result: &mut [f64]) -> Outcome {
+        let mut inputs = Vec::with_capacity(knowns.len());
+        for &vr in knowns {
+            let v = self.lookup(vr, "Real")?;
+            if v.causality != Causality::Input {
+                return error(format!("{} is not an input: directional derivatives are taken with respect to inputs", v.name));
+            }
+            inputs.push(Self::model_input(v)?);
+        }
+        let mut outputs = Vec::with_capacity(unknowns.len());
+        for &vr in unknowns {
+            let v = self.lookup(vr, "Real")?;
+            if v.causality != Causality::Output {
+                return error(format!("{} is not an output: directional derivatives are of outputs", v.name));
+            }
+            outputs.push(v);
+        }
+        let sim = match &self.simulation {
+            Some(sim) => sim.clone(),
+            None => {
+                let mut sim = Simulation::new(&self.parameters, self.start_time).map_err(Failure::Error)?;
+                sim.set_inputs(&self.inputs);
+                sim
+            }
+        };
+        result.fill(0.0);
+        for (&input, &s) in inputs.iter().zip(seed) {
+            if s == 0.0 {
+                continue;
+            }
+            let sensitivity = sim.input_sensitivities(input, sensitivity_step(input, sim.inputs().value(input)));
+            for (v, r) in outputs.iter().zip(result.iter_mut()) {
+                *r += s * binding::output(&sensitivity, v.var).ok_or_else(|| Failure::Fatal(format!("{} is not wired to a model field", v.name)))?;
             }
         }
         Ok(())
@@ -189,7 +313,11 @@ impl Instance {
         }
         let o = match &self.simulation {
             Some(sim) => sim.outputs(),
-            None => Simulation::new(&self.parameters, self.start_time).map_err(Failure::Error)?.outputs(),
+            None => {
+                let mut sim = Simulation::new(&self.parameters, self.start_time).map_err(Failure::Error)?;
+                sim.set_inputs(&self.inputs);
+                sim.outputs()
+            }
         };
         self.outputs = Some(o);
         Ok(o)
@@ -214,7 +342,12 @@ impl Instance {
 
     pub fn get_real(&mut self, refs: &[u32], values: &mut [f64]) -> Outcome {
         for (&vr, value) in refs.iter().zip(values.iter_mut()) {
-            let v = Self::lookup(vr, "Real")?;
+            let v = self.lookup(vr, "Real")?;
+            if v.causality == Causality::Input {
+                let input = Self::model_input(v)?;
+                *value = self.simulation.as_ref().map_or(&self.inputs, |s| s.inputs()).value(input);
+                continue;
+            }
             *value = match binding::real_parameter(&mut self.parameters, v.var) {
                 Some(x) => *x,
                 None if v.causality == Causality::CalculatedParameter => {
@@ -234,7 +367,7 @@ impl Instance {
 
     pub fn get_integer(&mut self, refs: &[u32], values: &mut [i32]) -> Outcome {
         for (&vr, value) in refs.iter().zip(values.iter_mut()) {
-            let v = Self::lookup(vr, "Integer")?;
+            let v = self.lookup(vr, "Integer")?;
             *value = binding::integer_parameter(&self.parameters, v.var)
                 .ok_or_else(|| Failure::Fatal(format!("{} is not wired to a model field", v.name)))?;
         }
@@ -244,7 +377,7 @@ impl Instance {
     /// There are no Boolean or String variables: any reference is an error.
     pub fn no_variables_of(&self, refs: &[u32], accessor: &str) -> Outcome {
         match refs.first() {
-            Some(&vr) => Self::lookup(vr, accessor).map(|_| ()),
+            Some(&vr) => self.lookup(vr, accessor).map(|_| ()),
             None => Ok(()),
         }
     }
@@ -291,6 +424,7 @@ impl Instance {
     }
 
     pub fn restore(&mut self, s: &Snapshot) {
+        self.inputs = s.simulation.as_ref().map_or(self.inputs, |sim| *sim.inputs());
         self.state = s.state;
         self.parameters = s.parameters.clone();
         self.start_time = s.start_time;
@@ -299,4 +433,31 @@ impl Instance {
         self.outputs = None;
         self.modes = None;
     }
+}
+
+fn as_f64(value: Value) -> f64 {
+    match value {
+        Value::Real(x) => x,
+        Value::Integer(i) => f64::from(i),
+    }
+}
+
+fn causality_name(c: Causality) -> &'static str {
+    match c {
+        Causality::Input => "input",
+        Causality::Output => "output",
+        Causality::Parameter => "parameter",
+        Causality::CalculatedParameter => "calculated parameter",
+    }
+}
+
+/// Central-difference step for an input: ~1e-6 of its size or of its
+/// typical scale (mm, mrad, mm/s, N), small against the MRE's 1/β ≈ 1.5 mm.
+fn sensitivity_step(input: Input, value: f64) -> f64 {
+    let scale = match input {
+        Input::PackForce | Input::PackMoment => 1.0,
+        Input::CommandFront | Input::CommandRear => 1e-2,
+        _ => 1e-3,
+    };
+    1e-6 * value.abs().max(scale)
 }

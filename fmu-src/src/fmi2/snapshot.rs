@@ -8,7 +8,7 @@
 use super::state::State;
 use crate::binding;
 use crate::model::{ModelParameters, Simulation};
-use model_description::VARIABLES;
+use model_description::{ModelInterface, VARIABLES};
 
 const MAGIC: u64 = 0x4d52_4244_5374_6174; // "MRBDStat", marks a live in-memory state
 const BYTES_MAGIC: &[u8; 8] = b"MRBDFMUS";
@@ -96,7 +96,8 @@ impl Snapshot {
     }
 
     /// Parses bytes written by [`Snapshot::to_bytes`], checking every field.
-    pub fn from_bytes(bytes: &[u8], guid: &str) -> Result<Self, String> {
+    pub fn from_bytes(bytes: &[u8], model: &ModelInterface) -> Result<Self, String> {
+        let guid = &model_description::guid::guid(model);
         let take = |at: usize, n: usize| bytes.get(at..at + n).ok_or_else(|| format!("truncated: {} bytes", bytes.len()));
         if take(0, 8)? != BYTES_MAGIC {
             return Err("not a serialised MRBDHalfCar state (wrong magic bytes)".to_string());
@@ -128,10 +129,10 @@ impl Snapshot {
             return Err("the payload is not a whole number of values".to_string());
         }
         let mut words = bytes[words_at..body_end].chunks_exact(8).map(|c| f64::from_le_bytes(c.try_into().unwrap_or_default()));
-        Self::from_payload(&mut words)
+        Self::from_payload(&mut words, model)
     }
 
-    fn from_payload(words: &mut impl Iterator<Item = f64>) -> Result<Self, String> {
+    fn from_payload(words: &mut impl Iterator<Item = f64>, model: &ModelInterface) -> Result<Self, String> {
         let truncated = || "the payload is truncated".to_string();
         let state_index = words.next().ok_or_else(truncated)?;
         // Only states fmi2GetFMUstate can be called in, and this FMU reaches.
@@ -148,7 +149,8 @@ impl Snapshot {
             1.0 if stop.is_finite() && stop >= start_time => Some(stop),
             _ => return Err("invalid stop time".to_string()),
         };
-        let mut parameters = ModelParameters::default();
+        let mut parameters = ModelParameters { subsystem: binding::subsystem(model), ..Default::default() };
+        // All quantities any model has, in MRBDHalfCar's order: one layout for the three FMUs.
         for v in VARIABLES.iter().filter(|v| v.is_parameter()) {
             let value = words.next().ok_or_else(truncated)?;
             v.check_value(value)?;

@@ -8,6 +8,12 @@
 /// A system y' = f(t, y) with N states.
 pub trait Ode<const N: usize> {
     fn rhs(&self, t: f64, y: &[f64; N], dy: &mut [f64; N]);
+
+    /// How many leading states evolve; the rest are constant and are not
+    /// carried (nor counted in the error norm).
+    fn dimension(&self) -> usize {
+        N
+    }
 }
 
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -103,14 +109,14 @@ impl<const N: usize> Default for Dopri5<N> {
     }
 }
 
-fn error_norm<const N: usize>(err: &[f64; N], y0: &[f64; N], y1: &[f64; N], tol: &Tolerance) -> f64 {
+fn error_norm<const N: usize>(n: usize, err: &[f64; N], y0: &[f64; N], y1: &[f64; N], tol: &Tolerance) -> f64 {
     let mut sum = 0.0;
-    for i in 0..N {
+    for i in 0..n {
         let scale = tol.absolute + tol.relative * y0[i].abs().max(y1[i].abs());
         let r = err[i] / scale;
         sum += r * r;
     }
-    (sum / N as f64).sqrt()
+    (sum / n as f64).sqrt()
 }
 
 impl<const N: usize> Dopri5<N> {
@@ -172,22 +178,23 @@ impl<const N: usize> Dopri5<N> {
 
     /// Hairer's starting step size (algorithm of II.4).
     fn initial_step<S: Ode<N>>(&mut self, sys: &S, t: f64, y: &[f64; N], f0: &[f64; N], tol: &Tolerance, span: f64) -> f64 {
+        let n = sys.dimension();
         let zero = [0.0; N];
-        let d0 = error_norm(y, &zero, y, tol);
-        let d1 = error_norm(f0, &zero, y, tol);
+        let d0 = error_norm(n, y, &zero, y, tol);
+        let d1 = error_norm(n, f0, &zero, y, tol);
         let h0 = if d0 < 1e-5 || d1 < 1e-5 { 1e-6 } else { 0.01 * d0 / d1 }.min(span);
-        let mut y1 = [0.0; N];
-        for i in 0..N {
+        let mut y1 = *y;
+        for i in 0..n {
             y1[i] = y[i] + h0 * f0[i];
         }
         let mut f1 = [0.0; N];
         sys.rhs(t + h0, &y1, &mut f1);
         self.stats.rhs_evaluations = self.stats.rhs_evaluations.saturating_add(1);
         let mut df = [0.0; N];
-        for i in 0..N {
+        for i in 0..n {
             df[i] = f1[i] - f0[i];
         }
-        let d2 = error_norm(&df, &zero, y, tol) / h0;
+        let d2 = error_norm(n, &df, &zero, y, tol) / h0;
         let h1 = if d1.max(d2) <= 1e-15 { (h0 * 1e-3).max(1e-6) } else { (0.01 / d1.max(d2)).powf(0.2) };
         let h = (100.0 * h0).min(h1).min(span);
         // A derivative that overflows at the trial point gives h = 0; start
@@ -233,8 +240,10 @@ impl<const N: usize> Dopri5<N> {
             self.h = self.initial_step(sys, t0, &yc, &k1, tol, t_limit - t0);
         }
         let (mut k2, mut k3, mut k4, mut k5, mut k6, mut k7) = ([0.0; N], [0.0; N], [0.0; N], [0.0; N], [0.0; N], [0.0; N]);
-        let mut ys = [0.0; N];
-        let mut y_new = [0.0; N];
+        // The constant trailing states ride along unchanged.
+        let n = sys.dimension();
+        let mut ys = yc;
+        let mut y_new = yc;
         let mut err = [0.0; N];
         let mut rejected = 0u64;
         loop {
@@ -249,36 +258,36 @@ impl<const N: usize> Dopri5<N> {
                 return Err(IntegratorError::StepSizeUnderflow { t: t0, h });
             }
 
-            for i in 0..N {
+            for i in 0..n {
                 ys[i] = yc[i] + h * A21 * k1[i];
             }
             sys.rhs(t0 + C2 * h, &ys, &mut k2);
-            for i in 0..N {
+            for i in 0..n {
                 ys[i] = yc[i] + h * (A31 * k1[i] + A32 * k2[i]);
             }
             sys.rhs(t0 + C3 * h, &ys, &mut k3);
-            for i in 0..N {
+            for i in 0..n {
                 ys[i] = yc[i] + h * (A41 * k1[i] + A42 * k2[i] + A43 * k3[i]);
             }
             sys.rhs(t0 + C4 * h, &ys, &mut k4);
-            for i in 0..N {
+            for i in 0..n {
                 ys[i] = yc[i] + h * (A51 * k1[i] + A52 * k2[i] + A53 * k3[i] + A54 * k4[i]);
             }
             sys.rhs(t0 + C5 * h, &ys, &mut k5);
-            for i in 0..N {
+            for i in 0..n {
                 ys[i] = yc[i] + h * (A61 * k1[i] + A62 * k2[i] + A63 * k3[i] + A64 * k4[i] + A65 * k5[i]);
             }
             let t_new = if last { t_limit } else { t0 + h };
             sys.rhs(t_new, &ys, &mut k6);
-            for i in 0..N {
+            for i in 0..n {
                 y_new[i] = yc[i] + h * (A71 * k1[i] + A73 * k3[i] + A74 * k4[i] + A75 * k5[i] + A76 * k6[i]);
             }
             sys.rhs(t_new, &y_new, &mut k7);
             self.stats.rhs_evaluations = self.stats.rhs_evaluations.saturating_add(6);
-            for i in 0..N {
+            for i in 0..n {
                 err[i] = h * (E1 * k1[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] + E7 * k7[i]);
             }
-            let norm = error_norm(&err, &yc, &y_new, tol);
+            let norm = error_norm(n, &err, &yc, &y_new, tol);
 
             if !norm.is_finite() {
                 // Something blew up inside the step: retry much smaller.

@@ -1,6 +1,8 @@
 //! The physics, in pure Rust: no FFI, no `unsafe`.
 
+pub mod control;
 pub mod half_car;
+pub mod inputs;
 pub mod integrator;
 pub mod linear;
 pub mod mre;

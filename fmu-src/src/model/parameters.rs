@@ -1,7 +1,8 @@
 //! Everything a user can set before a run, with the defaults of the paper
 //! and model-spec, and the checks that span more than one value.
 
-use super::half_car::{HalfCar, Mount};
+use super::control::{ControlMode, ControllerGains, CurrentRule};
+use super::half_car::{HalfCar, Mount, Subsystem};
 use super::mre::{ParameterSet, I_MAX};
 use super::road::SineRoad;
 use super::vehicle::VehicleParameters;
@@ -22,6 +23,12 @@ pub struct ModelParameters {
     /// Relative tolerance of the integrator
     pub tolerance: f64,
     pub vehicle: VehicleParameters,
+    /// The internal sine, or the road inputs.
+    pub external_road: bool,
+    pub control: ControlMode,
+    pub gains: ControllerGains,
+    /// Which FMU: the whole half-car, the body or the pack.
+    pub subsystem: Subsystem,
 }
 
 impl Default for ModelParameters {
@@ -36,6 +43,10 @@ impl Default for ModelParameters {
             road_wavelength: 2.0,
             tolerance: 1e-8,
             vehicle: VehicleParameters::default(),
+            external_road: false,
+            control: ControlMode::Passive,
+            gains: ControllerGains::default(),
+            subsystem: Subsystem::Full,
         }
     }
 }
@@ -59,6 +70,12 @@ impl ModelParameters {
         if !(self.tolerance > 0.0 && self.tolerance < 1.0) {
             return Err(format!("solver.tolerance must be in (0, 1) (got {})", self.tolerance));
         }
+        let g = &self.gains;
+        if !(g.boundary_layer > 0.0 && g.epsilon_h > 0.0 && g.coil_time_constant > 0.0 && g.initial_mass_ratio > 0.0) {
+            return Err("control.boundaryLayer, control.epsilonH, control.coilTimeConstant and \
+                        control.initialMassRatio must be > 0"
+                .to_string());
+        }
         Ok(())
     }
 
@@ -70,12 +87,17 @@ impl ModelParameters {
             mount: self.mount,
             n_pad: f64::from(self.n_pad),
             mre: [mre, mre],
+            current: self.current,
             road: SineRoad {
                 amplitude: self.road_amplitude,
                 wavelength: self.road_wavelength,
                 speed: self.speed,
                 wheelbase: self.vehicle.wheelbase(),
             },
+            subsystem: self.subsystem,
+            control: self.control,
+            gains: self.gains,
+            rule: CurrentRule::new(self.parameter_set),
         }
     }
 }

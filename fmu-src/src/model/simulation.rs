@@ -1,30 +1,44 @@
 //! A running simulation: the half-car, its state and time, and the
 //! integrator. `advance` is what one fmi2DoStep does.
 
-use super::half_car::{HalfCar, Mount, Response, RoadInput, State, ENERGY, N_STATES, THETA_S, Z_S, Z_U1, Z_U2};
+use super::control::ControllerGains;
+use super::half_car::{Drive, HalfCar, Mount, Response, RoadInput, State, Subsystem, ENERGY, N_DOF, N_STATES, THETA_S, Z_S, Z_U1, Z_U2};
+use super::inputs::{Input, Inputs};
 use super::integrator::{Dopri5, IntegratorError, Ode, Statistics, Tolerance, MAX_STEPS as MAX_STEPS_PER_CALL};
 use super::mre::ParameterSet;
 use super::parameters::ModelParameters;
 
-/// The system the integrator sees over one segment of road: the rear tyre
-/// is either on the flat approach or on the sine for the whole segment.
+/// The system the integrator sees over one segment: the rear tyre is
+/// either on the flat approach or on the sine for the whole segment, and
+/// the inputs (if any are used) are straight lines.
 struct Segment<'a> {
     car: &'a HalfCar,
     t_start: f64,
     /// The rear tyre's phase lag (sin, cos) when it is on the sine.
     rear_lag: Option<(f64, f64)>,
+    /// The inputs, when the model uses any.
+    inputs: Option<&'a Inputs>,
+    external_road: bool,
 }
 
 impl Segment<'_> {
-    fn road(&self, t: f64) -> RoadInput {
-        let [front, rear] = self.car.road.both(t - self.t_start, self.rear_lag);
-        RoadInput { front, rear }
+    fn drive(&self, t: f64) -> Drive {
+        let mut drive = self.inputs.map_or_else(Drive::default, |i| i.drive(t));
+        if !self.external_road {
+            let [front, rear] = self.car.road.both(t - self.t_start, self.rear_lag);
+            drive.road = RoadInput { front, rear };
+        }
+        drive
     }
 }
 
 impl Ode<N_STATES> for Segment<'_> {
     fn rhs(&self, t: f64, y: &State, dy: &mut State) {
-        self.car.derivative(y, &self.road(t), dy);
+        self.car.derivative_driven(y, &self.drive(t), dy);
+    }
+
+    fn dimension(&self) -> usize {
+        self.car.active_states()
     }
 }
 
@@ -34,8 +48,9 @@ pub struct Outputs {
     /// Battery CG: displacement [m], velocity [m/s], acceleration [m/s²],
     /// pitch [rad], pitch rate [rad/s].
     pub battery: [f64; 5],
-    /// Chassis CG: displacement [m], velocity [m/s], acceleration [m/s²], pitch [rad].
-    pub chassis: [f64; 4],
+    /// Chassis CG: displacement [m], velocity [m/s], acceleration [m/s²],
+    /// pitch [rad], pitch rate [rad/s].
+    pub chassis: [f64; 5],
     /// Front and rear wheel displacement [m].
     pub wheel: [f64; 2],
     /// Road height under the front and rear tyre [m].
@@ -47,6 +62,36 @@ pub struct Outputs {
     pub mount_current: [f64; 2],
     pub mount_power: f64,
     pub mount_energy: f64,
+    /// Sliding surface [m/s] and demanded total mount force [N].
+    pub control: [f64; 2],
+    /// Commanded coil currents [A].
+    pub current_command: [f64; 2],
+    /// Force [N] and nose-down moment [N·m] of the pack on the chassis.
+    pub pack: [f64; 2],
+}
+
+impl Outputs {
+    /// Field by field `f(self, other)`: finite differences of all outputs at once.
+    fn zip(&self, o: &Outputs, f: impl Fn(f64, f64) -> f64) -> Outputs {
+        fn each<const K: usize>(a: [f64; K], b: [f64; K], f: &impl Fn(f64, f64) -> f64) -> [f64; K] {
+            std::array::from_fn(|i| f(a[i], b[i]))
+        }
+        Outputs {
+            battery: each(self.battery, o.battery, &f),
+            chassis: each(self.chassis, o.chassis, &f),
+            wheel: each(self.wheel, o.wheel, &f),
+            road: each(self.road, o.road, &f),
+            mount_deflection: each(self.mount_deflection, o.mount_deflection, &f),
+            mount_deflection_rate: each(self.mount_deflection_rate, o.mount_deflection_rate, &f),
+            mount_force: each(self.mount_force, o.mount_force, &f),
+            mount_current: each(self.mount_current, o.mount_current, &f),
+            mount_power: f(self.mount_power, o.mount_power),
+            mount_energy: f(self.mount_energy, o.mount_energy),
+            control: each(self.control, o.control, &f),
+            current_command: each(self.current_command, o.current_command, &f),
+            pack: each(self.pack, o.pack, &f),
+        }
+    }
 }
 
 #[derive(Debug, Clone, PartialEq)]
@@ -69,25 +114,36 @@ pub struct Simulation {
     horizon: f64,
     solver: Dopri5<N_STATES>,
     tolerance: Tolerance,
+    inputs: Inputs,
+    /// Whether any input drives the equations: then the integrator stops
+    /// at every communication point, where the inputs change.
+    uses_inputs: bool,
+    external_road: bool,
 }
 
 impl Simulation {
     /// A simulation at rest at time `t_start`.
     pub fn new(parameters: &ModelParameters, t_start: f64) -> Result<Self, String> {
         parameters.check()?;
+        let car = parameters.half_car();
         Ok(Self {
-            car: parameters.half_car(),
             parameter_set: parameters.parameter_set,
             current: parameters.current,
             t_start,
             t: t_start,
-            y: [0.0; N_STATES],
+            y: car.initial_state(),
             t_solver: t_start,
-            y_solver: [0.0; N_STATES],
+            y_solver: car.initial_state(),
             horizon: f64::INFINITY,
             solver: Dopri5::default(),
             // Absolute tolerance on the scale of 1 mm, 1 mrad, 1 mm/s and 1 mJ.
             tolerance: Tolerance { relative: parameters.tolerance, absolute: parameters.tolerance * 1e-3 },
+            inputs: Inputs::new(t_start),
+            uses_inputs: parameters.external_road
+                || parameters.control == super::control::ControlMode::External
+                || parameters.subsystem != Subsystem::Full,
+            external_road: parameters.external_road && parameters.subsystem == Subsystem::Full,
+            car,
         })
     }
 
@@ -97,6 +153,7 @@ impl Simulation {
         out.extend([self.current, self.t_start, self.t, self.t_solver, self.horizon]);
         out.extend_from_slice(&self.y);
         out.extend_from_slice(&self.y_solver);
+        self.inputs.save(out);
         self.solver.save(out);
     }
 
@@ -124,6 +181,7 @@ impl Simulation {
         if !(sim.t <= sim.t_solver && sim.t_solver <= sim.horizon.max(sim.t)) {
             return Err("the saved integrator time is inconsistent with the communication time".to_string());
         }
+        sim.inputs = Inputs::restore(values).ok_or_else(truncated)?;
         sim.solver = Dopri5::restore(values).ok_or_else(truncated)?;
         Ok(sim)
     }
@@ -155,8 +213,39 @@ impl Simulation {
             self.current = current;
             let c = self.parameter_set.at_current(current);
             self.car.mre = [c, c];
+            self.car.current = current;
             self.restart_at_communication_point();
         }
+    }
+
+    /// New controller gains; they act from now on.
+    pub fn set_gains(&mut self, gains: ControllerGains) {
+        if gains != self.car.gains {
+            self.car.gains = gains;
+            self.restart_at_communication_point();
+        }
+    }
+
+    pub fn inputs(&self) -> &Inputs {
+        &self.inputs
+    }
+
+    /// Inputs set before the simulation existed; they hold from now on.
+    pub fn set_inputs(&mut self, inputs: &Inputs) {
+        self.inputs = inputs.reanchored(self.t);
+        self.restart_at_communication_point();
+    }
+
+    /// An input's new value at the present time.
+    pub fn set_input(&mut self, input: Input, value: f64) {
+        self.inputs.set(input, value, self.t);
+        self.restart_at_communication_point();
+    }
+
+    /// The first time derivative of an input over the next steps.
+    pub fn set_input_derivative(&mut self, input: Input, derivative: f64) {
+        self.inputs.set_derivative(input, derivative);
+        self.restart_at_communication_point();
     }
 
     /// The system changed at the communication point: integrate on from
@@ -172,14 +261,24 @@ impl Simulation {
         self.horizon = stop;
     }
 
-    /// The rear tyre's entry onto the sine, as absolute time.
+    /// The rear tyre's entry onto the sine, as absolute time (none when
+    /// the road is external or not part of the model).
     pub fn rear_entry_time(&self) -> Option<f64> {
+        if self.external_road || self.car.subsystem == Subsystem::Pack {
+            return None;
+        }
         self.car.road.rear_entry_time().map(|dt| self.t_start + dt)
     }
 
     fn segment(&self, from: f64) -> Segment<'_> {
         let rear_on_road = self.rear_entry_time().is_some_and(|te| from >= te);
-        Segment { car: &self.car, t_start: self.t_start, rear_lag: rear_on_road.then(|| self.car.road.rear_lag()) }
+        Segment {
+            car: &self.car,
+            t_start: self.t_start,
+            rear_lag: rear_on_road.then(|| self.car.road.rear_lag()),
+            inputs: self.uses_inputs.then_some(&self.inputs),
+            external_road: self.external_road,
+        }
     }
 
     /// Moves the communication point to `t_end`. The integrator takes the
@@ -198,7 +297,8 @@ impl Simulation {
             }
             let kink = entry.filter(|&te| t < te);
             // The horizon may sit a few ulps before t_end (importers' rounding).
-            let horizon = self.horizon.max(t_end);
+            // Inputs change at communication points: never step past one.
+            let horizon = if self.uses_inputs { t_end } else { self.horizon.max(t_end) };
             let limit = kink.map_or(horizon, |te| te.min(horizon));
             solver.step(&self.segment(t), &mut t, &mut y, limit, &self.tolerance)?;
             if kink == Some(t) {
@@ -219,19 +319,27 @@ impl Simulation {
         Ok(())
     }
 
+    /// Drive at the present time, as the next segment sees it.
+    fn drive(&self) -> Drive {
+        self.segment(self.t).drive(self.t)
+    }
+
     /// Road input at the present time, as the next segment sees it.
     pub fn road_input(&self) -> RoadInput {
-        self.segment(self.t).road(self.t)
+        self.drive().road
     }
 
     pub fn response(&self) -> Response {
-        self.car.response(&self.y, &self.road_input())
+        self.car.respond(&self.y, &self.drive())
     }
 
     pub fn outputs(&self) -> Outputs {
-        let y = &self.y;
-        let road = self.road_input();
-        let r = self.car.response(y, &road);
+        self.outputs_at(self.t, &self.y, &self.segment(self.t))
+    }
+
+    fn outputs_at(&self, t: f64, y: &State, segment: &Segment<'_>) -> Outputs {
+        let drive = segment.drive(t);
+        let r = self.car.respond(y, &drive);
         let [zb, vb, thb, wb] = self.car.battery_motion(y);
         let a = &r.acceleration;
         let x_b = self.car.vehicle.bolted_battery_x();
@@ -239,19 +347,56 @@ impl Simulation {
             Mount::Mre => a[super::half_car::Z_B],
             Mount::Bolted => a[Z_S] - x_b * a[THETA_S],
         };
-        let current = if self.car.mount == Mount::Mre { self.current } else { 0.0 };
-        let n = super::half_car::N_DOF;
+        let mre = self.car.mount == Mount::Mre;
+        let n = N_DOF;
+        let chassis = match self.car.subsystem {
+            Subsystem::Pack => {
+                let [z, th, v, w] = drive.chassis;
+                [z, v, 0.0, th, w]
+            }
+            _ => [y[Z_S], y[Z_S + n], a[Z_S], y[THETA_S], y[THETA_S + n]],
+        };
         Outputs {
             battery: [zb, vb, a_b, thb, wb],
-            chassis: [y[Z_S], y[Z_S + n], a[Z_S], y[THETA_S]],
+            chassis,
             wheel: [y[Z_U1], y[Z_U2]],
-            road: [road.front.z, road.rear.z],
+            road: [drive.road.front.z, drive.road.rear.z],
             mount_deflection: r.elements.mount_deflection,
             mount_deflection_rate: r.elements.mount_rate,
             mount_force: r.battery_force,
-            mount_current: [current; 2],
+            mount_current: if mre { r.currents } else { [0.0; 2] },
             mount_power: r.mount_power,
             mount_energy: y[ENERGY],
+            control: [r.control.surface, r.control.force_demand],
+            current_command: if mre { r.commands } else { [0.0; 2] },
+            pack: r.pack_load,
         }
+    }
+
+    /// Time derivatives of all outputs at the present time, by a central
+    /// difference along the solution (state moved by ±ε·ẏ, inputs along
+    /// their lines): O(ε²) accurate, about 1e-9 relative with ε = 10 µs.
+    pub fn output_derivatives(&self) -> Outputs {
+        const EPS: f64 = 1e-5;
+        let segment = self.segment(self.t);
+        let mut dy = [0.0; N_STATES];
+        segment.rhs(self.t, &self.y, &mut dy);
+        let moved = |sign: f64| {
+            let y: State = std::array::from_fn(|i| self.y[i] + sign * EPS * dy[i]);
+            self.outputs_at(self.t + sign * EPS, &y, &segment)
+        };
+        moved(1.0).zip(&moved(-1.0), |a, b| (a - b) / (2.0 * EPS))
+    }
+
+    /// Derivatives of all outputs with respect to one input at the present
+    /// time, by a central difference in the input (the outputs depend on
+    /// the inputs algebraically; `step` in the input's unit).
+    pub fn input_sensitivities(&self, input: Input, step: f64) -> Outputs {
+        let moved = |delta: f64| {
+            let mut sim = self.clone();
+            sim.inputs = self.inputs.perturbed(input, delta, self.t);
+            sim.outputs()
+        };
+        moved(step).zip(&moved(-step), |a, b| (a - b) / (2.0 * step))
     }
 }

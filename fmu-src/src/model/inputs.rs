@@ -1,0 +1,186 @@
+//! The continuous inputs of the three FMUs and how they vary inside a step.
+//!
+//! Each input is a straight line anchored where it was last set: value at
+//! the anchor time plus a slope. The slope of a position (road height,
+//! chassis z and θ) is its derivative if one was set with
+//! fmi2SetRealInputDerivatives, else the matching velocity input; any other
+//! input's slope is its derivative if set, else 0. Setting a value moves the
+//! anchor and clears the derivative.
+
+use super::control::clamp_command;
+use super::half_car::{Drive, RoadInput};
+use super::road::RoadPoint;
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Input {
+    RoadFrontZ,
+    RoadRearZ,
+    RoadFrontV,
+    RoadRearV,
+    CommandFront,
+    CommandRear,
+    ChassisZ,
+    ChassisTheta,
+    ChassisV,
+    ChassisOmega,
+    PackForce,
+    PackMoment,
+}
+
+pub const N_INPUTS: usize = 12;
+
+impl Input {
+    pub const ALL: [Input; N_INPUTS] = [
+        Input::RoadFrontZ,
+        Input::RoadRearZ,
+        Input::RoadFrontV,
+        Input::RoadRearV,
+        Input::CommandFront,
+        Input::CommandRear,
+        Input::ChassisZ,
+        Input::ChassisTheta,
+        Input::ChassisV,
+        Input::ChassisOmega,
+        Input::PackForce,
+        Input::PackMoment,
+    ];
+
+    fn index(self) -> usize {
+        self as usize
+    }
+
+    /// The velocity input that extrapolates this position, if it is one.
+    fn velocity(self) -> Option<Input> {
+        match self {
+            Input::RoadFrontZ => Some(Input::RoadFrontV),
+            Input::RoadRearZ => Some(Input::RoadRearV),
+            Input::ChassisZ => Some(Input::ChassisV),
+            Input::ChassisTheta => Some(Input::ChassisOmega),
+            _ => None,
+        }
+    }
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Inputs {
+    value: [f64; N_INPUTS],
+    /// When each value was set [s].
+    anchor: [f64; N_INPUTS],
+    /// The derivative set for each input; NaN when none is set.
+    derivative: [f64; N_INPUTS],
+}
+
+impl Inputs {
+    pub fn new(t: f64) -> Self {
+        Self { value: [0.0; N_INPUTS], anchor: [t; N_INPUTS], derivative: [f64::NAN; N_INPUTS] }
+    }
+
+    /// The value as set (what fmi2GetReal returns for an input).
+    pub fn value(&self, input: Input) -> f64 {
+        self.value[input.index()]
+    }
+
+    pub fn set(&mut self, input: Input, value: f64, t: f64) {
+        let i = input.index();
+        self.value[i] = value;
+        self.anchor[i] = t;
+        self.derivative[i] = f64::NAN;
+    }
+
+    pub fn set_derivative(&mut self, input: Input, derivative: f64) {
+        self.derivative[input.index()] = derivative;
+    }
+
+    fn slope(&self, input: Input) -> f64 {
+        let d = self.derivative[input.index()];
+        if !d.is_nan() {
+            return d;
+        }
+        input.velocity().map_or(0.0, |v| self.value(v))
+    }
+
+    /// The input at time `t`, on its line.
+    pub fn at(&self, input: Input, t: f64) -> f64 {
+        let i = input.index();
+        self.value[i] + self.slope(input) * (t - self.anchor[i])
+    }
+
+    /// The drive these inputs give at time `t`. Commands are clamped here.
+    pub fn drive(&self, t: f64) -> Drive {
+        let x = |input| self.at(input, t);
+        let road = RoadInput {
+            front: RoadPoint { z: x(Input::RoadFrontZ), v: x(Input::RoadFrontV) },
+            rear: RoadPoint { z: x(Input::RoadRearZ), v: x(Input::RoadRearV) },
+        };
+        Drive {
+            road,
+            chassis: [x(Input::ChassisZ), x(Input::ChassisTheta), x(Input::ChassisV), x(Input::ChassisOmega)],
+            load: [x(Input::PackForce), x(Input::PackMoment)],
+            commands: [clamp_command(x(Input::CommandFront)), clamp_command(x(Input::CommandRear))],
+        }
+    }
+
+    /// The same lines, all anchored at `t` (inputs set before the
+    /// experiment started hold from its start time).
+    pub fn reanchored(&self, t: f64) -> Self {
+        Self { anchor: [t; N_INPUTS], ..*self }
+    }
+
+    /// The inputs with `input` moved by `delta` at time `t` (for directional derivatives).
+    pub fn perturbed(&self, input: Input, delta: f64, t: f64) -> Self {
+        let mut p = *self;
+        let i = input.index();
+        p.value[i] = self.at(input, t) + delta;
+        p.anchor[i] = t;
+        p
+    }
+
+    /// As numbers, for FMU states: values, anchors, derivatives.
+    pub fn save(&self, out: &mut Vec<f64>) {
+        out.extend_from_slice(&self.value);
+        out.extend_from_slice(&self.anchor);
+        out.extend_from_slice(&self.derivative);
+    }
+
+    pub fn restore(values: &mut impl Iterator<Item = f64>) -> Option<Self> {
+        let mut s = Self::default();
+        for x in s.value.iter_mut().chain(s.anchor.iter_mut()) {
+            *x = values.next().filter(|v| v.is_finite())?;
+        }
+        for x in s.derivative.iter_mut() {
+            // NaN marks "not set"; infinities are invalid.
+            *x = values.next().filter(|v| !v.is_infinite())?;
+        }
+        Some(s)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_position_follows_its_velocity_until_a_derivative_is_set() {
+        let mut inputs = Inputs::new(0.0);
+        inputs.set(Input::ChassisZ, 0.01, 1.0);
+        inputs.set(Input::ChassisV, 0.2, 1.0);
+        assert!((inputs.at(Input::ChassisZ, 1.5) - 0.11).abs() < 1e-15);
+        assert_eq!(inputs.at(Input::ChassisV, 1.5), 0.2);
+        inputs.set_derivative(Input::ChassisZ, -0.1);
+        inputs.set_derivative(Input::ChassisV, 3.0);
+        assert!((inputs.at(Input::ChassisZ, 1.5) - (-0.04)).abs() < 1e-15);
+        assert!((inputs.at(Input::ChassisV, 1.5) - 1.7).abs() < 1e-15);
+        // Setting the value again clears its derivative.
+        inputs.set(Input::ChassisZ, 0.0, 1.5);
+        assert!((inputs.at(Input::ChassisZ, 2.0) - 0.1).abs() < 1e-15);
+        assert_eq!(inputs.at(Input::PackForce, 7.0), 0.0);
+    }
+
+    #[test]
+    fn commands_are_clamped_in_the_drive() {
+        let mut inputs = Inputs::new(0.0);
+        inputs.set(Input::CommandFront, 5.0, 0.0);
+        inputs.set(Input::CommandRear, -1.0, 0.0);
+        assert_eq!(inputs.drive(0.0).commands, [2.0, 0.0]);
+    }
+}
