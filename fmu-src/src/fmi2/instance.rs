@@ -45,7 +45,12 @@ pub struct Instance {
     /// Exists from fmi2ExitInitializationMode on.
     simulation: Option<Simulation>,
     /// Outputs at the present time, computed once per step on first read.
-    outputs: Option<Outputs>,
+    /// Every output's value at the present time by value reference, filled
+    /// once per step on the first read (`outputs_valid`).
+    output_values: Vec<f64>,
+    outputs_valid: bool,
+    /// The outputs' value references and quantities, compact for that fill.
+    output_vars: Vec<(usize, Var)>,
     /// The linear modes for the present parameters, computed on first read.
     modes: Option<binding::ModeTable>,
     /// Inputs set before the simulation exists.
@@ -66,7 +71,9 @@ impl Instance {
             start_time: 0.0,
             stop_time: None,
             simulation: None,
-            outputs: None,
+            output_values: vec![0.0; model.variables.len()],
+            outputs_valid: false,
+            output_vars: model.variables.iter().enumerate().filter(|(_, v)| v.causality == Causality::Output).map(|(i, v)| (i, v.var)).collect(),
             modes: None,
             inputs: Inputs::new(0.0),
             warned_clamp: false,
@@ -123,7 +130,7 @@ impl Instance {
             simulation.rear_entry_time().map_or("never (standstill)".to_string(), |t| format!("t = {t} s")),
         ));
         self.simulation = Some(simulation);
-        self.outputs = None;
+        self.outputs_valid = false;
         self.state = State::StepComplete;
         Ok(())
     }
@@ -139,7 +146,10 @@ impl Instance {
         let Some(v) = self.model.variable(vr) else {
             return error(format!("unknown value reference {vr}"));
         };
-        if v.var_type.accessor() != accessor {
+        // The four accessor names differ in length and first letter: a cheap
+        // comparison on the hottest path (every value of every fmi2GetReal).
+        let served = v.var_type.accessor();
+        if served.len() != accessor.len() || served.as_bytes().first() != accessor.as_bytes().first() {
             return error(format!(
                 "value reference {vr} ({}) is of type {}, not {accessor}",
                 v.name,
@@ -192,7 +202,7 @@ impl Instance {
                     // The other tunable parameters are the controller's gains.
                     sim.set_gains(self.parameters.gains);
                 }
-                self.outputs = None;
+                self.outputs_valid = false;
             }
         }
         Ok(())
@@ -217,7 +227,7 @@ impl Instance {
             Some(sim) => sim.set_input(input, x),
             None => self.inputs.set(input, x, self.start_time),
         }
-        self.outputs = None;
+        self.outputs_valid = false;
         Ok(())
     }
 
@@ -249,7 +259,7 @@ impl Instance {
                 None => self.inputs.set_derivative(input, x),
             }
         }
-        self.outputs = None;
+        self.outputs_valid = false;
         Ok(())
     }
 
@@ -307,20 +317,27 @@ impl Instance {
 
     /// Outputs at the present time. Before initialisation has ended, they
     /// are those of the system at rest with the parameters as set so far.
-    fn outputs(&mut self) -> Outcome<Outputs> {
-        if let Some(o) = self.outputs {
-            return Ok(o);
-        }
-        let o = match &self.simulation {
+    fn outputs(&self) -> Outcome<Outputs> {
+        Ok(match &self.simulation {
             Some(sim) => sim.outputs(),
             None => {
                 let mut sim = Simulation::new(&self.parameters, self.start_time).map_err(Failure::Error)?;
                 sim.set_inputs(&self.inputs);
                 sim.outputs()
             }
-        };
-        self.outputs = Some(o);
-        Ok(o)
+        })
+    }
+
+    /// The value of output `vr` now, from the per-step cache.
+    fn output_value(&mut self, vr: u32) -> Outcome<f64> {
+        if !self.outputs_valid {
+            let o = self.outputs()?;
+            for &(vr, var) in &self.output_vars {
+                self.output_values[vr] = binding::output(&o, var).ok_or_else(|| Failure::Fatal(format!("{var:?} is not wired to a model field")))?;
+            }
+            self.outputs_valid = true;
+        }
+        Ok(self.output_values[vr as usize])
     }
 
     /// The linear modes of the system as it is now configured.
@@ -343,6 +360,10 @@ impl Instance {
     pub fn get_real(&mut self, refs: &[u32], values: &mut [f64]) -> Outcome {
         for (&vr, value) in refs.iter().zip(values.iter_mut()) {
             let v = self.lookup(vr, "Real")?;
+            if v.causality == Causality::Output {
+                *value = self.output_value(vr)?;
+                continue;
+            }
             if v.causality == Causality::Input {
                 let input = Self::model_input(v)?;
                 *value = self.simulation.as_ref().map_or(&self.inputs, |s| s.inputs()).value(input);
@@ -355,11 +376,7 @@ impl Instance {
                     binding::calculated(&modes, v.var)
                         .ok_or_else(|| Failure::Fatal(format!("{} is not wired to a model field", v.name)))?
                 }
-                None => {
-                    let outputs = self.outputs()?;
-                    binding::output(&outputs, v.var)
-                        .ok_or_else(|| Failure::Fatal(format!("{} is not wired to a model field", v.name)))?
-                }
+                None => return Err(Failure::Fatal(format!("{} is not wired to a model field", v.name))),
             };
         }
         Ok(())
@@ -404,7 +421,7 @@ impl Instance {
         if let Err(e) = sim.advance(t_end) {
             return error(format!("integration from t = {t} s to {t_end} s failed: {e}; the state at t = {t} s is kept"));
         }
-        self.outputs = None;
+        self.outputs_valid = false;
         if let Some(te) = crossing {
             self.logger.event(&format!("the rear wheel reached the road at t = {te} s"));
         }
@@ -430,7 +447,7 @@ impl Instance {
         self.start_time = s.start_time;
         self.stop_time = s.stop_time;
         self.simulation = s.simulation.clone();
-        self.outputs = None;
+        self.outputs_valid = false;
         self.modes = None;
     }
 }

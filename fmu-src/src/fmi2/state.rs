@@ -43,7 +43,12 @@ const READABLE: u32 = INIT | DONE | FAIL | CANC | TERM | ERR;
 
 /// (function, allowed states). `fmi2Instantiate`, `fmi2GetTypesPlatform`
 /// and `fmi2GetVersion` need no instance and are not listed.
+/// The calls made every communication step come first: the table is
+/// searched on every call.
 pub const ALLOWED: &[(&str, u32)] = &[
+    ("fmi2DoStep", DONE),
+    ("fmi2GetReal", READABLE),
+    ("fmi2SetReal", INST | INIT | DONE),
     ("fmi2SetDebugLogging", ALIVE),
     ("fmi2FreeInstance", ALIVE | State::Fatal as u32),
     ("fmi2SetupExperiment", INST),
@@ -51,11 +56,9 @@ pub const ALLOWED: &[(&str, u32)] = &[
     ("fmi2ExitInitializationMode", INIT),
     ("fmi2Terminate", DONE | FAIL | ERR),
     ("fmi2Reset", ALIVE),
-    ("fmi2GetReal", READABLE),
     ("fmi2GetInteger", READABLE),
     ("fmi2GetBoolean", READABLE),
     ("fmi2GetString", READABLE),
-    ("fmi2SetReal", INST | INIT | DONE),
     ("fmi2SetInteger", INST | INIT | DONE),
     ("fmi2SetBoolean", INST | INIT | DONE),
     ("fmi2SetString", INST | INIT | DONE),
@@ -68,7 +71,6 @@ pub const ALLOWED: &[(&str, u32)] = &[
     ("fmi2GetDirectionalDerivative", READABLE),
     ("fmi2SetRealInputDerivatives", INST | INIT | DONE),
     ("fmi2GetRealOutputDerivatives", DONE | FAIL | CANC | TERM | ERR),
-    ("fmi2DoStep", DONE),
     // No asynchronous stepping: there is never a step in progress to cancel.
     ("fmi2CancelStep", 0),
     ("fmi2GetStatus", DONE | FAIL | TERM),

@@ -313,7 +313,8 @@ impl<const N: usize> Dopri5<N> {
                 return Err(IntegratorError::NonFinite { t: t_new });
             }
             self.stats.accepted_steps = self.stats.accepted_steps.saturating_add(1);
-            self.dense = Some(DenseStep::new(t0, h, &yc, &y_new, [&k1, &k3, &k4, &k5, &k6, &k7]));
+            // Filled in place: the interpolant is the largest thing the solver holds.
+            self.dense.get_or_insert_with(DenseStep::empty).fill(t0, h, &yc, &y_new, [&k1, &k3, &k4, &k5, &k6, &k7]);
             *t = t_new;
             *y = y_new;
             self.k1 = Some(k7);
@@ -323,6 +324,13 @@ impl<const N: usize> Dopri5<N> {
             self.h = if last { self.h.max(proposed) } else { proposed };
             return Ok(());
         }
+    }
+
+    /// Forget everything but the step size and counters: the integrator
+    /// restarts from a given point.
+    pub fn forget(&mut self) {
+        self.k1 = None;
+        self.dense = None;
     }
 
     /// The solution at `t` inside the last accepted step, from its
@@ -350,10 +358,15 @@ const D6: f64 = -1453857185.0 / 822651844.0;
 const D7: f64 = 69997945.0 / 29380423.0;
 
 impl<const N: usize> DenseStep<N> {
+    fn empty() -> Self {
+        Self { t0: 0.0, h: 1.0, r: [[0.0; N]; 5] }
+    }
+
     /// From the step's start and end and its stages k1, k3, k4, k5, k6, k7.
-    fn new(t0: f64, h: f64, y0: &[f64; N], y1: &[f64; N], k: [&[f64; N]; 6]) -> Self {
+    fn fill(&mut self, t0: f64, h: f64, y0: &[f64; N], y1: &[f64; N], k: [&[f64; N]; 6]) {
         let [k1, k3, k4, k5, k6, k7] = k;
-        let mut r = [[0.0; N]; 5];
+        (self.t0, self.h) = (t0, h);
+        let r = &mut self.r;
         for i in 0..N {
             let dy = y1[i] - y0[i];
             let bspl = h * k1[i] - dy;
@@ -363,7 +376,6 @@ impl<const N: usize> DenseStep<N> {
             r[3][i] = dy - h * k7[i] - bspl;
             r[4][i] = h * (D1 * k1[i] + D3 * k3[i] + D4 * k4[i] + D5 * k5[i] + D6 * k6[i] + D7 * k7[i]);
         }
-        Self { t0, h, r }
     }
 
     fn covers(&self, t: f64) -> bool {

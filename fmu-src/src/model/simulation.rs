@@ -287,8 +287,22 @@ impl Simulation {
     /// is interpolated inside the step that covers it. On error the state
     /// and time are those of the last successful call.
     pub fn advance(&mut self, t_end: f64) -> Result<(), IntegratorError> {
-        let (mut t, mut y, mut solver) = (self.t_solver, self.y_solver, self.solver.clone());
+        let result = self.integrate_to(t_end);
+        if result.is_err() {
+            // The integrator may have stepped on: start again from the kept point.
+            self.t_solver = self.t;
+            self.y_solver = self.y;
+            self.solver.forget();
+        }
+        result
+    }
+
+    fn integrate_to(&mut self, t_end: f64) -> Result<(), IntegratorError> {
+        let (mut t, mut y) = (self.t_solver, self.y_solver);
         let entry = self.rear_entry_time();
+        // The horizon may sit a few ulps before t_end (importers' rounding).
+        // Inputs change at communication points: never step past one.
+        let horizon = if self.uses_inputs { t_end } else { self.horizon.max(t_end) };
         let mut steps = 0u64;
         while t < t_end {
             steps += 1;
@@ -296,26 +310,29 @@ impl Simulation {
                 return Err(IntegratorError::TooManySteps { t });
             }
             let kink = entry.filter(|&te| t < te);
-            // The horizon may sit a few ulps before t_end (importers' rounding).
-            // Inputs change at communication points: never step past one.
-            let horizon = if self.uses_inputs { t_end } else { self.horizon.max(t_end) };
             let limit = kink.map_or(horizon, |te| te.min(horizon));
-            solver.step(&self.segment(t), &mut t, &mut y, limit, &self.tolerance)?;
+            let segment = Segment {
+                car: &self.car,
+                t_start: self.t_start,
+                rear_lag: entry.is_some_and(|te| t >= te).then(|| self.car.road.rear_lag()),
+                inputs: self.uses_inputs.then_some(&self.inputs),
+                external_road: self.external_road,
+            };
+            self.solver.step(&segment, &mut t, &mut y, limit, &self.tolerance)?;
             if kink == Some(t) {
                 // The rear road velocity jumps here: the cached derivative is stale.
-                solver.invalidate();
+                self.solver.invalidate();
             }
         }
         self.y = if t == t_end {
             y
         } else {
             // t_end lies inside the last step taken.
-            solver.interpolate(t_end).ok_or(IntegratorError::NoInterpolant { t: t_end })?
+            self.solver.interpolate(t_end).ok_or(IntegratorError::NoInterpolant { t: t_end })?
         };
         self.t = t_end;
         self.t_solver = t;
         self.y_solver = y;
-        self.solver = solver;
         Ok(())
     }
 
