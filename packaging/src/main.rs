@@ -1,12 +1,14 @@
 //! `cargo run --release -p packaging`: builds the FMU's cdylib and writes
 //! `target/fmu/MRBDHalfCar.fmu`, and beside it `MRBDPack.fmu` and
-//! `HalfCarBody.fmu` (the same binary under their model identifiers).
+//! `HalfCarBody.fmu` (the same binary under their model identifiers), and
+//! `MRBDSystem.ssp`, the two coupled.
 
 mod archive;
 mod binary_checks;
 mod build;
 mod documentation;
 mod reference_results;
+mod ssp;
 mod timestamp;
 
 use build::{Built, Platform};
@@ -62,14 +64,18 @@ fn run() -> Result<PathBuf, String> {
     if let Some(dir) = reference_dir {
         entries.extend(reference_results::entries(&dir)?);
     }
-    archive::write_fmu(&out, &entries)?;
+    archive::write_zip(&out, &entries)?;
     // The coupling FMUs go beside it.
     let folder = out.parent().map(PathBuf::from).unwrap_or_default();
     for model in [&model_description::PACK, &model_description::BODY] {
         let path = folder.join(format!("{}.fmu", model.identifier));
-        archive::write_fmu(&path, &fmu_entries(model, &built, false)?)?;
+        archive::write_zip(&path, &fmu_entries(model, &built, false)?)?;
         println!("packaging: wrote {}", path.display());
     }
+    // And the system of the two, for SSP importers.
+    let body = folder.join(format!("{}.fmu", model_description::BODY.identifier));
+    let pack = folder.join(format!("{}.fmu", model_description::PACK.identifier));
+    println!("packaging: wrote {}", ssp::write_ssp(&folder, &body, &pack)?.display());
     Ok(out)
 }
 

@@ -1,0 +1,130 @@
+//! `MRBDSystem.ssp` (SSP 1.0): HalfCarBody and MRBDPack connected into the
+//! half-car, so an SSP importer runs the coupled system without a script.
+//! The archive holds `SystemStructure.ssd` at its root and both FMUs under
+//! `resources/`.
+
+mod fmu_interface;
+mod ssd;
+
+use fmu_interface::FmuInterface;
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+pub const SYSTEM_NAME: &str = "MRBDSystem";
+pub const BODY: &str = model_description::BODY.identifier;
+pub const PACK: &str = model_description::PACK.identifier;
+
+/// (start component, its output) → (end component, its input).
+pub const CONNECTIONS: [(&str, &str, &str, &str); 6] = [
+    (BODY, "chassis.z", PACK, "chassis.z"),
+    (BODY, "chassis.theta", PACK, "chassis.theta"),
+    (BODY, "chassis.v", PACK, "chassis.v"),
+    (BODY, "chassis.omega", PACK, "chassis.omega"),
+    (PACK, "pack.force", BODY, "pack.force"),
+    (PACK, "pack.moment", BODY, "pack.moment"),
+];
+
+/// Outputs declared as connectors without a connection: an SSP master
+/// records connector values, and these are what one wants to look at.
+pub const MONITORED: [(&str, &str); 3] = [(PACK, "battery.z"), (PACK, "battery.a"), (BODY, "chassis.a")];
+
+/// The connectors of `component`: (name, kind), in declaration order.
+fn connectors_of(component: &str) -> Vec<(&'static str, &'static str)> {
+    let mut list = vec![];
+    for (from, output, to, input) in CONNECTIONS {
+        if to == component {
+            list.push((input, "input"));
+        }
+        if from == component {
+            list.push((output, "output"));
+        }
+    }
+    list.extend(MONITORED.iter().filter(|(c, _)| *c == component).map(|&(_, name)| (name, "output")));
+    list
+}
+
+/// The component's connectors, checked against what its FMU declares: each
+/// must be a Real variable of the same causality; its unit is the FMU's.
+fn component(name: &str, fmu: &FmuInterface, units: &mut BTreeMap<String, ssd::BaseUnit>) -> Result<ssd::Component, String> {
+    let mut connectors = vec![];
+    for (connector, kind) in connectors_of(name) {
+        let v = fmu.variables.get(connector).ok_or_else(|| format!("{name}.fmu has no variable {connector}"))?;
+        if v.causality != kind || !v.is_real {
+            return Err(format!("{name}.fmu: {connector} is {} (Real: {}), the system needs a Real {kind}", v.causality, v.is_real));
+        }
+        if let Some(unit) = &v.unit {
+            let base = *fmu.units.get(unit).ok_or_else(|| format!("{name}.fmu: unit {unit} of {connector} is not defined"))?;
+            match units.insert(unit.clone(), base) {
+                Some(other) if other != base => return Err(format!("the FMUs define unit {unit} differently")),
+                _ => {}
+            }
+        }
+        connectors.push(ssd::Connector { name: connector.to_string(), kind, real: ssd::Real { unit: v.unit.clone() } });
+    }
+    Ok(ssd::Component {
+        name: name.to_string(),
+        mime_type: "application/x-fmu-sharedlibrary",
+        source: resource(name),
+        implementation: "CoSimulation",
+        connectors: ssd::Connectors { connectors },
+    })
+}
+
+fn resource(component: &str) -> String {
+    format!("resources/{component}.fmu")
+}
+
+/// `SystemStructure.ssd` for the two FMUs' model descriptions.
+fn system_structure(body: &FmuInterface, pack: &FmuInterface, generated: &str) -> Result<String, String> {
+    let mut units = BTreeMap::new();
+    let components = vec![component(BODY, body, &mut units)?, component(PACK, pack, &mut units)?];
+    let connections = CONNECTIONS
+        .iter()
+        .map(|&(from, output, to, input)| ssd::Connection {
+            start_element: from.to_string(),
+            start_connector: output.to_string(),
+            end_element: to.to_string(),
+            end_connector: input.to_string(),
+        })
+        .collect();
+    let system = ssd::System {
+        name: SYSTEM_NAME.to_string(),
+        description: "Half-car body and battery pack on MRE mounts, coupled through the chassis motion and the pack's \
+                      force and moment on the chassis"
+            .to_string(),
+        elements: ssd::Elements { components },
+        connections: ssd::Connections { connections },
+    };
+    let units = ssd::Units { units: units.into_iter().map(|(name, base_unit)| ssd::Unit { name, base_unit }).collect() };
+    let experiment = model_description::DEFAULT_EXPERIMENT;
+    let document = ssd::SystemStructureDescription::new(
+        SYSTEM_NAME.to_string(),
+        format!("mrbd-fmu packaging {}", env!("CARGO_PKG_VERSION")),
+        generated.to_string(),
+        system,
+        units,
+        ssd::DefaultExperiment { start_time: experiment.start_time, stop_time: experiment.stop_time },
+    );
+    ssd::to_xml(&document)
+}
+
+fn read_fmu(path: &Path) -> Result<(Vec<u8>, FmuInterface), String> {
+    let bytes = std::fs::read(path).map_err(|e| format!("reading {}: {e}", path.display()))?;
+    let interface = fmu_interface::read(&bytes).map_err(|e| format!("{}: {e}", path.display()))?;
+    Ok((bytes, interface))
+}
+
+/// Writes `out_dir/MRBDSystem.ssp` from the two .fmu files and returns its path.
+pub fn write_ssp(out_dir: &Path, body_fmu: &Path, pack_fmu: &Path) -> Result<PathBuf, String> {
+    let (body_bytes, body) = read_fmu(body_fmu)?;
+    let (pack_bytes, pack) = read_fmu(pack_fmu)?;
+    let ssd = system_structure(&body, &pack, &crate::timestamp::generation_date_and_time())?;
+    let out = out_dir.join(format!("{SYSTEM_NAME}.ssp"));
+    let entries =
+        vec![("SystemStructure.ssd".to_string(), ssd.into_bytes()), (resource(BODY), body_bytes), (resource(PACK), pack_bytes)];
+    crate::archive::write_zip(&out, &entries)?;
+    Ok(out)
+}
+
+#[cfg(test)]
+mod tests;
