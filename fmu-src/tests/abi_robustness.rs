@@ -3,10 +3,13 @@
 //! instances on many threads.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
+mod common;
+
 use model_description::{Causality, Var, VarType, VARIABLES};
 use std::ffi::{c_int, CString};
 use MRBDHalfCar::fmi2::functions::*;
 use MRBDHalfCar::fmi2::types::*;
+use common::{guid, NO_LOGGER};
 
 /// xorshift64*: a tiny deterministic generator, enough to drive fuzzing.
 struct Rng(u64);
@@ -29,18 +32,6 @@ impl Rng {
             _ => (self.below(2_000_001) as f64 - 1e6) * 1e-4,
         }
     }
-}
-
-const NO_LOGGER: fmi2CallbackFunctions = fmi2CallbackFunctions {
-    logger: None,
-    allocateMemory: None,
-    freeMemory: None,
-    stepFinished: None,
-    componentEnvironment: std::ptr::null_mut(),
-};
-
-fn guid() -> CString {
-    CString::new(model_description::guid::guid()).unwrap()
 }
 
 unsafe fn instantiate(name: &str) -> fmi2Component {

@@ -1,0 +1,214 @@
+//! The step path does not touch the heap, and an instance is small
+//! (issue 7, part e). A counting global allocator, per thread so the test
+//! harness's own allocations on other threads do not count, watches the C
+//! ABI called in-process as an importer calls it.
+//!
+//! When a step allocates, the test repeats the run up to that step and
+//! records a backtrace of each allocation in it, so the failure names the
+//! line that allocated.
+//!
+//! With `MRBD_BENCH_OUT=DIR` the numbers are also written to
+//! DIR/allocations.json for the benchmark table.
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
+
+mod common;
+
+use model_description::{Causality, Var, VARIABLES};
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::backtrace::Backtrace;
+use std::cell::Cell;
+use std::sync::Mutex;
+use MRBDHalfCar::fmi2::functions::*;
+use MRBDHalfCar::fmi2::types::*;
+use common::{guid, NO_LOGGER};
+
+struct Counting;
+
+thread_local! {
+    // `const` and Drop-free: reachable from inside the allocator at any time.
+    static ALLOCATIONS: Cell<u64> = const { Cell::new(0) };
+    static LIVE_BYTES: Cell<i64> = const { Cell::new(0) };
+    /// While set, each allocation of this thread leaves a backtrace in TRAPPED.
+    static TRAPPING: Cell<bool> = const { Cell::new(false) };
+}
+
+static TRAPPED: Mutex<Vec<String>> = Mutex::new(Vec::new());
+
+fn record(allocations: u64, bytes: i64) {
+    ALLOCATIONS.with(|a| a.set(a.get() + allocations));
+    LIVE_BYTES.with(|b| b.set(b.get() + bytes));
+    if allocations > 0 && TRAPPING.with(|t| t.replace(false)) {
+        // Capturing allocates too; TRAPPING is off meanwhile, so it does not recurse.
+        let frames: Vec<String> = Backtrace::force_capture()
+            .to_string()
+            .lines()
+            .filter(|l| l.contains("MRBDHalfCar::") || l.contains("./src/"))
+            .take(4)
+            .map(|l| l.trim().to_string())
+            .collect();
+        if let Ok(mut t) = TRAPPED.lock() {
+            t.push(frames.join(" <- "));
+        }
+        TRAPPING.with(|t| t.set(true));
+    }
+}
+
+// SAFETY: every call is forwarded to the system allocator unchanged.
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        record(1, layout.size() as i64);
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn alloc_zeroed(&self, layout: Layout) -> *mut u8 {
+        record(1, layout.size() as i64);
+        unsafe { System.alloc_zeroed(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        record(0, -(layout.size() as i64));
+        unsafe { System.dealloc(ptr, layout) }
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        record(1, new_size as i64 - layout.size() as i64);
+        unsafe { System.realloc(ptr, layout, new_size) }
+    }
+}
+
+#[global_allocator]
+static ALLOCATOR: Counting = Counting;
+
+fn allocations() -> u64 {
+    ALLOCATIONS.with(Cell::get)
+}
+
+fn live_bytes() -> i64 {
+    LIVE_BYTES.with(Cell::get)
+}
+
+const MAX_INSTANCE_BYTES: i64 = 16 * 1024;
+
+fn outputs() -> Vec<u32> {
+    VARIABLES.iter().filter(|v| v.causality == Causality::Output).map(|v| v.vr()).collect()
+}
+
+/// An initialised instance for 20 s with `mount` (1 bolted, 2 MRE), logging off.
+unsafe fn started(mount: i32) -> fmi2Component {
+    let guid = guid();
+    unsafe {
+        let c = fmi2Instantiate(c"alloc".as_ptr(), fmi2CoSimulation, guid.as_ptr(), std::ptr::null(), &NO_LOGGER, 0, 0);
+        assert!(!c.is_null());
+        assert_eq!(fmi2SetupExperiment(c, 0, 0.0, 0.0, 1, 20.0), fmi2Status::OK);
+        let vr = Var::Mount.vr();
+        assert_eq!(fmi2SetInteger(c, &vr, 1, &mount), fmi2Status::OK);
+        assert_eq!(fmi2EnterInitializationMode(c), fmi2Status::OK);
+        assert_eq!(fmi2ExitInitializationMode(c), fmi2Status::OK);
+        c
+    }
+}
+
+/// Step `k` of `h` seconds and a read of every output.
+unsafe fn step(c: fmi2Component, k: u32, h: f64, refs: &[u32], values: &mut [f64]) {
+    unsafe {
+        assert_eq!(fmi2DoStep(c, f64::from(k) * h, h, 1), fmi2Status::OK);
+        assert_eq!(fmi2GetReal(c, refs.as_ptr(), refs.len(), values.as_mut_ptr()), fmi2Status::OK);
+    }
+}
+
+/// Steps that allocated, as (index, allocations), over 20 s at `h`.
+unsafe fn allocating_steps(c: fmi2Component, h: f64) -> (u32, Vec<(u32, u64)>) {
+    let refs = outputs();
+    let mut values = vec![0.0; refs.len()];
+    let n = (20.0 / h).round() as u32;
+    let mut found = Vec::new();
+    for k in 0..n {
+        let before = allocations();
+        unsafe { step(c, k, h, &refs, &mut values) };
+        let during = allocations() - before;
+        if during > 0 {
+            found.push((k, during));
+        }
+    }
+    (n, found)
+}
+
+/// Where step `k` allocates: the run repeated up to it, with backtraces on.
+unsafe fn where_step_allocates(mount: i32, h: f64, k: u32) -> Vec<String> {
+    let refs = outputs();
+    let mut values = vec![0.0; refs.len()];
+    unsafe {
+        let c = started(mount);
+        for j in 0..k {
+            step(c, j, h, &refs, &mut values);
+        }
+        TRAPPED.lock().unwrap().clear();
+        TRAPPING.with(|t| t.set(true));
+        step(c, k, h, &refs, &mut values);
+        TRAPPING.with(|t| t.set(false));
+        fmi2FreeInstance(c);
+    }
+    std::mem::take(&mut *TRAPPED.lock().unwrap())
+}
+
+fn report(name: &str, json: String) {
+    println!("allocations: {name}: {json}");
+    if let Some(dir) = std::env::var_os("MRBD_BENCH_OUT") {
+        std::fs::create_dir_all(&dir).unwrap();
+        std::fs::write(std::path::Path::new(&dir).join(format!("allocations_{name}.json")), json).unwrap();
+    }
+}
+
+#[test]
+fn an_instance_holds_less_than_16_kib_of_heap_and_frees_it_all() {
+    unsafe {
+        let before = live_bytes();
+        let c = started(2);
+        let initialised = live_bytes() - before;
+        let (_, _) = allocating_steps(c, 1e-2);
+        let stepped = live_bytes() - before;
+        fmi2Terminate(c);
+        fmi2FreeInstance(c);
+        let after_free = live_bytes() - before;
+        report(
+            "instance",
+            format!("{{\"bytes_initialised\": {initialised}, \"bytes_after_20s\": {stepped}, \"bytes_after_free\": {after_free}}}"),
+        );
+        assert!(initialised > 0, "an instance must live on the heap");
+        assert!(initialised < MAX_INSTANCE_BYTES, "an initialised instance holds {initialised} bytes");
+        assert!(stepped < MAX_INSTANCE_BYTES, "after 20 s an instance holds {stepped} bytes");
+        assert_eq!(after_free, 0, "fmi2FreeInstance left {after_free} bytes behind");
+    }
+}
+
+#[test]
+fn do_step_and_get_real_never_allocate() {
+    let mut failures = Vec::new();
+    for (label, mount, h) in [("MRE 2 A", 2, 1e-3), ("MRE 2 A", 2, 1e-2), ("bolted", 1, 1e-3)] {
+        unsafe {
+            let c = started(mount);
+            let (steps, found) = allocating_steps(c, h);
+            fmi2FreeInstance(c);
+            let total: u64 = found.iter().map(|(_, n)| n).sum();
+            let time = |k: u32| f64::from(k + 1) * h;
+            let at: Vec<String> = found.iter().map(|&(k, n)| format!("[{:.6}, {n}]", time(k))).collect();
+            report(
+                &format!("steps_{}_{}ms", label.replace(' ', "_"), h * 1e3),
+                format!(
+                    "{{\"label\": \"{label}\", \"step_s\": {h:e}, \"steps\": {steps}, \"allocations\": {total}, \
+                     \"per_step\": {:e}, \"allocating_steps\": [{}]}}",
+                    total as f64 / f64::from(steps),
+                    at.join(", ")
+                ),
+            );
+            if let Some(&(k, n)) = found.first() {
+                let sites = where_step_allocates(mount, h, k);
+                failures.push(format!(
+                    "{label} at {h} s steps: {total} allocation(s) in {} of {steps} steps; the first, \
+                     {n} in the step ending at t = {:.6} s, from: {}",
+                    found.len(),
+                    time(k),
+                    sites.join(" | ")
+                ));
+            }
+        }
+    }
+    assert!(failures.is_empty(), "fmi2DoStep + fmi2GetReal allocated:\n{}", failures.join("\n"));
+}
