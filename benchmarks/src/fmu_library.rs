@@ -1,0 +1,171 @@
+//! The packaged FMU as an importer sees it: `binaries/linux64/*.so` taken out
+//! of the .fmu and loaded with dlopen, its fmi2 functions looked up by name,
+//! and its modelDescription.xml. Nothing of the crate's own code is called.
+
+use crate::configurations::StartValues;
+use crate::model_description_xml::ModelDescription;
+use crate::results::target_dir;
+use libloading::Library;
+use std::ffi::{c_int, CString};
+use std::io::Read;
+use std::path::{Path, PathBuf};
+use MRBDHalfCar::fmi2::types::*;
+
+type Instantiate = unsafe extern "C" fn(
+    fmi2String,
+    fmi2Type,
+    fmi2String,
+    fmi2String,
+    *const fmi2CallbackFunctions,
+    fmi2Boolean,
+    fmi2Boolean,
+) -> fmi2Component;
+type SetupExperiment = unsafe extern "C" fn(fmi2Component, fmi2Boolean, fmi2Real, fmi2Real, fmi2Boolean, fmi2Real) -> fmi2Status;
+type Lifecycle = unsafe extern "C" fn(fmi2Component) -> fmi2Status;
+type SetReal = unsafe extern "C" fn(fmi2Component, *const fmi2ValueReference, usize, *const fmi2Real) -> fmi2Status;
+type SetInteger = unsafe extern "C" fn(fmi2Component, *const fmi2ValueReference, usize, *const fmi2Integer) -> fmi2Status;
+type GetReal = unsafe extern "C" fn(fmi2Component, *const fmi2ValueReference, usize, *mut fmi2Real) -> fmi2Status;
+type DoStep = unsafe extern "C" fn(fmi2Component, fmi2Real, fmi2Real, fmi2Boolean) -> fmi2Status;
+type FreeInstance = unsafe extern "C" fn(fmi2Component);
+
+/// `$MRBD_FMU`, or `target/fmu/MRBDHalfCar.fmu`.
+pub fn default_fmu_path() -> PathBuf {
+    std::env::var_os("MRBD_FMU").map(PathBuf::from).unwrap_or_else(|| target_dir().join("fmu").join("MRBDHalfCar.fmu"))
+}
+
+pub struct Fmu {
+    pub path: PathBuf,
+    pub description: ModelDescription,
+    /// Real outputs, all read after every step.
+    pub outputs: Vec<u32>,
+    instantiate: Instantiate,
+    setup_experiment: SetupExperiment,
+    enter_initialization: Lifecycle,
+    exit_initialization: Lifecycle,
+    terminate: Lifecycle,
+    free_instance: FreeInstance,
+    set_real: SetReal,
+    set_integer: SetInteger,
+    get_real: GetReal,
+    do_step: DoStep,
+    /// Keeps the functions above mapped; dropped last.
+    _library: Library,
+}
+
+fn entry(archive: &mut zip::ZipArchive<std::fs::File>, name: &str) -> Result<Vec<u8>, String> {
+    let mut file = archive.by_name(name).map_err(|e| format!("{name}: {e}"))?;
+    let mut bytes = Vec::new();
+    file.read_to_end(&mut bytes).map_err(|e| format!("{name}: {e}"))?;
+    Ok(bytes)
+}
+
+/// A function of the library by its C name.
+fn symbol<T: Copy>(library: &Library, name: &str) -> Result<T, String> {
+    // SAFETY: each caller names an fmi2 function with the type of fmi2FunctionTypes.h.
+    unsafe { library.get::<T>(name.as_bytes()).map(|s| *s).map_err(|e| format!("{name}: {e}")) }
+}
+
+impl Fmu {
+    /// Opens the .fmu at `path`: reads its model description and loads its linux64 binary.
+    pub fn open(path: &Path) -> Result<Self, String> {
+        let file = std::fs::File::open(path)
+            .map_err(|e| format!("{}: {e} (build it with `bash validation/build_fmu.sh`)", path.display()))?;
+        let mut archive = zip::ZipArchive::new(file).map_err(|e| format!("{}: {e}", path.display()))?;
+        let xml = String::from_utf8(entry(&mut archive, "modelDescription.xml")?).map_err(|e| e.to_string())?;
+        let description = ModelDescription::parse(&xml)?;
+        let so = entry(&mut archive, "binaries/linux64/MRBDHalfCar.so")?;
+        // dlopen needs a file; one per process, removed once mapped.
+        let dir = target_dir().join("bench");
+        std::fs::create_dir_all(&dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+        let so_path = dir.join(format!("MRBDHalfCar-{}.so", std::process::id()));
+        std::fs::write(&so_path, so).map_err(|e| format!("{}: {e}", so_path.display()))?;
+        // SAFETY: the FMU's binary; its initialisers are those of a Rust cdylib.
+        let library = unsafe { Library::new(&so_path) }.map_err(|e| format!("{}: {e}", so_path.display()));
+        std::fs::remove_file(&so_path).ok();
+        let library = library?;
+        Ok(Self {
+            path: path.to_path_buf(),
+            outputs: description.real_outputs(),
+            description,
+            instantiate: symbol(&library, "fmi2Instantiate")?,
+            setup_experiment: symbol(&library, "fmi2SetupExperiment")?,
+            enter_initialization: symbol(&library, "fmi2EnterInitializationMode")?,
+            exit_initialization: symbol(&library, "fmi2ExitInitializationMode")?,
+            terminate: symbol(&library, "fmi2Terminate")?,
+            free_instance: symbol(&library, "fmi2FreeInstance")?,
+            set_real: symbol(&library, "fmi2SetReal")?,
+            set_integer: symbol(&library, "fmi2SetInteger")?,
+            get_real: symbol(&library, "fmi2GetReal")?,
+            do_step: symbol(&library, "fmi2DoStep")?,
+            _library: library,
+        })
+    }
+
+    /// An instance initialised with `starts` for a run of `stop_time` seconds
+    /// from 0, without a logger (errors then go to stderr).
+    pub fn start(&self, starts: &StartValues, stop_time: f64) -> Instance<'_> {
+        let callbacks = fmi2CallbackFunctions {
+            logger: None,
+            allocateMemory: None,
+            freeMemory: None,
+            stepFinished: None,
+            componentEnvironment: std::ptr::null_mut(),
+        };
+        let guid = CString::new(self.description.guid.as_str()).expect("GUID with a NUL");
+        // SAFETY: arguments as fmi2Functions.h prescribes; every pointer lives across its call.
+        unsafe {
+            let c = (self.instantiate)(c"bench".as_ptr(), fmi2CoSimulation, guid.as_ptr(), std::ptr::null(), &callbacks, 0, 0);
+            assert!(!c.is_null(), "fmi2Instantiate failed");
+            let ok = |status: fmi2Status, what: &str| assert_eq!(status, fmi2Status::OK, "{what}");
+            ok((self.setup_experiment)(c, 0, 0.0, 0.0, 1, stop_time), "fmi2SetupExperiment");
+            for &(vr, value) in &starts.integers {
+                ok((self.set_integer)(c, &vr, 1, &value as *const c_int), "fmi2SetInteger");
+            }
+            for &(vr, value) in &starts.reals {
+                ok((self.set_real)(c, &vr, 1, &value), "fmi2SetReal");
+            }
+            ok((self.enter_initialization)(c), "fmi2EnterInitializationMode");
+            ok((self.exit_initialization)(c), "fmi2ExitInitializationMode");
+            Instance { fmu: self, c }
+        }
+    }
+}
+
+/// An initialised instance; terminated and freed on drop.
+pub struct Instance<'a> {
+    fmu: &'a Fmu,
+    c: fmi2Component,
+}
+
+impl Instance<'_> {
+    /// One communication step from `t`, then every output into `values`.
+    #[inline]
+    pub fn step(&mut self, t: f64, h: f64, values: &mut [f64]) {
+        let outputs = &self.fmu.outputs;
+        assert_eq!(values.len(), outputs.len());
+        // SAFETY: a live instance and arrays of the announced length.
+        unsafe {
+            let status = (self.fmu.do_step)(self.c, t, h, 1);
+            assert_eq!(status, fmi2Status::OK, "fmi2DoStep at t = {t}");
+            let status = (self.fmu.get_real)(self.c, outputs.as_ptr(), outputs.len(), values.as_mut_ptr());
+            assert_eq!(status, fmi2Status::OK, "fmi2GetReal at t = {t}");
+        }
+    }
+
+    /// `n` steps of `h` from t = 0, reading all outputs after each.
+    pub fn run(&mut self, n: u32, h: f64, values: &mut [f64]) {
+        for k in 0..n {
+            self.step(f64::from(k) * h, h, values);
+        }
+    }
+}
+
+impl Drop for Instance<'_> {
+    fn drop(&mut self) {
+        // SAFETY: the instance came from fmi2Instantiate and is freed once.
+        unsafe {
+            (self.fmu.terminate)(self.c);
+            (self.fmu.free_instance)(self.c);
+        }
+    }
+}
