@@ -405,36 +405,41 @@ def simulate(t_eval, speed=20 / 3.6, mount="mre", current=2.0,
     s, uniq, y, segs, inverse = _integrate(
         t_eval, speed, mount, current, parameter_set, n_pad, amplitude,
         wavelength, vehicle, current_schedule, rtol, atol, audit=False)
-    n = s.ndof
     nu = uniq.size
     cols_out = {key: np.zeros(nu) for key in OUTPUT_KEYS}
     cols_out["time"] = uniq.copy()
     for cols, ev, seg in _post_process(s, uniq, y, segs).values():
-        yc = y[:, cols]
-        if s.mre:
-            zb, thb, vb = yc[4], yc[5], yc[6 + 4]
-            cur = np.full(cols.size, seg["current"])
-            energy = yc[2 * n]
-        else:
-            zb = yc[2] - s.x_b * yc[3]
-            thb = yc[3]
-            vb = yc[n + 2] - s.x_b * yc[n + 3]
-            cur = np.zeros(cols.size)
-            energy = np.zeros(cols.size)
-        values = {
-            "battery.z": zb, "battery.v": vb, "battery.a": ev["ab"],
-            "battery.theta": thb,
-            "chassis.z": yc[2], "chassis.a": ev["as"], "chassis.theta": yc[3],
-            "wheel.front.z": yc[0], "wheel.rear.z": yc[1],
-            "road.front.z": ev["zr1"], "road.rear.z": ev["zr2"],
-            "mount.front.deflection": ev["d1"], "mount.rear.deflection": ev["d2"],
-            "mount.front.force": ev["F1"], "mount.rear.force": ev["F2"],
-            "mount.front.current": cur, "mount.rear.current": cur,
-            "mount.power": ev["P_mount"], "mount.energy": energy,
-        }
-        for key, val in values.items():
+        for key, val in _output_values(s, y[:, cols], ev, seg).items():
             cols_out[key][cols] = val
     return {key: val[inverse] for key, val in cols_out.items()}
+
+
+def _output_values(s, yc, ev, seg):
+    """OUTPUT_KEYS but "time" from states yc (one column per time, or a single
+    state vector) and their _evaluate() results ev, in segment seg."""
+    n = s.ndof
+    shape = np.shape(yc[0])
+    if s.mre:
+        zb, thb, vb = yc[4], yc[5], yc[6 + 4]
+        cur = np.full(shape, seg["current"])
+        energy = yc[2 * n]
+    else:
+        zb = yc[2] - s.x_b * yc[3]
+        thb = yc[3]
+        vb = yc[n + 2] - s.x_b * yc[n + 3]
+        cur = np.zeros(shape)
+        energy = np.zeros(shape)
+    return {
+        "battery.z": zb, "battery.v": vb, "battery.a": ev["ab"],
+        "battery.theta": thb,
+        "chassis.z": yc[2], "chassis.a": ev["as"], "chassis.theta": yc[3],
+        "wheel.front.z": yc[0], "wheel.rear.z": yc[1],
+        "road.front.z": ev["zr1"], "road.rear.z": ev["zr2"],
+        "mount.front.deflection": ev["d1"], "mount.rear.deflection": ev["d2"],
+        "mount.front.force": ev["F1"], "mount.rear.force": ev["F2"],
+        "mount.front.current": cur, "mount.rear.current": cur,
+        "mount.power": ev["P_mount"], "mount.energy": energy,
+    }
 
 
 def energy_budget(t_eval, **kwargs):
