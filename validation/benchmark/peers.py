@@ -75,7 +75,8 @@ def fmu_runner(fmu, reference, starts, tolerance_name="solver.tolerance"):
         run = fmu.run(dict(starts, **{tolerance_name: rtol}), stop_time=accuracy.STOP_TIME,
                       step=accuracy.OUTPUT_STEP)
         errs = accuracy.errors(reference, {n: fmu.output(run, n) for n in accuracy.COMPARED})
-        return errs, {"in_fmu_s": run.in_fmu_s, "end_to_end_cpu_s": run.end_to_end_cpu_s,
+        return errs, {"in_fmu_cpu_s": run.in_fmu_cpu_s, "in_fmu_wall_s": run.in_fmu_wall_s,
+                      "end_to_end_cpu_s": run.end_to_end_cpu_s,
                       "end_to_end_wall_s": run.end_to_end_wall_s}
     return run_at
 
