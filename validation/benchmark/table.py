@@ -1,0 +1,235 @@
+"""Prints the one comparison table of issue 7 from what the benchmark run
+left behind: criterion's medians (CRITERION_HOME), the JSON files of the
+benches, of the allocation test and of peers.py (OUT). Marks each target of
+the issue met or missed; the table is also written to OUT/table.txt.
+Usage: table.py [--out DIR] [--criterion DIR] [--elapsed SECONDS]
+"""
+
+import argparse
+import json
+import os
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent.parent
+
+# The targets of issue 7; "stretch" values are reported, not required.
+A_1MS_MAX_S = 10e-3
+A_1MS_STRETCH_S = 5e-3
+A_1MS_MAX_ERROR = 1e-6
+A_10MS_MAX_S = 3e-3
+A_OVER_B_MAX = 1.5
+VS_SCIPY_MIN = 500.0
+VS_PYTHONFMU_MIN = 50.0
+MAX_INSTANCE_BYTES = 16 * 1024
+SCALING_MIN = 1.8
+
+
+def criterion_medians(home):
+    """{(group, function, value): median} from criterion's `new` estimates (ns of CPU time)."""
+    medians = {}
+    for bench in Path(home).glob("**/new/benchmark.json"):
+        b = json.loads(bench.read_text())
+        estimates = json.loads((bench.parent / "estimates.json").read_text())
+        medians[(b["group_id"], b["function_id"], b["value_str"])] = estimates["median"]["point_estimate"]
+    return medians
+
+
+def load(path):
+    return json.loads(path.read_text()) if path.exists() else None
+
+
+def ms(seconds):
+    return "n/a" if seconds is None else f"{seconds * 1e3:.2f} ms"
+
+
+def status(ok):
+    return "n/a" if ok is None else ("met" if ok else "MISSED")
+
+
+def ratio(x, y):
+    return None if x is None or y is None or y == 0 else x / y
+
+
+def times(r):
+    return "" if r is None else f"{r:.3g}×"
+
+
+class Table:
+    def __init__(self):
+        self.rows = []
+
+    def add(self, part, what, value, versus="", target="", ok=None):
+        self.rows.append((part, what, value, versus, target, status(ok) if target else ""))
+
+    def render(self):
+        header = ("part", "what", "value", "ratio", "target", "status")
+        widths = [max(len(str(r[i])) for r in self.rows + [header]) for i in range(len(header))]
+        line = lambda r: "  ".join(str(c).ljust(w) for c, w in zip(r, widths)).rstrip()  # noqa: E731
+        rule = "-" * len(line(header))
+        out, last = [line(header), rule], None
+        for r in self.rows:
+            if last is not None and r[0] != last:
+                out.append("")
+            out.append(line(r))
+            last = r[0]
+        return "\n".join(out)
+
+
+def c_abi_part(t, crit, c_abi, errors_default):
+    """(a): CPU per 20 s by configuration and step; returns the reference configuration's times."""
+    found = {}
+    for (group, label, step), ns in sorted(crit.items()):
+        if group == "c_abi_20s":
+            found.setdefault(label, {})[step] = ns * 1e-9
+    for label, by_step in found.items():
+        for step in ("0.1 ms", "1 ms", "10 ms"):
+            cpu = by_step.get(step)
+            what = f"{label}, {step} steps: CPU per 20 s"
+            if step == "1 ms":
+                err = errors_default.get("battery.a") if label == c_abi["reference_configuration"] else None
+                ok = None if cpu is None else cpu <= A_1MS_MAX_S and (err is None or err <= A_1MS_MAX_ERROR)
+                note = f"battery.a error {err:.1e}" if err is not None else ""
+                t.add("(a)", what, ms(cpu), note, f"≤ {ms(A_1MS_MAX_S)}, error ≤ {A_1MS_MAX_ERROR:g}", ok)
+                t.add("(a)", f"{label}, 1 ms steps: stretch", ms(cpu), "", f"≤ {ms(A_1MS_STRETCH_S)}",
+                      None if cpu is None else cpu <= A_1MS_STRETCH_S)
+            elif step == "10 ms":
+                t.add("(a)", what, ms(cpu), "", f"≤ {ms(A_10MS_MAX_S)}", None if cpu is None else cpu <= A_10MS_MAX_S)
+            else:
+                t.add("(a)", what, ms(cpu))
+    for s in c_abi["skipped"]:
+        t.add("(a)", f"{s['label']}: skipped", s["reason"])
+    return found
+
+
+def floor_part(t, crit, floor, c_abi_times):
+    stats = {(r["label"], r["tolerance"]): r for r in floor["runs"]}
+    tol = floor["default_tolerance"]
+    for label in dict.fromkeys(r["label"] for r in floor["runs"]):
+        ns = crit.get(("rhs", label, "derivative"))
+        run = stats[(label, tol)]
+        t.add("(b)", f"{label}: one RHS evaluation (derivative)", "n/a" if ns is None else f"{ns:.1f} ns CPU")
+        t.add("(b)", f"{label}: RHS per simulated s, tol {tol:g}, one call", f"{run['rhs_per_s_one_call']:.0f}",
+              f"{run['rhs_per_s_1ms'] / run['rhs_per_s_one_call']:.2f}× at 1 ms steps ({run['rhs_per_s_1ms']:.0f})")
+        floor_s = None if ns is None else ns * 1e-9 * run["rhs_per_s_one_call"] * 20.0
+        t.add("(b)", f"{label}: floor = RHS cost × RHS per 20 s", ms(floor_s))
+        one_call = crit.get(("simulation_20s", label, "one call"))
+        one_call = None if one_call is None else one_call * 1e-9
+        t.add("(b)", f"{label}: rlib Simulation, 20 s in one call", ms(one_call), times(ratio(one_call, floor_s)) + " floor")
+        a = c_abi_times.get(label, {}).get("1 ms")
+        r = ratio(a, floor_s)
+        t.add("(b)", f"{label}: (a) at 1 ms / floor", times(r), "", f"≤ {A_OVER_B_MAX}×", None if r is None else r <= A_OVER_B_MAX)
+
+
+def accuracy_part(t, crit, peers, c_abi):
+    label = c_abi["reference_configuration"]
+    for row in peers["sweep"]:
+        e = row["errors"]
+        cpu = crit.get(("tolerance_1ms", label, f"{row['tolerance']:.0e}".replace("e-0", "e-")))
+        t.add("(c)", f"solver.tolerance {row['tolerance']:.0e}: error battery.a / battery.z",
+              f"{e['battery.a']:.2e} / {e['battery.z']:.2e}", f"{ms(None if cpu is None else cpu * 1e-9)} CPU at 1 ms")
+
+
+def peers_part(t, peers, a_1ms):
+    ours = peers["ours"]
+    tim = ours["timings"]
+    t.add("(d)", f"our FMU, C ABI in-process (a), tol {ours['tolerance']:g}", ms(a_1ms) + " CPU",
+          f"errors {ours['errors']['battery.a']:.1e} / {ours['errors']['battery.z']:.1e}")
+    t.add("(d)", "our FMU under fmpy: in fmi2DoStep", ms(tim["in_fmu_cpu_s"]) + " CPU", f"{ms(tim['in_fmu_wall_s'])} wall")
+    t.add("(d)", "our FMU under fmpy: end-to-end", ms(tim["end_to_end_cpu_s"]) + " CPU",
+          f"{ms(tim['end_to_end_wall_s'])} wall")
+    sp = peers["scipy"]
+    r = ratio(sp["timings"]["cpu_s"], a_1ms)
+    matched = "" if sp["matched"] else " (accuracy NOT reached)"
+    t.add("(d)", f"scipy solve_ivp DOP853, rtol {sp['rtol']:.1e}{matched}", ms(sp["timings"]["cpu_s"]) + " CPU",
+          times(r) + " (a)", f"≥ {VS_SCIPY_MIN:g}×", None if r is None else r >= VS_SCIPY_MIN and sp["matched"])
+    pf = peers["pythonfmu"]
+    if "skipped" in pf:
+        t.add("(d)", "pythonfmu FMU under fmpy: skipped", pf["skipped"], "", f"≥ {VS_PYTHONFMU_MIN:g}×", None)
+        return
+    pt = pf["timings"]
+    r = ratio(pt["in_fmu_cpu_s"], tim["in_fmu_cpu_s"])
+    matched = "" if pf["matched"] else " (accuracy NOT reached)"
+    t.add("(d)", f"pythonfmu FMU, rtol {pf['rtol']:.1e}{matched}: in fmi2DoStep", ms(pt["in_fmu_cpu_s"]) + " CPU",
+          f"{times(r)} ours under fmpy; {ms(pt['in_fmu_wall_s'])} wall ({times(ratio(pt['in_fmu_wall_s'], tim['in_fmu_wall_s']))})",
+          f"≥ {VS_PYTHONFMU_MIN:g}×", None if r is None else r >= VS_PYTHONFMU_MIN and pf["matched"])
+    t.add("(d)", "pythonfmu FMU under fmpy: end-to-end", ms(pt["end_to_end_cpu_s"]) + " CPU",
+          times(ratio(pt["end_to_end_cpu_s"], tim["end_to_end_cpu_s"])) + f" ours; {ms(pt['end_to_end_wall_s'])} wall")
+
+
+def allocations_part(t, out):
+    inst = load(out / "allocations_instance.json")
+    if inst is None:
+        t.add("(e)", "allocation test", "n/a (no results)")
+    else:
+        b = inst["bytes_initialised"]
+        t.add("(e)", "heap bytes per initialised instance", f"{b} B", f"{inst['bytes_after_20s']} B after 20 s",
+              f"< {MAX_INSTANCE_BYTES} B", b < MAX_INSTANCE_BYTES and inst["bytes_after_20s"] < MAX_INSTANCE_BYTES)
+    for path in sorted(out.glob("allocations_steps_*.json")):
+        s = json.loads(path.read_text())
+        where = ", ".join(f"{n} at t = {tt:g} s" for tt, n in s["allocating_steps"][:3])
+        t.add("(e)", f"{s['label']}, {s['step_s'] * 1e3:g} ms: allocations per DoStep+GetReal",
+              f"{s['per_step']:.1e}", f"{s['allocations']} in {s['steps']} steps" + (f" ({where})" if where else ""),
+              "0", s["allocations"] == 0)
+
+
+def scaling_part(t, scaling):
+    single = scaling["single"]
+    for key, what in (("single", "1 instance, 1 thread"), ("many_one_thread", f"{scaling['instances']} instances, 1 thread"),
+                      ("many_all_cores", f"{scaling['instances']} instances, {scaling['many_all_cores']['threads']} threads")):
+        s = scaling[key]
+        r = ratio(s["per_wall_s"], single["per_wall_s"])
+        last = key == "many_all_cores"
+        # CPU s per wall s: how many cores the run actually got on a shared machine.
+        cores_got = s["per_wall_s"] / s["per_cpu_s"]
+        t.add("(f)", f"{what}: simulated s per CPU s / per wall s", f"{s['per_cpu_s']:.0f} / {s['per_wall_s']:.0f}",
+              f"{times(r)} single (wall), {times(ratio(s['per_cpu_s'], single['per_cpu_s']))} (CPU); got {cores_got:.2f} cores",
+              f"≥ {SCALING_MIN}× on {scaling['cores']} cores" if last else "", (r >= SCALING_MIN) if last else None)
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--out", type=Path, default=ROOT / "target" / "bench")
+    parser.add_argument("--criterion", type=Path, default=Path(os.environ.get("CRITERION_HOME", ROOT / "target" / "criterion")))
+    parser.add_argument("--elapsed", type=float, default=None)
+    args = parser.parse_args()
+    out = args.out
+    crit = criterion_medians(args.criterion)
+    c_abi = load(out / "c_abi.json")
+    peers = load(out / "peers.json")
+    floor = load(out / "floor.json")
+    scaling = load(out / "scaling.json")
+    errors_default = peers["ours"]["errors"] if peers else {}
+
+    t = Table()
+    c_abi_times = c_abi_part(t, crit, c_abi, errors_default)
+    a_1ms = c_abi_times.get(c_abi["reference_configuration"], {}).get("1 ms")
+    floor_part(t, crit, floor, c_abi_times)
+    if peers:
+        accuracy_part(t, crit, peers, c_abi)
+        peers_part(t, peers, a_1ms)
+    allocations_part(t, out)
+    if scaling:
+        scaling_part(t, scaling)
+
+    start_load = (out / "loadavg_start").read_text().split()[:3] if (out / "loadavg_start").exists() else ["?"]
+    end_load = Path("/proc/loadavg").read_text().split()[:3]
+    scenario = peers["scenario"] if peers else {}
+    lines = [
+        "MRBDHalfCar benchmark (issue 7): 20 s simulated, 20 km/h sine road; "
+        f"{os.cpu_count()} cores, load average {' '.join(start_load)} at start, {' '.join(end_load)} at end"
+        + (f", {args.elapsed:.0f} s in all" if args.elapsed else ""),
+        f"FMU {c_abi['fmu']}, {c_abi['outputs']} Real outputs read after every step; default solver.tolerance "
+        f"{floor['default_tolerance']:g}",
+        "(a)-(c) medians of criterion samples of the benchmarking thread's CPU time; (d), (f) medians of "
+        f"{scenario.get('repeats', 3)} runs (one instance in (f): 21); errors are max |x - x_ref| / peak |x_ref| against the Python reference at "
+        f"rtol {scenario.get('reference_rtol', 0):g}; peers matched to our FMU's errors at its default tolerance",
+        "",
+        t.render(),
+    ]
+    text = "\n".join(lines)
+    print(text)
+    (out / "table.txt").write_text(text + "\n")
+
+
+if __name__ == "__main__":
+    main()

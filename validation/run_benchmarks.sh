@@ -1,0 +1,47 @@
+#!/usr/bin/env bash
+# Issue 7's benchmark suite in one command: builds the FMU, runs the criterion
+# benches (C ABI cost, ODE floor), the scaling bench, the allocation test and
+# the Python peers (scipy, a pythonfmu FMU, fmpy), then prints one table.
+# Results and logs go to target/bench/ (criterion's to target/bench/criterion);
+# the table is also in target/bench/table.txt. Not run by CI.
+set -euo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+cd "$root"
+start=$(date +%s)
+out="$root/target/bench"
+export MRBD_BENCH_OUT="$out" CRITERION_HOME="$out/criterion"
+# A fresh directory per run: the table must not pick up an earlier run's results.
+rm -rf "$out"
+mkdir -p "$out/logs"
+cat /proc/loadavg > "$out/loadavg_start"
+
+step() { echo "== $1 (log: target/bench/logs/$2.log)" >&2; }
+# Runs a logged step; on failure shows the log's end and stops.
+logged() {
+    local name="$1"; shift
+    if ! "$@" > "$out/logs/$name.log" 2>&1; then
+        tail -30 "$out/logs/$name.log" >&2
+        echo "run_benchmarks: $name failed" >&2
+        exit 1
+    fi
+}
+
+step "venv and the peers' packages" venv
+logged venv bash -c "bash validation/ensure_venv.sh && .venv/bin/python -m pip install --quiet --disable-pip-version-check \
+    -r validation/benchmark/requirements.txt -r packaging/requirements-build.txt"
+step "packaging the FMU (linux64)" build_fmu
+logged build_fmu bash validation/build_fmu.sh --platforms linux64
+step "criterion: C ABI cost by configuration, step and tolerance" c_abi
+logged c_abi cargo bench -p mrbd-bench --bench c_abi
+step "criterion: ODE floor" ode_floor
+logged ode_floor cargo bench -p mrbd-bench --bench ode_floor
+step "1000 instances on all cores" scaling
+logged scaling cargo bench -p mrbd-bench --bench scaling
+step "allocation test" allocations
+# A failing allocation test is a result (shown as MISSED), not a reason to stop.
+cargo test -p mrbd-fmu --test allocations > "$out/logs/allocations.log" 2>&1 \
+    || echo "   the allocation test failed; see the table and the log" >&2
+step "peers: scipy, pythonfmu, fmpy" peers
+logged peers .venv/bin/python validation/benchmark/peers.py --out "$out"
+
+.venv/bin/python validation/benchmark/table.py --out "$out" --criterion "$CRITERION_HOME" --elapsed $(( $(date +%s) - start ))
