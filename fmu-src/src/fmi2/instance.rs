@@ -422,7 +422,8 @@ impl Instance {
             return error(format!("integration from t = {t} s to {t_end} s failed: {e}; the state at t = {t} s is kept"));
         }
         self.outputs_valid = false;
-        if let Some(te) = crossing {
+        // Formatted only when someone listens: the step path must not allocate.
+        if let Some(te) = crossing.filter(|_| self.logger.is_enabled(super::logger::Category::Events)) {
             self.logger.event(&format!("the rear wheel reached the road at t = {te} s"));
         }
         if self.logger.is_enabled(super::logger::Category::All) {

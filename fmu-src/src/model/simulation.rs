@@ -336,6 +336,12 @@ impl Simulation {
         Ok(())
     }
 
+    /// The right-hand side the integrator evaluates, road and inputs
+    /// included, at time `t` and state `y` (for the cost floor in benches).
+    pub fn derivative_at(&self, t: f64, y: &State, dy: &mut State) {
+        self.segment(t).rhs(t, y, dy);
+    }
+
     /// Drive at the present time, as the next segment sees it.
     fn drive(&self) -> Drive {
         self.segment(self.t).drive(self.t)
