@@ -225,17 +225,18 @@ def _evaluate(t, y, s, seg, xp):
         d2 = (zs + p["r_r"] * ths) - (zb + p["r_2"] * thb)
         d1d = (vs + p["r_f"] * ws) - (vb - p["r_1"] * wb)
         d2d = (vs + p["r_r"] * ws) - (vb + p["r_2"] * wb)
-        m = seg["mre"]
-        k0, c0, al, be = m["k0"], m["c0"], m["alpha"], m["beta"]
-        F1 = s.n_pad * (k0 * d1 + c0 * d1d + al * xp.sinh(be * d1))
-        F2 = s.n_pad * (k0 * d2 + c0 * d2d + al * xp.sinh(be * d2))
+        # One parameter dict for both mounts, or a (front, rear) pair when
+        # each mount has its own coil current (controller_reference.py).
+        m1, m2 = seg["mre"] if isinstance(seg["mre"], tuple) else (seg["mre"],) * 2
+        F1 = s.n_pad * (m1["k0"] * d1 + m1["c0"] * d1d + m1["alpha"] * xp.sinh(m1["beta"] * d1))
+        F2 = s.n_pad * (m2["k0"] * d2 + m2["c0"] * d2d + m2["alpha"] * xp.sinh(m2["beta"] * d2))
         as_ = (Fs1 + Fs2 - F1 - F2) / p["m_s"]
         als = (-p["l_f"] * Fs1 + p["l_r"] * Fs2
                - p["r_f"] * F1 - p["r_r"] * F2) / p["I_s"]
         ab = (F1 + F2) / p["m_b"]
         alb = (-p["r_1"] * F1 + p["r_2"] * F2) / p["I_b"]
         out.update(d1=d1, d2=d2, d1d=d1d, d2d=d2d, F1=F1, F2=F2,
-                   P_mount=s.n_pad * c0 * (d1d * d1d + d2d * d2d))
+                   P_mount=s.n_pad * (m1["c0"] * d1d * d1d + m2["c0"] * d2d * d2d))
         acc = (au1, au2, as_, als, ab, alb)
     else:
         # Chassis + rigidly attached battery: coupled 2x2 mass matrix, solved
