@@ -147,17 +147,9 @@ def run_scenario(fmu, scenario: Scenario, parameter_set: str = "optimized",
     Returns fmpy's structured array with field 'time' [s] and one field per
     output variable of the FMU, in SI units.
     """
-    import fmpy
-    from fmpy.fmi2 import FMU2Slave
-
-    import fmi_logging
-
     if parameter_set not in PARAMETER_SETS:
         raise ValueError(f"unknown parameter set {parameter_set!r}; "
                          f"choose one of {', '.join(PARAMETER_SETS)}")
-    fmu = Path(fmu)
-    if model_description is None:
-        model_description = fmpy.read_model_description(str(fmu))
     start_values = {
         "speed": scenario.speed_ms,
         "mount": scenario.mount,
@@ -165,13 +157,30 @@ def run_scenario(fmu, scenario: Scenario, parameter_set: str = "optimized",
     }
     if scenario.current_a is not None:
         start_values["current"] = scenario.current_a
+    return run_fmu(fmu, start_values, scenario.name, stop_time, output_interval,
+                   model_description, log)
+
+
+def run_fmu(fmu, start_values: dict, instance_name: str, stop_time: float = 20.0,
+            output_interval: float = 1e-3, model_description=None, log=None) -> np.ndarray:
+    """Simulate the FMU with fmpy.simulate_fmu from the given start values
+    (FMU variable names), recording every output; arguments and result as
+    for run_scenario()."""
+    import fmpy
+    from fmpy.fmi2 import FMU2Slave
+
+    import fmi_logging
+
+    fmu = Path(fmu)
+    if model_description is None:
+        model_description = fmpy.read_model_description(str(fmu))
     names = [name for name, _ in output_variables(model_description)]
     log = log if log is not None else _print_stderr
     labels = ["OK", "WARNING", "DISCARD", "ERROR", "FATAL", "PENDING"]
 
     def sink(entry):
         instance, status, _category, text = entry
-        if instance == scenario.name:
+        if instance == instance_name:
             label = labels[status] if 0 <= status < len(labels) else str(status)
             log(f"[FMU {label}] {text}")
 
@@ -181,7 +190,7 @@ def run_scenario(fmu, scenario: Scenario, parameter_set: str = "optimized",
         # (see fmi_logging for why simulate_fmu(logger=...) is not used).
         instance = FMU2Slave(guid=model_description.guid, unzipDirectory=unzipdir,
                              modelIdentifier=model_description.coSimulation.modelIdentifier,
-                             instanceName=scenario.name)
+                             instanceName=instance_name)
         fmi_logging.add_sink(sink)
         try:
             instance.instantiate(callbacks=fmi_logging.callbacks())
