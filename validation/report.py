@@ -26,6 +26,7 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
+import control_comparison as cc  # noqa: E402
 import paper_reproduction as pr  # noqa: E402
 import paper_scenarios as ps  # noqa: E402
 import reference_model as rm  # noqa: E402
@@ -621,6 +622,8 @@ def build_document(R, args, prog, fmu, exe, md_info) -> Doc:
             [[r["section"], r["item"], r["paper"], r["optimized"], r["status_optimized"],
               r["paper_units"], r["status_paper_units"], r["reason"]] for r in rows])
 
+    cc.add_section(d, R["control"], R["control"]["figure"].name)
+
     # ---- findings ----
     d.h(2, "Notes on the FMU, the tool and the paper")
     notes = []
@@ -637,10 +640,10 @@ def build_document(R, args, prog, fmu, exe, md_info) -> Doc:
                  "m/s² lower than MRBD 2A' is read as the MRBD 1A values; Sec. 2.1 gives "
                  "A = 5 mm, λ = 0.3 m, Sec. 3.2 A = 35 mm (the model uses 35 mm, λ = 2 m).")
     notes.append("Not reproducible at all: the GA convergence of Fig. 4 (fitness 224.265/121.212 "
-                 "needs the experimental loops of Yu et al.). The semi-active controller of Sec. 2.6 "
-                 "(spec §9) is not part of this FMU's interface (`current` is a tunable parameter, no "
-                 "controller variables); the runs here use constant currents, as the paper's "
-                 "labels MRBD 1A / MRBD 2A suggest for its Figs. 8-12.")
+                 "needs the experimental loops of Yu et al.). The paper's Figs. 8-12 are compared with "
+                 "constant currents, as its labels MRBD 1A / MRBD 2A suggest; the semi-active "
+                 "controller of Sec. 2.6 has its own section above, with no paper result to "
+                 "compare with.")
     d.ul(notes)
 
     sweep_section(d, args.out.resolve())
@@ -698,7 +701,7 @@ def main(argv=None) -> int:
     md = fmpy.read_model_description(str(fmu))
     md_info = {"guid": md.guid, "date": md.generationDateAndTime}
     t_start = time.perf_counter()
-    prog = Progress(total=2 + 7 * len(pr.UNIT_READINGS) + 3)
+    prog = Progress(total=2 + 7 * len(pr.UNIT_READINGS) + 4)
     R = {"table3": prog.run("Table 3: MRE element loops", pr.table3)}
     exe = None
     if args.no_linear_tool:
@@ -708,6 +711,9 @@ def main(argv=None) -> int:
                        pr.build_linear_tool, lambda m: print(f"  warning: {m}", flush=True))
     for rd in pr.UNIT_READINGS:
         R[rd] = run_reading(prog, rd, fmu, exe, args, R["table3"], out_dir)
+    R["control"] = prog.run("semi-active controller vs passive currents (FMU; reference at 20 km/h)",
+                            cc.compare_and_plot, fmu, R["optimized"]["sim"]["runs"], out_dir,
+                            args.stop_time, args.output_interval)
     R["comparison"] = prog.run("comparison table", pr.comparison_rows, R)
     doc = prog.run("compose the report", build_document, R, args, prog, fmu, exe, md_info)
     md_path = out_dir / "report.md"
