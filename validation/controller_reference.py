@@ -92,12 +92,7 @@ def heaviside(u, epsilon_h):
 
 
 def _control_params(control, par):
-    c = dict(CONTROL_DEFAULTS)
-    if control:
-        unknown = set(control) - set(c)
-        if unknown:
-            raise KeyError(f"unknown control parameter(s): {sorted(unknown)}")
-        c.update({key: float(value) for key, value in control.items()})
+    c = rm.with_overrides(CONTROL_DEFAULTS, control, "control")
     c["rho_floor"] = RHO_FLOOR_FACTOR / par["m_b"]
     c["rho0"] = 1.0 / (c["initialMassRatio"] * par["m_b"])
     return c

@@ -95,15 +95,21 @@ OUTPUT_KEYS = ("time", "battery.z", "battery.v", "battery.a", "battery.theta",
                "mount.power", "mount.energy")
 
 
+def with_overrides(defaults, overrides, what):
+    """A copy of `defaults` with `overrides` (floats) applied; KeyError names
+    any key that is not a `what` parameter."""
+    out = dict(defaults)
+    if overrides:
+        unknown = set(overrides) - set(defaults)
+        if unknown:
+            raise KeyError(f"unknown {what} parameter(s): {sorted(unknown)}")
+        out.update({key: float(value) for key, value in overrides.items()})
+    return out
+
+
 def vehicle_params(vehicle=None):
     """Vehicle parameter dict (SI): defaults overridden by `vehicle`."""
-    par = dict(VEHICLE_DEFAULTS)
-    if vehicle:
-        unknown = set(vehicle) - set(VEHICLE_KEYS)
-        if unknown:
-            raise KeyError(f"unknown vehicle parameter(s): {sorted(unknown)}")
-        par.update({key: float(value) for key, value in vehicle.items()})
-    return par
+    return with_overrides(VEHICLE_DEFAULTS, vehicle, "vehicle")
 
 
 def battery_cg_on_chassis(par):
