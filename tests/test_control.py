@@ -136,10 +136,12 @@ def test_every_controller_setting_changes_the_result(semi_active, unzipdir, mode
     assert peak_error(fmu["battery.a"], base) > 1e-3
 
 
-def test_a_changed_gain_is_the_reference_with_that_gain(unzipdir, model_description):
-    fmu = run(unzipdir, model_description, {"control.mode": SEMI_ACTIVE, "control.k": 40.0}, 3.0,
-              "gain-k40")
-    ref = cr.simulate(fmu["time"], speed=V20, control={"k": 40.0}, **REF_TOL)
+# sigma1 = 1e-4 drives rho_hat onto its floor 0.2/m_b within ~1 s and holds it there.
+@pytest.mark.parametrize("name,value", [("k", 40.0), ("sigma1", 1e-4)])
+def test_a_changed_gain_is_the_reference_with_that_gain(unzipdir, model_description, name, value):
+    fmu = run(unzipdir, model_description, {"control.mode": SEMI_ACTIVE, f"control.{name}": value},
+              3.0, f"gain-{name}")
+    ref = cr.simulate(fmu["time"], speed=V20, control={name: value}, **REF_TOL)
     for name in ("battery.a", "mount.front.force", "mount.rear.current", "control.forceDemand"):
         assert peak_error(fmu[name], ref[name]) < 1e-4, name
 
