@@ -174,7 +174,7 @@ and serialised: the bytes hold no pointers and carry a format version, the GUID,
 checksum; a restored state continues bit-identically, also in another process. Input derivatives
 (order 1) make an input a straight line over the following steps until its value is set again; output
 derivatives (order 1) are central differences along the solution (~1e-9 relative); directional
-derivatives (MRBDPack) are central differences in the inputs. Asynchronous stepping is not provided.</li>
+derivatives (MRBDPack) are exact, by the chain rule through the mount deflections and forces. Asynchronous stepping is not provided.</li>
 <li>Without a logger callback, messages go to the standard error stream.</li>
 <li>Any <code>fmi2Error</code> moves the instance to the error state, where only reading values, fmi2Terminate,
 fmi2Reset, fmi2SetFMUstate and fmi2FreeInstance are accepted.</li>

@@ -162,7 +162,7 @@ impl HalfCar {
     }
 
     /// The coil currents and the mount coefficients they give.
-    fn coils(&self, y: &State) -> ([f64; 2], [MreCoefficients; 2]) {
+    pub fn coils(&self, y: &State) -> ([f64; 2], [MreCoefficients; 2]) {
         if self.control.has_coil_states() {
             let currents = COIL.map(|i| y[i]);
             (currents, currents.map(|c| self.rule.at(c)))

@@ -99,6 +99,17 @@ impl Inputs {
         input.velocity().map_or(0.0, |v| self.value(v))
     }
 
+    /// ∂(position at `t`)/∂(its velocity input): the time since the
+    /// position was set, while the velocity extrapolates it (no derivative set).
+    pub fn velocity_lever(&self, position: Input, t: f64) -> f64 {
+        let i = position.index();
+        if position.velocity().is_some() && self.derivative[i].is_nan() {
+            t - self.anchor[i]
+        } else {
+            0.0
+        }
+    }
+
     /// The input at time `t`, on its line.
     pub fn at(&self, input: Input, t: f64) -> f64 {
         let i = input.index();
