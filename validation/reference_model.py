@@ -95,15 +95,21 @@ OUTPUT_KEYS = ("time", "battery.z", "battery.v", "battery.a", "battery.theta",
                "mount.power", "mount.energy")
 
 
+def with_overrides(defaults, overrides, what):
+    """A copy of `defaults` with `overrides` (floats) applied; KeyError names
+    any key that is not a `what` parameter."""
+    out = dict(defaults)
+    if overrides:
+        unknown = set(overrides) - set(defaults)
+        if unknown:
+            raise KeyError(f"unknown {what} parameter(s): {sorted(unknown)}")
+        out.update({key: float(value) for key, value in overrides.items()})
+    return out
+
+
 def vehicle_params(vehicle=None):
     """Vehicle parameter dict (SI): defaults overridden by `vehicle`."""
-    par = dict(VEHICLE_DEFAULTS)
-    if vehicle:
-        unknown = set(vehicle) - set(VEHICLE_KEYS)
-        if unknown:
-            raise KeyError(f"unknown vehicle parameter(s): {sorted(unknown)}")
-        par.update({key: float(value) for key, value in vehicle.items()})
-    return par
+    return with_overrides(VEHICLE_DEFAULTS, vehicle, "vehicle")
 
 
 def battery_cg_on_chassis(par):
@@ -225,17 +231,18 @@ def _evaluate(t, y, s, seg, xp):
         d2 = (zs + p["r_r"] * ths) - (zb + p["r_2"] * thb)
         d1d = (vs + p["r_f"] * ws) - (vb - p["r_1"] * wb)
         d2d = (vs + p["r_r"] * ws) - (vb + p["r_2"] * wb)
-        m = seg["mre"]
-        k0, c0, al, be = m["k0"], m["c0"], m["alpha"], m["beta"]
-        F1 = s.n_pad * (k0 * d1 + c0 * d1d + al * xp.sinh(be * d1))
-        F2 = s.n_pad * (k0 * d2 + c0 * d2d + al * xp.sinh(be * d2))
+        # One parameter dict for both mounts, or a (front, rear) pair when
+        # each mount has its own coil current (controller_reference.py).
+        m1, m2 = seg["mre"] if isinstance(seg["mre"], tuple) else (seg["mre"],) * 2
+        F1 = s.n_pad * (m1["k0"] * d1 + m1["c0"] * d1d + m1["alpha"] * xp.sinh(m1["beta"] * d1))
+        F2 = s.n_pad * (m2["k0"] * d2 + m2["c0"] * d2d + m2["alpha"] * xp.sinh(m2["beta"] * d2))
         as_ = (Fs1 + Fs2 - F1 - F2) / p["m_s"]
         als = (-p["l_f"] * Fs1 + p["l_r"] * Fs2
                - p["r_f"] * F1 - p["r_r"] * F2) / p["I_s"]
         ab = (F1 + F2) / p["m_b"]
         alb = (-p["r_1"] * F1 + p["r_2"] * F2) / p["I_b"]
         out.update(d1=d1, d2=d2, d1d=d1d, d2d=d2d, F1=F1, F2=F2,
-                   P_mount=s.n_pad * c0 * (d1d * d1d + d2d * d2d))
+                   P_mount=s.n_pad * (m1["c0"] * d1d * d1d + m2["c0"] * d2d * d2d))
         acc = (au1, au2, as_, als, ab, alb)
     else:
         # Chassis + rigidly attached battery: coupled 2x2 mass matrix, solved
@@ -405,36 +412,41 @@ def simulate(t_eval, speed=20 / 3.6, mount="mre", current=2.0,
     s, uniq, y, segs, inverse = _integrate(
         t_eval, speed, mount, current, parameter_set, n_pad, amplitude,
         wavelength, vehicle, current_schedule, rtol, atol, audit=False)
-    n = s.ndof
     nu = uniq.size
     cols_out = {key: np.zeros(nu) for key in OUTPUT_KEYS}
     cols_out["time"] = uniq.copy()
     for cols, ev, seg in _post_process(s, uniq, y, segs).values():
-        yc = y[:, cols]
-        if s.mre:
-            zb, thb, vb = yc[4], yc[5], yc[6 + 4]
-            cur = np.full(cols.size, seg["current"])
-            energy = yc[2 * n]
-        else:
-            zb = yc[2] - s.x_b * yc[3]
-            thb = yc[3]
-            vb = yc[n + 2] - s.x_b * yc[n + 3]
-            cur = np.zeros(cols.size)
-            energy = np.zeros(cols.size)
-        values = {
-            "battery.z": zb, "battery.v": vb, "battery.a": ev["ab"],
-            "battery.theta": thb,
-            "chassis.z": yc[2], "chassis.a": ev["as"], "chassis.theta": yc[3],
-            "wheel.front.z": yc[0], "wheel.rear.z": yc[1],
-            "road.front.height": ev["zr1"], "road.rear.height": ev["zr2"],
-            "mount.front.deflection": ev["d1"], "mount.rear.deflection": ev["d2"],
-            "mount.front.force": ev["F1"], "mount.rear.force": ev["F2"],
-            "mount.front.current": cur, "mount.rear.current": cur,
-            "mount.power": ev["P_mount"], "mount.energy": energy,
-        }
-        for key, val in values.items():
+        for key, val in _output_values(s, y[:, cols], ev, seg).items():
             cols_out[key][cols] = val
     return {key: val[inverse] for key, val in cols_out.items()}
+
+
+def _output_values(s, yc, ev, seg):
+    """OUTPUT_KEYS but "time" from states yc (one column per time, or a single
+    state vector) and their _evaluate() results ev, in segment seg."""
+    n = s.ndof
+    shape = np.shape(yc[0])
+    if s.mre:
+        zb, thb, vb = yc[4], yc[5], yc[6 + 4]
+        cur = np.full(shape, seg["current"])
+        energy = yc[2 * n]
+    else:
+        zb = yc[2] - s.x_b * yc[3]
+        thb = yc[3]
+        vb = yc[n + 2] - s.x_b * yc[n + 3]
+        cur = np.zeros(shape)
+        energy = np.zeros(shape)
+    return {
+        "battery.z": zb, "battery.v": vb, "battery.a": ev["ab"],
+        "battery.theta": thb,
+        "chassis.z": yc[2], "chassis.a": ev["as"], "chassis.theta": yc[3],
+        "wheel.front.z": yc[0], "wheel.rear.z": yc[1],
+        "road.front.height": ev["zr1"], "road.rear.height": ev["zr2"],
+        "mount.front.deflection": ev["d1"], "mount.rear.deflection": ev["d2"],
+        "mount.front.force": ev["F1"], "mount.rear.force": ev["F2"],
+        "mount.front.current": cur, "mount.rear.current": cur,
+        "mount.power": ev["P_mount"], "mount.energy": energy,
+    }
 
 
 def energy_budget(t_eval, **kwargs):
