@@ -26,8 +26,9 @@ What an FMU does with its inputs inside a step is the exchange mode:
   time derivatives. Every input is then first-order accurate in the step, so
   the coupling error falls with h² instead of h.
 
-Input derivatives act on the next fmi2DoStep only, so they are set before
-every step.
+Setting an input's value clears its derivative (the FMU re-anchors the
+input's straight line there), so the master sets the derivatives after the
+values, before every step.
 
 The run (default 20 km/h, 2 A, 20 s) prints the largest difference from the
 monolithic FMU (mount = mre, the same parameters) of battery.a, chassis.z and

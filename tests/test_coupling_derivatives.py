@@ -3,9 +3,9 @@
 * fmi2GetDirectionalDerivative of MRBDPack's outputs with respect to its four
   chassis inputs against central finite differences of the outputs (the
   outputs follow a changed input at once, without a step), at states along a
-  run driven by a sinusoidal chassis motion. The FMU itself computes them by
-  central differences, so they are also checked against the Jacobian written
-  out from the independent reference's mount law (validation/reference_model.py).
+  run driven by a sinusoidal chassis motion, and against the Jacobian written
+  out from the independent reference's mount law (validation/reference_model.py):
+  the FMU's are exact (chain rule), so those agree to rounding.
 * fmi2GetRealOutputDerivatives of pack.force is its time derivative along
   the trajectory the FMU will take in the next step, i.e. with the inputs
   moving as their input derivatives say. So it must match a finite
@@ -13,7 +13,8 @@
   derivatives, and it must change when they change (held inputs give a
   different, equally checkable, derivative).
 * HalfCarBody's output derivatives of the chassis position outputs are its
-  velocity outputs and those of the velocities its accelerations.
+  velocity outputs and those of the velocities its accelerations (to the
+  documented ~1e-9 of a difference along the solution).
 """
 
 import tempfile
@@ -136,7 +137,7 @@ def test_directional_derivatives_match_central_differences(pack):
             print(f"  {name:18s} " + " ".join(f"{a: .6e}" for a in row_j) + "   (central differences "
                   + " ".join(f"{b: .6e}" for b in row_d) + ")")
         assert np.all(relative < 1e-6), relative
-        assert np.all(from_reference < 1e-6), from_reference
+        assert np.all(from_reference < 1e-12), from_reference
     print(f"largest relative difference over {len(CHECK_TIMES)} states: {worst:.1e} from central differences, "
           f"{worst_reference:.1e} from the reference's Jacobian")
 
@@ -192,6 +193,6 @@ def test_body_output_derivatives_are_its_rate_outputs(extracted):
             body.step(STEP)
         reported = body.fmu.getRealOutputDerivatives(refs(body, ["chassis.z", "chassis.v"]), [1, 1])
         v, a = body.get(["chassis.v", "chassis.a"])
-        assert reported == pytest.approx([v, a], rel=1e-12) and abs(a) > 0
+        assert reported == pytest.approx([v, a], rel=1e-8) and abs(a) > 0
     finally:
         body.free()
