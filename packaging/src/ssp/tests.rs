@@ -53,20 +53,29 @@ fn fake_fmu(variables: &Declared) -> Vec<u8> {
     zip.finish().unwrap().into_inner()
 }
 
-/// A fresh folder for one test, under the system's temporary folder.
-fn scratch(test: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("mrbd-ssp-{}-{test}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
+/// A fresh folder for one test under the system's temporary folder, removed when dropped.
+struct Scratch(PathBuf);
+
+impl Scratch {
+    fn new(test: &str) -> Self {
+        let dir = std::env::temp_dir().join(format!("mrbd-ssp-{}-{test}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).unwrap();
+        Scratch(dir)
+    }
 }
 
-fn write_with(test: &str, body: &Declared, pack: &Declared) -> Result<PathBuf, String> {
-    let dir = scratch(test);
-    let (body_path, pack_path) = (dir.join("body.fmu"), dir.join("pack.fmu"));
+impl Drop for Scratch {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.0);
+    }
+}
+
+fn write_with(dir: &Scratch, body: &Declared, pack: &Declared) -> Result<PathBuf, String> {
+    let (body_path, pack_path) = (dir.0.join("body.fmu"), dir.0.join("pack.fmu"));
     std::fs::write(&body_path, fake_fmu(body)).unwrap();
     std::fs::write(&pack_path, fake_fmu(pack)).unwrap();
-    write_ssp(&dir.join("out"), &body_path, &pack_path)
+    write_ssp(&dir.0.join("out"), &body_path, &pack_path)
 }
 
 // What the test reads back; quick-xml matches local names, without the prefix.
@@ -176,7 +185,8 @@ fn entry(archive: &mut zip::ZipArchive<std::fs::File>, name: &str) -> Vec<u8> {
 
 #[test]
 fn ssp_holds_the_ssd_and_both_fmus_and_names_every_connection() {
-    let path = write_with("complete", BODY_VARIABLES, PACK_VARIABLES).unwrap();
+    let dir = Scratch::new("complete");
+    let path = write_with(&dir, BODY_VARIABLES, PACK_VARIABLES).unwrap();
     assert_eq!(path.file_name().unwrap(), "MRBDSystem.ssp");
     let mut archive = zip::ZipArchive::new(std::fs::File::open(&path).unwrap()).unwrap();
     let names: Vec<&str> = archive.file_names().collect();
@@ -216,7 +226,7 @@ fn ssp_holds_the_ssd_and_both_fmus_and_names_every_connection() {
 
 #[test]
 fn a_connector_the_fmu_lacks_is_refused() {
-    let err = write_with("missing", BODY_VARIABLES, &PACK_VARIABLES[..5]).unwrap_err();
+    let err = write_with(&Scratch::new("missing"), BODY_VARIABLES, &PACK_VARIABLES[..5]).unwrap_err();
     assert!(err.contains("MRBDPack.fmu has no variable pack.moment"), "{err}");
 }
 
@@ -224,6 +234,6 @@ fn a_connector_the_fmu_lacks_is_refused() {
 fn a_connector_of_the_wrong_causality_is_refused() {
     let mut body = BODY_VARIABLES.to_vec();
     body[3] = ("chassis.z", "input", "m");
-    let err = write_with("causality", &body, PACK_VARIABLES).unwrap_err();
+    let err = write_with(&Scratch::new("causality"), &body, PACK_VARIABLES).unwrap_err();
     assert!(err.contains("HalfCarBody.fmu: chassis.z is input"), "{err}");
 }
