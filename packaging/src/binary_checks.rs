@@ -60,7 +60,10 @@ fn check_linux(b: &Built) -> Result<String, String> {
     }
     let headers = objdump("objdump", "-p", &b.library)?;
     let needed: Vec<&str> = headers.lines().filter_map(|l| l.trim().strip_prefix("NEEDED")).map(str::trim).collect();
-    let foreign: Vec<&&str> = needed.iter().filter(|n| !LINUX_LIBRARIES.contains(n)).collect();
+    // A native build (no cargo-zigbuild) unwinds through the system's libgcc_s,
+    // which every glibc distribution installs with glibc itself.
+    let system_unwinder = |n: &&str| !b.portable && *n == "libgcc_s.so.1";
+    let foreign: Vec<&&str> = needed.iter().filter(|n| !LINUX_LIBRARIES.contains(n) && !system_unwinder(n)).collect();
     if !foreign.is_empty() {
         return Err(format!("linux64 needs libraries beyond the C runtime: {foreign:?}"));
     }
