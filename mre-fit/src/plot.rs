@@ -1,0 +1,116 @@
+//! The two PNGs, one panel per current: the fitted loop over the measured
+//! points (the paper's Fig. 7 analogue) and the best RMSE per generation
+//! (the Fig. 4 analogue).
+
+use crate::fit::CurrentFit;
+use plotters::coord::types::RangedCoordf64;
+use plotters::prelude::*;
+use std::path::{Path, PathBuf};
+
+const SIZE_PER_PANEL: (u32, u32) = (640, 480);
+
+type Chart<'a> = ChartContext<'a, BitMapBackend<'a>, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
+
+fn err<E: std::fmt::Display>(e: E) -> String {
+    format!("drawing the plot: {e}")
+}
+
+/// (lo, hi) of `values` widened by 5 % so nothing sits on the frame.
+fn range(values: impl Iterator<Item = f64>) -> (f64, f64) {
+    let (lo, hi) = values.fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), v| (l.min(v), h.max(v)));
+    let pad = 0.05 * (hi - lo).max(1e-12 * hi.abs().max(1.0));
+    (lo - pad, hi + pad)
+}
+
+/// A panel with axes; titles and labels only when a font is available.
+fn chart<'a>(area: &DrawingArea<BitMapBackend<'a>, plotters::coord::Shift>, title: &str, x: (f64, f64), y: (f64, f64), desc: (&str, &str), text: bool) -> Result<Chart<'a>, String> {
+    let mut builder = ChartBuilder::on(area);
+    builder.margin(12).x_label_area_size(if text { 42 } else { 8 }).y_label_area_size(if text { 70 } else { 8 });
+    if text {
+        builder.caption(title, ("sans-serif", 20));
+    }
+    let mut chart = builder.build_cartesian_2d(x.0..x.1, y.0..y.1).map_err(err)?;
+    let mut mesh = chart.configure_mesh();
+    if text {
+        mesh.x_desc(desc.0).y_desc(desc.1);
+    } else {
+        mesh.x_labels(0).y_labels(0);
+    }
+    mesh.draw().map_err(err)?;
+    Ok(chart)
+}
+
+fn legend(chart: &mut Chart<'_>, text: bool) -> Result<(), String> {
+    if text {
+        chart.configure_series_labels().background_style(WHITE.mix(0.85)).border_style(BLACK).draw().map_err(err)?;
+    }
+    Ok(())
+}
+
+fn loops(path: &Path, fits: &[CurrentFit], text: bool) -> Result<(), String> {
+    let root = BitMapBackend::new(path, (SIZE_PER_PANEL.0 * fits.len() as u32, SIZE_PER_PANEL.1)).into_drawing_area();
+    root.fill(&WHITE).map_err(err)?;
+    for (area, fit) in root.split_evenly((1, fits.len())).iter().zip(fits) {
+        let d = &fit.data;
+        let model: Vec<f64> = (0..d.len()).map(|k| fit.params.force(d.x[k], d.v[k])).collect();
+        let x = range(d.x.iter().copied());
+        let y = range(d.f.iter().chain(&model).copied());
+        let title = format!("{} A: RMSE {:.4} N", fit.current, fit.rmse);
+        let mut chart = chart(area, &title, x, y, ("displacement [mm]", "force [N]"), text)?;
+        let measured = d.x.iter().zip(&d.f).map(|(&x, &f)| Circle::new((x, f), 2, RGBColor(90, 90, 90).filled()));
+        chart.draw_series(measured).map_err(err)?.label("measured").legend(|(x, y)| Circle::new((x + 10, y), 3, RGBColor(90, 90, 90).filled()));
+        // One line per record: the model follows each record's own time order.
+        let mut start = 0;
+        for (i, source) in fit.sources.iter().enumerate() {
+            let segment = (start..start + source.points).map(|k| (d.x[k], model[k]));
+            let series = chart.draw_series(LineSeries::new(segment, RED.stroke_width(2))).map_err(err)?;
+            if i == 0 {
+                series.label("fitted").legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], RED.stroke_width(2)));
+            }
+            start += source.points;
+        }
+        legend(&mut chart, text)?;
+    }
+    root.present().map_err(err)
+}
+
+fn convergence(path: &Path, fits: &[CurrentFit], text: bool) -> Result<(), String> {
+    let root = BitMapBackend::new(path, (SIZE_PER_PANEL.0 * fits.len() as u32, SIZE_PER_PANEL.1)).into_drawing_area();
+    root.fill(&WHITE).map_err(err)?;
+    for (area, fit) in root.split_evenly((1, fits.len())).iter().zip(fits) {
+        let h = &fit.outcome.history;
+        let x = (0.0, h.len().max(2) as f64 - 1.0);
+        let y = range(h.iter().map(|g| g.best_rmse).chain([fit.scan.optimum.rmse]));
+        let title = format!("{} A: {} generations", fit.current, fit.outcome.generations);
+        let mut chart = chart(area, &title, x, y, ("generation", "best RMSE [N]"), text)?;
+        let best = h.iter().map(|g| (g.generation as f64, g.best_rmse));
+        chart
+            .draw_series(LineSeries::new(best, BLUE.stroke_width(2)))
+            .map_err(err)?
+            .label("GA best")
+            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLUE.stroke_width(2)));
+        let optimum = [(x.0, fit.scan.optimum.rmse), (x.1, fit.scan.optimum.rmse)];
+        chart
+            .draw_series(LineSeries::new(optimum, BLACK.stroke_width(1)))
+            .map_err(err)?
+            .label("least-squares optimum")
+            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK.stroke_width(1)));
+        legend(&mut chart, text)?;
+    }
+    root.present().map_err(err)
+}
+
+/// Writes `fit_loops.png` and `convergence.png` into `dir`. Returns their
+/// paths and, when the plots carry no text, why.
+pub fn write(dir: &Path, fits: &[CurrentFit]) -> Result<(Vec<PathBuf>, Option<String>), String> {
+    if fits.is_empty() {
+        return Ok((vec![], None));
+    }
+    std::fs::create_dir_all(dir).map_err(|e| format!("creating {}: {e}", dir.display()))?;
+    let no_text = crate::font::register().err();
+    let text = no_text.is_none();
+    let (a, b) = (dir.join("fit_loops.png"), dir.join("convergence.png"));
+    loops(&a, fits, text)?;
+    convergence(&b, fits, text)?;
+    Ok((vec![a, b], no_text))
+}
