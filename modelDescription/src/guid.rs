@@ -26,6 +26,7 @@ fn interface_text() -> String {
     for (name, _) in interface::LOG_CATEGORIES {
         text.push_str(name);
     }
+    text.push_str(&crate::mre_optimized::guid_text());
     text
 }
 

@@ -9,6 +9,7 @@
 
 pub mod guid;
 pub mod interface;
+pub mod mre_optimized;
 pub mod units;
 pub mod variables;
 #[cfg(feature = "xml")]

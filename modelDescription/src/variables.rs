@@ -69,7 +69,7 @@ pub const PARAMETER_SET_TYPE: Enumeration = Enumeration {
     name: "MreParameterSet",
     description: "Which MRE parameters of the paper's Table 1 are used",
     items: &[
-        ("optimized", 1, "Table 1 'Optimized' 1A*/2A*, read in test-rig units (N/mm, N.s/mm, 1/mm) and converted to SI"),
+        ("optimized", 1, crate::mre_optimized::DESCRIPTION),
         ("yu2016", 2, "Table 1 'Yu et al. (2016)' 1A/2A, read in test-rig units and converted to SI"),
         ("paper_units", 3, "Table 1 'Optimized' taken literally as SI; reproduces the paper's vehicle figures, not physical"),
     ],

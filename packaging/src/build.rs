@@ -89,7 +89,7 @@ pub fn toolchain(platform: Platform, path: &str) -> Result<(), String> {
     }
 }
 
-fn cargo(root: &Path, target_dir: &Path, path: &str, args: &[&str], env: &[(&str, &str)]) -> Result<(), String> {
+pub fn cargo(root: &Path, target_dir: &Path, path: &str, args: &[&str], env: &[(&str, &str)]) -> Result<(), String> {
     let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
     let mut command = Command::new(cargo);
     command.current_dir(root).args(args).env("CARGO_TARGET_DIR", target_dir).env("PATH", path);

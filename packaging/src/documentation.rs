@@ -57,6 +57,34 @@ fn enumeration_list() -> String {
     html
 }
 
+/// The values of the parameter set `optimized` and where they come from:
+/// the paper's Table 1, or an mrbd-fit result built in by `--mre-params`.
+fn optimized_section() -> String {
+    use model_description::mre_optimized::{AT_1A_AND_2A, FITTED};
+    let source = match FITTED {
+        Some(f) => format!(
+            "Fitted by {} to {} (result file <code>{}</code>, fit date {}): RMSE {:.4} N at 1 A and {:.4} N at 2 A. \
+             The test rig's force offset F0 is not used in the vehicle.",
+            escape(f.tool),
+            escape(f.inputs),
+            escape(f.result_file),
+            escape(f.fit_date),
+            f.rmse_n[0],
+            f.rmse_n[1]
+        ),
+        None => "The paper's Table 1 &quot;Optimized&quot; 1A*/2A*.".to_string(),
+    };
+    let rows: String = AT_1A_AND_2A
+        .iter()
+        .zip(["1 A", "2 A"])
+        .map(|(p, i)| format!("<tr><td>{i}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n", p[0], p[1], p[2], p[3]))
+        .collect();
+    format!(
+        "<p>{source}</p>\n<table><tr><th>current</th><th>k0 [N/mm]</th><th>c0 [N&middot;s/mm]</th><th>&alpha; [N]</th><th>&beta; [1/mm]</th></tr>\n\
+         {rows}</table>\n<p>In SI k0 and c0 are &times;1000 (N/m, N&middot;s/m) and &beta; &times;1000 (1/m); the current rule above applies.</p>"
+    )
+}
+
 /// `with_validation`: the archive also carries documentation/validation.html.
 fn binary_list(binaries: &[(Platform, String)]) -> String {
     binaries
@@ -161,6 +189,9 @@ instantiation; <code>logEvents</code> and <code>logAll</code> (one line per step
 <ul>
 {enums}</ul>
 
+<h2>Parameter set <code>optimized</code></h2>
+{optimized}
+
 <h2>Parameters</h2>
 <table>{head}
 {parameters}</table>
@@ -177,6 +208,7 @@ fmi2ExitInitializationMode on and recomputed when <code>current</code> changes.<
 </body></html>
 "#,
         enums = enumeration_list(),
+        optimized = optimized_section(),
         validation = validation,
         binaries = binary_list(binaries),
         parameters = variable_rows(Causality::Parameter),

@@ -5,6 +5,7 @@ mod archive;
 mod binary_checks;
 mod build;
 mod documentation;
+mod mre_params;
 mod reference_results;
 mod timestamp;
 
@@ -19,7 +20,10 @@ modelDescription.xml and documentation into an FMI 2.0 Co-Simulation FMU.\n\
   --platforms LIST           e.g. linux64,win64 (default: every platform whose toolchain is installed)\n\
   --validation-html FILE     add FILE as documentation/validation.html\n\
   --reference-results DIR    add DIR/MRBDHalfCar_out.csv (from validation/reference_results.py)\n\
-                             under extra/org.fmi-standard.fmi-ls-ref/ with its manifest";
+                             under extra/org.fmi-standard.fmi-ls-ref/ with its manifest\n\
+  --mre-params FILE          an mrbd-fit result (JSON): parameter set 'optimized' gets its 1 A and 2 A\n\
+                             values. Builds the linux64 binary only, in target/fitted; default --out\n\
+                             target/fitted/fmu/MRBDHalfCar.fmu. The GUID differs from the default FMU's";
 
 fn workspace_root() -> PathBuf {
     // packaging/ sits directly under the workspace root.
@@ -35,7 +39,11 @@ fn run() -> Result<PathBuf, String> {
     let target = target_dir(&root);
     let mut out = target.join("fmu").join(format!("{}.fmu", model_description::MODEL_IDENTIFIER));
     let (mut validation_html, mut reference_dir, mut platforms) = (None, None, None);
-    let mut args = std::env::args().skip(1);
+    let all: Vec<String> = std::env::args().skip(1).collect();
+    if all.iter().any(|a| a == "--mre-params") && !all.iter().any(|a| a == "-h" || a == "--help") {
+        return mre_params::build(&root, &target, &all);
+    }
+    let mut args = all.into_iter();
     while let Some(arg) = args.next() {
         match arg.as_str() {
             "--out" => out = PathBuf::from(args.next().ok_or("--out needs a file name")?),

@@ -80,10 +80,10 @@ impl ParameterSet {
     /// Coefficients at 1 A and at 2 A, SI.
     pub fn at_1a_and_2a(self) -> [MreCoefficients; 2] {
         match self {
-            Self::Optimized => [
-                MreCoefficients::from_test_rig_units(18.02, 0.713, 4.174, 1.350),
-                MreCoefficients::from_test_rig_units(22.096, 1.063, 33.916, 0.648),
-            ],
+            // Table 1 "Optimized" 1A*/2A* unless `packaging --mre-params`
+            // built fitted values in (model_description::mre_optimized).
+            Self::Optimized => model_description::mre_optimized::AT_1A_AND_2A
+                .map(|[k0, c0, alpha, beta]| MreCoefficients::from_test_rig_units(k0, c0, alpha, beta)),
             Self::Yu2016 => [
                 MreCoefficients::from_test_rig_units(16.382, 0.648, 3.795, 1.227),
                 MreCoefficients::from_test_rig_units(21.093, 1.063, 31.803, 0.640),
