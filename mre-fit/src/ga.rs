@@ -9,7 +9,7 @@
 //! random draws happen on the calling thread, so a seed fixes the run.
 
 use crate::bounds::Bounds;
-use crate::operators::{polynomial_mutation, sbx, tournament};
+use crate::operators::{polynomial_mutation, sbx, Tournament};
 use crate::rng::Rng;
 use rayon::prelude::*;
 use serde::Serialize;
@@ -101,17 +101,28 @@ fn survive(mut merged: Vec<Individual>, n: usize) -> Vec<Individual> {
     kept
 }
 
+/// `population` new chromosomes. A child identical to one of its parents
+/// (neither crossed nor mutated) is dropped and mating goes on, as pymoo's
+/// duplicate elimination does: it would cost an evaluation and add nothing.
 fn offspring(pop: &[Individual], bounds: &Bounds, s: &Settings, rng: &mut Rng) -> Vec<Vec<f64>> {
     let fitness: Vec<f64> = pop.iter().map(|i| i.fitness).collect();
+    let mut tournament = Tournament::new(s.tournament_size);
     let mut children = Vec::with_capacity(s.population + 1);
-    while children.len() < s.population {
-        let a = &pop[tournament(&fitness, s.tournament_size, rng)].genes;
-        let b = &pop[tournament(&fitness, s.tournament_size, rng)].genes;
+    // Bounded so a degenerate population (all identical, no mutation) cannot loop forever.
+    for _ in 0..100 * s.population {
+        if children.len() >= s.population {
+            break;
+        }
+        let a = &pop[tournament.select(&fitness, rng)].genes;
+        let b = &pop[tournament.select(&fitness, rng)].genes;
         let (mut c1, mut c2) = if rng.uniform() < s.p_c { sbx(a, b, bounds, s.eta_c, rng) } else { (a.clone(), b.clone()) };
         polynomial_mutation(&mut c1, bounds, s.eta_m, s.p_m, rng);
         polynomial_mutation(&mut c2, bounds, s.eta_m, s.p_m, rng);
-        children.push(c1);
-        children.push(c2);
+        for c in [c1, c2] {
+            if c != *a && c != *b {
+                children.push(c);
+            }
+        }
     }
     children.truncate(s.population);
     children
@@ -198,7 +209,7 @@ mod tests {
         assert!(out.best_fitness < 1e-3, "{}", out.best_fitness);
         assert!(out.history.windows(2).all(|w| w[1].best_rmse <= w[0].best_rmse));
         assert!(out.converged && out.generations < 500, "{} generations", out.generations);
-        assert_eq!(out.evaluations, 100 * (out.generations + 1));
+        assert_eq!(out.evaluations, 100 * (out.generations + 1), "every generation brings 100 new chromosomes");
         // The stall criterion: no 1e-6 improvement over the last 50 generations.
         let h = &out.history;
         assert!(h[h.len() - 51].best_rmse - h[h.len() - 1].best_rmse < 1e-6);

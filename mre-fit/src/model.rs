@@ -59,31 +59,32 @@ impl Dataset {
     /// Paper Eq. 5: sqrt(mean((F_exp − F_model)²)) [N].
     pub fn rmse(&self, p: &Params) -> f64 {
         #[cfg(target_arch = "x86_64")]
-        if std::arch::is_x86_feature_detected!("avx2") {
-            // SAFETY: the CPU has AVX2, checked just above.
+        if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma") {
+            // SAFETY: the CPU has AVX2 and FMA, checked just above.
             return unsafe { self.rmse_avx2(p) };
         }
-        self.rmse_portable(p)
+        self.rmse_with::<false>(p)
     }
 
-    /// The same code compiled for AVX2: four lanes instead of SSE2's two.
+    /// The same loop compiled for AVX2 and FMA: four lanes instead of SSE2's two.
     #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx2")]
+    #[target_feature(enable = "avx2,fma")]
     unsafe fn rmse_avx2(&self, p: &Params) -> f64 {
-        self.rmse_portable(p)
+        self.rmse_with::<true>(p)
     }
 
     #[inline(always)]
-    fn rmse_portable(&self, p: &Params) -> f64 {
+    fn rmse_with<const FMA: bool>(&self, p: &Params) -> f64 {
+        let residual = |x: f64, v: f64, f: f64| f - (p.k0 * x + p.c0 * v + p.alpha * crate::sinh::sinh_with::<FMA>(p.beta * x) + p.f0);
         // Eight independent partial sums let the compiler vectorise the
         // loop (a single running sum fixes the order of the additions).
         const LANES: usize = 8;
         let mut acc = [0.0; LANES];
         let (x, v, f) = (self.x.chunks_exact(LANES), self.v.chunks_exact(LANES), self.f.chunks_exact(LANES));
-        let tail: f64 = x.remainder().iter().zip(v.remainder()).zip(f.remainder()).map(|((&x, &v), &f)| (f - p.force(x, v)).powi(2)).sum();
+        let tail: f64 = x.remainder().iter().zip(v.remainder()).zip(f.remainder()).map(|((&x, &v), &f)| residual(x, v, f).powi(2)).sum();
         for ((x, v), f) in x.zip(v).zip(f) {
             for l in 0..LANES {
-                let r = f[l] - p.force(x[l], v[l]);
+                let r = residual(x[l], v[l], f[l]);
                 acc[l] += r * r;
             }
         }

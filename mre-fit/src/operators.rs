@@ -5,17 +5,41 @@
 use crate::bounds::Bounds;
 use crate::rng::Rng;
 
-/// Tournament of `size` individuals drawn with replacement; the fittest
-/// (lowest RMSE) wins, the first drawn on a tie.
-pub fn tournament(fitness: &[f64], size: usize, rng: &mut Rng) -> usize {
-    let mut best = rng.index(fitness.len());
-    for _ in 1..size {
-        let other = rng.index(fitness.len());
-        if fitness[other] < fitness[best] {
-            best = other;
-        }
+/// Tournament selection. Competitors are drawn from shuffled permutations
+/// of the population (as pymoo does), so every individual competes about
+/// equally often; the fittest (lowest RMSE) of `size` wins, the first drawn
+/// on a tie.
+pub struct Tournament {
+    size: usize,
+    pool: Vec<usize>,
+}
+
+impl Tournament {
+    pub fn new(size: usize) -> Self {
+        Self { size, pool: vec![] }
     }
-    best
+
+    fn draw(&mut self, n: usize, rng: &mut Rng) -> usize {
+        if self.pool.is_empty() {
+            // Fisher–Yates.
+            self.pool = (0..n).collect();
+            for i in (1..n).rev() {
+                self.pool.swap(i, rng.index(i + 1));
+            }
+        }
+        self.pool.pop().unwrap_or(0)
+    }
+
+    pub fn select(&mut self, fitness: &[f64], rng: &mut Rng) -> usize {
+        let mut best = self.draw(fitness.len(), rng);
+        for _ in 1..self.size {
+            let other = self.draw(fitness.len(), rng);
+            if fitness[other] < fitness[best] {
+                best = other;
+            }
+        }
+        best
+    }
 }
 
 /// SBX spread factor for one side, bounded so the child stays in the box.
@@ -86,15 +110,15 @@ mod tests {
     fn tournament_of_two_prefers_the_fitter() {
         let fitness = [3.0, 1.0, 2.0, 0.5];
         let mut rng = Rng::new(1);
+        let mut t = Tournament::new(2);
         let mut wins = [0usize; 4];
         for _ in 0..16_000 {
-            wins[tournament(&fitness, 2, &mut rng)] += 1;
+            wins[t.select(&fitness, &mut rng)] += 1;
         }
-        // P(win) for rank r of 4 with replacement: (2(4-r)+1)/16 → 1/16, 3/16, 5/16, 7/16.
-        let expected = [1000.0, 5000.0, 3000.0, 7000.0];
-        for (w, e) in wins.iter().zip(expected) {
-            assert!((*w as f64 - e).abs() < 0.06 * e, "{wins:?}");
-        }
+        // Pairs from permutations of 4: the best wins its pair every time (1/2 of
+        // all tournaments), the worst never; 2nd and 3rd win 1/3 and 1/6.
+        assert_eq!((wins[0], wins[3]), (0, 8000), "{wins:?}");
+        assert!((wins[1] as f64 - 5333.0).abs() < 300.0 && (wins[2] as f64 - 2667.0).abs() < 300.0, "{wins:?}");
     }
 
     #[test]
