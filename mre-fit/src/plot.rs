@@ -23,7 +23,16 @@ fn range(values: impl Iterator<Item = f64>) -> (f64, f64) {
 }
 
 /// A panel with axes; titles and labels only when a font is available.
-fn chart<'a>(area: &DrawingArea<BitMapBackend<'a>, plotters::coord::Shift>, title: &str, x: (f64, f64), y: (f64, f64), desc: (&str, &str), text: bool) -> Result<Chart<'a>, String> {
+/// `x_decimals`: digits after the point on the x axis (0 for generations).
+fn chart<'a>(
+    area: &DrawingArea<BitMapBackend<'a>, plotters::coord::Shift>,
+    title: &str,
+    x: (f64, f64),
+    y: (f64, f64),
+    desc: (&str, &str),
+    x_decimals: usize,
+    text: bool,
+) -> Result<Chart<'a>, String> {
     let mut builder = ChartBuilder::on(area);
     builder.margin(12).x_label_area_size(if text { 42 } else { 8 }).y_label_area_size(if text { 70 } else { 8 });
     if text {
@@ -31,8 +40,9 @@ fn chart<'a>(area: &DrawingArea<BitMapBackend<'a>, plotters::coord::Shift>, titl
     }
     let mut chart = builder.build_cartesian_2d(x.0..x.1, y.0..y.1).map_err(err)?;
     let mut mesh = chart.configure_mesh();
+    let x_label = |v: &f64| format!("{v:.x_decimals$}");
     if text {
-        mesh.x_desc(desc.0).y_desc(desc.1);
+        mesh.x_desc(desc.0).y_desc(desc.1).x_label_formatter(&x_label);
     } else {
         mesh.x_labels(0).y_labels(0);
     }
@@ -56,7 +66,7 @@ fn loops(path: &Path, fits: &[CurrentFit], text: bool) -> Result<(), String> {
         let x = range(d.x.iter().copied());
         let y = range(d.f.iter().chain(&model).copied());
         let title = format!("{} A: RMSE {:.4} N", fit.current, fit.rmse);
-        let mut chart = chart(area, &title, x, y, ("displacement [mm]", "force [N]"), text)?;
+        let mut chart = chart(area, &title, x, y, ("displacement [mm]", "force [N]"), 1, text)?;
         let measured = d.x.iter().zip(&d.f).map(|(&x, &f)| Circle::new((x, f), 2, RGBColor(90, 90, 90).filled()));
         chart.draw_series(measured).map_err(err)?.label("measured").legend(|(x, y)| Circle::new((x + 10, y), 3, RGBColor(90, 90, 90).filled()));
         // One line per record: the model follows each record's own time order.
@@ -82,7 +92,7 @@ fn convergence(path: &Path, fits: &[CurrentFit], text: bool) -> Result<(), Strin
         let x = (0.0, h.len().max(2) as f64 - 1.0);
         let y = range(h.iter().map(|g| g.best_rmse).chain([fit.scan.optimum.rmse]));
         let title = format!("{} A: {} generations", fit.current, fit.outcome.generations);
-        let mut chart = chart(area, &title, x, y, ("generation", "best RMSE [N]"), text)?;
+        let mut chart = chart(area, &title, x, y, ("generation", "best RMSE [N]"), 0, text)?;
         let best = h.iter().map(|g| (g.generation as f64, g.best_rmse));
         chart
             .draw_series(LineSeries::new(best, BLUE.stroke_width(2)))
