@@ -25,7 +25,7 @@ fn range(values: impl Iterator<Item = f64>) -> (f64, f64) {
 /// A panel with axes; titles and labels only when a font is available.
 /// `x_decimals`: digits after the point on the x axis (0 for generations).
 fn chart<'a>(
-    area: &DrawingArea<BitMapBackend<'a>, plotters::coord::Shift>,
+    area: &Area<'a>,
     title: &str,
     x: (f64, f64),
     y: (f64, f64),
@@ -57,9 +57,29 @@ fn legend(chart: &mut Chart<'_>, text: bool) -> Result<(), String> {
     Ok(())
 }
 
-fn loops(path: &Path, fits: &[CurrentFit], text: bool) -> Result<(), String> {
-    let root = BitMapBackend::new(path, (SIZE_PER_PANEL.0 * fits.len() as u32, SIZE_PER_PANEL.1)).into_drawing_area();
-    root.fill(&WHITE).map_err(err)?;
+type Area<'a> = DrawingArea<BitMapBackend<'a>, plotters::coord::Shift>;
+
+/// Draws `panels` side by side into an RGB buffer and writes it as PNG.
+fn render(path: &Path, panels: usize, draw: impl FnOnce(&Area<'_>) -> Result<(), String>) -> Result<(), String> {
+    let (w, h) = (SIZE_PER_PANEL.0 * panels as u32, SIZE_PER_PANEL.1);
+    let mut rgb = vec![0u8; 3 * w as usize * h as usize];
+    {
+        let root = BitMapBackend::with_buffer(&mut rgb, (w, h)).into_drawing_area();
+        root.fill(&WHITE).map_err(err)?;
+        draw(&root)?;
+        root.present().map_err(err)?;
+    }
+    let io = |e: std::io::Error| format!("writing {}: {e}", path.display());
+    let png_err = |e: png::EncodingError| format!("writing {}: {e}", path.display());
+    let mut encoder = png::Encoder::new(std::io::BufWriter::new(std::fs::File::create(path).map_err(io)?), w, h);
+    encoder.set_color(png::ColorType::Rgb);
+    encoder.set_depth(png::BitDepth::Eight);
+    let mut writer = encoder.write_header().map_err(png_err)?;
+    writer.write_image_data(&rgb).map_err(png_err)?;
+    writer.finish().map_err(png_err)
+}
+
+fn loops(root: &Area<'_>, fits: &[CurrentFit], text: bool) -> Result<(), String> {
     for (area, fit) in root.split_evenly((1, fits.len())).iter().zip(fits) {
         let d = &fit.data;
         let model: Vec<f64> = (0..d.len()).map(|k| fit.params.force(d.x[k], d.v[k])).collect();
@@ -81,12 +101,10 @@ fn loops(path: &Path, fits: &[CurrentFit], text: bool) -> Result<(), String> {
         }
         legend(&mut chart, text)?;
     }
-    root.present().map_err(err)
+    Ok(())
 }
 
-fn convergence(path: &Path, fits: &[CurrentFit], text: bool) -> Result<(), String> {
-    let root = BitMapBackend::new(path, (SIZE_PER_PANEL.0 * fits.len() as u32, SIZE_PER_PANEL.1)).into_drawing_area();
-    root.fill(&WHITE).map_err(err)?;
+fn convergence(root: &Area<'_>, fits: &[CurrentFit], text: bool) -> Result<(), String> {
     for (area, fit) in root.split_evenly((1, fits.len())).iter().zip(fits) {
         let h = &fit.outcome.history;
         let x = (0.0, h.len().max(2) as f64 - 1.0);
@@ -107,7 +125,7 @@ fn convergence(path: &Path, fits: &[CurrentFit], text: bool) -> Result<(), Strin
             .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK.stroke_width(1)));
         legend(&mut chart, text)?;
     }
-    root.present().map_err(err)
+    Ok(())
 }
 
 /// Writes `fit_loops.png` and `convergence.png` into `dir`. Returns their
@@ -120,7 +138,7 @@ pub fn write(dir: &Path, fits: &[CurrentFit]) -> Result<(Vec<PathBuf>, Option<St
     let no_text = crate::font::register().err();
     let text = no_text.is_none();
     let (a, b) = (dir.join("fit_loops.png"), dir.join("convergence.png"));
-    loops(&a, fits, text)?;
-    convergence(&b, fits, text)?;
+    render(&a, fits.len(), |root| loops(root, fits, text))?;
+    render(&b, fits.len(), |root| convergence(root, fits, text))?;
     Ok((vec![a, b], no_text))
 }

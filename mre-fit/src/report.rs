@@ -18,7 +18,7 @@ pub struct Report {
     pub inputs: Vec<String>,
     pub model: &'static str,
     pub velocity: Velocity,
-    pub ga: ga::Settings,
+    pub ga_settings: ga::Settings,
     pub with_offset: bool,
     pub fits: Vec<FitReport>,
 }
@@ -87,7 +87,7 @@ pub fn report(fits: &[CurrentFit], settings: &Settings, inputs: &[String]) -> Re
         inputs: inputs.to_vec(),
         model: "F = k0*x + c0*dx/dt + alpha*sinh(beta*x) + F0 with x in mm, F in N (paper Eq. 3-4); fitness = RMSE of F (Eq. 5)",
         velocity: Velocity { method: "Savitzky-Golay smoothing derivative in the sample times", window: settings.velocity.window, order: settings.velocity.order },
-        ga: settings.ga.clone(),
+        ga_settings: settings.ga.clone(),
         with_offset: settings.with_offset,
         fits: fits
             .iter()

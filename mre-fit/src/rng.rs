@@ -1,14 +1,15 @@
-//! The GA's random numbers: ChaCha8 seeded from `--seed`, drawn only on the
-//! main thread, so a seed gives the same run whatever rayon's scheduling.
+//! The GA's random numbers: PCG 64 (the same stream on every platform)
+//! seeded from `--seed`, drawn only on the main thread, so a seed gives the
+//! same run whatever rayon's scheduling.
 
-use rand_chacha::ChaCha8Rng;
 use rand_core::{RngCore, SeedableRng};
+use rand_pcg::Pcg64Mcg;
 
-pub struct Rng(ChaCha8Rng);
+pub struct Rng(Pcg64Mcg);
 
 impl Rng {
     pub fn new(seed: u64) -> Self {
-        Self(ChaCha8Rng::seed_from_u64(seed))
+        Self(Pcg64Mcg::seed_from_u64(seed))
     }
 
     /// Uniform on [0, 1), 53 random bits.

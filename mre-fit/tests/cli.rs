@@ -47,7 +47,7 @@ fn fits_two_currents_and_writes_json_and_pngs() {
     let generations = fits[0]["generations"].as_u64().unwrap();
     assert_eq!(fits[0]["history"].as_array().unwrap().len() as u64, generations + 1);
     assert!(fits[0]["rmse_n"].as_f64().unwrap() > 0.0);
-    assert_eq!(v["ga"]["seed"], 9);
+    assert_eq!(v["ga_settings"]["seed"], 9);
     for png in ["fit_loops.png", "convergence.png"] {
         let bytes = std::fs::read(dir.join("out").join(png)).unwrap();
         assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n", "{png}");

@@ -135,7 +135,10 @@ pub fn build(root: &Path, target: &Path, args: &[String]) -> Result<PathBuf, Str
     let fitted_target = target.join("fitted");
     std::fs::create_dir_all(&fitted_target).map_err(|e| format!("creating {}: {e}", fitted_target.display()))?;
     let generated = fitted_target.join("mre_optimized.rs");
-    std::fs::write(&generated, source).map_err(|e| format!("writing {}: {e}", generated.display()))?;
+    // Rewriting an unchanged file would make cargo rebuild three crates for nothing.
+    if std::fs::read_to_string(&generated).ok().as_deref() != Some(source.as_str()) {
+        std::fs::write(&generated, source).map_err(|e| format!("writing {}: {e}", generated.display()))?;
+    }
     let mut inner = absolute_paths(&rest)?;
     let out = match inner.iter().position(|a| a == "--out") {
         Some(p) => PathBuf::from(&inner[p + 1]),
