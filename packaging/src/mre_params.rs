@@ -146,7 +146,9 @@ pub fn build(root: &Path, target: &Path, args: &[String]) -> Result<PathBuf, Str
     };
     inner.extend(["--out".to_string(), out.display().to_string(), "--platforms".to_string(), "linux64".to_string()]);
     eprintln!("packaging: --mre-params {}: building with MRBD_MRE_PARAMS={} in {}", json_path.display(), generated.display(), fitted_target.display());
-    let mut cargo_args = vec!["run", "--release", "--quiet", "-p", "packaging", "--"];
+    // The packaging tool itself only writes a zip: its dev build compiles faster;
+    // it still builds the FMU binary with --release.
+    let mut cargo_args = vec!["run", "--quiet", "-p", "packaging", "--"];
     cargo_args.extend(inner.iter().map(String::as_str));
     let path = crate::build::tool_path(root);
     crate::build::cargo(root, &fitted_target, &path, &cargo_args, &[("MRBD_MRE_PARAMS", &generated.display().to_string())])?;
