@@ -9,8 +9,10 @@
 pub trait Ode<const N: usize> {
     fn rhs(&self, t: f64, y: &[f64; N], dy: &mut [f64; N]);
 
-    /// How many leading states evolve; the rest are constant and are not
-    /// carried (nor counted in the error norm).
+    /// How many leading states evolve; the rest have derivative 0 and are
+    /// left out of the error norm (they would dilute it). The stage loops
+    /// still run over all N: a fixed trip count lets them be unrolled and
+    /// vectorised, which costs less than skipping the constant states.
     fn dimension(&self) -> usize {
         N
     }
@@ -240,10 +242,10 @@ impl<const N: usize> Dopri5<N> {
             self.h = self.initial_step(sys, t0, &yc, &k1, tol, t_limit - t0);
         }
         let (mut k2, mut k3, mut k4, mut k5, mut k6, mut k7) = ([0.0; N], [0.0; N], [0.0; N], [0.0; N], [0.0; N], [0.0; N]);
-        // The constant trailing states ride along unchanged.
+        // The constant trailing states ride along unchanged (derivative 0).
         let n = sys.dimension();
-        let mut ys = yc;
-        let mut y_new = yc;
+        let mut ys = [0.0; N];
+        let mut y_new = [0.0; N];
         let mut err = [0.0; N];
         let mut rejected = 0u64;
         loop {
@@ -258,33 +260,33 @@ impl<const N: usize> Dopri5<N> {
                 return Err(IntegratorError::StepSizeUnderflow { t: t0, h });
             }
 
-            for i in 0..n {
+            for i in 0..N {
                 ys[i] = yc[i] + h * A21 * k1[i];
             }
             sys.rhs(t0 + C2 * h, &ys, &mut k2);
-            for i in 0..n {
+            for i in 0..N {
                 ys[i] = yc[i] + h * (A31 * k1[i] + A32 * k2[i]);
             }
             sys.rhs(t0 + C3 * h, &ys, &mut k3);
-            for i in 0..n {
+            for i in 0..N {
                 ys[i] = yc[i] + h * (A41 * k1[i] + A42 * k2[i] + A43 * k3[i]);
             }
             sys.rhs(t0 + C4 * h, &ys, &mut k4);
-            for i in 0..n {
+            for i in 0..N {
                 ys[i] = yc[i] + h * (A51 * k1[i] + A52 * k2[i] + A53 * k3[i] + A54 * k4[i]);
             }
             sys.rhs(t0 + C5 * h, &ys, &mut k5);
-            for i in 0..n {
+            for i in 0..N {
                 ys[i] = yc[i] + h * (A61 * k1[i] + A62 * k2[i] + A63 * k3[i] + A64 * k4[i] + A65 * k5[i]);
             }
             let t_new = if last { t_limit } else { t0 + h };
             sys.rhs(t_new, &ys, &mut k6);
-            for i in 0..n {
+            for i in 0..N {
                 y_new[i] = yc[i] + h * (A71 * k1[i] + A73 * k3[i] + A74 * k4[i] + A75 * k5[i] + A76 * k6[i]);
             }
             sys.rhs(t_new, &y_new, &mut k7);
             self.stats.rhs_evaluations = self.stats.rhs_evaluations.saturating_add(6);
-            for i in 0..n {
+            for i in 0..N {
                 err[i] = h * (E1 * k1[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] + E7 * k7[i]);
             }
             let norm = error_norm(n, &err, &yc, &y_new, tol);

@@ -115,6 +115,9 @@ pub struct Simulation {
     solver: Dopri5<N_STATES>,
     tolerance: Tolerance,
     inputs: Inputs,
+    /// The rear tyre's phase lag behind the front (sin, cos of k·L), fixed
+    /// by the parameters; computed once, not per segment.
+    rear_lag: (f64, f64),
     /// Whether any input drives the equations: then the integrator stops
     /// at every communication point, where the inputs change.
     uses_inputs: bool,
@@ -139,6 +142,7 @@ impl Simulation {
             // Absolute tolerance on the scale of 1 mm, 1 mrad, 1 mm/s and 1 mJ.
             tolerance: Tolerance { relative: parameters.tolerance, absolute: parameters.tolerance * 1e-3 },
             inputs: Inputs::new(t_start),
+            rear_lag: car.road.rear_lag(),
             uses_inputs: parameters.external_road
                 || parameters.control == super::control::ControlMode::External
                 || parameters.subsystem != Subsystem::Full,
@@ -275,7 +279,7 @@ impl Simulation {
         Segment {
             car: &self.car,
             t_start: self.t_start,
-            rear_lag: rear_on_road.then(|| self.car.road.rear_lag()),
+            rear_lag: rear_on_road.then_some(self.rear_lag),
             inputs: self.uses_inputs.then_some(&self.inputs),
             external_road: self.external_road,
         }
@@ -314,7 +318,7 @@ impl Simulation {
             let segment = Segment {
                 car: &self.car,
                 t_start: self.t_start,
-                rear_lag: entry.is_some_and(|te| t >= te).then(|| self.car.road.rear_lag()),
+                rear_lag: entry.is_some_and(|te| t >= te).then_some(self.rear_lag),
                 inputs: self.uses_inputs.then_some(&self.inputs),
                 external_road: self.external_road,
             };
