@@ -477,6 +477,12 @@ pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
 
 // ------------------------------------------------------- co-simulation
 
+/// The value references and derivative orders of the two derivative calls.
+unsafe fn refs_and_orders<'a>(vr: *const fmi2ValueReference, nvr: usize, order: *const fmi2Integer) -> Outcome<(&'a [u32], &'a [i32])> {
+    // SAFETY: by contract `nvr` readable elements each, checked for NULL.
+    unsafe { Ok((ptr::slice(vr, nvr, "vr").map_err(Failure::Error)?, ptr::slice(order, nvr, "order").map_err(Failure::Error)?)) }
+}
+
 #[no_mangle]
 pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
     c: fmi2Component,
@@ -487,8 +493,7 @@ pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
 ) -> fmi2Status {
     unsafe {
         call(c, "fmi2SetRealInputDerivatives", |inst| {
-            let refs = ptr::slice(vr, nvr, "vr").map_err(Failure::Error)?;
-            let orders = ptr::slice(order, nvr, "order").map_err(Failure::Error)?;
+            let (refs, orders) = refs_and_orders(vr, nvr, order)?;
             let values = ptr::slice(value, nvr, "value").map_err(Failure::Error)?;
             inst.set_input_derivatives(refs, orders, values)
         })
@@ -505,8 +510,7 @@ pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(
 ) -> fmi2Status {
     unsafe {
         call(c, "fmi2GetRealOutputDerivatives", |inst| {
-            let refs = ptr::slice(vr, nvr, "vr").map_err(Failure::Error)?;
-            let orders = ptr::slice(order, nvr, "order").map_err(Failure::Error)?;
+            let (refs, orders) = refs_and_orders(vr, nvr, order)?;
             let values = ptr::slice_mut(value, nvr, "value").map_err(Failure::Error)?;
             inst.output_derivatives(refs, orders, values)
         })

@@ -307,7 +307,7 @@ impl Instance {
             if s == 0.0 {
                 continue;
             }
-            let sensitivity = sim.input_sensitivities(input, sensitivity_step(input, sim.inputs().value(input)));
+            let sensitivity = sim.input_sensitivities(input).ok_or_else(|| Failure::Fatal(format!("no sensitivities for {input:?}")))?;
             for (v, r) in outputs.iter().zip(result.iter_mut()) {
                 *r += s * binding::output(&sensitivity, v.var).ok_or_else(|| Failure::Fatal(format!("{} is not wired to a model field", v.name)))?;
             }
@@ -467,15 +467,4 @@ fn causality_name(c: Causality) -> &'static str {
         Causality::Parameter => "parameter",
         Causality::CalculatedParameter => "calculated parameter",
     }
-}
-
-/// Central-difference step for an input: ~1e-6 of its size or of its
-/// typical scale (mm, mrad, mm/s, N), small against the MRE's 1/β ≈ 1.5 mm.
-fn sensitivity_step(input: Input, value: f64) -> f64 {
-    let scale = match input {
-        Input::PackForce | Input::PackMoment => 1.0,
-        Input::CommandFront | Input::CommandRear => 1e-2,
-        _ => 1e-3,
-    };
-    1e-6 * value.abs().max(scale)
 }

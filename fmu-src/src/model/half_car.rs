@@ -298,14 +298,12 @@ impl HalfCar {
         }
         let g_hat = [y[G_HAT], y[G_HAT + 1], y[G_HAT + 2], y[G_HAT + 3]];
         let mut law = control::control_law(&self.gains, battery, y[RHO_HAT], &g_hat, self.vehicle.m_b);
-        let commands = match self.control {
-            ControlMode::Passive => [self.current; 2],
-            ControlMode::SemiActive => battery_force.map(|f| control::on_off_command(&self.gains, law.force_demand, f)),
-            ControlMode::External => drive.commands,
-        };
-        if self.control != ControlMode::SemiActive {
+        if self.control == ControlMode::External {
+            // The demand is reported only where it is used.
             law.force_demand = 0.0;
+            return (law, drive.commands);
         }
+        let commands = battery_force.map(|f| control::on_off_command(&self.gains, law.force_demand, f));
         (law, commands)
     }
 

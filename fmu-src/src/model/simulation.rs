@@ -315,6 +315,7 @@ impl Simulation {
             }
             let kink = entry.filter(|&te| t < te);
             let limit = kink.map_or(horizon, |te| te.min(horizon));
+            // Field by field: self.segment() would borrow the solver as well.
             let segment = Segment {
                 car: &self.car,
                 t_start: self.t_start,
@@ -415,20 +416,15 @@ impl Simulation {
         moved(1.0).zip(&moved(-1.0), |a, b| (a - b) / (2.0 * EPS))
     }
 
-    /// Derivatives of all outputs with respect to one input at the present
-    /// time. For the pack's chassis and current-command inputs they are
-    /// exact (chain rule through the mount deflections and forces); for any
-    /// other input a central difference with `step` (the outputs depend on
-    /// the inputs algebraically).
-    pub fn input_sensitivities(&self, input: Input, step: f64) -> Outputs {
-        if self.car.subsystem == Subsystem::Pack {
-            if let Some(exact) = self.pack_sensitivities(input) {
-                return exact;
-            }
-        }
-        self.sensitivities_by_difference(input, step)
+    /// Exact derivatives of all outputs with respect to one input at the
+    /// present time (chain rule through the mount deflections and forces),
+    /// for the inputs of MRBDPack, the FMU that provides them; none else.
+    pub fn input_sensitivities(&self, input: Input) -> Option<Outputs> {
+        (self.car.subsystem == Subsystem::Pack).then(|| self.pack_sensitivities(input)).flatten()
     }
 
+    /// The same by a central difference with `step` in the input's unit:
+    /// the independent check of [`Simulation::input_sensitivities`].
     pub fn sensitivities_by_difference(&self, input: Input, step: f64) -> Outputs {
         let moved = |delta: f64| {
             let mut sim = self.clone();
