@@ -74,6 +74,20 @@ impl ModelInterface {
     pub fn input_knowns<'a>(&'a self, row: &'a Variable) -> impl Iterator<Item = &'static Variable> + 'a {
         self.knowns(row).filter(|v| v.causality == Causality::Input)
     }
+
+    /// Whether `row` is an unknown of initialisation (`<InitialUnknowns>`,
+    /// FMI 3.0 `<InitialUnknown>`): every output, calculated parameter, state
+    /// and derivative, all of them initial="calculated".
+    pub fn is_initial_unknown(&self, row: &Variable) -> bool {
+        matches!(row.causality, Causality::Output | Causality::CalculatedParameter) || row.derivative.is_some() || self.is_state(row.var)
+    }
+
+    /// What an initial unknown depends on at initialisation, in table order:
+    /// every parameter, and the inputs it feeds through from.
+    pub fn initial_knowns<'a>(&'a self, row: &'a Variable) -> impl Iterator<Item = &'static Variable> + 'a {
+        let inputs: Vec<Var> = self.input_knowns(row).map(|i| i.var).collect();
+        self.variables.iter().filter(move |k| k.is_parameter() || inputs.contains(&k.var))
+    }
 }
 
 pub const HALF_CAR: ModelInterface = ModelInterface {
@@ -123,8 +137,25 @@ pub struct Capabilities {
     pub can_serialize_fmu_state: bool,
     pub provides_directional_derivative: bool,
     pub needs_execution_tool: bool,
-    /// Model Exchange: fmi2CompletedIntegratorStep need not be called.
+    /// Model Exchange: fmi2CompletedIntegratorStep need not be called
+    /// (FMI 3.0: needsCompletedIntegratorStep is its negation).
     pub completed_integrator_step_not_needed: bool,
+    // FMI 3.0 only (`<ModelExchange>` and `<CoSimulation>` of the FMI 3.0
+    // description). They are not part of the FMI 2.0 interface text
+    // (guid.rs), so they leave the FMI 2.0 GUID alone.
+    /// fmi3GetAdjointDerivative: the transposed Jacobian times a seed.
+    pub provides_adjoint_derivatives: bool,
+    /// fmi3GetNumberOfVariableDependencies / fmi3GetVariableDependencies.
+    pub provides_per_element_dependencies: bool,
+    /// fmi3EvaluateDiscreteStates.
+    pub provides_evaluate_discrete_states: bool,
+    /// Co-Simulation: the intermediate update callback is called inside fmi3DoStep.
+    pub provides_intermediate_update: bool,
+    /// Co-Simulation: fmi3DoStep may stop before the communication point.
+    pub might_return_early_from_do_step: bool,
+    pub can_return_early_after_intermediate_update: bool,
+    /// Co-Simulation: fmi3DoStep may ask for event mode (eventHandlingNeeded).
+    pub has_event_mode: bool,
 }
 
 /// The flags every FMU of the workspace shares; each model adjusts some.
@@ -145,6 +176,21 @@ pub const CAPABILITIES: Capabilities = Capabilities {
     needs_execution_tool: false,
     // Nothing happens at the end of an integrator step.
     completed_integrator_step_not_needed: true,
+    // The chain rule of the directional derivatives, transposed (MRBDPack's
+    // sensitivities of the force and moment to the chassis motion).
+    provides_adjoint_derivatives: true,
+    // Dependencies are declared per variable in <ModelStructure>; the two
+    // arrays (the linear modes) are calculated parameters, never knowns.
+    provides_per_element_dependencies: false,
+    // No discrete states: the rear tyre's entry is a time event of the road.
+    provides_evaluate_discrete_states: false,
+    // fmi3DoStep integrates to the communication point in one call.
+    provides_intermediate_update: false,
+    might_return_early_from_do_step: false,
+    can_return_early_after_intermediate_update: false,
+    // The rear tyre's entry is handled inside fmi3DoStep (Co-Simulation
+    // without event mode, as in FMI 2.0).
+    has_event_mode: false,
 };
 
 /// Log categories declared in `<LogCategories>` and honoured by

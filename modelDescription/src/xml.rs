@@ -3,7 +3,7 @@
 
 use crate::interface::{ModelInterface, DEFAULT_EXPERIMENT, LOG_CATEGORIES};
 use crate::units::UNITS;
-use crate::variables::{Causality, Initial, Var, VarType, Variability, Variable, ENUMERATIONS};
+use crate::variables::{Causality, Initial, VarType, Variability, Variable, ENUMERATIONS};
 use serde::Serialize;
 
 #[derive(Serialize)]
@@ -369,15 +369,8 @@ fn model_structure(model: &ModelInterface) -> ModelStructure {
     let initial_unknowns = model
         .variables
         .iter()
-        .filter(|v| {
-            matches!(v.causality, Causality::Output | Causality::CalculatedParameter)
-                || v.derivative.is_some()
-                || model.is_state(v.var)
-        })
-        .map(|v| {
-            let inputs: Vec<Var> = model.input_knowns(v).map(|i| i.var).collect();
-            unknown(v, index_list(model, model.variables.iter().filter(|k| k.is_parameter() || inputs.contains(&k.var))))
-        })
+        .filter(|v| model.is_initial_unknown(v))
+        .map(|v| unknown(v, index_list(model, model.initial_knowns(v))))
         .collect();
     ModelStructure {
         outputs: Unknowns { unknowns: outputs },
