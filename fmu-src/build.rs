@@ -1,6 +1,7 @@
-//! Computes each FMU's GUID from the variable table at build time, so that
-//! fmi2Instantiate compares with a constant instead of hashing the
-//! interface on every call (and no cached String outlives dlclose).
+//! Computes each FMU's GUID and FMI 3.0 instantiation token from the variable
+//! table at build time, so that fmi2Instantiate compares with a constant
+//! instead of hashing the interface on every call (and no cached String
+//! outlives dlclose).
 
 use std::path::PathBuf;
 
@@ -14,6 +15,6 @@ fn main() -> Result<(), String> {
         guid(&model_description::HALF_CAR),
         guid(&model_description::PACK),
         guid(&model_description::BODY)
-    );
+    ) + &format!("pub const TOKENS: [&str; 3] = {:?};\n", model_description::MODELS.map(model_description::guid::instantiation_token));
     std::fs::write(&out, text).map_err(|e| format!("writing {}: {e}", out.display()))
 }
