@@ -1,5 +1,9 @@
-//! Writes `modelDescription.xml` (FMI 2.0) from the variable table.
-//! The serde types mirror the XML schema; attributes carry serde's `@` prefix.
+//! Writes `modelDescription.xml` (FMI 2.0) from the variable table; the
+//! FMI 3.0 writer ([`fmi3`]) shares its units, log categories, default
+//! experiment and attribute values. The serde types mirror the XML schema;
+//! attributes carry serde's `@` prefix.
+
+pub mod fmi3;
 
 use crate::interface::{ModelInterface, DEFAULT_EXPERIMENT, LOG_CATEGORIES};
 use crate::units::UNITS;
@@ -178,7 +182,7 @@ struct CategoryXml {
     #[serde(rename = "@name")]
     name: &'static str,
     #[serde(rename = "@description")]
-    description: &'static str,
+    description: String,
 }
 
 #[derive(Serialize)]
@@ -379,6 +383,51 @@ fn model_structure(model: &ModelInterface) -> ModelStructure {
     }
 }
 
+const AUTHOR: &str = "mrbd-fmu";
+
+fn generation_tool() -> String {
+    format!("mrbd-fmu packaging {}", env!("CARGO_PKG_VERSION"))
+}
+
+fn unit_definitions() -> UnitDefinitions {
+    UnitDefinitions {
+        units: UNITS
+            .iter()
+            .map(|u| UnitXml {
+                name: u.name,
+                base_unit: BaseUnitXml { kg: u.base[0], m: u.base[1], s: u.base[2], a: u.base[3], rad: u.base[7] },
+                display_units: u.display.iter().map(|d| DisplayUnitXml { name: d.name, factor: d.factor }).collect(),
+            })
+            .collect(),
+    }
+}
+
+/// The log categories, each description passed through `describe` (which
+/// names the standard's functions).
+fn log_categories(describe: impl Fn(&str) -> String) -> LogCategories {
+    LogCategories {
+        categories: LOG_CATEGORIES.iter().map(|&(name, description)| CategoryXml { name, description: describe(description) }).collect(),
+    }
+}
+
+fn default_experiment() -> DefaultExperiment {
+    DefaultExperiment {
+        start_time: DEFAULT_EXPERIMENT.start_time,
+        stop_time: DEFAULT_EXPERIMENT.stop_time,
+        tolerance: DEFAULT_EXPERIMENT.tolerance,
+        step_size: DEFAULT_EXPERIMENT.step_size,
+    }
+}
+
+/// The document with its XML declaration, indented by two spaces.
+fn document(root: &impl Serialize) -> Result<String, quick_xml::SeError> {
+    let mut body = String::new();
+    let mut ser = quick_xml::se::Serializer::new(&mut body);
+    ser.indent(' ', 2);
+    root.serialize(ser)?;
+    Ok(format!("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n{body}\n"))
+}
+
 fn model_description(model: &ModelInterface, guid: String, generation_date_and_time: &str) -> ModelDescription {
     let c = model.capabilities;
     ModelDescription {
@@ -386,9 +435,9 @@ fn model_description(model: &ModelInterface, guid: String, generation_date_and_t
         model_name: model.identifier,
         guid,
         description: model.description.to_string(),
-        author: "mrbd-fmu",
+        author: AUTHOR,
         version: env!("CARGO_PKG_VERSION"),
-        generation_tool: format!("mrbd-fmu packaging {}", env!("CARGO_PKG_VERSION")),
+        generation_tool: generation_tool(),
         generation_date_and_time: generation_date_and_time.to_string(),
         variable_naming_convention: "structured",
         number_of_event_indicators: 0,
@@ -415,16 +464,7 @@ fn model_description(model: &ModelInterface, guid: String, generation_date_and_t
             can_serialize_fmu_state: c.can_serialize_fmu_state,
             provides_directional_derivative: c.provides_directional_derivative,
         },
-        unit_definitions: UnitDefinitions {
-            units: UNITS
-                .iter()
-                .map(|u| UnitXml {
-                    name: u.name,
-                    base_unit: BaseUnitXml { kg: u.base[0], m: u.base[1], s: u.base[2], a: u.base[3], rad: u.base[7] },
-                    display_units: u.display.iter().map(|d| DisplayUnitXml { name: d.name, factor: d.factor }).collect(),
-                })
-                .collect(),
-        },
+        unit_definitions: unit_definitions(),
         type_definitions: TypeDefinitions {
             types: ENUMERATIONS
                 .iter()
@@ -437,15 +477,8 @@ fn model_description(model: &ModelInterface, guid: String, generation_date_and_t
                 })
                 .collect(),
         },
-        log_categories: LogCategories {
-            categories: LOG_CATEGORIES.iter().map(|&(name, description)| CategoryXml { name, description }).collect(),
-        },
-        default_experiment: DefaultExperiment {
-            start_time: DEFAULT_EXPERIMENT.start_time,
-            stop_time: DEFAULT_EXPERIMENT.stop_time,
-            tolerance: DEFAULT_EXPERIMENT.tolerance,
-            step_size: DEFAULT_EXPERIMENT.step_size,
-        },
+        log_categories: log_categories(str::to_string),
+        default_experiment: default_experiment(),
         model_variables: ModelVariables {
             variables: model.variables.iter().enumerate().map(|(vr, v)| scalar_variable(model, vr, v)).collect(),
         },
@@ -456,12 +489,7 @@ fn model_description(model: &ModelInterface, guid: String, generation_date_and_t
 /// The complete `modelDescription.xml`. `generation_date_and_time` must be
 /// an xs:dateTime such as `2026-12-12T10:00:00Z`.
 pub fn model_description_xml(model: &ModelInterface, generation_date_and_time: &str) -> Result<String, quick_xml::SeError> {
-    let md = model_description(model, crate::guid::guid(model), generation_date_and_time);
-    let mut body = String::new();
-    let mut ser = quick_xml::se::Serializer::new(&mut body);
-    ser.indent(' ', 2);
-    md.serialize(ser)?;
-    Ok(format!("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n{body}\n"))
+    document(&model_description(model, crate::guid::guid(model), generation_date_and_time))
 }
 
 #[cfg(test)]
