@@ -1,8 +1,12 @@
 //! `documentation/index.html`: what the model is, its variables (from the
-//! same table as the XML), its sign conventions and how to use it.
+//! same table as the XML), its sign conventions and how to use it. One page
+//! for both standards: written with FMI 2.0's function names, which
+//! [`Standard::functions`] renames for FMI 3.0; the few statements that
+//! differ are chosen by the standard.
 
-use model_description::variables::{Causality, VarType, Variability};
-use crate::build::Platform;
+use crate::standard::Standard;
+use model_description::fmi3;
+use model_description::variables::{Causality, VarType, Variability, Variable};
 use model_description::{ModelInterface, ModelKind, ENUMERATIONS};
 
 fn escape(text: &str) -> String {
@@ -13,14 +17,40 @@ fn number(x: Option<f64>) -> String {
     x.map_or(String::new(), |v| format!("{v}"))
 }
 
-fn variable_rows(model: &ModelInterface, causality: Causality) -> String {
+/// (name, value reference, type, table row) of each variable as `standard`
+/// declares it: FMI 3.0 folds the linear modes into two arrays.
+fn declared(model: &ModelInterface, standard: Standard) -> Vec<(&'static str, u32, String, &'static Variable)> {
+    match standard {
+        Standard::Fmi2 => model
+            .variables
+            .iter()
+            .enumerate()
+            .map(|(vr, v)| {
+                let kind = match v.var_type {
+                    VarType::Real => "Real".to_string(),
+                    VarType::Integer => "Integer".to_string(),
+                    VarType::Enumeration(e) => format!("Enumeration {e}"),
+                };
+                (v.name, vr as u32, kind, v)
+            })
+            .collect(),
+        Standard::Fmi3 => fmi3::variables(model)
+            .filter_map(|x| {
+                let row = x.row(model)?;
+                let kind = match (x.fmi3_type, x.dimension) {
+                    (fmi3::Fmi3Type::Enumeration(e), _) => format!("Enumeration {e}"),
+                    (t, Some(n)) => format!("{}[{n}]", t.element()),
+                    (t, None) => t.element().to_string(),
+                };
+                Some((x.name, x.value_reference, kind, row))
+            })
+            .collect(),
+    }
+}
+
+fn variable_rows(model: &ModelInterface, standard: Standard, causality: Causality) -> String {
     let mut rows = String::new();
-    for (vr, v) in model.variables.iter().enumerate().filter(|(_, v)| v.causality == causality) {
-        let kind = match v.var_type {
-            VarType::Real => "Real".to_string(),
-            VarType::Integer => "Integer".to_string(),
-            VarType::Enumeration(e) => format!("Enumeration {e}"),
-        };
+    for (name, vr, kind, v) in declared(model, standard).into_iter().filter(|(_, _, _, v)| v.causality == causality) {
         let variability = match v.variability {
             Variability::Fixed => "fixed",
             Variability::Tunable => "tunable",
@@ -33,7 +63,7 @@ fn variable_rows(model: &ModelInterface, causality: Causality) -> String {
         };
         rows.push_str(&format!(
             "<tr><td><code>{}</code></td><td>{}</td><td>{kind}</td><td>{variability}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
-            escape(v.name),
+            escape(name),
             vr,
             escape(&unit),
             number(v.start),
@@ -85,34 +115,65 @@ fn optimized_section() -> String {
     )
 }
 
-/// `with_validation`: the archive also carries documentation/validation.html.
-fn binary_list(binaries: &[(Platform, String)]) -> String {
+/// Each binary's folder under `binaries/` and how it was built.
+fn binary_list(binaries: &[(&str, String)]) -> String {
     binaries
         .iter()
-        .map(|(p, how)| format!("<li><code>binaries/{}/</code>: built by {}; its imports and exports checked at packaging</li>", p.folder(), escape(how)))
+        .map(|(folder, how)| format!("<li><code>binaries/{folder}/</code>: built by {}; its imports and exports checked at packaging</li>", escape(how)))
         .collect()
 }
 
-/// What this FMU is for, before the model description they share.
-fn role(model: &ModelInterface) -> &'static str {
-    match model.kind {
-        ModelKind::HalfCar => "<p>The whole half-car. With <code>road.source</code> = external the tyres follow the road inputs; \
-with <code>control.mode</code> = semiActive the adaptive sliding-mode controller (<a href=\"controller.html\">controller.html</a>) sets the coil \
-currents through the clipped on-off law and a first-order coil lag; with external they follow the current-command inputs.</p>",
-        ModelKind::Pack => "<p><b>MRBDPack</b> is the battery pack on its two MRE mounts, for attaching to your own chassis \
-model: give it the chassis CG motion (<code>chassis.z</code>, <code>chassis.theta</code>, <code>chassis.v</code>, \
-<code>chassis.omega</code>) and apply <code>pack.force</code> and <code>pack.moment</code> to the chassis at its CG. \
-Coupled with HalfCarBody it reproduces MRBDHalfCar. Inside a step the positions are extrapolated with the \
+/// How inputs move inside a step: FMI 3.0 has no fmi3SetInputDerivatives.
+fn extrapolation(standard: Standard) -> &'static str {
+    match standard {
+        Standard::Fmi2 => "Inside a step the positions are extrapolated with the \
 velocity inputs (or with their derivatives from fmi2SetRealInputDerivatives) and the velocities with their \
-derivatives; fmi2GetRealOutputDerivatives gives the rates of the force and moment, and \
-fmi2GetDirectionalDerivative their sensitivities to the inputs.</p>",
-        ModelKind::Body => "<p><b>HalfCarBody</b> is the half-car without its battery pack (chassis and two wheels on the \
-sinusoidal road), loaded at the chassis CG by <code>pack.force</code> (up) and <code>pack.moment</code> (nose-down); it \
-stands in for a user's vehicle model. fmi2GetRealOutputDerivatives gives the chassis velocities and accelerations.</p>",
+derivatives;",
+        Standard::Fmi3 => "Inside a step the positions are extrapolated with the velocity inputs and the velocities are held;",
     }
 }
 
-pub fn index_html(model: &ModelInterface, guid: &str, with_validation: bool, binaries: &[(Platform, String)]) -> String {
+/// What this FMU is for, before the model description they share.
+fn role(model: &ModelInterface, standard: Standard) -> String {
+    match model.kind {
+        ModelKind::HalfCar => "<p>The whole half-car. With <code>road.source</code> = external the tyres follow the road inputs; \
+with <code>control.mode</code> = semiActive the adaptive sliding-mode controller (<a href=\"controller.html\">controller.html</a>) sets the coil \
+currents through the clipped on-off law and a first-order coil lag; with external they follow the current-command inputs.</p>"
+            .to_string(),
+        ModelKind::Pack => format!("<p><b>MRBDPack</b> is the battery pack on its two MRE mounts, for attaching to your own chassis \
+model: give it the chassis CG motion (<code>chassis.z</code>, <code>chassis.theta</code>, <code>chassis.v</code>, \
+<code>chassis.omega</code>) and apply <code>pack.force</code> and <code>pack.moment</code> to the chassis at its CG. \
+Coupled with HalfCarBody it reproduces MRBDHalfCar. {} fmi2GetRealOutputDerivatives gives the rates of the force and moment, and \
+fmi2GetDirectionalDerivative their sensitivities to the inputs.</p>", extrapolation(standard)),
+        ModelKind::Body => "<p><b>HalfCarBody</b> is the half-car without its battery pack (chassis and two wheels on the \
+sinusoidal road), loaded at the chassis CG by <code>pack.force</code> (up) and <code>pack.moment</code> (nose-down); it \
+stands in for a user's vehicle model. fmi2GetRealOutputDerivatives gives the chassis velocities and accelerations.</p>"
+            .to_string(),
+    }
+}
+
+/// The first item of "Behaviour at the interface": what is exported and provided.
+fn interface_summary(standard: Standard) -> &'static str {
+    match standard {
+        Standard::Fmi2 => "Every one of the 44 FMI 2.0 functions (Model Exchange and Co-Simulation) is exported. FMU states can be saved, restored
+and serialised: the bytes hold no pointers and carry a format version, the GUID, their length and a
+checksum; a restored state continues bit-identically, also in another process. Input derivatives
+(order 1) make an input a straight line over the following steps until its value is set again; output
+derivatives (order 1) are central differences along the solution (~1e-9 relative); directional
+derivatives are exact (see Model Exchange). Asynchronous stepping is not provided.",
+        Standard::Fmi3 => "The FMI 3.0 functions of Model Exchange and Co-Simulation are exported by the same binary as the FMI 2.0
+ones; those of Scheduled Execution and clocks refuse with a message (see FMI 3.0 below). FMU states can be saved,
+restored and serialised: the bytes hold no pointers and carry a format version, the model's identity, their length
+and a checksum; a restored state continues bit-identically, also in another process. Output derivatives (order 1)
+are central differences along the solution (~1e-9 relative); directional and adjoint derivatives are exact (see
+Model Exchange).",
+    }
+}
+
+/// The page of `model` in `standard`. `with_validation`: the archive also
+/// carries documentation/validation.html; `binaries`: (folder, how built).
+pub fn index_html(model: &ModelInterface, standard: Standard, with_validation: bool, binaries: &[(&str, String)]) -> String {
+    let (token_name, token) = standard.token(model);
     let validation = if with_validation {
         "<p>How this FMU compares with the paper and with the independent reference: \
          <a href=\"validation.html\">validation report</a>.</p>"
@@ -121,18 +182,18 @@ pub fn index_html(model: &ModelInterface, guid: &str, with_validation: bool, bin
     };
     let head = "<tr><th>name</th><th>value reference</th><th>type</th><th>variability</th><th>unit</th>\
                 <th>start</th><th>min</th><th>max</th><th>description</th></tr>";
-    format!(
+    let page = format!(
         r#"<!DOCTYPE html>
 <html lang="en"><head><meta charset="utf-8"><title>{id}</title>
 <style>body{{font-family:sans-serif;max-width:70em;margin:2em auto;line-height:1.45}}
 table{{border-collapse:collapse;font-size:90%}}td,th{{border:1px solid #bbb;padding:2px 6px;vertical-align:top}}
 code,pre{{background:#f4f4f4}}pre{{padding:.6em}}</style></head><body>
-<h1>{id} &mdash; FMI 2.0 Model Exchange and Co-Simulation</h1>
+<h1>{id} &mdash; {standard} Model Exchange and Co-Simulation</h1>
 {role}
 <p>A half-car electric vehicle on a sinusoidal road whose battery pack sits on semi-active
 magnetorheological-elastomer (MRE) battery-pack dampers (MRBD, 6 degrees of freedom), or is bolted
 to the chassis (WOMRBD, 4 degrees of freedom). The model follows the paper "Design and Dynamic Modeling of
-Magnetorheological Elastomer Battery Pack Dampers for Electric Vehicles" made self-consistent where the paper contradicts itself (<a href=\"paper-differences.html\">paper-differences.html</a>). GUID <code>{guid}</code>.</p>
+Magnetorheological Elastomer Battery Pack Dampers for Electric Vehicles" made self-consistent where the paper contradicts itself (<a href=\"paper-differences.html\">paper-differences.html</a>). {token_name} <code>{token}</code>.</p>
 {validation}
 {model_page}
 
@@ -197,12 +258,7 @@ a linux64 binary built by cargo-zigbuild needs glibc 2.17 or newer.</p>
 
 <h2>Behaviour at the interface</h2>
 <ul>
-<li>Every one of the 44 FMI 2.0 functions (Model Exchange and Co-Simulation) is exported. FMU states can be saved, restored
-and serialised: the bytes hold no pointers and carry a format version, the GUID, their length and a
-checksum; a restored state continues bit-identically, also in another process. Input derivatives
-(order 1) make an input a straight line over the following steps until its value is set again; output
-derivatives (order 1) are central differences along the solution (~1e-9 relative); directional
-derivatives are exact (see Model Exchange). Asynchronous stepping is not provided.</li>
+<li>{interface}</li>
 <li>Without a logger callback, messages go to the standard error stream.</li>
 <li>Any <code>fmi2Error</code> moves the instance to the error state, where only reading values, fmi2Terminate,
 fmi2Reset, fmi2SetFMUstate and fmi2FreeInstance are accepted.</li>
@@ -211,6 +267,7 @@ instantiation; <code>logEvents</code> and <code>logAll</code> (one line per step
 </ul>
 
 {model_exchange}
+{fmi3_section}
 <h2>Enumerations</h2>
 <ul>
 {enums}</ul>
@@ -248,12 +305,51 @@ fmi2ExitInitializationMode on and recomputed when <code>current</code> changes.<
         model_page = crate::model_docs::index_link(),
         binaries = binary_list(binaries),
         id = model.identifier,
-        role = role(model),
-        inputs = variable_rows(model, Causality::Input),
-        parameters = variable_rows(model, Causality::Parameter),
-        outputs = variable_rows(model, Causality::Output),
-        calculated = variable_rows(model, Causality::CalculatedParameter),
-        locals = variable_rows(model, Causality::Local),
-        model_exchange = crate::model_exchange_doc::section(model),
-    )
+        standard = standard.name(),
+        role = role(model, standard),
+        interface = interface_summary(standard),
+        inputs = variable_rows(model, standard, Causality::Input),
+        parameters = variable_rows(model, standard, Causality::Parameter),
+        outputs = variable_rows(model, standard, Causality::Output),
+        calculated = variable_rows(model, standard, Causality::CalculatedParameter),
+        locals = variable_rows(model, standard, Causality::Local),
+        model_exchange = crate::model_exchange_doc::section(model, standard),
+        fmi3_section = if standard == Standard::Fmi3 { crate::fmi3_doc::section(model) } else { String::new() },
+    );
+    standard.functions(&page)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn page(model: &ModelInterface, standard: Standard) -> String {
+        index_html(model, standard, false, &[("x86_64-linux", "cargo build".to_string())])
+    }
+
+    #[test]
+    fn the_fmi3_page_speaks_fmi3_and_lists_the_arrays_and_time() {
+        for model in model_description::MODELS {
+            let html = page(model, Standard::Fmi3);
+            assert!(!html.contains("fmi2") && !html.contains("GUID"), "{}: an FMI 2.0 name is left", model.identifier);
+            assert!(html.contains("FMI 3.0 Model Exchange and Co-Simulation") && html.contains("<code>time</code>"));
+            assert!(html.contains(&model_description::guid::instantiation_token(model)));
+            assert!(html.contains("<code>fmi3DoStep</code>") && html.contains("fmi3InstantiateModelExchange"));
+        }
+        let html = page(&model_description::HALF_CAR, Standard::Fmi3);
+        assert!(html.contains("<tr><td><code>modes.frequency</code></td><td>51</td><td>Float64[6]</td>"), "the array's row");
+        assert!(!html.contains("modes.frequency[2]"));
+        assert!(html.contains("<td><code>mount</code></td><td>2</td><td>Enumeration MountType</td>"));
+    }
+
+    #[test]
+    fn the_fmi2_page_speaks_fmi2() {
+        for model in model_description::MODELS {
+            let html = page(model, Standard::Fmi2);
+            assert!(!html.contains("fmi3") && !html.contains("FMI 3.0"), "{}", model.identifier);
+            assert!(html.contains(&model_description::guid::guid(model)));
+        }
+        assert!(page(&model_description::PACK, Standard::Fmi2).contains("fmi2SetRealInputDerivatives"));
+        assert!(page(&model_description::HALF_CAR, Standard::Fmi2).contains("<td><code>modes.frequency[6]</code></td><td>56</td><td>Real</td>"));
+    }
 }

@@ -2,28 +2,33 @@
 //! `target/fmu/MRBDHalfCar.fmu`, and beside it `MRBDPack.fmu` and
 //! `HalfCarBody.fmu` (the same binary under their model identifiers), and
 //! the systems of the two: `MRBDSystem.ssp` (Co-Simulation) and
-//! `MRBDSystemME.ssp` (Model Exchange).
+//! `MRBDSystemME.ssp` (Model Exchange). The same five files as FMI 3.0 go
+//! to `target/fmu/fmi3/` (standard.rs).
 
 mod archive;
 mod binary_checks;
 mod build;
 mod documentation;
+mod fmi3_doc;
 mod markdown;
 mod model_docs;
 mod model_exchange_doc;
 mod mre_params;
 mod reference_results;
 mod ssp;
+mod standard;
 mod timestamp;
 
 use build::{Built, Platform};
+use standard::Standard;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 const USAGE: &str = "usage: cargo run --release -p packaging [-- options]\n\
 Builds the MRBDHalfCar cdylib in release mode and packs it with its\n\
-modelDescription.xml and documentation into an FMI 2.0 Model Exchange and Co-Simulation FMU.\n\
-  --out FILE                 the .fmu to write (default target/fmu/MRBDHalfCar.fmu)\n\
+modelDescription.xml and documentation into an FMI 2.0 Model Exchange and Co-Simulation FMU,\n\
+and the same as FMI 3.0 under fmi3/ beside it.\n\
+  --out FILE                 the .fmu to write (default target/fmu/MRBDHalfCar.fmu; FMI 3.0: fmi3/ beside it)\n\
   --platforms LIST           e.g. linux64,win64 (default: every platform whose toolchain is installed)\n\
   --validation-html FILE     add FILE as documentation/validation.html\n\
   --reference-results DIR    add DIR/MRBDHalfCar_out.csv (from validation/reference_results.py)\n\
@@ -68,20 +73,37 @@ fn run() -> Result<PathBuf, String> {
         }
     }
     let built = build_platforms(&root, &target, platforms)?;
-    let mut entries = fmu_entries(&model_description::HALF_CAR, &built, validation_html.is_some())?;
-    if let Some(path) = validation_html {
-        let report = std::fs::read(&path).map_err(|e| format!("reading {}: {e}", path.display()))?;
-        entries.push(("documentation/validation.html".to_string(), report));
+    let report = match validation_html {
+        Some(path) => Some(std::fs::read(&path).map_err(|e| format!("reading {}: {e}", path.display()))?),
+        None => None,
+    };
+    let folder = out.parent().map(PathBuf::from).unwrap_or_default();
+    let name = out.file_name().map(PathBuf::from).unwrap_or_default();
+    for standard in Standard::ALL {
+        write_fmus(standard, &standard.folder(&folder).join(&name), &built, report.as_deref(), reference_dir.as_deref())?;
+    }
+    Ok(out)
+}
+
+/// The three FMUs of `standard` (MRBDHalfCar at `half_car`, the coupling FMUs
+/// beside it) and the systems of the two coupling FMUs.
+fn write_fmus(standard: Standard, half_car: &Path, built: &[Built], report: Option<&[u8]>, reference_dir: Option<&Path>) -> Result<(), String> {
+    let mut entries = fmu_entries(standard, &model_description::HALF_CAR, built, report.is_some())?;
+    if let Some(report) = report {
+        entries.push(("documentation/validation.html".to_string(), report.to_vec()));
     }
     if let Some(dir) = reference_dir {
-        entries.extend(reference_results::entries(&dir)?);
+        entries.extend(reference_results::entries(dir)?);
     }
-    archive::write_zip(&out, &entries)?;
+    archive::write_zip(half_car, &entries)?;
+    if standard != Standard::Fmi2 {
+        println!("packaging: wrote {}", half_car.display()); // FMI 2.0's is reported last, as before
+    }
     // The coupling FMUs go beside it.
-    let folder = out.parent().map(PathBuf::from).unwrap_or_default();
+    let folder = half_car.parent().map(PathBuf::from).unwrap_or_default();
     for model in [&model_description::PACK, &model_description::BODY] {
         let path = folder.join(format!("{}.fmu", model.identifier));
-        archive::write_zip(&path, &fmu_entries(model, &built, false)?)?;
+        archive::write_zip(&path, &fmu_entries(standard, model, built, false)?)?;
         println!("packaging: wrote {}", path.display());
     }
     // And the systems of the two, for SSP importers (Co-Simulation, Model Exchange).
@@ -90,16 +112,21 @@ fn run() -> Result<PathBuf, String> {
     for file in &ssp::SYSTEM_FILES {
         println!("packaging: wrote {}", ssp::write_ssp(&folder, &body, &pack, file)?.display());
     }
-    Ok(out)
+    Ok(())
 }
 
-/// modelDescription.xml, documentation and binaries of one FMU.
-fn fmu_entries(model: &model_description::ModelInterface, built: &[Built], with_validation: bool) -> Result<Vec<(String, Vec<u8>)>, String> {
+/// modelDescription.xml, documentation and binaries of one FMU in `standard`.
+fn fmu_entries(
+    standard: Standard,
+    model: &model_description::ModelInterface,
+    built: &[Built],
+    with_validation: bool,
+) -> Result<Vec<(String, Vec<u8>)>, String> {
     let generated = timestamp::generation_date_and_time();
-    let xml = model_description::xml::model_description_xml(model, &generated)
-        .map_err(|e| format!("writing modelDescription.xml of {}: {e}", model.identifier))?;
-    let binaries: Vec<(Platform, String)> = built.iter().map(|b| (b.platform, b.how.clone())).collect();
-    let html = documentation::index_html(model, &model_description::guid::guid(model), with_validation, &binaries);
+    let xml = standard.model_description_xml(model, &generated)?;
+    let binaries: Vec<(&str, String)> =
+        built.iter().flat_map(|b| standard.binaries(b).into_iter().map(|(folder, _)| (folder, b.how.clone()))).collect();
+    let html = documentation::index_html(model, standard, with_validation, &binaries);
     let mut entries = vec![
         ("modelDescription.xml".to_string(), xml.into_bytes()),
         ("documentation/index.html".to_string(), html.into_bytes()),
@@ -107,8 +134,10 @@ fn fmu_entries(model: &model_description::ModelInterface, built: &[Built], with_
     // The model explained (docs/*.md as HTML, with the schematic), linked from index.html.
     entries.extend(model_docs::entries(&workspace_root(), model.identifier)?);
     for b in built {
-        let binary = std::fs::read(&b.library).map_err(|e| format!("reading {}: {e}", b.library.display()))?;
-        entries.push((format!("binaries/{}/{}.{}", b.platform.folder(), model.identifier, b.platform.extension()), binary));
+        for (folder, library) in standard.binaries(b) {
+            let binary = std::fs::read(library).map_err(|e| format!("reading {}: {e}", library.display()))?;
+            entries.push((format!("binaries/{folder}/{}.{}", model.identifier, b.platform.extension()), binary));
+        }
     }
     Ok(entries)
 }

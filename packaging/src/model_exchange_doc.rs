@@ -3,6 +3,7 @@
 //! values from the variable table, the events, and how the bolted and
 //! passive variants fill the fixed state vector.
 
+use crate::standard::Standard;
 use model_description::{ModelInterface, Var};
 
 fn escape(text: &str) -> String {
@@ -28,8 +29,26 @@ fn has(model: &ModelInterface, var: Var) -> bool {
     model.variables.iter().any(|v| v.var == var)
 }
 
-pub fn section(model: &ModelInterface) -> String {
+/// The model-structure names that differ between the standards: the list of
+/// state derivatives, the absence of state events, the integrator-step flag.
+fn names(standard: Standard) -> [&'static str; 3] {
+    match standard {
+        Standard::Fmi2 => [
+            "<code>&lt;ModelStructure&gt;&lt;Derivatives&gt;</code>",
+            "(<code>numberOfEventIndicators</code> = 0)",
+            "(<code>completedIntegratorStepNotNeeded</code>)",
+        ],
+        Standard::Fmi3 => [
+            "<code>&lt;ModelStructure&gt;&lt;ContinuousStateDerivative&gt;</code> elements",
+            "(no <code>&lt;EventIndicator&gt;</code>)",
+            "(<code>needsCompletedIntegratorStep</code> = false)",
+        ],
+    }
+}
+
+pub fn section(model: &ModelInterface, standard: Standard) -> String {
     let n = model.states().count();
+    let [derivatives, no_indicators, no_completed_step] = names(standard);
     let events = if has(model, Var::Speed) {
         "<li>One time event: the rear tyre's entry onto the sine at start time + L/v (its road velocity jumps there).
 It is announced with <code>nextEventTimeDefined</code> from the first <code>fmi2NewDiscreteStates</code> on; until the
@@ -59,7 +78,7 @@ external the two coil states follow the command inputs and the estimates stay fr
     format!(
         r#"<h2>Model Exchange</h2>
 <p>The same binary serves Model Exchange: instantiate with <code>fmi2ModelExchange</code> and the host's solver
-integrates the {n} continuous states below (the order of <code>&lt;ModelStructure&gt;&lt;Derivatives&gt;</code>).
+integrates the {n} continuous states below (the order of {derivatives}).
 The nominal values (<code>fmi2GetNominalsOfContinuousStates</code>) are the scales of the Co-Simulation
 integrator's absolute tolerance: 1 mm, 1 mrad, 1 mm/s, 1 mJ, 1 mA. Parameters mean the same in both interfaces;
 every parameter that works in Co-Simulation works in Model Exchange, with the same results up to the two solvers'
@@ -68,7 +87,7 @@ tolerances.</p>
 {rows}</table>
 <ul>
 {events}
-<li>No state events (<code>numberOfEventIndicators</code> = 0): the floor of rho_hat and the clamp of external
+<li>No state events {no_indicators}: the floor of rho_hat and the clamp of external
 current commands are continuous; the solver steps through them under its error control, as the Co-Simulation
 integrator does.</li>
 {bolted}
@@ -77,7 +96,7 @@ integrator does.</li>
 Co-Simulation a position input is extrapolated with its velocity input inside a step.</li>
 <li>Tunable parameters (<code>current</code> and the controller's gains) can be set in event mode; in
 continuous-time mode only inputs can be set. <code>fmi2CompletedIntegratorStep</code> need not be called
-(<code>completedIntegratorStepNotNeeded</code>).</li>
+{no_completed_step}.</li>
 <li><code>fmi2GetDirectionalDerivative</code> is exact (one evaluation of the equations in dual numbers): outputs,
 state derivatives and local values with respect to the inputs and the continuous states; with respect to
 parameters it is not provided. A state derivative that is not finite at a trial state (far outside the model's
