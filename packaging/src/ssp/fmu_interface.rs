@@ -1,7 +1,7 @@
 //! What an .fmu declares about its variables, read from its
-//! `modelDescription.xml`: causality, type and unit of each variable and the
-//! base units behind each unit name. The SSD takes connector units from here,
-//! so it cannot disagree with the FMUs it packages.
+//! `modelDescription.xml` (FMI 2.0 or FMI 3.0): causality, type and unit of
+//! each variable and the base units behind each unit name. The SSD takes
+//! connector units from here, so it cannot disagree with the FMUs it packages.
 
 use super::ssd::BaseUnit;
 use serde::Deserialize;
@@ -75,8 +75,57 @@ impl From<BaseUnitXml> for BaseUnit {
 
 #[derive(Deserialize)]
 struct ModelVariablesXml {
-    #[serde(rename = "ScalarVariable", default)]
-    variables: Vec<ScalarVariableXml>,
+    #[serde(rename = "$value", default)]
+    variables: Vec<VariableXml>,
+}
+
+/// FMI 2.0's ScalarVariable, or one of FMI 3.0's typed variable elements.
+#[derive(Deserialize)]
+enum VariableXml {
+    ScalarVariable(ScalarVariableXml),
+    Float32(Fmi3VariableXml),
+    Float64(Fmi3VariableXml),
+    Int8(Fmi3VariableXml),
+    UInt8(Fmi3VariableXml),
+    Int16(Fmi3VariableXml),
+    UInt16(Fmi3VariableXml),
+    Int32(Fmi3VariableXml),
+    UInt32(Fmi3VariableXml),
+    Int64(Fmi3VariableXml),
+    UInt64(Fmi3VariableXml),
+    Boolean(Fmi3VariableXml),
+    String(Fmi3VariableXml),
+    Binary(Fmi3VariableXml),
+    Enumeration(Fmi3VariableXml),
+    Clock(Fmi3VariableXml),
+}
+
+impl VariableXml {
+    /// (name, variable): FMI 3.0's Float32 and Float64 are SSP's Real.
+    fn into_variable(self) -> (String, FmuVariable) {
+        let causality = |c: Option<String>| c.unwrap_or_else(|| "local".to_string());
+        match self {
+            Self::ScalarVariable(v) => {
+                let variable = FmuVariable { causality: causality(v.causality), is_real: v.real.is_some(), unit: v.real.and_then(|r| r.unit) };
+                (v.name, variable)
+            }
+            Self::Float32(v) | Self::Float64(v) => (v.name, FmuVariable { causality: causality(v.causality), is_real: true, unit: v.unit }),
+            Self::Int8(v) | Self::UInt8(v) | Self::Int16(v) | Self::UInt16(v) | Self::Int32(v) | Self::UInt32(v) | Self::Int64(v)
+            | Self::UInt64(v) | Self::Boolean(v) | Self::String(v) | Self::Binary(v) | Self::Enumeration(v) | Self::Clock(v) => {
+                (v.name, FmuVariable { causality: causality(v.causality), is_real: false, unit: None })
+            }
+        }
+    }
+}
+
+#[derive(Deserialize)]
+struct Fmi3VariableXml {
+    #[serde(rename = "@name")]
+    name: String,
+    #[serde(rename = "@causality")]
+    causality: Option<String>,
+    #[serde(rename = "@unit")]
+    unit: Option<String>,
 }
 
 #[derive(Deserialize)]
@@ -98,7 +147,7 @@ struct RealXml {
 /// One variable as the SSD needs it.
 #[derive(Debug, Clone, PartialEq)]
 pub struct FmuVariable {
-    /// FMI 2.0's default when the attribute is absent is "local".
+    /// The default when the attribute is absent is "local" (FMI 2.0 and 3.0).
     pub causality: String,
     pub is_real: bool,
     pub unit: Option<String>,
@@ -119,19 +168,7 @@ pub fn read(fmu: &[u8]) -> Result<FmuInterface, String> {
         .read_to_string(&mut xml)
         .map_err(|e| format!("reading modelDescription.xml: {e}"))?;
     let md: ModelDescriptionXml = quick_xml::de::from_str(&xml).map_err(|e| format!("parsing modelDescription.xml: {e}"))?;
-    let variables = md
-        .model_variables
-        .variables
-        .into_iter()
-        .map(|v| {
-            let variable = FmuVariable {
-                causality: v.causality.unwrap_or_else(|| "local".to_string()),
-                is_real: v.real.is_some(),
-                unit: v.real.and_then(|r| r.unit),
-            };
-            (v.name, variable)
-        })
-        .collect();
+    let variables = md.model_variables.variables.into_iter().map(VariableXml::into_variable).collect();
     let units = md
         .unit_definitions
         .units

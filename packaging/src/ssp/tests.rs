@@ -390,3 +390,72 @@ fn the_model_exchange_system_couples_the_same_fmus_under_cvode() {
     assert_eq!(entry(&mut archive, "resources/MRBDPack.fmu"), fake_fmu(PACK_VARIABLES));
     assert_eq!(entry(&mut archive, "resources/HalfCarBody.fmu"), fake_fmu(BODY_VARIABLES));
 }
+
+/// A zip holding only an FMI 3.0 modelDescription.xml with `variables` as
+/// Float64 elements, an Enumeration and an Int32 among them, and time.
+fn fake_fmu3(variables: &Declared) -> Vec<u8> {
+    let units = r#"<UnitDefinitions>
+  <Unit name="m"><BaseUnit m="1"/></Unit>
+  <Unit name="m/s"><BaseUnit m="1" s="-1"/></Unit>
+  <Unit name="m/s2"><BaseUnit m="1" s="-2"/></Unit>
+  <Unit name="rad"><BaseUnit rad="1"/></Unit>
+  <Unit name="rad/s"><BaseUnit s="-1" rad="1"/></Unit>
+  <Unit name="N"><BaseUnit kg="1" m="1" s="-2"/></Unit>
+  <Unit name="N.m"><BaseUnit kg="1" m="2" s="-2"/></Unit>
+</UnitDefinitions>"#;
+    let mut xml = format!(
+        "<?xml version=\"1.0\"?>\n<fmiModelDescription fmiVersion=\"3.0\" modelName=\"x\" instantiationToken=\"{{0}}\">\n{units}\n<ModelVariables>\n\
+         <Float64 name=\"time\" valueReference=\"1000000\" causality=\"independent\" variability=\"continuous\"/>\n"
+    );
+    for (i, (name, causality, unit)) in variables.iter().enumerate() {
+        xml.push_str(&format!("<Float64 name=\"{name}\" valueReference=\"{i}\" causality=\"{causality}\" unit=\"{unit}\" start=\"0\"/>\n"));
+        if i == 1 {
+            xml.push_str("<Enumeration name=\"mode\" valueReference=\"500\" causality=\"parameter\" declaredType=\"M\" start=\"1\"/>\n");
+            xml.push_str("<Int32 name=\"count\" valueReference=\"501\" causality=\"output\"/>\n");
+            xml.push_str("<Float64 name=\"modes\" valueReference=\"502\" causality=\"calculatedParameter\"><Dimension start=\"6\"/></Float64>\n");
+        }
+    }
+    xml.push_str("</ModelVariables>\n<ModelStructure/>\n</fmiModelDescription>\n");
+    let mut zip = zip::ZipWriter::new(Cursor::new(Vec::new()));
+    zip.start_file("modelDescription.xml", zip::write::SimpleFileOptions::default()).unwrap();
+    zip.write_all(xml.as_bytes()).unwrap();
+    zip.finish().unwrap().into_inner()
+}
+
+#[test]
+fn fmi3_fmus_give_the_same_system_as_fmi2_fmus() {
+    let dir = Scratch::new("fmi3");
+    let fmi2 = write_with(&dir, BODY_VARIABLES, PACK_VARIABLES).unwrap();
+    let (fmi2_xml, _) = ssd_of(&fmi2);
+    let (body_path, pack_path) = (dir.0.join("body3.fmu"), dir.0.join("pack3.fmu"));
+    std::fs::write(&body_path, fake_fmu3(BODY_VARIABLES)).unwrap();
+    std::fs::write(&pack_path, fake_fmu3(PACK_VARIABLES)).unwrap();
+    let fmi3 = write_ssp(&dir.0.join("out3"), &body_path, &pack_path, &CO_SIMULATION).unwrap();
+    let (fmi3_xml, _) = ssd_of(&fmi3);
+    let system = |xml: &str| xml[xml.find("<ssd:System ").unwrap()..].to_string();
+    assert_eq!(system(&fmi3_xml), system(&fmi2_xml), "connectors, units and connections from FMI 3.0 descriptions");
+    let mut archive = zip::ZipArchive::new(std::fs::File::open(&fmi3).unwrap()).unwrap();
+    assert_eq!(entry(&mut archive, "resources/MRBDPack.fmu"), fake_fmu3(PACK_VARIABLES));
+}
+
+#[test]
+fn an_fmi3_connector_that_is_not_float_is_refused() {
+    let dir = Scratch::new("fmi3-int");
+    let (body_path, pack_path) = (dir.0.join("body.fmu"), dir.0.join("pack.fmu"));
+    std::fs::write(&body_path, fake_fmu3(BODY_VARIABLES)).unwrap();
+    // pack.force declared as Int32.
+    let mut pack = fake_fmu3(PACK_VARIABLES);
+    let text = {
+        let mut archive = zip::ZipArchive::new(Cursor::new(&pack)).unwrap();
+        let mut xml = String::new();
+        archive.by_name("modelDescription.xml").unwrap().read_to_string(&mut xml).unwrap();
+        xml.replace("<Float64 name=\"pack.force\"", "<Int32 name=\"pack.force\"")
+    };
+    let mut zip = zip::ZipWriter::new(Cursor::new(Vec::new()));
+    zip.start_file("modelDescription.xml", zip::write::SimpleFileOptions::default()).unwrap();
+    zip.write_all(text.as_bytes()).unwrap();
+    pack = zip.finish().unwrap().into_inner();
+    std::fs::write(&pack_path, pack).unwrap();
+    let err = write_ssp(&dir.0.join("out"), &body_path, &pack_path, &CO_SIMULATION).unwrap_err();
+    assert!(err.contains("MRBDPack.fmu: pack.force is output (Real: false)"), "{err}");
+}
