@@ -22,7 +22,7 @@ import pytest
 from fmpy.fmi1 import FMICallException
 from fmpy.fmi2 import FMU2Model, FMU2Slave
 
-import fmi_logging
+from mrbd import fmi_logging
 from test_fmu_state import assert_bit_identical
 
 STEP = 1e-3  # s, the host's RK4 step

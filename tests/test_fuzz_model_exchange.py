@@ -30,7 +30,7 @@ from pathlib import Path
 import pytest
 from fmpy import extract, read_model_description
 
-from fmi_logging import MESSAGES
+from mrbd.fmi_logging import MESSAGES
 from test_misuse import DISCARD, ERROR, OK, SIGNATURES, WARNING, doubles
 from test_misuse_model_exchange import MEInst, model_of, valid_states
 

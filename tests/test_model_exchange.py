@@ -3,7 +3,7 @@ CVode (rtol 1e-10) they reproduce the Co-Simulation result of the same FMU,
 run with a tight internal tolerance so that it is the accurate side, in
 every paper scenario, with the controller, bolted, and with external road,
 chassis, load and current inputs (how the inputs are given to both:
-validation/model_exchange_agreement.py). fmpy's explicit Euler converges to
+mrbd.model_exchange_agreement). fmpy's explicit Euler converges to
 it at first order; one scipy solver integrates HalfCarBody and MRBDPack
 together exactly (examples/model_exchange.py); the ABI's directional
 derivative is the Jacobian of fmi2GetDerivatives."""
@@ -16,8 +16,8 @@ import pytest
 from fmpy import extract, read_model_description, simulate_fmu
 from fmpy.fmi2 import FMU2Model
 
-import fmi_logging
-from model_exchange_agreement import (
+from mrbd import fmi_logging
+from mrbd.model_exchange_agreement import (
     COMMANDS,
     CS_TOLERANCE,
     PAPER,
@@ -174,10 +174,12 @@ def test_the_example_integrates_body_and_pack_as_one_ode_exactly(fmu_path):
     """examples/model_exchange.py: HalfCarBody + MRBDPack under one scipy
     solver equal the monolithic MRBDHalfCar, the rear tyre's time event
     included (0.405 s)."""
-    import sys
+    import importlib.util
 
-    sys.path.insert(0, str(fmu_path.parents[2] / "examples"))
-    import model_exchange
+    # The example is a script, not a module of the package: loaded from its file.
+    spec = importlib.util.spec_from_file_location("model_exchange", fmu_path.parents[2] / "examples" / "model_exchange.py")
+    model_exchange = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(model_exchange)
 
     coupled, rhs_calls = model_exchange.run_coupled(2.0, fmu_path.parent)
     monolithic = model_exchange.run_monolithic(1e-3, 2.0, fmu_path.parent, tolerance=1e-10)

@@ -4,6 +4,7 @@
 //! [`Standard::functions`] renames for FMI 3.0; the few statements that
 //! differ are chosen by the standard.
 
+use crate::build::Built;
 use crate::standard::Standard;
 use model_description::fmi3;
 use model_description::variables::{Causality, VarType, Variability, Variable};
@@ -115,11 +116,20 @@ fn optimized_section() -> String {
     )
 }
 
-/// Each binary's folder under `binaries/` and how it was built.
-fn binary_list(binaries: &[(&str, String)]) -> String {
+/// Each binary's folder under `binaries/` in `standard`, where it runs and how it was built.
+fn binary_list(standard: Standard, binaries: &[Built]) -> String {
     binaries
         .iter()
-        .map(|(folder, how)| format!("<li><code>binaries/{folder}/</code>: built by {}; its imports and exports checked at packaging</li>", escape(how)))
+        .flat_map(|b| standard.binaries(b).into_iter().map(move |(folder, _)| (b, folder)))
+        .map(|(b, folder)| {
+            let moved = if standard == Standard::Fmi3 || b.folder == b.platform.folder() {
+                String::new()
+            } else {
+                format!(" &mdash; placed in <code>{}</code> for importers that look there on these machines, so this FMU is for them only", b.folder)
+            };
+            let (runs_on, how) = (escape(b.platform.row().runs_on), escape(&b.how));
+            format!("<li><code>binaries/{folder}/</code>: {runs_on}{moved}; built by {how}; its imports and exports checked at packaging</li>\n")
+        })
         .collect()
 }
 
@@ -171,8 +181,8 @@ Model Exchange).",
 }
 
 /// The page of `model` in `standard`. `with_validation`: the archive also
-/// carries documentation/validation.html; `binaries`: (folder, how built).
-pub fn index_html(model: &ModelInterface, standard: Standard, with_validation: bool, binaries: &[(&str, String)]) -> String {
+/// carries documentation/validation.html.
+pub fn index_html(model: &ModelInterface, standard: Standard, with_validation: bool, binaries: &[Built]) -> String {
     let (token_name, token) = standard.token(model);
     let validation = if with_validation {
         "<p>How this FMU compares with the paper and with the independent reference: \
@@ -253,8 +263,12 @@ outside a variable's range, NaN or infinity is refused with <code>fmi2Error</cod
 <h2>Binaries</h2>
 <ul>
 {binaries}</ul>
-<p>The win64 DLL imports only Windows system DLLs and is tested under Wine against the linux64 build;
-a linux64 binary built by cargo-zigbuild needs glibc 2.17 or newer.</p>
+<p>Every binary needs only the system's own libraries (glibc, Windows system DLLs, libSystem) and exports
+exactly the FMI functions. FMI 2.0 names no folder for 64-bit ARM Linux; the binary is in
+<code>binaries/aarch64-linux/</code>, the platform tuple FMI 2.0.4 (section 2.3) prescribes for other platforms.
+Importers that look in <code>linux64</code> on an ARM machine (fmpy 0.3, FMI Library) need an ARM-only copy of
+this FMU with that file in <code>binaries/linux64/</code>, which the project's packaging tool writes with
+<code>--aarch64-in-linux64</code>.</p>
 
 <h2>Behaviour at the interface</h2>
 <ul>
@@ -303,7 +317,7 @@ fmi2ExitInitializationMode on and recomputed when <code>current</code> changes.<
         optimized = optimized_section(),
         validation = validation,
         model_page = crate::model_docs::index_link(),
-        binaries = binary_list(binaries),
+        binaries = binary_list(standard, binaries),
         id = model.identifier,
         standard = standard.name(),
         role = role(model, standard),
@@ -324,7 +338,7 @@ mod tests {
     use super::*;
 
     fn page(model: &ModelInterface, standard: Standard) -> String {
-        index_html(model, standard, false, &[("x86_64-linux", "cargo build".to_string())])
+        index_html(model, standard, false, &[crate::standard::tests::built(crate::build::Platform::Linux64)])
     }
 
     #[test]

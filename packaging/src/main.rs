@@ -8,6 +8,7 @@
 mod archive;
 mod binary_checks;
 mod build;
+mod darwin;
 mod documentation;
 mod fmi3_doc;
 mod markdown;
@@ -18,6 +19,7 @@ mod reference_results;
 mod ssp;
 mod standard;
 mod timestamp;
+mod universal_binary;
 
 use build::{Built, Platform};
 use standard::Standard;
@@ -29,9 +31,13 @@ Builds the MRBDHalfCar cdylib in release mode and packs it with its\n\
 modelDescription.xml and documentation into an FMI 2.0 Model Exchange and Co-Simulation FMU,\n\
 and the same as FMI 3.0 under fmi3/ beside it.\n\
   --out FILE                 the .fmu to write (default target/fmu/MRBDHalfCar.fmu; FMI 3.0: fmi3/ beside it)\n\
-  --platforms LIST           e.g. linux64,win64 (default: every platform whose toolchain is installed)\n\
+  --platforms LIST           from linux64, win64, aarch64-linux, darwin (default: every platform whose\n\
+                             toolchain is installed)\n\
+  --aarch64-in-linux64       an FMU for ARM Linux machines only: the aarch64-linux binary goes to\n\
+                             binaries/linux64/, where fmpy 0.3 and FMI Library look on ARM (builds\n\
+                             aarch64-linux only; the FMI 3.0 FMUs keep it in binaries/aarch64-linux/)\n\
   --validation-html FILE     add FILE as documentation/validation.html\n\
-  --reference-results DIR    add DIR/MRBDHalfCar_out.csv (from validation/reference_results.py)\n\
+  --reference-results DIR    add DIR/MRBDHalfCar_out.csv (from mrbd-reference-results)\n\
                              under extra/org.fmi-standard.fmi-ls-ref/ with its manifest\n\
   --mre-params FILE          an mrbd-fit result (JSON): parameter set 'optimized' gets its 1 A and 2 A\n\
                              values. Builds the linux64 binary only, in target/fitted; default --out\n\
@@ -51,6 +57,7 @@ fn run() -> Result<PathBuf, String> {
     let target = target_dir(&root);
     let mut out = target.join("fmu").join(format!("{}.fmu", model_description::MODEL_IDENTIFIER));
     let (mut validation_html, mut reference_dir, mut platforms) = (None, None, None);
+    let mut aarch64_in_linux64 = false;
     let all: Vec<String> = std::env::args().skip(1).collect();
     if all.iter().any(|a| a == "--mre-params") && !all.iter().any(|a| a == "-h" || a == "--help") {
         return mre_params::build(&root, &target, &all);
@@ -61,9 +68,10 @@ fn run() -> Result<PathBuf, String> {
             "--out" => out = PathBuf::from(args.next().ok_or("--out needs a file name")?),
             "--validation-html" => validation_html = Some(PathBuf::from(args.next().ok_or("--validation-html needs a file")?)),
             "--platforms" => {
-                let list = args.next().ok_or("--platforms needs a list such as linux64,win64")?;
+                let list = args.next().ok_or("--platforms needs a list such as linux64,win64,aarch64-linux,darwin")?;
                 platforms = Some(list.split(',').map(|p| Platform::parse(p.trim())).collect::<Result<Vec<_>, _>>()?);
             }
+            "--aarch64-in-linux64" => aarch64_in_linux64 = true,
             "--reference-results" => reference_dir = Some(PathBuf::from(args.next().ok_or("--reference-results needs a folder")?)),
             "-h" | "--help" => {
                 println!("{USAGE}");
@@ -72,7 +80,18 @@ fn run() -> Result<PathBuf, String> {
             other => return Err(format!("unknown argument {other:?}\n{USAGE}")),
         }
     }
-    let built = build_platforms(&root, &target, platforms)?;
+    if aarch64_in_linux64 {
+        if platforms.as_ref().is_some_and(|p| *p != [Platform::Aarch64Linux]) {
+            return Err("--aarch64-in-linux64 builds aarch64-linux only; drop --platforms or give --platforms aarch64-linux".to_string());
+        }
+        platforms = Some(vec![Platform::Aarch64Linux]);
+    }
+    let mut built = build_platforms(&root, &target, platforms)?;
+    if aarch64_in_linux64 {
+        for b in &mut built {
+            b.folder = Platform::Linux64.folder();
+        }
+    }
     let report = match validation_html {
         Some(path) => Some(std::fs::read(&path).map_err(|e| format!("reading {}: {e}", path.display()))?),
         None => None,
@@ -124,15 +143,15 @@ fn fmu_entries(
 ) -> Result<Vec<(String, Vec<u8>)>, String> {
     let generated = timestamp::generation_date_and_time();
     let xml = standard.model_description_xml(model, &generated)?;
-    let binaries: Vec<(&str, String)> =
-        built.iter().flat_map(|b| standard.binaries(b).into_iter().map(|(folder, _)| (folder, b.how.clone()))).collect();
-    let html = documentation::index_html(model, standard, with_validation, &binaries);
+    let html = documentation::index_html(model, standard, with_validation, built);
     let mut entries = vec![
         ("modelDescription.xml".to_string(), xml.into_bytes()),
         ("documentation/index.html".to_string(), html.into_bytes()),
     ];
     // The model explained (docs/*.md as HTML, with the schematic), linked from index.html.
     entries.extend(model_docs::entries(&workspace_root(), model.identifier)?);
+    // FMI 2.0: one binary per platform folder (on macOS the universal one);
+    // FMI 3.0: one per architecture's platform tuple.
     for b in built {
         for (folder, library) in standard.binaries(b) {
             let binary = std::fs::read(library).map_err(|e| format!("reading {}: {e}", library.display()))?;
@@ -149,16 +168,16 @@ fn build_platforms(root: &Path, target: &Path, requested: Option<Vec<Platform>>)
     let chosen = match requested {
         Some(list) => {
             for &p in &list {
-                build::toolchain(p, &path).map_err(|why| format!("{} was requested but {why}", p.folder()))?;
+                build::toolchain(p, root, &path).map_err(|why| format!("{} was requested but {why}", p.row().name))?;
             }
             list
         }
         None => Platform::ALL
             .into_iter()
-            .filter(|&p| match build::toolchain(p, &path) {
+            .filter(|&p| match build::toolchain(p, root, &path) {
                 Ok(()) => true,
                 Err(why) => {
-                    eprintln!("packaging: skipping {}: {why}", p.folder());
+                    eprintln!("packaging: skipping {}: {why}", p.row().name);
                     false
                 }
             })
@@ -167,10 +186,13 @@ fn build_platforms(root: &Path, target: &Path, requested: Option<Vec<Platform>>)
     let mut built = vec![];
     for platform in chosen {
         let start = std::time::Instant::now();
-        eprintln!("packaging: building {}", platform.folder());
+        let name = platform.row().name;
+        eprintln!("packaging: building {name}");
         let b = build::build(platform, root, target)?;
-        let summary = binary_checks::check(&b).map_err(|e| format!("{} failed its check: {e}", platform.folder()))?;
-        eprintln!("packaging: {} built by {} in {:.1} s; {summary}", platform.folder(), b.how, start.elapsed().as_secs_f64());
+        let seconds = start.elapsed().as_secs_f64();
+        let summary = binary_checks::check(&b).map_err(|e| format!("{name} failed its check: {e}"))?;
+        let bytes = std::fs::metadata(&b.library).map(|m| m.len()).unwrap_or(0);
+        eprintln!("packaging: {name} built by {} in {seconds:.1} s, {bytes} bytes; {summary}", b.how);
         built.push(b);
     }
     Ok(built)

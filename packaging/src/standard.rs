@@ -4,7 +4,7 @@
 //! model description, the instantiation token, the folders of the binaries
 //! and the names of the functions the documentation speaks of.
 
-use crate::build::{Built, Platform};
+use crate::build::Built;
 use model_description::ModelInterface;
 use std::path::{Path, PathBuf};
 
@@ -12,16 +12,6 @@ use std::path::{Path, PathBuf};
 pub enum Standard {
     Fmi2,
     Fmi3,
-}
-
-/// The FMI 3.0 platform tuple folder under `binaries/` (FMI 3.0 section
-/// 2.5.1.1) of a platform's binary: the same cdylib as FMI 2.0's.
-pub fn fmi3_folder(platform: Platform) -> &'static str {
-    match platform {
-        Platform::Linux64 => "x86_64-linux",
-        Platform::Win64 => "x86_64-windows",
-        Platform::Darwin64 => "x86_64-darwin",
-    }
 }
 
 /// FMI 2.0 names the documentation uses and their FMI 3.0 counterparts.
@@ -78,11 +68,13 @@ impl Standard {
         }
     }
 
-    /// (folder under `binaries/`, library) of a built binary.
+    /// (folder under `binaries/`, library) of a built binary: FMI 2.0's one
+    /// folder per platform (on macOS the universal binary), FMI 3.0's platform
+    /// tuple per architecture (the platform table of build.rs).
     pub fn binaries(self, b: &Built) -> Vec<(&'static str, &Path)> {
         match self {
-            Self::Fmi2 => vec![(b.platform.folder(), b.library.as_path())],
-            Self::Fmi3 => vec![(fmi3_folder(b.platform), b.library.as_path())],
+            Self::Fmi2 => vec![(b.folder, b.library.as_path())],
+            Self::Fmi3 => b.fmi3_binaries(),
         }
     }
 
@@ -96,12 +88,28 @@ impl Standard {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
+    use crate::build::Platform;
+
+    /// A built platform as the packaging tool holds it, with made-up paths.
+    pub(crate) fn built(platform: Platform) -> Built {
+        let slices: Vec<PathBuf> = platform.row().arches.iter().map(|a| PathBuf::from(format!("/t/{}/lib", a.rust_target))).collect();
+        Built { platform, folder: platform.folder(), library: PathBuf::from("/t/universal"), slices, how: "cargo".to_string(), portable: true }
+    }
 
     #[test]
-    fn fmi3_folders_are_platform_tuples() {
-        assert_eq!(Platform::ALL.map(fmi3_folder), ["x86_64-linux", "x86_64-windows", "x86_64-darwin"]);
+    fn fmi3_folders_are_platform_tuples_one_per_architecture() {
+        let folders = |p| Standard::Fmi3.binaries(&built(p)).into_iter().map(|(f, _)| f).collect::<Vec<_>>();
+        assert_eq!(folders(Platform::Linux64), ["x86_64-linux"]);
+        assert_eq!(folders(Platform::Win64), ["x86_64-windows"]);
+        assert_eq!(folders(Platform::Aarch64Linux), ["aarch64-linux"]);
+        assert_eq!(folders(Platform::Darwin), ["x86_64-darwin", "aarch64-darwin"]);
+        // FMI 2.0: the one folder, with the universal binary on macOS.
+        assert_eq!(Standard::Fmi2.binaries(&built(Platform::Darwin)), [("darwin64", Path::new("/t/universal"))]);
+        let darwin = built(Platform::Darwin);
+        let thin = Standard::Fmi3.binaries(&darwin);
+        assert_eq!(thin[1].1, Path::new("/t/aarch64-apple-darwin/lib"));
     }
 
     #[test]
