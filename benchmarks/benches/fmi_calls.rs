@@ -11,6 +11,7 @@
 //! - `model_exchange/set states+all outputs` and `.../set states`: fmi2GetReal
 //!   of every output at a new state, and the setting alone;
 //! - `lifecycle/instantiate+free`.
+//!
 //! The differences (a call's own cost, the overhead per communication point,
 //! the ratios to one right-hand side of `--bench ode_floor`) are computed by
 //! validation/benchmark/table.py. Each iteration of the per-call benches is
