@@ -280,8 +280,7 @@ fmi2Reset, fmi2SetFMUstate and fmi2FreeInstance are accepted.</li>
 instantiation; <code>logEvents</code> and <code>logAll</code> (one line per step) with debug logging.</li>
 </ul>
 
-{model_exchange}
-{fmi3_section}
+{model_exchange}{fmi3_section}
 <h2>Enumerations</h2>
 <ul>
 {enums}</ul>
