@@ -52,9 +52,9 @@ struct ModelDescription {
     model_structure: ModelStructure,
 }
 
-/// fmi3ModelExchange: the common flags of fmi3InterfaceType and its own.
-#[derive(Serialize)]
-struct ModelExchange {
+/// The attributes of fmi3InterfaceType that every interface element has.
+#[derive(Serialize, Clone)]
+struct InterfaceFlags {
     #[serde(rename = "@modelIdentifier")]
     model_identifier: &'static str,
     #[serde(rename = "@needsExecutionTool")]
@@ -71,32 +71,25 @@ struct ModelExchange {
     provides_adjoint_derivatives: bool,
     #[serde(rename = "@providesPerElementDependencies")]
     provides_per_element_dependencies: bool,
-    #[serde(rename = "@needsCompletedIntegratorStep")]
-    needs_completed_integrator_step: bool,
     #[serde(rename = "@providesEvaluateDiscreteStates")]
     provides_evaluate_discrete_states: bool,
+}
+
+/// fmi3ModelExchange.
+#[derive(Serialize)]
+struct ModelExchange {
+    #[serde(flatten)]
+    common: InterfaceFlags,
+    #[serde(rename = "@needsCompletedIntegratorStep")]
+    needs_completed_integrator_step: bool,
 }
 
 /// fmi3CoSimulation. fixedInternalStepSize is left out: the integrator's
 /// steps follow its error control.
 #[derive(Serialize)]
 struct CoSimulation {
-    #[serde(rename = "@modelIdentifier")]
-    model_identifier: &'static str,
-    #[serde(rename = "@needsExecutionTool")]
-    needs_execution_tool: bool,
-    #[serde(rename = "@canBeInstantiatedOnlyOncePerProcess")]
-    can_be_instantiated_only_once_per_process: bool,
-    #[serde(rename = "@canGetAndSetFMUState")]
-    can_get_and_set_fmu_state: bool,
-    #[serde(rename = "@canSerializeFMUState")]
-    can_serialize_fmu_state: bool,
-    #[serde(rename = "@providesDirectionalDerivatives")]
-    provides_directional_derivatives: bool,
-    #[serde(rename = "@providesAdjointDerivatives")]
-    provides_adjoint_derivatives: bool,
-    #[serde(rename = "@providesPerElementDependencies")]
-    provides_per_element_dependencies: bool,
+    #[serde(flatten)]
+    common: InterfaceFlags,
     #[serde(rename = "@canHandleVariableCommunicationStepSize")]
     can_handle_variable_communication_step_size: bool,
     #[serde(rename = "@maxOutputDerivativeOrder")]
@@ -109,8 +102,6 @@ struct CoSimulation {
     can_return_early_after_intermediate_update: bool,
     #[serde(rename = "@hasEventMode")]
     has_event_mode: bool,
-    #[serde(rename = "@providesEvaluateDiscreteStates")]
-    provides_evaluate_discrete_states: bool,
 }
 
 #[derive(Serialize)]
@@ -314,6 +305,17 @@ fn fmi3_names(description: &str) -> String {
 
 fn model_description(model: &ModelInterface, generation_date_and_time: &str) -> ModelDescription {
     let c = model.capabilities;
+    let common = InterfaceFlags {
+        model_identifier: model.identifier,
+        needs_execution_tool: c.needs_execution_tool,
+        can_be_instantiated_only_once_per_process: c.can_be_instantiated_only_once_per_process,
+        can_get_and_set_fmu_state: c.can_get_and_set_fmu_state,
+        can_serialize_fmu_state: c.can_serialize_fmu_state,
+        provides_directional_derivatives: c.provides_directional_derivative,
+        provides_adjoint_derivatives: c.provides_adjoint_derivatives,
+        provides_per_element_dependencies: c.provides_per_element_dependencies,
+        provides_evaluate_discrete_states: c.provides_evaluate_discrete_states,
+    };
     let variables = view::variables(model)
         .map(|v| match v.row(model) {
             Some(row) => model_variable(model, &v, row),
@@ -330,34 +332,15 @@ fn model_description(model: &ModelInterface, generation_date_and_time: &str) -> 
         generation_tool: generation_tool(),
         generation_date_and_time: generation_date_and_time.to_string(),
         variable_naming_convention: "structured",
-        model_exchange: ModelExchange {
-            model_identifier: model.identifier,
-            needs_execution_tool: c.needs_execution_tool,
-            can_be_instantiated_only_once_per_process: c.can_be_instantiated_only_once_per_process,
-            can_get_and_set_fmu_state: c.can_get_and_set_fmu_state,
-            can_serialize_fmu_state: c.can_serialize_fmu_state,
-            provides_directional_derivatives: c.provides_directional_derivative,
-            provides_adjoint_derivatives: c.provides_adjoint_derivatives,
-            provides_per_element_dependencies: c.provides_per_element_dependencies,
-            needs_completed_integrator_step: !c.completed_integrator_step_not_needed,
-            provides_evaluate_discrete_states: c.provides_evaluate_discrete_states,
-        },
+        model_exchange: ModelExchange { common: common.clone(), needs_completed_integrator_step: !c.completed_integrator_step_not_needed },
         co_simulation: CoSimulation {
-            model_identifier: model.identifier,
-            needs_execution_tool: c.needs_execution_tool,
-            can_be_instantiated_only_once_per_process: c.can_be_instantiated_only_once_per_process,
-            can_get_and_set_fmu_state: c.can_get_and_set_fmu_state,
-            can_serialize_fmu_state: c.can_serialize_fmu_state,
-            provides_directional_derivatives: c.provides_directional_derivative,
-            provides_adjoint_derivatives: c.provides_adjoint_derivatives,
-            provides_per_element_dependencies: c.provides_per_element_dependencies,
+            common,
             can_handle_variable_communication_step_size: c.can_handle_variable_communication_step_size,
             max_output_derivative_order: c.max_output_derivative_order,
             provides_intermediate_update: c.provides_intermediate_update,
             might_return_early_from_do_step: c.might_return_early_from_do_step,
             can_return_early_after_intermediate_update: c.can_return_early_after_intermediate_update,
             has_event_mode: c.has_event_mode,
-            provides_evaluate_discrete_states: c.provides_evaluate_discrete_states,
         },
         unit_definitions: unit_definitions(),
         type_definitions: TypeDefinitions {

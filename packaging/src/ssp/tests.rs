@@ -29,9 +29,8 @@ const PACK_VARIABLES: &Declared = &[
     ("battery.a", "output", "m/s2"),
 ];
 
-/// A zip holding only a modelDescription.xml with `variables`.
-fn fake_fmu(variables: &Declared) -> Vec<u8> {
-    let units = r#"<UnitDefinitions>
+/// The unit definitions of the fake FMUs (FMI 2.0 and 3.0 alike).
+const FAKE_UNITS: &str = r#"<UnitDefinitions>
   <Unit name="m"><BaseUnit m="1"/></Unit>
   <Unit name="m/s"><BaseUnit m="1" s="-1"/></Unit>
   <Unit name="m/s2"><BaseUnit m="1" s="-2"/></Unit>
@@ -40,6 +39,18 @@ fn fake_fmu(variables: &Declared) -> Vec<u8> {
   <Unit name="N"><BaseUnit kg="1" m="1" s="-2"/></Unit>
   <Unit name="N.m"><BaseUnit kg="1" m="2" s="-2"/></Unit>
 </UnitDefinitions>"#;
+
+/// A zip holding only `xml` as its modelDescription.xml.
+fn zipped(xml: &str) -> Vec<u8> {
+    let mut zip = zip::ZipWriter::new(Cursor::new(Vec::new()));
+    zip.start_file("modelDescription.xml", zip::write::SimpleFileOptions::default()).unwrap();
+    zip.write_all(xml.as_bytes()).unwrap();
+    zip.finish().unwrap().into_inner()
+}
+
+/// A zip holding only a modelDescription.xml with `variables`.
+fn fake_fmu(variables: &Declared) -> Vec<u8> {
+    let units = FAKE_UNITS;
     let mut xml = format!("<?xml version=\"1.0\"?>\n<fmiModelDescription fmiVersion=\"2.0\" modelName=\"x\" guid=\"{{0}}\">\n{units}\n<ModelVariables>\n");
     for (i, (name, causality, unit)) in variables.iter().enumerate() {
         xml.push_str(&format!(
@@ -47,10 +58,7 @@ fn fake_fmu(variables: &Declared) -> Vec<u8> {
         ));
     }
     xml.push_str("</ModelVariables>\n<ModelStructure/>\n</fmiModelDescription>\n");
-    let mut zip = zip::ZipWriter::new(Cursor::new(Vec::new()));
-    zip.start_file("modelDescription.xml", zip::write::SimpleFileOptions::default()).unwrap();
-    zip.write_all(xml.as_bytes()).unwrap();
-    zip.finish().unwrap().into_inner()
+    zipped(&xml)
 }
 
 /// A fresh folder for one test under the system's temporary folder, removed when dropped.
@@ -394,15 +402,7 @@ fn the_model_exchange_system_couples_the_same_fmus_under_cvode() {
 /// A zip holding only an FMI 3.0 modelDescription.xml with `variables` as
 /// Float64 elements, an Enumeration and an Int32 among them, and time.
 fn fake_fmu3(variables: &Declared) -> Vec<u8> {
-    let units = r#"<UnitDefinitions>
-  <Unit name="m"><BaseUnit m="1"/></Unit>
-  <Unit name="m/s"><BaseUnit m="1" s="-1"/></Unit>
-  <Unit name="m/s2"><BaseUnit m="1" s="-2"/></Unit>
-  <Unit name="rad"><BaseUnit rad="1"/></Unit>
-  <Unit name="rad/s"><BaseUnit s="-1" rad="1"/></Unit>
-  <Unit name="N"><BaseUnit kg="1" m="1" s="-2"/></Unit>
-  <Unit name="N.m"><BaseUnit kg="1" m="2" s="-2"/></Unit>
-</UnitDefinitions>"#;
+    let units = FAKE_UNITS;
     let mut xml = format!(
         "<?xml version=\"1.0\"?>\n<fmiModelDescription fmiVersion=\"3.0\" modelName=\"x\" instantiationToken=\"{{0}}\">\n{units}\n<ModelVariables>\n\
          <Float64 name=\"time\" valueReference=\"1000000\" causality=\"independent\" variability=\"continuous\"/>\n"
@@ -416,10 +416,7 @@ fn fake_fmu3(variables: &Declared) -> Vec<u8> {
         }
     }
     xml.push_str("</ModelVariables>\n<ModelStructure/>\n</fmiModelDescription>\n");
-    let mut zip = zip::ZipWriter::new(Cursor::new(Vec::new()));
-    zip.start_file("modelDescription.xml", zip::write::SimpleFileOptions::default()).unwrap();
-    zip.write_all(xml.as_bytes()).unwrap();
-    zip.finish().unwrap().into_inner()
+    zipped(&xml)
 }
 
 #[test]
@@ -444,18 +441,10 @@ fn an_fmi3_connector_that_is_not_float_is_refused() {
     let (body_path, pack_path) = (dir.0.join("body.fmu"), dir.0.join("pack.fmu"));
     std::fs::write(&body_path, fake_fmu3(BODY_VARIABLES)).unwrap();
     // pack.force declared as Int32.
-    let mut pack = fake_fmu3(PACK_VARIABLES);
-    let text = {
-        let mut archive = zip::ZipArchive::new(Cursor::new(&pack)).unwrap();
-        let mut xml = String::new();
-        archive.by_name("modelDescription.xml").unwrap().read_to_string(&mut xml).unwrap();
-        xml.replace("<Float64 name=\"pack.force\"", "<Int32 name=\"pack.force\"")
-    };
-    let mut zip = zip::ZipWriter::new(Cursor::new(Vec::new()));
-    zip.start_file("modelDescription.xml", zip::write::SimpleFileOptions::default()).unwrap();
-    zip.write_all(text.as_bytes()).unwrap();
-    pack = zip.finish().unwrap().into_inner();
-    std::fs::write(&pack_path, pack).unwrap();
+    let pack = fake_fmu3(PACK_VARIABLES);
+    let mut xml = String::new();
+    zip::ZipArchive::new(Cursor::new(&pack)).unwrap().by_name("modelDescription.xml").unwrap().read_to_string(&mut xml).unwrap();
+    std::fs::write(&pack_path, zipped(&xml.replace("<Float64 name=\"pack.force\"", "<Int32 name=\"pack.force\""))).unwrap();
     let err = write_ssp(&dir.0.join("out"), &body_path, &pack_path, &CO_SIMULATION).unwrap_err();
     assert!(err.contains("MRBDPack.fmu: pack.force is output (Real: false)"), "{err}");
 }
