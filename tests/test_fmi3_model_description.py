@@ -84,17 +84,29 @@ def test_the_schema_check_is_real(name, tmp_path):
 
 # --- the archive ---
 
+# FMI 2.0 folder -> FMI 3.0 platform tuples (packaging/src/build.rs, PLATFORMS).
+FMI3_FOLDERS = {"linux64": ["x86_64-linux"], "win64": ["x86_64-windows"], "aarch64-linux": ["aarch64-linux"],
+                "darwin64": ["x86_64-darwin", "aarch64-darwin"]}
+
+
 def test_archive_layout_mirrors_the_fmi2_fmu(name):
     fmi2, fmi3 = (zipfile.ZipFile(require(d / f"{name}.fmu")) for d in (FMU_DIR, FMI3_DIR))
-    folders = {"linux64": "x86_64-linux", "win64": "x86_64-windows"}
     fmi2_binaries = [n for n in fmi2.namelist() if n.startswith("binaries/")]
     assert f"binaries/linux64/{name}.so" in fmi2_binaries
     expected = set()
     for path in fmi2_binaries:
         _, platform, file = path.split("/")
-        fmi3_path = f"binaries/{folders[platform]}/{file}"
-        expected.add(fmi3_path)
-        assert fmi3.read(fmi3_path) == fmi2.read(path), f"{fmi3_path}: the same cdylib"
+        binary = fmi2.read(path)
+        folders = FMI3_FOLDERS[platform]
+        for folder in folders:
+            fmi3_path = f"binaries/{folder}/{file}"
+            expected.add(fmi3_path)
+            if len(folders) == 1:
+                assert fmi3.read(fmi3_path) == binary, f"{fmi3_path}: the same cdylib"
+            else:
+                # macOS: FMI 2.0's universal binary is made of FMI 3.0's thin ones, byte for byte.
+                thin = fmi3.read(fmi3_path)
+                assert binary[:4] == b"\xca\xfe\xba\xbe" and thin[:4] == b"\xcf\xfa\xed\xfe" and thin in binary, fmi3_path
     assert {n for n in fmi3.namelist() if n.startswith("binaries/")} == expected
     # Documentation pages and reference results: the same, except index.html, which is per standard.
     shared = [n for n in fmi2.namelist() if (n.startswith("documentation/") and n != "documentation/index.html")

@@ -412,7 +412,7 @@ mod tests {
                 assert_eq!(lookup(model, vr).is_some(), refs.contains(&vr), "{} {vr}", model.identifier);
             }
         }
-        // The half-car: 1 + 112 rows - 2 * 5 array elements folded away.
+        // The half-car: time, and its rows with 2 * 5 array elements folded away.
         let half_car = &crate::HALF_CAR;
         assert_eq!(variables(half_car).count(), 1 + half_car.variables.len() - 10);
         let frequency = lookup(half_car, Var::ModesFrequency1 as u32);
