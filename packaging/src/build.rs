@@ -95,7 +95,6 @@ pub struct Built {
 
 impl Built {
     /// (FMI 3.0 platform-tuple folder, binary) for each architecture.
-    #[allow(dead_code)] // for the FMI 3.0 FMUs, which are not written yet
     pub fn fmi3_binaries(&self) -> Vec<(&'static str, &Path)> {
         self.platform.row().arches.iter().map(|a| a.fmi3_folder).zip(self.slices.iter().map(PathBuf::as_path)).collect()
     }
