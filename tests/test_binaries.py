@@ -12,7 +12,7 @@ import zipfile
 import pytest
 
 from conftest import ROOT
-from test_model_description import FMI2_FUNCTIONS
+from test_model_description import EXPORTED
 
 GLIBC = {"libc.so.6", "libm.so.6", "libdl.so.2", "libpthread.so.0"}
 # folder -> (ELF e_machine, the dynamic loader's name)
@@ -64,8 +64,8 @@ def test_linux_binary_exports_exactly_the_fmi2_functions(linux_binary):
     folder, path = linux_binary
     # Defined global symbols of the dynamic table: "<addr> g    DF .text <size> <name>".
     exports = [l.split()[-1] for l in objdump("-T", path).splitlines() if " g " in l and "*UND*" not in l]
-    assert sorted(exports) == sorted(FMI2_FUNCTIONS), (
-        folder, sorted(set(exports) - set(FMI2_FUNCTIONS)), sorted(set(FMI2_FUNCTIONS) - set(exports)))
+    assert sorted(exports) == sorted(EXPORTED), (
+        folder, sorted(set(exports) - set(EXPORTED)), sorted(set(EXPORTED) - set(exports)))
 
 
 def test_documentation_lists_the_binaries(fmu_path):

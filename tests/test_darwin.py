@@ -16,7 +16,7 @@ import zipfile
 
 import pytest
 
-from test_model_description import FMI2_FUNCTIONS
+from test_model_description import EXPORTED
 
 DYLIB = "binaries/darwin64/MRBDHalfCar.dylib"
 # Mach-O architecture -> the oldest macOS it is built for (packaging/src/darwin.rs, README).
@@ -77,8 +77,8 @@ def test_darwin64_is_one_universal_binary_of_x86_64_and_arm64(dylib):
 def test_darwin_exports_exactly_the_fmi2_functions(dylib, arch):
     lines = _tool("llvm-nm", "--extern-only", "--defined-only", f"--arch={arch}", str(dylib)).splitlines()
     exports = [l.split()[2].removeprefix("_") for l in lines if len(l.split()) == 3]
-    assert sorted(exports) == sorted(FMI2_FUNCTIONS), (
-        arch, sorted(set(exports) - set(FMI2_FUNCTIONS))[:10], sorted(set(FMI2_FUNCTIONS) - set(exports)))
+    assert sorted(exports) == sorted(EXPORTED), (
+        arch, sorted(set(exports) - set(EXPORTED))[:10], sorted(set(EXPORTED) - set(exports)))
 
 
 def private_headers(dylib, arch):

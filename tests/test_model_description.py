@@ -23,6 +23,26 @@ fmi2SetContinuousStates fmi2GetDerivatives fmi2GetEventIndicators fmi2GetContinu
 fmi2GetNominalsOfContinuousStates
 """.split()
 
+# The 75 functions of fmi3Functions.h, Scheduled Execution's included (fmpy loads every one).
+FMI3_FUNCTIONS = """
+fmi3GetVersion fmi3SetDebugLogging fmi3InstantiateModelExchange fmi3InstantiateCoSimulation fmi3InstantiateScheduledExecution fmi3FreeInstance
+fmi3EnterInitializationMode fmi3ExitInitializationMode fmi3EnterEventMode fmi3Terminate fmi3Reset fmi3GetFloat32
+fmi3GetFloat64 fmi3GetInt8 fmi3GetUInt8 fmi3GetInt16 fmi3GetUInt16 fmi3GetInt32
+fmi3GetUInt32 fmi3GetInt64 fmi3GetUInt64 fmi3GetBoolean fmi3GetString fmi3GetBinary
+fmi3GetClock fmi3SetFloat32 fmi3SetFloat64 fmi3SetInt8 fmi3SetUInt8 fmi3SetInt16
+fmi3SetUInt16 fmi3SetInt32 fmi3SetUInt32 fmi3SetInt64 fmi3SetUInt64 fmi3SetBoolean
+fmi3SetString fmi3SetBinary fmi3SetClock fmi3GetNumberOfVariableDependencies fmi3GetVariableDependencies fmi3GetFMUState
+fmi3SetFMUState fmi3FreeFMUState fmi3SerializedFMUStateSize fmi3SerializeFMUState fmi3DeserializeFMUState fmi3GetDirectionalDerivative
+fmi3GetAdjointDerivative fmi3EnterConfigurationMode fmi3ExitConfigurationMode fmi3GetIntervalDecimal fmi3GetIntervalFraction fmi3GetShiftDecimal
+fmi3GetShiftFraction fmi3SetIntervalDecimal fmi3SetIntervalFraction fmi3SetShiftDecimal fmi3SetShiftFraction fmi3EvaluateDiscreteStates
+fmi3UpdateDiscreteStates fmi3EnterContinuousTimeMode fmi3CompletedIntegratorStep fmi3SetTime fmi3SetContinuousStates fmi3GetContinuousStateDerivatives
+fmi3GetEventIndicators fmi3GetContinuousStates fmi3GetNominalsOfContinuousStates fmi3GetNumberOfEventIndicators fmi3GetNumberOfContinuousStates fmi3EnterStepMode
+fmi3GetOutputDerivatives fmi3DoStep fmi3ActivateModelPartition
+""".split()
+
+# What the one binary exports, and nothing else: both standards' functions.
+EXPORTED = FMI2_FUNCTIONS + FMI3_FUNCTIONS
+
 # The contract with users (issue 2): name -> (type, unit, display unit, start, variability).
 PARAMETERS = {
     "speed": ("Real", "m/s", "km/h", 20 / 3.6, "fixed"),
@@ -48,11 +68,11 @@ def test_archive_layout(fmu_path):
     assert {"modelDescription.xml", "binaries/linux64/MRBDHalfCar.so", "documentation/index.html"} <= names
 
 
-def test_all_44_functions_are_exported(unzipdir):
+def test_all_44_fmi2_and_75_fmi3_functions_are_exported(unzipdir):
     lib = ctypes.CDLL(f"{unzipdir}/binaries/linux64/MRBDHalfCar.so")
     missing = [f for f in FMI2_FUNCTIONS if not hasattr(lib, f)]
-    assert len(FMI2_FUNCTIONS) == 44
-    assert missing == []
+    assert len(FMI2_FUNCTIONS) == 44 and len(FMI3_FUNCTIONS) == 75
+    assert missing == [] and [f for f in FMI3_FUNCTIONS if not hasattr(lib, f)] == []
 
 
 def test_header_and_default_experiment(model_description):

@@ -20,7 +20,7 @@ OBJDUMP = "x86_64-w64-mingw32-objdump"
 TOLERANCE = 1e-12
 
 from cross.compare_runs import run_check
-from test_model_description import FMI2_FUNCTIONS  # the DLL must export these and nothing else
+from test_model_description import EXPORTED  # the DLL must export these and nothing else
 
 # DLLs every Windows 10/11 installation has. Anything else, notably the
 # mingw-w64 runtime (libgcc_s_seh-1.dll, libwinpthread-1.dll,
@@ -62,7 +62,7 @@ def test_dll_imports_only_system_dlls(win64_dll):
     assert foreign == [], f"imports non-system DLLs {foreign} (all imports: {imports})"
 
 
-def test_dll_exports_exactly_the_44_fmi2_functions(win64_dll):
+def test_dll_exports_exactly_the_fmi2_and_fmi3_functions(win64_dll):
     text = _objdump(win64_dll)
     table = text.split("[Ordinal/Name Pointer] Table", 1)
     assert len(table) == 2, "objdump found no export name table"
@@ -72,10 +72,10 @@ def test_dll_exports_exactly_the_44_fmi2_functions(win64_dll):
         if not m:
             break
         exports.append(m.group(1))
-    assert len(FMI2_FUNCTIONS) == 44
-    assert sorted(exports) == sorted(FMI2_FUNCTIONS), (
-        f"extra: {sorted(set(exports) - set(FMI2_FUNCTIONS))}, "
-        f"missing: {sorted(set(FMI2_FUNCTIONS) - set(exports))}"
+    assert len(EXPORTED) == 44 + 75
+    assert sorted(exports) == sorted(EXPORTED), (
+        f"extra: {sorted(set(exports) - set(EXPORTED))}, "
+        f"missing: {sorted(set(EXPORTED) - set(exports))}"
     )
 
 

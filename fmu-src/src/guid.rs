@@ -25,6 +25,11 @@ pub fn model_of(given: &str) -> Option<&'static ModelInterface> {
     MODELS.into_iter().find(|m| of(m) == given)
 }
 
+/// The model whose FMI 3.0 instantiation token is `given`.
+pub fn model_of_token(given: &str) -> Option<&'static ModelInterface> {
+    MODELS.into_iter().find(|m| instantiation_token(m) == given)
+}
+
 #[cfg(test)]
 mod tests {
     #[test]

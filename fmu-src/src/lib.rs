@@ -1,11 +1,11 @@
 //! MRBDHalfCar, MRBDPack and HalfCarBody: a half-car electric vehicle whose
-//! battery pack sits on magnetorheological-elastomer dampers, as FMI 2.0
-//! Model Exchange and Co-Simulation FMUs from one binary.
+//! battery pack sits on magnetorheological-elastomer dampers, as FMI 2.0 and
+//! FMI 3.0 Model Exchange and Co-Simulation FMUs from one binary.
 //!
 //! - [`model`]: the physics, pure Rust.
 //! - [`binding`]: maps the variable table of `model_description` to model fields.
 //! - [`instance`]: one FMU instance, whatever the standard and the interface.
-//! - [`abi`] and [`fmi2`]: the C ABI, a thin layer over the instance.
+//! - [`abi`], [`fmi2`] and [`fmi3`]: the C ABIs, thin layers over the instance.
 // The library name is the FMI model identifier, which the standard fixes.
 #![allow(non_snake_case)]
 #![cfg_attr(test, allow(clippy::unwrap_used, clippy::expect_used, clippy::panic))]
@@ -13,6 +13,7 @@
 pub mod abi;
 pub mod binding;
 pub mod fmi2;
+pub mod fmi3;
 pub mod guid;
 pub mod instance;
 pub mod model;

@@ -5,6 +5,7 @@
 use super::call;
 use super::state::{self, Function};
 use super::types::*;
+use crate::abi::categories;
 use crate::abi::frame::guard;
 use crate::abi::logger::{Logger, Sink};
 use crate::abi::ptr;
@@ -115,16 +116,7 @@ pub unsafe extern "C" fn fmi2SetDebugLogging(
 ) -> fmi2Status {
     unsafe {
         call(c, Function::SetDebugLogging, |inst| {
-            let on = logging_on != fmi2False;
-            let names = ptr::slice(categories, n_categories, "categories").map_err(Failure::Error)?;
-            if names.is_empty() {
-                inst.logger.set_all(on);
-            }
-            for &name in names {
-                let name = ptr::text(name).ok_or_else(|| Failure::Error("a category name is NULL".to_string()))?;
-                inst.logger.set_category(&name, on).map_err(Failure::Error)?;
-            }
-            Ok(())
+            categories::set_debug_logging(&mut inst.logger, logging_on != fmi2False, n_categories, categories).map_err(Failure::Error)
         })
     }
 }

@@ -4,7 +4,8 @@ use super::state::Function;
 use super::types::*;
 use super::{boolean, call};
 use crate::abi::ptr;
-use crate::instance::Failure;
+use crate::abi::state_vectors;
+use crate::instance::{Failure, Instance};
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2EnterEventMode(c: fmi2Component) -> fmi2Status {
@@ -68,24 +69,14 @@ pub unsafe extern "C" fn fmi2SetTime(c: fmi2Component, time: fmi2Real) -> fmi2St
 #[no_mangle]
 pub unsafe extern "C" fn fmi2SetContinuousStates(c: fmi2Component, x: *const fmi2Real, nx: usize) -> fmi2Status {
     unsafe {
-        call(c, Function::SetContinuousStates, |inst| {
-            // The count first: a slice longer than the host's array must not even be formed.
-            inst.check_state_count(nx, "x")?;
-            let states = ptr::slice(x, nx, "x").map_err(Failure::Error)?;
-            inst.set_continuous_states(states)
-        })
+        call(c, Function::SetContinuousStates, |inst| state_vectors::given(inst, x, nx, "x", Instance::set_continuous_states))
     }
 }
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetDerivatives(c: fmi2Component, derivatives: *mut fmi2Real, nx: usize) -> fmi2Status {
     unsafe {
-        call(c, Function::GetDerivatives, |inst| {
-            // The count first: a slice longer than the host's array must not even be formed.
-            inst.check_state_count(nx, "derivatives")?;
-            let out = ptr::slice_mut(derivatives, nx, "derivatives").map_err(Failure::Error)?;
-            inst.get_derivatives(out)
-        })
+        call(c, Function::GetDerivatives, |inst| state_vectors::filled(inst, derivatives, nx, "derivatives", Instance::get_derivatives))
     }
 }
 
@@ -97,12 +88,7 @@ pub unsafe extern "C" fn fmi2GetEventIndicators(c: fmi2Component, _event_indicat
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetContinuousStates(c: fmi2Component, x: *mut fmi2Real, nx: usize) -> fmi2Status {
     unsafe {
-        call(c, Function::GetContinuousStates, |inst| {
-            // The count first: a slice longer than the host's array must not even be formed.
-            inst.check_state_count(nx, "x")?;
-            let out = ptr::slice_mut(x, nx, "x").map_err(Failure::Error)?;
-            inst.get_continuous_states(out)
-        })
+        call(c, Function::GetContinuousStates, |inst| state_vectors::filled(inst, x, nx, "x", |inst, out| inst.get_continuous_states(out)))
     }
 }
 
@@ -110,10 +96,7 @@ pub unsafe extern "C" fn fmi2GetContinuousStates(c: fmi2Component, x: *mut fmi2R
 pub unsafe extern "C" fn fmi2GetNominalsOfContinuousStates(c: fmi2Component, x_nominal: *mut fmi2Real, nx: usize) -> fmi2Status {
     unsafe {
         call(c, Function::GetNominalsOfContinuousStates, |inst| {
-            // The count first: a slice longer than the host's array must not even be formed.
-            inst.check_state_count(nx, "x_nominal")?;
-            let out = ptr::slice_mut(x_nominal, nx, "x_nominal").map_err(Failure::Error)?;
-            inst.get_nominals_of_continuous_states(out)
+            state_vectors::filled(inst, x_nominal, nx, "x_nominal", |inst, out| inst.get_nominals_of_continuous_states(out))
         })
     }
 }

@@ -88,6 +88,6 @@ impl Instance {
 
     /// Time of the last successful step (the start time before any step).
     pub fn last_successful_time(&self) -> f64 {
-        self.simulation.as_ref().map_or(self.start_time, |s| s.time())
+        self.time()
     }
 }

@@ -52,3 +52,20 @@ impl Instance {
         Ok(())
     }
 }
+
+impl Instance {
+    /// seedᵀ·J: for each known k, sum over the unknowns i of seed_i ·
+    /// d(unknown_i)/d(known_k). One directional derivative per known (the
+    /// dual numbers carry one direction); the arguments are checked by it.
+    pub fn adjoint_derivative(&mut self, unknowns: &[u32], knowns: &[u32], seed: &[f64], result: &mut [f64]) -> Outcome {
+        if let Some(s) = seed.iter().find(|s| !s.is_finite()) {
+            return error(format!("a seed value ({s}) is not finite"));
+        }
+        let mut column = vec![0.0; unknowns.len()];
+        for (k, r) in knowns.iter().zip(result.iter_mut()) {
+            self.directional_derivative(unknowns, std::slice::from_ref(k), &[1.0], &mut column)?;
+            *r = column.iter().zip(seed).map(|(c, s)| c * s).sum();
+        }
+        Ok(())
+    }
+}

@@ -206,6 +206,16 @@ impl Instance {
         Ok(())
     }
 
+    /// The instance's time: the simulation's, or the start time before there is one.
+    pub fn time(&self) -> f64 {
+        self.simulation.as_ref().map_or(self.start_time, |s| s.time())
+    }
+
+    /// The number of continuous states the host sees (nx).
+    pub fn state_count(&self) -> usize {
+        self.states.len()
+    }
+
     fn log_events(&self) -> bool {
         self.logger.is_enabled(Category::Events)
     }

@@ -1,0 +1,27 @@
+//! The host's state-sized arrays of Model Exchange (states, derivatives,
+//! nominals), for either standard: the count is checked against the number
+//! of continuous states before a slice is formed, so a slice longer than
+//! the host's array never exists.
+
+use super::ptr;
+use crate::instance::{Failure, Instance, Outcome};
+
+/// Hands `n` values at `p` (the host's array `what`) to `f`.
+///
+/// # Safety
+/// `p` must be NULL or readable for `n` values.
+pub unsafe fn given(inst: &mut Instance, p: *const f64, n: usize, what: &str, f: impl FnOnce(&mut Instance, &[f64]) -> Outcome) -> Outcome {
+    inst.check_state_count(n, what)?;
+    let values = unsafe { ptr::slice(p, n, what) }.map_err(Failure::Error)?;
+    f(inst, values)
+}
+
+/// Lets `f` fill `n` values at `p` (the host's array `what`).
+///
+/// # Safety
+/// `p` must be NULL or writable for `n` values.
+pub unsafe fn filled(inst: &mut Instance, p: *mut f64, n: usize, what: &str, f: impl FnOnce(&mut Instance, &mut [f64]) -> Outcome) -> Outcome {
+    inst.check_state_count(n, what)?;
+    let values = unsafe { ptr::slice_mut(p, n, what) }.map_err(Failure::Error)?;
+    f(inst, values)
+}
