@@ -107,7 +107,9 @@ def co_simulation_with_held_inputs(path, stop, start, signals, unzipdir):
     return result
 
 
-def both(path, stop, start, signals=None, unzipdir=None):
+def both(path, stop, start, signals=None, unzipdir=None, me_path=None):
+    """The accurate Co-Simulation of `path` and fmpy's CVode run of `me_path`
+    (the same FMU unless given: the FMI 3.0 one of the same model, say)."""
     names = outputs_of(path)
     # No logger argument: simulate_fmu(logger=...) registers a callback struct
     # with fmpy's process-wide log proxy and then drops it (mrbd.fmi_logging).
@@ -116,7 +118,7 @@ def both(path, stop, start, signals=None, unzipdir=None):
         cs = simulate_fmu(str(path), fmi_type="CoSimulation", start_values={**start, "solver.tolerance": CS_TOLERANCE}, **common)
     else:
         cs = co_simulation_with_held_inputs(path, stop, start, signals, unzipdir)
-    me = simulate_fmu(str(path), fmi_type="ModelExchange", solver="CVode", relative_tolerance=ME_RTOL,
+    me = simulate_fmu(str(me_path or path), fmi_type="ModelExchange", solver="CVode", relative_tolerance=ME_RTOL,
                       start_values=start, input=signals, **common)
     me = after_events(me)
     assert len(cs) == len(me) and np.allclose(cs["time"], me["time"], rtol=0, atol=1e-9)
