@@ -93,7 +93,7 @@ unsafe fn set_values<T: Copy>(
                 at += v.value_count();
             }
             // The FMI 2.0 accessor of the rows: Real for Float64, Integer for both integer kinds.
-            inst.set(&rows, &converted, if accessor == "Float64" { "Real" } else { "Integer" })
+            inst.set(&rows, &converted, if accessor == "Float64" { "Real" } else { "Integer" }, |v: Value| v)
         })
     }
 }
