@@ -3,12 +3,10 @@ FMI 3.0 schema and validation, the archive layout, and every variable, unit,
 start, array and dependency checked against the FMI 2.0 FMU of the same table
 (read independently by fmpy) and against what the binary computes.
 
-The binary does not export the fmi3 functions yet (issue 14: the lead writes
-them in fmu-src/src/fmi3/); everything here reads the XML, and the behaviour
-behind the declared dependencies is measured through the FMI 2.0 interface of
-the same binary, whose value references the FMI 3.0 description keeps.
-test_fmpy_simulates_the_fmi3_fmus_like_the_fmi2_ones runs once the binary
-exports them and is skipped, naming what is missing, until then.
+Everything here reads the XML; the behaviour behind the declared dependencies
+is measured through the FMI 2.0 interface of the same binary, whose value
+references the FMI 3.0 description keeps. Running the FMI 3.0 interface itself
+is tests/test_fmi3_simulation.py's job.
 """
 
 import ctypes
@@ -30,9 +28,6 @@ MODELS = ("MRBDHalfCar", "MRBDPack", "HalfCarBody")
 TIME_VR = 1_000_000  # modelDescription/src/fmi3.rs, TIME_VALUE_REFERENCE
 ARRAYS = {"modes.frequency": 51, "modes.dampingRatio": 57}  # name: value reference of the first element
 TYPES = {"Real": "Float64", "Integer": "Int32", "Enumeration": "Enumeration"}
-# The functions whose absence keeps the simulation test skipped.
-FMI3_ENTRY_POINTS = ("fmi3InstantiateCoSimulation", "fmi3InstantiateModelExchange", "fmi3DoStep",
-                     "fmi3GetFloat64", "fmi3GetContinuousStateDerivatives")
 
 
 def require(path):
@@ -386,30 +381,3 @@ def test_omsimulator_finds_no_algebraic_loop_with_the_fmi3_dependencies():
             edges += [(f"{fmu}.{d.name}", f"{fmu}.{unknown.variable.name}") for d in unknown.dependencies]
     assert any(e[0] == "HalfCarBody.time" for e in edges)
     assert algebraic_loops(edges) == []
-
-
-# --- for the lead: runs once the binary exports the fmi3 functions ---
-
-def missing_fmi3_functions(tmp_path):
-    unzipdir = extract(str(require(FMI3_DIR / "MRBDHalfCar.fmu")), unzipdir=str(tmp_path))
-    library = ctypes.CDLL(str(Path(unzipdir) / "binaries" / "x86_64-linux" / "MRBDHalfCar.so"))
-    return [f for f in FMI3_ENTRY_POINTS if not hasattr(library, f)]
-
-
-def test_fmpy_simulates_the_fmi3_fmus_like_the_fmi2_ones(tmp_path):
-    """CS and ME of the FMI 3.0 MRBDHalfCar against its FMI 2.0 twin (the
-    issue's full agreement runs belong to the ABI's tests)."""
-    from fmpy import simulate_fmu
-
-    missing = missing_fmi3_functions(tmp_path)
-    if missing:
-        pytest.skip(f"the binary does not export {', '.join(missing)} yet (the fmi3 ABI of issue 14)")
-    outputs = ["battery.a", "battery.z", "mount.front.force"]
-    for fmi_type, options in (("CoSimulation", {"output_interval": 1e-3}),
-                              ("ModelExchange", {"output_interval": 1e-3, "relative_tolerance": 1e-10})):
-        results = [simulate_fmu(str(d / "MRBDHalfCar.fmu"), fmi_type=fmi_type, stop_time=2.0, output=outputs, **options)
-                   for d in (FMU_DIR, FMI3_DIR)]
-        for n in outputs:
-            peak = np.max(np.abs(results[0][n]))
-            worst = np.max(np.abs(results[1][n] - results[0][n])) / peak
-            assert worst <= (1e-9 if fmi_type == "CoSimulation" else 1e-6), f"{fmi_type} {n}: {worst:.1e}"
