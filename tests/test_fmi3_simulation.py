@@ -69,3 +69,36 @@ def test_model_exchange_agrees_with_the_fmi2_co_simulation(pairs, case, tmp_path
     worst, output = disagreement(cs, me, names)
     # Measured as FMI 2.0 Model Exchange does (at most 4.8e-7, semi-active); the issue asks 1e-6.
     assert worst < 1e-6, f"{label}: {output} {worst:.2e}"
+
+
+def test_an_fmu_state_serialised_through_fmi2_resumes_through_fmi3(pairs, tmp_path):
+    """One serialised form for both standards (fmu-src/src/abi/fmu_state.rs): a
+    state taken at 0.5 s by the FMI 2.0 interface and restored into an FMI 3.0
+    instance continues exactly as the FMI 2.0 instance does."""
+    from fmpy import extract, read_model_description
+    from fmpy.fmi2 import FMU2Slave
+    from fmpy.fmi3 import FMU3Slave
+
+    fmi2_path, fmi3_path = pairs["MRBDHalfCar"]
+    slaves = []
+    for cls, path in ((FMU2Slave, fmi2_path), (FMU3Slave, fmi3_path)):
+        md = read_model_description(str(path))
+        slaves.append(cls(guid=md.guid, unzipDirectory=extract(str(path), unzipdir=str(tmp_path / cls.__name__)),
+                          modelIdentifier=md.coSimulation.modelIdentifier))
+    a, b = slaves
+    a.instantiate(); a.setupExperiment(startTime=0.0); a.enterInitializationMode(); a.exitInitializationMode()
+    b.instantiate(); b.enterInitializationMode(startTime=0.0); b.exitInitializationMode()
+    for i in range(500):
+        a.doStep(i * 1e-3, 1e-3)
+    b.setFMUState(b.deserializeFMUState(a.serializeFMUstate(a.getFMUstate())))
+    vrs = [v.valueReference for v in read_model_description(str(fmi2_path)).modelVariables
+           if v.name in ("battery.a", "chassis.z", "mount.front.force")]
+    for i in range(500, 700):
+        a.doStep(i * 1e-3, 1e-3)
+        b.doStep(i * 1e-3, 1e-3)
+        # Measured: identical at every step (the same bytes restore the same integrator state).
+        assert a.getReal(vrs) == b.getFloat64(vrs), i
+    assert b.getFloat64([1_000_000])[0] == pytest.approx(0.7, abs=1e-12)  # time: restored, then stepped on
+    for s in slaves:
+        s.terminate()
+        s.freeInstance()
