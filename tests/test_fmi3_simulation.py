@@ -5,8 +5,10 @@ semi-active and with external road, current, chassis and load inputs; as
 Model Exchange under CVode (rtol 1e-10) they agree with the accurate FMI 2.0
 Co-Simulation run (mrbd.model_exchange_agreement) to 1e-6 of the peak.
 
-Model Exchange runs three paper scenarios (one per speed) in the test
-command and all nine with MRBD_SLOW_TESTS=1 (about 2 s of CPU each)."""
+Both interfaces run three paper scenarios (one per speed) in the test
+command and all nine with MRBD_SLOW_TESTS=1 (about 1 s (CS) and 2 s (ME) of
+CPU each): one binary serves both standards, so the other six add time, not
+strength, to every run."""
 
 import os
 
@@ -17,7 +19,7 @@ from fmpy import simulate_fmu
 from mrbd.model_exchange_agreement import PAPER, both, disagreement, input_cases, outputs_of, signal, start_values
 
 SLOW = os.environ.get("MRBD_SLOW_TESTS") == "1"
-ME_PAPER = PAPER if SLOW else [(10, "bolted"), (20, "mre_1A"), (30, "mre_2A")]
+SOME_PAPER = PAPER if SLOW else [(10, "bolted"), (20, "mre_1A"), (30, "mre_2A")]
 
 
 @pytest.fixture(scope="module")
@@ -30,8 +32,7 @@ def paper(scenarios):
     return [(f"{k} km/h {m}", "MRBDHalfCar", 20.0, start_values(m, k), None) for k, m in scenarios]
 
 
-CASES = paper(PAPER) + input_cases()
-ME_CASES = paper(ME_PAPER) + input_cases()
+CASES = paper(SOME_PAPER) + input_cases()
 
 
 @pytest.mark.parametrize("case", CASES, ids=[c[0] for c in CASES])
@@ -50,7 +51,7 @@ def test_co_simulation_is_the_fmi2_result_bit_for_bit(pairs, case):
     assert differing == [], (label, [(n, float(np.max(np.abs(a[n] - b[n])))) for n in differing])
 
 
-@pytest.mark.parametrize("case", ME_CASES, ids=[c[0] for c in ME_CASES])
+@pytest.mark.parametrize("case", CASES, ids=[c[0] for c in CASES])
 def test_model_exchange_agrees_with_the_fmi2_co_simulation(pairs, case, tmp_path):
     label, name, stop, start, columns = case
     fmi2, fmi3 = pairs[name]
