@@ -31,8 +31,8 @@ cargo test --workspace --all-features
 echo "== packaging (with the reference results inside)"
 bash validation/build_fmu.sh
 
-echo "== leak check under valgrind: 1000 Co-Simulation cycles (100 steps) and 1000 Model Exchange cycles (100 right-hand sides)"
-bash tests/leak/leak_check.sh 1000
+echo "== leak check under valgrind: FMI 2.0 1000 Co-Simulation cycles (100 steps) and 1000 Model Exchange cycles (100 right-hand sides); FMI 3.0 50 of each"
+bash tests/leak/leak_check.sh 1000 50
 
 echo "== pytest"
 .venv/bin/python -m pytest tests
