@@ -87,3 +87,29 @@ def test_win64_results_under_wine_match_linux64(fmu_path, win64_dll, unzipdir):
     so = Path(unzipdir) / "binaries" / "linux64" / "MRBDHalfCar.so"
     report, worst = run_check(SCRIPT, ["--fmu", fmu_path, "--so", so, "--dll", win64_dll], timeout=900)
     assert worst <= TOLERANCE, report
+
+
+
+def test_fmi3_win64_results_under_wine_match_linux64(fmu_path, win64_dll, unzipdir):
+    """The FMI 3.0 FMU's x86_64-windows DLL under Wine against its x86_64-linux binary, through FMI 3.0
+    Co-Simulation (tests/cross/driver_fmi3.c: 2000 steps of 1 ms): within 1e-12 of each output's peak, and
+    each platform's FMI 3.0 run is the FMI 2.0 run of the same platform bit for bit (one binary, one
+    integrator; Windows' libm rounds a few transcendental functions differently from glibc, which moves 29
+    of the 34 outputs by at most 6.1e-14 of their peak under either standard, measured)."""
+    fmu3 = fmu_path.parent / "fmi3" / "MRBDHalfCar.fmu"
+    if "binaries/x86_64-windows/MRBDHalfCar.dll" not in zipfile.ZipFile(fmu3).namelist():
+        pytest.skip(f"{fmu3} has no binaries/x86_64-windows/MRBDHalfCar.dll")
+    if shutil.which("x86_64-w64-mingw32-gcc") is None:
+        pytest.skip("x86_64-w64-mingw32-gcc not found (apt-get install gcc-mingw-w64-x86-64)")
+    if _wine() is None:
+        pytest.skip("wine64 not found (apt-get install wine64)")
+    work = ROOT / "target" / "win64-test"
+    fmi2_csvs = [work / "linux.csv", work / "win.csv"]
+    if not all(p.is_file() and p.stat().st_mtime > fmu_path.stat().st_mtime for p in fmi2_csvs):
+        so = Path(unzipdir) / "binaries" / "linux64" / "MRBDHalfCar.so"
+        run_check(SCRIPT, ["--fmu", fmu_path, "--so", so, "--dll", win64_dll], timeout=900)
+    report, worst = run_check(SCRIPT, ["--fmi3", "--fmu", fmu3], timeout=900)
+    assert worst <= TOLERANCE, report
+    for platform in ("linux", "win"):
+        fmi2, fmi3 = (work / f"{platform}{tag}.csv" for tag in ("", "_fmi3"))
+        assert fmi3.read_bytes() == fmi2.read_bytes(), f"{platform}: the FMI 3.0 run differs from the FMI 2.0 run"

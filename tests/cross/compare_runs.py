@@ -3,7 +3,8 @@ drive two builds of the FMU through tests/cross/driver.c.
 
   compare_runs.py outputs modelDescription.xml outputs.txt
       writes "<valueReference> <name>" for each causality="output" variable
-      (model-description order) and prints the GUID.
+      (model-description order) and prints the GUID (FMI 2.0) or the
+      instantiation token (FMI 3.0, whose outputs are all Float64 scalars).
   compare_runs.py compare reference.csv other.csv LABEL
       passes when, for every output, max |other - reference| / peak |reference|
       <= 1e-12; prints whether the runs are bit-identical and which outputs
@@ -43,10 +44,10 @@ def run_check(script, args, timeout):
 def outputs(model_description, out):
     root = ET.parse(model_description).getroot()
     with open(out, "w") as f:
-        for v in root.iter("ScalarVariable"):
+        for v in root.find("ModelVariables"):
             if v.get("causality") == "output":
                 f.write(f"{v.get('valueReference')} {v.get('name')}\n")
-    print(root.get("guid"))
+    print(root.get("guid") or root.get("instantiationToken"))
 
 
 def load(path):

@@ -6,7 +6,11 @@
 # for every output, max |win - linux| / peak |linux| <= 1e-12; prints whether
 # the results are bit-identical and which outputs differ.
 #
-# Usage: run_wine_test.sh [--fmu F.fmu] [--so lib.so] [--dll lib.dll]
+# With --fmi3 the same through FMI 3.0 Co-Simulation (tests/cross/
+# driver_fmi3.c) against the FMI 3.0 FMU's binaries/x86_64-linux and
+# binaries/x86_64-windows (default FMU target/fmu/fmi3/MRBDHalfCar.fmu).
+#
+# Usage: run_wine_test.sh [--fmu F.fmu] [--so lib.so] [--dll lib.dll] [--fmi3]
 #                         [--fresh] [--no-shim] [--keep-server]
 #   default binaries: those in the FMU (target/fmu/MRBDHalfCar.fmu); when the
 #   FMU has no binaries/win64, target/x86_64-pc-windows-gnu/release/MRBDHalfCar.dll.
@@ -20,18 +24,25 @@ here="$root/tests/win64"
 cross="$root/tests/cross"
 work="$root/target/win64-test"
 fmu="$root/target/fmu/MRBDHalfCar.fmu"
-so="" dll="" fresh=0 shim=1 keep_server=0
+so="" dll="" fresh=0 shim=1 keep_server=0 fmi3=0
 while [ $# -gt 0 ]; do
     case "$1" in
         --fmu) fmu="$2"; shift 2 ;;
+        --fmi3) fmi3=1; shift ;;
         --so) so="$2"; shift 2 ;;
         --dll) dll="$2"; shift 2 ;;
         --fresh) fresh=1; shift ;;
         --no-shim) shim=0; shift ;;
         --keep-server) keep_server=1; shift ;;
-        *) echo "usage: $0 [--fmu F] [--so S] [--dll D] [--fresh] [--no-shim] [--keep-server]" >&2; exit 2 ;;
+        *) echo "usage: $0 [--fmu F] [--so S] [--dll D] [--fmi3] [--fresh] [--no-shim] [--keep-server]" >&2; exit 2 ;;
     esac
 done
+# The FMI 2.0 or FMI 3.0 driver and platform folders.
+driver_c="$cross/driver.c" linux_dir=linux64 win_dir=win64 tag=""
+if [ "$fmi3" = 1 ]; then
+    driver_c="$cross/driver_fmi3.c" linux_dir=x86_64-linux win_dir=x86_64-windows tag="_fmi3"
+    [ "$fmu" != "$root/target/fmu/MRBDHalfCar.fmu" ] || fmu="$root/target/fmu/fmi3/MRBDHalfCar.fmu"
+fi
 source "$root/tests/cross/common.sh"
 t_start=$(now)
 
@@ -55,15 +66,15 @@ command -v "$python" >/dev/null || { echo "error: $python not found" >&2; exit 2
 mkdir -p "$work/bin"
 rm -rf "$work/fmu" && mkdir -p "$work/fmu"
 "$python" -m zipfile -e "$fmu" "$work/fmu"  # not unzip: a minimal Debian may lack it
-[ -n "$so" ] || so="$work/fmu/binaries/linux64/MRBDHalfCar.so"
+[ -n "$so" ] || so="$work/fmu/binaries/$linux_dir/MRBDHalfCar.so"
 if [ -z "$dll" ]; then
-    if [ -f "$work/fmu/binaries/win64/MRBDHalfCar.dll" ]; then
-        dll="$work/fmu/binaries/win64/MRBDHalfCar.dll"
+    if [ -f "$work/fmu/binaries/$win_dir/MRBDHalfCar.dll" ]; then
+        dll="$work/fmu/binaries/$win_dir/MRBDHalfCar.dll"
     elif [ -f "$root/target/x86_64-pc-windows-gnu/release/MRBDHalfCar.dll" ]; then
         dll="$root/target/x86_64-pc-windows-gnu/release/MRBDHalfCar.dll"
         echo "note: $fmu has no binaries/win64; using $dll (built separately: it must come from the same sources as the .so)"
     else
-        skip "no win64 DLL: neither binaries/win64/MRBDHalfCar.dll in $fmu nor target/x86_64-pc-windows-gnu/release/MRBDHalfCar.dll"
+        skip "no win64 DLL: neither binaries/$win_dir/MRBDHalfCar.dll in $fmu nor target/x86_64-pc-windows-gnu/release/MRBDHalfCar.dll"
     fi
 fi
 [ -f "$so" ] || { echo "error: $so missing" >&2; exit 2; }
@@ -73,7 +84,7 @@ dll="$(absolute "$dll")"
 echo "linux64: $so"
 echo "win64:   $dll"
 
-# GUID and outputs (causality="output", in model-description order) from the XML.
+# GUID (or FMI 3.0 instantiation token) and outputs (causality="output", in model-description order) from the XML.
 md="$work/fmu/modelDescription.xml"
 guid="$("$python" "$cross/compare_runs.py" outputs "$md" "$work/outputs.txt")"
 echo "guid:    $guid, $(wc -l < "$work/outputs.txt") outputs"
@@ -81,8 +92,8 @@ echo "guid:    $guid, $(wc -l < "$work/outputs.txt") outputs"
 # --- build ----------------------------------------------------------------
 t0=$(now)
 cflags=(-O2 -std=c11 -Wall -Wextra -Werror)
-gcc "${cflags[@]}" -D_POSIX_C_SOURCE=200809L -o "$work/driver" "$cross/driver.c" -ldl
-x86_64-w64-mingw32-gcc "${cflags[@]}" -static -o "$work/bin/driver.exe" "$cross/driver.c"
+gcc "${cflags[@]}" -D_POSIX_C_SOURCE=200809L -o "$work/driver$tag" "$driver_c" -ldl
+x86_64-w64-mingw32-gcc "${cflags[@]}" -static -o "$work/bin/driver$tag.exe" "$driver_c"
 rm -f "$work/bin/bcryptprimitives.dll"
 if [ "$shim" = 1 ]; then
     x86_64-w64-mingw32-gcc "${cflags[@]}" -static -shared -o "$work/bin/bcryptprimitives.dll" "$here/prng_shim.c" -lbcrypt
@@ -91,7 +102,7 @@ echo "built drivers$([ "$shim" = 1 ] && echo " and ProcessPrng shim") in $(elaps
 
 # --- native run -----------------------------------------------------------
 t0=$(now)
-(cd "$work" && ./driver "$so" "$guid" outputs.txt linux.csv)
+(cd "$work" && "./driver$tag" "$so" "$guid" outputs.txt "linux$tag.csv")
 echo "native run: $(elapsed "$t0") s"
 
 # --- wine run -------------------------------------------------------------
@@ -111,10 +122,10 @@ if [ ! -f "$WINEPREFIX/system.reg" ]; then
 fi
 winpath() { printf 'Z:%s' "${1//\//\\}"; }
 t0=$(now)
-rm -f "$work/win.csv"
+rm -f "$work/win$tag.csv"
 status=0
 (cd "$work/bin" && WINEDLLOVERRIDES="bcryptprimitives=n,b;mscoree,mshtml=" \
-    "$wine" driver.exe "$(winpath "$dll")" "$guid" "$(winpath "$work/outputs.txt")" "$(winpath "$work/win.csv")") || status=$?
+    "$wine" "driver$tag.exe" "$(winpath "$dll")" "$guid" "$(winpath "$work/outputs.txt")" "$(winpath "$work/win$tag.csv")") || status=$?
 echo "wine run: $(elapsed "$t0") s"
 if [ "$keep_server" = 0 ] && [ -n "$wineserver" ]; then "$wineserver" -w; fi
 if [ "$status" != 0 ]; then
@@ -123,5 +134,5 @@ if [ "$status" != 0 ]; then
 fi
 
 # --- compare --------------------------------------------------------------
-"$python" "$cross/compare_runs.py" compare "$work/linux.csv" "$work/win.csv" win64
+"$python" "$cross/compare_runs.py" compare "$work/linux$tag.csv" "$work/win$tag.csv" win64
 echo "total: $(elapsed "$t_start") s"
