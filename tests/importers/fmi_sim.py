@@ -50,3 +50,65 @@ def run_fmi_sim(fmu_path, workdir, timeout=600):
     log = proc.stdout + proc.stderr
     assert proc.returncode == 0, f"fmi-sim exited with {proc.returncode}:\n{tail(log)}"
     return read_csv(out), log, seconds
+
+
+# -- FMI 3.0 and Model Exchange ----------------------------------------------------------
+
+#: fmi-sim 0.7.0 reads FMI 3.0 descriptions with fmi-schema 0.8.0, which has two bugs that make it refuse
+#: a valid description before it loads the binary:
+#: - it spells the SI base-unit exponents of <BaseUnit> `a` and `k`, where the standard (FMI 3.0, 2.4.3,
+#:   fmi3Unit.xsd) says `A` and `K` ('Error: unknown field "A" in element "BaseUnit"');
+#: - its <Float64> element takes none of the attributes unit, displayUnit, nominal, quantity, which
+#:   fmi3Variable.xsd gives every Float64.
+#: The workaround, for fmi-sim only: rewrite a COPY of the FMU whose description spells A/K as a/k and
+#: drops those four attributes (nothing the simulation uses: fmi-sim writes values, not units). The FMU
+#: itself stays as the standard wants it (fmpy validates it with no message).
+FMI3_BASE_UNIT_SPELLING = {"A": "a", "K": "k"}
+FMI3_FLOAT64_ATTRIBUTES_REFUSED = ("unit", "displayUnit", "nominal", "quantity")
+
+
+def description_for_fmi_sim(xml):
+    """The FMI 3.0 description as fmi-schema 0.8.0 reads it (see above)."""
+    import re
+
+    def base_unit(m):
+        return re.sub(r'\s(A|K)="', lambda a: f' {FMI3_BASE_UNIT_SPELLING[a.group(1)]}="', m.group(0))
+
+    def float64(m):
+        return re.sub(r'\s(%s)="[^"]*"' % "|".join(FMI3_FLOAT64_ATTRIBUTES_REFUSED), "", m.group(0))
+
+    return re.sub(r"<Float64\b[^>]*>", float64, re.sub(r"<BaseUnit\b[^>]*>", base_unit, xml))
+
+
+def copy_for_fmi_sim(fmu_path, out_path):
+    """A copy of an FMI 3.0 FMU with the description rewritten for fmi-sim; everything else byte for byte."""
+    import zipfile
+
+    with zipfile.ZipFile(fmu_path) as src, zipfile.ZipFile(out_path, "w", zipfile.ZIP_DEFLATED) as dst:
+        for item in src.infolist():
+            data = src.read(item.filename)
+            if item.filename == "modelDescription.xml":
+                data = description_for_fmi_sim(data.decode("utf-8")).encode("utf-8")
+            dst.writestr(item, data)
+    return Path(out_path)
+
+
+def run_fmi_sim_columns(fmu_path, workdir, mode="co-simulation", timeout=600):
+    """(header, rows, log, seconds) of fmi-sim in `mode` ("co-simulation" or "model-exchange") on the
+    FMU's default experiment; rows is an array, one column per header entry (time first, then every
+    output). Model Exchange is fmi-sim's forward Euler with the experiment's step, one row per step and one
+    more at an event."""
+    fmu_path = Path(fmu_path).resolve()
+    workdir = Path(workdir).resolve()
+    workdir.mkdir(parents=True, exist_ok=True)
+    out = workdir / f"fmi-sim-{mode}.csv"
+    start = time.monotonic()
+    proc = subprocess.run([FMI_SIM, "--model", str(fmu_path), "-o", str(out), mode], cwd=workdir,
+                          env=dict(os.environ, RUST_LOG="info"), capture_output=True, text=True, errors="replace",
+                          timeout=timeout)
+    seconds = time.monotonic() - start
+    log = proc.stdout + proc.stderr
+    assert proc.returncode == 0, f"fmi-sim {mode} exited with {proc.returncode}:\n{tail(log)}"
+    with open(out, newline="") as f:
+        rows = list(csv.reader(f))
+    return rows[0], np.array(rows[1:], dtype=float), log, seconds

@@ -15,6 +15,7 @@ _LINE = re.compile(r"^(DEBUG|INFO|WARNING|ERROR|CRITICAL)\s*\|\s?(.*)$")
 _ANSI = re.compile(r"\x1b\[[0-9;]*[A-Za-z]")
 #: Both checkers must say they passed; missing either is a failure.
 PASSED = ("This FMU seems to be compliant with FMI-2.0.", "No semantic error against the FMI-2 standard.")
+PASSED_FMI3 = ("This FMU seems to be compliant with FMI-3.0.", "No semantic error against the FMI-3 standard.")
 
 
 def executable():
@@ -30,8 +31,8 @@ def run(fmu_path, timeout=300):
     return proc.returncode, proc.stdout + proc.stderr
 
 
-def problems(output):
-    """Everything in the checker's output that is not a clean pass."""
+def problems(output, passed=PASSED):
+    """Everything in the checker's output that is not a clean pass (`passed`: the lines a pass prints)."""
     found, messages = [], []
     for raw in output.splitlines():
         line = _ANSI.sub("", raw).strip()
@@ -44,5 +45,5 @@ def problems(output):
             found.append(line)
         else:
             messages.append(match.group(2).strip())
-    found += [f"missing: {p}" for p in PASSED if p not in messages]
+    found += [f"missing: {p}" for p in passed if p not in messages]
     return found
