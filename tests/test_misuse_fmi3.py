@@ -979,3 +979,35 @@ def test_the_fmi2_guid_is_not_the_token(lib3, token, model_description):
     assert not instantiate(CS, token=guid)(lib3, token)
     assert any(m[3].startswith(f"fmi3InstantiateCoSimulation: instantiationToken {guid.decode()} does not match")
                for m in F.MESSAGES3[start:]), F.MESSAGES3[start:]
+
+
+def clock_call(function, vr):
+    """A clock function with one value reference and arrays for one value."""
+    args = {"fmi3GetClock": [(C.c_bool * 1)()], "fmi3SetClock": [(C.c_bool * 1)()],
+            "fmi3GetIntervalDecimal": [doubles(0.0), (C.c_int * 1)()], "fmi3SetIntervalDecimal": [doubles(1.0)],
+            "fmi3GetIntervalFraction": [(C.c_uint64 * 1)(), (C.c_uint64 * 1)(), (C.c_int * 1)()],
+            "fmi3SetIntervalFraction": [(C.c_uint64 * 1)(1), (C.c_uint64 * 1)(1)],
+            "fmi3GetShiftDecimal": [doubles(0.0)], "fmi3SetShiftDecimal": [doubles(0.0)],
+            "fmi3GetShiftFraction": [(C.c_uint64 * 1)(), (C.c_uint64 * 1)()],
+            "fmi3SetShiftFraction": [(C.c_uint64 * 1)(0), (C.c_uint64 * 1)(1)]}[function]
+    return lambda i: getattr(i.lib, function)(i.c, uints(vr), 1, *args)
+
+
+CLOCK_CASES = [pytest.param(interface, function, state, vr, id=f"{interface}-{function}-in-{state}-vr-{vr}")
+               for interface in (ME, CS) for function in CLOCK_FUNCTIONS for state in STATES[interface]
+               for vr in ((BATTERY_Z, UNKNOWN_VR) if state == STATES[interface][1] else (BATTERY_Z,))]
+
+
+@pytest.mark.parametrize("interface,function,state,vr", CLOCK_CASES)
+def test_clock_functions_refuse_any_reference(make, lib3, token, fixtures_of, interface, function, state, vr):
+    """No variable is a clock: a clock function given any value reference fails in every state, with a message
+    naming the reference (or, where the state already forbids it, the state)."""
+    inst = make(interface)
+    prepare(inst, fixtures_of)
+    bring_to(inst, state)
+    inst.mark()
+    assert clock_call(function, vr)(inst) == ERROR
+    assert_logged(inst, f"{function}: ")
+    text = inst.logged()[0][3]
+    assert f"value reference {vr}" in text or "illegal call in state" in text, text
+    assert_fresh_instance_works(lib3, token)
