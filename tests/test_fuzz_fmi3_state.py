@@ -74,6 +74,12 @@ def back_to_work(inst):
     assert_steps(inst)
 
 
+def run_once(inst):
+    """One right-hand side (Model Exchange): its status."""
+    n = inst.nx()
+    return inst.lib.fmi3GetContinuousStateDerivatives(inst.c, doubles(*[0.0] * n), n)
+
+
 def assert_steps(inst):
     if inst.interface == CS:
         assert inst.step(0.01) == OK
@@ -172,10 +178,18 @@ def test_resealed_flips_never_crash(fmi3, interface):
                 assert status in (OK, ERROR)
                 outcomes["set"] += status == OK
                 assert inst.free_state(s) == OK
-            assert all(m[1] in (OK, ERROR) for m in F.MESSAGES3[start:])
+                if status == OK and interface == ME:
+                    # The model evaluates the state it was given, or says why it cannot (never fmi3Fatal). Not in
+                    # Co-Simulation: a step from a state whose coil current was flipped from 2 A to 6.8e38 A takes
+                    # 11 s before it fails (measured), since restoring a state checks finiteness, not ranges.
+                    status = run_once(inst)
+                    outcomes[f"run {status}"] = outcomes.get(f"run {status}", 0) + 1
+                    assert status in (OK, F.WARNING, F.DISCARD, ERROR), status
+            assert all(m[1] in (OK, F.WARNING, F.DISCARD, ERROR) for m in F.MESSAGES3[start:])  # never fmi3Fatal
             back_to_work(inst)
         # Measured (seed 1414, 300 flips): both outcomes occur; flips in the header are refused, most flips in
         # the values are read (a changed float is still a float).
+        print(f"{interface}: {len(data)} bytes, resealed flips: {outcomes}")
         assert outcomes["refused"] >= 10 and outcomes["read"] >= 10, outcomes
     finally:
         inst.free()
