@@ -12,7 +12,6 @@ them continues exactly like the one they came from.
 The test command flips one seeded bit in every byte; MRBD_SLOW_TESTS=1 flips
 every bit and runs more random blobs."""
 
-import ctypes as C
 import os
 import random
 import struct
