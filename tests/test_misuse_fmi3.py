@@ -738,7 +738,7 @@ BAD_INPUT_CASES = [
     case("SetContinuousStates-NaN", ME, CT, with_states(lambda x: [NAN] + x[1:]), ERROR,
          "is not finite; the states are unchanged", post=states_unchanged),
     case("directional-seed-inf", CS, S, directional("fmi3GetDirectionalDerivative", seed=(INF,)), ERROR,
-         "fmi3GetDirectionalDerivative: dvKnown for road.front.z = inf is not finite"),
+         "fmi3GetDirectionalDerivative: the seed for road.front.z = inf is not finite"),
     # fmi3DoStep
     case("DoStep-ok-and-its-outputs", CS, S, step_with(0.25), OK, post=step_outputs_are([False, False, False], 1.25)),
     case("DoStep-NULL-eventHandlingNeeded", CS, S, step_with(null=0), ERROR, "fmi3DoStep: eventHandlingNeeded is NULL"),

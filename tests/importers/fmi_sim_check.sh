@@ -5,10 +5,10 @@
 #   bash tests/importers/fmi_sim_check.sh [--install]
 #
 # --install first builds fmi-sim (tests/importers/install.sh --with-fmi-sim).
-# Runs fmi-sim on target/fmu/MRBDHalfCar.fmu (packaging it if missing) for the
-# default experiment, 20 s at 1 ms, and fmpy likewise; fails if fmi-sim prints
-# a warning or an error or differs from fmpy by 1e-9 of a signal's peak or more.
-# tests/test_importers.py::test_fmi_sim does the same whenever fmi-sim is on PATH.
+# Runs the test suite's fmi-sim tests (tests/test_importers.py::test_fmi_sim and
+# tests/test_importers_fmi3.py's, which run whenever fmi-sim is on PATH) on the
+# packaged FMUs (packaging them if missing): FMI 2.0 and 3.0, both modes, against
+# fmpy; fails if fmi-sim prints a warning or an error or differs.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 cd "$root"
@@ -24,25 +24,8 @@ if [ ! -f target/fmu/MRBDHalfCar.fmu ]; then
     cargo run --release --quiet -p packaging
 fi
 
-work="$(mktemp -d)"
-trap 'rm -rf "$work"' EXIT
-.venv/bin/python - target/fmu/MRBDHalfCar.fmu "$work" <<'EOF'
-import sys
-from pathlib import Path
-
-sys.path.insert(0, "tests")
-from importers.common import assert_agrees, check_covers_the_run, complaints, run_in_subprocess
-from importers.fmi_sim import run_fmi_sim
-
-fmu, work = sys.argv[1], Path(sys.argv[2])
-reference, fmpy_log, _ = run_in_subprocess("run_fmpy.py", fmu, work / "fmpy")
-assert not complaints(fmpy_log), "fmpy: " + "\n".join(complaints(fmpy_log))
-(work / "fmi-sim").mkdir()
-result, log, seconds = run_fmi_sim(fmu, work / "fmi-sim")
-print(f"fmi-sim: {seconds:.1f} s")
-found = complaints(log)
-assert not found, "fmi-sim printed warnings or errors:\n" + "\n".join(found)
-check_covers_the_run(result, first_time=0.0)
-assert_agrees(result, reference, "fmi-sim")
-print("fmi-sim check: passed")
-EOF
+# The fmi-sim tests of the test suite: FMI 2.0 CS against fmpy, FMI 2.0 and
+# FMI 3.0 Model Exchange against fmpy's Euler, FMI 3.0 CS.
+.venv/bin/python -m pytest -q -k fmi_sim \
+    tests/test_importers.py tests/test_importers_fmi3.py
+echo "fmi-sim check: passed"

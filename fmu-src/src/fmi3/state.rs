@@ -11,8 +11,9 @@
 //!   fmi3FreeInstance and, for diagnosis, the getters; not fmi3GetFMUState
 //!   (FMI 3.0, 2.2.3) and not fmi3Terminate.
 //! - Functions this FMU has nothing for (clocks, configuration mode,
-//!   scheduled execution) are allowed where the standard allows them and
-//!   then refuse with a message saying why (a state error would mislead).
+//!   scheduled execution) get past the state check wherever the instance
+//!   lives (configuration mode: where the standard allows it) and then
+//!   refuse with a message saying why (a state error would mislead).
 
 use crate::abi::frame::Standard;
 use crate::instance::{Interface, Mode};

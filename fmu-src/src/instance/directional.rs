@@ -20,7 +20,7 @@ impl Instance {
         for (&vr, &s) in knowns.iter().zip(seed) {
             let v = self.lookup(vr, "Real")?;
             if !s.is_finite() {
-                return error(format!("dvKnown for {} = {s} is not finite", v.name));
+                return error(format!("the seed for {} = {s} is not finite", v.name));
             }
             match binding::state_index(v.var) {
                 _ if v.causality == Causality::Input => input_direction[Self::model_input(v)?.index()] += s,
