@@ -428,15 +428,26 @@ mod tests {
         }
     }
 
+    /// The error of y = (x, x') at `t` against the exact (cos ωt, −ω sin ωt),
+    /// x' scaled by 1/ω.
+    fn oscillator_error(w: f64, t: f64, y: &[f64; 2]) -> f64 {
+        (y[0] - (w * t).cos()).abs().max((y[1] / w + (w * t).sin()).abs())
+    }
+
     #[test]
     fn meets_the_tolerance_on_an_oscillator() {
         let w = 2.0 * std::f64::consts::PI * 5.0;
         let tol = Tolerance { relative: 1e-10, absolute: 1e-12 };
         let mut solver = Dopri5::default();
         let mut y = [1.0, 0.0];
-        solver.integrate(&Oscillator(w), 0.0, &mut y, 2.0, &tol).ok();
-        let exact = (w * 2.0).cos();
-        assert!((y[0] - exact).abs() < 1e-8, "error {}", (y[0] - exact).abs());
+        // 2.03 s = 10.15 periods: the end state is not the start state, so an
+        // integrator that returns early (or not at all) cannot pass.
+        let t1 = 2.03;
+        assert_eq!(solver.integrate(&Oscillator(w), 0.0, &mut y, t1, &tol), Ok(()));
+        let error = oscillator_error(w, t1, &y);
+        // Measured 5.9e-10 (the global error of 10 periods at rtol 1e-10).
+        assert!(error < 6e-9, "error {error:e}");
+        assert!(solver.stats.accepted_steps > 100, "{:?}", solver.stats);
     }
 
     #[test]
@@ -445,14 +456,21 @@ mod tests {
         let tol = Tolerance { relative: 1e-10, absolute: 1e-12 };
         let (mut a, mut b) = (Dopri5::default(), Dopri5::default());
         let (mut ya, mut yb) = ([1.0, 0.0], [1.0, 0.0]);
-        a.integrate(&Oscillator(w), 0.0, &mut ya, 1.0, &tol).ok();
-        for n in 0..1000 {
+        // 1.07 s = 3.21 periods, reached in one call and in 1070 calls of 1 ms.
+        let t1 = 1.07;
+        assert_eq!(a.integrate(&Oscillator(w), 0.0, &mut ya, t1, &tol), Ok(()));
+        for n in 0..1070 {
             let (t0, t1) = (f64::from(n) * 1e-3, f64::from(n + 1) * 1e-3);
-            b.integrate(&Oscillator(w), t0, &mut yb, t1, &tol).ok();
+            assert_eq!(b.integrate(&Oscillator(w), t0, &mut yb, t1, &tol), Ok(()), "call {n}");
         }
-        assert!((ya[0] - yb[0]).abs() < 1e-9);
-        // Step-size carry-over: 1000 short calls cost at most ~1000 steps, not more.
-        assert!(b.stats.accepted_steps <= 1100, "{:?}", b.stats);
+        let (ea, eb) = (oscillator_error(w, t1, &ya), oscillator_error(w, t1, &yb));
+        // Measured: 2.3e-10 (one call) and 1.3e-11 (1070 calls) from the exact solution.
+        assert!(ea < 2.3e-9 && eb < 2.3e-9, "errors {ea:e} {eb:e}");
+        // Measured 2.2e-10 (x' / ω) and 7.1e-11 (x) between the two.
+        let apart = (ya[0] - yb[0]).abs().max((ya[1] - yb[1]).abs() / w);
+        assert!(apart < 2.2e-9, "one call and 1070 calls differ by {apart:e}");
+        // Short calls cost about one step each: at least 1070, measured 1082.
+        assert!(b.stats.accepted_steps <= 1190, "{:?}", b.stats);
     }
 
     #[test]
@@ -464,14 +482,15 @@ mod tests {
         let mut worst = 0.0_f64;
         while t < 1.0 {
             let t0 = t;
-            solver.step(&Oscillator(w), &mut t, &mut y, f64::INFINITY, &tol).ok();
+            assert_eq!(solver.step(&Oscillator(w), &mut t, &mut y, f64::INFINITY, &tol), Ok(()));
             for f in [0.25, 0.5, 0.75] {
                 let ti = t0 + f * (t - t0);
                 let yi = solver.interpolate(ti).unwrap_or([f64::NAN; 2]);
                 worst = worst.max((yi[0] - (w * ti).cos()).abs());
             }
         }
-        assert!(worst < 1e-8, "interpolation error {worst}");
+        // Measured 2.3e-10.
+        assert!(worst < 2.3e-9, "interpolation error {worst:e}");
         assert!(worst > 0.0);
         assert!(solver.interpolate(t + 1e-3).is_none(), "no extrapolation past the step");
     }
