@@ -53,8 +53,10 @@ def test_paper_scenario_matches_the_independent_reference(fmu_path, kmh, config)
     ref = reference(values, t)
     for name in COMPARED:
         error = peak_relative_error(result[name], ref[name])
-        assert error < 1e-6, f"{name}: {error:.2e} of peak"
-    # Not a trivially quiet run: the battery moves by millimetres.
+        # Measured: at most 1.43e-8 (20 km/h bolted, mount.rear.force); the FMU's
+        # default solver.tolerance is 1e-8, the reference's rtol 1e-11.
+        assert error < 1.5e-7, f"{name}: {error:.2e} of peak"
+    # Not a trivially quiet run: the battery moves by 15-64 mm peak to peak.
     assert np.ptp(result["battery.z"]) > 1e-3
 
 
@@ -70,33 +72,49 @@ def test_results_do_not_depend_on_the_communication_step(fmu_path, model_descrip
     coarse = simulate(fmu_path, values, step=20e-3, outputs=outputs)
     assert len(coarse["time"]) == 1001
     np.testing.assert_allclose(fine["time"][::20], coarse["time"], rtol=0, atol=1e-12)
+    # The integrator's steps follow its error control, not the communication
+    # points, and each point is interpolated inside the step that covers it:
+    # the same points of a 1 ms and a 20 ms run are bit-identical (measured).
     for name in outputs:
-        a, b = fine[name][::20], coarse[name]
-        peak = np.max(np.abs(fine[name]))
-        if peak == 0:
-            assert np.all(b == 0), name
-            continue
-        assert np.max(np.abs(a - b)) / peak < 1e-6, f"{name}: {np.max(np.abs(a - b)) / peak:.2e}"
+        np.testing.assert_array_equal(fine[name][::20], coarse[name], err_msg=name)
 
 
 def test_two_instances_in_one_process_are_bit_identical(make_instance):
-    names = list(COMPARED) + ["chassis.z", "mount.energy"]
+    names = list(COMPARED) + ["chassis.z", "mount.energy", "mount.front.current"]
+    values_ab, values_c = start_values(20, CONFIGS["mre_2A"]), start_values(30, CONFIGS["mre_1A"])
+
+    def step(d, n):
+        """Step n (1, 2, ...) of 1 ms; the outputs after it."""
+        d.fmu.doStep(currentCommunicationPoint=(n - 1) * 1e-3, communicationStepSize=1e-3)
+        return d.get(names)
+
+    def alone(name, values):
+        d = make_instance(name)
+        d.initialize(values)
+        rows = [step(d, n) for n in range(1, 3001)]
+        d.free()
+        return np.array(rows)
+
+    solo_ab, solo_c = alone("solo-ab", values_ab), alone("solo-c", values_c)
+    assert not np.array_equal(solo_ab, solo_c)
     a, b = make_instance("first"), make_instance("second")
-    values = start_values(20, CONFIGS["mre_2A"])
-    a.initialize(values)
-    b.initialize(values)
-    rows_a, rows_b = [], []
-    # Interleaved: any shared state between instances would show up.
+    a.initialize(values_ab)
+    b.initialize(values_ab)
+    rows = {"first": [], "second": [], "third": []}
+    running = [a, b]
+    # Interleaved: any state shared between instances would show up. Half way
+    # a third instance with other parameters (speed, current) joins them.
     for n in range(1, 3001):
-        for d, rows in ((a, rows_a), (b, rows_b)):
-            d.fmu.doStep(currentCommunicationPoint=(n - 1) * 1e-3, communicationStepSize=1e-3)
-            rows.append(d.get(names))
-    assert np.array_equal(np.array(rows_a), np.array(rows_b))
-    # A third instance with other parameters alongside does not disturb them.
-    c = make_instance("third")
-    c.initialize(start_values(30, CONFIGS["bolted"]))
-    c.run(0.5, 1e-3, names)
-    assert not np.array_equal(c.get(names), a.get(names))
+        if n == 1501:
+            c = make_instance("third")
+            c.initialize(values_c)
+            rows["third"] = [step(c, k) for k in range(1, n)]
+            running.append(c)
+        for d in running:
+            rows[d.name].append(step(d, n))
+    # Each instance equals the same run made alone, bit for bit.
+    for name, solo in (("first", solo_ab), ("second", solo_ab), ("third", solo_c)):
+        assert np.array_equal(np.array(rows[name]), solo), name
 
 
 def test_changing_current_between_steps_takes_effect(make_instance):
@@ -114,16 +132,23 @@ def test_changing_current_between_steps_takes_effect(make_instance):
         assert np.array_equal(first[name], first_constant[name])
         # After the switch the response differs from the 2 A run ...
         assert np.max(np.abs(second[name][1:] - second_constant[name][1:])) > 1e-3 * np.max(np.abs(second_constant[name]))
-    assert np.all(second["mount.front.current"][1:] == 1.0) and np.all(first["mount.rear.current"] == 2.0)
-    # ... and equals the reference with the same current schedule.
-    t = np.concatenate([first["time"], second["time"][1:]])
+    assert np.all(second["mount.front.current"] == 1.0) and np.all(first["mount.rear.current"] == 2.0)
+    # ... at once: the values read right after the set, at t = 5 s before any
+    # step, already use 1 A. The state is continuous, the mount forces jump.
+    assert second["battery.z"][0] == first["battery.z"][-1]
+    assert second["mount.rear.current"][0] == 1.0
+    for name in ("mount.front.force", "mount.rear.force"):
+        assert second[name][0] != first[name][-1], name
+    # ... and equals the reference with the same current schedule (whose
+    # current steps are right-continuous: at t = 5 s it has 1 A), the sample
+    # at the switch being the one read after the set.
+    t = np.concatenate([first["time"][:-1], second["time"]])
     ref = reference(values, t, current_schedule=[(5.0, 1.0)])
     for name in COMPARED:
-        fmu = np.concatenate([first[name], second[name][1:]])
-        # The sample exactly at the switch holds the pre-switch value in the FMU.
-        mask = t != 5.0
-        assert peak_relative_error(fmu[mask], ref[name][mask]) < 1e-6, name
-
+        fmu = np.concatenate([first[name][:-1], second[name]])
+        error = peak_relative_error(fmu, ref[name])
+        # Measured: at most 1.0e-8 (mount.rear.force); 2.8e-10 at the switch.
+        assert error < 1e-7, f"{name}: {error:.2e} of peak"
 
 @pytest.mark.parametrize("name,value,expected", [
     ("current", 3.0, "current = 3 A is outside its range [0, 2] A"),
@@ -164,13 +189,25 @@ def test_standstill_keeps_everything_at_rest(fmu_path, model_description):
         assert np.all(result[name] == expected), name
 
 
-def test_reset_starts_over_with_default_parameters(make_instance):
+def test_reset_starts_over_with_default_parameters(make_instance, model_description):
+    names = ["battery.z", "mount.front.force", "mount.front.current"]
+    fresh = make_instance("fresh")
+    fresh.initialize()
+    default = fresh.run(1.0, 1e-3, names)
     d = make_instance("reset")
     d.initialize(start_values(30, CONFIGS["bolted"]))
-    first = d.run(1.0, 1e-3, ["battery.z"])
+    bolted = d.run(1.0, 1e-3, names)
     d.fmu.reset()
     d.time = 0.0
-    d.initialize(start_values(30, CONFIGS["bolted"]))
-    again = d.run(1.0, 1e-3, ["battery.z"])
-    assert np.array_equal(first["battery.z"], again["battery.z"])
+    # Nothing set after the reset: the start values of modelDescription.xml hold.
+    d.fmu.setupExperiment(startTime=0.0)
+    d.fmu.enterInitializationMode()
+    starts = {v.name: float(v.start) for v in model_description.modelVariables if v.name in ("speed", "current")}
+    assert dict(zip(starts, d.get(list(starts)))) == starts
+    assert d.fmu.getInteger([d.variables["mount"].valueReference]) == [2]  # mre, not bolted
+    d.fmu.exitInitializationMode()
+    again = d.run(1.0, 1e-3, names)
+    for name in names:
+        assert np.array_equal(again[name], default[name]), name
+    assert not np.array_equal(again["battery.z"], bolted["battery.z"])
     assert d.fmu.getRealStatus(2) == pytest.approx(1.0)  # fmi2LastSuccessfulTime
