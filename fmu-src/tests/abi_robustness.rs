@@ -42,8 +42,12 @@ unsafe fn instantiate(name: &str) -> fmi2Component {
 
 /// An initialised instance of the default scenario at a given speed.
 unsafe fn started(name: &str, speed: f64) -> fmi2Component {
+    unsafe { start(instantiate(name), speed) }
+}
+
+/// Initialises an instantiated (or reset) instance at a given speed.
+unsafe fn start(c: fmi2Component, speed: f64) -> fmi2Component {
     unsafe {
-        let c = instantiate(name);
         assert_eq!(fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), fmi2Status::OK);
         let vr = model_description::HALF_CAR.vr(Var::Speed).unwrap();
         assert_eq!(fmi2SetReal(c, &vr, 1, &speed), fmi2Status::OK);
@@ -183,8 +187,15 @@ fn random_get_and_set_calls_never_crash_and_errors_are_sticky() {
     unsafe {
         let mut rng = Rng(0x1234_5678_9abc_def1);
         let mut statuses = [0usize; 6];
+        let current = model_description::HALF_CAR.vr(Var::Current).unwrap();
+        let battery_z = model_description::HALF_CAR.vr(Var::BatteryZ).unwrap();
+        let mut sticky_checks = 0;
         for round in 0..400 {
-            let c = if round % 2 == 0 { instantiate("fuzz-vars") } else { started("fuzz-vars", 10.0) };
+            let running = round % 2 == 1;
+            let c = if running { started("fuzz-vars", 10.0) } else { instantiate("fuzz-vars") };
+            // The instance's time, to tell a step refused for the error state
+            // from one refused for its communication point.
+            let mut time = 0.0;
             for _ in 0..50 {
                 let vr = rng.below(VARIABLES.len() as u64 + 20) as u32;
                 let status = match rng.below(6) {
@@ -207,16 +218,32 @@ fn random_get_and_set_calls_never_crash_and_errors_are_sticky() {
                     4 => {
                         // Invalid sizes, or valid ones short enough to keep the test fast.
                         let h = rng.real();
-                        fmi2DoStep(c, 0.0, if h > 0.0 && h.is_finite() { h.min(0.1) } else { h }, 0)
+                        let h = if h > 0.0 && h.is_finite() { h.min(0.1) } else { h };
+                        let status = fmi2DoStep(c, 0.0, h, 0);
+                        if status == fmi2Status::OK {
+                            time += h;
+                        }
+                        status
                     }
                     _ => fmi2SetReal(c, &vr, 1, std::ptr::null()),
                 };
                 statuses[status as usize] += 1;
                 if status == fmi2Status::Error {
-                    // After an error only a few calls are accepted; a step is not.
-                    assert_eq!(fmi2DoStep(c, 0.0, 1e-3, 0), fmi2Status::Error);
+                    // After an error only a few calls are accepted. Setting a valid
+                    // current is accepted in every state before the error, a step
+                    // from the instance's time in step mode: neither is now.
+                    assert_eq!(fmi2SetReal(c, &current, 1, &1.0), fmi2Status::Error);
+                    if running {
+                        assert_eq!(fmi2DoStep(c, time, 1e-3, 0), fmi2Status::Error);
+                        // Reading is still accepted.
+                        let mut z = f64::NAN;
+                        assert_eq!(fmi2GetReal(c, &battery_z, 1, &mut z), fmi2Status::OK);
+                        assert!(z.is_finite());
+                    }
+                    sticky_checks += 1;
                     assert_eq!(fmi2Reset(c), fmi2Status::OK);
-                    if round % 2 == 1 {
+                    time = 0.0;
+                    if running {
                         assert_eq!(fmi2EnterInitializationMode(c), fmi2Status::OK);
                         assert_eq!(fmi2ExitInitializationMode(c), fmi2Status::OK);
                     }
@@ -226,7 +253,10 @@ fn random_get_and_set_calls_never_crash_and_errors_are_sticky() {
             fmi2FreeInstance(c);
         }
         eprintln!("variable fuzzing: 20000 calls, {} OK, {} errors", statuses[0], statuses[3]);
+        // Measured: 2273 OK, 17727 errors (fixed by the seed); the lower
+        // bounds only make sure both outcomes are exercised.
         assert!(statuses[0] > 500 && statuses[3] > 1000, "{statuses:?}");
+        assert_eq!(sticky_checks, statuses[3]);
     }
 }
 
@@ -257,23 +287,38 @@ fn integer_and_enumeration_types_are_told_apart_from_reals() {
             fmi2Reset(c);
             let int = fmi2GetInteger(c, &vr, 1, &mut i);
             fmi2Reset(c);
-            // Reading before initialisation is not allowed at all.
+            // A state check, not a type check: reading before initialisation is not allowed at all.
             assert_eq!((real, int), (fmi2Status::Error, fmi2Status::Error), "{}", v.name);
         }
+        fmi2FreeInstance(c);
+        // Running, each getter serves exactly the variables of its own type
+        // (Integer and Enumeration share fmi2GetInteger), and neither serves the other's.
         let s = started("types-2", 5.0);
+        let (mut reals, mut integers) = (0, 0);
         for (vr, v) in (0u32..).zip(VARIABLES) {
-            let (mut x, mut i) = (0.0, 0 as c_int);
-            let expect_real = v.var_type == VarType::Real;
-            assert_eq!(fmi2GetReal(s, &vr, 1, &mut x) == fmi2Status::OK, expect_real, "{}", v.name);
-            if !expect_real {
-                fmi2Reset(s);
-                fmi2SetupExperiment(s, 0, 0.0, 0.0, 0, 0.0);
-                fmi2EnterInitializationMode(s);
-                assert_eq!(fmi2GetInteger(s, &vr, 1, &mut i), fmi2Status::OK, "{}", v.name);
-                fmi2ExitInitializationMode(s);
+            let is_real = v.var_type == VarType::Real;
+            let (mut x, mut i) = (f64::NAN, c_int::MIN);
+            let real = fmi2GetReal(s, &vr, 1, &mut x);
+            if real != fmi2Status::OK {
+                // The refusal is an error, which the instance keeps: start again.
+                assert_eq!(fmi2Reset(s), fmi2Status::OK);
+                start(s, 5.0);
+            }
+            let int = fmi2GetInteger(s, &vr, 1, &mut i);
+            if int != fmi2Status::OK {
+                assert_eq!(fmi2Reset(s), fmi2Status::OK);
+                start(s, 5.0);
+            }
+            assert_eq!((real, int), if is_real { (fmi2Status::OK, fmi2Status::Error) } else { (fmi2Status::Error, fmi2Status::OK) }, "{}", v.name);
+            if is_real {
+                reals += 1;
+                assert!(x.is_finite(), "{} = {x}", v.name);
+            } else {
+                integers += 1;
+                assert_eq!(v.start.map(|x| x as c_int), Some(i), "{}", v.name);
             }
         }
-        fmi2FreeInstance(c);
+        assert!(reals >= 100 && integers >= 5, "{reals} Real, {integers} Integer/Enumeration variables");
         fmi2FreeInstance(s);
     }
 }
