@@ -16,7 +16,7 @@ from fmpy import read_model_description
 import pytest
 
 from importers import fmutool_check
-from importers.common import STEP, assert_agrees, check_covers_the_run, complaints, run_in_subprocess, tail
+from importers.common import FMI_SIM_TOLERANCE, STEP, TOLERANCE, assert_agrees, check_covers_the_run, complaints, run_in_subprocess, tail
 from importers.fmi_sim import FMI_SIM, run_fmi_sim
 from importers.libcosim_log import SPURIOUS, drop_enumeration_warnings, drop_spurious_time_start_errors
 
@@ -35,12 +35,12 @@ def assert_quiet(log, importer):
     assert not found, f"{importer} printed warnings or errors:\n" + "\n".join(found)
 
 
-def check_importer(importer, result, log, reference, first_time):
+def check_importer(importer, result, log, reference, first_time, tolerance=TOLERANCE):
     """The importer covered the run, agrees with fmpy and printed no complaint.
     Agreement is checked (and its figure printed) even when the log is not clean."""
     check_covers_the_run(result, first_time)
     try:
-        assert_agrees(result, reference, importer)
+        assert_agrees(result, reference, importer, tolerance)
     finally:
         assert_quiet(log, importer)
 
@@ -84,11 +84,12 @@ def test_libcosim(fmu_path, reference, tmp_path):
     # start value on the time variable); see importers/libcosim_log.py.
     log = drop_spurious_time_start_errors(log, fmu_path)
     # libcosim ignores Enumeration variables (a documented limitation of the
-    # tool); accept its warning for exactly the FMU's Enumeration parameters.
+    # tool); accept its warning for exactly the FMU's Enumeration parameters,
+    # each named once.
     log, ignored = drop_enumeration_warnings(log)
-    enumerations = {v.name for v in read_model_description(str(fmu_path)).modelVariables if v.type == "Enumeration"}
-    assert set(ignored) <= enumerations, ignored
-    assert enumerations == {"mount", "mre.parameterSet", "road.source", "control.mode"}
+    enumerations = [v.name for v in read_model_description(str(fmu_path)).modelVariables if v.type == "Enumeration"]
+    assert sorted(ignored) == sorted(enumerations), ignored
+    assert set(enumerations) == {"mount", "mre.parameterSet", "road.source", "control.mode"}
     # libcosim initialises the FMU in its first step: its first sample is at 1 ms.
     check_importer("libcosim", result, log, reference, first_time=STEP)
 
@@ -116,7 +117,7 @@ def test_fmi_sim(fmu_path, reference, tmp_path):
                     "(or tests/importers/install.sh --with-fmi-sim)")
     result, log, seconds = run_fmi_sim(fmu_path, tmp_path)
     print(f"fmi-sim: {seconds:.1f} s")
-    check_importer("fmi-sim", result, log, reference, first_time=0.0)
+    check_importer("fmi-sim", result, log, reference, first_time=0.0, tolerance=FMI_SIM_TOLERANCE)
 
 
 # The log reading itself, on lines these tools printed here.

@@ -6,6 +6,7 @@ import re
 import zipfile
 from datetime import datetime
 
+import numpy as np
 import pytest
 from fmpy.validation import validate_fmu
 
@@ -70,17 +71,62 @@ def test_header_and_default_experiment(model_description):
     assert re.fullmatch(r"\{[0-9a-f]{8}-[0-9a-f]{4}-[0-9a-f]{4}-[0-9a-f]{4}-[0-9a-f]{12}\}", md.guid)
 
 
-def test_capability_flags_match_what_the_binary_does(model_description):
+def test_capability_flags_match_what_the_binary_does(model_description, make_instance, unzipdir):
+    """Each flag the XML declares, then the call it promises, on the binary."""
+    from fmpy.fmi1 import FMICallException
+    from fmpy.fmi2 import FMU2Model
+
     cs, me = model_description.coSimulation, model_description.modelExchange
+    vr = {v.name: v.valueReference for v in model_description.modelVariables}
+    # canBeInstantiatedOnlyOncePerProcess="false": two instances at once.
+    assert not cs.canBeInstantiatedOnlyOncePerProcess and not me.canBeInstantiatedOnlyOncePerProcess
+    d, other = make_instance("flags"), make_instance("flags-2")
+    d.initialize({"road.source": 2})
+    other.initialize()
+    # canHandleVariableCommunicationStepSize: steps of 1 ms, 3.7 ms and 0.2 ms.
     assert cs.canHandleVariableCommunicationStepSize
+    for h in (1e-3, 3.7e-3, 0.2e-3):
+        d.step(h)  # fmpy raises unless fmi2OK (so never fmi2Pending: canRunAsynchronuously="false")
+    assert not cs.canRunAsynchronuously
+    # canGetAndSetFMUstate, canSerializeFMUstate: a state round trip through bytes.
     assert cs.canGetAndSetFMUstate and me.canGetAndSetFMUstate
     assert cs.canSerializeFMUstate and me.canSerializeFMUstate
-    # Exact directional derivatives (dual numbers), tests/test_model_exchange.py.
+    state = d.fmu.getFMUstate()
+    restored = d.fmu.deSerializeFMUstate(d.fmu.serializeFMUstate(state))
+    d.fmu.setFMUstate(restored)
+    d.fmu.freeFMUstate(state)
+    d.fmu.freeFMUstate(restored)
+    # canInterpolateInputs: input derivatives are taken.
+    assert cs.canInterpolateInputs
+    d.fmu.setRealInputDerivatives([vr["road.front.z"]], [1], [0.01])
+    # providesDirectionalDerivative: d battery.a / d road.front.z, non-zero (the tyre force).
     assert cs.providesDirectionalDerivative and me.providesDirectionalDerivative
-    assert cs.canInterpolateInputs and cs.maxOutputDerivativeOrder == 1
-    assert not cs.canRunAsynchronuously
-    assert not cs.canBeInstantiatedOnlyOncePerProcess and not me.canBeInstantiatedOnlyOncePerProcess
+    assert d.fmu.getDirectionalDerivative([vr["wheel.front.a"]], [vr["road.front.z"]], [1.0])[0] > 0
+    # maxOutputDerivativeOrder="1": first derivatives are given, second ones refused.
+    assert cs.maxOutputDerivativeOrder == 1
+    d.fmu.getRealOutputDerivatives([vr["battery.z"]], [1])
+    with pytest.raises(FMICallException):
+        d.fmu.getRealOutputDerivatives([vr["battery.z"]], [2])
+    # Model Exchange: needsCompletedIntegratorStep="false": derivatives need no
+    # fmi2CompletedIntegratorStep (tests/test_model_exchange.py integrates without
+    # it); its states can be got and set like Co-Simulation's.
     assert not me.needsCompletedIntegratorStep
+    m = FMU2Model(guid=model_description.guid, unzipDirectory=unzipdir, modelIdentifier=me.modelIdentifier,
+                  instanceName="flags-me")
+    m.instantiate()
+    try:
+        m.setupExperiment(startTime=0.0)
+        m.enterInitializationMode()
+        m.exitInitializationMode()
+        m.newDiscreteStates()
+        m.enterContinuousTimeMode()
+        m.setFMUstate(m.getFMUstate())
+        nx = model_description.numberOfContinuousStates
+        dx = (ctypes.c_double * nx)()
+        m.getDerivatives(dx, nx)
+        assert np.all(np.isfinite(np.array(dx)))
+    finally:
+        m.freeInstance()
 
 
 def test_public_interface_contract(model_description):

@@ -24,7 +24,10 @@ N_STEPS = 20000
 OUTPUTS = ("battery.z", "battery.a", "mount.front.force", "mount.rear.force")
 
 #: The agreement the issue asks for: max |diff| / max |fmpy| below this.
+#: Measured: libcosim 6.1e-10, ecos 6.4e-10 (both step from their own
+#: accumulated time); fmi-sim 6.0e-14, which FMI_SIM_TOLERANCE holds to.
 TOLERANCE = 1e-9
+FMI_SIM_TOLERANCE = 6e-13
 
 # A line is a complaint when it contains one of these (any case, anywhere in a
 # word). Tools mark problems differently ("[warning]", "WARN", "[ERROR]",
@@ -102,9 +105,9 @@ def peak_relative_diffs(result, reference):
     return diffs
 
 
-def assert_agrees(result, reference, importer):
+def assert_agrees(result, reference, importer, tolerance=TOLERANCE):
     diffs = peak_relative_diffs(result, reference)
     report = ", ".join(f"{n} {d:.1e}" for n, d in diffs.items())
     print(f"{importer}: max |diff| / max |fmpy| = {max(diffs.values()):.2e} ({report})")
-    bad = {n: d for n, d in diffs.items() if not d < TOLERANCE}
-    assert not bad, f"{importer} differs from fmpy by more than {TOLERANCE:g} of the peak: {report}"
+    bad = {n: d for n, d in diffs.items() if not d < tolerance}
+    assert not bad, f"{importer} differs from fmpy by more than {tolerance:g} of the peak: {report}"
