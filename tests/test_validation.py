@@ -7,6 +7,7 @@ import re
 
 import numpy as np
 import pytest
+from fmpy import simulate_fmu
 
 from mrbd import report
 from mrbd import signal_analysis as sa
@@ -200,5 +201,18 @@ def test_report_end_to_end_on_a_short_run(fmu_path, tmp_path, capsys):
     srcs = re.findall(r'<img[^>]* src="([^"]+)"', html)
     assert len(srcs) == len(images) and all(s.startswith("data:image/png;base64,") for s in srcs)
     assert not re.search(r'(src|href)="(https?:|file:)', html)
+    # The paper's figures are quoted beside the FMU's ...
     for value in ("94.88", "51.4", "0.086", "2249.9"):
         assert value in md
+    # ... and the FMU's are its own: the 30 km/h MRBD 1A row of the
+    # peak-to-peak table (optimized set) against runs of the FMU made here.
+    ptp = {}
+    for mount, values in (("bolted", {"mount": 1}), ("mre", {"mount": 2, "current": 1.0})):
+        r = simulate_fmu(str(fmu_path), stop_time=2.0, output_interval=1e-3, output=["battery.z"],
+                         start_values={"speed": 30 / 3.6, **values})
+        ptp[mount] = 1e3 * float(np.ptp(r["battery.z"]))
+    row = re.search(r"^\| 30 km/h \| MRBD 1A \| ([0-9.]+) \| ([+-][0-9.]+) % \|", md, re.M)
+    assert row, "no 30 km/h MRBD 1A row in the peak-to-peak table"
+    # The table rounds to 5 digits and 0.1 %.
+    assert float(row[1]) == pytest.approx(ptp["mre"], rel=1e-4)
+    assert float(row[2]) == pytest.approx(100 * (ptp["mre"] / ptp["bolted"] - 1), abs=0.051)
