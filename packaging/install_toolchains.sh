@@ -10,15 +10,23 @@
 # A toolchain that cannot be installed is reported on one line
 #   SKIP <platform>[/<test tool>]: <reason>
 # and the packaging tool then leaves that platform out (or its test skips).
+# With CI=true (or 1, yes) every platform is promised by the test command, so a
+# SKIP is a failure: the script reports them all and exits 1.
 # Needs the venv (validation/ensure_venv.sh) first.
 set -uo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 venv="$root/.venv"
 
+skipped=()
+skip() {  # skip "<platform>[/<tool>]: <reason>"
+    echo "SKIP $1"
+    skipped+=("$1")
+}
+
 if ! "$venv/bin/python" -m pip install --quiet --disable-pip-version-check -r "$root/packaging/requirements-build.txt"; then
-    echo "SKIP portable linux64: pip could not install packaging/requirements-build.txt (linux64 is built natively)"
-    echo "SKIP aarch64-linux: pip could not install cargo-zigbuild (packaging/requirements-build.txt)"
-    echo "SKIP darwin: pip could not install ziglang, whose libSystem.tbd the darwin link needs"
+    skip "portable linux64: pip could not install packaging/requirements-build.txt (linux64 is built natively)"
+    skip "aarch64-linux: pip could not install cargo-zigbuild (packaging/requirements-build.txt)"
+    skip "darwin: pip could not install ziglang, whose libSystem.tbd the darwin link needs"
 fi
 
 # Rust targets, per platform.
@@ -29,7 +37,7 @@ add_targets() {
     for target in "$@"; do
         grep -qx "$target" <<<"$installed" && continue
         echo "install_toolchains: rustup target add $target"
-        rustup target add "$target" >/dev/null 2>&1 || { echo "SKIP $platform: rustup could not add the target $target"; return; }
+        rustup target add "$target" >/dev/null 2>&1 || { skip "$platform: rustup could not add the target $target"; return; }
     done
 }
 add_targets win64 x86_64-pc-windows-gnu
@@ -37,9 +45,9 @@ add_targets aarch64-linux aarch64-unknown-linux-gnu
 add_targets darwin x86_64-apple-darwin aarch64-apple-darwin
 if sysroot="$(rustc --print sysroot 2>/dev/null)"; then
     lld="$sysroot/lib/rustlib/$(rustc -vV | sed -n 's/^host: //p')/bin/rust-lld"
-    [ -x "$lld" ] || echo "SKIP darwin: $lld is missing (rustup's rustc ships it; reinstall the toolchain)"
+    [ -x "$lld" ] || skip "darwin: $lld is missing (rustup's rustc ships it; reinstall the toolchain)"
 else
-    echo "SKIP darwin: rustc not found, so neither is its rust-lld"
+    skip "darwin: rustc not found, so neither is its rust-lld"
 fi
 
 # Debian packages, per platform: "<platform>|<packages...>".
@@ -67,10 +75,20 @@ if [ ${#groups[@]} -gt 0 ]; then
             [ "${g%%|*}" = win64/wine ] || flags+=(--no-install-recommends)
             echo "install_toolchains: apt-get install ${p[*]}"
             DEBIAN_FRONTEND=noninteractive apt-get install "${flags[@]}" "${p[@]}" >/dev/null \
-                || echo "SKIP ${g%%|*}: apt-get could not install ${p[*]}"
+                || skip "${g%%|*}: apt-get could not install ${p[*]}"
         done
     else
-        for g in "${groups[@]}"; do echo "SKIP ${g%%|*}: ${g#*|} missing and not root to install them"; done
+        for g in "${groups[@]}"; do skip "${g%%|*}: ${g#*|} missing and not root to install them"; done
     fi
 fi
+CI="${CI:-}"
+case "${CI,,}" in
+    true | 1 | yes)
+        if [ ${#skipped[@]} -gt 0 ]; then
+            echo "install_toolchains: FAIL: CI=$CI and the test command promises every platform, but ${#skipped[@]} toolchain(s) could not be installed:" >&2
+            printf '  %s\n' "${skipped[@]}" >&2
+            exit 1
+        fi
+        ;;
+esac
 exit 0

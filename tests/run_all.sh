@@ -1,10 +1,23 @@
 #!/usr/bin/env bash
 # Every test: installs what the tests need (a venv under the repo), then runs
 # clippy, cargo test, packages the FMU and runs pytest against the .fmu.
+# With CI=true (or 1, yes) every tool this promises must be there: a toolchain,
+# clippy, valgrind or chromium that cannot be installed fails the run with the
+# reason, and tests/conftest.py turns a pytest skip into a failure. Without CI
+# such a tool is reported as SKIP and its check left out.
 set -euo pipefail
+CI="${CI:-}"
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$root"
 start=$(date +%s)
+case "${CI,,}" in true | 1 | yes) ci=1 ;; *) ci=0 ;; esac
+missing() {  # missing WHAT REASON: fails in CI, else says what is skipped
+    if [ "$ci" = 1 ]; then
+        echo "FAIL: CI=$CI and the test command promises $1, but $2" >&2
+        exit 1
+    fi
+    echo "== SKIP $1: $2"
+}
 
 bash validation/ensure_venv.sh
 echo "== cross toolchains: portable linux64, win64 (+ Wine), aarch64-linux (+ qemu), darwin (+ llvm)"
@@ -15,14 +28,19 @@ echo "== headless chromium for tests/test_documentation_render.py"
 bash tests/install_chromium.sh
 if ! command -v valgrind >/dev/null && [ "$(id -u)" = 0 ] && command -v apt-get >/dev/null; then
     echo "== installing valgrind for the leak check"
-    apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq valgrind >/dev/null
+    { apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq valgrind >/dev/null; } \
+        || echo "== apt-get could not install valgrind"
 fi
 
+if ! cargo clippy --version >/dev/null 2>&1 && command -v rustup >/dev/null; then
+    echo "== installing clippy (rustup component add clippy)"
+    rustup component add clippy >/dev/null 2>&1 || true
+fi
 if cargo clippy --version >/dev/null 2>&1; then
     echo "== cargo clippy (warnings are errors)"
     cargo clippy --workspace --all-targets --all-features --quiet -- -D warnings
 else
-    echo "== cargo clippy is not installed: skipped (rustup component add clippy)"
+    missing "cargo clippy" "it is not installed and rustup could not add it (rustup component add clippy)"
 fi
 
 echo "== cargo test"
@@ -31,10 +49,15 @@ cargo test --workspace --all-features
 echo "== packaging (with the reference results inside)"
 bash validation/build_fmu.sh
 
-echo "== leak check under valgrind: 1000 Co-Simulation cycles (100 steps) and 1000 Model Exchange cycles (100 right-hand sides)"
-bash tests/leak/leak_check.sh 1000
+if command -v valgrind >/dev/null; then
+    echo "== leak check under valgrind: 1000 Co-Simulation cycles (100 steps) and 1000 Model Exchange cycles (100 right-hand sides)"
+    bash tests/leak/leak_check.sh 1000
+else
+    missing "the valgrind leak check" "valgrind is not installed (as root: apt-get install -y valgrind)"
+fi
 
 echo "== pytest"
-.venv/bin/python -m pytest tests
+# -rs: the reason of every skip (in CI only the ones conftest.py allows remain).
+.venv/bin/python -m pytest -rs tests
 
 echo "== all tests passed in $(( $(date +%s) - start )) s"

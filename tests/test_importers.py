@@ -111,6 +111,10 @@ def test_fmutool_check_reports_no_error(fmu_path):
     assert code == 0, f"fmutool -check exited with {code}:\n{tail(output)}"
 
 
+# Not installed by the test command: building fmi-sim takes ~11 min of CPU
+# (measured: 648 s), so CI runs this only where it is already installed; run it
+# with `bash tests/importers/fmi_sim_check.sh --install`.
+@pytest.mark.skip_allowed_in_ci("fmi-sim is not installed by the test command (about 11 min of CPU to build)")
 def test_fmi_sim(fmu_path, reference, tmp_path):
     if shutil.which(FMI_SIM) is None:
         pytest.skip(f"{FMI_SIM} is not installed: `cargo install fmi-sim --locked` "

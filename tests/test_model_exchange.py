@@ -118,6 +118,7 @@ def test_fmpy_euler_converges_at_first_order(fmus):
     assert fine < 3e-2
 
 
+@pytest.mark.skip_allowed_in_ci("one of the exhaustive checks, behind MRBD_SLOW_TESTS=1")
 @pytest.mark.skipif(not os.environ.get("MRBD_SLOW_TESTS"), reason="slow (10 s): set MRBD_SLOW_TESTS=1")
 def test_fmpy_euler_at_ten_microseconds(fmus):
     # Measured 1.5e-3 of the peak (mount.power; battery.a 4.4e-4) over 0.5 s; 10x that.

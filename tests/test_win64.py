@@ -48,7 +48,7 @@ def _wine():
 @pytest.fixture(scope="module")
 def win64_dll(fmu_path, unzipdir):
     if DLL not in zipfile.ZipFile(fmu_path).namelist():
-        pytest.skip(f"{fmu_path.name} has no {DLL} (the packaging tool does not add the win64 binary yet)")
+        pytest.skip(f"{fmu_path.name} has no {DLL} (packaging/install_toolchains.sh printed why)")
     return Path(unzipdir) / DLL
 
 

@@ -2,8 +2,8 @@
 # Installs what tests/test_importers.py needs, on Debian as root: the project
 # venv (validation/ensure_venv.sh), the importers' pinned Python packages in
 # it, Debian's libtbb12 for ecos, and the run bit on ecos's bundled programs.
-# With --with-fmi-sim it also builds fmi-sim (cargo install: about 9.5 minutes
-# on 2 cores; needs Debian's libclang-dev).
+# With --with-fmi-sim it also builds fmi-sim (cargo install: 648 s of CPU,
+# measured; needs Debian's libclang-dev), which the test command does not.
 #
 # Idempotent: it checks each thing first, installs only what is missing and
 # prints one line per thing it installs; with everything there it takes about
