@@ -150,6 +150,27 @@ def test_changing_current_between_steps_takes_effect(make_instance):
         # Measured: at most 1.0e-8 (mount.rear.force); 2.8e-10 at the switch.
         assert error < 1e-7, f"{name}: {error:.2e} of peak"
 
+# Measured 3.9e-13 and 3.4e-11 of the peak: t - t0 rounds to the last bit of t,
+# whose size grows with t0.
+@pytest.mark.parametrize("t0,limit", [(7.3, 4e-12), (1000.25, 3.4e-10)])
+def test_a_run_started_at_t0_is_the_run_from_0_shifted_by_t0(make_instance, model_description, t0, limit):
+    """README, Modelling choices: the front tyre reaches the sine at the
+    experiment's start time, so the whole run moves with it (the rear tyre's
+    entry too, 0.49 s later at 20 km/h)."""
+    outputs = [v.name for v in model_description.modelVariables if v.causality == "output"]
+    values = start_values(20, CONFIGS["mre_2A"])
+    runs = []
+    for start in (0.0, t0):
+        d = make_instance(f"start-{start}")
+        d.initialize(values, start_time=start)
+        runs.append(d.run(start + 3.0, 1e-3, outputs))
+    from_0, shifted = runs
+    np.testing.assert_allclose(shifted["time"] - t0, from_0["time"], rtol=0, atol=1e-9)
+    worst = max(peak_relative_error(shifted[n], from_0[n]) for n in outputs if np.any(from_0[n]))
+    assert worst < limit, f"{worst:.2e} of the peak"
+    assert np.ptp(from_0["battery.z"]) > 1e-3
+
+
 @pytest.mark.parametrize("name,value,expected", [
     ("current", 3.0, "current = 3 A is outside its range [0, 2] A"),
     ("speed", -1.0, "speed = -1 m/s is outside its range [0, ..] m/s"),

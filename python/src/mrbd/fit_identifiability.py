@@ -73,7 +73,7 @@ def fit_spread(params, draws, root, seed=11, **loop_kwargs):
     exe = fit_reference.mrbd_fit_command(root, profile="release")
     with tempfile.TemporaryDirectory() as tmp:
         tmp = Path(tmp)
-        labels = [0.05 * (k + 1) for k in range(draws)]
+        labels = [round(0.05 * (k + 1), 2) for k in range(draws)]
         csv = fit_reference.synthetic_csv(tmp / "draws.csv", [(c, params) for c in labels], seed=seed, **loop_kwargs)
         subprocess.run([str(exe), "--seed", "1", "--quiet", "--no-plots", "--out", str(tmp / "fit.json"), str(csv)],
                        check=True)
