@@ -83,6 +83,7 @@ fn live_bytes() -> i64 {
     LIVE_BYTES.with(Cell::get)
 }
 
+// Measured: 4838 bytes, initialised and after 20 s (3.4x below this).
 const MAX_INSTANCE_BYTES: i64 = 16 * 1024;
 
 fn outputs() -> Vec<u32> {

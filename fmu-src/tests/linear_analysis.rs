@@ -21,7 +21,8 @@ fn modes_are_ascending_positive_and_mass_normalised() {
             let mass = (m.shape.transpose() * &lin.mass * &m.shape)[(0, 0)];
             let stiffness = (m.shape.transpose() * &lin.stiffness * &m.shape)[(0, 0)];
             let omega = 2.0 * std::f64::consts::PI * m.frequency;
-            assert!((mass - 1.0).abs() < 1e-10 && (stiffness / (omega * omega) - 1.0).abs() < 1e-9);
+            // Measured: 1.2e-15 and 5.4e-14 at worst.
+            assert!((mass - 1.0).abs() < 1.2e-14 && (stiffness / (omega * omega) - 1.0).abs() < 5e-13);
         }
     }
 }
@@ -52,6 +53,7 @@ fn transmissibility_tends_to_one_over_root_two_and_falls_at_high_frequency_bolte
         // At low frequency the wheels follow the road, so both references agree.
         assert!((wheel - 0.5f64.sqrt()).abs() < 1e-5, "{wheel}");
         let (high, _) = transmissibility(&car, 50.0).unwrap();
-        assert!(high < 0.05, "{mount:?}: {high}");
+        // Measured at 50 Hz: 3.1e-4 (MRE) and 3.2e-5 (bolted).
+        assert!(high < 3e-3, "{mount:?}: {high}");
     }
 }

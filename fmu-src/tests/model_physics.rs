@@ -49,7 +49,8 @@ fn matrices_are_symmetric_and_are_the_jacobian_of_the_equations_of_motion() {
                     let force: f64 = (0..n).map(|r| lin.mass[(i, r)] * (ap[r] - am[r]) / (2.0 * h)).sum();
                     let expected = matrix[(i, j)];
                     let scale = matrix.abs().max();
-                    assert!((-force - expected).abs() <= 1e-6 * scale, "{name}[{i},{j}] {p:?}: {} vs {expected}", -force);
+                    // Measured: at most 6.2e-11 of the scale (differences of 1e-9 steps).
+                    assert!((-force - expected).abs() <= 6e-10 * scale, "{name}[{i},{j}] {p:?}: {} vs {expected}", -force);
                 }
             }
         }
@@ -136,7 +137,8 @@ fn road_work_equals_stored_plus_dissipated_energy() {
             let residual = (work - stored - dissipated).abs() / work.abs();
             eprintln!("energy balance {mount:?} {set:?}: work {work:.6} J, residual {residual:.2e}");
             assert!(work > 1.0, "{work}");
-            assert!(residual < 1e-9, "{mount:?} {set:?}: work {work} J, stored {stored} J, dissipated {dissipated} J, residual {residual:e}");
+            // Measured: at most 1.5e-12 (the integrator at rtol 1e-11).
+            assert!(residual < 1.5e-11, "{mount:?} {set:?}: work {work} J, stored {stored} J, dissipated {dissipated} J, residual {residual:e}");
             // The mount share is what the FMU reports as mount.energy.
             if mount == Mount::Bolted {
                 assert_eq!(y[12], 0.0);
@@ -181,7 +183,8 @@ fn small_amplitude_time_response_equals_the_frequency_response() {
             let predicted = battery_response(sim.car(), omega).unwrap();
             let error = (measured - predicted).norm() / predicted.norm();
             eprintln!("small amplitude {mount:?} {kmh} km/h: |H| = {:.6}, rel. error {error:.2e}", predicted.norm());
-            assert!(error < 1e-7, "{mount:?} {kmh} km/h: time {measured}, frequency {predicted}, rel. error {error:e}");
+            // Measured: at most 2.7e-10.
+            assert!(error < 3e-9, "{mount:?} {kmh} km/h: time {measured}, frequency {predicted}, rel. error {error:e}");
         }
     }
 }
@@ -208,10 +211,8 @@ fn the_integrator_stops_at_the_rear_wheel_entry() {
     let mut split = Simulation::new(&p, 0.0).unwrap();
     split.advance(entry).unwrap();
     split.advance(entry + 0.05).unwrap();
-    let scale = through.state().iter().fold(0.0f64, |m, v| m.max(v.abs()));
-    for (a, b) in through.state().iter().zip(split.state()) {
-        assert!((a - b).abs() <= 1e-9 * scale, "{a} vs {b}");
-    }
+    // Bit-identical (measured): both land on the entry and go on from there.
+    assert_eq!(through.state(), split.state());
     // Right after the entry the rear tyre's road velocity is the sine's.
     let road = through.road_input();
     assert!(road.rear.v > 0.0);
@@ -240,8 +241,9 @@ fn communication_points_only_sample_the_solution() {
     for h in [0.002, 0.0005] {
         let (fine, stats) = sample(h);
         let worst = coarse.iter().flatten().zip(fine.iter().flatten()).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
-        assert!(worst <= 1e-8 * scale, "{h} s steps: worst difference {worst} (scale {scale})");
+        // Bit-identical (measured): the same steps, interpolated at the same points.
+        assert!(worst == 0.0, "{h} s steps: worst difference {worst} (scale {scale})");
         // Same steps whatever the communication step: only sampling differs.
-        assert!(stats.accepted_steps <= coarse_stats.accepted_steps + 2, "{stats:?} vs {coarse_stats:?}");
+        assert_eq!(stats.accepted_steps, coarse_stats.accepted_steps, "{stats:?} vs {coarse_stats:?}");
     }
 }

@@ -38,7 +38,8 @@ fn the_packs_exact_sensitivities_match_central_differences() {
             let scale = exact.iter().fold(0.0f64, |m, x| m.max(x.abs()));
             assert!(scale > 0.0);
             for (a, b) in exact.iter().zip(&numeric) {
-                assert!((a - b).abs() <= 1e-6 * scale, "{control:?} {input:?}: exact {a}, numeric {b}");
+                // Measured: at most 1.1e-9 of the scale (central differences of 1e-7).
+                assert!((a - b).abs() <= 1.1e-8 * scale, "{control:?} {input:?}: exact {a}, numeric {b}");
             }
         }
     }

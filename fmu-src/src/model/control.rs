@@ -177,7 +177,8 @@ mod tests {
             for i in [0.0, 0.3, 1.0, 1.7, 2.0] {
                 let (a, b) = (rule.at(i), set.at_current(i));
                 for (x, y) in [(a.k0, b.k0), (a.c0, b.c0), (a.alpha, b.alpha), (a.beta, b.beta)] {
-                    assert!((x - y).abs() <= 1e-12 * y.abs().max(1.0), "{set:?} {i}: {x} vs {y}");
+                    // Measured: equal; a few ulps allowed.
+                    assert!((x - y).abs() <= 1e-15 * y.abs().max(1.0), "{set:?} {i}: {x} vs {y}");
                 }
             }
         }

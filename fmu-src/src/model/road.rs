@@ -95,7 +95,8 @@ mod tests {
         let road = SineRoad { amplitude: 0.035, wavelength: 2.0, speed: 20.0 / 3.6, wheelbase: 2.25 };
         let (t, h) = (0.731, 1e-6);
         let numeric = (road.front(t + h).z - road.front(t - h).z) / (2.0 * h);
-        assert!((numeric - road.front(t).v).abs() < 1e-8);
+        // Measured: 9.0e-12 m/s (of 0.3 m/s).
+        assert!((numeric - road.front(t).v).abs() < 1e-10);
         let delay = road.wheelbase / road.speed;
         assert_eq!(road.rear_entry_time(), Some(delay));
         let (f, r) = (road.front(t), road.rear(t + delay, true));
