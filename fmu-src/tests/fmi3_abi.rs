@@ -81,6 +81,7 @@ fn the_adjoint_derivative_is_the_directional_derivative_transposed() {
         for k in 0..nk {
             let expected: f64 = (0..nu).map(|u| seed[u] * jacobian[u][k]).sum();
             // The same dual-number evaluations summed the same way: equal to rounding.
+            // Measured: equal bit for bit; a rounding allowance.
             assert!((adjoint[k] - expected).abs() <= 1e-12 * expected.abs().max(1.0), "known {k}: {} != {expected}", adjoint[k]);
         }
         // nSeed must be the unknowns' count for the adjoint (it is the knowns' for the directional one).

@@ -70,7 +70,8 @@ mod tests {
         let d = SavitzkyGolay::default().derivative(&t, &y).unwrap();
         for (k, &s) in t.iter().enumerate() {
             let exact = -1.0 + 6.0 * s - 1.5 * s * s;
-            assert!((d[k] - exact).abs() < 1e-10, "at {k}: {} vs {exact}", d[k]);
+            // Measured: at most 7.8e-14 (rounding of the local fit).
+            assert!((d[k] - exact).abs() < 1e-12, "at {k}: {} vs {exact}", d[k]);
         }
     }
 

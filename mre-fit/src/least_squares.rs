@@ -142,11 +142,13 @@ mod tests {
         let truth = Params { k0: 18.02, c0: 0.713, alpha: 4.174, beta: 1.35, f0: 0.3 };
         let data = loop_data(&truth);
         let fit = at_beta(&data, 1.35, true).unwrap();
-        assert!(data.rmse(&fit.params) < 1e-9, "{fit:?}");
-        assert!((fit.params.k0 - 18.02).abs() < 1e-8 && (fit.params.f0 - 0.3).abs() < 1e-9);
+        // Measured: RMSE 6.2e-14 N, k0 off by 1.8e-13 N/mm, F0 by 5.6e-15 N (rounding).
+        assert!(data.rmse(&fit.params) < 1e-12, "{fit:?}");
+        assert!((fit.params.k0 - 18.02).abs() < 2e-12 && (fit.params.f0 - 0.3).abs() < 1e-13);
         let s = scan(&data, true).unwrap();
-        assert!((s.optimum.params.beta / 1.35 - 1.0).abs() < 1e-6, "{s:?}");
-        assert!((s.optimum.params.alpha / 4.174 - 1.0).abs() < 1e-5);
+        // Measured: 1.2e-12 (beta) and 4.5e-12 (alpha), relative.
+        assert!((s.optimum.params.beta / 1.35 - 1.0).abs() < 1.2e-11, "{s:?}");
+        assert!((s.optimum.params.alpha / 4.174 - 1.0).abs() < 5e-11);
         // The grid point is within half a grid step (0.5 %) of the truth.
         assert!((s.estimate.params.beta / 1.35 - 1.0).abs() < 0.005, "{:?}", s.estimate);
         assert!(s.estimate.rmse > s.optimum.rmse);

@@ -118,6 +118,7 @@ mod tests {
         // Pairs from permutations of 4: the best wins its pair every time (1/2 of
         // all tournaments), the worst never; 2nd and 3rd win 1/3 and 1/6.
         assert_eq!((wins[0], wins[3]), (0, 8000), "{wins:?}");
+        // Sampling bounds: 300 is 5.0 and 6.4 sigma of the binomial counts (60, 47).
         assert!((wins[1] as f64 - 5333.0).abs() < 300.0 && (wins[2] as f64 - 2667.0).abs() < 300.0, "{wins:?}");
     }
 
@@ -136,6 +137,7 @@ mod tests {
                 n += 1;
             }
         }
+        // A sampling bound: 5.7 sigma of the crossed fraction (sigma 0.0035).
         assert!((n as f64 / 20_000.0 - 0.5).abs() < 0.02, "crossed {n}");
         // With η = 10 the children's spread averages close to the parents' 0.2.
         let mean = spread_sum / n as f64;
@@ -153,6 +155,7 @@ mod tests {
             assert!(b.contains(&x));
             changed += x.iter().filter(|&&v| v != 0.999).count();
         }
+        // A sampling bound: 4.7 sigma of the mutated fraction (sigma 0.0021).
         assert!((changed as f64 / 20_000.0 - 0.1).abs() < 0.01, "{changed}");
     }
 }

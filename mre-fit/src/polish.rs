@@ -91,10 +91,13 @@ mod tests {
         let start = [10.4, 0.8, 0.376, 3.05];
         let bounds = Bounds::around(&truth, false, 0.1, 100.0);
         let (genes, rmse) = polish(&data, &bounds, &start);
+        // A rounding allowance: measured 4.4e-16 above the optimum (the sum's
+        // rounding differs with and without FMA, so not tighter).
         assert!(rmse <= optimum.rmse * (1.0 + 1e-12), "{rmse} vs {}", optimum.rmse);
         let p = Params::from_genes(&genes);
-        assert!((p.alpha / optimum.params.alpha - 1.0).abs() < 1e-5, "{p:?} vs {optimum:?}");
-        assert!((p.beta / optimum.params.beta - 1.0).abs() < 1e-6);
+        // Measured: 3.0e-8 (alpha) and 4.6e-9 (beta) from the optimum, relative.
+        assert!((p.alpha / optimum.params.alpha - 1.0).abs() < 3e-7, "{p:?} vs {optimum:?}");
+        assert!((p.beta / optimum.params.beta - 1.0).abs() < 5e-8);
         assert!(bounds.contains(&genes));
     }
 

@@ -40,6 +40,8 @@ mod tests {
         let xs: Vec<f64> = (0..20_000).map(|_| a.uniform()).collect();
         assert!(xs.iter().zip((0..20_000).map(|_| b.uniform())).all(|(x, y)| *x == y));
         let mean = xs.iter().sum::<f64>() / xs.len() as f64;
+        // Sampling bounds, not measured ones: 0.01 is 4.9 sigma of the mean of
+        // 20 000 uniforms (sigma 0.0020), 0.03 is 3 sigma of mean z^2 (sigma 0.010).
         assert!((mean - 0.5).abs() < 0.01 && xs.iter().all(|&x| (0.0..1.0).contains(&x)));
         let mut c = Rng::new(8);
         let zs: Vec<f64> = (0..20_000).map(|_| c.normal()).collect();

@@ -28,7 +28,7 @@ fn a_fixed_seed_repeats_exactly() {
 }
 
 #[test]
-fn ga_rmse_is_within_one_percent_of_the_least_squares_optimum() {
+fn ga_rmse_is_within_0_15_percent_of_the_least_squares_optimum() {
     let sets = [
         Params { k0: 10.0, c0: 0.8, alpha: 0.4, beta: 3.0, f0: 0.0 },
         Params { k0: 25.0, c0: 0.9, alpha: 15.0, beta: 0.9, f0: 0.0 },
@@ -38,9 +38,11 @@ fn ga_rmse_is_within_one_percent_of_the_least_squares_optimum() {
         let f = fit(truth, 10 + i as u64, 1, truth.f0 != 0.0);
         let (ga, lsq) = (f.outcome.best_fitness, f.scan.optimum.rmse);
         println!("set {i}: GA {ga:.6} N, least squares {lsq:.6} N, ratio {:.6}, polished {:.6} N", ga / lsq, f.rmse);
-        assert!(ga <= 1.01 * lsq, "set {i}: GA {ga} vs least squares {lsq}");
+        // Measured: 1.3e-4, 1.7e-5 and 5.4e-5 above it (the README quotes 0.16 %).
+        assert!(ga <= (1.0 + 1.5e-3) * lsq, "set {i}: GA {ga} vs least squares {lsq}");
         // The GA is confined to its box; the optimum lies inside it here, so it cannot beat it.
         assert!(ga >= lsq * (1.0 - 1e-9), "set {i}");
-        assert!((f.rmse / lsq - 1.0).abs() < 1e-9, "polished {} vs {lsq}", f.rmse);
+        // Measured: at most 8.9e-16 (the polished result is the optimum; rounding).
+        assert!((f.rmse / lsq - 1.0).abs() < 1e-13, "polished {} vs {lsq}", f.rmse);
     }
 }

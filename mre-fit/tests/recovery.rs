@@ -37,7 +37,11 @@ fn recovers_known_parameters() {
         let pct = |e: [f64; 4]| format!("k0 {:.3} %, c0 {:.3} %, alpha {:.3} %, beta {:.3} %", 100.0 * e[0], 100.0 * e[1], 100.0 * e[2], 100.0 * e[3]);
         println!("set {i}: fit {}; GA alone {}; RMSE {:.6} N (GA {:.6}, least squares {:.6}), {} generations",
             pct(e), pct(eg), fit.rmse, fit.outcome.best_fitness, fit.scan.optimum.rmse, fit.outcome.generations);
-        assert!(e[0] < 0.02 && e[1] < 0.02 && e[2] < 0.02, "set {i}: {e:?}");
+        // Measured at worst (of the three sets): k0 0.74 %, c0 0.03 %, alpha 1.5 %,
+        // beta 0.26 %. Alpha's bound is set by the noise, not by mrbd-fit: its
+        // Cramér–Rao bound is 0.52–0.61 % (mrbd.fit_identifiability), so 1.5 % is
+        // a 2.5-sigma draw and 2 % (3.3 sigma) the tightest honest bound.
+        assert!(e[0] < 0.02 && e[1] < 0.003 && e[2] < 0.02, "set {i}: {e:?}");
         assert!(e[3] < 0.05, "set {i}: {e:?}");
         // The true values lie inside the ±10 % box around the estimates.
         assert!(fit.bounds.contains(&truth.genes(false)), "set {i}: {:?} not in {:?}", truth, fit.bounds);
