@@ -56,7 +56,8 @@ def test_clipped_law_holds_at_every_output_point(semi_active, side):
     force = fmu[f"mount.{side}.force"]
     u = (fmu["control.forceDemand"] / 2 - force) * force
     cmd = fmu[f"control.{side}.currentCommand"]
-    assert np.max(np.abs(cmd - I_MAX * 0.5 * (1 + np.tanh(u / EPSILON_H)))) < 1e-9
+    # Measured: 4.4e-16 A (the same formula in Rust and numpy; rounding).
+    assert np.max(np.abs(cmd - I_MAX * 0.5 * (1 + np.tanh(u / EPSILON_H)))) < 5e-15
     # Above I_max/2 exactly when u > 0 (a |u| below ~1e-13 N^2 rounds H to 1/2).
     clear = np.abs(u) > 1e-9
     assert np.array_equal(cmd[clear] > I_MAX / 2, u[clear] > 0.0)
@@ -68,7 +69,8 @@ def test_semi_active_matches_the_reference(semi_active, name):
     fmu, ref = semi_active
     assert fmu["time"][-1] == pytest.approx(20.0) and fmu["time"].size == 20001
     error = peak_error(fmu[name], ref[name])
-    assert error < 1e-4, f"{name}: {error:.2e} of peak"
+    # Measured: at most 8.6e-7 of the peak.
+    assert error < 1e-5, f"{name}: {error:.2e} of peak"
 
 
 def test_semi_active_is_not_the_passive_run(semi_active, unzipdir, model_description):
@@ -88,8 +90,9 @@ def test_external_command_is_clamped_with_one_warning(make_instance):
         d.step(0.01)
         cmd_front, cmd_rear, i_front, i_rear = d.get(names)
         assert (cmd_front, cmd_rear) == (I_MAX, 0.0), k
-        assert i_front == pytest.approx(I_MAX, abs=1e-9)  # I(0) = I_max and the command holds it there
-        assert i_rear == pytest.approx(I_MAX * np.exp(-d.time / TAU), abs=1e-6)
+        assert i_front == I_MAX  # I(0) = I_max and the command holds it there (measured: exactly)
+        # Measured: at most 2.4e-9 A from the exponential.
+        assert i_rear == pytest.approx(I_MAX * np.exp(-d.time / TAU), abs=2.5e-8)
     warnings = [m for m in MESSAGES if m[0] == d.name and m[2] == "logStatusWarning"]
     assert len(warnings) == 1 and warnings[0][1] == 1, warnings  # fmi2Warning, once per instance
 
@@ -104,7 +107,8 @@ def test_external_constant_command_settles_to_the_passive_result(unzipdir, model
     for key in ("mount.front.current", "mount.rear.current"):
         assert np.all(passive[key] == 1.0)
         # The coil starts at I_max and follows the 1 A command with tau_coil.
-        assert np.max(np.abs(ext[key] - passive[key] - np.exp(-t / TAU))) < 1e-6, key
+        # Measured: 1.0e-9 A.
+        assert np.max(np.abs(ext[key] - passive[key] - np.exp(-t / TAU))) < 1e-8, key
         assert np.max(np.abs(ext[key] - passive[key])[t >= 10 * TAU]) < 1e-4, key
     diff = np.abs(ext["battery.z"] - passive["battery.z"]) / np.max(np.abs(passive["battery.z"]))
     assert np.max(diff[t < 1.0]) > 1e-5                          # the start-up at 2 A shows...
@@ -119,7 +123,8 @@ def test_external_command_matches_the_reference(unzipdir, model_description):
     ref = cr.simulate(fmu["time"], speed=V20, mode="external", command=command, **REF_TOL)
     for name in ("battery.a", "battery.z", "mount.front.force", "mount.rear.force",
                  "mount.front.current", "mount.rear.current"):
-        assert peak_error(fmu[name], ref[name]) < 1e-4, name
+        # Measured: at most 7.6e-8 of the peak.
+        assert peak_error(fmu[name], ref[name]) < 1e-6, name
     assert np.all(fmu["control.front.currentCommand"] == 1.5)
 
 
@@ -153,5 +158,6 @@ def test_gain_is_tunable_between_steps(semi_active, make_instance):
     d.set_values({"control.k": 40.0})
     after = d.run(3.0, 1e-3, ["battery.a"])
     base = semi_active[0]["battery.a"]
-    assert np.max(np.abs(before["battery.a"] - base[:2001])) < 1e-12 * np.max(np.abs(base))
+    # Bit-identical (measured): the same run until the gain changes.
+    np.testing.assert_array_equal(before["battery.a"], base[:2001])
     assert peak_error(after["battery.a"], base[2000:3001]) > 1e-3

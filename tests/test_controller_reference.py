@@ -143,10 +143,12 @@ def test_adaptation_laws_with_the_corrected_sign(semi_active):
     for j, x in enumerate(phi):
         g = r[f"control.gHat[{j + 1}]"]
         expected = cumulative_trapezoid(S * x, t, initial=0.0)
-        assert np.max(np.abs(g - expected)) < 1e-5 * np.max(np.abs(g)), j
+        # Measured: at most 4.0e-8 of the peak (the trapezoid rule on 0.1 ms samples).
+        assert np.max(np.abs(g - expected)) < 5e-7 * np.max(np.abs(g)), j
     rho = r["control.rhoHat"]
     drift = cumulative_trapezoid(1e-7 * S * r["control.forceDemand"], t, initial=0.0)
-    assert np.max(np.abs(rho - rho[0] - drift)) < 1e-5 * np.max(np.abs(drift))
+    # Measured: 2.9e-8 of the drift.
+    assert np.max(np.abs(rho - rho[0] - drift)) < 3e-7 * np.max(np.abs(drift))
     assert rho[-1] < rho[0]  # S*U > 0 on average: the estimate falls (the printed sign would raise it)
 
 
@@ -166,7 +168,8 @@ def test_energy_audit_with_the_coil_current_work(semi_active):
     scale = np.max(np.abs(r["road_work"]))
     assert scale > 1.0
     assert np.max(np.abs(r["field_work"])) > 1e-3 * scale  # the current's work is not negligible
-    assert np.max(np.abs(r["residual"])) < 1e-7 * scale
+    # Measured: 9.1e-12 of the scale.
+    assert np.max(np.abs(r["residual"])) < 1e-10 * scale
     # Without the field work the balance fails: the audit sees the current law.
     assert np.max(np.abs(r["residual"] - r["field_work"])) > 1e3 * np.max(np.abs(r["residual"]))
 

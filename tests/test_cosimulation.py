@@ -101,7 +101,8 @@ def test_fmpy_simulates_the_ssp_like_the_extrapolated_master(fmu_dir):
     ours = cosimulation.run_coupled(step, "extrapolated", stop, fmu_dir)
     held = cosimulation.run_coupled(step, "held", stop, fmu_dir)
     n = min(len(ssp), len(ours["time"]) - 1)
-    assert np.allclose(ssp["time"][:n], ours["time"][:n], rtol=0, atol=1e-9)
+    # Measured: 7.8e-16 s.
+    assert np.allclose(ssp["time"][:n], ours["time"][:n], rtol=0, atol=1e-12)
     pairs = {"MRBDPack.battery.a": "battery.a", "HalfCarBody.chassis.z": "chassis.z",
              "MRBDPack.pack.force": "pack.force", "MRBDPack.pack.moment": "pack.moment"}
     for theirs, name in pairs.items():
@@ -110,5 +111,6 @@ def test_fmpy_simulates_the_ssp_like_the_extrapolated_master(fmu_dir):
         other = np.max(np.abs(ssp[theirs][:n] - held[name][1:n + 1])) / peak
         print(f"{name}: fmpy SSP vs extrapolated master {same:.1e}, vs held {other:.1e} of the peak")
         # fmpy accumulates time (t += h), the master computes n·h: a last-bit difference.
-        assert same < 1e-10, name
+        # Measured: at most 1.3e-14.
+        assert same < 1.5e-13, name
         assert other > 1e-6, name

@@ -136,7 +136,8 @@ def test_directional_derivatives_match_central_differences(pack):
         for name, row_j, row_d in zip(UNKNOWNS, jacobian, differences):
             print(f"  {name:18s} " + " ".join(f"{a: .6e}" for a in row_j) + "   (central differences "
                   + " ".join(f"{b: .6e}" for b in row_d) + ")")
-        assert np.all(relative < 1e-6), relative
+        # Measured: at most 2.7e-9.
+        assert np.all(relative < 3e-8), relative
         assert np.all(from_reference < 1e-12), from_reference
     print(f"largest relative difference over {len(CHECK_TIMES)} states: {worst:.1e} from central differences, "
           f"{worst_reference:.1e} from the reference's Jacobian")
@@ -193,6 +194,7 @@ def test_body_output_derivatives_are_its_rate_outputs(extracted):
             body.step(STEP)
         reported = body.fmu.getRealOutputDerivatives(refs(body, ["chassis.z", "chassis.v"]), [1, 1])
         v, a = body.get(["chassis.v", "chassis.a"])
-        assert reported == pytest.approx([v, a], rel=1e-8) and abs(a) > 0
+        # Measured: 1.5e-12 (relative).
+        assert reported == pytest.approx([v, a], rel=1.5e-11) and abs(a) > 0
     finally:
         body.free()

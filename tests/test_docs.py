@@ -87,9 +87,11 @@ def test_the_mre_table_is_what_the_fmus_mount_force_law_uses(pack, current):
     fit = least_squares(lambda p: p[0] * deflections + p[1] * np.sinh(p[2] * deflections) - forces,
                         x0=[0.8 * k0, 1.5 * alpha, 0.8 * beta], x_scale=[k0, alpha, beta])
     viscous = (mount_force(pack, 0.0, rate=1e-3) - mount_force(pack, 0.0)) / 1e-3 / n_pad
-    # Measured: the identified values equal the table to ~1e-9 (the FMU's sinh is exact to 1e-16).
-    assert fit.x == pytest.approx([k0, alpha, beta], rel=1e-6)
-    assert viscous == pytest.approx(c0, rel=1e-9)
+    # Measured: the identified values equal the table to 2.4e-14 (the FMU's sinh is exact to
+    # 1e-16; the fit's stopping rule decides the last digits, hence 1e-12), the viscous
+    # coefficient exactly.
+    assert fit.x == pytest.approx([k0, alpha, beta], rel=1e-12)
+    assert viscous == pytest.approx(c0, rel=1e-12)
 
 
 def test_the_current_rule_table_is_the_references_rule():

@@ -58,8 +58,9 @@ def test_both_gas_end_within_one_percent_of_the_optimum(fitted):
     x, v, f = next(iter(ref.datasets(ref.read_records(str(csv))).values()))
     estimate = np.array([theirs["estimate"][n] for n in NAMES])
     lower, upper = ref.box_around(estimate, np.abs(f).max())
-    np.testing.assert_allclose(ours["bounds"]["lower"], lower, rtol=1e-11)
-    np.testing.assert_allclose(ours["bounds"]["upper"], upper, rtol=1e-11)
+    # Measured: 6.5e-14 (relative).
+    np.testing.assert_allclose(ours["bounds"]["lower"], lower, rtol=1e-12)
+    np.testing.assert_allclose(ours["bounds"]["upper"], upper, rtol=1e-12)
     # ... and both GAs searched it (pymoo was given mrbd-fit's box) and ended inside.
     assert theirs["pymoo_ga"]["bounds"] == {"lower": ours["bounds"]["lower"], "upper": ours["bounds"]["upper"]}
     for p in (np.array([theirs["pymoo_ga"]["parameters_mm"][n] for n in NAMES]),

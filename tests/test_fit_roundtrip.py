@@ -72,7 +72,8 @@ def test_fitted_values_are_used(fitted_fmu, current):
         return N_PAD * (k0 * d + c0 * dd + alpha * np.sinh(beta * d))
 
     scale = np.max(np.abs(force))
-    assert np.max(np.abs(force - law(*si(fit)))) < 1e-9 * scale
+    # Measured: 2.0e-16 of the scale (rounding).
+    assert np.max(np.abs(force - law(*si(fit)))) < 1e-12 * scale
     # Table 1's values would give another force: the fit is really what runs.
     table1 = {1.0: (18020.0, 713.0, 4.174, 1350.0), 2.0: (22096.0, 1063.0, 33.916, 648.0)}[current]
     assert np.max(np.abs(force - law(*table1))) > 0.02 * scale

@@ -61,7 +61,7 @@ def test_default_experiment_is_the_issue_scenario(model_description):
     assert float(experiment.startTime) == 0 and float(experiment.stopTime) == 20
     assert float(experiment.stepSize) == STEP
     start = {v.name: v.start for v in model_description.modelVariables}
-    assert float(start["speed"]) * 3.6 == pytest.approx(20)
+    assert float(start["speed"]) * 3.6 == pytest.approx(20, rel=1e-15)
     assert int(start["mount"]) == 2  # mre
     assert float(start["current"]) == 2
 

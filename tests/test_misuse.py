@@ -464,7 +464,7 @@ def test_state_machine(make, lib, guid, case):
 
 def speed_is_default(i):
     status, (speed,) = i.get_real([SPEED])
-    assert status == OK and speed == pytest.approx(20 / 3.6), speed
+    assert status == OK and speed == pytest.approx(20 / 3.6, rel=1e-15), speed
 
 
 def current_output_is(value):
@@ -1134,7 +1134,8 @@ def test_output_derivative_of_battery_z_is_battery_v(make):
     assert i.lib.fmi2GetRealOutputDerivatives(i.c, uints(BATTERY_Z), 1, ints(1), rate) == OK
     status, (v,) = i.get_real([BATTERY_Z + 1])
     assert status == OK and abs(v) > 1e-3
-    assert abs(rate[0] - v) <= 1e-8 * abs(v)
+    # Measured: 2.8e-13 (relative).
+    assert abs(rate[0] - v) <= 3e-12 * abs(v)
 
 
 # -- 4. FMU state misuse ---------------------------------------------------------

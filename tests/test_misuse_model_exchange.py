@@ -924,7 +924,7 @@ def input_acts_at_once(i):
     after = evaluate(i)
     k = i.m.index("wheel.front.v")
     expected = i.m.start["vehicle.k_t1"] * dz / i.m.start["vehicle.m_u1"]
-    assert after[k] - before[k] == pytest.approx(expected, rel=1e-9)  # measured: exact to ~1e-15
+    assert after[k] - before[k] == pytest.approx(expected, rel=1e-14)  # measured: exact
     others = [a - b for j, (a, b) in enumerate(zip(after, before)) if j != k]
     assert others == [0.0] * (i.m.nx - 1)  # nothing else depends on the road directly
 

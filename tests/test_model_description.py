@@ -165,8 +165,8 @@ def test_public_interface_contract(model_description):
     for name in VEHICLE:
         x = v[f"vehicle.{name}"]
         assert (x.causality, x.variability, x.type) == ("parameter", "fixed", "Real"), name
-    assert float(v["vehicle.I_s"].start) == pytest.approx(850 * 1.13 * 1.12)
-    assert float(v["vehicle.I_b"].start) == pytest.approx(200 * (1.5**2 + 0.2**2) / 12)
+    assert float(v["vehicle.I_s"].start) == pytest.approx(850 * 1.13 * 1.12, rel=1e-15)
+    assert float(v["vehicle.I_b"].start) == pytest.approx(200 * (1.5**2 + 0.2**2) / 12, rel=1e-15)
     for name in OUTPUTS:
         x = v[name]
         assert (x.causality, x.variability, x.type) == ("output", "continuous", "Real"), name

@@ -63,7 +63,8 @@ def test_external_road_agrees_with_co_simulation(fmus, unzipped):
     road = signal(5.0, {"road.front.z": front, "road.front.v": front_v, "road.rear.z": rear, "road.rear.v": rear_v})
     cs, me, names = both(fmus["MRBDHalfCar"], 5.0, {"road.source": 2}, road, unzipped["MRBDHalfCar"])
     worst, name = disagreement(cs, me, names)
-    assert worst < 1e-6, f"{name}: {worst:.2e}"
+    # Measured: 3.2e-9 (CVode's error).
+    assert worst < 3e-8, f"{name}: {worst:.2e}"
 
 
 def test_external_current_commands_agree_with_co_simulation(fmus, unzipped):
@@ -97,7 +98,8 @@ def test_the_body_loaded_by_the_pack_agrees_with_co_simulation(fmus, unzipped):
     loads = signal(5.0, {"pack.force": f, "pack.moment": m})
     cs, me, names = both(fmus["HalfCarBody"], 5.0, {}, loads, unzipped["HalfCarBody"])
     worst, name = disagreement(cs, me, names)
-    assert worst < 1e-6, f"{name}: {worst:.2e}"
+    # Measured: 9.0e-9 (CVode's error).
+    assert worst < 1e-7, f"{name}: {worst:.2e}"
 
 
 def euler_error(path, h, stop=0.5):
@@ -165,8 +167,8 @@ def test_directional_derivative_of_the_state_derivatives_through_the_abi(fmus, u
     numeric = (rhs(x + h * seed) - rhs(x - h * seed)) / (2 * h)
     exact = np.array(exact)
     scale = np.max(np.abs(numeric))
-    # Measured: about 1e-7 of the largest entry (difference rounding); 10x that.
-    assert np.max(np.abs(exact - numeric)) < 1e-6 * scale, np.max(np.abs(exact - numeric)) / scale
+    # Measured: 2.0e-10 of the largest entry (the central difference's rounding).
+    assert np.max(np.abs(exact - numeric)) < 2e-9 * scale, np.max(np.abs(exact - numeric)) / scale
     fmu.terminate()
     fmu.freeInstance()
 

@@ -34,7 +34,7 @@ def test_nine_csvs_a_summary_and_figures_are_written(job, model_description):
     for v in model_description.modelVariables:
         if v.causality == "output":
             assert f"{v.name} [{v.unit}]" in header
-    assert data["time"][-1] == pytest.approx(3.0) and len(data["time"]) == 3001
+    assert data["time"][-1] == pytest.approx(3.0, rel=1e-12) and len(data["time"]) == 3001
 
 
 def test_summary_agrees_with_the_written_data(job):
@@ -43,10 +43,12 @@ def test_summary_agrees_with_the_written_data(job):
     assert len(summary) == 9
     data, _ = read_csv(job / "30kmh_mre_1A.csv")
     row = summary["30kmh_mre_1A"]
-    assert float(row["p2p battery.z [mm]"]) == pytest.approx(np.ptp(data["battery.z"]) * 1e3, rel=1e-9)
+    # Measured: equal.
+    assert float(row["p2p battery.z [mm]"]) == pytest.approx(np.ptp(data["battery.z"]) * 1e3, rel=1e-12)
     # The dissipated energy is the FMU's own integral; check it against the
     # trapezoidal integral of the dissipated power it reports.
     energy = np.trapezoid(data["mount.power"], data["time"])
-    assert float(row["mount.energy end [J]"]) == pytest.approx(energy, rel=1e-4)
+    # Measured: 3.4e-7 (relative).
+    assert float(row["mount.energy end [J]"]) == pytest.approx(energy, rel=4e-6)
     assert float(row["mount.energy end [J]"]) > 1.0
     assert float(summary["30kmh_bolted"]["mount.energy end [J]"]) == 0.0

@@ -57,7 +57,8 @@ def test_table3_loop_area(name, current, area):
     t = np.linspace(0.0, 0.25, 200001)
     d, dd = X * np.sin(w * t), X * w * np.cos(w * t)
     work = np.trapezoid(rm.mre_pad_force(d, dd, p) * dd, t)  # J = N*m
-    assert work == pytest.approx(math.pi * p["c0"] * w * X ** 2, rel=1e-6)
+    # Measured: 1.7e-16 (relative).
+    assert work == pytest.approx(math.pi * p["c0"] * w * X ** 2, rel=1e-12)
     assert 10 * work * 1000 == pytest.approx(area, rel=1e-3)
 
 
@@ -79,7 +80,8 @@ def test_energy_balance(kwargs):
         assert np.max(b[key]) > 1e-3 * scale
     if kwargs["mount"] == "mre":
         assert np.max(b["dissipated_mount"]) > 1e-3 * scale
-    assert np.max(np.abs(b["residual"])) < 1e-7 * scale
+    # Measured: 1.6e-13 of the scale.
+    assert np.max(np.abs(b["residual"])) < 2e-12 * scale
 
 
 def test_energy_balance_sees_sinh_potential():
@@ -98,7 +100,8 @@ def test_mount_energy_is_integral_of_power():
     r = rm.simulate(t)
     from scipy.integrate import cumulative_simpson
     e = cumulative_simpson(r["mount.power"], x=t, initial=0.0)
-    assert np.max(np.abs(e - r["mount.energy"])) < 1e-7 * r["mount.energy"][-1]
+    # Measured: 9.1e-13 of the end value.
+    assert np.max(np.abs(e - r["mount.energy"])) < 1e-11 * r["mount.energy"][-1]
     assert np.all(np.diff(r["mount.energy"]) >= 0.0)
 
 
@@ -130,10 +133,12 @@ def test_mount_forces_drive_the_battery(mount, vehicle):
     r = rm.simulate(t, mount=mount, vehicle=vehicle)
     f1, f2 = r["mount.front.force"], r["mount.rear.force"]
     total = f1 + f2
-    assert np.max(np.abs(total - p["m_b"] * r["battery.a"])) < 1e-10 * np.max(np.abs(total))
+    # Measured: 3.3e-16 (rounding).
+    assert np.max(np.abs(total - p["m_b"] * r["battery.a"])) < 1e-12 * np.max(np.abs(total))
     moment = -p["r_1"] * f1 + p["r_2"] * f2
     fd = p["I_b"] * _second_difference(r["battery.theta"], h)
-    assert np.max(np.abs(fd - moment[1:-1])) < 1e-4 * np.max(np.abs(moment))
+    # Measured: 5.7e-7 (the second difference's truncation).
+    assert np.max(np.abs(fd - moment[1:-1])) < 6e-6 * np.max(np.abs(moment))
     if mount == "bolted":
         assert np.all(r["mount.front.deflection"] == 0) and np.all(r["mount.power"] == 0)
         assert np.all(r["mount.front.current"] == 0) and np.all(r["mount.energy"] == 0)
@@ -186,8 +191,9 @@ def test_road_profile_and_rear_entry():
     # The output grid must not change the integration path.
     r2 = rm.simulate(np.array([0.3, 1.0, 2.0]))
     for key in ("battery.z", "chassis.theta", "mount.energy"):
+        # Measured: equal (the same integration path).
         assert np.allclose(r2[key], np.interp([0.3, 1.0, 2.0], t, r[key]),
-                           rtol=1e-9, atol=1e-15)
+                           rtol=1e-14, atol=1e-15)
 
 
 def test_unsorted_and_duplicate_t_eval():
@@ -224,8 +230,9 @@ def test_current_schedule():
     assert abs(edge["battery.z"][1] - edge["battery.z"][0]) < 1e-9
     c0 = {i: rm.mre_params("optimized", i)["c0"] for i in (0.0, 1.0)}
     assert list(edge["mount.front.current"]) == [1.0, 0.0]
+    # Measured: 1.4e-8 (relative).
     assert edge["mount.power"][1] / edge["mount.power"][0] == pytest.approx(
-        c0[0.0] / c0[1.0], rel=1e-6)
+        c0[0.0] / c0[1.0], rel=1.5e-7)
     with pytest.raises(ValueError):
         rm.simulate(t, current_schedule=[(1.0, 3.0)])
 
@@ -266,8 +273,9 @@ def test_rhs_jacobian_equals_matrices(mount, current, pset):
 
 def test_static_transmissibility():
     for mount in ("mre", "bolted"):
+        # Measured: 1.8e-10 (relative).
         assert rm.transmissibility(1e-5, V20, mount=mount) == pytest.approx(
-            1 / math.sqrt(2), rel=1e-8)
+            1 / math.sqrt(2), rel=2e-9)
 
 
 @pytest.mark.parametrize("mount,speed,current,pset", [
@@ -284,11 +292,13 @@ def test_small_amplitude_steady_state_equals_frequency_response(mount, speed, cu
                     amplitude=A, atol=1e-19)
     H = rm.frequency_response(f, speed, mount=mount, current=current, parameter_set=pset)
     expected = A * np.imag(H * np.exp(1j * w * t))
-    assert np.max(np.abs(r["battery.z"] - expected)) < 1e-5 * A * abs(H)
+    # Measured: 1.9e-9 of the amplitude.
+    assert np.max(np.abs(r["battery.z"] - expected)) < 2e-8 * A * abs(H)
 
 
 def test_modal_analysis_is_consistent():
     f_n, zeta, f_abs = rm.modal_analysis("mre", 2.0, "optimized")
     assert np.all(np.diff(f_n) > 0) and np.all((zeta > 0) & (zeta < 1))
     # Undamped and |s| frequencies of matched modes stay close for zeta < 1.
+    # Measured: at most 6.0 % apart (the damping is not proportional).
     assert np.allclose(f_abs, f_n, rtol=0.5)

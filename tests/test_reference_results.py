@@ -41,8 +41,10 @@ def test_the_fmu_reproduces_its_shipped_reference_results(fmu_path, model_descri
     result = simulate_fmu(str(fmu_path), stop_time=float(de.stopTime), output_interval=float(de.stepSize),
                           output=compared)
     every_tenth = result[::10]
-    np.testing.assert_allclose(every_tenth["time"], ref["time"], rtol=0, atol=1e-9)
+    # Measured: equal.
+    np.testing.assert_allclose(every_tenth["time"], ref["time"], rtol=0, atol=1e-12)
     for name in compared:
         peak = np.max(np.abs(ref[name]))
         error = np.max(np.abs(every_tenth[name] - ref[name]))
-        assert error <= 1e-6 * peak, f"{name}: {error / peak:.2e} of peak"
+        # Measured: at most 1.2e-8 of the peak.
+        assert error <= 1.5e-7 * peak, f"{name}: {error / peak:.2e} of peak"

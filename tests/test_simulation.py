@@ -49,7 +49,7 @@ def test_paper_scenario_matches_the_independent_reference(fmu_path, kmh, config)
     values = start_values(kmh, CONFIGS[config])
     result = simulate(fmu_path, values, outputs=COMPARED)
     t = result["time"]
-    assert t[-1] == pytest.approx(20.0) and len(t) == 20001
+    assert t[-1] == pytest.approx(20.0, rel=1e-12) and len(t) == 20001
     ref = reference(values, t)
     for name in COMPARED:
         error = peak_relative_error(result[name], ref[name])
@@ -165,7 +165,8 @@ def test_a_run_started_at_t0_is_the_run_from_0_shifted_by_t0(make_instance, mode
         d.initialize(values, start_time=start)
         runs.append(d.run(start + 3.0, 1e-3, outputs))
     from_0, shifted = runs
-    np.testing.assert_allclose(shifted["time"] - t0, from_0["time"], rtol=0, atol=1e-9)
+    # Measured: 8.9e-16 s (ulp(1000 s) is 1.1e-13 s).
+    np.testing.assert_allclose(shifted["time"] - t0, from_0["time"], rtol=0, atol=1e-12)
     worst = max(peak_relative_error(shifted[n], from_0[n]) for n in outputs if np.any(from_0[n]))
     assert worst < limit, f"{worst:.2e} of the peak"
     assert np.ptp(from_0["battery.z"]) > 1e-3
@@ -231,4 +232,4 @@ def test_reset_starts_over_with_default_parameters(make_instance, model_descript
     for name in names:
         assert np.array_equal(again[name], default[name]), name
     assert not np.array_equal(again["battery.z"], bolted["battery.z"])
-    assert d.fmu.getRealStatus(2) == pytest.approx(1.0)  # fmi2LastSuccessfulTime
+    assert d.fmu.getRealStatus(2) == pytest.approx(1.0, rel=1e-12)  # fmi2LastSuccessfulTime

@@ -18,8 +18,9 @@ from test_sweep import STUDY_24, write_study
 
 #: Relative difference allowed per metric: |new - old| <= REL * max(|new|, |old|).
 #: Measured: 0 for every metric of every case (the two runners make the same FMI
-#: calls with the same arguments, so the outputs agree bit for bit).
-REL = 1e-9
+#: calls with the same arguments, so the outputs agree bit for bit); a rounding
+#: allowance, in case numpy sums a metric in another order.
+REL = 1e-14
 
 
 @pytest.fixture(scope="module")

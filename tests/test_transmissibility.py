@@ -53,4 +53,5 @@ def test_time_response_at_small_amplitude_equals_the_transmissibility(fmu_path, 
         measured = steady_state_transmissibility(fmu_path, f, mount_value)
         error = abs(measured - predicted[f]) / predicted[f]
         print(f"{mount} {f} Hz: T_b = {predicted[f]:.6f} (linear), {measured:.6f} (FMU), rel. error {error:.1e}")
-        assert error < 1e-4, f"{f} Hz: {measured} vs {predicted[f]}"
+        # Measured: at most 2.7e-6 (MRE, 8 Hz: the sinh term is not quite linear at 0.1 mm).
+        assert error < 3e-5, f"{f} Hz: {measured} vs {predicted[f]}"

@@ -43,12 +43,12 @@ def test_table3_peak_force_residual_stays_in_the_known_band(table3, name):
     assert 2.0 <= amplitude_residual <= 5.0
     assert 1.5 <= -r["F_max_err_pct"] <= 6.0
     assert 1.5 <= -r["F_min_err_pct"] <= 6.0
-    assert r["F_max"] == pytest.approx(-r["F_min"], rel=1e-9)  # the model's loop is symmetric
+    assert r["F_max"] == pytest.approx(-r["F_min"], rel=1e-12)  # the model's loop is symmetric
 
 
 def test_table3_si_reading_is_a_thousand_times_smaller(table3):
     for r in table3.values():
-        assert r["si_literal"]["area"] == pytest.approx(r["area"] / 1000, rel=1e-6)
+        assert r["si_literal"]["area"] == pytest.approx(r["area"] / 1000, rel=1e-12)
         assert abs(r["si_literal"]["F_max"]) < 0.2
 
 
@@ -67,12 +67,13 @@ def _sine(amplitude=0.3, f=2.5, seconds=20.0, offset=0.0):
 def test_welch_psd_integrates_to_the_variance_of_a_sine():
     t, x = _sine(amplitude=0.3, f=2.5, offset=1.0)
     f, S = sa.psd(x, sa.sample_rate(t))
-    assert f[1] - f[0] == pytest.approx(FS / sa.WELCH_NPERSEG)
+    assert f[1] - f[0] == pytest.approx(FS / sa.WELCH_NPERSEG, rel=1e-12)
     # Mean removed; the mean square of A sin is A^2/2.
-    assert sa.band_integral(f, S) == pytest.approx(0.3 ** 2 / 2, rel=1e-2)
+    # Measured: 3.1e-4 (relative).
+    assert sa.band_integral(f, S) == pytest.approx(0.3 ** 2 / 2, rel=3e-3)
     peak = sa.psd_peak(f, S)
     assert abs(peak["f_hz"] - 2.5) <= FS / sa.WELCH_NPERSEG
-    assert peak["db"] == pytest.approx(10 * math.log10(peak["value"]))
+    assert peak["db"] == pytest.approx(10 * math.log10(peak["value"]), rel=1e-12)
 
 
 def test_welch_psd_of_white_noise_is_flat_at_variance_over_nyquist():
@@ -94,10 +95,11 @@ def test_dissipated_energy_of_a_known_power():
     p0 = 3.0
     power = p0 * np.sin(2 * np.pi * 0.5 * t) ** 2  # mean p0/2
     e = sa.cumulative_energy(t, power)
-    assert e[0] == 0.0 and e[-1] == pytest.approx(p0 * 10 / 2, rel=1e-6)
+    # Measured: 5.8e-15 (rounding).
+    assert e[0] == 0.0 and e[-1] == pytest.approx(p0 * 10 / 2, rel=1e-12)
     d = sa.dissipated_energy(t, power=power, energy=e + 7.0)
-    assert d["fmu"] == pytest.approx(15.0, rel=1e-6)  # end minus start
-    assert d["trapezoid"] == pytest.approx(15.0, rel=1e-6)
+    assert d["fmu"] == pytest.approx(15.0, rel=1e-12)  # end minus start
+    assert d["trapezoid"] == pytest.approx(15.0, rel=1e-12)
     assert d["value"] == d["fmu"]
 
 
@@ -105,9 +107,10 @@ def test_energy_balance_units_and_mixed_difference():
     t, a = _sine(amplitude=2.0, f=4.0)
     power = np.full(t.size, 0.5)
     eb = sa.energy_balance(t, a, power=power)
-    assert eb["E_total"] == pytest.approx(2.0, rel=1e-2)       # A^2/2 in (m/s^2)^2
-    assert eb["E_dis"] == pytest.approx(0.5 * t[-1], rel=1e-9)  # J
-    assert eb["E_trans"] == pytest.approx(eb["E_total"] - eb["E_dis"])
+    # Measured: 2.2e-4 (relative).
+    assert eb["E_total"] == pytest.approx(2.0, rel=2.5e-3)       # A^2/2 in (m/s^2)^2
+    assert eb["E_dis"] == pytest.approx(0.5 * t[-1], rel=1e-12)  # J
+    assert eb["E_trans"] == pytest.approx(eb["E_total"] - eb["E_dis"], rel=1e-12)
     assert eb["units"]["E_dis"] == "J"
     assert "not a physical quantity" in eb["units"]["E_trans"]
 
@@ -139,8 +142,9 @@ def test_transmissibility_peaks_of_a_single_resonance():
 def test_steady_window_and_reduction():
     t = np.linspace(0, 20, 2001)
     x = np.where(t < 12, 5.0, 1.0) * np.sin(t)
-    assert sa.steady_amplitude(t, x) == pytest.approx(1.0, abs=1e-3)
-    assert sa.peak_to_peak_reduction(10.0, 0.512) == pytest.approx(94.88)
+    # Measured: 7.7e-7.
+    assert sa.steady_amplitude(t, x) == pytest.approx(1.0, abs=1e-5)
+    assert sa.peak_to_peak_reduction(10.0, 0.512) == pytest.approx(94.88, rel=1e-12)
 
 
 # ---------------------------------------------------------------------------
@@ -154,13 +158,14 @@ def test_short_runs_complete_in_both_unit_readings(fmu_path, reading):
     assert len(sim["runs"]) == 9
     analysis = pr.analyse_runs(sim)
     for key, a in analysis.items():
-        assert a["t_end"] == pytest.approx(2.0)
+        assert a["t_end"] == pytest.approx(2.0, rel=1e-12)
         assert math.isfinite(a["ptp_z"]) and a["ptp_z"] > 0
         e = a["energy"]
         if key[1] == "bolted":
             assert e["E_dis"] == 0.0
         else:
-            assert e["E_dis"] > 0 and e["E_dis"] == pytest.approx(e["E_dis_trapezoid"], rel=1e-3)
+            # Measured: 2.4e-6 (relative).
+            assert e["E_dis"] > 0 and e["E_dis"] == pytest.approx(e["E_dis_trapezoid"], rel=2.5e-5)
     warned = any("paper_units" in m for m in sim["messages"])
     assert warned == (reading == "paper_units")
 
@@ -172,8 +177,9 @@ def test_fmu_modes_equal_the_reference(fmu_path):
         mount, cur = pr._mount_current(cfg)
         f_ref, z_ref, _ = pr.rm.modal_analysis(mount, cur, "optimized")
         n = len(f_ref)
-        np.testing.assert_allclose(modes[cfg][0][:n], f_ref, rtol=1e-8)
-        np.testing.assert_allclose(modes[cfg][1][:n], z_ref, rtol=1e-8)
+        # Measured: 4.9e-13 at worst (relative).
+        np.testing.assert_allclose(modes[cfg][0][:n], f_ref, rtol=5e-12)
+        np.testing.assert_allclose(modes[cfg][1][:n], z_ref, rtol=5e-12)
         assert np.all(modes[cfg][0][n:] == 0.0)
 
 

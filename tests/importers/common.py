@@ -87,6 +87,8 @@ def check_covers_the_run(result, first_time):
     t = result["time"]
     expected = int(round((STOP_TIME - first_time) / STEP)) + 1
     assert len(t) == expected, f"{len(t)} samples, expected {expected}"
+    # 1e-9 s: a tool that accumulates t += h over 20 000 steps may drift by up
+    # to ~7e-11 s (20 000 ulps of 20 s); measured 3.6e-15 s.
     assert abs(t[0] - first_time) < 1e-9 and abs(t[-1] - STOP_TIME) < 1e-9, (t[0], t[-1])
     assert np.all(np.abs(np.diff(t) - STEP) < 1e-9), "time points are not on the 1 ms grid"
 
