@@ -528,6 +528,13 @@ def test_state_machine(make_me, lib, guid, model, case):
 
 # In the fatal state only fmi2FreeInstance may be called ("It is not possible
 # to call any other function", FMI 2.0, 2.1.3 fmi2Fatal).
+# reach_fatal() skips these when the fatal state cannot be reached from outside
+# (deserialising refuses the inconsistent state): a state that cannot occur,
+# not a tool the test command fails to install, so CI allows the skip.
+FATAL_MAY_BE_UNREACHABLE = pytest.mark.skip_allowed_in_ci(FATAL_UNREACHABLE)
+
+
+@FATAL_MAY_BE_UNREACHABLE
 @pytest.mark.parametrize("function", sorted(VALID_CALLS))
 def test_fatal_state_refuses_everything(make_me, lib, guid, model, function):
     name = function.split("-", 1)[0]
@@ -1040,6 +1047,7 @@ def test_inconsistent_co_simulation_state(make_me, lib, guid, model):
     assert_logged(i, DESER)
 
 
+@FATAL_MAY_BE_UNREACHABLE
 def test_fatal_is_reported_as_fatal_and_free_still_works(make_me, lib, guid, model):
     """If the fatal state can be reached: logged with status and category
     fatal, and fmi2FreeInstance (the one call left) frees the instance."""
