@@ -116,3 +116,15 @@ def test_paper_units_would_let_the_pack_sag_about_4_m():
     assert sag("paper_units", 1.0, 10.0) == pytest.approx(3.93, abs=0.005)
     assert sag("paper_units", 2.0, 10.0) == pytest.approx(4.82, abs=0.005)
     assert sag("optimized", 1.0, 0.01) == pytest.approx(3.93e-3, abs=5e-6)
+
+
+# Measured (mrbd.reference): 2.131 and 4.244 Hz at 1 A, 2.905 and 5.771 Hz at 2 A;
+# the bound is the README's rounding to 0.01 Hz.
+@pytest.mark.parametrize("current,expected", [(1.0, (2.13, 4.24)), (2.0, (2.91, 5.77))])
+def test_the_battery_mount_modes_sit_at_2_to_6_hz(current, expected):
+    """README: the two modes the MRE mounts add to the bolted car's (the pack
+    bouncing and pitching on its mounts)."""
+    f_mre, _, _ = reference.modal_analysis("mre", current, "optimized")
+    f_bolted, _, _ = reference.modal_analysis("bolted", current, "optimized")
+    added = [float(f) for f in f_mre if np.min(np.abs(f_bolted - f)) > 0.05]
+    assert added == pytest.approx(expected, abs=0.005)
