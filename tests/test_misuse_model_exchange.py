@@ -42,7 +42,6 @@ from test_misuse import (  # noqa: F401 (lib and guid are fixtures)
     CO_SIMULATION,
     DISCARD,
     ERROR,
-    FATAL,
     INF,
     LIFECYCLE_WORD,
     MODE_WORD,
@@ -249,7 +248,6 @@ def assert_fresh_me_instance_works(lib, guid, model):
 # ------------------------------------------------------------- the states
 
 ME_STATES = ("instantiated", "initializationMode", "eventMode", "continuousTimeMode", "terminated", "error")
-FATAL_UNREACHABLE = "the fatal state is not reachable from outside any more"
 
 
 def bring_to(i, state, start=0.0, stop=None):
@@ -259,12 +257,12 @@ def bring_to(i, state, start=0.0, stop=None):
     continuousTimeMode is after the event iteration and ten explicit Euler
     steps of 1 ms (so the states are off their rest values); terminated and
     error are reached from there, error by fmi2EnterContinuousTimeMode, which
-    the standard allows only in event mode. fatal: see reach_fatal()."""
+    the standard allows only in event mode. The fatal state cannot be
+    reached with an importer's calls: fmu-src/tests/fatal_state.rs injects a
+    fault to test it."""
     i.time = start
     if state == "instantiated":
         return
-    if state == "fatal":
-        return reach_fatal(i)
     assert i.setup(start, stop) == OK
     assert i.enter() == OK
     if state == "initializationMode":
@@ -293,20 +291,6 @@ def inconsistent_state(i, mode):
     data = i.serialize(s)
     assert i.free_state(s) == OK
     return patch_word(data, LIFECYCLE_WORD, MODE_WORD[mode])
-
-
-def reach_fatal(i):
-    """The one way from outside into the fatal state: a resealed state that
-    claims event mode but holds no simulation (see FINDINGS), restored; the
-    next call that needs the simulation is fatal."""
-    status, s = i.deserialize(inconsistent_state(i, "eventMode"))
-    if status != OK:
-        pytest.skip(FATAL_UNREACHABLE)
-    assert i.lib.fmi2SetFMUstate(i.c, s) == OK
-    assert i.free_state(s) == OK
-    i.mark()
-    assert i.set_time(0.0) == FATAL
-    assert_logged(i, "fmi2SetTime: ", FATAL)
 
 
 # -------------------------------------------------------------- findings
@@ -524,21 +508,6 @@ def state_machine_cases():
 @pytest.mark.parametrize("case", list(state_machine_cases()))
 def test_state_machine(make_me, lib, guid, model, case):
     run_case(make_me, lib, guid, model, case)
-
-
-# In the fatal state only fmi2FreeInstance may be called ("It is not possible
-# to call any other function", FMI 2.0, 2.1.3 fmi2Fatal).
-# reach_fatal() skips these when the fatal state cannot be reached from outside
-# (deserialising refuses the inconsistent state): a state that cannot occur,
-# not a tool the test command fails to install, so CI allows the skip.
-FATAL_MAY_BE_UNREACHABLE = pytest.mark.skip_allowed_in_ci(FATAL_UNREACHABLE)
-
-
-@FATAL_MAY_BE_UNREACHABLE
-@pytest.mark.parametrize("function", sorted(VALID_CALLS))
-def test_fatal_state_refuses_everything(make_me, lib, guid, model, function):
-    name = function.split("-", 1)[0]
-    run_case(make_me, lib, guid, model, Case("fatal", VALID_CALLS[function], ERROR, f"{name}: illegal call in state fatal"))
 
 
 # -- 2. the other interface's functions ------------------------------------------
@@ -1045,15 +1014,3 @@ def test_inconsistent_co_simulation_state(make_me, lib, guid, model):
     i = make_me("cs-inconsistent", fmu_type=CO_SIMULATION)
     assert deserialize_inconsistent("stepComplete")(i) == ERROR
     assert_logged(i, DESER)
-
-
-@FATAL_MAY_BE_UNREACHABLE
-def test_fatal_is_reported_as_fatal_and_free_still_works(make_me, lib, guid, model):
-    """If the fatal state can be reached: logged with status and category
-    fatal, and fmi2FreeInstance (the one call left) frees the instance."""
-    i = make_me("fatal")
-    bring_to(i, "fatal")
-    hits = [m for m in i.all_logged() if m.startswith("fmi2SetTime: ")]
-    assert hits
-    i.free()
-    assert_fresh_me_instance_works(lib, guid, model)
