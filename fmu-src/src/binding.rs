@@ -6,6 +6,8 @@
 use crate::model::control::ControlMode;
 use crate::model::inputs::Input;
 use crate::model::linear::LinearModel;
+use crate::model::parameters::RoadProfile;
+use crate::model::road::bump::BumpShape;
 use crate::model::segment::Depth;
 use crate::model::{HalfCar, ModelParameters, Mount, Outputs, ParameterSet};
 use model_description::{ModelInterface, Var};
@@ -28,6 +30,13 @@ pub fn real_parameter(p: &mut ModelParameters, var: Var) -> Option<&mut f64> {
         Var::Current => &mut p.current,
         Var::RoadAmplitude => &mut p.road_amplitude,
         Var::RoadWavelength => &mut p.road_wavelength,
+        Var::RoadIsoGd0 => &mut p.iso_gd0,
+        Var::RoadIsoWaviness => &mut p.iso_waviness,
+        Var::RoadIsoNMin => &mut p.iso_n_min,
+        Var::RoadIsoNMax => &mut p.iso_n_max,
+        Var::RoadBumpHeight => &mut p.bump_height,
+        Var::RoadBumpLength => &mut p.bump_length,
+        Var::RoadBumpPosition => &mut p.bump_position,
         Var::SolverTolerance => &mut p.tolerance,
         Var::VehicleMs => &mut v.m_s,
         Var::VehicleMu1 => &mut v.m_u1,
@@ -68,6 +77,10 @@ pub fn integer_parameter(p: &ModelParameters, var: Var) -> Option<i32> {
         Var::MreNPad => Some(p.n_pad),
         Var::RoadSource => Some(if p.external_road { 2 } else { 1 }),
         Var::ControlMode => Some(p.control.value()),
+        Var::RoadProfile => Some(p.road_profile.value()),
+        Var::RoadIsoClass => Some(p.iso_class),
+        Var::RoadIsoSeed => Some(p.iso_seed),
+        Var::RoadBumpShape => Some(p.bump_shape.value()),
         _ => None,
     }
 }
@@ -91,6 +104,16 @@ pub fn set_integer_parameter(p: &mut ModelParameters, var: Var, value: i32) -> R
         Var::RoadSource => p.external_road = value == 2,
         Var::ControlMode => {
             p.control = ControlMode::from_value(value).ok_or_else(|| format!("control.mode = {value} is not 1, 2 or 3"))?
+        }
+        Var::RoadProfile => {
+            p.road_profile = RoadProfile::from_value(value)
+                .ok_or_else(|| format!("road.profile = {value} is not 1 (sine), 2 (iso8608) or 3 (bump)"))?
+        }
+        Var::RoadIsoClass => p.iso_class = value,
+        Var::RoadIsoSeed => p.iso_seed = value,
+        Var::RoadBumpShape => {
+            p.bump_shape = BumpShape::from_value(value)
+                .ok_or_else(|| format!("road.bump.shape = {value} is not 1 (halfSine) or 2 (cosine)"))?
         }
         _ => return Err(format!("{var:?} is not an Integer parameter")),
     }
@@ -121,6 +144,8 @@ pub fn output(o: &Outputs, var: Var) -> Option<f64> {
         Var::WheelRearA => o.wheel[5],
         Var::RoadFrontHeight => o.road[0],
         Var::RoadRearHeight => o.road[1],
+        Var::RoadFrontHeightRate => o.road_rate[0],
+        Var::RoadRearHeightRate => o.road_rate[1],
         Var::MountFrontDeflection => o.mount_deflection[0],
         Var::MountRearDeflection => o.mount_deflection[1],
         Var::MountFrontDeflectionRate => o.mount_deflection_rate[0],

@@ -81,7 +81,7 @@ pub const HALF_CAR: ModelInterface = ModelInterface {
     identifier: "MRBDHalfCar",
     description: "Half-car (6-DOF) electric vehicle whose battery pack sits on semi-active \
 magnetorheological-elastomer dampers (MRBD), or is bolted to the chassis (4-DOF WOMRBD), driven over a \
-sinusoidal road or by road inputs; passive, semi-active or externally commanded coil currents",
+sine, an ISO 8608 random road or a bump, or by road inputs; passive, semi-active or externally commanded coil currents",
     variables: HALF_CAR_VARIABLES,
     capabilities: Capabilities { max_output_derivative_order: 1, can_interpolate_inputs: true, ..CAPABILITIES },
 };
@@ -99,7 +99,7 @@ pub const BODY: ModelInterface = ModelInterface {
     kind: ModelKind::Body,
     identifier: "HalfCarBody",
     description: "The half-car of MRBDHalfCar without its battery pack (chassis and two wheels on the \
-sinusoidal road), loaded by the pack's force and moment; stands in for a user's vehicle model",
+sine, ISO 8608 random road or bump), loaded by the pack's force and moment; stands in for a user's vehicle model",
     variables: BODY_VARIABLES,
     capabilities: Capabilities { max_output_derivative_order: 1, can_interpolate_inputs: true, ..CAPABILITIES },
 };
@@ -154,7 +154,7 @@ pub const LOG_CATEGORIES: &[(&str, &str)] = &[
     ("logStatusWarning", "Warnings: questionable but accepted input (e.g. the paper_units parameter set)"),
     ("logStatusError", "Errors: rejected calls, invalid values, integrator failures"),
     ("logStatusFatal", "Fatal errors: the instance cannot continue"),
-    ("logEvents", "Lifecycle events: initialisation, reset, the rear wheel's entry onto the road"),
+    ("logEvents", "Lifecycle events: initialisation, reset, the wheels' arrivals at the road's kinks (entry, bump ends)"),
     ("logAll", "Everything, including one line per fmi2DoStep"),
 ];
 

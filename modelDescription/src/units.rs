@@ -59,6 +59,9 @@ pub const UNITS: &[Unit] = &[
     Unit { name: "m/(s.rad)", base: base(0, 1, -1, 0, -1), display: &[] },
     Unit { name: "m/(s2.rad)", base: base(0, 1, -2, 0, -1), display: &[] },
     Unit { name: "m/(s3.rad)", base: base(0, 1, -3, 0, -1), display: &[] },
+    // The ISO 8608 road: G_d(n0) (tables in 1e-6 m3 = cm3) and spatial frequencies [cycles/m].
+    Unit { name: "m3", base: base(0, 3, 0, 0, 0), display: &[DisplayUnit { name: "cm3", factor: 1e6 }] },
+    Unit { name: "1/m", base: base(0, -1, 0, 0, 0), display: &[] },
 ];
 
 pub fn unit(name: &str) -> Option<&'static Unit> {

@@ -85,7 +85,7 @@ pub const ROAD_SOURCE_TYPE: Enumeration = Enumeration {
     name: "RoadSource",
     description: "What drives the tyres",
     items: &[
-        ("internal", 1, "The sinusoidal road of road.amplitude and road.wavelength at speed"),
+        ("internal", 1, "The road of road.profile (sine, ISO 8608 random road or bump) at speed"),
         ("external", 2, "The inputs road.front.z/v and road.rear.z/v"),
     ],
 };
@@ -100,7 +100,44 @@ pub const CONTROL_MODE_TYPE: Enumeration = Enumeration {
     ],
 };
 
-pub const ENUMERATIONS: &[&Enumeration] = &[&MOUNT_TYPE, &PARAMETER_SET_TYPE, &ROAD_SOURCE_TYPE, &CONTROL_MODE_TYPE];
+pub const ROAD_PROFILE_TYPE: Enumeration = Enumeration {
+    name: "RoadProfile",
+    description: "The internal road's profile (documentation/road.html)",
+    items: &[
+        ("sine", 1, "z = road.amplitude sin(2 pi x / road.wavelength), the paper's road"),
+        ("iso8608", 2, "A random road of ISO 8608: class road.iso.class, waviness, band, seed"),
+        ("bump", 3, "A single bump (or pothole) on a flat road: road.bump.height, length, position, shape"),
+    ],
+};
+
+pub const ISO_CLASS_TYPE: Enumeration = Enumeration {
+    name: "Iso8608Class",
+    description: "ISO 8608 road class: G_d(n0) at n0 = 0.1 cycles/m, the geometric mean of the class",
+    items: &[
+        ("A", 1, "G_d(n0) = 16e-6 m3 (very good)"),
+        ("B", 2, "G_d(n0) = 64e-6 m3 (good)"),
+        ("C", 3, "G_d(n0) = 256e-6 m3 (average)"),
+        ("D", 4, "G_d(n0) = 1024e-6 m3 (poor)"),
+        ("E", 5, "G_d(n0) = 4096e-6 m3 (very poor)"),
+        ("F", 6, "G_d(n0) = 16384e-6 m3"),
+        ("G", 7, "G_d(n0) = 65536e-6 m3"),
+        ("H", 8, "G_d(n0) = 262144e-6 m3"),
+        ("custom", 9, "G_d(n0) = road.iso.Gd0"),
+    ],
+};
+
+pub const BUMP_SHAPE_TYPE: Enumeration = Enumeration {
+    name: "BumpShape",
+    description: "Profile of the bump over its length l (s from its start)",
+    items: &[
+        ("halfSine", 1, "z = h sin(pi s / l): the slope jumps at both ends"),
+        ("cosine", 2, "z = h (1 - cos(2 pi s / l)) / 2: smooth slope, the curvature jumps at both ends"),
+    ],
+};
+
+pub const ENUMERATIONS: &[&Enumeration] = &[
+    &MOUNT_TYPE, &PARAMETER_SET_TYPE, &ROAD_SOURCE_TYPE, &CONTROL_MODE_TYPE, &ROAD_PROFILE_TYPE, &ISO_CLASS_TYPE, &BUMP_SHAPE_TYPE,
+];
 
 /// Identifies a quantity of the model. The MRBDHalfCar table lists them in
 /// this order (so for it the discriminant is the value reference); the
@@ -214,6 +251,20 @@ pub enum Var {
     DerControlGHat4,
     DerControlFrontCoilCurrent,
     DerControlRearCoilCurrent,
+    // Added with the road profiles (docs/road.md).
+    RoadProfile,
+    RoadIsoClass,
+    RoadIsoGd0,
+    RoadIsoWaviness,
+    RoadIsoNMin,
+    RoadIsoNMax,
+    RoadIsoSeed,
+    RoadBumpHeight,
+    RoadBumpLength,
+    RoadBumpPosition,
+    RoadBumpShape,
+    RoadFrontHeightRate,
+    RoadRearHeightRate,
     // Only in MRBDPack (outputs) and HalfCarBody (inputs).
     PackForce,
     PackMoment,
@@ -612,9 +663,47 @@ pub const MRE_N_PAD: Variable = Variable {
         nominal: None,
     };
 pub const ROAD_AMPLITUDE: Variable = param(Var::RoadAmplitude, "road.amplitude", "m", MM, 0.035, 0.0, None,
-        "Amplitude A of the sinusoidal road z_r(x) = A sin(2 pi x / wavelength)");
+        "Amplitude A of the sinusoidal road z_r(x) = A sin(2 pi x / wavelength) (road.profile = sine)");
 pub const ROAD_WAVELENGTH: Variable = param(Var::RoadWavelength, "road.wavelength", "m", None, 2.0, 1e-6, None,
-        "Wavelength of the sinusoidal road");
+        "Wavelength of the sinusoidal road (road.profile = sine)");
+pub const ROAD_PROFILE: Variable = choice(Var::RoadProfile, "road.profile", &ROAD_PROFILE_TYPE, 1,
+        "Profile of the internal road: the sine, an ISO 8608 random road or a bump; each starts flat at the tyre's start");
+pub const ROAD_ISO_CLASS: Variable = choice(Var::RoadIsoClass, "road.iso.class", &ISO_CLASS_TYPE, 3,
+        "ISO 8608 class A-H of the random road (road.profile = iso8608), or custom for road.iso.Gd0");
+pub const ROAD_ISO_GD0: Variable = param(Var::RoadIsoGd0, "road.iso.Gd0", "m3", Some("cm3"), 256e-6, 0.0, None,
+        "G_d(n0), displacement PSD at n0 = 0.1 cycles/m, when road.iso.class = custom");
+pub const ROAD_ISO_WAVINESS: Variable = param(Var::RoadIsoWaviness, "road.iso.waviness", "1", None, 2.0, 0.0, Some(5.0),
+        "Waviness w of G_d(n) = G_d(n0) (n/n0)^-w (ISO 8608: 2)");
+pub const ROAD_ISO_N_MIN: Variable = param(Var::RoadIsoNMin, "road.iso.nMin", "1/m", None, 0.011, 1e-4, Some(100.0),
+        "Lowest spatial frequency of the random road [cycles/m] (ISO 8608's tables: 0.011)");
+pub const ROAD_ISO_N_MAX: Variable = param(Var::RoadIsoNMax, "road.iso.nMax", "1/m", None, 2.83, 1e-4, Some(100.0),
+        "Highest spatial frequency of the random road [cycles/m] (ISO 8608's tables: 2.83); at most 2^20 nMin");
+pub const ROAD_ISO_SEED: Variable = Variable {
+        var: Var::RoadIsoSeed,
+        name: "road.iso.seed",
+        var_type: VarType::Integer,
+        causality: Causality::Parameter,
+        variability: Variability::Fixed,
+        initial: Some(Initial::Exact),
+        start: Some(1.0),
+        min: Some(0.0),
+        max: Some(2_147_483_647.0),
+        unit: None,
+        display_unit: None,
+        description: "Seed of the random phases (SplitMix64): the same seed and band give the same road on every platform",
+        depends_on: &[],
+        depends_when_bolted: &[],
+        derivative: None,
+        nominal: None,
+    };
+pub const ROAD_BUMP_HEIGHT: Variable = param(Var::RoadBumpHeight, "road.bump.height", "m", MM, 0.1, -1.0, Some(1.0),
+        "Height h of the bump (road.profile = bump); negative for a pothole");
+pub const ROAD_BUMP_LENGTH: Variable = param(Var::RoadBumpLength, "road.bump.length", "m", None, 0.5, 1e-3, None,
+        "Length l of the bump along the road");
+pub const ROAD_BUMP_POSITION: Variable = param(Var::RoadBumpPosition, "road.bump.position", "m", None, 5.0, 0.0, None,
+        "Distance from the front tyre's start to the start of the bump");
+pub const ROAD_BUMP_SHAPE: Variable = choice(Var::RoadBumpShape, "road.bump.shape", &BUMP_SHAPE_TYPE, 1,
+        "Profile of the bump: half-sine or cosine (1 - cos)/2");
 pub const SOLVER_TOLERANCE: Variable = Variable {
         var: Var::SolverTolerance,
         name: "solver.tolerance",
@@ -738,11 +827,17 @@ pub const MODES_DAMPING_RATIO_5: Variable = mode(Var::ModesDampingRatio5, "modes
 pub const MODES_DAMPING_RATIO_6: Variable = mode(Var::ModesDampingRatio6, "modes.dampingRatio[6]", "1", DAMPING);
 
 pub const ROAD_FRONT_HEIGHT: Variable = output(Var::RoadFrontHeight, "road.front.height", "m", MM,
-    "Road height under the front tyre as the model uses it (the sine, or the extrapolated input)")
+    "Road height under the front tyre as the model uses it (the profile, or the extrapolated input)")
     .depending_on(&[Var::RoadFrontZ]);
 pub const ROAD_REAR_HEIGHT: Variable = output(Var::RoadRearHeight, "road.rear.height", "m", MM,
-    "Road height under the rear tyre as the model uses it (0 until the rear tyre reaches the sine)")
+    "Road height under the rear tyre as the model uses it (0 until the rear tyre reaches the road)")
     .depending_on(&[Var::RoadRearZ]);
+pub const ROAD_FRONT_HEIGHT_RATE: Variable = output(Var::RoadFrontHeightRate, "road.front.heightRate", "m/s", Some("mm/s"),
+    "Time derivative of road.front.height: the road velocity in the front tyre's damping force")
+    .depending_on(&[Var::RoadFrontV]);
+pub const ROAD_REAR_HEIGHT_RATE: Variable = output(Var::RoadRearHeightRate, "road.rear.heightRate", "m/s", Some("mm/s"),
+    "Time derivative of road.rear.height: the road velocity in the rear tyre's damping force")
+    .depending_on(&[Var::RoadRearV]);
 pub const ROAD_SOURCE: Variable = choice(Var::RoadSource, "road.source", &ROAD_SOURCE_TYPE, 1,
     "What drives the tyres: the internal sine or the road.* inputs");
 pub const CONTROL_MODE: Variable = choice(Var::ControlMode, "control.mode", &CONTROL_MODE_TYPE, 1,
@@ -927,6 +1022,8 @@ pub const BODY_VARIABLES: &[Variable] = &[
     CHASSIS_Z, CHASSIS_THETA, CHASSIS_V, CHASSIS_OMEGA, CHASSIS_A, WHEEL_FRONT_Z, WHEEL_REAR_Z,
     ROAD_FRONT_HEIGHT, ROAD_REAR_HEIGHT,
     WHEEL_FRONT_V, WHEEL_REAR_V, WHEEL_FRONT_A, WHEEL_REAR_A, CHASSIS_ALPHA,
+    ROAD_PROFILE, ROAD_ISO_CLASS, ROAD_ISO_GD0, ROAD_ISO_WAVINESS, ROAD_ISO_N_MIN, ROAD_ISO_N_MAX, ROAD_ISO_SEED,
+    ROAD_BUMP_HEIGHT, ROAD_BUMP_LENGTH, ROAD_BUMP_POSITION, ROAD_BUMP_SHAPE, ROAD_FRONT_HEIGHT_RATE, ROAD_REAR_HEIGHT_RATE,
 ];
 
 /// The MRBDHalfCar table under its historical name.
@@ -1027,6 +1124,8 @@ pub const HALF_CAR_VARIABLES: &[Variable] = &[
     CONTROL_RHO_HAT, CONTROL_G_HAT_1, CONTROL_G_HAT_2, CONTROL_G_HAT_3, CONTROL_G_HAT_4,
     CONTROL_FRONT_COIL_CURRENT, CONTROL_REAR_COIL_CURRENT, DER_CONTROL_RHO_HAT, DER_CONTROL_G_HAT_1, DER_CONTROL_G_HAT_2,
     DER_CONTROL_G_HAT_3, DER_CONTROL_G_HAT_4, DER_CONTROL_FRONT_COIL_CURRENT, DER_CONTROL_REAR_COIL_CURRENT,
+    ROAD_PROFILE, ROAD_ISO_CLASS, ROAD_ISO_GD0, ROAD_ISO_WAVINESS, ROAD_ISO_N_MIN, ROAD_ISO_N_MAX, ROAD_ISO_SEED,
+    ROAD_BUMP_HEIGHT, ROAD_BUMP_LENGTH, ROAD_BUMP_POSITION, ROAD_BUMP_SHAPE, ROAD_FRONT_HEIGHT_RATE, ROAD_REAR_HEIGHT_RATE,
 ];
 
 /// The MRBDHalfCar variable with value reference `vr`, if there is one.

@@ -71,14 +71,17 @@ impl Instance {
                 return error(format!("a step to t = {t_end} s goes past stopTime = {stop} s"));
             }
         }
-        let crossing = sim.rear_entry_time().filter(|&te| t < te && te <= t_end);
         if let Err(e) = sim.advance(t_end) {
             return error(format!("integration from t = {t} s to {t_end} s failed: {e}; the state at t = {t} s is kept"));
         }
         self.depth = Depth::Nothing;
         // Formatted only when someone listens: the step path must not allocate.
-        if let Some(te) = crossing.filter(|_| self.log_events()) {
-            self.logger.event(&format!("the rear wheel reached the road at t = {te} s"));
+        if self.log_events() {
+            if let Some(sim) = self.simulation.as_ref() {
+                for e in sim.road_events().filter(|e| t < e.time && e.time <= t_end) {
+                    self.logger.event(&format!("the {} wheel {} at t = {} s", e.tyre_name(), e.what, e.time));
+                }
+            }
         }
         if self.logger.is_enabled(Category::All) {
             self.logger.log(Status::OK, Category::All, &format!("step to t = {t_end} s"));

@@ -55,10 +55,11 @@ impl Instance {
         let sim = self.running_simulation()?;
         let handled = sim.update_discrete_states();
         let (t, next) = (sim.time(), sim.next_event_time());
-        if handled {
+        let events: Vec<_> = if log_events { handled.clone().filter_map(|i| sim.road_event(i)).collect() } else { vec![] };
+        if !handled.is_empty() {
             self.depth = Depth::Nothing;
-            if log_events {
-                self.logger.event(&format!("the rear wheel reached the road at t = {t} s (time event)"));
+            for e in events {
+                self.logger.event(&format!("the {} wheel {} at t = {t} s (time event)", e.tyre_name(), e.what));
             }
         }
         Ok(EventUpdate {

@@ -8,7 +8,7 @@
 use super::control::{self, ControlLaw, ControlMode, ControllerGains, CurrentRule};
 use super::dual::Real;
 use super::mre::MreCoefficients;
-use super::road::{RoadPoint, SineRoad};
+use super::road::{Road, RoadPoint};
 use super::vehicle::VehicleParameters;
 
 /// State vector: positions, velocities, the dissipated mount energy, and
@@ -126,7 +126,7 @@ pub struct HalfCar {
     pub mre: [MreCoefficients; 2],
     /// The coil current of both mounts when passive [A].
     pub current: f64,
-    pub road: SineRoad,
+    pub road: Road,
     pub subsystem: Subsystem,
     pub control: ControlMode,
     pub gains: ControllerGains,

@@ -1,12 +1,13 @@
 //! The simulation as Model Exchange sees it: the host's solver sets time
 //! and state, asks for the right-hand side, and handles the time events.
 //!
-//! Events: the one kink of the equations in time is the rear tyre's entry
-//! onto the sine at start + L/v (its road velocity jumps). It is reported as
-//! a time event; until the host has handled it, the rear road is flat up to
-//! and including that instant, so a solver that stops there integrates a
-//! smooth system on each side. The front tyre's entry is the start time
-//! itself. There are no state events (numberOfEventIndicators = 0): the
+//! Events: the kinks of the equations in time are the tyres' arrivals at
+//! the road's breakpoints (model/road/mod.rs): the rear tyre's entry onto
+//! the sine or the random road at start + L/v (its road velocity jumps), or
+//! each tyre at each end of a bump. Each is reported as a time event; until
+//! the host has handled it, the tyre stays on the piece before it up to and
+//! including that instant, so a solver that stops there integrates a smooth
+//! system on each side. The front tyre's entry is the start time itself. There are no state events (numberOfEventIndicators = 0): the
 //! rho_hat floor and the clamp of external commands are continuous.
 
 use super::half_car::State;
@@ -43,20 +44,27 @@ impl Simulation {
         self.segment(self.t).rhs(self.t, &self.y, dy);
     }
 
-    /// The next time event, while one is ahead: the rear tyre's entry.
+    /// The next time event, while one is ahead: a tyre's arrival at a kink.
     pub fn next_event_time(&self) -> Option<f64> {
-        self.rear_entry_time().filter(|_| !self.rear_entered)
+        (self.events_handled < self.n_events).then(|| self.event_time(self.events_handled))
     }
 
-    /// Event mode at the present time: handles the rear tyre's entry if it
-    /// is due. Returns whether it was (the states stay continuous).
-    pub fn update_discrete_states(&mut self) -> bool {
-        match self.next_event_time() {
-            Some(te) if self.t >= te - EVENT_TIME_TOLERANCE * te.abs().max(1.0) => {
-                self.rear_entered = true;
-                true
+    /// Event mode at the present time: handles the road events that are due
+    /// (several when they coincide). Returns how many (the states stay
+    /// continuous), from the first one handled.
+    pub fn update_discrete_states(&mut self) -> std::ops::Range<usize> {
+        let first = self.events_handled;
+        while let Some(te) = self.next_event_time() {
+            if self.t < te - EVENT_TIME_TOLERANCE * te.abs().max(1.0) {
+                break;
             }
-            _ => false,
+            self.events_handled += 1;
         }
+        first..self.events_handled
+    }
+
+    /// Road event `i` (absolute time).
+    pub fn road_event(&self, i: usize) -> Option<super::road::RoadEvent> {
+        self.road_events().nth(i)
     }
 }

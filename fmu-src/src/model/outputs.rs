@@ -12,6 +12,8 @@ pub struct Outputs<T = f64> {
     pub wheel: [T; 6],
     /// Road height under the front and rear tyre [m].
     pub road: [T; 2],
+    /// Its time derivative [m/s], the road velocity in the tyre forces.
+    pub road_rate: [T; 2],
     pub mount_deflection: [T; 2],
     pub mount_deflection_rate: [T; 2],
     /// Force on the battery, upward [N] (bolt reactions when bolted).
@@ -43,6 +45,7 @@ impl<T: Copy> Outputs<T> {
             chassis: each(self.chassis, o.chassis, &f),
             wheel: each(self.wheel, o.wheel, &f),
             road: each(self.road, o.road, &f),
+            road_rate: each(self.road_rate, o.road_rate, &f),
             mount_deflection: each(self.mount_deflection, o.mount_deflection, &f),
             mount_deflection_rate: each(self.mount_deflection_rate, o.mount_deflection_rate, &f),
             mount_force: each(self.mount_force, o.mount_force, &f),

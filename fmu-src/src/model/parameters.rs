@@ -4,8 +4,41 @@
 use super::control::{ControlMode, ControllerGains, CurrentRule};
 use super::half_car::{HalfCar, Mount, Subsystem};
 use super::mre::{ParameterSet, I_MAX};
-use super::road::SineRoad;
+use super::road::bump::{Bump, BumpShape};
+use super::road::iso8608::{self, Iso8608, IsoParameters};
+use super::road::sine::Sine;
+use super::road::{Profile, Road};
 use super::vehicle::VehicleParameters;
+
+/// Which profile the internal road has (docs/road.md).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum RoadProfile {
+    Sine,
+    Iso8608,
+    Bump,
+}
+
+impl RoadProfile {
+    pub fn from_value(value: i32) -> Option<Self> {
+        match value {
+            1 => Some(Self::Sine),
+            2 => Some(Self::Iso8608),
+            3 => Some(Self::Bump),
+            _ => None,
+        }
+    }
+
+    pub fn value(self) -> i32 {
+        match self {
+            Self::Sine => 1,
+            Self::Iso8608 => 2,
+            Self::Bump => 3,
+        }
+    }
+}
+
+/// `road.iso.class` of a road whose G_d(n0) is `road.iso.Gd0`.
+pub const ISO_CLASS_CUSTOM: i32 = 9;
 
 #[derive(Debug, Clone, PartialEq)]
 pub struct ModelParameters {
@@ -20,6 +53,20 @@ pub struct ModelParameters {
     /// Road amplitude [m] and wavelength [m]
     pub road_amplitude: f64,
     pub road_wavelength: f64,
+    pub road_profile: RoadProfile,
+    /// ISO 8608 road: class 1 (A) … 8 (H), or ISO_CLASS_CUSTOM for
+    /// `iso_gd0` [m³]; waviness [1], band [cycles/m], seed.
+    pub iso_class: i32,
+    pub iso_gd0: f64,
+    pub iso_waviness: f64,
+    pub iso_n_min: f64,
+    pub iso_n_max: f64,
+    pub iso_seed: i32,
+    /// Bump: height, length and position of its start [m], shape.
+    pub bump_height: f64,
+    pub bump_length: f64,
+    pub bump_position: f64,
+    pub bump_shape: BumpShape,
     /// Relative tolerance of the integrator
     pub tolerance: f64,
     pub vehicle: VehicleParameters,
@@ -41,6 +88,17 @@ impl Default for ModelParameters {
             n_pad: 2,
             road_amplitude: 0.035,
             road_wavelength: 2.0,
+            road_profile: RoadProfile::Sine,
+            iso_class: 3,
+            iso_gd0: 256e-6,
+            iso_waviness: 2.0,
+            iso_n_min: 0.011,
+            iso_n_max: 2.83,
+            iso_seed: 1,
+            bump_height: 0.1,
+            bump_length: 0.5,
+            bump_position: 5.0,
+            bump_shape: BumpShape::HalfSine,
             tolerance: 1e-8,
             vehicle: VehicleParameters::default(),
             external_road: false,
@@ -67,6 +125,7 @@ impl ModelParameters {
         if !(self.road_wavelength > 0.0 && self.road_wavelength.is_finite()) {
             return Err(format!("road.wavelength must be > 0 m (got {})", self.road_wavelength));
         }
+        self.check_road()?;
         if !(self.tolerance > 0.0 && self.tolerance < 1.0) {
             return Err(format!("solver.tolerance must be in (0, 1) (got {})", self.tolerance));
         }
@@ -79,6 +138,84 @@ impl ModelParameters {
         Ok(())
     }
 
+    /// The parameters of the profile in use, together (each value's range is
+    /// checked when it is set).
+    fn check_road(&self) -> Result<(), String> {
+        match self.road_profile {
+            RoadProfile::Sine => Ok(()),
+            RoadProfile::Iso8608 => {
+                let (lo, hi) = (self.iso_n_min, self.iso_n_max);
+                if !(lo > 0.0 && hi.is_finite() && hi > lo) {
+                    return Err(format!(
+                        "road.iso.nMin = {lo} 1/m and road.iso.nMax = {hi} 1/m: the band needs 0 < nMin < nMax"
+                    ));
+                }
+                if hi / lo > iso8608::MAX_BAND_RATIO {
+                    return Err(format!(
+                        "road.iso.nMax / road.iso.nMin = {} is wider than 2^20 (20 octaves, {} lines)",
+                        hi / lo,
+                        iso8608::line_count(1.0, iso8608::MAX_BAND_RATIO)
+                    ));
+                }
+                if self.iso_class != ISO_CLASS_CUSTOM && iso8608::class_roughness(self.iso_class).is_none() {
+                    return Err(format!("road.iso.class = {} is not 1 (A) … 8 (H) or 9 (custom)", self.iso_class));
+                }
+                if !(self.iso_gd0 >= 0.0 && self.iso_gd0.is_finite()) {
+                    return Err(format!("road.iso.Gd0 = {} m3 must be >= 0", self.iso_gd0));
+                }
+                if !self.iso_waviness.is_finite() || self.iso_seed < 0 {
+                    return Err(format!(
+                        "road.iso.waviness = {} must be finite and road.iso.seed = {} >= 0",
+                        self.iso_waviness, self.iso_seed
+                    ));
+                }
+                Ok(())
+            }
+            RoadProfile::Bump => {
+                if !(self.bump_length > 0.0 && self.bump_length.is_finite()) {
+                    return Err(format!("road.bump.length = {} m must be > 0", self.bump_length));
+                }
+                if !(self.bump_position >= 0.0 && self.bump_position.is_finite()) {
+                    return Err(format!("road.bump.position = {} m must be >= 0", self.bump_position));
+                }
+                if !self.bump_height.is_finite() {
+                    return Err(format!("road.bump.height = {} m is not finite", self.bump_height));
+                }
+                Ok(())
+            }
+        }
+    }
+
+    /// G_d(n0) [m³] of the ISO 8608 road: the class's, or the one set.
+    pub fn iso_gd0_in_use(&self) -> f64 {
+        iso8608::class_roughness(self.iso_class).unwrap_or(self.iso_gd0)
+    }
+
+    /// The internal road these parameters describe.
+    pub fn road(&self) -> Road {
+        let wheelbase = self.vehicle.wheelbase();
+        let profile = match self.road_profile {
+            RoadProfile::Sine => Profile::Sine(Sine::new(self.road_amplitude, self.road_wavelength, wheelbase)),
+            RoadProfile::Iso8608 => Profile::Iso8608(Iso8608::new(
+                &IsoParameters {
+                    roughness: self.iso_gd0_in_use(),
+                    waviness: self.iso_waviness,
+                    n_min: self.iso_n_min,
+                    n_max: self.iso_n_max,
+                    seed: u64::try_from(self.iso_seed).unwrap_or(0),
+                },
+                wheelbase,
+            )),
+            RoadProfile::Bump => Profile::Bump(Bump {
+                height: self.bump_height,
+                length: self.bump_length,
+                position: self.bump_position,
+                shape: self.bump_shape,
+            }),
+        };
+        Road { speed: self.speed, wheelbase, profile }
+    }
+
     /// The mechanical system these parameters describe, at `self.current`.
     pub fn half_car(&self) -> HalfCar {
         let mre = self.parameter_set.at_current(self.current);
@@ -88,12 +225,7 @@ impl ModelParameters {
             n_pad: f64::from(self.n_pad),
             mre: [mre, mre],
             current: self.current,
-            road: SineRoad {
-                amplitude: self.road_amplitude,
-                wavelength: self.road_wavelength,
-                speed: self.speed,
-                wheelbase: self.vehicle.wheelbase(),
-            },
+            road: self.road(),
             subsystem: self.subsystem,
             control: self.control,
             gains: self.gains,

@@ -1,6 +1,6 @@
-//! What the equations see over one stretch of time: the rear tyre either on
-//! the flat approach or on the sine throughout, and the inputs as straight
-//! lines. The integrator steps a segment (Co-Simulation); a host's solver
+//! What the equations see over one stretch of time: each tyre on one piece
+//! of the road's profile throughout (model/road/mod.rs), and the inputs as
+//! straight lines. The integrator steps a segment (Co-Simulation); a host's solver
 //! evaluates one between two events (Model Exchange); outputs are computed
 //! from one.
 
@@ -9,6 +9,7 @@ use super::half_car::{Drive, HalfCar, Mount, Response, RoadInput, State, Subsyst
 use super::inputs::{Input, Inputs};
 use super::integrator::Ode;
 use super::outputs::Outputs;
+use super::road::Pieces;
 
 /// How much of the outputs a read needs: the state alone (positions,
 /// velocities, the energy, the controller's states), the forces (road,
@@ -25,8 +26,8 @@ pub enum Depth {
 pub struct Segment<'a> {
     pub car: &'a HalfCar,
     pub t_start: f64,
-    /// The rear tyre's phase lag (sin, cos) when it is on the sine.
-    pub rear_lag: Option<(f64, f64)>,
+    /// The piece of the road's profile each tyre is on.
+    pub pieces: Pieces,
     /// The inputs, when the model uses any.
     pub inputs: Option<&'a Inputs>,
     pub external_road: bool,
@@ -36,7 +37,7 @@ impl Segment<'_> {
     pub fn drive(&self, t: f64) -> Drive {
         let mut drive = self.inputs.map_or_else(Drive::default, |i| i.drive(t));
         if !self.external_road {
-            let [front, rear] = self.car.road.both(t - self.t_start, self.rear_lag);
+            let [front, rear] = self.car.road.both(t - self.t_start, self.pieces);
             drive.road = RoadInput { front, rear };
         }
         drive
@@ -47,7 +48,7 @@ impl Segment<'_> {
     pub fn drive_with<T: Real>(&self, t: f64, value: impl Fn(Input) -> T) -> Drive<T> {
         let mut drive = self.inputs.map_or_else(Drive::default, |i| i.drive_with(t, value));
         if !self.external_road {
-            let [front, rear] = self.car.road.both(t - self.t_start, self.rear_lag);
+            let [front, rear] = self.car.road.both(t - self.t_start, self.pieces);
             drive.road = RoadInput { front: front.lift(), rear: rear.lift() };
         }
         drive
@@ -123,6 +124,7 @@ impl Segment<'_> {
             chassis,
             wheel: [y[Z_U1], y[Z_U2], y[Z_U1 + n], y[Z_U2 + n], a[Z_U1], a[Z_U2]],
             road: [drive.road.front.z, drive.road.rear.z],
+            road_rate: [drive.road.front.v, drive.road.rear.v],
             mount_deflection: r.elements.mount_deflection,
             mount_deflection_rate: r.elements.mount_rate,
             mount_force: r.battery_force,

@@ -9,6 +9,7 @@ use super::integrator::{Dopri5, IntegratorError, Ode, Statistics, Tolerance, MAX
 use super::mre::ParameterSet;
 use super::outputs::Outputs;
 use super::parameters::ModelParameters;
+use super::road::{Pieces, RoadEvent, MAX_EVENTS};
 use super::segment::Segment;
 
 /// Who moves time and state: the FMU's own integrator, or the host's solver.
@@ -23,7 +24,7 @@ pub struct Simulation {
     pub(super) car: HalfCar,
     parameter_set: ParameterSet,
     current: f64,
-    /// The time at which the front tyre reaches the sine (the start time).
+    /// The time at which the front tyre reaches the road (the start time).
     t_start: f64,
     /// The communication point: time and state the FMU reports.
     pub(super) t: f64,
@@ -39,18 +40,21 @@ pub struct Simulation {
     solver: Dopri5<N_STATES>,
     tolerance: Tolerance,
     pub(super) inputs: Inputs,
-    /// The rear tyre's phase lag behind the front (sin, cos of k·L), fixed
-    /// by the parameters; computed once, not per segment.
-    rear_lag: (f64, f64),
+    /// The tyres' arrivals at the road's breakpoints (kinks), after the
+    /// start, in time order; `n_events` of them (none with an external road
+    /// or without one), and the pieces the tyres start on.
+    events: [RoadEvent; MAX_EVENTS],
+    pub(super) n_events: usize,
+    initial_pieces: Pieces,
     /// Whether any input drives the equations: then the integrator stops
     /// at every communication point, where the inputs change.
     uses_inputs: bool,
     external_road: bool,
     pub(super) stepping: Stepping,
-    /// Model Exchange: whether the rear tyre's entry has been handled as an
-    /// event. Until then the rear road is flat up to and including the entry
-    /// time (the left limit of the kink).
-    pub(super) rear_entered: bool,
+    /// Model Exchange: how many of the events have been handled. Until an
+    /// event is, its tyre stays on the piece before it up to and including
+    /// the event's time (the left limit of the kink).
+    pub(super) events_handled: usize,
 }
 
 impl Simulation {
@@ -65,6 +69,9 @@ impl Simulation {
         let mut car = parameters.half_car();
         // Every declared state of a Model Exchange FMU evolves.
         car.bolted_battery_states = stepping == Stepping::ModelExchange;
+        let external_road = parameters.external_road && parameters.subsystem == Subsystem::Full;
+        let has_road = !external_road && parameters.subsystem != Subsystem::Pack;
+        let (events, n_events) = if has_road { car.road.events() } else { Default::default() };
         Ok(Self {
             parameter_set: parameters.parameter_set,
             current: parameters.current,
@@ -78,14 +85,16 @@ impl Simulation {
             // Absolute tolerance on the scale of 1 mm, 1 mrad, 1 mm/s and 1 mJ.
             tolerance: Tolerance { relative: parameters.tolerance, absolute: parameters.tolerance * 1e-3 },
             inputs: Inputs::new(t_start),
-            rear_lag: car.road.rear_lag(),
+            events,
+            n_events,
+            initial_pieces: car.road.initial_pieces(),
             uses_inputs: parameters.external_road
                 || parameters.control == super::control::ControlMode::External
                 || parameters.subsystem != Subsystem::Full,
-            external_road: parameters.external_road && parameters.subsystem == Subsystem::Full,
+            external_road,
             car,
             stepping,
-            rear_entered: false,
+            events_handled: 0,
         })
     }
 
@@ -97,7 +106,7 @@ impl Simulation {
         out.extend_from_slice(&self.y_solver);
         self.inputs.save(out);
         self.solver.save(out);
-        out.push(f64::from(u8::from(self.rear_entered)));
+        out.push(self.events_handled as f64);
     }
 
     /// The inverse of [`Simulation::save`], for the same parameters.
@@ -126,15 +135,14 @@ impl Simulation {
         }
         sim.inputs = Inputs::restore(values).ok_or_else(truncated)?;
         sim.solver = Dopri5::restore(values).ok_or_else(truncated)?;
-        sim.rear_entered = match values.next() {
-            Some(0.0) => false,
-            Some(1.0) => true,
+        sim.events_handled = match values.next() {
+            Some(n) if n.fract() == 0.0 && (0.0..=sim.n_events as f64).contains(&n) => n as usize,
             _ => return Err(truncated()),
         };
         Ok(sim)
     }
 
-    /// When the front tyre reached the sine: the experiment's start time.
+    /// When the front tyre reached the road: the experiment's start time.
     pub fn start_time(&self) -> f64 {
         self.t_start
     }
@@ -209,8 +217,8 @@ impl Simulation {
         self.horizon = stop;
     }
 
-    /// The rear tyre's entry onto the sine, as absolute time (none when
-    /// the road is external or not part of the model).
+    /// The rear tyre's arrival at x = 0, as absolute time (none when the
+    /// road is external or not part of the model, or at standstill).
     pub fn rear_entry_time(&self) -> Option<f64> {
         if self.external_road || self.car.subsystem == Subsystem::Pack {
             return None;
@@ -218,31 +226,48 @@ impl Simulation {
         self.car.road.rear_entry_time().map(|dt| self.t_start + dt)
     }
 
-    /// Whether the rear tyre is on the sine for the segment that starts at
-    /// `from`. Co-Simulation decides by time (its integrator stops at the
-    /// entry); Model Exchange by the event, so that the host's solver sees
-    /// the flat road up to the entry and the sine after the event.
-    pub(super) fn rear_on_road(&self, from: f64) -> bool {
-        self.rear_entry_time().is_some_and(|te| match self.stepping {
-            Stepping::CoSimulation => from >= te,
-            Stepping::ModelExchange => self.rear_entered || from > te,
-        })
+    /// The tyres' arrivals at the road's kinks, as absolute times.
+    pub fn road_events(&self) -> impl Iterator<Item = RoadEvent> + '_ {
+        self.events[..self.n_events].iter().map(|e| RoadEvent { time: self.t_start + e.time, ..*e })
+    }
+
+    /// Absolute time of event `i`.
+    pub(super) fn event_time(&self, i: usize) -> f64 {
+        self.t_start + self.events[i].time
+    }
+
+    /// The pieces of the road the tyres are on for the segment that starts
+    /// at `from`. Co-Simulation decides by time (its integrator stops at
+    /// every event); Model Exchange by the events handled, so that the
+    /// host's solver sees the piece before an event up to its time and the
+    /// next one after it.
+    pub(super) fn pieces(&self, from: f64) -> Pieces {
+        let mut pieces = self.initial_pieces;
+        for i in 0..self.n_events {
+            let passed = match self.stepping {
+                Stepping::CoSimulation => from >= self.event_time(i),
+                Stepping::ModelExchange => i < self.events_handled || from > self.event_time(i),
+            };
+            if passed {
+                pieces[self.events[i].tyre] += 1;
+            }
+        }
+        pieces
     }
 
     pub(super) fn segment(&self, from: f64) -> Segment<'_> {
-        let rear_on_road = self.rear_on_road(from);
         Segment {
             car: &self.car,
             t_start: self.t_start,
-            rear_lag: rear_on_road.then_some(self.rear_lag),
+            pieces: self.pieces(from),
             inputs: self.uses_inputs.then_some(&self.inputs),
             external_road: self.external_road,
         }
     }
 
     /// Moves the communication point to `t_end`. The integrator takes the
-    /// steps its error control chooses, stopping exactly at the rear tyre's
-    /// entry (the road's kink) and at the horizon, and the state at `t_end`
+    /// steps its error control chooses, stopping exactly at every road
+    /// event (a tyre at a kink of the profile) and at the horizon, and the state at `t_end`
     /// is interpolated inside the step that covers it. On error the state
     /// and time are those of the last successful call.
     pub fn advance(&mut self, t_end: f64) -> Result<(), IntegratorError> {
@@ -258,7 +283,6 @@ impl Simulation {
 
     fn integrate_to(&mut self, t_end: f64) -> Result<(), IntegratorError> {
         let (mut t, mut y) = (self.t_solver, self.y_solver);
-        let entry = self.rear_entry_time();
         // The horizon may sit a few ulps before t_end (importers' rounding).
         // Inputs change at communication points: never step past one.
         let horizon = if self.uses_inputs { t_end } else { self.horizon.max(t_end) };
@@ -268,19 +292,19 @@ impl Simulation {
             if steps > MAX_STEPS_PER_CALL {
                 return Err(IntegratorError::TooManySteps { t });
             }
-            let kink = entry.filter(|&te| t < te);
+            let kink = (0..self.n_events).map(|i| self.event_time(i)).find(|&te| t < te);
             let limit = kink.map_or(horizon, |te| te.min(horizon));
             // Field by field: self.segment() would borrow the solver as well.
             let segment = Segment {
                 car: &self.car,
                 t_start: self.t_start,
-                rear_lag: entry.is_some_and(|te| t >= te).then_some(self.rear_lag),
+                pieces: self.pieces(t),
                 inputs: self.uses_inputs.then_some(&self.inputs),
                 external_road: self.external_road,
             };
             self.solver.step(&segment, &mut t, &mut y, limit, &self.tolerance)?;
             if kink == Some(t) {
-                // The rear road velocity jumps here: the cached derivative is stale.
+                // A road velocity (or its slope) jumps here: the cached derivative is stale.
                 self.solver.invalidate();
             }
         }
