@@ -12,9 +12,11 @@
 //! seed, in the order of the lines (lowest frequency first). Subtracting
 //! Σ a_i cos φ_i (a constant, outside the band) makes the road start at 0.
 //! The road is smooth (C∞) for x > 0; its slope jumps at x = 0 only, where
-//! each tyre comes onto it.
+//! each tyre comes onto it. The cosines are computed by road/trig.rs in
+//! plain arithmetic: the same bits on every platform, and fast.
 
 use super::splitmix::SplitMix64;
+use super::trig::sin_cos;
 use super::Spatial;
 
 /// The reference spatial frequency of ISO 8608 [cycles/m].
@@ -42,19 +44,23 @@ pub struct IsoParameters {
     pub seed: u64,
 }
 
-/// One cosine: wavenumber k = 2πn [rad/m] and the coefficients of cos(kx)
-/// and sin(kx) for the front tyre and for the rear one (whose phase is
-/// φ − kL), with k times them for the slope.
-#[derive(Debug, Clone, Copy, PartialEq)]
-struct Line {
-    k: f64,
-    front: [f64; 4],
-    rear: [f64; 4],
+/// Lines are evaluated four at a time (the compiler packs the lanes into
+/// vector registers); the last block is padded with lines of amplitude 0.
+const LANES: usize = 4;
+
+/// Four cosines: wavenumbers k = 2πn [rad/m] and, per lane, the
+/// coefficients A, B of cos(kx) and sin(kx) and kA, kB for the slope, for the
+/// front tyre and for the rear one (whose phase is φ − kL).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+struct Block {
+    k: [f64; LANES],
+    front: [[f64; LANES]; 4],
+    rear: [[f64; LANES]; 4],
 }
 
 #[derive(Debug, Clone, PartialEq)]
 pub struct Iso8608 {
-    lines: Vec<Line>,
+    blocks: Vec<Block>,
     /// Σ a_i cos φ_i: the unshifted height at x = 0 [m].
     offset: f64,
 }
@@ -87,44 +93,45 @@ impl Iso8608 {
     pub fn new(p: &IsoParameters, wheelbase: f64) -> Self {
         let mut phases = SplitMix64::new(p.seed);
         let tau = 2.0 * std::f64::consts::PI;
+        let lines = spectrum(p);
+        let mut blocks = vec![Block::default(); lines.len().div_ceil(LANES)];
         let mut offset = 0.0;
-        let lines = spectrum(p)
-            .into_iter()
-            .map(|(n, a)| {
-                let k = tau * n;
-                let phase = tau * phases.next_unit();
-                let coefficients = |phi: f64| {
-                    let (s, c) = phi.sin_cos();
-                    let (cos_coefficient, sin_coefficient) = (a * c, -a * s);
-                    [cos_coefficient, sin_coefficient, k * cos_coefficient, k * sin_coefficient]
-                };
-                let front = coefficients(phase);
-                offset += front[0];
-                Line { k, front, rear: coefficients(phase - k * wheelbase) }
-            })
-            .collect();
-        Self { lines, offset }
+        for (i, &(n, a)) in lines.iter().enumerate() {
+            let (block, lane) = (&mut blocks[i / LANES], i % LANES);
+            let k = tau * n;
+            let phase = tau * phases.next_unit();
+            let mut set = |c: &mut [[f64; LANES]; 4], phi: f64| {
+                let (s, cos) = sin_cos(phi);
+                let (a_cos, b_sin) = (a * cos, -a * s);
+                [c[0][lane], c[1][lane], c[2][lane], c[3][lane]] = [a_cos, b_sin, k * a_cos, k * b_sin];
+            };
+            set(&mut block.front, phase);
+            set(&mut block.rear, phase - k * wheelbase);
+            block.k[lane] = k;
+            offset += block.front[0][lane];
+        }
+        Self { blocks, offset }
     }
 
     /// Both tyres at the front tyre's distance `x` [m] (the rear is on the
-    /// road when `rear_on`): one sin_cos per line serves both.
+    /// road when `rear_on`): one sine and cosine per line serve both.
     #[inline]
     pub fn both(&self, x: f64, rear_on: bool) -> [Spatial; 2] {
-        let (mut front, mut rear) = (Spatial::default(), Spatial::default());
-        if rear_on {
-            for l in &self.lines {
-                let (s, c) = (l.k * x).sin_cos();
-                accumulate(&mut front, &l.front, s, c);
-                accumulate(&mut rear, &l.rear, s, c);
+        let mut sums = [[0.0; LANES]; 4];
+        for b in &self.blocks {
+            let mut sin = [0.0; LANES];
+            let mut cos = [0.0; LANES];
+            for j in 0..LANES {
+                (sin[j], cos[j]) = sin_cos(b.k[j] * x);
             }
-            rear.z = rear.z - self.offset;
-        } else {
-            for l in &self.lines {
-                let (s, c) = (l.k * x).sin_cos();
-                accumulate(&mut front, &l.front, s, c);
+            accumulate(&mut sums, 0, &b.front, &sin, &cos);
+            if rear_on {
+                accumulate(&mut sums, 2, &b.rear, &sin, &cos);
             }
         }
-        front.z = front.z - self.offset;
+        let total = |s: &[f64; LANES]| (s[0] + s[1]) + (s[2] + s[3]);
+        let front = Spatial { z: total(&sums[0]) - self.offset, slope: total(&sums[1]) };
+        let rear = if rear_on { Spatial { z: total(&sums[2]) - self.offset, slope: total(&sums[3]) } } else { Spatial::default() };
         [front, rear]
     }
 
@@ -134,11 +141,14 @@ impl Iso8608 {
     }
 }
 
-/// z += A cos kx + B sin kx, slope += −kA sin kx + kB cos kx.
+/// Lane by lane: z += A cos kx + B sin kx, slope += −kA sin kx + kB cos kx
+/// into `sums[at]` and `sums[at + 1]`.
 #[inline(always)]
-fn accumulate(p: &mut Spatial, c: &[f64; 4], sin: f64, cos: f64) {
-    p.z += c[0] * cos + c[1] * sin;
-    p.slope += c[3] * cos - c[2] * sin;
+fn accumulate(sums: &mut [[f64; LANES]; 4], at: usize, c: &[[f64; LANES]; 4], sin: &[f64; LANES], cos: &[f64; LANES]) {
+    for j in 0..LANES {
+        sums[at][j] += c[0][j] * cos[j] + c[1][j] * sin[j];
+        sums[at + 1][j] += c[3][j] * cos[j] - c[2][j] * sin[j];
+    }
 }
 
 #[cfg(test)]

@@ -16,6 +16,7 @@ pub mod bump;
 pub mod iso8608;
 pub mod sine;
 mod splitmix;
+mod trig;
 
 use bump::Bump;
 use iso8608::Iso8608;
