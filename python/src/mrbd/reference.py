@@ -165,6 +165,7 @@ class _Setup:
     wavenumber: float  # 2*pi/wavelength, rad/m
     speed: float       # m/s
     x_b: float         # battery CG on the chassis (bolted), m
+    profile: object = None  # a mrbd.road profile instead of the sine above
 
     @property
     def ndof(self):
@@ -197,16 +198,22 @@ def _evaluate(t, y, s, seg, xp):
     # one from t = L/v, which is always a segment boundary, so no branch on
     # the sign of x is needed here (it would smear the kink by round-off).
     k, A, v = s.wavenumber, s.amplitude, s.speed
-    ph1 = k * v * t
-    zr1 = A * xp.sin(ph1)
-    vr1 = A * k * v * xp.cos(ph1)
-    if seg["rear_on"]:
-        ph2 = k * (v * t - s.wheelbase)
-        zr2 = A * xp.sin(ph2)
-        vr2 = A * k * v * xp.cos(ph2)
+    if s.profile is not None:
+        # Each tyre on the piece of the profile it is on for the whole segment.
+        zr1, slope1 = s.profile.height(v * t, seg["pieces"][0])
+        zr2, slope2 = s.profile.height(v * t - s.wheelbase, seg["pieces"][1])
+        vr1, vr2 = v * slope1, v * slope2
     else:
-        zr2 = 0.0 * t
-        vr2 = 0.0 * t
+        ph1 = k * v * t
+        zr1 = A * xp.sin(ph1)
+        vr1 = A * k * v * xp.cos(ph1)
+        if seg["rear_on"]:
+            ph2 = k * (v * t - s.wheelbase)
+            zr2 = A * xp.sin(ph2)
+            vr2 = A * k * v * xp.cos(ph2)
+        else:
+            zr2 = 0.0 * t
+            vr2 = 0.0 * t
 
     # Tyres act on the wheels.
     dt1, dt1d = zr1 - zu1, vr1 - vu1
@@ -297,7 +304,7 @@ def _rhs_factory(s, seg, audit):
     return rhs
 
 
-def _make_setup(speed, mount, n_pad, amplitude, wavelength, vehicle):
+def _make_setup(speed, mount, n_pad, amplitude, wavelength, vehicle, road=None):
     if mount not in ("mre", "bolted"):
         raise ValueError(f"mount must be 'mre' or 'bolted', not {mount!r}")
     speed = float(speed)
@@ -310,7 +317,7 @@ def _make_setup(speed, mount, n_pad, amplitude, wavelength, vehicle):
     par = vehicle_params(vehicle)
     return _Setup(par=par, mre=(mount == "mre"), n_pad=float(n_pad),
                   amplitude=float(amplitude), wavenumber=2.0 * math.pi / wavelength,
-                  speed=speed, x_b=battery_cg_on_chassis(par))
+                  speed=speed, x_b=battery_cg_on_chassis(par), profile=road)
 
 
 def _current_at(t, current, schedule):
@@ -323,13 +330,13 @@ def _current_at(t, current, schedule):
 
 
 def _integrate(t_eval, speed, mount, current, parameter_set, n_pad, amplitude,
-               wavelength, vehicle, current_schedule, rtol, atol, audit):
+               wavelength, vehicle, current_schedule, rtol, atol, audit, road=None):
     """Integrate piecewise.
 
     Returns (setup, unique sorted times, states at them, segment of each
     time, inverse index mapping the unique times back to t_eval).
     """
-    s = _make_setup(speed, mount, n_pad, amplitude, wavelength, vehicle)
+    s = _make_setup(speed, mount, n_pad, amplitude, wavelength, vehicle, road)
     t_eval = np.asarray(t_eval, dtype=float)
     if t_eval.ndim != 1 or t_eval.size == 0:
         raise ValueError("t_eval must be a non-empty 1-D array")
@@ -345,6 +352,11 @@ def _integrate(t_eval, speed, mount, current, parameter_set, n_pad, amplitude,
     breaks = {ts for ts, _ in schedule}
     t_entry = s.wheelbase / s.speed if s.speed > 0.0 else math.inf
     breaks.add(t_entry)
+    # A profile's kinks: each tyre's arrival at each breakpoint.
+    lags = (0.0, s.wheelbase)
+    kinks = [] if road is None or s.speed == 0.0 else [
+        (b + lag) / s.speed for lag in lags for b in road.breakpoints if b + lag > 0.0]
+    breaks.update(kinks)
     edges = [0.0] + sorted(b for b in breaks if 0.0 < b < t_end) + [t_end]
     if t_end > 0.0 and t_end in breaks:
         # A switch exactly at the last output time still applies there:
@@ -363,6 +375,12 @@ def _integrate(t_eval, speed, mount, current, parameter_set, n_pad, amplitude,
         cur = _current_at(a, current, schedule)
         seg = {"rear_on": a >= t_entry, "current": cur,
                "mre": mre_params(parameter_set, cur)}
+        if road is not None:
+            # Breakpoints passed by the segment's start, compared as times (the
+            # very floats of the edges): behind the start, or arrived by a.
+            seg["pieces"] = tuple(sum(1 for b in road.breakpoints
+                                      if b + lag <= 0.0 or (s.speed > 0.0 and (b + lag) / s.speed <= a))
+                                  for lag in lags)
         # A point on a boundary belongs to the later segment (right-continuous
         # inputs), except the final time.
         mask = (uniq >= a) & ((uniq <= b) if last else (uniq < b))
@@ -399,8 +417,9 @@ def _post_process(s, times, y, segs):
 
 def simulate(t_eval, speed=20 / 3.6, mount="mre", current=2.0,
              parameter_set="optimized", n_pad=2, amplitude=0.035, wavelength=2.0,
-             vehicle=None, current_schedule=None, rtol=1e-11, atol=1e-13):
-    """Time response over the sinusoidal road (docs/model.md, docs/road.md).
+             vehicle=None, current_schedule=None, rtol=1e-11, atol=1e-13, road=None):
+    """Time response over the sinusoidal road (docs/model.md, docs/road.md),
+    or over `road`, a profile of mrbd.road (Sine, Iso8608, Bump) instead.
 
     t_eval [s] (>= 0, any order), speed [m/s], current [A] in [0, 2],
     amplitude and wavelength [m], vehicle: dict overriding VEHICLE_KEYS,
@@ -412,7 +431,7 @@ def simulate(t_eval, speed=20 / 3.6, mount="mre", current=2.0,
     """
     s, uniq, y, segs, inverse = _integrate(
         t_eval, speed, mount, current, parameter_set, n_pad, amplitude,
-        wavelength, vehicle, current_schedule, rtol, atol, audit=False)
+        wavelength, vehicle, current_schedule, rtol, atol, audit=False, road=road)
     nu = uniq.size
     cols_out = {key: np.zeros(nu) for key in OUTPUT_KEYS}
     cols_out["time"] = uniq.copy()
