@@ -100,7 +100,7 @@ impl Iso8608 {
             let (block, lane) = (&mut blocks[i / LANES], i % LANES);
             let k = tau * n;
             let phase = tau * phases.next_unit();
-            let mut set = |c: &mut [[f64; LANES]; 4], phi: f64| {
+            let set = |c: &mut [[f64; LANES]; 4], phi: f64| {
                 let (s, cos) = sin_cos(phi);
                 let (a_cos, b_sin) = (a * cos, -a * s);
                 [c[0][lane], c[1][lane], c[2][lane], c[3][lane]] = [a_cos, b_sin, k * a_cos, k * b_sin];

@@ -62,7 +62,8 @@ mod tests {
             let (s, c) = sin_cos(theta);
             let (s0, c0) = theta.sin_cos();
             worst = worst.max((s - s0).abs()).max((c - c0).abs());
-            theta = theta * 1.000_37 + 0.013_1;
+            // Evenly over [-40, 40] rad, then geometrically up to 2e6 rad.
+            theta = if theta < 40.0 { theta + 0.013_1 } else { theta * 1.000_37 };
         }
         // Measured 3.3e-16 over this sweep (up to 2e6 rad).
         assert!(worst < 2e-15, "{worst:e}");
