@@ -25,6 +25,7 @@ import numpy as np
 
 from mrbd import paths
 from mrbd import reference as rm
+from mrbd import road_report
 from mrbd import signal_analysis as sa
 from mrbd.paper import control_comparison as cc
 from mrbd.paper import reproduction as pr
@@ -647,6 +648,7 @@ def build_document(R, args, prog, fmu, exe, md_info) -> Doc:
                  "compare with.")
     d.ul(notes)
 
+    road_report.add(d, R["roads"])
     sweep_section(d, args.out.resolve())
 
     d.h(2, "Run times")
@@ -702,7 +704,7 @@ def main(argv=None) -> int:
     md = fmpy.read_model_description(str(fmu))
     md_info = {"guid": md.guid, "date": md.generationDateAndTime}
     t_start = time.perf_counter()
-    prog = Progress(total=2 + 7 * len(pr.UNIT_READINGS) + 4)
+    prog = Progress(total=2 + 7 * len(pr.UNIT_READINGS) + 5)
     R = {"table3": prog.run("Table 3: MRE element loops", pr.table3)}
     exe = None
     if args.no_linear_tool:
@@ -715,6 +717,8 @@ def main(argv=None) -> int:
     R["control"] = prog.run("semi-active controller vs passive currents (FMU; reference at 20 km/h)",
                             cc.compare_and_plot, fmu, R["optimized"]["sim"]["runs"], out_dir,
                             args.stop_time, args.output_interval)
+    R["roads"] = prog.run("ISO 8608 road and bump, bolted and MRE 0/1/2 A (FMU)", road_report.run, fmu, out_dir,
+                          args.stop_time, args.output_interval)
     R["comparison"] = prog.run("comparison table", pr.comparison_rows, R)
     doc = prog.run("compose the report", build_document, R, args, prog, fmu, exe, md_info)
     md_path = out_dir / "report.md"
