@@ -191,8 +191,9 @@ def test_report_end_to_end_on_a_short_run(fmu_path, tmp_path, capsys):
     assert "## Summary" in md and "## Comparison table" in md and "## Modes" in md
     images = re.findall(r"!\[[^\]]*\]\(([^)]+)\)", md)
     # The mrbd-sweep section adds its figures only where the example study was run.
-    paper_figures = [name for name in images if not name.startswith(("sweep_", "control_"))]
+    paper_figures = [name for name in images if not name.startswith(("sweep_", "control_", "road_"))]
     assert len(paper_figures) == 12
+    assert "## Roads engineers use: ISO 8608 and a bump" in md and "road_iso8608_psd.png" in images
     assert "## Semi-active controller (Sec. 2.6, docs/controller.md)" in md and "control_comparison.png" in images
     for name in images:
         assert "/" not in name and (tmp_path / name).is_file()

@@ -73,7 +73,7 @@ class Case:
     params: the study's parameters of this case (names and values as in the
     study file); start_values: what is set in the FMU (FMU names, canonical
     types); derived: quantities computed from them (f_road_hz, the
-    excitation frequency speed / road.wavelength)."""
+    excitation frequency speed / road.wavelength; NaN on the ISO 8608 road and the bump)."""
 
     case_id: str
     variant: str
@@ -448,4 +448,6 @@ def _derived(sv: dict, variables: dict) -> dict:
             return float(sv[name])
         return float(variables[name].start)
     speed, lam = value("speed"), value("road.wavelength")
-    return {"f_road_hz": speed / lam if lam > 0 else math.nan}
+    # Only the sine (road.profile = 1) has one excitation frequency.
+    sine = "road.profile" not in variables or value("road.profile") == 1
+    return {"f_road_hz": speed / lam if lam > 0 and sine else math.nan}
