@@ -159,7 +159,8 @@ def test_model_structure_lists_every_output_and_initial_unknown(model_descriptio
     assert {u.variable.name for u in model_description.initialUnknowns} == expected
     # Direct feedthrough from the inputs: the road heights and the wheel
     # accelerations from the road inputs (a road height moves with its
-    # velocity input inside a step), the current commands from the command inputs.
+    # velocity input inside a step), the road velocities from the velocity
+    # inputs, the current commands from the command inputs.
     fed = {}
     for u in model_description.outputs:
         inputs = sorted(d.name for d in u.dependencies if d.causality == "input")
@@ -167,6 +168,7 @@ def test_model_structure_lists_every_output_and_initial_unknown(model_descriptio
             fed[u.variable.name] = inputs
     assert fed == {"road.front.height": ["road.front.v", "road.front.z"], "road.rear.height": ["road.rear.v", "road.rear.z"],
                    "wheel.front.a": ["road.front.v", "road.front.z"], "wheel.rear.a": ["road.rear.v", "road.rear.z"],
+                   "road.front.heightRate": ["road.front.v"], "road.rear.heightRate": ["road.rear.v"],
                    "control.front.currentCommand": ["mount.front.currentCommand"],
                    "control.rear.currentCommand": ["mount.rear.currentCommand"]}
     # At initialisation the knowns are the inputs and the parameters.

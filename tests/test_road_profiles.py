@@ -193,3 +193,21 @@ def test_bad_road_parameters_fail_with_a_clear_message(make_instance, values, fu
     ok = make_instance("good-road")
     ok.initialize({"road.profile": ISO})
     ok.step(1e-2)
+
+
+# --- the sweep's studies over the roads ---
+
+def test_the_road_studies_sweep_class_and_seed(model_description):
+    from mrbd import paths
+    from mrbd.sweep import study as study_mod
+
+    root = paths.checkout()
+    iso = study_mod.load(root / "validation" / "studies" / "iso_road_monte_carlo.toml").cases(model_description)
+    assert len(iso) == 2 * 12 * 4
+    seen = {(c.start_values["road.iso.class"], c.start_values["road.iso.seed"]) for c in iso}
+    assert seen == {(k, s) for k in (3, 4) for s in range(1, 13)}
+    assert all(c.start_values["road.profile"] == ISO and math.isnan(c.derived["f_road_hz"]) for c in iso)
+    bump = study_mod.load(root / "validation" / "studies" / "bump_shock.toml").cases(model_description)
+    assert len(bump) == 24 and all(c.start_values["road.profile"] == BUMP for c in bump)
+    assert {"peak_a", "peak_deflection"} <= set(study_mod.load(
+        root / "validation" / "studies" / "bump_shock.toml").metrics)
