@@ -211,3 +211,35 @@ def test_the_road_studies_sweep_class_and_seed(model_description):
     assert len(bump) == 24 and all(c.start_values["road.profile"] == BUMP for c in bump)
     assert {"peak_a", "peak_deflection"} <= set(study_mod.load(
         root / "validation" / "studies" / "bump_shock.toml").metrics)
+
+
+# --- the same roads in FMI 3.0 and in Model Exchange ---
+
+ROAD_RUNS = {
+    "iso-C-60kmh-mre-2A": ({"speed": KMH_60, "road.profile": ISO, "road.iso.seed": 5, "mount": 2, "current": 2.0}, 3.0),
+    "bump-20kmh-mre-1A": ({"speed": KMH_20, "road.profile": BUMP, "mount": 2, "current": 1.0}, 3.0),
+}
+
+
+@pytest.mark.parametrize("case", ROAD_RUNS)
+def test_fmi3_co_simulation_drives_the_same_roads_bit_for_bit(fmu_path, case):
+    from fmpy import simulate_fmu
+
+    start, stop = ROAD_RUNS[case]
+    names = ["battery.a", "mount.front.deflection", *ROAD_OUTPUTS]
+    a, b = (simulate_fmu(str(path), stop_time=stop, output_interval=1e-3, output=names, start_values=start)
+            for path in (fmu_path, fmu_path.parent / "fmi3" / fmu_path.name))
+    assert [n for n in names if not np.array_equal(a[n], b[n])] == []
+
+
+def test_model_exchange_meets_the_bump_ends_as_time_events(fmu_path):
+    """fmpy's CVode over the bump: the four kinks are time events, and the
+    run agrees with the accurate Co-Simulation as on the sine."""
+    from mrbd.model_exchange_agreement import both, disagreement
+
+    start, stop = ROAD_RUNS["bump-20kmh-mre-1A"]
+    cs, me, names = both(fmu_path, stop, start)
+    worst, output = disagreement(cs, me, names)
+    # Measured: 2.8e-8 (mount.front.deflectionRate; peak battery.a 46.5 m/s2); the
+    # limit of the sine runs in test_model_exchange.py.
+    assert worst < 1e-6, f"{output} {worst:.2e}"
