@@ -243,3 +243,17 @@ def test_model_exchange_meets_the_bump_ends_as_time_events(fmu_path):
     # Measured: 2.8e-8 (mount.front.deflectionRate; peak battery.a 46.5 m/s2); the
     # limit of the sine runs in test_model_exchange.py.
     assert worst < 1e-6, f"{output} {worst:.2e}"
+
+
+def test_half_car_body_has_the_same_roads(fmu_path, tmp_path):
+    from fmpy import extract, read_model_description
+
+    body = fmu_path.parent / "HalfCarBody.fmu"
+    stepper = CosimStepper(extract(str(body), unzipdir=str(tmp_path)), read_model_description(str(body)))
+    run = stepper.simulate({"speed": KMH_60, "road.profile": ISO, "road.iso.class": 5, "road.iso.seed": 9},
+                           stop_time=1.0, output_interval=1e-3, outputs=["road.front.height", "road.rear.heightRate"])
+    profile = road.Iso8608(road.iso_class_gd0("E"), seed=9)
+    x = KMH_60 * run["time"]
+    assert np.max(np.abs(run["road.front.height"] - profile.height(x, 1)[0])) < 1e-12
+    on = x >= wheelbase()
+    assert np.max(np.abs(run["road.rear.heightRate"][on] - KMH_60 * profile.height(x[on] - wheelbase(), 1)[1])) < 1e-10
