@@ -12,6 +12,11 @@
 //! gradually, far less than θ = k·x itself carries (its rounding is
 //! ulp(θ) ≈ 1e-10 rad there).
 
+// fdlibm's constants digit for digit as published (k_sin.c, k_cos.c,
+// e_rem_pio2.c), so they can be checked against the source; each parses to
+// the double fdlibm uses.
+#![allow(clippy::excessive_precision)]
+
 const FRAC_2_PI: f64 = std::f64::consts::FRAC_2_PI;
 const PIO2_1: f64 = 1.570_796_326_734_125_614_17e+00;
 const PIO2_2: f64 = 6.077_100_506_303_965_976_60e-11;
