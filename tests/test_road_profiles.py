@@ -12,7 +12,6 @@ import math
 import numpy as np
 import pytest
 from fmpy.fmi1 import FMICallException
-from scipy.signal import welch
 
 from mrbd import reference, road
 from mrbd.stepper import CosimStepper
@@ -40,21 +39,11 @@ SEGMENT = 2000.0  # m per Welch segment (resolution 5e-4 cycles/m), Hann, half o
 
 
 def third_octave_levels(z, gd0):
-    """Welch's PSD of the heights z (one every DX metres) summed over the
-    band's third octaves (eight lines of the construction each, the ISO 8608
-    way of presenting a road spectrum), against the class line integrated
-    over the same band: the level in dB of each third octave."""
-    n, psd = welch(z, fs=1.0 / DX, window="hann", nperseg=int(SEGMENT / DX), noverlap=int(SEGMENT / DX) // 2,
-                   detrend=False, scaling="density")
-    lines = road.Iso8608(gd0).n.size  # 193 over 0.011 ... 2.83 cycles/m
-    edges = 0.011 * (2.83 / 0.011) ** (np.arange(0, lines + 1, 8) / lines)
-    levels = []
-    for lo, hi in zip(edges[:-1], edges[1:]):
-        inside = (n >= lo) & (n < hi)
-        measured = psd[inside].sum() * (n[1] - n[0])
-        expected = gd0 * road.N0 ** 2 * (1.0 / lo - 1.0 / hi)  # integral of G_d(n0) (n/n0)^-2
-        levels.append(10.0 * math.log10(measured / expected))
-    return np.array(levels)
+    """The level in dB of each third octave of the band: Welch's PSD of the
+    heights z (one every DX metres) averaged over it (mrbd.road.third_octave_psd)
+    against the class line averaged over it."""
+    _, measured, expected = road.third_octave_psd(z, DX, SEGMENT, gd0)
+    return 10.0 * np.log10(measured / expected)
 
 
 @pytest.mark.parametrize("seed", [1, 2, 3])

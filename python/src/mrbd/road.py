@@ -122,3 +122,25 @@ class Bump:
             return self.h * np.sin(q * s), self.h * q * np.cos(q * s)
         q = 2.0 * math.pi / self.length
         return 0.5 * self.h * (1.0 - np.cos(q * s)), 0.5 * self.h * q * np.sin(q * s)
+
+
+def third_octave_psd(z, dx, segment, gd0, n_min=0.011, n_max=2.83, lines=193):
+    """Welch's PSD of heights z (one every dx m, Hann segments of `segment` m,
+    half overlap) averaged over the band's third octaves (8 lines of the
+    construction each, ISO 8608's way of presenting a road spectrum):
+    (centres [cycles/m], measured [m^3], the band average [m^3] of the class
+    line G_d(n0) (n/n0)^-2).
+    Welch's bins hold a line or none at the band's top; a third octave holds
+    eight, so its average is the class line's within leakage."""
+    from scipy.signal import welch
+
+    nper = int(round(segment / dx))
+    n, psd = welch(z, fs=1.0 / dx, window="hann", nperseg=nper, noverlap=nper // 2, detrend=False)
+    edges = n_min * (n_max / n_min) ** (np.arange(0, lines + 1, 8) / lines)
+    centres, measured, expected = [], [], []
+    for lo, hi in zip(edges[:-1], edges[1:]):
+        inside = (n >= lo) & (n < hi)
+        measured.append(psd[inside].sum() * (n[1] - n[0]) / (hi - lo))
+        expected.append(gd0 * N0 ** 2 * (1.0 / lo - 1.0 / hi) / (hi - lo))
+        centres.append(math.sqrt(lo * hi))
+    return np.array(centres), np.array(measured), np.array(expected)

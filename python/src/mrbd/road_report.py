@@ -8,7 +8,6 @@ the FMU applied against the class line.
     road_report.add(doc, runs)
 """
 
-import math
 import time
 
 import numpy as np
@@ -23,25 +22,6 @@ CONFIGS = {"bolted": {"mount": 1}, "MRE 0 A": {"mount": 2, "current": 0.0},
            "MRE 1 A": {"mount": 2, "current": 1.0}, "MRE 2 A": {"mount": 2, "current": 2.0}}
 PSD_DISTANCE, PSD_DX, PSD_SEGMENT = 4000.0, 0.1, 2000.0  # m: as tests/test_road_profiles.py
 FIGURE = "road_iso8608_psd.png"
-
-
-def third_octaves(z, dx, segment, gd0, n_min=0.011, n_max=2.83, lines=193):
-    """Welch's PSD of heights z (one every dx m, Hann segments of `segment` m,
-    half overlap) averaged over the band's third octaves (8 lines of the
-    construction each): (centres [cycles/m], measured [m^3], class line's
-    band average [m^3])."""
-    from scipy.signal import welch
-
-    nper = int(round(segment / dx))
-    n, psd = welch(z, fs=1.0 / dx, window="hann", nperseg=nper, noverlap=nper // 2, detrend=False)
-    edges = n_min * (n_max / n_min) ** (np.arange(0, lines + 1, 8) / lines)
-    centres, measured, expected = [], [], []
-    for lo, hi in zip(edges[:-1], edges[1:]):
-        inside = (n >= lo) & (n < hi)
-        measured.append(psd[inside].sum() * (n[1] - n[0]) / (hi - lo))
-        expected.append(gd0 * road.N0 ** 2 * (1.0 / lo - 1.0 / hi) / (hi - lo))
-        centres.append(math.sqrt(lo * hi))
-    return np.array(centres), np.array(measured), np.array(expected)
 
 
 def run(fmu_path, out_dir, stop_time=20.0, output_interval=1e-3):
@@ -74,7 +54,7 @@ def run(fmu_path, out_dir, stop_time=20.0, output_interval=1e-3):
     r_psd = stepper.simulate({**iso, "mount": 1, "solver.tolerance": 1e-4}, stop_time=PSD_DISTANCE / iso["speed"],
                              output_interval=PSD_DX / iso["speed"], outputs=["road.front.height"])
     gd0 = road.iso_class_gd0(ISO_CLASS)
-    n, measured, expected = third_octaves(r_psd["road.front.height"], PSD_DX, PSD_SEGMENT, gd0)
+    n, measured, expected = road.third_octave_psd(r_psd["road.front.height"], PSD_DX, PSD_SEGMENT, gd0)
     levels = 10 * np.log10(measured / expected)
     _figure(out_dir / FIGURE, n, measured, gd0)
     # The cost of the ISO road: 20 s runs (MRE 2 A) on it and on the sine, best of 3.
