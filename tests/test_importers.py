@@ -88,7 +88,8 @@ def test_libcosim(fmu_path, reference, tmp_path):
     log, ignored = drop_enumeration_warnings(log)
     enumerations = {v.name for v in read_model_description(str(fmu_path)).modelVariables if v.type == "Enumeration"}
     assert set(ignored) <= enumerations, ignored
-    assert enumerations == {"mount", "mre.parameterSet", "road.source", "control.mode"}
+    assert enumerations == {"mount", "mre.parameterSet", "road.source", "control.mode", "road.profile", "road.iso.class",
+                            "road.bump.shape"}
     # libcosim initialises the FMU in its first step: its first sample is at 1 ms.
     check_importer("libcosim", result, log, reference, first_time=STEP)
 
