@@ -21,7 +21,8 @@ fn modes_are_ascending_positive_and_mass_normalised() {
             let mass = (m.shape.transpose() * &lin.mass * &m.shape)[(0, 0)];
             let stiffness = (m.shape.transpose() * &lin.stiffness * &m.shape)[(0, 0)];
             let omega = 2.0 * std::f64::consts::PI * m.frequency;
-            assert!((mass - 1.0).abs() < 1e-10 && (stiffness / (omega * omega) - 1.0).abs() < 1e-9);
+            // Measured: 1.2e-15 and 5.4e-14 at worst.
+            assert!((mass - 1.0).abs() < 1.2e-14 && (stiffness / (omega * omega) - 1.0).abs() < 5e-13);
         }
     }
 }
@@ -38,6 +39,7 @@ fn very_stiff_mounts_give_the_bolted_modes() {
     let s = LinearModel::new(&stiff).modes().unwrap();
     for i in 0..4 {
         let rel = (s[i].frequency - b[i].frequency).abs() / b[i].frequency;
+        // Measured: at most 7.3e-4 (the mounts' 1e10 N/m are finite).
         assert!(rel < 2e-3, "mode {}: stiff {} Hz, bolted {} Hz", i + 1, s[i].frequency, b[i].frequency);
     }
     assert!(s[4].frequency > 500.0, "{}", s[4].frequency);
@@ -48,10 +50,12 @@ fn transmissibility_tends_to_one_over_root_two_and_falls_at_high_frequency_bolte
     for mount in [Mount::Bolted, Mount::Mre] {
         let car = ModelParameters { mount, ..Default::default() }.half_car();
         let (road, wheel) = transmissibility(&car, 1e-3).unwrap();
+        // Measured: 1.3e-6 (road) and 1.1e-6 (wheel) at 1 mHz.
         assert!((road - 0.5f64.sqrt()).abs() < 1e-5, "{road}");
         // At low frequency the wheels follow the road, so both references agree.
         assert!((wheel - 0.5f64.sqrt()).abs() < 1e-5, "{wheel}");
         let (high, _) = transmissibility(&car, 50.0).unwrap();
-        assert!(high < 0.05, "{mount:?}: {high}");
+        // Measured at 50 Hz: 3.1e-4 (MRE) and 3.2e-5 (bolted).
+        assert!(high < 3e-3, "{mount:?}: {high}");
     }
 }
