@@ -153,7 +153,7 @@ def test_the_rewrite_touches_only_what_fmi_sim_refuses():
 
 def test_ecos_fmi3(fmus, tmp_path):
     """ecos through fmi4c: the FMI 3.0 MRBDHalfCar against fmpy's FMI 2.0 run (the outputs of
-    tests/test_importers.py). ecos skips the four Enumeration parameters with a warning each (it reads no FMI
+    tests/test_importers.py). ecos skips the seven Enumeration parameters with a warning each (it reads no FMI
     3.0 enumerations), so they keep their start values, which is the scenario; every other line is clean.
     fmi4c also prints 'Function "fmi3GetVersion" is not provided by this FMU.' from its placeholder, before it
     binds the binary's functions (the export is there: tests/test_misuse_fmi3.py::test_version)."""
@@ -164,7 +164,8 @@ def test_ecos_fmi3(fmus, tmp_path):
     result, log, seconds = run_in_subprocess("run_ecos.py", fmi3, tmp_path / "ecos")
     print(f"ecos FMI 3.0: {seconds:.1f} s")
     skipped = [f"Variable named '{n}' is of unsupported type, skipping."
-               for n in ("mount", "mre.parameterSet", "road.source", "control.mode")]
+               for n in ("mount", "mre.parameterSet", "road.source", "control.mode", "road.profile", "road.iso.class",
+                         "road.bump.shape")]
     found = [line for line in complaints(log) if not any(line.endswith(s) and "[warning]" in line for s in skipped)]
     assert len(complaints(log)) - len(found) == len(skipped), complaints(log)
     check_covers_the_run(result, first_time=0.0)
