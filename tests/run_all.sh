@@ -11,6 +11,9 @@ root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$root"
 start=$(date +%s)
 case "${CI,,}" in true | 1 | yes) ci=1 ;; *) ci=0 ;; esac
+step() {  # step TITLE: a phase's title with the seconds since the start (where the time goes)
+    echo "== $1 [$(( $(date +%s) - start )) s]"
+}
 missing() {  # missing WHAT REASON: fails in CI, else says what is skipped
     if [ "$ci" = 1 ]; then
         echo "FAIL: CI=$CI and the test command promises $1, but $2" >&2
@@ -20,43 +23,43 @@ missing() {  # missing WHAT REASON: fails in CI, else says what is skipped
 }
 
 bash validation/ensure_venv.sh
-echo "== cross toolchains: portable linux64, win64 (+ Wine), aarch64-linux (+ qemu), darwin (+ llvm)"
+step "cross toolchains: portable linux64, win64 (+ Wine), aarch64-linux (+ qemu), darwin (+ llvm)"
 bash packaging/install_toolchains.sh
-echo "== importers for tests/test_importers.py: libcosim, ecos, fmu-manipulation-toolbox"
+step "importers for tests/test_importers.py: libcosim, ecos, fmu-manipulation-toolbox"
 bash tests/importers/install.sh
-echo "== headless chromium for tests/test_documentation_render.py"
+step "headless chromium for tests/test_documentation_render.py"
 bash tests/install_chromium.sh
 if ! command -v valgrind >/dev/null && [ "$(id -u)" = 0 ] && command -v apt-get >/dev/null; then
-    echo "== installing valgrind for the leak check"
+    step "installing valgrind for the leak check"
     { apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq valgrind >/dev/null; } \
         || echo "== apt-get could not install valgrind"
 fi
 
 if ! cargo clippy --version >/dev/null 2>&1 && command -v rustup >/dev/null; then
-    echo "== installing clippy (rustup component add clippy)"
+    step "installing clippy (rustup component add clippy)"
     rustup component add clippy >/dev/null 2>&1 || true
 fi
 if cargo clippy --version >/dev/null 2>&1; then
-    echo "== cargo clippy (warnings are errors)"
+    step "cargo clippy (warnings are errors)"
     cargo clippy --workspace --all-targets --all-features --quiet -- -D warnings
 else
     missing "cargo clippy" "it is not installed and rustup could not add it (rustup component add clippy)"
 fi
 
-echo "== cargo test"
+step "cargo test"
 cargo test --workspace --all-features
 
-echo "== packaging (with the reference results inside)"
+step "packaging (with the reference results inside)"
 bash validation/build_fmu.sh
 
 if command -v valgrind >/dev/null; then
-    echo "== leak check under valgrind: FMI 2.0 1000 Co-Simulation cycles (100 steps) and 1000 Model Exchange cycles (100 right-hand sides); FMI 3.0 50 of each"
+    step "leak check under valgrind: FMI 2.0 1000 Co-Simulation cycles (100 steps) and 1000 Model Exchange cycles (100 right-hand sides); FMI 3.0 50 of each"
     bash tests/leak/leak_check.sh 1000 50
 else
     missing "the valgrind leak check" "valgrind is not installed (as root: apt-get install -y valgrind)"
 fi
 
-echo "== pytest"
+step "pytest"
 # -rs: the reason of every skip (in CI only the ones conftest.py allows remain).
 .venv/bin/python -m pytest -rs tests
 
