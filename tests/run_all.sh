@@ -52,9 +52,13 @@ cargo test --workspace --all-features
 step "packaging (with the reference results inside)"
 bash validation/build_fmu.sh
 
+# The leak check runs beside pytest: pytest keeps one core busy, valgrind the other.
+leak_pid=
+leak_log=target/leak_check.log
 if command -v valgrind >/dev/null; then
-    step "leak check under valgrind: FMI 2.0 1000 Co-Simulation cycles (100 steps) and 1000 Model Exchange cycles (100 right-hand sides); FMI 3.0 50 of each"
-    bash tests/leak/leak_check.sh 1000 50
+    step "leak check under valgrind, beside pytest (log: $leak_log): FMI 2.0 1000 Co-Simulation cycles (100 steps) and 1000 Model Exchange cycles (100 right-hand sides); FMI 3.0 50 of each"
+    bash tests/leak/leak_check.sh 1000 50 > "$leak_log" 2>&1 &
+    leak_pid=$!
 else
     missing "the valgrind leak check" "valgrind is not installed (as root: apt-get install -y valgrind)"
 fi
@@ -62,5 +66,16 @@ fi
 step "pytest"
 # -rs: the reason of every skip (in CI only the ones conftest.py allows remain).
 .venv/bin/python -m pytest -rs tests
+
+if [ -n "$leak_pid" ]; then
+    if wait "$leak_pid"; then
+        step "leak check passed"
+        cat "$leak_log"
+    else
+        cat "$leak_log"
+        echo "FAIL: the leak check under valgrind (above)" >&2
+        exit 1
+    fi
+fi
 
 echo "== all tests passed in $(( $(date +%s) - start )) s"
