@@ -46,8 +46,11 @@ else
     missing "cargo clippy" "it is not installed and rustup could not add it (rustup component add clippy)"
 fi
 
-step "cargo test"
-cargo test --workspace --all-features
+# --release: the test profile's optimisation (opt-level 3) without its debug info, and the later
+# builds of packaging, mrbd-linear and mrbd-fit reuse what it built (measured from an empty target:
+# 105 s + 47 s, against 187 s + 86 s with the test profile).
+step "cargo test --release"
+cargo test --release --workspace --all-features
 
 step "packaging (with the reference results inside)"
 bash validation/build_fmu.sh

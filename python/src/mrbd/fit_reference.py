@@ -152,9 +152,9 @@ def synthetic_csv(path, sets, points=2000, dt=1e-3, amplitude=2.0, frequency=4.0
     return path
 
 
-def mrbd_fit_command(root, profile="test"):
-    """Builds mrbd-fit and returns its path. The test profile (opt-level 3)
-    reuses what `cargo test --workspace` built; the benchmark uses release."""
+def mrbd_fit_command(root, profile="release"):
+    """Builds mrbd-fit and returns its path. The release profile reuses what
+    the test command's `cargo test --release --workspace` built."""
     import subprocess
     from pathlib import Path
 
