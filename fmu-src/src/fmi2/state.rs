@@ -5,6 +5,7 @@
 //! listed.
 
 use crate::abi::frame::Standard;
+use crate::instance::mode_bits::*;
 use crate::instance::{Interface, Mode};
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -151,14 +152,6 @@ const NAMES: [&str; N_FUNCTIONS] = [
     "fmi2GetStringStatus",
 ];
 
-const INST: u32 = Mode::Instantiated.bit();
-const INIT: u32 = Mode::InitializationMode.bit();
-const EVENT: u32 = Mode::EventMode.bit();
-const CONT: u32 = Mode::ContinuousTimeMode.bit();
-const STEP: u32 = Mode::StepMode.bit();
-const TERM: u32 = Mode::Terminated.bit();
-const ERR: u32 = Mode::Error.bit();
-const FATAL: u32 = Mode::Fatal.bit();
 
 /// Every state of Co-Simulation an instance can be in and still be talked to.
 const CS_ALIVE: u32 = INST | INIT | STEP | TERM | ERR;

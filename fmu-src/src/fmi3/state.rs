@@ -16,6 +16,7 @@
 //!   refuse with a message saying why (a state error would mislead).
 
 use crate::abi::frame::Standard;
+use crate::instance::mode_bits::*;
 use crate::instance::{Interface, Mode};
 
 macro_rules! functions {
@@ -59,15 +60,6 @@ functions! {
 
 const N: usize = Function::ALL.len();
 
-const INST: u32 = Mode::Instantiated.bit();
-const CONF: u32 = Mode::ConfigurationMode.bit();
-const INIT: u32 = Mode::InitializationMode.bit();
-const EVENT: u32 = Mode::EventMode.bit();
-const CONT: u32 = Mode::ContinuousTimeMode.bit();
-const STEP: u32 = Mode::StepMode.bit();
-const TERM: u32 = Mode::Terminated.bit();
-const ERR: u32 = Mode::Error.bit();
-const FATAL: u32 = Mode::Fatal.bit();
 
 /// The masks of one interface: where an instance lives, where values are
 /// read, where Float64 and where discrete values are written, where the

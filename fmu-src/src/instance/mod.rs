@@ -12,7 +12,7 @@ pub mod snapshot;
 mod states;
 mod values;
 
-pub use mode::{Interface, Mode};
+pub use mode::{bits as mode_bits, Interface, Mode};
 pub use states::StateMap;
 
 use crate::abi::logger::{Category, Logger};

@@ -39,6 +39,21 @@ impl Mode {
     }
 }
 
+/// The bits of the modes, short, for the state tables of both standards
+/// (fmi2/state.rs, fmi3/state.rs).
+pub mod bits {
+    use super::Mode;
+    pub const INST: u32 = Mode::Instantiated.bit();
+    pub const CONF: u32 = Mode::ConfigurationMode.bit();
+    pub const INIT: u32 = Mode::InitializationMode.bit();
+    pub const EVENT: u32 = Mode::EventMode.bit();
+    pub const CONT: u32 = Mode::ContinuousTimeMode.bit();
+    pub const STEP: u32 = Mode::StepMode.bit();
+    pub const TERM: u32 = Mode::Terminated.bit();
+    pub const ERR: u32 = Mode::Error.bit();
+    pub const FATAL: u32 = Mode::Fatal.bit();
+}
+
 /// What the instance was instantiated for.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Interface {
