@@ -16,18 +16,10 @@
  * Usage: driver <library.so|library.dll> <guid> <outputs.txt> <out.csv>
  * outputs.txt: one output per line, "<valueReference> <name>" (the test
  * writes it from the causality="output" variables of modelDescription.xml). */
-#ifdef _WIN32
-/* C99 printf from mingw-w64 (linked statically), not msvcrt's. */
-#define __USE_MINGW_ANSI_STDIO 1
-#include <windows.h>
-#else
-#include <dlfcn.h>
-#endif
-#include <stdarg.h>
-#include <stdio.h>
-#include <stdlib.h>
-#include <string.h>
 
+#include <stdarg.h>
+
+#include "driver_common.h"
 #include "../fmi2_abi.h"
 
 typedef fmi2Component (*fmi2InstantiateTYPE)(const char *, int, const char *, const char *,
@@ -37,11 +29,6 @@ typedef fmi2Status (*fmi2ComponentTYPE)(fmi2Component);
 typedef fmi2Status (*fmi2DoStepTYPE)(fmi2Component, double, double, fmi2Boolean);
 typedef fmi2Status (*fmi2GetRealTYPE)(fmi2Component, const fmi2ValueReference *, size_t, double *);
 typedef void (*fmi2FreeInstanceTYPE)(fmi2Component);
-typedef void (*generic_fn)(void);
-
-#define STEPS 2000
-#define STEP_SIZE 1e-3
-#define MAX_OUTPUTS 256
 
 static unsigned long messages = 0;
 
@@ -57,43 +44,9 @@ static void logger(void *env, const char *name, fmi2Status status, const char *c
     if (status != 0) fprintf(stderr, "[%s] %s (status %d): %s\n", category ? category : "", name ? name : "", status, buffer);
 }
 
-#ifdef _WIN32
-typedef HMODULE library;
-static library open_library(const char *path) {
-    /* The DLL's own directory is searched for its dependencies, as FMU importers do. */
-    return LoadLibraryExA(path, NULL, LOAD_WITH_ALTERED_SEARCH_PATH);
-}
-static generic_fn symbol(library lib, const char *name) { return (generic_fn)(void *)GetProcAddress(lib, name); }
-static void report_open_error(const char *path) { fprintf(stderr, "LoadLibrary(%s) failed: error %lu\n", path, (unsigned long)GetLastError()); }
-static void close_library(library lib) { FreeLibrary(lib); }
-#else
-typedef void *library;
-static library open_library(const char *path) { return dlopen(path, RTLD_NOW | RTLD_LOCAL); }
-static generic_fn symbol(library lib, const char *name) {
-    generic_fn f;
-    void *p = dlsym(lib, name);
-    memcpy(&f, &p, sizeof f); /* POSIX: object and function pointers share a representation */
-    return f;
-}
-static void report_open_error(const char *path) { fprintf(stderr, "dlopen(%s) failed: %s\n", path, dlerror()); }
-static void close_library(library lib) { dlclose(lib); }
-#endif
-
 #define LOAD(name)                                                            \
     name##TYPE name = (name##TYPE)symbol(lib, #name);                         \
     if (!name) { fprintf(stderr, "missing export %s\n", #name); return 2; }
-#define LOAD_AS(type, name)                                                   \
-    type name = (type)symbol(lib, #name);                                     \
-    if (!name) { fprintf(stderr, "missing export %s\n", #name); return 2; }
-
-static int failures = 0;
-static int check(fmi2Status status, const char *what, long step) {
-    if (status != 0) {
-        fprintf(stderr, "%s returned status %d (step %ld)\n", what, status, step);
-        failures++;
-    }
-    return status;
-}
 
 int main(int argc, char **argv) {
     if (argc != 5) {
@@ -102,13 +55,8 @@ int main(int argc, char **argv) {
     }
     static fmi2ValueReference vrs[MAX_OUTPUTS];
     static char names[MAX_OUTPUTS][128];
-    size_t n_outputs = 0;
-    FILE *list = fopen(argv[3], "r");
-    if (!list) { perror(argv[3]); return 2; }
-    unsigned int vr;
-    while (n_outputs < MAX_OUTPUTS && fscanf(list, "%u %127s", &vr, names[n_outputs]) == 2) vrs[n_outputs++] = vr;
-    fclose(list);
-    if (n_outputs == 0) { fprintf(stderr, "no outputs in %s\n", argv[3]); return 2; }
+    size_t n_outputs = read_outputs(argv[3], vrs, names);
+    if (n_outputs == 0) return 2;
 
     library lib = open_library(argv[1]);
     if (!lib) { report_open_error(argv[1]); return 2; }

@@ -14,17 +14,11 @@
  *
  * Usage: driver_fmi3 <library.so|library.dll> <instantiation token> <outputs.txt> <out.csv>
  * outputs.txt: one output per line, "<valueReference> <name>". */
-#ifdef _WIN32
-#define __USE_MINGW_ANSI_STDIO 1
-#include <windows.h>
-#else
-#include <dlfcn.h>
-#endif
+
 #include <stdbool.h>
 #include <stddef.h>
-#include <stdio.h>
-#include <stdlib.h>
-#include <string.h>
+
+#include "driver_common.h"
 
 typedef void *fmi3Instance;
 typedef unsigned int fmi3ValueReference;
@@ -38,11 +32,6 @@ typedef fmi3Status (*fmi3InstanceTYPE)(fmi3Instance);
 typedef fmi3Status (*fmi3DoStepTYPE)(fmi3Instance, double, double, bool, bool *, bool *, bool *, double *);
 typedef fmi3Status (*fmi3GetFloat64TYPE)(fmi3Instance, const fmi3ValueReference *, size_t, double *, size_t);
 typedef void (*fmi3FreeInstanceTYPE)(fmi3Instance);
-typedef void (*generic_fn)(void);
-
-#define STEPS 2000
-#define STEP_SIZE 1e-3
-#define MAX_OUTPUTS 256
 
 static unsigned long messages = 0;
 
@@ -52,38 +41,6 @@ static void logger(void *env, fmi3Status status, const char *category, const cha
     if (status != 0) fprintf(stderr, "[%s] (status %d): %s\n", category ? category : "", status, message ? message : "");
 }
 
-#ifdef _WIN32
-typedef HMODULE library;
-static library open_library(const char *path) { return LoadLibraryExA(path, NULL, LOAD_WITH_ALTERED_SEARCH_PATH); }
-static generic_fn symbol(library lib, const char *name) { return (generic_fn)(void *)GetProcAddress(lib, name); }
-static void report_open_error(const char *path) { fprintf(stderr, "LoadLibrary(%s) failed: error %lu\n", path, (unsigned long)GetLastError()); }
-static void close_library(library lib) { FreeLibrary(lib); }
-#else
-typedef void *library;
-static library open_library(const char *path) { return dlopen(path, RTLD_NOW | RTLD_LOCAL); }
-static generic_fn symbol(library lib, const char *name) {
-    generic_fn f;
-    void *p = dlsym(lib, name);
-    memcpy(&f, &p, sizeof f);
-    return f;
-}
-static void report_open_error(const char *path) { fprintf(stderr, "dlopen(%s) failed: %s\n", path, dlerror()); }
-static void close_library(library lib) { dlclose(lib); }
-#endif
-
-#define LOAD_AS(type, name)                                                   \
-    type name = (type)symbol(lib, #name);                                     \
-    if (!name) { fprintf(stderr, "missing export %s\n", #name); return 2; }
-
-static int failures = 0;
-static int check(fmi3Status status, const char *what, long step) {
-    if (status != 0) {
-        fprintf(stderr, "%s returned status %d (step %ld)\n", what, status, step);
-        failures++;
-    }
-    return status;
-}
-
 int main(int argc, char **argv) {
     if (argc != 5) {
         fprintf(stderr, "usage: %s <library.so|library.dll> <token> <outputs.txt> <out.csv>\n", argv[0]);
@@ -91,13 +48,8 @@ int main(int argc, char **argv) {
     }
     static fmi3ValueReference vrs[MAX_OUTPUTS];
     static char names[MAX_OUTPUTS][128];
-    size_t n_outputs = 0;
-    FILE *list = fopen(argv[3], "r");
-    if (!list) { perror(argv[3]); return 2; }
-    unsigned int vr;
-    while (n_outputs < MAX_OUTPUTS && fscanf(list, "%u %127s", &vr, names[n_outputs]) == 2) vrs[n_outputs++] = vr;
-    fclose(list);
-    if (n_outputs == 0) { fprintf(stderr, "no outputs in %s\n", argv[3]); return 2; }
+    size_t n_outputs = read_outputs(argv[3], vrs, names);
+    if (n_outputs == 0) return 2;
 
     library lib = open_library(argv[1]);
     if (!lib) { report_open_error(argv[1]); return 2; }
