@@ -64,8 +64,13 @@ unsafe fn get_values<T>(
     }
 }
 
+/// Values an fmi3Set* call converts on the stack; more (only the two arrays
+/// set at once hold that many) go to the heap.
+const SET_ON_STACK: usize = 32;
+
 /// The frame of every fmi3Set* with variables: checks the arrays and their
-/// lengths, then writes all values or none (Instance::set is atomic).
+/// lengths, then writes all values or none (Instance::set is atomic). A
+/// master's input per step allocates nothing.
 unsafe fn set_values<T: Copy>(
     instance: fmi3Instance,
     function: Function,
@@ -79,7 +84,14 @@ unsafe fn set_values<T: Copy>(
             let refs = ptr::slice(vr, nvr, "valueReferences").map_err(Failure::Error)?;
             let given = ptr::slice(values, n_values, "values").map_err(Failure::Error)?;
             check_count(inst, refs, n_values, accessor)?;
-            let (mut rows, mut converted) = (Vec::with_capacity(n_values), Vec::with_capacity(n_values));
+            let (mut rows_on_stack, mut converted_on_stack) = ([0u32; SET_ON_STACK], [Value::Real(0.0); SET_ON_STACK]);
+            let (mut rows_on_heap, mut converted_on_heap);
+            let (rows, converted): (&mut [u32], &mut [Value]) = if n_values <= SET_ON_STACK {
+                (&mut rows_on_stack[..n_values], &mut converted_on_stack[..n_values])
+            } else {
+                (rows_on_heap, converted_on_heap) = (vec![0u32; n_values], vec![Value::Real(0.0); n_values]);
+                (&mut rows_on_heap, &mut converted_on_heap)
+            };
             let mut at = 0;
             for &r in refs {
                 let v = variable(inst, r, accessor)?;
@@ -87,13 +99,13 @@ unsafe fn set_values<T: Copy>(
                     return fail("time is the independent variable: set it with fmi3SetTime (Model Exchange); in Co-Simulation it advances with fmi3DoStep");
                 }
                 for (row, &x) in v.rows().zip(&given[at..at + v.value_count()]) {
-                    rows.push(row as u32);
-                    converted.push(convert(&v, x)?);
+                    rows[at] = row as u32;
+                    converted[at] = convert(&v, x)?;
+                    at += 1;
                 }
-                at += v.value_count();
             }
             // The FMI 2.0 accessor of the rows: Real for Float64, Integer for both integer kinds.
-            inst.set(&rows, &converted, if accessor == "Float64" { "Real" } else { "Integer" }, |v: Value| v)
+            inst.set(rows, converted, if accessor == "Float64" { "Real" } else { "Integer" }, |v: Value| v)
         })
     }
 }
