@@ -339,7 +339,20 @@ impl<const N: usize> Dopri5<N> {
     /// continuous extension (4th order, error on the scale of the tolerance).
     /// None before the first step or outside the last step.
     pub fn interpolate(&self, t: f64) -> Option<[f64; N]> {
-        self.dense.as_ref().filter(|d| d.covers(t)).map(|d| d.at(t))
+        let mut y = [0.0; N];
+        self.interpolate_into(t, &mut y).then_some(y)
+    }
+
+    /// As [`Dopri5::interpolate`], into `y`; false (and `y` unchanged) where
+    /// no step covers `t`.
+    pub fn interpolate_into(&self, t: f64, y: &mut [f64; N]) -> bool {
+        match self.dense.as_ref().filter(|d| d.covers(t)) {
+            Some(d) => {
+                d.at(t, y);
+                true
+            }
+            None => false,
+        }
     }
 }
 
@@ -386,15 +399,13 @@ impl<const N: usize> DenseStep<N> {
         t >= self.t0 - slack && t <= self.t0 + self.h + slack
     }
 
-    fn at(&self, t: f64) -> [f64; N] {
+    fn at(&self, t: f64, y: &mut [f64; N]) {
         let theta = (t - self.t0) / self.h;
         let theta1 = 1.0 - theta;
         let r = &self.r;
-        let mut y = [0.0; N];
         for i in 0..N {
             y[i] = r[0][i] + theta * (r[1][i] + theta1 * (r[2][i] + theta * (r[3][i] + theta1 * r[4][i])));
         }
-        y
     }
 
     fn save(&self, out: &mut Vec<f64>) {

@@ -282,12 +282,14 @@ impl Simulation {
     }
 
     fn integrate_to(&mut self, t_end: f64) -> Result<(), IntegratorError> {
-        let (mut t, mut y) = (self.t_solver, self.y_solver);
         // The horizon may sit a few ulps before t_end (importers' rounding).
         // Inputs change at communication points: never step past one.
         let horizon = if self.uses_inputs { t_end } else { self.horizon.max(t_end) };
         let mut steps = 0u64;
-        while t < t_end {
+        // The integrator's time and state move in place: most calls of a
+        // 1 ms communication grid take no step at all (advance resets them on error).
+        while self.t_solver < t_end {
+            let t = self.t_solver;
             steps += 1;
             if steps > MAX_STEPS_PER_CALL {
                 return Err(IntegratorError::TooManySteps { t });
@@ -302,21 +304,19 @@ impl Simulation {
                 inputs: self.uses_inputs.then_some(&self.inputs),
                 external_road: self.external_road,
             };
-            self.solver.step(&segment, &mut t, &mut y, limit, &self.tolerance)?;
-            if kink == Some(t) {
+            self.solver.step(&segment, &mut self.t_solver, &mut self.y_solver, limit, &self.tolerance)?;
+            if kink == Some(self.t_solver) {
                 // A road velocity (or its slope) jumps here: the cached derivative is stale.
                 self.solver.invalidate();
             }
         }
-        self.y = if t == t_end {
-            y
-        } else {
-            // t_end lies inside the last step taken.
-            self.solver.interpolate(t_end).ok_or(IntegratorError::NoInterpolant { t: t_end })?
-        };
+        if self.t_solver == t_end {
+            self.y = self.y_solver;
+        } else if !self.solver.interpolate_into(t_end, &mut self.y) {
+            // t_end lies inside the last step taken, or this is a bug.
+            return Err(IntegratorError::NoInterpolant { t: t_end });
+        }
         self.t = t_end;
-        self.t_solver = t;
-        self.y_solver = y;
         Ok(())
     }
 
