@@ -221,7 +221,7 @@ pub fn output_depth(var: Var) -> Depth {
 }
 
 /// The model's state slot behind a continuous-state quantity.
-pub fn state_index(var: Var) -> Option<usize> {
+pub const fn state_index(var: Var) -> Option<usize> {
     use crate::model::half_car::{COIL, ENERGY, G_HAT, N_DOF, RHO_HAT, THETA_B, THETA_S, Z_B, Z_S, Z_U1, Z_U2};
     Some(match var {
         Var::WheelFrontZ => Z_U1,

@@ -19,9 +19,15 @@ pub struct EventUpdate {
 
 /// Whether every value is finite, without a branch per value (the hot
 /// path of a host's solver; the index of the first bad value is looked up
-/// only when there is one).
+/// only when there is one). On the bits: a value is infinite or NaN when its
+/// exponent field is all ones, and exactly then adding 1 to that field
+/// carries into the sign bit; or-ing the results keeps any such carry. Three
+/// integer operations per value, two values per SSE2 instruction.
 fn all_finite(x: &[f64]) -> bool {
-    x.iter().fold(true, |ok, v| ok & v.is_finite())
+    const MAGNITUDE: u64 = !(1 << 63);
+    const EXPONENT_ONE: u64 = 1 << 52;
+    let carries = x.iter().fold(0u64, |acc, v| acc | ((v.to_bits() & MAGNITUDE) + EXPONENT_ONE));
+    carries >> 63 == 0
 }
 
 impl Instance {
@@ -96,19 +102,21 @@ impl Instance {
 
     pub fn set_continuous_states(&mut self, x: &[f64]) -> Outcome {
         self.check_state_count(x.len(), "x")?;
-        if let Some(k) = (!all_finite(x)).then(|| x.iter().position(|v| !v.is_finite())).flatten() {
-            let name = self.model.states().nth(k).map_or("?", |(s, _)| s.name);
-            return error(format!("x[{k}] ({name}) = {} is not finite; the states are unchanged", x[k]));
+        if !all_finite(x) {
+            return self.not_finite_state(x);
         }
         // Borrowed field by field: the state map is not copied per call.
         let sim = self.simulation.as_mut().ok_or_else(|| Failure::Fatal("no simulation in this state".to_string()))?;
-        let y = sim.state_mut();
-        for (&i, &value) in self.states.indices().iter().zip(x) {
-            y[i] = value;
-        }
-        sim.states_set();
+        self.states.scatter(x, sim.state_mut());
         self.depth = Depth::Nothing;
         Ok(())
+    }
+
+    #[cold]
+    fn not_finite_state(&self, x: &[f64]) -> Outcome {
+        let k = x.iter().position(|v| !v.is_finite()).unwrap_or(0);
+        let name = self.model.states().nth(k).map_or("?", |(s, _)| s.name);
+        error(format!("x[{k}] ({name}) = {} is not finite; the states are unchanged", x.get(k).copied().unwrap_or(f64::NAN)))
     }
 
     /// The internal state now (at rest before initialisation has ended).
@@ -121,10 +129,7 @@ impl Instance {
 
     pub fn get_continuous_states(&self, x: &mut [f64]) -> Outcome {
         self.check_state_count(x.len(), "x")?;
-        let y = self.internal_state()?;
-        for (&i, value) in self.states.indices().iter().zip(x) {
-            *value = y[i];
-        }
+        self.states.gather(&self.internal_state()?, x);
         Ok(())
     }
 
@@ -135,16 +140,20 @@ impl Instance {
             Some(sim) => sim.derivatives(&mut dy),
             None => self.fresh_simulation()?.derivatives(&mut dy),
         }
-        for (&i, value) in self.states.indices().iter().zip(dx.iter_mut()) {
-            *value = dy[i];
-        }
-        if let Some(k) = (!all_finite(dx)).then(|| dx.iter().position(|v| !v.is_finite())).flatten() {
-            // A solver's trial state far outside the model's range (sinh overflows):
-            // Discard asks it for a smaller step; the instance stays usable.
-            let name = self.model.states().nth(k).map_or("?", |(s, _)| s.name);
-            return Err(Failure::Discard(format!("the derivative of {name} is not finite at this state")));
+        self.states.gather(&dy, dx);
+        if !all_finite(dx) {
+            return Err(self.not_finite_derivative(dx));
         }
         Ok(())
+    }
+
+    /// A solver's trial state far outside the model's range (sinh overflows):
+    /// Discard asks it for a smaller step; the instance stays usable.
+    #[cold]
+    fn not_finite_derivative(&self, dx: &[f64]) -> Failure {
+        let k = dx.iter().position(|v| !v.is_finite()).unwrap_or(0);
+        let name = self.model.states().nth(k).map_or("?", |(s, _)| s.name);
+        Failure::Discard(format!("the derivative of {name} is not finite at this state"))
     }
 
     pub fn get_nominals_of_continuous_states(&self, x: &mut [f64]) -> Outcome {
@@ -159,5 +168,24 @@ impl Instance {
             return error(format!("{} has no event indicators, but {n} were asked for", self.model.identifier));
         }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::all_finite;
+
+    #[test]
+    fn all_finite_finds_every_kind_of_non_finite_value_anywhere() {
+        let finite = [0.0, -0.0, 1.0, -1.0, f64::MAX, f64::MIN, f64::MIN_POSITIVE, 5e-324, -5e-324, 1e300, -1e-300];
+        assert!(all_finite(&finite));
+        assert!(all_finite(&[]));
+        for bad in [f64::NAN, -f64::NAN, f64::INFINITY, f64::NEG_INFINITY, f64::from_bits(0x7ff0_0000_0000_0001), f64::from_bits(0xfff8_dead_beef_0000)] {
+            for k in 0..=finite.len() {
+                let mut x = finite.to_vec();
+                x.insert(k, bad);
+                assert!(!all_finite(&x), "{bad} at {k} passed");
+            }
+        }
     }
 }

@@ -3,8 +3,8 @@
 //! fixed internal layout (model/half_car.rs), and their nominal values.
 
 use crate::binding;
-use crate::model::half_car::N_STATES;
-use model_description::ModelInterface;
+use crate::model::half_car::{State, N_STATES};
+use model_description::{ModelInterface, ModelKind, BODY, HALF_CAR, PACK};
 
 /// Position k of the host's state vector is internal state `index[k]`.
 #[derive(Debug, Clone, Copy)]
@@ -12,11 +12,87 @@ pub struct StateMap {
     len: usize,
     index: [usize; N_STATES],
     nominal: [f64; N_STATES],
+    /// The permutation as straight-line code for this model (a host's
+    /// solver moves a state vector through it at every right-hand side).
+    scatter: fn(&[f64], &mut State),
+    gather: fn(&State, &mut [f64]),
+}
+
+/// The internal indices of a model's states in the host's order (that of
+/// the derivatives in the table), and how many: evaluated at compile time.
+const fn host_order(model: &ModelInterface) -> ([usize; N_STATES], usize) {
+    let mut index = [usize::MAX; N_STATES];
+    let (mut len, mut k) = (0, 0);
+    while k < model.variables.len() {
+        if let Some(state) = model.variables[k].derivative {
+            // An unwired state, or too many, leaves an index out of range:
+            // the assertion below stops the build.
+            if len < N_STATES {
+                index[len] = match binding::state_index(state) {
+                    Some(i) => i,
+                    None => usize::MAX,
+                };
+            }
+            len += 1;
+        }
+        k += 1;
+    }
+    (index, len)
+}
+
+/// In the order of ModelKind: HalfCar, Pack, Body.
+const ORDERS: [([usize; N_STATES], usize); 3] = [host_order(&HALF_CAR), host_order(&PACK), host_order(&BODY)];
+
+const fn orders_are_valid() -> bool {
+    let mut m = 0;
+    while m < ORDERS.len() {
+        let (index, len) = ORDERS[m];
+        if len > N_STATES {
+            return false;
+        }
+        let mut k = 0;
+        while k < len {
+            if index[k] >= N_STATES {
+                return false;
+            }
+            k += 1;
+        }
+        m += 1;
+    }
+    true
+}
+const _: () = assert!(orders_are_valid(), "a model declares a state that is not wired to the internal layout");
+
+/// With the model a constant, the loop unrolls into moves between fixed
+/// slots: no index table, no bounds check per value.
+fn scatter_model<const M: usize>(x: &[f64], y: &mut State) {
+    let (index, len) = ORDERS[M];
+    if x.len() >= len {
+        for k in 0..len {
+            y[index[k]] = x[k];
+        }
+    }
+}
+
+fn gather_model<const M: usize>(y: &State, x: &mut [f64]) {
+    let (index, len) = ORDERS[M];
+    if x.len() >= len {
+        for k in 0..len {
+            x[k] = y[index[k]];
+        }
+    }
 }
 
 impl StateMap {
     pub fn of(model: &ModelInterface) -> Result<Self, String> {
-        let mut map = Self { len: 0, index: [0; N_STATES], nominal: [1.0; N_STATES] };
+        type Scatter = fn(&[f64], &mut State);
+        type Gather = fn(&State, &mut [f64]);
+        let (scatter, gather, order): (Scatter, Gather, _) = match model.kind {
+            ModelKind::HalfCar => (scatter_model::<0>, gather_model::<0>, ORDERS[0]),
+            ModelKind::Pack => (scatter_model::<1>, gather_model::<1>, ORDERS[1]),
+            ModelKind::Body => (scatter_model::<2>, gather_model::<2>, ORDERS[2]),
+        };
+        let mut map = Self { len: 0, index: [0; N_STATES], nominal: [1.0; N_STATES], scatter, gather };
         for (state, _) in model.states() {
             let i = binding::state_index(state.var).ok_or_else(|| format!("{} is not wired to a model state", state.name))?;
             if map.len == N_STATES {
@@ -26,7 +102,23 @@ impl StateMap {
             map.nominal[map.len] = state.nominal.unwrap_or(1.0);
             map.len += 1;
         }
+        // The compiled permutation must be the one the table declares (a
+        // model built from another table than its kind's would differ).
+        if order.0.get(..order.1) != Some(map.indices()) {
+            return Err(format!("{}: the compiled state order differs from the table's", model.identifier));
+        }
         Ok(map)
+    }
+
+    /// The host's state vector `x` (nx values) into the internal state `y`
+    /// (the states the model does not declare are left as they are).
+    pub fn scatter(&self, x: &[f64], y: &mut State) {
+        (self.scatter)(x, y);
+    }
+
+    /// The internal vector `y` (state or derivative) in the host's order into `x` (nx values).
+    pub fn gather(&self, y: &State, x: &mut [f64]) {
+        (self.gather)(y, x);
     }
 
     /// The number of continuous states, nx.
@@ -45,5 +137,29 @@ impl StateMap {
 
     pub fn nominals(&self) -> &[f64] {
         &self.nominal[..self.len]
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_compiled_permutation_moves_each_host_state_to_its_slot_and_back() {
+        for model in model_description::MODELS {
+            let map = StateMap::of(model).unwrap();
+            let x: Vec<f64> = (1..=map.len()).map(|k| k as f64).collect();
+            let mut y = [0.0; N_STATES];
+            map.scatter(&x, &mut y);
+            for (k, &i) in map.indices().iter().enumerate() {
+                assert_eq!(y[i], x[k], "{}: host state {k} is not in slot {i}", model.identifier);
+            }
+            // Every slot no state maps to stays as it was.
+            let untouched = (0..N_STATES).filter(|i| !map.indices().contains(i)).count();
+            assert_eq!(y.iter().filter(|&&v| v == 0.0).count(), untouched, "{}", model.identifier);
+            let mut back = vec![0.0; map.len()];
+            map.gather(&y, &mut back);
+            assert_eq!(back, x, "{}", model.identifier);
+        }
     }
 }

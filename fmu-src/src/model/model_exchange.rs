@@ -28,14 +28,11 @@ impl Simulation {
         self.inputs.reanchor(t);
     }
 
-    /// The state as the host's solver sets it (internal layout).
+    /// The state as the host's solver sets it (internal layout). The
+    /// integrator's copy is not kept in step (Model Exchange has no use for
+    /// it); an FMU state records the host's state in its place.
     pub fn state_mut(&mut self) -> &mut State {
         &mut self.y
-    }
-
-    /// The host set the whole state: the integrator's copy follows.
-    pub fn states_set(&mut self) {
-        self.y_solver = self.y;
     }
 
     /// The right-hand side at the present time and state.

@@ -103,7 +103,8 @@ impl Simulation {
     pub fn save(&self, out: &mut Vec<f64>) {
         out.extend([self.current, self.t_start, self.t, self.t_solver, self.horizon]);
         out.extend_from_slice(&self.y);
-        out.extend_from_slice(&self.y_solver);
+        // Model Exchange: the host's state is the integrator's (model_exchange.rs).
+        out.extend_from_slice(if self.stepping == Stepping::ModelExchange { &self.y } else { &self.y_solver });
         self.inputs.save(out);
         self.solver.save(out);
         out.push(self.events_handled as f64);
