@@ -186,7 +186,8 @@ pub fn output_reader(var: Var) -> Option<fn(&Outputs) -> f64> {
     })
 }
 
-/// How deep the outputs must be computed to read `var` (model/segment.rs).
+/// How deep the outputs must be computed to read `var` (model/segment.rs):
+/// nothing for an output that is a state (read with Simulation::state_output).
 pub fn output_depth(var: Var) -> Depth {
     match var {
         Var::BatteryZ
@@ -208,7 +209,7 @@ pub fn output_depth(var: Var) -> Depth {
         | Var::ControlGHat3
         | Var::ControlGHat4
         | Var::ControlFrontCoilCurrent
-        | Var::ControlRearCoilCurrent => Depth::State,
+        | Var::ControlRearCoilCurrent => Depth::Nothing,
         Var::DerControlRhoHat
         | Var::DerControlGHat1
         | Var::DerControlGHat2
@@ -383,14 +384,18 @@ mod tests {
                 let mut sim = Simulation::with_stepping(&p, 0.0, Stepping::CoSimulation).unwrap();
                 sim.advance(0.7).unwrap();
                 let full = sim.outputs();
-                for depth in [Depth::State, Depth::Forces, Depth::Rates] {
+                for depth in [Depth::Nothing, Depth::Forces, Depth::Rates] {
                     let mut shallow = Outputs::default();
                     sim.outputs_to(depth, &mut shallow);
                     for v in model.variables.iter().filter(|v| matches!(v.causality, Causality::Output | Causality::Local)) {
-                        if output_depth(v.var) <= depth {
-                            let (a, b) = (output(&shallow, v.var).unwrap(), output(&full, v.var).unwrap());
-                            assert_eq!(a.to_bits(), b.to_bits(), "{}: {} at {depth:?}", model.identifier, v.name);
-                        }
+                        let a = match output_depth(v.var) {
+                            // A state output is read from the state, at every depth.
+                            Depth::Nothing => sim.state_output(state_index(v.var).unwrap()),
+                            d if d <= depth => output(&shallow, v.var).unwrap(),
+                            _ => continue,
+                        };
+                        let b = output(&full, v.var).unwrap();
+                        assert_eq!(a.to_bits(), b.to_bits(), "{}: {} at {depth:?}", model.identifier, v.name);
                     }
                 }
             }

@@ -12,6 +12,9 @@ use model_description::{Causality, ModelInterface, Var, VarType, Variability, Va
 /// How a value reference is served.
 #[derive(Debug, Clone, Copy)]
 pub enum Slot {
+    /// An output or a local variable that is a state (internal index): read
+    /// from the state, nothing computed.
+    State(usize),
     /// Computed by the model: an output or a local variable, how deep, and
     /// how to read it from the outputs.
     Computed { depth: Depth, read: fn(&Outputs) -> f64 },
@@ -29,6 +32,9 @@ pub fn slots(model: &ModelInterface) -> Result<Vec<Slot>, String> {
         .iter()
         .map(|v| {
             Ok(match (v.causality, v.var_type) {
+                _ if is_computed(v) && binding::output_depth(v.var) == Depth::Nothing => {
+                    Slot::State(binding::state_index(v.var).ok_or_else(|| format!("{} is not wired to a model state", v.name))?)
+                }
                 _ if is_computed(v) => Slot::Computed {
                     depth: binding::output_depth(v.var),
                     read: binding::output_reader(v.var).ok_or_else(|| format!("{} is not wired to a model output", v.name))?,
@@ -160,6 +166,12 @@ impl Instance {
         if self.depth >= depth {
             return Ok(());
         }
+        self.compute_outputs(depth)
+    }
+
+    /// Out of line: a read that finds the outputs computed stays small.
+    #[inline(never)]
+    fn compute_outputs(&mut self, depth: Depth) -> Outcome {
         match &self.simulation {
             Some(sim) => sim.outputs_to(depth, &mut self.cache),
             None => self.fresh_simulation()?.outputs_to(depth, &mut self.cache),
@@ -188,21 +200,37 @@ impl Instance {
     pub fn get_real(&mut self, refs: &[u32], values: &mut [f64]) -> Outcome {
         for (&vr, value) in refs.iter().zip(values.iter_mut()) {
             *value = match self.slots.get(vr as usize) {
+                Some(&Slot::State(i)) => match &self.simulation {
+                    Some(sim) => sim.state_output(i),
+                    None => self.state_at_rest(i)?,
+                },
                 Some(&Slot::Computed { depth, read }) => {
                     self.ensure(depth)?;
                     read(&self.cache)
                 }
                 Some(&Slot::Input(input)) => self.simulation.as_ref().map_or(&self.inputs, |s| s.inputs()).value(input),
                 Some(&Slot::RealParameter(var)) => *binding::real_parameter(&mut self.parameters, var).ok_or_else(|| unwired(var))?,
-                Some(&Slot::Calculated(var)) => {
-                    let modes = self.modes()?;
-                    binding::calculated(&modes, var).ok_or_else(|| unwired(var))?
-                }
+                Some(&Slot::Calculated(var)) => self.calculated(var)?,
                 // Unknown, or not a Real: the lookup says which.
                 _ => return self.lookup(vr, "Real").and_then(|v| Err(unwired(v.var))),
             };
         }
         Ok(())
+    }
+
+    /// A state before initialisation has ended: the system at rest with the
+    /// parameters as set so far.
+    #[inline(never)]
+    fn state_at_rest(&self, i: usize) -> Outcome<f64> {
+        Ok(self.fresh_simulation()?.state_output(i))
+    }
+
+    /// A calculated parameter (a linear mode's frequency or damping), out
+    /// of line: the mode table is large and rarely read.
+    #[inline(never)]
+    fn calculated(&mut self, var: Var) -> Outcome<f64> {
+        let modes = self.modes()?;
+        binding::calculated(&modes, var).ok_or_else(|| unwired(var))
     }
 
     pub fn get_integer(&mut self, refs: &[u32], values: &mut [i32]) -> Outcome {

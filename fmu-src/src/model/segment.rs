@@ -11,14 +11,13 @@ use super::integrator::Ode;
 use super::outputs::Outputs;
 use super::road::Pieces;
 
-/// How much of the outputs a read needs: the state alone (positions,
-/// velocities, the energy, the controller's states), the forces (road,
-/// elements, accelerations: one evaluation of the equations), or also the
-/// controller's rates.
+/// How much of the outputs a read needs: nothing (an output that is a
+/// state, read from the state itself: Simulation::state_output), the forces
+/// (road, elements, accelerations: one evaluation of the equations), or
+/// also the controller's rates.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
 pub enum Depth {
     Nothing,
-    State,
     Forces,
     Rates,
 }
@@ -70,30 +69,16 @@ impl Segment<'_> {
     /// The outputs at time `t` and state `y` as deep as `depth` into `out`
     /// (the fields of a shallower depth are valid, the others not).
     pub fn outputs_to(&self, t: f64, y: &State, depth: Depth, out: &mut Outputs) {
-        match depth {
-            Depth::Nothing => {}
-            Depth::State => self.state_outputs(y, out),
-            Depth::Forces | Depth::Rates => {
-                let drive = self.drive(t);
-                let r = self.car.respond(y, &drive);
-                let mut dy = [0.0; N_STATES];
-                if depth == Depth::Rates {
-                    self.car.rates(y, &r, &mut dy);
-                }
-                *out = self.assemble(y, &drive, &r, &dy);
-            }
+        if depth == Depth::Nothing {
+            return;
         }
-    }
-
-    /// The outputs that follow from the state alone: no road, no forces.
-    fn state_outputs(&self, y: &State, out: &mut Outputs) {
-        let [zb, vb, thb, wb] = self.car.battery_motion(y);
-        let n = N_DOF;
-        (out.battery[0], out.battery[1], out.battery[3], out.battery[4]) = (zb, vb, thb, wb);
-        (out.chassis[0], out.chassis[1], out.chassis[3], out.chassis[4]) = (y[Z_S], y[Z_S + n], y[THETA_S], y[THETA_S + n]);
-        (out.wheel[0], out.wheel[1], out.wheel[2], out.wheel[3]) = (y[Z_U1], y[Z_U2], y[Z_U1 + n], y[Z_U2 + n]);
-        out.mount_energy = y[ENERGY];
-        out.controller = super::half_car::CONTROLLER_STATES.map(|i| y[i]);
+        let drive = self.drive(t);
+        let r = self.car.respond(y, &drive);
+        let mut dy = [0.0; N_STATES];
+        if depth == Depth::Rates {
+            self.car.rates(y, &r, &mut dy);
+        }
+        *out = self.assemble(y, &drive, &r, &dy);
     }
 
     fn assemble<T: Real>(&self, y: &State<T>, drive: &Drive<T>, r: &Response<T>, dy: &State<T>) -> Outputs<T> {

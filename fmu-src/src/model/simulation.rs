@@ -156,6 +156,21 @@ impl Simulation {
         &self.y
     }
 
+    /// The output that is internal state `i`: the state itself, except the
+    /// bolted battery's motion in Co-Simulation, which follows the chassis
+    /// at x_b (HalfCar::battery_motion). No equations are evaluated.
+    pub fn state_output(&self, i: usize) -> f64 {
+        use super::half_car::{N_DOF, THETA_B, Z_B};
+        let battery = [Z_B, THETA_B, Z_B + N_DOF, THETA_B + N_DOF];
+        match battery.iter().position(|&b| b == i) {
+            Some(k) => {
+                let [z, v, theta, omega] = self.car.battery_motion(&self.y);
+                [z, theta, v, omega][k]
+            }
+            None => self.y.get(i).copied().unwrap_or(f64::NAN),
+        }
+    }
+
     pub fn car(&self) -> &HalfCar {
         &self.car
     }
