@@ -8,6 +8,7 @@
 //! - `.../one call`: the same 20 s in one fmi2DoStep;
 //! - `model_exchange/set states+derivatives`: fmi2SetTime,
 //!   fmi2SetContinuousStates and fmi2GetDerivatives at a new state;
+//!   `.../states+derivatives` the pair without fmi2SetTime;
 //! - `model_exchange/set states+all outputs` and `.../set states`: fmi2GetReal
 //!   of every output at a new state, and the setting alone;
 //! - `lifecycle/instantiate+free`.
@@ -119,6 +120,13 @@ fn main() {
         });
         per_call("set states+derivatives", &mut |i, t, x| {
             i.set_time(t);
+            i.set_states(x);
+            i.derivatives(&mut dx);
+            black_box(&dx);
+        });
+        // The pair of the target, at a fixed time (a host's solver
+        // calls fmi2SetTime too: the row above).
+        per_call("states+derivatives", &mut |i, _, x| {
             i.set_states(x);
             i.derivatives(&mut dx);
             black_box(&dx);

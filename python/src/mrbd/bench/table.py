@@ -264,11 +264,14 @@ def fmi_calls_part(t, crit, label, share):
           None if r is None else r < 1.0)
     t.add("(h)", "fmi2GetReal of one position after a step", ns(get_one), "", f"< {ONE_POSITION_MAX_NS:g} ns",
           None if get_one is None else get_one < ONE_POSITION_MAX_NS)
-    pair, set_states, at_state = me("set states+derivatives"), me("set states"), me("set states+all outputs")
+    iteration, set_states, at_state = me("set states+derivatives"), me("set states"), me("set states+all outputs")
+    pair = me("states+derivatives")
     outputs = None if set_states is None or at_state is None else at_state - set_states
     r = ratio(pair, rhs)
-    t.add("(h)", "ME: fmi2SetTime + fmi2SetContinuousStates + fmi2GetDerivatives", ns(pair), rhs_ratio(r),
+    t.add("(h)", "ME: fmi2SetContinuousStates + fmi2GetDerivatives", ns(pair), rhs_ratio(r),
           f"≤ {ME_PAIR_VS_RHS_MAX:g}× RHS", None if r is None else r <= ME_PAIR_VS_RHS_MAX)
+    t.add("(h)", "ME: the same with fmi2SetTime (a host solver's right-hand side)", ns(iteration),
+          rhs_ratio(ratio(iteration, rhs)))
     t.add("(h)", "ME: fmi2GetReal of all outputs at a new state", ns(outputs), rhs_ratio(ratio(outputs, rhs)))
     if share and share.get("fmu_cpu_s") is not None:
         fmu, fmpy = share["fmu_cpu_s"], share["fmpy_cpu_s"]
