@@ -256,8 +256,10 @@ impl Instance<'_> {
         assert_eq!(status, fmi2Status::OK, "fmi2GetReal");
     }
 
-    fn me(&self) -> ModelExchangeFunctions {
-        self.fmu.model_exchange.expect("the binary has no Model Exchange functions")
+    /// By reference: copying the table of function pointers per call was a
+    /// cost of this harness, not of the FMU.
+    fn me(&self) -> &ModelExchangeFunctions {
+        self.fmu.model_exchange.as_ref().expect("the binary has no Model Exchange functions")
     }
 
     /// Model Exchange: the continuous states now.

@@ -17,19 +17,6 @@ pub struct EventUpdate {
     pub next_event_time: Option<f64>,
 }
 
-/// Whether every value is finite, without a branch per value (the hot
-/// path of a host's solver; the index of the first bad value is looked up
-/// only when there is one). On the bits: a value is infinite or NaN when its
-/// exponent field is all ones, and exactly then adding 1 to that field
-/// carries into the sign bit; or-ing the results keeps any such carry. Three
-/// integer operations per value, two values per SSE2 instruction.
-fn all_finite(x: &[f64]) -> bool {
-    const MAGNITUDE: u64 = !(1 << 63);
-    const EXPONENT_ONE: u64 = 1 << 52;
-    let carries = x.iter().fold(0u64, |acc, v| acc | ((v.to_bits() & MAGNITUDE) + EXPONENT_ONE));
-    carries >> 63 == 0
-}
-
 impl Instance {
     /// The simulation the host moves (it exists once initialisation has ended).
     fn running_simulation(&mut self) -> Outcome<&mut Simulation> {
@@ -37,12 +24,17 @@ impl Instance {
     }
 
     /// `what` (an array of the host) has `n` elements: it must have one per state.
+    #[inline]
     pub fn check_state_count(&self, n: usize, what: &str) -> Outcome {
-        let nx = self.states.len();
-        if n != nx {
-            return error(format!("{what} has {n} elements, but {} has {nx} continuous states", self.model.identifier));
+        if n != self.states.len() {
+            return self.wrong_state_count(n, what);
         }
         Ok(())
+    }
+
+    #[cold]
+    fn wrong_state_count(&self, n: usize, what: &str) -> Outcome {
+        error(format!("{what} has {n} elements, but {} has {} continuous states", self.model.identifier, self.states.len()))
     }
 
     pub fn enter_event_mode(&mut self) -> Outcome {
@@ -102,12 +94,11 @@ impl Instance {
 
     pub fn set_continuous_states(&mut self, x: &[f64]) -> Outcome {
         self.check_state_count(x.len(), "x")?;
-        if !all_finite(x) {
-            return self.not_finite_state(x);
-        }
         // Borrowed field by field: the state map is not copied per call.
         let sim = self.simulation.as_mut().ok_or_else(|| Failure::Fatal("no simulation in this state".to_string()))?;
-        self.states.scatter(x, sim.state_mut());
+        if !self.states.scatter(x, sim.state_mut()) {
+            return self.not_finite_state(x);
+        }
         self.depth = Depth::Nothing;
         Ok(())
     }
@@ -129,6 +120,7 @@ impl Instance {
 
     pub fn get_continuous_states(&self, x: &mut [f64]) -> Outcome {
         self.check_state_count(x.len(), "x")?;
+        // Finite: only finite states are ever set.
         self.states.gather(&self.internal_state()?, x);
         Ok(())
     }
@@ -140,8 +132,7 @@ impl Instance {
             Some(sim) => sim.derivatives(&mut dy),
             None => self.fresh_simulation()?.derivatives(&mut dy),
         }
-        self.states.gather(&dy, dx);
-        if !all_finite(dx) {
+        if !self.states.gather(&dy, dx) {
             return Err(self.not_finite_derivative(dx));
         }
         Ok(())
@@ -171,21 +162,3 @@ impl Instance {
     }
 }
 
-#[cfg(test)]
-mod tests {
-    use super::all_finite;
-
-    #[test]
-    fn all_finite_finds_every_kind_of_non_finite_value_anywhere() {
-        let finite = [0.0, -0.0, 1.0, -1.0, f64::MAX, f64::MIN, f64::MIN_POSITIVE, 5e-324, -5e-324, 1e300, -1e-300];
-        assert!(all_finite(&finite));
-        assert!(all_finite(&[]));
-        for bad in [f64::NAN, -f64::NAN, f64::INFINITY, f64::NEG_INFINITY, f64::from_bits(0x7ff0_0000_0000_0001), f64::from_bits(0xfff8_dead_beef_0000)] {
-            for k in 0..=finite.len() {
-                let mut x = finite.to_vec();
-                x.insert(k, bad);
-                assert!(!all_finite(&x), "{bad} at {k} passed");
-            }
-        }
-    }
-}

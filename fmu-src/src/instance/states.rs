@@ -14,8 +14,8 @@ pub struct StateMap {
     nominal: [f64; N_STATES],
     /// The permutation as straight-line code for this model (a host's
     /// solver moves a state vector through it at every right-hand side).
-    scatter: fn(&[f64], &mut State),
-    gather: fn(&State, &mut [f64]),
+    scatter: fn(&[f64], &mut State) -> bool,
+    gather: fn(&State, &mut [f64]) -> bool,
 }
 
 /// The internal indices of a model's states in the host's order (that of
@@ -63,30 +63,48 @@ const fn orders_are_valid() -> bool {
 }
 const _: () = assert!(orders_are_valid(), "a model declares a state that is not wired to the internal layout");
 
-/// With the model a constant, the loop unrolls into moves between fixed
-/// slots: no index table, no bounds check per value.
-fn scatter_model<const M: usize>(x: &[f64], y: &mut State) {
-    let (index, len) = ORDERS[M];
-    if x.len() >= len {
-        for k in 0..len {
-            y[index[k]] = x[k];
-        }
-    }
+/// Whether every value is finite, without a branch per value (the hot
+/// path of a host's solver; the index of the first bad value is looked up
+/// only when there is one). On the bits: a value is infinite or NaN when its
+/// exponent field is all ones, and exactly then adding 1 to that field
+/// carries into the sign bit; or-ing the results keeps any such carry. Three
+/// integer operations per value, two values per SSE2 instruction.
+fn all_finite(x: &[f64]) -> bool {
+    const MAGNITUDE: u64 = !(1 << 63);
+    const EXPONENT_ONE: u64 = 1 << 52;
+    let carries = x.iter().fold(0u64, |acc, v| acc | ((v.to_bits() & MAGNITUDE) + EXPONENT_ONE));
+    carries >> 63 == 0
 }
 
-fn gather_model<const M: usize>(y: &State, x: &mut [f64]) {
+/// With the model a constant, the loops unroll into moves between fixed
+/// slots (no index table, no bounds check per value) and a finiteness test
+/// of fixed length. Nothing is written unless all nx values are finite.
+fn scatter_model<const M: usize>(x: &[f64], y: &mut State) -> bool {
     let (index, len) = ORDERS[M];
-    if x.len() >= len {
-        for k in 0..len {
-            x[k] = y[index[k]];
-        }
+    let Some(x) = x.get(..len) else { return false };
+    if !all_finite(x) {
+        return false;
     }
+    for k in 0..len {
+        y[index[k]] = x[k];
+    }
+    true
+}
+
+/// Writes nx values and says whether all of them are finite.
+fn gather_model<const M: usize>(y: &State, x: &mut [f64]) -> bool {
+    let (index, len) = ORDERS[M];
+    let Some(x) = x.get_mut(..len) else { return false };
+    for k in 0..len {
+        x[k] = y[index[k]];
+    }
+    all_finite(x)
 }
 
 impl StateMap {
     pub fn of(model: &ModelInterface) -> Result<Self, String> {
-        type Scatter = fn(&[f64], &mut State);
-        type Gather = fn(&State, &mut [f64]);
+        type Scatter = fn(&[f64], &mut State) -> bool;
+        type Gather = fn(&State, &mut [f64]) -> bool;
         let (scatter, gather, order): (Scatter, Gather, _) = match model.kind {
             ModelKind::HalfCar => (scatter_model::<0>, gather_model::<0>, ORDERS[0]),
             ModelKind::Pack => (scatter_model::<1>, gather_model::<1>, ORDERS[1]),
@@ -111,14 +129,17 @@ impl StateMap {
     }
 
     /// The host's state vector `x` (nx values) into the internal state `y`
-    /// (the states the model does not declare are left as they are).
-    pub fn scatter(&self, x: &[f64], y: &mut State) {
-        (self.scatter)(x, y);
+    /// (the states the model does not declare are left as they are), if all
+    /// are finite; false, and `y` unchanged, if not.
+    #[must_use]
+    pub fn scatter(&self, x: &[f64], y: &mut State) -> bool {
+        (self.scatter)(x, y)
     }
 
-    /// The internal vector `y` (state or derivative) in the host's order into `x` (nx values).
-    pub fn gather(&self, y: &State, x: &mut [f64]) {
-        (self.gather)(y, x);
+    /// The internal vector `y` (state or derivative) in the host's order
+    /// into `x` (nx values); whether they are all finite.
+    pub fn gather(&self, y: &State, x: &mut [f64]) -> bool {
+        (self.gather)(y, x)
     }
 
     /// The number of continuous states, nx.
@@ -150,7 +171,7 @@ mod tests {
             let map = StateMap::of(model).unwrap();
             let x: Vec<f64> = (1..=map.len()).map(|k| k as f64).collect();
             let mut y = [0.0; N_STATES];
-            map.scatter(&x, &mut y);
+            assert!(map.scatter(&x, &mut y));
             for (k, &i) in map.indices().iter().enumerate() {
                 assert_eq!(y[i], x[k], "{}: host state {k} is not in slot {i}", model.identifier);
             }
@@ -158,8 +179,22 @@ mod tests {
             let untouched = (0..N_STATES).filter(|i| !map.indices().contains(i)).count();
             assert_eq!(y.iter().filter(|&&v| v == 0.0).count(), untouched, "{}", model.identifier);
             let mut back = vec![0.0; map.len()];
-            map.gather(&y, &mut back);
+            assert!(map.gather(&y, &mut back));
             assert_eq!(back, x, "{}", model.identifier);
+        }
+    }
+
+    #[test]
+    fn all_finite_finds_every_kind_of_non_finite_value_anywhere() {
+        let finite = [0.0, -0.0, 1.0, -1.0, f64::MAX, f64::MIN, f64::MIN_POSITIVE, 5e-324, -5e-324, 1e300, -1e-300];
+        assert!(all_finite(&finite));
+        assert!(all_finite(&[]));
+        for bad in [f64::NAN, -f64::NAN, f64::INFINITY, f64::NEG_INFINITY, f64::from_bits(0x7ff0_0000_0000_0001), f64::from_bits(0xfff8_dead_beef_0000)] {
+            for k in 0..=finite.len() {
+                let mut x = finite.to_vec();
+                x.insert(k, bad);
+                assert!(!all_finite(&x), "{bad} at {k} passed");
+            }
         }
     }
 }
