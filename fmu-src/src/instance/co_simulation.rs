@@ -57,12 +57,15 @@ impl Instance {
         let Some(sim) = self.simulation.as_mut() else {
             return Err(Failure::Fatal("no simulation in step mode".to_string()));
         };
-        if !(step > 0.0 && step.is_finite()) {
+        // Two comparisons (NaN fails both): the same test as is_finite, cheaper.
+        if !(step > 0.0 && step < f64::INFINITY) {
             return error(format!("communicationStepSize = {step} s must be finite and > 0"));
         }
         let t = sim.time();
         // Importers that accumulate time drift by a few ulps; more than that is a mistake.
-        if !communication_point.is_finite() || (communication_point - t).abs() > 1e-9 * t.abs().max(1.0) {
+        // Written so that NaN and ±inf fail the comparison itself.
+        #[allow(clippy::neg_cmp_op_on_partial_ord)]
+        if !((communication_point - t).abs() <= 1e-9 * t.abs().max(1.0)) {
             return error(format!("currentCommunicationPoint = {communication_point} s does not match the instance's time {t} s"));
         }
         let t_end = communication_point + step;

@@ -63,7 +63,9 @@ impl Segment<'_> {
         let r = self.car.respond(y, drive);
         let mut dy = [T::default(); N_STATES];
         self.car.rates(y, &r, &mut dy);
-        self.assemble(y, drive, &r, &dy)
+        let mut out = Outputs::default();
+        self.assemble(y, drive, &r, &dy, &mut out);
+        out
     }
 
     /// The outputs at time `t` and state `y` as deep as `depth` into `out`
@@ -78,10 +80,12 @@ impl Segment<'_> {
         if depth == Depth::Rates {
             self.car.rates(y, &r, &mut dy);
         }
-        *out = self.assemble(y, &drive, &r, &dy);
+        self.assemble(y, &drive, &r, &dy, out);
     }
 
-    fn assemble<T: Real>(&self, y: &State<T>, drive: &Drive<T>, r: &Response<T>, dy: &State<T>) -> Outputs<T> {
+    /// Field by field into `out`: an Outputs returned by value was copied
+    /// (twice) on the way into the instance's cache.
+    fn assemble<T: Real>(&self, y: &State<T>, drive: &Drive<T>, r: &Response<T>, dy: &State<T>, out: &mut Outputs<T>) {
         let car = self.car;
         let [zb, vb, thb, wb] = car.battery_motion(y);
         let a = &r.acceleration;
@@ -96,31 +100,29 @@ impl Segment<'_> {
         };
         let mre = car.mount == Mount::Mre;
         let n = N_DOF;
-        let chassis = match car.subsystem {
+        out.chassis = match car.subsystem {
             Subsystem::Pack => {
                 let [z, th, v, w] = drive.chassis;
                 [z, v, T::default(), th, w, T::default()]
             }
             _ => [y[Z_S], y[Z_S + n], a[Z_S], y[THETA_S], y[THETA_S + n], a[THETA_S]],
         };
-        let controller = super::half_car::CONTROLLER_STATES;
-        Outputs {
-            battery: [zb, vb, a_b, thb, wb, alpha_b],
-            chassis,
-            wheel: [y[Z_U1], y[Z_U2], y[Z_U1 + n], y[Z_U2 + n], a[Z_U1], a[Z_U2]],
-            road: [drive.road.front.z, drive.road.rear.z],
-            road_rate: [drive.road.front.v, drive.road.rear.v],
-            mount_deflection: r.elements.mount_deflection,
-            mount_deflection_rate: r.elements.mount_rate,
-            mount_force: r.battery_force,
-            mount_current: if mre { r.currents } else { [T::default(); 2] },
-            mount_power: r.mount_power,
-            mount_energy: y[ENERGY],
-            control: [r.control.surface, r.control.force_demand],
-            current_command: if mre { r.commands } else { [T::default(); 2] },
-            pack: r.pack_load,
-            controller: controller.map(|i| y[i]),
-            controller_rates: controller.map(|i| dy[i]),
+        out.battery = [zb, vb, a_b, thb, wb, alpha_b];
+        out.wheel = [y[Z_U1], y[Z_U2], y[Z_U1 + n], y[Z_U2 + n], a[Z_U1], a[Z_U2]];
+        out.road = [drive.road.front.z, drive.road.rear.z];
+        out.road_rate = [drive.road.front.v, drive.road.rear.v];
+        out.mount_deflection = r.elements.mount_deflection;
+        out.mount_deflection_rate = r.elements.mount_rate;
+        out.mount_force = r.battery_force;
+        out.mount_current = if mre { r.currents } else { [T::default(); 2] };
+        out.mount_power = r.mount_power;
+        out.mount_energy = y[ENERGY];
+        out.control = [r.control.surface, r.control.force_demand];
+        out.current_command = if mre { r.commands } else { [T::default(); 2] };
+        out.pack = r.pack_load;
+        for (k, &i) in super::half_car::CONTROLLER_STATES.iter().enumerate() {
+            out.controller[k] = y[i];
+            out.controller_rates[k] = dy[i];
         }
     }
 }
