@@ -130,11 +130,19 @@ impl Instance {
         let mut dy = [0.0; N_STATES];
         match &self.simulation {
             Some(sim) => sim.derivatives(&mut dy),
-            None => self.fresh_simulation()?.derivatives(&mut dy),
+            None => self.derivatives_at_rest(&mut dy)?,
         }
         if !self.states.gather(&dy, dx) {
             return Err(self.not_finite_derivative(dx));
         }
+        Ok(())
+    }
+
+    /// Before initialisation has ended: the system at rest with the
+    /// parameters as set so far (out of line: a whole simulation is built).
+    #[inline(never)]
+    fn derivatives_at_rest(&self, dy: &mut [f64; N_STATES]) -> Outcome {
+        self.fresh_simulation()?.derivatives(dy);
         Ok(())
     }
 
