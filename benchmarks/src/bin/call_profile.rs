@@ -6,7 +6,9 @@
 //!
 //! Scenarios (MRE 2 A, 20 km/h, 4 s simulated): cs-all (1 ms steps, every
 //! output read after each), cs-positions (six positions read),
-//! cs-one-position (battery.z read), cs-steps
+//! cs-one-position (battery.z read), get-one-position and get-all (4000
+//! fmi2GetReal of battery.z or of every output after one step: the call
+//! alone, its data in cache), cs-steps
 //! (nothing read), cs-one-call (one fmi2DoStep of 4 s), me-rhs (4000 Model
 //! Exchange right-hand sides: set time, set states, get derivatives),
 //! me-outputs (4000 states set and every output read), me-pair (as me-rhs
@@ -82,6 +84,16 @@ fn run(fmu: &Fmu, scenario: &str, n: u32) {
             black_box(&values);
         }
         "cs-one-call" => fmu.start(&starts, SIMULATED).do_step(0.0, SIMULATED),
+        "get-one-position" | "get-all" => {
+            let refs = if scenario == "get-all" { fmu.outputs.clone() } else { fmu.references(&POSITIONS[..1]).unwrap() };
+            let mut values = vec![0.0; refs.len()];
+            let mut instance = fmu.start(&starts, SIMULATED);
+            instance.do_step(0.0, H);
+            for _ in 0..n {
+                instance.get(black_box(&refs), &mut values);
+            }
+            black_box(&values);
+        }
         "me-rhs" | "me-pair" | "me-outputs" => {
             let mut instance = fmu.start_model_exchange(&starts, SIMULATED);
             let nx = fmu.description.states;

@@ -19,6 +19,7 @@ use crate::abi::logger::{Category, Logger};
 use crate::binding;
 use crate::model::inputs::Inputs;
 use crate::model::segment::Depth;
+use crate::model::outputs::OUTPUT_VALUES;
 use crate::model::{ModelParameters, Outputs, ParameterSet, Simulation, Stepping};
 use model_description::{Causality, ModelInterface, Variable};
 use values::Slot;
@@ -64,8 +65,10 @@ pub struct Instance {
     simulation: Option<Simulation>,
     /// The outputs at the present time and state, computed on the first
     /// read as deep as that read needs (`depth`) and kept until something
-    /// changes.
+    /// changes; `flat` holds the same values in the flat layout
+    /// (model/outputs.rs), which a read indexes.
     cache: Outputs,
+    flat: [f64; OUTPUT_VALUES],
     depth: Depth,
     /// How each value reference is read and written, by value reference.
     slots: Vec<Slot>,
@@ -98,6 +101,7 @@ impl Instance {
             stop_time: None,
             simulation: None,
             cache: Outputs::default(),
+            flat: [0.0; OUTPUT_VALUES],
             depth: Depth::Nothing,
             slots: values::slots(model).map_err(Failure::Fatal)?,
             modes: None,

@@ -5,7 +5,7 @@
 use super::{as_f64, error, is_computed, Failure, Instance, Mode, Outcome, Value};
 use crate::binding;
 use crate::model::inputs::Input;
-use crate::model::outputs::Outputs;
+use crate::model::outputs::{Outputs, OUTPUT_VALUES};
 use crate::model::segment::Depth;
 use model_description::{Causality, ModelInterface, Var, VarType, Variability, Variable};
 
@@ -16,8 +16,8 @@ pub enum Slot {
     /// from the state, nothing computed.
     State(usize),
     /// Computed by the model: an output or a local variable, how deep, and
-    /// how to read it from the outputs.
-    Computed { depth: Depth, read: fn(&Outputs) -> f64 },
+    /// where it is in the flat layout of the outputs (model/outputs.rs).
+    Computed { depth: Depth, index: usize },
     Input(Input),
     RealParameter(Var),
     Calculated(Var),
@@ -35,10 +35,7 @@ pub fn slots(model: &ModelInterface) -> Result<Vec<Slot>, String> {
                 _ if is_computed(v) && binding::output_depth(v.var) == Depth::Nothing => {
                     Slot::State(binding::state_index(v.var).ok_or_else(|| format!("{} is not wired to a model state", v.name))?)
                 }
-                _ if is_computed(v) => Slot::Computed {
-                    depth: binding::output_depth(v.var),
-                    read: binding::output_reader(v.var).ok_or_else(|| format!("{} is not wired to a model output", v.name))?,
-                },
+                _ if is_computed(v) => Slot::Computed { depth: binding::output_depth(v.var), index: flat_index(v)? },
                 (Causality::Input, _) => Slot::Input(binding::input(v.var).ok_or_else(|| format!("{} is not wired to a model input", v.name))?),
                 (Causality::CalculatedParameter, _) => Slot::Calculated(v.var),
                 (Causality::Parameter, VarType::Real) => Slot::RealParameter(v.var),
@@ -46,6 +43,17 @@ pub fn slots(model: &ModelInterface) -> Result<Vec<Slot>, String> {
             })
         })
         .collect()
+}
+
+/// Where `v` is in the flat layout: its reader applied to outputs that hold
+/// their own positions (so the readers in binding.rs stay the one mapping).
+fn flat_index(v: &Variable) -> Result<usize, String> {
+    let read = binding::output_reader(v.var).ok_or_else(|| format!("{} is not wired to a model output", v.name))?;
+    let position = read(&Outputs::numbered());
+    match (0..OUTPUT_VALUES).find(|&k| k as f64 == position) {
+        Some(k) => Ok(k),
+        None => Err(format!("{} is read from outside the outputs' flat layout", v.name)),
+    }
 }
 
 fn unwired(var: Var) -> Failure {
@@ -176,6 +184,7 @@ impl Instance {
             Some(sim) => sim.outputs_to(depth, &mut self.cache),
             None => self.fresh_simulation()?.outputs_to(depth, &mut self.cache),
         }
+        self.cache.flatten(&mut self.flat);
         self.depth = depth;
         Ok(())
     }
@@ -199,23 +208,37 @@ impl Instance {
 
     pub fn get_real(&mut self, refs: &[u32], values: &mut [f64]) -> Outcome {
         for (&vr, value) in refs.iter().zip(values.iter_mut()) {
-            *value = match self.slots.get(vr as usize) {
-                Some(&Slot::State(i)) => match &self.simulation {
-                    Some(sim) => sim.state_output(i),
-                    None => self.state_at_rest(i)?,
-                },
-                Some(&Slot::Computed { depth, read }) => {
+            // The two kinds a master reads after every step first, by plain
+            // comparisons; everything else out of line.
+            let slot = self.slots.get(vr as usize).copied();
+            *value = match (slot, &self.simulation) {
+                (Some(Slot::Computed { depth, index }), _) => {
                     self.ensure(depth)?;
-                    read(&self.cache)
+                    self.flat.get(index).copied().unwrap_or(f64::NAN)
                 }
-                Some(&Slot::Input(input)) => self.simulation.as_ref().map_or(&self.inputs, |s| s.inputs()).value(input),
-                Some(&Slot::RealParameter(var)) => *binding::real_parameter(&mut self.parameters, var).ok_or_else(|| unwired(var))?,
-                Some(&Slot::Calculated(var)) => self.calculated(var)?,
-                // Unknown, or not a Real: the lookup says which.
-                _ => return self.lookup(vr, "Real").and_then(|v| Err(unwired(v.var))),
+                (Some(Slot::State(i)), Some(sim)) => sim.state_output(i),
+                _ => self.read_other(vr, slot)?,
             };
         }
         Ok(())
+    }
+
+    /// A Real that is neither a computed output nor a state of the running
+    /// simulation: inputs, parameters, calculated parameters, states before
+    /// initialisation has ended, or a reference that is not a Real.
+    #[inline(never)]
+    fn read_other(&mut self, vr: u32, slot: Option<Slot>) -> Outcome<f64> {
+        Ok(match slot {
+            Some(Slot::State(i)) => match &self.simulation {
+                Some(sim) => sim.state_output(i),
+                None => self.state_at_rest(i)?,
+            },
+            Some(Slot::Input(input)) => self.simulation.as_ref().map_or(&self.inputs, |s| s.inputs()).value(input),
+            Some(Slot::RealParameter(var)) => *binding::real_parameter(&mut self.parameters, var).ok_or_else(|| unwired(var))?,
+            Some(Slot::Calculated(var)) => self.calculated(var)?,
+            // Unknown, or not a Real: the lookup says which.
+            _ => return self.lookup(vr, "Real").and_then(|v| Err(unwired(v.var))),
+        })
     }
 
     /// A state before initialisation has ended: the system at rest with the

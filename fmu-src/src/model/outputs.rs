@@ -60,3 +60,96 @@ impl<T: Copy> Outputs<T> {
         }
     }
 }
+
+/// How many numbers one `Outputs` holds (every field is f64 or an array of f64).
+pub const OUTPUT_VALUES: usize = std::mem::size_of::<Outputs>() / std::mem::size_of::<f64>();
+
+/// A field of `Outputs`: a number or an array of them, laid out in order.
+trait Flat {
+    fn write(&self, out: &mut [f64], at: &mut usize);
+    fn number(&mut self, at: &mut usize);
+}
+
+impl Flat for f64 {
+    fn write(&self, out: &mut [f64], at: &mut usize) {
+        if let Some(slot) = out.get_mut(*at) {
+            *slot = *self;
+        }
+        *at += 1;
+    }
+    fn number(&mut self, at: &mut usize) {
+        *self = *at as f64;
+        *at += 1;
+    }
+}
+
+impl<const K: usize> Flat for [f64; K] {
+    fn write(&self, out: &mut [f64], at: &mut usize) {
+        if let Some(slots) = out.get_mut(*at..*at + K) {
+            slots.copy_from_slice(self);
+        }
+        *at += K;
+    }
+    fn number(&mut self, at: &mut usize) {
+        for v in self.iter_mut() {
+            v.number(at);
+        }
+    }
+}
+
+/// Every field once, in one order: the flat layout of the instance's cache.
+macro_rules! flat_layout {
+    ($($field:ident),* $(,)?) => {
+        impl Outputs {
+            /// All values in the flat layout, so that a read is one index.
+            pub fn flatten(&self, out: &mut [f64; OUTPUT_VALUES]) {
+                let mut at = 0;
+                $( Flat::write(&self.$field, out, &mut at); )*
+            }
+
+            /// Outputs whose every value is its own position in the flat layout:
+            /// reading a field from it gives that field's index.
+            pub fn numbered() -> Self {
+                let mut o = Self::default();
+                let mut at = 0;
+                $( Flat::number(&mut o.$field, &mut at); )*
+                o
+            }
+        }
+    };
+}
+
+flat_layout!(
+    battery,
+    chassis,
+    wheel,
+    road,
+    road_rate,
+    mount_deflection,
+    mount_deflection_rate,
+    mount_force,
+    mount_current,
+    mount_power,
+    mount_energy,
+    control,
+    current_command,
+    pack,
+    controller,
+    controller_rates,
+);
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_flat_layout_covers_every_value_once() {
+        let numbered = Outputs::numbered();
+        let mut flat = [f64::NAN; OUTPUT_VALUES];
+        numbered.flatten(&mut flat);
+        // Every position holds its own index: none skipped, none twice, none past the end.
+        for (k, v) in flat.iter().enumerate() {
+            assert_eq!(*v, k as f64);
+        }
+    }
+}

@@ -159,16 +159,20 @@ impl Simulation {
     /// The output that is internal state `i`: the state itself, except the
     /// bolted battery's motion in Co-Simulation, which follows the chassis
     /// at x_b (HalfCar::battery_motion). No equations are evaluated.
+    #[inline]
     pub fn state_output(&self, i: usize) -> f64 {
-        use super::half_car::{N_DOF, THETA_B, Z_B};
-        let battery = [Z_B, THETA_B, Z_B + N_DOF, THETA_B + N_DOF];
-        match battery.iter().position(|&b| b == i) {
-            Some(k) => {
-                let [z, v, theta, omega] = self.car.battery_motion(&self.y);
-                [z, theta, v, omega][k]
+        use super::half_car::{Mount, N_DOF, THETA_B, Z_B};
+        if self.car.mount == Mount::Bolted && !self.car.bolted_battery_states {
+            let [z, v, theta, omega] = self.car.battery_motion(&self.y);
+            match i {
+                Z_B => return z,
+                THETA_B => return theta,
+                i if i == Z_B + N_DOF => return v,
+                i if i == THETA_B + N_DOF => return omega,
+                _ => {}
             }
-            None => self.y.get(i).copied().unwrap_or(f64::NAN),
         }
+        self.y.get(i).copied().unwrap_or(f64::NAN)
     }
 
     pub fn car(&self) -> &HalfCar {
