@@ -101,13 +101,16 @@ fn main() {
         let b_: Vec<f64> = (0..nx).map(|i| x[i] + 1e-3 * (i as f64 + 2.0).cos()).collect();
         let mut dx = vec![0.0; nx];
         let mut outputs = vec![0.0; fmu.outputs.len()];
-        let mut t = 1.0;
+        // Every sample starts at t = 1 s (the time benches/ode_floor.rs
+        // evaluates its RHS at: both tyres on the road) and moves on 0.1 µs
+        // per call, so each bench sees the same stretch of road.
         let mut per_call = |what: &str, body: &mut dyn FnMut(&mut mrbd_bench::fmu_library::Instance, f64, &[f64])| {
             group.bench_function(BenchmarkId::new(what, "per call"), |bencher| {
                 bencher.iter_custom(|n| {
+                    instance.set_time(1.0);
                     let start = thread_cpu();
                     for k in 0..n * u64::from(BATCH) {
-                        t += 1e-7;
+                        let t = 1.0 + 1e-7 * (k + 1) as f64;
                         body(&mut instance, t, if k % 2 == 0 { &a } else { &b_ });
                     }
                     thread_cpu().saturating_sub(start) / BATCH
@@ -124,8 +127,8 @@ fn main() {
             i.derivatives(&mut dx);
             black_box(&dx);
         });
-        // The pair of the target, at a fixed time (a host's solver
-        // calls fmi2SetTime too: the row above).
+        // The pair of the target, at t = 1 s (a host's solver calls
+        // fmi2SetTime too: the row above).
         per_call("states+derivatives", &mut |i, _, x| {
             i.set_states(x);
             i.derivatives(&mut dx);

@@ -19,6 +19,7 @@ use crate::abi::logger::{Category, Logger};
 use crate::binding;
 use crate::model::inputs::Inputs;
 use crate::model::segment::Depth;
+use crate::model::half_car::N_STATES;
 use crate::model::outputs::OUTPUT_VALUES;
 use crate::model::{ModelParameters, Outputs, ParameterSet, Simulation, Stepping};
 use model_description::{Causality, ModelInterface, Variable};
@@ -69,6 +70,10 @@ pub struct Instance {
     /// (model/outputs.rs), which a read indexes.
     cache: Outputs,
     flat: [f64; OUTPUT_VALUES],
+    /// fmi2GetDerivatives' right-hand side in the internal layout, kept
+    /// between calls so it need not be cleared each time (every call
+    /// overwrites all of it).
+    derivative: [f64; N_STATES],
     depth: Depth,
     /// How each value reference is read and written, by value reference.
     slots: Vec<Slot>,
@@ -102,6 +107,7 @@ impl Instance {
             simulation: None,
             cache: Outputs::default(),
             flat: [0.0; OUTPUT_VALUES],
+            derivative: [0.0; N_STATES],
             depth: Depth::Nothing,
             slots: values::slots(model).map_err(Failure::Fatal)?,
             modes: None,

@@ -127,12 +127,15 @@ impl Instance {
 
     pub fn get_derivatives(&mut self, dx: &mut [f64]) -> Outcome {
         self.check_state_count(dx.len(), "derivatives")?;
-        let mut dy = [0.0; N_STATES];
         match &self.simulation {
-            Some(sim) => sim.derivatives(&mut dy),
-            None => self.derivatives_at_rest(&mut dy)?,
+            Some(sim) => sim.derivatives(&mut self.derivative),
+            None => {
+                let mut dy = [0.0; N_STATES];
+                self.derivatives_at_rest(&mut dy)?;
+                self.derivative = dy;
+            }
         }
-        if !self.states.gather(&dy, dx) {
+        if !self.states.gather(&self.derivative, dx) {
             return Err(self.not_finite_derivative(dx));
         }
         Ok(())

@@ -27,6 +27,7 @@ pub enum Slot {
 
 /// The slots of a model's table, by value reference.
 pub fn slots(model: &ModelInterface) -> Result<Vec<Slot>, String> {
+    let numbered = Outputs::numbered();
     model
         .variables
         .iter()
@@ -35,7 +36,7 @@ pub fn slots(model: &ModelInterface) -> Result<Vec<Slot>, String> {
                 _ if is_computed(v) && binding::output_depth(v.var) == Depth::Nothing => {
                     Slot::State(binding::state_index(v.var).ok_or_else(|| format!("{} is not wired to a model state", v.name))?)
                 }
-                _ if is_computed(v) => Slot::Computed { depth: binding::output_depth(v.var), index: flat_index(v)? },
+                _ if is_computed(v) => Slot::Computed { depth: binding::output_depth(v.var), index: flat_index(v, &numbered)? },
                 (Causality::Input, _) => Slot::Input(binding::input(v.var).ok_or_else(|| format!("{} is not wired to a model input", v.name))?),
                 (Causality::CalculatedParameter, _) => Slot::Calculated(v.var),
                 (Causality::Parameter, VarType::Real) => Slot::RealParameter(v.var),
@@ -46,13 +47,17 @@ pub fn slots(model: &ModelInterface) -> Result<Vec<Slot>, String> {
 }
 
 /// Where `v` is in the flat layout: its reader applied to outputs that hold
-/// their own positions (so the readers in binding.rs stay the one mapping).
-fn flat_index(v: &Variable) -> Result<usize, String> {
+/// their own positions (`numbered`), so the readers in binding.rs stay the
+/// one mapping.
+fn flat_index(v: &Variable, numbered: &Outputs) -> Result<usize, String> {
     let read = binding::output_reader(v.var).ok_or_else(|| format!("{} is not wired to a model output", v.name))?;
-    let position = read(&Outputs::numbered());
-    match (0..OUTPUT_VALUES).find(|&k| k as f64 == position) {
-        Some(k) => Ok(k),
-        None => Err(format!("{} is read from outside the outputs' flat layout", v.name)),
+    let position = read(numbered);
+    // A whole number below OUTPUT_VALUES (NaN and negatives fail the test).
+    let k = position as usize;
+    if (k as f64) == position && k < OUTPUT_VALUES {
+        Ok(k)
+    } else {
+        Err(format!("{} is read from outside the outputs' flat layout", v.name))
     }
 }
 

@@ -340,15 +340,17 @@ impl<const N: usize> Dopri5<N> {
     /// None before the first step or outside the last step.
     pub fn interpolate(&self, t: f64) -> Option<[f64; N]> {
         let mut y = [0.0; N];
-        self.interpolate_into(t, &mut y).then_some(y)
+        self.interpolate_into::<N>(t, &mut y).then_some(y)
     }
 
     /// As [`Dopri5::interpolate`], into `y`; false (and `y` unchanged) where
-    /// no step covers `t`.
-    pub fn interpolate_into(&self, t: f64, y: &mut [f64; N]) -> bool {
+    /// no step covers `t`. The states from `MOVING` on are constant
+    /// (derivative 0, as Ode::dimension says): copied, not interpolated. A
+    /// constant, so that both loops unroll.
+    pub fn interpolate_into<const MOVING: usize>(&self, t: f64, y: &mut [f64; N]) -> bool {
         match self.dense.as_ref().filter(|d| d.covers(t)) {
             Some(d) => {
-                d.at(t, y);
+                d.at::<MOVING>(t, y);
                 true
             }
             None => false,
@@ -399,12 +401,17 @@ impl<const N: usize> DenseStep<N> {
         t >= self.t0 - slack && t <= self.t0 + self.h + slack
     }
 
-    fn at(&self, t: f64, y: &mut [f64; N]) {
+    fn at<const MOVING: usize>(&self, t: f64, y: &mut [f64; N]) {
         let theta = (t - self.t0) / self.h;
         let theta1 = 1.0 - theta;
         let r = &self.r;
-        for i in 0..N {
+        for i in 0..MOVING.min(N) {
             y[i] = r[0][i] + theta * (r[1][i] + theta1 * (r[2][i] + theta * (r[3][i] + theta1 * r[4][i])));
+        }
+        // A constant state's r1..r4 are +0, so the formula above gives
+        // r0 + 0.0 (which turns -0.0 into +0.0): the same, bit for bit.
+        for i in MOVING.min(N)..N {
+            y[i] = r[0][i] + 0.0;
         }
     }
 
@@ -504,6 +511,37 @@ mod tests {
         assert!(worst < 2.3e-9, "interpolation error {worst:e}");
         assert!(worst > 0.0);
         assert!(solver.interpolate(t + 1e-3).is_none(), "no extrapolation past the step");
+    }
+
+    /// An oscillator and two constant states (derivative +0), the first of them -0.0.
+    struct OscillatorAndConstants;
+    impl Ode<4> for OscillatorAndConstants {
+        fn rhs(&self, _t: f64, y: &[f64; 4], dy: &mut [f64; 4]) {
+            *dy = [y[1], -y[0], 0.0, 0.0];
+        }
+        fn dimension(&self) -> usize {
+            2
+        }
+    }
+
+    #[test]
+    fn constant_states_copied_equal_the_full_interpolation_bit_for_bit() {
+        let tol = Tolerance { relative: 1e-10, absolute: 1e-12 };
+        let mut solver = Dopri5::default();
+        let (mut t, mut y) = (0.0, [1.0, 0.0, -0.0, 2.5]);
+        for _ in 0..5 {
+            let t0 = t;
+            assert_eq!(solver.step(&OscillatorAndConstants, &mut t, &mut y, f64::INFINITY, &tol), Ok(()));
+            for f in [0.1, 0.5, 0.9] {
+                let ti = t0 + f * (t - t0);
+                let (mut full, mut moving) = ([f64::NAN; 4], [f64::NAN; 4]);
+                assert!(solver.interpolate_into::<4>(ti, &mut full));
+                assert!(solver.interpolate_into::<2>(ti, &mut moving));
+                assert_eq!(full.map(f64::to_bits), moving.map(f64::to_bits), "at {ti}");
+            }
+        }
+        // The formula turns the -0.0 constant into +0.0, and so does the copy.
+        assert_eq!(solver.interpolate(t).map(|y| y[2].to_bits()), Some(0.0f64.to_bits()));
     }
 
     struct Blowup;

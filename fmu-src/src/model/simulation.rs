@@ -3,7 +3,7 @@
 //! moves time and state in Model Exchange (model_exchange.rs).
 
 use super::control::ControllerGains;
-use super::half_car::{Drive, HalfCar, Response, RoadInput, State, Subsystem, N_STATES};
+use super::half_car::{Drive, HalfCar, Response, RoadInput, State, Subsystem, N_PASSIVE_STATES, N_STATES};
 use super::inputs::{Input, Inputs};
 use super::integrator::{Dopri5, IntegratorError, Ode, Statistics, Tolerance, MAX_STEPS as MAX_STEPS_PER_CALL};
 use super::mre::ParameterSet;
@@ -332,12 +332,22 @@ impl Simulation {
         }
         if self.t_solver == t_end {
             self.y = self.y_solver;
-        } else if !self.solver.interpolate_into(t_end, &mut self.y) {
+        } else if !self.interpolate_communication_point(t_end) {
             // t_end lies inside the last step taken, or this is a bug.
             return Err(IntegratorError::NoInterpolant { t: t_end });
         }
         self.t = t_end;
         Ok(())
+    }
+
+    /// The state at `t_end` from the last step's interpolant; a passive run
+    /// interpolates only the states that move (its controller's are constant).
+    fn interpolate_communication_point(&mut self, t_end: f64) -> bool {
+        if self.car.active_states() == N_PASSIVE_STATES {
+            self.solver.interpolate_into::<N_PASSIVE_STATES>(t_end, &mut self.y)
+        } else {
+            self.solver.interpolate_into::<N_STATES>(t_end, &mut self.y)
+        }
     }
 
     /// The right-hand side the integrator evaluates, road and inputs
