@@ -152,7 +152,6 @@ const NAMES: [&str; N_FUNCTIONS] = [
     "fmi2GetStringStatus",
 ];
 
-
 /// Every state of Co-Simulation an instance can be in and still be talked to.
 const CS_ALIVE: u32 = INST | INIT | STEP | TERM | ERR;
 /// Where values can be read: after initialisation has begun, and for diagnosis.

@@ -60,7 +60,6 @@ functions! {
 
 const N: usize = Function::ALL.len();
 
-
 /// The masks of one interface: where an instance lives, where values are
 /// read, where Float64 and where discrete values are written, where the
 /// model has been initialised and not failed.

@@ -21,7 +21,7 @@ use crate::model::inputs::Inputs;
 use crate::model::segment::Depth;
 use crate::model::half_car::N_STATES;
 use crate::model::outputs::OUTPUT_VALUES;
-use crate::model::{ModelParameters, Outputs, ParameterSet, Simulation, Stepping};
+use crate::model::{ModelParameters, ParameterSet, Simulation, Stepping};
 use model_description::{Causality, ModelInterface, Variable};
 use values::Slot;
 use snapshot::Snapshot;
@@ -64,11 +64,9 @@ pub struct Instance {
     stop_time: Option<f64>,
     /// Exists from the end of initialisation on.
     simulation: Option<Simulation>,
-    /// The outputs at the present time and state, computed on the first
-    /// read as deep as that read needs (`depth`) and kept until something
-    /// changes; `flat` holds the same values in the flat layout
-    /// (model/outputs.rs), which a read indexes.
-    cache: Outputs,
+    /// The outputs at the present time and state in their flat layout
+    /// (model/outputs.rs), computed on the first read as deep as that read
+    /// needs (`depth`) and kept until something changes.
     flat: [f64; OUTPUT_VALUES],
     /// fmi2GetDerivatives' right-hand side in the internal layout, kept
     /// between calls so it need not be cleared each time (every call
@@ -105,7 +103,6 @@ impl Instance {
             start_time: 0.0,
             stop_time: None,
             simulation: None,
-            cache: Outputs::default(),
             flat: [0.0; OUTPUT_VALUES],
             derivative: [0.0; N_STATES],
             depth: Depth::Nothing,

@@ -105,9 +105,15 @@ impl Instance {
 
     #[cold]
     fn not_finite_state(&self, x: &[f64]) -> Outcome {
-        let k = x.iter().position(|v| !v.is_finite()).unwrap_or(0);
-        let name = self.model.states().nth(k).map_or("?", |(s, _)| s.name);
+        let (k, name) = self.first_not_finite(x);
         error(format!("x[{k}] ({name}) = {} is not finite; the states are unchanged", x.get(k).copied().unwrap_or(f64::NAN)))
+    }
+
+    /// The position of the first non-finite value of a state-sized array,
+    /// and the state it belongs to.
+    fn first_not_finite(&self, x: &[f64]) -> (usize, &'static str) {
+        let k = x.iter().position(|v| !v.is_finite()).unwrap_or(0);
+        (k, self.model.states().nth(k).map_or("?", |(s, _)| s.name))
     }
 
     /// The internal state now (at rest before initialisation has ended).
@@ -153,8 +159,7 @@ impl Instance {
     /// Discard asks it for a smaller step; the instance stays usable.
     #[cold]
     fn not_finite_derivative(&self, dx: &[f64]) -> Failure {
-        let k = dx.iter().position(|v| !v.is_finite()).unwrap_or(0);
-        let name = self.model.states().nth(k).map_or("?", |(s, _)| s.name);
+        let (_, name) = self.first_not_finite(dx);
         Failure::Discard(format!("the derivative of {name} is not finite at this state"))
     }
 

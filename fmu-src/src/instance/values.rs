@@ -185,11 +185,12 @@ impl Instance {
     /// Out of line: a read that finds the outputs computed stays small.
     #[inline(never)]
     fn compute_outputs(&mut self, depth: Depth) -> Outcome {
+        let mut outputs = Outputs::default();
         match &self.simulation {
-            Some(sim) => sim.outputs_to(depth, &mut self.cache),
-            None => self.fresh_simulation()?.outputs_to(depth, &mut self.cache),
+            Some(sim) => sim.outputs_to(depth, &mut outputs),
+            None => self.fresh_simulation()?.outputs_to(depth, &mut outputs),
         }
-        self.cache.flatten(&mut self.flat);
+        outputs.flatten(&mut self.flat);
         self.depth = depth;
         Ok(())
     }

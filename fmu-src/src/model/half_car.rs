@@ -143,14 +143,19 @@ impl HalfCar {
     /// The battery's vertical position, velocity, pitch and pitch rate.
     /// When bolted (in Co-Simulation), they follow the chassis at x_b.
     pub fn battery_motion<T: Real>(&self, y: &State<T>) -> [T; 4] {
-        match self.mount {
-            Mount::Bolted if !self.bolted_battery_states => {
-                let x_b = self.vehicle.bolted_battery_x();
-                let (zs, ths, vs, ws) = (y[Z_S], y[THETA_S], y[Z_S + N_DOF], y[THETA_S + N_DOF]);
-                [zs - ths * x_b, vs - ws * x_b, ths, ws]
-            }
-            _ => [y[Z_B], y[Z_B + N_DOF], y[THETA_B], y[THETA_B + N_DOF]],
+        if self.battery_follows_chassis() {
+            let x_b = self.vehicle.bolted_battery_x();
+            let (zs, ths, vs, ws) = (y[Z_S], y[THETA_S], y[Z_S + N_DOF], y[THETA_S + N_DOF]);
+            [zs - ths * x_b, vs - ws * x_b, ths, ws]
+        } else {
+            [y[Z_B], y[Z_B + N_DOF], y[THETA_B], y[THETA_B + N_DOF]]
         }
+    }
+
+    /// Whether the battery's motion is derived from the chassis (bolted, in
+    /// Co-Simulation) rather than held in its own states.
+    pub fn battery_follows_chassis(&self) -> bool {
+        self.mount == Mount::Bolted && !self.bolted_battery_states
     }
 
     /// The initial state: at rest, with the controller's initial estimates
@@ -331,12 +336,12 @@ impl HalfCar {
     pub fn rates<T: Real>(&self, y: &State<T>, r: &Response<T>, dy: &mut State<T>) {
         dy[..N_DOF].copy_from_slice(&y[N_DOF..2 * N_DOF]);
         dy[N_DOF..2 * N_DOF].copy_from_slice(&r.acceleration);
-        let at_rest: &[usize] = match (self.subsystem, self.mount) {
+        let at_rest: &[usize] = match self.subsystem {
             // The battery slots stay at rest; its motion is derived from the chassis.
-            (Subsystem::Full, Mount::Bolted) if !self.bolted_battery_states => &[Z_B, THETA_B],
-            (Subsystem::Body, _) => &[Z_B, THETA_B],
-            (Subsystem::Pack, _) => &[Z_U1, Z_U2, Z_S, THETA_S],
-            (Subsystem::Full, _) => &[],
+            Subsystem::Full if self.battery_follows_chassis() => &[Z_B, THETA_B],
+            Subsystem::Body => &[Z_B, THETA_B],
+            Subsystem::Pack => &[Z_U1, Z_U2, Z_S, THETA_S],
+            Subsystem::Full => &[],
         };
         for &i in at_rest {
             dy[i] = T::default();

@@ -161,8 +161,8 @@ impl Simulation {
     /// at x_b (HalfCar::battery_motion). No equations are evaluated.
     #[inline]
     pub fn state_output(&self, i: usize) -> f64 {
-        use super::half_car::{Mount, N_DOF, THETA_B, Z_B};
-        if self.car.mount == Mount::Bolted && !self.car.bolted_battery_states {
+        use super::half_car::{N_DOF, THETA_B, Z_B};
+        if self.car.battery_follows_chassis() {
             let [z, v, theta, omega] = self.car.battery_motion(&self.y);
             match i {
                 Z_B => return z,

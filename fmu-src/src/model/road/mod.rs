@@ -108,9 +108,7 @@ impl Road {
     /// The pieces at the start: a breakpoint at or behind a tyre's start is
     /// passed (the front tyre starts on the sine and the random road).
     pub fn initial_pieces(&self) -> Pieces {
-        let d = self.breakpoint_distances();
-        let n = self.breakpoints().len();
-        self.lags().map(|lag| d[..n].iter().filter(|&&b| b + lag <= 0.0).count() as u8)
+        self.pieces_at(0.0)
     }
 
     /// The arrivals still ahead at the start, in time order (front first at
