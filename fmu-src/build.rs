@@ -15,6 +15,9 @@ fn main() -> Result<(), String> {
         guid(&model_description::HALF_CAR),
         guid(&model_description::PACK),
         guid(&model_description::BODY)
-    ) + &format!("pub const TOKENS: [&str; 3] = {:?};\n", model_description::MODELS.map(model_description::guid::instantiation_token));
+    ) + &format!(
+        "pub const TOKENS: [&str; 3] = {:?};\n",
+        model_description::MODELS.map(model_description::guid::instantiation_token)
+    );
     std::fs::write(&out, text).map_err(|e| format!("writing {}: {e}", out.display()))
 }

@@ -15,6 +15,12 @@ fn main() -> Result<(), String> {
     };
     println!("cargo:rerun-if-changed={}", source.display());
     let out = PathBuf::from(std::env::var_os("OUT_DIR").ok_or("OUT_DIR is not set")?).join("mre_optimized.rs");
-    std::fs::copy(&source, &out).map_err(|e| format!("MRBD_MRE_PARAMS: cannot copy {} to {}: {e}", source.display(), out.display()))?;
+    std::fs::copy(&source, &out).map_err(|e| {
+        format!(
+            "MRBD_MRE_PARAMS: cannot copy {} to {}: {e}",
+            source.display(),
+            out.display()
+        )
+    })?;
     Ok(())
 }

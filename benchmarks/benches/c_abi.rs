@@ -10,8 +10,6 @@
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
 use criterion::{BenchmarkId, Criterion, SamplingMode};
-use std::hint::black_box;
-use std::time::Duration;
 use mrbd_bench::configurations::{
     named, step_label, StartValues, ACCURACY_TOLERANCES, COMMUNICATION_STEPS, CONFIGURATIONS, REFERENCE_CONFIGURATION,
     SIMULATED,
@@ -19,6 +17,8 @@ use mrbd_bench::configurations::{
 use mrbd_bench::cpu_clock::{thread_cpu, ThreadCpuTime};
 use mrbd_bench::fmu_library::{default_fmu_path, Fmu};
 use mrbd_bench::results::{self, object, quoted};
+use std::hint::black_box;
+use std::time::Duration;
 
 /// CPU time of `iterations` runs of SIMULATED seconds at steps of `h`.
 fn runs(fmu: &Fmu, starts: &StartValues, h: f64, iterations: u64) -> Duration {
@@ -51,7 +51,11 @@ fn criterion() -> Criterion<ThreadCpuTime> {
 
 fn main() {
     let fmu = Fmu::open(&default_fmu_path()).unwrap_or_else(|e| panic!("{e}"));
-    println!("c_abi: {} ({} Real outputs read per step)", fmu.path.display(), fmu.outputs.len());
+    println!(
+        "c_abi: {} ({} Real outputs read per step)",
+        fmu.path.display(),
+        fmu.outputs.len()
+    );
     let mut c = criterion();
     let mut skipped = Vec::new();
 
@@ -63,7 +67,10 @@ fn main() {
             Ok(s) => s,
             Err(reason) => {
                 println!("c_abi: {} skipped: {reason}", configuration.label);
-                skipped.push(object(&[("label", quoted(configuration.label)), ("reason", quoted(&reason))]));
+                skipped.push(object(&[
+                    ("label", quoted(configuration.label)),
+                    ("reason", quoted(&reason)),
+                ]));
                 continue;
             }
         };
@@ -76,15 +83,21 @@ fn main() {
     }
     group.finish();
 
-    let base = named(REFERENCE_CONFIGURATION).resolve(&fmu.description).unwrap_or_else(|e| panic!("{e}"));
+    let base = named(REFERENCE_CONFIGURATION)
+        .resolve(&fmu.description)
+        .unwrap_or_else(|e| panic!("{e}"));
     let mut group = c.benchmark_group("tolerance_1ms");
     group.sampling_mode(SamplingMode::Flat);
     for tolerance in ACCURACY_TOLERANCES {
-        let starts = base.clone().with_real(&fmu.description, "solver.tolerance", tolerance).unwrap_or_else(|e| panic!("{e}"));
+        let starts = base
+            .clone()
+            .with_real(&fmu.description, "solver.tolerance", tolerance)
+            .unwrap_or_else(|e| panic!("{e}"));
         group.measurement_time(budget(runs(&fmu, &starts, 1e-3, 1)));
-        group.bench_function(BenchmarkId::new(REFERENCE_CONFIGURATION, format!("{tolerance:e}")), |b| {
-            b.iter_custom(|iterations| runs(&fmu, &starts, 1e-3, iterations))
-        });
+        group.bench_function(
+            BenchmarkId::new(REFERENCE_CONFIGURATION, format!("{tolerance:e}")),
+            |b| b.iter_custom(|iterations| runs(&fmu, &starts, 1e-3, iterations)),
+        );
     }
     group.finish();
 

@@ -20,16 +20,23 @@
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
 use criterion::{BenchmarkId, Criterion, SamplingMode};
-use std::hint::black_box;
-use std::time::Duration;
 use mrbd_bench::configurations::{named, SIMULATED};
 use mrbd_bench::cpu_clock::{thread_cpu, ThreadCpuTime};
 use mrbd_bench::fmu_library::{default_fmu_path, Fmu};
+use std::hint::black_box;
+use std::time::Duration;
 
 const BATCH: u32 = 1000;
 const H: f64 = 1e-3;
 /// Read without a right-hand side: positions and pitch angles.
-const POSITIONS: [&str; 6] = ["battery.z", "battery.theta", "chassis.z", "chassis.theta", "wheel.front.z", "wheel.rear.z"];
+const POSITIONS: [&str; 6] = [
+    "battery.z",
+    "battery.theta",
+    "chassis.z",
+    "chassis.theta",
+    "wheel.front.z",
+    "wheel.rear.z",
+];
 
 fn criterion() -> Criterion<ThreadCpuTime> {
     Criterion::default()
@@ -64,7 +71,12 @@ fn runs_at_1ms(fmu: &Fmu, refs: &[u32], iterations: u64) -> Duration {
 
 fn main() {
     let fmu = Fmu::open(&default_fmu_path()).unwrap_or_else(|e| panic!("{e}"));
-    println!("fmi_calls: {} ({} Real outputs, {} states)", fmu.path.display(), fmu.outputs.len(), fmu.description.states);
+    println!(
+        "fmi_calls: {} ({} Real outputs, {} states)",
+        fmu.path.display(),
+        fmu.outputs.len(),
+        fmu.description.states
+    );
     let starts = named("MRE 2 A").resolve(&fmu.description).unwrap();
     let positions = fmu.references(&POSITIONS).unwrap();
     let mut c = criterion();
@@ -72,10 +84,18 @@ fn main() {
     // The same 20 s (start transient included) every way, so the ratios compare like with like.
     let mut group = c.benchmark_group("co_simulation_20s");
     group.sampling_mode(SamplingMode::Flat).sample_size(10);
-    group.bench_function(BenchmarkId::new("1 ms steps", "20 s"), |b| b.iter_custom(|n| runs_at_1ms(&fmu, &[], n)));
-    group.bench_function(BenchmarkId::new("1 ms steps+one position", "20 s"), |b| b.iter_custom(|n| runs_at_1ms(&fmu, &positions[..1], n)));
-    group.bench_function(BenchmarkId::new("1 ms steps+positions", "20 s"), |b| b.iter_custom(|n| runs_at_1ms(&fmu, &positions, n)));
-    group.bench_function(BenchmarkId::new("1 ms steps+all outputs", "20 s"), |b| b.iter_custom(|n| runs_at_1ms(&fmu, &fmu.outputs, n)));
+    group.bench_function(BenchmarkId::new("1 ms steps", "20 s"), |b| {
+        b.iter_custom(|n| runs_at_1ms(&fmu, &[], n))
+    });
+    group.bench_function(BenchmarkId::new("1 ms steps+one position", "20 s"), |b| {
+        b.iter_custom(|n| runs_at_1ms(&fmu, &positions[..1], n))
+    });
+    group.bench_function(BenchmarkId::new("1 ms steps+positions", "20 s"), |b| {
+        b.iter_custom(|n| runs_at_1ms(&fmu, &positions, n))
+    });
+    group.bench_function(BenchmarkId::new("1 ms steps+all outputs", "20 s"), |b| {
+        b.iter_custom(|n| runs_at_1ms(&fmu, &fmu.outputs, n))
+    });
     group.bench_function(BenchmarkId::new("one call", "20 s"), |b| {
         b.iter_custom(|n| {
             let mut total = Duration::ZERO;

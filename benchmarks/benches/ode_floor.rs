@@ -14,11 +14,11 @@
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
 use criterion::{BatchSize, BenchmarkId, Criterion, SamplingMode};
-use std::hint::black_box;
-use std::time::Duration;
 use mrbd_bench::configurations::{ACCURACY_TOLERANCES, SIMULATED};
 use mrbd_bench::cpu_clock::ThreadCpuTime;
 use mrbd_bench::results::{self, number, object, quoted};
+use std::hint::black_box;
+use std::time::Duration;
 use MRBDHalfCar::model::half_car::N_STATES;
 use MRBDHalfCar::model::{ModelParameters, Mount, Simulation};
 
@@ -39,10 +39,19 @@ fn rhs_per_second(p: &ModelParameters, h: f64) -> (f64, u64, u64) {
 fn statistics(defaults: &ModelParameters) -> String {
     let mut rows = Vec::new();
     let mut tolerances = vec![defaults.tolerance];
-    tolerances.extend(ACCURACY_TOLERANCES.iter().chain(&[1e-12]).filter(|&&t| t != defaults.tolerance));
+    tolerances.extend(
+        ACCURACY_TOLERANCES
+            .iter()
+            .chain(&[1e-12])
+            .filter(|&&t| t != defaults.tolerance),
+    );
     for (label, mount) in FLOOR_CONFIGURATIONS {
         for &tolerance in &tolerances {
-            let p = ModelParameters { mount, tolerance, ..defaults.clone() };
+            let p = ModelParameters {
+                mount,
+                tolerance,
+                ..defaults.clone()
+            };
             let (one_call, accepted, rejected) = rhs_per_second(&p, SIMULATED);
             let (at_1ms, accepted_1ms, _) = rhs_per_second(&p, 1e-3);
             println!(
@@ -59,7 +68,10 @@ fn statistics(defaults: &ModelParameters) -> String {
             ]));
         }
     }
-    object(&[("default_tolerance", number(defaults.tolerance)), ("runs", results::array(&rows))])
+    object(&[
+        ("default_tolerance", number(defaults.tolerance)),
+        ("runs", results::array(&rows)),
+    ])
 }
 
 fn main() {
@@ -74,7 +86,14 @@ fn main() {
         .configure_from_args();
     let mut group = c.benchmark_group("rhs");
     for (label, mount) in FLOOR_CONFIGURATIONS {
-        let sim = Simulation::new(&ModelParameters { mount, ..defaults.clone() }, 0.0).unwrap();
+        let sim = Simulation::new(
+            &ModelParameters {
+                mount,
+                ..defaults.clone()
+            },
+            0.0,
+        )
+        .unwrap();
         // A state away from rest, so the sinh terms do real work; a time
         // after the rear tyre's entry, so both tyres' road is evaluated.
         let y: [f64; N_STATES] = std::array::from_fn(|i| 1e-3 * (i as f64 + 1.0).sin());
@@ -93,7 +112,10 @@ fn main() {
     let mut group = c.benchmark_group("simulation_20s");
     group.sampling_mode(SamplingMode::Flat);
     for (label, mount) in FLOOR_CONFIGURATIONS {
-        let p = ModelParameters { mount, ..defaults.clone() };
+        let p = ModelParameters {
+            mount,
+            ..defaults.clone()
+        };
         group.bench_function(BenchmarkId::new(label, "one call"), |b| {
             b.iter_batched(
                 || Simulation::new(&p, 0.0).unwrap(),

@@ -7,12 +7,12 @@
 //! repeats; printed and written to target/bench/scaling.json.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
-use std::sync::Barrier;
-use std::time::Instant;
 use mrbd_bench::configurations::{named, StartValues, REFERENCE_CONFIGURATION};
 use mrbd_bench::cpu_clock::process_cpu;
 use mrbd_bench::fmu_library::{default_fmu_path, Fmu};
 use mrbd_bench::results::{self, number, object};
+use std::sync::Barrier;
+use std::time::Instant;
 
 const INSTANCES: usize = 1000;
 /// Simulated per instance [s] at 1 ms steps; covers the rear wheel's entry at 0.4 s.
@@ -54,7 +54,10 @@ fn run(fmu: &Fmu, starts: &StartValues, instances: usize, threads: usize) -> Thr
         (wall.elapsed(), process_cpu().saturating_sub(cpu))
     });
     let simulated = instances as f64 * SPAN;
-    Throughput { per_cpu_s: simulated / cpu.as_secs_f64(), per_wall_s: simulated / wall.as_secs_f64() }
+    Throughput {
+        per_cpu_s: simulated / cpu.as_secs_f64(),
+        per_wall_s: simulated / wall.as_secs_f64(),
+    }
 }
 
 fn median(mut xs: Vec<f64>) -> f64 {
@@ -73,11 +76,17 @@ fn measure(fmu: &Fmu, starts: &StartValues, instances: usize, threads: usize, re
 
 fn main() {
     let fmu = Fmu::open(&default_fmu_path()).unwrap_or_else(|e| panic!("{e}"));
-    let starts = named(REFERENCE_CONFIGURATION).resolve(&fmu.description).unwrap_or_else(|e| panic!("{e}"));
+    let starts = named(REFERENCE_CONFIGURATION)
+        .resolve(&fmu.description)
+        .unwrap_or_else(|e| panic!("{e}"));
     let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
     // Warm the library and the page cache before anything is timed.
     run(&fmu, &starts, 1, 1);
-    let cases = [("single", 1, 1, 21), ("many_one_thread", INSTANCES, 1, REPEATS), ("many_all_cores", INSTANCES, cores, REPEATS)];
+    let cases = [
+        ("single", 1, 1, 21),
+        ("many_one_thread", INSTANCES, 1, REPEATS),
+        ("many_all_cores", INSTANCES, cores, REPEATS),
+    ];
     let mut fields = vec![
         ("cores", cores.to_string()),
         ("instances", INSTANCES.to_string()),
@@ -89,7 +98,14 @@ fn main() {
             "scaling: {instances:4} instance(s) on {threads} thread(s): {:.0} simulated s per CPU s, {:.0} per wall s",
             t.per_cpu_s, t.per_wall_s
         );
-        fields.push((name, object(&[("threads", threads.to_string()), ("per_cpu_s", number(t.per_cpu_s)), ("per_wall_s", number(t.per_wall_s))])));
+        fields.push((
+            name,
+            object(&[
+                ("threads", threads.to_string()),
+                ("per_cpu_s", number(t.per_cpu_s)),
+                ("per_wall_s", number(t.per_wall_s)),
+            ]),
+        ));
     }
     results::write("scaling.json", &object(&fields));
 }

@@ -13,9 +13,21 @@ pub struct Configuration {
 
 /// The configurations of the C-ABI cost table (issue 7, part a).
 pub const CONFIGURATIONS: &[Configuration] = &[
-    Configuration { label: "MRE 2 A", integers: &[("mount", 2)], reals: &[("current", 2.0)] },
-    Configuration { label: "bolted", integers: &[("mount", 1)], reals: &[] },
-    Configuration { label: "semi-active", integers: &[("mount", 2), ("control.mode", 2)], reals: &[] },
+    Configuration {
+        label: "MRE 2 A",
+        integers: &[("mount", 2)],
+        reals: &[("current", 2.0)],
+    },
+    Configuration {
+        label: "bolted",
+        integers: &[("mount", 1)],
+        reals: &[],
+    },
+    Configuration {
+        label: "semi-active",
+        integers: &[("mount", 2), ("control.mode", 2)],
+        reals: &[],
+    },
 ];
 
 /// The configuration of the accuracy-versus-cost sweep and of the scaling run.
@@ -35,7 +47,9 @@ pub struct StartValues {
 }
 
 fn reference(md: &ModelDescription, name: &str) -> Result<u32, String> {
-    md.find(name).map(|v| v.vr).ok_or_else(|| format!("the FMU has no variable {name}"))
+    md.find(name)
+        .map(|v| v.vr)
+        .ok_or_else(|| format!("the FMU has no variable {name}"))
 }
 
 impl StartValues {
@@ -49,14 +63,25 @@ impl StartValues {
 impl Configuration {
     /// The start values in this FMU, or why it cannot run this configuration.
     pub fn resolve(&self, md: &ModelDescription) -> Result<StartValues, String> {
-        let integers = self.integers.iter().map(|&(n, v)| Ok((reference(md, n)?, v))).collect::<Result<_, String>>()?;
-        let reals = self.reals.iter().map(|&(n, v)| Ok((reference(md, n)?, v))).collect::<Result<_, String>>()?;
+        let integers = self
+            .integers
+            .iter()
+            .map(|&(n, v)| Ok((reference(md, n)?, v)))
+            .collect::<Result<_, String>>()?;
+        let reals = self
+            .reals
+            .iter()
+            .map(|&(n, v)| Ok((reference(md, n)?, v)))
+            .collect::<Result<_, String>>()?;
         Ok(StartValues { integers, reals })
     }
 }
 
 pub fn named(label: &str) -> &'static Configuration {
-    CONFIGURATIONS.iter().find(|c| c.label == label).unwrap_or_else(|| panic!("no configuration {label}"))
+    CONFIGURATIONS
+        .iter()
+        .find(|c| c.label == label)
+        .unwrap_or_else(|| panic!("no configuration {label}"))
 }
 
 /// "0.1 ms", "1 ms", "10 ms": the label of a communication step.

@@ -20,10 +20,12 @@ type Instantiate = unsafe extern "C" fn(
     fmi2Boolean,
     fmi2Boolean,
 ) -> fmi2Component;
-type SetupExperiment = unsafe extern "C" fn(fmi2Component, fmi2Boolean, fmi2Real, fmi2Real, fmi2Boolean, fmi2Real) -> fmi2Status;
+type SetupExperiment =
+    unsafe extern "C" fn(fmi2Component, fmi2Boolean, fmi2Real, fmi2Real, fmi2Boolean, fmi2Real) -> fmi2Status;
 type Lifecycle = unsafe extern "C" fn(fmi2Component) -> fmi2Status;
 type SetReal = unsafe extern "C" fn(fmi2Component, *const fmi2ValueReference, usize, *const fmi2Real) -> fmi2Status;
-type SetInteger = unsafe extern "C" fn(fmi2Component, *const fmi2ValueReference, usize, *const fmi2Integer) -> fmi2Status;
+type SetInteger =
+    unsafe extern "C" fn(fmi2Component, *const fmi2ValueReference, usize, *const fmi2Integer) -> fmi2Status;
 type GetReal = unsafe extern "C" fn(fmi2Component, *const fmi2ValueReference, usize, *mut fmi2Real) -> fmi2Status;
 type DoStep = unsafe extern "C" fn(fmi2Component, fmi2Real, fmi2Real, fmi2Boolean) -> fmi2Status;
 type FreeInstance = unsafe extern "C" fn(fmi2Component);
@@ -44,7 +46,9 @@ struct ModelExchangeFunctions {
 
 /// `$MRBD_FMU`, or `target/fmu/MRBDHalfCar.fmu`.
 pub fn default_fmu_path() -> PathBuf {
-    std::env::var_os("MRBD_FMU").map(PathBuf::from).unwrap_or_else(|| target_dir().join("fmu").join("MRBDHalfCar.fmu"))
+    std::env::var_os("MRBD_FMU")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| target_dir().join("fmu").join("MRBDHalfCar.fmu"))
 }
 
 pub struct Fmu {
@@ -78,7 +82,12 @@ fn entry(archive: &mut zip::ZipArchive<std::fs::File>, name: &str) -> Result<Vec
 /// A function of the library by its C name.
 fn symbol<T: Copy>(library: &Library, name: &str) -> Result<T, String> {
     // SAFETY: each caller names an fmi2 function with the type of fmi2FunctionTypes.h.
-    unsafe { library.get::<T>(name.as_bytes()).map(|s| *s).map_err(|e| format!("{name}: {e}")) }
+    unsafe {
+        library
+            .get::<T>(name.as_bytes())
+            .map(|s| *s)
+            .map_err(|e| format!("{name}: {e}"))
+    }
 }
 
 impl Fmu {
@@ -140,7 +149,15 @@ impl Fmu {
 
     /// The value references of the named Real variables.
     pub fn references(&self, names: &[&str]) -> Result<Vec<u32>, String> {
-        names.iter().map(|n| self.description.find(n).map(|v| v.vr).ok_or_else(|| format!("no variable {n}"))).collect()
+        names
+            .iter()
+            .map(|n| {
+                self.description
+                    .find(n)
+                    .map(|v| v.vr)
+                    .ok_or_else(|| format!("no variable {n}"))
+            })
+            .collect()
     }
 
     /// fmi2Instantiate then fmi2FreeInstance, as Co-Simulation (the cost of a bare instance).
@@ -148,7 +165,15 @@ impl Fmu {
         let callbacks = no_logger();
         // SAFETY: arguments as fmi2Functions.h prescribes; every pointer lives across its call.
         unsafe {
-            let c = (self.instantiate)(c"bench".as_ptr(), fmi2CoSimulation, guid.as_ptr(), std::ptr::null(), &callbacks, 0, 0);
+            let c = (self.instantiate)(
+                c"bench".as_ptr(),
+                fmi2CoSimulation,
+                guid.as_ptr(),
+                std::ptr::null(),
+                &callbacks,
+                0,
+                0,
+            );
             assert!(!c.is_null(), "fmi2Instantiate failed");
             (self.free_instance)(c);
         }
@@ -190,10 +215,21 @@ impl Fmu {
         let guid = self.guid();
         // SAFETY: arguments as fmi2Functions.h prescribes; every pointer lives across its call.
         unsafe {
-            let c = (self.instantiate)(c"bench".as_ptr(), kind, guid.as_ptr(), std::ptr::null(), &callbacks, 0, 0);
+            let c = (self.instantiate)(
+                c"bench".as_ptr(),
+                kind,
+                guid.as_ptr(),
+                std::ptr::null(),
+                &callbacks,
+                0,
+                0,
+            );
             assert!(!c.is_null(), "fmi2Instantiate failed");
             let ok = |status: fmi2Status, what: &str| assert_eq!(status, fmi2Status::OK, "{what}");
-            ok((self.setup_experiment)(c, 0, 0.0, 0.0, 1, stop_time), "fmi2SetupExperiment");
+            ok(
+                (self.setup_experiment)(c, 0, 0.0, 0.0, 1, stop_time),
+                "fmi2SetupExperiment",
+            );
             for &(vr, value) in &starts.integers {
                 ok((self.set_integer)(c, &vr, 1, &value as *const c_int), "fmi2SetInteger");
             }
@@ -208,7 +244,13 @@ impl Fmu {
 }
 
 fn no_logger() -> fmi2CallbackFunctions {
-    fmi2CallbackFunctions { logger: None, allocateMemory: None, freeMemory: None, stepFinished: None, componentEnvironment: std::ptr::null_mut() }
+    fmi2CallbackFunctions {
+        logger: None,
+        allocateMemory: None,
+        freeMemory: None,
+        stepFinished: None,
+        componentEnvironment: std::ptr::null_mut(),
+    }
 }
 
 /// An initialised instance; terminated and freed on drop.
@@ -259,13 +301,19 @@ impl Instance<'_> {
     /// By reference: copying the table of function pointers per call was a
     /// cost of this harness, not of the FMU.
     fn me(&self) -> &ModelExchangeFunctions {
-        self.fmu.model_exchange.as_ref().expect("the binary has no Model Exchange functions")
+        self.fmu
+            .model_exchange
+            .as_ref()
+            .expect("the binary has no Model Exchange functions")
     }
 
     /// Model Exchange: the continuous states now.
     pub fn states(&mut self, x: &mut [f64]) {
         // SAFETY: a live instance and an array of the announced length.
-        assert_eq!(unsafe { (self.me().get_continuous_states)(self.c, x.as_mut_ptr(), x.len()) }, fmi2Status::OK);
+        assert_eq!(
+            unsafe { (self.me().get_continuous_states)(self.c, x.as_mut_ptr(), x.len()) },
+            fmi2Status::OK
+        );
     }
 
     /// Model Exchange: fmi2SetTime.
@@ -279,14 +327,20 @@ impl Instance<'_> {
     #[inline]
     pub fn set_states(&mut self, x: &[f64]) {
         // SAFETY: a live instance and an array of the announced length.
-        assert_eq!(unsafe { (self.me().set_continuous_states)(self.c, x.as_ptr(), x.len()) }, fmi2Status::OK);
+        assert_eq!(
+            unsafe { (self.me().set_continuous_states)(self.c, x.as_ptr(), x.len()) },
+            fmi2Status::OK
+        );
     }
 
     /// Model Exchange: fmi2GetDerivatives.
     #[inline]
     pub fn derivatives(&mut self, dx: &mut [f64]) {
         // SAFETY: a live instance and an array of the announced length.
-        assert_eq!(unsafe { (self.me().get_derivatives)(self.c, dx.as_mut_ptr(), dx.len()) }, fmi2Status::OK);
+        assert_eq!(
+            unsafe { (self.me().get_derivatives)(self.c, dx.as_mut_ptr(), dx.len()) },
+            fmi2Status::OK
+        );
     }
 }
 

@@ -27,7 +27,10 @@ fn attribute(e: &BytesStart, key: &[u8]) -> Result<Option<String>, String> {
     for a in e.attributes() {
         let a = a.map_err(|err| format!("bad attribute: {err}"))?;
         if a.key.as_ref() == key {
-            return a.unescape_value().map(|v| Some(v.into_owned())).map_err(|err| format!("bad attribute value: {err}"));
+            return a
+                .unescape_value()
+                .map(|v| Some(v.into_owned()))
+                .map_err(|err| format!("bad attribute value: {err}"));
         }
     }
     Ok(None)
@@ -61,7 +64,12 @@ impl ModelDescription {
                     t if TYPES.contains(&t) => {
                         if let Some((name, vr, causality)) = open.take() {
                             let kind = String::from_utf8_lossy(t).into_owned();
-                            variables.push(ScalarVariable { name, vr, causality, kind });
+                            variables.push(ScalarVariable {
+                                name,
+                                vr,
+                                causality,
+                                kind,
+                            });
                         }
                     }
                     _ => {}
@@ -71,7 +79,11 @@ impl ModelDescription {
             }
         }
         let guid = guid.ok_or("modelDescription.xml has no guid")?;
-        Ok(Self { guid, variables, states })
+        Ok(Self {
+            guid,
+            variables,
+            states,
+        })
     }
 
     pub fn find(&self, name: &str) -> Option<&ScalarVariable> {
@@ -80,6 +92,10 @@ impl ModelDescription {
 
     /// Value references of every Real output, in declaration order.
     pub fn real_outputs(&self) -> Vec<u32> {
-        self.variables.iter().filter(|v| v.causality == "output" && v.kind == "Real").map(|v| v.vr).collect()
+        self.variables
+            .iter()
+            .filter(|v| v.causality == "output" && v.kind == "Real")
+            .map(|v| v.vr)
+            .collect()
     }
 }

@@ -8,12 +8,19 @@ use std::path::{Path, PathBuf};
 pub fn target_dir() -> PathBuf {
     std::env::var_os("CARGO_TARGET_DIR")
         .map(PathBuf::from)
-        .unwrap_or_else(|| Path::new(env!("CARGO_MANIFEST_DIR")).parent().unwrap_or(Path::new("..")).join("target"))
+        .unwrap_or_else(|| {
+            Path::new(env!("CARGO_MANIFEST_DIR"))
+                .parent()
+                .unwrap_or(Path::new(".."))
+                .join("target")
+        })
 }
 
 /// `$MRBD_BENCH_OUT`, or `target/bench`.
 pub fn results_dir() -> PathBuf {
-    std::env::var_os("MRBD_BENCH_OUT").map(PathBuf::from).unwrap_or_else(|| target_dir().join("bench"))
+    std::env::var_os("MRBD_BENCH_OUT")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| target_dir().join("bench"))
 }
 
 /// A JSON string literal (the texts here are labels and messages).

@@ -97,13 +97,14 @@ pub fn set_integer_parameter(p: &mut ModelParameters, var: Var, value: i32) -> R
             }
         }
         Var::MreParameterSet => {
-            p.parameter_set = ParameterSet::from_value(value)
-                .ok_or_else(|| format!("mre.parameterSet = {value} is not 1, 2 or 3"))?
+            p.parameter_set =
+                ParameterSet::from_value(value).ok_or_else(|| format!("mre.parameterSet = {value} is not 1, 2 or 3"))?
         }
         Var::MreNPad => p.n_pad = value,
         Var::RoadSource => p.external_road = value == 2,
         Var::ControlMode => {
-            p.control = ControlMode::from_value(value).ok_or_else(|| format!("control.mode = {value} is not 1, 2 or 3"))?
+            p.control =
+                ControlMode::from_value(value).ok_or_else(|| format!("control.mode = {value} is not 1, 2 or 3"))?
         }
         Var::RoadProfile => {
             p.road_profile = RoadProfile::from_value(value)
@@ -273,7 +274,9 @@ pub fn input(var: Var) -> Option<Input> {
 pub type ModeTable = [[f64; 6]; 2];
 
 pub fn mode_table(car: &HalfCar) -> Result<ModeTable, String> {
-    let modes = LinearModel::new(car).modes().ok_or("the mass matrix is not positive definite")?;
+    let modes = LinearModel::new(car)
+        .modes()
+        .ok_or("the mass matrix is not positive definite")?;
     let mut table = [[0.0; 6]; 2];
     for (i, m) in modes.iter().take(6).enumerate() {
         table[0][i] = m.frequency;
@@ -314,7 +317,10 @@ pub fn subsystem(model: &ModelInterface) -> crate::model::half_car::Subsystem {
 /// Parameters at the table's start values: the FMU's defaults come from
 /// the table, not from the model's `Default`.
 pub fn parameters_from_table(model: &ModelInterface) -> Result<ModelParameters, String> {
-    let mut p = ModelParameters { subsystem: subsystem(model), ..Default::default() };
+    let mut p = ModelParameters {
+        subsystem: subsystem(model),
+        ..Default::default()
+    };
     for v in model.variables.iter().filter(|v| v.is_parameter()) {
         let start = v.start.ok_or_else(|| format!("{} has no start value", v.name))?;
         if let Some(slot) = real_parameter(&mut p, v.var) {
@@ -352,7 +358,10 @@ mod tests {
                         assert!(inp, "{} is not wired to a model input", v.name);
                         [false, false, out, false]
                     }
-                    _ => panic!("{}: only Real inputs, outputs and calculated parameters are wired", v.name),
+                    _ => panic!(
+                        "{}: only Real inputs, outputs and calculated parameters are wired",
+                        v.name
+                    ),
                 };
                 assert_eq!([real, int, out, calc], expected, "{}: {}", model.identifier, v.name);
             }
@@ -370,7 +379,11 @@ mod tests {
         }
         // The internal layout puts each velocity N_DOF after its position.
         use crate::model::half_car::N_DOF;
-        for (position, velocity) in [(Var::ChassisZ, Var::ChassisV), (Var::BatteryTheta, Var::BatteryOmega), (Var::WheelRearZ, Var::WheelRearV)] {
+        for (position, velocity) in [
+            (Var::ChassisZ, Var::ChassisV),
+            (Var::BatteryTheta, Var::BatteryOmega),
+            (Var::WheelRearZ, Var::WheelRearV),
+        ] {
             assert_eq!(state_index(position).unwrap() + N_DOF, state_index(velocity).unwrap());
         }
     }
@@ -380,14 +393,23 @@ mod tests {
         use crate::model::{Simulation, Stepping};
         for model in MODELS {
             for mount in [Mount::Mre, Mount::Bolted] {
-                let p = ModelParameters { mount, control: crate::model::control::ControlMode::SemiActive, subsystem: subsystem(model), ..Default::default() };
+                let p = ModelParameters {
+                    mount,
+                    control: crate::model::control::ControlMode::SemiActive,
+                    subsystem: subsystem(model),
+                    ..Default::default()
+                };
                 let mut sim = Simulation::with_stepping(&p, 0.0, Stepping::CoSimulation).unwrap();
                 sim.advance(0.7).unwrap();
                 let full = sim.outputs();
                 for depth in [Depth::Nothing, Depth::Forces, Depth::Rates] {
                     let mut shallow = Outputs::default();
                     sim.outputs_to(depth, &mut shallow);
-                    for v in model.variables.iter().filter(|v| matches!(v.causality, Causality::Output | Causality::Local)) {
+                    for v in model
+                        .variables
+                        .iter()
+                        .filter(|v| matches!(v.causality, Causality::Output | Causality::Local))
+                    {
                         let a = match output_depth(v.var) {
                             // A state output is read from the state, at every depth.
                             Depth::Nothing => sim.state_output(state_index(v.var).unwrap()),
@@ -395,7 +417,13 @@ mod tests {
                             _ => continue,
                         };
                         let b = output(&full, v.var).unwrap();
-                        assert_eq!(a.to_bits(), b.to_bits(), "{}: {} at {depth:?}", model.identifier, v.name);
+                        assert_eq!(
+                            a.to_bits(),
+                            b.to_bits(),
+                            "{}: {} at {depth:?}",
+                            model.identifier,
+                            v.name
+                        );
                     }
                 }
             }
@@ -409,7 +437,11 @@ mod tests {
             let velocity = position.extrapolated_by().unwrap();
             let mut inputs = Inputs::new(0.0);
             inputs.set(input(velocity).unwrap(), 2.0, 0.0);
-            assert_eq!(inputs.at(input(position).unwrap(), 0.5), 1.0, "{position:?} is not extrapolated by {velocity:?}");
+            assert_eq!(
+                inputs.at(input(position).unwrap(), 0.5),
+                1.0,
+                "{position:?} is not extrapolated by {velocity:?}"
+            );
         }
     }
 
@@ -424,7 +456,10 @@ mod tests {
         assert_eq!(from_table.n_pad, defaults.n_pad);
         let (mut a, mut b) = (from_table.clone(), defaults.clone());
         for v in VARIABLES {
-            if let (Some(x), Some(y)) = (real_parameter(&mut a, v.var).map(|r| *r), real_parameter(&mut b, v.var).map(|r| *r)) {
+            if let (Some(x), Some(y)) = (
+                real_parameter(&mut a, v.var).map(|r| *r),
+                real_parameter(&mut b, v.var).map(|r| *r),
+            ) {
                 assert!((x - y).abs() <= 1e-15 * y.abs(), "{}: table {x}, model {y}", v.name);
             }
         }

@@ -17,7 +17,10 @@ pub fn of(model: &ModelInterface) -> &'static str {
 
 /// The FMI 3.0 instantiation token of `model` (fmi3Instantiate* compare with it).
 pub fn instantiation_token(model: &ModelInterface) -> &'static str {
-    MODELS.iter().position(|m| m.kind == model.kind).map_or("", |i| generated::TOKENS[i])
+    MODELS
+        .iter()
+        .position(|m| m.kind == model.kind)
+        .map_or("", |i| generated::TOKENS[i])
 }
 
 /// The model whose GUID is `given`: one binary serves all the workspace's FMUs.
@@ -35,8 +38,16 @@ mod tests {
     #[test]
     fn the_constants_are_the_table_s_guids() {
         for model in model_description::MODELS {
-            assert_eq!(super::of(model), model_description::guid::guid(model), "{}", model.identifier);
-            assert_eq!(super::instantiation_token(model), model_description::guid::instantiation_token(model));
+            assert_eq!(
+                super::of(model),
+                model_description::guid::guid(model),
+                "{}",
+                model.identifier
+            );
+            assert_eq!(
+                super::instantiation_token(model),
+                model_description::guid::instantiation_token(model)
+            );
         }
     }
 }

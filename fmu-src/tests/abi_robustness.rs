@@ -5,10 +5,10 @@
 
 mod common;
 
+use common::{guid, NO_LOGGER};
 use model_description::{Causality, Var, VarType, VARIABLES};
 use std::ffi::{c_int, CString};
 use MRBDHalfCar::fmi2::*;
-use common::{guid, NO_LOGGER};
 
 /// xorshift64*: a tiny deterministic generator, enough to drive fuzzing.
 struct Rng(u64);
@@ -35,7 +35,17 @@ impl Rng {
 
 unsafe fn instantiate(name: &str) -> fmi2Component {
     let name = CString::new(name).unwrap();
-    let c = unsafe { fmi2Instantiate(name.as_ptr(), fmi2CoSimulation, guid().as_ptr(), std::ptr::null(), &NO_LOGGER, 0, 0) };
+    let c = unsafe {
+        fmi2Instantiate(
+            name.as_ptr(),
+            fmi2CoSimulation,
+            guid().as_ptr(),
+            std::ptr::null(),
+            &NO_LOGGER,
+            0,
+            0,
+        )
+    };
     assert!(!c.is_null());
     c
 }
@@ -58,7 +68,11 @@ unsafe fn start(c: fmi2Component, speed: f64) -> fmi2Component {
 }
 
 fn output_refs() -> Vec<u32> {
-    (0u32..).zip(VARIABLES).filter(|(_, v)| v.causality == Causality::Output).map(|(vr, _)| vr).collect()
+    (0u32..)
+        .zip(VARIABLES)
+        .filter(|(_, v)| v.causality == Causality::Output)
+        .map(|(vr, _)| vr)
+        .collect()
 }
 
 /// Steps `c` from `t0` in `n` steps of `h` and returns all outputs after each.
@@ -69,7 +83,10 @@ unsafe fn run(c: fmi2Component, t0: f64, n: u32, h: f64) -> Vec<f64> {
         let t = t0 + f64::from(k) * h;
         assert_eq!(unsafe { fmi2DoStep(c, t, h, 0) }, fmi2Status::OK);
         let mut values = vec![0.0; refs.len()];
-        assert_eq!(unsafe { fmi2GetReal(c, refs.as_ptr(), refs.len(), values.as_mut_ptr()) }, fmi2Status::OK);
+        assert_eq!(
+            unsafe { fmi2GetReal(c, refs.as_ptr(), refs.len(), values.as_mut_ptr()) },
+            fmi2Status::OK
+        );
         all.extend(values);
     }
     all
@@ -80,7 +97,10 @@ unsafe fn serialize(c: fmi2Component, state: fmi2FMUstate) -> Vec<u8> {
         let mut size = 0usize;
         assert_eq!(fmi2SerializedFMUstateSize(c, state, &mut size), fmi2Status::OK);
         let mut bytes = vec![0u8; size];
-        assert_eq!(fmi2SerializeFMUstate(c, state, bytes.as_mut_ptr().cast(), size), fmi2Status::OK);
+        assert_eq!(
+            fmi2SerializeFMUstate(c, state, bytes.as_mut_ptr().cast(), size),
+            fmi2Status::OK
+        );
         bytes
     }
 }
@@ -100,7 +120,10 @@ fn a_restored_state_continues_bit_identically_in_place_and_in_a_new_instance() {
         let bytes = serialize(c, state);
         let fresh = instantiate("fresh");
         let mut restored: fmi2FMUstate = std::ptr::null_mut();
-        assert_eq!(fmi2DeSerializeFMUstate(fresh, bytes.as_ptr().cast(), bytes.len(), &mut restored), fmi2Status::OK);
+        assert_eq!(
+            fmi2DeSerializeFMUstate(fresh, bytes.as_ptr().cast(), bytes.len(), &mut restored),
+            fmi2Status::OK
+        );
         assert_eq!(fmi2SetFMUstate(fresh, restored), fmi2Status::OK);
         let elsewhere = run(fresh, 5.0, 500, 1e-2);
         assert_eq!(first, elsewhere);
@@ -124,7 +147,9 @@ fn reseal(bytes: &mut [u8]) {
     let n = bytes.len() as u64;
     bytes[12..20].copy_from_slice(&n.to_le_bytes());
     let end = bytes.len() - 8;
-    let sum = bytes[..end].iter().fold(0xcbf2_9ce4_8422_2325u64, |h, b| (h ^ u64::from(*b)).wrapping_mul(0x0000_0100_0000_01b3));
+    let sum = bytes[..end].iter().fold(0xcbf2_9ce4_8422_2325u64, |h, b| {
+        (h ^ u64::from(*b)).wrapping_mul(0x0000_0100_0000_01b3)
+    });
     bytes[end..].copy_from_slice(&sum.to_le_bytes());
 }
 
@@ -192,7 +217,11 @@ fn random_get_and_set_calls_never_crash_and_errors_are_sticky() {
         let mut sticky_checks = 0;
         for round in 0..400 {
             let running = round % 2 == 1;
-            let c = if running { started("fuzz-vars", 10.0) } else { instantiate("fuzz-vars") };
+            let c = if running {
+                started("fuzz-vars", 10.0)
+            } else {
+                instantiate("fuzz-vars")
+            };
             // The instance's time, to tell a step refused for the error state
             // from one refused for its communication point.
             let mut time = 0.0;
@@ -252,7 +281,10 @@ fn random_get_and_set_calls_never_crash_and_errors_are_sticky() {
             }
             fmi2FreeInstance(c);
         }
-        eprintln!("variable fuzzing: 20000 calls, {} OK, {} errors", statuses[0], statuses[3]);
+        eprintln!(
+            "variable fuzzing: 20000 calls, {} OK, {} errors",
+            statuses[0], statuses[3]
+        );
         // Measured: 2273 OK, 17727 errors (fixed by the seed); the lower
         // bounds only make sure both outcomes are exercised.
         assert!(statuses[0] > 500 && statuses[3] > 1000, "{statuses:?}");
@@ -271,7 +303,10 @@ fn sixty_four_instances_on_threads_equal_sequential_runs() {
     };
     let sequential: Vec<Vec<f64>> = speeds.iter().map(|&s| one(s)).collect();
     let threaded: Vec<Vec<f64>> = std::thread::scope(|scope| {
-        let handles: Vec<_> = speeds.chunks(8).map(|chunk| scope.spawn(move || chunk.iter().map(|&s| one(s)).collect::<Vec<_>>())).collect();
+        let handles: Vec<_> = speeds
+            .chunks(8)
+            .map(|chunk| scope.spawn(move || chunk.iter().map(|&s| one(s)).collect::<Vec<_>>()))
+            .collect();
         handles.into_iter().flat_map(|h| h.join().unwrap()).collect()
     });
     assert_eq!(sequential, threaded);
@@ -309,7 +344,16 @@ fn integer_and_enumeration_types_are_told_apart_from_reals() {
                 assert_eq!(fmi2Reset(s), fmi2Status::OK);
                 start(s, 5.0);
             }
-            assert_eq!((real, int), if is_real { (fmi2Status::OK, fmi2Status::Error) } else { (fmi2Status::Error, fmi2Status::OK) }, "{}", v.name);
+            assert_eq!(
+                (real, int),
+                if is_real {
+                    (fmi2Status::OK, fmi2Status::Error)
+                } else {
+                    (fmi2Status::Error, fmi2Status::OK)
+                },
+                "{}",
+                v.name
+            );
             if is_real {
                 reals += 1;
                 assert!(x.is_finite(), "{} = {x}", v.name);
@@ -318,7 +362,10 @@ fn integer_and_enumeration_types_are_told_apart_from_reals() {
                 assert_eq!(v.start.map(|x| x as c_int), Some(i), "{}", v.name);
             }
         }
-        assert!(reals >= 100 && integers >= 5, "{reals} Real, {integers} Integer/Enumeration variables");
+        assert!(
+            reals >= 100 && integers >= 5,
+            "{reals} Real, {integers} Integer/Enumeration variables"
+        );
         fmi2FreeInstance(s);
     }
 }

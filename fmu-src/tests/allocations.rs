@@ -13,13 +13,13 @@
 
 mod common;
 
+use common::{guid, NO_LOGGER};
 use model_description::{Causality, Var, VARIABLES};
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::backtrace::Backtrace;
 use std::cell::Cell;
 use std::sync::Mutex;
 use MRBDHalfCar::fmi2::*;
-use common::{guid, NO_LOGGER};
 
 struct Counting;
 
@@ -87,14 +87,26 @@ fn live_bytes() -> i64 {
 const MAX_INSTANCE_BYTES: i64 = 16 * 1024;
 
 fn outputs() -> Vec<u32> {
-    (0u32..).zip(VARIABLES).filter(|(_, v)| v.causality == Causality::Output).map(|(vr, _)| vr).collect()
+    (0u32..)
+        .zip(VARIABLES)
+        .filter(|(_, v)| v.causality == Causality::Output)
+        .map(|(vr, _)| vr)
+        .collect()
 }
 
 /// An initialised instance for 20 s with `mount` (1 bolted, 2 MRE), logging off.
 unsafe fn started(mount: i32) -> fmi2Component {
     let guid = guid();
     unsafe {
-        let c = fmi2Instantiate(c"alloc".as_ptr(), fmi2CoSimulation, guid.as_ptr(), std::ptr::null(), &NO_LOGGER, 0, 0);
+        let c = fmi2Instantiate(
+            c"alloc".as_ptr(),
+            fmi2CoSimulation,
+            guid.as_ptr(),
+            std::ptr::null(),
+            &NO_LOGGER,
+            0,
+            0,
+        );
         assert!(!c.is_null());
         assert_eq!(fmi2SetupExperiment(c, 0, 0.0, 0.0, 1, 20.0), fmi2Status::OK);
         let vr = model_description::HALF_CAR.vr(Var::Mount).unwrap();
@@ -116,7 +128,10 @@ unsafe fn step(c: fmi2Component, k: u32, h: f64, refs: &[u32], values: &mut [f64
     unsafe {
         assert_eq!(fmi2SetReal(c, &an_input(), 1, &1.5), fmi2Status::OK);
         assert_eq!(fmi2DoStep(c, f64::from(k) * h, h, 1), fmi2Status::OK);
-        assert_eq!(fmi2GetReal(c, refs.as_ptr(), refs.len(), values.as_mut_ptr()), fmi2Status::OK);
+        assert_eq!(
+            fmi2GetReal(c, refs.as_ptr(), refs.len(), values.as_mut_ptr()),
+            fmi2Status::OK
+        );
     }
 }
 
@@ -159,7 +174,11 @@ fn report(name: &str, json: String) {
     println!("allocations: {name}: {json}");
     if let Some(dir) = std::env::var_os("MRBD_BENCH_OUT") {
         std::fs::create_dir_all(&dir).unwrap();
-        std::fs::write(std::path::Path::new(&dir).join(format!("allocations_{name}.json")), json).unwrap();
+        std::fs::write(
+            std::path::Path::new(&dir).join(format!("allocations_{name}.json")),
+            json,
+        )
+        .unwrap();
     }
 }
 
@@ -179,8 +198,14 @@ fn an_instance_holds_less_than_16_kib_of_heap_and_frees_it_all() {
             format!("{{\"bytes_initialised\": {initialised}, \"bytes_after_20s\": {stepped}, \"bytes_after_free\": {after_free}}}"),
         );
         assert!(initialised > 0, "an instance must live on the heap");
-        assert!(initialised < MAX_INSTANCE_BYTES, "an initialised instance holds {initialised} bytes");
-        assert!(stepped < MAX_INSTANCE_BYTES, "after 20 s an instance holds {stepped} bytes");
+        assert!(
+            initialised < MAX_INSTANCE_BYTES,
+            "an initialised instance holds {initialised} bytes"
+        );
+        assert!(
+            stepped < MAX_INSTANCE_BYTES,
+            "after 20 s an instance holds {stepped} bytes"
+        );
         assert_eq!(after_free, 0, "fmi2FreeInstance left {after_free} bytes behind");
     }
 }
@@ -219,7 +244,11 @@ fn set_real_do_step_and_get_real_never_allocate() {
             }
         }
     }
-    assert!(failures.is_empty(), "fmi2SetReal + fmi2DoStep + fmi2GetReal allocated:\n{}", failures.join("\n"));
+    assert!(
+        failures.is_empty(),
+        "fmi2SetReal + fmi2DoStep + fmi2GetReal allocated:\n{}",
+        failures.join("\n")
+    );
 }
 
 /// An initialised Model Exchange instance (MRE 2 A) in continuous-time mode,
@@ -227,7 +256,15 @@ fn set_real_do_step_and_get_real_never_allocate() {
 unsafe fn started_model_exchange() -> (fmi2Component, Option<f64>) {
     let guid = guid();
     unsafe {
-        let c = fmi2Instantiate(c"alloc-me".as_ptr(), fmi2ModelExchange, guid.as_ptr(), std::ptr::null(), &NO_LOGGER, 0, 0);
+        let c = fmi2Instantiate(
+            c"alloc-me".as_ptr(),
+            fmi2ModelExchange,
+            guid.as_ptr(),
+            std::ptr::null(),
+            &NO_LOGGER,
+            0,
+            0,
+        );
         assert!(!c.is_null());
         assert_eq!(fmi2SetupExperiment(c, 0, 0.0, 0.0, 1, 20.0), fmi2Status::OK);
         assert_eq!(fmi2EnterInitializationMode(c), fmi2Status::OK);
@@ -271,7 +308,11 @@ fn model_exchange_calls_never_allocate() {
     const H: f64 = 1e-3;
     let nx = model_description::HALF_CAR.states().count();
     let refs = outputs();
-    let (mut x, mut dx, mut k) = (vec![0.0; nx], vec![0.0; nx], [vec![0.0; nx], vec![0.0; nx], vec![0.0; nx], vec![0.0; nx]]);
+    let (mut x, mut dx, mut k) = (
+        vec![0.0; nx],
+        vec![0.0; nx],
+        [vec![0.0; nx], vec![0.0; nx], vec![0.0; nx], vec![0.0; nx]],
+    );
     let mut values = vec![0.0; refs.len()];
     unsafe {
         let (c, mut next_event) = started_model_exchange();
@@ -301,8 +342,14 @@ fn model_exchange_calls_never_allocate() {
             assert_eq!(fmi2SetTime(c, t), fmi2Status::OK);
             assert_eq!(fmi2SetContinuousStates(c, x.as_ptr(), nx), fmi2Status::OK);
             let (mut enter, mut terminate) = (0, 0);
-            assert_eq!(fmi2CompletedIntegratorStep(c, 1, &mut enter, &mut terminate), fmi2Status::OK);
-            assert_eq!(fmi2GetReal(c, refs.as_ptr(), refs.len(), values.as_mut_ptr()), fmi2Status::OK);
+            assert_eq!(
+                fmi2CompletedIntegratorStep(c, 1, &mut enter, &mut terminate),
+                fmi2Status::OK
+            );
+            assert_eq!(
+                fmi2GetReal(c, refs.as_ptr(), refs.len(), values.as_mut_ptr()),
+                fmi2Status::OK
+            );
             if next_event.is_some_and(|te| t >= te) {
                 assert_eq!(fmi2EnterEventMode(c), fmi2Status::OK);
                 next_event = settle_events(c);
@@ -314,7 +361,10 @@ fn model_exchange_calls_never_allocate() {
         let during = allocations() - before;
         TRAPPING.with(|t| t.set(false));
         fmi2FreeInstance(c);
-        report("model_exchange", format!("{{\"rhs\": 20000, \"events\": {events}, \"allocations\": {during}}}"));
+        report(
+            "model_exchange",
+            format!("{{\"rhs\": 20000, \"events\": {events}, \"allocations\": {during}}}"),
+        );
         assert_eq!(events, 1, "the rear tyre's entry");
         assert!(values.iter().all(|v| v.is_finite()) && values.iter().any(|&v| v != 0.0));
         // Counted with backtraces on (capturing one allocates too): the sites, not the count, matter.

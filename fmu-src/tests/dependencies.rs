@@ -22,19 +22,36 @@ use MRBDHalfCar::model::{ModelParameters, Simulation, Stepping};
 /// Every mode this FMU has: mounts, control modes and road sources.
 fn cases(model: &ModelInterface) -> Vec<ModelParameters> {
     let has = |var| model.variables.iter().any(|v| v.var == var);
-    let mounts: &[Mount] = if has(Var::Mount) { &[Mount::Mre, Mount::Bolted] } else { &[Mount::Mre] };
+    let mounts: &[Mount] = if has(Var::Mount) {
+        &[Mount::Mre, Mount::Bolted]
+    } else {
+        &[Mount::Mre]
+    };
     let roads: &[bool] = if has(Var::RoadSource) { &[false, true] } else { &[false] };
-    let controls: &[ControlMode] =
-        if has(Var::ControlMode) { &[ControlMode::Passive, ControlMode::SemiActive, ControlMode::External] } else { &[ControlMode::Passive] };
+    let controls: &[ControlMode] = if has(Var::ControlMode) {
+        &[ControlMode::Passive, ControlMode::SemiActive, ControlMode::External]
+    } else {
+        &[ControlMode::Passive]
+    };
     let mut all = vec![];
     for &mount in mounts {
         for &external_road in roads {
             for &control in controls {
                 // A wide smoothing keeps the on-off switch in its linear range, so
                 // that its dependencies do not vanish in a saturated tanh.
-                let gains = ControllerGains { epsilon_h: 1e12, ..Default::default() };
+                let gains = ControllerGains {
+                    epsilon_h: 1e12,
+                    ..Default::default()
+                };
                 let subsystem = binding::subsystem(model);
-                all.push(ModelParameters { mount, external_road, control, gains, subsystem, ..Default::default() });
+                all.push(ModelParameters {
+                    mount,
+                    external_road,
+                    control,
+                    gains,
+                    subsystem,
+                    ..Default::default()
+                });
             }
         }
     }
@@ -47,7 +64,11 @@ fn random_simulation(p: &ModelParameters, stepping: Stepping, rng: &mut Lcg) -> 
     let mut sim = Simulation::with_stepping(p, 0.0, stepping).unwrap();
     for input in Input::ALL {
         // Commands inside (0, 2) A, where the clamp passes them on.
-        let value = if matches!(input, Input::CommandFront | Input::CommandRear) { 0.5 + rng.uniform() } else { 1e-3 * rng.normal() };
+        let value = if matches!(input, Input::CommandFront | Input::CommandRear) {
+            0.5 + rng.uniform()
+        } else {
+            1e-3 * rng.normal()
+        };
         sim.set_input(input, value);
     }
     match stepping {
@@ -84,7 +105,11 @@ fn knowns(model: &ModelInterface) -> Vec<(Var, [f64; N_STATES], [f64; N_INPUTS])
 
 fn observed(model: &'static ModelInterface) -> BTreeMap<&'static str, BTreeSet<String>> {
     let mut seen: BTreeMap<&str, BTreeSet<String>> = BTreeMap::new();
-    let computed: Vec<_> = model.variables.iter().filter(|v| matches!(v.causality, Causality::Output | Causality::Local)).collect();
+    let computed: Vec<_> = model
+        .variables
+        .iter()
+        .filter(|v| matches!(v.causality, Causality::Output | Causality::Local))
+        .collect();
     let mut rng = Lcg::new(7);
     for p in cases(model) {
         for stepping in [Stepping::CoSimulation, Stepping::ModelExchange] {
@@ -110,17 +135,27 @@ fn declared_dependencies_are_exactly_those_of_the_equations() {
     let mut wrong = vec![];
     for model in MODELS {
         let seen = observed(model);
-        for v in model.variables.iter().filter(|v| matches!(v.causality, Causality::Output | Causality::Local)) {
+        for v in model
+            .variables
+            .iter()
+            .filter(|v| matches!(v.causality, Causality::Output | Causality::Local))
+        {
             let declared: BTreeSet<String> = model.knowns(v).map(|k| format!("{:?}", k.var)).collect();
             let found = &seen[v.name];
             let missing: Vec<_> = found.difference(&declared).collect();
             let spurious: Vec<_> = declared.difference(found).collect();
             if !missing.is_empty() || !spurious.is_empty() {
-                wrong.push(format!("{} {}: undeclared {missing:?}, never observed {spurious:?}", model.identifier, v.name));
+                wrong.push(format!(
+                    "{} {}: undeclared {missing:?}, never observed {spurious:?}",
+                    model.identifier, v.name
+                ));
             }
         }
         // The three FMUs: nothing is left unchecked.
-        assert!(matches!(model.kind, ModelKind::HalfCar | ModelKind::Pack | ModelKind::Body));
+        assert!(matches!(
+            model.kind,
+            ModelKind::HalfCar | ModelKind::Pack | ModelKind::Body
+        ));
     }
     assert!(wrong.is_empty(), "\n{}", wrong.join("\n"));
 }

@@ -88,12 +88,36 @@ fn fmi3_fatal_refuses_everything_but_free() {
         // SAFETY: the FMI 3.0 calling sequence with valid arguments.
         unsafe {
             let i = if cs {
-                fmi3InstantiateCoSimulation(c"fatal".as_ptr(), token.as_ptr(), null(), false, false, false, false, null(), 0, null_mut(), None, None)
+                fmi3InstantiateCoSimulation(
+                    c"fatal".as_ptr(),
+                    token.as_ptr(),
+                    null(),
+                    false,
+                    false,
+                    false,
+                    false,
+                    null(),
+                    0,
+                    null_mut(),
+                    None,
+                    None,
+                )
             } else {
-                fmi3InstantiateModelExchange(c"fatal".as_ptr(), token.as_ptr(), null(), false, false, null_mut(), None)
+                fmi3InstantiateModelExchange(
+                    c"fatal".as_ptr(),
+                    token.as_ptr(),
+                    null(),
+                    false,
+                    false,
+                    null_mut(),
+                    None,
+                )
             };
             assert!(!i.is_null());
-            assert_eq!(fmi3EnterInitializationMode(i, false, 0.0, 0.0, true, 10.0), fmi3Status::OK);
+            assert_eq!(
+                fmi3EnterInitializationMode(i, false, 0.0, 0.0, true, 10.0),
+                fmi3Status::OK
+            );
             assert_eq!(fmi3ExitInitializationMode(i), fmi3Status::OK);
             inject_fault::<Fmi3>(i, Function::GetFloat64);
             let vr = HALF_CAR.vr(Var::BatteryZ).unwrap();

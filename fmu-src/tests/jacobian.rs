@@ -16,11 +16,19 @@ fn cases(model: &ModelInterface) -> Vec<ModelParameters> {
     let mut all = vec![];
     for mount in [Mount::Mre, Mount::Bolted] {
         for control in [ControlMode::Passive, ControlMode::SemiActive, ControlMode::External] {
-            if (mount == Mount::Bolted && !has(Var::Mount)) || (control != ControlMode::Passive && !has(Var::ControlMode)) {
+            if (mount == Mount::Bolted && !has(Var::Mount))
+                || (control != ControlMode::Passive && !has(Var::ControlMode))
+            {
                 continue;
             }
             let external_road = has(Var::RoadSource) && control == ControlMode::External;
-            all.push(ModelParameters { mount, control, external_road, subsystem: binding::subsystem(model), ..Default::default() });
+            all.push(ModelParameters {
+                mount,
+                control,
+                external_road,
+                subsystem: binding::subsystem(model),
+                ..Default::default()
+            });
         }
     }
     all

@@ -2,12 +2,16 @@
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
 use MRBDHalfCar::model::linear::{transmissibility, LinearModel};
-use MRBDHalfCar::model::{ModelParameters, MreCoefficients, Mount};
+use MRBDHalfCar::model::{ModelParameters, Mount, MreCoefficients};
 
 #[test]
 fn modes_are_ascending_positive_and_mass_normalised() {
     for mount in [Mount::Bolted, Mount::Mre] {
-        let car = ModelParameters { mount, ..Default::default() }.half_car();
+        let car = ModelParameters {
+            mount,
+            ..Default::default()
+        }
+        .half_car();
         let lin = LinearModel::new(&car);
         let modes = lin.modes().unwrap();
         assert_eq!(modes.len(), if mount == Mount::Mre { 6 } else { 4 });
@@ -29,18 +33,33 @@ fn modes_are_ascending_positive_and_mass_normalised() {
 
 #[test]
 fn very_stiff_mounts_give_the_bolted_modes() {
-    let bolted = ModelParameters { mount: Mount::Bolted, ..Default::default() }.half_car();
+    let bolted = ModelParameters {
+        mount: Mount::Bolted,
+        ..Default::default()
+    }
+    .half_car();
     let mut stiff = ModelParameters::default().half_car();
     // 1e10 N/m per mount, no field stiffening; the bolted battery sits midway
     // between the mounts, as r_1 = r_2 puts it on the MRE mounts too.
-    let pad = MreCoefficients { k0: 1e10 / stiff.n_pad, c0: 0.0, alpha: 0.0, beta: 1.0 };
+    let pad = MreCoefficients {
+        k0: 1e10 / stiff.n_pad,
+        c0: 0.0,
+        alpha: 0.0,
+        beta: 1.0,
+    };
     stiff.mre = [pad, pad];
     let b = LinearModel::new(&bolted).modes().unwrap();
     let s = LinearModel::new(&stiff).modes().unwrap();
     for i in 0..4 {
         let rel = (s[i].frequency - b[i].frequency).abs() / b[i].frequency;
         // Measured: at most 7.3e-4 (the mounts' 1e10 N/m are finite).
-        assert!(rel < 2e-3, "mode {}: stiff {} Hz, bolted {} Hz", i + 1, s[i].frequency, b[i].frequency);
+        assert!(
+            rel < 2e-3,
+            "mode {}: stiff {} Hz, bolted {} Hz",
+            i + 1,
+            s[i].frequency,
+            b[i].frequency
+        );
     }
     assert!(s[4].frequency > 500.0, "{}", s[4].frequency);
 }
@@ -48,7 +67,11 @@ fn very_stiff_mounts_give_the_bolted_modes() {
 #[test]
 fn transmissibility_tends_to_one_over_root_two_and_falls_at_high_frequency_bolted_and_mre() {
     for mount in [Mount::Bolted, Mount::Mre] {
-        let car = ModelParameters { mount, ..Default::default() }.half_car();
+        let car = ModelParameters {
+            mount,
+            ..Default::default()
+        }
+        .half_car();
         let (road, wheel) = transmissibility(&car, 1e-3).unwrap();
         // Measured: 1.3e-6 (road) and 1.1e-6 (wheel) at 1 mHz.
         assert!((road - 0.5f64.sqrt()).abs() < 1e-5, "{road}");

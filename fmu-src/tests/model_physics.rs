@@ -12,7 +12,12 @@ fn configurations() -> Vec<ModelParameters> {
     for mount in [Mount::Bolted, Mount::Mre] {
         for set in [ParameterSet::Optimized, ParameterSet::Yu2016, ParameterSet::PaperUnits] {
             for current in [0.0, 1.0, 1.5, 2.0] {
-                all.push(ModelParameters { mount, parameter_set: set, current, ..Default::default() });
+                all.push(ModelParameters {
+                    mount,
+                    parameter_set: set,
+                    current,
+                    ..Default::default()
+                });
             }
         }
     }
@@ -20,7 +25,11 @@ fn configurations() -> Vec<ModelParameters> {
 }
 
 fn n_dof(car: &HalfCar) -> usize {
-    if car.mount == Mount::Mre { 6 } else { 4 }
+    if car.mount == Mount::Mre {
+        6
+    } else {
+        4
+    }
 }
 
 /// The generalised coordinate i of the state (bolted uses the first four).
@@ -50,7 +59,11 @@ fn matrices_are_symmetric_and_are_the_jacobian_of_the_equations_of_motion() {
                     let expected = matrix[(i, j)];
                     let scale = matrix.abs().max();
                     // Measured: at most 6.2e-11 of the scale (differences of 1e-9 steps).
-                    assert!((-force - expected).abs() <= 6e-10 * scale, "{name}[{i},{j}] {p:?}: {} vs {expected}", -force);
+                    assert!(
+                        (-force - expected).abs() <= 6e-10 * scale,
+                        "{name}[{i},{j}] {p:?}: {} vs {expected}",
+                        -force
+                    );
                 }
             }
         }
@@ -68,7 +81,10 @@ struct EnergyAudit<'a> {
 
 impl EnergyAudit<'_> {
     fn road(&self, t: f64) -> RoadInput {
-        RoadInput { front: self.car.road.front(t), rear: self.car.road.rear(t, self.rear_on_road) }
+        RoadInput {
+            front: self.car.road.front(t),
+            rear: self.car.road.rear(t, self.rear_on_road),
+        }
     }
 }
 
@@ -120,16 +136,30 @@ fn stored_energy(car: &HalfCar, y: &[f64; AUDIT], road: &RoadInput) -> f64 {
 fn road_work_equals_stored_plus_dissipated_energy() {
     for mount in [Mount::Bolted, Mount::Mre] {
         for set in [ParameterSet::Optimized, ParameterSet::PaperUnits] {
-            let p = ModelParameters { mount, parameter_set: set, current: 1.5, ..Default::default() };
+            let p = ModelParameters {
+                mount,
+                parameter_set: set,
+                current: 1.5,
+                ..Default::default()
+            };
             let car = p.half_car();
             let entry = car.road.rear_entry_time().unwrap();
-            let tol = Tolerance { relative: 1e-11, absolute: 1e-14 };
+            let tol = Tolerance {
+                relative: 1e-11,
+                absolute: 1e-14,
+            };
             let mut solver = Dopri5::<AUDIT>::default();
             let mut y = [0.0; AUDIT];
-            let first = EnergyAudit { car: &car, rear_on_road: false };
+            let first = EnergyAudit {
+                car: &car,
+                rear_on_road: false,
+            };
             solver.integrate(&first, 0.0, &mut y, entry, &tol).unwrap();
             solver.invalidate();
-            let second = EnergyAudit { car: &car, rear_on_road: true };
+            let second = EnergyAudit {
+                car: &car,
+                rear_on_road: true,
+            };
             let t_end = 6.0;
             solver.integrate(&second, entry, &mut y, t_end, &tol).unwrap();
             let stored = stored_energy(&car, &y, &second.road(t_end));
@@ -138,7 +168,10 @@ fn road_work_equals_stored_plus_dissipated_energy() {
             eprintln!("energy balance {mount:?} {set:?}: work {work:.6} J, residual {residual:.2e}");
             assert!(work > 1.0, "{work}");
             // Measured: at most 1.5e-12 (the integrator at rtol 1e-11).
-            assert!(residual < 1.5e-11, "{mount:?} {set:?}: work {work} J, stored {stored} J, dissipated {dissipated} J, residual {residual:e}");
+            assert!(
+                residual < 1.5e-11,
+                "{mount:?} {set:?}: work {work} J, stored {stored} J, dissipated {dissipated} J, residual {residual:e}"
+            );
             // The mount share is what the FMU reports as mount.energy.
             if mount == Mount::Bolted {
                 assert_eq!(y[12], 0.0);
@@ -182,21 +215,33 @@ fn small_amplitude_time_response_equals_the_frequency_response() {
             let measured = nalgebra::Complex::new(a * scale, b * scale) / amplitude;
             let predicted = battery_response(sim.car(), omega).unwrap();
             let error = (measured - predicted).norm() / predicted.norm();
-            eprintln!("small amplitude {mount:?} {kmh} km/h: |H| = {:.6}, rel. error {error:.2e}", predicted.norm());
+            eprintln!(
+                "small amplitude {mount:?} {kmh} km/h: |H| = {:.6}, rel. error {error:.2e}",
+                predicted.norm()
+            );
             // Measured: at most 2.7e-10.
-            assert!(error < 3e-9, "{mount:?} {kmh} km/h: time {measured}, frequency {predicted}, rel. error {error:e}");
+            assert!(
+                error < 3e-9,
+                "{mount:?} {kmh} km/h: time {measured}, frequency {predicted}, rel. error {error:e}"
+            );
         }
     }
 }
 
 #[test]
 fn standstill_stays_at_rest() {
-    let p = ModelParameters { speed: 0.0, ..Default::default() };
+    let p = ModelParameters {
+        speed: 0.0,
+        ..Default::default()
+    };
     let mut sim = Simulation::new(&p, 0.0).unwrap();
     sim.advance(5.0).unwrap();
     // Nothing moves; the controller's states keep their initial values.
     assert!(sim.state()[..N_PASSIVE_STATES].iter().all(|&v| v == 0.0));
-    assert_eq!(sim.state()[N_PASSIVE_STATES..], sim.car().initial_state()[N_PASSIVE_STATES..]);
+    assert_eq!(
+        sim.state()[N_PASSIVE_STATES..],
+        sim.car().initial_state()[N_PASSIVE_STATES..]
+    );
     assert_eq!(sim.rear_entry_time(), None);
 }
 
@@ -240,10 +285,18 @@ fn communication_points_only_sample_the_solution() {
     let scale: f64 = coarse.iter().flatten().fold(0.0, |m, v| m.max(v.abs()));
     for h in [0.002, 0.0005] {
         let (fine, stats) = sample(h);
-        let worst = coarse.iter().flatten().zip(fine.iter().flatten()).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+        let worst = coarse
+            .iter()
+            .flatten()
+            .zip(fine.iter().flatten())
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max);
         // Bit-identical (measured): the same steps, interpolated at the same points.
         assert!(worst == 0.0, "{h} s steps: worst difference {worst} (scale {scale})");
         // Same steps whatever the communication step: only sampling differs.
-        assert_eq!(stats.accepted_steps, coarse_stats.accepted_steps, "{stats:?} vs {coarse_stats:?}");
+        assert_eq!(
+            stats.accepted_steps, coarse_stats.accepted_steps,
+            "{stats:?} vs {coarse_stats:?}"
+        );
     }
 }

@@ -8,11 +8,22 @@ use MRBDHalfCar::model::half_car::Subsystem;
 use MRBDHalfCar::model::inputs::Input;
 use MRBDHalfCar::model::{ModelParameters, Outputs, Simulation};
 
-const CHASSIS: [Input; 4] = [Input::ChassisZ, Input::ChassisTheta, Input::ChassisV, Input::ChassisOmega];
+const CHASSIS: [Input; 4] = [
+    Input::ChassisZ,
+    Input::ChassisTheta,
+    Input::ChassisV,
+    Input::ChassisOmega,
+];
 
 fn flat(o: &Outputs) -> Vec<f64> {
     let mut v = vec![o.battery[2], o.mount_power];
-    v.extend(o.mount_deflection.iter().chain(&o.mount_deflection_rate).chain(&o.mount_force).chain(&o.pack));
+    v.extend(
+        o.mount_deflection
+            .iter()
+            .chain(&o.mount_deflection_rate)
+            .chain(&o.mount_force)
+            .chain(&o.pack),
+    );
     v.extend(&o.current_command);
     v
 }
@@ -20,7 +31,11 @@ fn flat(o: &Outputs) -> Vec<f64> {
 #[test]
 fn the_packs_exact_sensitivities_match_central_differences() {
     for control in [ControlMode::Passive, ControlMode::SemiActive] {
-        let p = ModelParameters { subsystem: Subsystem::Pack, control, ..Default::default() };
+        let p = ModelParameters {
+            subsystem: Subsystem::Pack,
+            control,
+            ..Default::default()
+        };
         let mut sim = Simulation::new(&p, 0.0).unwrap();
         // Drive the pack with a chassis motion that deflects the mounts by millimetres.
         for k in 0..200 {
@@ -39,7 +54,10 @@ fn the_packs_exact_sensitivities_match_central_differences() {
             assert!(scale > 0.0);
             for (a, b) in exact.iter().zip(&numeric) {
                 // Measured: at most 1.1e-9 of the scale (central differences of 1e-7).
-                assert!((a - b).abs() <= 1.1e-8 * scale, "{control:?} {input:?}: exact {a}, numeric {b}");
+                assert!(
+                    (a - b).abs() <= 1.1e-8 * scale,
+                    "{control:?} {input:?}: exact {a}, numeric {b}"
+                );
             }
         }
     }
@@ -50,20 +68,43 @@ fn the_packs_exact_sensitivities_match_central_differences() {
 fn coupling_error(h: f64, stop: f64) -> f64 {
     let whole = ModelParameters::default();
     let mut mono = Simulation::new(&whole, 0.0).unwrap();
-    let mut body = Simulation::new(&ModelParameters { subsystem: Subsystem::Body, ..whole.clone() }, 0.0).unwrap();
-    let mut pack = Simulation::new(&ModelParameters { subsystem: Subsystem::Pack, ..whole }, 0.0).unwrap();
+    let mut body = Simulation::new(
+        &ModelParameters {
+            subsystem: Subsystem::Body,
+            ..whole.clone()
+        },
+        0.0,
+    )
+    .unwrap();
+    let mut pack = Simulation::new(
+        &ModelParameters {
+            subsystem: Subsystem::Pack,
+            ..whole
+        },
+        0.0,
+    )
+    .unwrap();
     let (mut worst, mut peak) = (0.0f64, 0.0f64);
     for k in 0..(stop / h).round() as u32 {
         let t = f64::from(k) * h;
         // Read both sides first: setting an input clears its derivative.
-        let (b, db, pk, dp) = (body.outputs(), body.output_derivatives(), pack.outputs(), pack.output_derivatives());
+        let (b, db, pk, dp) = (
+            body.outputs(),
+            body.output_derivatives(),
+            pack.outputs(),
+            pack.output_derivatives(),
+        );
         let chassis = [b.chassis[0], b.chassis[3], b.chassis[1], b.chassis[4]];
         let rates = [db.chassis[0], db.chassis[3], db.chassis[1], db.chassis[4]];
         for ((input, x), dx) in CHASSIS.into_iter().zip(chassis).zip(rates) {
             pack.set_input(input, x);
             pack.set_input_derivative(input, dx);
         }
-        for ((input, x), dx) in [Input::PackForce, Input::PackMoment].into_iter().zip(pk.pack).zip(dp.pack) {
+        for ((input, x), dx) in [Input::PackForce, Input::PackMoment]
+            .into_iter()
+            .zip(pk.pack)
+            .zip(dp.pack)
+        {
             body.set_input(input, x);
             body.set_input_derivative(input, dx);
         }
@@ -84,5 +125,8 @@ fn body_and_pack_coupled_with_derivatives_converge_at_second_order_to_the_half_c
     eprintln!("coupling error {coarse:.3e} at 2 ms, {fine:.3e} at 1 ms: order {order:.2}");
     // Measured: 4.1e-4 at 1 ms (1.6e-3 at 2 ms), order 1.97.
     assert!(fine < 1e-3, "error at 1 ms: {fine:.2e} of peak");
-    assert!(order > 1.8, "observed order {order:.2} ({coarse:.2e} at 2 ms, {fine:.2e} at 1 ms)");
+    assert!(
+        order > 1.8,
+        "observed order {order:.2} ({coarse:.2e} at 2 ms, {fine:.2e} at 1 ms)"
+    );
 }

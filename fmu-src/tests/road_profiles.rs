@@ -9,11 +9,21 @@ use MRBDHalfCar::model::road::bump::BumpShape;
 use MRBDHalfCar::model::{ModelParameters, Simulation, Stepping};
 
 fn bump(shape: BumpShape) -> ModelParameters {
-    ModelParameters { road_profile: RoadProfile::Bump, bump_shape: shape, speed: 20.0 / 3.6, ..Default::default() }
+    ModelParameters {
+        road_profile: RoadProfile::Bump,
+        bump_shape: shape,
+        speed: 20.0 / 3.6,
+        ..Default::default()
+    }
 }
 
 fn iso(seed: i32) -> ModelParameters {
-    ModelParameters { road_profile: RoadProfile::Iso8608, iso_seed: seed, speed: 60.0 / 3.6, ..Default::default() }
+    ModelParameters {
+        road_profile: RoadProfile::Iso8608,
+        iso_seed: seed,
+        speed: 60.0 / 3.6,
+        ..Default::default()
+    }
 }
 
 /// Runs `p` in Co-Simulation to `stop` at 1 ms, returning the road heights
@@ -69,16 +79,29 @@ fn the_integrator_stops_at_every_kink_so_it_never_steps_across_one() {
     // of a run at 1e-12 (measured); 10x that.
     for shape in [BumpShape::HalfSine, BumpShape::Cosine] {
         let p = bump(shape);
-        let (default, tight) = (battery_acceleration(&p, 1e-8, 3.0), battery_acceleration(&p, 1e-12, 3.0));
+        let (default, tight) = (
+            battery_acceleration(&p, 1e-8, 3.0),
+            battery_acceleration(&p, 1e-12, 3.0),
+        );
         let peak = tight.iter().fold(0.0f64, |m, a| m.max(a.abs()));
-        let worst = default.iter().zip(&tight).fold(0.0f64, |m, (a, b)| m.max((a - b).abs())) / peak;
-        assert!(peak > 1.0 && worst < 1.2e-7, "{shape:?}: {worst:.2e} of the peak {peak} m/s2");
+        let worst = default
+            .iter()
+            .zip(&tight)
+            .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()))
+            / peak;
+        assert!(
+            peak > 1.0 && worst < 1.2e-7,
+            "{shape:?}: {worst:.2e} of the peak {peak} m/s2"
+        );
     }
 }
 
 #[test]
 fn the_tyres_see_the_bump_as_set_and_the_rear_sees_it_l_over_v_later() {
-    let p = ModelParameters { speed: 2.25 / 0.45, ..bump(BumpShape::HalfSine) };
+    let p = ModelParameters {
+        speed: 2.25 / 0.45,
+        ..bump(BumpShape::HalfSine)
+    };
     let (rows, _) = run(&p, 3.0);
     let delay = 450; // steps of 1 ms: L/v = 0.45 s
     let peak = rows.iter().map(|r| r[0]).fold(f64::MIN, f64::max);
@@ -89,7 +112,10 @@ fn the_tyres_see_the_bump_as_set_and_the_rear_sees_it_l_over_v_later() {
     assert!((length - p.bump_length).abs() <= 1e-3 * p.speed + 1e-12, "{length} m");
     for k in delay..rows.len() {
         let (front, rear) = (rows[k - delay], rows[k]);
-        assert!((front[0] - rear[1]).abs() < 1e-12 && (front[2] - rear[3]).abs() < 1e-12, "{k}: {front:?} {rear:?}");
+        assert!(
+            (front[0] - rear[1]).abs() < 1e-12 && (front[2] - rear[3]).abs() < 1e-12,
+            "{k}: {front:?} {rear:?}"
+        );
     }
 }
 
@@ -99,11 +125,23 @@ fn an_iso_road_is_a_function_of_its_seed_and_the_rear_follows_the_front() {
     let (a, _) = run(&iso(5), 1.0);
     let (b, _) = run(&iso(5), 1.0);
     let (c, _) = run(&iso(6), 1.0);
-    assert!(a.iter().zip(&b).all(|(x, y)| x.iter().zip(y).all(|(p, q)| p.to_bits() == q.to_bits())));
+    assert!(a
+        .iter()
+        .zip(&b)
+        .all(|(x, y)| x.iter().zip(y).all(|(p, q)| p.to_bits() == q.to_bits())));
     assert!(a.iter().zip(&c).any(|(x, y)| (x[0] - y[0]).abs() > 1e-4));
     for k in 135..a.len() {
-        assert!((a[k - 135][0] - a[k][1]).abs() < 1e-12 && (a[k - 135][2] - a[k][3]).abs() < 1e-12, "{k}");
+        assert!(
+            (a[k - 135][0] - a[k][1]).abs() < 1e-12 && (a[k - 135][2] - a[k][3]).abs() < 1e-12,
+            "{k}"
+        );
     }
-    assert!(a[..134].iter().all(|r| r[1] == 0.0 && r[3] == 0.0), "the rear tyre is on the flat approach before L/v");
-    assert!(a[0][0].abs() < 1e-3 && a[0][0] != 0.0, "the road starts at 0, continuously");
+    assert!(
+        a[..134].iter().all(|r| r[1] == 0.0 && r[3] == 0.0),
+        "the rear tyre is on the flat approach before L/v"
+    );
+    assert!(
+        a[0][0].abs() < 1e-3 && a[0][0] != 0.0,
+        "the road starts at 0, continuously"
+    );
 }

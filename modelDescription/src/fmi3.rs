@@ -56,8 +56,16 @@ impl ArrayOf {
 }
 
 pub const ARRAYS: [ArrayOf; 2] = [
-    ArrayOf { name: "modes.frequency", first: Var::ModesFrequency1, len: 6 },
-    ArrayOf { name: "modes.dampingRatio", first: Var::ModesDampingRatio1, len: 6 },
+    ArrayOf {
+        name: "modes.frequency",
+        first: Var::ModesFrequency1,
+        len: 6,
+    },
+    ArrayOf {
+        name: "modes.dampingRatio",
+        first: Var::ModesDampingRatio1,
+        len: 6,
+    },
 ];
 
 /// The FMI 3.0 type of a variable.
@@ -208,14 +216,33 @@ pub fn value_reference_of_row(model: &ModelInterface, row: usize) -> Option<u32>
 
 /// The FMI 3.0 value reference of quantity `var` in this FMU.
 pub fn value_reference(model: &ModelInterface, var: Var) -> Option<u32> {
-    model.vr(var).and_then(|row| value_reference_of_row(model, row as usize))
+    model
+        .vr(var)
+        .and_then(|row| value_reference_of_row(model, row as usize))
 }
 
-const LAW: [Var; 4] = [Var::ControlLambda, Var::ControlK, Var::ControlGamma, Var::ControlBoundaryLayer];
-const COMMAND: [Var; 6] =
-    [Var::Current, Var::ControlLambda, Var::ControlK, Var::ControlGamma, Var::ControlBoundaryLayer, Var::ControlEpsilonH];
-const COIL_RATE: [Var; 6] =
-    [Var::ControlLambda, Var::ControlK, Var::ControlGamma, Var::ControlBoundaryLayer, Var::ControlEpsilonH, Var::ControlCoilTimeConstant];
+const LAW: [Var; 4] = [
+    Var::ControlLambda,
+    Var::ControlK,
+    Var::ControlGamma,
+    Var::ControlBoundaryLayer,
+];
+const COMMAND: [Var; 6] = [
+    Var::Current,
+    Var::ControlLambda,
+    Var::ControlK,
+    Var::ControlGamma,
+    Var::ControlBoundaryLayer,
+    Var::ControlEpsilonH,
+];
+const COIL_RATE: [Var; 6] = [
+    Var::ControlLambda,
+    Var::ControlK,
+    Var::ControlGamma,
+    Var::ControlBoundaryLayer,
+    Var::ControlEpsilonH,
+    Var::ControlCoilTimeConstant,
+];
 const G_HAT_RATE: [Var; 2] = [Var::ControlLambda, Var::ControlSigma2];
 
 /// The tunable parameters each output and state derivative depends on
@@ -245,7 +272,16 @@ pub const TUNABLE_DEPENDENCIES: &[(Var, &[Var])] = &[
     (Var::ControlForceDemand, &LAW),
     (Var::ControlFrontCurrentCommand, &COMMAND),
     (Var::ControlRearCurrentCommand, &COMMAND),
-    (Var::DerControlRhoHat, &[Var::ControlLambda, Var::ControlK, Var::ControlGamma, Var::ControlBoundaryLayer, Var::ControlSigma1]),
+    (
+        Var::DerControlRhoHat,
+        &[
+            Var::ControlLambda,
+            Var::ControlK,
+            Var::ControlGamma,
+            Var::ControlBoundaryLayer,
+            Var::ControlSigma1,
+        ],
+    ),
     (Var::DerControlGHat1, &G_HAT_RATE),
     (Var::DerControlGHat2, &G_HAT_RATE),
     (Var::DerControlGHat3, &G_HAT_RATE),
@@ -255,9 +291,18 @@ pub const TUNABLE_DEPENDENCIES: &[(Var, &[Var])] = &[
 ];
 
 /// The tunable parameters of this FMU that `row` depends on, in table order.
-pub fn tunable_knowns<'a>(model: &'a ModelInterface, row: &'a Variable) -> impl Iterator<Item = &'static Variable> + 'a {
-    let listed = TUNABLE_DEPENDENCIES.iter().find(|(var, _)| *var == row.var).map_or(&[][..], |(_, params)| *params);
-    model.variables.iter().filter(move |p| p.is_parameter() && p.variability == Variability::Tunable && listed.contains(&p.var))
+pub fn tunable_knowns<'a>(
+    model: &'a ModelInterface,
+    row: &'a Variable,
+) -> impl Iterator<Item = &'static Variable> + 'a {
+    let listed = TUNABLE_DEPENDENCIES
+        .iter()
+        .find(|(var, _)| *var == row.var)
+        .map_or(&[][..], |(_, params)| *params);
+    model
+        .variables
+        .iter()
+        .filter(move |p| p.is_parameter() && p.variability == Variability::Tunable && listed.contains(&p.var))
 }
 
 /// The road under the tyres, as the table's dependencies name it.
@@ -268,7 +313,10 @@ const ROAD: [Var; 4] = [Var::RoadFrontZ, Var::RoadRearZ, Var::RoadFrontV, Var::R
 /// t0)/λ) under the front tyre, delayed by L/v under the rear one).
 pub fn depends_on_time(model: &ModelInterface, row: &Variable) -> bool {
     let internal_road = model.vr(Var::Speed).is_some();
-    internal_road && ROAD.iter().any(|r| row.depends_on.contains(r) || row.depends_when_bolted.contains(r))
+    internal_road
+        && ROAD
+            .iter()
+            .any(|r| row.depends_on.contains(r) || row.depends_when_bolted.contains(r))
 }
 
 /// FMI 3.0 value references of `knowns`, ascending, each once (array
@@ -309,7 +357,9 @@ pub fn outputs(model: &ModelInterface) -> impl Iterator<Item = Fmi3Variable> + '
 /// state vector: the order of FMI 2.0's `<Derivatives>`, so that both
 /// standards share one state vector.
 pub fn state_derivatives(model: &ModelInterface) -> impl Iterator<Item = Fmi3Variable> + '_ {
-    model.states().filter_map(move |(_, d)| value_reference(model, d.var).and_then(|vr| lookup(model, vr)))
+    model
+        .states()
+        .filter_map(move |(_, d)| value_reference(model, d.var).and_then(|vr| lookup(model, vr)))
 }
 
 /// The FMI 3.0 variables of `<InitialUnknown>`, in `<ModelVariables>` order
@@ -357,24 +407,62 @@ mod tests {
     fn arrays_are_contiguous_in_order_and_share_their_first_row_s_attributes() {
         let half_car = &crate::HALF_CAR;
         let arrays: Vec<Fmi3Variable> = variables(half_car).filter(|v| v.dimension.is_some()).collect();
-        assert_eq!(arrays.iter().map(|a| (a.name, a.value_count())).collect::<Vec<_>>(), [("modes.frequency", 6), ("modes.dampingRatio", 6)]);
+        assert_eq!(
+            arrays.iter().map(|a| (a.name, a.value_count())).collect::<Vec<_>>(),
+            [("modes.frequency", 6), ("modes.dampingRatio", 6)]
+        );
         for model in MODELS {
             for array in &ARRAYS {
-                let rows: Vec<usize> = model.variables.iter().enumerate().filter(|(_, v)| array.position(v.var).is_some()).map(|(i, _)| i).collect();
+                let rows: Vec<usize> = model
+                    .variables
+                    .iter()
+                    .enumerate()
+                    .filter(|(_, v)| array.position(v.var).is_some())
+                    .map(|(i, _)| i)
+                    .collect();
                 if rows.is_empty() {
                     continue;
                 }
-                assert_eq!(rows.len(), array.len, "{}: {} is incomplete", model.identifier, array.name);
+                assert_eq!(
+                    rows.len(),
+                    array.len,
+                    "{}: {} is incomplete",
+                    model.identifier,
+                    array.name
+                );
                 for (k, &row) in rows.iter().enumerate() {
                     let v = &model.variables[row];
                     let first = &model.variables[rows[0]];
-                    assert_eq!(row, rows[0] + k, "{}: {} is not contiguous", model.identifier, array.name);
+                    assert_eq!(
+                        row,
+                        rows[0] + k,
+                        "{}: {} is not contiguous",
+                        model.identifier,
+                        array.name
+                    );
                     assert_eq!(array.position(v.var), Some(k));
                     assert_eq!(v.name, format!("{}[{}]", array.name, k + 1));
                     assert_eq!(
-                        (v.var_type, v.causality, v.variability, v.initial, v.start, v.unit, v.description),
-                        (first.var_type, first.causality, first.variability, first.initial, first.start, first.unit, first.description),
-                        "{}: an array's elements must agree", v.name
+                        (
+                            v.var_type,
+                            v.causality,
+                            v.variability,
+                            v.initial,
+                            v.start,
+                            v.unit,
+                            v.description
+                        ),
+                        (
+                            first.var_type,
+                            first.causality,
+                            first.variability,
+                            first.initial,
+                            first.start,
+                            first.unit,
+                            first.description
+                        ),
+                        "{}: an array's elements must agree",
+                        v.name
                     );
                     assert_eq!(value_reference_of_row(model, row), Some(rows[0] as u32));
                     // Only the first element's reference is an FMI 3.0 value reference.
@@ -390,11 +478,22 @@ mod tests {
             let all: Vec<Fmi3Variable> = variables(model).collect();
             let times: Vec<&Fmi3Variable> = all.iter().filter(|v| v.is_time()).collect();
             assert_eq!(times.len(), 1);
-            assert_eq!((times[0].value_reference, times[0].name, times[0].value_count()), (TIME_VALUE_REFERENCE, "time", 1));
-            assert!(model.variables.len() < TIME_VALUE_REFERENCE as usize / 1000, "keep time far above the table");
+            assert_eq!(
+                (times[0].value_reference, times[0].name, times[0].value_count()),
+                (TIME_VALUE_REFERENCE, "time", 1)
+            );
+            assert!(
+                model.variables.len() < TIME_VALUE_REFERENCE as usize / 1000,
+                "keep time far above the table"
+            );
             let refs: HashSet<u32> = all.iter().map(|v| v.value_reference).collect();
             let names: HashSet<&str> = all.iter().map(|v| v.name).collect();
-            assert_eq!((refs.len(), names.len()), (all.len(), all.len()), "{}: references and names are unique", model.identifier);
+            assert_eq!(
+                (refs.len(), names.len()),
+                (all.len(), all.len()),
+                "{}: references and names are unique",
+                model.identifier
+            );
             assert!(model.find(TIME_NAME).is_none());
             assert!(i32::try_from(TIME_VALUE_REFERENCE).is_ok());
         }
@@ -408,8 +507,17 @@ mod tests {
                 assert_eq!(lookup(model, v.value_reference).as_ref(), Some(v));
             }
             let refs: HashSet<u32> = listed.iter().map(|v| v.value_reference).collect();
-            for vr in (0..model.variables.len() as u32 + 10).chain([TIME_VALUE_REFERENCE - 1, TIME_VALUE_REFERENCE + 1, u32::MAX]) {
-                assert_eq!(lookup(model, vr).is_some(), refs.contains(&vr), "{} {vr}", model.identifier);
+            for vr in (0..model.variables.len() as u32 + 10).chain([
+                TIME_VALUE_REFERENCE - 1,
+                TIME_VALUE_REFERENCE + 1,
+                u32::MAX,
+            ]) {
+                assert_eq!(
+                    lookup(model, vr).is_some(),
+                    refs.contains(&vr),
+                    "{} {vr}",
+                    model.identifier
+                );
             }
         }
         // The half-car: time, and its rows with 2 * 5 array elements folded away.
@@ -417,8 +525,14 @@ mod tests {
         assert_eq!(variables(half_car).count(), 1 + half_car.variables.len() - 10);
         let frequency = lookup(half_car, Var::ModesFrequency1 as u32);
         assert_eq!(frequency.map(|v| (v.rows(), v.dimension)), Some((51..57, Some(6))));
-        assert_eq!(lookup(half_car, Var::Mount as u32).map(|v| v.fmi3_type.accessor()), Some("Int64"));
-        assert_eq!(lookup(half_car, Var::MreNPad as u32).map(|v| v.fmi3_type.accessor()), Some("Int32"));
+        assert_eq!(
+            lookup(half_car, Var::Mount as u32).map(|v| v.fmi3_type.accessor()),
+            Some("Int64")
+        );
+        assert_eq!(
+            lookup(half_car, Var::MreNPad as u32).map(|v| v.fmi3_type.accessor()),
+            Some("Int32")
+        );
     }
 
     #[test]
@@ -433,16 +547,29 @@ mod tests {
                 })
                 .map(|v| v.value_reference)
                 .collect();
-            for row in model.variables.iter().filter(|r| r.causality == Causality::Output || r.derivative.is_some()) {
+            for row in model
+                .variables
+                .iter()
+                .filter(|r| r.causality == Causality::Output || r.derivative.is_some())
+            {
                 let deps = dependencies(model, row);
                 assert!(deps.windows(2).all(|w| w[0] < w[1]), "{}: {deps:?}", row.name);
                 assert!(deps.iter().all(|d| knowns.contains(d)), "{}: {deps:?}", row.name);
                 // The FMI 2.0 knowns (states and inputs) are all there, under the same references.
                 for k in model.knowns(row) {
-                    assert!(model.vr(k.var).is_some_and(|vr| deps.contains(&vr)), "{} lost {}", row.name, k.name);
+                    assert!(
+                        model.vr(k.var).is_some_and(|vr| deps.contains(&vr)),
+                        "{} lost {}",
+                        row.name,
+                        k.name
+                    );
                 }
                 // Fixed parameters are frozen after initialisation: never listed.
-                assert!(deps.iter().filter_map(|&d| lookup(model, d)).filter_map(|v| v.row(model)).all(|r| r.variability != Variability::Fixed));
+                assert!(deps
+                    .iter()
+                    .filter_map(|&d| lookup(model, d))
+                    .filter_map(|v| v.row(model))
+                    .all(|r| r.variability != Variability::Fixed));
             }
             for v in initial_unknowns(model) {
                 let row = v.row(model).expect("a table variable");
@@ -455,26 +582,62 @@ mod tests {
     #[test]
     fn time_and_tunable_parameters_where_the_model_says() {
         let half_car = &crate::HALF_CAR;
-        let deps = |name: &str| half_car.find(name).map(|r| dependencies(half_car, r)).unwrap_or_default();
+        let deps = |name: &str| {
+            half_car
+                .find(name)
+                .map(|r| dependencies(half_car, r))
+                .unwrap_or_default()
+        };
         let vr = |var: Var| half_car.vr(var).unwrap_or(u32::MAX);
         // The internal road: the road heights and the wheels' accelerations are functions of time.
         for name in ["road.front.height", "road.rear.height", "wheel.front.a", "wheel.rear.a"] {
             assert!(deps(name).contains(&TIME_VALUE_REFERENCE), "{name}");
         }
-        assert!(!deps("battery.a").contains(&TIME_VALUE_REFERENCE) && !deps("battery.z").contains(&TIME_VALUE_REFERENCE));
-        assert!(deps("mount.front.force").contains(&vr(Var::Current)) && !deps("mount.front.force").contains(&vr(Var::ControlK)));
+        assert!(
+            !deps("battery.a").contains(&TIME_VALUE_REFERENCE) && !deps("battery.z").contains(&TIME_VALUE_REFERENCE)
+        );
+        assert!(
+            deps("mount.front.force").contains(&vr(Var::Current))
+                && !deps("mount.front.force").contains(&vr(Var::ControlK))
+        );
         // Bolted, the battery's position follows the chassis's.
-        assert_eq!(deps("battery.z"), vec![vr(Var::BatteryZ), vr(Var::ChassisZ), vr(Var::ChassisTheta)]);
+        assert_eq!(
+            deps("battery.z"),
+            vec![vr(Var::BatteryZ), vr(Var::ChassisZ), vr(Var::ChassisTheta)]
+        );
         let pack = &crate::PACK;
-        assert!(pack.variables.iter().all(|r| !depends_on_time(pack, r)), "MRBDPack has no road");
+        assert!(
+            pack.variables.iter().all(|r| !depends_on_time(pack, r)),
+            "MRBDPack has no road"
+        );
         let body = &crate::BODY;
-        let chassis_a = body.find("chassis.a").map(|r| dependencies(body, r)).unwrap_or_default();
-        assert!(chassis_a.iter().all(|&d| body.variable(d).is_some_and(|r| r.variability != Variability::Tunable)), "HalfCarBody has no tunable parameters");
+        let chassis_a = body
+            .find("chassis.a")
+            .map(|r| dependencies(body, r))
+            .unwrap_or_default();
+        assert!(
+            chassis_a
+                .iter()
+                .all(|&d| body.variable(d).is_some_and(|r| r.variability != Variability::Tunable)),
+            "HalfCarBody has no tunable parameters"
+        );
         // Every listed quantity is an unknown of some FMU and every parameter a tunable one.
         for (var, params) in TUNABLE_DEPENDENCIES {
-            assert!(MODELS.iter().any(|m| m.variables.iter().any(|r| r.var == *var && (r.causality == Causality::Output || r.derivative.is_some()))), "{var:?}");
+            assert!(
+                MODELS.iter().any(|m| m
+                    .variables
+                    .iter()
+                    .any(|r| r.var == *var && (r.causality == Causality::Output || r.derivative.is_some()))),
+                "{var:?}"
+            );
             for p in *params {
-                assert!(half_car.vr(*p).and_then(|i| half_car.variable(i)).is_some_and(|r| r.is_parameter() && r.variability == Variability::Tunable), "{p:?}");
+                assert!(
+                    half_car
+                        .vr(*p)
+                        .and_then(|i| half_car.variable(i))
+                        .is_some_and(|r| r.is_parameter() && r.variability == Variability::Tunable),
+                    "{p:?}"
+                );
             }
         }
     }
@@ -483,7 +646,13 @@ mod tests {
     fn model_structure_lists_have_the_fmi2_members() {
         for model in MODELS {
             let outputs: Vec<u32> = outputs(model).map(|v| v.value_reference).collect();
-            let fmi2_outputs: Vec<u32> = model.variables.iter().enumerate().filter(|(_, r)| r.causality == Causality::Output).map(|(i, _)| i as u32).collect();
+            let fmi2_outputs: Vec<u32> = model
+                .variables
+                .iter()
+                .enumerate()
+                .filter(|(_, r)| r.causality == Causality::Output)
+                .map(|(i, _)| i as u32)
+                .collect();
             assert_eq!(outputs, fmi2_outputs, "no output is an array");
             let derivatives: Vec<u32> = state_derivatives(model).map(|v| v.value_reference).collect();
             let fmi2_derivatives: Vec<u32> = model.states().filter_map(|(_, d)| model.vr(d.var)).collect();
@@ -498,6 +667,11 @@ mod tests {
                 .collect();
             assert_eq!(initial, fmi2_initial);
         }
-        assert_eq!(initial_unknowns(&crate::HALF_CAR).filter(|v| v.dimension.is_some()).count(), 2);
+        assert_eq!(
+            initial_unknowns(&crate::HALF_CAR)
+                .filter(|v| v.dimension.is_some())
+                .count(),
+            2
+        );
     }
 }

@@ -12,7 +12,9 @@ use crate::{fmi3, interface, units, variables, Capabilities, ModelInterface};
 fn fnv1a_128(bytes: &[u8]) -> u128 {
     const OFFSET: u128 = 0x6c62_272e_07bb_0142_62b8_2175_6295_c58d;
     const PRIME: u128 = 0x0000_0000_0100_0000_0000_0000_0000_013b;
-    bytes.iter().fold(OFFSET, |h, b| (h ^ u128::from(*b)).wrapping_mul(PRIME))
+    bytes
+        .iter()
+        .fold(OFFSET, |h, b| (h ^ u128::from(*b)).wrapping_mul(PRIME))
 }
 
 /// The capability flags an FMI 2.0 importer sees, under the struct's old
@@ -100,7 +102,14 @@ fn fmi3_interface_text(model: &ModelInterface) -> String {
 /// `{xxxxxxxx-xxxx-xxxx-xxxx-xxxxxxxxxxxx}` of the text's hash.
 fn registry_format(text: &str) -> String {
     let hex = format!("{:032x}", fnv1a_128(text.as_bytes()));
-    format!("{{{}-{}-{}-{}-{}}}", &hex[0..8], &hex[8..12], &hex[12..16], &hex[16..20], &hex[20..32])
+    format!(
+        "{{{}-{}-{}-{}-{}}}",
+        &hex[0..8],
+        &hex[8..12],
+        &hex[12..16],
+        &hex[16..20],
+        &hex[20..32]
+    )
 }
 
 /// The FMI 2.0 GUID in registry format, `{xxxxxxxx-xxxx-xxxx-xxxx-xxxxxxxxxxxx}`.
@@ -151,14 +160,20 @@ mod tests {
     #[test]
     fn fmi3_flags_change_the_token_and_not_the_guid() {
         let adjoint_off = ModelInterface {
-            capabilities: Capabilities { provides_adjoint_derivatives: false, ..crate::HALF_CAR.capabilities },
+            capabilities: Capabilities {
+                provides_adjoint_derivatives: false,
+                ..crate::HALF_CAR.capabilities
+            },
             ..crate::HALF_CAR
         };
         assert_eq!(guid(&adjoint_off), guid(&crate::HALF_CAR));
         assert_ne!(instantiation_token(&adjoint_off), instantiation_token(&crate::HALF_CAR));
         // A flag both standards see changes both.
         let no_states = ModelInterface {
-            capabilities: Capabilities { can_get_and_set_fmu_state: false, ..crate::HALF_CAR.capabilities },
+            capabilities: Capabilities {
+                can_get_and_set_fmu_state: false,
+                ..crate::HALF_CAR.capabilities
+            },
             ..crate::HALF_CAR
         };
         assert_ne!(guid(&no_states), guid(&crate::HALF_CAR));

@@ -40,7 +40,9 @@ impl ModelInterface {
 
     /// Whether `var` is an input of this FMU.
     pub fn is_input(&self, var: Var) -> bool {
-        self.variables.iter().any(|v| v.var == var && v.causality == Causality::Input)
+        self.variables
+            .iter()
+            .any(|v| v.var == var && v.causality == Causality::Input)
     }
 
     /// Whether `var` is a continuous state of this FMU: some variable of its
@@ -53,7 +55,11 @@ impl ModelInterface {
     /// vector, which is the order of the derivatives' value references (the
     /// order of `<ModelStructure><Derivatives>`).
     pub fn states(&self) -> impl Iterator<Item = (&'static Variable, &'static Variable)> + '_ {
-        self.variables.iter().filter_map(|d| d.derivative.and_then(|s| self.variables.iter().find(|v| v.var == s)).map(|s| (s, d)))
+        self.variables.iter().filter_map(|d| {
+            d.derivative
+                .and_then(|s| self.variables.iter().find(|v| v.var == s))
+                .map(|s| (s, d))
+        })
     }
 
     /// The knowns `row` depends on in this FMU, in table order: those of its
@@ -62,12 +68,18 @@ impl ModelInterface {
     /// input along: inside a Co-Simulation step it is extrapolated with it.
     pub fn knowns<'a>(&'a self, row: &'a Variable) -> impl Iterator<Item = &'static Variable> + 'a {
         let can_be_bolted = self.variables.iter().any(|v| v.var == Var::Mount);
-        let listed = move |var: &Var| row.depends_on.contains(var) || (can_be_bolted && row.depends_when_bolted.contains(var));
+        let listed =
+            move |var: &Var| row.depends_on.contains(var) || (can_be_bolted && row.depends_when_bolted.contains(var));
         let direct = move |var: Var| listed(&var) && (self.is_input(var) || self.is_state(var));
         let through_velocity = move |var: Var| {
-            self.is_input(var) && Var::ALL_POSITIONS.iter().any(|p| listed(p) && p.extrapolated_by() == Some(var) && self.is_input(*p))
+            self.is_input(var)
+                && Var::ALL_POSITIONS
+                    .iter()
+                    .any(|p| listed(p) && p.extrapolated_by() == Some(var) && self.is_input(*p))
         };
-        self.variables.iter().filter(move |v| direct(v.var) || through_velocity(v.var))
+        self.variables
+            .iter()
+            .filter(move |v| direct(v.var) || through_velocity(v.var))
     }
 
     /// The inputs `row` depends on in this FMU (a subset of [`ModelInterface::knowns`]).
@@ -79,14 +91,18 @@ impl ModelInterface {
     /// FMI 3.0 `<InitialUnknown>`): every output, calculated parameter, state
     /// and derivative, all of them initial="calculated".
     pub fn is_initial_unknown(&self, row: &Variable) -> bool {
-        matches!(row.causality, Causality::Output | Causality::CalculatedParameter) || row.derivative.is_some() || self.is_state(row.var)
+        matches!(row.causality, Causality::Output | Causality::CalculatedParameter)
+            || row.derivative.is_some()
+            || self.is_state(row.var)
     }
 
     /// What an initial unknown depends on at initialisation, in table order:
     /// every parameter, and the inputs it feeds through from.
     pub fn initial_knowns<'a>(&'a self, row: &'a Variable) -> impl Iterator<Item = &'static Variable> + 'a {
         let inputs: Vec<Var> = self.input_knowns(row).map(|i| i.var).collect();
-        self.variables.iter().filter(move |k| k.is_parameter() || inputs.contains(&k.var))
+        self.variables
+            .iter()
+            .filter(move |k| k.is_parameter() || inputs.contains(&k.var))
     }
 }
 
@@ -97,7 +113,11 @@ pub const HALF_CAR: ModelInterface = ModelInterface {
 magnetorheological-elastomer dampers (MRBD), or is bolted to the chassis (4-DOF WOMRBD), driven over a \
 sine, an ISO 8608 random road or a bump, or by road inputs; passive, semi-active or externally commanded coil currents",
     variables: HALF_CAR_VARIABLES,
-    capabilities: Capabilities { max_output_derivative_order: 1, can_interpolate_inputs: true, ..CAPABILITIES },
+    capabilities: Capabilities {
+        max_output_derivative_order: 1,
+        can_interpolate_inputs: true,
+        ..CAPABILITIES
+    },
 };
 
 pub const PACK: ModelInterface = ModelInterface {
@@ -106,7 +126,11 @@ pub const PACK: ModelInterface = ModelInterface {
     description: "The battery pack of MRBDHalfCar on its two MRE mounts, driven by the motion of the chassis \
 CG; returns the force and moment on the chassis, for coupling to your own chassis model",
     variables: PACK_VARIABLES,
-    capabilities: Capabilities { max_output_derivative_order: 1, can_interpolate_inputs: true, ..CAPABILITIES },
+    capabilities: Capabilities {
+        max_output_derivative_order: 1,
+        can_interpolate_inputs: true,
+        ..CAPABILITIES
+    },
 };
 
 pub const BODY: ModelInterface = ModelInterface {
@@ -115,7 +139,11 @@ pub const BODY: ModelInterface = ModelInterface {
     description: "The half-car of MRBDHalfCar without its battery pack (chassis and two wheels on the \
 sine, ISO 8608 random road or bump), loaded by the pack's force and moment; stands in for a user's vehicle model",
     variables: BODY_VARIABLES,
-    capabilities: Capabilities { max_output_derivative_order: 1, can_interpolate_inputs: true, ..CAPABILITIES },
+    capabilities: Capabilities {
+        max_output_derivative_order: 1,
+        can_interpolate_inputs: true,
+        ..CAPABILITIES
+    },
 };
 
 pub const MODELS: [&ModelInterface; 3] = [&HALF_CAR, &PACK, &BODY];
@@ -197,10 +225,19 @@ pub const CAPABILITIES: Capabilities = Capabilities {
 /// `fmi2SetDebugLogging`. The first three are on from instantiation (they
 /// carry warnings and errors); the rest only after debug logging is enabled.
 pub const LOG_CATEGORIES: &[(&str, &str)] = &[
-    ("logStatusWarning", "Warnings: questionable but accepted input (e.g. the paper_units parameter set)"),
-    ("logStatusError", "Errors: rejected calls, invalid values, integrator failures"),
+    (
+        "logStatusWarning",
+        "Warnings: questionable but accepted input (e.g. the paper_units parameter set)",
+    ),
+    (
+        "logStatusError",
+        "Errors: rejected calls, invalid values, integrator failures",
+    ),
     ("logStatusFatal", "Fatal errors: the instance cannot continue"),
-    ("logEvents", "Lifecycle events: initialisation, reset, the wheels' arrivals at the road's kinks (entry, bump ends)"),
+    (
+        "logEvents",
+        "Lifecycle events: initialisation, reset, the wheels' arrivals at the road's kinks (entry, bump ends)",
+    ),
     ("logAll", "Everything, including one line per fmi2DoStep"),
 ];
 

@@ -18,10 +18,9 @@ pub mod variables;
 pub mod xml;
 
 pub use interface::{
-    Capabilities, ModelInterface, ModelKind, BODY, CAPABILITIES, DEFAULT_EXPERIMENT, HALF_CAR, LOG_CATEGORIES,
-    MODELS, MODEL_IDENTIFIER, PACK,
+    Capabilities, ModelInterface, ModelKind, BODY, CAPABILITIES, DEFAULT_EXPERIMENT, HALF_CAR, LOG_CATEGORIES, MODELS,
+    MODEL_IDENTIFIER, PACK,
 };
 pub use variables::{
-    find_by_name, variable, Causality, Initial, Var, VarType, Variability, Variable, ENUMERATIONS,
-    VARIABLES,
+    find_by_name, variable, Causality, Initial, Var, VarType, Variability, Variable, ENUMERATIONS, VARIABLES,
 };

@@ -323,7 +323,10 @@ fn scalar_variable(model: &ModelInterface, vr: usize, v: &Variable) -> ScalarVar
     let (mut real, mut integer, mut enumeration) = (None, None, None);
     match v.var_type {
         VarType::Real => {
-            let derivative = v.derivative.and_then(|state| model.vr(state)).map(|state| state as usize + 1);
+            let derivative = v
+                .derivative
+                .and_then(|state| model.vr(state))
+                .map(|state| state as usize + 1);
             real = Some(RealXml {
                 unit: v.unit,
                 display_unit: v.display_unit,
@@ -334,9 +337,18 @@ fn scalar_variable(model: &ModelInterface, vr: usize, v: &Variable) -> ScalarVar
                 derivative,
             })
         }
-        VarType::Integer => integer = Some(IntegerXml { min: as_int(v.min), max: as_int(v.max), start: as_int(v.start) }),
+        VarType::Integer => {
+            integer = Some(IntegerXml {
+                min: as_int(v.min),
+                max: as_int(v.max),
+                start: as_int(v.start),
+            })
+        }
         VarType::Enumeration(name) => {
-            enumeration = Some(EnumerationVarXml { declared_type: name, start: as_int(v.start) })
+            enumeration = Some(EnumerationVarXml {
+                declared_type: name,
+                start: as_int(v.start),
+            })
         }
     }
     ScalarVariable {
@@ -354,19 +366,28 @@ fn scalar_variable(model: &ModelInterface, vr: usize, v: &Variable) -> ScalarVar
 
 /// The ScalarVariable indices (value reference + 1) of `vars`, as the attribute's list.
 fn index_list<'a>(model: &ModelInterface, vars: impl Iterator<Item = &'a Variable>) -> String {
-    let indices: Vec<String> = vars.filter_map(|v| model.vr(v.var)).map(|vr| (vr + 1).to_string()).collect();
+    let indices: Vec<String> = vars
+        .filter_map(|v| model.vr(v.var))
+        .map(|vr| (vr + 1).to_string())
+        .collect();
     indices.join(" ")
 }
 
 fn model_structure(model: &ModelInterface) -> ModelStructure {
-    let unknown = |v: &Variable, dependencies: String| UnknownXml { index: model.vr(v.var).map_or(0, |vr| vr as usize + 1), dependencies };
+    let unknown = |v: &Variable, dependencies: String| UnknownXml {
+        index: model.vr(v.var).map_or(0, |vr| vr as usize + 1),
+        dependencies,
+    };
     let outputs = model
         .variables
         .iter()
         .filter(|v| v.causality == Causality::Output)
         .map(|v| unknown(v, index_list(model, model.knowns(v))))
         .collect();
-    let derivatives = model.states().map(|(_, d)| unknown(d, index_list(model, model.knowns(d)))).collect();
+    let derivatives = model
+        .states()
+        .map(|(_, d)| unknown(d, index_list(model, model.knowns(d))))
+        .collect();
     // Every output, calculated parameter, state and derivative is
     // initial="calculated": all are initial unknowns. At initialisation they
     // depend on the inputs they feed through from and on the parameters.
@@ -379,7 +400,9 @@ fn model_structure(model: &ModelInterface) -> ModelStructure {
     ModelStructure {
         outputs: Unknowns { unknowns: outputs },
         derivatives: Unknowns { unknowns: derivatives },
-        initial_unknowns: Unknowns { unknowns: initial_unknowns },
+        initial_unknowns: Unknowns {
+            unknowns: initial_unknowns,
+        },
     }
 }
 
@@ -395,8 +418,21 @@ fn unit_definitions() -> UnitDefinitions {
             .iter()
             .map(|u| UnitXml {
                 name: u.name,
-                base_unit: BaseUnitXml { kg: u.base[0], m: u.base[1], s: u.base[2], a: u.base[3], rad: u.base[7] },
-                display_units: u.display.iter().map(|d| DisplayUnitXml { name: d.name, factor: d.factor }).collect(),
+                base_unit: BaseUnitXml {
+                    kg: u.base[0],
+                    m: u.base[1],
+                    s: u.base[2],
+                    a: u.base[3],
+                    rad: u.base[7],
+                },
+                display_units: u
+                    .display
+                    .iter()
+                    .map(|d| DisplayUnitXml {
+                        name: d.name,
+                        factor: d.factor,
+                    })
+                    .collect(),
             })
             .collect(),
     }
@@ -406,7 +442,13 @@ fn unit_definitions() -> UnitDefinitions {
 /// names the standard's functions).
 fn log_categories(describe: impl Fn(&str) -> String) -> LogCategories {
     LogCategories {
-        categories: LOG_CATEGORIES.iter().map(|&(name, description)| CategoryXml { name, description: describe(description) }).collect(),
+        categories: LOG_CATEGORIES
+            .iter()
+            .map(|&(name, description)| CategoryXml {
+                name,
+                description: describe(description),
+            })
+            .collect(),
     }
 }
 
@@ -472,7 +514,15 @@ fn model_description(model: &ModelInterface, guid: String, generation_date_and_t
                     name: e.name,
                     description: e.description,
                     enumeration: EnumerationXml {
-                        items: e.items.iter().map(|&(name, value, description)| ItemXml { name, value, description }).collect(),
+                        items: e
+                            .items
+                            .iter()
+                            .map(|&(name, value, description)| ItemXml {
+                                name,
+                                value,
+                                description,
+                            })
+                            .collect(),
                     },
                 })
                 .collect(),
@@ -480,7 +530,12 @@ fn model_description(model: &ModelInterface, guid: String, generation_date_and_t
         log_categories: log_categories(str::to_string),
         default_experiment: default_experiment(),
         model_variables: ModelVariables {
-            variables: model.variables.iter().enumerate().map(|(vr, v)| scalar_variable(model, vr, v)).collect(),
+            variables: model
+                .variables
+                .iter()
+                .enumerate()
+                .map(|(vr, v)| scalar_variable(model, vr, v))
+                .collect(),
         },
         model_structure: model_structure(model),
     }
@@ -488,8 +543,15 @@ fn model_description(model: &ModelInterface, guid: String, generation_date_and_t
 
 /// The complete `modelDescription.xml`. `generation_date_and_time` must be
 /// an xs:dateTime such as `2026-12-12T10:00:00Z`.
-pub fn model_description_xml(model: &ModelInterface, generation_date_and_time: &str) -> Result<String, quick_xml::SeError> {
-    document(&model_description(model, crate::guid::guid(model), generation_date_and_time))
+pub fn model_description_xml(
+    model: &ModelInterface,
+    generation_date_and_time: &str,
+) -> Result<String, quick_xml::SeError> {
+    document(&model_description(
+        model,
+        crate::guid::guid(model),
+        generation_date_and_time,
+    ))
 }
 
 #[cfg(test)]
@@ -511,9 +573,17 @@ mod tests {
     }
 
     fn dependencies_of(xml: &str, list: &str, index: u32) -> Vec<u32> {
-        let section = xml.split(&format!("<{list}>")).nth(1).and_then(|s| s.split(&format!("</{list}>")).next()).unwrap_or("");
+        let section = xml
+            .split(&format!("<{list}>"))
+            .nth(1)
+            .and_then(|s| s.split(&format!("</{list}>")).next())
+            .unwrap_or("");
         let needle = format!("<Unknown index=\"{index}\" dependencies=\"");
-        let deps = section.split(&needle).nth(1).and_then(|s| s.split('"').next()).unwrap_or("MISSING");
+        let deps = section
+            .split(&needle)
+            .nth(1)
+            .and_then(|s| s.split('"').next())
+            .unwrap_or("MISSING");
         deps.split_whitespace().map(|d| d.parse().unwrap_or(0)).collect()
     }
 
@@ -524,17 +594,42 @@ mod tests {
         let idx = |name| pack.find(name).and_then(|v| pack.vr(v.var)).map_or(0, |vr| vr + 1);
         // The force on the chassis: the chassis motion (inputs) and the battery's states, not the commands.
         let force = dependencies_of(&xml, "Outputs", idx("pack.force"));
-        for name in ["chassis.z", "chassis.theta", "chassis.v", "chassis.omega", "battery.z", "battery.v", "control.front.coilCurrent"] {
-            assert!(force.contains(&idx(name)), "pack.force should depend on {name}: {force:?}");
+        for name in [
+            "chassis.z",
+            "chassis.theta",
+            "chassis.v",
+            "chassis.omega",
+            "battery.z",
+            "battery.v",
+            "control.front.coilCurrent",
+        ] {
+            assert!(
+                force.contains(&idx(name)),
+                "pack.force should depend on {name}: {force:?}"
+            );
         }
-        assert!(!force.contains(&idx("mount.front.currentCommand")) && !force.contains(&idx("mount.energy")), "{force:?}");
+        assert!(
+            !force.contains(&idx("mount.front.currentCommand")) && !force.contains(&idx("mount.energy")),
+            "{force:?}"
+        );
         // A state output depends on itself only; its derivative is declared with the state's index.
-        assert_eq!(dependencies_of(&xml, "Outputs", idx("battery.z")), vec![idx("battery.z")]);
-        assert_eq!(dependencies_of(&xml, "Derivatives", idx("battery.v")), vec![idx("battery.v")]);
+        assert_eq!(
+            dependencies_of(&xml, "Outputs", idx("battery.z")),
+            vec![idx("battery.z")]
+        );
+        assert_eq!(
+            dependencies_of(&xml, "Derivatives", idx("battery.v")),
+            vec![idx("battery.v")]
+        );
         assert!(xml.contains(&format!("derivative=\"{}\"", idx("battery.z"))));
         // At initialisation the knowns are the inputs and the parameters.
         let initial = dependencies_of(&xml, "InitialUnknowns", idx("pack.force"));
-        assert!(initial.contains(&idx("chassis.z")) && initial.contains(&idx("vehicle.m_b")) && !initial.contains(&idx("battery.z")), "{initial:?}");
+        assert!(
+            initial.contains(&idx("chassis.z"))
+                && initial.contains(&idx("vehicle.m_b"))
+                && !initial.contains(&idx("battery.z")),
+            "{initial:?}"
+        );
         Ok(())
     }
 }

@@ -16,7 +16,11 @@ impl Bounds {
     }
 
     pub fn contains(&self, genes: &[f64]) -> bool {
-        genes.len() == self.genes() && genes.iter().zip(self.lower.iter().zip(&self.upper)).all(|(g, (l, u))| l <= g && g <= u)
+        genes.len() == self.genes()
+            && genes
+                .iter()
+                .zip(self.lower.iter().zip(&self.upper))
+                .all(|(g, (l, u))| l <= g && g <= u)
     }
 
     /// `fraction` of each estimate either side. F0 is often near 0, where a
@@ -40,13 +44,26 @@ impl Bounds {
         let n = if with_offset { 5 } else { 4 };
         let (mut lower, mut upper) = (vec![f64::NAN; n], vec![f64::NAN; n]);
         for item in spec.split(',') {
-            let (name, range) = item.split_once('=').ok_or_else(|| format!("bounds: `{item}` is not NAME=LO:HI"))?;
-            let i = GENE_NAMES[..n]
-                .iter()
-                .position(|g| *g == name.trim())
-                .ok_or_else(|| format!("bounds: unknown parameter `{}` (expected {})", name.trim(), GENE_NAMES[..n].join(", ")))?;
-            let (lo, hi) = range.split_once(':').ok_or_else(|| format!("bounds: `{range}` is not LO:HI"))?;
-            let value = |s: &str| s.trim().parse::<f64>().ok().filter(|v| v.is_finite()).ok_or_else(|| format!("bounds: `{s}` is not a number"));
+            let (name, range) = item
+                .split_once('=')
+                .ok_or_else(|| format!("bounds: `{item}` is not NAME=LO:HI"))?;
+            let i = GENE_NAMES[..n].iter().position(|g| *g == name.trim()).ok_or_else(|| {
+                format!(
+                    "bounds: unknown parameter `{}` (expected {})",
+                    name.trim(),
+                    GENE_NAMES[..n].join(", ")
+                )
+            })?;
+            let (lo, hi) = range
+                .split_once(':')
+                .ok_or_else(|| format!("bounds: `{range}` is not LO:HI"))?;
+            let value = |s: &str| {
+                s.trim()
+                    .parse::<f64>()
+                    .ok()
+                    .filter(|v| v.is_finite())
+                    .ok_or_else(|| format!("bounds: `{s}` is not a number"))
+            };
             let (lo, hi) = (value(lo)?, value(hi)?);
             if lo >= hi {
                 return Err(format!("bounds: {} needs LO < HI, got {lo}:{hi}", GENE_NAMES[i]));
@@ -66,7 +83,13 @@ mod tests {
 
     #[test]
     fn ten_percent_around_the_estimate() {
-        let p = Params { k0: 20.0, c0: 1.0, alpha: -5.0, beta: 1.2, f0: 0.0 };
+        let p = Params {
+            k0: 20.0,
+            c0: 1.0,
+            alpha: -5.0,
+            beta: 1.2,
+            f0: 0.0,
+        };
         let b = Bounds::around(&p, true, 0.1, 200.0);
         assert_eq!(b.lower[..3], [18.0, 0.9, -5.5]);
         assert_eq!(b.upper[..3], [22.0, 1.1, -4.5]);
@@ -79,10 +102,19 @@ mod tests {
     #[test]
     fn explicit_bounds() {
         let b = Bounds::parse("beta=1:2, k0=10:30,c0=0.5:1,alpha=2:6", false).unwrap();
-        assert_eq!((b.lower, b.upper), (vec![10.0, 0.5, 2.0, 1.0], vec![30.0, 1.0, 6.0, 2.0]));
-        assert!(Bounds::parse("k0=10:30,c0=0.5:1,alpha=2:6", false).unwrap_err().contains("`beta` is missing"));
-        assert!(Bounds::parse("k0=30:10,c0=0.5:1,alpha=2:6,beta=1:2", false).unwrap_err().contains("LO < HI"));
-        assert!(Bounds::parse("k0=1:2,c0=1:2,alpha=1:2,beta=1:2,f0=0:1", false).unwrap_err().contains("unknown parameter `f0`"));
+        assert_eq!(
+            (b.lower, b.upper),
+            (vec![10.0, 0.5, 2.0, 1.0], vec![30.0, 1.0, 6.0, 2.0])
+        );
+        assert!(Bounds::parse("k0=10:30,c0=0.5:1,alpha=2:6", false)
+            .unwrap_err()
+            .contains("`beta` is missing"));
+        assert!(Bounds::parse("k0=30:10,c0=0.5:1,alpha=2:6,beta=1:2", false)
+            .unwrap_err()
+            .contains("LO < HI"));
+        assert!(Bounds::parse("k0=1:2,c0=1:2,alpha=1:2,beta=1:2,f0=0:1", false)
+            .unwrap_err()
+            .contains("unknown parameter `f0`"));
         assert!(Bounds::parse("k0=1:x,c0=1:2,alpha=1:2,beta=1:2", false).is_err());
     }
 }

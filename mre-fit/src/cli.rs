@@ -53,13 +53,17 @@ pub enum Command {
 
 fn value<T: std::str::FromStr>(flag: &str, text: Option<String>) -> Result<T, String> {
     let text = text.ok_or_else(|| format!("{flag} needs a value"))?;
-    text.parse().map_err(|_| format!("{flag}: `{text}` is not a valid value"))
+    text.parse()
+        .map_err(|_| format!("{flag}: `{text}` is not a valid value"))
 }
 
 fn current_bounds(spec: &str, with_offset: bool) -> Result<(Option<f64>, Bounds), String> {
     match spec.split_once('/') {
         Some((current, rest)) => {
-            let i: f64 = current.trim().parse().map_err(|_| format!("--bounds: `{current}` is not a current in A"))?;
+            let i: f64 = current
+                .trim()
+                .parse()
+                .map_err(|_| format!("--bounds: `{current}` is not a current in A"))?;
             Ok((Some(i), Bounds::parse(rest, with_offset)?))
         }
         None => Ok((None, Bounds::parse(spec, with_offset)?)),
@@ -70,7 +74,8 @@ pub fn parse(args: impl IntoIterator<Item = String>) -> Result<Command, String> 
     let mut args = args.into_iter();
     let mut s = Settings::default();
     let (mut inputs, mut current, mut bounds) = (vec![], None, vec![]);
-    let (mut out, mut plots, mut no_plots, mut seed, mut quiet) = (PathBuf::from("mrbd-fit.json"), None, false, None, false);
+    let (mut out, mut plots, mut no_plots, mut seed, mut quiet) =
+        (PathBuf::from("mrbd-fit.json"), None, false, None, false);
     while let Some(arg) = args.next() {
         match arg.as_str() {
             "-h" | "--help" => return Ok(Command::Help),
@@ -106,14 +111,30 @@ pub fn parse(args: impl IntoIterator<Item = String>) -> Result<Command, String> 
     if !(s.bound_fraction > 0.0 && s.bound_fraction < 1.0) {
         return Err(format!("--bound-fraction must lie in (0, 1), not {}", s.bound_fraction));
     }
-    s.bounds = bounds.iter().map(|b| current_bounds(b, s.with_offset)).collect::<Result<_, _>>()?;
+    s.bounds = bounds
+        .iter()
+        .map(|b| current_bounds(b, s.with_offset))
+        .collect::<Result<_, _>>()?;
     s.ga.seed = seed.unwrap_or_else(clock_seed);
-    let plots = if no_plots { None } else { Some(plots.unwrap_or_else(|| out.parent().map(PathBuf::from).unwrap_or_default())) };
-    Ok(Command::Fit(Box::new(Options { inputs, out, plots, settings: s, seed_given: seed.is_some(), quiet })))
+    let plots = if no_plots {
+        None
+    } else {
+        Some(plots.unwrap_or_else(|| out.parent().map(PathBuf::from).unwrap_or_default()))
+    };
+    Ok(Command::Fit(Box::new(Options {
+        inputs,
+        out,
+        plots,
+        settings: s,
+        seed_given: seed.is_some(),
+        quiet,
+    })))
 }
 
 fn clock_seed() -> u64 {
-    std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).map_or(0, |d| d.as_nanos() as u64)
+    std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map_or(0, |d| d.as_nanos() as u64)
 }
 
 #[cfg(test)]
@@ -126,7 +147,18 @@ mod tests {
 
     #[test]
     fn currents_apply_to_the_files_after_them() {
-        let Ok(Command::Fit(o)) = parse(args(&["a.csv", "--current", "1", "b.csv", "--seed", "4", "--current", "2", "c.csv", "--no-plots"])) else {
+        let Ok(Command::Fit(o)) = parse(args(&[
+            "a.csv",
+            "--current",
+            "1",
+            "b.csv",
+            "--seed",
+            "4",
+            "--current",
+            "2",
+            "c.csv",
+            "--no-plots",
+        ])) else {
             unreachable!("parse failed")
         };
         let currents: Vec<Option<f64>> = o.inputs.iter().map(|i| i.1).collect();
@@ -136,7 +168,16 @@ mod tests {
 
     #[test]
     fn bounds_per_current_and_settings() {
-        let Ok(Command::Fit(o)) = parse(args(&["--offset", "--bounds", "2/k0=1:2,c0=1:2,alpha=1:2,beta=1:2,f0=-1:1", "--population", "40", "--out", "r/x.json", "f.csv"])) else {
+        let Ok(Command::Fit(o)) = parse(args(&[
+            "--offset",
+            "--bounds",
+            "2/k0=1:2,c0=1:2,alpha=1:2,beta=1:2,f0=-1:1",
+            "--population",
+            "40",
+            "--out",
+            "r/x.json",
+            "f.csv",
+        ])) else {
             unreachable!("parse failed")
         };
         assert_eq!(o.settings.bounds.len(), 1);
@@ -147,11 +188,19 @@ mod tests {
 
     #[test]
     fn mistakes_are_named() {
-        assert!(parse(args(&["--current"])).unwrap_err().contains("--current needs a value"));
-        assert!(parse(args(&["--current", "x", "a.csv"])).unwrap_err().contains("`x` is not a valid value"));
-        assert!(parse(args(&["--frobnicate", "a.csv"])).unwrap_err().contains("unknown option"));
+        assert!(parse(args(&["--current"]))
+            .unwrap_err()
+            .contains("--current needs a value"));
+        assert!(parse(args(&["--current", "x", "a.csv"]))
+            .unwrap_err()
+            .contains("`x` is not a valid value"));
+        assert!(parse(args(&["--frobnicate", "a.csv"]))
+            .unwrap_err()
+            .contains("unknown option"));
         assert!(parse(args(&[])).unwrap_err().contains("no CSV"));
-        assert!(parse(args(&["--bounds", "k0=1:2", "a.csv"])).unwrap_err().contains("missing"));
+        assert!(parse(args(&["--bounds", "k0=1:2", "a.csv"]))
+            .unwrap_err()
+            .contains("missing"));
         assert_eq!(parse(args(&["-h"])), Ok(Command::Help));
     }
 }

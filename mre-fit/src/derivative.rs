@@ -29,13 +29,22 @@ impl Default for SavitzkyGolay {
 impl SavitzkyGolay {
     pub fn check(&self, points: usize) -> Result<(), String> {
         if self.window % 2 == 0 || self.window < 3 {
-            return Err(format!("the Savitzky-Golay window must be an odd number >= 3, not {}", self.window));
+            return Err(format!(
+                "the Savitzky-Golay window must be an odd number >= 3, not {}",
+                self.window
+            ));
         }
         if self.order == 0 || self.order >= self.window {
-            return Err(format!("the Savitzky-Golay order must be in 1..{}, not {}", self.window, self.order));
+            return Err(format!(
+                "the Savitzky-Golay order must be in 1..{}, not {}",
+                self.window, self.order
+            ));
         }
         if self.window > points {
-            return Err(format!("the Savitzky-Golay window ({}) is longer than the record ({points} points)", self.window));
+            return Err(format!(
+                "the Savitzky-Golay window ({}) is longer than the record ({points} points)",
+                self.window
+            ));
         }
         Ok(())
     }
@@ -65,7 +74,9 @@ mod tests {
     #[test]
     fn cubic_is_differentiated_exactly_also_at_the_ends_and_unevenly() {
         // Jittered times: the local fit uses the real times.
-        let t: Vec<f64> = (0..60).map(|k| k as f64 * 0.01 + 0.003 * ((k * 7 % 5) as f64 - 2.0) * 0.1).collect();
+        let t: Vec<f64> = (0..60)
+            .map(|k| k as f64 * 0.01 + 0.003 * ((k * 7 % 5) as f64 - 2.0) * 0.1)
+            .collect();
         let y: Vec<f64> = t.iter().map(|&s| 2.0 - s + 3.0 * s * s - 0.5 * s * s * s).collect();
         let d = SavitzkyGolay::default().derivative(&t, &y).unwrap();
         for (k, &s) in t.iter().enumerate() {

@@ -30,7 +30,14 @@ pub struct Settings {
 
 impl Default for Settings {
     fn default() -> Self {
-        Self { ga: ga::Settings::default(), with_offset: false, velocity: SavitzkyGolay::default(), bound_fraction: 0.1, bounds: vec![], polish: true }
+        Self {
+            ga: ga::Settings::default(),
+            with_offset: false,
+            velocity: SavitzkyGolay::default(),
+            bound_fraction: 0.1,
+            bounds: vec![],
+            polish: true,
+        }
     }
 }
 
@@ -77,7 +84,9 @@ pub fn group(records: &[Record]) -> Vec<(f64, Vec<&Record>)> {
 pub fn dataset(records: &[&Record], velocity: &SavitzkyGolay) -> Result<Dataset, String> {
     let mut data = Dataset::default();
     for r in records {
-        let v = velocity.derivative(&r.time, &r.displacement).map_err(|e| format!("{} line {}: {e}", r.file, r.first_line))?;
+        let v = velocity
+            .derivative(&r.time, &r.displacement)
+            .map_err(|e| format!("{} line {}: {e}", r.file, r.first_line))?;
         data.x.extend_from_slice(&r.displacement);
         data.v.extend(v);
         data.f.extend_from_slice(&r.force);
@@ -86,28 +95,55 @@ pub fn dataset(records: &[&Record], velocity: &SavitzkyGolay) -> Result<Dataset,
 }
 
 fn explicit_bounds(current: f64, settings: &Settings) -> Option<&Bounds> {
-    let exact = settings.bounds.iter().find(|(c, _)| c.is_some_and(|c| (c - current).abs() < SAME_CURRENT));
-    exact.or_else(|| settings.bounds.iter().find(|(c, _)| c.is_none())).map(|(_, b)| b)
+    let exact = settings
+        .bounds
+        .iter()
+        .find(|(c, _)| c.is_some_and(|c| (c - current).abs() < SAME_CURRENT));
+    exact
+        .or_else(|| settings.bounds.iter().find(|(c, _)| c.is_none()))
+        .map(|(_, b)| b)
 }
 
-pub fn fit_current(current: f64, records: &[&Record], settings: &Settings, progress: &mut dyn FnMut(&Generation)) -> Result<CurrentFit, String> {
+pub fn fit_current(
+    current: f64,
+    records: &[&Record],
+    settings: &Settings,
+    progress: &mut dyn FnMut(&Generation),
+) -> Result<CurrentFit, String> {
     let start = Instant::now();
     let data = dataset(records, &settings.velocity)?;
     let scan = least_squares::scan(&data, settings.with_offset).map_err(|e| format!("{current} A: {e}"))?;
     let explicit = explicit_bounds(current, settings);
     let bounds = match explicit {
         Some(b) => b.clone(),
-        None => Bounds::around(&scan.estimate.params, settings.with_offset, settings.bound_fraction, data.peaks().1),
+        None => Bounds::around(
+            &scan.estimate.params,
+            settings.with_offset,
+            settings.bound_fraction,
+            data.peaks().1,
+        ),
     };
     if let Some(i) = bounds.lower.iter().zip(&bounds.upper).position(|(l, u)| l >= u) {
-        return Err(format!("{current} A: the estimate of {} is {}, so the ±10 % box is empty; give --bounds", GENE_NAMES[i], bounds.lower[i]));
+        return Err(format!(
+            "{current} A: the estimate of {} is {}, so the ±10 % box is empty; give --bounds",
+            GENE_NAMES[i], bounds.lower[i]
+        ));
     }
     let objective = |g: &[f64]| data.rmse(&Params::from_genes(g));
     let outcome = ga::run(objective, &bounds, &settings.ga, progress)?;
-    let (genes, rmse) = if settings.polish { polish(&data, &bounds, &outcome.best) } else { (outcome.best.clone(), outcome.best_fitness) };
+    let (genes, rmse) = if settings.polish {
+        polish(&data, &bounds, &outcome.best)
+    } else {
+        (outcome.best.clone(), outcome.best_fitness)
+    };
     let sources = records
         .iter()
-        .map(|r| Source { file: r.file.clone(), first_line: r.first_line, last_line: r.last_line, points: r.time.len() })
+        .map(|r| Source {
+            file: r.file.clone(),
+            first_line: r.first_line,
+            last_line: r.last_line,
+            points: r.time.len(),
+        })
         .collect();
     Ok(CurrentFit {
         current,
@@ -125,6 +161,13 @@ pub fn fit_current(current: f64, records: &[&Record], settings: &Settings, progr
 }
 
 /// Fits every current in `records`; `progress` sees (current, generation).
-pub fn fit_all(records: &[Record], settings: &Settings, progress: &mut dyn FnMut(f64, &Generation)) -> Result<Vec<CurrentFit>, String> {
-    group(records).into_iter().map(|(current, list)| fit_current(current, &list, settings, &mut |g| progress(current, g))).collect()
+pub fn fit_all(
+    records: &[Record],
+    settings: &Settings,
+    progress: &mut dyn FnMut(f64, &Generation),
+) -> Result<Vec<CurrentFit>, String> {
+    group(records)
+        .into_iter()
+        .map(|(current, list)| fit_current(current, &list, settings, &mut |g| progress(current, g)))
+        .collect()
 }

@@ -79,7 +79,10 @@ fn evaluate<F: Fn(&[f64]) -> f64 + Sync>(objective: &F, chromosomes: Vec<Vec<f64
         .map(|genes| {
             let f = objective(&genes);
             // A NaN fitness (overflow) must never win a comparison.
-            Individual { fitness: if f.is_nan() { f64::INFINITY } else { f }, genes }
+            Individual {
+                fitness: if f.is_nan() { f64::INFINITY } else { f },
+                genes,
+            }
         })
         .collect()
 }
@@ -93,7 +96,11 @@ fn survive(mut merged: Vec<Individual>, n: usize) -> Vec<Individual> {
         if kept.len() == n {
             break;
         }
-        let duplicate = kept.iter().rev().take_while(|k| k.fitness == ind.fitness).any(|k| k.genes == ind.genes);
+        let duplicate = kept
+            .iter()
+            .rev()
+            .take_while(|k| k.fitness == ind.fitness)
+            .any(|k| k.genes == ind.genes);
         if !duplicate {
             kept.push(ind);
         }
@@ -115,7 +122,11 @@ fn offspring(pop: &[Individual], bounds: &Bounds, s: &Settings, rng: &mut Rng) -
         }
         let a = &pop[tournament.select(&fitness, rng)].genes;
         let b = &pop[tournament.select(&fitness, rng)].genes;
-        let (mut c1, mut c2) = if rng.uniform() < s.p_c { sbx(a, b, bounds, s.eta_c, rng) } else { (a.clone(), b.clone()) };
+        let (mut c1, mut c2) = if rng.uniform() < s.p_c {
+            sbx(a, b, bounds, s.eta_c, rng)
+        } else {
+            (a.clone(), b.clone())
+        };
         polynomial_mutation(&mut c1, bounds, s.eta_m, s.p_m, rng);
         polynomial_mutation(&mut c2, bounds, s.eta_m, s.p_m, rng);
         for c in [c1, c2] {
@@ -141,14 +152,24 @@ pub fn check(s: &Settings, bounds: &Bounds) -> Result<(), String> {
     if s.ftol < 0.0 || s.ftol.is_nan() {
         return Err("ftol must be >= 0".to_string());
     }
-    if bounds.lower.iter().zip(&bounds.upper).any(|(l, u)| l.partial_cmp(u) != Some(std::cmp::Ordering::Less)) {
+    if bounds
+        .lower
+        .iter()
+        .zip(&bounds.upper)
+        .any(|(l, u)| l.partial_cmp(u) != Some(std::cmp::Ordering::Less))
+    {
         return Err(format!("every lower bound must lie below its upper bound: {bounds:?}"));
     }
     Ok(())
 }
 
 /// Minimises `objective` over `bounds`. `progress` sees every generation.
-pub fn run<F>(objective: F, bounds: &Bounds, s: &Settings, progress: &mut dyn FnMut(&Generation)) -> Result<Outcome, String>
+pub fn run<F>(
+    objective: F,
+    bounds: &Bounds,
+    s: &Settings,
+    progress: &mut dyn FnMut(&Generation),
+) -> Result<Outcome, String>
 where
     F: Fn(&[f64]) -> f64 + Sync,
 {
@@ -156,7 +177,14 @@ where
     let start = Instant::now();
     let mut rng = Rng::new(s.seed);
     let initial: Vec<Vec<f64>> = (0..s.population)
-        .map(|_| bounds.lower.iter().zip(&bounds.upper).map(|(l, u)| l + rng.uniform() * (u - l)).collect())
+        .map(|_| {
+            bounds
+                .lower
+                .iter()
+                .zip(&bounds.upper)
+                .map(|(l, u)| l + rng.uniform() * (u - l))
+                .collect()
+        })
         .collect();
     let mut pop = survive(evaluate(&objective, initial), s.population);
     let mut evaluations = s.population;
@@ -171,7 +199,11 @@ where
             pop = survive(merged, s.population);
         }
         let best_rmse = pop.first().map_or(f64::INFINITY, |i| i.fitness);
-        let g = Generation { generation, best_rmse, elapsed_s: start.elapsed().as_secs_f64() };
+        let g = Generation {
+            generation,
+            best_rmse,
+            elapsed_s: start.elapsed().as_secs_f64(),
+        };
         progress(&g);
         history.push(g);
         if generation >= s.stall_generations {
@@ -203,13 +235,27 @@ mod tests {
 
     #[test]
     fn finds_the_minimum_of_a_sphere_and_never_gets_worse() {
-        let b = Bounds { lower: vec![-1.0; 4], upper: vec![1.0; 4] };
-        let s = Settings { seed: 11, ..Settings::default() };
+        let b = Bounds {
+            lower: vec![-1.0; 4],
+            upper: vec![1.0; 4],
+        };
+        let s = Settings {
+            seed: 11,
+            ..Settings::default()
+        };
         let out = run(sphere, &b, &s, &mut |_| {}).unwrap();
         assert!(out.best_fitness < 1e-3, "{}", out.best_fitness);
         assert!(out.history.windows(2).all(|w| w[1].best_rmse <= w[0].best_rmse));
-        assert!(out.converged && out.generations < 500, "{} generations", out.generations);
-        assert_eq!(out.evaluations, 100 * (out.generations + 1), "every generation brings 100 new chromosomes");
+        assert!(
+            out.converged && out.generations < 500,
+            "{} generations",
+            out.generations
+        );
+        assert_eq!(
+            out.evaluations,
+            100 * (out.generations + 1),
+            "every generation brings 100 new chromosomes"
+        );
         // The stall criterion: no 1e-6 improvement over the last 50 generations.
         let h = &out.history;
         assert!(h[h.len() - 51].best_rmse - h[h.len() - 1].best_rmse < 1e-6);
@@ -218,8 +264,16 @@ mod tests {
 
     #[test]
     fn ftol_zero_runs_every_generation_and_a_seed_repeats() {
-        let b = Bounds { lower: vec![-1.0; 3], upper: vec![1.0; 3] };
-        let s = Settings { seed: 5, max_generations: 80, ftol: 0.0, ..Settings::default() };
+        let b = Bounds {
+            lower: vec![-1.0; 3],
+            upper: vec![1.0; 3],
+        };
+        let s = Settings {
+            seed: 5,
+            max_generations: 80,
+            ftol: 0.0,
+            ..Settings::default()
+        };
         let a = run(sphere, &b, &s, &mut |_| {}).unwrap();
         let c = run(sphere, &b, &s, &mut |_| {}).unwrap();
         assert_eq!((a.generations, a.converged), (80, false));
@@ -230,7 +284,10 @@ mod tests {
 
     #[test]
     fn bad_settings_are_refused() {
-        let b = Bounds { lower: vec![0.0], upper: vec![0.0] };
+        let b = Bounds {
+            lower: vec![0.0],
+            upper: vec![0.0],
+        };
         assert!(run(sphere, &b, &Settings::default(), &mut |_| {}).is_err());
     }
 }

@@ -28,7 +28,11 @@ struct Normal {
 }
 
 fn normal_equations(data: &Dataset, beta: f64) -> Normal {
-    let mut n = Normal { gram: [[0.0; 4]; 4], rhs: [0.0; 4], ff: 0.0 };
+    let mut n = Normal {
+        gram: [[0.0; 4]; 4],
+        rhs: [0.0; 4],
+        ff: 0.0,
+    };
     for ((&x, &v), &f) in data.x.iter().zip(&data.v).zip(&data.f) {
         let phi = [x, v, sinh(beta * x), 1.0];
         for i in 0..4 {
@@ -64,7 +68,13 @@ pub fn at_beta(data: &Dataset, beta: f64, with_offset: bool) -> Option<LinearFit
             sse += theta[i] * g(i, j) * theta[j];
         }
     }
-    let params = Params { k0: theta[0], c0: theta[1], alpha: theta[2], beta, f0: theta[3] };
+    let params = Params {
+        k0: theta[0],
+        c0: theta[1],
+        alpha: theta[2],
+        beta,
+        f0: theta[3],
+    };
     let rmse = (sse.max(0.0) / data.len() as f64).sqrt();
     rmse.is_finite().then_some(LinearFit { params, rmse })
 }
@@ -116,12 +126,26 @@ pub fn scan(data: &Dataset, with_offset: bool) -> Result<Scan, String> {
         .min_by(|a, b| a.1.rmse.total_cmp(&b.1.rmse))
         .ok_or("no β on the grid gives a finite least-squares fit")?;
     let (k, estimate) = best;
-    let beta = golden(data, grid[k.saturating_sub(1)], grid[(k + 1).min(GRID_POINTS - 1)], with_offset);
+    let beta = golden(
+        data,
+        grid[k.saturating_sub(1)],
+        grid[(k + 1).min(GRID_POINTS - 1)],
+        with_offset,
+    );
     // Report RMSEs summed directly, as the GA computes its fitness.
-    let direct = |f: LinearFit| LinearFit { rmse: data.rmse(&f.params), ..f };
+    let direct = |f: LinearFit| LinearFit {
+        rmse: data.rmse(&f.params),
+        ..f
+    };
     let estimate = direct(estimate);
-    let refined = at_beta(data, beta, with_offset).map(direct).filter(|f| f.rmse <= estimate.rmse).unwrap_or(estimate);
-    Ok(Scan { estimate, optimum: refined })
+    let refined = at_beta(data, beta, with_offset)
+        .map(direct)
+        .filter(|f| f.rmse <= estimate.rmse)
+        .unwrap_or(estimate);
+    Ok(Scan {
+        estimate,
+        optimum: refined,
+    })
 }
 
 #[cfg(test)]
@@ -139,7 +163,13 @@ mod tests {
 
     #[test]
     fn exact_data_is_recovered_exactly() {
-        let truth = Params { k0: 18.02, c0: 0.713, alpha: 4.174, beta: 1.35, f0: 0.3 };
+        let truth = Params {
+            k0: 18.02,
+            c0: 0.713,
+            alpha: 4.174,
+            beta: 1.35,
+            f0: 0.3,
+        };
         let data = loop_data(&truth);
         let fit = at_beta(&data, 1.35, true).unwrap();
         // Measured: RMSE 6.2e-14 N, k0 off by 1.8e-13 N/mm, F0 by 5.6e-15 N (rounding).
@@ -156,7 +186,11 @@ mod tests {
 
     #[test]
     fn zero_displacement_is_an_error() {
-        let data = Dataset { x: vec![0.0; 60], v: vec![0.0; 60], f: vec![1.0; 60] };
+        let data = Dataset {
+            x: vec![0.0; 60],
+            v: vec![0.0; 60],
+            f: vec![1.0; 60],
+        };
         assert!(scan(&data, false).is_err());
     }
 }

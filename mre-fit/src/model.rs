@@ -27,7 +27,13 @@ impl Params {
     /// From a chromosome of 4 genes (F0 = 0) or 5.
     pub fn from_genes(g: &[f64]) -> Self {
         let gene = |i: usize| g.get(i).copied().unwrap_or(0.0);
-        Self { k0: gene(0), c0: gene(1), alpha: gene(2), beta: gene(3), f0: gene(4) }
+        Self {
+            k0: gene(0),
+            c0: gene(1),
+            alpha: gene(2),
+            beta: gene(3),
+            f0: gene(4),
+        }
     }
 
     pub fn genes(&self, with_offset: bool) -> Vec<f64> {
@@ -75,13 +81,25 @@ impl Dataset {
 
     #[inline(always)]
     fn rmse_with<const FMA: bool>(&self, p: &Params) -> f64 {
-        let residual = |x: f64, v: f64, f: f64| f - (p.k0 * x + p.c0 * v + p.alpha * crate::sinh::sinh_with::<FMA>(p.beta * x) + p.f0);
+        let residual = |x: f64, v: f64, f: f64| {
+            f - (p.k0 * x + p.c0 * v + p.alpha * crate::sinh::sinh_with::<FMA>(p.beta * x) + p.f0)
+        };
         // Eight independent partial sums let the compiler vectorise the
         // loop (a single running sum fixes the order of the additions).
         const LANES: usize = 8;
         let mut acc = [0.0; LANES];
-        let (x, v, f) = (self.x.chunks_exact(LANES), self.v.chunks_exact(LANES), self.f.chunks_exact(LANES));
-        let tail: f64 = x.remainder().iter().zip(v.remainder()).zip(f.remainder()).map(|((&x, &v), &f)| residual(x, v, f).powi(2)).sum();
+        let (x, v, f) = (
+            self.x.chunks_exact(LANES),
+            self.v.chunks_exact(LANES),
+            self.f.chunks_exact(LANES),
+        );
+        let tail: f64 = x
+            .remainder()
+            .iter()
+            .zip(v.remainder())
+            .zip(f.remainder())
+            .map(|((&x, &v), &f)| residual(x, v, f).powi(2))
+            .sum();
         for ((x, v), f) in x.zip(v).zip(f) {
             for l in 0..LANES {
                 let r = residual(x[l], v[l], f[l]);
@@ -104,17 +122,33 @@ mod tests {
 
     #[test]
     fn force_and_rmse() {
-        let p = Params { k0: 18.02, c0: 0.713, alpha: 4.174, beta: 1.35, f0: 0.5 };
+        let p = Params {
+            k0: 18.02,
+            c0: 0.713,
+            alpha: 4.174,
+            beta: 1.35,
+            f0: 0.5,
+        };
         let expected = 18.02 * 2.0 + 0.713 * 10.0 + 4.174 * (2.7f64).sinh() + 0.5;
         assert!((p.force(2.0, 10.0) - expected).abs() < 1e-12);
-        let data = Dataset { x: vec![2.0, 0.0], v: vec![10.0, 0.0], f: vec![expected + 3.0, 0.5 - 4.0] };
+        let data = Dataset {
+            x: vec![2.0, 0.0],
+            v: vec![10.0, 0.0],
+            f: vec![expected + 3.0, 0.5 - 4.0],
+        };
         assert!((data.rmse(&p) - 12.5f64.sqrt()).abs() < 1e-12);
         assert_eq!(data.peaks(), (2.0, expected + 3.0));
     }
 
     #[test]
     fn genes_round_trip() {
-        let p = Params { k0: 1.0, c0: 2.0, alpha: 3.0, beta: 4.0, f0: 5.0 };
+        let p = Params {
+            k0: 1.0,
+            c0: 2.0,
+            alpha: 3.0,
+            beta: 4.0,
+            f0: 5.0,
+        };
         assert_eq!(Params::from_genes(&p.genes(true)), p);
         assert_eq!(Params::from_genes(&p.genes(false)), Params { f0: 0.0, ..p });
     }

@@ -103,7 +103,10 @@ mod tests {
     use super::*;
 
     fn unit_box(n: usize) -> Bounds {
-        Bounds { lower: vec![0.0; n], upper: vec![1.0; n] }
+        Bounds {
+            lower: vec![0.0; n],
+            upper: vec![1.0; n],
+        }
     }
 
     #[test]
@@ -119,7 +122,10 @@ mod tests {
         // all tournaments), the worst never; 2nd and 3rd win 1/3 and 1/6.
         assert_eq!((wins[0], wins[3]), (0, 8000), "{wins:?}");
         // Sampling bounds: 300 is 5.0 and 6.4 sigma of the binomial counts (60, 47).
-        assert!((wins[1] as f64 - 5333.0).abs() < 300.0 && (wins[2] as f64 - 2667.0).abs() < 300.0, "{wins:?}");
+        assert!(
+            (wins[1] as f64 - 5333.0).abs() < 300.0 && (wins[2] as f64 - 2667.0).abs() < 300.0,
+            "{wins:?}"
+        );
     }
 
     #[test]

@@ -34,7 +34,10 @@ fn chart<'a>(
     text: bool,
 ) -> Result<Chart<'a>, String> {
     let mut builder = ChartBuilder::on(area);
-    builder.margin(12).x_label_area_size(if text { 42 } else { 8 }).y_label_area_size(if text { 70 } else { 8 });
+    builder
+        .margin(12)
+        .x_label_area_size(if text { 42 } else { 8 })
+        .y_label_area_size(if text { 70 } else { 8 });
     if text {
         builder.caption(title, ("sans-serif", 20));
     }
@@ -52,7 +55,12 @@ fn chart<'a>(
 
 fn legend(chart: &mut Chart<'_>, text: bool) -> Result<(), String> {
     if text {
-        chart.configure_series_labels().background_style(WHITE.mix(0.85)).border_style(BLACK).draw().map_err(err)?;
+        chart
+            .configure_series_labels()
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK)
+            .draw()
+            .map_err(err)?;
     }
     Ok(())
 }
@@ -87,15 +95,26 @@ fn loops(root: &Area<'_>, fits: &[CurrentFit], text: bool) -> Result<(), String>
         let y = range(d.f.iter().chain(&model).copied());
         let title = format!("{} A: RMSE {:.4} N", fit.current, fit.rmse);
         let mut chart = chart(area, &title, x, y, ("displacement [mm]", "force [N]"), 1, text)?;
-        let measured = d.x.iter().zip(&d.f).map(|(&x, &f)| Circle::new((x, f), 2, RGBColor(90, 90, 90).filled()));
-        chart.draw_series(measured).map_err(err)?.label("measured").legend(|(x, y)| Circle::new((x + 10, y), 3, RGBColor(90, 90, 90).filled()));
+        let measured =
+            d.x.iter()
+                .zip(&d.f)
+                .map(|(&x, &f)| Circle::new((x, f), 2, RGBColor(90, 90, 90).filled()));
+        chart
+            .draw_series(measured)
+            .map_err(err)?
+            .label("measured")
+            .legend(|(x, y)| Circle::new((x + 10, y), 3, RGBColor(90, 90, 90).filled()));
         // One line per record: the model follows each record's own time order.
         let mut start = 0;
         for (i, source) in fit.sources.iter().enumerate() {
             let segment = (start..start + source.points).map(|k| (d.x[k], model[k]));
-            let series = chart.draw_series(LineSeries::new(segment, RED.stroke_width(2))).map_err(err)?;
+            let series = chart
+                .draw_series(LineSeries::new(segment, RED.stroke_width(2)))
+                .map_err(err)?;
             if i == 0 {
-                series.label("fitted").legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], RED.stroke_width(2)));
+                series
+                    .label("fitted")
+                    .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], RED.stroke_width(2)));
             }
             start += source.points;
         }

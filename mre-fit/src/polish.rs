@@ -82,10 +82,22 @@ mod tests {
 
     #[test]
     fn walks_down_the_valley_to_the_least_squares_optimum() {
-        let truth = Params { k0: 10.0, c0: 0.8, alpha: 0.4, beta: 3.0, f0: 0.0 };
+        let truth = Params {
+            k0: 10.0,
+            c0: 0.8,
+            alpha: 0.4,
+            beta: 3.0,
+            f0: 0.0,
+        };
         let r = record(&truth, 1.0, &Loop::default());
-        let v = crate::derivative::SavitzkyGolay::default().derivative(&r.time, &r.displacement).unwrap();
-        let data = Dataset { x: r.displacement, v, f: r.force };
+        let v = crate::derivative::SavitzkyGolay::default()
+            .derivative(&r.time, &r.displacement)
+            .unwrap();
+        let data = Dataset {
+            x: r.displacement,
+            v,
+            f: r.force,
+        };
         let optimum = scan(&data, false).unwrap().optimum;
         // A start along the valley: α 6 % low, β and k0 compensating.
         let start = [10.4, 0.8, 0.376, 3.05];
@@ -96,19 +108,45 @@ mod tests {
         assert!(rmse <= optimum.rmse * (1.0 + 1e-12), "{rmse} vs {}", optimum.rmse);
         let p = Params::from_genes(&genes);
         // Measured: 3.0e-8 (alpha) and 4.6e-9 (beta) from the optimum, relative.
-        assert!((p.alpha / optimum.params.alpha - 1.0).abs() < 3e-7, "{p:?} vs {optimum:?}");
+        assert!(
+            (p.alpha / optimum.params.alpha - 1.0).abs() < 3e-7,
+            "{p:?} vs {optimum:?}"
+        );
         assert!((p.beta / optimum.params.beta - 1.0).abs() < 5e-8);
         assert!(bounds.contains(&genes));
     }
 
     #[test]
     fn stays_in_the_box() {
-        let truth = Params { k0: 10.0, c0: 0.8, alpha: 0.4, beta: 3.0, f0: 0.0 };
-        let r = record(&truth, 1.0, &Loop { points: 400, noise: 0.0, ..Loop::default() });
-        let v = crate::derivative::SavitzkyGolay::default().derivative(&r.time, &r.displacement).unwrap();
-        let data = Dataset { x: r.displacement, v, f: r.force };
+        let truth = Params {
+            k0: 10.0,
+            c0: 0.8,
+            alpha: 0.4,
+            beta: 3.0,
+            f0: 0.0,
+        };
+        let r = record(
+            &truth,
+            1.0,
+            &Loop {
+                points: 400,
+                noise: 0.0,
+                ..Loop::default()
+            },
+        );
+        let v = crate::derivative::SavitzkyGolay::default()
+            .derivative(&r.time, &r.displacement)
+            .unwrap();
+        let data = Dataset {
+            x: r.displacement,
+            v,
+            f: r.force,
+        };
         // The optimum (the truth) lies below this box in k0.
-        let bounds = Bounds { lower: vec![10.3, 0.7, 0.3, 2.7], upper: vec![11.0, 0.9, 0.5, 3.3] };
+        let bounds = Bounds {
+            lower: vec![10.3, 0.7, 0.3, 2.7],
+            upper: vec![11.0, 0.9, 0.5, 3.3],
+        };
         let start = [10.6, 0.75, 0.45, 2.8];
         let (genes, rmse) = polish(&data, &bounds, &start);
         assert!(bounds.contains(&genes));

@@ -68,7 +68,11 @@ pub struct Candidate {
 }
 
 fn candidate(fit: &LinearFit) -> Candidate {
-    Candidate { parameters_mm: units::test_rig(&fit.params), parameters_si: units::si(&fit.params), rmse_n: fit.rmse }
+    Candidate {
+        parameters_mm: units::test_rig(&fit.params),
+        parameters_si: units::si(&fit.params),
+        rmse_n: fit.rmse,
+    }
 }
 
 fn bounds_report(b: &Bounds, explicit: bool, fraction: f64) -> BoundsReport {
@@ -77,7 +81,12 @@ fn bounds_report(b: &Bounds, explicit: bool, fraction: f64) -> BoundsReport {
         (false, true) => "initial estimate ±10 %",
         (false, false) => "initial estimate ± --bound-fraction",
     };
-    BoundsReport { source, names: GENE_NAMES[..b.genes()].to_vec(), lower: b.lower.clone(), upper: b.upper.clone() }
+    BoundsReport {
+        source,
+        names: GENE_NAMES[..b.genes()].to_vec(),
+        lower: b.lower.clone(),
+        upper: b.upper.clone(),
+    }
 }
 
 pub fn report(fits: &[CurrentFit], settings: &Settings, inputs: &[String]) -> Report {

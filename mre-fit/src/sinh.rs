@@ -37,9 +37,22 @@ pub fn exp_with<const FMA: bool>(y: f64) -> f64 {
     let shifted = madd::<FMA>(y, LOG2E, ROUND);
     let n = shifted - ROUND;
     let r = madd::<FMA>(-n, LN2_LO, madd::<FMA>(-n, LN2_HI, y)); // |r| ≤ ln2/2
-    // Taylor coefficients 1/k!, Horner from degree 12 down.
+                                                                 // Taylor coefficients 1/k!, Horner from degree 12 down.
     let mut p = 1.0 / 479_001_600.0;
-    for c in [1.0 / 39_916_800.0, 1.0 / 3_628_800.0, 1.0 / 362_880.0, 1.0 / 40_320.0, 1.0 / 5040.0, 1.0 / 720.0, 1.0 / 120.0, 1.0 / 24.0, 1.0 / 6.0, 0.5, 1.0, 1.0] {
+    for c in [
+        1.0 / 39_916_800.0,
+        1.0 / 3_628_800.0,
+        1.0 / 362_880.0,
+        1.0 / 40_320.0,
+        1.0 / 5040.0,
+        1.0 / 720.0,
+        1.0 / 120.0,
+        1.0 / 24.0,
+        1.0 / 6.0,
+        0.5,
+        1.0,
+        1.0,
+    ] {
         p = madd::<FMA>(p, r, c);
     }
     // The low bits of `shifted` are n (two's complement): 2^n = (n + 1023) << 52.
@@ -71,7 +84,10 @@ mod tests {
             worst = worst.max((exp(y) / y.exp() - 1.0).abs());
         }
         assert!(worst < 4e-16, "worst relative error {worst:e}");
-        let fused = (-3000..=3000).map(|k| f64::from(k) * 3.3e-3).map(|y| (exp_with::<true>(y) / y.exp() - 1.0).abs()).fold(0.0, f64::max);
+        let fused = (-3000..=3000)
+            .map(|k| f64::from(k) * 3.3e-3)
+            .map(|y| (exp_with::<true>(y) / y.exp() - 1.0).abs())
+            .fold(0.0, f64::max);
         assert!(fused < 4e-16, "with FMA: {fused:e}");
         assert!((exp(-700.0) / (-700f64).exp() - 1.0).abs() < 1e-13 && (exp(700.0) / 700f64.exp() - 1.0).abs() < 1e-13);
         assert_eq!(exp(0.0), 1.0);

@@ -23,7 +23,14 @@ pub struct Loop {
 impl Default for Loop {
     /// 2 mm at 4 Hz (the paper's test), 2000 points at 1 kHz (8 cycles), 1 % noise.
     fn default() -> Self {
-        Self { amplitude: 2.0, frequency: 4.0, points: 2000, dt: 1e-3, noise: 0.01, seed: 1 }
+        Self {
+            amplitude: 2.0,
+            frequency: 4.0,
+            points: 2000,
+            dt: 1e-3,
+            noise: 0.01,
+            seed: 1,
+        }
     }
 }
 
@@ -31,9 +38,21 @@ pub fn record(p: &Params, current: f64, l: &Loop) -> Record {
     let w = 2.0 * std::f64::consts::PI * l.frequency;
     let time: Vec<f64> = (0..l.points).map(|k| k as f64 * l.dt).collect();
     let displacement: Vec<f64> = time.iter().map(|&t| l.amplitude * (w * t).sin()).collect();
-    let clean: Vec<f64> = time.iter().zip(&displacement).map(|(&t, &x)| p.force(x, l.amplitude * w * (w * t).cos())).collect();
+    let clean: Vec<f64> = time
+        .iter()
+        .zip(&displacement)
+        .map(|(&t, &x)| p.force(x, l.amplitude * w * (w * t).cos()))
+        .collect();
     let sigma = l.noise * clean.iter().fold(0.0f64, |m, f| m.max(f.abs()));
     let mut rng = Rng::new(l.seed);
     let force = clean.iter().map(|f| f + sigma * rng.normal()).collect();
-    Record { file: "synthetic".to_string(), first_line: 2, last_line: l.points + 1, current, time, displacement, force }
+    Record {
+        file: "synthetic".to_string(),
+        first_line: 2,
+        last_line: l.points + 1,
+        current,
+        time,
+        displacement,
+        force,
+    }
 }

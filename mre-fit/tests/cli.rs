@@ -16,23 +16,55 @@ fn scratch(name: &str) -> PathBuf {
 }
 
 fn run(args: &[&str]) -> (bool, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_mrbd-fit")).args(args).output().unwrap();
-    (out.status.success(), String::from_utf8_lossy(&out.stdout).into_owned(), String::from_utf8_lossy(&out.stderr).into_owned())
+    let out = Command::new(env!("CARGO_BIN_EXE_mrbd-fit"))
+        .args(args)
+        .output()
+        .unwrap();
+    (
+        out.status.success(),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
 }
 
 #[test]
 fn fits_two_currents_and_writes_json_and_pngs() {
     let dir = scratch("ok");
-    let one = Params { k0: 12.0, c0: 0.6, alpha: 1.2, beta: 2.2, f0: 0.0 };
-    let two = Params { k0: 16.0, c0: 0.9, alpha: 3.0, beta: 2.0, f0: 0.0 };
-    let records = [synthetic::record(&one, 1.0, &Loop::default()), synthetic::record(&two, 2.0, &Loop { seed: 2, ..Loop::default() })];
+    let one = Params {
+        k0: 12.0,
+        c0: 0.6,
+        alpha: 1.2,
+        beta: 2.2,
+        f0: 0.0,
+    };
+    let two = Params {
+        k0: 16.0,
+        c0: 0.9,
+        alpha: 3.0,
+        beta: 2.0,
+        f0: 0.0,
+    };
+    let records = [
+        synthetic::record(&one, 1.0, &Loop::default()),
+        synthetic::record(
+            &two,
+            2.0,
+            &Loop {
+                seed: 2,
+                ..Loop::default()
+            },
+        ),
+    ];
     let csv = dir.join("loops.csv");
     std::fs::write(&csv, to_csv(&records)).unwrap();
     let json = dir.join("out/result.json");
     let (ok, stdout, stderr) = run(&["--seed", "9", "--out", json.to_str().unwrap(), csv.to_str().unwrap()]);
     assert!(ok, "{stderr}");
     // One progress line per generation per current, with the RMSE and the time.
-    assert!(stderr.contains("mrbd-fit: 1 A  generation   0/500  best RMSE"), "{stderr}");
+    assert!(
+        stderr.contains("mrbd-fit: 1 A  generation   0/500  best RMSE"),
+        "{stderr}"
+    );
     assert!(stderr.lines().filter(|l| l.contains("generation")).count() > 100);
     assert!(stdout.contains("wrote"), "{stdout}");
     let v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
@@ -58,17 +90,45 @@ fn fits_two_currents_and_writes_json_and_pngs() {
 #[test]
 fn bad_csv_is_refused_with_the_line() {
     let dir = scratch("bad");
-    let good: String = (0..60).map(|k| format!("{},{},{}\n", k as f64 * 1e-3, (k as f64 * 0.1).sin(), k)).collect();
+    let good: String = (0..60)
+        .map(|k| format!("{},{},{}\n", k as f64 * 1e-3, (k as f64 * 0.1).sin(), k))
+        .collect();
     let cases = [
-        ("missing.csv", format!("time,force\n{good}"), "missing.csv line 1: missing column `displacement`"),
-        ("text.csv", format!("time,displacement,force\n{}", good.replacen(",4\n", ",four\n", 1)), "text.csv line 6: column `force`: `four` is not a number"),
-        ("short.csv", format!("time,displacement,force\n{}", &good[..good.match_indices('\n').nth(29).unwrap().0 + 1]), "short.csv line 2: the record at 1 A (lines 2-31) has 30 points"),
-        ("back.csv", format!("time,displacement,force\n{good}0.01,0,0\n"), "back.csv line 62: time 0.01 s is not after"),
+        (
+            "missing.csv",
+            format!("time,force\n{good}"),
+            "missing.csv line 1: missing column `displacement`",
+        ),
+        (
+            "text.csv",
+            format!("time,displacement,force\n{}", good.replacen(",4\n", ",four\n", 1)),
+            "text.csv line 6: column `force`: `four` is not a number",
+        ),
+        (
+            "short.csv",
+            format!(
+                "time,displacement,force\n{}",
+                &good[..good.match_indices('\n').nth(29).unwrap().0 + 1]
+            ),
+            "short.csv line 2: the record at 1 A (lines 2-31) has 30 points",
+        ),
+        (
+            "back.csv",
+            format!("time,displacement,force\n{good}0.01,0,0\n"),
+            "back.csv line 62: time 0.01 s is not after",
+        ),
     ];
     for (name, text, expected) in cases {
         let path = dir.join(name);
         std::fs::write(&path, text).unwrap();
-        let (ok, _, stderr) = run(&["--current", "1", "--no-plots", "--out", dir.join("r.json").to_str().unwrap(), path.to_str().unwrap()]);
+        let (ok, _, stderr) = run(&[
+            "--current",
+            "1",
+            "--no-plots",
+            "--out",
+            dir.join("r.json").to_str().unwrap(),
+            path.to_str().unwrap(),
+        ]);
         assert!(!ok, "{name} was accepted");
         assert!(stderr.contains(expected), "{name}: {stderr}");
     }

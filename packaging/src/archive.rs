@@ -19,7 +19,8 @@ pub fn write_zip(out: &Path, entries: &[(String, Vec<u8>)]) -> Result<(), String
     let mut zip = zip::ZipWriter::new(file);
     let options = SimpleFileOptions::default().compression_method(CompressionMethod::Deflated);
     for (name, data) in entries {
-        zip.start_file(name.as_str(), options).map_err(|e| format!("adding {name}: {e}"))?;
+        zip.start_file(name.as_str(), options)
+            .map_err(|e| format!("adding {name}: {e}"))?;
         zip.write_all(data).map_err(|e| format!("writing {name}: {e}"))?;
     }
     zip.finish().map_err(|e| format!("finishing the archive: {e}"))?;

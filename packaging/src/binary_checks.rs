@@ -9,44 +9,140 @@ use std::process::Command;
 
 /// Every function of fmi2Functions.h, Model Exchange and Co-Simulation: exported, and nothing else.
 pub const FMI2_FUNCTIONS: [&str; 44] = [
-    "fmi2GetTypesPlatform", "fmi2GetVersion", "fmi2SetDebugLogging", "fmi2Instantiate", "fmi2FreeInstance",
-    "fmi2SetupExperiment", "fmi2EnterInitializationMode", "fmi2ExitInitializationMode", "fmi2Terminate", "fmi2Reset",
-    "fmi2GetReal", "fmi2GetInteger", "fmi2GetBoolean", "fmi2GetString", "fmi2SetReal", "fmi2SetInteger",
-    "fmi2SetBoolean", "fmi2SetString", "fmi2GetFMUstate", "fmi2SetFMUstate", "fmi2FreeFMUstate",
-    "fmi2SerializedFMUstateSize", "fmi2SerializeFMUstate", "fmi2DeSerializeFMUstate", "fmi2GetDirectionalDerivative",
-    "fmi2SetRealInputDerivatives", "fmi2GetRealOutputDerivatives", "fmi2DoStep", "fmi2CancelStep", "fmi2GetStatus",
-    "fmi2GetRealStatus", "fmi2GetIntegerStatus", "fmi2GetBooleanStatus", "fmi2GetStringStatus",
-    "fmi2EnterEventMode", "fmi2NewDiscreteStates", "fmi2EnterContinuousTimeMode", "fmi2CompletedIntegratorStep",
-    "fmi2SetTime", "fmi2SetContinuousStates", "fmi2GetDerivatives", "fmi2GetEventIndicators", "fmi2GetContinuousStates",
+    "fmi2GetTypesPlatform",
+    "fmi2GetVersion",
+    "fmi2SetDebugLogging",
+    "fmi2Instantiate",
+    "fmi2FreeInstance",
+    "fmi2SetupExperiment",
+    "fmi2EnterInitializationMode",
+    "fmi2ExitInitializationMode",
+    "fmi2Terminate",
+    "fmi2Reset",
+    "fmi2GetReal",
+    "fmi2GetInteger",
+    "fmi2GetBoolean",
+    "fmi2GetString",
+    "fmi2SetReal",
+    "fmi2SetInteger",
+    "fmi2SetBoolean",
+    "fmi2SetString",
+    "fmi2GetFMUstate",
+    "fmi2SetFMUstate",
+    "fmi2FreeFMUstate",
+    "fmi2SerializedFMUstateSize",
+    "fmi2SerializeFMUstate",
+    "fmi2DeSerializeFMUstate",
+    "fmi2GetDirectionalDerivative",
+    "fmi2SetRealInputDerivatives",
+    "fmi2GetRealOutputDerivatives",
+    "fmi2DoStep",
+    "fmi2CancelStep",
+    "fmi2GetStatus",
+    "fmi2GetRealStatus",
+    "fmi2GetIntegerStatus",
+    "fmi2GetBooleanStatus",
+    "fmi2GetStringStatus",
+    "fmi2EnterEventMode",
+    "fmi2NewDiscreteStates",
+    "fmi2EnterContinuousTimeMode",
+    "fmi2CompletedIntegratorStep",
+    "fmi2SetTime",
+    "fmi2SetContinuousStates",
+    "fmi2GetDerivatives",
+    "fmi2GetEventIndicators",
+    "fmi2GetContinuousStates",
     "fmi2GetNominalsOfContinuousStates",
 ];
 
 /// Every function of fmi3Functions.h (Model Exchange, Co-Simulation and the
 /// Scheduled Execution ones, which refuse): importers such as fmpy load them all.
 pub const FMI3_FUNCTIONS: [&str; 75] = [
-    "fmi3GetVersion", "fmi3SetDebugLogging", "fmi3InstantiateModelExchange", "fmi3InstantiateCoSimulation",
-    "fmi3InstantiateScheduledExecution", "fmi3FreeInstance", "fmi3EnterInitializationMode",
-    "fmi3ExitInitializationMode", "fmi3EnterEventMode", "fmi3Terminate", "fmi3Reset", "fmi3GetFloat32",
-    "fmi3GetFloat64", "fmi3GetInt8", "fmi3GetUInt8", "fmi3GetInt16", "fmi3GetUInt16", "fmi3GetInt32", "fmi3GetUInt32",
-    "fmi3GetInt64", "fmi3GetUInt64", "fmi3GetBoolean", "fmi3GetString", "fmi3GetBinary", "fmi3GetClock",
-    "fmi3SetFloat32", "fmi3SetFloat64", "fmi3SetInt8", "fmi3SetUInt8", "fmi3SetInt16", "fmi3SetUInt16",
-    "fmi3SetInt32", "fmi3SetUInt32", "fmi3SetInt64", "fmi3SetUInt64", "fmi3SetBoolean", "fmi3SetString",
-    "fmi3SetBinary", "fmi3SetClock", "fmi3GetNumberOfVariableDependencies", "fmi3GetVariableDependencies",
-    "fmi3GetFMUState", "fmi3SetFMUState", "fmi3FreeFMUState", "fmi3SerializedFMUStateSize", "fmi3SerializeFMUState",
-    "fmi3DeserializeFMUState", "fmi3GetDirectionalDerivative", "fmi3GetAdjointDerivative",
-    "fmi3EnterConfigurationMode", "fmi3ExitConfigurationMode", "fmi3GetIntervalDecimal", "fmi3GetIntervalFraction",
-    "fmi3GetShiftDecimal", "fmi3GetShiftFraction", "fmi3SetIntervalDecimal", "fmi3SetIntervalFraction",
-    "fmi3SetShiftDecimal", "fmi3SetShiftFraction", "fmi3EvaluateDiscreteStates", "fmi3UpdateDiscreteStates",
-    "fmi3EnterContinuousTimeMode", "fmi3CompletedIntegratorStep", "fmi3SetTime", "fmi3SetContinuousStates",
-    "fmi3GetContinuousStateDerivatives", "fmi3GetEventIndicators", "fmi3GetContinuousStates",
-    "fmi3GetNominalsOfContinuousStates", "fmi3GetNumberOfEventIndicators", "fmi3GetNumberOfContinuousStates",
-    "fmi3EnterStepMode", "fmi3GetOutputDerivatives", "fmi3DoStep", "fmi3ActivateModelPartition",
+    "fmi3GetVersion",
+    "fmi3SetDebugLogging",
+    "fmi3InstantiateModelExchange",
+    "fmi3InstantiateCoSimulation",
+    "fmi3InstantiateScheduledExecution",
+    "fmi3FreeInstance",
+    "fmi3EnterInitializationMode",
+    "fmi3ExitInitializationMode",
+    "fmi3EnterEventMode",
+    "fmi3Terminate",
+    "fmi3Reset",
+    "fmi3GetFloat32",
+    "fmi3GetFloat64",
+    "fmi3GetInt8",
+    "fmi3GetUInt8",
+    "fmi3GetInt16",
+    "fmi3GetUInt16",
+    "fmi3GetInt32",
+    "fmi3GetUInt32",
+    "fmi3GetInt64",
+    "fmi3GetUInt64",
+    "fmi3GetBoolean",
+    "fmi3GetString",
+    "fmi3GetBinary",
+    "fmi3GetClock",
+    "fmi3SetFloat32",
+    "fmi3SetFloat64",
+    "fmi3SetInt8",
+    "fmi3SetUInt8",
+    "fmi3SetInt16",
+    "fmi3SetUInt16",
+    "fmi3SetInt32",
+    "fmi3SetUInt32",
+    "fmi3SetInt64",
+    "fmi3SetUInt64",
+    "fmi3SetBoolean",
+    "fmi3SetString",
+    "fmi3SetBinary",
+    "fmi3SetClock",
+    "fmi3GetNumberOfVariableDependencies",
+    "fmi3GetVariableDependencies",
+    "fmi3GetFMUState",
+    "fmi3SetFMUState",
+    "fmi3FreeFMUState",
+    "fmi3SerializedFMUStateSize",
+    "fmi3SerializeFMUState",
+    "fmi3DeserializeFMUState",
+    "fmi3GetDirectionalDerivative",
+    "fmi3GetAdjointDerivative",
+    "fmi3EnterConfigurationMode",
+    "fmi3ExitConfigurationMode",
+    "fmi3GetIntervalDecimal",
+    "fmi3GetIntervalFraction",
+    "fmi3GetShiftDecimal",
+    "fmi3GetShiftFraction",
+    "fmi3SetIntervalDecimal",
+    "fmi3SetIntervalFraction",
+    "fmi3SetShiftDecimal",
+    "fmi3SetShiftFraction",
+    "fmi3EvaluateDiscreteStates",
+    "fmi3UpdateDiscreteStates",
+    "fmi3EnterContinuousTimeMode",
+    "fmi3CompletedIntegratorStep",
+    "fmi3SetTime",
+    "fmi3SetContinuousStates",
+    "fmi3GetContinuousStateDerivatives",
+    "fmi3GetEventIndicators",
+    "fmi3GetContinuousStates",
+    "fmi3GetNominalsOfContinuousStates",
+    "fmi3GetNumberOfEventIndicators",
+    "fmi3GetNumberOfContinuousStates",
+    "fmi3EnterStepMode",
+    "fmi3GetOutputDerivatives",
+    "fmi3DoStep",
+    "fmi3ActivateModelPartition",
 ];
 
 /// What each binary exports, and nothing else, on every platform: the one
 /// list of expected exports (both standards' functions; one binary serves both).
 fn expected_exports() -> BTreeSet<String> {
-    FMI2_FUNCTIONS.iter().chain(&FMI3_FUNCTIONS).map(|s| s.to_string()).collect()
+    FMI2_FUNCTIONS
+        .iter()
+        .chain(&FMI3_FUNCTIONS)
+        .map(|s| s.to_string())
+        .collect()
 }
 
 /// glibc's own libraries; the dynamic loader's name depends on the architecture.
@@ -56,14 +152,30 @@ const MACOS_SYSTEM: [&str; 1] = ["/usr/lib/libSystem.B.dylib"];
 const GLIBC_FLOOR: (u32, u32) = (2, 17);
 /// Windows system DLLs; anything else (libgcc_s_seh-1.dll, libwinpthread-1.dll) would have to ship along.
 const WINDOWS_SYSTEM: [&str; 9] = [
-    "kernel32.dll", "msvcrt.dll", "ntdll.dll", "userenv.dll", "ws2_32.dll", "bcryptprimitives.dll", "advapi32.dll",
-    "bcrypt.dll", "ucrtbase.dll",
+    "kernel32.dll",
+    "msvcrt.dll",
+    "ntdll.dll",
+    "userenv.dll",
+    "ws2_32.dll",
+    "bcryptprimitives.dll",
+    "advapi32.dll",
+    "bcrypt.dll",
+    "ucrtbase.dll",
 ];
 
 fn run(tool: &str, flags: &[&str], file: &Path) -> Result<String, String> {
-    let out = Command::new(tool).args(flags).arg(file).output().map_err(|e| format!("cannot run {tool}: {e}"))?;
+    let out = Command::new(tool)
+        .args(flags)
+        .arg(file)
+        .output()
+        .map_err(|e| format!("cannot run {tool}: {e}"))?;
     if !out.status.success() {
-        return Err(format!("{tool} {} {} failed: {}", flags.join(" "), file.display(), String::from_utf8_lossy(&out.stderr).trim()));
+        return Err(format!(
+            "{tool} {} {} failed: {}",
+            flags.join(" "),
+            file.display(),
+            String::from_utf8_lossy(&out.stderr).trim()
+        ));
     }
     Ok(String::from_utf8_lossy(&out.stdout).into_owned())
 }
@@ -98,10 +210,18 @@ fn check_elf_machine(b: &Built) -> Result<(), String> {
     let bytes = std::fs::read(&b.library).map_err(|e| format!("reading {}: {e}", b.library.display()))?;
     let found = match bytes.get(..20) {
         Some(h) if h.starts_with(b"\x7fELF") && h[4] == 2 && h[5] == 1 => u16::from_le_bytes([h[18], h[19]]),
-        _ => return Err(format!("{} is not a 64-bit little-endian ELF file", b.library.display())),
+        _ => {
+            return Err(format!(
+                "{} is not a 64-bit little-endian ELF file",
+                b.library.display()
+            ))
+        }
     };
     if found != machine {
-        return Err(format!("{} is built for ELF machine {found}, not {name} ({machine})", b.library.display()));
+        return Err(format!(
+            "{} is built for ELF machine {found}, not {name} ({machine})",
+            b.library.display()
+        ));
     }
     Ok(())
 }
@@ -121,15 +241,25 @@ fn check_linux(b: &Built) -> Result<String, String> {
         .max()
         .unwrap_or((0, 0));
     if b.portable && newest > GLIBC_FLOOR {
-        return Err(format!("{folder} needs GLIBC_{}.{}, newer than {}.{}", newest.0, newest.1, GLIBC_FLOOR.0, GLIBC_FLOOR.1));
+        return Err(format!(
+            "{folder} needs GLIBC_{}.{}, newer than {}.{}",
+            newest.0, newest.1, GLIBC_FLOOR.0, GLIBC_FLOOR.1
+        ));
     }
     let headers = objdump("objdump", "-p", &b.library)?;
-    let needed: Vec<&str> = headers.lines().filter_map(|l| l.trim().strip_prefix("NEEDED")).map(str::trim).collect();
+    let needed: Vec<&str> = headers
+        .lines()
+        .filter_map(|l| l.trim().strip_prefix("NEEDED"))
+        .map(str::trim)
+        .collect();
     // A native build (no cargo-zigbuild) unwinds through the system's libgcc_s,
     // which every glibc distribution installs with glibc itself.
     let system_unwinder = |n: &&str| !b.portable && *n == "libgcc_s.so.1";
     let loader = elf_machine(b.platform).2;
-    let foreign: Vec<&&str> = needed.iter().filter(|n| !GLIBC_LIBRARIES.contains(n) && **n != loader && !system_unwinder(n)).collect();
+    let foreign: Vec<&&str> = needed
+        .iter()
+        .filter(|n| !GLIBC_LIBRARIES.contains(n) && **n != loader && !system_unwinder(n))
+        .collect();
     if !foreign.is_empty() {
         return Err(format!("{folder} needs libraries beyond the C runtime: {foreign:?}"));
     }
@@ -140,12 +270,21 @@ fn check_linux(b: &Built) -> Result<String, String> {
         .filter_map(|l| l.split_whitespace().last().map(str::to_string))
         .collect();
     expect_exports(exports, folder)?;
-    Ok(format!("needs GLIBC_{}.{} at most; libraries {}", newest.0, newest.1, needed.join(", ")))
+    Ok(format!(
+        "needs GLIBC_{}.{} at most; libraries {}",
+        newest.0,
+        newest.1,
+        needed.join(", ")
+    ))
 }
 
 fn check_windows(b: &Built) -> Result<String, String> {
     let headers = objdump("x86_64-w64-mingw32-objdump", "-p", &b.library)?;
-    let imports: Vec<String> = headers.lines().filter_map(|l| l.trim().strip_prefix("DLL Name:")).map(|s| s.trim().to_string()).collect();
+    let imports: Vec<String> = headers
+        .lines()
+        .filter_map(|l| l.trim().strip_prefix("DLL Name:"))
+        .map(|s| s.trim().to_string())
+        .collect();
     let foreign: Vec<&String> = imports
         .iter()
         .filter(|d| {
@@ -179,14 +318,25 @@ fn macho_arch(rust_target: &str) -> &'static str {
 
 /// The dylibs `file`'s `arch` slice loads (LC_LOAD_DYLIB and its weak, lazy, upward and re-export forms).
 fn macho_libraries(file: &Path, arch: &str) -> Result<Vec<String>, String> {
-    let headers = run("llvm-objdump", &["--macho", "--private-headers", &format!("--arch={arch}")], file)?;
+    let headers = run(
+        "llvm-objdump",
+        &["--macho", "--private-headers", &format!("--arch={arch}")],
+        file,
+    )?;
     let mut command = "";
     let mut libraries = vec![];
     for line in headers.lines().map(str::trim) {
         if let Some(c) = line.strip_prefix("cmd ") {
             command = c.trim();
         } else if let Some(name) = line.strip_prefix("name ") {
-            let loads = matches!(command, "LC_LOAD_DYLIB" | "LC_LOAD_WEAK_DYLIB" | "LC_LAZY_LOAD_DYLIB" | "LC_LOAD_UPWARD_DYLIB" | "LC_REEXPORT_DYLIB");
+            let loads = matches!(
+                command,
+                "LC_LOAD_DYLIB"
+                    | "LC_LOAD_WEAK_DYLIB"
+                    | "LC_LAZY_LOAD_DYLIB"
+                    | "LC_LOAD_UPWARD_DYLIB"
+                    | "LC_REEXPORT_DYLIB"
+            );
             if loads {
                 libraries.push(name.split(" (offset").next().unwrap_or(name).to_string());
             }
@@ -199,7 +349,11 @@ fn macho_libraries(file: &Path, arch: &str) -> Result<Vec<String>, String> {
 fn check_macho_slice(file: &Path, arch: &str) -> Result<Vec<String>, String> {
     let what = format!("{} ({arch})", file.display());
     // "<address> T _fmi2DoStep": C names carry a leading underscore.
-    let symbols = run("llvm-nm", &["--extern-only", "--defined-only", &format!("--arch={arch}")], file)?;
+    let symbols = run(
+        "llvm-nm",
+        &["--extern-only", "--defined-only", &format!("--arch={arch}")],
+        file,
+    )?;
     let exports = symbols
         .lines()
         .filter_map(|l| match l.split_whitespace().collect::<Vec<_>>().as_slice() {
@@ -209,7 +363,10 @@ fn check_macho_slice(file: &Path, arch: &str) -> Result<Vec<String>, String> {
         .collect();
     expect_exports(exports, &what)?;
     let libraries = macho_libraries(file, arch)?;
-    let foreign: Vec<&String> = libraries.iter().filter(|l| !MACOS_SYSTEM.contains(&l.as_str())).collect();
+    let foreign: Vec<&String> = libraries
+        .iter()
+        .filter(|l| !MACOS_SYSTEM.contains(&l.as_str()))
+        .collect();
     if !foreign.is_empty() {
         return Err(format!("{what} loads dylibs beyond libSystem: {foreign:?}"));
     }
@@ -217,18 +374,35 @@ fn check_macho_slice(file: &Path, arch: &str) -> Result<Vec<String>, String> {
 }
 
 fn check_darwin(b: &Built) -> Result<String, String> {
-    let arches: Vec<&str> = b.platform.row().arches.iter().map(|a| macho_arch(a.rust_target)).collect();
+    let arches: Vec<&str> = b
+        .platform
+        .row()
+        .arches
+        .iter()
+        .map(|a| macho_arch(a.rust_target))
+        .collect();
     let fat = run("llvm-objdump", &["--macho", "--universal-headers"], &b.library)?;
-    let found: BTreeSet<&str> = fat.lines().filter_map(|l| l.trim().strip_prefix("architecture ")).map(str::trim).collect();
+    let found: BTreeSet<&str> = fat
+        .lines()
+        .filter_map(|l| l.trim().strip_prefix("architecture "))
+        .map(str::trim)
+        .collect();
     if found != arches.iter().copied().collect() {
-        return Err(format!("{} holds the architectures {found:?}, not {arches:?}", b.library.display()));
+        return Err(format!(
+            "{} holds the architectures {found:?}, not {arches:?}",
+            b.library.display()
+        ));
     }
     let mut libraries = BTreeSet::new();
     for (arch, thin) in arches.iter().zip(&b.slices) {
         libraries.extend(check_macho_slice(&b.library, arch)?);
         check_macho_slice(thin, arch)?;
     }
-    Ok(format!("universal {}; libraries {}", arches.join(" + "), libraries.into_iter().collect::<Vec<_>>().join(", ")))
+    Ok(format!(
+        "universal {}; libraries {}",
+        arches.join(" + "),
+        libraries.into_iter().collect::<Vec<_>>().join(", ")
+    ))
 }
 
 /// A summary line for a binary that passes, or why it fails.

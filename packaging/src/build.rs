@@ -46,7 +46,10 @@ pub const PLATFORMS: [PlatformRow; 4] = [
         name: "linux64",
         fmi2_folder: "linux64",
         extension: "so",
-        arches: &[Arch { rust_target: "x86_64-unknown-linux-gnu", fmi3_folder: "x86_64-linux" }],
+        arches: &[Arch {
+            rust_target: "x86_64-unknown-linux-gnu",
+            fmi3_folder: "x86_64-linux",
+        }],
         runs_on: "Linux on x86-64",
     },
     PlatformRow {
@@ -54,7 +57,10 @@ pub const PLATFORMS: [PlatformRow; 4] = [
         name: "win64",
         fmi2_folder: "win64",
         extension: "dll",
-        arches: &[Arch { rust_target: "x86_64-pc-windows-gnu", fmi3_folder: "x86_64-windows" }],
+        arches: &[Arch {
+            rust_target: "x86_64-pc-windows-gnu",
+            fmi3_folder: "x86_64-windows",
+        }],
         runs_on: "64-bit Windows on x86-64; tested under Wine against linux64",
     },
     PlatformRow {
@@ -62,7 +68,10 @@ pub const PLATFORMS: [PlatformRow; 4] = [
         name: "aarch64-linux",
         fmi2_folder: "aarch64-linux",
         extension: "so",
-        arches: &[Arch { rust_target: "aarch64-unknown-linux-gnu", fmi3_folder: "aarch64-linux" }],
+        arches: &[Arch {
+            rust_target: "aarch64-unknown-linux-gnu",
+            fmi3_folder: "aarch64-linux",
+        }],
         runs_on: "Linux on 64-bit ARM (aarch64); tested under qemu-aarch64 against linux64",
     },
     PlatformRow {
@@ -71,8 +80,14 @@ pub const PLATFORMS: [PlatformRow; 4] = [
         fmi2_folder: "darwin64",
         extension: "dylib",
         arches: &[
-            Arch { rust_target: "x86_64-apple-darwin", fmi3_folder: "x86_64-darwin" },
-            Arch { rust_target: "aarch64-apple-darwin", fmi3_folder: "aarch64-darwin" },
+            Arch {
+                rust_target: "x86_64-apple-darwin",
+                fmi3_folder: "x86_64-darwin",
+            },
+            Arch {
+                rust_target: "aarch64-apple-darwin",
+                fmi3_folder: "aarch64-darwin",
+            },
         ],
         runs_on: darwin::RUNS_ON,
     },
@@ -96,14 +111,25 @@ pub struct Built {
 impl Built {
     /// (FMI 3.0 platform-tuple folder, binary) for each architecture.
     pub fn fmi3_binaries(&self) -> Vec<(&'static str, &Path)> {
-        self.platform.row().arches.iter().map(|a| a.fmi3_folder).zip(self.slices.iter().map(PathBuf::as_path)).collect()
+        self.platform
+            .row()
+            .arches
+            .iter()
+            .map(|a| a.fmi3_folder)
+            .zip(self.slices.iter().map(PathBuf::as_path))
+            .collect()
     }
 }
 
 const MINGW_LINKER: &str = "x86_64-w64-mingw32-gcc";
 
 impl Platform {
-    pub const ALL: [Platform; 4] = [Platform::Linux64, Platform::Win64, Platform::Aarch64Linux, Platform::Darwin];
+    pub const ALL: [Platform; 4] = [
+        Platform::Linux64,
+        Platform::Win64,
+        Platform::Aarch64Linux,
+        Platform::Darwin,
+    ];
 
     pub fn row(self) -> &'static PlatformRow {
         // Every platform has its row; the table is indexed in ALL's order.
@@ -133,7 +159,11 @@ impl Platform {
 }
 
 pub fn succeeds(program: &str, args: &[&str], path: &str) -> bool {
-    Command::new(program).args(args).env("PATH", path).output().is_ok_and(|o| o.status.success())
+    Command::new(program)
+        .args(args)
+        .env("PATH", path)
+        .output()
+        .is_ok_and(|o| o.status.success())
 }
 
 /// PATH with the project's venv first: cargo-zigbuild and ziglang are pip packages.
@@ -154,7 +184,10 @@ fn rust_target_installed(target: &str, path: &str) -> bool {
 pub fn need_rust_targets(platform: Platform, path: &str) -> Result<(), String> {
     for arch in platform.row().arches {
         if !rust_target_installed(arch.rust_target, path) {
-            return Err(format!("the Rust target is missing (rustup target add {})", arch.rust_target));
+            return Err(format!(
+                "the Rust target is missing (rustup target add {})",
+                arch.rust_target
+            ));
         }
     }
     Ok(())
@@ -171,14 +204,19 @@ pub fn toolchain(platform: Platform, root: &Path, path: &str) -> Result<(), Stri
         Platform::Win64 => {
             need_rust_targets(platform, path)?;
             if !succeeds(MINGW_LINKER, &["--version"], path) {
-                return Err(format!("{MINGW_LINKER} is missing (apt-get install gcc-mingw-w64-x86-64)"));
+                return Err(format!(
+                    "{MINGW_LINKER} is missing (apt-get install gcc-mingw-w64-x86-64)"
+                ));
             }
             Ok(())
         }
         Platform::Aarch64Linux => {
             need_rust_targets(platform, path)?;
             if !zigbuild_installed(path) {
-                return Err("cargo-zigbuild is missing (pip install -r packaging/requirements-build.txt into .venv)".to_string());
+                return Err(
+                    "cargo-zigbuild is missing (pip install -r packaging/requirements-build.txt into .venv)"
+                        .to_string(),
+                );
             }
             Ok(())
         }
@@ -189,7 +227,11 @@ pub fn toolchain(platform: Platform, root: &Path, path: &str) -> Result<(), Stri
 pub fn cargo(root: &Path, target_dir: &Path, path: &str, args: &[&str], env: &[(&str, &str)]) -> Result<(), String> {
     let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
     let mut command = Command::new(cargo);
-    command.current_dir(root).args(args).env("CARGO_TARGET_DIR", target_dir).env("PATH", path);
+    command
+        .current_dir(root)
+        .args(args)
+        .env("CARGO_TARGET_DIR", target_dir)
+        .env("PATH", path);
     for (k, v) in env {
         command.env(k, v);
     }
@@ -215,10 +257,26 @@ pub const LIB_ARGS: [&str; 4] = ["--release", "-p", "mrbd-fmu", "--lib"];
 fn zigbuild_linux(platform: Platform, root: &Path, target_dir: &Path, path: &str) -> Result<Built, String> {
     let rust_target = platform.row().arches[0].rust_target;
     let versioned = format!("{rust_target}.2.17");
-    let args: Vec<&str> = ["zigbuild"].into_iter().chain(LIB_ARGS).chain(["--target", &versioned]).collect();
+    let args: Vec<&str> = ["zigbuild"]
+        .into_iter()
+        .chain(LIB_ARGS)
+        .chain(["--target", &versioned])
+        .collect();
     cargo(root, target_dir, path, &args, &[])?;
-    let library = found(target_dir.join(rust_target).join("release").join(format!("lib{}.so", model_description::MODEL_IDENTIFIER)))?;
-    Ok(Built { platform, folder: platform.folder(), slices: vec![library.clone()], library, how: "cargo-zigbuild against glibc 2.17".to_string(), portable: true })
+    let library = found(
+        target_dir
+            .join(rust_target)
+            .join("release")
+            .join(format!("lib{}.so", model_description::MODEL_IDENTIFIER)),
+    )?;
+    Ok(Built {
+        platform,
+        folder: platform.folder(),
+        slices: vec![library.clone()],
+        library,
+        how: "cargo-zigbuild against glibc 2.17".to_string(),
+        portable: true,
+    })
 }
 
 pub fn build(platform: Platform, root: &Path, target_dir: &Path) -> Result<Built, String> {
@@ -237,14 +295,35 @@ pub fn build(platform: Platform, root: &Path, target_dir: &Path) -> Result<Built
                 cargo(root, target_dir, &path, &args, &[])?;
                 let library = found(target_dir.join("release").join(format!("lib{id}.so")))?;
                 let how = "cargo build for this host's glibc".to_string();
-                Ok(Built { platform, folder: platform.folder(), slices: vec![library.clone()], library, how, portable: false })
+                Ok(Built {
+                    platform,
+                    folder: platform.folder(),
+                    slices: vec![library.clone()],
+                    library,
+                    how,
+                    portable: false,
+                })
             }
         }
         Platform::Aarch64Linux => zigbuild_linux(platform, root, target_dir, &path),
         Platform::Win64 => {
-            let args: Vec<&str> = ["build"].into_iter().chain(LIB_ARGS).chain(["--target", "x86_64-pc-windows-gnu"]).collect();
-            cargo(root, target_dir, &path, &args, &[("CARGO_TARGET_X86_64_PC_WINDOWS_GNU_LINKER", MINGW_LINKER)])?;
-            let library = found(target_dir.join("x86_64-pc-windows-gnu/release").join(format!("{id}.dll")))?;
+            let args: Vec<&str> = ["build"]
+                .into_iter()
+                .chain(LIB_ARGS)
+                .chain(["--target", "x86_64-pc-windows-gnu"])
+                .collect();
+            cargo(
+                root,
+                target_dir,
+                &path,
+                &args,
+                &[("CARGO_TARGET_X86_64_PC_WINDOWS_GNU_LINKER", MINGW_LINKER)],
+            )?;
+            let library = found(
+                target_dir
+                    .join("x86_64-pc-windows-gnu/release")
+                    .join(format!("{id}.dll")),
+            )?;
             Ok(Built {
                 platform,
                 folder: platform.folder(),
@@ -274,10 +353,21 @@ mod tests {
 
     #[test]
     fn fmi2_and_fmi3_folders() {
-        let folders = |p: Platform| (p.folder(), p.row().arches.iter().map(|a| a.fmi3_folder).collect::<Vec<_>>());
+        let folders = |p: Platform| {
+            (
+                p.folder(),
+                p.row().arches.iter().map(|a| a.fmi3_folder).collect::<Vec<_>>(),
+            )
+        };
         assert_eq!(folders(Platform::Linux64), ("linux64", vec!["x86_64-linux"]));
         assert_eq!(folders(Platform::Win64), ("win64", vec!["x86_64-windows"]));
-        assert_eq!(folders(Platform::Aarch64Linux), ("aarch64-linux", vec!["aarch64-linux"]));
-        assert_eq!(folders(Platform::Darwin), ("darwin64", vec!["x86_64-darwin", "aarch64-darwin"]));
+        assert_eq!(
+            folders(Platform::Aarch64Linux),
+            ("aarch64-linux", vec!["aarch64-linux"])
+        );
+        assert_eq!(
+            folders(Platform::Darwin),
+            ("darwin64", vec!["x86_64-darwin", "aarch64-darwin"])
+        );
     }
 }

@@ -28,7 +28,11 @@ pub struct Toolchain {
 }
 
 fn output(program: &str, args: &[&str], path: &str) -> Result<String, String> {
-    let out = Command::new(program).args(args).env("PATH", path).output().map_err(|e| format!("cannot run {program}: {e}"))?;
+    let out = Command::new(program)
+        .args(args)
+        .env("PATH", path)
+        .output()
+        .map_err(|e| format!("cannot run {program}: {e}"))?;
     if !out.status.success() {
         return Err(format!("{program} {} failed", args.join(" ")));
     }
@@ -40,7 +44,10 @@ fn rust_lld(path: &str) -> Result<PathBuf, String> {
     let rustc = std::env::var("RUSTC").unwrap_or_else(|_| "rustc".to_string());
     let sysroot = output(&rustc, &["--print", "sysroot"], path)?;
     let version = output(&rustc, &["-vV"], path)?;
-    let host = version.lines().find_map(|l| l.strip_prefix("host: ")).ok_or("rustc -vV names no host")?;
+    let host = version
+        .lines()
+        .find_map(|l| l.strip_prefix("host: "))
+        .ok_or("rustc -vV names no host")?;
     let lld = Path::new(&sysroot).join("lib/rustlib").join(host).join("bin/rust-lld");
     if lld.is_file() {
         Ok(lld)
@@ -53,8 +60,9 @@ fn rust_lld(path: &str) -> Result<PathBuf, String> {
 fn lib_system(root: &Path) -> Result<PathBuf, String> {
     let python = root.join(".venv/bin/python");
     let script = "import os, ziglang; print(os.path.dirname(ziglang.__file__))";
-    let dir = output(&python.display().to_string(), &["-c", script], "")
-        .map_err(|_| "the ziglang package is missing (pip install -r packaging/requirements-build.txt into .venv)".to_string())?;
+    let dir = output(&python.display().to_string(), &["-c", script], "").map_err(|_| {
+        "the ziglang package is missing (pip install -r packaging/requirements-build.txt into .venv)".to_string()
+    })?;
     let tbd = Path::new(&dir).join("lib/libc/darwin/libSystem.tbd");
     if tbd.is_file() {
         Ok(tbd)
@@ -70,7 +78,9 @@ pub fn toolchain(root: &Path, path: &str) -> Result<Toolchain, String> {
     let lib_system = lib_system(root)?;
     for tool in ["llvm-objdump", "llvm-nm"] {
         if !build::succeeds(tool, &["--version"], path) {
-            return Err(format!("{tool} is missing to check the Mach-O binaries (apt-get install llvm)"));
+            return Err(format!(
+                "{tool} is missing to check the Mach-O binaries (apt-get install llvm)"
+            ));
         }
     }
     Ok(Toolchain { rust_lld, lib_system })
@@ -111,13 +121,39 @@ pub fn build(root: &Path, target_dir: &Path, path: &str) -> Result<Built, String
         // @rpath/<id>.dylib, not the build folder; importers dlopen by path.
         let linker = format!("linker={lld}");
         let install_name = format!("link-arg=@rpath/{id}.dylib");
-        let link = ["--target", rust_target, "--", "-C", &linker, "-C", "linker-flavor=ld64.lld"];
+        let link = [
+            "--target",
+            rust_target,
+            "--",
+            "-C",
+            &linker,
+            "-C",
+            "linker-flavor=ld64.lld",
+        ];
         let name = ["-C", "link-arg=-install_name", "-C", &install_name];
-        let args: Vec<&str> = ["rustc"].into_iter().chain(build::LIB_ARGS).chain(link).chain(name).collect();
-        build::cargo(root, target_dir, path, &args, &[("SDKROOT", &sdk_root), ("MACOSX_DEPLOYMENT_TARGET", deployment)])?;
-        slices.push(build::found(target_dir.join(rust_target).join("release").join(format!("lib{id}.dylib")))?);
+        let args: Vec<&str> = ["rustc"]
+            .into_iter()
+            .chain(build::LIB_ARGS)
+            .chain(link)
+            .chain(name)
+            .collect();
+        build::cargo(
+            root,
+            target_dir,
+            path,
+            &args,
+            &[("SDKROOT", &sdk_root), ("MACOSX_DEPLOYMENT_TARGET", deployment)],
+        )?;
+        slices.push(build::found(
+            target_dir
+                .join(rust_target)
+                .join("release")
+                .join(format!("lib{id}.dylib")),
+        )?);
     }
-    let library = target_dir.join("universal-apple-darwin/release").join(format!("{id}.dylib"));
+    let library = target_dir
+        .join("universal-apple-darwin/release")
+        .join(format!("{id}.dylib"));
     universal_binary::write(&slices, &library)?;
     Ok(Built {
         platform: Platform::Darwin,

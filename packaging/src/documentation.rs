@@ -11,7 +11,10 @@ use model_description::variables::{Causality, VarType, Variability, Variable};
 use model_description::{ModelInterface, ModelKind, ENUMERATIONS};
 
 fn escape(text: &str) -> String {
-    text.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;")
+    text.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
 }
 
 fn number(x: Option<f64>) -> String {
@@ -51,7 +54,10 @@ fn declared(model: &ModelInterface, standard: Standard) -> Vec<(&'static str, u3
 
 fn variable_rows(model: &ModelInterface, standard: Standard, causality: Causality) -> String {
     let mut rows = String::new();
-    for (name, vr, kind, v) in declared(model, standard).into_iter().filter(|(_, _, _, v)| v.causality == causality) {
+    for (name, vr, kind, v) in declared(model, standard)
+        .into_iter()
+        .filter(|(_, _, _, v)| v.causality == causality)
+    {
         let variability = match v.variability {
             Variability::Fixed => "fixed",
             Variability::Tunable => "tunable",
@@ -81,7 +87,10 @@ fn enumeration_list() -> String {
     for e in ENUMERATIONS {
         html.push_str(&format!("<li><code>{}</code>: {}<ul>", e.name, escape(e.description)));
         for (name, value, description) in e.items {
-            html.push_str(&format!("<li>{value} = <code>{name}</code>: {}</li>", escape(description)));
+            html.push_str(&format!(
+                "<li>{value} = <code>{name}</code>: {}</li>",
+                escape(description)
+            ));
         }
         html.push_str("</ul></li>\n");
     }
@@ -108,7 +117,12 @@ fn optimized_section() -> String {
     let rows: String = AT_1A_AND_2A
         .iter()
         .zip(["1 A", "2 A"])
-        .map(|(p, i)| format!("<tr><td>{i}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n", p[0], p[1], p[2], p[3]))
+        .map(|(p, i)| {
+            format!(
+                "<tr><td>{i}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
+                p[0], p[1], p[2], p[3]
+            )
+        })
         .collect();
     format!(
         "<p>{source}</p>\n<table><tr><th>current</th><th>k0 [N/mm]</th><th>c0 [N&middot;s/mm]</th><th>&alpha; [N]</th><th>&beta; [1/mm]</th></tr>\n\
@@ -136,10 +150,14 @@ fn binary_list(standard: Standard, binaries: &[Built]) -> String {
 /// How inputs move inside a step: FMI 3.0 has no fmi3SetInputDerivatives.
 fn extrapolation(standard: Standard) -> &'static str {
     match standard {
-        Standard::Fmi2 => "Inside a step the positions are extrapolated with the \
+        Standard::Fmi2 => {
+            "Inside a step the positions are extrapolated with the \
 velocity inputs (or with their derivatives from fmi2SetRealInputDerivatives) and the velocities with their \
-derivatives;",
-        Standard::Fmi3 => "Inside a step the positions are extrapolated with the velocity inputs and the velocities are held;",
+derivatives;"
+        }
+        Standard::Fmi3 => {
+            "Inside a step the positions are extrapolated with the velocity inputs and the velocities are held;"
+        }
     }
 }
 
@@ -327,7 +345,11 @@ fmi2ExitInitializationMode on and recomputed when <code>current</code> changes.<
         calculated = variable_rows(model, standard, Causality::CalculatedParameter),
         locals = variable_rows(model, standard, Causality::Local),
         model_exchange = crate::model_exchange_doc::section(model, standard),
-        fmi3_section = if standard == Standard::Fmi3 { crate::fmi3_doc::section(model) } else { String::new() },
+        fmi3_section = if standard == Standard::Fmi3 {
+            crate::fmi3_doc::section(model)
+        } else {
+            String::new()
+        },
     );
     standard.functions(&page)
 }
@@ -337,20 +359,32 @@ mod tests {
     use super::*;
 
     fn page(model: &ModelInterface, standard: Standard) -> String {
-        index_html(model, standard, false, &[crate::standard::tests::built(crate::build::Platform::Linux64)])
+        index_html(
+            model,
+            standard,
+            false,
+            &[crate::standard::tests::built(crate::build::Platform::Linux64)],
+        )
     }
 
     #[test]
     fn the_fmi3_page_speaks_fmi3_and_lists_the_arrays_and_time() {
         for model in model_description::MODELS {
             let html = page(model, Standard::Fmi3);
-            assert!(!html.contains("fmi2") && !html.contains("GUID"), "{}: an FMI 2.0 name is left", model.identifier);
+            assert!(
+                !html.contains("fmi2") && !html.contains("GUID"),
+                "{}: an FMI 2.0 name is left",
+                model.identifier
+            );
             assert!(html.contains("FMI 3.0 Model Exchange and Co-Simulation") && html.contains("<code>time</code>"));
             assert!(html.contains(&model_description::guid::instantiation_token(model)));
             assert!(html.contains("<code>fmi3DoStep</code>") && html.contains("fmi3InstantiateModelExchange"));
         }
         let html = page(&model_description::HALF_CAR, Standard::Fmi3);
-        assert!(html.contains("<tr><td><code>modes.frequency</code></td><td>51</td><td>Float64[6]</td>"), "the array's row");
+        assert!(
+            html.contains("<tr><td><code>modes.frequency</code></td><td>51</td><td>Float64[6]</td>"),
+            "the array's row"
+        );
         assert!(!html.contains("modes.frequency[2]"));
         assert!(html.contains("<td><code>mount</code></td><td>2</td><td>Enumeration MountType</td>"));
     }
@@ -359,10 +393,15 @@ mod tests {
     fn the_fmi2_page_speaks_fmi2() {
         for model in model_description::MODELS {
             let html = page(model, Standard::Fmi2);
-            assert!(!html.contains("fmi3") && !html.contains("FMI 3.0"), "{}", model.identifier);
+            assert!(
+                !html.contains("fmi3") && !html.contains("FMI 3.0"),
+                "{}",
+                model.identifier
+            );
             assert!(html.contains(&model_description::guid::guid(model)));
         }
         assert!(page(&model_description::PACK, Standard::Fmi2).contains("fmi2SetRealInputDerivatives"));
-        assert!(page(&model_description::HALF_CAR, Standard::Fmi2).contains("<td><code>modes.frequency[6]</code></td><td>56</td><td>Real</td>"));
+        assert!(page(&model_description::HALF_CAR, Standard::Fmi2)
+            .contains("<td><code>modes.frequency[6]</code></td><td>56</td><td>Real</td>"));
     }
 }

@@ -47,15 +47,26 @@ fn flags(model: &ModelInterface) -> String {
         ("canSerializeFMUState", c.can_serialize_fmu_state),
         ("providesPerElementDependencies", c.provides_per_element_dependencies),
         ("providesEvaluateDiscreteStates", c.provides_evaluate_discrete_states),
-        ("needsCompletedIntegratorStep (ME)", !c.completed_integrator_step_not_needed),
-        ("canHandleVariableCommunicationStepSize (CS)", c.can_handle_variable_communication_step_size),
+        (
+            "needsCompletedIntegratorStep (ME)",
+            !c.completed_integrator_step_not_needed,
+        ),
+        (
+            "canHandleVariableCommunicationStepSize (CS)",
+            c.can_handle_variable_communication_step_size,
+        ),
         ("providesIntermediateUpdate (CS)", c.provides_intermediate_update),
         ("mightReturnEarlyFromDoStep (CS)", c.might_return_early_from_do_step),
-        ("canReturnEarlyAfterIntermediateUpdate (CS)", c.can_return_early_after_intermediate_update),
+        (
+            "canReturnEarlyAfterIntermediateUpdate (CS)",
+            c.can_return_early_after_intermediate_update,
+        ),
         ("hasEventMode (CS)", c.has_event_mode),
     ];
-    let mut html: String =
-        rows.iter().map(|(name, value)| format!("<tr><td><code>{name}</code></td><td>{}</td></tr>\n", yes_no(*value))).collect();
+    let mut html: String = rows
+        .iter()
+        .map(|(name, value)| format!("<tr><td><code>{name}</code></td><td>{}</td></tr>\n", yes_no(*value)))
+        .collect();
     html.push_str(&format!(
         "<tr><td><code>maxOutputDerivativeOrder (CS)</code></td><td>{}</td></tr>\n",
         c.max_output_derivative_order

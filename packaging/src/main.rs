@@ -45,17 +45,24 @@ and the same as FMI 3.0 under fmi3/ beside it.\n\
 
 fn workspace_root() -> PathBuf {
     // packaging/ sits directly under the workspace root.
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).parent().map(PathBuf::from).unwrap_or_default()
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .parent()
+        .map(PathBuf::from)
+        .unwrap_or_default()
 }
 
 fn target_dir(root: &std::path::Path) -> PathBuf {
-    std::env::var_os("CARGO_TARGET_DIR").map(PathBuf::from).unwrap_or_else(|| root.join("target"))
+    std::env::var_os("CARGO_TARGET_DIR")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| root.join("target"))
 }
 
 fn run() -> Result<PathBuf, String> {
     let root = workspace_root();
     let target = target_dir(&root);
-    let mut out = target.join("fmu").join(format!("{}.fmu", model_description::MODEL_IDENTIFIER));
+    let mut out = target
+        .join("fmu")
+        .join(format!("{}.fmu", model_description::MODEL_IDENTIFIER));
     let (mut validation_html, mut reference_dir, mut platforms) = (None, None, None);
     let mut aarch64_in_linux64 = false;
     let all: Vec<String> = std::env::args().skip(1).collect();
@@ -66,13 +73,23 @@ fn run() -> Result<PathBuf, String> {
     while let Some(arg) = args.next() {
         match arg.as_str() {
             "--out" => out = PathBuf::from(args.next().ok_or("--out needs a file name")?),
-            "--validation-html" => validation_html = Some(PathBuf::from(args.next().ok_or("--validation-html needs a file")?)),
+            "--validation-html" => {
+                validation_html = Some(PathBuf::from(args.next().ok_or("--validation-html needs a file")?))
+            }
             "--platforms" => {
-                let list = args.next().ok_or("--platforms needs a list such as linux64,win64,aarch64-linux,darwin")?;
-                platforms = Some(list.split(',').map(|p| Platform::parse(p.trim())).collect::<Result<Vec<_>, _>>()?);
+                let list = args
+                    .next()
+                    .ok_or("--platforms needs a list such as linux64,win64,aarch64-linux,darwin")?;
+                platforms = Some(
+                    list.split(',')
+                        .map(|p| Platform::parse(p.trim()))
+                        .collect::<Result<Vec<_>, _>>()?,
+                );
             }
             "--aarch64-in-linux64" => aarch64_in_linux64 = true,
-            "--reference-results" => reference_dir = Some(PathBuf::from(args.next().ok_or("--reference-results needs a folder")?)),
+            "--reference-results" => {
+                reference_dir = Some(PathBuf::from(args.next().ok_or("--reference-results needs a folder")?))
+            }
             "-h" | "--help" => {
                 println!("{USAGE}");
                 std::process::exit(0);
@@ -82,7 +99,10 @@ fn run() -> Result<PathBuf, String> {
     }
     if aarch64_in_linux64 {
         if platforms.as_ref().is_some_and(|p| *p != [Platform::Aarch64Linux]) {
-            return Err("--aarch64-in-linux64 builds aarch64-linux only; drop --platforms or give --platforms aarch64-linux".to_string());
+            return Err(
+                "--aarch64-in-linux64 builds aarch64-linux only; drop --platforms or give --platforms aarch64-linux"
+                    .to_string(),
+            );
         }
         platforms = Some(vec![Platform::Aarch64Linux]);
     }
@@ -99,14 +119,26 @@ fn run() -> Result<PathBuf, String> {
     let folder = out.parent().map(PathBuf::from).unwrap_or_default();
     let name = out.file_name().map(PathBuf::from).unwrap_or_default();
     for standard in Standard::ALL {
-        write_fmus(standard, &standard.folder(&folder).join(&name), &built, report.as_deref(), reference_dir.as_deref())?;
+        write_fmus(
+            standard,
+            &standard.folder(&folder).join(&name),
+            &built,
+            report.as_deref(),
+            reference_dir.as_deref(),
+        )?;
     }
     Ok(out)
 }
 
 /// The three FMUs of `standard` (MRBDHalfCar at `half_car`, the coupling FMUs
 /// beside it) and the systems of the two coupling FMUs.
-fn write_fmus(standard: Standard, half_car: &Path, built: &[Built], report: Option<&[u8]>, reference_dir: Option<&Path>) -> Result<(), String> {
+fn write_fmus(
+    standard: Standard,
+    half_car: &Path,
+    built: &[Built],
+    report: Option<&[u8]>,
+    reference_dir: Option<&Path>,
+) -> Result<(), String> {
     let mut entries = fmu_entries(standard, &model_description::HALF_CAR, built, report.is_some())?;
     if let Some(report) = report {
         entries.push(("documentation/validation.html".to_string(), report.to_vec()));
@@ -129,7 +161,10 @@ fn write_fmus(standard: Standard, half_car: &Path, built: &[Built], report: Opti
     let body = folder.join(format!("{}.fmu", model_description::BODY.identifier));
     let pack = folder.join(format!("{}.fmu", model_description::PACK.identifier));
     for file in &ssp::SYSTEM_FILES {
-        println!("packaging: wrote {}", ssp::write_ssp(&folder, &body, &pack, file)?.display());
+        println!(
+            "packaging: wrote {}",
+            ssp::write_ssp(&folder, &body, &pack, file)?.display()
+        );
     }
     Ok(())
 }
@@ -155,7 +190,10 @@ fn fmu_entries(
     for b in built {
         for (folder, library) in standard.binaries(b) {
             let binary = std::fs::read(library).map_err(|e| format!("reading {}: {e}", library.display()))?;
-            entries.push((format!("binaries/{folder}/{}.{}", model.identifier, b.platform.extension()), binary));
+            entries.push((
+                format!("binaries/{folder}/{}.{}", model.identifier, b.platform.extension()),
+                binary,
+            ));
         }
     }
     Ok(entries)
@@ -192,7 +230,10 @@ fn build_platforms(root: &Path, target: &Path, requested: Option<Vec<Platform>>)
         let seconds = start.elapsed().as_secs_f64();
         let summary = binary_checks::check(&b).map_err(|e| format!("{name} failed its check: {e}"))?;
         let bytes = std::fs::metadata(&b.library).map(|m| m.len()).unwrap_or(0);
-        eprintln!("packaging: {name} built by {} in {seconds:.1} s, {bytes} bytes; {summary}", b.how);
+        eprintln!(
+            "packaging: {name} built by {} in {seconds:.1} s, {bytes} bytes; {summary}",
+            b.how
+        );
         built.push(b);
     }
     Ok(built)

@@ -69,7 +69,10 @@ fn html_target(dest: &str) -> Option<String> {
 fn converter() -> Result<LatexToMathML, String> {
     // The LaTeX source rides along as an annotation: searchable, copyable,
     // and read by screen readers that do not speak MathML.
-    let config = MathCoreConfig { annotation: true, ..Default::default() };
+    let config = MathCoreConfig {
+        annotation: true,
+        ..Default::default()
+    };
     LatexToMathML::new(config).map_err(|(e, i, m)| format!("math macro {i} ({m}): {e:?}"))
 }
 
@@ -77,13 +80,19 @@ fn mathml(converter: &LatexToMathML, latex: &str, display: MathDisplay, source: 
     converter
         .convert_with_local_state(latex, display)
         .map(|r| r.mathml)
-        .map_err(|e| format!("{source}: the formula `{}` cannot be converted to MathML: {e:?}", latex.trim()))
+        .map_err(|e| {
+            format!(
+                "{source}: the formula `{}` cannot be converted to MathML: {e:?}",
+                latex.trim()
+            )
+        })
 }
 
 /// Converts `markdown` (named `source` in errors) to HTML. A formula the
 /// converter does not know is an error, never silently shown as LaTeX.
 pub fn to_html(markdown: &str, source: &str) -> Result<Page, String> {
-    let options = Options::ENABLE_MATH | Options::ENABLE_TABLES | Options::ENABLE_STRIKETHROUGH | Options::ENABLE_FOOTNOTES;
+    let options =
+        Options::ENABLE_MATH | Options::ENABLE_TABLES | Options::ENABLE_STRIKETHROUGH | Options::ENABLE_FOOTNOTES;
     let events: Vec<Event> = Parser::new_ext(markdown, options).collect();
     let converter = converter()?;
     let mut out: Vec<Event> = Vec::with_capacity(events.len());
@@ -94,11 +103,17 @@ pub fn to_html(markdown: &str, source: &str) -> Result<Page, String> {
     let mut i = 0;
     while i < events.len() {
         match &events[i] {
-            Event::Start(Tag::Heading { level, classes, attrs, .. }) => {
+            Event::Start(Tag::Heading {
+                level, classes, attrs, ..
+            }) => {
                 let text = heading_text(&events[i + 1..]);
                 let base = slug(&text);
                 let count = seen.entry(base.clone()).or_insert(0);
-                let anchor = if *count == 0 { base.clone() } else { format!("{base}-{count}") };
+                let anchor = if *count == 0 {
+                    base.clone()
+                } else {
+                    format!("{base}-{count}")
+                };
                 *count += 1;
                 if *level == pulldown_cmark::HeadingLevel::H1 && title.is_empty() {
                     title = text;
@@ -111,7 +126,12 @@ pub fn to_html(markdown: &str, source: &str) -> Result<Page, String> {
                     attrs: attrs.clone(),
                 }));
             }
-            Event::Start(Tag::Link { link_type, dest_url, title: link_title, id }) => match html_target(dest_url) {
+            Event::Start(Tag::Link {
+                link_type,
+                dest_url,
+                title: link_title,
+                id,
+            }) => match html_target(dest_url) {
                 Some(target) => {
                     if !target.contains("://") {
                         links.push(dest_url.to_string());
@@ -143,13 +163,28 @@ pub fn to_html(markdown: &str, source: &str) -> Result<Page, String> {
                     i += 1;
                 }
                 // events[i] is the code block's end.
-                out.push(Event::Html(CowStr::from(mathml(&converter, &latex, MathDisplay::Block, source)?)));
+                out.push(Event::Html(CowStr::from(mathml(
+                    &converter,
+                    &latex,
+                    MathDisplay::Block,
+                    source,
+                )?)));
             }
             Event::InlineMath(latex) => {
-                out.push(Event::InlineHtml(CowStr::from(mathml(&converter, latex, MathDisplay::Inline, source)?)));
+                out.push(Event::InlineHtml(CowStr::from(mathml(
+                    &converter,
+                    latex,
+                    MathDisplay::Inline,
+                    source,
+                )?)));
             }
             Event::DisplayMath(latex) => {
-                out.push(Event::InlineHtml(CowStr::from(mathml(&converter, latex, MathDisplay::Block, source)?)));
+                out.push(Event::InlineHtml(CowStr::from(mathml(
+                    &converter,
+                    latex,
+                    MathDisplay::Block,
+                    source,
+                )?)));
             }
             other => out.push(other.clone()),
         }
@@ -157,7 +192,13 @@ pub fn to_html(markdown: &str, source: &str) -> Result<Page, String> {
     }
     let mut body = String::new();
     pulldown_cmark::html::push_html(&mut body, out.into_iter());
-    Ok(Page { title, body, anchors, links, images })
+    Ok(Page {
+        title,
+        body,
+        anchors,
+        links,
+        images,
+    })
 }
 
 /// The plain text of a heading, from the events after its start.
@@ -180,7 +221,10 @@ mod tests {
 
     #[test]
     fn slugs_are_githubs() {
-        assert_eq!(slug("Where this model differs from the paper, and why"), "where-this-model-differs-from-the-paper-and-why");
+        assert_eq!(
+            slug("Where this model differs from the paper, and why"),
+            "where-this-model-differs-from-the-paper-and-why"
+        );
         assert_eq!(slug("Table 1: units (N/mm)"), "table-1-units-nmm");
         assert_eq!(slug("The `current` rule"), "the-current-rule");
         assert_eq!(slug("α(I) rule"), "αi-rule");
@@ -190,11 +234,23 @@ mod tests {
     fn links_between_pages_become_html_and_outside_links_text() {
         let page = to_html("# T\n\n[a](road.md#delay) [b](../README.md) [c](#x) [d](https://example.org/a.md) [e](figures/draw.py) [f](figures/f.svg)\n", "t.md")
             .unwrap();
-        assert!(page.body.contains(r#"<a href="road.html#delay">a</a>"#), "{}", page.body);
-        assert!(page.body.contains(" b ") && !page.body.contains("README"), "{}", page.body);
+        assert!(
+            page.body.contains(r#"<a href="road.html#delay">a</a>"#),
+            "{}",
+            page.body
+        );
+        assert!(
+            page.body.contains(" b ") && !page.body.contains("README"),
+            "{}",
+            page.body
+        );
         assert!(page.body.contains(r##"<a href="#x">c</a>"##));
         assert!(page.body.contains(r#"href="https://example.org/a.md""#));
-        assert!(page.body.contains(" e ") && !page.body.contains("draw.py"), "{}", page.body);
+        assert!(
+            page.body.contains(" e ") && !page.body.contains("draw.py"),
+            "{}",
+            page.body
+        );
         assert!(page.body.contains(r#"<a href="figures/f.svg">f</a>"#));
         assert_eq!(page.links, ["road.md#delay", "#x", "figures/f.svg"]);
     }

@@ -13,7 +13,6 @@ use std::path::Path;
 /// The page `index.html` links to.
 pub const ENTRY_PAGE: &str = "model.html";
 
-
 /// The paragraph of `index.html` that leads to the model's pages.
 pub fn index_link() -> String {
     format!(
@@ -33,7 +32,9 @@ fn read_dir_sorted(dir: &Path) -> Result<Vec<std::path::PathBuf>, String> {
 }
 
 fn has_extension(path: &Path, extensions: &[&str]) -> bool {
-    path.extension().and_then(|e| e.to_str()).is_some_and(|e| extensions.contains(&e))
+    path.extension()
+        .and_then(|e| e.to_str())
+        .is_some_and(|e| extensions.contains(&e))
 }
 
 /// The Markdown pages of `docs` converted, by file stem.
@@ -43,12 +44,20 @@ pub fn pages(docs: &Path) -> Result<BTreeMap<String, Page>, String> {
         if !has_extension(&path, &["md"]) {
             continue;
         }
-        let stem = path.file_stem().and_then(|s| s.to_str()).unwrap_or_default().to_string();
+        let stem = path
+            .file_stem()
+            .and_then(|s| s.to_str())
+            .unwrap_or_default()
+            .to_string();
         let text = std::fs::read_to_string(&path).map_err(|e| format!("reading {}: {e}", path.display()))?;
         pages.insert(stem, markdown::to_html(&text, &path.display().to_string())?);
     }
     if !pages.contains_key(ENTRY_PAGE.trim_end_matches(".html")) {
-        return Err(format!("{} has no {}", docs.display(), ENTRY_PAGE.replace(".html", ".md")));
+        return Err(format!(
+            "{} has no {}",
+            docs.display(),
+            ENTRY_PAGE.replace(".html", ".md")
+        ));
     }
     Ok(pages)
 }
@@ -56,13 +65,21 @@ pub fn pages(docs: &Path) -> Result<BTreeMap<String, Page>, String> {
 /// Every link between pages that points at a missing page or heading, and
 /// every image or figure link whose file is not in `docs`.
 pub fn broken_links(pages: &BTreeMap<String, Page>, docs: &Path) -> Vec<String> {
-    let anchors: BTreeMap<&str, HashSet<&str>> =
-        pages.iter().map(|(stem, p)| (stem.as_str(), p.anchors.iter().map(String::as_str).collect())).collect();
+    let anchors: BTreeMap<&str, HashSet<&str>> = pages
+        .iter()
+        .map(|(stem, p)| (stem.as_str(), p.anchors.iter().map(String::as_str).collect()))
+        .collect();
     let mut broken = vec![];
     for (stem, page) in pages {
         for link in &page.links {
-            let (file, fragment) = link.split_once('#').map_or((link.as_str(), None), |(f, a)| (f, Some(a)));
-            let target = if file.is_empty() { Some(stem.as_str()) } else { file.strip_suffix(".md") };
+            let (file, fragment) = link
+                .split_once('#')
+                .map_or((link.as_str(), None), |(f, a)| (f, Some(a)));
+            let target = if file.is_empty() {
+                Some(stem.as_str())
+            } else {
+                file.strip_suffix(".md")
+            };
             let Some(target) = target else {
                 if !docs.join(file).is_file() {
                     broken.push(format!("{stem}.md links to {link}: no file docs/{file}"));
@@ -71,7 +88,9 @@ pub fn broken_links(pages: &BTreeMap<String, Page>, docs: &Path) -> Vec<String> 
             };
             match (anchors.get(target), fragment) {
                 (None, _) => broken.push(format!("{stem}.md links to {link}: no page {target}.md")),
-                (Some(a), Some(f)) if !a.contains(f) => broken.push(format!("{stem}.md links to {link}: no heading #{f}")),
+                (Some(a), Some(f)) if !a.contains(f) => {
+                    broken.push(format!("{stem}.md links to {link}: no heading #{f}"))
+                }
                 _ => {}
             }
         }
@@ -114,7 +133,12 @@ pub fn entries(root: &Path, model_identifier: &str) -> Result<Vec<(String, Vec<u
     }
     let mut entries: Vec<(String, Vec<u8>)> = pages
         .iter()
-        .map(|(stem, page)| (format!("documentation/{stem}.html"), html_page(page, model_identifier).into_bytes()))
+        .map(|(stem, page)| {
+            (
+                format!("documentation/{stem}.html"),
+                html_page(page, model_identifier).into_bytes(),
+            )
+        })
         .collect();
     for path in read_dir_sorted(&docs.join("figures"))? {
         if has_extension(&path, &FIGURE_EXTENSIONS) {
@@ -150,7 +174,10 @@ mod tests {
     fn the_readme_reaches_the_front_mount_force_in_one_click() {
         // README -> docs/model.md#front-mount-force (the equation) -> docs/parameters.md (the values).
         let readme = std::fs::read_to_string(root().join("README.md")).unwrap();
-        assert!(readme.contains("(docs/model.md#front-mount-force)"), "README does not link the front mount force");
+        assert!(
+            readme.contains("(docs/model.md#front-mount-force)"),
+            "README does not link the front mount force"
+        );
         let pages = pages(&root().join("docs")).unwrap();
         assert!(pages["model"].anchors.iter().any(|a| a == "front-mount-force"));
         assert!(pages["model"].links.iter().any(|l| l.starts_with("parameters.md")));
@@ -159,12 +186,19 @@ mod tests {
     #[test]
     fn a_broken_link_is_reported_with_page_and_target() {
         let mut pages = BTreeMap::new();
-        let md = "# M\n\n[x](road.md) [y](#nope) [z](figures/half_car.svg) [w](figures/gone.svg) ![i](figures/gone.png)\n";
+        let md =
+            "# M\n\n[x](road.md) [y](#nope) [z](figures/half_car.svg) [w](figures/gone.svg) ![i](figures/gone.png)\n";
         pages.insert("model".to_string(), markdown::to_html(md, "m").unwrap());
         let broken = broken_links(&pages, &root().join("docs"));
         assert_eq!(broken.len(), 4, "{broken:?}");
-        assert!(broken[0].contains("no page road.md") && broken[1].contains("no heading #nope"), "{broken:?}");
-        assert!(broken[2].contains("no file docs/figures/gone.svg") && broken[3].contains("figures/gone.png"), "{broken:?}");
+        assert!(
+            broken[0].contains("no page road.md") && broken[1].contains("no heading #nope"),
+            "{broken:?}"
+        );
+        assert!(
+            broken[2].contains("no file docs/figures/gone.svg") && broken[3].contains("figures/gone.png"),
+            "{broken:?}"
+        );
     }
 
     #[test]

@@ -66,7 +66,10 @@ fn check_current_rule(one: &[f64; 4], two: &[f64; 4], name: &str) -> Result<(), 
         }
     }
     if one[2] <= 0.0 || two[2] <= 0.0 {
-        return Err(format!("{name}: alpha must be positive at 1 A and 2 A (alpha(I) = alpha1*I^p), got {} and {}", one[2], two[2]));
+        return Err(format!(
+            "{name}: alpha must be positive at 1 A and 2 A (alpha(I) = alpha1*I^p), got {} and {}",
+            one[2], two[2]
+        ));
     }
     Ok(())
 }
@@ -79,8 +82,20 @@ pub fn generated_source(json: &str, name: &str) -> Result<String, String> {
     check_current_rule(&one, &two, name)?;
     let tool = result.tool.unwrap_or_else(|| "mrbd-fit".to_string());
     let date = result.created.unwrap_or_else(|| "unknown date".to_string());
-    let inputs: Vec<String> = result.inputs.iter().map(|p| Path::new(p).file_name().map_or(p.clone(), |f| f.to_string_lossy().into_owned())).collect();
-    let inputs = if inputs.is_empty() { "unnamed data".to_string() } else { inputs.join(", ") };
+    let inputs: Vec<String> = result
+        .inputs
+        .iter()
+        .map(|p| {
+            Path::new(p)
+                .file_name()
+                .map_or(p.clone(), |f| f.to_string_lossy().into_owned())
+        })
+        .collect();
+    let inputs = if inputs.is_empty() {
+        "unnamed data".to_string()
+    } else {
+        inputs.join(", ")
+    };
     let description = format!(
         "Fitted by {tool} to {inputs} ({name}, {date}): RMSE {rmse1:.4} N at 1 A, {rmse2:.4} N at 2 A; test-rig units converted to SI"
     );
@@ -112,7 +127,11 @@ fn guid_in(fmu: &Path) -> Result<String, String> {
     let file = std::fs::File::open(fmu).map_err(|e| format!("reading {}: {e}", fmu.display()))?;
     let mut zip = zip::ZipArchive::new(file).map_err(|e| format!("{}: {e}", fmu.display()))?;
     let mut xml = String::new();
-    std::io::Read::read_to_string(&mut zip.by_name("modelDescription.xml").map_err(|e| e.to_string())?, &mut xml).map_err(|e| e.to_string())?;
+    std::io::Read::read_to_string(
+        &mut zip.by_name("modelDescription.xml").map_err(|e| e.to_string())?,
+        &mut xml,
+    )
+    .map_err(|e| e.to_string())?;
     let start = xml.find("guid=\"").ok_or("modelDescription.xml has no guid")? + 6;
     let end = xml[start..].find('"').ok_or("unterminated guid")?;
     Ok(xml[start..start + end].to_string())
@@ -120,16 +139,23 @@ fn guid_in(fmu: &Path) -> Result<String, String> {
 
 /// Runs the whole `--mre-params` build; `args` are this tool's arguments.
 pub fn build(root: &Path, target: &Path, args: &[String]) -> Result<PathBuf, String> {
-    let i = args.iter().position(|a| a == "--mre-params").ok_or("--mre-params missing")?;
+    let i = args
+        .iter()
+        .position(|a| a == "--mre-params")
+        .ok_or("--mre-params missing")?;
     let json_path = PathBuf::from(args.get(i + 1).ok_or("--mre-params needs an mrbd-fit result (JSON)")?);
     let mut rest: Vec<String> = args[..i].iter().chain(&args[i + 2..]).cloned().collect();
     if let Some(p) = rest.iter().position(|a| a == "--platforms") {
         if rest.get(p + 1).map(String::as_str) != Some("linux64") {
-            return Err("--mre-params builds the linux64 binary only; drop --platforms or give --platforms linux64".to_string());
+            return Err(
+                "--mre-params builds the linux64 binary only; drop --platforms or give --platforms linux64".to_string(),
+            );
         }
         rest.drain(p..p + 2);
     }
-    let name = json_path.file_name().map_or("result.json".into(), |n| n.to_string_lossy().into_owned());
+    let name = json_path
+        .file_name()
+        .map_or("result.json".into(), |n| n.to_string_lossy().into_owned());
     let json = std::fs::read_to_string(&json_path).map_err(|e| format!("reading {}: {e}", json_path.display()))?;
     let source = generated_source(&json, &name)?;
     let fitted_target = target.join("fitted");
@@ -142,20 +168,41 @@ pub fn build(root: &Path, target: &Path, args: &[String]) -> Result<PathBuf, Str
     let mut inner = absolute_paths(&rest)?;
     let out = match inner.iter().position(|a| a == "--out") {
         Some(p) => PathBuf::from(&inner[p + 1]),
-        None => fitted_target.join("fmu").join(format!("{}.fmu", model_description::MODEL_IDENTIFIER)),
+        None => fitted_target
+            .join("fmu")
+            .join(format!("{}.fmu", model_description::MODEL_IDENTIFIER)),
     };
-    inner.extend(["--out".to_string(), out.display().to_string(), "--platforms".to_string(), "linux64".to_string()]);
-    eprintln!("packaging: --mre-params {}: building with MRBD_MRE_PARAMS={} in {}", json_path.display(), generated.display(), fitted_target.display());
+    inner.extend([
+        "--out".to_string(),
+        out.display().to_string(),
+        "--platforms".to_string(),
+        "linux64".to_string(),
+    ]);
+    eprintln!(
+        "packaging: --mre-params {}: building with MRBD_MRE_PARAMS={} in {}",
+        json_path.display(),
+        generated.display(),
+        fitted_target.display()
+    );
     // The packaging tool itself only writes a zip: its dev build compiles faster;
     // it still builds the FMU binary with --release.
     let mut cargo_args = vec!["run", "--quiet", "-p", "packaging", "--"];
     cargo_args.extend(inner.iter().map(String::as_str));
     let path = crate::build::tool_path(root);
-    crate::build::cargo(root, &fitted_target, &path, &cargo_args, &[("MRBD_MRE_PARAMS", &generated.display().to_string())])?;
+    crate::build::cargo(
+        root,
+        &fitted_target,
+        &path,
+        &cargo_args,
+        &[("MRBD_MRE_PARAMS", &generated.display().to_string())],
+    )?;
     // The XML and the binary must never pass for the default FMU.
     let guid = guid_in(&out)?;
     if guid == model_description::guid::guid(&model_description::HALF_CAR) {
-        return Err(format!("{} kept the default GUID {guid}: the fitted values were not built in", out.display()));
+        return Err(format!(
+            "{} kept the default GUID {guid}: the fitted values were not built in",
+            out.display()
+        ));
     }
     Ok(out)
 }
@@ -177,16 +224,25 @@ mod tests {
     #[test]
     fn writes_the_values_and_their_source() {
         let source = generated_source(&result(16.0, [1.0, 2.0]), "fit.json").unwrap();
-        assert!(source.contains("pub const AT_1A_AND_2A: [[f64; 4]; 2] = [[12.5, 0.6, 1.25, 2.2], [16.0, 0.9, 3.5, 2.0]];"), "{source}");
+        assert!(
+            source.contains("pub const AT_1A_AND_2A: [[f64; 4]; 2] = [[12.5, 0.6, 1.25, 2.2], [16.0, 0.9, 3.5, 2.0]];"),
+            "{source}"
+        );
         assert!(source.contains(r#""Fitted by mrbd-fit 0.1.0 to loops.csv (fit.json, 2026-07-01T10:00:00Z): RMSE 0.5000 N at 1 A, 0.7500 N at 2 A; test-rig units converted to SI""#), "{source}");
         assert!(source.contains("rmse_n: [0.5, 0.75]"));
     }
 
     #[test]
     fn refuses_what_the_fmu_cannot_use() {
-        assert!(generated_source(&result(16.0, [1.0, 1.5]), "r.json").unwrap_err().contains("no fit at 2 A"));
+        assert!(generated_source(&result(16.0, [1.0, 1.5]), "r.json")
+            .unwrap_err()
+            .contains("no fit at 2 A"));
         // k0 would be 25 - 26 < 0 at 0 A.
-        assert!(generated_source(&result(26.0, [1.0, 2.0]), "r.json").unwrap_err().contains("k0 is 12.5 at 1 A and 26 at 2 A"));
-        assert!(generated_source("{}", "r.json").unwrap_err().contains("r.json is not an mrbd-fit result"));
+        assert!(generated_source(&result(26.0, [1.0, 2.0]), "r.json")
+            .unwrap_err()
+            .contains("k0 is 12.5 at 1 A and 26 at 2 A"));
+        assert!(generated_source("{}", "r.json")
+            .unwrap_err()
+            .contains("r.json is not an mrbd-fit result"));
     }
 }

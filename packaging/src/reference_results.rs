@@ -23,7 +23,8 @@ fn manifest(csv_name: &str) -> String {
 pub fn entries(dir: &Path) -> Result<Vec<(String, Vec<u8>)>, String> {
     let name = format!("{}_out.csv", model_description::MODEL_IDENTIFIER);
     let path = dir.join(&name);
-    let csv = std::fs::read(&path).map_err(|e| format!("reading {} (made by mrbd-reference-results): {e}", path.display()))?;
+    let csv = std::fs::read(&path)
+        .map_err(|e| format!("reading {} (made by mrbd-reference-results): {e}", path.display()))?;
     Ok(vec![
         (format!("{FOLDER}/fmi-ls-manifest.xml"), manifest(&name).into_bytes()),
         (format!("{FOLDER}/{name}"), csv),

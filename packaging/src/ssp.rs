@@ -30,7 +30,8 @@ pub struct SystemFile {
     pub master: Master,
 }
 
-const COUPLING: &str = "Half-car body and battery pack on MRE mounts, coupled through the chassis motion and the pack's \
+const COUPLING: &str =
+    "Half-car body and battery pack on MRE mounts, coupled through the chassis motion and the pack's \
                         force and moment on the chassis";
 
 /// Co-Simulation: the FMUs' default experiment (1 ms communication step,
@@ -89,7 +90,12 @@ fn connectors_of(component: &str) -> Vec<(&'static str, &'static str)> {
             list.push((output, "output"));
         }
     }
-    list.extend(MONITORED.iter().filter(|(c, _)| *c == component).map(|&(_, name)| (name, "output")));
+    list.extend(
+        MONITORED
+            .iter()
+            .filter(|(c, _)| *c == component)
+            .map(|&(_, name)| (name, "output")),
+    );
     list
 }
 
@@ -103,18 +109,31 @@ fn component(
 ) -> Result<ssd::Component, String> {
     let mut connectors = vec![];
     for (connector, kind) in connectors_of(name) {
-        let v = fmu.variables.get(connector).ok_or_else(|| format!("{name}.fmu has no variable {connector}"))?;
+        let v = fmu
+            .variables
+            .get(connector)
+            .ok_or_else(|| format!("{name}.fmu has no variable {connector}"))?;
         if v.causality != kind || !v.is_real {
-            return Err(format!("{name}.fmu: {connector} is {} (Real: {}), the system needs a Real {kind}", v.causality, v.is_real));
+            return Err(format!(
+                "{name}.fmu: {connector} is {} (Real: {}), the system needs a Real {kind}",
+                v.causality, v.is_real
+            ));
         }
         if let Some(unit) = &v.unit {
-            let base = *fmu.units.get(unit).ok_or_else(|| format!("{name}.fmu: unit {unit} of {connector} is not defined"))?;
+            let base = *fmu
+                .units
+                .get(unit)
+                .ok_or_else(|| format!("{name}.fmu: unit {unit} of {connector} is not defined"))?;
             match units.insert(unit.clone(), base) {
                 Some(other) if other != base => return Err(format!("the FMUs define unit {unit} differently")),
                 _ => {}
             }
         }
-        connectors.push(ssd::Connector { name: connector.to_string(), kind, real: ssd::Real { unit: v.unit.clone() } });
+        connectors.push(ssd::Connector {
+            name: connector.to_string(),
+            kind,
+            real: ssd::Real { unit: v.unit.clone() },
+        });
     }
     Ok(ssd::Component {
         name: name.to_string(),
@@ -130,10 +149,17 @@ fn resource(component: &str) -> String {
 }
 
 /// `SystemStructure.ssd` of `file` for the two FMUs' model descriptions.
-fn system_structure(file: &SystemFile, body: &FmuInterface, pack: &FmuInterface, generated: &str) -> Result<String, String> {
+fn system_structure(
+    file: &SystemFile,
+    body: &FmuInterface,
+    pack: &FmuInterface,
+    generated: &str,
+) -> Result<String, String> {
     let mut units = BTreeMap::new();
-    let components =
-        vec![component(BODY, body, file.implementation, &mut units)?, component(PACK, pack, file.implementation, &mut units)?];
+    let components = vec![
+        component(BODY, body, file.implementation, &mut units)?,
+        component(PACK, pack, file.implementation, &mut units)?,
+    ];
     let connections = CONNECTIONS
         .iter()
         .map(|&(from, output, to, input)| ssd::Connection {
@@ -148,9 +174,16 @@ fn system_structure(file: &SystemFile, body: &FmuInterface, pack: &FmuInterface,
         description: file.description.to_string(),
         elements: ssd::Elements { components },
         connections: ssd::Connections { connections },
-        annotations: ssd::Annotations { annotations: vec![oms_annotation::Annotation::new(file.master)] },
+        annotations: ssd::Annotations {
+            annotations: vec![oms_annotation::Annotation::new(file.master)],
+        },
     };
-    let units = ssd::Units { units: units.into_iter().map(|(name, base_unit)| ssd::Unit { name, base_unit }).collect() };
+    let units = ssd::Units {
+        units: units
+            .into_iter()
+            .map(|(name, base_unit)| ssd::Unit { name, base_unit })
+            .collect(),
+    };
     let experiment = model_description::DEFAULT_EXPERIMENT;
     let document = ssd::SystemStructureDescription::new(
         file.name.to_string(),
@@ -158,7 +191,10 @@ fn system_structure(file: &SystemFile, body: &FmuInterface, pack: &FmuInterface,
         generated.to_string(),
         system,
         units,
-        ssd::DefaultExperiment { start_time: experiment.start_time, stop_time: experiment.stop_time },
+        ssd::DefaultExperiment {
+            start_time: experiment.start_time,
+            stop_time: experiment.stop_time,
+        },
     );
     ssd::to_xml(&document)
 }
@@ -175,8 +211,11 @@ pub fn write_ssp(out_dir: &Path, body_fmu: &Path, pack_fmu: &Path, file: &System
     let (pack_bytes, pack) = read_fmu(pack_fmu)?;
     let ssd = system_structure(file, &body, &pack, &crate::timestamp::generation_date_and_time())?;
     let out = out_dir.join(format!("{}.ssp", file.name));
-    let entries =
-        vec![("SystemStructure.ssd".to_string(), ssd.into_bytes()), (resource(BODY), body_bytes), (resource(PACK), pack_bytes)];
+    let entries = vec![
+        ("SystemStructure.ssd".to_string(), ssd.into_bytes()),
+        (resource(BODY), body_bytes),
+        (resource(PACK), pack_bytes),
+    ];
     crate::archive::write_zip(&out, &entries)?;
     Ok(out)
 }

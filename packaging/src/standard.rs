@@ -57,14 +57,23 @@ impl Standard {
             Self::Fmi2 => model_description::xml::model_description_xml(model, generated),
             Self::Fmi3 => model_description::xml::fmi3::model_description_xml(model, generated),
         };
-        xml.map_err(|e| format!("writing the {} modelDescription.xml of {}: {e}", self.name(), model.identifier))
+        xml.map_err(|e| {
+            format!(
+                "writing the {} modelDescription.xml of {}: {e}",
+                self.name(),
+                model.identifier
+            )
+        })
     }
 
     /// The GUID (FMI 2.0) or instantiation token (FMI 3.0) and what it is called.
     pub fn token(self, model: &ModelInterface) -> (&'static str, String) {
         match self {
             Self::Fmi2 => ("GUID", model_description::guid::guid(model)),
-            Self::Fmi3 => ("instantiation token", model_description::guid::instantiation_token(model)),
+            Self::Fmi3 => (
+                "instantiation token",
+                model_description::guid::instantiation_token(model),
+            ),
         }
     }
 
@@ -82,7 +91,9 @@ impl Standard {
     pub fn functions(self, text: &str) -> String {
         match self {
             Self::Fmi2 => text.to_string(),
-            Self::Fmi3 => FMI3_NAMES.iter().fold(text.to_string(), |t, (fmi2, fmi3)| t.replace(fmi2, fmi3)),
+            Self::Fmi3 => FMI3_NAMES
+                .iter()
+                .fold(text.to_string(), |t, (fmi2, fmi3)| t.replace(fmi2, fmi3)),
         }
     }
 }
@@ -94,19 +105,40 @@ pub(crate) mod tests {
 
     /// A built platform as the packaging tool holds it, with made-up paths.
     pub(crate) fn built(platform: Platform) -> Built {
-        let slices: Vec<PathBuf> = platform.row().arches.iter().map(|a| PathBuf::from(format!("/t/{}/lib", a.rust_target))).collect();
-        Built { platform, folder: platform.folder(), library: PathBuf::from("/t/universal"), slices, how: "cargo".to_string(), portable: true }
+        let slices: Vec<PathBuf> = platform
+            .row()
+            .arches
+            .iter()
+            .map(|a| PathBuf::from(format!("/t/{}/lib", a.rust_target)))
+            .collect();
+        Built {
+            platform,
+            folder: platform.folder(),
+            library: PathBuf::from("/t/universal"),
+            slices,
+            how: "cargo".to_string(),
+            portable: true,
+        }
     }
 
     #[test]
     fn fmi3_folders_are_platform_tuples_one_per_architecture() {
-        let folders = |p| Standard::Fmi3.binaries(&built(p)).into_iter().map(|(f, _)| f).collect::<Vec<_>>();
+        let folders = |p| {
+            Standard::Fmi3
+                .binaries(&built(p))
+                .into_iter()
+                .map(|(f, _)| f)
+                .collect::<Vec<_>>()
+        };
         assert_eq!(folders(Platform::Linux64), ["x86_64-linux"]);
         assert_eq!(folders(Platform::Win64), ["x86_64-windows"]);
         assert_eq!(folders(Platform::Aarch64Linux), ["aarch64-linux"]);
         assert_eq!(folders(Platform::Darwin), ["x86_64-darwin", "aarch64-darwin"]);
         // FMI 2.0: the one folder, with the universal binary on macOS.
-        assert_eq!(Standard::Fmi2.binaries(&built(Platform::Darwin)), [("darwin64", Path::new("/t/universal"))]);
+        assert_eq!(
+            Standard::Fmi2.binaries(&built(Platform::Darwin)),
+            [("darwin64", Path::new("/t/universal"))]
+        );
         let darwin = built(Platform::Darwin);
         let thin = Standard::Fmi3.binaries(&darwin);
         assert_eq!(thin[1].1, Path::new("/t/aarch64-apple-darwin/lib"));
@@ -116,6 +148,9 @@ pub(crate) mod tests {
     fn renames_whole_names_and_leaves_fmi2_text_alone() {
         let text = "fmi2SetFMUstate after fmi2Error; fmi2DoStep; fmpy.fmi2.FMU2Slave.setReal";
         assert_eq!(Standard::Fmi2.functions(text), text);
-        assert_eq!(Standard::Fmi3.functions(text), "fmi3SetFMUState after fmi3Error; fmi3DoStep; fmpy.fmi3.FMU3Slave.setFloat64");
+        assert_eq!(
+            Standard::Fmi3.functions(text),
+            "fmi3SetFMUState after fmi3Error; fmi3DoStep; fmpy.fmi3.FMU3Slave.setFloat64"
+        );
     }
 }

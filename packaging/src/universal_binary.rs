@@ -11,7 +11,11 @@ const ALIGN_LOG2: u32 = 14;
 
 /// (cputype, cpusubtype) of a thin little-endian 64-bit Mach-O file.
 fn cpu(bytes: &[u8], path: &Path) -> Result<(u32, u32), String> {
-    let word = |at: usize| bytes.get(at..at + 4).map(|b| u32::from_le_bytes([b[0], b[1], b[2], b[3]]));
+    let word = |at: usize| {
+        bytes
+            .get(at..at + 4)
+            .map(|b| u32::from_le_bytes([b[0], b[1], b[2], b[3]]))
+    };
     match (word(0), word(4), word(8)) {
         (Some(MH_MAGIC_64), Some(cputype), Some(subtype)) => Ok((cputype, subtype)),
         _ => Err(format!("{} is not a thin 64-bit Mach-O file", path.display())),
@@ -25,12 +29,22 @@ pub fn join(slices: &[(PathBuf, Vec<u8>)]) -> Result<Vec<u8>, String> {
     let mut offset = header_len.next_multiple_of(align);
     let mut header = vec![];
     header.extend(FAT_MAGIC.to_be_bytes());
-    header.extend(u32::try_from(slices.len()).map_err(|_| "too many slices")?.to_be_bytes());
+    header.extend(
+        u32::try_from(slices.len())
+            .map_err(|_| "too many slices")?
+            .to_be_bytes(),
+    );
     let mut placed = vec![];
     for (path, bytes) in slices {
         let (cputype, subtype) = cpu(bytes, path)?;
         let too_big = || format!("{} does not fit a 32-bit fat header", path.display());
-        for field in [cputype, subtype, u32::try_from(offset).map_err(|_| too_big())?, u32::try_from(bytes.len()).map_err(|_| too_big())?, ALIGN_LOG2] {
+        for field in [
+            cputype,
+            subtype,
+            u32::try_from(offset).map_err(|_| too_big())?,
+            u32::try_from(bytes.len()).map_err(|_| too_big())?,
+            ALIGN_LOG2,
+        ] {
             header.extend(field.to_be_bytes());
         }
         placed.push(offset);
@@ -48,7 +62,11 @@ pub fn join(slices: &[(PathBuf, Vec<u8>)]) -> Result<Vec<u8>, String> {
 pub fn write(slices: &[PathBuf], out: &Path) -> Result<(), String> {
     let read: Vec<(PathBuf, Vec<u8>)> = slices
         .iter()
-        .map(|p| std::fs::read(p).map(|b| (p.clone(), b)).map_err(|e| format!("reading {}: {e}", p.display())))
+        .map(|p| {
+            std::fs::read(p)
+                .map(|b| (p.clone(), b))
+                .map_err(|e| format!("reading {}: {e}", p.display()))
+        })
         .collect::<Result<_, _>>()?;
     let bytes = join(&read)?;
     if let Some(dir) = out.parent() {
@@ -81,8 +99,14 @@ mod tests {
         let fat = join(&[(PathBuf::from("x86"), x86.clone()), (PathBuf::from("arm"), arm.clone())]).unwrap();
         assert_eq!((be(&fat, 0), be(&fat, 4)), (FAT_MAGIC, 2));
         // x86_64 at 16384; 16384 + 20000 rounds up to 49152 for arm64.
-        assert_eq!([be(&fat, 8), be(&fat, 12), be(&fat, 16), be(&fat, 20), be(&fat, 24)], [0x0100_0007, 3, 16384, 20_000, 14]);
-        assert_eq!([be(&fat, 28), be(&fat, 32), be(&fat, 36), be(&fat, 40), be(&fat, 44)], [0x0100_000c, 0, 49152, 5_000, 14]);
+        assert_eq!(
+            [be(&fat, 8), be(&fat, 12), be(&fat, 16), be(&fat, 20), be(&fat, 24)],
+            [0x0100_0007, 3, 16384, 20_000, 14]
+        );
+        assert_eq!(
+            [be(&fat, 28), be(&fat, 32), be(&fat, 36), be(&fat, 40), be(&fat, 44)],
+            [0x0100_000c, 0, 49152, 5_000, 14]
+        );
         assert_eq!(&fat[16384..36384], &x86[..]);
         assert_eq!(&fat[49152..], &arm[..]);
     }

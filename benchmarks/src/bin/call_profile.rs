@@ -31,19 +31,32 @@ use std::path::PathBuf;
 
 const SIMULATED: f64 = 4.0;
 const H: f64 = 1e-3;
-const POSITIONS: [&str; 6] = ["battery.z", "battery.theta", "chassis.z", "chassis.theta", "wheel.front.z", "wheel.rear.z"];
+const POSITIONS: [&str; 6] = [
+    "battery.z",
+    "battery.theta",
+    "chassis.z",
+    "chassis.theta",
+    "wheel.front.z",
+    "wheel.rear.z",
+];
 
 fn main() {
     let mut args: Vec<String> = std::env::args().skip(1).collect();
     let runs = match args.iter().position(|a| a == "--time") {
         Some(i) => {
-            let n = args.get(i + 1).and_then(|n| n.parse::<u32>().ok()).unwrap_or_else(|| panic!("--time needs a count"));
+            let n = args
+                .get(i + 1)
+                .and_then(|n| n.parse::<u32>().ok())
+                .unwrap_or_else(|| panic!("--time needs a count"));
             args.drain(i..i + 2);
             Some(n)
         }
         None => None,
     };
-    let scenario = args.first().map(String::as_str).unwrap_or_else(|| panic!("usage: call_profile [--time N] SCENARIO [FMU]"));
+    let scenario = args
+        .first()
+        .map(String::as_str)
+        .unwrap_or_else(|| panic!("usage: call_profile [--time N] SCENARIO [FMU]"));
     let path = args.get(1).map(PathBuf::from).unwrap_or_else(default_fmu_path);
     let fmu = Fmu::open(&path).unwrap_or_else(|e| panic!("{e}"));
     let n = (SIMULATED / H).round() as u32;
@@ -56,8 +69,15 @@ fn main() {
                 run(&fmu, scenario, n);
                 best = best.min(thread_cpu().saturating_sub(start).as_secs_f64());
             }
-            let per = if scenario == "instantiate" { 1000.0 } else { f64::from(n) };
-            println!("{scenario}: {:.1} ns per point or call (fastest of {runs} runs)", best * 1e9 / per);
+            let per = if scenario == "instantiate" {
+                1000.0
+            } else {
+                f64::from(n)
+            };
+            println!(
+                "{scenario}: {:.1} ns per point or call (fastest of {runs} runs)",
+                best * 1e9 / per
+            );
         }
     }
 }
@@ -85,7 +105,11 @@ fn run(fmu: &Fmu, scenario: &str, n: u32) {
         }
         "cs-one-call" => fmu.start(&starts, SIMULATED).do_step(0.0, SIMULATED),
         "get-one-position" | "get-all" => {
-            let refs = if scenario == "get-all" { fmu.outputs.clone() } else { fmu.references(&POSITIONS[..1]).unwrap() };
+            let refs = if scenario == "get-all" {
+                fmu.outputs.clone()
+            } else {
+                fmu.references(&POSITIONS[..1]).unwrap()
+            };
             let mut values = vec![0.0; refs.len()];
             let mut instance = fmu.start(&starts, SIMULATED);
             instance.do_step(0.0, H);
@@ -102,8 +126,16 @@ fn run(fmu: &Fmu, scenario: &str, n: u32) {
             let mut dx = vec![0.0; nx];
             let mut outputs = vec![0.0; fmu.outputs.len()];
             // Two states off rest, alternated: every call is at a new state.
-            let a: Vec<f64> = x.iter().enumerate().map(|(i, v)| v + 1e-3 * (i as f64 + 1.0).sin()).collect();
-            let b: Vec<f64> = x.iter().enumerate().map(|(i, v)| v + 1e-3 * (i as f64 + 2.0).cos()).collect();
+            let a: Vec<f64> = x
+                .iter()
+                .enumerate()
+                .map(|(i, v)| v + 1e-3 * (i as f64 + 1.0).sin())
+                .collect();
+            let b: Vec<f64> = x
+                .iter()
+                .enumerate()
+                .map(|(i, v)| v + 1e-3 * (i as f64 + 2.0).cos())
+                .collect();
             instance.set_time(1.0);
             for k in 0..n {
                 if scenario != "me-pair" {

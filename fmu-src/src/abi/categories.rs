@@ -7,7 +7,12 @@ use std::ffi::c_char;
 
 /// # Safety
 /// `categories` must be NULL or point at `n` pointers, each NULL or a NUL-terminated string.
-pub unsafe fn set_debug_logging(logger: &mut Logger, on: bool, n: usize, categories: *const *const c_char) -> Result<(), String> {
+pub unsafe fn set_debug_logging(
+    logger: &mut Logger,
+    on: bool,
+    n: usize,
+    categories: *const *const c_char,
+) -> Result<(), String> {
     let names = unsafe { ptr::slice(categories, n, "categories") }?;
     if names.is_empty() {
         logger.set_all(on);

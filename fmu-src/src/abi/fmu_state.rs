@@ -2,10 +2,10 @@
 //! and their siblings do once the frame has checked the instance. An FMU
 //! state is a boxed [`Snapshot`]; the importer holds it as a `void *`.
 
+use super::ptr;
 use crate::guid;
 use crate::instance::snapshot::Snapshot;
 use crate::instance::{Failure, Instance, Outcome};
-use super::ptr;
 use std::ffi::c_void;
 use std::ptr::null_mut;
 
@@ -46,7 +46,8 @@ pub unsafe fn get(inst: &Instance, state: *mut *mut c_void) -> Outcome {
         // SAFETY: as above.
         unsafe { *state = Box::into_raw(Box::new(inst.snapshot())).cast() };
     } else {
-        let snap = unsafe { snapshot(existing) }.ok_or_else(|| Failure::Error("*FMUstate is not a state of this FMU".to_string()))?;
+        let snap = unsafe { snapshot(existing) }
+            .ok_or_else(|| Failure::Error("*FMUstate is not a state of this FMU".to_string()))?;
         *snap = inst.snapshot();
     }
     Ok(())
@@ -67,7 +68,8 @@ pub unsafe fn free(state: *mut *mut c_void) -> Outcome {
     if state.is_null() || unsafe { (*state).is_null() } {
         return Ok(());
     }
-    let snap = unsafe { snapshot(*state) }.ok_or_else(|| Failure::Error("*FMUstate is not a state of this FMU".to_string()))?;
+    let snap = unsafe { snapshot(*state) }
+        .ok_or_else(|| Failure::Error("*FMUstate is not a state of this FMU".to_string()))?;
     // Clear the magic so a second free of the same pointer is caught.
     snap.invalidate();
     // SAFETY: the box came from `get` or `deserialize`, freed once.
@@ -81,16 +83,23 @@ pub unsafe fn free(state: *mut *mut c_void) -> Outcome {
 /// # Safety
 /// `state` as for [`set`]; `size` NULL or writable.
 pub unsafe fn serialized_size(inst: &Instance, state: *mut c_void, size: *mut usize) -> Outcome {
-    let bytes = unsafe { known(state) }?.to_bytes(guid::of(inst.model)).map_err(Failure::Error)?;
+    let bytes = unsafe { known(state) }?
+        .to_bytes(guid::of(inst.model))
+        .map_err(Failure::Error)?;
     unsafe { ptr::write(size, bytes.len()) }.map_err(Failure::Error)
 }
 
 /// # Safety
 /// `state` as for [`set`]; `out` NULL or writable for `size` bytes.
 pub unsafe fn serialize(inst: &Instance, state: *mut c_void, out: *mut u8, size: usize) -> Outcome {
-    let bytes = unsafe { known(state) }?.to_bytes(guid::of(inst.model)).map_err(Failure::Error)?;
+    let bytes = unsafe { known(state) }?
+        .to_bytes(guid::of(inst.model))
+        .map_err(Failure::Error)?;
     if size < bytes.len() {
-        return fail(format!("the buffer holds {size} bytes but the state needs {}", bytes.len()));
+        return fail(format!(
+            "the buffer holds {size} bytes but the state needs {}",
+            bytes.len()
+        ));
     }
     let target = unsafe { ptr::slice_mut(out, bytes.len(), "serializedState") }.map_err(Failure::Error)?;
     target.copy_from_slice(&bytes);
@@ -109,7 +118,8 @@ pub unsafe fn deserialize(inst: &Instance, bytes: *const u8, size: usize, state:
         return fail("serializedState is NULL");
     }
     let data = unsafe { ptr::slice(bytes, size, "serializedState") }.map_err(Failure::Error)?;
-    let restored = Snapshot::from_bytes(data, inst.model).map_err(|m| Failure::Error(format!("cannot read the state: {m}")))?;
+    let restored =
+        Snapshot::from_bytes(data, inst.model).map_err(|m| Failure::Error(format!("cannot read the state: {m}")))?;
     // SAFETY: non-null, by contract readable and writable.
     match unsafe { snapshot(*state) } {
         // An existing state of ours is overwritten, as `get` does.

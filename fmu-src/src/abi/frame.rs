@@ -60,7 +60,11 @@ fn refusal<S: Standard>(function: S::Function, inst: &Instance) -> String {
 
 /// # Safety
 /// `c` must be NULL or a pointer returned by an instantiate call of this binary.
-pub unsafe fn call<S: Standard>(c: *mut c_void, function: S::Function, body: impl FnOnce(&mut Instance) -> Outcome) -> Status {
+pub unsafe fn call<S: Standard>(
+    c: *mut c_void,
+    function: S::Function,
+    body: impl FnOnce(&mut Instance) -> Outcome,
+) -> Status {
     // One unwind guard on the hot path (every fmi2GetReal, every Model
     // Exchange call); what a panic leaves is handled out of line.
     match catch_unwind(AssertUnwindSafe(|| unsafe { checked_call::<S>(c, function, body) })) {
@@ -75,7 +79,11 @@ pub unsafe fn call<S: Standard>(c: *mut c_void, function: S::Function, body: imp
 /// # Safety
 /// As for [`call`].
 #[inline(always)]
-unsafe fn checked_call<S: Standard>(c: *mut c_void, function: S::Function, body: impl FnOnce(&mut Instance) -> Outcome) -> Status {
+unsafe fn checked_call<S: Standard>(
+    c: *mut c_void,
+    function: S::Function,
+    body: impl FnOnce(&mut Instance) -> Outcome,
+) -> Status {
     // SAFETY: `c` is NULL or came from an instantiate call (checked by magic).
     let Some(inst) = (unsafe { ptr::instance(c) }) else {
         return Status::Error;
@@ -106,7 +114,8 @@ fn failed<S: Standard>(function: S::Function, inst: &mut Instance, failure: Fail
     let name = S::name(function);
     match failure {
         Failure::Discard(message) => {
-            inst.logger.log(Status::Discard, Category::Warning, &format!("{name}: {message}"));
+            inst.logger
+                .log(Status::Discard, Category::Warning, &format!("{name}: {message}"));
             Status::Discard
         }
         Failure::Error(message) => {
@@ -115,7 +124,8 @@ fn failed<S: Standard>(function: S::Function, inst: &mut Instance, failure: Fail
             Status::Error
         }
         Failure::Fatal(message) => {
-            inst.logger.log(Status::Fatal, Category::Fatal, &format!("{name}: {message}"));
+            inst.logger
+                .log(Status::Fatal, Category::Fatal, &format!("{name}: {message}"));
             inst.mode = Mode::Fatal;
             Status::Fatal
         }

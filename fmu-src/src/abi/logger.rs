@@ -20,7 +20,8 @@ pub enum Category {
 const N_CATEGORIES: usize = 5;
 
 /// `fmi2CallbackLogger`: (componentEnvironment, instanceName, status, category, message, ...).
-pub type Fmi2LogCallback = Option<unsafe extern "C" fn(*mut c_void, *const c_char, c_int, *const c_char, *const c_char, ...)>;
+pub type Fmi2LogCallback =
+    Option<unsafe extern "C" fn(*mut c_void, *const c_char, c_int, *const c_char, *const c_char, ...)>;
 /// `fmi3LogMessageCallback`: (instanceEnvironment, status, category, message).
 pub type Fmi3LogCallback = Option<unsafe extern "C" fn(*mut c_void, c_int, *const c_char, *const c_char)>;
 
@@ -97,7 +98,11 @@ impl Logger {
         }
         if !self.sink.is_set() {
             // No logger from the importer: a message must still reach someone.
-            eprintln!("{} [{}] {message}", self.instance_name.to_string_lossy(), self.category_names[category as usize].to_string_lossy());
+            eprintln!(
+                "{} [{}] {message}",
+                self.instance_name.to_string_lossy(),
+                self.category_names[category as usize].to_string_lossy()
+            );
             return;
         }
         let text = c_string(message);

@@ -11,7 +11,13 @@ use crate::instance::{Failure, Instance, Outcome};
 /// # Safety
 /// `p` must be NULL or readable for `n` values.
 #[inline(always)]
-pub unsafe fn given(inst: &mut Instance, p: *const f64, n: usize, what: &str, f: impl FnOnce(&mut Instance, &[f64]) -> Outcome) -> Outcome {
+pub unsafe fn given(
+    inst: &mut Instance,
+    p: *const f64,
+    n: usize,
+    what: &str,
+    f: impl FnOnce(&mut Instance, &[f64]) -> Outcome,
+) -> Outcome {
     inst.check_state_count(n, what)?;
     let values = unsafe { ptr::slice(p, n, what) }.map_err(Failure::Error)?;
     f(inst, values)
@@ -22,7 +28,13 @@ pub unsafe fn given(inst: &mut Instance, p: *const f64, n: usize, what: &str, f:
 /// # Safety
 /// `p` must be NULL or writable for `n` values.
 #[inline(always)]
-pub unsafe fn filled(inst: &mut Instance, p: *mut f64, n: usize, what: &str, f: impl FnOnce(&mut Instance, &mut [f64]) -> Outcome) -> Outcome {
+pub unsafe fn filled(
+    inst: &mut Instance,
+    p: *mut f64,
+    n: usize,
+    what: &str,
+    f: impl FnOnce(&mut Instance, &mut [f64]) -> Outcome,
+) -> Outcome {
     inst.check_state_count(n, what)?;
     let values = unsafe { ptr::slice_mut(p, n, what) }.map_err(Failure::Error)?;
     f(inst, values)

@@ -33,12 +33,19 @@ fn enum_value(name: &str, value: &str) -> Result<i32, String> {
         .iter()
         .find(|(item, _, _)| *item == value)
         .map(|(_, i, _)| *i)
-        .ok_or_else(|| format!("{name} must be one of {}", e.items.iter().map(|i| i.0).collect::<Vec<_>>().join(", ")))
+        .ok_or_else(|| {
+            format!(
+                "{name} must be one of {}",
+                e.items.iter().map(|i| i.0).collect::<Vec<_>>().join(", ")
+            )
+        })
 }
 
 /// Sets a parameter by its FMU name, checked against the table's bounds.
 fn set(p: &mut ModelParameters, name: &str, value: f64) -> Result<(), String> {
-    let v = find_by_name(name).filter(|v| v.is_parameter()).ok_or_else(|| format!("no parameter named {name}"))?;
+    let v = find_by_name(name)
+        .filter(|v| v.is_parameter())
+        .ok_or_else(|| format!("no parameter named {name}"))?;
     v.check_value(value)?;
     match v.var_type {
         VarType::Real => *binding::real_parameter(p, v.var).ok_or("unwired parameter")? = value,
@@ -48,7 +55,12 @@ fn set(p: &mut ModelParameters, name: &str, value: f64) -> Result<(), String> {
 }
 
 fn parse(args: &[String]) -> Result<Options, String> {
-    let mut o = Options { parameters: binding::parameters_from_table(&model_description::HALF_CAR)?, csv: None, points: 400, frequencies: None };
+    let mut o = Options {
+        parameters: binding::parameters_from_table(&model_description::HALF_CAR)?,
+        csv: None,
+        points: 400,
+        frequencies: None,
+    };
     let mut it = args.iter();
     while let Some(flag) = it.next() {
         let mut value = || it.next().cloned().ok_or_else(|| format!("{flag} needs a value"));
@@ -71,10 +83,17 @@ fn parse(args: &[String]) -> Result<Options, String> {
             }
             "--csv" => o.csv = Some(value()?),
             "--frequencies" => {
-                let list: Result<Vec<f64>, String> = value()?.split(',').map(|f| number(f.trim().to_string())).collect();
+                let list: Result<Vec<f64>, String> =
+                    value()?.split(',').map(|f| number(f.trim().to_string())).collect();
                 o.frequencies = Some(list?.into_iter().filter(|f| *f > 0.0).collect());
             }
-            "--points" => o.points = value()?.parse().ok().filter(|n| *n >= 2).ok_or("--points needs an integer >= 2")?,
+            "--points" => {
+                o.points = value()?
+                    .parse()
+                    .ok()
+                    .filter(|n| *n >= 2)
+                    .ok_or("--points needs an integer >= 2")?
+            }
             "-h" | "--help" => return Err(USAGE.to_string()),
             other => return Err(format!("unknown option {other}\n{USAGE}")),
         }
@@ -85,7 +104,9 @@ fn parse(args: &[String]) -> Result<Options, String> {
 
 fn run(o: &Options) -> Result<(), String> {
     let car = o.parameters.half_car();
-    let modes = LinearModel::new(&car).modes().ok_or("the mass matrix is not positive definite")?;
+    let modes = LinearModel::new(&car)
+        .modes()
+        .ok_or("the mass matrix is not positive definite")?;
     let p = &o.parameters;
     println!(
         "mount {:?}, parameter set {:?}, current {} A, speed {:.3} km/h",
@@ -103,7 +124,9 @@ fn run(o: &Options) -> Result<(), String> {
         let (f0, f1) = (0.1f64, 50.0f64);
         let grid: Vec<f64> = match &o.frequencies {
             Some(list) => list.clone(),
-            None => (0..o.points).map(|k| f0 * (f1 / f0).powf(k as f64 / (o.points - 1) as f64)).collect(),
+            None => (0..o.points)
+                .map(|k| f0 * (f1 / f0).powf(k as f64 / (o.points - 1) as f64))
+                .collect(),
         };
         for &f in &grid {
             let (road, wheel) = transmissibility(&car, f).ok_or_else(|| format!("singular system at {f} Hz"))?;

@@ -9,9 +9,18 @@ use crate::instance::{Failure, Outcome};
 use std::ffi::c_int;
 
 /// The value references and derivative orders of the two derivative calls.
-unsafe fn refs_and_orders<'a>(vr: *const fmi2ValueReference, nvr: usize, order: *const fmi2Integer) -> Outcome<(&'a [u32], &'a [i32])> {
+unsafe fn refs_and_orders<'a>(
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    order: *const fmi2Integer,
+) -> Outcome<(&'a [u32], &'a [i32])> {
     // SAFETY: by contract `nvr` readable elements each, checked for NULL.
-    unsafe { Ok((ptr::slice(vr, nvr, "vr").map_err(Failure::Error)?, ptr::slice(order, nvr, "order").map_err(Failure::Error)?)) }
+    unsafe {
+        Ok((
+            ptr::slice(vr, nvr, "vr").map_err(Failure::Error)?,
+            ptr::slice(order, nvr, "order").map_err(Failure::Error)?,
+        ))
+    }
 }
 
 #[no_mangle]
@@ -55,7 +64,11 @@ pub unsafe extern "C" fn fmi2DoStep(
     communication_step_size: fmi2Real,
     _no_set_fmu_state_prior_to_current_point: fmi2Boolean,
 ) -> fmi2Status {
-    unsafe { call(c, Function::DoStep, |inst| inst.do_step(current_communication_point, communication_step_size)) }
+    unsafe {
+        call(c, Function::DoStep, |inst| {
+            inst.do_step(current_communication_point, communication_step_size)
+        })
+    }
 }
 
 #[no_mangle]
@@ -64,7 +77,8 @@ pub unsafe extern "C" fn fmi2CancelStep(c: fmi2Component) -> fmi2Status {
     unsafe { call(c, Function::CancelStep, |_| Ok(())) }
 }
 
-const NOT_ASYNCHRONOUS: &str = "fmi2DoStep never runs asynchronously (canRunAsynchronuously=\"false\"), so there is no such status";
+const NOT_ASYNCHRONOUS: &str =
+    "fmi2DoStep never runs asynchronously (canRunAsynchronuously=\"false\"), so there is no such status";
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetStatus(c: fmi2Component, _kind: fmi2StatusKind, _value: *mut c_int) -> fmi2Status {
@@ -76,28 +90,44 @@ pub unsafe extern "C" fn fmi2GetRealStatus(c: fmi2Component, kind: fmi2StatusKin
     unsafe {
         call(c, Function::GetRealStatus, |inst| match kind {
             fmi2LastSuccessfulTime => ptr::write(value, inst.last_successful_time()).map_err(Failure::Error),
-            _ => fail(format!("status kind {kind} is not a Real status; fmi2LastSuccessfulTime (2) is")),
+            _ => fail(format!(
+                "status kind {kind} is not a Real status; fmi2LastSuccessfulTime (2) is"
+            )),
         })
     }
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi2GetIntegerStatus(c: fmi2Component, _kind: fmi2StatusKind, _value: *mut fmi2Integer) -> fmi2Status {
+pub unsafe extern "C" fn fmi2GetIntegerStatus(
+    c: fmi2Component,
+    _kind: fmi2StatusKind,
+    _value: *mut fmi2Integer,
+) -> fmi2Status {
     unsafe { unsupported(c, Function::GetIntegerStatus, "FMI 2.0 defines no Integer status") }
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi2GetBooleanStatus(c: fmi2Component, kind: fmi2StatusKind, value: *mut fmi2Boolean) -> fmi2Status {
+pub unsafe extern "C" fn fmi2GetBooleanStatus(
+    c: fmi2Component,
+    kind: fmi2StatusKind,
+    value: *mut fmi2Boolean,
+) -> fmi2Status {
     unsafe {
         call(c, Function::GetBooleanStatus, |_| match kind {
             // The model never asks to end the simulation early.
             fmi2Terminated => ptr::write(value, fmi2False).map_err(Failure::Error),
-            _ => fail(format!("status kind {kind} is not a Boolean status; fmi2Terminated (3) is")),
+            _ => fail(format!(
+                "status kind {kind} is not a Boolean status; fmi2Terminated (3) is"
+            )),
         })
     }
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi2GetStringStatus(c: fmi2Component, _kind: fmi2StatusKind, _value: *mut fmi2String) -> fmi2Status {
+pub unsafe extern "C" fn fmi2GetStringStatus(
+    c: fmi2Component,
+    _kind: fmi2StatusKind,
+    _value: *mut fmi2String,
+) -> fmi2Status {
     unsafe { unsupported(c, Function::GetStringStatus, NOT_ASYNCHRONOUS) }
 }

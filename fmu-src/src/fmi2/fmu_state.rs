@@ -23,16 +23,42 @@ pub unsafe extern "C" fn fmi2FreeFMUstate(c: fmi2Component, state: *mut fmi2FMUs
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi2SerializedFMUstateSize(c: fmi2Component, state: fmi2FMUstate, size: *mut usize) -> fmi2Status {
-    unsafe { call(c, Function::SerializedFMUstateSize, |inst| fmu_state::serialized_size(inst, state, size)) }
+pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
+    c: fmi2Component,
+    state: fmi2FMUstate,
+    size: *mut usize,
+) -> fmi2Status {
+    unsafe {
+        call(c, Function::SerializedFMUstateSize, |inst| {
+            fmu_state::serialized_size(inst, state, size)
+        })
+    }
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi2SerializeFMUstate(c: fmi2Component, state: fmi2FMUstate, out: *mut fmi2Byte, size: usize) -> fmi2Status {
-    unsafe { call(c, Function::SerializeFMUstate, |inst| fmu_state::serialize(inst, state, out.cast(), size)) }
+pub unsafe extern "C" fn fmi2SerializeFMUstate(
+    c: fmi2Component,
+    state: fmi2FMUstate,
+    out: *mut fmi2Byte,
+    size: usize,
+) -> fmi2Status {
+    unsafe {
+        call(c, Function::SerializeFMUstate, |inst| {
+            fmu_state::serialize(inst, state, out.cast(), size)
+        })
+    }
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi2DeSerializeFMUstate(c: fmi2Component, bytes: *const fmi2Byte, size: usize, state: *mut fmi2FMUstate) -> fmi2Status {
-    unsafe { call(c, Function::DeSerializeFMUstate, |inst| fmu_state::deserialize(inst, bytes.cast(), size, state)) }
+pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
+    c: fmi2Component,
+    bytes: *const fmi2Byte,
+    size: usize,
+    state: *mut fmi2FMUstate,
+) -> fmi2Status {
+    unsafe {
+        call(c, Function::DeSerializeFMUstate, |inst| {
+            fmu_state::deserialize(inst, bytes.cast(), size, state)
+        })
+    }
 }

@@ -42,7 +42,12 @@ unsafe fn instantiate(
     let callbacks = unsafe { *functions };
     // SAFETY: NULL or a NUL-terminated string, by contract.
     let name = unsafe { ptr::text(instance_name) }.unwrap_or_default();
-    let logger = Logger::new(Sink::Fmi2(callbacks.logger), callbacks.componentEnvironment, &name, logging_on != fmi2False);
+    let logger = Logger::new(
+        Sink::Fmi2(callbacks.logger),
+        callbacks.componentEnvironment,
+        &name,
+        logging_on != fmi2False,
+    );
     let refuse = |message: String| {
         logger.error(&format!("fmi2Instantiate: {message}"));
         None
@@ -53,12 +58,19 @@ unsafe fn instantiate(
     let interface = match fmu_type {
         fmi2ModelExchange => Interface::ModelExchange,
         fmi2CoSimulation => Interface::CoSimulation,
-        other => return refuse(format!("fmuType = {other} is neither fmi2ModelExchange (0) nor fmi2CoSimulation (1)")),
+        other => {
+            return refuse(format!(
+                "fmuType = {other} is neither fmi2ModelExchange (0) nor fmi2CoSimulation (1)"
+            ))
+        }
     };
     // SAFETY: as above.
     let given = unsafe { ptr::text(fmu_guid) };
     let Some(model) = given.as_deref().and_then(guid::model_of) else {
-        let known: Vec<String> = MODELS.iter().map(|m| format!("{} {}", m.identifier, guid::of(m))).collect();
+        let known: Vec<String> = MODELS
+            .iter()
+            .map(|m| format!("{} {}", m.identifier, guid::of(m)))
+            .collect();
         return refuse(format!(
             "GUID {} does not match this binary's ({}): the modelDescription.xml belongs to another build",
             given.unwrap_or_else(|| "NULL".to_string()),
@@ -116,7 +128,8 @@ pub unsafe extern "C" fn fmi2SetDebugLogging(
 ) -> fmi2Status {
     unsafe {
         call(c, Function::SetDebugLogging, |inst| {
-            categories::set_debug_logging(&mut inst.logger, logging_on != fmi2False, n_categories, categories).map_err(Failure::Error)
+            categories::set_debug_logging(&mut inst.logger, logging_on != fmi2False, n_categories, categories)
+                .map_err(Failure::Error)
         })
     }
 }
@@ -141,7 +154,13 @@ pub unsafe extern "C" fn fmi2SetupExperiment(
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2EnterInitializationMode(c: fmi2Component) -> fmi2Status {
-    unsafe { call(c, Function::EnterInitializationMode, Instance::enter_initialization_mode) }
+    unsafe {
+        call(
+            c,
+            Function::EnterInitializationMode,
+            Instance::enter_initialization_mode,
+        )
+    }
 }
 
 #[no_mangle]

@@ -32,7 +32,6 @@ use crate::abi::frame;
 use crate::instance::{Failure, Instance, Outcome};
 use state::{Fmi2, Function};
 
-
 /// The common frame, for FMI 2.0.
 unsafe fn call(c: fmi2Component, function: Function, body: impl FnOnce(&mut Instance) -> Outcome) -> fmi2Status {
     // SAFETY: passed on as the importer gave it.

@@ -35,7 +35,11 @@ pub unsafe extern "C" fn fmi2NewDiscreteStates(c: fmi2Component, event_info: *mu
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2EnterContinuousTimeMode(c: fmi2Component) -> fmi2Status {
-    unsafe { call(c, Function::EnterContinuousTimeMode, |inst| inst.enter_continuous_time_mode()) }
+    unsafe {
+        call(c, Function::EnterContinuousTimeMode, |inst| {
+            inst.enter_continuous_time_mode()
+        })
+    }
 }
 
 /// Nothing happens at the end of an integrator step (the XML says
@@ -50,7 +54,10 @@ pub unsafe extern "C" fn fmi2CompletedIntegratorStep(
 ) -> fmi2Status {
     unsafe {
         call(c, Function::CompletedIntegratorStep, |_| {
-            for (p, name) in [(enter_event_mode, "enterEventMode"), (terminate_simulation, "terminateSimulation")] {
+            for (p, name) in [
+                (enter_event_mode, "enterEventMode"),
+                (terminate_simulation, "terminateSimulation"),
+            ] {
                 if p.is_null() {
                     return Err(Failure::Error(format!("{name} is NULL")));
                 }
@@ -69,34 +76,50 @@ pub unsafe extern "C" fn fmi2SetTime(c: fmi2Component, time: fmi2Real) -> fmi2St
 #[no_mangle]
 pub unsafe extern "C" fn fmi2SetContinuousStates(c: fmi2Component, x: *const fmi2Real, nx: usize) -> fmi2Status {
     unsafe {
-        call(c, Function::SetContinuousStates, |inst| state_vectors::given(inst, x, nx, "x", Instance::set_continuous_states))
+        call(c, Function::SetContinuousStates, |inst| {
+            state_vectors::given(inst, x, nx, "x", Instance::set_continuous_states)
+        })
     }
 }
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetDerivatives(c: fmi2Component, derivatives: *mut fmi2Real, nx: usize) -> fmi2Status {
     unsafe {
-        call(c, Function::GetDerivatives, |inst| state_vectors::filled(inst, derivatives, nx, "derivatives", Instance::get_derivatives))
+        call(c, Function::GetDerivatives, |inst| {
+            state_vectors::filled(inst, derivatives, nx, "derivatives", Instance::get_derivatives)
+        })
     }
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi2GetEventIndicators(c: fmi2Component, _event_indicators: *mut fmi2Real, ni: usize) -> fmi2Status {
+pub unsafe extern "C" fn fmi2GetEventIndicators(
+    c: fmi2Component,
+    _event_indicators: *mut fmi2Real,
+    ni: usize,
+) -> fmi2Status {
     unsafe { call(c, Function::GetEventIndicators, |inst| inst.check_event_indicators(ni)) }
 }
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetContinuousStates(c: fmi2Component, x: *mut fmi2Real, nx: usize) -> fmi2Status {
     unsafe {
-        call(c, Function::GetContinuousStates, |inst| state_vectors::filled(inst, x, nx, "x", |inst, out| inst.get_continuous_states(out)))
+        call(c, Function::GetContinuousStates, |inst| {
+            state_vectors::filled(inst, x, nx, "x", |inst, out| inst.get_continuous_states(out))
+        })
     }
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi2GetNominalsOfContinuousStates(c: fmi2Component, x_nominal: *mut fmi2Real, nx: usize) -> fmi2Status {
+pub unsafe extern "C" fn fmi2GetNominalsOfContinuousStates(
+    c: fmi2Component,
+    x_nominal: *mut fmi2Real,
+    nx: usize,
+) -> fmi2Status {
     unsafe {
         call(c, Function::GetNominalsOfContinuousStates, |inst| {
-            state_vectors::filled(inst, x_nominal, nx, "x_nominal", |inst, out| inst.get_nominals_of_continuous_states(out))
+            state_vectors::filled(inst, x_nominal, nx, "x_nominal", |inst, out| {
+                inst.get_nominals_of_continuous_states(out)
+            })
         })
     }
 }

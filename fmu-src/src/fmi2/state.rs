@@ -295,7 +295,10 @@ mod tests {
             assert_eq!(*f as usize, i);
             assert!(f.name().starts_with("fmi2"));
         }
-        assert_eq!(NAMES.iter().collect::<std::collections::HashSet<_>>().len(), N_FUNCTIONS);
+        assert_eq!(
+            NAMES.iter().collect::<std::collections::HashSet<_>>().len(),
+            N_FUNCTIONS
+        );
     }
 
     #[test]
@@ -304,7 +307,12 @@ mod tests {
             match Fmi2::interface_of(f) {
                 Some(Interface::CoSimulation) => assert_eq!(MODEL_EXCHANGE[f as usize], 0, "{}", f.name()),
                 Some(Interface::ModelExchange) => assert_eq!(CO_SIMULATION[f as usize], 0, "{}", f.name()),
-                None => assert_ne!(CO_SIMULATION[f as usize] & MODEL_EXCHANGE[f as usize], 0, "{}", f.name()),
+                None => assert_ne!(
+                    CO_SIMULATION[f as usize] & MODEL_EXCHANGE[f as usize],
+                    0,
+                    "{}",
+                    f.name()
+                ),
             }
         }
     }

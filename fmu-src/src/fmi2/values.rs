@@ -1,8 +1,8 @@
 //! The getters and setters of fmi2Functions.h and fmi2GetDirectionalDerivative.
 
-use super::{call, fail};
 use super::state::Function;
 use super::types::*;
+use super::{call, fail};
 use crate::abi::ptr;
 use crate::instance::{Failure, Instance, Outcome, Value};
 
@@ -43,47 +43,115 @@ unsafe fn set_values<T>(
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi2GetReal(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *mut fmi2Real) -> fmi2Status {
-    unsafe { get_values(c, Function::GetReal, vr, nvr, value, |inst, refs, values| inst.get_real(refs, values)) }
-}
-
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetInteger(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *mut fmi2Integer) -> fmi2Status {
-    unsafe { get_values(c, Function::GetInteger, vr, nvr, value, |inst, refs, values| inst.get_integer(refs, values)) }
-}
-
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetBoolean(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *mut fmi2Boolean) -> fmi2Status {
-    unsafe { get_values(c, Function::GetBoolean, vr, nvr, value, |inst, refs, _| inst.no_variables_of(refs, "Boolean")) }
-}
-
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetString(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *mut fmi2String) -> fmi2Status {
-    unsafe { get_values(c, Function::GetString, vr, nvr, value, |inst, refs, _| inst.no_variables_of(refs, "String")) }
-}
-
-#[no_mangle]
-pub unsafe extern "C" fn fmi2SetReal(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *const fmi2Real) -> fmi2Status {
+pub unsafe extern "C" fn fmi2GetReal(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *mut fmi2Real,
+) -> fmi2Status {
     unsafe {
-        set_values(c, Function::SetReal, vr, nvr, value, |inst, refs, values| inst.set(refs, values, "Real", Value::Real))
+        get_values(c, Function::GetReal, vr, nvr, value, |inst, refs, values| {
+            inst.get_real(refs, values)
+        })
     }
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi2SetInteger(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *const fmi2Integer) -> fmi2Status {
+pub unsafe extern "C" fn fmi2GetInteger(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *mut fmi2Integer,
+) -> fmi2Status {
     unsafe {
-        set_values(c, Function::SetInteger, vr, nvr, value, |inst, refs, values| inst.set(refs, values, "Integer", Value::Integer))
+        get_values(c, Function::GetInteger, vr, nvr, value, |inst, refs, values| {
+            inst.get_integer(refs, values)
+        })
     }
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi2SetBoolean(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *const fmi2Boolean) -> fmi2Status {
-    unsafe { set_values(c, Function::SetBoolean, vr, nvr, value, |inst, refs, _| inst.no_variables_of(refs, "Boolean")) }
+pub unsafe extern "C" fn fmi2GetBoolean(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *mut fmi2Boolean,
+) -> fmi2Status {
+    unsafe {
+        get_values(c, Function::GetBoolean, vr, nvr, value, |inst, refs, _| {
+            inst.no_variables_of(refs, "Boolean")
+        })
+    }
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi2SetString(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *const fmi2String) -> fmi2Status {
-    unsafe { set_values(c, Function::SetString, vr, nvr, value, |inst, refs, _| inst.no_variables_of(refs, "String")) }
+pub unsafe extern "C" fn fmi2GetString(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *mut fmi2String,
+) -> fmi2Status {
+    unsafe {
+        get_values(c, Function::GetString, vr, nvr, value, |inst, refs, _| {
+            inst.no_variables_of(refs, "String")
+        })
+    }
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi2SetReal(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *const fmi2Real,
+) -> fmi2Status {
+    unsafe {
+        set_values(c, Function::SetReal, vr, nvr, value, |inst, refs, values| {
+            inst.set(refs, values, "Real", Value::Real)
+        })
+    }
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi2SetInteger(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *const fmi2Integer,
+) -> fmi2Status {
+    unsafe {
+        set_values(c, Function::SetInteger, vr, nvr, value, |inst, refs, values| {
+            inst.set(refs, values, "Integer", Value::Integer)
+        })
+    }
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi2SetBoolean(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *const fmi2Boolean,
+) -> fmi2Status {
+    unsafe {
+        set_values(c, Function::SetBoolean, vr, nvr, value, |inst, refs, _| {
+            inst.no_variables_of(refs, "Boolean")
+        })
+    }
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi2SetString(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *const fmi2String,
+) -> fmi2Status {
+    unsafe {
+        set_values(c, Function::SetString, vr, nvr, value, |inst, refs, _| {
+            inst.no_variables_of(refs, "String")
+        })
+    }
 }
 
 #[no_mangle]

@@ -32,7 +32,10 @@ pub unsafe extern "C" fn fmi3GetOutputDerivatives(
             for &r in refs {
                 let v = variable(inst, r, "Float64")?;
                 if v.dimension.is_some() || v.is_time() {
-                    return fail(format!("{} is not an output: fmi3GetOutputDerivatives applies to Float64 outputs only", v.name));
+                    return fail(format!(
+                        "{} is not an output: fmi3GetOutputDerivatives applies to Float64 outputs only",
+                        v.name
+                    ));
                 }
             }
             if n_values != nvr {
@@ -59,7 +62,11 @@ pub unsafe extern "C" fn fmi3DoStep(
 ) -> fmi3Status {
     unsafe {
         call(instance, Function::DoStep, |inst| {
-            let flags = [(event_handling_needed, "eventHandlingNeeded"), (terminate_simulation, "terminateSimulation"), (early_return, "earlyReturn")];
+            let flags = [
+                (event_handling_needed, "eventHandlingNeeded"),
+                (terminate_simulation, "terminateSimulation"),
+                (early_return, "earlyReturn"),
+            ];
             if let Some((_, name)) = flags.iter().find(|(p, _)| p.is_null()) {
                 return fail(format!("{name} is NULL"));
             }

@@ -18,7 +18,9 @@ fn rows(inst: &Instance, refs: &[u32], what: &str) -> Outcome<Vec<u32>> {
     for &r in refs {
         let v = variable(inst, r, "Float64")?;
         if v.is_time() {
-            return fail(format!("time cannot be among the {what}: derivatives are with respect to inputs and states"));
+            return fail(format!(
+                "time cannot be among the {what}: derivatives are with respect to inputs and states"
+            ));
         }
         rows.extend(v.rows().map(|row| row as u32));
     }
@@ -44,7 +46,15 @@ unsafe fn derivative_call(
                 inst.model.capabilities.provides_directional_derivative
             };
             if !enabled {
-                return fail(format!("{} are not provided by {}", if adjoint { "adjoint derivatives" } else { "directional derivatives" }, inst.model.identifier));
+                return fail(format!(
+                    "{} are not provided by {}",
+                    if adjoint {
+                        "adjoint derivatives"
+                    } else {
+                        "directional derivatives"
+                    },
+                    inst.model.identifier
+                ));
             }
             let unknown_refs = ptr::slice(unknowns, n_unknowns, "unknowns").map_err(Failure::Error)?;
             let known_refs = ptr::slice(knowns, n_knowns, "knowns").map_err(Failure::Error)?;
@@ -52,7 +62,11 @@ unsafe fn derivative_call(
             let result = ptr::slice_mut(sensitivity, n_sensitivity, "sensitivity").map_err(Failure::Error)?;
             let (unknown_rows, known_rows) = (rows(inst, unknown_refs, "unknowns")?, rows(inst, known_refs, "knowns")?);
             // Directional: the seed runs over the knowns, the result over the unknowns; adjoint the other way.
-            let (seeded, resulting) = if adjoint { (&unknown_rows, &known_rows) } else { (&known_rows, &unknown_rows) };
+            let (seeded, resulting) = if adjoint {
+                (&unknown_rows, &known_rows)
+            } else {
+                (&known_rows, &unknown_rows)
+            };
             if seed.len() != seeded.len() || result.len() != resulting.len() {
                 return fail(format!(
                     "nSeed = {} and nSensitivity = {}, but the references hold {} and {} values",

@@ -23,16 +23,42 @@ pub unsafe extern "C" fn fmi3FreeFMUState(instance: fmi3Instance, state: *mut fm
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi3SerializedFMUStateSize(instance: fmi3Instance, state: fmi3FMUState, size: *mut usize) -> fmi3Status {
-    unsafe { call(instance, Function::SerializedFMUStateSize, |inst| fmu_state::serialized_size(inst, state, size)) }
+pub unsafe extern "C" fn fmi3SerializedFMUStateSize(
+    instance: fmi3Instance,
+    state: fmi3FMUState,
+    size: *mut usize,
+) -> fmi3Status {
+    unsafe {
+        call(instance, Function::SerializedFMUStateSize, |inst| {
+            fmu_state::serialized_size(inst, state, size)
+        })
+    }
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi3SerializeFMUState(instance: fmi3Instance, state: fmi3FMUState, out: *mut fmi3Byte, size: usize) -> fmi3Status {
-    unsafe { call(instance, Function::SerializeFMUState, |inst| fmu_state::serialize(inst, state, out, size)) }
+pub unsafe extern "C" fn fmi3SerializeFMUState(
+    instance: fmi3Instance,
+    state: fmi3FMUState,
+    out: *mut fmi3Byte,
+    size: usize,
+) -> fmi3Status {
+    unsafe {
+        call(instance, Function::SerializeFMUState, |inst| {
+            fmu_state::serialize(inst, state, out, size)
+        })
+    }
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi3DeserializeFMUState(instance: fmi3Instance, bytes: *const fmi3Byte, size: usize, state: *mut fmi3FMUState) -> fmi3Status {
-    unsafe { call(instance, Function::DeserializeFMUState, |inst| fmu_state::deserialize(inst, bytes, size, state)) }
+pub unsafe extern "C" fn fmi3DeserializeFMUState(
+    instance: fmi3Instance,
+    bytes: *const fmi3Byte,
+    size: usize,
+    state: *mut fmi3FMUState,
+) -> fmi3Status {
+    unsafe {
+        call(instance, Function::DeserializeFMUState, |inst| {
+            fmu_state::deserialize(inst, bytes, size, state)
+        })
+    }
 }

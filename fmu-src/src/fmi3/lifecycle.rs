@@ -47,7 +47,10 @@ unsafe fn instantiate(
     }
     let given = unsafe { ptr::text(token) };
     let Some(model) = given.as_deref().and_then(guid::model_of_token) else {
-        let known: Vec<String> = MODELS.iter().map(|m| format!("{} {}", m.identifier, guid::instantiation_token(m))).collect();
+        let known: Vec<String> = MODELS
+            .iter()
+            .map(|m| format!("{} {}", m.identifier, guid::instantiation_token(m)))
+            .collect();
         return refuse(format!(
             "instantiationToken {} does not match this binary's ({}): the modelDescription.xml belongs to another build",
             given.unwrap_or_else(|| "NULL".to_string()),
@@ -73,7 +76,16 @@ pub unsafe extern "C" fn fmi3InstantiateModelExchange(
     log_message: fmi3LogMessageCallback,
 ) -> fmi3Instance {
     guard(null_mut(), || unsafe {
-        instantiate("fmi3InstantiateModelExchange", Interface::ModelExchange, instance_name, token, logging_on, environment, log_message, None)
+        instantiate(
+            "fmi3InstantiateModelExchange",
+            Interface::ModelExchange,
+            instance_name,
+            token,
+            logging_on,
+            environment,
+            log_message,
+            None,
+        )
     })
 }
 
@@ -106,7 +118,16 @@ pub unsafe extern "C" fn fmi3InstantiateCoSimulation(
         None
     };
     guard(null_mut(), || unsafe {
-        instantiate("fmi3InstantiateCoSimulation", Interface::CoSimulation, instance_name, token, logging_on, environment, log_message, refusal)
+        instantiate(
+            "fmi3InstantiateCoSimulation",
+            Interface::CoSimulation,
+            instance_name,
+            token,
+            logging_on,
+            environment,
+            log_message,
+            refusal,
+        )
     })
 }
 
@@ -155,7 +176,8 @@ pub unsafe extern "C" fn fmi3SetDebugLogging(
 ) -> fmi3Status {
     unsafe {
         call(instance, Function::SetDebugLogging, |inst| {
-            categories::set_debug_logging(&mut inst.logger, logging_on, n_categories, categories).map_err(Failure::Error)
+            categories::set_debug_logging(&mut inst.logger, logging_on, n_categories, categories)
+                .map_err(Failure::Error)
         })
     }
 }
@@ -181,7 +203,13 @@ pub unsafe extern "C" fn fmi3EnterInitializationMode(
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi3ExitInitializationMode(instance: fmi3Instance) -> fmi3Status {
-    unsafe { call(instance, Function::ExitInitializationMode, Instance::exit_initialization_mode) }
+    unsafe {
+        call(
+            instance,
+            Function::ExitInitializationMode,
+            Instance::exit_initialization_mode,
+        )
+    }
 }
 
 #[no_mangle]

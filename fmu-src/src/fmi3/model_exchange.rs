@@ -35,11 +35,27 @@ pub unsafe extern "C" fn fmi3UpdateDiscreteStates(
             }
             let update = inst.new_discrete_states()?;
             write_flags(&[
-                (discrete_states_need_update, "discreteStatesNeedUpdate", update.discrete_states_need_update),
+                (
+                    discrete_states_need_update,
+                    "discreteStatesNeedUpdate",
+                    update.discrete_states_need_update,
+                ),
                 (terminate_simulation, "terminateSimulation", update.terminate_simulation),
-                (nominals_changed, "nominalsOfContinuousStatesChanged", update.nominals_of_continuous_states_changed),
-                (values_changed, "valuesOfContinuousStatesChanged", update.values_of_continuous_states_changed),
-                (next_event_time_defined, "nextEventTimeDefined", update.next_event_time.is_some()),
+                (
+                    nominals_changed,
+                    "nominalsOfContinuousStatesChanged",
+                    update.nominals_of_continuous_states_changed,
+                ),
+                (
+                    values_changed,
+                    "valuesOfContinuousStatesChanged",
+                    update.values_of_continuous_states_changed,
+                ),
+                (
+                    next_event_time_defined,
+                    "nextEventTimeDefined",
+                    update.next_event_time.is_some(),
+                ),
             ])?;
             ptr::write(next_event_time, update.next_event_time.unwrap_or(0.0)).map_err(Failure::Error)
         })
@@ -54,7 +70,13 @@ pub unsafe extern "C" fn fmi3EvaluateDiscreteStates(instance: fmi3Instance) -> f
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi3EnterContinuousTimeMode(instance: fmi3Instance) -> fmi3Status {
-    unsafe { call(instance, Function::EnterContinuousTimeMode, Instance::enter_continuous_time_mode) }
+    unsafe {
+        call(
+            instance,
+            Function::EnterContinuousTimeMode,
+            Instance::enter_continuous_time_mode,
+        )
+    }
 }
 
 /// Nothing happens at the end of an integrator step (needsCompletedIntegratorStep="false");
@@ -68,7 +90,10 @@ pub unsafe extern "C" fn fmi3CompletedIntegratorStep(
 ) -> fmi3Status {
     unsafe {
         call(instance, Function::CompletedIntegratorStep, |_| {
-            write_flags(&[(enter_event_mode, "enterEventMode", false), (terminate_simulation, "terminateSimulation", false)])
+            write_flags(&[
+                (enter_event_mode, "enterEventMode", false),
+                (terminate_simulation, "terminateSimulation", false),
+            ])
         })
     }
 }
@@ -79,7 +104,11 @@ pub unsafe extern "C" fn fmi3SetTime(instance: fmi3Instance, time: fmi3Float64) 
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi3SetContinuousStates(instance: fmi3Instance, x: *const fmi3Float64, nx: usize) -> fmi3Status {
+pub unsafe extern "C" fn fmi3SetContinuousStates(
+    instance: fmi3Instance,
+    x: *const fmi3Float64,
+    nx: usize,
+) -> fmi3Status {
     unsafe {
         call(instance, Function::SetContinuousStates, |inst| {
             state_vectors::given(inst, x, nx, "continuousStates", Instance::set_continuous_states)
@@ -88,7 +117,11 @@ pub unsafe extern "C" fn fmi3SetContinuousStates(instance: fmi3Instance, x: *con
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi3GetContinuousStateDerivatives(instance: fmi3Instance, derivatives: *mut fmi3Float64, nx: usize) -> fmi3Status {
+pub unsafe extern "C" fn fmi3GetContinuousStateDerivatives(
+    instance: fmi3Instance,
+    derivatives: *mut fmi3Float64,
+    nx: usize,
+) -> fmi3Status {
     unsafe {
         call(instance, Function::GetContinuousStateDerivatives, |inst| {
             state_vectors::filled(inst, derivatives, nx, "derivatives", Instance::get_derivatives)
@@ -97,24 +130,40 @@ pub unsafe extern "C" fn fmi3GetContinuousStateDerivatives(instance: fmi3Instanc
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi3GetEventIndicators(instance: fmi3Instance, _indicators: *mut fmi3Float64, ni: usize) -> fmi3Status {
-    unsafe { call(instance, Function::GetEventIndicators, |inst| inst.check_event_indicators(ni)) }
+pub unsafe extern "C" fn fmi3GetEventIndicators(
+    instance: fmi3Instance,
+    _indicators: *mut fmi3Float64,
+    ni: usize,
+) -> fmi3Status {
+    unsafe {
+        call(instance, Function::GetEventIndicators, |inst| {
+            inst.check_event_indicators(ni)
+        })
+    }
 }
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi3GetContinuousStates(instance: fmi3Instance, x: *mut fmi3Float64, nx: usize) -> fmi3Status {
     unsafe {
         call(instance, Function::GetContinuousStates, |inst| {
-            state_vectors::filled(inst, x, nx, "continuousStates", |inst, out| inst.get_continuous_states(out))
+            state_vectors::filled(inst, x, nx, "continuousStates", |inst, out| {
+                inst.get_continuous_states(out)
+            })
         })
     }
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi3GetNominalsOfContinuousStates(instance: fmi3Instance, nominals: *mut fmi3Float64, nx: usize) -> fmi3Status {
+pub unsafe extern "C" fn fmi3GetNominalsOfContinuousStates(
+    instance: fmi3Instance,
+    nominals: *mut fmi3Float64,
+    nx: usize,
+) -> fmi3Status {
     unsafe {
         call(instance, Function::GetNominalsOfContinuousStates, |inst| {
-            state_vectors::filled(inst, nominals, nx, "nominals", |inst, out| inst.get_nominals_of_continuous_states(out))
+            state_vectors::filled(inst, nominals, nx, "nominals", |inst, out| {
+                inst.get_nominals_of_continuous_states(out)
+            })
         })
     }
 }
@@ -122,12 +171,18 @@ pub unsafe extern "C" fn fmi3GetNominalsOfContinuousStates(instance: fmi3Instanc
 /// No event indicators: the only event is a time event.
 #[no_mangle]
 pub unsafe extern "C" fn fmi3GetNumberOfEventIndicators(instance: fmi3Instance, n: *mut usize) -> fmi3Status {
-    unsafe { call(instance, Function::GetNumberOfEventIndicators, |_| ptr::write(n, 0).map_err(Failure::Error)) }
+    unsafe {
+        call(instance, Function::GetNumberOfEventIndicators, |_| {
+            ptr::write(n, 0).map_err(Failure::Error)
+        })
+    }
 }
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi3GetNumberOfContinuousStates(instance: fmi3Instance, n: *mut usize) -> fmi3Status {
     unsafe {
-        call(instance, Function::GetNumberOfContinuousStates, |inst| ptr::write(n, inst.state_count()).map_err(Failure::Error))
+        call(instance, Function::GetNumberOfContinuousStates, |inst| {
+            ptr::write(n, inst.state_count()).map_err(Failure::Error)
+        })
     }
 }

@@ -34,16 +34,28 @@ const NO_STRUCTURAL_PARAMETERS: &str = "this FMU has no structural parameters, s
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi3EnterConfigurationMode(instance: fmi3Instance) -> fmi3Status {
-    unsafe { call(instance, Function::EnterConfigurationMode, |_| fail(NO_STRUCTURAL_PARAMETERS)) }
+    unsafe {
+        call(instance, Function::EnterConfigurationMode, |_| {
+            fail(NO_STRUCTURAL_PARAMETERS)
+        })
+    }
 }
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi3ExitConfigurationMode(instance: fmi3Instance) -> fmi3Status {
-    unsafe { call(instance, Function::ExitConfigurationMode, |_| fail(NO_STRUCTURAL_PARAMETERS)) }
+    unsafe {
+        call(instance, Function::ExitConfigurationMode, |_| {
+            fail(NO_STRUCTURAL_PARAMETERS)
+        })
+    }
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi3ActivateModelPartition(instance: fmi3Instance, _clock: fmi3ValueReference, _time: fmi3Float64) -> fmi3Status {
+pub unsafe extern "C" fn fmi3ActivateModelPartition(
+    instance: fmi3Instance,
+    _clock: fmi3ValueReference,
+    _time: fmi3Float64,
+) -> fmi3Status {
     unsafe {
         call(instance, Function::ActivateModelPartition, |_| {
             fail("a Scheduled Execution function, but this FMU provides only Model Exchange and Co-Simulation")

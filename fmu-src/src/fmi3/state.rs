@@ -80,24 +80,52 @@ const fn common(m: Masks) -> [u32; N] {
             Function::FreeInstance => m.alive | FATAL,
             Function::EnterInitializationMode => INST,
             Function::ExitInitializationMode => INIT,
-            Function::GetFloat32 | Function::GetFloat64 | Function::GetInt8 | Function::GetUInt8 | Function::GetInt16
-            | Function::GetUInt16 | Function::GetInt32 | Function::GetUInt32 | Function::GetInt64 | Function::GetUInt64
-            | Function::GetBoolean | Function::GetString | Function::GetBinary => m.readable,
+            Function::GetFloat32
+            | Function::GetFloat64
+            | Function::GetInt8
+            | Function::GetUInt8
+            | Function::GetInt16
+            | Function::GetUInt16
+            | Function::GetInt32
+            | Function::GetUInt32
+            | Function::GetInt64
+            | Function::GetUInt64
+            | Function::GetBoolean
+            | Function::GetString
+            | Function::GetBinary => m.readable,
             Function::SetFloat32 | Function::SetFloat64 => m.set_continuous,
-            Function::SetInt8 | Function::SetUInt8 | Function::SetInt16 | Function::SetUInt16 | Function::SetInt32
-            | Function::SetUInt32 | Function::SetInt64 | Function::SetUInt64 | Function::SetBoolean | Function::SetString
+            Function::SetInt8
+            | Function::SetUInt8
+            | Function::SetInt16
+            | Function::SetUInt16
+            | Function::SetInt32
+            | Function::SetUInt32
+            | Function::SetInt64
+            | Function::SetUInt64
+            | Function::SetBoolean
+            | Function::SetString
             | Function::SetBinary => m.set_discrete,
             Function::GetNumberOfVariableDependencies | Function::GetVariableDependencies => m.alive,
             Function::GetFMUState => m.alive & !ERR,
-            Function::SetFMUState | Function::FreeFMUState | Function::SerializedFMUStateSize
-            | Function::SerializeFMUState | Function::DeserializeFMUState => m.alive,
+            Function::SetFMUState
+            | Function::FreeFMUState
+            | Function::SerializedFMUStateSize
+            | Function::SerializeFMUState
+            | Function::DeserializeFMUState => m.alive,
             Function::GetDirectionalDerivative | Function::GetAdjointDerivative => INIT | m.running | TERM,
             Function::EnterConfigurationMode => INST,
             Function::ExitConfigurationMode => CONF,
             // No clocks: each call with a value reference is refused by its body.
-            Function::GetClock | Function::SetClock | Function::GetIntervalDecimal | Function::GetIntervalFraction
-            | Function::GetShiftDecimal | Function::GetShiftFraction | Function::SetIntervalDecimal
-            | Function::SetIntervalFraction | Function::SetShiftDecimal | Function::SetShiftFraction => m.alive,
+            Function::GetClock
+            | Function::SetClock
+            | Function::GetIntervalDecimal
+            | Function::GetIntervalFraction
+            | Function::GetShiftDecimal
+            | Function::GetShiftFraction
+            | Function::SetIntervalDecimal
+            | Function::SetIntervalFraction
+            | Function::SetShiftDecimal
+            | Function::SetShiftFraction => m.alive,
             Function::ActivateModelPartition => m.alive,
             _ => 0,
         };

@@ -44,9 +44,18 @@ pub type fmi3LogMessageCallback = crate::abi::logger::Fmi3LogCallback;
 /// (instanceEnvironment, intermediateUpdateTime, intermediateVariableSetRequested,
 /// intermediateVariableGetAllowed, intermediateStepFinished, canReturnEarly,
 /// earlyReturnRequested, earlyReturnTime)
-pub type fmi3IntermediateUpdateCallback =
-    Option<unsafe extern "C" fn(fmi3InstanceEnvironment, fmi3Float64, fmi3Boolean, fmi3Boolean, fmi3Boolean, fmi3Boolean, *mut fmi3Boolean, *mut fmi3Float64)>;
+pub type fmi3IntermediateUpdateCallback = Option<
+    unsafe extern "C" fn(
+        fmi3InstanceEnvironment,
+        fmi3Float64,
+        fmi3Boolean,
+        fmi3Boolean,
+        fmi3Boolean,
+        fmi3Boolean,
+        *mut fmi3Boolean,
+        *mut fmi3Float64,
+    ),
+>;
 pub type fmi3ClockUpdateCallback = Option<unsafe extern "C" fn(fmi3InstanceEnvironment)>;
 pub type fmi3LockPreemptionCallback = Option<unsafe extern "C" fn()>;
 pub type fmi3UnlockPreemptionCallback = Option<unsafe extern "C" fn()>;
-

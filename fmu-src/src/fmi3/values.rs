@@ -16,11 +16,17 @@ use std::slice::from_ref;
 /// The FMI 3.0 variable behind `vr`, checked to be served by `accessor`.
 pub(super) fn variable(inst: &Instance, vr: u32, accessor: &str) -> Outcome<Fmi3Variable> {
     let Some(v) = fmi3::lookup(inst.model, vr) else {
-        return fail(format!("value reference {vr} is not a variable of {} (FMI 3.0)", inst.model.identifier));
+        return fail(format!(
+            "value reference {vr} is not a variable of {} (FMI 3.0)",
+            inst.model.identifier
+        ));
     };
     let served = v.fmi3_type.accessor();
     if served != accessor {
-        return fail(format!("value reference {vr} ({}) is of type {served}, not {accessor}", v.name));
+        return fail(format!(
+            "value reference {vr} ({}) is of type {served}, not {accessor}",
+            v.name
+        ));
     }
     Ok(v)
 }
@@ -32,7 +38,10 @@ fn check_count(inst: &Instance, refs: &[u32], n_values: usize, accessor: &str) -
         total += variable(inst, vr, accessor)?.value_count();
     }
     if total != n_values {
-        return fail(format!("nValues = {n_values}, but the {} value references hold {total} values", refs.len()));
+        return fail(format!(
+            "nValues = {n_values}, but the {} value references hold {total} values",
+            refs.len()
+        ));
     }
     Ok(())
 }
@@ -105,7 +114,12 @@ unsafe fn set_values<T: Copy>(
                 }
             }
             // The FMI 2.0 accessor of the rows: Real for Float64, Integer for both integer kinds.
-            inst.set(rows, converted, if accessor == "Float64" { "Real" } else { "Integer" }, |v: Value| v)
+            inst.set(
+                rows,
+                converted,
+                if accessor == "Float64" { "Real" } else { "Integer" },
+                |v: Value| v,
+            )
         })
     }
 }
@@ -137,7 +151,16 @@ pub unsafe extern "C" fn fmi3GetFloat64(
     values: *mut fmi3Float64,
     n_values: usize,
 ) -> fmi3Status {
-    unsafe { get_values(instance, Function::GetFloat64, (vr, nvr), (values, n_values), "Float64", read_float64) }
+    unsafe {
+        get_values(
+            instance,
+            Function::GetFloat64,
+            (vr, nvr),
+            (values, n_values),
+            "Float64",
+            read_float64,
+        )
+    }
 }
 
 #[no_mangle]
@@ -149,10 +172,17 @@ pub unsafe extern "C" fn fmi3GetInt32(
     n_values: usize,
 ) -> fmi3Status {
     unsafe {
-        get_values(instance, Function::GetInt32, (vr, nvr), (values, n_values), "Int32", |inst, v, out| {
-            out[0] = read_integer(inst, v)?;
-            Ok(())
-        })
+        get_values(
+            instance,
+            Function::GetInt32,
+            (vr, nvr),
+            (values, n_values),
+            "Int32",
+            |inst, v, out| {
+                out[0] = read_integer(inst, v)?;
+                Ok(())
+            },
+        )
     }
 }
 
@@ -166,10 +196,17 @@ pub unsafe extern "C" fn fmi3GetInt64(
     n_values: usize,
 ) -> fmi3Status {
     unsafe {
-        get_values(instance, Function::GetInt64, (vr, nvr), (values, n_values), "Int64", |inst, v, out| {
-            out[0] = i64::from(read_integer(inst, v)?);
-            Ok(())
-        })
+        get_values(
+            instance,
+            Function::GetInt64,
+            (vr, nvr),
+            (values, n_values),
+            "Int64",
+            |inst, v, out| {
+                out[0] = i64::from(read_integer(inst, v)?);
+                Ok(())
+            },
+        )
     }
 }
 
@@ -181,7 +218,16 @@ pub unsafe extern "C" fn fmi3SetFloat64(
     values: *const fmi3Float64,
     n_values: usize,
 ) -> fmi3Status {
-    unsafe { set_values(instance, Function::SetFloat64, (vr, nvr), (values, n_values), "Float64", |_, x| Ok(Value::Real(x))) }
+    unsafe {
+        set_values(
+            instance,
+            Function::SetFloat64,
+            (vr, nvr),
+            (values, n_values),
+            "Float64",
+            |_, x| Ok(Value::Real(x)),
+        )
+    }
 }
 
 #[no_mangle]
@@ -192,7 +238,16 @@ pub unsafe extern "C" fn fmi3SetInt32(
     values: *const fmi3Int32,
     n_values: usize,
 ) -> fmi3Status {
-    unsafe { set_values(instance, Function::SetInt32, (vr, nvr), (values, n_values), "Int32", |_, x| Ok(Value::Integer(x))) }
+    unsafe {
+        set_values(
+            instance,
+            Function::SetInt32,
+            (vr, nvr),
+            (values, n_values),
+            "Int32",
+            |_, x| Ok(Value::Integer(x)),
+        )
+    }
 }
 
 #[no_mangle]
@@ -204,16 +259,31 @@ pub unsafe extern "C" fn fmi3SetInt64(
     n_values: usize,
 ) -> fmi3Status {
     unsafe {
-        set_values(instance, Function::SetInt64, (vr, nvr), (values, n_values), "Int64", |v, x| {
-            i32::try_from(x).map(Value::Integer).or_else(|_| fail(format!("{} = {x} is not a value of its enumeration", v.name)))
-        })
+        set_values(
+            instance,
+            Function::SetInt64,
+            (vr, nvr),
+            (values, n_values),
+            "Int64",
+            |v, x| {
+                i32::try_from(x)
+                    .map(Value::Integer)
+                    .or_else(|_| fail(format!("{} = {x} is not a value of its enumeration", v.name)))
+            },
+        )
     }
 }
 
 /// The types without variables: a call with no value references does
 /// nothing; any reference is unknown or of another type, and the message
 /// says which.
-pub(super) unsafe fn no_variables(instance: fmi3Instance, function: Function, vr: *const fmi3ValueReference, nvr: usize, accessor: &'static str) -> fmi3Status {
+pub(super) unsafe fn no_variables(
+    instance: fmi3Instance,
+    function: Function,
+    vr: *const fmi3ValueReference,
+    nvr: usize,
+    accessor: &'static str,
+) -> fmi3Status {
     unsafe {
         call(instance, function, |inst| {
             let refs = ptr::slice(vr, nvr, "valueReferences").map_err(Failure::Error)?;
@@ -276,11 +346,21 @@ pub unsafe extern "C" fn fmi3SetBinary(
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi3GetClock(instance: fmi3Instance, vr: *const fmi3ValueReference, nvr: usize, _values: *mut fmi3Clock) -> fmi3Status {
+pub unsafe extern "C" fn fmi3GetClock(
+    instance: fmi3Instance,
+    vr: *const fmi3ValueReference,
+    nvr: usize,
+    _values: *mut fmi3Clock,
+) -> fmi3Status {
     unsafe { no_variables(instance, Function::GetClock, vr, nvr, "Clock") }
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi3SetClock(instance: fmi3Instance, vr: *const fmi3ValueReference, nvr: usize, _values: *const fmi3Clock) -> fmi3Status {
+pub unsafe extern "C" fn fmi3SetClock(
+    instance: fmi3Instance,
+    vr: *const fmi3ValueReference,
+    nvr: usize,
+    _values: *const fmi3Clock,
+) -> fmi3Status {
     unsafe { no_variables(instance, Function::SetClock, vr, nvr, "Clock") }
 }

@@ -1,24 +1,38 @@
 //! What only Co-Simulation does: step the FMU's own integrator, take input
 //! derivatives and give output derivatives.
 
-use crate::model::segment::Depth;
 use super::{causality_name, error, Failure, Instance, Outcome};
 use crate::abi::logger::Category;
 use crate::abi::status::Status;
 use crate::binding;
+use crate::model::segment::Depth;
 use model_description::{Causality, Variable};
 
 impl Instance {
     /// The input (or output) variables behind `refs`, each with order 1.
-    fn derivative_targets(&self, refs: &[u32], orders: &[i32], causality: Causality, function: &str) -> Outcome<Vec<&'static Variable>> {
+    fn derivative_targets(
+        &self,
+        refs: &[u32],
+        orders: &[i32],
+        causality: Causality,
+        function: &str,
+    ) -> Outcome<Vec<&'static Variable>> {
         let mut vars = Vec::with_capacity(refs.len());
         for (&vr, &order) in refs.iter().zip(orders) {
             let v = self.lookup(vr, "Real")?;
             if v.causality != causality {
-                return error(format!("{} is not an {}: {function} applies to Real {}s only", v.name, causality_name(causality), causality_name(causality)));
+                return error(format!(
+                    "{} is not an {}: {function} applies to Real {}s only",
+                    v.name,
+                    causality_name(causality),
+                    causality_name(causality)
+                ));
             }
             if order != 1 {
-                return error(format!("order = {order} for {}: this FMU provides first derivatives only (maxOutputDerivativeOrder=\"1\")", v.name));
+                return error(format!(
+                    "order = {order} for {}: this FMU provides first derivatives only (maxOutputDerivativeOrder=\"1\")",
+                    v.name
+                ));
             }
             vars.push(v);
         }
@@ -48,7 +62,8 @@ impl Instance {
         };
         let rates = sim.output_derivatives();
         for (v, value) in vars.iter().zip(values.iter_mut()) {
-            *value = binding::output(&rates, v.var).ok_or_else(|| Failure::Fatal(format!("{} is not wired to a model field", v.name)))?;
+            *value = binding::output(&rates, v.var)
+                .ok_or_else(|| Failure::Fatal(format!("{} is not wired to a model field", v.name)))?;
         }
         Ok(())
     }
@@ -66,7 +81,9 @@ impl Instance {
         // Written so that NaN and ±inf fail the comparison itself.
         #[allow(clippy::neg_cmp_op_on_partial_ord)]
         if !((communication_point - t).abs() <= 1e-9 * t.abs().max(1.0)) {
-            return error(format!("currentCommunicationPoint = {communication_point} s does not match the instance's time {t} s"));
+            return error(format!(
+                "currentCommunicationPoint = {communication_point} s does not match the instance's time {t} s"
+            ));
         }
         let t_end = communication_point + step;
         if let Some(stop) = self.stop_time {
@@ -75,19 +92,23 @@ impl Instance {
             }
         }
         if let Err(e) = sim.advance(t_end) {
-            return error(format!("integration from t = {t} s to {t_end} s failed: {e}; the state at t = {t} s is kept"));
+            return error(format!(
+                "integration from t = {t} s to {t_end} s failed: {e}; the state at t = {t} s is kept"
+            ));
         }
         self.depth = Depth::Nothing;
         // Formatted only when someone listens: the step path must not allocate.
         if self.log_events() {
             if let Some(sim) = self.simulation.as_ref() {
                 for e in sim.road_events().filter(|e| t < e.time && e.time <= t_end) {
-                    self.logger.event(&format!("the {} wheel {} at t = {} s", e.tyre_name(), e.what, e.time));
+                    self.logger
+                        .event(&format!("the {} wheel {} at t = {} s", e.tyre_name(), e.what, e.time));
                 }
             }
         }
         if self.logger.is_enabled(Category::All) {
-            self.logger.log(Status::OK, Category::All, &format!("step to t = {t_end} s"));
+            self.logger
+                .log(Status::OK, Category::All, &format!("step to t = {t_end} s"));
         }
         Ok(())
     }

@@ -14,7 +14,13 @@ use model_description::Causality;
 use std::borrow::Cow;
 
 impl Instance {
-    pub fn directional_derivative(&mut self, unknowns: &[u32], knowns: &[u32], seed: &[f64], result: &mut [f64]) -> Outcome {
+    pub fn directional_derivative(
+        &mut self,
+        unknowns: &[u32],
+        knowns: &[u32],
+        seed: &[f64],
+        result: &mut [f64],
+    ) -> Outcome {
         let me = self.interface == Interface::ModelExchange;
         let (mut state_direction, mut input_direction) = ([0.0; N_STATES], [0.0; N_INPUTS]);
         for (&vr, &s) in knowns.iter().zip(seed) {
@@ -27,7 +33,10 @@ impl Instance {
                 Some(i) if me && self.model.is_state(v.var) => state_direction[i] += s,
                 _ => {
                     let knowns = if me { "inputs and continuous states" } else { "inputs" };
-                    return error(format!("{} is not a known: directional derivatives are taken with respect to {knowns}", v.name));
+                    return error(format!(
+                        "{} is not a known: directional derivatives are taken with respect to {knowns}",
+                        v.name
+                    ));
                 }
             }
         }
@@ -46,7 +55,8 @@ impl Instance {
             let v = self.lookup(vr, "Real")?;
             *r = match v.causality {
                 Causality::CalculatedParameter => 0.0,
-                _ => binding::output(&derivatives, v.var).ok_or_else(|| super::Failure::Fatal(format!("{} is not wired to a model field", v.name)))?,
+                _ => binding::output(&derivatives, v.var)
+                    .ok_or_else(|| super::Failure::Fatal(format!("{} is not wired to a model field", v.name)))?,
             };
         }
         Ok(())
@@ -57,7 +67,13 @@ impl Instance {
     /// seedᵀ·J: for each known k, sum over the unknowns i of seed_i ·
     /// d(unknown_i)/d(known_k). One directional derivative per known (the
     /// dual numbers carry one direction); the arguments are checked by it.
-    pub fn adjoint_derivative(&mut self, unknowns: &[u32], knowns: &[u32], seed: &[f64], result: &mut [f64]) -> Outcome {
+    pub fn adjoint_derivative(
+        &mut self,
+        unknowns: &[u32],
+        knowns: &[u32],
+        seed: &[f64],
+        result: &mut [f64],
+    ) -> Outcome {
         if let Some(s) = seed.iter().find(|s| !s.is_finite()) {
             return error(format!("a seed value ({s}) is not finite"));
         }

@@ -17,14 +17,14 @@ pub use states::StateMap;
 
 use crate::abi::logger::{Category, Logger};
 use crate::binding;
-use crate::model::inputs::Inputs;
-use crate::model::segment::Depth;
 use crate::model::half_car::N_STATES;
+use crate::model::inputs::Inputs;
 use crate::model::outputs::OUTPUT_VALUES;
+use crate::model::segment::Depth;
 use crate::model::{ModelParameters, ParameterSet, Simulation, Stepping};
 use model_description::{Causality, ModelInterface, Variable};
-use values::Slot;
 use snapshot::Snapshot;
+use values::Slot;
 
 /// Marks a live instance; a freed or foreign pointer will not carry it.
 pub const INSTANCE_MAGIC: u64 = 0x4d52_4244_4861_6c66; // "MRBDHalf"
@@ -124,7 +124,8 @@ impl Instance {
     /// Back to the state right after instantiation; the logger settings stay.
     pub fn reset(&mut self) -> Outcome {
         *self = Self::new(self.model, self.interface, self.logger.clone())?;
-        self.logger.event("reset to the instantiated state with default parameters");
+        self.logger
+            .event("reset to the instantiated state with default parameters");
         Ok(())
     }
 
@@ -134,7 +135,9 @@ impl Instance {
         }
         if let Some(stop) = stop_time {
             if !(stop.is_finite() && stop >= start_time) {
-                return error(format!("stopTime = {stop} must be finite and >= startTime = {start_time}"));
+                return error(format!(
+                    "stopTime = {stop} must be finite and >= startTime = {start_time}"
+                ));
             }
         }
         self.start_time = start_time;
@@ -150,7 +153,8 @@ impl Instance {
     /// A simulation of the parameters as set so far, at rest at the start
     /// time with the inputs set so far.
     fn fresh_simulation(&self) -> Outcome<Simulation> {
-        let mut sim = Simulation::with_stepping(&self.parameters, self.start_time, self.stepping()).map_err(Failure::Error)?;
+        let mut sim =
+            Simulation::with_stepping(&self.parameters, self.start_time, self.stepping()).map_err(Failure::Error)?;
         sim.set_inputs(&self.inputs);
         Ok(sim)
     }
@@ -192,7 +196,14 @@ impl Instance {
     }
 
     pub fn snapshot(&self) -> Snapshot {
-        Snapshot::new(self.interface, self.mode, self.parameters.clone(), self.start_time, self.stop_time, self.simulation.clone())
+        Snapshot::new(
+            self.interface,
+            self.mode,
+            self.parameters.clone(),
+            self.start_time,
+            self.stop_time,
+            self.simulation.clone(),
+        )
     }
 
     pub fn restore(&mut self, s: &Snapshot) -> Outcome {

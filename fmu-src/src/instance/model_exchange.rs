@@ -2,9 +2,9 @@
 //! reads the right-hand side, and handles the time events (see
 //! model/model_exchange.rs for the events themselves).
 
-use crate::model::segment::Depth;
 use super::{error, Failure, Instance, Mode, Outcome};
 use crate::model::half_car::N_STATES;
+use crate::model::segment::Depth;
 use crate::model::Simulation;
 
 /// What an event-mode update tells the host.
@@ -20,7 +20,9 @@ pub struct EventUpdate {
 impl Instance {
     /// The simulation the host moves (it exists once initialisation has ended).
     fn running_simulation(&mut self) -> Outcome<&mut Simulation> {
-        self.simulation.as_mut().ok_or_else(|| Failure::Fatal("no simulation in this state".to_string()))
+        self.simulation
+            .as_mut()
+            .ok_or_else(|| Failure::Fatal("no simulation in this state".to_string()))
     }
 
     /// `what` (an array of the host) has `n` elements: it must have one per state.
@@ -34,7 +36,11 @@ impl Instance {
 
     #[cold]
     fn wrong_state_count(&self, n: usize, what: &str) -> Outcome {
-        error(format!("{what} has {n} elements, but {} has {} continuous states", self.model.identifier, self.states.len()))
+        error(format!(
+            "{what} has {n} elements, but {} has {} continuous states",
+            self.model.identifier,
+            self.states.len()
+        ))
     }
 
     pub fn enter_event_mode(&mut self) -> Outcome {
@@ -53,11 +59,19 @@ impl Instance {
         let sim = self.running_simulation()?;
         let handled = sim.update_discrete_states();
         let (t, next) = (sim.time(), sim.next_event_time());
-        let events: Vec<_> = if log_events { handled.clone().filter_map(|i| sim.road_event(i)).collect() } else { vec![] };
+        let events: Vec<_> = if log_events {
+            handled.clone().filter_map(|i| sim.road_event(i)).collect()
+        } else {
+            vec![]
+        };
         if !handled.is_empty() {
             self.depth = Depth::Nothing;
             for e in events {
-                self.logger.event(&format!("the {} wheel {} at t = {t} s (time event)", e.tyre_name(), e.what));
+                self.logger.event(&format!(
+                    "the {} wheel {} at t = {t} s (time event)",
+                    e.tyre_name(),
+                    e.what
+                ));
             }
         }
         Ok(EventUpdate {
@@ -95,7 +109,10 @@ impl Instance {
     pub fn set_continuous_states(&mut self, x: &[f64]) -> Outcome {
         self.check_state_count(x.len(), "x")?;
         // Borrowed field by field: the state map is not copied per call.
-        let sim = self.simulation.as_mut().ok_or_else(|| Failure::Fatal("no simulation in this state".to_string()))?;
+        let sim = self
+            .simulation
+            .as_mut()
+            .ok_or_else(|| Failure::Fatal("no simulation in this state".to_string()))?;
         if !self.states.scatter(x, sim.state_mut()) {
             return self.not_finite_state(x);
         }
@@ -106,7 +123,10 @@ impl Instance {
     #[cold]
     fn not_finite_state(&self, x: &[f64]) -> Outcome {
         let (k, name) = self.first_not_finite(x);
-        error(format!("x[{k}] ({name}) = {} is not finite; the states are unchanged", x.get(k).copied().unwrap_or(f64::NAN)))
+        error(format!(
+            "x[{k}] ({name}) = {} is not finite; the states are unchanged",
+            x.get(k).copied().unwrap_or(f64::NAN)
+        ))
     }
 
     /// The position of the first non-finite value of a state-sized array,
@@ -172,9 +192,11 @@ impl Instance {
     /// The model has no event indicators (numberOfEventIndicators = 0).
     pub fn check_event_indicators(&self, n: usize) -> Outcome {
         if n != 0 {
-            return error(format!("{} has no event indicators, but {n} were asked for", self.model.identifier));
+            return error(format!(
+                "{} has no event indicators, but {n} were asked for",
+                self.model.identifier
+            ));
         }
         Ok(())
     }
 }
-

@@ -29,7 +29,9 @@ pub struct Snapshot {
 }
 
 fn fnv1a_64(bytes: &[u8]) -> u64 {
-    bytes.iter().fold(0xcbf2_9ce4_8422_2325, |h, b| (h ^ u64::from(*b)).wrapping_mul(0x0000_0100_0000_01b3))
+    bytes.iter().fold(0xcbf2_9ce4_8422_2325, |h, b| {
+        (h ^ u64::from(*b)).wrapping_mul(0x0000_0100_0000_01b3)
+    })
 }
 
 impl Snapshot {
@@ -41,7 +43,15 @@ impl Snapshot {
         stop_time: Option<f64>,
         simulation: Option<Simulation>,
     ) -> Self {
-        Self { magic: MAGIC, interface, mode, parameters, start_time, stop_time, simulation }
+        Self {
+            magic: MAGIC,
+            interface,
+            mode,
+            parameters,
+            start_time,
+            stop_time,
+            simulation,
+        }
     }
 
     pub fn is_valid(&self) -> bool {
@@ -60,12 +70,17 @@ impl Snapshot {
         };
         let mode = Mode::ALL.iter().position(|m| *m == self.mode).unwrap_or(0) as f64;
         let mut words = vec![interface, mode, self.start_time];
-        words.extend([f64::from(u8::from(self.stop_time.is_some())), self.stop_time.unwrap_or(0.0)]);
+        words.extend([
+            f64::from(u8::from(self.stop_time.is_some())),
+            self.stop_time.unwrap_or(0.0),
+        ]);
         let mut p = self.parameters.clone();
         for v in VARIABLES.iter().filter(|v| v.is_parameter()) {
             let value = match binding::real_parameter(&mut p, v.var) {
                 Some(x) => *x,
-                None => f64::from(binding::integer_parameter(&p, v.var).ok_or_else(|| format!("{} is not wired", v.name))?),
+                None => {
+                    f64::from(binding::integer_parameter(&p, v.var).ok_or_else(|| format!("{} is not wired", v.name))?)
+                }
             };
             words.push(value);
         }
@@ -96,7 +111,11 @@ impl Snapshot {
     /// Parses bytes written by [`Snapshot::to_bytes`], checking every field.
     pub fn from_bytes(bytes: &[u8], model: &ModelInterface) -> Result<Self, String> {
         let guid = &model_description::guid::guid(model);
-        let take = |at: usize, n: usize| bytes.get(at..at + n).ok_or_else(|| format!("truncated: {} bytes", bytes.len()));
+        let take = |at: usize, n: usize| {
+            bytes
+                .get(at..at + n)
+                .ok_or_else(|| format!("truncated: {} bytes", bytes.len()))
+        };
         if take(0, 8)? != BYTES_MAGIC {
             return Err("not a serialised MRBDHalfCar state (wrong magic bytes)".to_string());
         }
@@ -104,11 +123,16 @@ impl Snapshot {
         let u64_at = |at| take(at, 8).map(|b| u64::from_le_bytes(b.try_into().unwrap_or_default()));
         let version = u32_at(8)?;
         if version != FORMAT_VERSION {
-            return Err(format!("format version {version} is not supported (this FMU reads version {FORMAT_VERSION})"));
+            return Err(format!(
+                "format version {version} is not supported (this FMU reads version {FORMAT_VERSION})"
+            ));
         }
         let length = u64_at(12)?;
         if length != bytes.len() as u64 {
-            return Err(format!("the state declares {length} bytes but {} were given", bytes.len()));
+            return Err(format!(
+                "the state declares {length} bytes but {} were given",
+                bytes.len()
+            ));
         }
         let body_end = bytes.len() - 8;
         if u64_at(body_end)? != fnv1a_64(&bytes[..body_end]) {
@@ -126,7 +150,9 @@ impl Snapshot {
         if words_at > body_end || !(body_end - words_at).is_multiple_of(8) {
             return Err("the payload is not a whole number of values".to_string());
         }
-        let mut words = bytes[words_at..body_end].chunks_exact(8).map(|c| f64::from_le_bytes(c.try_into().unwrap_or_default()));
+        let mut words = bytes[words_at..body_end]
+            .chunks_exact(8)
+            .map(|c| f64::from_le_bytes(c.try_into().unwrap_or_default()));
         Self::from_payload(&mut words, model)
     }
 
@@ -152,7 +178,10 @@ impl Snapshot {
             1.0 if stop.is_finite() && stop >= start_time => Some(stop),
             _ => return Err("invalid stop time".to_string()),
         };
-        let mut parameters = ModelParameters { subsystem: binding::subsystem(model), ..Default::default() };
+        let mut parameters = ModelParameters {
+            subsystem: binding::subsystem(model),
+            ..Default::default()
+        };
         // All quantities any model has, in MRBDHalfCar's order: one layout for the three FMUs.
         for v in VARIABLES.iter().filter(|v| v.is_parameter()) {
             let value = words.next().ok_or_else(truncated)?;
@@ -177,17 +206,28 @@ impl Snapshot {
             // A host's solver may look a little past the stop time; Co-Simulation never steps past it.
             let past_stop = interface == Interface::CoSimulation && stop_time.is_some_and(|stop| sim.time() > stop);
             if sim.start_time() != start_time || sim.time() < start_time || past_stop {
-                return Err(format!("the saved time {} s lies outside the experiment [{start_time}, {stop_time:?}] s", sim.time()));
+                return Err(format!(
+                    "the saved time {} s lies outside the experiment [{start_time}, {stop_time:?}] s",
+                    sim.time()
+                ));
             }
         }
         if words.next().is_some() {
             return Err("unexpected data after the state".to_string());
         }
         // A running or terminated instance has a simulation; one before the end of initialisation has none.
-        let runs = matches!(mode, Mode::EventMode | Mode::ContinuousTimeMode | Mode::StepMode | Mode::Terminated);
-        let before = matches!(mode, Mode::Instantiated | Mode::ConfigurationMode | Mode::InitializationMode);
+        let runs = matches!(
+            mode,
+            Mode::EventMode | Mode::ContinuousTimeMode | Mode::StepMode | Mode::Terminated
+        );
+        let before = matches!(
+            mode,
+            Mode::Instantiated | Mode::ConfigurationMode | Mode::InitializationMode
+        );
         if (runs && simulation.is_none()) || (before && simulation.is_some()) {
-            return Err(format!("the lifecycle state {mode:?} does not match the saved simulation"));
+            return Err(format!(
+                "the lifecycle state {mode:?} does not match the saved simulation"
+            ));
         }
         let stepping_mode = match interface {
             Interface::ModelExchange => matches!(mode, Mode::StepMode),
@@ -199,6 +239,8 @@ impl Snapshot {
         if mode != Mode::Instantiated && mode != Mode::InitializationMode {
             parameters.check()?;
         }
-        Ok(Self::new(interface, mode, parameters, start_time, stop_time, simulation))
+        Ok(Self::new(
+            interface, mode, parameters, start_time, stop_time, simulation,
+        ))
     }
 }

@@ -61,7 +61,10 @@ const fn orders_are_valid() -> bool {
     }
     true
 }
-const _: () = assert!(orders_are_valid(), "a model declares a state that is not wired to the internal layout");
+const _: () = assert!(
+    orders_are_valid(),
+    "a model declares a state that is not wired to the internal layout"
+);
 
 /// Whether every value is finite, without a branch per value (the hot
 /// path of a host's solver; the index of the first bad value is looked up
@@ -72,7 +75,9 @@ const _: () = assert!(orders_are_valid(), "a model declares a state that is not 
 fn all_finite(x: &[f64]) -> bool {
     const MAGNITUDE: u64 = !(1 << 63);
     const EXPONENT_ONE: u64 = 1 << 52;
-    let carries = x.iter().fold(0u64, |acc, v| acc | ((v.to_bits() & MAGNITUDE) + EXPONENT_ONE));
+    let carries = x
+        .iter()
+        .fold(0u64, |acc, v| acc | ((v.to_bits() & MAGNITUDE) + EXPONENT_ONE));
     carries >> 63 == 0
 }
 
@@ -110,9 +115,16 @@ impl StateMap {
             ModelKind::Pack => (scatter_model::<1>, gather_model::<1>, ORDERS[1]),
             ModelKind::Body => (scatter_model::<2>, gather_model::<2>, ORDERS[2]),
         };
-        let mut map = Self { len: 0, index: [0; N_STATES], nominal: [1.0; N_STATES], scatter, gather };
+        let mut map = Self {
+            len: 0,
+            index: [0; N_STATES],
+            nominal: [1.0; N_STATES],
+            scatter,
+            gather,
+        };
         for (state, _) in model.states() {
-            let i = binding::state_index(state.var).ok_or_else(|| format!("{} is not wired to a model state", state.name))?;
+            let i = binding::state_index(state.var)
+                .ok_or_else(|| format!("{} is not wired to a model state", state.name))?;
             if map.len == N_STATES {
                 return Err(format!("{} declares more than {N_STATES} states", model.identifier));
             }
@@ -123,7 +135,10 @@ impl StateMap {
         // The compiled permutation must be the one the table declares (a
         // model built from another table than its kind's would differ).
         if order.0.get(..order.1) != Some(map.indices()) {
-            return Err(format!("{}: the compiled state order differs from the table's", model.identifier));
+            return Err(format!(
+                "{}: the compiled state order differs from the table's",
+                model.identifier
+            ));
         }
         Ok(map)
     }
@@ -177,7 +192,12 @@ mod tests {
             }
             // Every slot no state maps to stays as it was.
             let untouched = (0..N_STATES).filter(|i| !map.indices().contains(i)).count();
-            assert_eq!(y.iter().filter(|&&v| v == 0.0).count(), untouched, "{}", model.identifier);
+            assert_eq!(
+                y.iter().filter(|&&v| v == 0.0).count(),
+                untouched,
+                "{}",
+                model.identifier
+            );
             let mut back = vec![0.0; map.len()];
             assert!(map.gather(&y, &mut back));
             assert_eq!(back, x, "{}", model.identifier);
@@ -186,10 +206,29 @@ mod tests {
 
     #[test]
     fn all_finite_finds_every_kind_of_non_finite_value_anywhere() {
-        let finite = [0.0, -0.0, 1.0, -1.0, f64::MAX, f64::MIN, f64::MIN_POSITIVE, 5e-324, -5e-324, 1e300, -1e-300];
+        let finite = [
+            0.0,
+            -0.0,
+            1.0,
+            -1.0,
+            f64::MAX,
+            f64::MIN,
+            f64::MIN_POSITIVE,
+            5e-324,
+            -5e-324,
+            1e300,
+            -1e-300,
+        ];
         assert!(all_finite(&finite));
         assert!(all_finite(&[]));
-        for bad in [f64::NAN, -f64::NAN, f64::INFINITY, f64::NEG_INFINITY, f64::from_bits(0x7ff0_0000_0000_0001), f64::from_bits(0xfff8_dead_beef_0000)] {
+        for bad in [
+            f64::NAN,
+            -f64::NAN,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::from_bits(0x7ff0_0000_0000_0001),
+            f64::from_bits(0xfff8_dead_beef_0000),
+        ] {
             for k in 0..=finite.len() {
                 let mut x = finite.to_vec();
                 x.insert(k, bad);

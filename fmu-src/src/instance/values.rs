@@ -17,7 +17,10 @@ pub enum Slot {
     State(usize),
     /// Computed by the model: an output or a local variable, how deep, and
     /// where it is in the flat layout of the outputs (model/outputs.rs).
-    Computed { depth: Depth, index: usize },
+    Computed {
+        depth: Depth,
+        index: usize,
+    },
     Input(Input),
     RealParameter(Var),
     Calculated(Var),
@@ -33,11 +36,16 @@ pub fn slots(model: &ModelInterface) -> Result<Vec<Slot>, String> {
         .iter()
         .map(|v| {
             Ok(match (v.causality, v.var_type) {
-                _ if is_computed(v) && binding::output_depth(v.var) == Depth::Nothing => {
-                    Slot::State(binding::state_index(v.var).ok_or_else(|| format!("{} is not wired to a model state", v.name))?)
-                }
-                _ if is_computed(v) => Slot::Computed { depth: binding::output_depth(v.var), index: flat_index(v, &numbered)? },
-                (Causality::Input, _) => Slot::Input(binding::input(v.var).ok_or_else(|| format!("{} is not wired to a model input", v.name))?),
+                _ if is_computed(v) && binding::output_depth(v.var) == Depth::Nothing => Slot::State(
+                    binding::state_index(v.var).ok_or_else(|| format!("{} is not wired to a model state", v.name))?,
+                ),
+                _ if is_computed(v) => Slot::Computed {
+                    depth: binding::output_depth(v.var),
+                    index: flat_index(v, &numbered)?,
+                },
+                (Causality::Input, _) => Slot::Input(
+                    binding::input(v.var).ok_or_else(|| format!("{} is not wired to a model input", v.name))?,
+                ),
                 (Causality::CalculatedParameter, _) => Slot::Calculated(v.var),
                 (Causality::Parameter, VarType::Real) => Slot::RealParameter(v.var),
                 _ => Slot::IntegerParameter(v.var),
@@ -100,7 +108,10 @@ impl Instance {
             Causality::Local => return error(format!("{} is computed by the model and cannot be set", v.name)),
         }
         if self.running() && v.variability != Variability::Tunable {
-            return error(format!("{} is a fixed parameter and cannot be set after initialisation", v.name));
+            return error(format!(
+                "{} is a fixed parameter and cannot be set after initialisation",
+                v.name
+            ));
         }
         if self.mode == Mode::ContinuousTimeMode {
             return error(format!(
@@ -133,7 +144,9 @@ impl Instance {
                         .ok_or_else(|| Failure::Fatal(format!("{} is not wired to a model field", v.name)))?;
                     *slot = x;
                 }
-                Value::Integer(i) => binding::set_integer_parameter(&mut self.parameters, v.var, i).map_err(Failure::Error)?,
+                Value::Integer(i) => {
+                    binding::set_integer_parameter(&mut self.parameters, v.var, i).map_err(Failure::Error)?
+                }
             }
             if let Some(sim) = self.simulation.as_mut() {
                 if v.var == Var::Current {
@@ -155,7 +168,10 @@ impl Instance {
 
     fn set_input(&mut self, v: &Variable, x: f64) -> Outcome {
         let input = Self::model_input(v)?;
-        if matches!(input, Input::CommandFront | Input::CommandRear) && !(0.0..=crate::model::mre::I_MAX).contains(&x) && !self.warned_clamp {
+        if matches!(input, Input::CommandFront | Input::CommandRear)
+            && !(0.0..=crate::model::mre::I_MAX).contains(&x)
+            && !self.warned_clamp
+        {
             self.warned_clamp = true;
             self.logger.warning(&format!(
                 "{} = {x} A is outside [0, {}] A and is clamped (reported once per instance)",
@@ -239,8 +255,14 @@ impl Instance {
                 Some(sim) => sim.state_output(i),
                 None => self.state_at_rest(i)?,
             },
-            Some(Slot::Input(input)) => self.simulation.as_ref().map_or(&self.inputs, |s| s.inputs()).value(input),
-            Some(Slot::RealParameter(var)) => *binding::real_parameter(&mut self.parameters, var).ok_or_else(|| unwired(var))?,
+            Some(Slot::Input(input)) => self
+                .simulation
+                .as_ref()
+                .map_or(&self.inputs, |s| s.inputs())
+                .value(input),
+            Some(Slot::RealParameter(var)) => {
+                *binding::real_parameter(&mut self.parameters, var).ok_or_else(|| unwired(var))?
+            }
             Some(Slot::Calculated(var)) => self.calculated(var)?,
             // Unknown, or not a Real: the lookup says which.
             _ => return self.lookup(vr, "Real").and_then(|v| Err(unwired(v.var))),
@@ -265,7 +287,9 @@ impl Instance {
     pub fn get_integer(&mut self, refs: &[u32], values: &mut [i32]) -> Outcome {
         for (&vr, value) in refs.iter().zip(values.iter_mut()) {
             *value = match self.slots.get(vr as usize) {
-                Some(&Slot::IntegerParameter(var)) => binding::integer_parameter(&self.parameters, var).ok_or_else(|| unwired(var))?,
+                Some(&Slot::IntegerParameter(var)) => {
+                    binding::integer_parameter(&self.parameters, var).ok_or_else(|| unwired(var))?
+                }
                 _ => return self.lookup(vr, "Integer").and_then(|v| Err(unwired(v.var))),
             };
         }

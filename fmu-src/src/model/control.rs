@@ -87,7 +87,11 @@ pub struct CurrentRule {
 impl CurrentRule {
     pub fn new(set: ParameterSet) -> Self {
         let [at_1a, at_2a] = set.at_1a_and_2a();
-        Self { at_1a, at_2a, exponent: (at_2a.alpha / at_1a.alpha).log2() }
+        Self {
+            at_1a,
+            at_2a,
+            exponent: (at_2a.alpha / at_1a.alpha).log2(),
+        }
     }
 
     /// The current rule of docs/mre-mount.md, as [`ParameterSet::at_current`].
@@ -119,15 +123,29 @@ pub struct ControlLaw<T = f64> {
 
 /// The adaptive sliding-mode law for the battery motion [z_b, ż_b, θ_b, θ̇_b],
 /// the estimates ρ̂ and ĝ, and the battery mass (for ρ̂'s floor).
-pub fn control_law<T: Real>(g: &ControllerGains, battery: [T; 4], rho_hat: T, g_hat: &[T; 4], m_b: f64) -> ControlLaw<T> {
+pub fn control_law<T: Real>(
+    g: &ControllerGains,
+    battery: [T; 4],
+    rho_hat: T,
+    g_hat: &[T; 4],
+    m_b: f64,
+) -> ControlLaw<T> {
     let [zb, vb, thb, wb] = battery;
     let surface = vb + zb * g.lambda;
     let regressor = [vb, wb, zb, thb];
     // Summed from -0.0 as std's f64 Sum does, so the f64 result is unchanged.
-    let adaptive = g_hat.iter().zip(&regressor).fold(T::constant(-0.0), |sum, (a, b)| sum + *a * *b);
+    let adaptive = g_hat
+        .iter()
+        .zip(&regressor)
+        .fold(T::constant(-0.0), |sum, (a, b)| sum + *a * *b);
     let u = surface * g.k + adaptive + vb * g.lambda + (surface / g.boundary_layer).tanh() * g.gamma;
     let rho = rho_hat.max_constant(rho_floor(m_b));
-    ControlLaw { surface, force_demand: -u / rho, u, regressor }
+    ControlLaw {
+        surface,
+        force_demand: -u / rho,
+        u,
+        regressor,
+    }
 }
 
 /// ρ̂ is kept at or above 0.2/m_b (docs/controller.md).
@@ -198,9 +216,16 @@ mod tests {
 
     #[test]
     fn rho_hat_does_not_cross_its_floor() {
-        let g = ControllerGains { sigma1: 1.0, ..Default::default() };
+        let g = ControllerGains {
+            sigma1: 1.0,
+            ..Default::default()
+        };
         let m_b = 200.0;
-        let law = ControlLaw { surface: 1.0, u: 1.0, ..Default::default() };
+        let law = ControlLaw {
+            surface: 1.0,
+            u: 1.0,
+            ..Default::default()
+        };
         let (rho_dot, _) = adaptation(&g, &law, rho_floor(m_b), m_b);
         assert_eq!(rho_dot, 0.0);
         let (rho_dot, _) = adaptation(&g, &law, 1.0, m_b);

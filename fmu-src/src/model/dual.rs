@@ -201,7 +201,11 @@ mod tests {
             let numeric = (f(x + h) - f(x - h)) / (2.0 * h);
             assert_eq!(exact.re, f(x), "the value is the f64 evaluation, bit for bit");
             // Measured: 8.5e-11 (the central difference's rounding at h = 1e-6).
-            assert!((exact.eps - numeric).abs() < 1e-9 * numeric.abs().max(1.0), "{x}: {} vs {numeric}", exact.eps);
+            assert!(
+                (exact.eps - numeric).abs() < 1e-9 * numeric.abs().max(1.0),
+                "{x}: {} vs {numeric}",
+                exact.eps
+            );
         }
     }
 }

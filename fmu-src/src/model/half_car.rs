@@ -75,7 +75,10 @@ pub struct Drive<T = f64> {
 
 impl<T: Real> Drive<T> {
     pub fn road(road: RoadInput<T>) -> Self {
-        Self { road, ..Default::default() }
+        Self {
+            road,
+            ..Default::default()
+        }
     }
 }
 
@@ -171,7 +174,11 @@ impl HalfCar {
 
     /// How many leading states the integrator must carry.
     pub fn active_states(&self) -> usize {
-        if self.control.has_coil_states() { N_STATES } else { N_PASSIVE_STATES }
+        if self.control.has_coil_states() {
+            N_STATES
+        } else {
+            N_PASSIVE_STATES
+        }
     }
 
     /// The coil currents and the mount coefficients they give.
@@ -300,7 +307,16 @@ impl HalfCar {
             }
         }
         let (control, commands) = self.commands(y, drive, &battery_force);
-        Response { acceleration: a, elements: e, battery_force, mount_power, pack_load, currents, commands, control }
+        Response {
+            acceleration: a,
+            elements: e,
+            battery_force,
+            mount_power,
+            pack_load,
+            currents,
+            commands,
+            control,
+        }
     }
 
     /// The controller's law and the current commands of both coils.
@@ -309,7 +325,13 @@ impl HalfCar {
         if self.control == ControlMode::Passive {
             // Only the surface, for the outputs; the RHS needs nothing here.
             let surface = battery[1] + battery[0] * self.gains.lambda;
-            return (ControlLaw { surface, ..Default::default() }, [T::constant(self.current); 2]);
+            return (
+                ControlLaw {
+                    surface,
+                    ..Default::default()
+                },
+                [T::constant(self.current); 2],
+            );
         }
         let g_hat = [y[G_HAT], y[G_HAT + 1], y[G_HAT + 2], y[G_HAT + 3]];
         let mut law = control::control_law(&self.gains, battery, y[RHO_HAT], &g_hat, self.vehicle.m_b);

@@ -73,7 +73,11 @@ pub struct Inputs {
 
 impl Inputs {
     pub fn new(t: f64) -> Self {
-        Self { value: [0.0; N_INPUTS], anchor: [t; N_INPUTS], derivative: [f64::NAN; N_INPUTS] }
+        Self {
+            value: [0.0; N_INPUTS],
+            anchor: [t; N_INPUTS],
+            derivative: [f64::NAN; N_INPUTS],
+        }
     }
 
     /// The value as set (what fmi2GetReal returns for an input).
@@ -110,7 +114,11 @@ impl Inputs {
     fn line<T: Real>(&self, input: Input, t: f64, value: &impl Fn(Input) -> T) -> T {
         let i = input.index();
         let d = self.derivative[i];
-        let slope = if !d.is_nan() { T::constant(d) } else { input.velocity().map_or(T::constant(0.0), value) };
+        let slope = if !d.is_nan() {
+            T::constant(d)
+        } else {
+            input.velocity().map_or(T::constant(0.0), value)
+        };
         value(input) + slope * (t - self.anchor[i])
     }
 
@@ -128,21 +136,38 @@ impl Inputs {
     pub fn drive_with<T: Real>(&self, t: f64, value: impl Fn(Input) -> T) -> Drive<T> {
         let x = |input| self.line(input, t, &value);
         let road = RoadInput {
-            front: RoadPoint { z: x(Input::RoadFrontZ), v: x(Input::RoadFrontV) },
-            rear: RoadPoint { z: x(Input::RoadRearZ), v: x(Input::RoadRearV) },
+            front: RoadPoint {
+                z: x(Input::RoadFrontZ),
+                v: x(Input::RoadFrontV),
+            },
+            rear: RoadPoint {
+                z: x(Input::RoadRearZ),
+                v: x(Input::RoadRearV),
+            },
         };
         Drive {
             road,
-            chassis: [x(Input::ChassisZ), x(Input::ChassisTheta), x(Input::ChassisV), x(Input::ChassisOmega)],
+            chassis: [
+                x(Input::ChassisZ),
+                x(Input::ChassisTheta),
+                x(Input::ChassisV),
+                x(Input::ChassisOmega),
+            ],
             load: [x(Input::PackForce), x(Input::PackMoment)],
-            commands: [clamp_command(x(Input::CommandFront)), clamp_command(x(Input::CommandRear))],
+            commands: [
+                clamp_command(x(Input::CommandFront)),
+                clamp_command(x(Input::CommandRear)),
+            ],
         }
     }
 
     /// The same lines, all anchored at `t` (inputs set before the
     /// experiment started hold from its start time).
     pub fn reanchored(&self, t: f64) -> Self {
-        Self { anchor: [t; N_INPUTS], ..*self }
+        Self {
+            anchor: [t; N_INPUTS],
+            ..*self
+        }
     }
 
     /// The same, in place (Model Exchange's inputs hold from every fmi2SetTime on).

@@ -27,12 +27,21 @@ pub struct Tolerance {
 #[derive(Debug, Clone, PartialEq)]
 pub enum IntegratorError {
     /// The step size fell below what floating point can resolve at `t`.
-    StepSizeUnderflow { t: f64, h: f64 },
+    StepSizeUnderflow {
+        t: f64,
+        h: f64,
+    },
     /// The right-hand side stayed non-finite however small the step.
-    NonFinite { t: f64 },
-    TooManySteps { t: f64 },
+    NonFinite {
+        t: f64,
+    },
+    TooManySteps {
+        t: f64,
+    },
     /// A communication point outside the last step: a bug, never expected.
-    NoInterpolant { t: f64 },
+    NoInterpolant {
+        t: f64,
+    },
 }
 
 impl std::fmt::Display for IntegratorError {
@@ -107,7 +116,12 @@ pub struct Dopri5<const N: usize> {
 
 impl<const N: usize> Default for Dopri5<N> {
     fn default() -> Self {
-        Self { h: 0.0, k1: None, dense: None, stats: Statistics::default() }
+        Self {
+            h: 0.0,
+            k1: None,
+            dense: None,
+            stats: Statistics::default(),
+        }
     }
 }
 
@@ -163,8 +177,17 @@ impl<const N: usize> Dopri5<N> {
             *k = values.next()?;
         }
         // Counters are whole numbers below 2^53, exact as f64.
-        let mut count = || values.next().filter(|n| (0.0..9.0e15).contains(n) && n.fract() == 0.0).map(|n| n as u64);
-        let stats = Statistics { rhs_evaluations: count()?, accepted_steps: count()?, rejected_steps: count()? };
+        let mut count = || {
+            values
+                .next()
+                .filter(|n| (0.0..9.0e15).contains(n) && n.fract() == 0.0)
+                .map(|n| n as u64)
+        };
+        let stats = Statistics {
+            rhs_evaluations: count()?,
+            accepted_steps: count()?,
+            rejected_steps: count()?,
+        };
         let k1 = match has_k1 {
             0.0 => None,
             1.0 => Some(k1),
@@ -179,7 +202,15 @@ impl<const N: usize> Dopri5<N> {
     }
 
     /// Hairer's starting step size (algorithm of II.4).
-    fn initial_step<S: Ode<N>>(&mut self, sys: &S, t: f64, y: &[f64; N], f0: &[f64; N], tol: &Tolerance, span: f64) -> f64 {
+    fn initial_step<S: Ode<N>>(
+        &mut self,
+        sys: &S,
+        t: f64,
+        y: &[f64; N],
+        f0: &[f64; N],
+        tol: &Tolerance,
+        span: f64,
+    ) -> f64 {
         let n = sys.dimension();
         let zero = [0.0; N];
         let d0 = error_norm(n, y, &zero, y, tol);
@@ -197,15 +228,30 @@ impl<const N: usize> Dopri5<N> {
             df[i] = f1[i] - f0[i];
         }
         let d2 = error_norm(n, &df, &zero, y, tol) / h0;
-        let h1 = if d1.max(d2) <= 1e-15 { (h0 * 1e-3).max(1e-6) } else { (0.01 / d1.max(d2)).powf(0.2) };
+        let h1 = if d1.max(d2) <= 1e-15 {
+            (h0 * 1e-3).max(1e-6)
+        } else {
+            (0.01 / d1.max(d2)).powf(0.2)
+        };
         let h = (100.0 * h0).min(h1).min(span);
         // A derivative that overflows at the trial point gives h = 0; start
         // small instead and let the step control report what goes wrong.
-        if h > 0.0 { h } else { h0 }
+        if h > 0.0 {
+            h
+        } else {
+            h0
+        }
     }
 
     /// Advances `y` from `t0` to exactly `t1`. On error `y` is unchanged.
-    pub fn integrate<S: Ode<N>>(&mut self, sys: &S, t0: f64, y: &mut [f64; N], t1: f64, tol: &Tolerance) -> Result<(), IntegratorError> {
+    pub fn integrate<S: Ode<N>>(
+        &mut self,
+        sys: &S,
+        t0: f64,
+        y: &mut [f64; N],
+        t1: f64,
+        tol: &Tolerance,
+    ) -> Result<(), IntegratorError> {
         let (mut t, mut yc) = (t0, *y);
         let mut steps = 0u64;
         while t < t1 {
@@ -223,7 +269,14 @@ impl<const N: usize> Dopri5<N> {
     /// control allows, but never past `t_limit` (landing on it exactly when
     /// it is within reach). Afterwards [`Dopri5::interpolate`] covers the
     /// step. On error `t` and `y` are unchanged.
-    pub fn step<S: Ode<N>>(&mut self, sys: &S, t: &mut f64, y: &mut [f64; N], t_limit: f64, tol: &Tolerance) -> Result<(), IntegratorError> {
+    pub fn step<S: Ode<N>>(
+        &mut self,
+        sys: &S,
+        t: &mut f64,
+        y: &mut [f64; N],
+        t_limit: f64,
+        tol: &Tolerance,
+    ) -> Result<(), IntegratorError> {
         let t0 = *t;
         let yc = *y;
         let k1 = match self.k1 {
@@ -241,7 +294,8 @@ impl<const N: usize> Dopri5<N> {
         if self.h <= 0.0 {
             self.h = self.initial_step(sys, t0, &yc, &k1, tol, t_limit - t0);
         }
-        let (mut k2, mut k3, mut k4, mut k5, mut k6, mut k7) = ([0.0; N], [0.0; N], [0.0; N], [0.0; N], [0.0; N], [0.0; N]);
+        let (mut k2, mut k3, mut k4, mut k5, mut k6, mut k7) =
+            ([0.0; N], [0.0; N], [0.0; N], [0.0; N], [0.0; N], [0.0; N]);
         // The constant trailing states ride along unchanged (derivative 0).
         let n = sys.dimension();
         let mut ys = [0.0; N];
@@ -316,7 +370,9 @@ impl<const N: usize> Dopri5<N> {
             }
             self.stats.accepted_steps = self.stats.accepted_steps.saturating_add(1);
             // Filled in place: the interpolant is the largest thing the solver holds.
-            self.dense.get_or_insert_with(DenseStep::empty).fill(t0, h, &yc, &y_new, [&k1, &k3, &k4, &k5, &k6, &k7]);
+            self.dense
+                .get_or_insert_with(DenseStep::empty)
+                .fill(t0, h, &yc, &y_new, [&k1, &k3, &k4, &k5, &k6, &k7]);
             *t = t_new;
             *y = y_new;
             self.k1 = Some(k7);
@@ -376,7 +432,11 @@ const D7: f64 = 69997945.0 / 29380423.0;
 
 impl<const N: usize> DenseStep<N> {
     fn empty() -> Self {
-        Self { t0: 0.0, h: 1.0, r: [[0.0; N]; 5] }
+        Self {
+            t0: 0.0,
+            h: 1.0,
+            r: [[0.0; N]; 5],
+        }
     }
 
     /// From the step's start and end and its stages k1, k3, k4, k5, k6, k7.
@@ -455,7 +515,10 @@ mod tests {
     #[test]
     fn meets_the_tolerance_on_an_oscillator() {
         let w = 2.0 * std::f64::consts::PI * 5.0;
-        let tol = Tolerance { relative: 1e-10, absolute: 1e-12 };
+        let tol = Tolerance {
+            relative: 1e-10,
+            absolute: 1e-12,
+        };
         let mut solver = Dopri5::default();
         let mut y = [1.0, 0.0];
         // 2.03 s = 10.15 periods: the end state is not the start state, so an
@@ -471,7 +534,10 @@ mod tests {
     #[test]
     fn communication_points_do_not_change_the_answer() {
         let w = 2.0 * std::f64::consts::PI * 3.0;
-        let tol = Tolerance { relative: 1e-10, absolute: 1e-12 };
+        let tol = Tolerance {
+            relative: 1e-10,
+            absolute: 1e-12,
+        };
         let (mut a, mut b) = (Dopri5::default(), Dopri5::default());
         let (mut ya, mut yb) = ([1.0, 0.0], [1.0, 0.0]);
         // 1.07 s = 3.21 periods, reached in one call and in 1070 calls of 1 ms.
@@ -494,7 +560,10 @@ mod tests {
     #[test]
     fn dense_output_is_accurate_inside_a_step() {
         let w = 2.0 * std::f64::consts::PI * 3.0;
-        let tol = Tolerance { relative: 1e-10, absolute: 1e-12 };
+        let tol = Tolerance {
+            relative: 1e-10,
+            absolute: 1e-12,
+        };
         let mut solver = Dopri5::default();
         let (mut t, mut y) = (0.0, [1.0, 0.0]);
         let mut worst = 0.0_f64;
@@ -526,12 +595,18 @@ mod tests {
 
     #[test]
     fn constant_states_copied_equal_the_full_interpolation_bit_for_bit() {
-        let tol = Tolerance { relative: 1e-10, absolute: 1e-12 };
+        let tol = Tolerance {
+            relative: 1e-10,
+            absolute: 1e-12,
+        };
         let mut solver = Dopri5::default();
         let (mut t, mut y) = (0.0, [1.0, 0.0, -0.0, 2.5]);
         for _ in 0..5 {
             let t0 = t;
-            assert_eq!(solver.step(&OscillatorAndConstants, &mut t, &mut y, f64::INFINITY, &tol), Ok(()));
+            assert_eq!(
+                solver.step(&OscillatorAndConstants, &mut t, &mut y, f64::INFINITY, &tol),
+                Ok(())
+            );
             for f in [0.1, 0.5, 0.9] {
                 let ti = t0 + f * (t - t0);
                 let (mut full, mut moving) = ([f64::NAN; 4], [f64::NAN; 4]);
@@ -553,7 +628,10 @@ mod tests {
 
     #[test]
     fn a_non_finite_system_is_an_error_and_keeps_the_state() {
-        let tol = Tolerance { relative: 1e-8, absolute: 1e-10 };
+        let tol = Tolerance {
+            relative: 1e-8,
+            absolute: 1e-10,
+        };
         let mut solver = Dopri5::default();
         let mut y = [0.0];
         let result = solver.integrate(&Blowup, 0.0, &mut y, 1.0, &tol);

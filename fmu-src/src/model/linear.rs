@@ -41,7 +41,12 @@ impl LinearModel {
         add(&[0.0, 1.0, -1.0, -p.l_r], p.k_s2, p.c_s2);
         match car.mount {
             Mount::Mre => {
-                let pad = |i: usize| (car.n_pad * car.mre[i].small_signal_stiffness(), car.n_pad * car.mre[i].c0);
+                let pad = |i: usize| {
+                    (
+                        car.n_pad * car.mre[i].small_signal_stiffness(),
+                        car.n_pad * car.mre[i].c0,
+                    )
+                };
                 let (k1, c1) = pad(0);
                 let (k2, c2) = pad(1);
                 add(&[0.0, 0.0, 1.0, p.r_f, -1.0, p.r_1], k1, c1);
@@ -66,7 +71,13 @@ impl LinearModel {
         k_road[(1, 1)] = p.k_t2;
         c_road[(0, 0)] = p.c_t1;
         c_road[(1, 1)] = p.c_t2;
-        Self { mass: m, damping: c, stiffness: k, k_road, c_road }
+        Self {
+            mass: m,
+            damping: c,
+            stiffness: k,
+            k_road,
+            c_road,
+        }
     }
 
     /// Complex amplitudes of all coordinates for road amplitudes `z_road`
@@ -74,7 +85,8 @@ impl LinearModel {
     pub fn response(&self, omega: f64, z_road: [Complex<f64>; 2]) -> Option<DVector<Complex<f64>>> {
         let j = Complex::new(0.0, 1.0);
         let to_c = |x: &DMatrix<f64>| x.map(|v| Complex::new(v, 0.0));
-        let dynamic = to_c(&self.stiffness) + to_c(&self.damping) * (j * omega) - to_c(&self.mass) * Complex::new(omega * omega, 0.0);
+        let dynamic = to_c(&self.stiffness) + to_c(&self.damping) * (j * omega)
+            - to_c(&self.mass) * Complex::new(omega * omega, 0.0);
         let zr = DVector::from_column_slice(&z_road);
         let b = (to_c(&self.k_road) + to_c(&self.c_road) * (j * omega)) * zr;
         dynamic.lu().solve(&b)
@@ -84,7 +96,11 @@ impl LinearModel {
 /// Complex amplitudes of all coordinates for the road sine of unit
 /// amplitude at `omega` [rad/s], the rear input delayed by the wheelbase.
 fn road_response(car: &HalfCar, omega: f64) -> Option<DVector<Complex<f64>>> {
-    let delay = if car.road.speed > 0.0 { car.road.wheelbase / car.road.speed } else { 0.0 };
+    let delay = if car.road.speed > 0.0 {
+        car.road.wheelbase / car.road.speed
+    } else {
+        0.0
+    };
     let rear = Complex::new(0.0, -omega * delay).exp();
     LinearModel::new(car).response(omega, [Complex::new(1.0, 0.0), rear])
 }
@@ -144,7 +160,11 @@ impl LinearModel {
             undamped
                 .into_iter()
                 .zip(ratios)
-                .map(|((frequency, shape), damping_ratio)| Mode { frequency, damping_ratio, shape })
+                .map(|((frequency, shape), damping_ratio)| Mode {
+                    frequency,
+                    damping_ratio,
+                    shape,
+                })
                 .collect(),
         )
     }
@@ -191,7 +211,11 @@ fn match_damping_ratios(undamped: &[(f64, DVector<f64>)], damped: &[DampedMode],
         let dot = (phi.adjoint() * &m_c * psi)[(0, 0)].norm();
         let norm = ((phi.adjoint() * &m_c * &phi)[(0, 0)].norm() * (psi.adjoint() * &m_c * psi)[(0, 0)].norm()).sqrt();
         // The modal assurance criterion (MAC).
-        if norm > 0.0 { (dot / norm).powi(2) } else { 0.0 }
+        if norm > 0.0 {
+            (dot / norm).powi(2)
+        } else {
+            0.0
+        }
     };
     let mut best: (f64, Vec<usize>) = (f64::NEG_INFINITY, vec![]);
     let mut perm: Vec<usize> = (0..damped.len()).collect();

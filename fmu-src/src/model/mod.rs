@@ -18,7 +18,7 @@ pub mod vehicle;
 
 pub use half_car::{HalfCar, Mount};
 pub use mre::{MreCoefficients, ParameterSet};
-pub use parameters::ModelParameters;
 pub use outputs::Outputs;
+pub use parameters::ModelParameters;
 pub use simulation::{Simulation, Stepping};
 pub use vehicle::VehicleParameters;

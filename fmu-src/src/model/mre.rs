@@ -33,13 +33,23 @@ impl<T: Real> MreCoefficients<T> {
 impl MreCoefficients {
     /// The same coefficients as constants of another scalar type.
     pub fn lift<T: Real>(&self) -> MreCoefficients<T> {
-        MreCoefficients { k0: T::constant(self.k0), c0: T::constant(self.c0), alpha: T::constant(self.alpha), beta: T::constant(self.beta) }
+        MreCoefficients {
+            k0: T::constant(self.k0),
+            c0: T::constant(self.c0),
+            alpha: T::constant(self.alpha),
+            beta: T::constant(self.beta),
+        }
     }
 
     /// Table 1 is in the test rig's units (N/mm, N·s/mm, N, 1/mm); only that
     /// reading reproduces Table 3. Converts them to SI.
     pub const fn from_test_rig_units(k0: f64, c0: f64, alpha: f64, beta: f64) -> Self {
-        Self { k0: k0 * 1e3, c0: c0 * 1e3, alpha, beta: beta * 1e3 }
+        Self {
+            k0: k0 * 1e3,
+            c0: c0 * 1e3,
+            alpha,
+            beta: beta * 1e3,
+        }
     }
 
     /// Elastic energy stored in the pad [J]: the integral of the
@@ -111,8 +121,18 @@ impl ParameterSet {
                 MreCoefficients::from_test_rig_units(21.093, 1.063, 31.803, 0.640),
             ],
             Self::PaperUnits => [
-                MreCoefficients { k0: 18.02, c0: 0.713, alpha: 4.174, beta: 1.350 },
-                MreCoefficients { k0: 22.096, c0: 1.063, alpha: 33.916, beta: 0.648 },
+                MreCoefficients {
+                    k0: 18.02,
+                    c0: 0.713,
+                    alpha: 4.174,
+                    beta: 1.350,
+                },
+                MreCoefficients {
+                    k0: 22.096,
+                    c0: 1.063,
+                    alpha: 33.916,
+                    beta: 0.648,
+                },
             ],
         }
     }
@@ -159,7 +179,15 @@ mod tests {
     #[test]
     fn table1_is_converted_from_test_rig_units() {
         let [one, two] = ParameterSet::Optimized.at_1a_and_2a();
-        assert_eq!(one, MreCoefficients { k0: 18_020.0, c0: 713.0, alpha: 4.174, beta: 1_350.0 });
+        assert_eq!(
+            one,
+            MreCoefficients {
+                k0: 18_020.0,
+                c0: 713.0,
+                alpha: 4.174,
+                beta: 1_350.0
+            }
+        );
         assert!(close(two.k0, 22_096.0, 1e-15) && close(two.beta, 648.0, 1e-15));
         let [yu1, yu2] = ParameterSet::Yu2016.at_1a_and_2a();
         assert!(close(yu1.k0, 16_382.0, 1e-15) && close(yu1.c0, 648.0, 1e-15));
@@ -174,7 +202,12 @@ mod tests {
         let [one, two] = set.at_1a_and_2a();
         assert_eq!(set.at_current(1.0), one);
         let at2 = set.at_current(2.0);
-        for (a, b) in [(at2.k0, two.k0), (at2.c0, two.c0), (at2.alpha, two.alpha), (at2.beta, two.beta)] {
+        for (a, b) in [
+            (at2.k0, two.k0),
+            (at2.c0, two.c0),
+            (at2.alpha, two.alpha),
+            (at2.beta, two.beta),
+        ] {
             assert!(close(a, b, 1e-14), "{a} vs {b}");
         }
         // 1.5 A: midpoint for k0, c0, β; geometric mean for α (α1·1.5^p).
@@ -192,7 +225,10 @@ mod tests {
         for s in [ParameterSet::Optimized, ParameterSet::Yu2016, ParameterSet::PaperUnits] {
             for i in 0..=20 {
                 let c = s.at_current(f64::from(i) * 0.1);
-                assert!(c.k0 > 0.0 && c.c0 > 0.0 && c.beta > 0.0 && c.alpha >= 0.0, "{s:?} at {i}");
+                assert!(
+                    c.k0 > 0.0 && c.c0 > 0.0 && c.beta > 0.0 && c.alpha >= 0.0,
+                    "{s:?} at {i}"
+                );
                 assert!(c.small_signal_stiffness() > 0.0);
             }
         }

@@ -158,7 +158,10 @@ impl ModelParameters {
                     ));
                 }
                 if self.iso_class != ISO_CLASS_CUSTOM && iso8608::class_roughness(self.iso_class).is_none() {
-                    return Err(format!("road.iso.class = {} is not 1 (A) … 8 (H) or 9 (custom)", self.iso_class));
+                    return Err(format!(
+                        "road.iso.class = {} is not 1 (A) … 8 (H) or 9 (custom)",
+                        self.iso_class
+                    ));
                 }
                 if !(self.iso_gd0 >= 0.0 && self.iso_gd0.is_finite()) {
                     return Err(format!("road.iso.Gd0 = {} m3 must be >= 0", self.iso_gd0));
@@ -213,7 +216,11 @@ impl ModelParameters {
                 shape: self.bump_shape,
             }),
         };
-        Road { speed: self.speed, wheelbase, profile }
+        Road {
+            speed: self.speed,
+            wheelbase,
+            profile,
+        }
     }
 
     /// The mechanical system these parameters describe, at `self.current`.

@@ -5,7 +5,9 @@
 //! from one.
 
 use super::dual::Real;
-use super::half_car::{Drive, HalfCar, Mount, Response, RoadInput, State, Subsystem, ENERGY, N_DOF, N_STATES, THETA_S, Z_S, Z_U1, Z_U2};
+use super::half_car::{
+    Drive, HalfCar, Mount, Response, RoadInput, State, Subsystem, ENERGY, N_DOF, N_STATES, THETA_S, Z_S, Z_U1, Z_U2,
+};
 use super::inputs::{Input, Inputs};
 use super::integrator::Ode;
 use super::outputs::Outputs;
@@ -48,7 +50,10 @@ impl Segment<'_> {
         let mut drive = self.inputs.map_or_else(Drive::default, |i| i.drive_with(t, value));
         if !self.external_road {
             let [front, rear] = self.car.road.both(t - self.t_start, self.pieces);
-            drive.road = RoadInput { front: front.lift(), rear: rear.lift() };
+            drive.road = RoadInput {
+                front: front.lift(),
+                rear: rear.lift(),
+            };
         }
         drive
     }

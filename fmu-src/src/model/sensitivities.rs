@@ -33,7 +33,9 @@ impl Simulation {
     pub fn directional(&self, state_direction: &State, input_direction: &[f64; N_INPUTS]) -> Outputs {
         let segment = self.segment(self.t);
         let y: State<Dual> = std::array::from_fn(|i| Dual::new(self.y[i], state_direction[i]));
-        let drive = segment.drive_with(self.t, |input: Input| Dual::new(self.inputs.value(input), input_direction[input.index()]));
+        let drive = segment.drive_with(self.t, |input: Input| {
+            Dual::new(self.inputs.value(input), input_direction[input.index()])
+        });
         let outputs = segment.outputs_driven(&y, &drive);
         outputs.zip(&outputs, |d, _| d.eps)
     }

@@ -71,7 +71,11 @@ impl Simulation {
         car.bolted_battery_states = stepping == Stepping::ModelExchange;
         let external_road = parameters.external_road && parameters.subsystem == Subsystem::Full;
         let has_road = !external_road && parameters.subsystem != Subsystem::Pack;
-        let (events, n_events) = if has_road { car.road.events() } else { Default::default() };
+        let (events, n_events) = if has_road {
+            car.road.events()
+        } else {
+            Default::default()
+        };
         Ok(Self {
             parameter_set: parameters.parameter_set,
             current: parameters.current,
@@ -83,7 +87,10 @@ impl Simulation {
             horizon: f64::INFINITY,
             solver: Dopri5::default(),
             // Absolute tolerance on the scale of 1 mm, 1 mrad, 1 mm/s and 1 mJ.
-            tolerance: Tolerance { relative: parameters.tolerance, absolute: parameters.tolerance * 1e-3 },
+            tolerance: Tolerance {
+                relative: parameters.tolerance,
+                absolute: parameters.tolerance * 1e-3,
+            },
             inputs: Inputs::new(t_start),
             events,
             n_events,
@@ -104,20 +111,31 @@ impl Simulation {
         out.extend([self.current, self.t_start, self.t, self.t_solver, self.horizon]);
         out.extend_from_slice(&self.y);
         // Model Exchange: the host's state is the integrator's (model_exchange.rs).
-        out.extend_from_slice(if self.stepping == Stepping::ModelExchange { &self.y } else { &self.y_solver });
+        out.extend_from_slice(if self.stepping == Stepping::ModelExchange {
+            &self.y
+        } else {
+            &self.y_solver
+        });
         self.inputs.save(out);
         self.solver.save(out);
         out.push(self.events_handled as f64);
     }
 
     /// The inverse of [`Simulation::save`], for the same parameters.
-    pub fn restore(parameters: &ModelParameters, stepping: Stepping, values: &mut impl Iterator<Item = f64>) -> Result<Self, String> {
+    pub fn restore(
+        parameters: &ModelParameters,
+        stepping: Stepping,
+        values: &mut impl Iterator<Item = f64>,
+    ) -> Result<Self, String> {
         let mut sim = Self::with_stepping(parameters, 0.0, stepping)?;
         let truncated = || "the saved simulation is truncated or invalid".to_string();
         let mut next = || values.next().ok_or_else(truncated);
         let current = next()?;
         if !(0.0..=super::mre::I_MAX).contains(&current) {
-            return Err(format!("the saved current {current} A is outside [0, {}] A", super::mre::I_MAX));
+            return Err(format!(
+                "the saved current {current} A is outside [0, {}] A",
+                super::mre::I_MAX
+            ));
         }
         sim.set_current(current);
         sim.t_start = next()?;
@@ -127,7 +145,11 @@ impl Simulation {
         for y in sim.y.iter_mut().chain(sim.y_solver.iter_mut()) {
             *y = next()?;
         }
-        let finite = [sim.t_start, sim.t, sim.t_solver].iter().chain(&sim.y).chain(&sim.y_solver).all(|v| v.is_finite());
+        let finite = [sim.t_start, sim.t, sim.t_solver]
+            .iter()
+            .chain(&sim.y)
+            .chain(&sim.y_solver)
+            .all(|v| v.is_finite());
         if !finite || sim.horizon.is_nan() {
             return Err("the saved time or state is not finite".to_string());
         }
@@ -248,7 +270,10 @@ impl Simulation {
 
     /// The tyres' arrivals at the road's kinks, as absolute times.
     pub fn road_events(&self) -> impl Iterator<Item = RoadEvent> + '_ {
-        self.events[..self.n_events].iter().map(|e| RoadEvent { time: self.t_start + e.time, ..*e })
+        self.events[..self.n_events].iter().map(|e| RoadEvent {
+            time: self.t_start + e.time,
+            ..*e
+        })
     }
 
     /// Absolute time of event `i`.
@@ -304,7 +329,11 @@ impl Simulation {
     fn integrate_to(&mut self, t_end: f64) -> Result<(), IntegratorError> {
         // The horizon may sit a few ulps before t_end (importers' rounding).
         // Inputs change at communication points: never step past one.
-        let horizon = if self.uses_inputs { t_end } else { self.horizon.max(t_end) };
+        let horizon = if self.uses_inputs {
+            t_end
+        } else {
+            self.horizon.max(t_end)
+        };
         let mut steps = 0u64;
         // The integrator's time and state move in place: most calls of a
         // 1 ms communication grid take no step at all (advance resets them on error).
@@ -324,7 +353,8 @@ impl Simulation {
                 inputs: self.uses_inputs.then_some(&self.inputs),
                 external_road: self.external_road,
             };
-            self.solver.step(&segment, &mut self.t_solver, &mut self.y_solver, limit, &self.tolerance)?;
+            self.solver
+                .step(&segment, &mut self.t_solver, &mut self.y_solver, limit, &self.tolerance)?;
             if kink == Some(self.t_solver) {
                 // A road velocity (or its slope) jumps here: the cached derivative is stale.
                 self.solver.invalidate();
@@ -378,5 +408,4 @@ impl Simulation {
     pub fn outputs_to(&self, depth: super::segment::Depth, out: &mut Outputs) {
         self.segment(self.t).outputs_to(self.t, &self.y, depth, out);
     }
-
 }

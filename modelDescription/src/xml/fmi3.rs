@@ -5,8 +5,8 @@
 //! are the FMI 2.0 writer's.
 
 use super::{
-    as_int, causality, default_experiment, document, generation_tool, initial, log_categories, unit_definitions, variability,
-    DefaultExperiment, LogCategories, UnitDefinitions, AUTHOR,
+    as_int, causality, default_experiment, document, generation_tool, initial, log_categories, unit_definitions,
+    variability, DefaultExperiment, LogCategories, UnitDefinitions, AUTHOR,
 };
 use crate::fmi3::{self as view, Fmi3Type, Fmi3Variable};
 use crate::interface::ModelInterface;
@@ -275,8 +275,17 @@ fn model_variable(model: &ModelInterface, v: &Fmi3Variable, row: &Variable) -> V
             derivative: row.derivative.and_then(|state| view::value_reference(model, state)),
             dimensions: v.dimension.map(|start| DimensionXml { start }).into_iter().collect(),
         }),
-        Fmi3Type::Int32 => VariableXml::Int32(Int32Xml { common, min: as_int(row.min), max: as_int(row.max), start: as_int(row.start) }),
-        Fmi3Type::Enumeration(declared_type) => VariableXml::Enumeration(EnumerationXml { common, declared_type, start: as_int(row.start) }),
+        Fmi3Type::Int32 => VariableXml::Int32(Int32Xml {
+            common,
+            min: as_int(row.min),
+            max: as_int(row.max),
+            start: as_int(row.start),
+        }),
+        Fmi3Type::Enumeration(declared_type) => VariableXml::Enumeration(EnumerationXml {
+            common,
+            declared_type,
+            start: as_int(row.start),
+        }),
     }
 }
 
@@ -285,16 +294,29 @@ fn reference_list(refs: &[u32]) -> String {
 }
 
 /// The `<ModelStructure>` entry of `v` (a table variable) with `dependencies`.
-fn unknown(model: &ModelInterface, v: Fmi3Variable, dependencies: fn(&ModelInterface, &Variable) -> Vec<u32>) -> UnknownXml {
+fn unknown(
+    model: &ModelInterface,
+    v: Fmi3Variable,
+    dependencies: fn(&ModelInterface, &Variable) -> Vec<u32>,
+) -> UnknownXml {
     let refs = v.row(model).map(|row| dependencies(model, row)).unwrap_or_default();
-    UnknownXml { value_reference: v.value_reference, dependencies: reference_list(&refs) }
+    UnknownXml {
+        value_reference: v.value_reference,
+        dependencies: reference_list(&refs),
+    }
 }
 
 fn model_structure(model: &ModelInterface) -> ModelStructure {
     ModelStructure {
-        outputs: view::outputs(model).map(|v| unknown(model, v, view::dependencies)).collect(),
-        derivatives: view::state_derivatives(model).map(|v| unknown(model, v, view::dependencies)).collect(),
-        initial_unknowns: view::initial_unknowns(model).map(|v| unknown(model, v, view::initial_dependencies)).collect(),
+        outputs: view::outputs(model)
+            .map(|v| unknown(model, v, view::dependencies))
+            .collect(),
+        derivatives: view::state_derivatives(model)
+            .map(|v| unknown(model, v, view::dependencies))
+            .collect(),
+        initial_unknowns: view::initial_unknowns(model)
+            .map(|v| unknown(model, v, view::initial_dependencies))
+            .collect(),
     }
 }
 
@@ -332,7 +354,10 @@ fn model_description(model: &ModelInterface, generation_date_and_time: &str) -> 
         generation_tool: generation_tool(),
         generation_date_and_time: generation_date_and_time.to_string(),
         variable_naming_convention: "structured",
-        model_exchange: ModelExchange { common: common.clone(), needs_completed_integrator_step: !c.completed_integrator_step_not_needed },
+        model_exchange: ModelExchange {
+            common: common.clone(),
+            needs_completed_integrator_step: !c.completed_integrator_step_not_needed,
+        },
         co_simulation: CoSimulation {
             common,
             can_handle_variable_communication_step_size: c.can_handle_variable_communication_step_size,
@@ -349,7 +374,15 @@ fn model_description(model: &ModelInterface, generation_date_and_time: &str) -> 
                 .map(|e| EnumerationType {
                     name: e.name,
                     description: e.description,
-                    items: e.items.iter().map(|&(name, value, description)| ItemXml { name, value, description }).collect(),
+                    items: e
+                        .items
+                        .iter()
+                        .map(|&(name, value, description)| ItemXml {
+                            name,
+                            value,
+                            description,
+                        })
+                        .collect(),
                 })
                 .collect(),
         },
@@ -362,7 +395,10 @@ fn model_description(model: &ModelInterface, generation_date_and_time: &str) -> 
 
 /// The complete FMI 3.0 `modelDescription.xml`. `generation_date_and_time`
 /// must be an xs:dateTime such as `2026-12-12T10:00:00Z`.
-pub fn model_description_xml(model: &ModelInterface, generation_date_and_time: &str) -> Result<String, quick_xml::SeError> {
+pub fn model_description_xml(
+    model: &ModelInterface,
+    generation_date_and_time: &str,
+) -> Result<String, quick_xml::SeError> {
     document(&model_description(model, generation_date_and_time))
 }
 

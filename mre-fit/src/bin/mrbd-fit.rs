@@ -10,13 +10,19 @@ fn run(o: &Options) -> Result<(), String> {
         records.extend(data::read(path, *current).map_err(|e| e.to_string())?);
     }
     if !o.seed_given {
-        eprintln!("mrbd-fit: seed {} (give --seed {} to repeat this run)", o.settings.ga.seed, o.settings.ga.seed);
+        eprintln!(
+            "mrbd-fit: seed {} (give --seed {} to repeat this run)",
+            o.settings.ga.seed, o.settings.ga.seed
+        );
     }
     let max = o.settings.ga.max_generations;
     let quiet = o.quiet;
     let fits = fit::fit_all(&records, &o.settings, &mut |current, g| {
         if !quiet {
-            eprintln!("mrbd-fit: {current} A  generation {:>3}/{max}  best RMSE {:.7} N  {:.3} s", g.generation, g.best_rmse, g.elapsed_s);
+            eprintln!(
+                "mrbd-fit: {current} A  generation {:>3}/{max}  best RMSE {:.7} N  {:.3} s",
+                g.generation, g.best_rmse, g.elapsed_s
+            );
         }
     })?;
     let inputs: Vec<String> = o.inputs.iter().map(|(p, _)| p.display().to_string()).collect();
@@ -30,7 +36,16 @@ fn run(o: &Options) -> Result<(), String> {
         let p = f.params;
         println!(
             "{:>11}  {:>9.5}  {:>11.6}  {:>9.5}  {:>11.6}  {:>6.3}  {:>8.5}  {:>12.5}  {:>11}  {:>8.3}",
-            f.current, p.k0, p.c0, p.alpha, p.beta, p.f0, f.rmse, f.scan.optimum.rmse, f.outcome.generations, f.wall_time_s
+            f.current,
+            p.k0,
+            p.c0,
+            p.alpha,
+            p.beta,
+            p.f0,
+            f.rmse,
+            f.scan.optimum.rmse,
+            f.outcome.generations,
+            f.wall_time_s
         );
     }
     println!("mrbd-fit: wrote {}", o.out.display());

@@ -106,14 +106,41 @@ impl VariableXml {
         let causality = |c: Option<String>| c.unwrap_or_else(|| "local".to_string());
         match self {
             Self::ScalarVariable(v) => {
-                let variable = FmuVariable { causality: causality(v.causality), is_real: v.real.is_some(), unit: v.real.and_then(|r| r.unit) };
+                let variable = FmuVariable {
+                    causality: causality(v.causality),
+                    is_real: v.real.is_some(),
+                    unit: v.real.and_then(|r| r.unit),
+                };
                 (v.name, variable)
             }
-            Self::Float32(v) | Self::Float64(v) => (v.name, FmuVariable { causality: causality(v.causality), is_real: true, unit: v.unit }),
-            Self::Int8(v) | Self::UInt8(v) | Self::Int16(v) | Self::UInt16(v) | Self::Int32(v) | Self::UInt32(v) | Self::Int64(v)
-            | Self::UInt64(v) | Self::Boolean(v) | Self::String(v) | Self::Binary(v) | Self::Enumeration(v) | Self::Clock(v) => {
-                (v.name, FmuVariable { causality: causality(v.causality), is_real: false, unit: None })
-            }
+            Self::Float32(v) | Self::Float64(v) => (
+                v.name,
+                FmuVariable {
+                    causality: causality(v.causality),
+                    is_real: true,
+                    unit: v.unit,
+                },
+            ),
+            Self::Int8(v)
+            | Self::UInt8(v)
+            | Self::Int16(v)
+            | Self::UInt16(v)
+            | Self::Int32(v)
+            | Self::UInt32(v)
+            | Self::Int64(v)
+            | Self::UInt64(v)
+            | Self::Boolean(v)
+            | Self::String(v)
+            | Self::Binary(v)
+            | Self::Enumeration(v)
+            | Self::Clock(v) => (
+                v.name,
+                FmuVariable {
+                    causality: causality(v.causality),
+                    is_real: false,
+                    unit: None,
+                },
+            ),
         }
     }
 }
@@ -167,8 +194,14 @@ pub fn read(fmu: &[u8]) -> Result<FmuInterface, String> {
         .map_err(|e| format!("no modelDescription.xml: {e}"))?
         .read_to_string(&mut xml)
         .map_err(|e| format!("reading modelDescription.xml: {e}"))?;
-    let md: ModelDescriptionXml = quick_xml::de::from_str(&xml).map_err(|e| format!("parsing modelDescription.xml: {e}"))?;
-    let variables = md.model_variables.variables.into_iter().map(VariableXml::into_variable).collect();
+    let md: ModelDescriptionXml =
+        quick_xml::de::from_str(&xml).map_err(|e| format!("parsing modelDescription.xml: {e}"))?;
+    let variables = md
+        .model_variables
+        .variables
+        .into_iter()
+        .map(VariableXml::into_variable)
+        .collect();
     let units = md
         .unit_definitions
         .units

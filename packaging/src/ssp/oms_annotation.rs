@@ -33,7 +33,12 @@ pub enum Master {
     /// states of all Model Exchange FMUs as one ODE, with absolute tolerance
     /// `relative_tolerance` × each state's nominal. `maximum_step_size` is
     /// also the interval at which OMSimulator records results.
-    Cvode { relative_tolerance: f64, minimum_step_size: f64, maximum_step_size: f64, initial_step_size: f64 },
+    Cvode {
+        relative_tolerance: f64,
+        minimum_step_size: f64,
+        maximum_step_size: f64,
+        initial_step_size: f64,
+    },
 }
 
 #[derive(Serialize)]
@@ -94,7 +99,10 @@ fn decimal(x: f64) -> String {
 impl Annotation {
     pub fn new(master: Master) -> Self {
         let simulation_information = match master {
-            Master::FixedStep { step_size, relative_tolerance } => SimulationInformation {
+            Master::FixedStep {
+                step_size,
+                relative_tolerance,
+            } => SimulationInformation {
                 variable_step_solver: None,
                 fixed_step_master: Some(FixedStepMaster {
                     description: "oms-ma",
@@ -102,22 +110,28 @@ impl Annotation {
                     relative_tolerance: decimal(relative_tolerance),
                 }),
             },
-            Master::Cvode { relative_tolerance, minimum_step_size, maximum_step_size, initial_step_size } => {
-                SimulationInformation {
-                    variable_step_solver: Some(VariableStepSolver {
-                        description: "cvode",
-                        relative_tolerance: decimal(relative_tolerance),
-                        minimum_step_size: decimal(minimum_step_size),
-                        maximum_step_size: decimal(maximum_step_size),
-                        initial_step_size: decimal(initial_step_size),
-                    }),
-                    fixed_step_master: None,
-                }
-            }
+            Master::Cvode {
+                relative_tolerance,
+                minimum_step_size,
+                maximum_step_size,
+                initial_step_size,
+            } => SimulationInformation {
+                variable_step_solver: Some(VariableStepSolver {
+                    description: "cvode",
+                    relative_tolerance: decimal(relative_tolerance),
+                    minimum_step_size: decimal(minimum_step_size),
+                    maximum_step_size: decimal(maximum_step_size),
+                    initial_step_size: decimal(initial_step_size),
+                }),
+                fixed_step_master: None,
+            },
         };
         Annotation {
             kind: ANNOTATION_TYPE,
-            content: OmsAnnotations { xmlns_oms: NAMESPACE, simulation_information },
+            content: OmsAnnotations {
+                xmlns_oms: NAMESPACE,
+                simulation_information,
+            },
         }
     }
 }

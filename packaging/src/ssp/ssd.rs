@@ -32,7 +32,14 @@ pub struct SystemStructureDescription {
 }
 
 impl SystemStructureDescription {
-    pub fn new(name: String, generation_tool: String, generation_date_and_time: String, system: System, units: Units, default_experiment: DefaultExperiment) -> Self {
+    pub fn new(
+        name: String,
+        generation_tool: String,
+        generation_date_and_time: String,
+        system: System,
+        units: Units,
+        default_experiment: DefaultExperiment,
+    ) -> Self {
         Self {
             xmlns_ssd: SSD_NAMESPACE,
             xmlns_ssc: SSC_NAMESPACE,
@@ -193,6 +200,7 @@ pub fn to_xml(ssd: &SystemStructureDescription) -> Result<String, String> {
     let mut body = String::new();
     let mut ser = quick_xml::se::Serializer::new(&mut body);
     ser.indent(' ', 2);
-    ssd.serialize(ser).map_err(|e| format!("writing SystemStructure.ssd: {e}"))?;
+    ssd.serialize(ser)
+        .map_err(|e| format!("writing SystemStructure.ssd: {e}"))?;
     Ok(format!("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n{body}\n"))
 }

@@ -43,7 +43,8 @@ const FAKE_UNITS: &str = r#"<UnitDefinitions>
 /// A zip holding only `xml` as its modelDescription.xml.
 fn zipped(xml: &str) -> Vec<u8> {
     let mut zip = zip::ZipWriter::new(Cursor::new(Vec::new()));
-    zip.start_file("modelDescription.xml", zip::write::SimpleFileOptions::default()).unwrap();
+    zip.start_file("modelDescription.xml", zip::write::SimpleFileOptions::default())
+        .unwrap();
     zip.write_all(xml.as_bytes()).unwrap();
     zip.finish().unwrap().into_inner()
 }
@@ -254,11 +255,17 @@ fn ssp_holds_the_ssd_and_both_fmus_and_names_every_connection() {
     let mut archive = zip::ZipArchive::new(std::fs::File::open(&path).unwrap()).unwrap();
     let names: Vec<&str> = archive.file_names().collect();
     assert_eq!(names.len(), 3, "{names:?}");
-    assert_eq!(entry(&mut archive, "resources/HalfCarBody.fmu"), fake_fmu(BODY_VARIABLES));
+    assert_eq!(
+        entry(&mut archive, "resources/HalfCarBody.fmu"),
+        fake_fmu(BODY_VARIABLES)
+    );
     assert_eq!(entry(&mut archive, "resources/MRBDPack.fmu"), fake_fmu(PACK_VARIABLES));
 
     let xml = String::from_utf8(entry(&mut archive, "SystemStructure.ssd")).unwrap();
-    assert!(xml.contains("xmlns:ssd=\"http://ssp-standard.org/SSP1/SystemStructureDescription\""), "{xml}");
+    assert!(
+        xml.contains("xmlns:ssd=\"http://ssp-standard.org/SSP1/SystemStructureDescription\""),
+        "{xml}"
+    );
     let ssd: SsdBack = quick_xml::de::from_str(&xml).unwrap();
     assert_eq!(ssd.version, "1.0");
     let connections: Vec<(String, String, String, String)> = ssd
@@ -268,23 +275,49 @@ fn ssp_holds_the_ssd_and_both_fmus_and_names_every_connection() {
         .into_iter()
         .map(|c| (c.start_element, c.start_connector, c.end_element, c.end_connector))
         .collect();
-    let wanted: Vec<(String, String, String, String)> =
-        CONNECTIONS.iter().map(|&(a, b, c, d)| (a.into(), b.into(), c.into(), d.into())).collect();
+    let wanted: Vec<(String, String, String, String)> = CONNECTIONS
+        .iter()
+        .map(|&(a, b, c, d)| (a.into(), b.into(), c.into(), d.into()))
+        .collect();
     assert_eq!(connections, wanted);
 
     let components = &ssd.system.elements.components;
-    assert_eq!(components.iter().map(|c| c.name.as_str()).collect::<Vec<_>>(), ["HalfCarBody", "MRBDPack"]);
+    assert_eq!(
+        components.iter().map(|c| c.name.as_str()).collect::<Vec<_>>(),
+        ["HalfCarBody", "MRBDPack"]
+    );
     assert_eq!(components[1].source, "resources/MRBDPack.fmu");
-    let pack: Vec<(&str, &str, &str)> =
-        components[1].connectors.connectors.iter().map(|c| (c.name.as_str(), c.kind.as_str(), c.real.unit.as_str())).collect();
+    let pack: Vec<(&str, &str, &str)> = components[1]
+        .connectors
+        .connectors
+        .iter()
+        .map(|c| (c.name.as_str(), c.kind.as_str(), c.real.unit.as_str()))
+        .collect();
     // The fake pack declares exactly the connectors, in the SSD's order.
     assert_eq!(pack, PACK_VARIABLES.to_vec());
     // Every connector's unit is defined once, with the FMU's base units.
     assert_eq!(ssd.units.units.len(), 7);
     let newton = ssd.units.units.into_iter().find(|u| u.name == "N").unwrap();
     let newton: ssd::BaseUnit = newton.base.into();
-    assert_eq!(newton, ssd::BaseUnit { kg: 1, m: 1, s: -2, a: 0, k: 0, mol: 0, cd: 0, rad: 0, factor: 1.0, offset: 0.0 });
-    assert_eq!((ssd.default_experiment.start_time, ssd.default_experiment.stop_time), (0.0, 20.0));
+    assert_eq!(
+        newton,
+        ssd::BaseUnit {
+            kg: 1,
+            m: 1,
+            s: -2,
+            a: 0,
+            k: 0,
+            mol: 0,
+            cd: 0,
+            rad: 0,
+            factor: 1.0,
+            offset: 0.0
+        }
+    );
+    assert_eq!(
+        (ssd.default_experiment.start_time, ssd.default_experiment.stop_time),
+        (0.0, 20.0)
+    );
 }
 
 #[test]
@@ -326,13 +359,27 @@ fn the_co_simulation_system_carries_omsimulators_fixed_step_master() {
     assert_eq!(master.description, "oms-ma");
     assert_eq!(master.step_size.as_deref(), Some("0.001"));
     assert_eq!(master.relative_tolerance, "0.00000001");
-    assert_eq!((ssd.default_experiment.start_time, ssd.default_experiment.stop_time), (0.0, 20.0));
+    assert_eq!(
+        (ssd.default_experiment.start_time, ssd.default_experiment.stop_time),
+        (0.0, 20.0)
+    );
     // OMSimulator matches prefixed names literally and finds the annotation
     // among the system's children, after the connections.
-    let annotation = xml.find("<ssd:Annotations>\n      <ssc:Annotation type=\"org.openmodelica\">").unwrap();
+    let annotation = xml
+        .find("<ssd:Annotations>\n      <ssc:Annotation type=\"org.openmodelica\">")
+        .unwrap();
     assert!(xml.find("</ssd:Connections>").unwrap() < annotation, "{xml}");
-    assert!(xml.contains(&format!("<oms:Annotations xmlns:oms=\"{}\">", oms_annotation::NAMESPACE)), "{xml}");
-    assert!(xml.contains("<oms:SimulationInformation>\n            <oms:FixedStepMaster description=\"oms-ma\""), "{xml}");
+    assert!(
+        xml.contains(&format!(
+            "<oms:Annotations xmlns:oms=\"{}\">",
+            oms_annotation::NAMESPACE
+        )),
+        "{xml}"
+    );
+    assert!(
+        xml.contains("<oms:SimulationInformation>\n            <oms:FixedStepMaster description=\"oms-ma\""),
+        "{xml}"
+    );
 }
 
 #[test]
@@ -359,44 +406,77 @@ fn the_model_exchange_system_couples_the_same_fmus_under_cvode() {
             initial_step_size: Some("0.000001".into()),
         }
     );
-    assert!(me_xml.contains("<oms:VariableStepSolver description=\"cvode\""), "{me_xml}");
+    assert!(
+        me_xml.contains("<oms:VariableStepSolver description=\"cvode\""),
+        "{me_xml}"
+    );
 
     // The same two FMUs, connectors, six connections and units; only the
     // FMU interface and the annotation differ.
     let names = |ssd: &SsdBack| -> Vec<(String, String, String)> {
-        ssd.system.elements.components.iter().map(|c| (c.name.clone(), c.source.clone(), c.implementation.clone())).collect()
+        ssd.system
+            .elements
+            .components
+            .iter()
+            .map(|c| (c.name.clone(), c.source.clone(), c.implementation.clone()))
+            .collect()
     };
     assert_eq!(
         names(&me),
         [
-            ("HalfCarBody".to_string(), "resources/HalfCarBody.fmu".to_string(), "ModelExchange".to_string()),
-            ("MRBDPack".to_string(), "resources/MRBDPack.fmu".to_string(), "ModelExchange".to_string()),
+            (
+                "HalfCarBody".to_string(),
+                "resources/HalfCarBody.fmu".to_string(),
+                "ModelExchange".to_string()
+            ),
+            (
+                "MRBDPack".to_string(),
+                "resources/MRBDPack.fmu".to_string(),
+                "ModelExchange".to_string()
+            ),
         ]
     );
-    assert!(names(&cs).iter().all(|(_, _, implementation)| implementation == "CoSimulation"));
+    assert!(names(&cs)
+        .iter()
+        .all(|(_, _, implementation)| implementation == "CoSimulation"));
     let connections = |ssd: &SsdBack| -> Vec<(String, String, String, String)> {
         ssd.system
             .connections
             .connections
             .iter()
-            .map(|c| (c.start_element.clone(), c.start_connector.clone(), c.end_element.clone(), c.end_connector.clone()))
+            .map(|c| {
+                (
+                    c.start_element.clone(),
+                    c.start_connector.clone(),
+                    c.end_element.clone(),
+                    c.end_connector.clone(),
+                )
+            })
             .collect()
     };
-    let wanted: Vec<(String, String, String, String)> =
-        CONNECTIONS.iter().map(|&(a, b, c, d)| (a.into(), b.into(), c.into(), d.into())).collect();
+    let wanted: Vec<(String, String, String, String)> = CONNECTIONS
+        .iter()
+        .map(|&(a, b, c, d)| (a.into(), b.into(), c.into(), d.into()))
+        .collect();
     assert_eq!(connections(&me), wanted);
     assert_eq!(connections(&cs), wanted);
     // From the system on (the root tag holds the name and the time stamp).
     let rest = |xml: &str, file: &SystemFile| {
         let annotation = &xml[xml.find("<ssd:Annotations>").unwrap()..xml.find("</ssd:Annotations>").unwrap()];
         let system = &xml[xml.find("<ssd:System ").unwrap()..];
-        system.replace(annotation, "").replace(file.name, "NAME").replace(file.implementation, "IMPLEMENTATION")
+        system
+            .replace(annotation, "")
+            .replace(file.name, "NAME")
+            .replace(file.implementation, "IMPLEMENTATION")
     };
     assert_eq!(rest(&cs_xml, &CO_SIMULATION), rest(&me_xml, &MODEL_EXCHANGE));
 
     let mut archive = zip::ZipArchive::new(std::fs::File::open(&me_path).unwrap()).unwrap();
     assert_eq!(entry(&mut archive, "resources/MRBDPack.fmu"), fake_fmu(PACK_VARIABLES));
-    assert_eq!(entry(&mut archive, "resources/HalfCarBody.fmu"), fake_fmu(BODY_VARIABLES));
+    assert_eq!(
+        entry(&mut archive, "resources/HalfCarBody.fmu"),
+        fake_fmu(BODY_VARIABLES)
+    );
 }
 
 /// A zip holding only an FMI 3.0 modelDescription.xml with `variables` as
@@ -408,7 +488,9 @@ fn fake_fmu3(variables: &Declared) -> Vec<u8> {
          <Float64 name=\"time\" valueReference=\"1000000\" causality=\"independent\" variability=\"continuous\"/>\n"
     );
     for (i, (name, causality, unit)) in variables.iter().enumerate() {
-        xml.push_str(&format!("<Float64 name=\"{name}\" valueReference=\"{i}\" causality=\"{causality}\" unit=\"{unit}\" start=\"0\"/>\n"));
+        xml.push_str(&format!(
+            "<Float64 name=\"{name}\" valueReference=\"{i}\" causality=\"{causality}\" unit=\"{unit}\" start=\"0\"/>\n"
+        ));
         if i == 1 {
             xml.push_str("<Enumeration name=\"mode\" valueReference=\"500\" causality=\"parameter\" declaredType=\"M\" start=\"1\"/>\n");
             xml.push_str("<Int32 name=\"count\" valueReference=\"501\" causality=\"output\"/>\n");
@@ -430,7 +512,11 @@ fn fmi3_fmus_give_the_same_system_as_fmi2_fmus() {
     let fmi3 = write_ssp(&dir.0.join("out3"), &body_path, &pack_path, &CO_SIMULATION).unwrap();
     let (fmi3_xml, _) = ssd_of(&fmi3);
     let system = |xml: &str| xml[xml.find("<ssd:System ").unwrap()..].to_string();
-    assert_eq!(system(&fmi3_xml), system(&fmi2_xml), "connectors, units and connections from FMI 3.0 descriptions");
+    assert_eq!(
+        system(&fmi3_xml),
+        system(&fmi2_xml),
+        "connectors, units and connections from FMI 3.0 descriptions"
+    );
     let mut archive = zip::ZipArchive::new(std::fs::File::open(&fmi3).unwrap()).unwrap();
     assert_eq!(entry(&mut archive, "resources/MRBDPack.fmu"), fake_fmu3(PACK_VARIABLES));
 }
@@ -443,8 +529,20 @@ fn an_fmi3_connector_that_is_not_float_is_refused() {
     // pack.force declared as Int32.
     let pack = fake_fmu3(PACK_VARIABLES);
     let mut xml = String::new();
-    zip::ZipArchive::new(Cursor::new(&pack)).unwrap().by_name("modelDescription.xml").unwrap().read_to_string(&mut xml).unwrap();
-    std::fs::write(&pack_path, zipped(&xml.replace("<Float64 name=\"pack.force\"", "<Int32 name=\"pack.force\""))).unwrap();
+    zip::ZipArchive::new(Cursor::new(&pack))
+        .unwrap()
+        .by_name("modelDescription.xml")
+        .unwrap()
+        .read_to_string(&mut xml)
+        .unwrap();
+    std::fs::write(
+        &pack_path,
+        zipped(&xml.replace("<Float64 name=\"pack.force\"", "<Int32 name=\"pack.force\"")),
+    )
+    .unwrap();
     let err = write_ssp(&dir.0.join("out"), &body_path, &pack_path, &CO_SIMULATION).unwrap_err();
-    assert!(err.contains("MRBDPack.fmu: pack.force is output (Real: false)"), "{err}");
+    assert!(
+        err.contains("MRBDPack.fmu: pack.force is output (Real: false)"),
+        "{err}"
+    );
 }

@@ -133,7 +133,10 @@ pub unsafe extern "C" fn mrbd_stepper_run(
     let Some(outcome) = (unsafe { outcome.as_mut() }) else {
         return -1;
     };
-    let bad = RunOutcome { failed_call: FAILED_ARGUMENTS, ..RunOutcome::default() };
+    let bad = RunOutcome {
+        failed_call: FAILED_ARGUMENTS,
+        ..RunOutcome::default()
+    };
     let (Some(do_step), Some(get_real)) = (do_step, get_real) else {
         *outcome = bad;
         return -1;
@@ -149,7 +152,12 @@ pub unsafe extern "C" fn mrbd_stepper_run(
     // SAFETY: non-null and, by the caller's contract, of these lengths.
     let times = unsafe { std::slice::from_raw_parts(times, n_times) };
     let (vrs, values): (&[c_uint], &mut [f64]) = if n_vr > 0 {
-        unsafe { (std::slice::from_raw_parts(vrs, n_vr), std::slice::from_raw_parts_mut(values, n_values)) }
+        unsafe {
+            (
+                std::slice::from_raw_parts(vrs, n_vr),
+                std::slice::from_raw_parts_mut(values, n_values),
+            )
+        }
     } else {
         (&[], &mut [])
     };
@@ -178,7 +186,13 @@ mod tests {
     }
 
     fn fake() -> Fake {
-        Fake { t: 0.0, calls: Vec::new(), fail_step_at: None, fail_read_at: None, reads: 0 }
+        Fake {
+            t: 0.0,
+            calls: Vec::new(),
+            fail_step_at: None,
+            fail_read_at: None,
+            reads: 0,
+        }
     }
 
     fn run_fake(f: &mut Fake, times: &[f64], n_vr: usize) -> (RunOutcome, Vec<f64>) {
@@ -192,7 +206,11 @@ mod tests {
                 }
                 f.calls.push((t, h));
                 f.t = t + h;
-                if f.calls.len() == 2 { 1 } else { 0 }
+                if f.calls.len() == 2 {
+                    1
+                } else {
+                    0
+                }
             },
             |row| {
                 let mut f = cell.borrow_mut();
@@ -218,7 +236,14 @@ mod tests {
         let mut f = fake();
         let (out, values) = run_fake(&mut f, &times, 2);
         // The second step returned fmi2Warning: the run goes on and reports it.
-        assert_eq!(out, RunOutcome { rows: 4, status: 1, failed_call: FAILED_NONE });
+        assert_eq!(
+            out,
+            RunOutcome {
+                rows: 4,
+                status: 1,
+                failed_call: FAILED_NONE
+            }
+        );
         assert_eq!(f.calls, vec![(0.0, 0.1), (0.1, 0.25 - 0.1), (0.25, 0.3 - 0.25)]);
         assert_eq!(values, vec![0.0, 0.1, 0.25, 0.3, 0.0, 0.2, 0.5, 0.6]);
     }
@@ -226,16 +251,36 @@ mod tests {
     #[test]
     fn stops_at_the_first_failing_call() {
         let times = [0.0, 1.0, 2.0, 3.0];
-        let mut f = Fake { fail_step_at: Some(1), ..fake() };
+        let mut f = Fake {
+            fail_step_at: Some(1),
+            ..fake()
+        };
         let (out, values) = run_fake(&mut f, &times, 1);
-        assert_eq!(out, RunOutcome { rows: 2, status: 3, failed_call: FAILED_DO_STEP });
+        assert_eq!(
+            out,
+            RunOutcome {
+                rows: 2,
+                status: 3,
+                failed_call: FAILED_DO_STEP
+            }
+        );
         // The points not reached are left as they were.
         assert_eq!(&values[..2], &[0.0, 1.0]);
         assert!(values[2].is_nan() && values[3].is_nan());
 
-        let mut f = Fake { fail_read_at: Some(2), ..fake() };
+        let mut f = Fake {
+            fail_read_at: Some(2),
+            ..fake()
+        };
         let (out, _) = run_fake(&mut f, &times, 1);
-        assert_eq!(out, RunOutcome { rows: 2, status: 3, failed_call: FAILED_GET_REAL });
+        assert_eq!(
+            out,
+            RunOutcome {
+                rows: 2,
+                status: 3,
+                failed_call: FAILED_GET_REAL
+            }
+        );
         assert_eq!(f.calls.len(), 2);
     }
 
@@ -243,7 +288,14 @@ mod tests {
     fn no_outputs_still_steps_and_no_points_does_nothing() {
         let mut f = fake();
         let (out, _) = run_fake(&mut f, &[0.0, 0.5, 1.0], 0);
-        assert_eq!(out, RunOutcome { rows: 3, status: 1, failed_call: FAILED_NONE });
+        assert_eq!(
+            out,
+            RunOutcome {
+                rows: 3,
+                status: 1,
+                failed_call: FAILED_NONE
+            }
+        );
         assert_eq!(f.calls.len(), 2);
         let mut f = fake();
         let (out, _) = run_fake(&mut f, &[], 2);
@@ -257,14 +309,35 @@ mod tests {
         let times = [0.0, 1.0];
         // SAFETY: every pointer is null or valid; the function must check before use.
         let rc = unsafe {
-            mrbd_stepper_run(None, None, std::ptr::null_mut(), times.as_ptr(), 2, std::ptr::null(), 0,
-                             std::ptr::null_mut(), &mut out)
+            mrbd_stepper_run(
+                None,
+                None,
+                std::ptr::null_mut(),
+                times.as_ptr(),
+                2,
+                std::ptr::null(),
+                0,
+                std::ptr::null_mut(),
+                &mut out,
+            )
         };
         assert_eq!((rc, out.failed_call), (-1, FAILED_ARGUMENTS));
-        assert_eq!(unsafe {
-            mrbd_stepper_run(None, None, std::ptr::null_mut(), std::ptr::null(), 0, std::ptr::null(), 0,
-                             std::ptr::null_mut(), std::ptr::null_mut())
-        }, -1);
+        assert_eq!(
+            unsafe {
+                mrbd_stepper_run(
+                    None,
+                    None,
+                    std::ptr::null_mut(),
+                    std::ptr::null(),
+                    0,
+                    std::ptr::null(),
+                    0,
+                    std::ptr::null_mut(),
+                    std::ptr::null_mut(),
+                )
+            },
+            -1
+        );
         assert_eq!(mrbd_stepper_abi_version(), ABI_VERSION);
     }
 }

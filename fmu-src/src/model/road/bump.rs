@@ -61,11 +61,17 @@ impl Bump {
         match self.shape {
             BumpShape::HalfSine => {
                 let (sin, cos) = (pi_l * s).sin_cos();
-                Spatial { z: self.height * sin, slope: self.height * pi_l * cos }
+                Spatial {
+                    z: self.height * sin,
+                    slope: self.height * pi_l * cos,
+                }
             }
             BumpShape::Cosine => {
                 let (sin, cos) = (2.0 * pi_l * s).sin_cos();
-                Spatial { z: 0.5 * self.height * (1.0 - cos), slope: self.height * pi_l * sin }
+                Spatial {
+                    z: 0.5 * self.height * (1.0 - cos),
+                    slope: self.height * pi_l * sin,
+                }
             }
         }
     }
@@ -78,7 +84,12 @@ mod tests {
     #[test]
     fn height_and_length_are_as_set_and_the_ends_are_flat() {
         for shape in [BumpShape::HalfSine, BumpShape::Cosine] {
-            let bump = Bump { height: 0.1, length: 0.5, position: 3.0, shape };
+            let bump = Bump {
+                height: 0.1,
+                length: 0.5,
+                position: 3.0,
+                shape,
+            };
             let [a, b] = bump.breakpoints();
             assert_eq!((a, b), (3.0, 3.5));
             assert!((bump.at(3.25, 1).z - 0.1).abs() < 1e-16, "{shape:?}");
@@ -89,7 +100,12 @@ mod tests {
             let numeric = (bump.at(3.1 + h, 1).z - bump.at(3.1 - h, 1).z) / (2.0 * h);
             assert!((numeric - bump.at(3.1, 1).slope).abs() < 1e-7);
         }
-        let pothole = Bump { height: -0.05, length: 0.4, position: 1.0, shape: BumpShape::HalfSine };
+        let pothole = Bump {
+            height: -0.05,
+            length: 0.4,
+            position: 1.0,
+            shape: BumpShape::HalfSine,
+        };
         assert!((pothole.at(1.2, 1).z + 0.05).abs() < 1e-16);
     }
 }

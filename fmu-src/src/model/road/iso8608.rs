@@ -130,8 +130,18 @@ impl Iso8608 {
             }
         }
         let total = |s: &[f64; LANES]| (s[0] + s[1]) + (s[2] + s[3]);
-        let front = Spatial { z: total(&sums[0]) - self.offset, slope: total(&sums[1]) };
-        let rear = if rear_on { Spatial { z: total(&sums[2]) - self.offset, slope: total(&sums[3]) } } else { Spatial::default() };
+        let front = Spatial {
+            z: total(&sums[0]) - self.offset,
+            slope: total(&sums[1]),
+        };
+        let rear = if rear_on {
+            Spatial {
+                z: total(&sums[2]) - self.offset,
+                slope: total(&sums[3]),
+            }
+        } else {
+            Spatial::default()
+        };
         [front, rear]
     }
 
@@ -156,7 +166,13 @@ mod tests {
     use super::*;
 
     fn class_c(seed: u64) -> IsoParameters {
-        IsoParameters { roughness: class_roughness(3).unwrap(), waviness: 2.0, n_min: 0.011, n_max: 2.83, seed }
+        IsoParameters {
+            roughness: class_roughness(3).unwrap(),
+            waviness: 2.0,
+            n_min: 0.011,
+            n_max: 2.83,
+            seed,
+        }
     }
 
     #[test]
@@ -183,7 +199,11 @@ mod tests {
         assert!(road.at(0.0).z.abs() < 1e-17);
         let (x, h) = (13.37, 1e-6);
         let numeric = (road.at(x + h).z - road.at(x - h).z) / (2.0 * h);
-        assert!((numeric - road.at(x).slope).abs() < 1e-8, "{numeric} vs {}", road.at(x).slope);
+        assert!(
+            (numeric - road.at(x).slope).abs() < 1e-8,
+            "{numeric} vs {}",
+            road.at(x).slope
+        );
         let [_, rear] = road.both(x + 2.25, true);
         let front = road.at(x);
         assert!((rear.z - front.z).abs() < 1e-15 && (rear.slope - front.slope).abs() < 1e-13);
@@ -192,7 +212,11 @@ mod tests {
 
     #[test]
     fn a_seed_is_one_road_and_another_seed_another() {
-        let (a, b, c) = (Iso8608::new(&class_c(3), 2.25), Iso8608::new(&class_c(3), 2.25), Iso8608::new(&class_c(4), 2.25));
+        let (a, b, c) = (
+            Iso8608::new(&class_c(3), 2.25),
+            Iso8608::new(&class_c(3), 2.25),
+            Iso8608::new(&class_c(4), 2.25),
+        );
         assert_eq!(a, b);
         assert!((a.at(40.0).z - c.at(40.0).z).abs() > 1e-6);
         assert_eq!(class_roughness(1), Some(16e-6));

@@ -40,7 +40,10 @@ impl RoadPoint {
     /// The same point as constants of another scalar type (the road depends
     /// on time only: its derivative along states and inputs is zero).
     pub fn lift<T: super::dual::Real>(self) -> RoadPoint<T> {
-        RoadPoint { z: T::constant(self.z), v: T::constant(self.v) }
+        RoadPoint {
+            z: T::constant(self.z),
+            v: T::constant(self.v),
+        }
     }
 }
 
@@ -71,7 +74,11 @@ pub struct RoadEvent {
 impl RoadEvent {
     /// "front" or "rear".
     pub fn tyre_name(&self) -> &'static str {
-        if self.tyre == 0 { "front" } else { "rear" }
+        if self.tyre == 0 {
+            "front"
+        } else {
+            "rear"
+        }
     }
 }
 
@@ -114,14 +121,22 @@ impl Road {
     /// The arrivals still ahead at the start, in time order (front first at
     /// equal times), and how many there are; none at standstill.
     pub fn events(&self) -> ([RoadEvent; MAX_EVENTS], usize) {
-        let mut events = [RoadEvent { time: f64::INFINITY, tyre: 0, what: "" }; MAX_EVENTS];
+        let mut events = [RoadEvent {
+            time: f64::INFINITY,
+            tyre: 0,
+            what: "",
+        }; MAX_EVENTS];
         let mut count = 0;
         if self.speed > 0.0 {
             let d = self.breakpoint_distances();
             for (tyre, lag) in self.lags().into_iter().enumerate() {
                 for (i, &what) in self.breakpoints().iter().enumerate() {
                     if d[i] + lag > 0.0 {
-                        events[count] = RoadEvent { time: (d[i] + lag) / self.speed, tyre, what };
+                        events[count] = RoadEvent {
+                            time: (d[i] + lag) / self.speed,
+                            tyre,
+                            what,
+                        };
                         count += 1;
                     }
                 }
@@ -140,7 +155,10 @@ impl Road {
             Profile::Iso8608(r) => r.both(x, pieces[1] > 0),
             Profile::Bump(b) => [b.at(x, pieces[0]), b.at(x - self.wheelbase, pieces[1])],
         };
-        [front, rear].map(|p| RoadPoint { z: p.z, v: p.slope * self.speed })
+        [front, rear].map(|p| RoadPoint {
+            z: p.z,
+            v: p.slope * self.speed,
+        })
     }
 
     /// The pieces by distance at `t` (for tests and tools: the simulation
@@ -149,7 +167,8 @@ impl Road {
         let d = self.breakpoint_distances();
         let n = self.breakpoints().len();
         let x = self.speed * t;
-        self.lags().map(|lag| d[..n].iter().filter(|&&b| b + lag <= x).count() as u8)
+        self.lags()
+            .map(|lag| d[..n].iter().filter(|&&b| b + lag <= x).count() as u8)
     }
 
     /// Under the front tyre at time `t` [s] after the start.
@@ -179,7 +198,11 @@ mod tests {
     use super::*;
 
     fn sine(speed: f64) -> Road {
-        Road { speed, wheelbase: 2.25, profile: Profile::Sine(Sine::new(0.035, 2.0, 2.25)) }
+        Road {
+            speed,
+            wheelbase: 2.25,
+            profile: Profile::Sine(Sine::new(0.035, 2.0, 2.25)),
+        }
     }
 
     #[test]
@@ -212,14 +235,26 @@ mod tests {
         let (events, n) = road.events();
         assert_eq!((n, events[0].time, events[0].tyre), (1, 2.25 / v, 1));
         assert_eq!(road.initial_pieces(), [1, 0]);
-        let bump = Bump { height: 0.1, length: 3.0, position: 1.0, shape: BumpShape::HalfSine };
-        let road = Road { speed: v, wheelbase: 2.25, profile: Profile::Bump(bump) };
+        let bump = Bump {
+            height: 0.1,
+            length: 3.0,
+            position: 1.0,
+            shape: BumpShape::HalfSine,
+        };
+        let road = Road {
+            speed: v,
+            wheelbase: 2.25,
+            profile: Profile::Bump(bump),
+        };
         let (events, n) = road.events();
         let times: Vec<(f64, usize)> = events[..n].iter().map(|e| (e.time * v, e.tyre)).collect();
         assert_eq!(times, [(1.0, 0), (3.25, 1), (4.0, 0), (6.25, 1)]);
         assert_eq!(road.initial_pieces(), [0, 0]);
         // A bump at the very start: the front tyre starts on it.
-        let road = Road { profile: Profile::Bump(Bump { position: 0.0, ..bump }), ..road };
+        let road = Road {
+            profile: Profile::Bump(Bump { position: 0.0, ..bump }),
+            ..road
+        };
         assert_eq!((road.initial_pieces(), road.events().1), ([1, 0], 3));
         assert_eq!(road.pieces_at(0.3), [1, 0]);
         assert_eq!(road.pieces_at(0.9), [2, 1]);

@@ -17,7 +17,11 @@ pub struct Sine {
 impl Sine {
     pub fn new(amplitude: f64, wavelength: f64, wheelbase: f64) -> Self {
         let k = 2.0 * std::f64::consts::PI / wavelength;
-        Self { amplitude, wavelength, rear_lag: (k * wheelbase).sin_cos() }
+        Self {
+            amplitude,
+            wavelength,
+            rear_lag: (k * wheelbase).sin_cos(),
+        }
     }
 
     fn wavenumber(&self) -> f64 {
@@ -26,7 +30,10 @@ impl Sine {
 
     #[inline]
     fn point(&self, k: f64, s: f64, c: f64) -> Spatial {
-        Spatial { z: self.amplitude * s, slope: self.amplitude * k * c }
+        Spatial {
+            z: self.amplitude * s,
+            slope: self.amplitude * k * c,
+        }
     }
 
     /// Both tyres at the front tyre's distance `x` [m], the rear on the sine

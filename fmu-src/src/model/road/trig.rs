@@ -52,7 +52,10 @@ pub fn sin_cos(theta: f64) -> (f64, f64) {
     let swap = (q & 1).wrapping_neg();
     let (sb, cb) = (s.to_bits(), c.to_bits());
     let (a, b) = ((sb & !swap) | (cb & swap), (cb & !swap) | (sb & swap));
-    (f64::from_bits(a ^ ((q & 2) << 62)), f64::from_bits(b ^ ((q.wrapping_add(1) & 2) << 62)))
+    (
+        f64::from_bits(a ^ ((q & 2) << 62)),
+        f64::from_bits(b ^ ((q.wrapping_add(1) & 2) << 62)),
+    )
 }
 
 #[cfg(test)]
@@ -68,7 +71,11 @@ mod tests {
             let (s0, c0) = theta.sin_cos();
             worst = worst.max((s - s0).abs()).max((c - c0).abs());
             // Evenly over [-40, 40] rad, then geometrically up to 2e6 rad.
-            theta = if theta < 40.0 { theta + 0.013_1 } else { theta * 1.000_37 };
+            theta = if theta < 40.0 {
+                theta + 0.013_1
+            } else {
+                theta * 1.000_37
+            };
         }
         // Measured 3.3e-16 over this sweep (up to 2e6 rad).
         assert!(worst < 2e-15, "{worst:e}");

@@ -100,7 +100,10 @@ struct Unknown {
 
 impl Unknown {
     fn refs(&self) -> Vec<u32> {
-        self.dependencies.split_whitespace().map(|d| d.parse().unwrap()).collect()
+        self.dependencies
+            .split_whitespace()
+            .map(|d| d.parse().unwrap())
+            .collect()
     }
 }
 
@@ -124,19 +127,43 @@ fn every_variable_is_the_table_s_row_under_its_reference() {
         assert_eq!(doc.variables.list.len(), expected.len());
         for (element, v) in doc.variables.list.iter().zip(&expected) {
             let (kind, x) = element.parts();
-            assert_eq!((kind, x.name.as_str(), x.vr), (v.fmi3_type.element(), v.name, v.value_reference));
+            assert_eq!(
+                (kind, x.name.as_str(), x.vr),
+                (v.fmi3_type.element(), v.name, v.value_reference)
+            );
             let Some(row) = v.row(model) else {
-                assert_eq!((x.causality.as_str(), x.variability.as_str(), x.unit.as_deref()), ("independent", "continuous", Some("s")));
+                assert_eq!(
+                    (x.causality.as_str(), x.variability.as_str(), x.unit.as_deref()),
+                    ("independent", "continuous", Some("s"))
+                );
                 assert!(x.start.is_none() && x.initial.is_none());
                 continue;
             };
             assert_eq!(x.causality, name(row.causality), "{}", x.name);
             assert_eq!(x.variability, variability(row.variability), "{}", x.name);
             assert_eq!(x.initial.as_deref(), row.initial.map(initial), "{}", x.name);
-            assert_eq!((x.unit.as_deref(), x.display_unit.as_deref()), (row.unit, row.display_unit), "{}", x.name);
-            assert_eq!((x.min, x.max, x.start, x.nominal), (row.min, row.max, row.start, row.nominal), "{}", x.name);
-            assert_eq!(x.declared_type.as_deref(), row.enumeration().map(|e| e.name), "{}", x.name);
-            assert_eq!(x.dimensions.iter().map(|d| d.start).collect::<Vec<_>>(), v.dimension.into_iter().collect::<Vec<_>>());
+            assert_eq!(
+                (x.unit.as_deref(), x.display_unit.as_deref()),
+                (row.unit, row.display_unit),
+                "{}",
+                x.name
+            );
+            assert_eq!(
+                (x.min, x.max, x.start, x.nominal),
+                (row.min, row.max, row.start, row.nominal),
+                "{}",
+                x.name
+            );
+            assert_eq!(
+                x.declared_type.as_deref(),
+                row.enumeration().map(|e| e.name),
+                "{}",
+                x.name
+            );
+            assert_eq!(
+                x.dimensions.iter().map(|d| d.start).collect::<Vec<_>>(),
+                v.dimension.into_iter().collect::<Vec<_>>()
+            );
             // derivative names the state's value reference (FMI 3.0), not an index.
             assert_eq!(x.derivative, row.derivative.and_then(|s| model.vr(s)), "{}", x.name);
         }
@@ -146,11 +173,23 @@ fn every_variable_is_the_table_s_row_under_its_reference() {
 #[test]
 fn the_half_car_has_two_arrays_of_six_and_time() {
     let doc = read(&crate::HALF_CAR);
-    let by_name: HashMap<&str, &Read> = doc.variables.list.iter().map(|e| e.parts().1).map(|r| (r.name.as_str(), r)).collect();
-    for (array, first) in [("modes.frequency", Var::ModesFrequency1), ("modes.dampingRatio", Var::ModesDampingRatio1)] {
+    let by_name: HashMap<&str, &Read> = doc
+        .variables
+        .list
+        .iter()
+        .map(|e| e.parts().1)
+        .map(|r| (r.name.as_str(), r))
+        .collect();
+    for (array, first) in [
+        ("modes.frequency", Var::ModesFrequency1),
+        ("modes.dampingRatio", Var::ModesDampingRatio1),
+    ] {
         let x = by_name[array];
         assert_eq!((x.vr, x.dimensions.len(), x.dimensions[0].start), (first as u32, 1, 6));
-        assert_eq!((x.causality.as_str(), x.initial.as_deref()), ("calculatedParameter", Some("calculated")));
+        assert_eq!(
+            (x.causality.as_str(), x.initial.as_deref()),
+            ("calculatedParameter", Some("calculated"))
+        );
         assert!(!by_name.contains_key(format!("{array}[1]").as_str()));
     }
     assert_eq!(by_name["modes.frequency"].unit.as_deref(), Some("Hz"));
@@ -163,11 +202,22 @@ fn the_half_car_has_two_arrays_of_six_and_time() {
 fn model_structure_follows_the_view_and_references_declared_variables() {
     for model in MODELS {
         let doc = read(model);
-        let declared: HashMap<u32, &Read> = doc.variables.list.iter().map(|e| e.parts().1).map(|r| (r.vr, r)).collect();
+        let declared: HashMap<u32, &Read> = doc
+            .variables
+            .list
+            .iter()
+            .map(|e| e.parts().1)
+            .map(|r| (r.vr, r))
+            .collect();
         let s = &doc.structure;
         let table = |v: &Unknown| model.variable(v.vr).unwrap();
         let outputs: Vec<u32> = s.outputs.iter().map(|u| u.vr).collect();
-        let expected: Vec<u32> = model.variables.iter().filter(|r| r.causality == Causality::Output).filter_map(|r| model.vr(r.var)).collect();
+        let expected: Vec<u32> = model
+            .variables
+            .iter()
+            .filter(|r| r.causality == Causality::Output)
+            .filter_map(|r| model.vr(r.var))
+            .collect();
         assert_eq!(outputs, expected, "{}: every output once", model.identifier);
         let derivatives: Vec<u32> = s.derivatives.iter().map(|u| u.vr).collect();
         let states: Vec<u32> = model.states().filter_map(|(_, d)| model.vr(d.var)).collect();
@@ -187,13 +237,20 @@ fn model_structure_follows_the_view_and_references_declared_variables() {
             assert_eq!(initial.contains(vr), exposed, "{}", x.name);
         }
         // The continuous states: what the listed derivatives are the derivatives of.
-        let state_refs: HashSet<u32> = s.derivatives.iter().filter_map(|u| declared[&u.vr].derivative).collect();
+        let state_refs: HashSet<u32> = s
+            .derivatives
+            .iter()
+            .filter_map(|u| declared[&u.vr].derivative)
+            .collect();
         assert_eq!(state_refs.len(), states.len());
         for u in s.outputs.iter().chain(&s.derivatives).chain(&s.initial_unknowns) {
             for d in u.refs() {
-                let known = declared.get(&d).unwrap_or_else(|| panic!("{}: {d} is not declared", model.identifier));
+                let known = declared
+                    .get(&d)
+                    .unwrap_or_else(|| panic!("{}: {d} is not declared", model.identifier));
                 assert!(
-                    matches!(known.causality.as_str(), "input" | "parameter" | "independent") || state_refs.contains(&d),
+                    matches!(known.causality.as_str(), "input" | "parameter" | "independent")
+                        || state_refs.contains(&d),
                     "{} depends on {}, which is no known",
                     table(u).name,
                     known.name
@@ -208,20 +265,56 @@ fn the_pack_declares_what_its_outputs_depend_on() {
     let pack = &crate::PACK;
     let doc = read(pack);
     let vr = |name: &str| pack.find(name).and_then(|v| pack.vr(v.var)).unwrap();
-    let deps = |name: &str| doc.structure.outputs.iter().find(|u| u.vr == vr(name)).map(Unknown::refs).unwrap();
+    let deps = |name: &str| {
+        doc.structure
+            .outputs
+            .iter()
+            .find(|u| u.vr == vr(name))
+            .map(Unknown::refs)
+            .unwrap()
+    };
     let force = deps("pack.force");
-    for known in ["chassis.z", "chassis.theta", "chassis.v", "chassis.omega", "battery.z", "battery.v", "control.front.coilCurrent", "current"] {
-        assert!(force.contains(&vr(known)), "pack.force should depend on {known}: {force:?}");
+    for known in [
+        "chassis.z",
+        "chassis.theta",
+        "chassis.v",
+        "chassis.omega",
+        "battery.z",
+        "battery.v",
+        "control.front.coilCurrent",
+        "current",
+    ] {
+        assert!(
+            force.contains(&vr(known)),
+            "pack.force should depend on {known}: {force:?}"
+        );
     }
     for other in ["mount.front.currentCommand", "mount.energy", "control.k", "vehicle.m_b"] {
-        assert!(!force.contains(&vr(other)), "pack.force does not depend on {other}: {force:?}");
+        assert!(
+            !force.contains(&vr(other)),
+            "pack.force does not depend on {other}: {force:?}"
+        );
     }
     assert!(!force.contains(&view::TIME_VALUE_REFERENCE), "the pack has no road");
     assert_eq!(deps("battery.z"), vec![vr("battery.z")]);
     let command = deps("control.front.currentCommand");
-    assert!(command.contains(&vr("mount.front.currentCommand")) && command.contains(&vr("control.epsilonH")) && command.contains(&vr("current")));
-    let initial = doc.structure.initial_unknowns.iter().find(|u| u.vr == vr("pack.force")).map(Unknown::refs).unwrap();
-    assert!(initial.contains(&vr("chassis.z")) && initial.contains(&vr("vehicle.m_b")) && !initial.contains(&vr("battery.z")));
+    assert!(
+        command.contains(&vr("mount.front.currentCommand"))
+            && command.contains(&vr("control.epsilonH"))
+            && command.contains(&vr("current"))
+    );
+    let initial = doc
+        .structure
+        .initial_unknowns
+        .iter()
+        .find(|u| u.vr == vr("pack.force"))
+        .map(Unknown::refs)
+        .unwrap();
+    assert!(
+        initial.contains(&vr("chassis.z"))
+            && initial.contains(&vr("vehicle.m_b"))
+            && !initial.contains(&vr("battery.z"))
+    );
 }
 
 #[test]
@@ -229,9 +322,19 @@ fn the_body_s_road_is_a_function_of_time() {
     let body = &crate::BODY;
     let doc = read(body);
     let vr = |name: &str| body.find(name).and_then(|v| body.vr(v.var)).unwrap();
-    let deps = |name: &str| doc.structure.outputs.iter().find(|u| u.vr == vr(name)).map(Unknown::refs).unwrap();
+    let deps = |name: &str| {
+        doc.structure
+            .outputs
+            .iter()
+            .find(|u| u.vr == vr(name))
+            .map(Unknown::refs)
+            .unwrap()
+    };
     assert_eq!(deps("road.front.height"), vec![view::TIME_VALUE_REFERENCE]);
-    assert!(deps("wheel.front.a").contains(&view::TIME_VALUE_REFERENCE) && deps("wheel.front.a").contains(&vr("wheel.front.z")));
+    assert!(
+        deps("wheel.front.a").contains(&view::TIME_VALUE_REFERENCE)
+            && deps("wheel.front.a").contains(&vr("wheel.front.z"))
+    );
     assert!(deps("chassis.a").contains(&vr("pack.force")) && !deps("chassis.a").contains(&view::TIME_VALUE_REFERENCE));
 }
 
