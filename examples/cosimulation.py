@@ -82,9 +82,12 @@ class Slave:
         unzipdir = fmpy.extract(str(fmu_path), unzipdir=str(Path(tmpdir) / instance_name))
         self.vr = {v.name: v.valueReference for v in self.md.modelVariables}
         self.types = {v.name: v.type for v in self.md.modelVariables}
-        self.fmu = FMU2Slave(guid=self.md.guid, unzipDirectory=unzipdir,
-                             modelIdentifier=self.md.coSimulation.modelIdentifier,
-                             instanceName=instance_name)
+        self.fmu = FMU2Slave(
+            guid=self.md.guid,
+            unzipDirectory=unzipdir,
+            modelIdentifier=self.md.coSimulation.modelIdentifier,
+            instanceName=instance_name,
+        )
         # The project's one long-lived callback struct (see mrbd.fmi_logging).
         self.fmu.instantiate(callbacks=fmi_logging.callbacks())
 
@@ -112,7 +115,9 @@ class Slave:
         for the next step (None leaves them unset)."""
         self.fmu.setReal(self.refs(names), [float(x) for x in values])
         if derivatives is not None:
-            self.fmu.setRealInputDerivatives(self.refs(names), [1] * len(names), [float(x) for x in derivatives])
+            self.fmu.setRealInputDerivatives(
+                self.refs(names), [1] * len(names), [float(x) for x in derivatives]
+            )
 
     def free(self):
         self.fmu.terminate()
@@ -252,9 +257,13 @@ def plot(coupled, monolithic, path, title):
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--step", type=float, default=1e-3, help="communication step [s] (default 1e-3)")
-    parser.add_argument("--mode", choices=MODES, default="derivatives", help="input exchange (default derivatives)")
+    parser.add_argument(
+        "--mode", choices=MODES, default="derivatives", help="input exchange (default derivatives)"
+    )
     parser.add_argument("--stop-time", type=float, default=20.0, help="end of the run [s] (default 20)")
-    parser.add_argument("--out", type=Path, default=DEFAULT_OUT, help=f"folder of the PNG (default {DEFAULT_OUT})")
+    parser.add_argument(
+        "--out", type=Path, default=DEFAULT_OUT, help=f"folder of the PNG (default {DEFAULT_OUT})"
+    )
     parser.add_argument("--fmu-dir", type=Path, default=FMU_DIR, help="folder with the three .fmu files")
     args = parser.parse_args(argv)
     for name in ("HalfCarBody", "MRBDPack", "MRBDHalfCar"):
@@ -262,11 +271,15 @@ def main(argv=None):
             parser.error(f"{args.fmu_dir / name}.fmu is missing: build it with bash validation/build_fmu.sh")
     coupled = run_coupled(args.step, args.mode, args.stop_time, args.fmu_dir)
     monolithic = run_monolithic(args.step, args.stop_time, args.fmu_dir)
-    print(f"{SPEED_KMH:g} km/h, {CURRENT_A:g} A, {args.stop_time:g} s, step {args.step:g} s, mode {args.mode}")
+    print(
+        f"{SPEED_KMH:g} km/h, {CURRENT_A:g} A, {args.stop_time:g} s, step {args.step:g} s, mode {args.mode}"
+    )
     print("largest difference from the monolithic FMU, as a fraction of its peak:")
     for name, err in relative_errors(coupled, monolithic).items():
         print(f"  {name:12s} {err:.3e}  ({100 * err:.4f} % of peak)")
-    title = f"{SPEED_KMH:g} km/h, {CURRENT_A:g} A: co-simulation ({args.mode}, h = {args.step:g} s) vs monolithic"
+    title = (
+        f"{SPEED_KMH:g} km/h, {CURRENT_A:g} A: co-simulation ({args.mode}, h = {args.step:g} s) vs monolithic"
+    )
     png = plot(coupled, monolithic, args.out / f"cosimulation_{args.mode}_{args.step:g}s.png", title)
     print(f"plot: {png}")
 

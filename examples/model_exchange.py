@@ -42,12 +42,23 @@ DEFAULT_OUT = REPO_ROOT / "target" / "model_exchange"
 
 # The Co-Simulation example beside this file (a script, not a module of the package): its
 # monolithic reference, plot and error measure are reused here.
-_spec = importlib.util.spec_from_file_location("cosimulation", Path(__file__).resolve().parent / "cosimulation.py")
+_spec = importlib.util.spec_from_file_location(
+    "cosimulation", Path(__file__).resolve().parent / "cosimulation.py"
+)
 _cosimulation = importlib.util.module_from_spec(_spec)
 _spec.loader.exec_module(_cosimulation)
-CHASSIS, COMPARED, CURRENT_A, PACK, SPEED_KMH = (_cosimulation.CHASSIS, _cosimulation.COMPARED, _cosimulation.CURRENT_A,
-                                                 _cosimulation.PACK, _cosimulation.SPEED_KMH)
-plot, relative_errors, run_monolithic = _cosimulation.plot, _cosimulation.relative_errors, _cosimulation.run_monolithic
+CHASSIS, COMPARED, CURRENT_A, PACK, SPEED_KMH = (
+    _cosimulation.CHASSIS,
+    _cosimulation.COMPARED,
+    _cosimulation.CURRENT_A,
+    _cosimulation.PACK,
+    _cosimulation.SPEED_KMH,
+)
+plot, relative_errors, run_monolithic = (
+    _cosimulation.plot,
+    _cosimulation.relative_errors,
+    _cosimulation.run_monolithic,
+)
 
 RTOL = 1e-10
 
@@ -67,8 +78,12 @@ class ModelExchangeFmu:
         self.vr = {v.name: v.valueReference for v in self.md.modelVariables}
         self.types = {v.name: v.type for v in self.md.modelVariables}
         self.nx = len(self.md.derivatives)
-        self.fmu = FMU2Model(guid=self.md.guid, unzipDirectory=unzipdir,
-                             modelIdentifier=self.md.modelExchange.modelIdentifier, instanceName=instance_name)
+        self.fmu = FMU2Model(
+            guid=self.md.guid,
+            unzipDirectory=unzipdir,
+            modelIdentifier=self.md.modelExchange.modelIdentifier,
+            instanceName=instance_name,
+        )
         self.fmu.instantiate(callbacks=fmi_logging.callbacks())
         self._x = (C.c_double * self.nx)()
         self._dx = (C.c_double * self.nx)()
@@ -157,7 +172,9 @@ class CoupledSystem:
         return np.concatenate([self.body.states(), self.pack.states()])
 
 
-def run_coupled(stop_time, fmu_dir=FMU_DIR, speed_kmh=SPEED_KMH, current=CURRENT_A, output_interval=1e-3, rtol=RTOL):
+def run_coupled(
+    stop_time, fmu_dir=FMU_DIR, speed_kmh=SPEED_KMH, current=CURRENT_A, output_interval=1e-3, rtol=RTOL
+):
     """HalfCarBody + MRBDPack from 0 to stop_time as one ODE.
 
     Returns {"time": the output grid, name: values} for the chassis outputs,
@@ -183,7 +200,9 @@ def run_coupled(stop_time, fmu_dir=FMU_DIR, speed_kmh=SPEED_KMH, current=CURRENT
             while True:
                 next_event = min((e for e in events if e is not None), default=None)
                 t_end = stop_time if next_event is None else min(next_event, stop_time)
-                solution = solve_ivp(system.rhs, (t, t_end), x, method="DOP853", rtol=rtol, atol=atol, dense_output=True)
+                solution = solve_ivp(
+                    system.rhs, (t, t_end), x, method="DOP853", rtol=rtol, atol=atol, dense_output=True
+                )
                 if not solution.success:
                     raise RuntimeError(f"solve_ivp failed at t = {solution.t[-1]} s: {solution.message}")
                 # The segment's start is recorded after the event that began it (the right limit).
@@ -210,21 +229,31 @@ def run_coupled(stop_time, fmu_dir=FMU_DIR, speed_kmh=SPEED_KMH, current=CURRENT
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--stop-time", type=float, default=20.0, help="end of the run [s] (default 20)")
-    parser.add_argument("--rtol", type=float, default=RTOL, help=f"solve_ivp's relative tolerance (default {RTOL:g})")
-    parser.add_argument("--out", type=Path, default=DEFAULT_OUT, help=f"folder of the PNG (default {DEFAULT_OUT})")
+    parser.add_argument(
+        "--rtol", type=float, default=RTOL, help=f"solve_ivp's relative tolerance (default {RTOL:g})"
+    )
+    parser.add_argument(
+        "--out", type=Path, default=DEFAULT_OUT, help=f"folder of the PNG (default {DEFAULT_OUT})"
+    )
     parser.add_argument("--fmu-dir", type=Path, default=FMU_DIR, help="folder with the three .fmu files")
     args = parser.parse_args(argv)
     for name in ("HalfCarBody", "MRBDPack", "MRBDHalfCar"):
         if not (args.fmu_dir / f"{name}.fmu").is_file():
             parser.error(f"{args.fmu_dir / name}.fmu is missing: build it with bash validation/build_fmu.sh")
-    print(f"integrating HalfCarBody + MRBDPack as one ODE over {args.stop_time:g} s (DOP853, rtol {args.rtol:g}) ...")
+    print(
+        f"integrating HalfCarBody + MRBDPack as one ODE over {args.stop_time:g} s (DOP853, rtol {args.rtol:g}) ..."
+    )
     coupled, rhs_calls = run_coupled(args.stop_time, args.fmu_dir, rtol=args.rtol)
     monolithic = run_monolithic(1e-3, args.stop_time, args.fmu_dir, tolerance=1e-10)
     print(f"{SPEED_KMH:g} km/h, {CURRENT_A:g} A, {args.stop_time:g} s: {rhs_calls} right-hand sides")
-    print("largest difference from the monolithic FMU (Co-Simulation, solver.tolerance 1e-10), as a fraction of its peak:")
+    print(
+        "largest difference from the monolithic FMU (Co-Simulation, solver.tolerance 1e-10), as a fraction of its peak:"
+    )
     for name, err in relative_errors(coupled, monolithic).items():
         print(f"  {name:12s} {err:.3e}")
-    title = f"{SPEED_KMH:g} km/h, {CURRENT_A:g} A: Model Exchange (one DOP853, rtol {args.rtol:g}) vs monolithic"
+    title = (
+        f"{SPEED_KMH:g} km/h, {CURRENT_A:g} A: Model Exchange (one DOP853, rtol {args.rtol:g}) vs monolithic"
+    )
     png = plot(coupled, monolithic, args.out / f"model_exchange_rtol{args.rtol:g}.png", title)
     print(f"plot: {png}")
     assert set(COMPARED) <= set(coupled)

@@ -20,21 +20,29 @@ CI = os.environ.get("CI", "").lower() in ("true", "1", "yes")
 
 def pytest_configure(config):
     config.addinivalue_line(
-        "markers", "skip_allowed_in_ci(reason): the test may skip with CI=true; the reason says why")
+        "markers", "skip_allowed_in_ci(reason): the test may skip with CI=true; the reason says why"
+    )
 
 
 def _failed_in_ci(report):
     """Turns a skip report into a failure that gives the skip's reason."""
     reason = report.longrepr[2] if isinstance(report.longrepr, tuple) else str(report.longrepr)
     report.outcome = "failed"
-    report.longrepr = (f"skipped with CI={os.environ.get('CI')}, but the test command promises what this "
-                       f"needs (mark it skip_allowed_in_ci if it does not): {reason}")
+    report.longrepr = (
+        f"skipped with CI={os.environ.get('CI')}, but the test command promises what this "
+        f"needs (mark it skip_allowed_in_ci if it does not): {reason}"
+    )
 
 
 @pytest.hookimpl(hookwrapper=True)
 def pytest_runtest_makereport(item, call):
     report = (yield).get_result()
-    if CI and report.skipped and not hasattr(report, "wasxfail") and not item.get_closest_marker("skip_allowed_in_ci"):
+    if (
+        CI
+        and report.skipped
+        and not hasattr(report, "wasxfail")
+        and not item.get_closest_marker("skip_allowed_in_ci")
+    ):
         _failed_in_ci(report)
 
 

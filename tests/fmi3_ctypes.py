@@ -84,8 +84,22 @@ SIGNATURES = {
     "fmi3ActivateModelPartition": (_status, [P, VR, D]),
 }
 #: The value types; each has fmi3Get<T> and fmi3Set<T> (Binary and Clock are declared above).
-VALUE_TYPES = ("Float32", "Float64", "Int8", "UInt8", "Int16", "UInt16", "Int32", "UInt32", "Int64", "UInt64",
-               "Boolean", "String", "Binary", "Clock")
+VALUE_TYPES = (
+    "Float32",
+    "Float64",
+    "Int8",
+    "UInt8",
+    "Int16",
+    "UInt16",
+    "Int32",
+    "UInt32",
+    "Int64",
+    "UInt64",
+    "Boolean",
+    "String",
+    "Binary",
+    "Clock",
+)
 for _t in VALUE_TYPES:
     SIGNATURES.setdefault(f"fmi3Get{_t}", (_status, _getset))
     SIGNATURES.setdefault(f"fmi3Set{_t}", (_status, _getset))
@@ -99,7 +113,9 @@ LOG_MESSAGE = C.CFUNCTYPE(None, P, C.c_int, C.c_char_p, C.c_char_p)
 
 
 def _log(env, status, category, message):
-    MESSAGES3.append((env or 0, status, (category or b"").decode(), (message or b"").decode("utf-8", "replace")))
+    MESSAGES3.append(
+        (env or 0, status, (category or b"").decode(), (message or b"").decode("utf-8", "replace"))
+    )
 
 
 #: Module-level, so it outlives every instance that keeps it.
@@ -137,8 +153,12 @@ def bools(n):
 ME, CS = "ME", "CS"
 #: The states each interface reaches here, with the standard's names.
 STATE_NAMES = {
-    "instantiated": "Instantiated", "initializationMode": "Initialization Mode", "eventMode": "Event Mode",
-    "continuousTimeMode": "Continuous-Time Mode", "stepMode": "Step Mode", "terminated": "Terminated",
+    "instantiated": "Instantiated",
+    "initializationMode": "Initialization Mode",
+    "eventMode": "Event Mode",
+    "continuousTimeMode": "Continuous-Time Mode",
+    "stepMode": "Step Mode",
+    "terminated": "Terminated",
     "error": "an error state",
 }
 STATES = {
@@ -155,10 +175,13 @@ class Inst3:
         self.number = next(_numbers)
         env = P(self.number)
         if interface == ME:
-            self.c = lib.fmi3InstantiateModelExchange(b"misuse3", token.encode(), None, False, logging_on, env, LOGGER)
+            self.c = lib.fmi3InstantiateModelExchange(
+                b"misuse3", token.encode(), None, False, logging_on, env, LOGGER
+            )
         else:
-            self.c = lib.fmi3InstantiateCoSimulation(b"misuse3", token.encode(), None, False, logging_on, False, False,
-                                                     None, 0, env, LOGGER, None)
+            self.c = lib.fmi3InstantiateCoSimulation(
+                b"misuse3", token.encode(), None, False, logging_on, False, False, None, 0, env, LOGGER, None
+            )
         assert self.c, f"instantiation failed: {self.all_logged()}"
         self.freed = False
         self.time = 0.0
@@ -169,7 +192,7 @@ class Inst3:
         self._mark = len(MESSAGES3)
 
     def logged(self):
-        return [m for m in MESSAGES3[self._mark:] if m[0] == self.number]
+        return [m for m in MESSAGES3[self._mark :] if m[0] == self.number]
 
     def all_logged(self):
         return [m[3] for m in MESSAGES3 if m[0] == self.number]
@@ -191,8 +214,16 @@ class Inst3:
     def step(self, h, at=None):
         flags = bools(3)
         last = D(-1.0)
-        status = self.lib.fmi3DoStep(self.c, self.time if at is None else at, h, True, C.byref(flags, 0),
-                                     C.byref(flags, 1), C.byref(flags, 2), C.byref(last))
+        status = self.lib.fmi3DoStep(
+            self.c,
+            self.time if at is None else at,
+            h,
+            True,
+            C.byref(flags, 0),
+            C.byref(flags, 1),
+            C.byref(flags, 2),
+            C.byref(last),
+        )
         if status == OK:
             self.time = last.value
         return status
@@ -211,7 +242,10 @@ class Inst3:
             assert self.lib.fmi3GetContinuousStateDerivatives(self.c, dx, nx) == OK
             self.time += h
             assert self.lib.fmi3SetTime(self.c, self.time) == OK
-            assert self.lib.fmi3SetContinuousStates(self.c, doubles(*[a + h * b for a, b in zip(x, dx)]), nx) == OK
+            assert (
+                self.lib.fmi3SetContinuousStates(self.c, doubles(*[a + h * b for a, b in zip(x, dx)]), nx)
+                == OK
+            )
 
     def get_float64(self, vrs, n_values=None):
         n = len(vrs) if n_values is None else n_values

@@ -25,9 +25,16 @@ import time
 from pathlib import Path
 
 FLAGS = [
-    "--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
-    "--disable-background-networking", "--disable-component-update", "--disable-sync",
-    "--hide-scrollbars", "--remote-debugging-pipe",
+    "--headless",
+    "--no-sandbox",
+    "--disable-gpu",
+    "--disable-quic",
+    "--no-first-run",
+    "--disable-background-networking",
+    "--disable-component-update",
+    "--disable-sync",
+    "--hide-scrollbars",
+    "--remote-debugging-pipe",
 ]
 
 
@@ -51,8 +58,9 @@ class Page:
 
     def evaluate(self, expression):
         """The JSON-serialisable value of a JavaScript expression."""
-        result = self.call("Runtime.evaluate", {"expression": expression, "returnByValue": True,
-                                                "awaitPromise": True})
+        result = self.call(
+            "Runtime.evaluate", {"expression": expression, "returnByValue": True, "awaitPromise": True}
+        )
         if "exceptionDetails" in result:
             raise ProtocolError(f"{expression!r} threw: {result['exceptionDetails']}")
         return result["result"].get("value")
@@ -60,8 +68,10 @@ class Page:
     def screenshot(self, path: Path, width=1200):
         """A PNG of the whole page, `width` CSS pixels wide."""
         height = self.evaluate("Math.ceil(document.documentElement.scrollHeight)")
-        self.call("Emulation.setDeviceMetricsOverride",
-                  {"width": width, "height": min(int(height), 16000), "deviceScaleFactor": 1, "mobile": False})
+        self.call(
+            "Emulation.setDeviceMetricsOverride",
+            {"width": width, "height": min(int(height), 16000), "deviceScaleFactor": 1, "mobile": False},
+        )
         shot = self.call("Page.captureScreenshot", {"format": "png", "captureBeyondViewport": True})
         path.write_bytes(base64.b64decode(shot["data"]))
         return path
@@ -92,8 +102,12 @@ class HeadlessChromium:
         self._process = subprocess.Popen(
             [self.executable, *FLAGS, f"--user-data-dir={self._profile}", "about:blank"],
             # 3 and 4 survive the closing of inherited descriptors, which runs after wire_fds.
-            pass_fds=(3, 4), preexec_fn=wire_fds,
-            stdin=subprocess.DEVNULL, stdout=self._log, stderr=self._log)
+            pass_fds=(3, 4),
+            preexec_fn=wire_fds,
+            stdin=subprocess.DEVNULL,
+            stdout=self._log,
+            stderr=self._log,
+        )
         os.close(to_browser_r)
         os.close(from_browser_w)
         return self

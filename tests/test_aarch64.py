@@ -24,7 +24,9 @@ def test_aarch64_results_under_qemu_match_linux64(fmu_path, unzipdir, model_desc
     if ARM_SO not in zipfile.ZipFile(fmu_path).namelist():
         pytest.skip(f"{fmu_path.name} has no {ARM_SO} (packaging/install_toolchains.sh printed why)")
     so = Path(unzipdir) / "binaries" / "linux64" / "MRBDHalfCar.so"
-    report, worst = run_check(SCRIPT, ["--fmu", fmu_path, "--so", so, "--arm-so", Path(unzipdir) / ARM_SO], timeout=600)
+    report, worst = run_check(
+        SCRIPT, ["--fmu", fmu_path, "--so", so, "--arm-so", Path(unzipdir) / ARM_SO], timeout=600
+    )
     outputs = sum(v.causality == "output" for v in model_description.modelVariables)
     assert report.count(f"2000 steps, {outputs} outputs, ") == 2 and ", 0 non-OK statuses" in report, report
     assert worst <= TOLERANCE, report
@@ -39,8 +41,24 @@ def test_arm_only_fmu_carries_the_aarch64_binary_in_linux64(fmu_path, tmp_path):
     if ARM_SO not in shipped.namelist():
         pytest.skip(f"{fmu_path.name} has no {ARM_SO} (packaging/install_toolchains.sh printed why)")
     out = tmp_path / "MRBDHalfCar.fmu"
-    subprocess.run(["cargo", "run", "--release", "--quiet", "-p", "packaging", "--", "--aarch64-in-linux64", "--out", str(out)],
-                   cwd=ROOT, check=True, capture_output=True, timeout=900)
+    subprocess.run(
+        [
+            "cargo",
+            "run",
+            "--release",
+            "--quiet",
+            "-p",
+            "packaging",
+            "--",
+            "--aarch64-in-linux64",
+            "--out",
+            str(out),
+        ],
+        cwd=ROOT,
+        check=True,
+        capture_output=True,
+        timeout=900,
+    )
     arm = zipfile.ZipFile(out)
     assert [n for n in arm.namelist() if n.startswith("binaries/")] == ["binaries/linux64/MRBDHalfCar.so"]
     assert arm.read("binaries/linux64/MRBDHalfCar.so") == shipped.read(ARM_SO)  # the same aarch64 binary

@@ -40,7 +40,9 @@ def objdump(flag, path):
 def test_linux_binary_is_built_for_its_machine(linux_binary):
     folder, path = linux_binary
     header = path.read_bytes()[:20]
-    assert header[:4] == b"\x7fELF" and header[4] == 2 and header[5] == 1, "not a 64-bit little-endian ELF file"
+    assert header[:4] == b"\x7fELF" and header[4] == 2 and header[5] == 1, (
+        "not a 64-bit little-endian ELF file"
+    )
     (machine,) = struct.unpack_from("<H", header, 18)
     assert machine == LINUX[folder][0], f"{folder} holds an ELF file for machine {machine}"
 
@@ -48,8 +50,12 @@ def test_linux_binary_is_built_for_its_machine(linux_binary):
 def test_linux_binary_needs_glibc_2_17_at_most(linux_binary):
     folder, path = linux_binary
     if shutil.which("cargo-zigbuild", path=str(ROOT / ".venv" / "bin")) is None:
-        pytest.skip("cargo-zigbuild is not installed (packaging/install_toolchains.sh): linux64 was built natively")
-    versions = {tuple(int(p) for p in v.split(".")) for v in re.findall(r"GLIBC_([0-9.]+)", objdump("-T", path))}
+        pytest.skip(
+            "cargo-zigbuild is not installed (packaging/install_toolchains.sh): linux64 was built natively"
+        )
+    versions = {
+        tuple(int(p) for p in v.split(".")) for v in re.findall(r"GLIBC_([0-9.]+)", objdump("-T", path))
+    }
     assert versions and max(versions) <= (2, 17), (folder, sorted(versions)[-3:])
 
 
@@ -65,7 +71,10 @@ def test_linux_binary_exports_exactly_the_fmi2_functions(linux_binary):
     # Defined global symbols of the dynamic table: "<addr> g    DF .text <size> <name>".
     exports = [l.split()[-1] for l in objdump("-T", path).splitlines() if " g " in l and "*UND*" not in l]
     assert sorted(exports) == sorted(EXPORTED), (
-        folder, sorted(set(exports) - set(EXPORTED)), sorted(set(EXPORTED) - set(exports)))
+        folder,
+        sorted(set(exports) - set(EXPORTED)),
+        sorted(set(EXPORTED) - set(exports)),
+    )
 
 
 def test_documentation_lists_the_binaries(fmu_path):

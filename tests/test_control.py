@@ -13,11 +13,19 @@ PASSIVE, SEMI_ACTIVE, EXTERNAL = 1, 2, 3
 V20 = 20 / 3.6
 I_MAX = 2.0
 EPSILON_H = 1e3  # N^2, control.epsilonH default
-TAU = 0.01       # s, control.coilTimeConstant default
+TAU = 0.01  # s, control.coilTimeConstant default
 # The reference at rtol 1e-8 is within ~2e-6 of the peak of its rtol-1e-12 run over 20 s.
 REF_TOL = dict(rtol=1e-8, atol=1e-10)
-COMPARED = ("battery.a", "battery.z", "mount.front.force", "mount.rear.force",
-            "mount.front.current", "mount.rear.current", "control.surface", "control.forceDemand")
+COMPARED = (
+    "battery.a",
+    "battery.z",
+    "mount.front.force",
+    "mount.rear.force",
+    "mount.front.current",
+    "mount.rear.current",
+    "control.surface",
+    "control.forceDemand",
+)
 RECORDED = COMPARED + ("control.front.currentCommand", "control.rear.currentCommand")
 
 
@@ -43,8 +51,12 @@ def semi_active(unzipdir, model_description):
 
 def test_currents_stay_in_range(semi_active):
     fmu, _ = semi_active
-    for key in ("mount.front.current", "mount.rear.current",
-                "control.front.currentCommand", "control.rear.currentCommand"):
+    for key in (
+        "mount.front.current",
+        "mount.rear.current",
+        "control.front.currentCommand",
+        "control.rear.currentCommand",
+    ):
         assert np.all((fmu[key] >= 0.0) & (fmu[key] <= I_MAX)), key
         assert fmu[key].min() < 0.1 and fmu[key].max() > 1.9, key  # the law switches
 
@@ -75,16 +87,19 @@ def test_semi_active_matches_the_reference(semi_active, name):
 
 def test_semi_active_is_not_the_passive_run(semi_active, unzipdir, model_description):
     fmu, _ = semi_active
-    passive = run(unzipdir, model_description, {"current": 2.0}, 20.0, "passive-2A",
-                  names=("battery.a",))
+    passive = run(unzipdir, model_description, {"current": 2.0}, 20.0, "passive-2A", names=("battery.a",))
     assert peak_error(fmu["battery.a"], passive["battery.a"]) > 0.05
 
 
 def test_external_command_is_clamped_with_one_warning(make_instance):
     d = make_instance("external-clamp")
     d.initialize({"speed": V20, "control.mode": EXTERNAL})
-    names = ["control.front.currentCommand", "control.rear.currentCommand",
-             "mount.front.current", "mount.rear.current"]
+    names = [
+        "control.front.currentCommand",
+        "control.rear.currentCommand",
+        "mount.front.current",
+        "mount.rear.current",
+    ]
     for k, (front, rear) in enumerate([(3.0, -1.0), (2.5, -0.5), (1e3, -1e3)] * 10):
         d.set_values({"mount.front.currentCommand": front, "mount.rear.currentCommand": rear})
         d.step(0.01)
@@ -99,9 +114,14 @@ def test_external_command_is_clamped_with_one_warning(make_instance):
 
 def test_external_constant_command_settles_to_the_passive_result(unzipdir, model_description):
     names = ("battery.z", "mount.front.current", "mount.rear.current")
-    ext = run(unzipdir, model_description,
-              {"control.mode": EXTERNAL, "mount.front.currentCommand": 1.0,
-               "mount.rear.currentCommand": 1.0}, 6.0, "external-1A", names=names)
+    ext = run(
+        unzipdir,
+        model_description,
+        {"control.mode": EXTERNAL, "mount.front.currentCommand": 1.0, "mount.rear.currentCommand": 1.0},
+        6.0,
+        "external-1A",
+        names=names,
+    )
     passive = run(unzipdir, model_description, {"current": 1.0}, 6.0, "passive-1A", names=names)
     t = ext["time"]
     for key in ("mount.front.current", "mount.rear.current"):
@@ -111,41 +131,74 @@ def test_external_constant_command_settles_to_the_passive_result(unzipdir, model
         assert np.max(np.abs(ext[key] - passive[key] - np.exp(-t / TAU))) < 1e-8, key
         assert np.max(np.abs(ext[key] - passive[key])[t >= 10 * TAU]) < 1e-4, key
     diff = np.abs(ext["battery.z"] - passive["battery.z"]) / np.max(np.abs(passive["battery.z"]))
-    assert np.max(diff[t < 1.0]) > 1e-5                          # the start-up at 2 A shows...
+    assert np.max(diff[t < 1.0]) > 1e-5  # the start-up at 2 A shows...
     assert np.max(diff[t > 5.0]) < 1e-2 * np.max(diff[t < 1.0])  # ...and dies away
 
 
 def test_external_command_matches_the_reference(unzipdir, model_description):
     command = (1.5, 0.4)
-    fmu = run(unzipdir, model_description,
-              {"control.mode": EXTERNAL, "mount.front.currentCommand": command[0],
-               "mount.rear.currentCommand": command[1]}, 4.0, "external-ref")
+    fmu = run(
+        unzipdir,
+        model_description,
+        {
+            "control.mode": EXTERNAL,
+            "mount.front.currentCommand": command[0],
+            "mount.rear.currentCommand": command[1],
+        },
+        4.0,
+        "external-ref",
+    )
     ref = cr.simulate(fmu["time"], speed=V20, mode="external", command=command, **REF_TOL)
-    for name in ("battery.a", "battery.z", "mount.front.force", "mount.rear.force",
-                 "mount.front.current", "mount.rear.current"):
+    for name in (
+        "battery.a",
+        "battery.z",
+        "mount.front.force",
+        "mount.rear.force",
+        "mount.front.current",
+        "mount.rear.current",
+    ):
         # Measured: at most 7.6e-8 of the peak.
         assert peak_error(fmu[name], ref[name]) < 1e-6, name
     assert np.all(fmu["control.front.currentCommand"] == 1.5)
 
 
-GAINS = {"control.lambda": 3.0, "control.k": 40.0, "control.Gamma": 20.0,
-         "control.boundaryLayer": 1.0, "control.sigma1": 1e-4, "control.sigma2": 1e3,
-         "control.initialMassRatio": 0.6, "control.epsilonH": 1e5, "control.coilTimeConstant": 0.05}
+GAINS = {
+    "control.lambda": 3.0,
+    "control.k": 40.0,
+    "control.Gamma": 20.0,
+    "control.boundaryLayer": 1.0,
+    "control.sigma1": 1e-4,
+    "control.sigma2": 1e3,
+    "control.initialMassRatio": 0.6,
+    "control.epsilonH": 1e5,
+    "control.coilTimeConstant": 0.05,
+}
 
 
 @pytest.mark.parametrize("name", GAINS)
 def test_every_controller_setting_changes_the_result(semi_active, unzipdir, model_description, name):
-    fmu = run(unzipdir, model_description, {"control.mode": SEMI_ACTIVE, name: GAINS[name]}, 2.0,
-              f"setting-{name}", names=("battery.a",))
-    base = semi_active[0]["battery.a"][:fmu["time"].size]
+    fmu = run(
+        unzipdir,
+        model_description,
+        {"control.mode": SEMI_ACTIVE, name: GAINS[name]},
+        2.0,
+        f"setting-{name}",
+        names=("battery.a",),
+    )
+    base = semi_active[0]["battery.a"][: fmu["time"].size]
     assert peak_error(fmu["battery.a"], base) > 1e-3
 
 
 # sigma1 = 1e-4 drives rho_hat onto its floor 0.2/m_b within ~1 s and holds it there.
 @pytest.mark.parametrize("name,value", [("k", 40.0), ("sigma1", 1e-4)])
 def test_a_changed_gain_is_the_reference_with_that_gain(unzipdir, model_description, name, value):
-    fmu = run(unzipdir, model_description, {"control.mode": SEMI_ACTIVE, f"control.{name}": value},
-              3.0, f"gain-{name}")
+    fmu = run(
+        unzipdir,
+        model_description,
+        {"control.mode": SEMI_ACTIVE, f"control.{name}": value},
+        3.0,
+        f"gain-{name}",
+    )
     ref = cr.simulate(fmu["time"], speed=V20, control={name: value}, **REF_TOL)
     for name in ("battery.a", "mount.front.force", "mount.rear.current", "control.forceDemand"):
         assert peak_error(fmu[name], ref[name]) < 1e-4, name

@@ -46,8 +46,14 @@ def test_current_rule_is_reference_models():
 def test_at_rest_the_motion_stays_at_rest_and_the_coils_settle_at_half_current():
     t = np.linspace(0.0, 0.2, 201)
     r = cr.simulate(t, amplitude=0.0)
-    adapting = ("mount.front.current", "mount.rear.current", "control.front.currentCommand",
-                "control.rear.currentCommand", "control.rhoHat", "time")
+    adapting = (
+        "mount.front.current",
+        "mount.rear.current",
+        "control.front.currentCommand",
+        "control.rear.currentCommand",
+        "control.rhoHat",
+        "time",
+    )
     for key in set(cr.OUTPUT_KEYS) - set(adapting):
         assert np.all(r[key] == 0.0), key
     # u = 0 gives H = 1/2 exactly, so I_cmd = 1 A and the lag decays from 2 A.
@@ -86,10 +92,16 @@ def test_each_mount_uses_its_own_current():
     r = cr.simulate(t, mode="external", command=(lambda s: 0.3 + 0.5 * s, 0.0), **FAST)
     for side in ("front", "rear"):
         force = r[f"mount.{side}.force"]
-        expected = np.array([2 * rm.mre_pad_force(d, dd, rm.mre_params("optimized", i))
-                             for d, dd, i in zip(r[f"mount.{side}.deflection"],
-                                                 r[f"mount.{side}.deflectionRate"],
-                                                 r[f"mount.{side}.current"])])
+        expected = np.array(
+            [
+                2 * rm.mre_pad_force(d, dd, rm.mre_params("optimized", i))
+                for d, dd, i in zip(
+                    r[f"mount.{side}.deflection"],
+                    r[f"mount.{side}.deflectionRate"],
+                    r[f"mount.{side}.current"],
+                )
+            ]
+        )
         assert np.max(np.abs(force - expected)) < 1e-12 * np.max(np.abs(force)), side
     assert r["mount.rear.current"][-1] < 1e-6 < 1.0 < r["mount.front.current"][-1]
     total = r["mount.front.force"] + r["mount.rear.force"]
@@ -98,8 +110,12 @@ def test_each_mount_uses_its_own_current():
 
 def test_currents_and_commands_stay_in_range(semi_active):
     r = semi_active
-    for key in ("mount.front.current", "mount.rear.current",
-                "control.front.currentCommand", "control.rear.currentCommand"):
+    for key in (
+        "mount.front.current",
+        "mount.rear.current",
+        "control.front.currentCommand",
+        "control.rear.currentCommand",
+    ):
         assert np.all((r[key] >= 0.0) & (r[key] <= 2.0)), key
         assert r[key].min() < 0.1 and r[key].max() > 1.9, key  # the law does switch
 
@@ -174,12 +190,14 @@ def test_energy_audit_with_the_coil_current_work(semi_active):
     assert np.max(np.abs(r["residual"] - r["field_work"])) > 1e3 * np.max(np.abs(r["residual"]))
 
 
-@pytest.mark.parametrize("gain,value", [("k", 40.0), ("lambda", 3.0), ("coilTimeConstant", 0.05),
-                                        ("epsilonH", 1e5), ("Gamma", 20.0)])
+@pytest.mark.parametrize(
+    "gain,value",
+    [("k", 40.0), ("lambda", 3.0), ("coilTimeConstant", 0.05), ("epsilonH", 1e5), ("Gamma", 20.0)],
+)
 def test_every_gain_changes_the_result(semi_active, gain, value):
     t = np.linspace(0.0, 1.5, 1501)
     r = cr.simulate(t, control={gain: value}, **FAST)
-    base = semi_active["battery.a"][::10][:t.size]
+    base = semi_active["battery.a"][::10][: t.size]
     assert peak_error(r["battery.a"], base) > 1e-2
 
 

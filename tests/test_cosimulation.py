@@ -29,7 +29,9 @@ SSP_PATH = ROOT / "target" / "fmu" / "MRBDSystem.ssp"
 def fmu_dir():
     for name in ("HalfCarBody", "MRBDPack", "MRBDHalfCar"):
         if not (cosimulation.FMU_DIR / f"{name}.fmu").is_file():
-            pytest.fail(f"{name}.fmu is missing in {cosimulation.FMU_DIR}: build it with bash validation/build_fmu.sh")
+            pytest.fail(
+                f"{name}.fmu is missing in {cosimulation.FMU_DIR}: build it with bash validation/build_fmu.sh"
+            )
     return cosimulation.FMU_DIR
 
 
@@ -48,10 +50,14 @@ def observed_order(steps, errors):
 def test_coupling_error_converges_with_the_order_of_the_exchange(fmu_dir, monolithic):
     errors = {}
     for mode in cosimulation.MODES:
-        errors[mode] = [cosimulation.relative_errors(cosimulation.run_coupled(h, mode, STOP_TIME, fmu_dir), monolithic)
-                        for h in STEPS]
-    orders = {mode: {name: observed_order(STEPS, [e[name] for e in errors[mode]]) for name in cosimulation.COMPARED}
-              for mode in cosimulation.MODES}
+        errors[mode] = [
+            cosimulation.relative_errors(cosimulation.run_coupled(h, mode, STOP_TIME, fmu_dir), monolithic)
+            for h in STEPS
+        ]
+    orders = {
+        mode: {name: observed_order(STEPS, [e[name] for e in errors[mode]]) for name in cosimulation.COMPARED}
+        for mode in cosimulation.MODES
+    }
     print(f"\nco-simulation error vs monolithic, % of peak ({STOP_TIME:g} s, 20 km/h, 2 A)")
     print(f"{'mode':13s} {'variable':11s}" + "".join(f"{h * 1e3:>10g} ms" for h in STEPS) + "     order")
     for mode in cosimulation.MODES:
@@ -76,8 +82,12 @@ def test_fmpy_reads_the_ssp():
     ssd = read_ssd(str(SSP_PATH))  # validates against the SSP 1.0 schema
     components = {c.name: c for c in ssd.system.elements}
     assert {n: c.source for n, c in components.items()} == {
-        "HalfCarBody": "resources/HalfCarBody.fmu", "MRBDPack": "resources/MRBDPack.fmu"}
-    connections = {(c.startElement, c.startConnector, c.endElement, c.endConnector) for c in ssd.system.connections}
+        "HalfCarBody": "resources/HalfCarBody.fmu",
+        "MRBDPack": "resources/MRBDPack.fmu",
+    }
+    connections = {
+        (c.startElement, c.startConnector, c.endElement, c.endConnector) for c in ssd.system.connections
+    }
     wanted = {("HalfCarBody", n, "MRBDPack", n) for n in cosimulation.CHASSIS}
     wanted |= {("MRBDPack", n, "HalfCarBody", n) for n in cosimulation.PACK}
     assert connections == wanted
@@ -103,12 +113,16 @@ def test_fmpy_simulates_the_ssp_like_the_extrapolated_master(fmu_dir):
     n = min(len(ssp), len(ours["time"]) - 1)
     # Measured: 7.8e-16 s.
     assert np.allclose(ssp["time"][:n], ours["time"][:n], rtol=0, atol=1e-12)
-    pairs = {"MRBDPack.battery.a": "battery.a", "HalfCarBody.chassis.z": "chassis.z",
-             "MRBDPack.pack.force": "pack.force", "MRBDPack.pack.moment": "pack.moment"}
+    pairs = {
+        "MRBDPack.battery.a": "battery.a",
+        "HalfCarBody.chassis.z": "chassis.z",
+        "MRBDPack.pack.force": "pack.force",
+        "MRBDPack.pack.moment": "pack.moment",
+    }
     for theirs, name in pairs.items():
         peak = np.max(np.abs(ours[name]))
-        same = np.max(np.abs(ssp[theirs][:n] - ours[name][1:n + 1])) / peak
-        other = np.max(np.abs(ssp[theirs][:n] - held[name][1:n + 1])) / peak
+        same = np.max(np.abs(ssp[theirs][:n] - ours[name][1 : n + 1])) / peak
+        other = np.max(np.abs(ssp[theirs][:n] - held[name][1 : n + 1])) / peak
         print(f"{name}: fmpy SSP vs extrapolated master {same:.1e}, vs held {other:.1e} of the peak")
         # fmpy accumulates time (t += h), the master computes n·h: a last-bit difference.
         # Measured: at most 1.3e-14.

@@ -54,7 +54,10 @@ def extracted():
             path = FMU_DIR / f"{name}.fmu"
             if not path.is_file():
                 pytest.fail(f"{path} is missing: build it with bash validation/build_fmu.sh")
-            out[name] = (fmpy.extract(str(path), unzipdir=str(Path(tmp) / name)), fmpy.read_model_description(str(path)))
+            out[name] = (
+                fmpy.extract(str(path), unzipdir=str(Path(tmp) / name)),
+                fmpy.read_model_description(str(path)),
+            )
         yield out
 
 
@@ -94,7 +97,9 @@ def reference_jacobian(deflections, current=2.0):
     damping = n_pad * m["c0"]
     # Rows F_1, F_2 (mount forces on the battery) over z, theta, v, omega.
     mounts = np.array([[k, k * r, damping, damping * r] for k, r in zip(stiffness, arms)])
-    return np.vstack([-mounts.sum(axis=0), -(arms[:, None] * mounts).sum(axis=0), mounts.sum(axis=0) / p["m_b"], mounts])
+    return np.vstack(
+        [-mounts.sum(axis=0), -(arms[:, None] * mounts).sum(axis=0), mounts.sum(axis=0) / p["m_b"], mounts]
+    )
 
 
 def test_directional_derivatives_match_central_differences(pack):
@@ -107,8 +112,9 @@ def test_directional_derivatives_match_central_differences(pack):
         drive_to(pack, t)
         x = np.array(pack.get(CHASSIS))
         deflection = pack.get(["mount.front.deflection", "mount.rear.deflection"])
-        jacobian = np.column_stack([pack.fmu.getDirectionalDerivative(unknowns, knowns, list(np.eye(4)[j]))
-                                    for j in range(4)])
+        jacobian = np.column_stack(
+            [pack.fmu.getDirectionalDerivative(unknowns, knowns, list(np.eye(4)[j])) for j in range(4)]
+        )
         differences = np.zeros_like(jacobian)
         for j in range(4):
             columns = []
@@ -130,17 +136,26 @@ def test_directional_derivatives_match_central_differences(pack):
         from_reference = np.abs(jacobian - analytic) / np.abs(analytic)
         worst = max(worst, float(relative.max()))
         worst_reference = max(worst_reference, float(from_reference.max()))
-        print(f"\nt = {t:g} s, mount deflections {deflection[0] * 1e3:.2f}, {deflection[1] * 1e3:.2f} mm: "
-              f"largest relative difference {relative.max():.1e} from central differences, "
-              f"{from_reference.max():.1e} from the reference's Jacobian")
+        print(
+            f"\nt = {t:g} s, mount deflections {deflection[0] * 1e3:.2f}, {deflection[1] * 1e3:.2f} mm: "
+            f"largest relative difference {relative.max():.1e} from central differences, "
+            f"{from_reference.max():.1e} from the reference's Jacobian"
+        )
         for name, row_j, row_d in zip(UNKNOWNS, jacobian, differences):
-            print(f"  {name:18s} " + " ".join(f"{a: .6e}" for a in row_j) + "   (central differences "
-                  + " ".join(f"{b: .6e}" for b in row_d) + ")")
+            print(
+                f"  {name:18s} "
+                + " ".join(f"{a: .6e}" for a in row_j)
+                + "   (central differences "
+                + " ".join(f"{b: .6e}" for b in row_d)
+                + ")"
+            )
         # Measured: at most 2.7e-9.
         assert np.all(relative < 3e-8), relative
         assert np.all(from_reference < 1e-12), from_reference
-    print(f"largest relative difference over {len(CHECK_TIMES)} states: {worst:.1e} from central differences, "
-          f"{worst_reference:.1e} from the reference's Jacobian")
+    print(
+        f"largest relative difference over {len(CHECK_TIMES)} states: {worst:.1e} from central differences, "
+        f"{worst_reference:.1e} from the reference's Jacobian"
+    )
 
 
 def time_difference(d, state, values, rates, h):
@@ -176,8 +191,10 @@ def test_output_derivative_of_the_pack_force_is_its_rate_along_the_next_step(pac
             pack.fmu.setFMUstate(state)
         finally:
             pack.fmu.freeFMUstate(state)
-        print(f"\nt = {t:g} s: d(pack.force)/dt reported / from differences: ramped {reported['ramped']:.6e} / "
-              f"{differenced['ramped']:.6e}, held {reported['held']:.6e} / {differenced['held']:.6e} N/s")
+        print(
+            f"\nt = {t:g} s: d(pack.force)/dt reported / from differences: ramped {reported['ramped']:.6e} / "
+            f"{differenced['ramped']:.6e}, held {reported['held']:.6e} / {differenced['held']:.6e} N/s"
+        )
         for label in ("ramped", "held"):
             assert reported[label] == pytest.approx(differenced[label], rel=1e-4), label
         assert abs(reported["ramped"] - reported["held"]) > 1e-2 * abs(reported["ramped"])

@@ -51,7 +51,7 @@ def slices(data):
         cputype, _, offset, size, align = struct.unpack_from(">iiIII", data, 8 + 20 * i)
         # dyld maps each slice from its file offset: 16 KiB pages on Apple silicon.
         assert offset % (1 << align) == 0 and offset % 16384 == 0, (cputype, offset, align)
-        found[CPU_TYPES.get(cputype, hex(cputype))] = data[offset:offset + size]
+        found[CPU_TYPES.get(cputype, hex(cputype))] = data[offset : offset + size]
     return found
 
 
@@ -62,7 +62,7 @@ def load_commands(thin):
     at, commands = 32, []
     for _ in range(ncmds):
         cmd, size = struct.unpack_from("<II", thin, at)
-        commands.append((cmd, thin[at:at + size]))
+        commands.append((cmd, thin[at : at + size]))
         at += size
     return commands
 
@@ -70,7 +70,11 @@ def load_commands(thin):
 def test_darwin64_is_one_universal_binary_of_x86_64_and_arm64(dylib):
     assert sorted(slices(dylib.read_bytes())) == sorted(DEPLOYMENT)
     # llvm's reading of the same header agrees.
-    assert sorted(re.findall(r"^architecture (\S+)", _tool("llvm-objdump", "--macho", "--universal-headers", str(dylib)), re.M)) == sorted(DEPLOYMENT)
+    assert sorted(
+        re.findall(
+            r"^architecture (\S+)", _tool("llvm-objdump", "--macho", "--universal-headers", str(dylib)), re.M
+        )
+    ) == sorted(DEPLOYMENT)
 
 
 @pytest.mark.parametrize("arch", sorted(DEPLOYMENT))
@@ -78,7 +82,10 @@ def test_darwin_exports_exactly_the_fmi2_functions(dylib, arch):
     lines = _tool("llvm-nm", "--extern-only", "--defined-only", f"--arch={arch}", str(dylib)).splitlines()
     exports = [l.split()[2].removeprefix("_") for l in lines if len(l.split()) == 3]
     assert sorted(exports) == sorted(EXPORTED), (
-        arch, sorted(set(exports) - set(EXPORTED))[:10], sorted(set(EXPORTED) - set(exports)))
+        arch,
+        sorted(set(exports) - set(EXPORTED))[:10],
+        sorted(set(EXPORTED) - set(exports)),
+    )
 
 
 def private_headers(dylib, arch):
@@ -94,7 +101,11 @@ def private_headers(dylib, arch):
 @pytest.mark.parametrize("arch", sorted(DEPLOYMENT))
 def test_darwin_loads_only_libsystem_and_names_itself_by_rpath(dylib, arch):
     commands = private_headers(dylib, arch)
-    loads = [c["name"].split(" (offset")[0] for c in commands if c.get("cmd", "").startswith(("LC_LOAD", "LC_REEXPORT", "LC_LAZY_LOAD"))]
+    loads = [
+        c["name"].split(" (offset")[0]
+        for c in commands
+        if c.get("cmd", "").startswith(("LC_LOAD", "LC_REEXPORT", "LC_LAZY_LOAD"))
+    ]
     assert loads == ["/usr/lib/libSystem.B.dylib"], (arch, loads)
     ident = [c["name"].split(" (offset")[0] for c in commands if c.get("cmd") == "LC_ID_DYLIB"]
     assert ident == ["@rpath/MRBDHalfCar.dylib"], (arch, ident)
@@ -103,8 +114,11 @@ def test_darwin_loads_only_libsystem_and_names_itself_by_rpath(dylib, arch):
 @pytest.mark.parametrize("arch", sorted(DEPLOYMENT))
 def test_darwin_deployment_target(dylib, arch):
     # LC_BUILD_VERSION (minos) since macOS 10.14; before it LC_VERSION_MIN_MACOSX (version).
-    versions = [(c["cmd"], c.get("minos", c.get("version"))) for c in private_headers(dylib, arch)
-                if c.get("cmd") in ("LC_BUILD_VERSION", "LC_VERSION_MIN_MACOSX")]
+    versions = [
+        (c["cmd"], c.get("minos", c.get("version")))
+        for c in private_headers(dylib, arch)
+        if c.get("cmd") in ("LC_BUILD_VERSION", "LC_VERSION_MIN_MACOSX")
+    ]
     assert len(versions) == 1, (arch, versions)
     cmd, minimum = versions[0]
     assert minimum == DEPLOYMENT[arch], (arch, cmd, minimum)
@@ -120,18 +134,22 @@ def test_arm64_slice_has_a_valid_adhoc_code_signature(dylib):
     signature = [c for cmd, c in load_commands(thin) if cmd == LC_CODE_SIGNATURE]
     assert len(signature) == 1, "the arm64 slice has no LC_CODE_SIGNATURE"
     dataoff, datasize = struct.unpack_from("<II", signature[0], 8)
-    blob = thin[dataoff:dataoff + datasize]
+    blob = thin[dataoff : dataoff + datasize]
     magic, _, count = struct.unpack_from(">III", blob, 0)
     assert magic == 0xFADE0CC0, hex(magic)  # embedded signature SuperBlob
     index = [struct.unpack_from(">II", blob, 12 + 8 * i) for i in range(count)]
     cd_offset = dict(index)[0]  # slot 0: the CodeDirectory
     cd = blob[cd_offset:]
-    (magic, _, _, flags, hash_offset, _, _, n_code, code_limit, hash_size, hash_type, _, page_log2) = struct.unpack_from(">IIIIIIIIIBBBB", cd, 0)
+    (magic, _, _, flags, hash_offset, _, _, n_code, code_limit, hash_size, hash_type, _, page_log2) = (
+        struct.unpack_from(">IIIIIIIIIBBBB", cd, 0)
+    )
     assert magic == 0xFADE0C02 and hash_type == 2 and hash_size == 32, (hex(magic), hash_type, hash_size)
     assert flags & 0x2, f"not ad-hoc signed (flags {flags:#x})"
     assert code_limit == dataoff, "the signature does not cover the whole file before it"
     page = 1 << page_log2
     assert n_code == -(-code_limit // page)
     for i in range(n_code):
-        want = cd[hash_offset + 32 * i:hash_offset + 32 * (i + 1)]
-        assert hashlib.sha256(thin[i * page:min((i + 1) * page, code_limit)]).digest() == want, f"page {i} of {n_code}"
+        want = cd[hash_offset + 32 * i : hash_offset + 32 * (i + 1)]
+        assert hashlib.sha256(thin[i * page : min((i + 1) * page, code_limit)]).digest() == want, (
+            f"page {i} of {n_code}"
+        )

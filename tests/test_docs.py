@@ -61,7 +61,9 @@ def pack():
     if not path.is_file():
         pytest.fail(f"{path} is missing: build it with bash validation/build_fmu.sh")
     with tempfile.TemporaryDirectory(prefix="mrbd_docs_") as tmp:
-        d = Driver(fmpy.extract(str(path), unzipdir=tmp), fmpy.read_model_description(str(path)), name="docs-pack")
+        d = Driver(
+            fmpy.extract(str(path), unzipdir=tmp), fmpy.read_model_description(str(path)), name="docs-pack"
+        )
         d.initialize({"current": 1.0})
         yield d
         d.free()
@@ -76,16 +78,22 @@ def mount_force(pack, deflection, rate=0.0):
 @pytest.mark.parametrize("current", [1.0, 2.0])
 def test_the_mre_table_is_what_the_fmus_mount_force_law_uses(pack, current):
     """k0, c0, α, β identified from the FMU's own force-deflection curve equal parameters.md."""
-    rows = [c for c in table_rows((DOCS / "parameters.md").read_text(), r"`optimized` \(default\)")
-            if c[1] == f"{current:g} A"]
+    rows = [
+        c
+        for c in table_rows((DOCS / "parameters.md").read_text(), r"`optimized` \(default\)")
+        if c[1] == f"{current:g} A"
+    ]
     assert len(rows) == 1, rows
     k0, c0, alpha, beta = (float(x) for x in rows[0][2:6])
     pack.set_values({"current": current})
     n_pad = 2
     deflections = np.linspace(-6e-3, 6e-3, 25)
     forces = np.array([mount_force(pack, d) for d in deflections]) / n_pad
-    fit = least_squares(lambda p: p[0] * deflections + p[1] * np.sinh(p[2] * deflections) - forces,
-                        x0=[0.8 * k0, 1.5 * alpha, 0.8 * beta], x_scale=[k0, alpha, beta])
+    fit = least_squares(
+        lambda p: p[0] * deflections + p[1] * np.sinh(p[2] * deflections) - forces,
+        x0=[0.8 * k0, 1.5 * alpha, 0.8 * beta],
+        x_scale=[k0, alpha, beta],
+    )
     viscous = (mount_force(pack, 0.0, rate=1e-3) - mount_force(pack, 0.0)) / 1e-3 / n_pad
     # Measured: the identified values equal the table to 2.4e-14 (the FMU's sinh is exact to
     # 1e-16; the fit's stopping rule decides the last digits, hence 1e-12), the viscous
@@ -117,8 +125,14 @@ def load_drawing():
 def test_the_schematic_is_drawn_to_the_fmus_geometry(model_description):
     drawing = load_drawing()
     start = {v.name: float(v.start) for v in model_description.modelVariables if v.causality == "parameter"}
-    drawn = {"l_f": drawing.L_F, "l_r": drawing.L_R, "r_f": drawing.R_F, "r_r": drawing.R_R,
-             "r_1": drawing.R_1, "r_2": drawing.R_2}
+    drawn = {
+        "l_f": drawing.L_F,
+        "l_r": drawing.L_R,
+        "r_f": drawing.R_F,
+        "r_r": drawing.R_R,
+        "r_1": drawing.R_1,
+        "r_2": drawing.R_2,
+    }
     assert drawn == {k: start[f"vehicle.{k}"] for k in drawn}
 
 
@@ -127,15 +141,32 @@ def test_the_committed_schematic_is_what_the_script_draws(tmp_path):
     out = tmp_path / "half_car.svg"
     drawing.draw(out)
     committed = (DOCS / "figures" / "half_car.svg").read_text()
-    assert out.read_text() == committed, "run .venv/bin/python docs/figures/draw_half_car.py and commit the SVG"
+    assert out.read_text() == committed, (
+        "run .venv/bin/python docs/figures/draw_half_car.py and commit the SVG"
+    )
     # The lever arms and sign conventions the pages refer to are labelled.
-    for label in ("$l_f$", "$l_r$", "$r_f$", "$r_r$", "$r_1$", "$r_2$", r"$\theta_s$", r"$\theta_b$",
-                  "$z_s$", "$z_b$", "nose-down", "$x$ forward", "$z$ up"):
+    for label in (
+        "$l_f$",
+        "$l_r$",
+        "$r_f$",
+        "$r_r$",
+        "$r_1$",
+        "$r_2$",
+        r"$\theta_s$",
+        r"$\theta_b$",
+        "$z_s$",
+        "$z_b$",
+        "nose-down",
+        "$x$ forward",
+        "$z$ up",
+    ):
         assert label in committed, label
 
 
 def test_nothing_in_the_repository_points_outside_it():
-    files = subprocess.run(["git", "ls-files"], cwd=ROOT, capture_output=True, text=True, check=True).stdout.split()
+    files = subprocess.run(
+        ["git", "ls-files"], cwd=ROOT, capture_output=True, text=True, check=True
+    ).stdout.split()
     outside = ["../" + "shared", "/work/" + "shared", "model" + "-spec"]
     hits = []
     for name in files:

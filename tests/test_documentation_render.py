@@ -127,7 +127,9 @@ def test_every_model_page_renders_its_formulas_and_its_links_resolve(browser, do
         if path.name != "parameters.html":  # the parameter tables hold formulas too, but few
             assert_formulas_rendered(page, path.name, at_least=5)
         ids[path.name] = set(page.evaluate("[...document.querySelectorAll('[id]')].map(e => e.id)"))
-        for href in page.evaluate("[...document.querySelectorAll('a[href]')].map(a => a.getAttribute('href'))"):
+        for href in page.evaluate(
+            "[...document.querySelectorAll('a[href]')].map(a => a.getAttribute('href'))"
+        ):
             if "://" not in href:
                 links.append((path.name, href))
     broken = []

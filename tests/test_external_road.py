@@ -22,9 +22,20 @@ STEPS = (1e-3, 5e-4)
 STOP_TIME = 3.0
 START = {"speed": 20 / 3.6, "current": 2.0, "mount": MOUNT_MRE}
 ROAD_INPUTS = ["road.front.z", "road.rear.z", "road.front.v", "road.rear.v"]
-OUTPUTS = ["battery.z", "battery.a", "battery.theta", "chassis.z", "chassis.a", "chassis.theta",
-           "wheel.front.z", "wheel.rear.z", "mount.front.force", "mount.rear.force",
-           "road.front.height", "road.rear.height"]
+OUTPUTS = [
+    "battery.z",
+    "battery.a",
+    "battery.theta",
+    "chassis.z",
+    "chassis.a",
+    "chassis.theta",
+    "wheel.front.z",
+    "wheel.rear.z",
+    "mount.front.force",
+    "mount.rear.force",
+    "road.front.height",
+    "road.rear.height",
+]
 
 
 def sine_road(t, amplitude, wavelength, speed):
@@ -38,7 +49,9 @@ def sine_road(t, amplitude, wavelength, speed):
 
 def run_external(d, step, with_derivatives):
     d.initialize(dict(START, **{"road.source": ROAD_SOURCE_EXTERNAL}))
-    amplitude, wavelength, speed, l_f, l_r = d.get(["road.amplitude", "road.wavelength", "speed", "vehicle.l_f", "vehicle.l_r"])
+    amplitude, wavelength, speed, l_f, l_r = d.get(
+        ["road.amplitude", "road.wavelength", "speed", "vehicle.l_f", "vehicle.l_r"]
+    )
     delay = (l_f + l_r) / speed
     vrs = [d.variables[n].valueReference for n in ROAD_INPUTS]
     n_steps = int(round(STOP_TIME / step))
@@ -76,10 +89,15 @@ def errors_at(make_instance, step):
 def test_external_road_reproduces_the_internal_road(make_instance):
     (plain, ramped), (plain_fine, ramped_fine) = (errors_at(make_instance, h) for h in STEPS)
     print(f"\nexternal vs internal road, {STOP_TIME:g} s: max error / peak")
-    print(f"{'output':18s}" + "".join(f"{'inputs ' + format(h * 1e3, 'g') + ' ms':>16s}{'+ derivatives':>15s}" for h in STEPS))
+    print(
+        f"{'output':18s}"
+        + "".join(f"{'inputs ' + format(h * 1e3, 'g') + ' ms':>16s}{'+ derivatives':>15s}" for h in STEPS)
+    )
     for i, name in enumerate(OUTPUTS):
         print(f"{name:18s}{plain[i]:16.2e}{ramped[i]:15.2e}{plain_fine[i]:16.2e}{ramped_fine[i]:15.2e}")
-    print(f"{'largest':18s}{plain.max():16.2e}{ramped.max():15.2e}{plain_fine.max():16.2e}{ramped_fine.max():15.2e}")
+    print(
+        f"{'largest':18s}{plain.max():16.2e}{ramped.max():15.2e}{plain_fine.max():16.2e}{ramped_fine.max():15.2e}"
+    )
     order_plain = np.log2(plain.max() / plain_fine.max())
     order_ramped = np.log2(ramped.max() / ramped_fine.max())
     print(f"observed order: inputs only {order_plain:.2f}, with derivatives {order_ramped:.2f}")

@@ -24,7 +24,9 @@ def test_the_readme_figures():
     alphas = [bound(name, "2000 points")["alpha"] for name in RECOVERY_SETS]
     assert 0.025 < min(alphas) and max(alphas) < 0.031, alphas
     table1_2a = bound("Table 1 optimized 2 A", "2000 points")
-    assert table1_2a["k0"] == pytest.approx(0.5865, abs=5e-4) and table1_2a["alpha"] == pytest.approx(0.8511, abs=5e-4)
+    assert table1_2a["k0"] == pytest.approx(0.5865, abs=5e-4) and table1_2a["alpha"] == pytest.approx(
+        0.8511, abs=5e-4
+    )
     # 50 000 points: alpha to 0.52-0.61 %.
     alphas = [bound(name, "50000 points")["alpha"] for name in RECOVERY_SETS]
     assert 0.0051 < min(alphas) and max(alphas) < 0.0062, alphas

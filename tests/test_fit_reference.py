@@ -22,7 +22,11 @@ def fitted(tmp_path_factory):
     d = tmp_path_factory.mktemp("fit_reference")
     csv = ref.synthetic_csv(d / "loop.csv", [(1.0, ONE_A)], seed=5)
     exe = ref.mrbd_fit_command(ROOT)
-    subprocess.run([str(exe), "--seed", "3", "--quiet", "--no-plots", "--out", str(d / "fit.json"), str(csv)], check=True, capture_output=True)
+    subprocess.run(
+        [str(exe), "--seed", "3", "--quiet", "--no-plots", "--out", str(d / "fit.json"), str(csv)],
+        check=True,
+        capture_output=True,
+    )
     ours = json.loads((d / "fit.json").read_text())
     theirs = ref.main([str(csv), "--seed", "3", "--bounds-from", str(d / "fit.json")])
     return csv, ours["fits"][0], theirs["fits"][0]
@@ -62,9 +66,14 @@ def test_both_gas_end_within_one_percent_of_the_optimum(fitted):
     np.testing.assert_allclose(ours["bounds"]["lower"], lower, rtol=1e-12)
     np.testing.assert_allclose(ours["bounds"]["upper"], upper, rtol=1e-12)
     # ... and both GAs searched it (pymoo was given mrbd-fit's box) and ended inside.
-    assert theirs["pymoo_ga"]["bounds"] == {"lower": ours["bounds"]["lower"], "upper": ours["bounds"]["upper"]}
-    for p in (np.array([theirs["pymoo_ga"]["parameters_mm"][n] for n in NAMES]),
-              np.array([ours["ga"]["parameters_mm"][n] for n in NAMES.values()])):
+    assert theirs["pymoo_ga"]["bounds"] == {
+        "lower": ours["bounds"]["lower"],
+        "upper": ours["bounds"]["upper"],
+    }
+    for p in (
+        np.array([theirs["pymoo_ga"]["parameters_mm"][n] for n in NAMES]),
+        np.array([ours["ga"]["parameters_mm"][n] for n in NAMES.values()]),
+    ):
         assert np.all((lower <= p) & (p <= upper)), p
     # The same stop rule: at least its 50-generation window, at most 500.
     assert 50 <= theirs["pymoo_ga"]["generations"] <= 500

@@ -23,9 +23,25 @@ def fitted_fmu(tmp_path_factory):
     d = tmp_path_factory.mktemp("fit_roundtrip")
     csv = ref.synthetic_csv(d / "rig_loops.csv", SETS, seed=11)
     exe = ref.mrbd_fit_command(ROOT)
-    subprocess.run([str(exe), "--seed", "1", "--quiet", "--no-plots", "--out", str(d / "fit.json"), str(csv)], check=True, capture_output=True)
+    subprocess.run(
+        [str(exe), "--seed", "1", "--quiet", "--no-plots", "--out", str(d / "fit.json"), str(csv)],
+        check=True,
+        capture_output=True,
+    )
     fmu = d / "MRBDHalfCar.fmu"
-    cmd = ["cargo", "run", "--release", "--quiet", "-p", "packaging", "--", "--mre-params", str(d / "fit.json"), "--out", str(fmu)]
+    cmd = [
+        "cargo",
+        "run",
+        "--release",
+        "--quiet",
+        "-p",
+        "packaging",
+        "--",
+        "--mre-params",
+        str(d / "fit.json"),
+        "--out",
+        str(fmu),
+    ]
     subprocess.run(cmd, cwd=ROOT, check=True, capture_output=True)
     return fmu, json.loads((d / "fit.json").read_text())
 
@@ -41,7 +57,9 @@ def test_fitted_values_are_visible(fitted_fmu, model_description):
     fmu, result = fitted_fmu
     md = read_model_description(str(fmu))
     assert md.guid != model_description.guid, "a fitted FMU must not pass for the default one"
-    items = {i.name: i.description for t in md.typeDefinitions if t.name == "MreParameterSet" for i in t.items}
+    items = {
+        i.name: i.description for t in md.typeDefinitions if t.name == "MreParameterSet" for i in t.items
+    }
     assert items["optimized"].startswith("Fitted by mrbd-fit")
     assert "rig_loops.csv (fit.json, " in items["optimized"]
     html = zipfile.ZipFile(fmu).read("documentation/index.html").decode()

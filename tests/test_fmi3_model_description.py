@@ -45,8 +45,12 @@ def name(request):
 def pair(name):
     """(FMI 2.0, FMI 3.0) model descriptions of one model, each fully validated by fmpy."""
     fmi2 = read_model_description(str(require(FMU_DIR / f"{name}.fmu")))
-    fmi3 = read_model_description(str(require(FMI3_DIR / f"{name}.fmu")), validate=True,
-                                  validate_variable_names=True, validate_model_structure=True)
+    fmi3 = read_model_description(
+        str(require(FMI3_DIR / f"{name}.fmu")),
+        validate=True,
+        validate_variable_names=True,
+        validate_model_structure=True,
+    )
     return fmi2, fmi3
 
 
@@ -56,9 +60,12 @@ def by_vr(md):
 
 # --- fmpy's schema and validation ---
 
+
 def test_fmpy_validates_every_fmi3_fmu_with_no_message(name):
     path = require(FMI3_DIR / f"{name}.fmu")
-    md = read_model_description(str(path), validate=True, validate_variable_names=True, validate_model_structure=True)
+    md = read_model_description(
+        str(path), validate=True, validate_variable_names=True, validate_model_structure=True
+    )
     assert md.fmiVersion == "3.0"
     assert validate_model_description(md, validate_variable_names=True, validate_model_structure=True) == []
     # fmpy 0.3.32's validate_fmu checks the archive's paths and the XML (schema, names, structure),
@@ -80,8 +87,12 @@ def test_the_schema_check_is_real(name, tmp_path):
 # --- the archive ---
 
 # FMI 2.0 folder -> FMI 3.0 platform tuples (packaging/src/build.rs, PLATFORMS).
-FMI3_FOLDERS = {"linux64": ["x86_64-linux"], "win64": ["x86_64-windows"], "aarch64-linux": ["aarch64-linux"],
-                "darwin64": ["x86_64-darwin", "aarch64-darwin"]}
+FMI3_FOLDERS = {
+    "linux64": ["x86_64-linux"],
+    "win64": ["x86_64-windows"],
+    "aarch64-linux": ["aarch64-linux"],
+    "darwin64": ["x86_64-darwin", "aarch64-darwin"],
+}
 
 
 def test_archive_layout_mirrors_the_fmi2_fmu(name):
@@ -101,14 +112,20 @@ def test_archive_layout_mirrors_the_fmi2_fmu(name):
             else:
                 # macOS: FMI 2.0's universal binary is made of FMI 3.0's thin ones, byte for byte.
                 thin = fmi3.read(fmi3_path)
-                assert binary[:4] == b"\xca\xfe\xba\xbe" and thin[:4] == b"\xcf\xfa\xed\xfe" and thin in binary, fmi3_path
+                assert (
+                    binary[:4] == b"\xca\xfe\xba\xbe" and thin[:4] == b"\xcf\xfa\xed\xfe" and thin in binary
+                ), fmi3_path
     assert {n for n in fmi3.namelist() if n.startswith("binaries/")} == expected
     # Documentation pages and reference results: the same, except index.html, which is per standard.
-    shared = [n for n in fmi2.namelist() if (n.startswith("documentation/") and n != "documentation/index.html")
-              or n.startswith("extra/")]
+    shared = [
+        n
+        for n in fmi2.namelist()
+        if (n.startswith("documentation/") and n != "documentation/index.html") or n.startswith("extra/")
+    ]
     assert shared and all(fmi3.read(n) == fmi2.read(n) for n in shared)
-    assert {n for n in fmi3.namelist() if not n.startswith("binaries/")} == \
-        {n for n in fmi2.namelist() if not n.startswith("binaries/")}
+    assert {n for n in fmi3.namelist() if not n.startswith("binaries/")} == {
+        n for n in fmi2.namelist() if not n.startswith("binaries/")
+    }
     if name == "MRBDHalfCar":
         assert "extra/org.fmi-standard.fmi-ls-ref/MRBDHalfCar_out.csv" in fmi3.namelist()
 
@@ -124,6 +141,7 @@ def test_documentation_names_every_fmi3_variable_and_speaks_fmi3(name, pair):
 
 # --- the variables against the FMI 2.0 description of the same table ---
 
+
 def raw(name):
     from lxml import etree
 
@@ -137,24 +155,51 @@ def test_header_capabilities_and_token(name, pair):
     # The flags as written (fmpy 0.3.32 reads some FMI 3.0 flags into its FMI 2.0 names and
     # misses providesDirectionalDerivatives).
     root = raw(name)
-    common = {"needsExecutionTool": "false", "canBeInstantiatedOnlyOncePerProcess": "false",
-              "canGetAndSetFMUState": "true", "canSerializeFMUState": "true", "providesDirectionalDerivatives": "true",
-              "providesAdjointDerivatives": "true", "providesPerElementDependencies": "false",
-              "providesEvaluateDiscreteStates": "false", "modelIdentifier": name}
+    common = {
+        "needsExecutionTool": "false",
+        "canBeInstantiatedOnlyOncePerProcess": "false",
+        "canGetAndSetFMUState": "true",
+        "canSerializeFMUState": "true",
+        "providesDirectionalDerivatives": "true",
+        "providesAdjointDerivatives": "true",
+        "providesPerElementDependencies": "false",
+        "providesEvaluateDiscreteStates": "false",
+        "modelIdentifier": name,
+    }
     assert dict(root.find("ModelExchange").attrib) == {**common, "needsCompletedIntegratorStep": "false"}
     assert dict(root.find("CoSimulation").attrib) == {
-        **common, "canHandleVariableCommunicationStepSize": "true", "maxOutputDerivativeOrder": "1",
-        "providesIntermediateUpdate": "false", "mightReturnEarlyFromDoStep": "false",
-        "canReturnEarlyAfterIntermediateUpdate": "false", "hasEventMode": "false"}
+        **common,
+        "canHandleVariableCommunicationStepSize": "true",
+        "maxOutputDerivativeOrder": "1",
+        "providesIntermediateUpdate": "false",
+        "mightReturnEarlyFromDoStep": "false",
+        "canReturnEarlyAfterIntermediateUpdate": "false",
+        "hasEventMode": "false",
+    }
     assert root.find("ScheduledExecution") is None
-    assert (fmi3.defaultExperiment.startTime, fmi3.defaultExperiment.stopTime, fmi3.defaultExperiment.stepSize,
-            fmi3.defaultExperiment.tolerance) == (fmi2.defaultExperiment.startTime, fmi2.defaultExperiment.stopTime,
-                                                  fmi2.defaultExperiment.stepSize, fmi2.defaultExperiment.tolerance)
-    assert [(c.name, c.description.replace("fmi3", "fmi2")) for c in fmi3.logCategories] == \
-        [(c.name, c.description) for c in fmi2.logCategories]
-    units2 = {u.name: (u.baseUnit, [(d.name, d.factor) for d in u.displayUnits]) for u in fmi2.unitDefinitions}
-    units3 = {u.name: (u.baseUnit, [(d.name, d.factor) for d in u.displayUnits]) for u in fmi3.unitDefinitions}
-    assert {k: (repr(b), d) for k, (b, d) in units3.items()} == {k: (repr(b), d) for k, (b, d) in units2.items()}
+    assert (
+        fmi3.defaultExperiment.startTime,
+        fmi3.defaultExperiment.stopTime,
+        fmi3.defaultExperiment.stepSize,
+        fmi3.defaultExperiment.tolerance,
+    ) == (
+        fmi2.defaultExperiment.startTime,
+        fmi2.defaultExperiment.stopTime,
+        fmi2.defaultExperiment.stepSize,
+        fmi2.defaultExperiment.tolerance,
+    )
+    assert [(c.name, c.description.replace("fmi3", "fmi2")) for c in fmi3.logCategories] == [
+        (c.name, c.description) for c in fmi2.logCategories
+    ]
+    units2 = {
+        u.name: (u.baseUnit, [(d.name, d.factor) for d in u.displayUnits]) for u in fmi2.unitDefinitions
+    }
+    units3 = {
+        u.name: (u.baseUnit, [(d.name, d.factor) for d in u.displayUnits]) for u in fmi3.unitDefinitions
+    }
+    assert {k: (repr(b), d) for k, (b, d) in units3.items()} == {
+        k: (repr(b), d) for k, (b, d) in units2.items()
+    }
 
 
 def fmi3_of_fmi2(name, vr):
@@ -173,15 +218,31 @@ def test_every_fmi2_variable_is_there_under_its_reference(pair):
         x = variables3[fmi3_of_fmi2(v.name, v.valueReference)]
         covered.setdefault(x.valueReference, []).append(v)
         assert x.type == TYPES[v.type], v.name
-        for attribute in ("causality", "variability", "initial", "unit", "displayUnit", "description", "min", "max",
-                          "nominal"):
+        for attribute in (
+            "causality",
+            "variability",
+            "initial",
+            "unit",
+            "displayUnit",
+            "description",
+            "min",
+            "max",
+            "nominal",
+        ):
             a, b = getattr(x, attribute), getattr(v, attribute)
-            assert (None if b is None else str(b)) == (None if a is None else str(a)), (v.name, attribute, a, b)
+            assert (None if b is None else str(b)) == (None if a is None else str(a)), (
+                v.name,
+                attribute,
+                a,
+                b,
+            )
         if x.shape == ():
             assert x.name == v.name and str(x.start) == str(v.start), v.name
         if v.type == "Enumeration":
             assert x.declaredType.name == v.declaredType.name
-            assert [(i.name, int(i.value)) for i in x.declaredType.items] == [(i.name, int(i.value)) for i in v.declaredType.items]
+            assert [(i.name, int(i.value)) for i in x.declaredType.items] == [
+                (i.name, int(i.value)) for i in v.declaredType.items
+            ]
         if v.derivative is not None:
             # FMI 3.0's derivative names the state by value reference (FMI 2.0: by index).
             assert x.derivative.valueReference == v.derivative.valueReference, v.name
@@ -201,8 +262,9 @@ def test_every_fmi2_variable_is_there_under_its_reference(pair):
 def test_time_is_the_one_independent_variable(pair):
     _, fmi3 = pair
     independent = [v for v in fmi3.modelVariables if v.causality == "independent"]
-    assert [(v.name, v.valueReference, v.type, v.variability, v.unit, v.start) for v in independent] == \
-        [("time", TIME_VR, "Float64", "continuous", "s", None)]
+    assert [(v.name, v.valueReference, v.type, v.variability, v.unit, v.start) for v in independent] == [
+        ("time", TIME_VR, "Float64", "continuous", "s", None)
+    ]
     assert TIME_VR > 1000 * len(fmi3.modelVariables)
 
 
@@ -213,9 +275,13 @@ def fmi2_dependencies(unknown):
 def test_model_structure_is_the_fmi2_one_plus_time_and_tunable_parameters(pair):
     fmi2, fmi3 = pair
     variables3 = by_vr(fmi3)
-    assert [u.variable.valueReference for u in fmi3.outputs] == [u.variable.valueReference for u in fmi2.outputs]
+    assert [u.variable.valueReference for u in fmi3.outputs] == [
+        u.variable.valueReference for u in fmi2.outputs
+    ]
     # One state vector for both standards.
-    assert [u.variable.valueReference for u in fmi3.derivatives] == [u.variable.valueReference for u in fmi2.derivatives]
+    assert [u.variable.valueReference for u in fmi3.derivatives] == [
+        u.variable.valueReference for u in fmi2.derivatives
+    ]
     assert fmi3.numberOfContinuousStates == len(fmi2.derivatives)
     for list2, list3 in ((fmi2.outputs, fmi3.outputs), (fmi2.derivatives, fmi3.derivatives)):
         for u2, u3 in zip(list2, list3):
@@ -225,7 +291,10 @@ def test_model_structure_is_the_fmi2_one_plus_time_and_tunable_parameters(pair):
             assert set(fmi2_dependencies(u2)) <= set(deps3), u2.variable.name
             for d in extra:
                 k = variables3[d]
-                assert d == TIME_VR or (k.causality, k.variability) == ("parameter", "tunable"), (u2.variable.name, k.name)
+                assert d == TIME_VR or (k.causality, k.variability) == ("parameter", "tunable"), (
+                    u2.variable.name,
+                    k.name,
+                )
     initial2 = {}
     for u in fmi2.initialUnknowns:
         deps = sorted({fmi3_of_fmi2(variables3.get(d, u.variable).name, d) for d in fmi2_dependencies(u)})
@@ -237,9 +306,13 @@ def test_model_structure_is_the_fmi2_one_plus_time_and_tunable_parameters(pair):
 
 # --- the declared dependencies against what the binary computes ---
 
+
 def unknowns(fmi3):
     """FMI 3.0 value reference -> declared dependencies, for the outputs and state derivatives."""
-    return {u.variable.valueReference: set(fmi2_dependencies(u)) for u in list(fmi3.outputs) + list(fmi3.derivatives)}
+    return {
+        u.variable.valueReference: set(fmi2_dependencies(u))
+        for u in list(fmi3.outputs) + list(fmi3.derivatives)
+    }
 
 
 MODES = {
@@ -249,9 +322,16 @@ MODES = {
 }
 # Where the controller's tanh terms would saturate at the defaults (and hide a gain's effect).
 UNSATURATED = {"control.boundaryLayer": 1.0, "control.epsilonH": 1e8}
-MOVING_INPUTS = {"chassis.z": 0.01, "chassis.v": 0.05, "chassis.theta": 0.002, "chassis.omega": 0.01,
-                 "mount.front.currentCommand": 1.2, "mount.rear.currentCommand": 0.7, "pack.force": 300.0,
-                 "pack.moment": 50.0}
+MOVING_INPUTS = {
+    "chassis.z": 0.01,
+    "chassis.v": 0.05,
+    "chassis.theta": 0.002,
+    "chassis.omega": 0.01,
+    "mount.front.currentCommand": 1.2,
+    "mount.rear.currentCommand": 0.7,
+    "pack.force": 300.0,
+    "pack.moment": 50.0,
+}
 
 
 @pytest.fixture(scope="module")
@@ -271,7 +351,9 @@ def test_tunable_parameter_dependencies_are_exactly_what_moves_the_values(name, 
     observed = {vr: set() for vr in declared}
     refs = sorted(declared)
     for k, mode in enumerate(MODES[name]):
-        fmu = FMU2Slave(guid=fmi2.guid, unzipDirectory=unzipped2, modelIdentifier=name, instanceName=f"tunable{k}")
+        fmu = FMU2Slave(
+            guid=fmi2.guid, unzipDirectory=unzipped2, modelIdentifier=name, instanceName=f"tunable{k}"
+        )
         fmu.instantiate(callbacks=fmi_logging.callbacks())
         try:
             fmu.setupExperiment(startTime=0.0)
@@ -292,7 +374,9 @@ def test_tunable_parameter_dependencies_are_exactly_what_moves_the_values(name, 
                 fmu.setReal([p.valueReference], [p0 * 0.999])
                 moved = np.array(fmu.getReal(refs)) != base
                 fmu.setReal([p.valueReference], [p0])
-                assert np.array_equal(np.array(fmu.getReal(refs)), base), f"{p.name}: restoring it restores the values"
+                assert np.array_equal(np.array(fmu.getReal(refs)), base), (
+                    f"{p.name}: restoring it restores the values"
+                )
                 for vr, m in zip(refs, moved):
                     if m:
                         observed[vr].add(p.valueReference)
@@ -301,8 +385,14 @@ def test_tunable_parameter_dependencies_are_exactly_what_moves_the_values(name, 
             fmu.freeInstance()
     tunable_vrs = {p.valueReference for p in tunable}
     names = by_vr(fmi3)
-    wrong = {names[vr].name: (sorted(names[d].name for d in declared[vr] & tunable_vrs), sorted(names[d].name for d in seen))
-             for vr, seen in observed.items() if declared[vr] & tunable_vrs != seen}
+    wrong = {
+        names[vr].name: (
+            sorted(names[d].name for d in declared[vr] & tunable_vrs),
+            sorted(names[d].name for d in seen),
+        )
+        for vr, seen in observed.items()
+        if declared[vr] & tunable_vrs != seen
+    }
     assert wrong == {}, "declared vs moved"
     if name != "HalfCarBody":
         assert sum(len(s) for s in observed.values()) > 20, "the perturbations move something"
@@ -354,6 +444,7 @@ def test_time_dependencies_are_exactly_what_moves_with_time(name, pair, unzipped
 
 # --- the FMI 3.0 system file ---
 
+
 def test_the_fmi3_systems_hold_the_fmi3_fmus_with_the_fmi2_connectors():
     from fmpy.ssp.ssd import read_ssd, validate_tree
     from lxml import etree
@@ -366,7 +457,9 @@ def test_the_fmi3_systems_hold_the_fmi3_fmus_with_the_fmi2_connectors():
         for fmu in ("HalfCarBody", "MRBDPack"):
             assert fmi3.read(f"resources/{fmu}.fmu") == (FMI3_DIR / f"{fmu}.fmu").read_bytes()
         system = [fmi.read("SystemStructure.ssd").decode() for fmi in (fmi2, fmi3)]
-        assert [s[s.index("<ssd:System "):] for s in system][0] == [s[s.index("<ssd:System "):] for s in system][1]
+        assert [s[s.index("<ssd:System ") :] for s in system][0] == [
+            s[s.index("<ssd:System ") :] for s in system
+        ][1]
 
 
 def test_omsimulator_finds_no_algebraic_loop_with_the_fmi3_dependencies():

@@ -16,7 +16,15 @@ import numpy as np
 import pytest
 from fmpy import simulate_fmu
 
-from mrbd.model_exchange_agreement import PAPER, both, disagreement, input_cases, outputs_of, signal, start_values
+from mrbd.model_exchange_agreement import (
+    PAPER,
+    both,
+    disagreement,
+    input_cases,
+    outputs_of,
+    signal,
+    start_values,
+)
 
 SLOW = os.environ.get("MRBD_SLOW_TESTS") == "1"
 SOME_PAPER = PAPER if SLOW else [(10, "bolted"), (20, "mre_1A"), (30, "mre_2A")]
@@ -25,7 +33,10 @@ SOME_PAPER = PAPER if SLOW else [(10, "bolted"), (20, "mre_1A"), (30, "mre_2A")]
 @pytest.fixture(scope="module")
 def pairs(fmu_path):
     folder = fmu_path.parent
-    return {name: (folder / f"{name}.fmu", folder / "fmi3" / f"{name}.fmu") for name in ("MRBDHalfCar", "MRBDPack", "HalfCarBody")}
+    return {
+        name: (folder / f"{name}.fmu", folder / "fmi3" / f"{name}.fmu")
+        for name in ("MRBDHalfCar", "MRBDPack", "HalfCarBody")
+    }
 
 
 def paper(scenarios):
@@ -42,8 +53,14 @@ def test_co_simulation_is_the_fmi2_result_bit_for_bit(pairs, case):
     names = outputs_of(fmi2)
     assert outputs_of(fmi3) == names
     signals = signal(stop, columns) if columns else None
-    run = lambda path: simulate_fmu(str(path), stop_time=stop, output_interval=1e-3, output=names,  # noqa: E731
-                                    start_values=start, input=signals)
+    run = lambda path: simulate_fmu(
+        str(path),
+        stop_time=stop,
+        output_interval=1e-3,
+        output=names,  # noqa: E731
+        start_values=start,
+        input=signals,
+    )
     a, b = run(fmi2), run(fmi3)
     assert len(a) == len(b) == round(stop / 1e-3) + 1
     # Measured: identical in every case (the same integrator behind both ABIs); the issue asks 1e-9 of the peak.
@@ -84,16 +101,29 @@ def test_an_fmu_state_serialised_through_fmi2_resumes_through_fmi3(pairs, tmp_pa
     slaves = []
     for cls, path in ((FMU2Slave, fmi2_path), (FMU3Slave, fmi3_path)):
         md = read_model_description(str(path))
-        slaves.append(cls(guid=md.guid, unzipDirectory=extract(str(path), unzipdir=str(tmp_path / cls.__name__)),
-                          modelIdentifier=md.coSimulation.modelIdentifier))
+        slaves.append(
+            cls(
+                guid=md.guid,
+                unzipDirectory=extract(str(path), unzipdir=str(tmp_path / cls.__name__)),
+                modelIdentifier=md.coSimulation.modelIdentifier,
+            )
+        )
     a, b = slaves
-    a.instantiate(); a.setupExperiment(startTime=0.0); a.enterInitializationMode(); a.exitInitializationMode()
-    b.instantiate(); b.enterInitializationMode(startTime=0.0); b.exitInitializationMode()
+    a.instantiate()
+    a.setupExperiment(startTime=0.0)
+    a.enterInitializationMode()
+    a.exitInitializationMode()
+    b.instantiate()
+    b.enterInitializationMode(startTime=0.0)
+    b.exitInitializationMode()
     for i in range(500):
         a.doStep(i * 1e-3, 1e-3)
     b.setFMUState(b.deserializeFMUState(a.serializeFMUstate(a.getFMUstate())))
-    vrs = [v.valueReference for v in read_model_description(str(fmi2_path)).modelVariables
-           if v.name in ("battery.a", "chassis.z", "mount.front.force")]
+    vrs = [
+        v.valueReference
+        for v in read_model_description(str(fmi2_path)).modelVariables
+        if v.name in ("battery.a", "chassis.z", "mount.front.force")
+    ]
     for i in range(500, 700):
         a.doStep(i * 1e-3, 1e-3)
         b.doStep(i * 1e-3, 1e-3)

@@ -153,9 +153,20 @@ def test_serialized_state_continues_in_another_process(make_instance, outputs, u
     script.write_text(OTHER_PROCESS)
     out_file = tmp_path / "continued.npy"
     done = subprocess.run(
-        [sys.executable, str(script), str(unzipdir), str(state_file), str(out_file),
-         t5.hex(), "10.0", repr(STEP), *outputs],
-        capture_output=True, text=True, timeout=300,
+        [
+            sys.executable,
+            str(script),
+            str(unzipdir),
+            str(state_file),
+            str(out_file),
+            t5.hex(),
+            "10.0",
+            repr(STEP),
+            *outputs,
+        ],
+        capture_output=True,
+        text=True,
+        timeout=300,
     )
     assert done.returncode == 0, f"the other process failed:\n{done.stdout}\n{done.stderr}"
     assert_bit_identical(np.load(out_file), first)

@@ -28,6 +28,8 @@ from test_fmu_state import assert_bit_identical
 STEP = 1e-3  # s, the host's RK4 step
 SAVE_AT = 0.2  # s, before the rear tyre's entry (at 0.405 s with the default speed)
 STOP = 0.6  # s, after it
+
+
 def pointer(a):
     return a.ctypes.data_as(POINTER(c_double))
 
@@ -41,8 +43,12 @@ class Host:
         self.name = name
         self.nx = len(md.derivatives)
         self.outputs = [v.valueReference for v in md.modelVariables if v.causality == "output"]
-        self.fmu = FMU2Model(guid=md.guid, unzipDirectory=unzipdir,
-                             modelIdentifier=md.modelExchange.modelIdentifier, instanceName=name)
+        self.fmu = FMU2Model(
+            guid=md.guid,
+            unzipDirectory=unzipdir,
+            modelIdentifier=md.modelExchange.modelIdentifier,
+            instanceName=name,
+        )
         self.fmu.instantiate(callbacks=fmi_logging.callbacks())
         self.x = np.zeros(self.nx)
         self.dx = np.zeros(self.nx)
@@ -273,8 +279,12 @@ def test_restore_after_an_error_continues(make_host):
 def cs_instance(unzipdir, model_description):
     md = model_description
     name = "cs-target"
-    cs = FMU2Slave(guid=md.guid, unzipDirectory=unzipdir, modelIdentifier=md.coSimulation.modelIdentifier,
-                   instanceName=name)
+    cs = FMU2Slave(
+        guid=md.guid,
+        unzipDirectory=unzipdir,
+        modelIdentifier=md.coSimulation.modelIdentifier,
+        instanceName=name,
+    )
     cs.instantiate(callbacks=fmi_logging.callbacks())
     cs.setupExperiment(startTime=0.0)
     cs.enterInitializationMode()

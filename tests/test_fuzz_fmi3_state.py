@@ -63,7 +63,10 @@ def refused(inst, data, what):
     logged = [m for m in F.MESSAGES3[start:] if m[0] == inst.number]
     assert status == ERROR, (what, status)
     assert s.value is None, what
-    assert len(logged) == 1 and logged[0][3].startswith("fmi3DeserializeFMUState: cannot read the state: "), (what, logged)
+    assert len(logged) == 1 and logged[0][3].startswith("fmi3DeserializeFMUState: cannot read the state: "), (
+        what,
+        logged,
+    )
     return logged[0][3]
 
 
@@ -184,7 +187,9 @@ def test_resealed_flips_never_crash(fmi3, interface):
                     status = run_once(inst)
                     outcomes[f"run {status}"] = outcomes.get(f"run {status}", 0) + 1
                     assert status in (OK, F.WARNING, F.DISCARD, ERROR), status
-            assert all(m[1] in (OK, F.WARNING, F.DISCARD, ERROR) for m in F.MESSAGES3[start:])  # never fmi3Fatal
+            assert all(
+                m[1] in (OK, F.WARNING, F.DISCARD, ERROR) for m in F.MESSAGES3[start:]
+            )  # never fmi3Fatal
             back_to_work(inst)
         # Measured (seed 1414, 300 flips): both outcomes occur; flips in the header are refused, most flips in
         # the values are read (a changed float is still a float).
@@ -206,7 +211,7 @@ def test_random_bytes_are_refused(fmi3, interface):
             junk = bytes(rng.randrange(256) for _ in range(n))
             if k % 2:
                 # The right magic, version and length, so the checksum must catch it.
-                junk = (data[:20] + junk[20:len(data)]).ljust(len(data), b"\0")
+                junk = (data[:20] + junk[20 : len(data)]).ljust(len(data), b"\0")
             refused(inst, junk, f"random blob {k} of {len(junk)} bytes")
         back_to_work(inst)
     finally:
@@ -236,7 +241,9 @@ def test_another_format_version_is_refused(fmi3, interface):
         data = blob_of(inst)
         (version,) = struct.unpack_from("<I", data, 8)
         for other in (version - 1, version + 1, 0xFFFFFFFF):
-            message = refused(inst, reseal(data[:8] + struct.pack("<I", other) + data[12:]), f"version {other}")
+            message = refused(
+                inst, reseal(data[:8] + struct.pack("<I", other) + data[12:]), f"version {other}"
+            )
             assert f"format version {other} is not supported" in message, message
         back_to_work(inst)
     finally:

@@ -68,12 +68,16 @@ class Fuzzer:
         nx = self.m.nx
         if self.rng.random() < 0.7:
             return nx
-        return self.rng.choice([0, nx - 1, nx + 1, self.rng.randrange(0, 4 * nx), 1 << self.rng.randrange(20, 62)])
+        return self.rng.choice(
+            [0, nx - 1, nx + 1, self.rng.randrange(0, 4 * nx), 1 << self.rng.randrange(20, 62)]
+        )
 
     def finite(self, nominal, scale):
         r = self.rng.random()
         if r < 0.05:
-            return self.rng.choice([DENORMAL, -DENORMAL, DENORMAL * self.rng.randrange(1, 1 << 20), 0.0, -0.0])
+            return self.rng.choice(
+                [DENORMAL, -DENORMAL, DENORMAL * self.rng.randrange(1, 1 << 20), 0.0, -0.0]
+            )
         if r < 0.08:
             return self.rng.choice([MAX_DOUBLE, -MAX_DOUBLE, 1e300, -1e300])
         return self.rng.gauss(0.0, 1.0) * nominal * scale
@@ -109,7 +113,10 @@ class Fuzzer:
 
 def expected_set_states(model, n, x):
     if n != model.nx:
-        return ERROR, f"fmi2SetContinuousStates: x has {n} elements, but {model.identifier} has {model.nx} continuous states"
+        return (
+            ERROR,
+            f"fmi2SetContinuousStates: x has {n} elements, but {model.identifier} has {model.nx} continuous states",
+        )
     bad = [k for k, v in enumerate(x[:n]) if not math.isfinite(v)]
     if bad:
         k = bad[0]
@@ -128,7 +135,10 @@ def expected_set_time(t):
 def expected_get_derivatives(model, n, null):
     # The count is checked before the pointer: an array of the wrong length is never formed.
     if n != model.nx:
-        return ERROR, f"fmi2GetDerivatives: derivatives has {n} elements, but {model.identifier} has {model.nx} continuous states"
+        return (
+            ERROR,
+            f"fmi2GetDerivatives: derivatives has {n} elements, but {model.identifier} has {model.nx} continuous states",
+        )
     if null:
         return ERROR, f"fmi2GetDerivatives: derivatives is NULL but {n} values were announced"
     return None, None  # OK or DISCARD, depending on the state
@@ -223,8 +233,14 @@ def test_fuzz_states_time_and_derivatives(fmu):
     # OK 499 / Error 546, SetTime OK 845 / Error 172, GetDerivatives OK 521 / Discard 116 / Error 301;
     # MRBDPack 462 / 527, 796 / 203, 561 / 98 / 353; HalfCarBody (linear: only states near 1e300
     # overflow) 449 / 542, 823 / 226, 625 / 17 / 318.
-    for key in [("fmi2SetContinuousStates", "OK"), ("fmi2SetContinuousStates", "Error"), ("fmi2SetTime", "OK"),
-                ("fmi2SetTime", "Error"), ("fmi2GetDerivatives", "OK"), ("fmi2GetDerivatives", "Discard"),
-                ("fmi2GetDerivatives", "Error")]:
+    for key in [
+        ("fmi2SetContinuousStates", "OK"),
+        ("fmi2SetContinuousStates", "Error"),
+        ("fmi2SetTime", "OK"),
+        ("fmi2SetTime", "Error"),
+        ("fmi2GetDerivatives", "OK"),
+        ("fmi2GetDerivatives", "Discard"),
+        ("fmi2GetDerivatives", "Error"),
+    ]:
         assert counts[key] >= 10, dict(counts)
     print(f"\n{model.identifier}: {dict(sorted(counts.items()))}")

@@ -27,9 +27,18 @@ SET = {"optimized": 1, "paper_units": 3}
 
 
 def battery_peak_to_peak(fmu_path, kmh, mount, current=2.0, parameter_set="optimized"):
-    result = simulate_fmu(str(fmu_path), stop_time=20.0, output_interval=1e-3, output=["battery.z"],
-                          start_values={"speed": kmh / 3.6, "mount": mount, "current": current,
-                                        "mre.parameterSet": SET[parameter_set]})
+    result = simulate_fmu(
+        str(fmu_path),
+        stop_time=20.0,
+        output_interval=1e-3,
+        output=["battery.z"],
+        start_values={
+            "speed": kmh / 3.6,
+            "mount": mount,
+            "current": current,
+            "mre.parameterSet": SET[parameter_set],
+        },
+    )
     return float(np.ptp(result["battery.z"]))
 
 
@@ -69,10 +78,31 @@ def rust_ratio(frequencies, kmh, current):
     for mount in ("mre", "bolted"):
         out = ROOT / "target" / f"tb_headline_{mount}.csv"
         subprocess.run(
-            ["cargo", "run", "--release", "--quiet", "-p", "mrbd-fmu", "--bin", "mrbd-linear", "--",
-             "--mount", mount, "--current", str(current), "--speed-kmh", str(kmh),
-             "--frequencies", ",".join(f"{f:.6f}" for f in frequencies), "--csv", str(out)],
-            cwd=ROOT, check=True, capture_output=True)
+            [
+                "cargo",
+                "run",
+                "--release",
+                "--quiet",
+                "-p",
+                "mrbd-fmu",
+                "--bin",
+                "mrbd-linear",
+                "--",
+                "--mount",
+                mount,
+                "--current",
+                str(current),
+                "--speed-kmh",
+                str(kmh),
+                "--frequencies",
+                ",".join(f"{f:.6f}" for f in frequencies),
+                "--csv",
+                str(out),
+            ],
+            cwd=ROOT,
+            check=True,
+            capture_output=True,
+        )
         with open(out, newline="") as fh:
             values[mount] = np.array([float(r["road_transmissibility [1]"]) for r in csv.DictReader(fh)])
     return values["mre"] / values["bolted"]
@@ -80,7 +110,9 @@ def rust_ratio(frequencies, kmh, current):
 
 def reference_ratio(f, kmh, current):
     v = kmh / 3.6
-    return reference.transmissibility(f, v, mount="mre", current=current) / reference.transmissibility(f, v, mount="bolted")
+    return reference.transmissibility(f, v, mount="mre", current=current) / reference.transmissibility(
+        f, v, mount="bolted"
+    )
 
 
 # Measured crossovers (mrbd.reference, brentq): 1 A 5.949 / 6.032 / 6.034 Hz,
@@ -93,7 +125,11 @@ def test_isolation_starts_at_the_crossover_frequency(current, low, high):
         ratio = rust_ratio(grid, kmh, current)
         # The FMU's linear model crosses where the reference does, within the grid's 1 mHz ...
         below = grid[ratio < 1]
-        assert below.size and np.all(ratio[grid > crossover + 1e-3] < 1) and np.all(ratio[grid < crossover - 1e-3] > 1)
+        assert (
+            below.size
+            and np.all(ratio[grid > crossover + 1e-3] < 1)
+            and np.all(ratio[grid < crossover - 1e-3] > 1)
+        )
         assert abs(below.min() - crossover) <= 1e-3, (kmh, current, below.min(), crossover)
         # ... the README's figures (6.0 Hz at 1 A, 8.1-8.2 Hz at 2 A, within 0.1 Hz) ...
         assert abs(crossover - (6.0 if current == 1.0 else 8.18)) < 0.1, crossover

@@ -16,7 +16,16 @@ from fmpy import read_model_description
 import pytest
 
 from importers import fmutool_check
-from importers.common import FMI_SIM_TOLERANCE, STEP, TOLERANCE, assert_agrees, check_covers_the_run, complaints, run_in_subprocess, tail
+from importers.common import (
+    FMI_SIM_TOLERANCE,
+    STEP,
+    TOLERANCE,
+    assert_agrees,
+    check_covers_the_run,
+    complaints,
+    run_in_subprocess,
+    tail,
+)
 from importers.fmi_sim import FMI_SIM, run_fmi_sim
 from importers.libcosim_log import SPURIOUS, drop_enumeration_warnings, drop_spurious_time_start_errors
 
@@ -87,10 +96,19 @@ def test_libcosim(fmu_path, reference, tmp_path):
     # tool); accept its warning for exactly the FMU's Enumeration parameters,
     # each named once.
     log, ignored = drop_enumeration_warnings(log)
-    enumerations = [v.name for v in read_model_description(str(fmu_path)).modelVariables if v.type == "Enumeration"]
+    enumerations = [
+        v.name for v in read_model_description(str(fmu_path)).modelVariables if v.type == "Enumeration"
+    ]
     assert sorted(ignored) == sorted(enumerations), ignored
-    assert set(enumerations) == {"mount", "mre.parameterSet", "road.source", "control.mode", "road.profile",
-                                 "road.iso.class", "road.bump.shape"}
+    assert set(enumerations) == {
+        "mount",
+        "mre.parameterSet",
+        "road.source",
+        "control.mode",
+        "road.profile",
+        "road.iso.class",
+        "road.bump.shape",
+    }
     # libcosim initialises the FMU in its first step: its first sample is at 1 ms.
     check_importer("libcosim", result, log, reference, first_time=STEP)
 
@@ -118,8 +136,10 @@ def test_fmutool_check_reports_no_error(fmu_path):
 @pytest.mark.skip_allowed_in_ci("fmi-sim is not installed by the test command (about 11 min of CPU to build)")
 def test_fmi_sim(fmu_path, reference, tmp_path):
     if shutil.which(FMI_SIM) is None:
-        pytest.skip(f"{FMI_SIM} is not installed: `cargo install fmi-sim --locked` "
-                    "(or tests/importers/install.sh --with-fmi-sim)")
+        pytest.skip(
+            f"{FMI_SIM} is not installed: `cargo install fmi-sim --locked` "
+            "(or tests/importers/install.sh --with-fmi-sim)"
+        )
     result, log, seconds = run_fmi_sim(fmu_path, tmp_path)
     print(f"fmi-sim: {seconds:.1f} s")
     check_importer("fmi-sim", result, log, reference, first_time=0.0, tolerance=FMI_SIM_TOLERANCE)
@@ -175,14 +195,18 @@ def test_only_the_time_variable_start_error_is_dropped(tmp_path):
 
 
 def test_fmutool_output_is_read():
-    clean = ("INFO     | FMU Manipulation Toolbox version 2.0\n"
-             "INFO     | This FMU seems to be compliant with FMI-2.0.\n"
-             "INFO     |      => FMU Semantic Checks\n"
-             "INFO     | No semantic error against the FMI-2 standard.\n")
+    clean = (
+        "INFO     | FMU Manipulation Toolbox version 2.0\n"
+        "INFO     | This FMU seems to be compliant with FMI-2.0.\n"
+        "INFO     |      => FMU Semantic Checks\n"
+        "INFO     | No semantic error against the FMI-2 standard.\n"
+    )
     assert fmutool_check.problems(clean) == []
     bad = clean.replace("INFO     | No semantic", "ERROR    | 1 semantic error(s). No semantic")
     assert fmutool_check.problems(bad) == [
         "ERROR    | 1 semantic error(s). No semantic error against the FMI-2 standard.",
-        "missing: No semantic error against the FMI-2 standard."]
+        "missing: No semantic error against the FMI-2 standard.",
+    ]
     assert fmutool_check.problems(clean + "Traceback (most recent call last):\n") == [
-        "unexpected output: Traceback (most recent call last):"]
+        "unexpected output: Traceback (most recent call last):"
+    ]

@@ -30,7 +30,15 @@ import pytest
 from fmpy import simulate_fmu
 
 from importers import fmutool_check
-from importers.common import HERE, STEP, STOP_TIME, check_covers_the_run, complaints, run_in_subprocess, assert_agrees
+from importers.common import (
+    HERE,
+    STEP,
+    STOP_TIME,
+    check_covers_the_run,
+    complaints,
+    run_in_subprocess,
+    assert_agrees,
+)
 from importers.fmi_sim import FMI_SIM, copy_for_fmi_sim, description_for_fmi_sim, run_fmi_sim_columns
 
 MODELS = ("MRBDHalfCar", "MRBDPack", "HalfCarBody")
@@ -47,8 +55,10 @@ def fmus(fmu_path):
 
 def require_fmi_sim():
     if shutil.which(FMI_SIM) is None:
-        pytest.skip(f"{FMI_SIM} is not installed: `cargo install fmi-sim --locked` "
-                    "(or tests/importers/install.sh --with-fmi-sim)")
+        pytest.skip(
+            f"{FMI_SIM} is not installed: `cargo install fmi-sim --locked` "
+            "(or tests/importers/install.sh --with-fmi-sim)"
+        )
 
 
 @pytest.fixture(scope="module")
@@ -91,8 +101,10 @@ def test_fmi_sim_fmi3_co_simulation(fmus, fmi_sim_copies, model, tmp_path):
     assert np.array_equal(reference["time"], rows[:, 0])
     worst, where = worst_relative(header, rows, reference)
     worst2, where2 = worst_relative(header, rows2, reference)
-    print(f"fmi-sim CS {model}: FMI 3.0 {worst:.2e} ({where}), FMI 2.0 {worst2:.2e} ({where2}) of the peak "
-          "from fmpy's FMI 2.0 CS")
+    print(
+        f"fmi-sim CS {model}: FMI 3.0 {worst:.2e} ({where}), FMI 2.0 {worst2:.2e} ({where2}) of the peak "
+        "from fmpy's FMI 2.0 CS"
+    )
     # Measured: FMI 3.0 0 (bit for bit) for all three; FMI 2.0 3.6e-13 for MRBDHalfCar and HalfCarBody
     # (wheel.front.a), 0 for MRBDPack (at rest): fmi-sim's FMI 2.0 loop hands fmi2DoStep other communication points than its FMI 3.0 loop
     # (within the FMU's 1e-9 s tolerance). The issue asks 1e-9.
@@ -111,8 +123,15 @@ def test_fmi_sim_model_exchange_is_euler(fmus, fmi_sim_copies, model, standard, 
     fmi2, _ = fmus[model]
     fmu = fmi2 if standard == "fmi2" else fmi_sim_copies[model]
     header, rows = fmi_sim(fmu, tmp_path, "model-exchange")
-    euler = simulate_fmu(str(fmi2), fmi_type="ModelExchange", solver="Euler", step_size=STEP, output_interval=STEP,
-                         stop_time=STOP_TIME, output=header[1:])
+    euler = simulate_fmu(
+        str(fmi2),
+        fmi_type="ModelExchange",
+        solver="Euler",
+        step_size=STEP,
+        output_interval=STEP,
+        stop_time=STOP_TIME,
+        output=header[1:],
+    )
     assert rows.shape[0] == len(euler) >= round(STOP_TIME / STEP) + 1
     differing = [n for j, n in enumerate(["time"] + header[1:]) if not np.array_equal(rows[:, j], euler[n])]
     assert differing == [], (model, standard, differing[:5])
@@ -135,20 +154,29 @@ def test_fmi_sim_still_needs_the_rewrite(fmus, tmp_path):
     the rewrite (importers/fmi_sim.py)."""
     require_fmi_sim()
     _, fmi3 = fmus["MRBDHalfCar"]
-    proc = subprocess.run([FMI_SIM, "--model", str(fmi3), "-o", str(tmp_path / "out.csv"), "co-simulation"],
-                          capture_output=True, text=True, timeout=120)
-    assert proc.returncode != 0 and 'unknown field "A" in element "BaseUnit"' in proc.stderr, proc.stderr[-2000:]
+    proc = subprocess.run(
+        [FMI_SIM, "--model", str(fmi3), "-o", str(tmp_path / "out.csv"), "co-simulation"],
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+    assert proc.returncode != 0 and 'unknown field "A" in element "BaseUnit"' in proc.stderr, proc.stderr[
+        -2000:
+    ]
 
 
 def test_the_rewrite_touches_only_what_fmi_sim_refuses():
-    xml = ('<Unit name="V"><BaseUnit kg="1" m="2" s="-3" A="-1"/></Unit><Unit name="K"><BaseUnit K="1"/></Unit>'
-           '<Float64 name="x" valueReference="1" causality="output" unit="m" displayUnit="mm" nominal="0.1" '
-           'quantity="Length" start="0"><Dimension start="6"/></Float64>'
-           '<Int32 name="n" valueReference="2" min="1"/><Float64Type name="T" unit="m"/>')
+    xml = (
+        '<Unit name="V"><BaseUnit kg="1" m="2" s="-3" A="-1"/></Unit><Unit name="K"><BaseUnit K="1"/></Unit>'
+        '<Float64 name="x" valueReference="1" causality="output" unit="m" displayUnit="mm" nominal="0.1" '
+        'quantity="Length" start="0"><Dimension start="6"/></Float64>'
+        '<Int32 name="n" valueReference="2" min="1"/><Float64Type name="T" unit="m"/>'
+    )
     assert description_for_fmi_sim(xml) == (
         '<Unit name="V"><BaseUnit kg="1" m="2" s="-3" a="-1"/></Unit><Unit name="K"><BaseUnit k="1"/></Unit>'
         '<Float64 name="x" valueReference="1" causality="output" start="0"><Dimension start="6"/></Float64>'
-        '<Int32 name="n" valueReference="2" min="1"/><Float64Type name="T" unit="m"/>')
+        '<Int32 name="n" valueReference="2" min="1"/><Float64Type name="T" unit="m"/>'
+    )
 
 
 def test_ecos_fmi3(fmus, tmp_path):
@@ -163,10 +191,21 @@ def test_ecos_fmi3(fmus, tmp_path):
     reference, _, _ = run_in_subprocess("run_fmpy.py", fmi2, tmp_path / "fmpy")
     result, log, seconds = run_in_subprocess("run_ecos.py", fmi3, tmp_path / "ecos")
     print(f"ecos FMI 3.0: {seconds:.1f} s")
-    skipped = [f"Variable named '{n}' is of unsupported type, skipping."
-               for n in ("mount", "mre.parameterSet", "road.source", "control.mode", "road.profile", "road.iso.class",
-                         "road.bump.shape")]
-    found = [line for line in complaints(log) if not any(line.endswith(s) and "[warning]" in line for s in skipped)]
+    skipped = [
+        f"Variable named '{n}' is of unsupported type, skipping."
+        for n in (
+            "mount",
+            "mre.parameterSet",
+            "road.source",
+            "control.mode",
+            "road.profile",
+            "road.iso.class",
+            "road.bump.shape",
+        )
+    ]
+    found = [
+        line for line in complaints(log) if not any(line.endswith(s) and "[warning]" in line for s in skipped)
+    ]
     assert len(complaints(log)) - len(found) == len(skipped), complaints(log)
     check_covers_the_run(result, first_time=0.0)
     assert_agrees(result, reference, "ecos FMI 3.0")
@@ -198,13 +237,21 @@ def test_libcosim_cannot_load_fmi3(fmus, tmp_path):
         pytest.skip(f"libcosimpy is not installed: {INSTALL_HINT}")
     fmi2, fmi3 = fmus["MRBDHalfCar"]
     out = tmp_path / "result.npz"
-    proc = subprocess.run([sys.executable, str(HERE / "run_libcosim.py"), str(fmi3), str(out)], cwd=tmp_path,
-                          capture_output=True, text=True, errors="replace", timeout=300,
-                          env=dict(os.environ, LD_DEBUG="files", LD_DEBUG_OUTPUT=str(tmp_path / "ld")))
+    proc = subprocess.run(
+        [sys.executable, str(HERE / "run_libcosim.py"), str(fmi3), str(out)],
+        cwd=tmp_path,
+        capture_output=True,
+        text=True,
+        errors="replace",
+        timeout=300,
+        env=dict(os.environ, LD_DEBUG="files", LD_DEBUG_OUTPUT=str(tmp_path / "ld")),
+    )
     loaded = any("MRBDHalfCar.so" in p.read_text(errors="replace") for p in tmp_path.glob("ld*"))
     if proc.returncode == -signal.SIGSEGV and not loaded:
         pytest.xfail("libcosimpy 0.0.6 crashes loading an FMI 3.0 FMU before it opens the binary")
-    assert proc.returncode == 0, f"run_libcosim.py exited with {proc.returncode} (binary loaded: {loaded}):\n{proc.stdout[-2000:]}"
+    assert proc.returncode == 0, (
+        f"run_libcosim.py exited with {proc.returncode} (binary loaded: {loaded}):\n{proc.stdout[-2000:]}"
+    )
     reference, _, _ = run_in_subprocess("run_fmpy.py", fmi2, tmp_path / "fmpy")
     from importers.common import load_result
 

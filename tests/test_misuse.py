@@ -49,10 +49,20 @@ TOLERANCE, M_S, R_1, R_2, K_T1 = 7, 8, 18, 19, 24
 BATTERY_Z, CHASSIS_Z, MOUNT_FRONT_CURRENT, MODES_FREQUENCY_1 = 28, 33, 47, 51
 UNKNOWN_VR = 9999
 EXPECTED_VRS = {
-    "speed": SPEED, "current": CURRENT, "mount": MOUNT, "mre.parameterSet": PARAMETER_SET,
-    "mre.nPad": N_PAD, "solver.tolerance": TOLERANCE, "vehicle.m_s": M_S, "vehicle.r_1": R_1,
-    "vehicle.r_2": R_2, "vehicle.k_t1": K_T1, "battery.z": BATTERY_Z, "chassis.z": CHASSIS_Z,
-    "mount.front.current": MOUNT_FRONT_CURRENT, "modes.frequency[1]": MODES_FREQUENCY_1,
+    "speed": SPEED,
+    "current": CURRENT,
+    "mount": MOUNT,
+    "mre.parameterSet": PARAMETER_SET,
+    "mre.nPad": N_PAD,
+    "solver.tolerance": TOLERANCE,
+    "vehicle.m_s": M_S,
+    "vehicle.r_1": R_1,
+    "vehicle.r_2": R_2,
+    "vehicle.k_t1": K_T1,
+    "battery.z": BATTERY_Z,
+    "chassis.z": CHASSIS_Z,
+    "mount.front.current": MOUNT_FRONT_CURRENT,
+    "modes.frequency[1]": MODES_FREQUENCY_1,
 }
 
 # --------------------------------------------------------------- the C ABI
@@ -70,7 +80,10 @@ SIGNATURES = {
     # name: (restype, argtypes)
     "fmi2GetTypesPlatform": (C.c_char_p, []),
     "fmi2GetVersion": (C.c_char_p, []),
-    "fmi2Instantiate": (c_component, [C.c_char_p, C.c_int, C.c_char_p, C.c_char_p, p_callbacks, C.c_int, C.c_int]),
+    "fmi2Instantiate": (
+        c_component,
+        [C.c_char_p, C.c_int, C.c_char_p, C.c_char_p, p_callbacks, C.c_int, C.c_int],
+    ),
     "fmi2FreeInstance": (None, [c_component]),
     "fmi2SetDebugLogging": (C.c_int, [c_component, C.c_int, C.c_size_t, p_string]),
     "fmi2SetupExperiment": (C.c_int, [c_component, C.c_int, C.c_double, C.c_double, C.c_int, C.c_double]),
@@ -92,7 +105,10 @@ SIGNATURES = {
     "fmi2SerializedFMUstateSize": (C.c_int, [c_component, c_state, C.POINTER(C.c_size_t)]),
     "fmi2SerializeFMUstate": (C.c_int, [c_component, c_state, C.c_void_p, C.c_size_t]),
     "fmi2DeSerializeFMUstate": (C.c_int, [c_component, C.c_void_p, C.c_size_t, p_state]),
-    "fmi2GetDirectionalDerivative": (C.c_int, [c_component, p_uint, C.c_size_t, p_uint, C.c_size_t, p_double, p_double]),
+    "fmi2GetDirectionalDerivative": (
+        C.c_int,
+        [c_component, p_uint, C.c_size_t, p_uint, C.c_size_t, p_double, p_double],
+    ),
     "fmi2SetRealInputDerivatives": (C.c_int, [c_component, p_uint, C.c_size_t, p_int, p_double]),
     "fmi2GetRealOutputDerivatives": (C.c_int, [c_component, p_uint, C.c_size_t, p_int, p_double]),
     "fmi2DoStep": (C.c_int, [c_component, C.c_double, C.c_double, C.c_int]),
@@ -168,7 +184,9 @@ class Inst:
         self.lib = lib
         self.name = unique_name(tag)
         cb = fmi_logging.callbacks() if callbacks is None else callbacks
-        self.c = lib.fmi2Instantiate(self.name.encode(), fmu_type, guid.encode(), None, C.byref(cb), 0, logging_on)
+        self.c = lib.fmi2Instantiate(
+            self.name.encode(), fmu_type, guid.encode(), None, C.byref(cb), 0, logging_on
+        )
         assert self.c, f"fmi2Instantiate({self.name}) returned NULL: {self.all_logged()}"
         self.time = 0.0
         self.freed = False
@@ -180,14 +198,16 @@ class Inst:
 
     def logged(self):
         """(instance, status, category, text) logged by this instance since mark()."""
-        return [m for m in MESSAGES[self._mark:] if m[0] == self.name]
+        return [m for m in MESSAGES[self._mark :] if m[0] == self.name]
 
     def all_logged(self):
         return [m[3] for m in MESSAGES if m[0] == self.name]
 
     # -- lifecycle
     def setup(self, start=0.0, stop=None):
-        return self.lib.fmi2SetupExperiment(self.c, 0, 0.0, start, int(stop is not None), 0.0 if stop is None else stop)
+        return self.lib.fmi2SetupExperiment(
+            self.c, 0, 0.0, start, int(stop is not None), 0.0 if stop is None else stop
+        )
 
     def enter(self):
         return self.lib.fmi2EnterInitializationMode(self.c)
@@ -360,7 +380,9 @@ def run_case(make, lib, guid, case):
     bring_to(inst, case.state, stop=case.stop)
     inst.mark()
     status = case.call(inst)
-    assert status == case.status, f"returned {status}, expected {case.status}; logged: {[m[3] for m in inst.logged()]}"
+    assert status == case.status, (
+        f"returned {status}, expected {case.status}; logged: {[m[3] for m in inst.logged()]}"
+    )
     if case.message is None:
         assert_no_error_logged(inst)
     else:
@@ -434,7 +456,10 @@ VALID_CALLS = {
 
 # Cells that are neither plain OK nor "illegal call".
 SPECIAL_CELLS = {
-    ("fmi2SetInteger", "stepComplete"): (ERROR, "fmi2SetInteger: mount is a fixed parameter and cannot be set after initialisation"),
+    ("fmi2SetInteger", "stepComplete"): (
+        ERROR,
+        "fmi2SetInteger: mount is a fixed parameter and cannot be set after initialisation",
+    ),
 }
 # fmi2GetRealStatus in the error state is tested with the integrator failure below.
 NOT_IN_MATRIX = {("fmi2GetRealStatus", "error")}
@@ -453,8 +478,10 @@ def state_machine_cases():
                 status, message, verdict = OK, None, "allowed"
             else:
                 status, message, verdict = ERROR, f"{function}: illegal call in state {state}", "illegal"
-            yield pytest.param(Case(state, VALID_CALLS[function], status, message, post=post),
-                               id=f"{function}-in-{state}-{verdict}")
+            yield pytest.param(
+                Case(state, VALID_CALLS[function], status, message, post=post),
+                id=f"{function}-in-{state}-{verdict}",
+            )
 
 
 @pytest.mark.parametrize("case", list(state_machine_cases()))
@@ -512,38 +539,102 @@ def save_state_at_one_second_then_fail(i):
 
 
 LIFECYCLE_CASES = [
-    pytest.param(Case("stepComplete", lambda i: i.exit(), ERROR,
-                      "fmi2ExitInitializationMode: illegal call in state stepComplete"),
-                 id="ExitInitializationMode-twice"),
-    pytest.param(Case("initializationMode", lambda i: i.enter(), ERROR,
-                      "fmi2EnterInitializationMode: illegal call in state initializationMode"),
-                 id="EnterInitializationMode-twice"),
-    pytest.param(Case("stepped", lambda i: i.setup(0.0, 10.0), ERROR,
-                      "fmi2SetupExperiment: illegal call in state stepComplete"), id="SetupExperiment-after-init"),
-    pytest.param(Case("stepped", lambda i: i.set_real([SPEED], [10.0]), ERROR,
-                      "fmi2SetReal: speed is a fixed parameter and cannot be set after initialisation"),
-                 id="fixed-Real-parameter-after-init"),
-    pytest.param(Case("stepped", lambda i: i.set_integer([N_PAD], [3]), ERROR,
-                      "fmi2SetInteger: mre.nPad is a fixed parameter and cannot be set after initialisation"),
-                 id="fixed-Integer-parameter-after-init"),
-    pytest.param(Case("initializationMode", lambda i: i.set_real([SPEED], [10.0]), OK),
-                 id="fixed-parameter-in-initializationMode-ok"),
-    pytest.param(Case("stepped", lambda i: i.set_real([CURRENT], [0.5]), OK, post=current_output_is(0.5)),
-                 id="tunable-current-between-steps-ok"),
-    pytest.param(Case("stepped", lambda i: i.set_real([CURRENT], [0.0]), OK, post=current_output_is(0.0)),
-                 id="tunable-current-to-its-min-ok"),
-    pytest.param(Case("terminated", lambda i: i.step(0.25), ERROR, "fmi2DoStep: illegal call in state terminated"),
-                 id="DoStep-after-Terminate"),
-    pytest.param(Case("terminated", lambda i: i.set_real([CURRENT], [1.0]), ERROR,
-                      "fmi2SetReal: illegal call in state terminated"), id="SetReal-after-Terminate"),
-    pytest.param(Case("terminated", lambda i: i.get_real([BATTERY_Z])[0], OK), id="GetReal-after-Terminate-ok"),
-    pytest.param(Case("stepped", lambda i: i.lib.fmi2CancelStep(i.c), ERROR,
-                      "fmi2CancelStep: illegal call in state stepComplete"), id="CancelStep-between-steps"),
-    pytest.param(Case("error", lambda i: OK, OK, post=refuses_everything_but_the_allowed),
-                 id="after-an-error-only-the-allowed-calls-work"),
-    pytest.param(Case("instantiated", save_state_at_one_second_then_fail, ERROR,
-                      "fmi2DoStep: communicationStepSize = 0 s must be finite and > 0", post=restore_after_error),
-                 id="SetFMUstate-recovers-from-an-error"),
+    pytest.param(
+        Case(
+            "stepComplete",
+            lambda i: i.exit(),
+            ERROR,
+            "fmi2ExitInitializationMode: illegal call in state stepComplete",
+        ),
+        id="ExitInitializationMode-twice",
+    ),
+    pytest.param(
+        Case(
+            "initializationMode",
+            lambda i: i.enter(),
+            ERROR,
+            "fmi2EnterInitializationMode: illegal call in state initializationMode",
+        ),
+        id="EnterInitializationMode-twice",
+    ),
+    pytest.param(
+        Case(
+            "stepped",
+            lambda i: i.setup(0.0, 10.0),
+            ERROR,
+            "fmi2SetupExperiment: illegal call in state stepComplete",
+        ),
+        id="SetupExperiment-after-init",
+    ),
+    pytest.param(
+        Case(
+            "stepped",
+            lambda i: i.set_real([SPEED], [10.0]),
+            ERROR,
+            "fmi2SetReal: speed is a fixed parameter and cannot be set after initialisation",
+        ),
+        id="fixed-Real-parameter-after-init",
+    ),
+    pytest.param(
+        Case(
+            "stepped",
+            lambda i: i.set_integer([N_PAD], [3]),
+            ERROR,
+            "fmi2SetInteger: mre.nPad is a fixed parameter and cannot be set after initialisation",
+        ),
+        id="fixed-Integer-parameter-after-init",
+    ),
+    pytest.param(
+        Case("initializationMode", lambda i: i.set_real([SPEED], [10.0]), OK),
+        id="fixed-parameter-in-initializationMode-ok",
+    ),
+    pytest.param(
+        Case("stepped", lambda i: i.set_real([CURRENT], [0.5]), OK, post=current_output_is(0.5)),
+        id="tunable-current-between-steps-ok",
+    ),
+    pytest.param(
+        Case("stepped", lambda i: i.set_real([CURRENT], [0.0]), OK, post=current_output_is(0.0)),
+        id="tunable-current-to-its-min-ok",
+    ),
+    pytest.param(
+        Case("terminated", lambda i: i.step(0.25), ERROR, "fmi2DoStep: illegal call in state terminated"),
+        id="DoStep-after-Terminate",
+    ),
+    pytest.param(
+        Case(
+            "terminated",
+            lambda i: i.set_real([CURRENT], [1.0]),
+            ERROR,
+            "fmi2SetReal: illegal call in state terminated",
+        ),
+        id="SetReal-after-Terminate",
+    ),
+    pytest.param(
+        Case("terminated", lambda i: i.get_real([BATTERY_Z])[0], OK), id="GetReal-after-Terminate-ok"
+    ),
+    pytest.param(
+        Case(
+            "stepped",
+            lambda i: i.lib.fmi2CancelStep(i.c),
+            ERROR,
+            "fmi2CancelStep: illegal call in state stepComplete",
+        ),
+        id="CancelStep-between-steps",
+    ),
+    pytest.param(
+        Case("error", lambda i: OK, OK, post=refuses_everything_but_the_allowed),
+        id="after-an-error-only-the-allowed-calls-work",
+    ),
+    pytest.param(
+        Case(
+            "instantiated",
+            save_state_at_one_second_then_fail,
+            ERROR,
+            "fmi2DoStep: communicationStepSize = 0 s must be finite and > 0",
+            post=restore_after_error,
+        ),
+        id="SetFMUstate-recovers-from-an-error",
+    ),
 ]
 
 
@@ -581,133 +672,504 @@ def set_r_zero(i):
 
 BAD_INPUT_CASES = [
     # NULL arrays with nvr > 0
-    pytest.param(Case("stepped", null_vr("fmi2GetReal", doubles), ERROR, "fmi2GetReal: vr is NULL but 2 values were announced"),
-                 id="GetReal-NULL-vr"),
-    pytest.param(Case("stepped", null_value("fmi2GetReal", [BATTERY_Z, CHASSIS_Z]), ERROR,
-                      "fmi2GetReal: value is NULL but 2 values were announced"), id="GetReal-NULL-value"),
-    pytest.param(Case("instantiated", null_vr("fmi2SetReal", doubles), ERROR, "fmi2SetReal: vr is NULL but 2 values were announced"),
-                 id="SetReal-NULL-vr"),
-    pytest.param(Case("instantiated", null_value("fmi2SetReal", [SPEED, CURRENT]), ERROR,
-                      "fmi2SetReal: value is NULL but 2 values were announced"), id="SetReal-NULL-value"),
-    pytest.param(Case("stepped", null_vr("fmi2GetInteger", ints), ERROR,
-                      "fmi2GetInteger: vr is NULL but 2 values were announced"), id="GetInteger-NULL-vr"),
-    pytest.param(Case("stepped", null_value("fmi2GetInteger", [MOUNT, N_PAD]), ERROR,
-                      "fmi2GetInteger: value is NULL but 2 values were announced"), id="GetInteger-NULL-value"),
-    pytest.param(Case("instantiated", null_vr("fmi2SetInteger", ints), ERROR,
-                      "fmi2SetInteger: vr is NULL but 2 values were announced"), id="SetInteger-NULL-vr"),
-    pytest.param(Case("instantiated", null_value("fmi2SetInteger", [MOUNT, N_PAD]), ERROR,
-                      "fmi2SetInteger: value is NULL but 2 values were announced"), id="SetInteger-NULL-value"),
-    pytest.param(Case("stepped", lambda i: i.lib.fmi2GetReal(i.c, None, 0, None), OK), id="GetReal-nvr-0-NULL-arrays-ok"),
-    pytest.param(Case("instantiated", lambda i: i.lib.fmi2SetReal(i.c, None, 0, None), OK), id="SetReal-nvr-0-NULL-arrays-ok"),
+    pytest.param(
+        Case(
+            "stepped",
+            null_vr("fmi2GetReal", doubles),
+            ERROR,
+            "fmi2GetReal: vr is NULL but 2 values were announced",
+        ),
+        id="GetReal-NULL-vr",
+    ),
+    pytest.param(
+        Case(
+            "stepped",
+            null_value("fmi2GetReal", [BATTERY_Z, CHASSIS_Z]),
+            ERROR,
+            "fmi2GetReal: value is NULL but 2 values were announced",
+        ),
+        id="GetReal-NULL-value",
+    ),
+    pytest.param(
+        Case(
+            "instantiated",
+            null_vr("fmi2SetReal", doubles),
+            ERROR,
+            "fmi2SetReal: vr is NULL but 2 values were announced",
+        ),
+        id="SetReal-NULL-vr",
+    ),
+    pytest.param(
+        Case(
+            "instantiated",
+            null_value("fmi2SetReal", [SPEED, CURRENT]),
+            ERROR,
+            "fmi2SetReal: value is NULL but 2 values were announced",
+        ),
+        id="SetReal-NULL-value",
+    ),
+    pytest.param(
+        Case(
+            "stepped",
+            null_vr("fmi2GetInteger", ints),
+            ERROR,
+            "fmi2GetInteger: vr is NULL but 2 values were announced",
+        ),
+        id="GetInteger-NULL-vr",
+    ),
+    pytest.param(
+        Case(
+            "stepped",
+            null_value("fmi2GetInteger", [MOUNT, N_PAD]),
+            ERROR,
+            "fmi2GetInteger: value is NULL but 2 values were announced",
+        ),
+        id="GetInteger-NULL-value",
+    ),
+    pytest.param(
+        Case(
+            "instantiated",
+            null_vr("fmi2SetInteger", ints),
+            ERROR,
+            "fmi2SetInteger: vr is NULL but 2 values were announced",
+        ),
+        id="SetInteger-NULL-vr",
+    ),
+    pytest.param(
+        Case(
+            "instantiated",
+            null_value("fmi2SetInteger", [MOUNT, N_PAD]),
+            ERROR,
+            "fmi2SetInteger: value is NULL but 2 values were announced",
+        ),
+        id="SetInteger-NULL-value",
+    ),
+    pytest.param(
+        Case("stepped", lambda i: i.lib.fmi2GetReal(i.c, None, 0, None), OK),
+        id="GetReal-nvr-0-NULL-arrays-ok",
+    ),
+    pytest.param(
+        Case("instantiated", lambda i: i.lib.fmi2SetReal(i.c, None, 0, None), OK),
+        id="SetReal-nvr-0-NULL-arrays-ok",
+    ),
     # unknown value references
-    pytest.param(Case("stepped", lambda i: i.get_real([BATTERY_Z, UNKNOWN_VR])[0], ERROR,
-                      "fmi2GetReal: unknown value reference 9999"), id="GetReal-unknown-vr"),
-    pytest.param(Case("instantiated", lambda i: i.set_real([UNKNOWN_VR], [1.0]), ERROR,
-                      "fmi2SetReal: unknown value reference 9999"), id="SetReal-unknown-vr"),
-    pytest.param(Case("stepped", lambda i: i.get_integer([UNKNOWN_VR])[0], ERROR,
-                      "fmi2GetInteger: unknown value reference 9999"), id="GetInteger-unknown-vr"),
-    pytest.param(Case("stepped", lambda i: i.lib.fmi2GetBoolean(i.c, uints(UNKNOWN_VR), 1, ints(0)), ERROR,
-                      "fmi2GetBoolean: unknown value reference 9999"), id="GetBoolean-unknown-vr"),
-    pytest.param(Case("instantiated", lambda i: i.lib.fmi2SetString(i.c, uints(UNKNOWN_VR), 1, strings("x")), ERROR,
-                      "fmi2SetString: unknown value reference 9999"), id="SetString-unknown-vr"),
+    pytest.param(
+        Case(
+            "stepped",
+            lambda i: i.get_real([BATTERY_Z, UNKNOWN_VR])[0],
+            ERROR,
+            "fmi2GetReal: unknown value reference 9999",
+        ),
+        id="GetReal-unknown-vr",
+    ),
+    pytest.param(
+        Case(
+            "instantiated",
+            lambda i: i.set_real([UNKNOWN_VR], [1.0]),
+            ERROR,
+            "fmi2SetReal: unknown value reference 9999",
+        ),
+        id="SetReal-unknown-vr",
+    ),
+    pytest.param(
+        Case(
+            "stepped",
+            lambda i: i.get_integer([UNKNOWN_VR])[0],
+            ERROR,
+            "fmi2GetInteger: unknown value reference 9999",
+        ),
+        id="GetInteger-unknown-vr",
+    ),
+    pytest.param(
+        Case(
+            "stepped",
+            lambda i: i.lib.fmi2GetBoolean(i.c, uints(UNKNOWN_VR), 1, ints(0)),
+            ERROR,
+            "fmi2GetBoolean: unknown value reference 9999",
+        ),
+        id="GetBoolean-unknown-vr",
+    ),
+    pytest.param(
+        Case(
+            "instantiated",
+            lambda i: i.lib.fmi2SetString(i.c, uints(UNKNOWN_VR), 1, strings("x")),
+            ERROR,
+            "fmi2SetString: unknown value reference 9999",
+        ),
+        id="SetString-unknown-vr",
+    ),
     # a value reference of the wrong type
-    pytest.param(Case("instantiated", lambda i: i.set_integer([SPEED], [10]), ERROR,
-                      "fmi2SetInteger: value reference 0 (speed) is of type Real, not Integer"), id="SetInteger-on-a-Real"),
-    pytest.param(Case("instantiated", lambda i: i.set_real([MOUNT], [1.0]), ERROR,
-                      "fmi2SetReal: value reference 2 (mount) is of type Integer, not Real"), id="SetReal-on-an-Enumeration"),
-    pytest.param(Case("stepped", lambda i: i.get_real([N_PAD])[0], ERROR,
-                      "fmi2GetReal: value reference 4 (mre.nPad) is of type Integer, not Real"), id="GetReal-on-an-Integer"),
-    pytest.param(Case("stepped", lambda i: i.get_integer([BATTERY_Z])[0], ERROR,
-                      "fmi2GetInteger: value reference 28 (battery.z) is of type Real, not Integer"), id="GetInteger-on-a-Real"),
-    pytest.param(Case("stepped", lambda i: i.lib.fmi2GetBoolean(i.c, uints(SPEED), 1, ints(0)), ERROR,
-                      "fmi2GetBoolean: value reference 0 (speed) is of type Real, not Boolean"), id="GetBoolean-on-a-Real"),
-    pytest.param(Case("stepped", lambda i: i.lib.fmi2GetString(i.c, uints(MOUNT), 1, strings(None)), ERROR,
-                      "fmi2GetString: value reference 2 (mount) is of type Integer, not String"), id="GetString-on-an-Enumeration"),
-    pytest.param(Case("instantiated", lambda i: i.lib.fmi2SetBoolean(i.c, uints(SPEED), 1, ints(1)), ERROR,
-                      "fmi2SetBoolean: value reference 0 (speed) is of type Real, not Boolean"), id="SetBoolean-on-a-Real"),
-    pytest.param(Case("instantiated", lambda i: i.set_real([BATTERY_Z], [0.0]), ERROR,
-                      "fmi2SetReal: battery.z is an output and cannot be set"), id="SetReal-on-an-output"),
-    pytest.param(Case("stepped", lambda i: i.set_real([MODES_FREQUENCY_1], [1.0]), ERROR,
-                      "fmi2SetReal: modes.frequency[1] is calculated and cannot be set"), id="SetReal-on-a-calculatedParameter"),
+    pytest.param(
+        Case(
+            "instantiated",
+            lambda i: i.set_integer([SPEED], [10]),
+            ERROR,
+            "fmi2SetInteger: value reference 0 (speed) is of type Real, not Integer",
+        ),
+        id="SetInteger-on-a-Real",
+    ),
+    pytest.param(
+        Case(
+            "instantiated",
+            lambda i: i.set_real([MOUNT], [1.0]),
+            ERROR,
+            "fmi2SetReal: value reference 2 (mount) is of type Integer, not Real",
+        ),
+        id="SetReal-on-an-Enumeration",
+    ),
+    pytest.param(
+        Case(
+            "stepped",
+            lambda i: i.get_real([N_PAD])[0],
+            ERROR,
+            "fmi2GetReal: value reference 4 (mre.nPad) is of type Integer, not Real",
+        ),
+        id="GetReal-on-an-Integer",
+    ),
+    pytest.param(
+        Case(
+            "stepped",
+            lambda i: i.get_integer([BATTERY_Z])[0],
+            ERROR,
+            "fmi2GetInteger: value reference 28 (battery.z) is of type Real, not Integer",
+        ),
+        id="GetInteger-on-a-Real",
+    ),
+    pytest.param(
+        Case(
+            "stepped",
+            lambda i: i.lib.fmi2GetBoolean(i.c, uints(SPEED), 1, ints(0)),
+            ERROR,
+            "fmi2GetBoolean: value reference 0 (speed) is of type Real, not Boolean",
+        ),
+        id="GetBoolean-on-a-Real",
+    ),
+    pytest.param(
+        Case(
+            "stepped",
+            lambda i: i.lib.fmi2GetString(i.c, uints(MOUNT), 1, strings(None)),
+            ERROR,
+            "fmi2GetString: value reference 2 (mount) is of type Integer, not String",
+        ),
+        id="GetString-on-an-Enumeration",
+    ),
+    pytest.param(
+        Case(
+            "instantiated",
+            lambda i: i.lib.fmi2SetBoolean(i.c, uints(SPEED), 1, ints(1)),
+            ERROR,
+            "fmi2SetBoolean: value reference 0 (speed) is of type Real, not Boolean",
+        ),
+        id="SetBoolean-on-a-Real",
+    ),
+    pytest.param(
+        Case(
+            "instantiated",
+            lambda i: i.set_real([BATTERY_Z], [0.0]),
+            ERROR,
+            "fmi2SetReal: battery.z is an output and cannot be set",
+        ),
+        id="SetReal-on-an-output",
+    ),
+    pytest.param(
+        Case(
+            "stepped",
+            lambda i: i.set_real([MODES_FREQUENCY_1], [1.0]),
+            ERROR,
+            "fmi2SetReal: modes.frequency[1] is calculated and cannot be set",
+        ),
+        id="SetReal-on-a-calculatedParameter",
+    ),
     # non-finite values
-    pytest.param(Case("instantiated", lambda i: i.set_real([SPEED], [NAN]), ERROR,
-                      "fmi2SetReal: speed = NaN is not a finite number"), id="speed-NaN"),
-    pytest.param(Case("instantiated", lambda i: i.set_real([SPEED], [INF]), ERROR,
-                      "fmi2SetReal: speed = inf is not a finite number"), id="speed-plus-Inf"),
-    pytest.param(Case("instantiated", lambda i: i.set_real([K_T1], [-INF]), ERROR,
-                      "fmi2SetReal: vehicle.k_t1 = -inf is not a finite number"), id="k_t1-minus-Inf"),
-    pytest.param(Case("stepped", lambda i: i.set_real([CURRENT], [NAN]), ERROR,
-                      "fmi2SetReal: current = NaN is not a finite number"), id="current-NaN-between-steps"),
+    pytest.param(
+        Case(
+            "instantiated",
+            lambda i: i.set_real([SPEED], [NAN]),
+            ERROR,
+            "fmi2SetReal: speed = NaN is not a finite number",
+        ),
+        id="speed-NaN",
+    ),
+    pytest.param(
+        Case(
+            "instantiated",
+            lambda i: i.set_real([SPEED], [INF]),
+            ERROR,
+            "fmi2SetReal: speed = inf is not a finite number",
+        ),
+        id="speed-plus-Inf",
+    ),
+    pytest.param(
+        Case(
+            "instantiated",
+            lambda i: i.set_real([K_T1], [-INF]),
+            ERROR,
+            "fmi2SetReal: vehicle.k_t1 = -inf is not a finite number",
+        ),
+        id="k_t1-minus-Inf",
+    ),
+    pytest.param(
+        Case(
+            "stepped",
+            lambda i: i.set_real([CURRENT], [NAN]),
+            ERROR,
+            "fmi2SetReal: current = NaN is not a finite number",
+        ),
+        id="current-NaN-between-steps",
+    ),
     # outside min/max, not an enumeration item
-    pytest.param(Case("instantiated", lambda i: i.set_real([CURRENT], [3.0]), ERROR,
-                      "fmi2SetReal: current = 3 A is outside its range [0, 2] A"), id="current-3A"),
-    pytest.param(Case("stepped", lambda i: i.set_real([CURRENT], [3.0]), ERROR,
-                      "fmi2SetReal: current = 3 A is outside its range [0, 2] A"), id="current-3A-between-steps"),
-    pytest.param(Case("stepped", lambda i: i.set_real([CURRENT], [-0.5]), ERROR,
-                      "fmi2SetReal: current = -0.5 A is outside its range [0, 2] A"), id="current-negative-between-steps"),
-    pytest.param(Case("instantiated", lambda i: i.set_real([SPEED], [-1.0]), ERROR,
-                      "fmi2SetReal: speed = -1 m/s is outside its range [0, ..] m/s"), id="speed-minus-1"),
-    pytest.param(Case("instantiated", lambda i: i.set_integer([N_PAD], [0]), ERROR,
-                      "fmi2SetInteger: mre.nPad = 0 is outside its range [1, ..]"), id="nPad-0"),
-    pytest.param(Case("instantiated", lambda i: i.set_integer([MOUNT], [3]), ERROR,
-                      "fmi2SetInteger: mount = 3 is not one of 1 (bolted), 2 (mre)"), id="mount-not-an-item"),
-    pytest.param(Case("instantiated", lambda i: i.set_integer([PARAMETER_SET], [0]), ERROR,
-                      "fmi2SetInteger: mre.parameterSet = 0 is not one of 1 (optimized), 2 (yu2016), 3 (paper_units)"),
-                 id="parameterSet-not-an-item"),
-    pytest.param(Case("instantiated", lambda i: i.set_real([TOLERANCE], [1.0]), ERROR,
-                      "fmi2SetReal: solver.tolerance = 1 is outside its range ["), id="tolerance-above-max"),
-    pytest.param(Case("instantiated", set_all_or_nothing, ERROR, "fmi2SetReal: current = 3 A is outside its range [0, 2] A",
-                      post=speed_is_default), id="SetReal-is-all-or-nothing"),
+    pytest.param(
+        Case(
+            "instantiated",
+            lambda i: i.set_real([CURRENT], [3.0]),
+            ERROR,
+            "fmi2SetReal: current = 3 A is outside its range [0, 2] A",
+        ),
+        id="current-3A",
+    ),
+    pytest.param(
+        Case(
+            "stepped",
+            lambda i: i.set_real([CURRENT], [3.0]),
+            ERROR,
+            "fmi2SetReal: current = 3 A is outside its range [0, 2] A",
+        ),
+        id="current-3A-between-steps",
+    ),
+    pytest.param(
+        Case(
+            "stepped",
+            lambda i: i.set_real([CURRENT], [-0.5]),
+            ERROR,
+            "fmi2SetReal: current = -0.5 A is outside its range [0, 2] A",
+        ),
+        id="current-negative-between-steps",
+    ),
+    pytest.param(
+        Case(
+            "instantiated",
+            lambda i: i.set_real([SPEED], [-1.0]),
+            ERROR,
+            "fmi2SetReal: speed = -1 m/s is outside its range [0, ..] m/s",
+        ),
+        id="speed-minus-1",
+    ),
+    pytest.param(
+        Case(
+            "instantiated",
+            lambda i: i.set_integer([N_PAD], [0]),
+            ERROR,
+            "fmi2SetInteger: mre.nPad = 0 is outside its range [1, ..]",
+        ),
+        id="nPad-0",
+    ),
+    pytest.param(
+        Case(
+            "instantiated",
+            lambda i: i.set_integer([MOUNT], [3]),
+            ERROR,
+            "fmi2SetInteger: mount = 3 is not one of 1 (bolted), 2 (mre)",
+        ),
+        id="mount-not-an-item",
+    ),
+    pytest.param(
+        Case(
+            "instantiated",
+            lambda i: i.set_integer([PARAMETER_SET], [0]),
+            ERROR,
+            "fmi2SetInteger: mre.parameterSet = 0 is not one of 1 (optimized), 2 (yu2016), 3 (paper_units)",
+        ),
+        id="parameterSet-not-an-item",
+    ),
+    pytest.param(
+        Case(
+            "instantiated",
+            lambda i: i.set_real([TOLERANCE], [1.0]),
+            ERROR,
+            "fmi2SetReal: solver.tolerance = 1 is outside its range [",
+        ),
+        id="tolerance-above-max",
+    ),
+    pytest.param(
+        Case(
+            "instantiated",
+            set_all_or_nothing,
+            ERROR,
+            "fmi2SetReal: current = 3 A is outside its range [0, 2] A",
+            post=speed_is_default,
+        ),
+        id="SetReal-is-all-or-nothing",
+    ),
     # values each in range that make no vehicle
-    pytest.param(Case("initializationMode", lambda i: i.exit(), ERROR,
-                      "fmi2ExitInitializationMode: vehicle.m_s must be > 0 (got 0)", pre=set_m_s_zero),
-                 id="ExitInitializationMode-with-zero-mass"),
-    pytest.param(Case("initializationMode", lambda i: i.exit(), ERROR,
-                      "fmi2ExitInitializationMode: vehicle.r_1 + vehicle.r_2 must be > 0", pre=set_r_zero),
-                 id="ExitInitializationMode-with-a-point-battery"),
-    pytest.param(Case("initializationMode", lambda i: i.get_real([MODES_FREQUENCY_1])[0], ERROR,
-                      "fmi2GetReal: vehicle.m_s must be > 0 (got 0)", pre=set_m_s_zero),
-                 id="GetReal-modes-with-zero-mass"),
+    pytest.param(
+        Case(
+            "initializationMode",
+            lambda i: i.exit(),
+            ERROR,
+            "fmi2ExitInitializationMode: vehicle.m_s must be > 0 (got 0)",
+            pre=set_m_s_zero,
+        ),
+        id="ExitInitializationMode-with-zero-mass",
+    ),
+    pytest.param(
+        Case(
+            "initializationMode",
+            lambda i: i.exit(),
+            ERROR,
+            "fmi2ExitInitializationMode: vehicle.r_1 + vehicle.r_2 must be > 0",
+            pre=set_r_zero,
+        ),
+        id="ExitInitializationMode-with-a-point-battery",
+    ),
+    pytest.param(
+        Case(
+            "initializationMode",
+            lambda i: i.get_real([MODES_FREQUENCY_1])[0],
+            ERROR,
+            "fmi2GetReal: vehicle.m_s must be > 0 (got 0)",
+            pre=set_m_s_zero,
+        ),
+        id="GetReal-modes-with-zero-mass",
+    ),
     # fmi2DoStep arguments
-    pytest.param(Case("stepped", lambda i: i.step(0.0), ERROR,
-                      "fmi2DoStep: communicationStepSize = 0 s must be finite and > 0"), id="DoStep-h-0"),
-    pytest.param(Case("stepped", lambda i: i.step(-0.01), ERROR,
-                      "fmi2DoStep: communicationStepSize = -0.01 s must be finite and > 0"), id="DoStep-h-negative"),
-    pytest.param(Case("stepped", lambda i: i.step(NAN), ERROR,
-                      "fmi2DoStep: communicationStepSize = NaN s must be finite and > 0"), id="DoStep-h-NaN"),
-    pytest.param(Case("stepped", lambda i: i.step(INF), ERROR,
-                      "fmi2DoStep: communicationStepSize = inf s must be finite and > 0"), id="DoStep-h-Inf"),
-    pytest.param(Case("stepped", lambda i: i.step(0.01, at=2.0), ERROR,
-                      "fmi2DoStep: currentCommunicationPoint = 2 s does not match the instance's time 1 s"),
-                 id="DoStep-communication-point-ahead"),
-    pytest.param(Case("stepped", lambda i: i.step(0.01, at=0.75), ERROR,
-                      "fmi2DoStep: currentCommunicationPoint = 0.75 s does not match the instance's time 1 s"),
-                 id="DoStep-communication-point-behind"),
-    pytest.param(Case("stepped", lambda i: i.step(0.01, at=NAN), ERROR,
-                      "fmi2DoStep: currentCommunicationPoint = NaN s does not match the instance's time 1 s"),
-                 id="DoStep-communication-point-NaN"),
-    pytest.param(Case("stepped", lambda i: i.step(0.01, at=1.0 + 1e-12), OK), id="DoStep-communication-point-ulps-off-ok"),
-    pytest.param(Case("stepped", lambda i: i.step(0.5), ERROR, "fmi2DoStep: a step to t = 1.5 s goes past stopTime = 1.25 s",
-                      stop=1.25), id="DoStep-past-stopTime"),
+    pytest.param(
+        Case(
+            "stepped",
+            lambda i: i.step(0.0),
+            ERROR,
+            "fmi2DoStep: communicationStepSize = 0 s must be finite and > 0",
+        ),
+        id="DoStep-h-0",
+    ),
+    pytest.param(
+        Case(
+            "stepped",
+            lambda i: i.step(-0.01),
+            ERROR,
+            "fmi2DoStep: communicationStepSize = -0.01 s must be finite and > 0",
+        ),
+        id="DoStep-h-negative",
+    ),
+    pytest.param(
+        Case(
+            "stepped",
+            lambda i: i.step(NAN),
+            ERROR,
+            "fmi2DoStep: communicationStepSize = NaN s must be finite and > 0",
+        ),
+        id="DoStep-h-NaN",
+    ),
+    pytest.param(
+        Case(
+            "stepped",
+            lambda i: i.step(INF),
+            ERROR,
+            "fmi2DoStep: communicationStepSize = inf s must be finite and > 0",
+        ),
+        id="DoStep-h-Inf",
+    ),
+    pytest.param(
+        Case(
+            "stepped",
+            lambda i: i.step(0.01, at=2.0),
+            ERROR,
+            "fmi2DoStep: currentCommunicationPoint = 2 s does not match the instance's time 1 s",
+        ),
+        id="DoStep-communication-point-ahead",
+    ),
+    pytest.param(
+        Case(
+            "stepped",
+            lambda i: i.step(0.01, at=0.75),
+            ERROR,
+            "fmi2DoStep: currentCommunicationPoint = 0.75 s does not match the instance's time 1 s",
+        ),
+        id="DoStep-communication-point-behind",
+    ),
+    pytest.param(
+        Case(
+            "stepped",
+            lambda i: i.step(0.01, at=NAN),
+            ERROR,
+            "fmi2DoStep: currentCommunicationPoint = NaN s does not match the instance's time 1 s",
+        ),
+        id="DoStep-communication-point-NaN",
+    ),
+    pytest.param(
+        Case("stepped", lambda i: i.step(0.01, at=1.0 + 1e-12), OK),
+        id="DoStep-communication-point-ulps-off-ok",
+    ),
+    pytest.param(
+        Case(
+            "stepped",
+            lambda i: i.step(0.5),
+            ERROR,
+            "fmi2DoStep: a step to t = 1.5 s goes past stopTime = 1.25 s",
+            stop=1.25,
+        ),
+        id="DoStep-past-stopTime",
+    ),
     pytest.param(Case("stepped", lambda i: i.step(0.25), OK, stop=1.25), id="DoStep-to-exactly-stopTime-ok"),
     # fmi2SetupExperiment arguments
-    pytest.param(Case("instantiated", lambda i: i.setup(2.0, 1.0), ERROR,
-                      "fmi2SetupExperiment: stopTime = 1 must be finite and >= startTime = 2"), id="SetupExperiment-stop-before-start"),
-    pytest.param(Case("instantiated", lambda i: i.setup(NAN), ERROR, "fmi2SetupExperiment: startTime = NaN is not finite"),
-                 id="SetupExperiment-start-NaN"),
-    pytest.param(Case("instantiated", lambda i: i.setup(0.0, INF), ERROR,
-                      "fmi2SetupExperiment: stopTime = inf must be finite and >= startTime = 0"), id="SetupExperiment-stop-Inf"),
-    pytest.param(Case("instantiated", lambda i: i.lib.fmi2SetupExperiment(i.c, 0, NAN, 0.0, 0, NAN), OK),
-                 id="SetupExperiment-undefined-NaN-stop-and-tolerance-ok"),
+    pytest.param(
+        Case(
+            "instantiated",
+            lambda i: i.setup(2.0, 1.0),
+            ERROR,
+            "fmi2SetupExperiment: stopTime = 1 must be finite and >= startTime = 2",
+        ),
+        id="SetupExperiment-stop-before-start",
+    ),
+    pytest.param(
+        Case(
+            "instantiated",
+            lambda i: i.setup(NAN),
+            ERROR,
+            "fmi2SetupExperiment: startTime = NaN is not finite",
+        ),
+        id="SetupExperiment-start-NaN",
+    ),
+    pytest.param(
+        Case(
+            "instantiated",
+            lambda i: i.setup(0.0, INF),
+            ERROR,
+            "fmi2SetupExperiment: stopTime = inf must be finite and >= startTime = 0",
+        ),
+        id="SetupExperiment-stop-Inf",
+    ),
+    pytest.param(
+        Case("instantiated", lambda i: i.lib.fmi2SetupExperiment(i.c, 0, NAN, 0.0, 0, NAN), OK),
+        id="SetupExperiment-undefined-NaN-stop-and-tolerance-ok",
+    ),
     # status queries
-    pytest.param(Case("stepped", lambda i: i.real_status(DO_STEP_STATUS)[0], ERROR,
-                      "fmi2GetRealStatus: status kind 0 is not a Real status; fmi2LastSuccessfulTime (2) is"),
-                 id="GetRealStatus-wrong-kind"),
-    pytest.param(Case("stepped", lambda i: i.lib.fmi2GetRealStatus(i.c, LAST_SUCCESSFUL_TIME, None), ERROR,
-                      "fmi2GetRealStatus: the output pointer is NULL"), id="GetRealStatus-NULL-value"),
-    pytest.param(Case("stepped", lambda i: i.lib.fmi2GetBooleanStatus(i.c, LAST_SUCCESSFUL_TIME, C.byref(C.c_int())), ERROR,
-                      "fmi2GetBooleanStatus: status kind 2 is not a Boolean status; fmi2Terminated (3) is"),
-                 id="GetBooleanStatus-wrong-kind"),
+    pytest.param(
+        Case(
+            "stepped",
+            lambda i: i.real_status(DO_STEP_STATUS)[0],
+            ERROR,
+            "fmi2GetRealStatus: status kind 0 is not a Real status; fmi2LastSuccessfulTime (2) is",
+        ),
+        id="GetRealStatus-wrong-kind",
+    ),
+    pytest.param(
+        Case(
+            "stepped",
+            lambda i: i.lib.fmi2GetRealStatus(i.c, LAST_SUCCESSFUL_TIME, None),
+            ERROR,
+            "fmi2GetRealStatus: the output pointer is NULL",
+        ),
+        id="GetRealStatus-NULL-value",
+    ),
+    pytest.param(
+        Case(
+            "stepped",
+            lambda i: i.lib.fmi2GetBooleanStatus(i.c, LAST_SUCCESSFUL_TIME, C.byref(C.c_int())),
+            ERROR,
+            "fmi2GetBooleanStatus: status kind 2 is not a Boolean status; fmi2Terminated (3) is",
+        ),
+        id="GetBooleanStatus-wrong-kind",
+    ),
 ]
 
 
@@ -784,14 +1246,23 @@ def test_value_references_match_the_model_description(model_description):
     assert {name: vrs[name] for name in EXPECTED_VRS} == EXPECTED_VRS
     assert UNKNOWN_VR not in vrs.values()
     # The outputs of earlier releases keep their references; newer ones follow the table's end.
-    first = output_vrs(model_description)[:MODES_FREQUENCY_1 - BATTERY_Z]
+    first = output_vrs(model_description)[: MODES_FREQUENCY_1 - BATTERY_Z]
     assert first == list(range(BATTERY_Z, MODES_FREQUENCY_1))
 
 
 def test_first_value_reference_past_the_table(make, lib, guid, model_description):
     past = len(model_description.modelVariables)
-    run_case(make, lib, guid, Case("instantiated", lambda i: i.set_integer([past], [1]), ERROR,
-                                   f"fmi2SetInteger: unknown value reference {past}"))
+    run_case(
+        make,
+        lib,
+        guid,
+        Case(
+            "instantiated",
+            lambda i: i.set_integer([past], [1]),
+            ERROR,
+            f"fmi2SetInteger: unknown value reference {past}",
+        ),
+    )
 
 
 # -- fmi2Instantiate -----------------------------------------------------------
@@ -815,45 +1286,85 @@ class InstantiateCase:
 INSTANTIATE_CASES = [
     pytest.param(InstantiateCase(), id="valid"),
     pytest.param(InstantiateCase(resource=None), id="resourceLocation-NULL-ok"),
-    pytest.param(InstantiateCase(resource="file:///tmp/with%20space/resources"), id="resourceLocation-percent-20-ok"),
+    pytest.param(
+        InstantiateCase(resource="file:///tmp/with%20space/resources"), id="resourceLocation-percent-20-ok"
+    ),
     pytest.param(InstantiateCase(resource="file:///"), id="resourceLocation-file-root-ok"),
     pytest.param(InstantiateCase(resource=""), id="resourceLocation-empty-ok"),
     pytest.param(InstantiateCase(visible=1, logging_on=1), id="visible-and-loggingOn-ok"),
-    pytest.param(InstantiateCase(guid="{00000000-0000-0000-0000-000000000000}", ok=False,
-                                 message="fmi2Instantiate: GUID {00000000-0000-0000-0000-000000000000} does not match this binary's (MRBDHalfCar {"),
-                 id="wrong-GUID"),
-    pytest.param(InstantiateCase(guid=None, ok=False, message="fmi2Instantiate: GUID NULL does not match this binary's (MRBDHalfCar {"),
-                 id="NULL-GUID"),
-    pytest.param(InstantiateCase(name=None, ok=False, message="fmi2Instantiate: instanceName must be a non-empty string"),
-                 id="NULL-instanceName"),
-    pytest.param(InstantiateCase(name="", ok=False, message="fmi2Instantiate: instanceName must be a non-empty string"),
-                 id="empty-instanceName"),
+    pytest.param(
+        InstantiateCase(
+            guid="{00000000-0000-0000-0000-000000000000}",
+            ok=False,
+            message="fmi2Instantiate: GUID {00000000-0000-0000-0000-000000000000} does not match this binary's (MRBDHalfCar {",
+        ),
+        id="wrong-GUID",
+    ),
+    pytest.param(
+        InstantiateCase(
+            guid=None,
+            ok=False,
+            message="fmi2Instantiate: GUID NULL does not match this binary's (MRBDHalfCar {",
+        ),
+        id="NULL-GUID",
+    ),
+    pytest.param(
+        InstantiateCase(
+            name=None, ok=False, message="fmi2Instantiate: instanceName must be a non-empty string"
+        ),
+        id="NULL-instanceName",
+    ),
+    pytest.param(
+        InstantiateCase(
+            name="", ok=False, message="fmi2Instantiate: instanceName must be a non-empty string"
+        ),
+        id="empty-instanceName",
+    ),
     # The FMUs declare <ModelExchange> too (tests/test_misuse_model_exchange.py).
     pytest.param(InstantiateCase(fmu_type=MODEL_EXCHANGE), id="ModelExchange-fmuType-ok"),
-    pytest.param(InstantiateCase(fmu_type=7, ok=False,
-                                 message="fmi2Instantiate: fmuType = 7 is neither fmi2ModelExchange (0) nor fmi2CoSimulation (1)"),
-                 id="fmuType-out-of-the-enum"),
+    pytest.param(
+        InstantiateCase(
+            fmu_type=7,
+            ok=False,
+            message="fmi2Instantiate: fmuType = 7 is neither fmi2ModelExchange (0) nor fmi2CoSimulation (1)",
+        ),
+        id="fmuType-out-of-the-enum",
+    ),
     pytest.param(InstantiateCase(callbacks="no-logger"), id="NULL-logger-in-the-struct-ok"),
-    pytest.param(InstantiateCase(callbacks="no-logger", guid="{bad}", ok=False,
-                                 message="fmi2Instantiate: GUID {bad} does not match this binary's (MRBDHalfCar {"),
-                 id="NULL-logger-and-wrong-GUID-to-stderr"),
+    pytest.param(
+        InstantiateCase(
+            callbacks="no-logger",
+            guid="{bad}",
+            ok=False,
+            message="fmi2Instantiate: GUID {bad} does not match this binary's (MRBDHalfCar {",
+        ),
+        id="NULL-logger-and-wrong-GUID-to-stderr",
+    ),
     # Nobody to log to: the message goes to stderr, as with a NULL logger.
-    pytest.param(InstantiateCase(callbacks="null", ok=False, message="fmi2Instantiate: "),
-                 id="NULL-callback-functions"),
+    pytest.param(
+        InstantiateCase(callbacks="null", ok=False, message="fmi2Instantiate: "), id="NULL-callback-functions"
+    ),
 ]
 
 
 @pytest.mark.parametrize("case", INSTANTIATE_CASES)
 def test_instantiate(lib, guid, capfd, case):
-    callbacks = {"shared": C.byref(fmi_logging.callbacks()), "null": None, "no-logger": C.byref(NO_LOGGER)}[case.callbacks]
+    callbacks = {"shared": C.byref(fmi_logging.callbacks()), "null": None, "no-logger": C.byref(NO_LOGGER)}[
+        case.callbacks
+    ]
     name = None if case.name is None else unique_name(case.name) if case.name else ""
     given_guid = guid if case.guid is GOOD else case.guid
     capfd.readouterr()
     before = len(MESSAGES)
-    c = lib.fmi2Instantiate(None if name is None else name.encode(), case.fmu_type,
-                            None if given_guid is None else given_guid.encode(),
-                            None if case.resource is None else case.resource.encode(),
-                            callbacks, case.visible, case.logging_on)
+    c = lib.fmi2Instantiate(
+        None if name is None else name.encode(),
+        case.fmu_type,
+        None if given_guid is None else given_guid.encode(),
+        None if case.resource is None else case.resource.encode(),
+        callbacks,
+        case.visible,
+        case.logging_on,
+    )
     try:
         logged = MESSAGES[before:]
         err = capfd.readouterr().err
@@ -906,6 +1417,7 @@ def test_null_logger_sends_messages_to_stderr(lib, guid, make, capfd):
 # vehicle.k_t1 = 1e308 is in range (min 0, no max) but the first trial step
 # overflows the tyre force: the state becomes non-finite at once.
 
+
 def output_vrs(model_description):
     return [v.valueReference for v in model_description.modelVariables if v.causality == "output"]
 
@@ -928,6 +1440,7 @@ def fail_at_start(make, outputs):
 # The same failure in the middle of a run, where the kept state is not zero:
 # a state saved at t = 1 s is edited to have k_t1 = 1e308 (the checksum
 # recomputed) and restored. Byte layout as in fmu-src/src/fmi2/snapshot.rs.
+
 
 def fnv1a_64(data):
     h = 0xCBF29CE484222325
@@ -966,9 +1479,22 @@ def payload(data):
 FORMAT_VERSION = 3
 INTERFACE_WORD, LIFECYCLE_WORD, START_WORD, STOP_WORD = 0, 1, 2, 3
 PARAMETER_WORD = 5
-MODE_WORD = {name: float(k) for k, name in enumerate((
-    "instantiated", "configurationMode", "initializationMode", "eventMode", "continuousTimeMode",
-    "stepComplete", "terminated", "error", "fatal"))}
+MODE_WORD = {
+    name: float(k)
+    for k, name in enumerate(
+        (
+            "instantiated",
+            "configurationMode",
+            "initializationMode",
+            "eventMode",
+            "continuousTimeMode",
+            "stepComplete",
+            "terminated",
+            "error",
+            "fatal",
+        )
+    )
+}
 LAYOUT = {}
 
 
@@ -985,7 +1511,7 @@ def layout(model_description):
     # The snapshot holds every parameter in value-reference order; the ones
     # edited here (vehicle and MRE) come first, at word PARAMETER_WORD + vr.
     parameters = [v.valueReference for v in model_description.modelVariables if v.causality == "parameter"]
-    assert parameters[:K_T1 + 4] == list(range(K_T1 + 4))
+    assert parameters[: K_T1 + 4] == list(range(K_T1 + 4))
     LAYOUT["parameters"] = len(parameters)
 
 
@@ -1004,7 +1530,7 @@ def test_serialized_layout_is_as_assumed(make):
     assert w[PARAMETER_WORD + SPEED] == 20 / 3.6 and w[PARAMETER_WORD + K_T1] == 90_000.0
     assert w[PARAMETER_WORD + MOUNT] == 2.0 and w[PARAMETER_WORD + N_PAD] == 2.0
     h = has_simulation_word()
-    assert w[h:h + 4] == (1.0, 2.0, 0.0, 1.0)  # simulation, current 2 A, t_start 0, t 1 s
+    assert w[h : h + 4] == (1.0, 2.0, 0.0, 1.0)  # simulation, current 2 A, t_start 0, t 1 s
 
 
 def fail_mid_run(make, outputs):
@@ -1027,12 +1553,17 @@ def fail_mid_run(make, outputs):
 # Each failure with the message it must give: the time, the reason, and
 # that the last good state is kept.
 FAILURES = {
-    "at-start": (fail_at_start, "fmi2DoStep: integration from t = 0 s to 0.01 s failed: "
-                 "the state became non-finite at t = 0 s; the state at t = 0 s is kept"),
+    "at-start": (
+        fail_at_start,
+        "fmi2DoStep: integration from t = 0 s to 0.01 s failed: "
+        "the state became non-finite at t = 0 s; the state at t = 0 s is kept",
+    ),
     # The integrator may be a little past the communication point (dense
     # output), so the failure's own time is only known to start with "1".
-    "mid-run": (fail_mid_run, "fmi2DoStep: integration from t = 1 s to 1.25 s failed: "
-                "the state became non-finite at t = 1"),
+    "mid-run": (
+        fail_mid_run,
+        "fmi2DoStep: integration from t = 1 s to 1.25 s failed: the state became non-finite at t = 1",
+    ),
 }
 
 
@@ -1065,17 +1596,27 @@ ASYNC = 'fmi2DoStep never runs asynchronously (canRunAsynchronuously="false"), s
 # with respect to inputs (and, in Model Exchange, states) only.
 DIRECTIONAL_MISUSE = {
     "with-respect-to-a-parameter": (
-        lambda i: i.lib.fmi2GetDirectionalDerivative(i.c, uints(BATTERY_Z), 1, uints(SPEED), 1, doubles(1.0), doubles(0.0)),
-        "fmi2GetDirectionalDerivative: speed is not a known: directional derivatives are taken with respect to inputs"),
+        lambda i: i.lib.fmi2GetDirectionalDerivative(
+            i.c, uints(BATTERY_Z), 1, uints(SPEED), 1, doubles(1.0), doubles(0.0)
+        ),
+        "fmi2GetDirectionalDerivative: speed is not a known: directional derivatives are taken with respect to inputs",
+    ),
     "with-respect-to-a-state-in-co-simulation": (
-        lambda i: i.lib.fmi2GetDirectionalDerivative(i.c, uints(BATTERY_Z), 1, uints(BATTERY_Z), 1, doubles(1.0), doubles(0.0)),
-        "fmi2GetDirectionalDerivative: battery.z is not a known"),
+        lambda i: i.lib.fmi2GetDirectionalDerivative(
+            i.c, uints(BATTERY_Z), 1, uints(BATTERY_Z), 1, doubles(1.0), doubles(0.0)
+        ),
+        "fmi2GetDirectionalDerivative: battery.z is not a known",
+    ),
     "of-a-parameter": (
-        lambda i: i.lib.fmi2GetDirectionalDerivative(i.c, uints(SPEED), 1, uints(), 0, doubles(), doubles(0.0)),
-        "fmi2GetDirectionalDerivative: speed is not an unknown"),
+        lambda i: i.lib.fmi2GetDirectionalDerivative(
+            i.c, uints(SPEED), 1, uints(), 0, doubles(), doubles(0.0)
+        ),
+        "fmi2GetDirectionalDerivative: speed is not an unknown",
+    ),
     "NULL-arrays": (
         lambda i: i.lib.fmi2GetDirectionalDerivative(i.c, None, 3, None, 3, None, None),
-        "fmi2GetDirectionalDerivative: vUnknown_ref is NULL but 3 values were announced"),
+        "fmi2GetDirectionalDerivative: vUnknown_ref is NULL but 3 values were announced",
+    ),
 }
 
 
@@ -1087,14 +1628,21 @@ def test_directional_derivative_misuse(make, lib, guid, case):
 
 UNSUPPORTED = {
     "fmi2GetStatus": (
-        lambda i: i.lib.fmi2GetStatus(i.c, DO_STEP_STATUS, C.byref(C.c_int())), f"fmi2GetStatus: {ASYNC}"),
+        lambda i: i.lib.fmi2GetStatus(i.c, DO_STEP_STATUS, C.byref(C.c_int())),
+        f"fmi2GetStatus: {ASYNC}",
+    ),
     "fmi2GetStatus-NULL-value": (
-        lambda i: i.lib.fmi2GetStatus(i.c, PENDING_STATUS, None), f"fmi2GetStatus: {ASYNC}"),
+        lambda i: i.lib.fmi2GetStatus(i.c, PENDING_STATUS, None),
+        f"fmi2GetStatus: {ASYNC}",
+    ),
     "fmi2GetIntegerStatus": (
         lambda i: i.lib.fmi2GetIntegerStatus(i.c, DO_STEP_STATUS, C.byref(C.c_int())),
-        "fmi2GetIntegerStatus: FMI 2.0 defines no Integer status"),
+        "fmi2GetIntegerStatus: FMI 2.0 defines no Integer status",
+    ),
     "fmi2GetStringStatus": (
-        lambda i: i.lib.fmi2GetStringStatus(i.c, PENDING_STATUS, C.byref(C.c_char_p())), f"fmi2GetStringStatus: {ASYNC}"),
+        lambda i: i.lib.fmi2GetStringStatus(i.c, PENDING_STATUS, C.byref(C.c_char_p())),
+        f"fmi2GetStringStatus: {ASYNC}",
+    ),
 }
 
 
@@ -1108,16 +1656,20 @@ def test_unsupported_function(make, lib, guid, function):
 DERIVATIVE_MISUSE = {
     "input-derivative-of-a-parameter": (
         lambda i: i.lib.fmi2SetRealInputDerivatives(i.c, uints(CURRENT), 1, ints(1), doubles(0.1)),
-        "fmi2SetRealInputDerivatives: current is not an input: fmi2SetRealInputDerivatives applies to Real inputs only"),
+        "fmi2SetRealInputDerivatives: current is not an input: fmi2SetRealInputDerivatives applies to Real inputs only",
+    ),
     "input-derivative-NULL-arrays": (
         lambda i: i.lib.fmi2SetRealInputDerivatives(i.c, None, 5, None, None),
-        "fmi2SetRealInputDerivatives: vr is NULL but 5 values were announced"),
+        "fmi2SetRealInputDerivatives: vr is NULL but 5 values were announced",
+    ),
     "output-derivative-of-order-2": (
         lambda i: i.lib.fmi2GetRealOutputDerivatives(i.c, uints(BATTERY_Z), 1, ints(2), doubles(0.0)),
-        'fmi2GetRealOutputDerivatives: order = 2 for battery.z: this FMU provides first derivatives only'),
+        "fmi2GetRealOutputDerivatives: order = 2 for battery.z: this FMU provides first derivatives only",
+    ),
     "output-derivative-of-a-parameter": (
         lambda i: i.lib.fmi2GetRealOutputDerivatives(i.c, uints(SPEED), 1, ints(1), doubles(0.0)),
-        "fmi2GetRealOutputDerivatives: speed is not an output"),
+        "fmi2GetRealOutputDerivatives: speed is not an output",
+    ),
 }
 
 
@@ -1227,7 +1779,9 @@ def serialize_into(size_delta):
 
 
 def serialize_small_message(i):
-    assert_logged(i, f"fmi2SerializeFMUstate: the buffer holds {i.needed - 1} bytes but the state needs {i.needed}")
+    assert_logged(
+        i, f"fmi2SerializeFMUstate: the buffer holds {i.needed - 1} bytes but the state needs {i.needed}"
+    )
 
 
 def serialize_null_buffer(i):
@@ -1259,7 +1813,10 @@ def deserialize_truncated(i):
 
 
 def truncated_message(i):
-    assert_logged(i, f"fmi2DeSerializeFMUstate: cannot read the state: the state declares {i.size} bytes but {i.size - 1} were given")
+    assert_logged(
+        i,
+        f"fmi2DeSerializeFMUstate: cannot read the state: the state declares {i.size} bytes but {i.size - 1} were given",
+    )
 
 
 def deserialize_random_of_the_right_size(i):
@@ -1278,88 +1835,302 @@ def state_is_still_usable(i):
 
 DESER = "fmi2DeSerializeFMUstate: cannot read the state: "
 STATE_CASES = [
-    pytest.param(Case("stepped", lambda i: i.lib.fmi2SetFMUstate(i.c, None), ERROR,
-                      "fmi2SetFMUstate: FMUstate is NULL or not a state of this FMU"), id="SetFMUstate-NULL"),
-    pytest.param(Case("stepped", lambda i: i.lib.fmi2SetFMUstate(i.c, foreign("zeros")), ERROR,
-                      "fmi2SetFMUstate: FMUstate is NULL or not a state of this FMU", post=state_is_still_usable),
-                 id="SetFMUstate-foreign-zeroed-memory"),
-    pytest.param(Case("stepped", lambda i: i.lib.fmi2SetFMUstate(i.c, foreign("random")), ERROR,
-                      "fmi2SetFMUstate: FMUstate is NULL or not a state of this FMU"), id="SetFMUstate-foreign-random-memory"),
-    pytest.param(Case("stepped", lambda i: i.lib.fmi2GetFMUstate(i.c, None), ERROR, "fmi2GetFMUstate: FMUstate is NULL"),
-                 id="GetFMUstate-NULL-pointer"),
-    pytest.param(Case("stepped", lambda i: i.lib.fmi2GetFMUstate(i.c, C.byref(C.c_void_p(foreign("zeros").value))), ERROR,
-                      "fmi2GetFMUstate: *FMUstate is not a state of this FMU"), id="GetFMUstate-into-a-foreign-state"),
+    pytest.param(
+        Case(
+            "stepped",
+            lambda i: i.lib.fmi2SetFMUstate(i.c, None),
+            ERROR,
+            "fmi2SetFMUstate: FMUstate is NULL or not a state of this FMU",
+        ),
+        id="SetFMUstate-NULL",
+    ),
+    pytest.param(
+        Case(
+            "stepped",
+            lambda i: i.lib.fmi2SetFMUstate(i.c, foreign("zeros")),
+            ERROR,
+            "fmi2SetFMUstate: FMUstate is NULL or not a state of this FMU",
+            post=state_is_still_usable,
+        ),
+        id="SetFMUstate-foreign-zeroed-memory",
+    ),
+    pytest.param(
+        Case(
+            "stepped",
+            lambda i: i.lib.fmi2SetFMUstate(i.c, foreign("random")),
+            ERROR,
+            "fmi2SetFMUstate: FMUstate is NULL or not a state of this FMU",
+        ),
+        id="SetFMUstate-foreign-random-memory",
+    ),
+    pytest.param(
+        Case(
+            "stepped", lambda i: i.lib.fmi2GetFMUstate(i.c, None), ERROR, "fmi2GetFMUstate: FMUstate is NULL"
+        ),
+        id="GetFMUstate-NULL-pointer",
+    ),
+    pytest.param(
+        Case(
+            "stepped",
+            lambda i: i.lib.fmi2GetFMUstate(i.c, C.byref(C.c_void_p(foreign("zeros").value))),
+            ERROR,
+            "fmi2GetFMUstate: *FMUstate is not a state of this FMU",
+        ),
+        id="GetFMUstate-into-a-foreign-state",
+    ),
     pytest.param(Case("stepped", free_twice_same_variable, OK), id="FreeFMUstate-twice-same-variable-ok"),
-    pytest.param(Case("stepped", free_twice_copied_pointer, ERROR, "fmi2FreeFMUstate: *FMUstate is not a state of this FMU"),
-                 id="FreeFMUstate-twice-copied-pointer"),
-    pytest.param(Case("stepped", lambda i: i.lib.fmi2FreeFMUstate(i.c, C.byref(C.c_void_p(foreign("random").value))), ERROR,
-                      "fmi2FreeFMUstate: *FMUstate is not a state of this FMU"), id="FreeFMUstate-foreign"),
+    pytest.param(
+        Case(
+            "stepped",
+            free_twice_copied_pointer,
+            ERROR,
+            "fmi2FreeFMUstate: *FMUstate is not a state of this FMU",
+        ),
+        id="FreeFMUstate-twice-copied-pointer",
+    ),
+    pytest.param(
+        Case(
+            "stepped",
+            lambda i: i.lib.fmi2FreeFMUstate(i.c, C.byref(C.c_void_p(foreign("random").value))),
+            ERROR,
+            "fmi2FreeFMUstate: *FMUstate is not a state of this FMU",
+        ),
+        id="FreeFMUstate-foreign",
+    ),
     pytest.param(Case("stepped", lambda i: i.lib.fmi2FreeFMUstate(i.c, None), OK), id="FreeFMUstate-NULL-ok"),
-    pytest.param(Case("stepped", lambda i: i.lib.fmi2SerializedFMUstateSize(i.c, None, C.byref(C.c_size_t())), ERROR,
-                      "fmi2SerializedFMUstateSize: FMUstate is NULL or not a state of this FMU"), id="SerializedFMUstateSize-NULL-state"),
-    pytest.param(Case("stepped", lambda i: i.lib.fmi2SerializedFMUstateSize(i.c, foreign("zeros"), C.byref(C.c_size_t())), ERROR,
-                      "fmi2SerializedFMUstateSize: FMUstate is NULL or not a state of this FMU"),
-                 id="SerializedFMUstateSize-foreign-state"),
-    pytest.param(Case("stepped", serialize_into(-1), ERROR, "fmi2SerializeFMUstate: the buffer holds ", post=serialize_small_message),
-                 id="SerializeFMUstate-buffer-one-byte-short"),
+    pytest.param(
+        Case(
+            "stepped",
+            lambda i: i.lib.fmi2SerializedFMUstateSize(i.c, None, C.byref(C.c_size_t())),
+            ERROR,
+            "fmi2SerializedFMUstateSize: FMUstate is NULL or not a state of this FMU",
+        ),
+        id="SerializedFMUstateSize-NULL-state",
+    ),
+    pytest.param(
+        Case(
+            "stepped",
+            lambda i: i.lib.fmi2SerializedFMUstateSize(i.c, foreign("zeros"), C.byref(C.c_size_t())),
+            ERROR,
+            "fmi2SerializedFMUstateSize: FMUstate is NULL or not a state of this FMU",
+        ),
+        id="SerializedFMUstateSize-foreign-state",
+    ),
+    pytest.param(
+        Case(
+            "stepped",
+            serialize_into(-1),
+            ERROR,
+            "fmi2SerializeFMUstate: the buffer holds ",
+            post=serialize_small_message,
+        ),
+        id="SerializeFMUstate-buffer-one-byte-short",
+    ),
     pytest.param(Case("stepped", serialize_into(0), OK), id="SerializeFMUstate-exact-buffer-ok"),
-    pytest.param(Case("stepped", serialize_null_buffer, ERROR, "fmi2SerializeFMUstate: serializedState is NULL",
-                      post=serialize_null_message), id="SerializeFMUstate-NULL-buffer"),
-    pytest.param(Case("stepped", lambda i: i.lib.fmi2SerializeFMUstate(i.c, foreign("random"), C.create_string_buffer(4096), 4096),
-                      ERROR, "fmi2SerializeFMUstate: FMUstate is NULL or not a state of this FMU"), id="SerializeFMUstate-foreign-state"),
-    pytest.param(Case("stepped", deserialize_truncated, ERROR, DESER + "the state declares ", post=truncated_message),
-                 id="DeSerializeFMUstate-one-byte-short"),
-    pytest.param(Case("stepped", deserialize_edited(lambda d: d[:5]), ERROR, DESER + "truncated: 5 bytes"),
-                 id="DeSerializeFMUstate-5-bytes"),
-    pytest.param(Case("stepped", deserialize_edited(lambda d: d[:16]), ERROR, DESER + "truncated: 16 bytes"),
-                 id="DeSerializeFMUstate-16-bytes"),
-    pytest.param(Case("stepped", deserialize_edited(lambda d: d + b"\0"), ERROR, DESER + "the state declares "),
-                 id="DeSerializeFMUstate-one-byte-too-many"),
-    pytest.param(Case("stepped", deserialize_edited(lambda d: flip(d, len(d) // 2)), ERROR,
-                      DESER + "checksum mismatch: the bytes are corrupt"), id="DeSerializeFMUstate-flipped-payload-byte"),
-    pytest.param(Case("stepped", deserialize_edited(lambda d: flip(d, len(d) - 1)), ERROR,
-                      DESER + "checksum mismatch: the bytes are corrupt"), id="DeSerializeFMUstate-flipped-checksum-byte"),
-    pytest.param(Case("stepped", deserialize_edited(lambda d: flip(d, 30)), ERROR,
-                      DESER + "checksum mismatch: the bytes are corrupt"), id="DeSerializeFMUstate-flipped-GUID-byte"),
-    pytest.param(Case("stepped", deserialize_edited(lambda d: flip(d, 0)), ERROR,
-                      DESER + "not a serialised MRBDHalfCar state (wrong magic bytes)"), id="DeSerializeFMUstate-flipped-magic-byte"),
-    pytest.param(Case("stepped", deserialize_edited(lambda d: flip(d, 12)), ERROR, DESER + "the state declares "),
-                 id="DeSerializeFMUstate-flipped-length-byte"),
-    pytest.param(Case("stepped", deserialize_random_of_the_right_size, ERROR,
-                      DESER + "not a serialised MRBDHalfCar state (wrong magic bytes)"), id="DeSerializeFMUstate-random-bytes"),
-    pytest.param(Case("stepped", deserialize_edited(lambda d: with_version(d, FORMAT_VERSION + 1)), ERROR,
-                      DESER + f"format version {FORMAT_VERSION + 1} is not supported (this FMU reads version {FORMAT_VERSION})"),
-                 id="DeSerializeFMUstate-next-format-version"),
-    pytest.param(Case("stepped", deserialize_edited(lambda d: with_version(d, 0)), ERROR,
-                      DESER + f"format version 0 is not supported (this FMU reads version {FORMAT_VERSION})"), id="DeSerializeFMUstate-format-version-0"),
-    pytest.param(Case("stepped", deserialize_edited(with_other_guid), ERROR,
-                      DESER + "the state belongs to another FMU or build (GUID {"), id="DeSerializeFMUstate-other-GUID-resealed"),
-    pytest.param(Case("stepped", deserialize_edited(lambda d: patch_word(d, LIFECYCLE_WORD, 12.0)), ERROR, DESER + "invalid lifecycle state"),
-                 id="DeSerializeFMUstate-invalid-lifecycle-state-resealed"),
-    pytest.param(Case("stepped", deserialize_edited(lambda d: patch_word(d, INTERFACE_WORD, 2.0)), ERROR, DESER + "invalid interface"),
-                 id="DeSerializeFMUstate-invalid-interface-resealed"),
-    pytest.param(Case("stepped", deserialize_edited(lambda d: patch_word(d, current_word(), 5.0)), ERROR,
-                      DESER + "the saved current 5 A is outside [0, 2] A"), id="DeSerializeFMUstate-current-5A-resealed"),
-    pytest.param(Case("stepped", deserialize_edited(lambda d: patch_word(d, has_simulation_word(), 0.5)), ERROR,
-                      DESER + "invalid simulation flag"), id="DeSerializeFMUstate-invalid-flag-resealed"),
-    pytest.param(Case("stepped", deserialize_edited(lambda d: patch_word(d, PARAMETER_WORD + M_S, NAN)), ERROR,
-                      DESER + "vehicle.m_s = NaN is not a finite number"), id="DeSerializeFMUstate-NaN-mass-resealed"),
+    pytest.param(
+        Case(
+            "stepped",
+            serialize_null_buffer,
+            ERROR,
+            "fmi2SerializeFMUstate: serializedState is NULL",
+            post=serialize_null_message,
+        ),
+        id="SerializeFMUstate-NULL-buffer",
+    ),
+    pytest.param(
+        Case(
+            "stepped",
+            lambda i: i.lib.fmi2SerializeFMUstate(i.c, foreign("random"), C.create_string_buffer(4096), 4096),
+            ERROR,
+            "fmi2SerializeFMUstate: FMUstate is NULL or not a state of this FMU",
+        ),
+        id="SerializeFMUstate-foreign-state",
+    ),
+    pytest.param(
+        Case("stepped", deserialize_truncated, ERROR, DESER + "the state declares ", post=truncated_message),
+        id="DeSerializeFMUstate-one-byte-short",
+    ),
+    pytest.param(
+        Case("stepped", deserialize_edited(lambda d: d[:5]), ERROR, DESER + "truncated: 5 bytes"),
+        id="DeSerializeFMUstate-5-bytes",
+    ),
+    pytest.param(
+        Case("stepped", deserialize_edited(lambda d: d[:16]), ERROR, DESER + "truncated: 16 bytes"),
+        id="DeSerializeFMUstate-16-bytes",
+    ),
+    pytest.param(
+        Case("stepped", deserialize_edited(lambda d: d + b"\0"), ERROR, DESER + "the state declares "),
+        id="DeSerializeFMUstate-one-byte-too-many",
+    ),
+    pytest.param(
+        Case(
+            "stepped",
+            deserialize_edited(lambda d: flip(d, len(d) // 2)),
+            ERROR,
+            DESER + "checksum mismatch: the bytes are corrupt",
+        ),
+        id="DeSerializeFMUstate-flipped-payload-byte",
+    ),
+    pytest.param(
+        Case(
+            "stepped",
+            deserialize_edited(lambda d: flip(d, len(d) - 1)),
+            ERROR,
+            DESER + "checksum mismatch: the bytes are corrupt",
+        ),
+        id="DeSerializeFMUstate-flipped-checksum-byte",
+    ),
+    pytest.param(
+        Case(
+            "stepped",
+            deserialize_edited(lambda d: flip(d, 30)),
+            ERROR,
+            DESER + "checksum mismatch: the bytes are corrupt",
+        ),
+        id="DeSerializeFMUstate-flipped-GUID-byte",
+    ),
+    pytest.param(
+        Case(
+            "stepped",
+            deserialize_edited(lambda d: flip(d, 0)),
+            ERROR,
+            DESER + "not a serialised MRBDHalfCar state (wrong magic bytes)",
+        ),
+        id="DeSerializeFMUstate-flipped-magic-byte",
+    ),
+    pytest.param(
+        Case("stepped", deserialize_edited(lambda d: flip(d, 12)), ERROR, DESER + "the state declares "),
+        id="DeSerializeFMUstate-flipped-length-byte",
+    ),
+    pytest.param(
+        Case(
+            "stepped",
+            deserialize_random_of_the_right_size,
+            ERROR,
+            DESER + "not a serialised MRBDHalfCar state (wrong magic bytes)",
+        ),
+        id="DeSerializeFMUstate-random-bytes",
+    ),
+    pytest.param(
+        Case(
+            "stepped",
+            deserialize_edited(lambda d: with_version(d, FORMAT_VERSION + 1)),
+            ERROR,
+            DESER
+            + f"format version {FORMAT_VERSION + 1} is not supported (this FMU reads version {FORMAT_VERSION})",
+        ),
+        id="DeSerializeFMUstate-next-format-version",
+    ),
+    pytest.param(
+        Case(
+            "stepped",
+            deserialize_edited(lambda d: with_version(d, 0)),
+            ERROR,
+            DESER + f"format version 0 is not supported (this FMU reads version {FORMAT_VERSION})",
+        ),
+        id="DeSerializeFMUstate-format-version-0",
+    ),
+    pytest.param(
+        Case(
+            "stepped",
+            deserialize_edited(with_other_guid),
+            ERROR,
+            DESER + "the state belongs to another FMU or build (GUID {",
+        ),
+        id="DeSerializeFMUstate-other-GUID-resealed",
+    ),
+    pytest.param(
+        Case(
+            "stepped",
+            deserialize_edited(lambda d: patch_word(d, LIFECYCLE_WORD, 12.0)),
+            ERROR,
+            DESER + "invalid lifecycle state",
+        ),
+        id="DeSerializeFMUstate-invalid-lifecycle-state-resealed",
+    ),
+    pytest.param(
+        Case(
+            "stepped",
+            deserialize_edited(lambda d: patch_word(d, INTERFACE_WORD, 2.0)),
+            ERROR,
+            DESER + "invalid interface",
+        ),
+        id="DeSerializeFMUstate-invalid-interface-resealed",
+    ),
+    pytest.param(
+        Case(
+            "stepped",
+            deserialize_edited(lambda d: patch_word(d, current_word(), 5.0)),
+            ERROR,
+            DESER + "the saved current 5 A is outside [0, 2] A",
+        ),
+        id="DeSerializeFMUstate-current-5A-resealed",
+    ),
+    pytest.param(
+        Case(
+            "stepped",
+            deserialize_edited(lambda d: patch_word(d, has_simulation_word(), 0.5)),
+            ERROR,
+            DESER + "invalid simulation flag",
+        ),
+        id="DeSerializeFMUstate-invalid-flag-resealed",
+    ),
+    pytest.param(
+        Case(
+            "stepped",
+            deserialize_edited(lambda d: patch_word(d, PARAMETER_WORD + M_S, NAN)),
+            ERROR,
+            DESER + "vehicle.m_s = NaN is not a finite number",
+        ),
+        id="DeSerializeFMUstate-NaN-mass-resealed",
+    ),
     # GetFMUstate is refused in the fatal state, so no genuine state is fatal;
     # one that says so would leave an instance that only fmi2FreeInstance accepts.
-    pytest.param(Case("stepped", deserialize_edited(lambda d: patch_word(d, LIFECYCLE_WORD, MODE_WORD["fatal"])), ERROR,
-                      DESER + "invalid lifecycle state"),
-                 id="DeSerializeFMUstate-fatal-lifecycle-resealed"),
+    pytest.param(
+        Case(
+            "stepped",
+            deserialize_edited(lambda d: patch_word(d, LIFECYCLE_WORD, MODE_WORD["fatal"])),
+            ERROR,
+            DESER + "invalid lifecycle state",
+        ),
+        id="DeSerializeFMUstate-fatal-lifecycle-resealed",
+    ),
     # A defined but NaN stop time would silently switch off the stop-time check
     # (fmi2SetupExperiment refuses it).
-    pytest.param(Case("stepped", deserialize_edited(lambda d: patch_word(patch_word(d, STOP_WORD, 1.0), STOP_WORD + 1, NAN)), ERROR,
-                      DESER + "invalid stop time"),
-                 id="DeSerializeFMUstate-NaN-stopTime-resealed"),
-    pytest.param(Case("stepped", deserialize_bytes(b""), ERROR, DESER + "truncated: 0 bytes"), id="DeSerializeFMUstate-zero-length"),
-    pytest.param(Case("stepped", lambda i: i.lib.fmi2DeSerializeFMUstate(i.c, None, 606, C.byref(C.c_void_p())), ERROR,
-                      "fmi2DeSerializeFMUstate: serializedState is NULL"), id="DeSerializeFMUstate-NULL-bytes"),
-    pytest.param(Case("stepped", lambda i: i.lib.fmi2DeSerializeFMUstate(i.c, C.create_string_buffer(8), 8, None), ERROR,
-                      "fmi2DeSerializeFMUstate: FMUstate is NULL"), id="DeSerializeFMUstate-NULL-state-pointer"),
-    pytest.param(Case("stepped", deserialize_edited(lambda d: d), OK), id="DeSerializeFMUstate-intact-bytes-ok"),
+    pytest.param(
+        Case(
+            "stepped",
+            deserialize_edited(lambda d: patch_word(patch_word(d, STOP_WORD, 1.0), STOP_WORD + 1, NAN)),
+            ERROR,
+            DESER + "invalid stop time",
+        ),
+        id="DeSerializeFMUstate-NaN-stopTime-resealed",
+    ),
+    pytest.param(
+        Case("stepped", deserialize_bytes(b""), ERROR, DESER + "truncated: 0 bytes"),
+        id="DeSerializeFMUstate-zero-length",
+    ),
+    pytest.param(
+        Case(
+            "stepped",
+            lambda i: i.lib.fmi2DeSerializeFMUstate(i.c, None, 606, C.byref(C.c_void_p())),
+            ERROR,
+            "fmi2DeSerializeFMUstate: serializedState is NULL",
+        ),
+        id="DeSerializeFMUstate-NULL-bytes",
+    ),
+    pytest.param(
+        Case(
+            "stepped",
+            lambda i: i.lib.fmi2DeSerializeFMUstate(i.c, C.create_string_buffer(8), 8, None),
+            ERROR,
+            "fmi2DeSerializeFMUstate: FMUstate is NULL",
+        ),
+        id="DeSerializeFMUstate-NULL-state-pointer",
+    ),
+    pytest.param(
+        Case("stepped", deserialize_edited(lambda d: d), OK), id="DeSerializeFMUstate-intact-bytes-ok"
+    ),
 ]
 
 
@@ -1371,18 +2142,51 @@ def test_fmu_state_misuse(make, lib, guid, case):
 # -- 5. debug logging ----------------------------------------------------------
 
 DEBUG_CASES = [
-    pytest.param(Case("stepped", lambda i: i.lib.fmi2SetDebugLogging(i.c, 1, 1, strings("noSuchCategory")), ERROR,
-                      'fmi2SetDebugLogging: unknown log category "noSuchCategory"; declared: logStatusWarning, '
-                      "logStatusError, logStatusFatal, logEvents, logAll"), id="unknown-category"),
-    pytest.param(Case("instantiated", lambda i: i.lib.fmi2SetDebugLogging(i.c, 1, 1, strings("")), ERROR,
-                      'fmi2SetDebugLogging: unknown log category ""'), id="empty-category-name"),
-    pytest.param(Case("stepped", lambda i: i.lib.fmi2SetDebugLogging(i.c, 1, 2, None), ERROR,
-                      "fmi2SetDebugLogging: categories is NULL but 2 values were announced"), id="NULL-categories-with-n-2"),
-    pytest.param(Case("stepped", lambda i: i.lib.fmi2SetDebugLogging(i.c, 1, 2, strings("logEvents", None)), ERROR,
-                      "fmi2SetDebugLogging: a category name is NULL"), id="NULL-category-name-in-the-array"),
-    pytest.param(Case("stepped", lambda i: i.lib.fmi2SetDebugLogging(i.c, 1, 2, strings("logEvents", "logAll")), OK),
-                 id="known-categories-ok"),
-    pytest.param(Case("stepped", lambda i: i.lib.fmi2SetDebugLogging(i.c, 0, 0, None), OK), id="all-off-NULL-with-n-0-ok"),
+    pytest.param(
+        Case(
+            "stepped",
+            lambda i: i.lib.fmi2SetDebugLogging(i.c, 1, 1, strings("noSuchCategory")),
+            ERROR,
+            'fmi2SetDebugLogging: unknown log category "noSuchCategory"; declared: logStatusWarning, '
+            "logStatusError, logStatusFatal, logEvents, logAll",
+        ),
+        id="unknown-category",
+    ),
+    pytest.param(
+        Case(
+            "instantiated",
+            lambda i: i.lib.fmi2SetDebugLogging(i.c, 1, 1, strings("")),
+            ERROR,
+            'fmi2SetDebugLogging: unknown log category ""',
+        ),
+        id="empty-category-name",
+    ),
+    pytest.param(
+        Case(
+            "stepped",
+            lambda i: i.lib.fmi2SetDebugLogging(i.c, 1, 2, None),
+            ERROR,
+            "fmi2SetDebugLogging: categories is NULL but 2 values were announced",
+        ),
+        id="NULL-categories-with-n-2",
+    ),
+    pytest.param(
+        Case(
+            "stepped",
+            lambda i: i.lib.fmi2SetDebugLogging(i.c, 1, 2, strings("logEvents", None)),
+            ERROR,
+            "fmi2SetDebugLogging: a category name is NULL",
+        ),
+        id="NULL-category-name-in-the-array",
+    ),
+    pytest.param(
+        Case("stepped", lambda i: i.lib.fmi2SetDebugLogging(i.c, 1, 2, strings("logEvents", "logAll")), OK),
+        id="known-categories-ok",
+    ),
+    pytest.param(
+        Case("stepped", lambda i: i.lib.fmi2SetDebugLogging(i.c, 0, 0, None), OK),
+        id="all-off-NULL-with-n-0-ok",
+    ),
 ]
 
 

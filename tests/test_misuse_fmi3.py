@@ -50,8 +50,28 @@ from fmpy import extract, read_model_description
 
 import fmi3_ctypes as F
 from fmi3_ctypes import (
-    BATTERY_Z, CS, CURRENT, ERROR, FRONT_COMMAND, ME, MODES_FREQUENCY, MOUNT, N_PAD, OK, ROAD_FRONT_Z, SIZE,
-    SPEED, STATE_NAMES, STATES, TIME, UNKNOWN_VR, D, Inst3, bring_to, doubles, uints,
+    BATTERY_Z,
+    CS,
+    CURRENT,
+    ERROR,
+    FRONT_COMMAND,
+    ME,
+    MODES_FREQUENCY,
+    MOUNT,
+    N_PAD,
+    OK,
+    ROAD_FRONT_Z,
+    SIZE,
+    SPEED,
+    STATE_NAMES,
+    STATES,
+    TIME,
+    UNKNOWN_VR,
+    D,
+    Inst3,
+    bring_to,
+    doubles,
+    uints,
 )
 
 ACCELERATION = 30  # an output with many dependencies (body.a of the table)
@@ -127,8 +147,15 @@ def assert_no_error_logged(inst):
 # -- 1. the state machine -------------------------------------------------------
 
 ME_ALL, CS_ALL = set(STATES[ME]), set(STATES[CS])
-I, N, E, CT, S, T, X = ("instantiated", "initializationMode", "eventMode", "continuousTimeMode", "stepMode",
-                        "terminated", "error")
+I, N, E, CT, S, T, X = (
+    "instantiated",
+    "initializationMode",
+    "eventMode",
+    "continuousTimeMode",
+    "stepMode",
+    "terminated",
+    "error",
+)
 
 
 def both(me, cs):
@@ -190,22 +217,55 @@ STANDARD = {
     "fmi3GetOutputDerivatives": (both(set(), {S, T, X}), None),
     "fmi3DoStep": (both(set(), {S}), None),
 }
-NO_VARIABLE_TYPES = ("Float32", "Int8", "UInt8", "Int16", "UInt16", "UInt32", "UInt64", "Boolean", "String", "Binary")
+NO_VARIABLE_TYPES = (
+    "Float32",
+    "Int8",
+    "UInt8",
+    "Int16",
+    "UInt16",
+    "UInt32",
+    "UInt64",
+    "Boolean",
+    "String",
+    "Binary",
+)
 for _t in NO_VARIABLE_TYPES:
     STANDARD[f"fmi3Get{_t}"] = (GETTERS, both({I}, {I}))
     if _t != "Float32":
         STANDARD[f"fmi3Set{_t}"] = (DISCRETE_SETTERS, None)
-CLOCK_FUNCTIONS = ("fmi3GetClock", "fmi3SetClock", "fmi3GetIntervalDecimal", "fmi3GetIntervalFraction",
-                   "fmi3GetShiftDecimal", "fmi3GetShiftFraction", "fmi3SetIntervalDecimal", "fmi3SetIntervalFraction",
-                   "fmi3SetShiftDecimal", "fmi3SetShiftFraction")
+CLOCK_FUNCTIONS = (
+    "fmi3GetClock",
+    "fmi3SetClock",
+    "fmi3GetIntervalDecimal",
+    "fmi3GetIntervalFraction",
+    "fmi3GetShiftDecimal",
+    "fmi3GetShiftFraction",
+    "fmi3SetIntervalDecimal",
+    "fmi3SetIntervalFraction",
+    "fmi3SetShiftDecimal",
+    "fmi3SetShiftFraction",
+)
 for _f in CLOCK_FUNCTIONS:
     STANDARD[_f] = (NEVER, ALL)
-ME_ONLY = {"fmi3EnterContinuousTimeMode", "fmi3CompletedIntegratorStep", "fmi3SetTime", "fmi3SetContinuousStates",
-           "fmi3GetContinuousStateDerivatives", "fmi3GetEventIndicators", "fmi3GetContinuousStates",
-           "fmi3GetNominalsOfContinuousStates", "fmi3GetNumberOfEventIndicators", "fmi3GetNumberOfContinuousStates"}
+ME_ONLY = {
+    "fmi3EnterContinuousTimeMode",
+    "fmi3CompletedIntegratorStep",
+    "fmi3SetTime",
+    "fmi3SetContinuousStates",
+    "fmi3GetContinuousStateDerivatives",
+    "fmi3GetEventIndicators",
+    "fmi3GetContinuousStates",
+    "fmi3GetNominalsOfContinuousStates",
+    "fmi3GetNumberOfEventIndicators",
+    "fmi3GetNumberOfContinuousStates",
+}
 CS_ONLY = {"fmi3EnterStepMode", "fmi3GetOutputDerivatives", "fmi3DoStep"}
-NOT_INSTANCE = {"fmi3GetVersion", "fmi3InstantiateModelExchange", "fmi3InstantiateCoSimulation",
-                "fmi3InstantiateScheduledExecution"}
+NOT_INSTANCE = {
+    "fmi3GetVersion",
+    "fmi3InstantiateModelExchange",
+    "fmi3InstantiateCoSimulation",
+    "fmi3InstantiateScheduledExecution",
+}
 assert set(STANDARD) | NOT_INSTANCE == set(F.SIGNATURES), set(F.SIGNATURES) ^ (set(STANDARD) | NOT_INSTANCE)
 
 #: Cells where the standard's answer is an error for another reason than the state.
@@ -215,8 +275,16 @@ SPECIAL = {
     ("fmi3SetInt64", ME, E): f"fmi3SetInt64: mount {FIXED}",
     ("fmi3SetInt32", CS, S): f"fmi3SetInt32: mre.nPad {FIXED}",
     ("fmi3SetInt64", CS, S): f"fmi3SetInt64: mount {FIXED}",
-    ("fmi3EnterConfigurationMode", ME, I): "fmi3EnterConfigurationMode: this FMU has no structural parameters",
-    ("fmi3EnterConfigurationMode", CS, I): "fmi3EnterConfigurationMode: this FMU has no structural parameters",
+    (
+        "fmi3EnterConfigurationMode",
+        ME,
+        I,
+    ): "fmi3EnterConfigurationMode: this FMU has no structural parameters",
+    (
+        "fmi3EnterConfigurationMode",
+        CS,
+        I,
+    ): "fmi3EnterConfigurationMode: this FMU has no structural parameters",
 }
 
 
@@ -279,7 +347,9 @@ def run_after_reset(i):
 def derivative(function):
     def call(i):
         out = doubles(0.0)
-        return getattr(i.lib, function)(i.c, uints(ACCELERATION), 1, uints(ROAD_FRONT_Z), 1, doubles(1.0), 1, out, 1)
+        return getattr(i.lib, function)(
+            i.c, uints(ACCELERATION), 1, uints(ROAD_FRONT_Z), 1, doubles(1.0), 1, out, 1
+        )
 
     return call
 
@@ -317,10 +387,20 @@ def output_derivatives(i):
 def no_variables(function):
     if function in ("fmi3GetBinary", "fmi3SetBinary"):
         return lambda i: getattr(i.lib, function)(i.c, None, 0, None, None, 0)
-    if function in ("fmi3GetClock", "fmi3SetClock", "fmi3GetShiftDecimal", "fmi3SetIntervalDecimal",
-                    "fmi3SetShiftDecimal"):
+    if function in (
+        "fmi3GetClock",
+        "fmi3SetClock",
+        "fmi3GetShiftDecimal",
+        "fmi3SetIntervalDecimal",
+        "fmi3SetShiftDecimal",
+    ):
         return lambda i: getattr(i.lib, function)(i.c, None, 0, None)
-    if function in ("fmi3GetIntervalDecimal", "fmi3GetShiftFraction", "fmi3SetIntervalFraction", "fmi3SetShiftFraction"):
+    if function in (
+        "fmi3GetIntervalDecimal",
+        "fmi3GetShiftFraction",
+        "fmi3SetIntervalFraction",
+        "fmi3SetShiftFraction",
+    ):
         return lambda i: getattr(i.lib, function)(i.c, None, 0, None, None)
     if function == "fmi3GetIntervalFraction":
         return lambda i: getattr(i.lib, function)(i.c, None, 0, None, None, None)
@@ -332,7 +412,9 @@ def get_typed(function, ctype, vrs, n):
 
 
 def set_typed(function, ctype, vrs, values):
-    return lambda i: getattr(i.lib, function)(i.c, uints(*vrs), len(vrs), (ctype * len(values))(*values), len(values))
+    return lambda i: getattr(i.lib, function)(
+        i.c, uints(*vrs), len(vrs), (ctype * len(values))(*values), len(values)
+    )
 
 
 def free_instance(i):
@@ -428,7 +510,9 @@ def matrix():
                     verdict = "allowed"
                 else:
                     verdict = "illegal"
-                yield pytest.param(interface, function, state, verdict, id=f"{interface}-{function}-in-{state}-{verdict}")
+                yield pytest.param(
+                    interface, function, state, verdict, id=f"{interface}-{function}-in-{state}-{verdict}"
+                )
 
 
 MATRIX = list(matrix())
@@ -502,7 +586,9 @@ def run_case(make, lib3, token, fixtures, c):
     inst = make(c.interface)
     prepare(inst, fixtures)
     if c.stop != 10.0:
-        inst.enter = lambda start=0.0, stop=c.stop: inst.lib.fmi3EnterInitializationMode(inst.c, False, 0.0, start, True, stop)
+        inst.enter = lambda start=0.0, stop=c.stop: inst.lib.fmi3EnterInitializationMode(
+            inst.c, False, 0.0, start, True, stop
+        )
     bring_to(inst, c.state)
     inst.mark()
     status = c.call(inst)
@@ -524,15 +610,18 @@ def call(function, *args):
 
 def get(function, ctype, vrs, n, nvr=None, values=True):
     vr = uints(*vrs) if vrs is not None else None
-    return lambda i: getattr(i.lib, function)(i.c, vr, len(vrs or [0, 0]) if nvr is None else nvr,
-                                               (ctype * max(n, 1))() if values else None, n)
+    return lambda i: getattr(i.lib, function)(
+        i.c, vr, len(vrs or [0, 0]) if nvr is None else nvr, (ctype * max(n, 1))() if values else None, n
+    )
 
 
 def put(function, ctype, vrs, values, n=None, nvr=None):
     vr = uints(*vrs) if vrs is not None else None
     vals = (ctype * len(values))(*values) if values is not None else None
     count = len(values or [0, 0]) if n is None else n
-    return lambda i: getattr(i.lib, function)(i.c, vr, len(vrs or [0, 0]) if nvr is None else nvr, vals, count)
+    return lambda i: getattr(i.lib, function)(
+        i.c, vr, len(vrs or [0, 0]) if nvr is None else nvr, vals, count
+    )
 
 
 def value_is(vr, expected):
@@ -546,6 +635,7 @@ def value_is(vr, expected):
 def step_with(h=0.01, at=None, null=None):
     """fmi3DoStep with one output pointer NULL (0-3: eventHandlingNeeded, terminateSimulation, earlyReturn,
     lastSuccessfulTime)."""
+
     def run(i):
         flags, last = (C.c_bool * 3)(True, True, True), D(-1.0)
         pointers = [C.byref(flags, 0), C.byref(flags, 1), C.byref(flags, 2), C.byref(last)]
@@ -565,13 +655,34 @@ def step_outputs_are(flags, last):
     return check
 
 
-def directional(function, unknowns=(ACCELERATION,), knowns=(ROAD_FRONT_Z,), seed=(1.0,), n_seed=None, n_out=None,
-                null_seed=False, null_out=False):
+def directional(
+    function,
+    unknowns=(ACCELERATION,),
+    knowns=(ROAD_FRONT_Z,),
+    seed=(1.0,),
+    n_seed=None,
+    n_out=None,
+    null_seed=False,
+    null_out=False,
+):
     def run(i):
         n_s = len(seed) if n_seed is None else n_seed
-        n_o = (len(unknowns) if function == "fmi3GetDirectionalDerivative" else len(knowns)) if n_out is None else n_out
-        return getattr(i.lib, function)(i.c, uints(*unknowns), len(unknowns), uints(*knowns), len(knowns),
-                                        None if null_seed else doubles(*seed), n_s, None if null_out else doubles(*[0.0] * max(n_o, 1)), n_o)
+        n_o = (
+            (len(unknowns) if function == "fmi3GetDirectionalDerivative" else len(knowns))
+            if n_out is None
+            else n_out
+        )
+        return getattr(i.lib, function)(
+            i.c,
+            uints(*unknowns),
+            len(unknowns),
+            uints(*knowns),
+            len(knowns),
+            None if null_seed else doubles(*seed),
+            n_s,
+            None if null_out else doubles(*[0.0] * max(n_o, 1)),
+            n_o,
+        )
 
     return run
 
@@ -629,225 +740,867 @@ F64, I32, I64 = C.c_double, C.c_int32, C.c_int64
 
 BAD_INPUT_CASES = [
     # NULL arrays with announced lengths; none needed when nothing is announced
-    case("GetFloat64-NULL-vr", CS, S, get("fmi3GetFloat64", F64, None, 2, nvr=2), ERROR,
-         "fmi3GetFloat64: valueReferences is NULL but 2 values were announced"),
-    case("GetFloat64-NULL-values", CS, S, get("fmi3GetFloat64", F64, [BATTERY_Z, SPEED], 2, values=False), ERROR,
-         "fmi3GetFloat64: values is NULL but 2 values were announced"),
-    case("SetFloat64-NULL-vr", CS, I, put("fmi3SetFloat64", F64, None, [1.0, 1.0], nvr=2), ERROR,
-         "fmi3SetFloat64: valueReferences is NULL but 2 values were announced"),
-    case("SetFloat64-NULL-values", CS, I, put("fmi3SetFloat64", F64, [SPEED, CURRENT], None, n=2), ERROR,
-         "fmi3SetFloat64: values is NULL but 2 values were announced"),
-    case("GetInt32-NULL-values", ME, E, get("fmi3GetInt32", I32, [N_PAD], 1, values=False), ERROR,
-         "fmi3GetInt32: values is NULL but 1 values were announced"),
-    case("GetInt64-NULL-vr", ME, CT, get("fmi3GetInt64", I64, None, 1, nvr=1), ERROR,
-         "fmi3GetInt64: valueReferences is NULL but 1 values were announced"),
-    case("SetInt32-NULL-values", CS, I, put("fmi3SetInt32", I32, [N_PAD], None, n=1), ERROR,
-         "fmi3SetInt32: values is NULL but 1 values were announced"),
-    case("SetInt64-NULL-vr", ME, I, put("fmi3SetInt64", I64, None, [1], nvr=1), ERROR,
-         "fmi3SetInt64: valueReferences is NULL but 1 values were announced"),
+    case(
+        "GetFloat64-NULL-vr",
+        CS,
+        S,
+        get("fmi3GetFloat64", F64, None, 2, nvr=2),
+        ERROR,
+        "fmi3GetFloat64: valueReferences is NULL but 2 values were announced",
+    ),
+    case(
+        "GetFloat64-NULL-values",
+        CS,
+        S,
+        get("fmi3GetFloat64", F64, [BATTERY_Z, SPEED], 2, values=False),
+        ERROR,
+        "fmi3GetFloat64: values is NULL but 2 values were announced",
+    ),
+    case(
+        "SetFloat64-NULL-vr",
+        CS,
+        I,
+        put("fmi3SetFloat64", F64, None, [1.0, 1.0], nvr=2),
+        ERROR,
+        "fmi3SetFloat64: valueReferences is NULL but 2 values were announced",
+    ),
+    case(
+        "SetFloat64-NULL-values",
+        CS,
+        I,
+        put("fmi3SetFloat64", F64, [SPEED, CURRENT], None, n=2),
+        ERROR,
+        "fmi3SetFloat64: values is NULL but 2 values were announced",
+    ),
+    case(
+        "GetInt32-NULL-values",
+        ME,
+        E,
+        get("fmi3GetInt32", I32, [N_PAD], 1, values=False),
+        ERROR,
+        "fmi3GetInt32: values is NULL but 1 values were announced",
+    ),
+    case(
+        "GetInt64-NULL-vr",
+        ME,
+        CT,
+        get("fmi3GetInt64", I64, None, 1, nvr=1),
+        ERROR,
+        "fmi3GetInt64: valueReferences is NULL but 1 values were announced",
+    ),
+    case(
+        "SetInt32-NULL-values",
+        CS,
+        I,
+        put("fmi3SetInt32", I32, [N_PAD], None, n=1),
+        ERROR,
+        "fmi3SetInt32: values is NULL but 1 values were announced",
+    ),
+    case(
+        "SetInt64-NULL-vr",
+        ME,
+        I,
+        put("fmi3SetInt64", I64, None, [1], nvr=1),
+        ERROR,
+        "fmi3SetInt64: valueReferences is NULL but 1 values were announced",
+    ),
     case("GetFloat64-nothing-NULL-ok", CS, S, call("fmi3GetFloat64", None, 0, None, 0), OK),
     case("SetFloat64-nothing-NULL-ok", ME, CT, call("fmi3SetFloat64", None, 0, None, 0), OK),
     # nValues and array sizes
-    case("GetFloat64-array-nValues-short", CS, S, get("fmi3GetFloat64", F64, [MODES_FREQUENCY], 1), ERROR,
-         "fmi3GetFloat64: nValues = 1, but the 1 value references hold 6 values"),
-    case("GetFloat64-array-nValues-long", ME, E, get("fmi3GetFloat64", F64, [MODES_FREQUENCY], 7), ERROR,
-         "fmi3GetFloat64: nValues = 7, but the 1 value references hold 6 values"),
-    case("GetFloat64-scalars-nValues-mismatch", CS, S, get("fmi3GetFloat64", F64, [BATTERY_Z, SPEED], 3), ERROR,
-         "fmi3GetFloat64: nValues = 3, but the 2 value references hold 2 values"),
-    case("GetFloat64-array-and-scalar-ok", CS, S, get("fmi3GetFloat64", F64, [MODES_FREQUENCY, BATTERY_Z], 7), OK),
-    case("SetFloat64-nValues-mismatch", CS, S, put("fmi3SetFloat64", F64, [ROAD_FRONT_Z], [0.1, 0.2]), ERROR,
-         "fmi3SetFloat64: nValues = 2, but the 1 value references hold 1 values", post=value_is(ROAD_FRONT_Z, 0.0)),
-    case("SetInt64-nValues-zero", CS, I, put("fmi3SetInt64", I64, [MOUNT], [1], n=0), ERROR,
-         "fmi3SetInt64: nValues = 0, but the 1 value references hold 1 values"),
-    case("GetInt32-nValues-mismatch", ME, E, get("fmi3GetInt32", I32, [N_PAD], 2), ERROR,
-         "fmi3GetInt32: nValues = 2, but the 1 value references hold 1 values"),
+    case(
+        "GetFloat64-array-nValues-short",
+        CS,
+        S,
+        get("fmi3GetFloat64", F64, [MODES_FREQUENCY], 1),
+        ERROR,
+        "fmi3GetFloat64: nValues = 1, but the 1 value references hold 6 values",
+    ),
+    case(
+        "GetFloat64-array-nValues-long",
+        ME,
+        E,
+        get("fmi3GetFloat64", F64, [MODES_FREQUENCY], 7),
+        ERROR,
+        "fmi3GetFloat64: nValues = 7, but the 1 value references hold 6 values",
+    ),
+    case(
+        "GetFloat64-scalars-nValues-mismatch",
+        CS,
+        S,
+        get("fmi3GetFloat64", F64, [BATTERY_Z, SPEED], 3),
+        ERROR,
+        "fmi3GetFloat64: nValues = 3, but the 2 value references hold 2 values",
+    ),
+    case(
+        "GetFloat64-array-and-scalar-ok",
+        CS,
+        S,
+        get("fmi3GetFloat64", F64, [MODES_FREQUENCY, BATTERY_Z], 7),
+        OK,
+    ),
+    case(
+        "SetFloat64-nValues-mismatch",
+        CS,
+        S,
+        put("fmi3SetFloat64", F64, [ROAD_FRONT_Z], [0.1, 0.2]),
+        ERROR,
+        "fmi3SetFloat64: nValues = 2, but the 1 value references hold 1 values",
+        post=value_is(ROAD_FRONT_Z, 0.0),
+    ),
+    case(
+        "SetInt64-nValues-zero",
+        CS,
+        I,
+        put("fmi3SetInt64", I64, [MOUNT], [1], n=0),
+        ERROR,
+        "fmi3SetInt64: nValues = 0, but the 1 value references hold 1 values",
+    ),
+    case(
+        "GetInt32-nValues-mismatch",
+        ME,
+        E,
+        get("fmi3GetInt32", I32, [N_PAD], 2),
+        ERROR,
+        "fmi3GetInt32: nValues = 2, but the 1 value references hold 1 values",
+    ),
     # unknown references: past the table, an array's inner element
-    case("GetFloat64-unknown-vr", CS, S, get("fmi3GetFloat64", F64, [UNKNOWN_VR], 1), ERROR, f"fmi3GetFloat64: {UNKNOWN}"),
-    case("SetFloat64-unknown-vr", ME, CT, put("fmi3SetFloat64", F64, [UNKNOWN_VR], [1.0]), ERROR, f"fmi3SetFloat64: {UNKNOWN}"),
-    case("GetInt64-unknown-vr", CS, N, get("fmi3GetInt64", I64, [UNKNOWN_VR], 1), ERROR, f"fmi3GetInt64: {UNKNOWN}"),
-    case("SetInt32-unknown-vr", CS, I, put("fmi3SetInt32", I32, [UNKNOWN_VR], [1]), ERROR, f"fmi3SetInt32: {UNKNOWN}"),
-    case("GetFloat64-array-inner-element", CS, S, get("fmi3GetFloat64", F64, [MODES_FREQUENCY + 1], 1), ERROR,
-         f"fmi3GetFloat64: value reference {MODES_FREQUENCY + 1} is not a variable of MRBDHalfCar (FMI 3.0)"),
-    case("GetFloat64-vr-2^32-1", ME, E, get("fmi3GetFloat64", F64, [2**32 - 1], 1), ERROR,
-         f"fmi3GetFloat64: value reference {2**32 - 1} is not a variable"),
-    case("GetFloat32-a-Float64-vr", CS, S, get("fmi3GetFloat32", C.c_float, [BATTERY_Z], 1), ERROR,
-         "fmi3GetFloat32: value reference 28 (battery.z) is of type Float64, not Float32"),
+    case(
+        "GetFloat64-unknown-vr",
+        CS,
+        S,
+        get("fmi3GetFloat64", F64, [UNKNOWN_VR], 1),
+        ERROR,
+        f"fmi3GetFloat64: {UNKNOWN}",
+    ),
+    case(
+        "SetFloat64-unknown-vr",
+        ME,
+        CT,
+        put("fmi3SetFloat64", F64, [UNKNOWN_VR], [1.0]),
+        ERROR,
+        f"fmi3SetFloat64: {UNKNOWN}",
+    ),
+    case(
+        "GetInt64-unknown-vr",
+        CS,
+        N,
+        get("fmi3GetInt64", I64, [UNKNOWN_VR], 1),
+        ERROR,
+        f"fmi3GetInt64: {UNKNOWN}",
+    ),
+    case(
+        "SetInt32-unknown-vr",
+        CS,
+        I,
+        put("fmi3SetInt32", I32, [UNKNOWN_VR], [1]),
+        ERROR,
+        f"fmi3SetInt32: {UNKNOWN}",
+    ),
+    case(
+        "GetFloat64-array-inner-element",
+        CS,
+        S,
+        get("fmi3GetFloat64", F64, [MODES_FREQUENCY + 1], 1),
+        ERROR,
+        f"fmi3GetFloat64: value reference {MODES_FREQUENCY + 1} is not a variable of MRBDHalfCar (FMI 3.0)",
+    ),
+    case(
+        "GetFloat64-vr-2^32-1",
+        ME,
+        E,
+        get("fmi3GetFloat64", F64, [2**32 - 1], 1),
+        ERROR,
+        f"fmi3GetFloat64: value reference {2**32 - 1} is not a variable",
+    ),
+    case(
+        "GetFloat32-a-Float64-vr",
+        CS,
+        S,
+        get("fmi3GetFloat32", C.c_float, [BATTERY_Z], 1),
+        ERROR,
+        "fmi3GetFloat32: value reference 28 (battery.z) is of type Float64, not Float32",
+    ),
     # time
-    case("SetFloat64-time-CS", CS, S, put("fmi3SetFloat64", F64, [TIME], [2.0]), ERROR, f"fmi3SetFloat64: {TIME_SET}"),
-    case("SetFloat64-time-ME", ME, CT, put("fmi3SetFloat64", F64, [TIME], [2.0]), ERROR, f"fmi3SetFloat64: {TIME_SET}"),
-    case("SetFloat64-time-in-Instantiated", CS, I, put("fmi3SetFloat64", F64, [TIME], [0.0]), ERROR, f"fmi3SetFloat64: {TIME_SET}"),
+    case(
+        "SetFloat64-time-CS",
+        CS,
+        S,
+        put("fmi3SetFloat64", F64, [TIME], [2.0]),
+        ERROR,
+        f"fmi3SetFloat64: {TIME_SET}",
+    ),
+    case(
+        "SetFloat64-time-ME",
+        ME,
+        CT,
+        put("fmi3SetFloat64", F64, [TIME], [2.0]),
+        ERROR,
+        f"fmi3SetFloat64: {TIME_SET}",
+    ),
+    case(
+        "SetFloat64-time-in-Instantiated",
+        CS,
+        I,
+        put("fmi3SetFloat64", F64, [TIME], [0.0]),
+        ERROR,
+        f"fmi3SetFloat64: {TIME_SET}",
+    ),
     case("GetFloat64-time-is-the-step-time", CS, S, lambda i: OK, OK, post=value_is(TIME, 1.0)),
     case("GetFloat64-time-is-SetTime", ME, CT, lambda i: OK, OK, post=lambda i: value_is(TIME, i.time)(i)),
-    case("GetInt64-on-time", CS, S, get("fmi3GetInt64", I64, [TIME], 1), ERROR,
-         "fmi3GetInt64: value reference 1000000 (time) is of type Float64, not Int64"),
-    case("directional-time-as-known", ME, CT, directional("fmi3GetDirectionalDerivative", knowns=(TIME,)), ERROR,
-         "fmi3GetDirectionalDerivative: time cannot be among the knowns"),
+    case(
+        "GetInt64-on-time",
+        CS,
+        S,
+        get("fmi3GetInt64", I64, [TIME], 1),
+        ERROR,
+        "fmi3GetInt64: value reference 1000000 (time) is of type Float64, not Int64",
+    ),
+    case(
+        "directional-time-as-known",
+        ME,
+        CT,
+        directional("fmi3GetDirectionalDerivative", knowns=(TIME,)),
+        ERROR,
+        "fmi3GetDirectionalDerivative: time cannot be among the knowns",
+    ),
     # wrong-type accessors
-    case("GetFloat64-on-an-enumeration", CS, S, get("fmi3GetFloat64", F64, [MOUNT], 1), ERROR,
-         "fmi3GetFloat64: value reference 2 (mount) is of type Int64, not Float64"),
-    case("GetInt32-on-an-enumeration", CS, S, get("fmi3GetInt32", I32, [MOUNT], 1), ERROR,
-         "fmi3GetInt32: value reference 2 (mount) is of type Int64, not Int32"),
-    case("GetInt64-on-an-Int32", ME, E, get("fmi3GetInt64", I64, [N_PAD], 1), ERROR,
-         "fmi3GetInt64: value reference 4 (mre.nPad) is of type Int32, not Int64"),
-    case("SetFloat64-on-an-enumeration", CS, I, put("fmi3SetFloat64", F64, [MOUNT], [1.0]), ERROR,
-         "fmi3SetFloat64: value reference 2 (mount) is of type Int64, not Float64"),
-    case("SetInt32-on-a-Float64", CS, I, put("fmi3SetInt32", I32, [SPEED], [1]), ERROR,
-         "fmi3SetInt32: value reference 0 (speed) is of type Float64, not Int32"),
-    case("GetBoolean-on-a-Float64", ME, CT, get("fmi3GetBoolean", C.c_bool, [SPEED], 1), ERROR,
-         "fmi3GetBoolean: value reference 0 (speed) is of type Float64, not Boolean"),
-    case("SetString-on-an-enumeration", CS, I, put("fmi3SetString", C.c_char_p, [MOUNT], [b"mre"]), ERROR,
-         "fmi3SetString: value reference 2 (mount) is of type Int64, not String"),
-    case("GetUInt64-on-an-enumeration", CS, S, get("fmi3GetUInt64", C.c_uint64, [MOUNT], 1), ERROR,
-         "fmi3GetUInt64: value reference 2 (mount) is of type Int64, not UInt64"),
-    case("GetBinary-on-a-Float64", CS, S, call("fmi3GetBinary", uints(SPEED), 1, None, None, 1), ERROR,
-         "fmi3GetBinary: value reference 0 (speed) is of type Float64, not Binary"),
+    case(
+        "GetFloat64-on-an-enumeration",
+        CS,
+        S,
+        get("fmi3GetFloat64", F64, [MOUNT], 1),
+        ERROR,
+        "fmi3GetFloat64: value reference 2 (mount) is of type Int64, not Float64",
+    ),
+    case(
+        "GetInt32-on-an-enumeration",
+        CS,
+        S,
+        get("fmi3GetInt32", I32, [MOUNT], 1),
+        ERROR,
+        "fmi3GetInt32: value reference 2 (mount) is of type Int64, not Int32",
+    ),
+    case(
+        "GetInt64-on-an-Int32",
+        ME,
+        E,
+        get("fmi3GetInt64", I64, [N_PAD], 1),
+        ERROR,
+        "fmi3GetInt64: value reference 4 (mre.nPad) is of type Int32, not Int64",
+    ),
+    case(
+        "SetFloat64-on-an-enumeration",
+        CS,
+        I,
+        put("fmi3SetFloat64", F64, [MOUNT], [1.0]),
+        ERROR,
+        "fmi3SetFloat64: value reference 2 (mount) is of type Int64, not Float64",
+    ),
+    case(
+        "SetInt32-on-a-Float64",
+        CS,
+        I,
+        put("fmi3SetInt32", I32, [SPEED], [1]),
+        ERROR,
+        "fmi3SetInt32: value reference 0 (speed) is of type Float64, not Int32",
+    ),
+    case(
+        "GetBoolean-on-a-Float64",
+        ME,
+        CT,
+        get("fmi3GetBoolean", C.c_bool, [SPEED], 1),
+        ERROR,
+        "fmi3GetBoolean: value reference 0 (speed) is of type Float64, not Boolean",
+    ),
+    case(
+        "SetString-on-an-enumeration",
+        CS,
+        I,
+        put("fmi3SetString", C.c_char_p, [MOUNT], [b"mre"]),
+        ERROR,
+        "fmi3SetString: value reference 2 (mount) is of type Int64, not String",
+    ),
+    case(
+        "GetUInt64-on-an-enumeration",
+        CS,
+        S,
+        get("fmi3GetUInt64", C.c_uint64, [MOUNT], 1),
+        ERROR,
+        "fmi3GetUInt64: value reference 2 (mount) is of type Int64, not UInt64",
+    ),
+    case(
+        "GetBinary-on-a-Float64",
+        CS,
+        S,
+        call("fmi3GetBinary", uints(SPEED), 1, None, None, 1),
+        ERROR,
+        "fmi3GetBinary: value reference 0 (speed) is of type Float64, not Binary",
+    ),
     # enumerations and ranges
-    case("SetInt64-enumeration-beyond-Int32", CS, I, put("fmi3SetInt64", I64, [MOUNT], [1 << 40]), ERROR,
-         f"fmi3SetInt64: mount = {1 << 40} is not a value of its enumeration"),
-    case("SetInt64-enumeration-minimum", ME, I, put("fmi3SetInt64", I64, [MOUNT], [-(1 << 63)]), ERROR,
-         f"fmi3SetInt64: mount = {-(1 << 63)} is not a value of its enumeration"),
-    case("SetInt64-not-an-item", CS, I, put("fmi3SetInt64", I64, [MOUNT], [3]), ERROR,
-         "fmi3SetInt64: mount = 3 is not one of 1 (bolted), 2 (mre)"),
+    case(
+        "SetInt64-enumeration-beyond-Int32",
+        CS,
+        I,
+        put("fmi3SetInt64", I64, [MOUNT], [1 << 40]),
+        ERROR,
+        f"fmi3SetInt64: mount = {1 << 40} is not a value of its enumeration",
+    ),
+    case(
+        "SetInt64-enumeration-minimum",
+        ME,
+        I,
+        put("fmi3SetInt64", I64, [MOUNT], [-(1 << 63)]),
+        ERROR,
+        f"fmi3SetInt64: mount = {-(1 << 63)} is not a value of its enumeration",
+    ),
+    case(
+        "SetInt64-not-an-item",
+        CS,
+        I,
+        put("fmi3SetInt64", I64, [MOUNT], [3]),
+        ERROR,
+        "fmi3SetInt64: mount = 3 is not one of 1 (bolted), 2 (mre)",
+    ),
     case("SetInt64-an-item-ok", CS, I, put("fmi3SetInt64", I64, [MOUNT], [1]), OK),
-    case("SetInt32-below-min", CS, N, put("fmi3SetInt32", I32, [N_PAD], [0]), ERROR,
-         "fmi3SetInt32: mre.nPad = 0 is outside its range [1, ..]"),
-    case("SetFloat64-above-max", CS, S, put("fmi3SetFloat64", F64, [CURRENT], [3.0]), ERROR,
-         "fmi3SetFloat64: current = 3 A is outside its range [0, 2] A"),
-    case("SetFloat64-all-or-nothing", CS, S, put("fmi3SetFloat64", F64, [ROAD_FRONT_Z, CURRENT], [0.25, 3.0]), ERROR,
-         "fmi3SetFloat64: current = 3 A is outside its range [0, 2] A", post=value_is(ROAD_FRONT_Z, 0.0)),
-    case("SetFloat64-output", ME, E, put("fmi3SetFloat64", F64, [BATTERY_Z], [0.0]), ERROR,
-         "fmi3SetFloat64: battery.z is an output and cannot be set"),
-    case("SetFloat64-calculated-array", CS, I, put("fmi3SetFloat64", F64, [MODES_FREQUENCY], [1.0] * 6), ERROR,
-         "fmi3SetFloat64: modes.frequency[1] is calculated and cannot be set"),
-    case("SetFloat64-fixed-after-init", ME, E, put("fmi3SetFloat64", F64, [SPEED], [10.0]), ERROR,
-         f"fmi3SetFloat64: speed {FIXED}"),
+    case(
+        "SetInt32-below-min",
+        CS,
+        N,
+        put("fmi3SetInt32", I32, [N_PAD], [0]),
+        ERROR,
+        "fmi3SetInt32: mre.nPad = 0 is outside its range [1, ..]",
+    ),
+    case(
+        "SetFloat64-above-max",
+        CS,
+        S,
+        put("fmi3SetFloat64", F64, [CURRENT], [3.0]),
+        ERROR,
+        "fmi3SetFloat64: current = 3 A is outside its range [0, 2] A",
+    ),
+    case(
+        "SetFloat64-all-or-nothing",
+        CS,
+        S,
+        put("fmi3SetFloat64", F64, [ROAD_FRONT_Z, CURRENT], [0.25, 3.0]),
+        ERROR,
+        "fmi3SetFloat64: current = 3 A is outside its range [0, 2] A",
+        post=value_is(ROAD_FRONT_Z, 0.0),
+    ),
+    case(
+        "SetFloat64-output",
+        ME,
+        E,
+        put("fmi3SetFloat64", F64, [BATTERY_Z], [0.0]),
+        ERROR,
+        "fmi3SetFloat64: battery.z is an output and cannot be set",
+    ),
+    case(
+        "SetFloat64-calculated-array",
+        CS,
+        I,
+        put("fmi3SetFloat64", F64, [MODES_FREQUENCY], [1.0] * 6),
+        ERROR,
+        "fmi3SetFloat64: modes.frequency[1] is calculated and cannot be set",
+    ),
+    case(
+        "SetFloat64-fixed-after-init",
+        ME,
+        E,
+        put("fmi3SetFloat64", F64, [SPEED], [10.0]),
+        ERROR,
+        f"fmi3SetFloat64: speed {FIXED}",
+    ),
     # NaN and infinity
-    case("SetFloat64-NaN", CS, I, put("fmi3SetFloat64", F64, [SPEED], [NAN]), ERROR,
-         "fmi3SetFloat64: speed = NaN is not a finite number"),
-    case("SetFloat64-inf-input", ME, CT, put("fmi3SetFloat64", F64, [ROAD_FRONT_Z], [INF]), ERROR,
-         "fmi3SetFloat64: road.front.z = inf is not a finite number", post=value_is(ROAD_FRONT_Z, 0.0)),
-    case("SetFloat64-minus-inf-tunable", CS, S, put("fmi3SetFloat64", F64, [CURRENT], [-INF]), ERROR,
-         "fmi3SetFloat64: current = -inf is not a finite number"),
-    case("EnterInitializationMode-start-NaN", CS, I, call("fmi3EnterInitializationMode", False, 0.0, NAN, True, 1.0), ERROR,
-         "fmi3EnterInitializationMode: startTime = NaN is not finite"),
-    case("EnterInitializationMode-stop-before-start", ME, I, call("fmi3EnterInitializationMode", False, 0.0, 2.0, True, 1.0),
-         ERROR, "fmi3EnterInitializationMode: stopTime = 1 must be finite and >= startTime = 2"),
-    case("EnterInitializationMode-undefined-NaN-stop-ok", CS, I,
-         call("fmi3EnterInitializationMode", False, NAN, 0.0, False, NAN), OK),
+    case(
+        "SetFloat64-NaN",
+        CS,
+        I,
+        put("fmi3SetFloat64", F64, [SPEED], [NAN]),
+        ERROR,
+        "fmi3SetFloat64: speed = NaN is not a finite number",
+    ),
+    case(
+        "SetFloat64-inf-input",
+        ME,
+        CT,
+        put("fmi3SetFloat64", F64, [ROAD_FRONT_Z], [INF]),
+        ERROR,
+        "fmi3SetFloat64: road.front.z = inf is not a finite number",
+        post=value_is(ROAD_FRONT_Z, 0.0),
+    ),
+    case(
+        "SetFloat64-minus-inf-tunable",
+        CS,
+        S,
+        put("fmi3SetFloat64", F64, [CURRENT], [-INF]),
+        ERROR,
+        "fmi3SetFloat64: current = -inf is not a finite number",
+    ),
+    case(
+        "EnterInitializationMode-start-NaN",
+        CS,
+        I,
+        call("fmi3EnterInitializationMode", False, 0.0, NAN, True, 1.0),
+        ERROR,
+        "fmi3EnterInitializationMode: startTime = NaN is not finite",
+    ),
+    case(
+        "EnterInitializationMode-stop-before-start",
+        ME,
+        I,
+        call("fmi3EnterInitializationMode", False, 0.0, 2.0, True, 1.0),
+        ERROR,
+        "fmi3EnterInitializationMode: stopTime = 1 must be finite and >= startTime = 2",
+    ),
+    case(
+        "EnterInitializationMode-undefined-NaN-stop-ok",
+        CS,
+        I,
+        call("fmi3EnterInitializationMode", False, NAN, 0.0, False, NAN),
+        OK,
+    ),
     case("SetTime-NaN", ME, CT, call("fmi3SetTime", NAN), ERROR, "fmi3SetTime: time = NaN s is not finite"),
-    case("SetContinuousStates-NaN", ME, CT, with_states(lambda x: [NAN] + x[1:]), ERROR,
-         "is not finite; the states are unchanged", post=states_unchanged),
-    case("directional-seed-inf", CS, S, directional("fmi3GetDirectionalDerivative", seed=(INF,)), ERROR,
-         "fmi3GetDirectionalDerivative: the seed for road.front.z = inf is not finite"),
+    case(
+        "SetContinuousStates-NaN",
+        ME,
+        CT,
+        with_states(lambda x: [NAN] + x[1:]),
+        ERROR,
+        "is not finite; the states are unchanged",
+        post=states_unchanged,
+    ),
+    case(
+        "directional-seed-inf",
+        CS,
+        S,
+        directional("fmi3GetDirectionalDerivative", seed=(INF,)),
+        ERROR,
+        "fmi3GetDirectionalDerivative: the seed for road.front.z = inf is not finite",
+    ),
     # fmi3DoStep
-    case("DoStep-ok-and-its-outputs", CS, S, step_with(0.25), OK, post=step_outputs_are([False, False, False], 1.25)),
-    case("DoStep-NULL-eventHandlingNeeded", CS, S, step_with(null=0), ERROR, "fmi3DoStep: eventHandlingNeeded is NULL"),
-    case("DoStep-NULL-terminateSimulation", CS, S, step_with(null=1), ERROR, "fmi3DoStep: terminateSimulation is NULL"),
+    case(
+        "DoStep-ok-and-its-outputs",
+        CS,
+        S,
+        step_with(0.25),
+        OK,
+        post=step_outputs_are([False, False, False], 1.25),
+    ),
+    case(
+        "DoStep-NULL-eventHandlingNeeded",
+        CS,
+        S,
+        step_with(null=0),
+        ERROR,
+        "fmi3DoStep: eventHandlingNeeded is NULL",
+    ),
+    case(
+        "DoStep-NULL-terminateSimulation",
+        CS,
+        S,
+        step_with(null=1),
+        ERROR,
+        "fmi3DoStep: terminateSimulation is NULL",
+    ),
     case("DoStep-NULL-earlyReturn", CS, S, step_with(null=2), ERROR, "fmi3DoStep: earlyReturn is NULL"),
-    case("DoStep-NULL-lastSuccessfulTime", CS, S, step_with(null=3), ERROR, "fmi3DoStep: lastSuccessfulTime is NULL"),
-    case("DoStep-h-0", CS, S, step_with(0.0), ERROR, "fmi3DoStep: communicationStepSize = 0 s must be finite and > 0",
-         post=step_outputs_are([False, False, False], 1.0)),
-    case("DoStep-h-negative", CS, S, step_with(-0.01), ERROR,
-         "fmi3DoStep: communicationStepSize = -0.01 s must be finite and > 0"),
-    case("DoStep-h-NaN", CS, S, step_with(NAN), ERROR, "fmi3DoStep: communicationStepSize = NaN s must be finite and > 0"),
-    case("DoStep-h-inf", CS, S, step_with(INF), ERROR, "fmi3DoStep: communicationStepSize = inf s must be finite and > 0"),
-    case("DoStep-communication-point-behind", CS, S, step_with(0.01, at=0.75), ERROR,
-         "fmi3DoStep: currentCommunicationPoint = 0.75 s does not match the instance's time 1 s"),
-    case("DoStep-communication-point-NaN", CS, S, step_with(0.01, at=NAN), ERROR,
-         "fmi3DoStep: currentCommunicationPoint = NaN s does not match the instance's time 1 s"),
-    case("DoStep-past-stopTime", CS, S, step_with(0.5), ERROR, "fmi3DoStep: a step to t = 1.5 s goes past stopTime = 1.25 s",
-         stop=1.25),
+    case(
+        "DoStep-NULL-lastSuccessfulTime",
+        CS,
+        S,
+        step_with(null=3),
+        ERROR,
+        "fmi3DoStep: lastSuccessfulTime is NULL",
+    ),
+    case(
+        "DoStep-h-0",
+        CS,
+        S,
+        step_with(0.0),
+        ERROR,
+        "fmi3DoStep: communicationStepSize = 0 s must be finite and > 0",
+        post=step_outputs_are([False, False, False], 1.0),
+    ),
+    case(
+        "DoStep-h-negative",
+        CS,
+        S,
+        step_with(-0.01),
+        ERROR,
+        "fmi3DoStep: communicationStepSize = -0.01 s must be finite and > 0",
+    ),
+    case(
+        "DoStep-h-NaN",
+        CS,
+        S,
+        step_with(NAN),
+        ERROR,
+        "fmi3DoStep: communicationStepSize = NaN s must be finite and > 0",
+    ),
+    case(
+        "DoStep-h-inf",
+        CS,
+        S,
+        step_with(INF),
+        ERROR,
+        "fmi3DoStep: communicationStepSize = inf s must be finite and > 0",
+    ),
+    case(
+        "DoStep-communication-point-behind",
+        CS,
+        S,
+        step_with(0.01, at=0.75),
+        ERROR,
+        "fmi3DoStep: currentCommunicationPoint = 0.75 s does not match the instance's time 1 s",
+    ),
+    case(
+        "DoStep-communication-point-NaN",
+        CS,
+        S,
+        step_with(0.01, at=NAN),
+        ERROR,
+        "fmi3DoStep: currentCommunicationPoint = NaN s does not match the instance's time 1 s",
+    ),
+    case(
+        "DoStep-past-stopTime",
+        CS,
+        S,
+        step_with(0.5),
+        ERROR,
+        "fmi3DoStep: a step to t = 1.5 s goes past stopTime = 1.25 s",
+        stop=1.25,
+    ),
     case("DoStep-to-exactly-stopTime-ok", CS, S, step_with(0.25), OK, stop=1.25),
     # derivatives
-    case("directional-NULL-seed", CS, S, directional("fmi3GetDirectionalDerivative", null_seed=True), ERROR,
-         "fmi3GetDirectionalDerivative: seed is NULL but 1 values were announced"),
-    case("adjoint-NULL-sensitivity", ME, CT, directional("fmi3GetAdjointDerivative", null_out=True), ERROR,
-         "fmi3GetAdjointDerivative: sensitivity is NULL but 1 values were announced"),
-    case("directional-nSeed-wrong", CS, S, directional("fmi3GetDirectionalDerivative", seed=(1.0, 1.0)), ERROR,
-         "fmi3GetDirectionalDerivative: nSeed = 2 and nSensitivity = 1, but the references hold 1 and 1 values"),
-    case("adjoint-array-unknown-needs-6-seeds", ME, E,
-         directional("fmi3GetAdjointDerivative", unknowns=(MODES_FREQUENCY,), seed=(1.0,)), ERROR,
-         "fmi3GetAdjointDerivative: nSeed = 1 and nSensitivity = 1, but the references hold 6 and 1 values"),
-    case("directional-unknown-vr", CS, S, directional("fmi3GetDirectionalDerivative", unknowns=(UNKNOWN_VR,)), ERROR,
-         f"fmi3GetDirectionalDerivative: {UNKNOWN}"),
-    case("adjoint-enumeration-known", CS, S, directional("fmi3GetAdjointDerivative", knowns=(MOUNT,)), ERROR,
-         "fmi3GetAdjointDerivative: value reference 2 (mount) is of type Int64, not Float64"),
-    case("output-derivative-order-2", CS, S, call("fmi3GetOutputDerivatives", uints(BATTERY_Z), 1, (C.c_int * 1)(2),
-                                                  doubles(0.0), 1), ERROR, "fmi3GetOutputDerivatives: "),
-    case("output-derivative-nValues", CS, S, call("fmi3GetOutputDerivatives", uints(BATTERY_Z), 1, (C.c_int * 1)(1),
-                                                  doubles(0.0, 0.0), 2), ERROR,
-         "fmi3GetOutputDerivatives: nValues = 2, but the 1 outputs hold 1 values"),
-    case("output-derivative-of-an-array", CS, S, call("fmi3GetOutputDerivatives", uints(MODES_FREQUENCY), 1,
-                                                      (C.c_int * 1)(1), doubles(0.0), 1), ERROR,
-         "fmi3GetOutputDerivatives: modes.frequency is not an output"),
-    case("output-derivative-NULL-orders", CS, S, call("fmi3GetOutputDerivatives", uints(BATTERY_Z), 1, None,
-                                                      doubles(0.0), 1), ERROR,
-         "fmi3GetOutputDerivatives: orders is NULL but 1 values were announced"),
+    case(
+        "directional-NULL-seed",
+        CS,
+        S,
+        directional("fmi3GetDirectionalDerivative", null_seed=True),
+        ERROR,
+        "fmi3GetDirectionalDerivative: seed is NULL but 1 values were announced",
+    ),
+    case(
+        "adjoint-NULL-sensitivity",
+        ME,
+        CT,
+        directional("fmi3GetAdjointDerivative", null_out=True),
+        ERROR,
+        "fmi3GetAdjointDerivative: sensitivity is NULL but 1 values were announced",
+    ),
+    case(
+        "directional-nSeed-wrong",
+        CS,
+        S,
+        directional("fmi3GetDirectionalDerivative", seed=(1.0, 1.0)),
+        ERROR,
+        "fmi3GetDirectionalDerivative: nSeed = 2 and nSensitivity = 1, but the references hold 1 and 1 values",
+    ),
+    case(
+        "adjoint-array-unknown-needs-6-seeds",
+        ME,
+        E,
+        directional("fmi3GetAdjointDerivative", unknowns=(MODES_FREQUENCY,), seed=(1.0,)),
+        ERROR,
+        "fmi3GetAdjointDerivative: nSeed = 1 and nSensitivity = 1, but the references hold 6 and 1 values",
+    ),
+    case(
+        "directional-unknown-vr",
+        CS,
+        S,
+        directional("fmi3GetDirectionalDerivative", unknowns=(UNKNOWN_VR,)),
+        ERROR,
+        f"fmi3GetDirectionalDerivative: {UNKNOWN}",
+    ),
+    case(
+        "adjoint-enumeration-known",
+        CS,
+        S,
+        directional("fmi3GetAdjointDerivative", knowns=(MOUNT,)),
+        ERROR,
+        "fmi3GetAdjointDerivative: value reference 2 (mount) is of type Int64, not Float64",
+    ),
+    case(
+        "output-derivative-order-2",
+        CS,
+        S,
+        call("fmi3GetOutputDerivatives", uints(BATTERY_Z), 1, (C.c_int * 1)(2), doubles(0.0), 1),
+        ERROR,
+        "fmi3GetOutputDerivatives: ",
+    ),
+    case(
+        "output-derivative-nValues",
+        CS,
+        S,
+        call("fmi3GetOutputDerivatives", uints(BATTERY_Z), 1, (C.c_int * 1)(1), doubles(0.0, 0.0), 2),
+        ERROR,
+        "fmi3GetOutputDerivatives: nValues = 2, but the 1 outputs hold 1 values",
+    ),
+    case(
+        "output-derivative-of-an-array",
+        CS,
+        S,
+        call("fmi3GetOutputDerivatives", uints(MODES_FREQUENCY), 1, (C.c_int * 1)(1), doubles(0.0), 1),
+        ERROR,
+        "fmi3GetOutputDerivatives: modes.frequency is not an output",
+    ),
+    case(
+        "output-derivative-NULL-orders",
+        CS,
+        S,
+        call("fmi3GetOutputDerivatives", uints(BATTERY_Z), 1, None, doubles(0.0), 1),
+        ERROR,
+        "fmi3GetOutputDerivatives: orders is NULL but 1 values were announced",
+    ),
     # Model Exchange vectors and flags
-    case("SetContinuousStates-nx-short", ME, CT, with_states(lambda x: x[:-1], n_delta=-1), ERROR,
-         "fmi3SetContinuousStates: "),
-    case("SetContinuousStates-NULL", ME, CT, with_states(lambda x: x, null=True), ERROR,
-         "fmi3SetContinuousStates: continuousStates is NULL"),
-    case("GetContinuousStateDerivatives-nx-long", ME, CT, lambda i: i.lib.fmi3GetContinuousStateDerivatives(
-        i.c, doubles(*[0.0] * (i.n_states + 1)), i.n_states + 1), ERROR, "fmi3GetContinuousStateDerivatives: "),
-    case("GetContinuousStates-NULL", ME, E, lambda i: i.lib.fmi3GetContinuousStates(i.c, None, i.n_states), ERROR,
-         "fmi3GetContinuousStates: continuousStates is NULL"),
-    case("GetEventIndicators-one-of-none", ME, CT, call("fmi3GetEventIndicators", doubles(0.0), 1), ERROR,
-         "fmi3GetEventIndicators: "),
-    case("GetNumberOfContinuousStates-NULL", ME, I, call("fmi3GetNumberOfContinuousStates", None), ERROR,
-         "fmi3GetNumberOfContinuousStates: the output pointer is NULL"),
-    case("GetNumberOfEventIndicators-NULL", ME, CT, call("fmi3GetNumberOfEventIndicators", None), ERROR,
-         "fmi3GetNumberOfEventIndicators: the output pointer is NULL"),
-    case("UpdateDiscreteStates-NULL-nextEventTime", ME, E, call("fmi3UpdateDiscreteStates", *[C.byref(C.c_bool()) for _ in range(5)], None),
-         ERROR, "fmi3UpdateDiscreteStates: nextEventTime is NULL"),
-    case("UpdateDiscreteStates-NULL-flag", ME, E, call("fmi3UpdateDiscreteStates", C.byref(C.c_bool()), None,
-                                                       *[C.byref(C.c_bool()) for _ in range(3)], C.byref(D())),
-         ERROR, "fmi3UpdateDiscreteStates: terminateSimulation is NULL"),
-    case("CompletedIntegratorStep-NULL-flag", ME, CT, call("fmi3CompletedIntegratorStep", True, None, C.byref(C.c_bool())),
-         ERROR, "fmi3CompletedIntegratorStep: enterEventMode is NULL"),
+    case(
+        "SetContinuousStates-nx-short",
+        ME,
+        CT,
+        with_states(lambda x: x[:-1], n_delta=-1),
+        ERROR,
+        "fmi3SetContinuousStates: ",
+    ),
+    case(
+        "SetContinuousStates-NULL",
+        ME,
+        CT,
+        with_states(lambda x: x, null=True),
+        ERROR,
+        "fmi3SetContinuousStates: continuousStates is NULL",
+    ),
+    case(
+        "GetContinuousStateDerivatives-nx-long",
+        ME,
+        CT,
+        lambda i: i.lib.fmi3GetContinuousStateDerivatives(
+            i.c, doubles(*[0.0] * (i.n_states + 1)), i.n_states + 1
+        ),
+        ERROR,
+        "fmi3GetContinuousStateDerivatives: ",
+    ),
+    case(
+        "GetContinuousStates-NULL",
+        ME,
+        E,
+        lambda i: i.lib.fmi3GetContinuousStates(i.c, None, i.n_states),
+        ERROR,
+        "fmi3GetContinuousStates: continuousStates is NULL",
+    ),
+    case(
+        "GetEventIndicators-one-of-none",
+        ME,
+        CT,
+        call("fmi3GetEventIndicators", doubles(0.0), 1),
+        ERROR,
+        "fmi3GetEventIndicators: ",
+    ),
+    case(
+        "GetNumberOfContinuousStates-NULL",
+        ME,
+        I,
+        call("fmi3GetNumberOfContinuousStates", None),
+        ERROR,
+        "fmi3GetNumberOfContinuousStates: the output pointer is NULL",
+    ),
+    case(
+        "GetNumberOfEventIndicators-NULL",
+        ME,
+        CT,
+        call("fmi3GetNumberOfEventIndicators", None),
+        ERROR,
+        "fmi3GetNumberOfEventIndicators: the output pointer is NULL",
+    ),
+    case(
+        "UpdateDiscreteStates-NULL-nextEventTime",
+        ME,
+        E,
+        call("fmi3UpdateDiscreteStates", *[C.byref(C.c_bool()) for _ in range(5)], None),
+        ERROR,
+        "fmi3UpdateDiscreteStates: nextEventTime is NULL",
+    ),
+    case(
+        "UpdateDiscreteStates-NULL-flag",
+        ME,
+        E,
+        call(
+            "fmi3UpdateDiscreteStates",
+            C.byref(C.c_bool()),
+            None,
+            *[C.byref(C.c_bool()) for _ in range(3)],
+            C.byref(D()),
+        ),
+        ERROR,
+        "fmi3UpdateDiscreteStates: terminateSimulation is NULL",
+    ),
+    case(
+        "CompletedIntegratorStep-NULL-flag",
+        ME,
+        CT,
+        call("fmi3CompletedIntegratorStep", True, None, C.byref(C.c_bool())),
+        ERROR,
+        "fmi3CompletedIntegratorStep: enterEventMode is NULL",
+    ),
     # dependencies
-    case("GetNumberOfVariableDependencies-unknown-vr", CS, S, call("fmi3GetNumberOfVariableDependencies", UNKNOWN_VR,
-                                                                   C.byref(SIZE())), ERROR, UNKNOWN),
-    case("GetNumberOfVariableDependencies-NULL", ME, E, call("fmi3GetNumberOfVariableDependencies", ACCELERATION, None),
-         ERROR, "fmi3GetNumberOfVariableDependencies: the output pointer is NULL"),
-    case("GetNumberOfVariableDependencies-of-time", CS, S, call("fmi3GetNumberOfVariableDependencies", TIME, C.byref(SIZE())),
-         ERROR, "fmi3GetNumberOfVariableDependencies: time is the independent variable: it depends on nothing"),
-    case("GetNumberOfVariableDependencies-of-a-parameter", CS, S,
-         call("fmi3GetNumberOfVariableDependencies", SPEED, C.byref(SIZE())), ERROR,
-         "fmi3GetNumberOfVariableDependencies: speed is not an unknown of <ModelStructure>"),
-    case("GetVariableDependencies-wrong-n", CS, S, call("fmi3GetVariableDependencies", ACCELERATION, None, None, None, None, 3),
-         ERROR, "fmi3GetVariableDependencies: nDependencies = 3, but it has 15"),
-    case("GetVariableDependencies-NULL-arrays", CS, S, call("fmi3GetVariableDependencies", ACCELERATION, None, None, None, None, 15),
-         ERROR, "fmi3GetVariableDependencies: elementIndicesOfDependent is NULL but 15 values were announced"),
+    case(
+        "GetNumberOfVariableDependencies-unknown-vr",
+        CS,
+        S,
+        call("fmi3GetNumberOfVariableDependencies", UNKNOWN_VR, C.byref(SIZE())),
+        ERROR,
+        UNKNOWN,
+    ),
+    case(
+        "GetNumberOfVariableDependencies-NULL",
+        ME,
+        E,
+        call("fmi3GetNumberOfVariableDependencies", ACCELERATION, None),
+        ERROR,
+        "fmi3GetNumberOfVariableDependencies: the output pointer is NULL",
+    ),
+    case(
+        "GetNumberOfVariableDependencies-of-time",
+        CS,
+        S,
+        call("fmi3GetNumberOfVariableDependencies", TIME, C.byref(SIZE())),
+        ERROR,
+        "fmi3GetNumberOfVariableDependencies: time is the independent variable: it depends on nothing",
+    ),
+    case(
+        "GetNumberOfVariableDependencies-of-a-parameter",
+        CS,
+        S,
+        call("fmi3GetNumberOfVariableDependencies", SPEED, C.byref(SIZE())),
+        ERROR,
+        "fmi3GetNumberOfVariableDependencies: speed is not an unknown of <ModelStructure>",
+    ),
+    case(
+        "GetVariableDependencies-wrong-n",
+        CS,
+        S,
+        call("fmi3GetVariableDependencies", ACCELERATION, None, None, None, None, 3),
+        ERROR,
+        "fmi3GetVariableDependencies: nDependencies = 3, but it has 15",
+    ),
+    case(
+        "GetVariableDependencies-NULL-arrays",
+        CS,
+        S,
+        call("fmi3GetVariableDependencies", ACCELERATION, None, None, None, None, 15),
+        ERROR,
+        "fmi3GetVariableDependencies: elementIndicesOfDependent is NULL but 15 values were announced",
+    ),
     # debug logging
-    case("SetDebugLogging-unknown-category", CS, S, call("fmi3SetDebugLogging", True, 1, categories("logNothing")), ERROR,
-         'fmi3SetDebugLogging: unknown log category "logNothing"'),
-    case("SetDebugLogging-NULL-categories", ME, CT, call("fmi3SetDebugLogging", True, 2, None), ERROR,
-         "fmi3SetDebugLogging: "),
-    case("SetDebugLogging-a-category-ok", CS, S, call("fmi3SetDebugLogging", True, 1, categories("logEvents")), OK),
+    case(
+        "SetDebugLogging-unknown-category",
+        CS,
+        S,
+        call("fmi3SetDebugLogging", True, 1, categories("logNothing")),
+        ERROR,
+        'fmi3SetDebugLogging: unknown log category "logNothing"',
+    ),
+    case(
+        "SetDebugLogging-NULL-categories",
+        ME,
+        CT,
+        call("fmi3SetDebugLogging", True, 2, None),
+        ERROR,
+        "fmi3SetDebugLogging: ",
+    ),
+    case(
+        "SetDebugLogging-a-category-ok",
+        CS,
+        S,
+        call("fmi3SetDebugLogging", True, 1, categories("logEvents")),
+        OK,
+    ),
     # FMU states
-    case("SetFMUState-NULL", CS, S, call("fmi3SetFMUState", None), ERROR,
-         "fmi3SetFMUState: FMUstate is NULL or not a state of this FMU"),
-    case("SetFMUState-foreign-pointer", ME, CT, lambda i: i.lib.fmi3SetFMUState(i.c, C.cast(doubles(*[0.0] * 64), C.c_void_p)),
-         ERROR, "fmi3SetFMUState: FMUstate is NULL or not a state of this FMU"),
-    case("GetFMUState-NULL", CS, S, call("fmi3GetFMUState", None), ERROR, "fmi3GetFMUState: FMUstate is NULL"),
+    case(
+        "SetFMUState-NULL",
+        CS,
+        S,
+        call("fmi3SetFMUState", None),
+        ERROR,
+        "fmi3SetFMUState: FMUstate is NULL or not a state of this FMU",
+    ),
+    case(
+        "SetFMUState-foreign-pointer",
+        ME,
+        CT,
+        lambda i: i.lib.fmi3SetFMUState(i.c, C.cast(doubles(*[0.0] * 64), C.c_void_p)),
+        ERROR,
+        "fmi3SetFMUState: FMUstate is NULL or not a state of this FMU",
+    ),
+    case(
+        "GetFMUState-NULL", CS, S, call("fmi3GetFMUState", None), ERROR, "fmi3GetFMUState: FMUstate is NULL"
+    ),
     case("FreeFMUState-NULL-ok", CS, S, call("fmi3FreeFMUState", None), OK),
     case("FreeFMUState-pointer-to-NULL-ok", ME, E, call("fmi3FreeFMUState", C.byref(C.c_void_p())), OK),
-    case("SerializedFMUStateSize-NULL-size", CS, S, lambda i: i.lib.fmi3SerializedFMUStateSize(i.c, i.saved, None), ERROR,
-         "fmi3SerializedFMUStateSize: "),
-    case("SerializeFMUState-buffer-short", CS, S, serialize_into(-1), ERROR, "fmi3SerializeFMUState: the buffer holds"),
-    case("SerializeFMUState-NULL-buffer", ME, CT, lambda i: i.lib.fmi3SerializeFMUState(i.c, i.saved, None, 100), ERROR,
-         "fmi3SerializeFMUState: "),
-    case("DeserializeFMUState-NULL-bytes", CS, S, call("fmi3DeserializeFMUState", None, 100, C.byref(C.c_void_p())), ERROR,
-         "fmi3DeserializeFMUState: "),
-    case("DeserializeFMUState-NULL-state", CS, S, lambda i: i.lib.fmi3DeserializeFMUState(
-        i.c, C.create_string_buffer(i.blob), len(i.blob), None), ERROR, "fmi3DeserializeFMUState: "),
+    case(
+        "SerializedFMUStateSize-NULL-size",
+        CS,
+        S,
+        lambda i: i.lib.fmi3SerializedFMUStateSize(i.c, i.saved, None),
+        ERROR,
+        "fmi3SerializedFMUStateSize: ",
+    ),
+    case(
+        "SerializeFMUState-buffer-short",
+        CS,
+        S,
+        serialize_into(-1),
+        ERROR,
+        "fmi3SerializeFMUState: the buffer holds",
+    ),
+    case(
+        "SerializeFMUState-NULL-buffer",
+        ME,
+        CT,
+        lambda i: i.lib.fmi3SerializeFMUState(i.c, i.saved, None, 100),
+        ERROR,
+        "fmi3SerializeFMUState: ",
+    ),
+    case(
+        "DeserializeFMUState-NULL-bytes",
+        CS,
+        S,
+        call("fmi3DeserializeFMUState", None, 100, C.byref(C.c_void_p())),
+        ERROR,
+        "fmi3DeserializeFMUState: ",
+    ),
+    case(
+        "DeserializeFMUState-NULL-state",
+        CS,
+        S,
+        lambda i: i.lib.fmi3DeserializeFMUState(i.c, C.create_string_buffer(i.blob), len(i.blob), None),
+        ERROR,
+        "fmi3DeserializeFMUState: ",
+    ),
     # clocks: none exist, so any reference fails
-    case("GetClock-a-Float64", ME, E, call("fmi3GetClock", uints(BATTERY_Z), 1, (C.c_bool * 1)()), ERROR,
-         "fmi3GetClock: value reference 28 (battery.z) is of type Float64, not Clock"),
-    case("SetClock-unknown", ME, E, call("fmi3SetClock", uints(UNKNOWN_VR), 1, (C.c_bool * 1)()), ERROR, f"fmi3SetClock: {UNKNOWN}"),
-    case("GetIntervalDecimal-a-Float64", CS, S, call("fmi3GetIntervalDecimal", uints(SPEED), 1, doubles(0.0), (C.c_int * 1)()),
-         ERROR, "fmi3GetIntervalDecimal: value reference 0 (speed) is of type Float64, not Clock"),
+    case(
+        "GetClock-a-Float64",
+        ME,
+        E,
+        call("fmi3GetClock", uints(BATTERY_Z), 1, (C.c_bool * 1)()),
+        ERROR,
+        "fmi3GetClock: value reference 28 (battery.z) is of type Float64, not Clock",
+    ),
+    case(
+        "SetClock-unknown",
+        ME,
+        E,
+        call("fmi3SetClock", uints(UNKNOWN_VR), 1, (C.c_bool * 1)()),
+        ERROR,
+        f"fmi3SetClock: {UNKNOWN}",
+    ),
+    case(
+        "GetIntervalDecimal-a-Float64",
+        CS,
+        S,
+        call("fmi3GetIntervalDecimal", uints(SPEED), 1, doubles(0.0), (C.c_int * 1)()),
+        ERROR,
+        "fmi3GetIntervalDecimal: value reference 0 (speed) is of type Float64, not Clock",
+    ),
 ]
 BAD_INPUT_CASES.append(case("SetFMUState-of-the-other-interface", CS, S, None, ERROR, "fmi3SetFMUState: "))
 
@@ -867,7 +1620,10 @@ INSTANCE_FUNCTIONS = sorted(STANDARD)
 def zero_args(function):
     """The function's arguments after the instance, all zero or NULL."""
     restype, argtypes = F.SIGNATURES[function]
-    return [0.0 if t is D else (False if t is C.c_bool else (None if t is C.c_void_p else 0)) for t in argtypes[1:]]
+    return [
+        0.0 if t is D else (False if t is C.c_bool else (None if t is C.c_void_p else 0))
+        for t in argtypes[1:]
+    ]
 
 
 @pytest.mark.parametrize("function", INSTANCE_FUNCTIONS)
@@ -878,7 +1634,9 @@ def test_null_instance(lib3, token, function):
     assert_fresh_instance_works(lib3, token)
 
 
-@pytest.mark.parametrize("function", ["fmi3DoStep", "fmi3GetFloat64", "fmi3SetContinuousStates", "fmi3FreeInstance"])
+@pytest.mark.parametrize(
+    "function", ["fmi3DoStep", "fmi3GetFloat64", "fmi3SetContinuousStates", "fmi3FreeInstance"]
+)
 def test_foreign_instance_pointer(lib3, token, function):
     """Memory that is not an instance (zeros) is refused, not dereferenced as one."""
     junk = (C.c_double * 512)()
@@ -893,9 +1651,19 @@ def test_version(lib3):
 
 def test_value_references_match_the_model_description(fmi3_md):
     vrs = {v.name: v.valueReference for v in fmi3_md.modelVariables}
-    assert (vrs["speed"], vrs["current"], vrs["mount"], vrs["mre.nPad"], vrs["battery.z"]) == (SPEED, CURRENT, MOUNT, N_PAD, BATTERY_Z)
+    assert (vrs["speed"], vrs["current"], vrs["mount"], vrs["mre.nPad"], vrs["battery.z"]) == (
+        SPEED,
+        CURRENT,
+        MOUNT,
+        N_PAD,
+        BATTERY_Z,
+    )
     assert (vrs["modes.frequency"], vrs["road.front.z"], vrs["mount.front.currentCommand"], vrs["time"]) == (
-        MODES_FREQUENCY, ROAD_FRONT_Z, FRONT_COMMAND, TIME)
+        MODES_FREQUENCY,
+        ROAD_FRONT_Z,
+        FRONT_COMMAND,
+        TIME,
+    )
     assert UNKNOWN_VR not in vrs.values() and MODES_FREQUENCY + 1 not in vrs.values()
 
 
@@ -905,8 +1673,16 @@ def test_value_references_match_the_model_description(fmi3_md):
 ENV = 777000
 
 
-def instantiate(kind, name=b"inst", token=None, resource=None, logger=True, event_mode=False, early_return=False,
-                n_intermediate=0):
+def instantiate(
+    kind,
+    name=b"inst",
+    token=None,
+    resource=None,
+    logger=True,
+    event_mode=False,
+    early_return=False,
+    n_intermediate=0,
+):
     def run(lib3, good_token):
         t = good_token.encode() if token is None else (None if token is False else token)
         log = F.LOGGER if logger else None
@@ -915,9 +1691,23 @@ def instantiate(kind, name=b"inst", token=None, resource=None, logger=True, even
             return lib3.fmi3InstantiateModelExchange(name, t, resource, False, False, env, log)
         if kind == CS:
             required = uints(BATTERY_Z) if n_intermediate else None
-            return lib3.fmi3InstantiateCoSimulation(name, t, resource, False, False, event_mode, early_return, required,
-                                                    n_intermediate, env, log, None)
-        return lib3.fmi3InstantiateScheduledExecution(name, t, resource, False, False, env, log, None, None, None)
+            return lib3.fmi3InstantiateCoSimulation(
+                name,
+                t,
+                resource,
+                False,
+                False,
+                event_mode,
+                early_return,
+                required,
+                n_intermediate,
+                env,
+                log,
+                None,
+            )
+        return lib3.fmi3InstantiateScheduledExecution(
+            name, t, resource, False, False, env, log, None, None, None
+        )
 
     return run
 
@@ -925,28 +1715,57 @@ def instantiate(kind, name=b"inst", token=None, resource=None, logger=True, even
 INSTANTIATE_CASES = [
     pytest.param(instantiate(CS), None, id="CS-ok"),
     pytest.param(instantiate(ME), None, id="ME-ok"),
-    pytest.param(instantiate(CS, resource=b"file:///nowhere/resources"), None, id="CS-any-resource-location-ok"),
+    pytest.param(
+        instantiate(CS, resource=b"file:///nowhere/resources"), None, id="CS-any-resource-location-ok"
+    ),
     pytest.param(instantiate(ME, resource=None), None, id="ME-no-resource-location-ok"),
     pytest.param(instantiate(CS, early_return=True), None, id="CS-earlyReturnAllowed-ok-never-used"),
-    pytest.param(instantiate(CS, token=b"{00000000-0000-0000-0000-000000000000}"),
-                 "fmi3InstantiateCoSimulation: instantiationToken {00000000-0000-0000-0000-000000000000} does not match",
-                 id="CS-wrong-token"),
-    pytest.param(instantiate(ME, token=False), "fmi3InstantiateModelExchange: instantiationToken NULL does not match",
-                 id="ME-NULL-token"),
-    pytest.param(instantiate(ME, name=b""), "fmi3InstantiateModelExchange: instanceName must be a non-empty string",
-                 id="ME-empty-name"),
-    pytest.param(instantiate(CS, name=b"  "), "fmi3InstantiateCoSimulation: instanceName must be a non-empty string",
-                 id="CS-blank-name"),
-    pytest.param(instantiate(CS, name=None), "fmi3InstantiateCoSimulation: instanceName must be a non-empty string",
-                 id="CS-NULL-name"),
-    pytest.param(instantiate(CS, event_mode=True), "fmi3InstantiateCoSimulation: eventModeUsed = true, but this FMU has no event mode",
-                 id="CS-eventModeUsed"),
-    pytest.param(instantiate(CS, n_intermediate=1),
-                 "fmi3InstantiateCoSimulation: 1 required intermediate variables, but this FMU provides no intermediate update",
-                 id="CS-intermediate-variables"),
-    pytest.param(instantiate("SE"), "fmi3InstantiateScheduledExecution: this FMU provides Model Exchange and Co-Simulation, "
-                 "not Scheduled Execution", id="Scheduled-Execution"),
-    pytest.param(instantiate("SE", token=False), "fmi3InstantiateScheduledExecution: ", id="Scheduled-Execution-NULL-token"),
+    pytest.param(
+        instantiate(CS, token=b"{00000000-0000-0000-0000-000000000000}"),
+        "fmi3InstantiateCoSimulation: instantiationToken {00000000-0000-0000-0000-000000000000} does not match",
+        id="CS-wrong-token",
+    ),
+    pytest.param(
+        instantiate(ME, token=False),
+        "fmi3InstantiateModelExchange: instantiationToken NULL does not match",
+        id="ME-NULL-token",
+    ),
+    pytest.param(
+        instantiate(ME, name=b""),
+        "fmi3InstantiateModelExchange: instanceName must be a non-empty string",
+        id="ME-empty-name",
+    ),
+    pytest.param(
+        instantiate(CS, name=b"  "),
+        "fmi3InstantiateCoSimulation: instanceName must be a non-empty string",
+        id="CS-blank-name",
+    ),
+    pytest.param(
+        instantiate(CS, name=None),
+        "fmi3InstantiateCoSimulation: instanceName must be a non-empty string",
+        id="CS-NULL-name",
+    ),
+    pytest.param(
+        instantiate(CS, event_mode=True),
+        "fmi3InstantiateCoSimulation: eventModeUsed = true, but this FMU has no event mode",
+        id="CS-eventModeUsed",
+    ),
+    pytest.param(
+        instantiate(CS, n_intermediate=1),
+        "fmi3InstantiateCoSimulation: 1 required intermediate variables, but this FMU provides no intermediate update",
+        id="CS-intermediate-variables",
+    ),
+    pytest.param(
+        instantiate("SE"),
+        "fmi3InstantiateScheduledExecution: this FMU provides Model Exchange and Co-Simulation, "
+        "not Scheduled Execution",
+        id="Scheduled-Execution",
+    ),
+    pytest.param(
+        instantiate("SE", token=False),
+        "fmi3InstantiateScheduledExecution: ",
+        id="Scheduled-Execution-NULL-token",
+    ),
 ]
 
 
@@ -977,25 +1796,36 @@ def test_the_fmi2_guid_is_not_the_token(lib3, token, model_description):
     guid = model_description.guid.encode()
     start = len(F.MESSAGES3)
     assert not instantiate(CS, token=guid)(lib3, token)
-    assert any(m[3].startswith(f"fmi3InstantiateCoSimulation: instantiationToken {guid.decode()} does not match")
-               for m in F.MESSAGES3[start:]), F.MESSAGES3[start:]
+    assert any(
+        m[3].startswith(f"fmi3InstantiateCoSimulation: instantiationToken {guid.decode()} does not match")
+        for m in F.MESSAGES3[start:]
+    ), F.MESSAGES3[start:]
 
 
 def clock_call(function, vr):
     """A clock function with one value reference and arrays for one value."""
-    args = {"fmi3GetClock": [(C.c_bool * 1)()], "fmi3SetClock": [(C.c_bool * 1)()],
-            "fmi3GetIntervalDecimal": [doubles(0.0), (C.c_int * 1)()], "fmi3SetIntervalDecimal": [doubles(1.0)],
-            "fmi3GetIntervalFraction": [(C.c_uint64 * 1)(), (C.c_uint64 * 1)(), (C.c_int * 1)()],
-            "fmi3SetIntervalFraction": [(C.c_uint64 * 1)(1), (C.c_uint64 * 1)(1)],
-            "fmi3GetShiftDecimal": [doubles(0.0)], "fmi3SetShiftDecimal": [doubles(0.0)],
-            "fmi3GetShiftFraction": [(C.c_uint64 * 1)(), (C.c_uint64 * 1)()],
-            "fmi3SetShiftFraction": [(C.c_uint64 * 1)(0), (C.c_uint64 * 1)(1)]}[function]
+    args = {
+        "fmi3GetClock": [(C.c_bool * 1)()],
+        "fmi3SetClock": [(C.c_bool * 1)()],
+        "fmi3GetIntervalDecimal": [doubles(0.0), (C.c_int * 1)()],
+        "fmi3SetIntervalDecimal": [doubles(1.0)],
+        "fmi3GetIntervalFraction": [(C.c_uint64 * 1)(), (C.c_uint64 * 1)(), (C.c_int * 1)()],
+        "fmi3SetIntervalFraction": [(C.c_uint64 * 1)(1), (C.c_uint64 * 1)(1)],
+        "fmi3GetShiftDecimal": [doubles(0.0)],
+        "fmi3SetShiftDecimal": [doubles(0.0)],
+        "fmi3GetShiftFraction": [(C.c_uint64 * 1)(), (C.c_uint64 * 1)()],
+        "fmi3SetShiftFraction": [(C.c_uint64 * 1)(0), (C.c_uint64 * 1)(1)],
+    }[function]
     return lambda i: getattr(i.lib, function)(i.c, uints(vr), 1, *args)
 
 
-CLOCK_CASES = [pytest.param(interface, function, state, vr, id=f"{interface}-{function}-in-{state}-vr-{vr}")
-               for interface in (ME, CS) for function in CLOCK_FUNCTIONS for state in STATES[interface]
-               for vr in ((BATTERY_Z, UNKNOWN_VR) if state == STATES[interface][1] else (BATTERY_Z,))]
+CLOCK_CASES = [
+    pytest.param(interface, function, state, vr, id=f"{interface}-{function}-in-{state}-vr-{vr}")
+    for interface in (ME, CS)
+    for function in CLOCK_FUNCTIONS
+    for state in STATES[interface]
+    for vr in ((BATTERY_Z, UNKNOWN_VR) if state == STATES[interface][1] else (BATTERY_Z,))
+]
 
 
 @pytest.mark.parametrize("interface,function,state,vr", CLOCK_CASES)

@@ -67,8 +67,11 @@ FIXED_REAL = "speed"  # a Real parameter, fixed
 FIXED_INTEGER = "mount"  # an Enumeration parameter, fixed
 OUTPUT = "battery.z"  # an output that is also a continuous state
 ROLES = {
-    INPUT: ("input", "continuous"), TUNABLE: ("parameter", "tunable"), FIXED_REAL: ("parameter", "fixed"),
-    FIXED_INTEGER: ("parameter", "fixed"), OUTPUT: ("output", "continuous"),
+    INPUT: ("input", "continuous"),
+    TUNABLE: ("parameter", "tunable"),
+    FIXED_REAL: ("parameter", "fixed"),
+    FIXED_INTEGER: ("parameter", "fixed"),
+    OUTPUT: ("output", "continuous"),
 }
 
 HUGE_N = 1 << 40  # an array length no host has: nx is "provided for checking purposes"
@@ -381,9 +384,16 @@ ALIVE = set(ME_STATES)
 READABLE = {"initializationMode", "eventMode", "continuousTimeMode", "terminated", "error"}
 RUNNING = {"eventMode", "continuousTimeMode"}
 ME_FUNCTIONS = (
-    "fmi2EnterEventMode", "fmi2NewDiscreteStates", "fmi2EnterContinuousTimeMode", "fmi2CompletedIntegratorStep",
-    "fmi2SetTime", "fmi2SetContinuousStates", "fmi2GetDerivatives", "fmi2GetEventIndicators",
-    "fmi2GetContinuousStates", "fmi2GetNominalsOfContinuousStates",
+    "fmi2EnterEventMode",
+    "fmi2NewDiscreteStates",
+    "fmi2EnterContinuousTimeMode",
+    "fmi2CompletedIntegratorStep",
+    "fmi2SetTime",
+    "fmi2SetContinuousStates",
+    "fmi2GetDerivatives",
+    "fmi2GetEventIndicators",
+    "fmi2GetContinuousStates",
+    "fmi2GetNominalsOfContinuousStates",
 )
 ALLOWED_BY_THE_STANDARD = {
     # the ten Model Exchange functions
@@ -396,7 +406,13 @@ ALLOWED_BY_THE_STANDARD = {
     "fmi2GetDerivatives": READABLE,
     "fmi2GetEventIndicators": READABLE,
     "fmi2GetContinuousStates": READABLE,
-    "fmi2GetNominalsOfContinuousStates": {"instantiated", "eventMode", "continuousTimeMode", "terminated", "error"},
+    "fmi2GetNominalsOfContinuousStates": {
+        "instantiated",
+        "eventMode",
+        "continuousTimeMode",
+        "terminated",
+        "error",
+    },
     # the common functions, where their rows differ from Co-Simulation's or matter for ME
     "fmi2SetDebugLogging": ALIVE,
     "fmi2SetupExperiment": {"instantiated"},
@@ -416,8 +432,10 @@ ALLOWED_BY_THE_STANDARD = {
 # Cells where a legal call is refused for the variable (the function is allowed, the variable is not).
 FIXED_AFTER_INIT = "is a fixed parameter and cannot be set after initialisation"
 SPECIAL_CELLS = {
-    (f"fmi2SetReal-{TUNABLE}", "continuousTimeMode"):
-        f"fmi2SetReal: {TUNABLE} is a tunable parameter: it can be set in event mode, not in continuous-time mode",
+    (
+        f"fmi2SetReal-{TUNABLE}",
+        "continuousTimeMode",
+    ): f"fmi2SetReal: {TUNABLE} is a tunable parameter: it can be set in event mode, not in continuous-time mode",
     (f"fmi2SetReal-{FIXED_REAL}", "eventMode"): f"fmi2SetReal: {FIXED_REAL} {FIXED_AFTER_INIT}",
     (f"fmi2SetReal-{FIXED_REAL}", "continuousTimeMode"): f"fmi2SetReal: {FIXED_REAL} {FIXED_AFTER_INIT}",
     (f"fmi2SetInteger-{FIXED_INTEGER}", "eventMode"): f"fmi2SetInteger: {FIXED_INTEGER} {FIXED_AFTER_INIT}",
@@ -502,7 +520,9 @@ def state_machine_cases():
             else:
                 status, message, verdict = ERROR, f"{function}: illegal call in state {state}", "illegal"
             post = POST.get(key) if status == OK and (state in READABLE or key == "fmi2Reset") else None
-            yield param(Case(state, VALID_CALLS[key], status, message, post=post), f"{key}-in-{state}-{verdict}")
+            yield param(
+                Case(state, VALID_CALLS[key], status, message, post=post), f"{key}-in-{state}-{verdict}"
+            )
 
 
 @pytest.mark.parametrize("case", list(state_machine_cases()))
@@ -515,8 +535,12 @@ def test_state_machine(make_me, lib, guid, model, case):
 CS_CALLS = {
     "fmi2DoStep": lambda i: i.lib.fmi2DoStep(i.c, i.time, 0.01, 1),
     "fmi2CancelStep": lambda i: i.lib.fmi2CancelStep(i.c),
-    "fmi2SetRealInputDerivatives": lambda i: i.lib.fmi2SetRealInputDerivatives(i.c, uints(*i.vrs(INPUT)), 1, ints(1), doubles(0.1)),
-    "fmi2GetRealOutputDerivatives": lambda i: i.lib.fmi2GetRealOutputDerivatives(i.c, uints(*i.vrs(OUTPUT)), 1, ints(1), doubles(0.0)),
+    "fmi2SetRealInputDerivatives": lambda i: i.lib.fmi2SetRealInputDerivatives(
+        i.c, uints(*i.vrs(INPUT)), 1, ints(1), doubles(0.1)
+    ),
+    "fmi2GetRealOutputDerivatives": lambda i: i.lib.fmi2GetRealOutputDerivatives(
+        i.c, uints(*i.vrs(OUTPUT)), 1, ints(1), doubles(0.0)
+    ),
     "fmi2GetStatus": lambda i: i.lib.fmi2GetStatus(i.c, 0, C.byref(C.c_int())),
     "fmi2GetRealStatus": lambda i: i.lib.fmi2GetRealStatus(i.c, 2, C.byref(C.c_double())),
     "fmi2GetIntegerStatus": lambda i: i.lib.fmi2GetIntegerStatus(i.c, 0, C.byref(C.c_int())),
@@ -531,7 +555,9 @@ def refused_as_the_other_interfaces(function, own, other):
 
     def check(i):
         hits = [m for m in i.logged() if INTERFACE_NAMES[own] in m[3] and INTERFACE_NAMES[other] in m[3]]
-        assert hits, f"expected a message naming {INTERFACE_NAMES[own]} and {INTERFACE_NAMES[other]}: {i.logged()}"
+        assert hits, (
+            f"expected a message naming {INTERFACE_NAMES[own]} and {INTERFACE_NAMES[other]}: {i.logged()}"
+        )
         assert hits[0][1] == ERROR and hits[0][2] == "logStatusError"
         assert hits[0][3].startswith(f"{function}: "), hits[0][3]
 
@@ -559,8 +585,7 @@ def cs_instance_in_step_complete(make_me):
     return i
 
 
-@pytest.mark.parametrize(
-    "function", [param(f, f"wrong-interface-{f}-on-CS") for f in ME_FUNCTIONS])
+@pytest.mark.parametrize("function", [param(f, f"wrong-interface-{f}-on-CS") for f in ME_FUNCTIONS])
 def test_model_exchange_function_on_a_co_simulation_instance(make_me, lib, guid, model, function):
     i = cs_instance_in_step_complete(make_me)
     assert VALID_CALLS[function](i) == ERROR
@@ -570,7 +595,9 @@ def test_model_exchange_function_on_a_co_simulation_instance(make_me, lib, guid,
 
 def test_the_ten_model_exchange_functions_are_all_covered(lib):
     assert len(set(ME_FUNCTIONS)) == 10 and all(hasattr(lib, f) for f in ME_FUNCTIONS)
-    assert set(ME_FUNCTIONS) <= set(ALLOWED_BY_THE_STANDARD) and set(ALLOWED_BY_THE_STANDARD) <= set(VALID_CALLS)
+    assert set(ME_FUNCTIONS) <= set(ALLOWED_BY_THE_STANDARD) and set(ALLOWED_BY_THE_STANDARD) <= set(
+        VALID_CALLS
+    )
 
 
 # NULL instance: fmi2Error, no crash, and nothing logged (there is no logger).
@@ -578,13 +605,17 @@ NULL_INSTANCE_CALLS = {
     "fmi2EnterEventMode": lambda lib, nx: lib.fmi2EnterEventMode(None),
     "fmi2NewDiscreteStates": lambda lib, nx: lib.fmi2NewDiscreteStates(None, C.byref(fmi2EventInfo())),
     "fmi2EnterContinuousTimeMode": lambda lib, nx: lib.fmi2EnterContinuousTimeMode(None),
-    "fmi2CompletedIntegratorStep": lambda lib, nx: lib.fmi2CompletedIntegratorStep(None, 1, C.byref(C.c_int()), C.byref(C.c_int())),
+    "fmi2CompletedIntegratorStep": lambda lib, nx: lib.fmi2CompletedIntegratorStep(
+        None, 1, C.byref(C.c_int()), C.byref(C.c_int())
+    ),
     "fmi2SetTime": lambda lib, nx: lib.fmi2SetTime(None, 0.0),
     "fmi2SetContinuousStates": lambda lib, nx: lib.fmi2SetContinuousStates(None, doubles(*[0.0] * nx), nx),
     "fmi2GetDerivatives": lambda lib, nx: lib.fmi2GetDerivatives(None, doubles(*[0.0] * nx), nx),
     "fmi2GetEventIndicators": lambda lib, nx: lib.fmi2GetEventIndicators(None, None, 0),
     "fmi2GetContinuousStates": lambda lib, nx: lib.fmi2GetContinuousStates(None, doubles(*[0.0] * nx), nx),
-    "fmi2GetNominalsOfContinuousStates": lambda lib, nx: lib.fmi2GetNominalsOfContinuousStates(None, doubles(*[0.0] * nx), nx),
+    "fmi2GetNominalsOfContinuousStates": lambda lib, nx: lib.fmi2GetNominalsOfContinuousStates(
+        None, doubles(*[0.0] * nx), nx
+    ),
 }
 
 
@@ -644,34 +675,92 @@ def buffer_untouched(i):
 
 
 NULL_CASES = [
-    param(Case("eventMode", lambda i: i.lib.fmi2NewDiscreteStates(i.c, None), ERROR,
-               "fmi2NewDiscreteStates: fmi2EventInfo is NULL"), "NewDiscreteStates-NULL-eventInfo"),
-    param(Case("continuousTimeMode", vector_call("fmi2SetContinuousStates", null=True), ERROR,
-               lambda m: f"fmi2SetContinuousStates: x is NULL but {m.nx} values were announced", post=unchanged),
-          "SetContinuousStates-NULL-x"),
-    param(Case("continuousTimeMode", vector_call("fmi2GetDerivatives", null=True), ERROR,
-               lambda m: f"fmi2GetDerivatives: derivatives is NULL but {m.nx} values were announced"),
-          "GetDerivatives-NULL-derivatives"),
-    param(Case("continuousTimeMode", vector_call("fmi2GetContinuousStates", null=True), ERROR,
-               lambda m: f"fmi2GetContinuousStates: x is NULL but {m.nx} values were announced"),
-          "GetContinuousStates-NULL-x"),
-    param(Case("eventMode", vector_call("fmi2GetNominalsOfContinuousStates", null=True), ERROR,
-               lambda m: f"fmi2GetNominalsOfContinuousStates: x_nominal is NULL but {m.nx} values were announced"),
-          "GetNominalsOfContinuousStates-NULL-x_nominal"),
-    param(Case("continuousTimeMode", lambda i: i.lib.fmi2GetEventIndicators(i.c, None, 0), OK),
-          "GetEventIndicators-NULL-with-ni-0-ok"),
-    param(Case("continuousTimeMode", completed_step_with(True, False), ERROR,
-               "fmi2CompletedIntegratorStep: enterEventMode is NULL"), "CompletedIntegratorStep-NULL-enterEventMode"),
-    param(Case("continuousTimeMode", completed_step_with(False, True), ERROR,
-               "fmi2CompletedIntegratorStep: terminateSimulation is NULL",
-               post=lambda i: enter_event_mode_untouched(i)),
-          "CompletedIntegratorStep-NULL-terminateSimulation"),
-    param(Case("continuousTimeMode", completed_step_with(True, True), ERROR, "fmi2CompletedIntegratorStep: "),
-          "CompletedIntegratorStep-both-NULL"),
+    param(
+        Case(
+            "eventMode",
+            lambda i: i.lib.fmi2NewDiscreteStates(i.c, None),
+            ERROR,
+            "fmi2NewDiscreteStates: fmi2EventInfo is NULL",
+        ),
+        "NewDiscreteStates-NULL-eventInfo",
+    ),
+    param(
+        Case(
+            "continuousTimeMode",
+            vector_call("fmi2SetContinuousStates", null=True),
+            ERROR,
+            lambda m: f"fmi2SetContinuousStates: x is NULL but {m.nx} values were announced",
+            post=unchanged,
+        ),
+        "SetContinuousStates-NULL-x",
+    ),
+    param(
+        Case(
+            "continuousTimeMode",
+            vector_call("fmi2GetDerivatives", null=True),
+            ERROR,
+            lambda m: f"fmi2GetDerivatives: derivatives is NULL but {m.nx} values were announced",
+        ),
+        "GetDerivatives-NULL-derivatives",
+    ),
+    param(
+        Case(
+            "continuousTimeMode",
+            vector_call("fmi2GetContinuousStates", null=True),
+            ERROR,
+            lambda m: f"fmi2GetContinuousStates: x is NULL but {m.nx} values were announced",
+        ),
+        "GetContinuousStates-NULL-x",
+    ),
+    param(
+        Case(
+            "eventMode",
+            vector_call("fmi2GetNominalsOfContinuousStates", null=True),
+            ERROR,
+            lambda m: (
+                f"fmi2GetNominalsOfContinuousStates: x_nominal is NULL but {m.nx} values were announced"
+            ),
+        ),
+        "GetNominalsOfContinuousStates-NULL-x_nominal",
+    ),
+    param(
+        Case("continuousTimeMode", lambda i: i.lib.fmi2GetEventIndicators(i.c, None, 0), OK),
+        "GetEventIndicators-NULL-with-ni-0-ok",
+    ),
+    param(
+        Case(
+            "continuousTimeMode",
+            completed_step_with(True, False),
+            ERROR,
+            "fmi2CompletedIntegratorStep: enterEventMode is NULL",
+        ),
+        "CompletedIntegratorStep-NULL-enterEventMode",
+    ),
+    param(
+        Case(
+            "continuousTimeMode",
+            completed_step_with(False, True),
+            ERROR,
+            "fmi2CompletedIntegratorStep: terminateSimulation is NULL",
+            post=lambda i: enter_event_mode_untouched(i),
+        ),
+        "CompletedIntegratorStep-NULL-terminateSimulation",
+    ),
+    param(
+        Case("continuousTimeMode", completed_step_with(True, True), ERROR, "fmi2CompletedIntegratorStep: "),
+        "CompletedIntegratorStep-both-NULL",
+    ),
     # refused calls write nothing
-    param(Case("continuousTimeMode", new_discrete_states_into_sentinel, ERROR,
-               "fmi2NewDiscreteStates: illegal call in state continuousTimeMode", post=info_untouched),
-          "NewDiscreteStates-refused-leaves-eventInfo-untouched"),
+    param(
+        Case(
+            "continuousTimeMode",
+            new_discrete_states_into_sentinel,
+            ERROR,
+            "fmi2NewDiscreteStates: illegal call in state continuousTimeMode",
+            post=info_untouched,
+        ),
+        "NewDiscreteStates-refused-leaves-eventInfo-untouched",
+    ),
 ]
 
 
@@ -708,6 +797,7 @@ VECTOR_FUNCTIONS = {
 def length_cases():
     for function, (argument, state) in VECTOR_FUNCTIONS.items():
         for label, n in LENGTHS.items():
+
             def message(m, function=function, argument=argument, n=n):
                 return f"{function}: {argument} has {n(m)} elements, but {m.identifier} has {m.nx} continuous states"
 
@@ -717,8 +807,10 @@ def length_cases():
 
             # a length 0 comes with a NULL pointer, as a host with no buffer would pass
             call = vector_call(function, n, null=label == "0")
-            yield param(Case(state, call, ERROR, message, post=None if label == "0" else post),
-                        f"{function.removeprefix('fmi2')}-nx-{label}")
+            yield param(
+                Case(state, call, ERROR, message, post=None if label == "0" else post),
+                f"{function.removeprefix('fmi2')}-nx-{label}",
+            )
 
 
 @pytest.mark.parametrize("case", list(length_cases()))
@@ -728,9 +820,18 @@ def test_wrong_lengths(make_me, lib, guid, model, case):
 
 def test_event_indicators_of_an_fmu_without_any(make_me, lib, guid, model):
     for n in (1, model.nx, HUGE_N):
-        run_case(make_me, lib, guid, model, Case(
-            "continuousTimeMode", lambda i, n=n: i.lib.fmi2GetEventIndicators(i.c, doubles(0.0), n), ERROR,
-            f"fmi2GetEventIndicators: {model.identifier} has no event indicators, but {n} were asked for"))
+        run_case(
+            make_me,
+            lib,
+            guid,
+            model,
+            Case(
+                "continuousTimeMode",
+                lambda i, n=n: i.lib.fmi2GetEventIndicators(i.c, doubles(0.0), n),
+                ERROR,
+                f"fmi2GetEventIndicators: {model.identifier} has no event indicators, but {n} were asked for",
+            ),
+        )
 
 
 # -- 5. values: NaN, infinities, huge, denormal -------------------------------------------
@@ -783,22 +884,42 @@ def states_read_back(value):
 
 DENORMAL = 5e-324
 VALUE_CASES = [
-    param(Case("continuousTimeMode", states_with(0, NAN), ERROR, not_finite_message(0, "NaN"), post=unchanged),
-          "SetContinuousStates-NaN-first"),
-    param(Case("continuousTimeMode", states_with(-1, NAN), ERROR, not_finite_message(-1, "NaN"), post=unchanged),
-          "SetContinuousStates-NaN-last"),
-    param(Case("continuousTimeMode", states_with(1, INF), ERROR, not_finite_message(1, "inf"), post=unchanged),
-          "SetContinuousStates-plus-inf"),
-    param(Case("continuousTimeMode", states_with(-2, -INF), ERROR, not_finite_message(-2, "-inf"), post=unchanged),
-          "SetContinuousStates-minus-inf"),
-    param(Case("continuousTimeMode", all_states(1e300), OK, post=derivatives_discarded_then_usable),
-          "SetContinuousStates-1e300-then-GetDerivatives-discards"),
-    param(Case("continuousTimeMode", all_states(-1e300), OK, post=derivatives_discarded_then_usable),
-          "SetContinuousStates-minus-1e300-then-GetDerivatives-discards"),
-    param(Case("continuousTimeMode", all_states(DENORMAL), OK, post=states_read_back(DENORMAL)),
-          "SetContinuousStates-denormal-ok"),
-    param(Case("continuousTimeMode", all_states(-0.0), OK, post=states_read_back(-0.0)),
-          "SetContinuousStates-minus-zero-ok"),
+    param(
+        Case("continuousTimeMode", states_with(0, NAN), ERROR, not_finite_message(0, "NaN"), post=unchanged),
+        "SetContinuousStates-NaN-first",
+    ),
+    param(
+        Case(
+            "continuousTimeMode", states_with(-1, NAN), ERROR, not_finite_message(-1, "NaN"), post=unchanged
+        ),
+        "SetContinuousStates-NaN-last",
+    ),
+    param(
+        Case("continuousTimeMode", states_with(1, INF), ERROR, not_finite_message(1, "inf"), post=unchanged),
+        "SetContinuousStates-plus-inf",
+    ),
+    param(
+        Case(
+            "continuousTimeMode", states_with(-2, -INF), ERROR, not_finite_message(-2, "-inf"), post=unchanged
+        ),
+        "SetContinuousStates-minus-inf",
+    ),
+    param(
+        Case("continuousTimeMode", all_states(1e300), OK, post=derivatives_discarded_then_usable),
+        "SetContinuousStates-1e300-then-GetDerivatives-discards",
+    ),
+    param(
+        Case("continuousTimeMode", all_states(-1e300), OK, post=derivatives_discarded_then_usable),
+        "SetContinuousStates-minus-1e300-then-GetDerivatives-discards",
+    ),
+    param(
+        Case("continuousTimeMode", all_states(DENORMAL), OK, post=states_read_back(DENORMAL)),
+        "SetContinuousStates-denormal-ok",
+    ),
+    param(
+        Case("continuousTimeMode", all_states(-0.0), OK, post=states_read_back(-0.0)),
+        "SetContinuousStates-minus-zero-ok",
+    ),
 ]
 
 
@@ -858,23 +979,80 @@ def past_stop_refused(i):
 
 
 TIME_CASES = [
-    param(Case("continuousTimeMode", lambda i: i.set_time(NAN), ERROR, time_message("NaN s is not finite"), post=unchanged),
-          "SetTime-NaN"),
-    param(Case("continuousTimeMode", lambda i: i.set_time(INF), ERROR, time_message("inf s is not finite"), post=unchanged),
-          "SetTime-plus-inf"),
-    param(Case("eventMode", lambda i: i.set_time(-INF), ERROR, time_message("-inf s is not finite"), post=unchanged),
-          "SetTime-minus-inf-in-eventMode"),
-    param(Case("continuousTimeMode", lambda i: i.set_time(-1.0), ERROR, time_message("-1 s is before the start time 0 s"),
-               post=unchanged), "SetTime-before-start"),
-    param(Case("continuousTimeMode", lambda i: i.set_time(4.5), ERROR, time_message("4.5 s is before the start time 5 s"),
-               start=5.0, post=unchanged), "SetTime-before-a-start-of-5-s"),
-    param(Case("continuousTimeMode", lambda i: i.set_time(1e300), OK, post=evaluates_there), "SetTime-1e300-without-stopTime-ok"),
-    param(Case("continuousTimeMode", lambda i: i.set_time(DENORMAL), OK, post=evaluates_there), "SetTime-denormal-ok"),
-    param(Case("continuousTimeMode", lambda i: i.set_time(-0.0), OK, post=evaluates_there), "SetTime-minus-zero-at-start-0-ok"),
-    param(Case("continuousTimeMode", lambda i: i.set_time(10.0), OK, stop=10.0, post=evaluates_there), "SetTime-at-stopTime-ok"),
-    param(Case("continuousTimeMode", lambda i: i.set_time(11.0), ERROR, stop=10.0, check=past_stop_refused),
-          "SetTime-past-stopTime"),
-    param(Case("continuousTimeMode", back_in_time, OK, post=derivatives_as_before), "SetTime-back-in-time-ok"),
+    param(
+        Case(
+            "continuousTimeMode",
+            lambda i: i.set_time(NAN),
+            ERROR,
+            time_message("NaN s is not finite"),
+            post=unchanged,
+        ),
+        "SetTime-NaN",
+    ),
+    param(
+        Case(
+            "continuousTimeMode",
+            lambda i: i.set_time(INF),
+            ERROR,
+            time_message("inf s is not finite"),
+            post=unchanged,
+        ),
+        "SetTime-plus-inf",
+    ),
+    param(
+        Case(
+            "eventMode",
+            lambda i: i.set_time(-INF),
+            ERROR,
+            time_message("-inf s is not finite"),
+            post=unchanged,
+        ),
+        "SetTime-minus-inf-in-eventMode",
+    ),
+    param(
+        Case(
+            "continuousTimeMode",
+            lambda i: i.set_time(-1.0),
+            ERROR,
+            time_message("-1 s is before the start time 0 s"),
+            post=unchanged,
+        ),
+        "SetTime-before-start",
+    ),
+    param(
+        Case(
+            "continuousTimeMode",
+            lambda i: i.set_time(4.5),
+            ERROR,
+            time_message("4.5 s is before the start time 5 s"),
+            start=5.0,
+            post=unchanged,
+        ),
+        "SetTime-before-a-start-of-5-s",
+    ),
+    param(
+        Case("continuousTimeMode", lambda i: i.set_time(1e300), OK, post=evaluates_there),
+        "SetTime-1e300-without-stopTime-ok",
+    ),
+    param(
+        Case("continuousTimeMode", lambda i: i.set_time(DENORMAL), OK, post=evaluates_there),
+        "SetTime-denormal-ok",
+    ),
+    param(
+        Case("continuousTimeMode", lambda i: i.set_time(-0.0), OK, post=evaluates_there),
+        "SetTime-minus-zero-at-start-0-ok",
+    ),
+    param(
+        Case("continuousTimeMode", lambda i: i.set_time(10.0), OK, stop=10.0, post=evaluates_there),
+        "SetTime-at-stopTime-ok",
+    ),
+    param(
+        Case("continuousTimeMode", lambda i: i.set_time(11.0), ERROR, stop=10.0, check=past_stop_refused),
+        "SetTime-past-stopTime",
+    ),
+    param(
+        Case("continuousTimeMode", back_in_time, OK, post=derivatives_as_before), "SetTime-back-in-time-ok"
+    ),
 ]
 
 
@@ -910,20 +1088,50 @@ def input_then_outputs(i):
 
 
 SETTING_CASES = [
-    param(Case("continuousTimeMode", input_then_outputs, OK, pre=external_road, post=input_acts_at_once),
-          "SetReal-input-in-continuousTimeMode-acts-at-once"),
-    param(Case("eventMode", lambda i: i.set_real(i.vrs(TUNABLE, FIXED_REAL), [1.0, 10.0]), ERROR,
-               f"fmi2SetReal: {FIXED_REAL} {FIXED_AFTER_INIT}", post=keeps_start_value(TUNABLE)),
-          "SetReal-tunable-and-fixed-in-eventMode-is-all-or-nothing"),
-    param(Case("continuousTimeMode", lambda i: i.set_real(i.vrs(OUTPUT), [0.0]), ERROR,
-               f"fmi2SetReal: {OUTPUT} is an output and cannot be set", post=unchanged),
-          "SetReal-on-a-state-that-is-an-output"),
-    param(Case("continuousTimeMode", lambda i: i.set_real(i.vrs(INPUT), [NAN]), ERROR,
-               f"fmi2SetReal: {INPUT} = NaN is not a finite number", post=unchanged),
-          "SetReal-input-NaN-in-continuousTimeMode"),
-    param(Case("eventMode", lambda i: i.set_real(i.vrs(TUNABLE), [3.0]), ERROR,
-               f"fmi2SetReal: {TUNABLE} = 3 A is outside its range [0, 2] A", post=keeps_start_value(TUNABLE)),
-          "SetReal-tunable-out-of-range-in-eventMode"),
+    param(
+        Case("continuousTimeMode", input_then_outputs, OK, pre=external_road, post=input_acts_at_once),
+        "SetReal-input-in-continuousTimeMode-acts-at-once",
+    ),
+    param(
+        Case(
+            "eventMode",
+            lambda i: i.set_real(i.vrs(TUNABLE, FIXED_REAL), [1.0, 10.0]),
+            ERROR,
+            f"fmi2SetReal: {FIXED_REAL} {FIXED_AFTER_INIT}",
+            post=keeps_start_value(TUNABLE),
+        ),
+        "SetReal-tunable-and-fixed-in-eventMode-is-all-or-nothing",
+    ),
+    param(
+        Case(
+            "continuousTimeMode",
+            lambda i: i.set_real(i.vrs(OUTPUT), [0.0]),
+            ERROR,
+            f"fmi2SetReal: {OUTPUT} is an output and cannot be set",
+            post=unchanged,
+        ),
+        "SetReal-on-a-state-that-is-an-output",
+    ),
+    param(
+        Case(
+            "continuousTimeMode",
+            lambda i: i.set_real(i.vrs(INPUT), [NAN]),
+            ERROR,
+            f"fmi2SetReal: {INPUT} = NaN is not a finite number",
+            post=unchanged,
+        ),
+        "SetReal-input-NaN-in-continuousTimeMode",
+    ),
+    param(
+        Case(
+            "eventMode",
+            lambda i: i.set_real(i.vrs(TUNABLE), [3.0]),
+            ERROR,
+            f"fmi2SetReal: {TUNABLE} = 3 A is outside its range [0, 2] A",
+            post=keeps_start_value(TUNABLE),
+        ),
+        "SetReal-tunable-out-of-range-in-eventMode",
+    ),
 ]
 
 
@@ -948,8 +1156,13 @@ def test_the_rear_tyre_entry_is_the_one_time_event(make_me, model, start):
     bring_to(i, "eventMode", start=start)
     status, info = i.new_discrete_states()
     assert status == OK
-    assert (info.newDiscreteStatesNeeded, info.terminateSimulation, info.nominalsOfContinuousStatesChanged,
-            info.valuesOfContinuousStatesChanged, info.nextEventTimeDefined) == (0, 0, 0, 0, 1)
+    assert (
+        info.newDiscreteStatesNeeded,
+        info.terminateSimulation,
+        info.nominalsOfContinuousStatesChanged,
+        info.valuesOfContinuousStatesChanged,
+        info.nextEventTimeDefined,
+    ) == (0, 0, 0, 0, 1)
     te = rear_entry_time(model, start)
     assert info.nextEventTime == pytest.approx(te, rel=1e-15, abs=1e-15)
     assert i.enter_continuous_time_mode() == OK
@@ -998,10 +1211,14 @@ def deserialize_inconsistent(mode):
 
 DESER = "fmi2DeSerializeFMUstate: cannot read the state: "
 INCONSISTENT_STATE_CASES = [
-    param(Case("instantiated", deserialize_inconsistent("eventMode"), ERROR, DESER),
-          "DeSerializeFMUstate-eventMode-without-simulation"),
-    param(Case("instantiated", deserialize_inconsistent("continuousTimeMode"), ERROR, DESER),
-          "DeSerializeFMUstate-continuousTimeMode-without-simulation"),
+    param(
+        Case("instantiated", deserialize_inconsistent("eventMode"), ERROR, DESER),
+        "DeSerializeFMUstate-eventMode-without-simulation",
+    ),
+    param(
+        Case("instantiated", deserialize_inconsistent("continuousTimeMode"), ERROR, DESER),
+        "DeSerializeFMUstate-continuousTimeMode-without-simulation",
+    ),
 ]
 
 

@@ -131,8 +131,12 @@ def test_capability_flags_match_what_the_binary_does(model_description, make_ins
     # fmi2CompletedIntegratorStep (tests/test_model_exchange.py integrates without
     # it); its states can be got and set like Co-Simulation's.
     assert not me.needsCompletedIntegratorStep
-    m = FMU2Model(guid=model_description.guid, unzipDirectory=unzipdir, modelIdentifier=me.modelIdentifier,
-                  instanceName="flags-me")
+    m = FMU2Model(
+        guid=model_description.guid,
+        unzipDirectory=unzipdir,
+        modelIdentifier=me.modelIdentifier,
+        instanceName="flags-me",
+    )
     m.instantiate()
     try:
         m.setupExperiment(startTime=0.0)
@@ -197,7 +201,14 @@ def test_model_structure_lists_every_output_and_initial_unknown(model_descriptio
     # and two coil currents), each with its derivative.
     states = {d.variable.derivative.name for d in model_description.derivatives}
     assert len(model_description.derivatives) == 20 and len(states) == 20
-    for name in ("battery.z", "battery.v", "chassis.theta", "wheel.front.v", "mount.energy", "control.rhoHat"):
+    for name in (
+        "battery.z",
+        "battery.v",
+        "chassis.theta",
+        "wheel.front.v",
+        "mount.energy",
+        "control.rhoHat",
+    ):
         assert name in states
     derivative = {d.variable.derivative.name: d.variable.name for d in model_description.derivatives}
     assert derivative["battery.v"] == "battery.a" and derivative["mount.energy"] == "mount.power"
@@ -212,11 +223,16 @@ def test_model_structure_lists_every_output_and_initial_unknown(model_descriptio
         inputs = sorted(d.name for d in u.dependencies if d.causality == "input")
         if inputs:
             fed[u.variable.name] = inputs
-    assert fed == {"road.front.height": ["road.front.v", "road.front.z"], "road.rear.height": ["road.rear.v", "road.rear.z"],
-                   "wheel.front.a": ["road.front.v", "road.front.z"], "wheel.rear.a": ["road.rear.v", "road.rear.z"],
-                   "road.front.heightRate": ["road.front.v"], "road.rear.heightRate": ["road.rear.v"],
-                   "control.front.currentCommand": ["mount.front.currentCommand"],
-                   "control.rear.currentCommand": ["mount.rear.currentCommand"]}
+    assert fed == {
+        "road.front.height": ["road.front.v", "road.front.z"],
+        "road.rear.height": ["road.rear.v", "road.rear.z"],
+        "wheel.front.a": ["road.front.v", "road.front.z"],
+        "wheel.rear.a": ["road.rear.v", "road.rear.z"],
+        "road.front.heightRate": ["road.front.v"],
+        "road.rear.heightRate": ["road.rear.v"],
+        "control.front.currentCommand": ["mount.front.currentCommand"],
+        "control.rear.currentCommand": ["mount.rear.currentCommand"],
+    }
     # At initialisation the knowns are the inputs and the parameters.
     initial = {u.variable.name: {d.name for d in u.dependencies} for u in model_description.initialUnknowns}
     assert "vehicle.m_b" in initial["battery.a"] and "road.front.z" in initial["road.front.height"]
@@ -236,8 +252,12 @@ def test_a_wrong_guid_is_refused_with_a_message(unzipdir, model_description):
 
     from mrbd import fmi_logging
 
-    fmu = FMU2Slave(guid="{00000000-0000-0000-0000-000000000000}", unzipDirectory=unzipdir,
-                    modelIdentifier="MRBDHalfCar", instanceName="wrong-guid")
+    fmu = FMU2Slave(
+        guid="{00000000-0000-0000-0000-000000000000}",
+        unzipDirectory=unzipdir,
+        modelIdentifier="MRBDHalfCar",
+        instanceName="wrong-guid",
+    )
     with pytest.raises(Exception, match="Failed to instantiate"):
         fmu.instantiate(callbacks=fmi_logging.callbacks())
     texts = fmi_logging.messages_of("wrong-guid")

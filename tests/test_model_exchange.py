@@ -39,7 +39,9 @@ def fmus(fmu_path):
 
 @pytest.fixture(scope="module")
 def unzipped(fmus, tmp_path_factory):
-    return {name: extract(str(path), unzipdir=str(tmp_path_factory.mktemp(name))) for name, path in fmus.items()}
+    return {
+        name: extract(str(path), unzipdir=str(tmp_path_factory.mktemp(name))) for name, path in fmus.items()
+    }
 
 
 @pytest.mark.parametrize("kmh, mount", PAPER, ids=[f"{k}kmh_{m}" for k, m in PAPER])
@@ -60,7 +62,9 @@ def test_semi_active_agrees_with_co_simulation(fmus):
 def test_external_road_agrees_with_co_simulation(fmus, unzipped):
     front, front_v = sine(0.02, 2.8)
     rear, rear_v = sine(0.02, 2.8, -1.0)
-    road = signal(5.0, {"road.front.z": front, "road.front.v": front_v, "road.rear.z": rear, "road.rear.v": rear_v})
+    road = signal(
+        5.0, {"road.front.z": front, "road.front.v": front_v, "road.rear.z": rear, "road.rear.v": rear_v}
+    )
     cs, me, names = both(fmus["MRBDHalfCar"], 5.0, {"road.source": 2}, road, unzipped["MRBDHalfCar"])
     worst, name = disagreement(cs, me, names)
     # Measured: 3.2e-9 (CVode's error).
@@ -105,10 +109,24 @@ def test_the_body_loaded_by_the_pack_agrees_with_co_simulation(fmus, unzipped):
 def euler_error(path, h, stop=0.5):
     """fmpy's explicit Euler at step h against the accurate Co-Simulation."""
     names = outputs_of(path)
-    cs = simulate_fmu(str(path), stop_time=stop, output_interval=1e-3, output=names,
-                      start_values={"solver.tolerance": CS_TOLERANCE})
-    euler = after_events(simulate_fmu(str(path), fmi_type="ModelExchange", solver="Euler", stop_time=stop, step_size=h,
-                                      output_interval=h, output=names))
+    cs = simulate_fmu(
+        str(path),
+        stop_time=stop,
+        output_interval=1e-3,
+        output=names,
+        start_values={"solver.tolerance": CS_TOLERANCE},
+    )
+    euler = after_events(
+        simulate_fmu(
+            str(path),
+            fmi_type="ModelExchange",
+            solver="Euler",
+            stop_time=stop,
+            step_size=h,
+            output_interval=h,
+            output=names,
+        )
+    )
     keep = np.isin(np.round(euler["time"] * 1e6), np.round(cs["time"] * 1e6))
     return disagreement(cs, euler[keep], names)[0]
 
@@ -133,8 +151,12 @@ def test_directional_derivative_of_the_state_derivatives_through_the_abi(fmus, u
     path = fmus["MRBDHalfCar"]
     md = read_model_description(str(path))
     unzipdir = unzipped["MRBDHalfCar"]
-    fmu = FMU2Model(guid=md.guid, unzipDirectory=unzipdir, modelIdentifier=md.modelExchange.modelIdentifier,
-                    instanceName="jacobian")
+    fmu = FMU2Model(
+        guid=md.guid,
+        unzipDirectory=unzipdir,
+        modelIdentifier=md.modelExchange.modelIdentifier,
+        instanceName="jacobian",
+    )
     fmu.instantiate(callbacks=fmi_logging.callbacks())
     vr = {v.name: v.valueReference for v in md.modelVariables}
     fmu.setInteger([vr["control.mode"]], [2])
@@ -180,7 +202,9 @@ def test_the_example_integrates_body_and_pack_as_one_ode_exactly(fmu_path):
     import importlib.util
 
     # The example is a script, not a module of the package: loaded from its file.
-    spec = importlib.util.spec_from_file_location("model_exchange", fmu_path.parents[2] / "examples" / "model_exchange.py")
+    spec = importlib.util.spec_from_file_location(
+        "model_exchange", fmu_path.parents[2] / "examples" / "model_exchange.py"
+    )
     model_exchange = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(model_exchange)
 

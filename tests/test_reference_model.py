@@ -18,6 +18,7 @@ V20 = 20 / 3.6  # m/s
 
 # --- data -----------------------------------------------------------------
 
+
 @pytest.mark.parametrize("name", ["optimized", "yu2016"])
 def test_mre_params_reproduce_table1_in_si(name):
     for current in (1, 2):
@@ -33,7 +34,7 @@ def test_mre_params_current_law():
     for key in ("k0", "c0", "beta"):  # linear through the two values
         assert mid[key] == pytest.approx((p1[key] + p2[key]) / 2, rel=1e-14)
     exponent = math.log2(p2["alpha"] / p1["alpha"])
-    assert mid["alpha"] == pytest.approx(p1["alpha"] * 1.5 ** exponent, rel=1e-14)
+    assert mid["alpha"] == pytest.approx(p1["alpha"] * 1.5**exponent, rel=1e-14)
     zero = rm.mre_params("optimized", 0.0)
     assert zero["alpha"] == 0.0
     assert min(zero["k0"], zero["c0"], zero["beta"]) > 0.0
@@ -47,9 +48,10 @@ def test_mre_params_current_law():
         rm.mre_params("nonsense", 1.0)
 
 
-@pytest.mark.parametrize("name,current,area", [
-    ("yu2016", 1, 2045.28), ("optimized", 1, 2249.90),
-    ("yu2016", 2, 3356.38), ("optimized", 2, 3357.77)])
+@pytest.mark.parametrize(
+    "name,current,area",
+    [("yu2016", 1, 2045.28), ("optimized", 1, 2249.90), ("yu2016", 2, 3356.38), ("optimized", 2, 3357.77)],
+)
 def test_table3_loop_area(name, current, area):
     """docs/mre-mount.md: 10 * loop integral of F d(delta) [N*mm] matches Table 3 to 0.1 %."""
     p = rm.mre_params(name, float(current))
@@ -58,18 +60,22 @@ def test_table3_loop_area(name, current, area):
     d, dd = X * np.sin(w * t), X * w * np.cos(w * t)
     work = np.trapezoid(rm.mre_pad_force(d, dd, p) * dd, t)  # J = N*m
     # Measured: 1.7e-16 (relative).
-    assert work == pytest.approx(math.pi * p["c0"] * w * X ** 2, rel=1e-12)
+    assert work == pytest.approx(math.pi * p["c0"] * w * X**2, rel=1e-12)
     assert 10 * work * 1000 == pytest.approx(area, rel=1e-3)
 
 
 # --- energy ---------------------------------------------------------------
 
-@pytest.mark.parametrize("kwargs", [
-    dict(mount="mre", current=2.0),
-    dict(mount="mre", current=1.0, parameter_set="yu2016"),
-    dict(mount="mre", current=0.5, speed=30 / 3.6, amplitude=0.1, wavelength=0.7),
-    dict(mount="bolted"),
-])
+
+@pytest.mark.parametrize(
+    "kwargs",
+    [
+        dict(mount="mre", current=2.0),
+        dict(mount="mre", current=1.0, parameter_set="yu2016"),
+        dict(mount="mre", current=0.5, speed=30 / 3.6, amplitude=0.1, wavelength=0.7),
+        dict(mount="bolted"),
+    ],
+)
 def test_energy_balance(kwargs):
     """Road work through the tyres = kinetic + potential + dissipation (5 s)."""
     t = np.linspace(0.0, 5.0, 501)
@@ -90,8 +96,10 @@ def test_energy_balance_sees_sinh_potential():
     b = rm.energy_budget(t, amplitude=0.1)
     sim = rm.simulate(t, amplitude=0.1)
     p = rm.mre_params("optimized", 2.0)
-    sinh_pot = sum(2 * p["alpha"] / p["beta"] * np.sinh(p["beta"] * sim[k] / 2) ** 2
-                   for k in ("mount.front.deflection", "mount.rear.deflection"))
+    sinh_pot = sum(
+        2 * p["alpha"] / p["beta"] * np.sinh(p["beta"] * sim[k] / 2) ** 2
+        for k in ("mount.front.deflection", "mount.rear.deflection")
+    )
     assert np.max(np.abs(b["residual"] + 2 * sinh_pot)) > 1e3 * np.max(np.abs(b["residual"]))
 
 
@@ -99,6 +107,7 @@ def test_mount_energy_is_integral_of_power():
     t = np.linspace(0.0, 5.0, 50001)
     r = rm.simulate(t)
     from scipy.integrate import cumulative_simpson
+
     e = cumulative_simpson(r["mount.power"], x=t, initial=0.0)
     # Measured: 9.1e-13 of the end value.
     assert np.max(np.abs(e - r["mount.energy"])) < 1e-11 * r["mount.energy"][-1]
@@ -107,8 +116,9 @@ def test_mount_energy_is_integral_of_power():
 
 # --- equations of motion --------------------------------------------------
 
+
 def _second_difference(y, h):
-    return (y[2:] - 2 * y[1:-1] + y[:-2]) / h ** 2
+    return (y[2:] - 2 * y[1:-1] + y[:-2]) / h**2
 
 
 @pytest.mark.parametrize("mount", ["mre", "bolted"])
@@ -143,8 +153,7 @@ def test_mount_forces_drive_the_battery(mount, vehicle):
         assert np.all(r["mount.front.deflection"] == 0) and np.all(r["mount.power"] == 0)
         assert np.all(r["mount.front.current"] == 0) and np.all(r["mount.energy"] == 0)
         x_b = -(p["r_f"] + p["r_r"]) / 2
-        assert np.allclose(r["battery.z"], r["chassis.z"] - x_b * r["chassis.theta"],
-                           rtol=0, atol=1e-15)
+        assert np.allclose(r["battery.z"], r["chassis.z"] - x_b * r["chassis.theta"], rtol=0, atol=1e-15)
 
 
 def test_mre_force_law_in_outputs():
@@ -157,11 +166,13 @@ def test_mre_force_law_in_outputs():
     expected = 2 * rm.mre_pad_force(d, dd, p)
     # the numerical derivative limits this comparison, not the model
     assert np.max(np.abs(expected - r["mount.front.force"])[5:-5]) < 1e-3 * np.max(
-        np.abs(r["mount.front.force"]))
+        np.abs(r["mount.front.force"])
+    )
     assert np.all(r["mount.front.current"] == 1.3)
 
 
 # --- road and speed 0 ------------------------------------------------------
+
 
 def test_speed_zero_gives_all_zeros():
     t = np.linspace(0.0, 2.0, 201)
@@ -192,8 +203,7 @@ def test_road_profile_and_rear_entry():
     r2 = rm.simulate(np.array([0.3, 1.0, 2.0]))
     for key in ("battery.z", "chassis.theta", "mount.energy"):
         # Measured: equal (the same integration path).
-        assert np.allclose(r2[key], np.interp([0.3, 1.0, 2.0], t, r[key]),
-                           rtol=1e-14, atol=1e-15)
+        assert np.allclose(r2[key], np.interp([0.3, 1.0, 2.0], t, r[key]), rtol=1e-14, atol=1e-15)
 
 
 def test_unsorted_and_duplicate_t_eval():
@@ -207,13 +217,16 @@ def test_unsorted_and_duplicate_t_eval():
 
 # --- current schedule ------------------------------------------------------
 
+
 def test_current_schedule():
     t = np.linspace(0.0, 4.0, 4001)
     base = rm.simulate(t, current=2.0)
     same = rm.simulate(t, current=2.0, current_schedule=[(1.3, 2.0)])
     assert np.allclose(same["battery.z"], base["battery.z"], rtol=0, atol=1e-12)
-    assert np.array_equal(rm.simulate(t, current=1.0)["battery.z"],
-                          rm.simulate(t, current=2.0, current_schedule=[(0.0, 1.0)])["battery.z"])
+    assert np.array_equal(
+        rm.simulate(t, current=1.0)["battery.z"],
+        rm.simulate(t, current=2.0, current_schedule=[(0.0, 1.0)])["battery.z"],
+    )
     sw = rm.simulate(t, current=2.0, current_schedule=[(2.5, 0.0), (1.0, 1.0)])
     cur = sw["mount.rear.current"]
     assert np.all(cur[t < 1.0] == 2.0)
@@ -225,19 +238,18 @@ def test_current_schedule():
     # At the switch the states are continuous, the current steps (right-
     # continuous) and, as deflection rates are continuous, the power steps
     # by the ratio of c0.
-    edge = rm.simulate(np.array([2.5 - 1e-9, 2.5]), current=2.0,
-                       current_schedule=[(2.5, 0.0), (1.0, 1.0)])
+    edge = rm.simulate(np.array([2.5 - 1e-9, 2.5]), current=2.0, current_schedule=[(2.5, 0.0), (1.0, 1.0)])
     assert abs(edge["battery.z"][1] - edge["battery.z"][0]) < 1e-9
     c0 = {i: rm.mre_params("optimized", i)["c0"] for i in (0.0, 1.0)}
     assert list(edge["mount.front.current"]) == [1.0, 0.0]
     # Measured: 1.4e-8 (relative).
-    assert edge["mount.power"][1] / edge["mount.power"][0] == pytest.approx(
-        c0[0.0] / c0[1.0], rel=1.5e-7)
+    assert edge["mount.power"][1] / edge["mount.power"][0] == pytest.approx(c0[0.0] / c0[1.0], rel=1.5e-7)
     with pytest.raises(ValueError):
         rm.simulate(t, current_schedule=[(1.0, 3.0)])
 
 
 # --- linear analysis -------------------------------------------------------
+
 
 @pytest.mark.parametrize("mount", ["mre", "bolted"])
 def test_matrices_symmetric_and_definite(mount):
@@ -249,8 +261,9 @@ def test_matrices_symmetric_and_definite(mount):
         assert np.all(np.linalg.eigvalsh(X) > 0)
 
 
-@pytest.mark.parametrize("mount,current,pset", [
-    ("mre", 2.0, "optimized"), ("mre", 0.7, "yu2016"), ("bolted", 2.0, "optimized")])
+@pytest.mark.parametrize(
+    "mount,current,pset", [("mre", 2.0, "optimized"), ("mre", 0.7, "yu2016"), ("bolted", 2.0, "optimized")]
+)
 def test_rhs_jacobian_equals_matrices(mount, current, pset):
     """The ODE right-hand side and the element-assembled matrices agree."""
     vehicle = {"r_1": 0.3, "r_2": 0.2, "c_t1": 200.0}  # break left/right symmetry
@@ -265,7 +278,7 @@ def test_rhs_jacobian_equals_matrices(mount, current, pset):
     for j in range(2 * n):
         e = np.zeros(ny)
         e[j] = h
-        J[:, j] = (np.array(f(0.0, e))[:2 * n] - np.array(f(0.0, -e))[:2 * n]) / (2 * h)
+        J[:, j] = (np.array(f(0.0, e))[: 2 * n] - np.array(f(0.0, -e))[: 2 * n]) / (2 * h)
     Minv = np.linalg.inv(M)
     expected = np.block([[np.zeros((n, n)), np.eye(n)], [-Minv @ K, -Minv @ C]])
     assert np.allclose(J, expected, rtol=1e-7, atol=1e-7 * np.max(np.abs(expected)))
@@ -274,22 +287,24 @@ def test_rhs_jacobian_equals_matrices(mount, current, pset):
 def test_static_transmissibility():
     for mount in ("mre", "bolted"):
         # Measured: 1.8e-10 (relative).
-        assert rm.transmissibility(1e-5, V20, mount=mount) == pytest.approx(
-            1 / math.sqrt(2), rel=2e-9)
+        assert rm.transmissibility(1e-5, V20, mount=mount) == pytest.approx(1 / math.sqrt(2), rel=2e-9)
 
 
-@pytest.mark.parametrize("mount,speed,current,pset", [
-    ("mre", V20, 2.0, "optimized"),
-    ("mre", 30 / 3.6, 1.0, "yu2016"),
-    ("bolted", 10 / 3.6, 2.0, "optimized")])
+@pytest.mark.parametrize(
+    "mount,speed,current,pset",
+    [
+        ("mre", V20, 2.0, "optimized"),
+        ("mre", 30 / 3.6, 1.0, "yu2016"),
+        ("bolted", 10 / 3.6, 2.0, "optimized"),
+    ],
+)
 def test_small_amplitude_steady_state_equals_frequency_response(mount, speed, current, pset):
     A = 1e-6
     f = speed / 2.0
     w = 2 * math.pi * f
     # Slowest mode decays at about 1/s: after 25 s the transient is below 1e-10.
     t = np.linspace(23.0, 25.0, 2001)
-    r = rm.simulate(t, speed=speed, mount=mount, current=current, parameter_set=pset,
-                    amplitude=A, atol=1e-19)
+    r = rm.simulate(t, speed=speed, mount=mount, current=current, parameter_set=pset, amplitude=A, atol=1e-19)
     H = rm.frequency_response(f, speed, mount=mount, current=current, parameter_set=pset)
     expected = A * np.imag(H * np.exp(1j * w * t))
     # Measured: 1.9e-9 of the amplitude.

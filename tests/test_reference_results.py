@@ -38,8 +38,9 @@ def test_the_fmu_reproduces_its_shipped_reference_results(fmu_path, model_descri
     compared = [n for n in outputs if n in ref]
     assert len(compared) >= 19 and ref["time"][-1] == 20.0 and len(ref["time"]) == 2001
     de = model_description.defaultExperiment
-    result = simulate_fmu(str(fmu_path), stop_time=float(de.stopTime), output_interval=float(de.stepSize),
-                          output=compared)
+    result = simulate_fmu(
+        str(fmu_path), stop_time=float(de.stopTime), output_interval=float(de.stepSize), output=compared
+    )
     every_tenth = result[::10]
     # Measured: equal.
     np.testing.assert_allclose(every_tenth["time"], ref["time"], rtol=0, atol=1e-12)

@@ -51,10 +51,17 @@ def third_octave_levels(z, gd0):
 def test_the_iso_road_psd_is_the_class_line_within_1_5_db(stepper, iso_class, seed):
     # Bolted at a loose tolerance: the road outputs are the profile at each
     # communication point whatever the integrator does (checked to 1e-13 below).
-    values = {"speed": KMH_60, "road.profile": ISO, "road.iso.class": "ABCDEFGH".index(iso_class) + 1,
-              "road.iso.seed": seed, "mount": 1, "solver.tolerance": 1e-4}
-    run = stepper.simulate(values, stop_time=DISTANCE / KMH_60, output_interval=DX / KMH_60,
-                           outputs=["road.front.height"])
+    values = {
+        "speed": KMH_60,
+        "road.profile": ISO,
+        "road.iso.class": "ABCDEFGH".index(iso_class) + 1,
+        "road.iso.seed": seed,
+        "mount": 1,
+        "solver.tolerance": 1e-4,
+    }
+    run = stepper.simulate(
+        values, stop_time=DISTANCE / KMH_60, output_interval=DX / KMH_60, outputs=["road.front.height"]
+    )
     levels = third_octave_levels(run["road.front.height"], road.iso_class_gd0(iso_class))
     assert levels.size == 24
     # Measured: within 0.72 dB in every third octave for every class and
@@ -76,17 +83,47 @@ def test_the_psd_check_sees_a_road_of_the_wrong_class():
 
 # --- the road the FMU applies ---
 
+
 def test_the_fmu_applies_the_documented_roads_and_the_rear_one_l_over_v_later(stepper):
     cases = [
-        ({"speed": KMH_60, "road.profile": ISO, "road.iso.class": 3, "road.iso.seed": 11},
-         road.Iso8608(road.iso_class_gd0("C"), seed=11)),
-        ({"speed": KMH_60, "road.profile": ISO, "road.iso.class": 9, "road.iso.Gd0": 1e-3,
-          "road.iso.waviness": 2.5, "road.iso.nMin": 0.05, "road.iso.nMax": 4.0, "road.iso.seed": 2},
-         road.Iso8608(1e-3, waviness=2.5, n_min=0.05, n_max=4.0, seed=2)),
-        ({"speed": KMH_20, "road.profile": BUMP, "road.bump.height": 0.1, "road.bump.length": 0.5,
-          "road.bump.position": 2.0025}, road.Bump(0.1, 0.5, 2.0025)),
-        ({"speed": KMH_20, "road.profile": BUMP, "road.bump.height": -0.05, "road.bump.length": 0.8,
-          "road.bump.position": 1.0025, "road.bump.shape": 2}, road.Bump(-0.05, 0.8, 1.0025, "cosine")),
+        (
+            {"speed": KMH_60, "road.profile": ISO, "road.iso.class": 3, "road.iso.seed": 11},
+            road.Iso8608(road.iso_class_gd0("C"), seed=11),
+        ),
+        (
+            {
+                "speed": KMH_60,
+                "road.profile": ISO,
+                "road.iso.class": 9,
+                "road.iso.Gd0": 1e-3,
+                "road.iso.waviness": 2.5,
+                "road.iso.nMin": 0.05,
+                "road.iso.nMax": 4.0,
+                "road.iso.seed": 2,
+            },
+            road.Iso8608(1e-3, waviness=2.5, n_min=0.05, n_max=4.0, seed=2),
+        ),
+        (
+            {
+                "speed": KMH_20,
+                "road.profile": BUMP,
+                "road.bump.height": 0.1,
+                "road.bump.length": 0.5,
+                "road.bump.position": 2.0025,
+            },
+            road.Bump(0.1, 0.5, 2.0025),
+        ),
+        (
+            {
+                "speed": KMH_20,
+                "road.profile": BUMP,
+                "road.bump.height": -0.05,
+                "road.bump.length": 0.8,
+                "road.bump.position": 1.0025,
+                "road.bump.shape": 2,
+            },
+            road.Bump(-0.05, 0.8, 1.0025, "cosine"),
+        ),
     ]
     for values, profile in cases:
         run = stepper.simulate(values, stop_time=2.0, output_interval=1e-3, outputs=ROAD_OUTPUTS)
@@ -117,8 +154,10 @@ def test_the_fmu_applies_the_documented_roads_and_the_rear_one_l_over_v_later(st
 
 def test_the_same_seed_is_the_same_road_bit_for_bit(stepper):
     values = {"speed": KMH_60, "road.profile": ISO, "road.iso.seed": 123}
-    a, b, c = (stepper.simulate(dict(values, **extra), stop_time=1.0, output_interval=1e-3, outputs=ROAD_OUTPUTS)
-               for extra in ({}, {}, {"road.iso.seed": 124}))
+    a, b, c = (
+        stepper.simulate(dict(values, **extra), stop_time=1.0, output_interval=1e-3, outputs=ROAD_OUTPUTS)
+        for extra in ({}, {}, {"road.iso.seed": 124})
+    )
     for name in ROAD_OUTPUTS:
         assert a[name].tobytes() == b[name].tobytes(), name
     assert np.max(np.abs(a["road.front.height"] - c["road.front.height"])) > 1e-3
@@ -126,20 +165,48 @@ def test_the_same_seed_is_the_same_road_bit_for_bit(stepper):
 
 # --- the car against the independent reference ---
 
+
 @pytest.mark.parametrize("case", ["iso-C-60kmh-mre-1A", "bump-20kmh-mre-2A", "pothole-cosine-20kmh-bolted"])
 def test_the_fmu_matches_the_independent_reference(stepper, case):
     values, profile, stop = {
-        "iso-C-60kmh-mre-1A": ({"speed": KMH_60, "road.profile": ISO, "road.iso.class": 3, "road.iso.seed": 1,
-                                "mount": 2, "current": 1.0}, road.Iso8608(road.iso_class_gd0("C"), seed=1), 2.0),
-        "bump-20kmh-mre-2A": ({"speed": KMH_20, "road.profile": BUMP, "road.bump.height": 0.1, "mount": 2,
-                               "current": 2.0}, road.Bump(0.1, 0.5, 5.0), 3.0),
-        "pothole-cosine-20kmh-bolted": ({"speed": KMH_20, "road.profile": BUMP, "road.bump.height": -0.05,
-                                         "road.bump.shape": 2, "mount": 1}, road.Bump(-0.05, 0.5, 5.0, "cosine"), 3.0),
+        "iso-C-60kmh-mre-1A": (
+            {
+                "speed": KMH_60,
+                "road.profile": ISO,
+                "road.iso.class": 3,
+                "road.iso.seed": 1,
+                "mount": 2,
+                "current": 1.0,
+            },
+            road.Iso8608(road.iso_class_gd0("C"), seed=1),
+            2.0,
+        ),
+        "bump-20kmh-mre-2A": (
+            {"speed": KMH_20, "road.profile": BUMP, "road.bump.height": 0.1, "mount": 2, "current": 2.0},
+            road.Bump(0.1, 0.5, 5.0),
+            3.0,
+        ),
+        "pothole-cosine-20kmh-bolted": (
+            {
+                "speed": KMH_20,
+                "road.profile": BUMP,
+                "road.bump.height": -0.05,
+                "road.bump.shape": 2,
+                "mount": 1,
+            },
+            road.Bump(-0.05, 0.5, 5.0, "cosine"),
+            3.0,
+        ),
     }[case]
     compared = ["battery.a", "battery.z", "mount.front.force"]
     run = stepper.simulate(values, stop_time=stop, output_interval=1e-3, outputs=compared)
-    ref = reference.simulate(run["time"], speed=values["speed"], mount="bolted" if values["mount"] == 1 else "mre",
-                             current=values.get("current", 2.0), road=profile)
+    ref = reference.simulate(
+        run["time"],
+        speed=values["speed"],
+        mount="bolted" if values["mount"] == 1 else "mre",
+        current=values.get("current", 2.0),
+        road=profile,
+    )
     for name in compared:
         peak = np.max(np.abs(ref[name]))
         # Measured for battery.a: 3.2e-9 (ISO), 1.2e-8 (bump), 1.0e-8
@@ -160,9 +227,16 @@ BAD_ROAD = [
     ({"road.iso.waviness": math.inf}, "fmi2SetReal", "road.iso.waviness = inf is not a finite number"),
     ({"road.iso.nMin": math.nan}, "fmi2SetReal", "road.iso.nMin = NaN is not a finite number"),
     ({"road.iso.nMax": 0.0}, "fmi2SetReal", "road.iso.nMax = 0 1/m is outside its range [0.0001, 100] 1/m"),
-    ({"road.profile": ISO, "road.iso.nMin": 3.0}, "fmi2ExitInitializationMode",
-     "road.iso.nMin = 3 1/m and road.iso.nMax = 2.83 1/m: the band needs 0 < nMin < nMax"),
-    ({"road.bump.length": -0.5}, "fmi2SetReal", "road.bump.length = -0.5 m is outside its range [0.001, ..] m"),
+    (
+        {"road.profile": ISO, "road.iso.nMin": 3.0},
+        "fmi2ExitInitializationMode",
+        "road.iso.nMin = 3 1/m and road.iso.nMax = 2.83 1/m: the band needs 0 < nMin < nMax",
+    ),
+    (
+        {"road.bump.length": -0.5},
+        "fmi2SetReal",
+        "road.bump.length = -0.5 m is outside its range [0.001, ..] m",
+    ),
     ({"road.bump.position": -1.0}, "fmi2SetReal", "road.bump.position = -1 m is outside its range [0, ..] m"),
     ({"road.bump.height": math.nan}, "fmi2SetReal", "road.bump.height = NaN is not a finite number"),
     ({"road.bump.height": 2.0}, "fmi2SetReal", "road.bump.height = 2 m is outside its range [-1, 1] m"),
@@ -170,9 +244,14 @@ BAD_ROAD = [
 ]
 
 
-@pytest.mark.parametrize("values,function,message", BAD_ROAD,
-                         ids=[m.split(" = ")[0] + ("-" + str(next(iter(v.values()))) if len(v) == 1 else "-band")
-                              for v, _, m in BAD_ROAD])
+@pytest.mark.parametrize(
+    "values,function,message",
+    BAD_ROAD,
+    ids=[
+        m.split(" = ")[0] + ("-" + str(next(iter(v.values()))) if len(v) == 1 else "-band")
+        for v, _, m in BAD_ROAD
+    ],
+)
 def test_bad_road_parameters_fail_with_a_clear_message(make_instance, values, function, message):
     d = make_instance(f"bad-road-{message.split(' = ')[0]}-{len(values)}")
     with pytest.raises(FMICallException, match=rf"{function} failed with status 3 \(error\)"):
@@ -186,26 +265,33 @@ def test_bad_road_parameters_fail_with_a_clear_message(make_instance, values, fu
 
 # --- the sweep's studies over the roads ---
 
+
 def test_the_road_studies_sweep_class_and_seed(model_description):
     from mrbd import paths
     from mrbd.sweep import study as study_mod
 
     root = paths.checkout()
-    iso = study_mod.load(root / "validation" / "studies" / "iso_road_monte_carlo.toml").cases(model_description)
+    iso = study_mod.load(root / "validation" / "studies" / "iso_road_monte_carlo.toml").cases(
+        model_description
+    )
     assert len(iso) == 2 * 12 * 4
     seen = {(c.start_values["road.iso.class"], c.start_values["road.iso.seed"]) for c in iso}
     assert seen == {(k, s) for k in (3, 4) for s in range(1, 13)}
     assert all(c.start_values["road.profile"] == ISO and math.isnan(c.derived["f_road_hz"]) for c in iso)
     bump = study_mod.load(root / "validation" / "studies" / "bump_shock.toml").cases(model_description)
     assert len(bump) == 24 and all(c.start_values["road.profile"] == BUMP for c in bump)
-    assert {"peak_a", "peak_deflection"} <= set(study_mod.load(
-        root / "validation" / "studies" / "bump_shock.toml").metrics)
+    assert {"peak_a", "peak_deflection"} <= set(
+        study_mod.load(root / "validation" / "studies" / "bump_shock.toml").metrics
+    )
 
 
 # --- the same roads in FMI 3.0 and in Model Exchange ---
 
 ROAD_RUNS = {
-    "iso-C-60kmh-mre-2A": ({"speed": KMH_60, "road.profile": ISO, "road.iso.seed": 5, "mount": 2, "current": 2.0}, 3.0),
+    "iso-C-60kmh-mre-2A": (
+        {"speed": KMH_60, "road.profile": ISO, "road.iso.seed": 5, "mount": 2, "current": 2.0},
+        3.0,
+    ),
     "bump-20kmh-mre-1A": ({"speed": KMH_20, "road.profile": BUMP, "mount": 2, "current": 1.0}, 3.0),
 }
 
@@ -216,8 +302,10 @@ def test_fmi3_co_simulation_drives_the_same_roads_bit_for_bit(fmu_path, case):
 
     start, stop = ROAD_RUNS[case]
     names = ["battery.a", "mount.front.deflection", *ROAD_OUTPUTS]
-    a, b = (simulate_fmu(str(path), stop_time=stop, output_interval=1e-3, output=names, start_values=start)
-            for path in (fmu_path, fmu_path.parent / "fmi3" / fmu_path.name))
+    a, b = (
+        simulate_fmu(str(path), stop_time=stop, output_interval=1e-3, output=names, start_values=start)
+        for path in (fmu_path, fmu_path.parent / "fmi3" / fmu_path.name)
+    )
     assert [n for n in names if not np.array_equal(a[n], b[n])] == []
 
 
@@ -239,10 +327,17 @@ def test_half_car_body_has_the_same_roads(fmu_path, tmp_path):
 
     body = fmu_path.parent / "HalfCarBody.fmu"
     stepper = CosimStepper(extract(str(body), unzipdir=str(tmp_path)), read_model_description(str(body)))
-    run = stepper.simulate({"speed": KMH_60, "road.profile": ISO, "road.iso.class": 5, "road.iso.seed": 9},
-                           stop_time=1.0, output_interval=1e-3, outputs=["road.front.height", "road.rear.heightRate"])
+    run = stepper.simulate(
+        {"speed": KMH_60, "road.profile": ISO, "road.iso.class": 5, "road.iso.seed": 9},
+        stop_time=1.0,
+        output_interval=1e-3,
+        outputs=["road.front.height", "road.rear.heightRate"],
+    )
     profile = road.Iso8608(road.iso_class_gd0("E"), seed=9)
     x = KMH_60 * run["time"]
     assert np.max(np.abs(run["road.front.height"] - profile.height(x, 1)[0])) < 1e-12
     on = x >= wheelbase()
-    assert np.max(np.abs(run["road.rear.heightRate"][on] - KMH_60 * profile.height(x[on] - wheelbase(), 1)[1])) < 1e-10
+    assert (
+        np.max(np.abs(run["road.rear.heightRate"][on] - KMH_60 * profile.height(x[on] - wheelbase(), 1)[1]))
+        < 1e-10
+    )

@@ -10,7 +10,11 @@ from fmpy.fmi1 import FMICallException
 from mrbd import reference as reference_model
 
 SPEEDS_KMH = (10, 20, 30)
-CONFIGS = {"bolted": dict(mount=1), "mre_1A": dict(mount=2, current=1.0), "mre_2A": dict(mount=2, current=2.0)}
+CONFIGS = {
+    "bolted": dict(mount=1),
+    "mre_1A": dict(mount=2, current=1.0),
+    "mre_2A": dict(mount=2, current=2.0),
+}
 COMPARED = ("battery.z", "battery.a", "mount.front.force", "mount.rear.force")
 SET_NAMES = {1: "optimized", 2: "yu2016", 3: "paper_units"}
 
@@ -22,8 +26,13 @@ def start_values(kmh, config, parameter_set=1):
 
 
 def simulate(fmu_path, values, stop_time=20.0, step=1e-3, outputs=None):
-    return simulate_fmu(str(fmu_path), start_values=values, stop_time=stop_time, output_interval=step,
-                        output=list(outputs) if outputs else None)
+    return simulate_fmu(
+        str(fmu_path),
+        start_values=values,
+        stop_time=stop_time,
+        output_interval=step,
+        output=list(outputs) if outputs else None,
+    )
 
 
 def reference(values, t_eval, current_schedule=None):
@@ -62,8 +71,12 @@ def test_paper_scenario_matches_the_independent_reference(fmu_path, kmh, config)
 
 @pytest.mark.parametrize(
     "values",
-    [start_values(10, CONFIGS["bolted"]), start_values(20, CONFIGS["mre_1A"]),
-     start_values(30, CONFIGS["mre_2A"]), start_values(20, CONFIGS["mre_2A"], parameter_set=3)],
+    [
+        start_values(10, CONFIGS["bolted"]),
+        start_values(20, CONFIGS["mre_1A"]),
+        start_values(30, CONFIGS["mre_2A"]),
+        start_values(20, CONFIGS["mre_2A"], parameter_set=3),
+    ],
     ids=["bolted-10", "mre1A-20", "mre2A-30", "paper_units-20"],
 )
 def test_results_do_not_depend_on_the_communication_step(fmu_path, model_description, values):
@@ -131,7 +144,9 @@ def test_changing_current_between_steps_takes_effect(make_instance):
     for name in COMPARED:
         assert np.array_equal(first[name], first_constant[name])
         # After the switch the response differs from the 2 A run ...
-        assert np.max(np.abs(second[name][1:] - second_constant[name][1:])) > 1e-3 * np.max(np.abs(second_constant[name]))
+        assert np.max(np.abs(second[name][1:] - second_constant[name][1:])) > 1e-3 * np.max(
+            np.abs(second_constant[name])
+        )
     assert np.all(second["mount.front.current"] == 1.0) and np.all(first["mount.rear.current"] == 2.0)
     # ... at once: the values read right after the set, at t = 5 s before any
     # step, already use 1 A. The state is continuous, the mount forces jump.
@@ -149,6 +164,7 @@ def test_changing_current_between_steps_takes_effect(make_instance):
         error = peak_relative_error(fmu, ref[name])
         # Measured: at most 1.0e-8 (mount.rear.force); 2.8e-10 at the switch.
         assert error < 1e-7, f"{name}: {error:.2e} of peak"
+
 
 # Measured 3.9e-13 and 3.4e-11 of the peak: t - t0 rounds to the last bit of t,
 # whose size grows with t0.
@@ -172,11 +188,14 @@ def test_a_run_started_at_t0_is_the_run_from_0_shifted_by_t0(make_instance, mode
     assert np.ptp(from_0["battery.z"]) > 1e-3
 
 
-@pytest.mark.parametrize("name,value,expected", [
-    ("current", 3.0, "current = 3 A is outside its range [0, 2] A"),
-    ("speed", -1.0, "speed = -1 m/s is outside its range [0, ..] m/s"),
-    ("current", float("nan"), "current = NaN is not a finite number"),
-])
+@pytest.mark.parametrize(
+    "name,value,expected",
+    [
+        ("current", 3.0, "current = 3 A is outside its range [0, 2] A"),
+        ("speed", -1.0, "speed = -1 m/s is outside its range [0, ..] m/s"),
+        ("current", float("nan"), "current = NaN is not a finite number"),
+    ],
+)
 def test_out_of_range_values_fail_with_fmi2error_and_a_clear_message(make_instance, name, value, expected):
     d = make_instance(f"bad-{name}")
     with pytest.raises(FMICallException, match=r"fmi2SetReal failed with status 3 \(error\)"):
@@ -224,7 +243,9 @@ def test_reset_starts_over_with_default_parameters(make_instance, model_descript
     # Nothing set after the reset: the start values of modelDescription.xml hold.
     d.fmu.setupExperiment(startTime=0.0)
     d.fmu.enterInitializationMode()
-    starts = {v.name: float(v.start) for v in model_description.modelVariables if v.name in ("speed", "current")}
+    starts = {
+        v.name: float(v.start) for v in model_description.modelVariables if v.name in ("speed", "current")
+    }
     assert dict(zip(starts, d.get(list(starts)))) == starts
     assert d.fmu.getInteger([d.variables["mount"].valueReference]) == [2]  # mre, not bolted
     d.fmu.exitInitializationMode()

@@ -99,8 +99,10 @@ def write_study(tmp_path, text, name="study.toml"):
 def client():
     from distributed import Client, LocalCluster
 
-    with LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
-                      dashboard_address=None) as cluster, Client(cluster) as c:
+    with (
+        LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster,
+        Client(cluster) as c,
+    ):
         yield c
 
 
@@ -119,36 +121,41 @@ def _bits(column):
 
 
 def test_study_expansion_and_stable_ids(model_description):
-    s = study_mod.from_dict({"study": {"name": "a", "stop_time": 1.0},
-                             "grid": {"speed_kmh": [36.0], "current": [1, 2]}})
-    t = study_mod.from_dict({"study": {"name": "b", "stop_time": 1.0},
-                             "grid": {"speed": [10.0], "current": [1.0, 2.0]}})
+    s = study_mod.from_dict(
+        {"study": {"name": "a", "stop_time": 1.0}, "grid": {"speed_kmh": [36.0], "current": [1, 2]}}
+    )
+    t = study_mod.from_dict(
+        {"study": {"name": "b", "stop_time": 1.0}, "grid": {"speed": [10.0], "current": [1.0, 2.0]}}
+    )
     a, b = s.cases(model_description), t.cases(model_description)
     # Same FMU start values and settings -> same id, whatever the study calls them.
     assert [c.case_id for c in a] == [c.case_id for c in b]
     assert a[0].start_values == {"current": 1.0, "speed": 10.0}
-    mc = {"study": {"name": "mc", "stop_time": 1.0},
-          "monte_carlo": {"samples": 5, "seed": 7,
-                          "parameters": {"current": {"uniform": [0, 2]},
-                                         "mre.nPad": {"choice": [1, 2, 3]}}}}
+    mc = {
+        "study": {"name": "mc", "stop_time": 1.0},
+        "monte_carlo": {
+            "samples": 5,
+            "seed": 7,
+            "parameters": {"current": {"uniform": [0, 2]}, "mre.nPad": {"choice": [1, 2, 3]}},
+        },
+    }
     ids1 = [c.case_id for c in study_mod.from_dict(mc).cases(model_description)]
     ids2 = [c.case_id for c in study_mod.from_dict(mc).cases(model_description)]
     assert ids1 == ids2 and len(set(ids1)) == 5
     with pytest.raises(study_mod.StudyError, match="unknown parameter"):
-        study_mod.from_dict({"study": {"name": "x"}, "grid": {"nope": [1]}}).cases(
-            model_description)
+        study_mod.from_dict({"study": {"name": "x"}, "grid": {"nope": [1]}}).cases(model_description)
 
 
 def test_dask_sweep_equals_serial_bit_for_bit(tmp_path, client, fmu_path):
     study = study_mod.load(write_study(tmp_path, STUDY_24))
     s_serial = run_study(study, fmu_path, tmp_path / "serial", serial=True, progress=False)
-    s_dask = run_study(study, fmu_path, tmp_path / "dask", client=client, progress=False,
-                       batch_size=5)
+    s_dask = run_study(study, fmu_path, tmp_path / "dask", client=client, progress=False, batch_size=5)
     assert s_serial.ok == s_dask.ok == 24 and s_dask.failed == 0
     assert s_dask.workers == 2
     assert len(ResultStore(tmp_path / "dask").part_files()) == 5  # 24 rows in parts of 5
 
     import fmpy
+
     cases = study.cases(fmpy.read_model_description(str(fmu_path)))
     a = load_results(tmp_path / "serial", cases)
     b = load_results(tmp_path / "dask", cases)
@@ -162,6 +169,7 @@ def test_dask_sweep_equals_serial_bit_for_bit(tmp_path, client, fmu_path):
     assert a.column("case_id").to_pylist() == [c.case_id for c in cases]
     # The study's figures can be drawn from the rows.
     from mrbd.sweep.plots import make_plots
+
     figs = make_plots(study, b, tmp_path / "plots")
     assert [p.name for p, _ in figs] == ["heatmap_1.png", "pareto_2.png"]
 
@@ -169,8 +177,19 @@ def test_dask_sweep_equals_serial_bit_for_bit(tmp_path, client, fmu_path):
 def test_resume_after_max_cases_completes_without_duplicates(tmp_path, client, fmu_path):
     path = write_study(tmp_path, STUDY_24)
     out = tmp_path / "out"
-    common = [str(path), "--fmu", str(fmu_path), "--out", str(out), "--scheduler",
-              client.scheduler.address, "--no-progress", "--no-plots", "--batch-size", "4"]
+    common = [
+        str(path),
+        "--fmu",
+        str(fmu_path),
+        "--out",
+        str(out),
+        "--scheduler",
+        client.scheduler.address,
+        "--no-progress",
+        "--no-plots",
+        "--batch-size",
+        "4",
+    ]
     assert cli.main(common + ["--max-cases", "10"]) == 0
     store = ResultStore(out)
     assert store.read_all().num_rows == 10
@@ -201,11 +220,11 @@ def test_invalid_current_is_recorded_and_the_rest_complete(tmp_path, client, fmu
     assert len(good) == 3 and all(r["status"] == "ok" and r["error"] is None for r in good)
     assert all(r["rms_a"] > 0 for r in good)
     # A failed case is finished: --resume does not run it again (unless --retry-failed).
-    s2 = run_study(study, fmu_path, tmp_path / "out", client=client, progress=False,
-                   resume=True)
+    s2 = run_study(study, fmu_path, tmp_path / "out", client=client, progress=False, resume=True)
     assert s2.submitted == 0
-    s3 = run_study(study, fmu_path, tmp_path / "out", client=client, progress=False,
-                   resume=True, retry_failed=True)
+    s3 = run_study(
+        study, fmu_path, tmp_path / "out", client=client, progress=False, resume=True, retry_failed=True
+    )
     assert (s3.submitted, s3.failed) == (1, 1)
     assert load_results(tmp_path / "out").num_rows == 4
 
@@ -214,9 +233,24 @@ def test_killed_sweep_process_resumes(tmp_path, client, fmu_path):
     """SIGKILL the sweep's own process mid-run; --resume completes the set."""
     path = write_study(tmp_path, STUDY_24.replace("stop_time = 2.0", "stop_time = 8.0"))
     out = tmp_path / "out"
-    cmd = [sys.executable, "-m", "mrbd.sweep", str(path), "--fmu",
-           str(fmu_path), "--out", str(out), "--scheduler", client.scheduler.address,
-           "--no-progress", "--no-plots", "--batch-size", "2", "--max-in-flight", "2"]
+    cmd = [
+        sys.executable,
+        "-m",
+        "mrbd.sweep",
+        str(path),
+        "--fmu",
+        str(fmu_path),
+        "--out",
+        str(out),
+        "--scheduler",
+        client.scheduler.address,
+        "--no-progress",
+        "--no-plots",
+        "--batch-size",
+        "2",
+        "--max-in-flight",
+        "2",
+    ]
     proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     store = ResultStore(out)
     deadline = time.monotonic() + 40
@@ -227,9 +261,23 @@ def test_killed_sweep_process_resumes(tmp_path, client, fmu_path):
     before = store.read_all()
     n_before = before.num_rows if before is not None else 0
     assert 0 < n_before < 24, "the sweep was not interrupted mid-way"
-    assert cli.main([str(path), "--fmu", str(fmu_path), "--out", str(out), "--scheduler",
-                     client.scheduler.address, "--no-progress", "--no-plots",
-                     "--resume"]) == 0
+    assert (
+        cli.main(
+            [
+                str(path),
+                "--fmu",
+                str(fmu_path),
+                "--out",
+                str(out),
+                "--scheduler",
+                client.scheduler.address,
+                "--no-progress",
+                "--no-plots",
+                "--resume",
+            ]
+        )
+        == 0
+    )
     ids = store.read_all().column("case_id").to_pylist()
     assert len(ids) == 24 and len(set(ids)) == 24
 
@@ -244,21 +292,52 @@ def test_existing_cluster_without_checkout(tmp_path, fmu_path):
     cwd = tmp_path / "elsewhere"
     cwd.mkdir()
     sched_file = tmp_path / "scheduler.json"
-    procs = [subprocess.Popen([str(dask), "scheduler", "--host", "127.0.0.1", "--port", "0",
-                               "--no-dashboard", "--scheduler-file", str(sched_file)],
-                              cwd=cwd, env=env, stdout=subprocess.DEVNULL,
-                              stderr=subprocess.DEVNULL)]
+    procs = [
+        subprocess.Popen(
+            [
+                str(dask),
+                "scheduler",
+                "--host",
+                "127.0.0.1",
+                "--port",
+                "0",
+                "--no-dashboard",
+                "--scheduler-file",
+                str(sched_file),
+            ],
+            cwd=cwd,
+            env=env,
+            stdout=subprocess.DEVNULL,
+            stderr=subprocess.DEVNULL,
+        )
+    ]
     try:
         deadline = time.monotonic() + 30
         while not sched_file.is_file() and time.monotonic() < deadline:
             time.sleep(0.05)
-        procs.append(subprocess.Popen(
-            [str(dask), "worker", "--scheduler-file", str(sched_file), "--nworkers", "1",
-             "--nthreads", "1", "--no-dashboard", "--local-directory", str(cwd)],
-            cwd=cwd, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL))
+        procs.append(
+            subprocess.Popen(
+                [
+                    str(dask),
+                    "worker",
+                    "--scheduler-file",
+                    str(sched_file),
+                    "--nworkers",
+                    "1",
+                    "--nthreads",
+                    "1",
+                    "--no-dashboard",
+                    "--local-directory",
+                    str(cwd),
+                ],
+                cwd=cwd,
+                env=env,
+                stdout=subprocess.DEVNULL,
+                stderr=subprocess.DEVNULL,
+            )
+        )
         study = study_mod.load(write_study(tmp_path, STUDY_BAD_CURRENT))
-        s = run_study(study, fmu_path, tmp_path / "out", scheduler_file=sched_file,
-                      progress=False)
+        s = run_study(study, fmu_path, tmp_path / "out", scheduler_file=sched_file, progress=False)
         assert (s.mode, s.workers, s.ok, s.failed) == ("scheduler", 1, 3, 1)
         rows = load_results(tmp_path / "out").to_pylist()
         assert {r["status"] for r in rows} == {"ok", "failed"}

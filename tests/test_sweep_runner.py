@@ -26,8 +26,9 @@ REL = 1e-14
 @pytest.fixture(scope="module")
 def both_runs(tmp_path_factory, fmu_path):
     tmp = tmp_path_factory.mktemp("runners")
-    text = (STUDY_24.replace("stop_time = 2.0", "stop_time = 20.0")
-            .replace("metrics_from = 0.5", "metrics_from = 5.0"))
+    text = STUDY_24.replace("stop_time = 2.0", "stop_time = 20.0").replace(
+        "metrics_from = 0.5", "metrics_from = 5.0"
+    )
     study = study_mod.load(write_study(tmp, text))
     import fmpy
 
@@ -53,8 +54,7 @@ def test_24_cases_give_the_same_metrics_both_ways(both_runs):
             assert abs(x - y) <= REL * max(abs(x), abs(y)), (a["case_id"], m, x, y)
         for name in ("ts:time", "ts:battery.z"):
             assert np.allclose(a[name], b[name], rtol=REL, atol=0.0), (a["case_id"], name)
-    print(f"largest relative metric difference over 24 cases x {len(study.metrics)} metrics: "
-          f"{worst:.3g}")
+    print(f"largest relative metric difference over 24 cases x {len(study.metrics)} metrics: {worst:.3g}")
     # Not a degenerate comparison: the cases differ, and the bolted ones carry no deflection.
     assert len({round(r["rms_a"], 12) for r in new}) == 24
     assert all(r["peak_deflection"] == 0.0 for r in new if r["variant"] == "bolted")

@@ -34,7 +34,8 @@ OMS_NAMESPACE = "https://raw.githubusercontent.com/OpenModelica/OMSimulator/mast
 # xs:decimal's lexical space: no exponent.
 DECIMAL = re.compile(r"^[+-]?(\d+(\.\d*)?|\.\d+)$")
 CONNECTIONS = {
-    ("HalfCarBody", name, "MRBDPack", name) for name in ("chassis.z", "chassis.theta", "chassis.v", "chassis.omega")
+    ("HalfCarBody", name, "MRBDPack", name)
+    for name in ("chassis.z", "chassis.theta", "chassis.v", "chassis.omega")
 } | {("MRBDPack", name, "HalfCarBody", name) for name in ("pack.force", "pack.moment")}
 
 
@@ -50,7 +51,11 @@ def ssd_root(ssp):
 
 def qualified(element):
     """The name as OMSimulator's pugixml sees it: prefix and local name."""
-    return f"{element.prefix}:{etree.QName(element).localname}" if element.prefix else etree.QName(element).localname
+    return (
+        f"{element.prefix}:{etree.QName(element).localname}"
+        if element.prefix
+        else etree.QName(element).localname
+    )
 
 
 def child(element, name):
@@ -71,8 +76,12 @@ def omsimulator_system_type(system):
     information = path(annotation, "oms:Annotations/oms:SimulationInformation")
     if information is None:
         return None
-    for solver, kind in (("VariableStepSolver", "sc"), ("FixedStepSolver", "sc"),
-                         ("VariableStepMaster", "wc"), ("FixedStepMaster", "wc")):
+    for solver, kind in (
+        ("VariableStepSolver", "sc"),
+        ("FixedStepSolver", "sc"),
+        ("VariableStepMaster", "wc"),
+        ("FixedStepMaster", "wc"),
+    ):
         for name in (f"oms:{solver}", solver):
             node = child(information, name)
             if node is not None and node.get("description", ""):
@@ -88,14 +97,29 @@ def test_both_systems_validate_against_the_ssp_1_0_schema(ssp):
     ssd = read_ssd(str(ssp))
     assert ssd.version == "1.0"
     assert {c.name: c.source for c in ssd.system.elements} == {
-        "HalfCarBody": "resources/HalfCarBody.fmu", "MRBDPack": "resources/MRBDPack.fmu"}
+        "HalfCarBody": "resources/HalfCarBody.fmu",
+        "MRBDPack": "resources/MRBDPack.fmu",
+    }
 
 
-@pytest.mark.parametrize("ssp, kind, description, attributes", [
-    (CO_SIMULATION, "wc", "oms-ma", {"stepSize": 1e-3, "relativeTolerance": 1e-8}),
-    (MODEL_EXCHANGE, "sc", "cvode", {"relativeTolerance": 1e-8, "minimumStepSize": 1e-12,
-                                     "maximumStepSize": 1e-3, "initialStepSize": 1e-6}),
-], ids=["CS", "ME"])
+@pytest.mark.parametrize(
+    "ssp, kind, description, attributes",
+    [
+        (CO_SIMULATION, "wc", "oms-ma", {"stepSize": 1e-3, "relativeTolerance": 1e-8}),
+        (
+            MODEL_EXCHANGE,
+            "sc",
+            "cvode",
+            {
+                "relativeTolerance": 1e-8,
+                "minimumStepSize": 1e-12,
+                "maximumStepSize": 1e-3,
+                "initialStepSize": 1e-6,
+            },
+        ),
+    ],
+    ids=["CS", "ME"],
+)
 def test_omsimulator_reads_the_system_type_and_solver_from_the_annotation(ssp, kind, description, attributes):
     root = ssd_root(ssp)
     system = child(root, "ssd:System")
@@ -126,17 +150,32 @@ def test_omsimulator_would_find_no_system_type_without_the_annotation():
 def test_the_model_exchange_system_couples_the_same_fmus_with_the_same_connections():
     from fmpy.ssp.ssd import read_ssd
 
-    systems = {name: read_ssd(str(ssp)).system for name, ssp in (("CS", CO_SIMULATION), ("ME", MODEL_EXCHANGE))}
-    for (name, system), (ssp, implementation) in zip(systems.items(), ((CO_SIMULATION, "CoSimulation"),
-                                                                      (MODEL_EXCHANGE, "ModelExchange"))):
+    systems = {
+        name: read_ssd(str(ssp)).system for name, ssp in (("CS", CO_SIMULATION), ("ME", MODEL_EXCHANGE))
+    }
+    for (name, system), (ssp, implementation) in zip(
+        systems.items(), ((CO_SIMULATION, "CoSimulation"), (MODEL_EXCHANGE, "ModelExchange"))
+    ):
         components = path(ssd_root(ssp), "ssd:System/ssd:Elements")
         assert [c.get("implementation") for c in components] == [implementation] * 2
-        assert {(c.startElement, c.startConnector, c.endElement, c.endConnector) for c in system.connections} == CONNECTIONS
+        assert {
+            (c.startElement, c.startConnector, c.endElement, c.endConnector) for c in system.connections
+        } == CONNECTIONS
     # Connector by connector, with type and unit (fmpy keeps only name and kind).
-    connectors = [[(c.get("name"), etree.tostring(child(c, "ssd:Connectors"))) for c in path(ssd_root(ssp), "ssd:System/ssd:Elements")]
-                  for ssp in (CO_SIMULATION, MODEL_EXCHANGE)]
+    connectors = [
+        [
+            (c.get("name"), etree.tostring(child(c, "ssd:Connectors")))
+            for c in path(ssd_root(ssp), "ssd:System/ssd:Elements")
+        ]
+        for ssp in (CO_SIMULATION, MODEL_EXCHANGE)
+    ]
     assert connectors[0] == connectors[1]
-    assert sum(len(child(c, "ssd:Connectors")) for c in path(ssd_root(MODEL_EXCHANGE), "ssd:System/ssd:Elements")) == 15
+    assert (
+        sum(
+            len(child(c, "ssd:Connectors")) for c in path(ssd_root(MODEL_EXCHANGE), "ssd:System/ssd:Elements")
+        )
+        == 15
+    )
     archives = [zipfile.ZipFile(require(ssp)) for ssp in (CO_SIMULATION, MODEL_EXCHANGE)]
     for fmu in ("resources/HalfCarBody.fmu", "resources/MRBDPack.fmu"):
         assert archives[0].read(fmu) == archives[1].read(fmu)
@@ -148,13 +187,17 @@ def test_fmpy_ignores_the_annotation_and_runs_both_files_alike():
     skips annotations it does not know, so the ME file gives the same numbers."""
     from fmpy.ssp.simulation import simulate_ssp
 
-    cs, me = (simulate_ssp(str(require(ssp)), stop_time=0.5, step_size=1e-3) for ssp in (CO_SIMULATION, MODEL_EXCHANGE))
+    cs, me = (
+        simulate_ssp(str(require(ssp)), stop_time=0.5, step_size=1e-3)
+        for ssp in (CO_SIMULATION, MODEL_EXCHANGE)
+    )
     for name in ("MRBDPack.battery.a", "HalfCarBody.chassis.z", "MRBDPack.pack.force"):
         assert np.max(np.abs(cs[name])) > 0, name
         assert np.array_equal(cs[name], me[name]), name
 
 
 # --- OMSimulator's dependency graphs over the packaged model descriptions ---
+
 
 def model_description(fmu):
     return etree.fromstring(zipfile.ZipFile(require(FMU_DIR / f"{fmu}.fmu")).read("modelDescription.xml"))
@@ -171,19 +214,30 @@ def omsimulator_component_edges(fmu, graph, strip_dependencies=False):
 
     # Variable.h isInitialUnknown(): outputs, calculated parameters and
     # continuous-time states and derivatives, with initial approx or calculated.
-    derivative_of = {i: int(v[0].get("derivative")) - 1 for i, v in enumerate(variables)
-                     if v[0].tag == "Real" and v[0].get("derivative") and v.get("variability", "continuous") == "continuous"}
+    derivative_of = {
+        i: int(v[0].get("derivative")) - 1
+        for i, v in enumerate(variables)
+        if v[0].tag == "Real"
+        and v[0].get("derivative")
+        and v.get("variability", "continuous") == "continuous"
+    }
     states = set(derivative_of.values())
 
     def initial(i):
         v = variables[i]
-        default = "exact" if v.get("causality") in ("parameter", None) and v.get("variability") in ("fixed", "tunable") \
+        default = (
+            "exact"
+            if v.get("causality") in ("parameter", None) and v.get("variability") in ("fixed", "tunable")
             else "calculated"
+        )
         return v.get("initial", default)
 
-    exposed = {names[i] for i, v in enumerate(variables)
-               if initial(i) in ("approx", "calculated") and (
-                   v.get("causality") in ("output", "calculatedParameter") or i in states or i in derivative_of)}
+    exposed = {
+        names[i]
+        for i, v in enumerate(variables)
+        if initial(i) in ("approx", "calculated")
+        and (v.get("causality") in ("output", "calculatedParameter") or i in states or i in derivative_of)
+    }
 
     listed = md.find("ModelStructure").find("InitialUnknowns" if graph == "initialization" else "Outputs")
     unknowns = listed.findall("Unknown") if listed is not None else []
@@ -242,4 +296,9 @@ def test_without_the_dependencies_omsimulator_would_report_a_loop_at_initialisat
     reads depends on the force it returns."""
     loops = algebraic_loops(system_edges("initialization", strip_dependencies=True))
     assert len(loops) == 1
-    assert {"HalfCarBody.chassis.z", "MRBDPack.chassis.z", "MRBDPack.pack.force", "HalfCarBody.pack.force"} <= loops[0]
+    assert {
+        "HalfCarBody.chassis.z",
+        "MRBDPack.chassis.z",
+        "MRBDPack.pack.force",
+        "HalfCarBody.pack.force",
+    } <= loops[0]

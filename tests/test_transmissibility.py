@@ -18,9 +18,29 @@ SPEED = 20 / 3.6  # m/s; the wavelength sets the frequency f = v / lambda
 def rust_transmissibility(frequencies, mount):
     out = ROOT / "target" / f"tb_{mount}.csv"
     subprocess.run(
-        ["cargo", "run", "--release", "--quiet", "-p", "mrbd-fmu", "--bin", "mrbd-linear", "--",
-         "--mount", mount, "--speed-kmh", "20", "--frequencies", ",".join(map(str, frequencies)), "--csv", str(out)],
-        cwd=ROOT, check=True, capture_output=True)
+        [
+            "cargo",
+            "run",
+            "--release",
+            "--quiet",
+            "-p",
+            "mrbd-fmu",
+            "--bin",
+            "mrbd-linear",
+            "--",
+            "--mount",
+            mount,
+            "--speed-kmh",
+            "20",
+            "--frequencies",
+            ",".join(map(str, frequencies)),
+            "--csv",
+            str(out),
+        ],
+        cwd=ROOT,
+        check=True,
+        capture_output=True,
+    )
     with open(out, newline="") as f:
         rows = list(csv.DictReader(f))
     return {float(r["frequency [Hz]"]): float(r["road_transmissibility [1]"]) for r in rows}
@@ -33,9 +53,18 @@ def steady_state_transmissibility(fmu_path, f, mount_value):
     n_periods = int(np.ceil(3 / period))
     stop = settle + n_periods * period
     step = period / 200
-    result = simulate_fmu(str(fmu_path), stop_time=stop, output_interval=step, output=["battery.z"],
-                          start_values={"speed": SPEED, "road.wavelength": SPEED / f, "road.amplitude": AMPLITUDE,
-                                        "mount": mount_value})
+    result = simulate_fmu(
+        str(fmu_path),
+        stop_time=stop,
+        output_interval=step,
+        output=["battery.z"],
+        start_values={
+            "speed": SPEED,
+            "road.wavelength": SPEED / f,
+            "road.amplitude": AMPLITUDE,
+            "mount": mount_value,
+        },
+    )
     t, z = result["time"], result["battery.z"]
     window = t > settle + step / 2
     t, z = t[window], z[window]
@@ -52,6 +81,8 @@ def test_time_response_at_small_amplitude_equals_the_transmissibility(fmu_path, 
     for f in frequencies:
         measured = steady_state_transmissibility(fmu_path, f, mount_value)
         error = abs(measured - predicted[f]) / predicted[f]
-        print(f"{mount} {f} Hz: T_b = {predicted[f]:.6f} (linear), {measured:.6f} (FMU), rel. error {error:.1e}")
+        print(
+            f"{mount} {f} Hz: T_b = {predicted[f]:.6f} (linear), {measured:.6f} (FMU), rel. error {error:.1e}"
+        )
         # Measured: at most 2.7e-6 (MRE, 8 Hz: the sinh term is not quite linear at 0.1 mm).
         assert error < 3e-5, f"{f} Hz: {measured} vs {predicted[f]}"

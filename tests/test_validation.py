@@ -70,7 +70,7 @@ def test_welch_psd_integrates_to_the_variance_of_a_sine():
     assert f[1] - f[0] == pytest.approx(FS / sa.WELCH_NPERSEG, rel=1e-12)
     # Mean removed; the mean square of A sin is A^2/2.
     # Measured: 3.1e-4 (relative).
-    assert sa.band_integral(f, S) == pytest.approx(0.3 ** 2 / 2, rel=3e-3)
+    assert sa.band_integral(f, S) == pytest.approx(0.3**2 / 2, rel=3e-3)
     peak = sa.psd_peak(f, S)
     assert abs(peak["f_hz"] - 2.5) <= FS / sa.WELCH_NPERSEG
     assert peak["db"] == pytest.approx(10 * math.log10(peak["value"]), rel=1e-12)
@@ -108,7 +108,7 @@ def test_energy_balance_units_and_mixed_difference():
     power = np.full(t.size, 0.5)
     eb = sa.energy_balance(t, a, power=power)
     # Measured: 2.2e-4 (relative).
-    assert eb["E_total"] == pytest.approx(2.0, rel=2.5e-3)       # A^2/2 in (m/s^2)^2
+    assert eb["E_total"] == pytest.approx(2.0, rel=2.5e-3)  # A^2/2 in (m/s^2)^2
     assert eb["E_dis"] == pytest.approx(0.5 * t[-1], rel=1e-12)  # J
     assert eb["E_trans"] == pytest.approx(eb["E_total"] - eb["E_dis"], rel=1e-12)
     assert eb["units"]["E_dis"] == "J"
@@ -201,7 +201,10 @@ def test_report_end_to_end_on_a_short_run(fmu_path, tmp_path, capsys):
     paper_figures = [name for name in images if not name.startswith(("sweep_", "control_", "road_"))]
     assert len(paper_figures) == 12
     assert "## Roads engineers use: ISO 8608 and a bump" in md and "road_iso8608_psd.png" in images
-    assert "## Semi-active controller (Sec. 2.6, docs/controller.md)" in md and "control_comparison.png" in images
+    assert (
+        "## Semi-active controller (Sec. 2.6, docs/controller.md)" in md
+        and "control_comparison.png" in images
+    )
     for name in images:
         assert "/" not in name and (tmp_path / name).is_file()
     # Self-contained HTML: every image is a data URI, nothing is fetched.
@@ -215,8 +218,13 @@ def test_report_end_to_end_on_a_short_run(fmu_path, tmp_path, capsys):
     # peak-to-peak table (optimized set) against runs of the FMU made here.
     ptp = {}
     for mount, values in (("bolted", {"mount": 1}), ("mre", {"mount": 2, "current": 1.0})):
-        r = simulate_fmu(str(fmu_path), stop_time=2.0, output_interval=1e-3, output=["battery.z"],
-                         start_values={"speed": 30 / 3.6, **values})
+        r = simulate_fmu(
+            str(fmu_path),
+            stop_time=2.0,
+            output_interval=1e-3,
+            output=["battery.z"],
+            start_values={"speed": 30 / 3.6, **values},
+        )
         ptp[mount] = 1e3 * float(np.ptp(r["battery.z"]))
     row = re.search(r"^\| 30 km/h \| MRBD 1A \| ([0-9.]+) \| ([+-][0-9.]+) % \|", md, re.M)
     assert row, "no 30 km/h MRBD 1A row in the peak-to-peak table"

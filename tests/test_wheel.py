@@ -43,7 +43,9 @@ current = [0.5, 1.0, 2.0]
 
 def run(cmd, **kw):
     p = subprocess.run([str(c) for c in cmd], capture_output=True, text=True, **kw)
-    assert p.returncode == 0, f"{' '.join(map(str, cmd))} failed ({p.returncode}):\n{p.stdout[-3000:]}\n{p.stderr[-3000:]}"
+    assert p.returncode == 0, (
+        f"{' '.join(map(str, cmd))} failed ({p.returncode}):\n{p.stdout[-3000:]}\n{p.stderr[-3000:]}"
+    )
     return p
 
 
@@ -52,14 +54,42 @@ def cluster(bindir, cwd, env):
     """A Dask scheduler and one single-threaded worker from `bindir`; yields the scheduler file."""
     sched_file = cwd / "scheduler.json"
     common = dict(cwd=cwd, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    procs = [subprocess.Popen([str(bindir / "dask"), "scheduler", "--host", "127.0.0.1", "--port", "0",
-                               "--no-dashboard", "--scheduler-file", str(sched_file)], **common)]
+    procs = [
+        subprocess.Popen(
+            [
+                str(bindir / "dask"),
+                "scheduler",
+                "--host",
+                "127.0.0.1",
+                "--port",
+                "0",
+                "--no-dashboard",
+                "--scheduler-file",
+                str(sched_file),
+            ],
+            **common,
+        )
+    ]
     try:
         deadline = time.monotonic() + 60
         while not sched_file.is_file() and time.monotonic() < deadline:
             time.sleep(0.05)
-        procs.append(subprocess.Popen([str(bindir / "dask"), "worker", "--scheduler-file", str(sched_file),
-                                       "--nworkers", "1", "--nthreads", "1", "--no-dashboard"], **common))
+        procs.append(
+            subprocess.Popen(
+                [
+                    str(bindir / "dask"),
+                    "worker",
+                    "--scheduler-file",
+                    str(sched_file),
+                    "--nworkers",
+                    "1",
+                    "--nthreads",
+                    "1",
+                    "--no-dashboard",
+                ],
+                **common,
+            )
+        )
         yield sched_file
     finally:
         for p in reversed(procs):
@@ -73,8 +103,20 @@ def cluster(bindir, cwd, env):
 
 def test_wheel_in_an_empty_venv_runs_the_console_scripts_and_a_dask_worker(tmp_path, fmu_path):
     wheels = tmp_path / "wheels"
-    run([sys.executable, "-m", "pip", "wheel", "--quiet", "--no-deps", "--no-build-isolation",
-         "-w", wheels, ROOT / "python"])
+    run(
+        [
+            sys.executable,
+            "-m",
+            "pip",
+            "wheel",
+            "--quiet",
+            "--no-deps",
+            "--no-build-isolation",
+            "-w",
+            wheels,
+            ROOT / "python",
+        ]
+    )
     (wheel,) = wheels.glob("mrbd-*.whl")
     with zipfile.ZipFile(wheel) as z:
         names = z.namelist()
@@ -100,11 +142,32 @@ def test_wheel_in_an_empty_venv_runs_the_console_scripts_and_a_dask_worker(tmp_p
             constraints.write_text(re.sub(r"\[[^\]]*\]", "", pins))
             source = ["-c", constraints]
         # --no-compile: byte-compiling all of numpy, scipy, dask, ... would double the time.
-        run([bindir / "python", "-m", "pip", "install", "--quiet", "--disable-pip-version-check",
-             "--no-compile", wheel, *source], cwd=elsewhere, env=env, timeout=900)
+        run(
+            [
+                bindir / "python",
+                "-m",
+                "pip",
+                "install",
+                "--quiet",
+                "--disable-pip-version-check",
+                "--no-compile",
+                wheel,
+                *source,
+            ],
+            cwd=elsewhere,
+            env=env,
+            timeout=900,
+        )
 
-        where = run([bindir / "python", "-c", "import mrbd, mrbd.paths; print(mrbd.__file__); "
-                     "print(mrbd.paths.checkout())"], cwd=elsewhere, env=env).stdout.split()
+        where = run(
+            [
+                bindir / "python",
+                "-c",
+                "import mrbd, mrbd.paths; print(mrbd.__file__); print(mrbd.paths.checkout())",
+            ],
+            cwd=elsewhere,
+            env=env,
+        ).stdout.split()
         assert Path(where[0]).is_relative_to(venv) and where[1] == "None", where
         for script in SCRIPTS:
             p = run([bindir / script, "--help"], cwd=elsewhere, env=env)
@@ -112,9 +175,23 @@ def test_wheel_in_an_empty_venv_runs_the_console_scripts_and_a_dask_worker(tmp_p
 
         (elsewhere / "study.toml").write_text(STUDY)
         with cluster(bindir, elsewhere, env) as sched_file:
-            p = run([bindir / "mrbd-sweep", "study.toml", "--fmu", fmu_path, "--scheduler-file",
-                     sched_file, "--out", "out", "--no-progress", "--no-plots"],
-                    cwd=elsewhere, env=env, timeout=300)
+            p = run(
+                [
+                    bindir / "mrbd-sweep",
+                    "study.toml",
+                    "--fmu",
+                    fmu_path,
+                    "--scheduler-file",
+                    sched_file,
+                    "--out",
+                    "out",
+                    "--no-progress",
+                    "--no-plots",
+                ],
+                cwd=elsewhere,
+                env=env,
+                timeout=300,
+            )
         assert "ran 3 of 3 submitted cases (3 ok, 0 failed) on 1 worker(s)" in p.stdout, p.stdout
         assert "the FMU's share" in p.stdout, p.stdout
         summary = json.loads((elsewhere / "out" / "summary.json").read_text())

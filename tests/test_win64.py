@@ -26,9 +26,23 @@ from test_model_description import EXPORTED  # the DLL must export these and not
 # mingw-w64 runtime (libgcc_s_seh-1.dll, libwinpthread-1.dll,
 # libstdc++-6.dll, ...), would make the FMU fail to load on a clean machine.
 SYSTEM_DLLS = {
-    "kernel32.dll", "kernelbase.dll", "ntdll.dll", "msvcrt.dll", "ucrtbase.dll", "advapi32.dll",
-    "bcrypt.dll", "bcryptprimitives.dll", "userenv.dll", "ws2_32.dll", "user32.dll", "shell32.dll",
-    "ole32.dll", "oleaut32.dll", "secur32.dll", "crypt32.dll", "synchronization.dll",
+    "kernel32.dll",
+    "kernelbase.dll",
+    "ntdll.dll",
+    "msvcrt.dll",
+    "ucrtbase.dll",
+    "advapi32.dll",
+    "bcrypt.dll",
+    "bcryptprimitives.dll",
+    "userenv.dll",
+    "ws2_32.dll",
+    "user32.dll",
+    "shell32.dll",
+    "ole32.dll",
+    "oleaut32.dll",
+    "secur32.dll",
+    "crypt32.dll",
+    "synchronization.dll",
 }
 SYSTEM_DLL_PATTERNS = (re.compile(r"api-ms-win-[a-z0-9-]+\.dll"),)
 
@@ -56,7 +70,8 @@ def test_dll_imports_only_system_dlls(win64_dll):
     imports = re.findall(r"^\s*DLL Name:\s*(\S+)", _objdump(win64_dll), re.M)
     assert imports, "objdump found no import table"
     foreign = [
-        d for d in imports
+        d
+        for d in imports
         if d.lower() not in SYSTEM_DLLS and not any(p.fullmatch(d.lower()) for p in SYSTEM_DLL_PATTERNS)
     ]
     assert foreign == [], f"imports non-system DLLs {foreign} (all imports: {imports})"
@@ -74,8 +89,7 @@ def test_dll_exports_exactly_the_fmi2_and_fmi3_functions(win64_dll):
         exports.append(m.group(1))
     assert len(EXPORTED) == 44 + 75
     assert sorted(exports) == sorted(EXPORTED), (
-        f"extra: {sorted(set(exports) - set(EXPORTED))}, "
-        f"missing: {sorted(set(EXPORTED) - set(exports))}"
+        f"extra: {sorted(set(exports) - set(EXPORTED))}, missing: {sorted(set(EXPORTED) - set(exports))}"
     )
 
 
@@ -87,7 +101,6 @@ def test_win64_results_under_wine_match_linux64(fmu_path, win64_dll, unzipdir):
     so = Path(unzipdir) / "binaries" / "linux64" / "MRBDHalfCar.so"
     report, worst = run_check(SCRIPT, ["--fmu", fmu_path, "--so", so, "--dll", win64_dll], timeout=900)
     assert worst <= TOLERANCE, report
-
 
 
 def test_fmi3_win64_results_under_wine_match_linux64(fmu_path, win64_dll, unzipdir):
@@ -112,4 +125,6 @@ def test_fmi3_win64_results_under_wine_match_linux64(fmu_path, win64_dll, unzipd
     assert worst <= TOLERANCE, report
     for platform in ("linux", "win"):
         fmi2, fmi3 = (work / f"{platform}{tag}.csv" for tag in ("", "_fmi3"))
-        assert fmi3.read_bytes() == fmi2.read_bytes(), f"{platform}: the FMI 3.0 run differs from the FMI 2.0 run"
+        assert fmi3.read_bytes() == fmi2.read_bytes(), (
+            f"{platform}: the FMI 3.0 run differs from the FMI 2.0 run"
+        )

@@ -19,10 +19,10 @@ import numpy as np  # noqa: E402
 from matplotlib.patches import Arc, FancyArrowPatch, FancyBboxPatch, Rectangle  # noqa: E402
 
 # Default geometry [m], x forward from the chassis CG (docs/parameters.md).
-L_F, L_R = 1.13, 1.12          # chassis CG to front / rear wheel
-R_F, R_R = 0.887, 1.392        # chassis CG back to the front / rear mount
-R_1, R_2 = 0.265, 0.265        # battery CG to its front / rear attachment
-X_B = -(R_F + R_R) / 2         # where the battery CG is drawn (as when bolted)
+L_F, L_R = 1.13, 1.12  # chassis CG to front / rear wheel
+R_F, R_R = 0.887, 1.392  # chassis CG back to the front / rear mount
+R_1, R_2 = 0.265, 0.265  # battery CG to its front / rear attachment
+X_B = -(R_F + R_R) / 2  # where the battery CG is drawn (as when bolted)
 
 # Heights of the drawing (not to scale).
 ROAD, WHEEL, CHASSIS, BATTERY = 0.0, 0.6, 1.4, 2.3
@@ -44,8 +44,12 @@ def damper(ax, x, y0, y1, width=0.08, color=INK):
     mid = (y0 + y1) / 2
     h = 0.22 * (y1 - y0)
     ax.plot([x, x], [y0, mid - h / 2], color=color, lw=1.2)
-    ax.plot([x - width / 2, x - width / 2, x + width / 2, x + width / 2],
-            [mid + h / 2, mid - h / 2, mid - h / 2, mid + h / 2], color=color, lw=1.2)
+    ax.plot(
+        [x - width / 2, x - width / 2, x + width / 2, x + width / 2],
+        [mid + h / 2, mid - h / 2, mid - h / 2, mid + h / 2],
+        color=color,
+        lw=1.2,
+    )
     ax.plot([x - 0.7 * width / 2, x + 0.7 * width / 2], [mid + 0.1 * h, mid + 0.1 * h], color=color, lw=1.6)
     ax.plot([x, x], [mid + 0.1 * h, y1], color=color, lw=1.2)
 
@@ -60,18 +64,35 @@ def spring_damper(ax, x, y0, y1, gap=0.07, color=INK):
 def mre_mount(ax, x, y0, y1, label):
     """An MRE mount: spring, dashpot and the strain-stiffening element in one pad."""
     spring_damper(ax, x, y0, y1, gap=0.075, color=BLUE)
-    pad = FancyBboxPatch((x - 0.13, y0 + 0.25 * (y1 - y0)), 0.26, 0.5 * (y1 - y0),
-                         boxstyle="round,pad=0.0,rounding_size=0.03", fc="#dbe7f6", ec=BLUE, lw=0.8,
-                         alpha=0.45, zorder=1)
+    pad = FancyBboxPatch(
+        (x - 0.13, y0 + 0.25 * (y1 - y0)),
+        0.26,
+        0.5 * (y1 - y0),
+        boxstyle="round,pad=0.0,rounding_size=0.03",
+        fc="#dbe7f6",
+        ec=BLUE,
+        lw=0.8,
+        alpha=0.45,
+        zorder=1,
+    )
     ax.add_patch(pad)
     ax.text(x + 0.16, (y0 + y1) / 2, label, color=BLUE, fontsize=SIGN_FONT, va="center", ha="left")
 
 
 def up_arrow(ax, x, y, label, length=0.26, color=RED, side="right"):
-    ax.add_patch(FancyArrowPatch((x, y), (x, y + length), arrowstyle="-|>", mutation_scale=9, color=color, lw=1.1))
+    ax.add_patch(
+        FancyArrowPatch((x, y), (x, y + length), arrowstyle="-|>", mutation_scale=9, color=color, lw=1.1)
+    )
     dx = 0.03 if side == "right" else -0.03
-    ax.text(x + dx, y + length, label, color=color, fontsize=SIGN_FONT, ha="left" if side == "right" else "right",
-            va="center")
+    ax.text(
+        x + dx,
+        y + length,
+        label,
+        color=color,
+        fontsize=SIGN_FONT,
+        ha="left" if side == "right" else "right",
+        va="center",
+    )
 
 
 def nose_down(ax, x, y, label, radius=0.16):
@@ -79,11 +100,20 @@ def nose_down(ax, x, y, label, radius=0.16):
     ax.add_patch(Arc((x, y), 2 * radius, 2 * radius, theta1=-50, theta2=120, color=RED, lw=1.1))
     end = np.deg2rad(-50)
     tip = (x + radius * np.cos(end), y + radius * np.sin(end))
-    tangent = (np.sin(end), -np.cos(end))   # clockwise direction of travel
-    ax.add_patch(FancyArrowPatch((tip[0] - 0.02 * tangent[0], tip[1] - 0.02 * tangent[1]),
-                                 (tip[0] + 0.01 * tangent[0], tip[1] + 0.01 * tangent[1]),
-                                 arrowstyle="-|>", mutation_scale=9, color=RED, lw=1.1))
-    ax.text(x + radius * 0.75, y + radius * 1.05, label, color=RED, fontsize=SIGN_FONT, ha="left", va="bottom")
+    tangent = (np.sin(end), -np.cos(end))  # clockwise direction of travel
+    ax.add_patch(
+        FancyArrowPatch(
+            (tip[0] - 0.02 * tangent[0], tip[1] - 0.02 * tangent[1]),
+            (tip[0] + 0.01 * tangent[0], tip[1] + 0.01 * tangent[1]),
+            arrowstyle="-|>",
+            mutation_scale=9,
+            color=RED,
+            lw=1.1,
+        )
+    )
+    ax.text(
+        x + radius * 0.75, y + radius * 1.05, label, color=RED, fontsize=SIGN_FONT, ha="left", va="bottom"
+    )
 
 
 def cg(ax, x, y, r=0.045):
@@ -93,10 +123,20 @@ def cg(ax, x, y, r=0.045):
 
 
 def dimension(ax, x0, x1, y, label, color=INK, label_above=True):
-    ax.add_patch(FancyArrowPatch((x0, y), (x1, y), arrowstyle="<|-|>", mutation_scale=8, color=color, lw=0.9,
-                                 shrinkA=0, shrinkB=0))
-    ax.text((x0 + x1) / 2, y + (0.025 if label_above else -0.03), label, color=color, fontsize=SIGN_FONT,
-            ha="center", va="bottom" if label_above else "top")
+    ax.add_patch(
+        FancyArrowPatch(
+            (x0, y), (x1, y), arrowstyle="<|-|>", mutation_scale=8, color=color, lw=0.9, shrinkA=0, shrinkB=0
+        )
+    )
+    ax.text(
+        (x0 + x1) / 2,
+        y + (0.025 if label_above else -0.03),
+        label,
+        color=color,
+        fontsize=SIGN_FONT,
+        ha="center",
+        va="bottom" if label_above else "top",
+    )
 
 
 def extension(ax, x, y0, y1):
@@ -104,8 +144,14 @@ def extension(ax, x, y0, y1):
 
 
 def draw(out: Path):
-    plt.rcParams.update({"svg.fonttype": "none", "svg.hashsalt": "mrbd-half-car", "font.size": SIGN_FONT,
-                         "mathtext.fontset": "dejavusans"})
+    plt.rcParams.update(
+        {
+            "svg.fonttype": "none",
+            "svg.hashsalt": "mrbd-half-car",
+            "font.size": SIGN_FONT,
+            "mathtext.fontset": "dejavusans",
+        }
+    )
     fig, ax = plt.subplots(figsize=(10.0, 7.4))
     ax.set_aspect("equal")
     ax.axis("off")
@@ -122,15 +168,25 @@ def draw(out: Path):
         ax.plot([x], [road_y], "o", color=INK, ms=3)
         # Tyre (road to wheel), wheel mass, suspension (wheel to chassis).
         spring_damper(ax, x, road_y, WHEEL)
-        ax.text(x + (0.17 if side == "right" else -0.17), (road_y + WHEEL) / 2,
-                rf"$k_{{t{i}}},\ c_{{t{i}}}$", fontsize=SIGN_FONT, ha="left" if side == "right" else "right",
-                va="center")
+        ax.text(
+            x + (0.17 if side == "right" else -0.17),
+            (road_y + WHEEL) / 2,
+            rf"$k_{{t{i}}},\ c_{{t{i}}}$",
+            fontsize=SIGN_FONT,
+            ha="left" if side == "right" else "right",
+            va="center",
+        )
         ax.add_patch(Rectangle((x - 0.17, WHEEL), 0.34, WHEEL_H, fc="#eeeeee", ec=INK, lw=1.1))
         ax.text(x, WHEEL + WHEEL_H / 2, rf"$m_{{u{i}}}$", ha="center", va="center", fontsize=SIGN_FONT + 0.5)
         spring_damper(ax, x, WHEEL + WHEEL_H, CHASSIS)
-        ax.text(x + (0.17 if side == "right" else -0.17), (WHEEL + WHEEL_H + CHASSIS) / 2,
-                rf"$k_{{s{i}}},\ c_{{s{i}}}$", fontsize=SIGN_FONT, ha="left" if side == "right" else "right",
-                va="center")
+        ax.text(
+            x + (0.17 if side == "right" else -0.17),
+            (WHEEL + WHEEL_H + CHASSIS) / 2,
+            rf"$k_{{s{i}}},\ c_{{s{i}}}$",
+            fontsize=SIGN_FONT,
+            ha="left" if side == "right" else "right",
+            va="center",
+        )
         off = 0.24 if side == "right" else -0.24
         up_arrow(ax, x + off, WHEEL + 0.02, rf"$z_{{u{i}}}$", side=side)
         up_arrow(ax, x + off, ROAD - 0.36, rf"$z_{{r{i}}}$ ({name} road)", length=0.2, side=side)
@@ -138,7 +194,9 @@ def draw(out: Path):
     # Chassis with its CG at x = 0.
     ax.add_patch(Rectangle((-1.9, CHASSIS), 3.45, CHASSIS_H, fc="#f3f3f3", ec=INK, lw=1.3))
     cg(ax, 0.0, CHASSIS + CHASSIS_H / 2)
-    ax.text(0.5, CHASSIS + CHASSIS_H / 2, r"chassis $m_s,\ I_s$", ha="left", va="center", fontsize=SIGN_FONT + 0.5)
+    ax.text(
+        0.5, CHASSIS + CHASSIS_H / 2, r"chassis $m_s,\ I_s$", ha="left", va="center", fontsize=SIGN_FONT + 0.5
+    )
     up_arrow(ax, 0.34, CHASSIS + CHASSIS_H + 0.02, r"$z_s$", length=0.3)
     nose_down(ax, 0.0, CHASSIS + CHASSIS_H / 2, r"$\theta_s$", radius=0.2)
 
@@ -147,17 +205,44 @@ def draw(out: Path):
     for x, label in ((-R_F, r"$F_1$: front mount"), (-R_R, r"$F_2$: rear mount")):
         mre_mount(ax, x, top, BATTERY, "")
         ax.plot([x], [top], "o", color=BLUE, ms=3)
-    ax.text(-R_F + 0.16, (top + BATTERY) / 2 + 0.09, r"$F_1$, $\delta_1$, $I_1$", color=BLUE,
-            fontsize=SIGN_FONT, ha="left", va="center")
-    ax.text(-R_F + 0.16, (top + BATTERY) / 2 - 0.09, r"MRE, $n_\mathrm{pad}$ pads", color=BLUE,
-            fontsize=SIGN_FONT - 1, ha="left", va="center")
-    ax.text(-R_R - 0.16, (top + BATTERY) / 2 + 0.05, r"$F_2$, $\delta_2$, $I_2$", color=BLUE, fontsize=SIGN_FONT,
-            ha="right", va="center")
+    ax.text(
+        -R_F + 0.16,
+        (top + BATTERY) / 2 + 0.09,
+        r"$F_1$, $\delta_1$, $I_1$",
+        color=BLUE,
+        fontsize=SIGN_FONT,
+        ha="left",
+        va="center",
+    )
+    ax.text(
+        -R_F + 0.16,
+        (top + BATTERY) / 2 - 0.09,
+        r"MRE, $n_\mathrm{pad}$ pads",
+        color=BLUE,
+        fontsize=SIGN_FONT - 1,
+        ha="left",
+        va="center",
+    )
+    ax.text(
+        -R_R - 0.16,
+        (top + BATTERY) / 2 + 0.05,
+        r"$F_2$, $\delta_2$, $I_2$",
+        color=BLUE,
+        fontsize=SIGN_FONT,
+        ha="right",
+        va="center",
+    )
     bx0, bx1 = X_B - R_1 - 0.18, X_B + R_2 + 0.18
     ax.add_patch(Rectangle((bx0, BATTERY), bx1 - bx0, BATTERY_H, fc="#fff4d6", ec=INK, lw=1.3))
     cg(ax, X_B, BATTERY + BATTERY_H / 2)
-    ax.text(bx0 - 0.04, BATTERY + BATTERY_H / 2, r"battery $m_b,\ I_b$", ha="right", va="center",
-            fontsize=SIGN_FONT + 0.5)
+    ax.text(
+        bx0 - 0.04,
+        BATTERY + BATTERY_H / 2,
+        r"battery $m_b,\ I_b$",
+        ha="right",
+        va="center",
+        fontsize=SIGN_FONT + 0.5,
+    )
     for x in (X_B + R_1, X_B - R_2):
         ax.plot([x], [BATTERY], "o", color=BLUE, ms=3)
     up_arrow(ax, X_B + 0.42, BATTERY + BATTERY_H + 0.02, r"$z_b$", length=0.26)

@@ -29,8 +29,13 @@ def run_check(script, args, timeout):
     returns (its report, the max relative difference it printed)."""
     import pytest
 
-    run = subprocess.run(["bash", str(script), *map(str, args)], capture_output=True, text=True,
-                         timeout=timeout, env={**os.environ, "PYTHON": sys.executable})
+    run = subprocess.run(
+        ["bash", str(script), *map(str, args)],
+        capture_output=True,
+        text=True,
+        timeout=timeout,
+        env={**os.environ, "PYTHON": sys.executable},
+    )
     report = run.stdout + run.stderr
     if run.returncode == SKIP_EXIT:
         pytest.skip(next((l for l in report.splitlines() if l.startswith("SKIP")), f"skipped by {script}"))
@@ -78,10 +83,14 @@ def compare(reference, other, label):
         if ndiff:
             first = next(i for i, (r, s) in enumerate(zip(a, b)) if bits(r[j]) != bits(s[j]))
             differing.append(name)
-            print(f"  differs: {name}: {ndiff}/{len(a)} samples, first at t={a[first][0]:g} s, "
-                  f"max abs {diff:.3e}, max rel to peak ({peak:.3e}) {rel:.3e}")
-    print(f"{len(a)} samples x {len(h1) - 1} outputs; "
-          + ("bit-identical: yes" if not differing else f"bit-identical: no ({len(differing)} outputs differ)"))
+            print(
+                f"  differs: {name}: {ndiff}/{len(a)} samples, first at t={a[first][0]:g} s, "
+                f"max abs {diff:.3e}, max rel to peak ({peak:.3e}) {rel:.3e}"
+            )
+    print(
+        f"{len(a)} samples x {len(h1) - 1} outputs; "
+        + ("bit-identical: yes" if not differing else f"bit-identical: no ({len(differing)} outputs differ)")
+    )
     print(f"max relative difference (to each output's peak): {worst:.3e} (limit {TOL:g})")
     if worst > TOL:
         print(f"FAIL: {label} and linux64 results differ by more than the limit")

@@ -34,15 +34,19 @@ FMI_SIM_TOLERANCE = 6e-13
 # "panicked", "Traceback") and ecos relays the FMU's own errors at its *debug*
 # level as "... fmi2Error fmi2SetReal: ...", so match substrings, not one
 # tool's level format. A clean run of every importer contains none of them.
-_COMPLAINT = re.compile(r"warn|error|fatal|critical|panic|exception|traceback|fail|discard|\berr\b",
-                        re.IGNORECASE)
+_COMPLAINT = re.compile(
+    r"warn|error|fatal|critical|panic|exception|traceback|fail|discard|\berr\b", re.IGNORECASE
+)
 _ANSI = re.compile(r"\x1b\[[0-9;]*[A-Za-z]")
 
 
 def save_result(path, time_points, columns):
     """Write one importer's samples: time_points, and columns[name] for name in OUTPUTS."""
-    np.savez(path, time=np.asarray(time_points, dtype=float),
-             **{name: np.asarray(columns[name], dtype=float) for name in OUTPUTS})
+    np.savez(
+        path,
+        time=np.asarray(time_points, dtype=float),
+        **{name: np.asarray(columns[name], dtype=float) for name in OUTPUTS},
+    )
 
 
 def load_result(path):
@@ -63,8 +67,14 @@ def run_in_subprocess(script, fmu_path, workdir, timeout=600):
     out = workdir / "result.npz"
     start = time.monotonic()
     fmu_path = Path(fmu_path).resolve()  # the process runs in workdir
-    proc = subprocess.run([sys.executable, str(HERE / script), str(fmu_path), str(out)],
-                          cwd=workdir, capture_output=True, text=True, errors="replace", timeout=timeout)
+    proc = subprocess.run(
+        [sys.executable, str(HERE / script), str(fmu_path), str(out)],
+        cwd=workdir,
+        capture_output=True,
+        text=True,
+        errors="replace",
+        timeout=timeout,
+    )
     seconds = time.monotonic() - start
     log = proc.stdout + proc.stderr
     if proc.returncode != 0:

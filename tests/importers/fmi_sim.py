@@ -44,8 +44,15 @@ def run_fmi_sim(fmu_path, workdir, timeout=600):
     # without RUST_LOG it would print errors only.
     env = dict(os.environ, RUST_LOG="info")
     start = time.monotonic()
-    proc = subprocess.run(command(fmu_path, out), cwd=workdir, env=env, capture_output=True, text=True,
-                          errors="replace", timeout=timeout)
+    proc = subprocess.run(
+        command(fmu_path, out),
+        cwd=workdir,
+        env=env,
+        capture_output=True,
+        text=True,
+        errors="replace",
+        timeout=timeout,
+    )
     seconds = time.monotonic() - start
     log = proc.stdout + proc.stderr
     assert proc.returncode == 0, f"fmi-sim exited with {proc.returncode}:\n{tail(log)}"
@@ -103,9 +110,15 @@ def run_fmi_sim_columns(fmu_path, workdir, mode="co-simulation", timeout=600):
     workdir.mkdir(parents=True, exist_ok=True)
     out = workdir / f"fmi-sim-{mode}.csv"
     start = time.monotonic()
-    proc = subprocess.run([FMI_SIM, "--model", str(fmu_path), "-o", str(out), mode], cwd=workdir,
-                          env=dict(os.environ, RUST_LOG="info"), capture_output=True, text=True, errors="replace",
-                          timeout=timeout)
+    proc = subprocess.run(
+        [FMI_SIM, "--model", str(fmu_path), "-o", str(out), mode],
+        cwd=workdir,
+        env=dict(os.environ, RUST_LOG="info"),
+        capture_output=True,
+        text=True,
+        errors="replace",
+        timeout=timeout,
+    )
     seconds = time.monotonic() - start
     log = proc.stdout + proc.stderr
     assert proc.returncode == 0, f"fmi-sim {mode} exited with {proc.returncode}:\n{tail(log)}"

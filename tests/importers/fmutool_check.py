@@ -15,7 +15,10 @@ _LINE = re.compile(r"^(DEBUG|INFO|WARNING|ERROR|CRITICAL)\s*\|\s?(.*)$")
 _ANSI = re.compile(r"\x1b\[[0-9;]*[A-Za-z]")
 #: Both checkers must say they passed; missing either is a failure.
 PASSED = ("This FMU seems to be compliant with FMI-2.0.", "No semantic error against the FMI-2 standard.")
-PASSED_FMI3 = ("This FMU seems to be compliant with FMI-3.0.", "No semantic error against the FMI-3 standard.")
+PASSED_FMI3 = (
+    "This FMU seems to be compliant with FMI-3.0.",
+    "No semantic error against the FMI-3 standard.",
+)
 
 
 def executable():
@@ -26,8 +29,13 @@ def executable():
 
 def run(fmu_path, timeout=300):
     """(exit code, printed text) of `fmutool -input FMU -check`."""
-    proc = subprocess.run([executable(), "-input", str(fmu_path), "-check"],
-                          capture_output=True, text=True, errors="replace", timeout=timeout)
+    proc = subprocess.run(
+        [executable(), "-input", str(fmu_path), "-check"],
+        capture_output=True,
+        text=True,
+        errors="replace",
+        timeout=timeout,
+    )
     return proc.returncode, proc.stdout + proc.stderr
 
 

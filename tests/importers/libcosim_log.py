@@ -46,7 +46,8 @@ def drop_spurious_time_start_errors(log, fmu_path):
 
 
 _ENUMERATION_IGNORED = re.compile(
-    r"\[warning\] FMI 2\.0 Enumeration variable type not supported, variable with name (\S+) will be ignored")
+    r"\[warning\] FMI 2\.0 Enumeration variable type not supported, variable with name (\S+) will be ignored"
+)
 
 
 def drop_enumeration_warnings(log):

@@ -13,8 +13,9 @@ from common import N_STEPS, OUTPUTS, STEP, STOP_TIME, save_result
 
 def simulate(fmu_path):
     # No start values: the FMU's own defaults are the scenario.
-    result = simulate_fmu(str(fmu_path), start_time=0.0, stop_time=STOP_TIME, output_interval=STEP,
-                          output=list(OUTPUTS))
+    result = simulate_fmu(
+        str(fmu_path), start_time=0.0, stop_time=STOP_TIME, output_interval=STEP, output=list(OUTPUTS)
+    )
     assert len(result) == N_STEPS + 1, len(result)
     return result["time"], {name: result[name] for name in OUTPUTS}
 

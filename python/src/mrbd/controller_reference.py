@@ -56,30 +56,54 @@ I_MAX = rm.I_MAX
 
 #: The defaults of docs/controller.md, keyed like the FMU's control.* parameters.
 CONTROL_DEFAULTS = {
-    "lambda": 10.0,            # 1/s, lambda_ss
-    "k": 10.0,                 # 1/s
-    "Gamma": 1.0,              # m/s^2
-    "boundaryLayer": 0.01,     # m/s, phi_bl
+    "lambda": 10.0,  # 1/s, lambda_ss
+    "k": 10.0,  # 1/s
+    "Gamma": 1.0,  # m/s^2
+    "boundaryLayer": 0.01,  # m/s, phi_bl
     "sigma1": 1e-7,
     "sigma2": 1.0,
-    "initialMassRatio": 1.2,   # rho_hat(0) = 1/(ratio m_b)
-    "epsilonH": 1e3,           # N^2
+    "initialMassRatio": 1.2,  # rho_hat(0) = 1/(ratio m_b)
+    "epsilonH": 1e3,  # N^2
     "coilTimeConstant": 0.01,  # s
 }
 RHO_FLOOR_FACTOR = 0.2  # rho_hat >= 0.2/m_b
 
 OUTPUT_KEYS = (
-    "time", "battery.z", "battery.v", "battery.a", "battery.theta", "battery.omega",
-    "chassis.z", "chassis.v", "chassis.a", "chassis.theta", "chassis.omega",
-    "wheel.front.z", "wheel.rear.z", "road.front.height", "road.rear.height",
-    "mount.front.deflection", "mount.rear.deflection",
-    "mount.front.deflectionRate", "mount.rear.deflectionRate",
-    "mount.front.force", "mount.rear.force", "mount.front.current", "mount.rear.current",
-    "mount.power", "mount.energy",
-    "control.surface", "control.forceDemand",
-    "control.front.currentCommand", "control.rear.currentCommand",
+    "time",
+    "battery.z",
+    "battery.v",
+    "battery.a",
+    "battery.theta",
+    "battery.omega",
+    "chassis.z",
+    "chassis.v",
+    "chassis.a",
+    "chassis.theta",
+    "chassis.omega",
+    "wheel.front.z",
+    "wheel.rear.z",
+    "road.front.height",
+    "road.rear.height",
+    "mount.front.deflection",
+    "mount.rear.deflection",
+    "mount.front.deflectionRate",
+    "mount.rear.deflectionRate",
+    "mount.front.force",
+    "mount.rear.force",
+    "mount.front.current",
+    "mount.rear.current",
+    "mount.power",
+    "mount.energy",
+    "control.surface",
+    "control.forceDemand",
+    "control.front.currentCommand",
+    "control.rear.currentCommand",
     # Not FMU outputs: the adaptive estimates, for the tests.
-    "control.rhoHat", "control.gHat[1]", "control.gHat[2]", "control.gHat[3]", "control.gHat[4]",
+    "control.rhoHat",
+    "control.gHat[1]",
+    "control.gHat[2]",
+    "control.gHat[3]",
+    "control.gHat[4]",
 )
 
 _N_CORE = 20  # 12 mechanical + E_mount + rho_hat + 4 g_hat + 2 currents
@@ -111,7 +135,7 @@ def current_rule(parameter_set):
     def rule(current):
         i = min(max(current, 0.0), I_MAX) if isinstance(current, float) else np.clip(current, 0.0, I_MAX)
         out = {key: p1[key] + (i - 1.0) * (p2[key] - p1[key]) for key in ("k0", "c0", "beta")}
-        out["alpha"] = p1["alpha"] * i ** exponent
+        out["alpha"] = p1["alpha"] * i**exponent
         return out
 
     return rule
@@ -133,8 +157,15 @@ def _law(zb, thb, vb, wb, rho, g, F1, F2, c, xp):
     Floats (xp = math) or arrays (xp = numpy). Returns S, U, F_c, (u_1, u_2)."""
     phi = (vb, wb, zb, thb)
     S = vb + c["lambda"] * zb
-    U = (c["k"] * S + g[0] * phi[0] + g[1] * phi[1] + g[2] * phi[2] + g[3] * phi[3]
-         + c["lambda"] * vb + c["Gamma"] * xp.tanh(S / c["boundaryLayer"]))
+    U = (
+        c["k"] * S
+        + g[0] * phi[0]
+        + g[1] * phi[1]
+        + g[2] * phi[2]
+        + g[3] * phi[3]
+        + c["lambda"] * vb
+        + c["Gamma"] * xp.tanh(S / c["boundaryLayer"])
+    )
     Fc = -U / xp.maximum(rho, c["rho_floor"]) if xp is np else -U / max(rho, c["rho_floor"])
     return S, U, Fc, ((0.5 * Fc - F1) * F1, (0.5 * Fc - F2) * F2), phi
 
@@ -152,6 +183,7 @@ def _command_functions(mode, command):
 
     def clamp(f):
         return lambda t: min(max(float(f(t) if callable(f) else f), 0.0), I_MAX)
+
     return tuple(clamp(f) for f in command)
 
 
@@ -166,9 +198,8 @@ def _rhs_factory(s, seg, c, parameter_set, commands, audit):
         I1, I2 = yl[_I_CUR], yl[_I_CUR + 1]
         m1, m2 = rule(I1), rule(I2)
         ev = _evaluate(t, yl, s, seg, (m1, m2), math)
-        rho, g = yl[_I_RHO], yl[_I_G:_I_G + 4]
-        S, U, _Fc, (u1, u2), phi = _law(yl[4], yl[5], yl[10], yl[11], rho, g,
-                                        ev["F1"], ev["F2"], c, math)
+        rho, g = yl[_I_RHO], yl[_I_G : _I_G + 4]
+        S, U, _Fc, (u1, u2), phi = _law(yl[4], yl[5], yl[10], yl[11], rho, g, ev["F1"], ev["F2"], c, math)
         if commands is None:
             cmd1 = I_MAX * 0.5 * (1.0 + math.tanh(u1 / eps))
             cmd2 = I_MAX * 0.5 * (1.0 + math.tanh(u2 / eps))
@@ -184,8 +215,11 @@ def _rhs_factory(s, seg, c, parameter_set, commands, audit):
             d.append(ev["Ft1"] * ev["vr1"] + ev["Ft2"] * ev["vr2"])
             d.append(p["c_t1"] * ev["dt1d"] ** 2 + p["c_t2"] * ev["dt2d"] ** 2)
             d.append(p["c_s1"] * ev["ds1d"] ** 2 + p["c_s2"] * ev["ds2d"] ** 2)
-            d.append(_field_power(s, parameter_set, (m1, m2), (I1, I2), (ev["d1"], ev["d2"]),
-                                  (d[_I_CUR], d[_I_CUR + 1])))
+            d.append(
+                _field_power(
+                    s, parameter_set, (m1, m2), (I1, I2), (ev["d1"], ev["d2"]), (d[_I_CUR], d[_I_CUR + 1])
+                )
+            )
         return d
 
     return rhs
@@ -198,7 +232,7 @@ def _evaluate(t, y, s, seg, mre_pair, xp):
 
 def _mount_potential(n_pad, m, d):
     """Elastic energy of one mount [J]: n_pad (k0 d^2/2 + alpha (cosh(beta d) - 1)/beta)."""
-    return n_pad * (0.5 * m["k0"] * d ** 2 + (2.0 * m["alpha"] / m["beta"]) * np.sinh(m["beta"] * d / 2) ** 2)
+    return n_pad * (0.5 * m["k0"] * d**2 + (2.0 * m["alpha"] / m["beta"]) * np.sinh(m["beta"] * d / 2) ** 2)
 
 
 def _field_power(s, parameter_set, mres, currents, deflections, current_rates):
@@ -208,15 +242,30 @@ def _field_power(s, parameter_set, mres, currents, deflections, current_rates):
         dm = _mre_current_slope(parameter_set, i)
         a, b = m["alpha"], m["beta"]
         cosh_m1 = 2.0 * math.sinh(b * d / 2) ** 2
-        dV = (0.5 * dm["k0"] * d * d + dm["alpha"] * cosh_m1 / b
-              + a * (d * math.sinh(b * d) / b - cosh_m1 / (b * b)) * dm["beta"])
+        dV = (
+            0.5 * dm["k0"] * d * d
+            + dm["alpha"] * cosh_m1 / b
+            + a * (d * math.sinh(b * d) / b - cosh_m1 / (b * b)) * dm["beta"]
+        )
         total += s.n_pad * dV * di
     return total
 
 
-def simulate(t_eval, speed=20 / 3.6, mode="semiActive", command=None, control=None,
-             parameter_set="optimized", n_pad=2, amplitude=0.035, wavelength=2.0,
-             vehicle=None, rtol=1e-10, atol=1e-12, audit=False):
+def simulate(
+    t_eval,
+    speed=20 / 3.6,
+    mode="semiActive",
+    command=None,
+    control=None,
+    parameter_set="optimized",
+    n_pad=2,
+    amplitude=0.035,
+    wavelength=2.0,
+    vehicle=None,
+    rtol=1e-10,
+    atol=1e-12,
+    audit=False,
+):
     """Time response with the controller in the loop (MRE mounts only).
 
     t_eval [s] (>= 0, sorted), speed [m/s], mode "semiActive" or "external",
@@ -242,7 +291,7 @@ def simulate(t_eval, speed=20 / 3.6, mode="semiActive", command=None, control=No
 
     y0 = np.zeros(_N_CORE + (len(_AUDIT_KEYS) if audit else 0))
     y0[_I_RHO] = c["rho0"]
-    y0[_I_CUR:_I_CUR + 2] = I_MAX
+    y0[_I_CUR : _I_CUR + 2] = I_MAX
     y = np.zeros((y0.size, t_eval.size))
     rear_on = np.zeros(t_eval.size, dtype=bool)
     for i in range(len(edges) - 1):
@@ -256,11 +305,18 @@ def simulate(t_eval, speed=20 / 3.6, mode="semiActive", command=None, control=No
             continue
         pts = t_eval[idx]
         te = pts if (pts.size and pts[-1] == b) else np.append(pts, b)
-        sol = solve_ivp(_rhs_factory(s, seg, c, parameter_set, commands, audit), (a, b), y0,
-                        method="DOP853", t_eval=te, rtol=rtol, atol=atol)
+        sol = solve_ivp(
+            _rhs_factory(s, seg, c, parameter_set, commands, audit),
+            (a, b),
+            y0,
+            method="DOP853",
+            t_eval=te,
+            rtol=rtol,
+            atol=atol,
+        )
         if sol.status != 0:
             raise RuntimeError(f"integration failed on [{a}, {b}]: {sol.message}")
-        y[:, idx] = sol.y[:, :idx.size]
+        y[:, idx] = sol.y[:, : idx.size]
         y0 = sol.y[:, -1].copy()
     return _outputs(t_eval, y, rear_on, s, c, parameter_set, commands, audit)
 
@@ -279,8 +335,9 @@ def _outputs(t, y, rear_on, s, c, parameter_set, commands, audit):
         rule = current_rule(parameter_set)
         m1, m2 = rule(I1), rule(I2)
         ev = _evaluate(tc, yc, s, {"rear_on": flag}, (m1, m2), np)
-        S, _U, Fc, (u1, u2), _phi = _law(yc[4], yc[5], yc[10], yc[11], yc[_I_RHO],
-                                         yc[_I_G:_I_G + 4], ev["F1"], ev["F2"], c, np)
+        S, _U, Fc, (u1, u2), _phi = _law(
+            yc[4], yc[5], yc[10], yc[11], yc[_I_RHO], yc[_I_G : _I_G + 4], ev["F1"], ev["F2"], c, np
+        )
         if commands is None:
             cmd1 = I_MAX * heaviside(u1, c["epsilonH"])
             cmd2 = I_MAX * heaviside(u2, c["epsilonH"])
@@ -288,19 +345,34 @@ def _outputs(t, y, rear_on, s, c, parameter_set, commands, audit):
             cmd1 = np.array([commands[0](ti) for ti in tc])
             cmd2 = np.array([commands[1](ti) for ti in tc])
         values = {
-            "battery.z": yc[4], "battery.v": yc[10], "battery.a": ev["ab"],
-            "battery.theta": yc[5], "battery.omega": yc[11],
-            "chassis.z": yc[2], "chassis.v": yc[8], "chassis.a": ev["as"],
-            "chassis.theta": yc[3], "chassis.omega": yc[9],
-            "wheel.front.z": yc[0], "wheel.rear.z": yc[1],
-            "road.front.height": ev["zr1"], "road.rear.height": ev["zr2"],
-            "mount.front.deflection": ev["d1"], "mount.rear.deflection": ev["d2"],
-            "mount.front.deflectionRate": ev["d1d"], "mount.rear.deflectionRate": ev["d2d"],
-            "mount.front.force": ev["F1"], "mount.rear.force": ev["F2"],
-            "mount.front.current": I1, "mount.rear.current": I2,
-            "mount.power": ev["P_mount"], "mount.energy": yc[12],
-            "control.surface": S, "control.forceDemand": Fc,
-            "control.front.currentCommand": cmd1, "control.rear.currentCommand": cmd2,
+            "battery.z": yc[4],
+            "battery.v": yc[10],
+            "battery.a": ev["ab"],
+            "battery.theta": yc[5],
+            "battery.omega": yc[11],
+            "chassis.z": yc[2],
+            "chassis.v": yc[8],
+            "chassis.a": ev["as"],
+            "chassis.theta": yc[3],
+            "chassis.omega": yc[9],
+            "wheel.front.z": yc[0],
+            "wheel.rear.z": yc[1],
+            "road.front.height": ev["zr1"],
+            "road.rear.height": ev["zr2"],
+            "mount.front.deflection": ev["d1"],
+            "mount.rear.deflection": ev["d2"],
+            "mount.front.deflectionRate": ev["d1d"],
+            "mount.rear.deflectionRate": ev["d2d"],
+            "mount.front.force": ev["F1"],
+            "mount.rear.force": ev["F2"],
+            "mount.front.current": I1,
+            "mount.rear.current": I2,
+            "mount.power": ev["P_mount"],
+            "mount.energy": yc[12],
+            "control.surface": S,
+            "control.forceDemand": Fc,
+            "control.front.currentCommand": cmd1,
+            "control.rear.currentCommand": cmd2,
             "control.rhoHat": yc[_I_RHO],
         }
         for j in range(4):
@@ -310,20 +382,40 @@ def _outputs(t, y, rear_on, s, c, parameter_set, commands, audit):
         for key, val in values.items():
             out[key][cols] = val
     if audit:
-        out["residual"] = (out["road_work"] + out["field_work"] - out["kinetic"] - out["potential"]
-                           - out["dissipated_tyre"] - out["dissipated_suspension"] - out["mount.energy"])
+        out["residual"] = (
+            out["road_work"]
+            + out["field_work"]
+            - out["kinetic"]
+            - out["potential"]
+            - out["dissipated_tyre"]
+            - out["dissipated_suspension"]
+            - out["mount.energy"]
+        )
     return out
 
 
 def _audit(s, yc, ev, mres):
     p = s.par
     qd = yc[6:12]
-    kinetic = 0.5 * (p["m_u1"] * qd[0] ** 2 + p["m_u2"] * qd[1] ** 2 + p["m_s"] * qd[2] ** 2
-                     + p["I_s"] * qd[3] ** 2 + p["m_b"] * qd[4] ** 2 + p["I_b"] * qd[5] ** 2)
-    potential = 0.5 * (p["k_t1"] * ev["dt1"] ** 2 + p["k_t2"] * ev["dt2"] ** 2
-                       + p["k_s1"] * ev["ds1"] ** 2 + p["k_s2"] * ev["ds2"] ** 2)
-    potential = potential + _mount_potential(s.n_pad, mres[0], ev["d1"]) \
+    kinetic = 0.5 * (
+        p["m_u1"] * qd[0] ** 2
+        + p["m_u2"] * qd[1] ** 2
+        + p["m_s"] * qd[2] ** 2
+        + p["I_s"] * qd[3] ** 2
+        + p["m_b"] * qd[4] ** 2
+        + p["I_b"] * qd[5] ** 2
+    )
+    potential = 0.5 * (
+        p["k_t1"] * ev["dt1"] ** 2
+        + p["k_t2"] * ev["dt2"] ** 2
+        + p["k_s1"] * ev["ds1"] ** 2
+        + p["k_s2"] * ev["ds2"] ** 2
+    )
+    potential = (
+        potential
+        + _mount_potential(s.n_pad, mres[0], ev["d1"])
         + _mount_potential(s.n_pad, mres[1], ev["d2"])
+    )
     extra = yc[_N_CORE:]
     out = {key: extra[j] for j, key in enumerate(_AUDIT_KEYS)}
     out.update(kinetic=kinetic, potential=potential)
@@ -337,7 +429,13 @@ if __name__ == "__main__":
     t0 = time.perf_counter()
     r = simulate(t)
     print(f"semi-active, 20 km/h, 20 s: {time.perf_counter() - t0:.2f} s")
-    for key in ("battery.a", "battery.z", "mount.front.force", "mount.front.current",
-                "control.forceDemand", "control.rhoHat"):
+    for key in (
+        "battery.a",
+        "battery.z",
+        "mount.front.force",
+        "mount.front.current",
+        "control.forceDemand",
+        "control.rhoHat",
+    ):
         v = r[key]
         print(f"{key:28s} min {v.min():+.6e} max {v.max():+.6e} rms {np.sqrt(np.mean(v * v)):.6e}")

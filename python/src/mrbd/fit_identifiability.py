@@ -74,9 +74,13 @@ def fit_spread(params, draws, root, seed=11, **loop_kwargs):
     with tempfile.TemporaryDirectory() as tmp:
         tmp = Path(tmp)
         labels = [round(0.05 * (k + 1), 2) for k in range(draws)]
-        csv = fit_reference.synthetic_csv(tmp / "draws.csv", [(c, params) for c in labels], seed=seed, **loop_kwargs)
-        subprocess.run([str(exe), "--seed", "1", "--quiet", "--no-plots", "--out", str(tmp / "fit.json"), str(csv)],
-                       check=True)
+        csv = fit_reference.synthetic_csv(
+            tmp / "draws.csv", [(c, params) for c in labels], seed=seed, **loop_kwargs
+        )
+        subprocess.run(
+            [str(exe), "--seed", "1", "--quiet", "--no-plots", "--out", str(tmp / "fit.json"), str(csv)],
+            check=True,
+        )
         fits = json.loads((tmp / "fit.json").read_text())["fits"]
     found = np.array([[f["parameters_mm"][n] for n in JSON_NAMES] for f in fits])
     assert len(found) == draws, f"mrbd-fit fitted {len(found)} of {draws} records"
@@ -90,7 +94,12 @@ def percent(values):
 
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("--draws", type=int, default=0, help="also run mrbd-fit on this many noise draws of the 50 000-point loop")
+    ap.add_argument(
+        "--draws",
+        type=int,
+        default=0,
+        help="also run mrbd-fit on this many noise draws of the 50 000-point loop",
+    )
     ap.add_argument("--set", default="recovery set 2", choices=list(SETS), help="the set of the spread run")
     ap.add_argument("--root", default=None, help="the checkout that builds mrbd-fit (default: this one)")
     a = ap.parse_args(argv)
@@ -103,12 +112,19 @@ def main(argv=None):
     if a.draws:
         root = Path(a.root) if a.root else paths.require_checkout("the spread run (it builds mrbd-fit)")
         params = SETS[a.set]
-        print(f"mrbd-fit on {a.draws} noise draws of {a.set}, 50000 points (builds mrbd-fit, then fits; minutes) ...",
-              flush=True)
+        print(
+            f"mrbd-fit on {a.draws} noise draws of {a.set}, 50000 points (builds mrbd-fit, then fits; minutes) ...",
+            flush=True,
+        )
         spread, bias = fit_spread(params, a.draws, root, **LOOPS["50000 points"])
         bound = cramer_rao(params, **LOOPS["50000 points"])
-        result["spread"] = {"set": a.set, "draws": a.draws, "std": dict(zip(NAMES, spread.tolist())),
-                            "mean_error": dict(zip(NAMES, bias.tolist())), "cramer_rao": dict(zip(NAMES, bound.tolist()))}
+        result["spread"] = {
+            "set": a.set,
+            "draws": a.draws,
+            "std": dict(zip(NAMES, spread.tolist())),
+            "mean_error": dict(zip(NAMES, bias.tolist())),
+            "cramer_rao": dict(zip(NAMES, bound.tolist())),
+        }
         print(f"spread over {a.draws} draws: {percent(spread)}")
         print(f"mean error:          {percent(bias)}")
         print(f"Cramer-Rao bound:    {percent(bound)}")

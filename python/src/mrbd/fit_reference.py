@@ -86,7 +86,14 @@ def estimate(x, v, f, offset):
 def scipy_fit(x, v, f, start):
     """scipy least_squares (trust-region reflective) from the grid estimate, unbounded."""
     res = least_squares(
-        lambda p: f - model(p, x, v), start, method="trf", x_scale="jac", ftol=1e-15, xtol=1e-15, gtol=1e-15, max_nfev=10_000
+        lambda p: f - model(p, x, v),
+        start,
+        method="trf",
+        x_scale="jac",
+        ftol=1e-15,
+        xtol=1e-15,
+        gtol=1e-15,
+        max_nfev=10_000,
     )
     return res.x, rmse(res.x, x, v, f)
 
@@ -125,7 +132,10 @@ def pymoo_ga(x, v, f, lower, upper, seed, generations, ftol, stall=50):
             return 1.0 if done else 0.0
 
     algorithm = GA(
-        pop_size=100, crossover=SBX(eta=10, prob=0.8), mutation=PM(eta=20, prob=1.0, prob_var=0.1), eliminate_duplicates=True
+        pop_size=100,
+        crossover=SBX(eta=10, prob=0.8),
+        mutation=PM(eta=20, prob=1.0, prob_var=0.1),
+        eliminate_duplicates=True,
     )
     start = time.perf_counter()
     res = minimize(Fit(), algorithm, Stall(), seed=seed, verbose=False)
@@ -158,7 +168,11 @@ def mrbd_fit_command(root, profile="release"):
     import subprocess
     from pathlib import Path
 
-    subprocess.run(["cargo", "build", "-q", "--profile", profile, "-p", "mrbd-fit", "--bin", "mrbd-fit"], cwd=root, check=True)
+    subprocess.run(
+        ["cargo", "build", "-q", "--profile", profile, "-p", "mrbd-fit", "--bin", "mrbd-fit"],
+        cwd=root,
+        check=True,
+    )
     return Path(root) / "target" / ("release" if profile == "release" else "debug") / "mrbd-fit"
 
 
@@ -211,7 +225,14 @@ def main(argv=None):
             }
         result["fits"].append(entry)
         ga = entry.get("pymoo_ga")
-        print(f"{current} A: least_squares RMSE {r_lsq:.6f} N" + (f", pymoo GA {ga['rmse_n']:.6f} N in {ga['generations']} generations, {ga['wall_time_s']:.2f} s" if ga else ""))
+        print(
+            f"{current} A: least_squares RMSE {r_lsq:.6f} N"
+            + (
+                f", pymoo GA {ga['rmse_n']:.6f} N in {ga['generations']} generations, {ga['wall_time_s']:.2f} s"
+                if ga
+                else ""
+            )
+        )
     if a.out:
         with open(a.out, "w") as fh:
             json.dump(result, fh, indent=1)

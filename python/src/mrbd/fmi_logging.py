@@ -26,8 +26,12 @@ _SINKS = []
 
 
 def _dispatch(_env, instance_name, status, category, message):
-    entry = (instance_name.decode("utf-8", "replace"), status, category.decode("utf-8", "replace"),
-             message.decode("utf-8", "replace"))
+    entry = (
+        instance_name.decode("utf-8", "replace"),
+        status,
+        category.decode("utf-8", "replace"),
+        message.decode("utf-8", "replace"),
+    )
     MESSAGES.append(entry)
     for sink in list(_SINKS):
         sink(entry)

@@ -72,8 +72,12 @@ def co_simulation_with_held_inputs(path, stop, start, signals, unzipdir):
     md = read_model_description(str(path))
     by_name = {v.name: v for v in md.modelVariables}
     names = outputs_of(path)
-    slave = FMU2Slave(guid=md.guid, unzipDirectory=unzipdir, modelIdentifier=md.coSimulation.modelIdentifier,
-                      instanceName="cs-reference")
+    slave = FMU2Slave(
+        guid=md.guid,
+        unzipDirectory=unzipdir,
+        modelIdentifier=md.coSimulation.modelIdentifier,
+        instanceName="cs-reference",
+    )
     slave.instantiate(callbacks=fmi_logging.callbacks())
     slave.setupExperiment(startTime=0.0, stopTime=stop)
     for name, value in {**start, "solver.tolerance": CS_TOLERANCE}.items():
@@ -115,11 +119,23 @@ def both(path, stop, start, signals=None, unzipdir=None, me_path=None):
     # with fmpy's process-wide log proxy and then drops it (mrbd.fmi_logging).
     common = dict(stop_time=stop, output_interval=1e-3, output=names)
     if signals is None:
-        cs = simulate_fmu(str(path), fmi_type="CoSimulation", start_values={**start, "solver.tolerance": CS_TOLERANCE}, **common)
+        cs = simulate_fmu(
+            str(path),
+            fmi_type="CoSimulation",
+            start_values={**start, "solver.tolerance": CS_TOLERANCE},
+            **common,
+        )
     else:
         cs = co_simulation_with_held_inputs(path, stop, start, signals, unzipdir)
-    me = simulate_fmu(str(me_path or path), fmi_type="ModelExchange", solver="CVode", relative_tolerance=ME_RTOL,
-                      start_values=start, input=signals, **common)
+    me = simulate_fmu(
+        str(me_path or path),
+        fmi_type="ModelExchange",
+        solver="CVode",
+        relative_tolerance=ME_RTOL,
+        start_values=start,
+        input=signals,
+        **common,
+    )
     me = after_events(me)
     assert len(cs) == len(me) and np.allclose(cs["time"], me["time"], rtol=0, atol=1e-9)
     return cs, me, names
@@ -144,7 +160,9 @@ def sine(amplitude, hz, phase=0.0):
 
 
 def paper_cases():
-    return [(f"{k} km/h {m.replace('_', ' ')}", "MRBDHalfCar", 20.0, start_values(m, k), None) for k, m in PAPER]
+    return [
+        (f"{k} km/h {m.replace('_', ' ')}", "MRBDHalfCar", 20.0, start_values(m, k), None) for k, m in PAPER
+    ]
 
 
 def input_cases():
@@ -156,19 +174,36 @@ def input_cases():
     m, _ = sine(250.0, 1.7, 0.4)
     return [
         ("semi-active, 20 km/h", "MRBDHalfCar", 20.0, {"control.mode": 2}, None),
-        ("external road", "MRBDHalfCar", 5.0, {"road.source": 2},
-         {"road.front.z": front, "road.front.v": front_v, "road.rear.z": rear, "road.rear.v": rear_v}),
+        (
+            "external road",
+            "MRBDHalfCar",
+            5.0,
+            {"road.source": 2},
+            {"road.front.z": front, "road.front.v": front_v, "road.rear.z": rear, "road.rear.v": rear_v},
+        ),
         ("external current commands", "MRBDHalfCar", 5.0, {"control.mode": 3}, COMMANDS),
-        ("MRBDPack, passive, chassis input", "MRBDPack", 5.0, {"control.mode": 1},
-         {"chassis.z": z, "chassis.v": v, "chassis.theta": th, "chassis.omega": w}),
-        ("MRBDPack, semi-active, chassis input", "MRBDPack", 5.0, {"control.mode": 2},
-         {"chassis.z": z, "chassis.v": v, "chassis.theta": th, "chassis.omega": w}),
+        (
+            "MRBDPack, passive, chassis input",
+            "MRBDPack",
+            5.0,
+            {"control.mode": 1},
+            {"chassis.z": z, "chassis.v": v, "chassis.theta": th, "chassis.omega": w},
+        ),
+        (
+            "MRBDPack, semi-active, chassis input",
+            "MRBDPack",
+            5.0,
+            {"control.mode": 2},
+            {"chassis.z": z, "chassis.v": v, "chassis.theta": th, "chassis.omega": w},
+        ),
         ("HalfCarBody, pack loads", "HalfCarBody", 5.0, {}, {"pack.force": f, "pack.moment": m}),
     ]
 
 
-COMMANDS = {"mount.front.currentCommand": lambda t: 1.0 + 0.8 * np.sin(2 * np.pi * 1.3 * t),
-            "mount.rear.currentCommand": lambda t: 1.0 - 0.8 * np.cos(2 * np.pi * 0.7 * t)}
+COMMANDS = {
+    "mount.front.currentCommand": lambda t: 1.0 + 0.8 * np.sin(2 * np.pi * 1.3 * t),
+    "mount.rear.currentCommand": lambda t: 1.0 - 0.8 * np.cos(2 * np.pi * 0.7 * t),
+}
 
 
 def run_case(fmu_dir, unzip_root, case):

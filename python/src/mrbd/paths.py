@@ -36,8 +36,9 @@ def require_checkout(what: str) -> Path:
     """The checkout, or a CheckoutError saying that `what` needs one."""
     root = checkout()
     if root is None:
-        raise CheckoutError(f"{what} needs an mrbd-fmu checkout (it was run in {Path.cwd()}, "
-                            "which is not inside one)")
+        raise CheckoutError(
+            f"{what} needs an mrbd-fmu checkout (it was run in {Path.cwd()}, which is not inside one)"
+        )
     return root
 
 

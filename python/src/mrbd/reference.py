@@ -50,8 +50,7 @@ _MM_TO_SI = {"k0": 1000.0, "c0": 1000.0, "alpha": 1.0, "beta": 1000.0}
 
 
 def _converted(table, factors):
-    return {i: {name: value * factors[name] for name, value in row.items()}
-            for i, row in table.items()}
+    return {i: {name: value * factors[name] for name, value in row.items()} for i, row in table.items()}
 
 
 #: Parameter sets of docs/mre-mount.md, in SI (k0 N/m, c0 N*s/m, alpha N, beta 1/m),
@@ -66,13 +65,24 @@ PARAMETER_SETS = {
 I_MAX = 2.0  # A, top of the valid current range [0, I_MAX]
 
 _TABLE2 = {
-    "m_s": 850.0, "m_u1": 30.0, "m_u2": 30.0, "m_b": 200.0,        # kg
-    "r_f": 0.887, "r_r": 1.392, "l_f": 1.13, "l_r": 1.12,          # m
-    "r_1": 0.265, "r_2": 0.265,                                    # m
-    "k_s1": 16000.0, "k_s2": 16000.0,                              # N/m
-    "c_s1": 2500.0, "c_s2": 1500.0,                                # N*s/m
-    "k_t1": 90000.0, "k_t2": 160000.0,                             # N/m
-    "c_t1": 180.0, "c_t2": 130.0,                                  # N*s/m
+    "m_s": 850.0,
+    "m_u1": 30.0,
+    "m_u2": 30.0,
+    "m_b": 200.0,  # kg
+    "r_f": 0.887,
+    "r_r": 1.392,
+    "l_f": 1.13,
+    "l_r": 1.12,  # m
+    "r_1": 0.265,
+    "r_2": 0.265,  # m
+    "k_s1": 16000.0,
+    "k_s2": 16000.0,  # N/m
+    "c_s1": 2500.0,
+    "c_s2": 1500.0,  # N*s/m
+    "k_t1": 90000.0,
+    "k_t2": 160000.0,  # N/m
+    "c_t1": 180.0,
+    "c_t2": 130.0,  # N*s/m
 }
 
 #: Vehicle defaults: Table 2 plus the inertias of docs/parameters.md (kg*m^2).
@@ -80,20 +90,54 @@ _TABLE2 = {
 VEHICLE_DEFAULTS = dict(
     _TABLE2,
     I_s=_TABLE2["m_s"] * _TABLE2["l_f"] * _TABLE2["l_r"],
-    I_b=_TABLE2["m_b"] * (1.5 ** 2 + 0.2 ** 2) / 12.0,
+    I_b=_TABLE2["m_b"] * (1.5**2 + 0.2**2) / 12.0,
 )
 
-VEHICLE_KEYS = ("m_s", "m_u1", "m_u2", "m_b", "I_s", "I_b", "l_f", "l_r",
-                "r_f", "r_r", "r_1", "r_2", "k_s1", "k_s2", "c_s1", "c_s2",
-                "k_t1", "k_t2", "c_t1", "c_t2")
+VEHICLE_KEYS = (
+    "m_s",
+    "m_u1",
+    "m_u2",
+    "m_b",
+    "I_s",
+    "I_b",
+    "l_f",
+    "l_r",
+    "r_f",
+    "r_r",
+    "r_1",
+    "r_2",
+    "k_s1",
+    "k_s2",
+    "c_s1",
+    "c_s2",
+    "k_t1",
+    "k_t2",
+    "c_t1",
+    "c_t2",
+)
 
-OUTPUT_KEYS = ("time", "battery.z", "battery.v", "battery.a", "battery.theta",
-               "chassis.z", "chassis.a", "chassis.theta",
-               "wheel.front.z", "wheel.rear.z", "road.front.height", "road.rear.height",
-               "mount.front.deflection", "mount.rear.deflection",
-               "mount.front.force", "mount.rear.force",
-               "mount.front.current", "mount.rear.current",
-               "mount.power", "mount.energy")
+OUTPUT_KEYS = (
+    "time",
+    "battery.z",
+    "battery.v",
+    "battery.a",
+    "battery.theta",
+    "chassis.z",
+    "chassis.a",
+    "chassis.theta",
+    "wheel.front.z",
+    "wheel.rear.z",
+    "road.front.height",
+    "road.rear.height",
+    "mount.front.deflection",
+    "mount.rear.deflection",
+    "mount.front.force",
+    "mount.rear.force",
+    "mount.front.current",
+    "mount.rear.current",
+    "mount.power",
+    "mount.energy",
+)
 
 
 def with_overrides(defaults, overrides, what):
@@ -122,6 +166,7 @@ def battery_cg_on_chassis(par):
 # MRE element (docs/mre-mount.md)
 # --------------------------------------------------------------------------
 
+
 def mre_params(parameter_set: str, current: float) -> dict:
     """Per-pad MRE parameters at coil current `current` [A], in SI.
 
@@ -132,39 +177,40 @@ def mre_params(parameter_set: str, current: float) -> dict:
     try:
         table = PARAMETER_SETS[parameter_set]
     except KeyError:
-        raise ValueError(f"unknown parameter_set {parameter_set!r}; "
-                         f"choose from {sorted(PARAMETER_SETS)}") from None
+        raise ValueError(
+            f"unknown parameter_set {parameter_set!r}; choose from {sorted(PARAMETER_SETS)}"
+        ) from None
     current = float(current)
     if not 0.0 <= current <= I_MAX:
         raise ValueError(f"current {current} A outside the valid range [0, {I_MAX}] A")
     p1, p2 = table[1], table[2]
-    out = {name: p1[name] + (current - 1.0) * (p2[name] - p1[name])
-           for name in ("k0", "c0", "beta")}
+    out = {name: p1[name] + (current - 1.0) * (p2[name] - p1[name]) for name in ("k0", "c0", "beta")}
     exponent = math.log2(p2["alpha"] / p1["alpha"])
-    out["alpha"] = p1["alpha"] * current ** exponent if current > 0.0 else 0.0
+    out["alpha"] = p1["alpha"] * current**exponent if current > 0.0 else 0.0
     return out
 
 
 def mre_pad_force(delta, delta_dot, params):
     """Force of one pad [N] for deflection [m] and deflection rate [m/s]."""
-    return (params["k0"] * delta + params["c0"] * delta_dot
-            + params["alpha"] * np.sinh(params["beta"] * delta))
+    return params["k0"] * delta + params["c0"] * delta_dot + params["alpha"] * np.sinh(params["beta"] * delta)
 
 
 # --------------------------------------------------------------------------
 # Time-domain model
 # --------------------------------------------------------------------------
 
+
 @dataclass(frozen=True)
 class _Setup:
     """Everything that is constant over one simulation."""
+
     par: dict
-    mre: bool          # True: 6-DOF MRBD; False: 4-DOF bolted (WOMRBD)
+    mre: bool  # True: 6-DOF MRBD; False: 4-DOF bolted (WOMRBD)
     n_pad: float
-    amplitude: float   # m
+    amplitude: float  # m
     wavenumber: float  # 2*pi/wavelength, rad/m
-    speed: float       # m/s
-    x_b: float         # battery CG on the chassis (bolted), m
+    speed: float  # m/s
+    x_b: float  # battery CG on the chassis (bolted), m
     profile: object = None  # a mrbd.road profile instead of the sine above
 
     @property
@@ -226,10 +272,24 @@ def _evaluate(t, y, s, seg, xp):
     Fs1 = p["k_s1"] * ds1 + p["c_s1"] * ds1d
     Fs2 = p["k_s2"] * ds2 + p["c_s2"] * ds2d
 
-    out = {"zr1": zr1, "zr2": zr2, "vr1": vr1, "vr2": vr2,
-           "Ft1": Ft1, "Ft2": Ft2, "Fs1": Fs1, "Fs2": Fs2,
-           "dt1": dt1, "dt2": dt2, "dt1d": dt1d, "dt2d": dt2d,
-           "ds1": ds1, "ds2": ds2, "ds1d": ds1d, "ds2d": ds2d}
+    out = {
+        "zr1": zr1,
+        "zr2": zr2,
+        "vr1": vr1,
+        "vr2": vr2,
+        "Ft1": Ft1,
+        "Ft2": Ft2,
+        "Fs1": Fs1,
+        "Fs2": Fs2,
+        "dt1": dt1,
+        "dt2": dt2,
+        "dt1d": dt1d,
+        "dt2d": dt2d,
+        "ds1": ds1,
+        "ds2": ds2,
+        "ds1d": ds1d,
+        "ds2d": ds2d,
+    }
 
     au1 = (Ft1 - Fs1) / p["m_u1"]
     au2 = (Ft2 - Fs2) / p["m_u2"]
@@ -245,12 +305,18 @@ def _evaluate(t, y, s, seg, xp):
         F1 = s.n_pad * (m1["k0"] * d1 + m1["c0"] * d1d + m1["alpha"] * xp.sinh(m1["beta"] * d1))
         F2 = s.n_pad * (m2["k0"] * d2 + m2["c0"] * d2d + m2["alpha"] * xp.sinh(m2["beta"] * d2))
         as_ = (Fs1 + Fs2 - F1 - F2) / p["m_s"]
-        als = (-p["l_f"] * Fs1 + p["l_r"] * Fs2
-               - p["r_f"] * F1 - p["r_r"] * F2) / p["I_s"]
+        als = (-p["l_f"] * Fs1 + p["l_r"] * Fs2 - p["r_f"] * F1 - p["r_r"] * F2) / p["I_s"]
         ab = (F1 + F2) / p["m_b"]
         alb = (-p["r_1"] * F1 + p["r_2"] * F2) / p["I_b"]
-        out.update(d1=d1, d2=d2, d1d=d1d, d2d=d2d, F1=F1, F2=F2,
-                   P_mount=s.n_pad * (m1["c0"] * d1d * d1d + m2["c0"] * d2d * d2d))
+        out.update(
+            d1=d1,
+            d2=d2,
+            d1d=d1d,
+            d2d=d2d,
+            F1=F1,
+            F2=F2,
+            P_mount=s.n_pad * (m1["c0"] * d1d * d1d + m2["c0"] * d2d * d2d),
+        )
         acc = (au1, au2, as_, als, ab, alb)
     else:
         # Chassis + rigidly attached battery: coupled 2x2 mass matrix, solved
@@ -271,8 +337,7 @@ def _evaluate(t, y, s, seg, xp):
         F1 = (r2 * p["m_b"] * ab - p["I_b"] * alb) / (r1 + r2)
         F2 = (r1 * p["m_b"] * ab + p["I_b"] * alb) / (r1 + r2)
         zero = 0.0 * t
-        out.update(d1=zero, d2=zero, d1d=zero, d2d=zero, F1=F1, F2=F2,
-                   P_mount=zero)
+        out.update(d1=zero, d2=zero, d1d=zero, d2d=zero, F1=F1, F2=F2, P_mount=zero)
         acc = (au1, au2, as_, als)
     out["acc"] = acc
     out["ab"], out["alb"], out["as"], out["als"] = ab, alb, as_, als
@@ -292,7 +357,7 @@ def _rhs_factory(s, seg, audit):
     def rhs(t, y):
         yl = y.tolist()  # plain floats: much faster than numpy scalars here
         ev = _evaluate(t, yl, s, seg, math)
-        d = yl[n:2 * n] + list(ev["acc"])
+        d = yl[n : 2 * n] + list(ev["acc"])
         if s.mre:
             d.append(ev["P_mount"])
         if audit:
@@ -315,9 +380,16 @@ def _make_setup(speed, mount, n_pad, amplitude, wavelength, vehicle, road=None):
     if not n_pad > 0:
         raise ValueError("n_pad must be > 0")
     par = vehicle_params(vehicle)
-    return _Setup(par=par, mre=(mount == "mre"), n_pad=float(n_pad),
-                  amplitude=float(amplitude), wavenumber=2.0 * math.pi / wavelength,
-                  speed=speed, x_b=battery_cg_on_chassis(par), profile=road)
+    return _Setup(
+        par=par,
+        mre=(mount == "mre"),
+        n_pad=float(n_pad),
+        amplitude=float(amplitude),
+        wavenumber=2.0 * math.pi / wavelength,
+        speed=speed,
+        x_b=battery_cg_on_chassis(par),
+        profile=road,
+    )
 
 
 def _current_at(t, current, schedule):
@@ -329,8 +401,22 @@ def _current_at(t, current, schedule):
     return value
 
 
-def _integrate(t_eval, speed, mount, current, parameter_set, n_pad, amplitude,
-               wavelength, vehicle, current_schedule, rtol, atol, audit, road=None):
+def _integrate(
+    t_eval,
+    speed,
+    mount,
+    current,
+    parameter_set,
+    n_pad,
+    amplitude,
+    wavelength,
+    vehicle,
+    current_schedule,
+    rtol,
+    atol,
+    audit,
+    road=None,
+):
     """Integrate piecewise.
 
     Returns (setup, unique sorted times, states at them, segment of each
@@ -343,8 +429,7 @@ def _integrate(t_eval, speed, mount, current, parameter_set, n_pad, amplitude,
     if not np.all(np.isfinite(t_eval)) or t_eval.min() < 0.0:
         raise ValueError("t_eval must be finite and >= 0 s (the run starts at 0)")
 
-    schedule = sorted(((float(ts), float(c)) for ts, c in (current_schedule or [])),
-                      key=lambda pair: pair[0])
+    schedule = sorted(((float(ts), float(c)) for ts, c in (current_schedule or [])), key=lambda pair: pair[0])
     for c in [current] + [c for _, c in schedule]:
         mre_params(parameter_set, c)  # validates set name and current range
 
@@ -354,8 +439,11 @@ def _integrate(t_eval, speed, mount, current, parameter_set, n_pad, amplitude,
     breaks.add(t_entry)
     # A profile's kinks: each tyre's arrival at each breakpoint.
     lags = (0.0, s.wheelbase)
-    kinks = [] if road is None or s.speed == 0.0 else [
-        (b + lag) / s.speed for lag in lags for b in road.breakpoints if b + lag > 0.0]
+    kinks = (
+        []
+        if road is None or s.speed == 0.0
+        else [(b + lag) / s.speed for lag in lags for b in road.breakpoints if b + lag > 0.0]
+    )
     breaks.update(kinks)
     edges = [0.0] + sorted(b for b in breaks if 0.0 < b < t_end) + [t_end]
     if t_end > 0.0 and t_end in breaks:
@@ -373,14 +461,18 @@ def _integrate(t_eval, speed, mount, current, parameter_set, n_pad, amplitude,
         a, b = edges[i], edges[i + 1]
         last = i == len(edges) - 2
         cur = _current_at(a, current, schedule)
-        seg = {"rear_on": a >= t_entry, "current": cur,
-               "mre": mre_params(parameter_set, cur)}
+        seg = {"rear_on": a >= t_entry, "current": cur, "mre": mre_params(parameter_set, cur)}
         if road is not None:
             # Breakpoints passed by the segment's start, compared as times (the
             # very floats of the edges): behind the start, or arrived by a.
-            seg["pieces"] = tuple(sum(1 for b in road.breakpoints
-                                      if b + lag <= 0.0 or (s.speed > 0.0 and (b + lag) / s.speed <= a))
-                                  for lag in lags)
+            seg["pieces"] = tuple(
+                sum(
+                    1
+                    for b in road.breakpoints
+                    if b + lag <= 0.0 or (s.speed > 0.0 and (b + lag) / s.speed <= a)
+                )
+                for lag in lags
+            )
         # A point on a boundary belongs to the later segment (right-continuous
         # inputs), except the final time.
         mask = (uniq >= a) & ((uniq <= b) if last else (uniq < b))
@@ -392,11 +484,12 @@ def _integrate(t_eval, speed, mount, current, parameter_set, n_pad, amplitude,
             continue
         pts = uniq[idx]
         te = pts if (pts.size and pts[-1] == b) else np.append(pts, b)
-        sol = solve_ivp(_rhs_factory(s, seg, audit), (a, b), y0, method="DOP853",
-                        t_eval=te, rtol=rtol, atol=atol)
+        sol = solve_ivp(
+            _rhs_factory(s, seg, audit), (a, b), y0, method="DOP853", t_eval=te, rtol=rtol, atol=atol
+        )
         if sol.status != 0:
             raise RuntimeError(f"integration failed on [{a}, {b}]: {sol.message}")
-        y_out[:, idx] = sol.y[:, :idx.size]
+        y_out[:, idx] = sol.y[:, : idx.size]
         y0 = sol.y[:, -1].copy()
 
     return s, uniq, y_out, seg_of_point, inverse
@@ -415,9 +508,21 @@ def _post_process(s, times, y, segs):
     return results
 
 
-def simulate(t_eval, speed=20 / 3.6, mount="mre", current=2.0,
-             parameter_set="optimized", n_pad=2, amplitude=0.035, wavelength=2.0,
-             vehicle=None, current_schedule=None, rtol=1e-11, atol=1e-13, road=None):
+def simulate(
+    t_eval,
+    speed=20 / 3.6,
+    mount="mre",
+    current=2.0,
+    parameter_set="optimized",
+    n_pad=2,
+    amplitude=0.035,
+    wavelength=2.0,
+    vehicle=None,
+    current_schedule=None,
+    rtol=1e-11,
+    atol=1e-13,
+    road=None,
+):
     """Time response over the sinusoidal road (docs/model.md, docs/road.md),
     or over `road`, a profile of mrbd.road (Sine, Iso8608, Bump) instead.
 
@@ -430,8 +535,21 @@ def simulate(t_eval, speed=20 / 3.6, mount="mre", current=2.0,
     power in W, energy in J.
     """
     s, uniq, y, segs, inverse = _integrate(
-        t_eval, speed, mount, current, parameter_set, n_pad, amplitude,
-        wavelength, vehicle, current_schedule, rtol, atol, audit=False, road=road)
+        t_eval,
+        speed,
+        mount,
+        current,
+        parameter_set,
+        n_pad,
+        amplitude,
+        wavelength,
+        vehicle,
+        current_schedule,
+        rtol,
+        atol,
+        audit=False,
+        road=road,
+    )
     nu = uniq.size
     cols_out = {key: np.zeros(nu) for key in OUTPUT_KEYS}
     cols_out["time"] = uniq.copy()
@@ -457,15 +575,25 @@ def _output_values(s, yc, ev, seg):
         cur = np.zeros(shape)
         energy = np.zeros(shape)
     return {
-        "battery.z": zb, "battery.v": vb, "battery.a": ev["ab"],
+        "battery.z": zb,
+        "battery.v": vb,
+        "battery.a": ev["ab"],
         "battery.theta": thb,
-        "chassis.z": yc[2], "chassis.a": ev["as"], "chassis.theta": yc[3],
-        "wheel.front.z": yc[0], "wheel.rear.z": yc[1],
-        "road.front.height": ev["zr1"], "road.rear.height": ev["zr2"],
-        "mount.front.deflection": ev["d1"], "mount.rear.deflection": ev["d2"],
-        "mount.front.force": ev["F1"], "mount.rear.force": ev["F2"],
-        "mount.front.current": cur, "mount.rear.current": cur,
-        "mount.power": ev["P_mount"], "mount.energy": energy,
+        "chassis.z": yc[2],
+        "chassis.a": ev["as"],
+        "chassis.theta": yc[3],
+        "wheel.front.z": yc[0],
+        "wheel.rear.z": yc[1],
+        "road.front.height": ev["zr1"],
+        "road.rear.height": ev["zr2"],
+        "mount.front.deflection": ev["d1"],
+        "mount.rear.deflection": ev["d2"],
+        "mount.front.force": ev["F1"],
+        "mount.rear.force": ev["F2"],
+        "mount.front.current": cur,
+        "mount.rear.current": cur,
+        "mount.power": ev["P_mount"],
+        "mount.energy": energy,
     }
 
 
@@ -481,9 +609,19 @@ def energy_budget(t_eval, **kwargs):
     current_schedule the balance jumps at each switch (stiffness changes at
     fixed deflection); use it with a constant current.
     """
-    args = dict(speed=20 / 3.6, mount="mre", current=2.0, parameter_set="optimized",
-                n_pad=2, amplitude=0.035, wavelength=2.0, vehicle=None,
-                current_schedule=None, rtol=1e-11, atol=1e-13)
+    args = dict(
+        speed=20 / 3.6,
+        mount="mre",
+        current=2.0,
+        parameter_set="optimized",
+        n_pad=2,
+        amplitude=0.035,
+        wavelength=2.0,
+        vehicle=None,
+        current_schedule=None,
+        rtol=1e-11,
+        atol=1e-13,
+    )
     unknown = set(kwargs) - set(args)
     if unknown:
         raise TypeError(f"unexpected argument(s) {sorted(unknown)}")
@@ -491,42 +629,61 @@ def energy_budget(t_eval, **kwargs):
     s, uniq, y, segs, inverse = _integrate(t_eval, audit=True, **args)
     p = s.par
     n = s.ndof
-    out = {key: np.zeros(uniq.size) for key in
-           ("road_work", "kinetic", "potential", "dissipated_tyre",
-            "dissipated_suspension", "dissipated_mount")}
+    out = {
+        key: np.zeros(uniq.size)
+        for key in (
+            "road_work",
+            "kinetic",
+            "potential",
+            "dissipated_tyre",
+            "dissipated_suspension",
+            "dissipated_mount",
+        )
+    }
     for cols, ev, seg in _post_process(s, uniq, y, segs).values():
         yc = y[:, cols]
-        qd = yc[n:2 * n]
-        pot = 0.5 * (p["k_t1"] * ev["dt1"] ** 2 + p["k_t2"] * ev["dt2"] ** 2
-                     + p["k_s1"] * ev["ds1"] ** 2 + p["k_s2"] * ev["ds2"] ** 2)
+        qd = yc[n : 2 * n]
+        pot = 0.5 * (
+            p["k_t1"] * ev["dt1"] ** 2
+            + p["k_t2"] * ev["dt2"] ** 2
+            + p["k_s1"] * ev["ds1"] ** 2
+            + p["k_s2"] * ev["ds2"] ** 2
+        )
         kin = 0.5 * (p["m_u1"] * qd[0] ** 2 + p["m_u2"] * qd[1] ** 2)
         if s.mre:
-            kin += 0.5 * (p["m_s"] * qd[2] ** 2 + p["I_s"] * qd[3] ** 2
-                          + p["m_b"] * qd[4] ** 2 + p["I_b"] * qd[5] ** 2)
+            kin += 0.5 * (
+                p["m_s"] * qd[2] ** 2 + p["I_s"] * qd[3] ** 2 + p["m_b"] * qd[4] ** 2 + p["I_b"] * qd[5] ** 2
+            )
             m = seg["mre"]
             for d in (ev["d1"], ev["d2"]):
                 # alpha*(cosh(bd)-1)/b written as 2*sinh^2(bd/2) to avoid cancellation.
                 sinh_pot = (2.0 * m["alpha"] / m["beta"]) * np.sinh(m["beta"] * d / 2) ** 2
-                pot += s.n_pad * (0.5 * m["k0"] * d ** 2 + sinh_pot)
+                pot += s.n_pad * (0.5 * m["k0"] * d**2 + sinh_pot)
             e_mount = yc[2 * n]
-            extra = yc[2 * n + 1:]
+            extra = yc[2 * n + 1 :]
         else:
             # Kinetic energy written body by body (not via the lumped matrix)
             # so the audit also checks the bolted mass matrix.
             vb = qd[2] - s.x_b * qd[3]
-            kin += 0.5 * (p["m_s"] * qd[2] ** 2 + p["I_s"] * qd[3] ** 2
-                          + p["m_b"] * vb ** 2 + p["I_b"] * qd[3] ** 2)
+            kin += 0.5 * (
+                p["m_s"] * qd[2] ** 2 + p["I_s"] * qd[3] ** 2 + p["m_b"] * vb**2 + p["I_b"] * qd[3] ** 2
+            )
             e_mount = np.zeros(cols.size)
-            extra = yc[2 * n:]
+            extra = yc[2 * n :]
         out["road_work"][cols] = extra[0]
         out["dissipated_tyre"][cols] = extra[1]
         out["dissipated_suspension"][cols] = extra[2]
         out["dissipated_mount"][cols] = e_mount
         out["kinetic"][cols] = kin
         out["potential"][cols] = pot
-    out["residual"] = (out["road_work"] - out["kinetic"] - out["potential"]
-                       - out["dissipated_tyre"] - out["dissipated_suspension"]
-                       - out["dissipated_mount"])
+    out["residual"] = (
+        out["road_work"]
+        - out["kinetic"]
+        - out["potential"]
+        - out["dissipated_tyre"]
+        - out["dissipated_suspension"]
+        - out["dissipated_mount"]
+    )
     return {key: val[inverse] for key, val in out.items()}
 
 
@@ -534,8 +691,8 @@ def energy_budget(t_eval, **kwargs):
 # Linear analysis (docs/linear-analysis.md)
 # --------------------------------------------------------------------------
 
-def linear_matrices(mount="mre", current=2.0, parameter_set="optimized", n_pad=2,
-                    vehicle=None):
+
+def linear_matrices(mount="mre", current=2.0, parameter_set="optimized", n_pad=2, vehicle=None):
     """Linearised M [kg, kg*m, kg*m^2], C [N*s/m ...], K [N/m ...].
 
     DOF order [z_u1, z_u2, z_s, theta_s, z_b, theta_b] (first four for
@@ -557,8 +714,8 @@ def linear_matrices(mount="mre", current=2.0, parameter_set="optimized", n_pad=2
         C[:, :] += c * np.outer(a, a)
 
     # Deflection gradients over [z_u1, z_u2, z_s, th_s, z_b, th_b] (truncated).
-    add(p["k_t1"], p["c_t1"], [-1, 0, 0, 0, 0, 0][:n])       # z_r1 - z_u1
-    add(p["k_t2"], p["c_t2"], [0, -1, 0, 0, 0, 0][:n])       # z_r2 - z_u2
+    add(p["k_t1"], p["c_t1"], [-1, 0, 0, 0, 0, 0][:n])  # z_r1 - z_u1
+    add(p["k_t2"], p["c_t2"], [0, -1, 0, 0, 0, 0][:n])  # z_r2 - z_u2
     add(p["k_s1"], p["c_s1"], [1, 0, -1, p["l_f"], 0, 0][:n])
     add(p["k_s2"], p["c_s2"], [0, 1, -1, -p["l_r"], 0, 0][:n])
     M[0, 0], M[1, 1] = p["m_u1"], p["m_u2"]
@@ -591,8 +748,9 @@ def _road_input(f_hz, speed, vehicle, n):
     return w, B, p
 
 
-def frequency_response(f_hz, speed, mount="mre", current=2.0,
-                       parameter_set="optimized", n_pad=2, vehicle=None):
+def frequency_response(
+    f_hz, speed, mount="mre", current=2.0, parameter_set="optimized", n_pad=2, vehicle=None
+):
     """Complex battery heave Z_b [m per m of road amplitude] at f_hz [Hz].
 
     Front input Z_r1 = 1, rear Z_r2 = exp(-j w L / v) (speed in m/s). The
@@ -604,7 +762,7 @@ def frequency_response(f_hz, speed, mount="mre", current=2.0,
     w, B, p = _road_input(f_hz, speed, vehicle, n)
     zb = np.empty(w.size, dtype=complex)
     for i, wi in enumerate(w):
-        Z = np.linalg.solve(-wi ** 2 * M + 1j * wi * C + K, B[:, i])
+        Z = np.linalg.solve(-(wi**2) * M + 1j * wi * C + K, B[:, i])
         zb[i] = Z[4] if n == 6 else Z[2] - battery_cg_on_chassis(p) * Z[3]
     return zb if np.ndim(f_hz) else zb[0]
 
@@ -614,8 +772,7 @@ def transmissibility(f_hz, speed, **kwargs):
     return np.abs(frequency_response(f_hz, speed, **kwargs)) / math.sqrt(2.0)
 
 
-def modal_analysis(mount="mre", current=2.0, parameter_set="optimized", n_pad=2,
-                   vehicle=None):
+def modal_analysis(mount="mre", current=2.0, parameter_set="optimized", n_pad=2, vehicle=None):
     """Undamped natural frequencies f_n [Hz] (ascending) and damping ratios.
 
     zeta = -Re(s)/|s| from the first-order state matrix; each damped mode is
@@ -635,7 +792,8 @@ def modal_analysis(mount="mre", current=2.0, parameter_set="optimized", n_pad=2,
         raise RuntimeError("overdamped modes present; matching not implemented")
     mac = np.abs(phi.T @ M @ shapes) ** 2 / (
         np.einsum("ij,ij->j", phi, M @ phi)[:, None]
-        * np.real(np.einsum("ij,ij->j", shapes.conj(), M @ shapes))[None, :])
+        * np.real(np.einsum("ij,ij->j", shapes.conj(), M @ shapes))[None, :]
+    )
     rows, cols = linear_sum_assignment(-mac)
     order = cols[np.argsort(rows)]
     s = s[order]
@@ -647,14 +805,14 @@ def modal_analysis(mount="mre", current=2.0, parameter_set="optimized", n_pad=2,
 if __name__ == "__main__":
     t = np.arange(20001) * 1e-3  # 0 .. 20 s at 1 ms, exact grid points
     t0 = _time.perf_counter()
-    res = simulate(t, speed=20 / 3.6, mount="mre", current=2.0,
-                   parameter_set="optimized")
+    res = simulate(t, speed=20 / 3.6, mount="mre", current=2.0, parameter_set="optimized")
     runtime = _time.perf_counter() - t0
     print("20 km/h, mre, 2 A, optimized, A = 0.035 m, lambda = 2 m")
-    print(f"{'t [s]':>6} {'battery.z [m]':>22} {'battery.a [m/s^2]':>22} "
-          f"{'mount.front.force [N]':>24}")
+    print(f"{'t [s]':>6} {'battery.z [m]':>22} {'battery.a [m/s^2]':>22} {'mount.front.force [N]':>24}")
     for ti in (1.0, 2.0, 5.0, 10.0):
         i = int(round(ti * 1000))
-        print(f"{t[i]:6.1f} {res['battery.z'][i]:22.12e} {res['battery.a'][i]:22.12e} "
-              f"{res['mount.front.force'][i]:24.12e}")
+        print(
+            f"{t[i]:6.1f} {res['battery.z'][i]:22.12e} {res['battery.a'][i]:22.12e} "
+            f"{res['mount.front.force'][i]:24.12e}"
+        )
     print(f"runtime of one 20 s simulation (20001 output points): {runtime:.3f} s")

@@ -49,8 +49,10 @@ def main(argv=None):
     result = default_experiment()
     path = args.out / FILE_NAME
     write(result, path)
-    print(f"reference_results: wrote {path} ({len(result['time'])} rows) in {time.perf_counter() - t0:.1f} s",
-          file=sys.stderr)
+    print(
+        f"reference_results: wrote {path} ({len(result['time'])} rows) in {time.perf_counter() - t0:.1f} s",
+        file=sys.stderr,
+    )
     return 0
 
 

@@ -30,7 +30,7 @@ def iso_class_gd0(name):
     index = CLASSES.index(name.upper()) if isinstance(name, str) else int(name) - 1
     if not 0 <= index < len(CLASSES):
         raise ValueError(f"ISO 8608 class {name!r} is not A..H (1..8)")
-    return 16e-6 * 4.0 ** index
+    return 16e-6 * 4.0**index
 
 
 def class_line(n, gd0, waviness=2.0):
@@ -85,7 +85,7 @@ class Iso8608:
         self.n = np.sqrt(edges[1:] * edges[:-1])
         self.amplitude = np.sqrt(2.0 * power)
         stream = splitmix64(int(seed))
-        self.phase = np.array([2.0 * math.pi * ((next(stream) >> 11) * 2.0 ** -53) for _ in range(count)])
+        self.phase = np.array([2.0 * math.pi * ((next(stream) >> 11) * 2.0**-53) for _ in range(count)])
         self.k = 2.0 * math.pi * self.n
         self.offset = float(np.sum(self.amplitude * np.cos(self.phase)))
 
@@ -141,6 +141,6 @@ def third_octave_psd(z, dx, segment, gd0, n_min=0.011, n_max=2.83, lines=193):
     for lo, hi in zip(edges[:-1], edges[1:]):
         inside = (n >= lo) & (n < hi)
         measured.append(psd[inside].sum() * (n[1] - n[0]) / (hi - lo))
-        expected.append(gd0 * N0 ** 2 * (1.0 / lo - 1.0 / hi) / (hi - lo))
+        expected.append(gd0 * N0**2 * (1.0 / lo - 1.0 / hi) / (hi - lo))
         centres.append(math.sqrt(lo * hi))
     return np.array(centres), np.array(measured), np.array(expected)

@@ -60,10 +60,12 @@ PSD_FMAX = 50.0
 
 def welch_settings_text(fs=1000.0, nperseg=WELCH_NPERSEG) -> str:
     """One sentence describing the Welch settings, for the report."""
-    return (f"scipy.signal.welch, one-sided density, {WELCH_WINDOW} window, "
-            f"nperseg = {nperseg} samples ({nperseg / fs:g} s at {fs:g} Hz, resolution "
-            f"{fs / nperseg:.3f} Hz), {WELCH_OVERLAP:.0%} overlap, mean removed per segment; "
-            "the whole record is used, start-up transient included")
+    return (
+        f"scipy.signal.welch, one-sided density, {WELCH_WINDOW} window, "
+        f"nperseg = {nperseg} samples ({nperseg / fs:g} s at {fs:g} Hz, resolution "
+        f"{fs / nperseg:.3f} Hz), {WELCH_OVERLAP:.0%} overlap, mean removed per segment; "
+        "the whole record is used, start-up transient included"
+    )
 
 
 def sample_rate(time) -> float:
@@ -90,9 +92,16 @@ def psd(signal, fs, nperseg=WELCH_NPERSEG):
     if x.ndim != 1 or x.size < 8:
         raise ValueError("signal must be a 1-D array of at least 8 samples")
     n = min(int(nperseg), x.size)
-    return welch(x, fs=fs, window=WELCH_WINDOW, nperseg=n,
-                 noverlap=int(n * WELCH_OVERLAP), detrend=WELCH_DETREND,
-                 scaling="density", return_onesided=True)
+    return welch(
+        x,
+        fs=fs,
+        window=WELCH_WINDOW,
+        nperseg=n,
+        noverlap=int(n * WELCH_OVERLAP),
+        detrend=WELCH_DETREND,
+        scaling="density",
+        return_onesided=True,
+    )
 
 
 def to_db(S, ref=1.0):
@@ -161,8 +170,9 @@ def dissipated_energy(time, power=None, energy=None) -> dict:
     return out
 
 
-def energy_balance(time, signal, power=None, energy=None, signal_unit="m/s^2",
-                   fmax=PSD_FMAX, nperseg=WELCH_NPERSEG) -> dict:
+def energy_balance(
+    time, signal, power=None, energy=None, signal_unit="m/s^2", fmax=PSD_FMAX, nperseg=WELCH_NPERSEG
+) -> dict:
     """The paper's Eq. 55-57 evaluated on one run.
 
     time [s], signal: battery acceleration [m/s^2] or displacement [m];
@@ -181,13 +191,18 @@ def energy_balance(time, signal, power=None, energy=None, signal_unit="m/s^2",
     dis = dissipated_energy(time, power, energy)
     u2 = f"({signal_unit})^2"
     return {
-        "E_dis": dis["value"], "E_dis_trapezoid": dis["trapezoid"],
-        "E_total": e_total, "E_trans": e_total - dis["value"],
+        "E_dis": dis["value"],
+        "E_dis_trapezoid": dis["trapezoid"],
+        "E_total": e_total,
+        "E_trans": e_total - dis["value"],
         "psd_peak": psd_peak(f, S, 0.0, fmax),
         "variance": float(np.var(np.asarray(signal, dtype=float))),
-        "units": {"E_dis": "J", "E_total": u2,
-                  "E_trans": f"{u2} - J (mixed units: not a physical quantity)",
-                  "psd_peak": f"dB re 1 {u2}/Hz"},
+        "units": {
+            "E_dis": "J",
+            "E_total": u2,
+            "E_trans": f"{u2} - J (mixed units: not a physical quantity)",
+            "psd_peak": f"dB re 1 {u2}/Hz",
+        },
     }
 
 
@@ -200,8 +215,7 @@ def force_velocity_peaks(velocity, force) -> dict:
     v = np.asarray(velocity, dtype=float)
     F = np.asarray(force, dtype=float)
     i_max, i_min = int(np.argmax(F)), int(np.argmin(F))
-    return {"restore": (float(v[i_max]), float(F[i_max])),
-            "compress": (float(v[i_min]), float(F[i_min]))}
+    return {"restore": (float(v[i_max]), float(F[i_max])), "compress": (float(v[i_min]), float(F[i_min]))}
 
 
 def local_maxima(f, T, fmin, fmax, rel_prominence=0.01):
@@ -233,9 +247,11 @@ def transmissibility_peaks(f, T, bands=None) -> dict:
     for name, (lo, hi) in bands.items():
         keep = np.nonzero((f >= lo) & (f <= hi))[0]
         i = keep[np.argmax(T[keep])]
-        out[name] = {"peaks": local_maxima(f, T, lo, hi),
-                     "max": (float(f[i]), float(T[i])),
-                     "max_at_edge": bool(i in (keep[0], keep[-1]))}
+        out[name] = {
+            "peaks": local_maxima(f, T, lo, hi),
+            "max": (float(f[i]), float(T[i])),
+            "max_at_edge": bool(i in (keep[0], keep[-1])),
+        }
     return out
 
 

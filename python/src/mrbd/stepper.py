@@ -46,8 +46,7 @@ class StepperUnavailable(RuntimeError):
 
 
 class _RunOutcome(ctypes.Structure):
-    _fields_ = [("rows", ctypes.c_size_t), ("status", ctypes.c_int),
-                ("failed_call", ctypes.c_int)]
+    _fields_ = [("rows", ctypes.c_size_t), ("status", ctypes.c_int), ("failed_call", ctypes.c_int)]
 
 
 @functools.lru_cache(maxsize=1)
@@ -58,26 +57,35 @@ def library():
         raise StepperUnavailable(
             "mrbd's compiled stepping loop (mrbd/_stepper) is not installed: install the mrbd "
             "wheel, or the package from a checkout with `pip install -e python/` (needs cargo); "
-            "mrbd-sweep --runner fmpy runs without it")
+            "mrbd-sweep --runner fmpy runs without it"
+        )
     lib = ctypes.CDLL(spec.origin)
     lib.mrbd_stepper_abi_version.restype = ctypes.c_uint
     lib.mrbd_stepper_abi_version.argtypes = []
     found = lib.mrbd_stepper_abi_version()
     if found != ABI_VERSION:
-        raise StepperUnavailable(f"{spec.origin} speaks stepper ABI {found}, this module "
-                                 f"{ABI_VERSION}: reinstall the mrbd package")
+        raise StepperUnavailable(
+            f"{spec.origin} speaks stepper ABI {found}, this module {ABI_VERSION}: reinstall the mrbd package"
+        )
     lib.mrbd_stepper_run.restype = ctypes.c_int
     lib.mrbd_stepper_run.argtypes = [
-        ctypes.c_void_p, ctypes.c_void_p, ctypes.c_void_p,       # do_step, get_real, component
-        ctypes.c_void_p, ctypes.c_size_t,                        # times, n_times
-        ctypes.c_void_p, ctypes.c_size_t,                        # vrs, n_vr
-        ctypes.c_void_p, ctypes.POINTER(_RunOutcome)]            # values, outcome
+        ctypes.c_void_p,
+        ctypes.c_void_p,
+        ctypes.c_void_p,  # do_step, get_real, component
+        ctypes.c_void_p,
+        ctypes.c_size_t,  # times, n_times
+        ctypes.c_void_p,
+        ctypes.c_size_t,  # vrs, n_vr
+        ctypes.c_void_p,
+        ctypes.POINTER(_RunOutcome),
+    ]  # values, outcome
     return lib
 
 
 @functools.lru_cache(maxsize=64)
-def communication_points(start_time: float, stop_time: float, interval: float,
-                         variable_step: bool) -> np.ndarray:
+def communication_points(
+    start_time: float, stop_time: float, interval: float, variable_step: bool
+) -> np.ndarray:
     """The points fmpy's simulate_fmu steps a Co-Simulation FMU through (no
     inputs): start + n·interval while it does not pass the stop time (to
     math.isclose), then the stop time itself if the FMU can take a shorter
@@ -124,8 +132,11 @@ class CosimStepper:
         self.variables = {v.name: v for v in model_description.modelVariables}
         self.variable_step = bool(model_description.coSimulation.canHandleVariableCommunicationStepSize)
         experiment = model_description.defaultExperiment
-        self.tolerance = (float(experiment.tolerance)
-                          if experiment is not None and experiment.tolerance is not None else None)
+        self.tolerance = (
+            float(experiment.tolerance)
+            if experiment is not None and experiment.tolerance is not None
+            else None
+        )
         self._local = threading.local()
         self._slaves = []  # every thread's FMU2Slave, for close()
         self._slaves_lock = threading.Lock()
@@ -136,9 +147,12 @@ class CosimStepper:
 
         slave = getattr(self._local, "slave", None)
         if slave is None:
-            slave = FMU2Slave(guid=self.md.guid, unzipDirectory=self.unzipdir,
-                              modelIdentifier=self.md.coSimulation.modelIdentifier,
-                              instanceName="mrbd-stepper")
+            slave = FMU2Slave(
+                guid=self.md.guid,
+                unzipDirectory=self.unzipdir,
+                modelIdentifier=self.md.coSimulation.modelIdentifier,
+                instanceName="mrbd-stepper",
+            )
             self._local.slave = slave
             with self._slaves_lock:
                 self._slaves.append(slave)
@@ -161,13 +175,19 @@ class CosimStepper:
             if v is None:
                 raise ValueError(f"{name!r} is not a variable of {self.md.modelName}")
             if v.type != "Real":
-                raise ValueError(f"{name!r} is of type {v.type}; the stepper records Real "
-                                 "variables only")
+                raise ValueError(f"{name!r} is of type {v.type}; the stepper records Real variables only")
             vrs.append(v.valueReference)
         return np.array(vrs, dtype=np.uint32)
 
-    def simulate(self, start_values: dict, stop_time: float, output_interval: float, outputs,
-                 instance_name: str = "mrbd-stepper", start_time: float = 0.0) -> Run:
+    def simulate(
+        self,
+        start_values: dict,
+        stop_time: float,
+        output_interval: float,
+        outputs,
+        instance_name: str = "mrbd-stepper",
+        start_time: float = 0.0,
+    ) -> Run:
         """One run from start_time to stop_time, outputs recorded at every
         communication point (the first included), as fmpy.simulate_fmu(...,
         start_values=..., output=outputs, output_interval=...) would.
@@ -175,41 +195,55 @@ class CosimStepper:
         Raises fmpy's FMICallException (with the FMU's status) when an FMI call
         fails, and Exception for start values that cannot be set, as simulate_fmu does."""
         from fmpy.fmi1 import FMICallException
-        from fmpy.simulation import (apply_start_values, settable_in_initialization_mode,
-                                     settable_in_instantiated)
+        from fmpy.simulation import (
+            apply_start_values,
+            settable_in_initialization_mode,
+            settable_in_instantiated,
+        )
 
         outputs = list(outputs)
         vrs = self.value_references(outputs)
-        times = communication_points(float(start_time), float(stop_time), float(output_interval),
-                                     self.variable_step)
+        times = communication_points(
+            float(start_time), float(stop_time), float(output_interval), self.variable_step
+        )
         # Column-major (one contiguous series per output), as the loop writes it.
         values = np.empty((len(outputs), times.size), dtype=np.float64)
         slave = self._slave()
         slave.instanceName = instance_name
         slave.instantiate(callbacks=fmi_logging.callbacks())
         try:
-            slave.setupExperiment(tolerance=self.tolerance, startTime=float(start_time),
-                                  stopTime=float(stop_time))
+            slave.setupExperiment(
+                tolerance=self.tolerance, startTime=float(start_time), stopTime=float(stop_time)
+            )
             rest = apply_start_values(slave, self.md, dict(start_values), settable=settable_in_instantiated)
             slave.enterInitializationMode()
             rest = apply_start_values(slave, self.md, rest, settable=settable_in_initialization_mode)
             slave.exitInitializationMode()
             if rest:
-                raise Exception("The start values for the following variables could not be set: "
-                                + ", ".join(rest))
+                raise Exception(
+                    "The start values for the following variables could not be set: " + ", ".join(rest)
+                )
             outcome = _RunOutcome()
             cpu0 = time.thread_time()
             rc = self._lib.mrbd_stepper_run(
-                self._local.do_step, self._local.get_real, slave.component,
-                times.ctypes.data, times.size, vrs.ctypes.data, vrs.size, values.ctypes.data,
-                ctypes.byref(outcome))
+                self._local.do_step,
+                self._local.get_real,
+                slave.component,
+                times.ctypes.data,
+                times.size,
+                vrs.ctypes.data,
+                vrs.size,
+                values.ctypes.data,
+                ctypes.byref(outcome),
+            )
             fmu_cpu_s = time.thread_time() - cpu0
             if rc != 0 or outcome.failed_call:
                 # Any status above fmi2Warning ends the run as an error, fmi2Discard
                 # included (simulate_fmu would stop early if the FMU also reported
                 # fmi2Terminated; MRBDHalfCar never discards a step).
-                raise FMICallException(function=FAILED_CALL.get(outcome.failed_call, "?"),
-                                       status=outcome.status)
+                raise FMICallException(
+                    function=FAILED_CALL.get(outcome.failed_call, "?"), status=outcome.status
+                )
             slave.terminate()
         finally:
             slave.fmi2FreeInstance(slave.component)

@@ -43,8 +43,10 @@ def reference(cache_dir):
 
 def errors(reference_outputs, outputs):
     """{name: max abs error / peak} for each compared output; outputs maps names to arrays."""
-    return {name: float(np.max(np.abs(np.asarray(outputs[name]) - r)) / np.max(np.abs(r)))
-            for name, r in reference_outputs.items()}
+    return {
+        name: float(np.max(np.abs(np.asarray(outputs[name]) - r)) / np.max(np.abs(r)))
+        for name, r in reference_outputs.items()
+    }
 
 
 def at_most(errs, target):

@@ -48,23 +48,25 @@ def case_costs(fmu, study):
     from mrbd.sweep.worker import simulate_case
 
     md = fmpy.read_model_description(str(fmu))
-    case = next(c for c in study.cases(md)
-                if all(c.params.get(k) == v for k, v in CASE.items()))
+    case = next(c for c in study.cases(md) if all(c.params.get(k) == v for k, v in CASE.items()))
     settings = study.settings()
     out, metrics = {}, {}
     with tempfile.TemporaryDirectory(prefix="mrbd_case_cost_") as tmp:
         unzipdir = fmpy.extract(str(fmu), unzipdir=tmp)
         for runner, repeats in REPEATS.items():
             simulate_case(unzipdir, md, case.to_dict(), settings, runner=runner)  # warm-up
-            rows = [simulate_case(unzipdir, md, case.to_dict(), settings, runner=runner)
-                    for _ in range(repeats)]
+            rows = [
+                simulate_case(unzipdir, md, case.to_dict(), settings, runner=runner) for _ in range(repeats)
+            ]
             bad = [r["error"] for r in rows if r["status"] != "ok"]
             if bad:
                 raise RuntimeError(f"the {runner} runner failed: {bad[0]}")
             fmu_cpu = [r["run_fmu_cpu_s"] for r in rows if r["run_fmu_cpu_s"] is not None]
-            out[runner] = {"case_cpu_s": statistics.median(r["run_cpu_s"] for r in rows),
-                           "fmu_cpu_s": statistics.median(fmu_cpu) if fmu_cpu else None,
-                           "runs": repeats}
+            out[runner] = {
+                "case_cpu_s": statistics.median(r["run_cpu_s"] for r in rows),
+                "fmu_cpu_s": statistics.median(fmu_cpu) if fmu_cpu else None,
+                "runs": repeats,
+            }
             metrics[runner] = {m: rows[0][m] for m in settings["metrics"]}
     return case, out, metrics
 
@@ -75,15 +77,26 @@ def scaling(fmu, study, out_dir, workers=(1, 2)):
 
     result = {}
     for n in workers:
-        s = run_study(study, fmu, Path(out_dir) / f"sweep_{n}w", n_workers=n, overwrite=True,
-                      progress=False, log=lambda m: None)
+        s = run_study(
+            study,
+            fmu,
+            Path(out_dir) / f"sweep_{n}w",
+            n_workers=n,
+            overwrite=True,
+            progress=False,
+            log=lambda m: None,
+        )
         if s.failed:
             raise RuntimeError(f"{s.failed} cases failed on {n} worker(s): {s.failures[:1]}")
-        result[n] = {"cases": s.ok, "run_s": s.run_s, "cases_per_s": s.cases_per_s,
-                     "case_cpu_ms": 1e3 * s.case_cpu_s / s.ok,
-                     "fmu_share_of_cases": s.fmu_share_of_cases,
-                     "fmu_share_of_workers": s.fmu_share_of_workers,
-                     "cases_per_task": s.cases_per_task}
+        result[n] = {
+            "cases": s.ok,
+            "run_s": s.run_s,
+            "cases_per_s": s.cases_per_s,
+            "case_cpu_ms": 1e3 * s.case_cpu_s / s.ok,
+            "fmu_share_of_cases": s.fmu_share_of_cases,
+            "fmu_share_of_workers": s.fmu_share_of_workers,
+            "cases_per_task": s.cases_per_task,
+        }
     return result
 
 
@@ -91,8 +104,9 @@ def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--out", type=Path, default=paths.target_dir() / "bench")
     parser.add_argument("--fmu", type=Path, default=paths.default_fmu())
-    parser.add_argument("--no-scaling", action="store_true",
-                        help="only the case costs, not the 1- and 2-worker study runs")
+    parser.add_argument(
+        "--no-scaling", action="store_true", help="only the case costs, not the 1- and 2-worker study runs"
+    )
     args = parser.parse_args(argv)
     from mrbd.sweep import study as study_mod
 
@@ -101,20 +115,30 @@ def main(argv=None):
     case, costs, metrics = case_costs(args.fmu, study)
     fmu_cpu = costs["compiled"]["fmu_cpu_s"]
     ratio = costs["compiled"]["case_cpu_s"] / fmu_cpu
-    print(f"case cost ({case.params}): FMU {fmu_cpu * 1e3:.2f} ms CPU, fmpy case "
-          f"{costs['fmpy']['case_cpu_s'] * 1e3:.1f} ms, compiled case "
-          f"{costs['compiled']['case_cpu_s'] * 1e3:.2f} ms = {ratio:.2f}x the FMU "
-          f"(target <= {TARGET_VS_FMU}x)", flush=True)
-    result = {"case": case.params, "settings": {k: v for k, v in study.settings().items()},
-              "costs": costs, "compiled_over_fmu": ratio, "target_vs_fmu": TARGET_VS_FMU,
-              "metrics_equal": metrics["compiled"] == metrics["fmpy"],
-              "load_average_start": load_start}
+    print(
+        f"case cost ({case.params}): FMU {fmu_cpu * 1e3:.2f} ms CPU, fmpy case "
+        f"{costs['fmpy']['case_cpu_s'] * 1e3:.1f} ms, compiled case "
+        f"{costs['compiled']['case_cpu_s'] * 1e3:.2f} ms = {ratio:.2f}x the FMU "
+        f"(target <= {TARGET_VS_FMU}x)",
+        flush=True,
+    )
+    result = {
+        "case": case.params,
+        "settings": {k: v for k, v in study.settings().items()},
+        "costs": costs,
+        "compiled_over_fmu": ratio,
+        "target_vs_fmu": TARGET_VS_FMU,
+        "metrics_equal": metrics["compiled"] == metrics["fmpy"],
+        "load_average_start": load_start,
+    }
     if not args.no_scaling:
         sc = scaling(args.fmu, study, args.out)
         r = sc[2]["cases_per_s"] / sc[1]["cases_per_s"]
-        print(f"{study.name}: {sc[1]['cases_per_s']:.1f} cases/s on 1 worker, "
-              f"{sc[2]['cases_per_s']:.1f} on 2 = {r:.2f}x (target >= {TARGET_SCALING}x)",
-              flush=True)
+        print(
+            f"{study.name}: {sc[1]['cases_per_s']:.1f} cases/s on 1 worker, "
+            f"{sc[2]['cases_per_s']:.1f} on 2 = {r:.2f}x (target >= {TARGET_SCALING}x)",
+            flush=True,
+        )
         result.update({"scaling": sc, "scaling_ratio": r, "target_scaling": TARGET_SCALING})
     result["load_average_end"] = os.getloadavg()
     args.out.mkdir(parents=True, exist_ok=True)

@@ -31,7 +31,19 @@ def run_mrbd_fit(exe, csv, out, seed, threads=None):
     env = dict(os.environ)
     if threads:
         env["RAYON_NUM_THREADS"] = str(threads)
-    cmd = [str(exe), "--seed", str(seed), "--ftol", "0", "--no-polish", "--quiet", "--no-plots", "--out", str(out), str(csv)]
+    cmd = [
+        str(exe),
+        "--seed",
+        str(seed),
+        "--ftol",
+        "0",
+        "--no-polish",
+        "--quiet",
+        "--no-plots",
+        "--out",
+        str(out),
+        str(csv),
+    ]
     start = time.perf_counter()
     subprocess.run(cmd, check=True, capture_output=True, env=env)
     wall = time.perf_counter() - start
@@ -44,7 +56,9 @@ def main():
     ap.add_argument("--repeats", type=int, default=3)
     a = ap.parse_args()
     blas = {k: os.environ[k] for k in ("OPENBLAS_CORETYPE", "OPENBLAS_L2_SIZE") if k in os.environ}
-    print(f"machine: {os.cpu_count()} cores, load average {os.getloadavg()[0]:.2f}; OpenBLAS settings {blas or 'unset'}")
+    print(
+        f"machine: {os.cpu_count()} cores, load average {os.getloadavg()[0]:.2f}; OpenBLAS settings {blas or 'unset'}"
+    )
     exe = ref.mrbd_fit_command(paths.require_checkout("the mrbd-fit benchmark"), profile="release")
     tmp = Path(tempfile.mkdtemp(prefix="bench_fit_"))
     csv = ref.synthetic_csv(tmp / "loop.csv", [(1.0, TRUTH)], points=2000, seed=21)
@@ -60,7 +74,9 @@ def main():
         _, rmse, gens, pwall, _ = ref.pymoo_ga(x, v, f, lower, upper, seed=k + 1, generations=500, ftol=0.0)
         assert gens == 500, gens
         theirs.append((pwall, rmse))
-        print(f"run {k + 1}: mrbd-fit {wall:.3f} s (1 thread {ours_1t[-1]:.3f} s) RMSE {fit['ga']['rmse_n']:.7f} N | pymoo {pwall:.2f} s RMSE {rmse:.7f} N")
+        print(
+            f"run {k + 1}: mrbd-fit {wall:.3f} s (1 thread {ours_1t[-1]:.3f} s) RMSE {fit['ga']['rmse_n']:.7f} N | pymoo {pwall:.2f} s RMSE {rmse:.7f} N"
+        )
     optimum = ref.scipy_fit(x, v, f, ref.estimate(x, v, f, False))[1]
     t_ours = statistics.median(w for w, _ in ours)
     t_theirs = statistics.median(w for w, _ in theirs)

@@ -62,15 +62,27 @@ def run(fmu_path, md, unzipdir, counts=None):
     from fmpy import simulate_fmu
     from fmpy.fmi2 import FMU2Model
 
-    fmu = FMU2Model(guid=md.guid, unzipDirectory=unzipdir, modelIdentifier=md.modelExchange.modelIdentifier,
-                    instanceName="share")
+    fmu = FMU2Model(
+        guid=md.guid,
+        unzipDirectory=unzipdir,
+        modelIdentifier=md.modelExchange.modelIdentifier,
+        instanceName="share",
+    )
     fmu.instantiate()
     if counts is not None:
         for name, function in list(fmu._functions.items()):
             fmu._functions[name] = _Counted(function, counts, name)
     start = time.thread_time()
-    simulate_fmu(str(fmu_path), fmi_type="ModelExchange", stop_time=STOP_TIME, output_interval=1e-3,
-                 start_values=START_VALUES, output=RECORDED, model_description=md, fmu_instance=fmu)
+    simulate_fmu(
+        str(fmu_path),
+        fmi_type="ModelExchange",
+        stop_time=STOP_TIME,
+        output_interval=1e-3,
+        start_values=START_VALUES,
+        output=RECORDED,
+        model_description=md,
+        fmu_instance=fmu,
+    )
     cpu = time.thread_time() - start
     fmu.freeInstance()
     return cpu
@@ -82,11 +94,19 @@ def call_costs(criterion_home):
 
     medians = criterion_medians(criterion_home)
     get = lambda what: medians.get(("model_exchange", what, "per call"))  # noqa: E731
-    pair, derivatives, outputs = get("set states"), get("set states+derivatives"), get("set states+all outputs")
+    pair, derivatives, outputs = (
+        get("set states"),
+        get("set states+derivatives"),
+        get("set states+all outputs"),
+    )
     if None in (pair, derivatives, outputs):
         return None
-    return {"pair": pair * 1e-9, "derivatives": (derivatives - pair) * 1e-9,
-            "outputs": (outputs - pair) * 1e-9, "other": pair * 1e-9}
+    return {
+        "pair": pair * 1e-9,
+        "derivatives": (derivatives - pair) * 1e-9,
+        "outputs": (outputs - pair) * 1e-9,
+        "other": pair * 1e-9,
+    }
 
 
 def fmu_cpu(counts, costs):
@@ -95,16 +115,23 @@ def fmu_cpu(counts, costs):
     counted = {"fmi2SetTime", "fmi2SetContinuousStates", "fmi2GetDerivatives", "fmi2GetReal"}
     other = sum(n for name, n in counts.items() if name not in counted)
     unpaired = counts["fmi2SetTime"] + counts["fmi2SetContinuousStates"] - 2 * pairs
-    return (pairs * costs["pair"] + counts["fmi2GetDerivatives"] * costs["derivatives"]
-            + counts["fmi2GetReal"] * costs["outputs"] + (other + unpaired) * costs["other"])
+    return (
+        pairs * costs["pair"]
+        + counts["fmi2GetDerivatives"] * costs["derivatives"]
+        + counts["fmi2GetReal"] * costs["outputs"]
+        + (other + unpaired) * costs["other"]
+    )
 
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--out", type=Path, default=paths.target_dir() / "bench")
     parser.add_argument("--fmu", type=Path, default=paths.default_fmu())
-    parser.add_argument("--criterion", type=Path,
-                        default=Path(os.environ.get("CRITERION_HOME", paths.target_dir() / "bench" / "criterion")))
+    parser.add_argument(
+        "--criterion",
+        type=Path,
+        default=Path(os.environ.get("CRITERION_HOME", paths.target_dir() / "bench" / "criterion")),
+    )
     args = parser.parse_args()
     import fmpy
 
@@ -117,13 +144,26 @@ def main():
         run(args.fmu, md, unzipdir, counts)
     costs = call_costs(args.criterion)
     inside = None if costs is None else fmu_cpu(counts, costs)
-    result = {"run_cpu_s": cpu, "fmu_cpu_s": inside, "fmpy_cpu_s": None if inside is None else cpu - inside,
-              "calls": dict(counts), "costs_per_call_s": costs, "stop_time": STOP_TIME, "start_values": START_VALUES}
+    result = {
+        "run_cpu_s": cpu,
+        "fmu_cpu_s": inside,
+        "fmpy_cpu_s": None if inside is None else cpu - inside,
+        "calls": dict(counts),
+        "costs_per_call_s": costs,
+        "stop_time": STOP_TIME,
+        "start_values": START_VALUES,
+    }
     args.out.mkdir(parents=True, exist_ok=True)
     (args.out / "model_exchange_share.json").write_text(json.dumps(result, indent=1))
     rhs = counts["fmi2GetDerivatives"]
-    print(f"model_exchange_share: {cpu * 1e3:.1f} ms CPU for {STOP_TIME:g} s under fmpy's CVode, {rhs} right-hand sides"
-          + ("" if inside is None else f"; inside the FMU about {inside * 1e3:.1f} ms ({100 * inside / cpu:.1f} %)"))
+    print(
+        f"model_exchange_share: {cpu * 1e3:.1f} ms CPU for {STOP_TIME:g} s under fmpy's CVode, {rhs} right-hand sides"
+        + (
+            ""
+            if inside is None
+            else f"; inside the FMU about {inside * 1e3:.1f} ms ({100 * inside / cpu:.1f} %)"
+        )
+    )
 
 
 if __name__ == "__main__":

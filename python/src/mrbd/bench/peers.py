@@ -68,12 +68,17 @@ def match(run_at, target, grid):
 
 def fmu_runner(fmu, reference, starts, tolerance_name="solver.tolerance"):
     def run_at(rtol):
-        run = fmu.run(dict(starts, **{tolerance_name: rtol}), stop_time=accuracy.STOP_TIME,
-                      step=accuracy.OUTPUT_STEP)
+        run = fmu.run(
+            dict(starts, **{tolerance_name: rtol}), stop_time=accuracy.STOP_TIME, step=accuracy.OUTPUT_STEP
+        )
         errs = accuracy.errors(reference, {n: fmu.output(run, n) for n in accuracy.COMPARED})
-        return errs, {"in_fmu_cpu_s": run.in_fmu_cpu_s, "in_fmu_wall_s": run.in_fmu_wall_s,
-                      "end_to_end_cpu_s": run.end_to_end_cpu_s,
-                      "end_to_end_wall_s": run.end_to_end_wall_s}
+        return errs, {
+            "in_fmu_cpu_s": run.in_fmu_cpu_s,
+            "in_fmu_wall_s": run.in_fmu_wall_s,
+            "end_to_end_cpu_s": run.end_to_end_cpu_s,
+            "end_to_end_wall_s": run.end_to_end_wall_s,
+        }
+
     return run_at
 
 
@@ -81,6 +86,7 @@ def scipy_runner(reference):
     def run_at(rtol):
         out, cpu = accuracy.simulate(rtol)
         return accuracy.errors(reference, out), {"cpu_s": cpu}
+
     return run_at
 
 
@@ -88,7 +94,7 @@ def grid_near(rtol):
     """The grid within a decade of rtol: the pythonfmu peer integrates the same
     equations with the same stepper as scipy, so its match lies close by."""
     i = min(range(len(GRID)), key=lambda j: abs(GRID[j] / rtol - 1))
-    return GRID[max(i - 2, 0):i + 3]
+    return GRID[max(i - 2, 0) : i + 3]
 
 
 def main():
@@ -115,16 +121,24 @@ def main():
     if problem is None:
         try:
             peer = SteppableFmu(pythonfmu_peer.build(out / "peers"), out / "peers" / "MRBDHalfCarPy")
-            python_fmu = match(fmu_runner(peer, reference, {"current": 2.0}), target, grid_near(scipy_match["rtol"]))
+            python_fmu = match(
+                fmu_runner(peer, reference, {"current": 2.0}), target, grid_near(scipy_match["rtol"])
+            )
         except Exception as e:  # noqa: BLE001 - reported in the table, not fatal for the rest
             python_fmu = {"skipped": f"{type(e).__name__}: {e}"}
     else:
         python_fmu = {"skipped": problem}
 
     result = {
-        "scenario": {"label": "MRE 2 A", "speed_m_s": accuracy.SCENARIO["speed"], "stop_time_s": accuracy.STOP_TIME,
-                     "output_step_s": accuracy.OUTPUT_STEP, "reference_rtol": accuracy.REFERENCE_RTOL,
-                     "compared": list(accuracy.COMPARED), "repeats": REPEATS},
+        "scenario": {
+            "label": "MRE 2 A",
+            "speed_m_s": accuracy.SCENARIO["speed"],
+            "stop_time_s": accuracy.STOP_TIME,
+            "output_step_s": accuracy.OUTPUT_STEP,
+            "reference_rtol": accuracy.REFERENCE_RTOL,
+            "compared": list(accuracy.COMPARED),
+            "repeats": REPEATS,
+        },
         "ours": {"tolerance": default_tol, "errors": target, "timings": ours_timings},
         "sweep": sweep_errors,
         "scipy": scipy_match,

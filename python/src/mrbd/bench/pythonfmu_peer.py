@@ -20,9 +20,11 @@ def check_libpython():
         ctypes.CDLL(None).Py_IsInitialized  # what the dynamic linker will resolve for pythonfmu
         return None
     except AttributeError:
-        return ("this Python neither links libpython dynamically nor exports its symbols, so pythonfmu's "
-                "binary cannot bind the Python C API; build the venv from a shared-library Python "
-                "(Debian: apt-get install python3 python3-venv) or preload it (LD_PRELOAD=libpython3.X.so.1.0)")
+        return (
+            "this Python neither links libpython dynamically nor exports its symbols, so pythonfmu's "
+            "binary cannot bind the Python C API; build the venv from a shared-library Python "
+            "(Debian: apt-get install python3 python3-venv) or preload it (LD_PRELOAD=libpython3.X.so.1.0)"
+        )
 
 
 def build(out_dir):

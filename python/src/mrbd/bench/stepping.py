@@ -52,8 +52,9 @@ class SteppableFmu:
         self.description = read_model_description(self.path)
         self.unzip_dir = extract(self.path, unzipdir=str(unzip_dir))
         self.variables = {v.name: v for v in self.description.modelVariables}
-        self.outputs = [v for v in self.description.modelVariables
-                        if v.causality == "output" and v.type == "Real"]
+        self.outputs = [
+            v for v in self.description.modelVariables if v.causality == "output" and v.type == "Real"
+        ]
 
     def has(self, name):
         return name in self.variables
@@ -63,9 +64,12 @@ class SteppableFmu:
         refs = [v.valueReference for v in self.outputs]
         values = np.empty((n + 1, len(refs)))
         cpu0, wall0 = time.process_time(), time.perf_counter()
-        fmu = FMU2Slave(guid=self.description.guid, unzipDirectory=self.unzip_dir,
-                        modelIdentifier=self.description.coSimulation.modelIdentifier,
-                        instanceName=name)
+        fmu = FMU2Slave(
+            guid=self.description.guid,
+            unzipDirectory=self.unzip_dir,
+            modelIdentifier=self.description.coSimulation.modelIdentifier,
+            instanceName=name,
+        )
         fmu.instantiate(callbacks=fmi_logging.callbacks())
         fmu.setupExperiment(startTime=0.0, stopTime=stop_time)
         for key, value in start_values.items():
@@ -87,18 +91,23 @@ class SteppableFmu:
             in_wall += wall() - w
             in_cpu += cpu() - c
             if status != 0:
-                raise RuntimeError(f"{self.path}: fmi2DoStep at t = {k * step} s returned {status}: "
-                                   f"{fmi_logging.messages_of(name)[-3:]}")
+                raise RuntimeError(
+                    f"{self.path}: fmi2DoStep at t = {k * step} s returned {status}: "
+                    f"{fmi_logging.messages_of(name)[-3:]}"
+                )
             values[k + 1] = fmu.getReal(refs)
         fmu.terminate()
         fmu.freeInstance()
         end_to_end_cpu_s, end_to_end_wall_s = time.process_time() - cpu0, time.perf_counter() - wall0
         clocks_s = n * _clock_pair_ns() * 1e-9
-        return Run(names=[v.name for v in self.outputs], values=values,
-                   in_fmu_cpu_s=max(in_cpu * 1e-9 - clocks_s, 0.0), in_fmu_wall_s=in_wall * 1e-9,
-                   end_to_end_cpu_s=end_to_end_cpu_s - clocks_s, end_to_end_wall_s=end_to_end_wall_s)
+        return Run(
+            names=[v.name for v in self.outputs],
+            values=values,
+            in_fmu_cpu_s=max(in_cpu * 1e-9 - clocks_s, 0.0),
+            in_fmu_wall_s=in_wall * 1e-9,
+            end_to_end_cpu_s=end_to_end_cpu_s - clocks_s,
+            end_to_end_wall_s=end_to_end_wall_s,
+        )
 
     def output(self, run, name):
         return run.values[:, run.names.index(name)]
-
-

@@ -100,10 +100,23 @@ def c_abi_part(t, crit, c_abi, errors_default):
                 ok = None if cpu is None else cpu <= A_1MS_MAX_S and (err is None or err <= A_1MS_MAX_ERROR)
                 note = f"battery.a error {err:.1e}" if err is not None else ""
                 t.add("(a)", what, ms(cpu), note, f"≤ {ms(A_1MS_MAX_S)}, error ≤ {A_1MS_MAX_ERROR:g}", ok)
-                t.add("(a)", f"{label}, 1 ms steps: stretch", ms(cpu), "", f"≤ {ms(A_1MS_STRETCH_S)}",
-                      None if cpu is None else cpu <= A_1MS_STRETCH_S)
+                t.add(
+                    "(a)",
+                    f"{label}, 1 ms steps: stretch",
+                    ms(cpu),
+                    "",
+                    f"≤ {ms(A_1MS_STRETCH_S)}",
+                    None if cpu is None else cpu <= A_1MS_STRETCH_S,
+                )
             elif step == "10 ms":
-                t.add("(a)", what, ms(cpu), "", f"≤ {ms(A_10MS_MAX_S)}", None if cpu is None else cpu <= A_10MS_MAX_S)
+                t.add(
+                    "(a)",
+                    what,
+                    ms(cpu),
+                    "",
+                    f"≤ {ms(A_10MS_MAX_S)}",
+                    None if cpu is None else cpu <= A_10MS_MAX_S,
+                )
             else:
                 t.add("(a)", what, ms(cpu))
     for s in c_abi["skipped"]:
@@ -118,16 +131,32 @@ def floor_part(t, crit, floor, c_abi_times):
         ns = crit.get(("rhs", label, "derivative"))
         run = stats[(label, tol)]
         t.add("(b)", f"{label}: one RHS evaluation (derivative)", "n/a" if ns is None else f"{ns:.1f} ns CPU")
-        t.add("(b)", f"{label}: RHS per simulated s, tol {tol:g}, one call", f"{run['rhs_per_s_one_call']:.0f}",
-              f"{run['rhs_per_s_1ms'] / run['rhs_per_s_one_call']:.2f}× at 1 ms steps ({run['rhs_per_s_1ms']:.0f})")
+        t.add(
+            "(b)",
+            f"{label}: RHS per simulated s, tol {tol:g}, one call",
+            f"{run['rhs_per_s_one_call']:.0f}",
+            f"{run['rhs_per_s_1ms'] / run['rhs_per_s_one_call']:.2f}× at 1 ms steps ({run['rhs_per_s_1ms']:.0f})",
+        )
         floor_s = None if ns is None else ns * 1e-9 * run["rhs_per_s_one_call"] * 20.0
         t.add("(b)", f"{label}: floor = RHS cost × RHS per 20 s", ms(floor_s))
         one_call = crit.get(("simulation_20s", label, "one call"))
         one_call = None if one_call is None else one_call * 1e-9
-        t.add("(b)", f"{label}: rlib Simulation, 20 s in one call", ms(one_call), times(ratio(one_call, floor_s)) + " floor")
+        t.add(
+            "(b)",
+            f"{label}: rlib Simulation, 20 s in one call",
+            ms(one_call),
+            times(ratio(one_call, floor_s)) + " floor",
+        )
         a = c_abi_times.get(label, {}).get("1 ms")
         r = ratio(a, floor_s)
-        t.add("(b)", f"{label}: (a) at 1 ms / floor", times(r), "", f"≤ {A_OVER_B_MAX}×", None if r is None else r <= A_OVER_B_MAX)
+        t.add(
+            "(b)",
+            f"{label}: (a) at 1 ms / floor",
+            times(r),
+            "",
+            f"≤ {A_OVER_B_MAX}×",
+            None if r is None else r <= A_OVER_B_MAX,
+        )
 
 
 def accuracy_part(t, crit, peers, c_abi):
@@ -135,23 +164,46 @@ def accuracy_part(t, crit, peers, c_abi):
     for row in peers["sweep"]:
         e = row["errors"]
         cpu = crit.get(("tolerance_1ms", label, f"{row['tolerance']:.0e}".replace("e-0", "e-")))
-        t.add("(c)", f"solver.tolerance {row['tolerance']:.0e}: error battery.a / battery.z",
-              f"{e['battery.a']:.2e} / {e['battery.z']:.2e}", f"{ms(None if cpu is None else cpu * 1e-9)} CPU at 1 ms")
+        t.add(
+            "(c)",
+            f"solver.tolerance {row['tolerance']:.0e}: error battery.a / battery.z",
+            f"{e['battery.a']:.2e} / {e['battery.z']:.2e}",
+            f"{ms(None if cpu is None else cpu * 1e-9)} CPU at 1 ms",
+        )
 
 
 def peers_part(t, peers, a_1ms):
     ours = peers["ours"]
     tim = ours["timings"]
-    t.add("(d)", f"our FMU, C ABI in-process (a), tol {ours['tolerance']:g}", ms(a_1ms) + " CPU",
-          f"errors {ours['errors']['battery.a']:.1e} / {ours['errors']['battery.z']:.1e}")
-    t.add("(d)", "our FMU under fmpy: in fmi2DoStep", ms(tim["in_fmu_cpu_s"]) + " CPU", f"{ms(tim['in_fmu_wall_s'])} wall")
-    t.add("(d)", "our FMU under fmpy: end-to-end", ms(tim["end_to_end_cpu_s"]) + " CPU",
-          f"{ms(tim['end_to_end_wall_s'])} wall")
+    t.add(
+        "(d)",
+        f"our FMU, C ABI in-process (a), tol {ours['tolerance']:g}",
+        ms(a_1ms) + " CPU",
+        f"errors {ours['errors']['battery.a']:.1e} / {ours['errors']['battery.z']:.1e}",
+    )
+    t.add(
+        "(d)",
+        "our FMU under fmpy: in fmi2DoStep",
+        ms(tim["in_fmu_cpu_s"]) + " CPU",
+        f"{ms(tim['in_fmu_wall_s'])} wall",
+    )
+    t.add(
+        "(d)",
+        "our FMU under fmpy: end-to-end",
+        ms(tim["end_to_end_cpu_s"]) + " CPU",
+        f"{ms(tim['end_to_end_wall_s'])} wall",
+    )
     sp = peers["scipy"]
     r = ratio(sp["timings"]["cpu_s"], a_1ms)
     matched = "" if sp["matched"] else " (accuracy NOT reached)"
-    t.add("(d)", f"scipy solve_ivp DOP853, rtol {sp['rtol']:.1e}{matched}", ms(sp["timings"]["cpu_s"]) + " CPU",
-          times(r) + " (a)", f"≥ {VS_SCIPY_MIN:g}×", None if r is None else r >= VS_SCIPY_MIN and sp["matched"])
+    t.add(
+        "(d)",
+        f"scipy solve_ivp DOP853, rtol {sp['rtol']:.1e}{matched}",
+        ms(sp["timings"]["cpu_s"]) + " CPU",
+        times(r) + " (a)",
+        f"≥ {VS_SCIPY_MIN:g}×",
+        None if r is None else r >= VS_SCIPY_MIN and sp["matched"],
+    )
     pf = peers["pythonfmu"]
     if "skipped" in pf:
         t.add("(d)", "pythonfmu FMU under fmpy: skipped", pf["skipped"], "", f"≥ {VS_PYTHONFMU_MIN:g}×", None)
@@ -159,11 +211,21 @@ def peers_part(t, peers, a_1ms):
     pt = pf["timings"]
     r = ratio(pt["in_fmu_cpu_s"], tim["in_fmu_cpu_s"])
     matched = "" if pf["matched"] else " (accuracy NOT reached)"
-    t.add("(d)", f"pythonfmu FMU, rtol {pf['rtol']:.1e}{matched}: in fmi2DoStep", ms(pt["in_fmu_cpu_s"]) + " CPU",
-          f"{times(r)} ours under fmpy; {ms(pt['in_fmu_wall_s'])} wall ({times(ratio(pt['in_fmu_wall_s'], tim['in_fmu_wall_s']))})",
-          f"≥ {VS_PYTHONFMU_MIN:g}×", None if r is None else r >= VS_PYTHONFMU_MIN and pf["matched"])
-    t.add("(d)", "pythonfmu FMU under fmpy: end-to-end", ms(pt["end_to_end_cpu_s"]) + " CPU",
-          times(ratio(pt["end_to_end_cpu_s"], tim["end_to_end_cpu_s"])) + f" ours; {ms(pt['end_to_end_wall_s'])} wall")
+    t.add(
+        "(d)",
+        f"pythonfmu FMU, rtol {pf['rtol']:.1e}{matched}: in fmi2DoStep",
+        ms(pt["in_fmu_cpu_s"]) + " CPU",
+        f"{times(r)} ours under fmpy; {ms(pt['in_fmu_wall_s'])} wall ({times(ratio(pt['in_fmu_wall_s'], tim['in_fmu_wall_s']))})",
+        f"≥ {VS_PYTHONFMU_MIN:g}×",
+        None if r is None else r >= VS_PYTHONFMU_MIN and pf["matched"],
+    )
+    t.add(
+        "(d)",
+        "pythonfmu FMU under fmpy: end-to-end",
+        ms(pt["end_to_end_cpu_s"]) + " CPU",
+        times(ratio(pt["end_to_end_cpu_s"], tim["end_to_end_cpu_s"]))
+        + f" ours; {ms(pt['end_to_end_wall_s'])} wall",
+    )
 
 
 def allocations_part(t, out):
@@ -172,61 +234,118 @@ def allocations_part(t, out):
         t.add("(e)", "allocation test", "n/a (no results)")
     else:
         b = inst["bytes_initialised"]
-        t.add("(e)", "heap bytes per initialised instance", f"{b} B", f"{inst['bytes_after_20s']} B after 20 s",
-              f"< {MAX_INSTANCE_BYTES} B", b < MAX_INSTANCE_BYTES and inst["bytes_after_20s"] < MAX_INSTANCE_BYTES)
+        t.add(
+            "(e)",
+            "heap bytes per initialised instance",
+            f"{b} B",
+            f"{inst['bytes_after_20s']} B after 20 s",
+            f"< {MAX_INSTANCE_BYTES} B",
+            b < MAX_INSTANCE_BYTES and inst["bytes_after_20s"] < MAX_INSTANCE_BYTES,
+        )
     for path in sorted(out.glob("allocations_steps_*.json")):
         s = json.loads(path.read_text())
         where = ", ".join(f"{n} at t = {tt:g} s" for tt, n in s["allocating_steps"][:3])
-        t.add("(e)", f"{s['label']}, {s['step_s'] * 1e3:g} ms: allocations per DoStep+GetReal",
-              f"{s['per_step']:.1e}", f"{s['allocations']} in {s['steps']} steps" + (f" ({where})" if where else ""),
-              "0", s["allocations"] == 0)
+        t.add(
+            "(e)",
+            f"{s['label']}, {s['step_s'] * 1e3:g} ms: allocations per DoStep+GetReal",
+            f"{s['per_step']:.1e}",
+            f"{s['allocations']} in {s['steps']} steps" + (f" ({where})" if where else ""),
+            "0",
+            s["allocations"] == 0,
+        )
     me = load(out / "allocations_model_exchange.json")
     if me is not None:
-        t.add("(e)", f"Model Exchange: allocations in {me['rhs']} RHS calls (RK4 host), outputs and {me['events']} event",
-              f"{me['allocations']}", "", "0", me["allocations"] == 0)
+        t.add(
+            "(e)",
+            f"Model Exchange: allocations in {me['rhs']} RHS calls (RK4 host), outputs and {me['events']} event",
+            f"{me['allocations']}",
+            "",
+            "0",
+            me["allocations"] == 0,
+        )
 
 
 def scaling_part(t, scaling):
     single = scaling["single"]
-    for key, what in (("single", "1 instance, 1 thread"), ("many_one_thread", f"{scaling['instances']} instances, 1 thread"),
-                      ("many_all_cores", f"{scaling['instances']} instances, {scaling['many_all_cores']['threads']} threads")):
+    for key, what in (
+        ("single", "1 instance, 1 thread"),
+        ("many_one_thread", f"{scaling['instances']} instances, 1 thread"),
+        (
+            "many_all_cores",
+            f"{scaling['instances']} instances, {scaling['many_all_cores']['threads']} threads",
+        ),
+    ):
         s = scaling[key]
         r = ratio(s["per_wall_s"], single["per_wall_s"])
         last = key == "many_all_cores"
         # CPU s per wall s: how many cores the run actually got on a shared machine.
         cores_got = s["per_wall_s"] / s["per_cpu_s"]
-        t.add("(f)", f"{what}: simulated s per CPU s / per wall s", f"{s['per_cpu_s']:.0f} / {s['per_wall_s']:.0f}",
-              f"{times(r)} single (wall), {times(ratio(s['per_cpu_s'], single['per_cpu_s']))} (CPU); got {cores_got:.2f} cores",
-              f"≥ {SCALING_MIN}× on {scaling['cores']} cores" if last else "", (r >= SCALING_MIN) if last else None)
+        t.add(
+            "(f)",
+            f"{what}: simulated s per CPU s / per wall s",
+            f"{s['per_cpu_s']:.0f} / {s['per_wall_s']:.0f}",
+            f"{times(r)} single (wall), {times(ratio(s['per_cpu_s'], single['per_cpu_s']))} (CPU); got {cores_got:.2f} cores",
+            f"≥ {SCALING_MIN}× on {scaling['cores']} cores" if last else "",
+            (r >= SCALING_MIN) if last else None,
+        )
 
 
 def case_cost_part(t, cc):
     """(g): one mrbd-sweep case (isolation_map's settings) and the study on Dask."""
     costs = cc["costs"]
-    fmu, old, new = costs["compiled"]["fmu_cpu_s"], costs["fmpy"]["case_cpu_s"], costs["compiled"]["case_cpu_s"]
-    where = ", ".join(f"{k} {v:g}" if isinstance(v, (int, float)) else f"{k} {v}" for k, v in cc["case"].items())
-    t.add("(g)", f"sweep case ({where}), 20 s at 1 ms, 7 outputs: the FMU's CPU", ms(fmu),
-          "fmi2DoStep + fmi2GetReal from compiled code")
-    t.add("(g)", "sweep case before: fmpy.simulate_fmu (runner fmpy)", ms(old), times(ratio(old, fmu)) + " FMU")
+    fmu, old, new = (
+        costs["compiled"]["fmu_cpu_s"],
+        costs["fmpy"]["case_cpu_s"],
+        costs["compiled"]["case_cpu_s"],
+    )
+    where = ", ".join(
+        f"{k} {v:g}" if isinstance(v, (int, float)) else f"{k} {v}" for k, v in cc["case"].items()
+    )
+    t.add(
+        "(g)",
+        f"sweep case ({where}), 20 s at 1 ms, 7 outputs: the FMU's CPU",
+        ms(fmu),
+        "fmi2DoStep + fmi2GetReal from compiled code",
+    )
+    t.add(
+        "(g)", "sweep case before: fmpy.simulate_fmu (runner fmpy)", ms(old), times(ratio(old, fmu)) + " FMU"
+    )
     r = ratio(new, fmu)
-    t.add("(g)", "sweep case now: compiled loop (runner compiled)", ms(new),
-          times(r) + f" FMU, {times(ratio(old, new))} faster; metrics "
-          + ("identical" if cc["metrics_equal"] else "DIFFER"),
-          f"≤ {CASE_VS_FMU_MAX:g}× FMU", None if r is None else r <= CASE_VS_FMU_MAX and cc["metrics_equal"])
+    t.add(
+        "(g)",
+        "sweep case now: compiled loop (runner compiled)",
+        ms(new),
+        times(r)
+        + f" FMU, {times(ratio(old, new))} faster; metrics "
+        + ("identical" if cc["metrics_equal"] else "DIFFER"),
+        f"≤ {CASE_VS_FMU_MAX:g}× FMU",
+        None if r is None else r <= CASE_VS_FMU_MAX and cc["metrics_equal"],
+    )
     sc = cc.get("scaling")
     if sc:
         one, two = sc["1"], sc["2"]
         r = cc["scaling_ratio"]
+
         # Busy: the cases' CPU over wall time x threads, i.e. how much of a core each
         # worker thread got; well below 1 means the machine was busy with others.
         def busy(run, n):
             return f"workers busy {100 * run['cases_per_s'] * run['case_cpu_ms'] / 1e3 / n:.0f} %"
-        t.add("(g)", f"isolation_map ({one['cases']} cases), 1 worker: cases per s", f"{one['cases_per_s']:.1f}",
-              f"{one['case_cpu_ms']:.1f} ms CPU per case, FMU {100 * one['fmu_share_of_cases']:.0f} % of it; "
-              + busy(one, 1))
-        t.add("(g)", "isolation_map, 2 workers: cases per s", f"{two['cases_per_s']:.1f}",
-              times(r) + f" 1 worker; {busy(two, 2)}; load {cc['load_average_start'][0]:.2f} at start",
-              f"≥ {SWEEP_SCALING_MIN}×", r >= SWEEP_SCALING_MIN)
+
+        t.add(
+            "(g)",
+            f"isolation_map ({one['cases']} cases), 1 worker: cases per s",
+            f"{one['cases_per_s']:.1f}",
+            f"{one['case_cpu_ms']:.1f} ms CPU per case, FMU {100 * one['fmu_share_of_cases']:.0f} % of it; "
+            + busy(one, 1),
+        )
+        t.add(
+            "(g)",
+            "isolation_map, 2 workers: cases per s",
+            f"{two['cases_per_s']:.1f}",
+            times(r) + f" 1 worker; {busy(two, 2)}; load {cc['load_average_start'][0]:.2f} at start",
+            f"≥ {SWEEP_SCALING_MIN}×",
+            r >= SWEEP_SCALING_MIN,
+        )
 
 
 def rhs_ratio(r):
@@ -238,8 +357,12 @@ def fmi_calls_part(t, crit, label, share):
     run = lambda what: crit.get(("co_simulation_20s", what, "20 s"))  # noqa: E731
     me = lambda what: crit.get(("model_exchange", what, "per call"))  # noqa: E731
     points = 20000
-    steps, one, positions, every = (run("1 ms steps"), run("1 ms steps+one position"), run("1 ms steps+positions"),
-                                    run("1 ms steps+all outputs"))
+    steps, one, positions, every = (
+        run("1 ms steps"),
+        run("1 ms steps+one position"),
+        run("1 ms steps+positions"),
+        run("1 ms steps+all outputs"),
+    )
     one_call = run("one call")
     rhs = crit.get(("rhs", label, "derivative"))
     if steps is None or one_call is None:
@@ -251,43 +374,96 @@ def fmi_calls_part(t, crit, label, share):
     t.add("(h)", f"{label}: one RHS evaluation through the rlib", ns(rhs))
     t.add("(h)", "20 s in one fmi2DoStep", ms(one_call * 1e-9), f"{ms(steps * 1e-9)} in 1 ms steps")
     overhead = diff(steps, one_call)
-    t.add("(h)", "overhead per communication point (20 s at 1 ms - in one call) / 20 000", ns(overhead),
-          rhs_ratio(ratio(overhead, rhs)))
-    for what, total, target in (("all outputs", every, ALL_OUTPUTS_VS_ONE_CALL_MAX),
-                                ("the six positions", positions, POSITIONS_VS_ONE_CALL_MAX)):
+    t.add(
+        "(h)",
+        "overhead per communication point (20 s at 1 ms - in one call) / 20 000",
+        ns(overhead),
+        rhs_ratio(ratio(overhead, rhs)),
+    )
+    for what, total, target in (
+        ("all outputs", every, ALL_OUTPUTS_VS_ONE_CALL_MAX),
+        ("the six positions", positions, POSITIONS_VS_ONE_CALL_MAX),
+    ):
         r = ratio(total, one_call)
-        t.add("(h)", f"20 s at 1 ms, {what} read after each step / in one call", times(r), "", f"≤ {target:g}×",
-              None if r is None else r <= target)
+        t.add(
+            "(h)",
+            f"20 s at 1 ms, {what} read after each step / in one call",
+            times(r),
+            "",
+            f"≤ {target:g}×",
+            None if r is None else r <= target,
+        )
     get_all, get_one = diff(every, steps), diff(one, steps)
     r = ratio(get_all, rhs)
-    t.add("(h)", "fmi2GetReal of all outputs after a step", ns(get_all), rhs_ratio(r), "< 1 RHS",
-          None if r is None else r < 1.0)
-    t.add("(h)", "fmi2GetReal of one position after a step", ns(get_one), "", f"< {ONE_POSITION_MAX_NS:g} ns",
-          None if get_one is None else get_one < ONE_POSITION_MAX_NS)
-    iteration, set_states, at_state = me("set states+derivatives"), me("set states"), me("set states+all outputs")
+    t.add(
+        "(h)",
+        "fmi2GetReal of all outputs after a step",
+        ns(get_all),
+        rhs_ratio(r),
+        "< 1 RHS",
+        None if r is None else r < 1.0,
+    )
+    t.add(
+        "(h)",
+        "fmi2GetReal of one position after a step",
+        ns(get_one),
+        "",
+        f"< {ONE_POSITION_MAX_NS:g} ns",
+        None if get_one is None else get_one < ONE_POSITION_MAX_NS,
+    )
+    iteration, set_states, at_state = (
+        me("set states+derivatives"),
+        me("set states"),
+        me("set states+all outputs"),
+    )
     pair = me("states+derivatives")
     outputs = None if set_states is None or at_state is None else at_state - set_states
     r = ratio(pair, rhs)
-    t.add("(h)", "ME: fmi2SetContinuousStates + fmi2GetDerivatives", ns(pair), rhs_ratio(r),
-          f"≤ {ME_PAIR_VS_RHS_MAX:g}× RHS", None if r is None else r <= ME_PAIR_VS_RHS_MAX)
-    t.add("(h)", "ME: the same with fmi2SetTime (a host solver's right-hand side)", ns(iteration),
-          rhs_ratio(ratio(iteration, rhs)))
+    t.add(
+        "(h)",
+        "ME: fmi2SetContinuousStates + fmi2GetDerivatives",
+        ns(pair),
+        rhs_ratio(r),
+        f"≤ {ME_PAIR_VS_RHS_MAX:g}× RHS",
+        None if r is None else r <= ME_PAIR_VS_RHS_MAX,
+    )
+    t.add(
+        "(h)",
+        "ME: the same with fmi2SetTime (a host solver's right-hand side)",
+        ns(iteration),
+        rhs_ratio(ratio(iteration, rhs)),
+    )
     t.add("(h)", "ME: fmi2GetReal of all outputs at a new state", ns(outputs), rhs_ratio(ratio(outputs, rhs)))
     if share and share.get("fmu_cpu_s") is not None:
         fmu, fmpy = share["fmu_cpu_s"], share["fmpy_cpu_s"]
         calls = share["calls"].get("fmi2GetDerivatives", 0)
-        t.add("(h)", f"fmpy CVode, {share['stop_time']:g} s paper scenario: inside the FMU / in fmpy",
-              f"{ms(fmu)} / {ms(fmpy)}", f"{100 * fmu / share['run_cpu_s']:.1f} % in the FMU; {calls} RHS (counted × cost)",
-              "FMU < fmpy", fmu < fmpy)
+        t.add(
+            "(h)",
+            f"fmpy CVode, {share['stop_time']:g} s paper scenario: inside the FMU / in fmpy",
+            f"{ms(fmu)} / {ms(fmpy)}",
+            f"{100 * fmu / share['run_cpu_s']:.1f} % in the FMU; {calls} RHS (counted × cost)",
+            "FMU < fmpy",
+            fmu < fmpy,
+        )
     life = crit.get(("lifecycle", "instantiate+free", "Co-Simulation"))
-    t.add("(h)", "fmi2Instantiate + fmi2FreeInstance", ns(life), "", f"≤ {INSTANTIATE_FREE_MAX_NS * 1e-3:g} µs",
-          None if life is None else life <= INSTANTIATE_FREE_MAX_NS)
+    t.add(
+        "(h)",
+        "fmi2Instantiate + fmi2FreeInstance",
+        ns(life),
+        "",
+        f"≤ {INSTANTIATE_FREE_MAX_NS * 1e-3:g} µs",
+        None if life is None else life <= INSTANTIATE_FREE_MAX_NS,
+    )
 
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--out", type=Path, default=paths.target_dir() / "bench")
-    parser.add_argument("--criterion", type=Path, default=Path(os.environ.get("CRITERION_HOME", paths.target_dir() / "criterion")))
+    parser.add_argument(
+        "--criterion",
+        type=Path,
+        default=Path(os.environ.get("CRITERION_HOME", paths.target_dir() / "criterion")),
+    )
     parser.add_argument("--elapsed", type=float, default=None)
     args = parser.parse_args()
     out = args.out
@@ -314,7 +490,9 @@ def main():
         case_cost_part(t, case_cost)
     fmi_calls_part(t, crit, c_abi["reference_configuration"], me_share)
 
-    start_load = (out / "loadavg_start").read_text().split()[:3] if (out / "loadavg_start").exists() else ["?"]
+    start_load = (
+        (out / "loadavg_start").read_text().split()[:3] if (out / "loadavg_start").exists() else ["?"]
+    )
     end_load = Path("/proc/loadavg").read_text().split()[:3]
     scenario = peers["scenario"] if peers else {}
     lines = [

@@ -33,8 +33,16 @@ CONFIGS = ("bolted", "mre_1A", "mre_2A", "semi_active")
 LABEL = dict(pr.CONFIG_LABEL, semi_active="semi-active")
 STYLE = dict(pr.CONFIG_STYLE, semi_active=dict(color="tab:green", lw=1.2, ls="-"))
 SEMI_ACTIVE = 2  # control.mode enumeration value
-CHECKED = ("battery.a", "battery.z", "mount.front.force", "mount.rear.force",
-           "mount.front.current", "mount.rear.current", "control.surface", "control.forceDemand")
+CHECKED = (
+    "battery.a",
+    "battery.z",
+    "mount.front.force",
+    "mount.rear.force",
+    "mount.front.current",
+    "mount.rear.current",
+    "control.surface",
+    "control.forceDemand",
+)
 FIGURE = "control_comparison.png"
 
 
@@ -67,12 +75,10 @@ def demand_shares(res) -> dict:
 
 def _semi_active_run(fmu, speed_kmh, stop_time, output_interval, log):
     values = {"speed": speed_kmh / 3.6, "mount": ps.MOUNT_MRE, "control.mode": SEMI_ACTIVE}
-    return ps.run_fmu(fmu, values, f"{speed_kmh:g}kmh_semi_active", stop_time, output_interval,
-                      log=log)
+    return ps.run_fmu(fmu, values, f"{speed_kmh:g}kmh_semi_active", stop_time, output_interval, log=log)
 
 
-def compare(fmu=ps.DEFAULT_FMU, passive_runs=None, stop_time=20.0, output_interval=1e-3,
-            log=None) -> dict:
+def compare(fmu=ps.DEFAULT_FMU, passive_runs=None, stop_time=20.0, output_interval=1e-3, log=None) -> dict:
     """Runs what is missing and evaluates it.
 
     passive_runs: {(speed km/h, config): (Scenario, result)} for the bolted and
@@ -81,12 +87,22 @@ def compare(fmu=ps.DEFAULT_FMU, passive_runs=None, stop_time=20.0, output_interv
     "check": {output: max |FMU - reference| / peak at 20 km/h}, "wall_s": {...},
     "messages": [...], "stop_time", "output_interval"}."""
     messages = []
-    out = {"runs": {}, "metrics": {}, "wall_s": {}, "messages": messages,
-           "stop_time": stop_time, "output_interval": output_interval}
+    out = {
+        "runs": {},
+        "metrics": {},
+        "wall_s": {},
+        "messages": messages,
+        "stop_time": stop_time,
+        "output_interval": output_interval,
+    }
     if passive_runs is None:
-        passive_runs = {(int(sc.speed_kmh), sc.config): (sc, ps.run_scenario(
-            fmu, sc, "optimized", stop_time, output_interval, log=messages.append))
-            for sc in ps.scenarios()}
+        passive_runs = {
+            (int(sc.speed_kmh), sc.config): (
+                sc,
+                ps.run_scenario(fmu, sc, "optimized", stop_time, output_interval, log=messages.append),
+            )
+            for sc in ps.scenarios()
+        }
     for v in pr.SPEEDS_KMH:
         key = (int(v), "semi_active")
         t0 = time.perf_counter()
@@ -97,14 +113,18 @@ def compare(fmu=ps.DEFAULT_FMU, passive_runs=None, stop_time=20.0, output_interv
         if log:
             log(f"semi-active {v:g} km/h: {out['wall_s'][key]:.2f} s")
     out["metrics"] = {key: metrics(res, key[1]) for key, res in out["runs"].items()}
-    out["demand"] = {v: demand_shares(out["runs"][(v, "semi_active")]) for v in (int(x) for x in pr.SPEEDS_KMH)}
+    out["demand"] = {
+        v: demand_shares(out["runs"][(v, "semi_active")]) for v in (int(x) for x in pr.SPEEDS_KMH)
+    }
     fmu_run = out["runs"][(20, "semi_active")]
     t = _col(fmu_run, "time")
     t0 = time.perf_counter()
     ref = cr.simulate(t, speed=20 / 3.6, rtol=1e-8, atol=1e-10)
     out["wall_s"]["reference"] = time.perf_counter() - t0
-    out["check"] = {name: float(np.max(np.abs(_col(fmu_run, name) - ref[name]))
-                                / np.max(np.abs(ref[name]))) for name in CHECKED}
+    out["check"] = {
+        name: float(np.max(np.abs(_col(fmu_run, name) - ref[name])) / np.max(np.abs(ref[name])))
+        for name in CHECKED
+    }
     return out
 
 
@@ -121,15 +141,29 @@ def table_rows(result) -> list[list[str]]:
         base = result["metrics"][(int(v), "mre_2A")]["rms_a"]
         for cfg in CONFIGS:
             m = result["metrics"][(int(v), cfg)]
-            rows.append([f"{v:g} km/h", LABEL[cfg], f"{m['rms_a']:.4g}",
-                         f"{100 * (m['rms_a'] / base - 1):+.1f} %", f"{m['ptp_z_mm']:.3f}",
-                         f"{m['rms_force']:.4g}",
-                         "—" if cfg == "bolted" else f"{m['mean_current']:.3f}"])
+            rows.append(
+                [
+                    f"{v:g} km/h",
+                    LABEL[cfg],
+                    f"{m['rms_a']:.4g}",
+                    f"{100 * (m['rms_a'] / base - 1):+.1f} %",
+                    f"{m['ptp_z_mm']:.3f}",
+                    f"{m['rms_force']:.4g}",
+                    "—" if cfg == "bolted" else f"{m['mean_current']:.3f}",
+                ]
+            )
     return rows
 
 
-TABLE_HEADER = ["speed", "configuration", "RMS battery.a [m/s²]", "vs passive 2 A",
-                "p2p battery.z [mm]", "RMS mount force [N]", "mean current [A]"]
+TABLE_HEADER = [
+    "speed",
+    "configuration",
+    "RMS battery.a [m/s²]",
+    "vs passive 2 A",
+    "p2p battery.z [mm]",
+    "RMS mount force [N]",
+    "mean current [A]",
+]
 
 
 def findings(result) -> list[str]:
@@ -141,14 +175,16 @@ def findings(result) -> list[str]:
         passive = {cfg: m[(v, cfg)]["rms_a"] for cfg in ("mre_1A", "mre_2A")}
         best = min(passive, key=passive.get)
         ranking = sorted(CONFIGS, key=lambda c: m[(v, c)]["rms_a"])
-        out.append(f"{v} km/h ({v / 3.6 / ps.ROAD_WAVELENGTH_M:.2f} Hz): semi-active RMS battery.a "
-                   f"{sa:.3g} m/s², {100 * (sa / passive[best] - 1):+.1f} % against the better passive "
-                   f"current ({LABEL[best]}, {passive[best]:.3g} m/s²), "
-                   f"{100 * (sa / m[(v, 'bolted')]['rms_a'] - 1):+.1f} % against the bolted pack; "
-                   "lowest to highest: " + ", ".join(LABEL[c] for c in ranking) + ". "
-                   f"The demanded force per mount |F_c|/2 exceeds the mount's |F_i| in "
-                   f"{100 * result['demand'][v]['exceeds']:.0f} % of the samples; the law asks for "
-                   f"more current (u > 0) in {100 * result['demand'][v]['on']:.0f} %.")
+        out.append(
+            f"{v} km/h ({v / 3.6 / ps.ROAD_WAVELENGTH_M:.2f} Hz): semi-active RMS battery.a "
+            f"{sa:.3g} m/s², {100 * (sa / passive[best] - 1):+.1f} % against the better passive "
+            f"current ({LABEL[best]}, {passive[best]:.3g} m/s²), "
+            f"{100 * (sa / m[(v, 'bolted')]['rms_a'] - 1):+.1f} % against the bolted pack; "
+            "lowest to highest: " + ", ".join(LABEL[c] for c in ranking) + ". "
+            f"The demanded force per mount |F_c|/2 exceeds the mount's |F_i| in "
+            f"{100 * result['demand'][v]['exceeds']:.0f} % of the samples; the law asks for "
+            f"more current (u > 0) in {100 * result['demand'][v]['on']:.0f} %."
+        )
     return out
 
 
@@ -161,8 +197,13 @@ def figure(result, path):
     width = 0.2
     for j, cfg in enumerate(CONFIGS):
         x = np.arange(len(pr.SPEEDS_KMH)) + (j - 1.5) * width
-        ax.bar(x, [result["metrics"][(int(v), cfg)]["rms_a"] for v in pr.SPEEDS_KMH], width,
-               label=LABEL[cfg], color=STYLE[cfg]["color"])
+        ax.bar(
+            x,
+            [result["metrics"][(int(v), cfg)]["rms_a"] for v in pr.SPEEDS_KMH],
+            width,
+            label=LABEL[cfg],
+            color=STYLE[cfg]["color"],
+        )
     ax.set_xticks(np.arange(len(pr.SPEEDS_KMH)))
     ax.set_xticklabels([f"{v:g} km/h ({v / 3.6 / ps.ROAD_WAVELENGTH_M:.2f} Hz)" for v in pr.SPEEDS_KMH])
     ax.set_ylabel("RMS battery.a [m/s²]")
@@ -182,18 +223,32 @@ def figure(result, path):
     t = _col(res, "time")
     w = t >= t_end - 1.5
     for side, color in (("front", "tab:purple"), ("rear", "tab:orange")):
-        axes[2].plot(t[w], _col(res, f"mount.{side}.current")[w], color=color, lw=1.2,
-                     label=f"mount.{side}.current (coil)")
-        axes[2].plot(t[w], _col(res, f"control.{side}.currentCommand")[w], color=color, lw=0.7,
-                     ls=":", label=f"control.{side}.currentCommand")
+        axes[2].plot(
+            t[w],
+            _col(res, f"mount.{side}.current")[w],
+            color=color,
+            lw=1.2,
+            label=f"mount.{side}.current (coil)",
+        )
+        axes[2].plot(
+            t[w],
+            _col(res, f"control.{side}.currentCommand")[w],
+            color=color,
+            lw=0.7,
+            ls=":",
+            label=f"control.{side}.currentCommand",
+        )
     axes[2].set_ylabel("current [A]")
     axes[2].set_title("(c) semi-active coil currents and on-off commands at 20 km/h", fontsize=10)
     axes[2].legend(fontsize=8, ncol=2, loc="upper left", framealpha=0.9)
     for ax in axes[1:]:
         ax.set_xlabel("time [s]")
         ax.grid(True, alpha=0.3)
-    fig.suptitle("Semi-active controller (docs/controller.md, default settings) vs passive MRE currents "
-                 "— optimized (physical units)", fontsize=11)
+    fig.suptitle(
+        "Semi-active controller (docs/controller.md, default settings) vs passive MRE currents "
+        "— optimized (physical units)",
+        fontsize=11,
+    )
     fig.tight_layout()
     return pr._save(fig, path)
 
@@ -202,29 +257,40 @@ def add_section(d, result, figure_name=FIGURE):
     """Appends the section to a report.Doc."""
     check = result["check"]
     d.h(2, "Semi-active controller (Sec. 2.6, docs/controller.md)")
-    d.p("The FMU with `control.mode = semiActive` (the adaptive sliding-mode force demand F_c, the "
+    d.p(
+        "The FMU with `control.mode = semiActive` (the adaptive sliding-mode force demand F_c, the "
         "clipped on-off current law per mount with the smoothed Heaviside, the 10 ms coil lag; every "
         "`control.*` setting at its default, nothing tuned) against the passive MRE mounts at 1 A and "
         "2 A and the bolted pack, on the default road, physical units (`optimized`). Metrics over "
-        f"0-{result['stop_time']:g} s, start-up included.")
+        f"0-{result['stop_time']:g} s, start-up included."
+    )
     d.table(TABLE_HEADER, table_rows(result))
     d.ul(findings(result))
-    d.p("What the model shows: with physical units the battery-mount modes sit at about 2-6 Hz, at "
+    d.p(
+        "What the model shows: with physical units the battery-mount modes sit at about 2-6 Hz, at "
         "or just above the excitation (1.39-4.17 Hz), so the pack is driven near its own resonance "
         "and the mount force is mostly elastic. The clipped on-off law can only switch each mount "
         "between its softer and stiffer state (the current, not the force, is the input), so it "
         "tracks F_c only where the demanded force is in the direction of the mount's own force "
         "and larger than it. Whether that helps at a given speed is what the table says; the "
-        "paper's Sec. 2.6 gives no semi-active result to compare with.")
-    d.p("FMU vs the independent reference (`mrbd.controller_reference`, scipy DOP853) at "
-        "20 km/h, max |difference| / peak: "
-        + ", ".join(f"`{k}` {v:.1e}" for k, v in check.items()) + ".")
-    d.img(figure_name, "Semi-active vs passive: (a) RMS battery acceleration per speed; (b) battery "
-          "acceleration and (c) the semi-active coil currents and on-off commands at 20 km/h over "
-          "the last 1.5 s.")
+        "paper's Sec. 2.6 gives no semi-active result to compare with."
+    )
+    d.p(
+        "FMU vs the independent reference (`mrbd.controller_reference`, scipy DOP853) at "
+        "20 km/h, max |difference| / peak: " + ", ".join(f"`{k}` {v:.1e}" for k, v in check.items()) + "."
+    )
+    d.img(
+        figure_name,
+        "Semi-active vs passive: (a) RMS battery acceleration per speed; (b) battery "
+        "acceleration and (c) the semi-active coil currents and on-off commands at 20 km/h over "
+        "the last 1.5 s.",
+    )
     if result["messages"]:
-        d.p("FMU log messages of the semi-active runs: "
-            + "; ".join(f"\"{m}\"" for m in sorted(set(result["messages"]))) + ".")
+        d.p(
+            "FMU log messages of the semi-active runs: "
+            + "; ".join(f'"{m}"' for m in sorted(set(result["messages"])))
+            + "."
+        )
 
 
 def format_table(result) -> str:
@@ -240,12 +306,13 @@ def main(argv=None) -> int:
     p.add_argument("--stop-time", type=float, default=20.0)
     p.add_argument("--output-interval", type=float, default=1e-3)
     args = p.parse_args(argv)
-    result = compare(args.fmu, stop_time=args.stop_time, output_interval=args.output_interval,
-                     log=print)
+    result = compare(args.fmu, stop_time=args.stop_time, output_interval=args.output_interval, log=print)
     print(format_table(result))
     print("\n".join(findings(result)))
-    print("FMU vs reference at 20 km/h (max |diff| / peak): "
-          + ", ".join(f"{k} {v:.1e}" for k, v in result["check"].items()))
+    print(
+        "FMU vs reference at 20 km/h (max |diff| / peak): "
+        + ", ".join(f"{k} {v:.1e}" for k, v in result["check"].items())
+    )
     print(f"figure: {figure(result, args.out / FIGURE)}")
     return 0
 

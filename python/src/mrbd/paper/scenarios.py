@@ -123,8 +123,7 @@ def output_variables(model_description) -> list[tuple[str, str]]:
     model_description: result of fmpy.read_model_description. A variable
     without a unit gets '1'.
     """
-    return [(v.name, v.unit or "1") for v in model_description.modelVariables
-            if v.causality == "output"]
+    return [(v.name, v.unit or "1") for v in model_description.modelVariables if v.causality == "output"]
 
 
 def _print_stderr(text: str) -> None:
@@ -132,9 +131,15 @@ def _print_stderr(text: str) -> None:
     print(f"  {text}", file=sys.stderr)
 
 
-def run_scenario(fmu, scenario: Scenario, parameter_set: str = "optimized",
-                 stop_time: float = 20.0, output_interval: float = 1e-3,
-                 model_description=None, log=None) -> np.ndarray:
+def run_scenario(
+    fmu,
+    scenario: Scenario,
+    parameter_set: str = "optimized",
+    stop_time: float = 20.0,
+    output_interval: float = 1e-3,
+    model_description=None,
+    log=None,
+) -> np.ndarray:
     """Simulate one scenario with fmpy.simulate_fmu.
 
     fmu: path of the .fmu file or of a directory it was extracted to.
@@ -148,8 +153,9 @@ def run_scenario(fmu, scenario: Scenario, parameter_set: str = "optimized",
     output variable of the FMU, in SI units.
     """
     if parameter_set not in PARAMETER_SETS:
-        raise ValueError(f"unknown parameter set {parameter_set!r}; "
-                         f"choose one of {', '.join(PARAMETER_SETS)}")
+        raise ValueError(
+            f"unknown parameter set {parameter_set!r}; choose one of {', '.join(PARAMETER_SETS)}"
+        )
     start_values = {
         "speed": scenario.speed_ms,
         "mount": scenario.mount,
@@ -157,12 +163,18 @@ def run_scenario(fmu, scenario: Scenario, parameter_set: str = "optimized",
     }
     if scenario.current_a is not None:
         start_values["current"] = scenario.current_a
-    return run_fmu(fmu, start_values, scenario.name, stop_time, output_interval,
-                   model_description, log)
+    return run_fmu(fmu, start_values, scenario.name, stop_time, output_interval, model_description, log)
 
 
-def run_fmu(fmu, start_values: dict, instance_name: str, stop_time: float = 20.0,
-            output_interval: float = 1e-3, model_description=None, log=None) -> np.ndarray:
+def run_fmu(
+    fmu,
+    start_values: dict,
+    instance_name: str,
+    stop_time: float = 20.0,
+    output_interval: float = 1e-3,
+    model_description=None,
+    log=None,
+) -> np.ndarray:
     """Simulate the FMU with fmpy.simulate_fmu from the given start values
     (FMU variable names), recording every output; arguments and result as
     for run_scenario()."""
@@ -188,9 +200,12 @@ def run_fmu(fmu, start_values: dict, instance_name: str, stop_time: float = 20.0
         unzipdir = str(fmu) if fmu.is_dir() else fmpy.extract(str(fmu), unzipdir=tmp)
         # Our own instance with the project's one long-lived logger struct
         # (see fmi_logging for why simulate_fmu(logger=...) is not used).
-        instance = FMU2Slave(guid=model_description.guid, unzipDirectory=unzipdir,
-                             modelIdentifier=model_description.coSimulation.modelIdentifier,
-                             instanceName=instance_name)
+        instance = FMU2Slave(
+            guid=model_description.guid,
+            unzipDirectory=unzipdir,
+            modelIdentifier=model_description.coSimulation.modelIdentifier,
+            instanceName=instance_name,
+        )
         fmi_logging.add_sink(sink)
         try:
             instance.instantiate(callbacks=fmi_logging.callbacks())
@@ -219,8 +234,7 @@ def write_csv(path, result: np.ndarray, units: dict[str, str]) -> Path:
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     names = list(result.dtype.names)
-    header = ",".join(f"{n} [{'s' if n == 'time' else units.get(n, '1')}]"
-                      for n in names)
+    header = ",".join(f"{n} [{'s' if n == 'time' else units.get(n, '1')}]" for n in names)
     data = np.column_stack([np.asarray(result[n], dtype=float) for n in names])
     np.savetxt(path, data, fmt="%.17g", delimiter=",", header=header, comments="")
     return path
@@ -261,19 +275,22 @@ def write_summary_csv(path, rows: list[dict]) -> Path:
         w = csv.writer(f)
         w.writerow([h for _, h in SUMMARY_COLUMNS])
         for r in rows:
-            w.writerow([("%.17g" % r[k]) if isinstance(r[k], float) else r[k]
-                        for k, _ in SUMMARY_COLUMNS])
+            w.writerow([("%.17g" % r[k]) if isinstance(r[k], float) else r[k] for k, _ in SUMMARY_COLUMNS])
     return path
 
 
 def format_summary(rows: list[dict]) -> str:
     """The summary rows as a fixed-width text table."""
-    head = (f"{'scenario':<14} {'p2p z [mm]':>11} {'peak|a| [m/s2]':>15} "
-            f"{'RMS a [m/s2]':>13} {'peak|F| [N]':>12} {'energy [J]':>12}")
+    head = (
+        f"{'scenario':<14} {'p2p z [mm]':>11} {'peak|a| [m/s2]':>15} "
+        f"{'RMS a [m/s2]':>13} {'peak|F| [N]':>12} {'energy [J]':>12}"
+    )
     lines = [head, "-" * len(head)]
     for r in rows:
-        lines.append(f"{r['scenario']:<14} {r['ptp_z_mm']:>11.4f} {r['peak_a']:>15.5g} "
-                     f"{r['rms_a']:>13.5g} {r['peak_force']:>12.5g} {r['energy']:>12.5g}")
+        lines.append(
+            f"{r['scenario']:<14} {r['ptp_z_mm']:>11.4f} {r['peak_a']:>15.5g} "
+            f"{r['rms_a']:>13.5g} {r['peak_force']:>12.5g} {r['energy']:>12.5g}"
+        )
     return "\n".join(lines)
 
 
@@ -290,10 +307,14 @@ def comparison(rows: list[dict]) -> list[dict]:
         if "bolted" not in at_v:
             continue
         base = at_v["bolted"]["ptp_z_mm"]
-        changes = {c: 100.0 * (r["ptp_z_mm"] - base) / base if base > 0 else math.nan
-                   for c, r in at_v.items() if c != "bolted"}
-        out.append({"speed_kmh": v, "f_hz": v / 3.6 / ROAD_WAVELENGTH_M,
-                    "bolted_mm": base, "change_pct": changes})
+        changes = {
+            c: 100.0 * (r["ptp_z_mm"] - base) / base if base > 0 else math.nan
+            for c, r in at_v.items()
+            if c != "bolted"
+        }
+        out.append(
+            {"speed_kmh": v, "f_hz": v / 3.6 / ROAD_WAVELENGTH_M, "bolted_mm": base, "change_pct": changes}
+        )
     return out
 
 
@@ -303,8 +324,7 @@ def format_comparison(comp: list[dict], parameter_set: str) -> str:
     The interpretation is derived from the computed numbers only, plus the
     documented status of the parameter set (paper_units is not physical).
     """
-    lines = ["MRE vs bolted, change in peak-to-peak battery displacement "
-             "(negative = reduction):"]
+    lines = ["MRE vs bolted, change in peak-to-peak battery displacement (negative = reduction):"]
     all_changes = []
     for c in comp:
         parts = []
@@ -312,31 +332,43 @@ def format_comparison(comp: list[dict], parameter_set: str) -> str:
             pct = c["change_pct"][cfg]
             all_changes.append(pct)
             parts.append(f"MRE {cfg[4:-1]} A: {pct:+8.2f} %")
-        lines.append(f"  {c['speed_kmh']:>4g} km/h ({c['f_hz']:.2f} Hz, bolted "
-                     f"{c['bolted_mm']:.3f} mm)   " + "   ".join(parts))
+        lines.append(
+            f"  {c['speed_kmh']:>4g} km/h ({c['f_hz']:.2f} Hz, bolted "
+            f"{c['bolted_mm']:.3f} mm)   " + "   ".join(parts)
+        )
     finite = [p for p in all_changes if math.isfinite(p)]
     n_red = sum(p < 0 for p in finite)
     if not finite:
         verdict = "no comparison possible (bolted displacement is zero)."
     elif n_red == len(finite):
-        verdict = (f"the MRE mounts reduce battery displacement in all {len(finite)} "
-                   f"MRE runs (by {-max(finite):.1f} to {-min(finite):.1f} %).")
+        verdict = (
+            f"the MRE mounts reduce battery displacement in all {len(finite)} "
+            f"MRE runs (by {-max(finite):.1f} to {-min(finite):.1f} %)."
+        )
     elif n_red == 0:
-        verdict = (f"the MRE mounts do not reduce battery displacement in any of the "
-                   f"{len(finite)} MRE runs (change {min(finite):+.1f} to "
-                   f"{max(finite):+.1f} %); the bolted pack moves less.")
+        verdict = (
+            f"the MRE mounts do not reduce battery displacement in any of the "
+            f"{len(finite)} MRE runs (change {min(finite):+.1f} to "
+            f"{max(finite):+.1f} %); the bolted pack moves less."
+        )
     else:
-        verdict = (f"the MRE mounts reduce battery displacement in {n_red} of "
-                   f"{len(finite)} MRE runs (change {min(finite):+.1f} to "
-                   f"{max(finite):+.1f} %).")
+        verdict = (
+            f"the MRE mounts reduce battery displacement in {n_red} of "
+            f"{len(finite)} MRE runs (change {min(finite):+.1f} to "
+            f"{max(finite):+.1f} %)."
+        )
     if parameter_set == "paper_units":
-        caveat = (" Parameter set paper_units reads Table 1 literally as SI; it is not "
-                  "physical (the pack would sag about 4 m), so these numbers only show "
-                  "what the paper's units imply.")
+        caveat = (
+            " Parameter set paper_units reads Table 1 literally as SI; it is not "
+            "physical (the pack would sag about 4 m), so these numbers only show "
+            "what the paper's units imply."
+        )
     else:
-        caveat = (f" Parameter set {parameter_set} uses physical units (Table 1 read in "
-                  "test-rig units); values are over 0..stop_time including the start-up "
-                  "transient.")
+        caveat = (
+            f" Parameter set {parameter_set} uses physical units (Table 1 read in "
+            "test-rig units); values are over 0..stop_time including the start-up "
+            "transient."
+        )
     lines.append("Interpretation: " + verdict + caveat)
     return "\n".join(lines)
 
@@ -356,13 +388,15 @@ def _grid_figure(results, panels, title, path, t_from=None):
     only samples with time >= t_from [s] are drawn. Saves a PNG.
     """
     import matplotlib
+
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
     speeds = sorted({s.speed_kmh for s, _ in results})
     ncol = len(panels)
-    fig, axes = plt.subplots(len(speeds), ncol, figsize=(7.0 * ncol, 3.2 * len(speeds)),
-                             sharex=True, squeeze=False)
+    fig, axes = plt.subplots(
+        len(speeds), ncol, figsize=(7.0 * ncol, 3.2 * len(speeds)), sharex=True, squeeze=False
+    )
     for i, v in enumerate(speeds):
         for j, (col_title, ylabel, fn) in enumerate(panels):
             ax = axes[i][j]
@@ -372,16 +406,21 @@ def _grid_figure(results, panels, title, path, t_from=None):
                 style = _CONFIG_STYLE.get(s.config, {})
                 keep = slice(None) if t_from is None else r["time"] >= t_from
                 ax.plot(r["time"][keep], fn(r)[keep], label=s.label, **style)
-            ax.set_title(f"{col_title} at {v:g} km/h "
-                         f"({v / 3.6 / ROAD_WAVELENGTH_M:.2f} Hz)", fontsize=10)
+            ax.set_title(f"{col_title} at {v:g} km/h ({v / 3.6 / ROAD_WAVELENGTH_M:.2f} Hz)", fontsize=10)
             ax.set_ylabel(ylabel)
             ax.grid(True, alpha=0.3)
             if i == len(speeds) - 1:
                 ax.set_xlabel("time [s]")
     handles, labels = axes[0][0].get_legend_handles_labels()
     fig.suptitle(title, y=0.995)
-    fig.legend(handles, labels, loc="upper center", ncol=len(labels), frameon=False,
-               bbox_to_anchor=(0.5, 0.975 - 0.005 * len(speeds)))
+    fig.legend(
+        handles,
+        labels,
+        loc="upper center",
+        ncol=len(labels),
+        frameon=False,
+        bbox_to_anchor=(0.5, 0.975 - 0.005 * len(speeds)),
+    )
     fig.tight_layout(rect=(0, 0, 1, 0.985 - 0.1 / len(speeds) - 0.005 * len(speeds)))
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
@@ -390,8 +429,7 @@ def _grid_figure(results, panels, title, path, t_from=None):
     return path
 
 
-def plot(results, out_dir, parameter_set: str = "optimized",
-         zoom_s: float | None = 2.0) -> list[Path]:
+def plot(results, out_dir, parameter_set: str = "optimized", zoom_s: float | None = 2.0) -> list[Path]:
     """Draw the scenario figures as PNG (matplotlib Agg backend, no display).
 
     results: list of (Scenario, result array from run_scenario()).
@@ -406,23 +444,33 @@ def plot(results, out_dir, parameter_set: str = "optimized",
     out_dir = Path(out_dir)
     battery_panels = [
         ("Battery displacement", "battery.z [mm]", lambda r: r["battery.z"] * 1e3),
-        ("Battery acceleration", "battery.a [m/s²]", lambda r: r["battery.a"])]
-    paths = [_grid_figure(
-        results, battery_panels,
-        f"MRBDHalfCar: battery response, bolted vs MRE (parameter set {parameter_set})",
-        out_dir / f"battery_{parameter_set}.png")]
+        ("Battery acceleration", "battery.a [m/s²]", lambda r: r["battery.a"]),
+    ]
+    paths = [
+        _grid_figure(
+            results,
+            battery_panels,
+            f"MRBDHalfCar: battery response, bolted vs MRE (parameter set {parameter_set})",
+            out_dir / f"battery_{parameter_set}.png",
+        )
+    ]
     t_end = max(float(r["time"][-1]) for _, r in results)
     if zoom_s is not None and 0 < zoom_s < t_end:
-        paths.append(_grid_figure(
-            results, battery_panels,
-            f"MRBDHalfCar: battery response, last {zoom_s:g} s "
-            f"(parameter set {parameter_set})",
-            out_dir / f"battery_{parameter_set}_zoom.png", t_from=t_end - zoom_s))
+        paths.append(
+            _grid_figure(
+                results,
+                battery_panels,
+                f"MRBDHalfCar: battery response, last {zoom_s:g} s (parameter set {parameter_set})",
+                out_dir / f"battery_{parameter_set}_zoom.png",
+                t_from=t_end - zoom_s,
+            )
+        )
     force = _grid_figure(
         results,
         [("Front mount force", "mount.front.force [N]", lambda r: r["mount.front.force"])],
         f"MRBDHalfCar: front mount force on the battery (parameter set {parameter_set})",
-        out_dir / f"mount_force_{parameter_set}.png")
+        out_dir / f"mount_force_{parameter_set}.png",
+    )
     paths.append(force)
     return paths
 
@@ -431,17 +479,18 @@ def parse_args(argv=None) -> argparse.Namespace:
     """Command-line options (see --help)."""
     p = argparse.ArgumentParser(
         description="Simulate the paper's nine scenarios (10/20/30 km/h x bolted, "
-                    "MRE 1 A, MRE 2 A) with the MRBDHalfCar FMU.")
-    p.add_argument("--fmu", type=Path, default=DEFAULT_FMU,
-                   help=f"FMU file (default: {DEFAULT_FMU})")
-    p.add_argument("--out", type=Path, default=DEFAULT_OUT,
-                   help=f"output folder (default: {DEFAULT_OUT})")
-    p.add_argument("--stop-time", type=float, default=20.0,
-                   help="simulated time, s (default 20)")
-    p.add_argument("--output-interval", type=float, default=1e-3,
-                   help="output interval, s (default 1e-3)")
-    p.add_argument("--parameter-set", choices=list(PARAMETER_SETS), default="optimized",
-                   help="MRE parameter set (default optimized)")
+        "MRE 1 A, MRE 2 A) with the MRBDHalfCar FMU."
+    )
+    p.add_argument("--fmu", type=Path, default=DEFAULT_FMU, help=f"FMU file (default: {DEFAULT_FMU})")
+    p.add_argument("--out", type=Path, default=DEFAULT_OUT, help=f"output folder (default: {DEFAULT_OUT})")
+    p.add_argument("--stop-time", type=float, default=20.0, help="simulated time, s (default 20)")
+    p.add_argument("--output-interval", type=float, default=1e-3, help="output interval, s (default 1e-3)")
+    p.add_argument(
+        "--parameter-set",
+        choices=list(PARAMETER_SETS),
+        default="optimized",
+        help="MRE parameter set (default optimized)",
+    )
     args = p.parse_args(argv)
     if not (args.stop_time > 0 and math.isfinite(args.stop_time)):
         p.error("--stop-time must be a positive number of seconds")
@@ -455,9 +504,12 @@ def main(argv=None) -> int:
     args = parse_args(argv)
     fmu_path = args.fmu.resolve()
     if not fmu_path.is_file():
-        print(f"error: FMU not found: {fmu_path}\n"
-              f"Build it in the mrbd-fmu checkout ({paths.checkout() or 'not found'}) with:\n"
-              f"    {BUILD_COMMAND}", file=sys.stderr)
+        print(
+            f"error: FMU not found: {fmu_path}\n"
+            f"Build it in the mrbd-fmu checkout ({paths.checkout() or 'not found'}) with:\n"
+            f"    {BUILD_COMMAND}",
+            file=sys.stderr,
+        )
         return 2
 
     import fmpy
@@ -475,15 +527,24 @@ def main(argv=None) -> int:
         for k, sc in enumerate(todo, 1):
             messages = []
             t0 = time.perf_counter()
-            res = run_scenario(unzipdir, sc, args.parameter_set, args.stop_time,
-                               args.output_interval, model_description,
-                               log=messages.append)
+            res = run_scenario(
+                unzipdir,
+                sc,
+                args.parameter_set,
+                args.stop_time,
+                args.output_interval,
+                model_description,
+                log=messages.append,
+            )
             wall = time.perf_counter() - t0
             write_csv(out_dir / f"{sc.name}.csv", res, units)
             results.append((sc, res))
             rows.append(summarize(sc, res))
-            print(f"[{k}/{len(todo)}] {sc.name:<14} simulated in {wall:6.2f} s wall "
-                  f"({len(res)} samples)", file=sys.stderr, flush=True)
+            print(
+                f"[{k}/{len(todo)}] {sc.name:<14} simulated in {wall:6.2f} s wall ({len(res)} samples)",
+                file=sys.stderr,
+                flush=True,
+            )
             for m in messages:
                 _print_stderr(m)
 
@@ -491,8 +552,10 @@ def main(argv=None) -> int:
     pngs = plot(results, out_dir, args.parameter_set)
     t_total = time.perf_counter() - t_total
 
-    print(f"Parameter set: {args.parameter_set}   stop time {args.stop_time:g} s   "
-          f"output interval {args.output_interval:g} s   FMU {fmu_path}")
+    print(
+        f"Parameter set: {args.parameter_set}   stop time {args.stop_time:g} s   "
+        f"output interval {args.output_interval:g} s   FMU {fmu_path}"
+    )
     print(format_summary(rows))
     print()
     print(format_comparison(comparison(rows), args.parameter_set))

@@ -27,52 +27,94 @@ DEFAULT_OUT_ROOT = paths.output_dir("sweeps")
 
 def parse_args(argv=None):
     p = argparse.ArgumentParser(
-        prog="mrbd-sweep", description="Run a parameter study over the MRBDHalfCar FMU on Dask.",
-        epilog="Study file format: the docstring of mrbd.sweep.study; examples: validation/studies/.")
+        prog="mrbd-sweep",
+        description="Run a parameter study over the MRBDHalfCar FMU on Dask.",
+        epilog="Study file format: the docstring of mrbd.sweep.study; examples: validation/studies/.",
+    )
     p.add_argument("study", type=Path, help="study file (TOML)")
     p.add_argument("--fmu", type=Path, default=DEFAULT_FMU, help=f"the .fmu (default {DEFAULT_FMU})")
-    p.add_argument("--out", type=Path, default=None,
-                   help=f"output folder (default {DEFAULT_OUT_ROOT}/<study name>)")
+    p.add_argument(
+        "--out", type=Path, default=None, help=f"output folder (default {DEFAULT_OUT_ROOT}/<study name>)"
+    )
     where = p.add_mutually_exclusive_group()
-    where.add_argument("--scheduler", metavar="ADDRESS",
-                       help="address of an existing Dask scheduler, e.g. tcp://host:8786")
-    where.add_argument("--scheduler-file", type=Path, metavar="FILE",
-                       help="scheduler file of an existing Dask cluster (dask scheduler "
-                            "--scheduler-file, dask-jobqueue, dask-mpi)")
-    where.add_argument("--serial", action="store_true",
-                       help="run the cases one after the other in this process, without Dask")
-    p.add_argument("--workers", type=int, default=None,
-                   help="LocalCluster worker processes (default: one per core)")
-    p.add_argument("--threads-per-worker", type=int, default=1,
-                   help="threads per LocalCluster worker (default 1)")
+    where.add_argument(
+        "--scheduler", metavar="ADDRESS", help="address of an existing Dask scheduler, e.g. tcp://host:8786"
+    )
+    where.add_argument(
+        "--scheduler-file",
+        type=Path,
+        metavar="FILE",
+        help="scheduler file of an existing Dask cluster (dask scheduler "
+        "--scheduler-file, dask-jobqueue, dask-mpi)",
+    )
+    where.add_argument(
+        "--serial",
+        action="store_true",
+        help="run the cases one after the other in this process, without Dask",
+    )
+    p.add_argument(
+        "--workers", type=int, default=None, help="LocalCluster worker processes (default: one per core)"
+    )
+    p.add_argument(
+        "--threads-per-worker", type=int, default=1, help="threads per LocalCluster worker (default 1)"
+    )
     state = p.add_mutually_exclusive_group()
-    state.add_argument("--resume", action="store_true",
-                       help="keep the results in the output folder and run only missing cases")
-    state.add_argument("--overwrite", action="store_true",
-                       help="delete the results in the output folder first")
-    p.add_argument("--retry-failed", action="store_true",
-                   help="with --resume: run failed cases again too")
-    p.add_argument("--allow-other-fmu", action="store_true",
-                   help="with --resume: accept rows computed with another build of the FMU")
-    p.add_argument("--max-cases", type=int, default=None, metavar="N",
-                   help="stop after N cases (complete the set later with --resume)")
-    p.add_argument("--batch-size", type=int, default=64,
-                   help="cases per Parquet part file (default 64; a part is also written "
-                        "every 30 s)")
-    p.add_argument("--max-in-flight", type=int, default=None,
-                   help="tasks submitted to Dask at a time (default max(4 x threads, 64))")
-    p.add_argument("--cases-per-task", type=int, default=None, metavar="N",
-                   help="cases in one Dask task (default: up to 8, at least 16 tasks per thread)")
-    p.add_argument("--runner", choices=RUNNERS, default="compiled",
-                   help="how a case steps the FMU: 'compiled' (the compiled loop around the "
-                        "FMU's fmi2DoStep/fmi2GetReal, default) or 'fmpy' (fmpy.simulate_fmu "
-                        "from Python: the same results, ~10x the CPU)")
+    state.add_argument(
+        "--resume",
+        action="store_true",
+        help="keep the results in the output folder and run only missing cases",
+    )
+    state.add_argument(
+        "--overwrite", action="store_true", help="delete the results in the output folder first"
+    )
+    p.add_argument("--retry-failed", action="store_true", help="with --resume: run failed cases again too")
+    p.add_argument(
+        "--allow-other-fmu",
+        action="store_true",
+        help="with --resume: accept rows computed with another build of the FMU",
+    )
+    p.add_argument(
+        "--max-cases",
+        type=int,
+        default=None,
+        metavar="N",
+        help="stop after N cases (complete the set later with --resume)",
+    )
+    p.add_argument(
+        "--batch-size",
+        type=int,
+        default=64,
+        help="cases per Parquet part file (default 64; a part is also written every 30 s)",
+    )
+    p.add_argument(
+        "--max-in-flight",
+        type=int,
+        default=None,
+        help="tasks submitted to Dask at a time (default max(4 x threads, 64))",
+    )
+    p.add_argument(
+        "--cases-per-task",
+        type=int,
+        default=None,
+        metavar="N",
+        help="cases in one Dask task (default: up to 8, at least 16 tasks per thread)",
+    )
+    p.add_argument(
+        "--runner",
+        choices=RUNNERS,
+        default="compiled",
+        help="how a case steps the FMU: 'compiled' (the compiled loop around the "
+        "FMU's fmi2DoStep/fmi2GetReal, default) or 'fmpy' (fmpy.simulate_fmu "
+        "from Python: the same results, ~10x the CPU)",
+    )
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     p.add_argument("--no-plots", action="store_true", help="do not draw the study's figures")
-    p.add_argument("--plots-only", action="store_true",
-                   help="only redraw the figures from the results already in the output folder")
-    p.add_argument("--dry-run", action="store_true",
-                   help="list the cases and their ids, run nothing")
+    p.add_argument(
+        "--plots-only",
+        action="store_true",
+        help="only redraw the figures from the results already in the output folder",
+    )
+    p.add_argument("--dry-run", action="store_true", help="list the cases and their ids, run nothing")
     args = p.parse_args(argv)
     if args.retry_failed and not args.resume:
         p.error("--retry-failed needs --resume")
@@ -86,13 +128,17 @@ def parse_args(argv=None):
 def timing_line(s) -> str:
     """Where the time of a run went: the cases' CPU and the FMU's part of it."""
     n = s.ok + s.failed
-    line = (f"time: {s.case_cpu_s / n * 1e3:.1f} ms CPU per case ({s.runner} runner, "
-            f"{s.cases_per_task} case(s) per task)")
+    line = (
+        f"time: {s.case_cpu_s / n * 1e3:.1f} ms CPU per case ({s.runner} runner, "
+        f"{s.cases_per_task} case(s) per task)"
+    )
     if s.fmu_cpu_s:
-        line += (f"; the FMU's share: {100 * s.fmu_share_of_cases:.0f} % of the cases' CPU "
-                 f"({s.fmu_cpu_s / n * 1e3:.1f} ms per case in its stepping loop), "
-                 f"{100 * s.fmu_share_of_workers:.0f} % of the {s.threads} worker thread(s)' "
-                 f"time ({s.run_s:.1f} s each, Dask and waiting included)")
+        line += (
+            f"; the FMU's share: {100 * s.fmu_share_of_cases:.0f} % of the cases' CPU "
+            f"({s.fmu_cpu_s / n * 1e3:.1f} ms per case in its stepping loop), "
+            f"{100 * s.fmu_share_of_workers:.0f} % of the {s.threads} worker thread(s)' "
+            f"time ({s.run_s:.1f} s each, Dask and waiting included)"
+        )
     return line
 
 
@@ -117,6 +163,7 @@ def main(argv=None) -> int:
 
     if args.dry_run:
         import fmpy
+
         cases = study.cases(fmpy.read_model_description(str(args.fmu)))
         for c in cases:
             print(c.case_id, c.variant, c.params)
@@ -126,21 +173,35 @@ def main(argv=None) -> int:
     code = 0
     if not args.plots_only:
         try:
-            s = run_study(study, args.fmu, out_dir, scheduler=args.scheduler,
-                          scheduler_file=args.scheduler_file, n_workers=args.workers,
-                          threads_per_worker=args.threads_per_worker, serial=args.serial,
-                          resume=args.resume, overwrite=args.overwrite,
-                          max_cases=args.max_cases, batch_size=args.batch_size,
-                          max_in_flight=args.max_in_flight, retry_failed=args.retry_failed,
-                          allow_other_fmu=args.allow_other_fmu, progress=not args.no_progress,
-                          runner=args.runner, cases_per_task=args.cases_per_task)
+            s = run_study(
+                study,
+                args.fmu,
+                out_dir,
+                scheduler=args.scheduler,
+                scheduler_file=args.scheduler_file,
+                n_workers=args.workers,
+                threads_per_worker=args.threads_per_worker,
+                serial=args.serial,
+                resume=args.resume,
+                overwrite=args.overwrite,
+                max_cases=args.max_cases,
+                batch_size=args.batch_size,
+                max_in_flight=args.max_in_flight,
+                retry_failed=args.retry_failed,
+                allow_other_fmu=args.allow_other_fmu,
+                progress=not args.no_progress,
+                runner=args.runner,
+                cases_per_task=args.cases_per_task,
+            )
         except (SweepError, study_mod.StudyError) as e:
             print(f"error: {e}", file=sys.stderr)
             return 2
-        print(f"ran {s.ok + s.failed} of {s.submitted} submitted cases ({s.ok} ok, {s.failed} "
-              f"failed) on {s.workers} worker(s) / {s.threads} thread(s), mode {s.mode}: "
-              f"{s.run_s:.2f} s, {s.cases_per_s:.2f} cases/s (cluster ready in "
-              f"{s.cluster_start_s:.1f} s); {s.already_done} were already done")
+        print(
+            f"ran {s.ok + s.failed} of {s.submitted} submitted cases ({s.ok} ok, {s.failed} "
+            f"failed) on {s.workers} worker(s) / {s.threads} thread(s), mode {s.mode}: "
+            f"{s.run_s:.2f} s, {s.cases_per_s:.2f} cases/s (cluster ready in "
+            f"{s.cluster_start_s:.1f} s); {s.already_done} were already done"
+        )
         if s.ok + s.failed:
             print(timing_line(s))
         for cid, params, err in s.failures:
@@ -152,6 +213,7 @@ def main(argv=None) -> int:
             print(f"{remaining} cases are still missing: run again with --resume")
 
     import fmpy
+
     cases = study.cases(fmpy.read_model_description(str(args.fmu)))
     table = load_results(out_dir, cases)
     if table is None or table.num_rows == 0:

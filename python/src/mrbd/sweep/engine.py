@@ -28,8 +28,7 @@ import mrbd
 from mrbd import stepper
 
 from .store import BatchWriter, ResultStore, schema_for
-from .worker import (RUNNERS, FmuPlugin, failed_row, plugin_name, run_cases_task,
-                     sha256_bytes, simulate_case)
+from .worker import RUNNERS, FmuPlugin, failed_row, plugin_name, run_cases_task, sha256_bytes, simulate_case
 
 #: Dask settings for the workers of our LocalCluster. Every wake-up of a worker's
 #: event-loop thread takes the GIL from the task thread: with Dask's defaults a
@@ -44,7 +43,10 @@ from .worker import (RUNNERS, FmuPlugin, failed_row, plugin_name, run_cases_task
 LOCAL_WORKER_CONFIG = {
     "distributed.worker.profile.enabled": False,
     "distributed.nanny.pre-spawn-environ": {
-        "OMP_NUM_THREADS": 1, "MKL_NUM_THREADS": 1, "OPENBLAS_NUM_THREADS": 1},
+        "OMP_NUM_THREADS": 1,
+        "MKL_NUM_THREADS": 1,
+        "OPENBLAS_NUM_THREADS": 1,
+    },
     "distributed.admin.tick.interval": "1s",
     "distributed.worker.memory.monitor-interval": "1s",
     "distributed.admin.system-monitor.interval": "5s",
@@ -59,26 +61,26 @@ class SweepError(RuntimeError):
 class SweepSummary:
     study: str
     out_dir: str
-    mode: str                    # "serial", "local", "scheduler"
+    mode: str  # "serial", "local", "scheduler"
     workers: int
     threads: int
-    total_cases: int             # cases in the study
-    already_done: int            # skipped because a row existed (--resume)
-    submitted: int               # cases run in this call
+    total_cases: int  # cases in the study
+    already_done: int  # skipped because a row existed (--resume)
+    submitted: int  # cases run in this call
     ok: int = 0
     failed: int = 0
     interrupted: bool = False
     cluster_start_s: float = 0.0
-    run_s: float = 0.0           # first submission to last result
+    run_s: float = 0.0  # first submission to last result
     cases_per_s: float = 0.0
-    runner: str = "compiled"     # how a case runs (sweep.worker.RUNNERS)
+    runner: str = "compiled"  # how a case runs (sweep.worker.RUNNERS)
     cases_per_task: int = 1
-    case_cpu_s: float = 0.0      # CPU of the finished cases (their task threads), summed
-    fmu_cpu_s: float = 0.0       # of that, inside the FMU's stepping loop (compiled runner)
-    fmu_share_of_cases: float = 0.0    # fmu_cpu_s / case_cpu_s
+    case_cpu_s: float = 0.0  # CPU of the finished cases (their task threads), summed
+    fmu_cpu_s: float = 0.0  # of that, inside the FMU's stepping loop (compiled runner)
+    fmu_share_of_cases: float = 0.0  # fmu_cpu_s / case_cpu_s
     fmu_share_of_workers: float = 0.0  # fmu_cpu_s / (run_s x threads): Dask and idle time included
     parts: list = field(default_factory=list)
-    failures: list = field(default_factory=list)   # (case_id, params, error), first 20
+    failures: list = field(default_factory=list)  # (case_id, params, error), first 20
 
     def to_json(self) -> str:
         return json.dumps(asdict(self), indent=2, default=str)
@@ -99,12 +101,15 @@ def check_workers(client):
         raise SweepError(f"cannot ask the Dask workers for their mrbd version: {e}") from None
     wrong = {w: v for w, v in versions.items() if v != mrbd.__version__}
     if wrong:
-        found = "; ".join(f"{w}: " + (f"mrbd {v}" if isinstance(v, str) else
-                                      f"no mrbd ({type(v).__name__}: {v})")
-                          for w, v in sorted(wrong.items()))
-        raise SweepError(f"{len(wrong)} of {len(versions)} Dask workers lack mrbd "
-                         f"{mrbd.__version__} ({found}); install this package's wheel on every "
-                         "worker host (pip install mrbd-<version>-<tags>.whl, see the README)")
+        found = "; ".join(
+            f"{w}: " + (f"mrbd {v}" if isinstance(v, str) else f"no mrbd ({type(v).__name__}: {v})")
+            for w, v in sorted(wrong.items())
+        )
+        raise SweepError(
+            f"{len(wrong)} of {len(versions)} Dask workers lack mrbd "
+            f"{mrbd.__version__} ({found}); install this package's wheel on every "
+            "worker host (pip install mrbd-<version>-<tags>.whl, see the README)"
+        )
 
 
 def _default_workers() -> int:
@@ -117,15 +122,41 @@ def _default_workers() -> int:
 def _bar(total, enabled, desc):
     from tqdm import tqdm
 
-    return tqdm(total=total, unit="case", desc=desc, disable=not enabled, file=sys.stderr,
-                dynamic_ncols=True, smoothing=0.1)
+    return tqdm(
+        total=total,
+        unit="case",
+        desc=desc,
+        disable=not enabled,
+        file=sys.stderr,
+        dynamic_ncols=True,
+        smoothing=0.1,
+    )
 
 
-def run_study(study, fmu_path, out_dir, *, client=None, scheduler=None, scheduler_file=None,
-              n_workers=None, threads_per_worker=1, serial=False, resume=False,
-              overwrite=False, max_cases=None, batch_size=64, max_in_flight=None,
-              retry_failed=False, allow_other_fmu=False, progress=True, on_result=None,
-              log=None, runner="compiled", cases_per_task=None) -> SweepSummary:
+def run_study(
+    study,
+    fmu_path,
+    out_dir,
+    *,
+    client=None,
+    scheduler=None,
+    scheduler_file=None,
+    n_workers=None,
+    threads_per_worker=1,
+    serial=False,
+    resume=False,
+    overwrite=False,
+    max_cases=None,
+    batch_size=64,
+    max_in_flight=None,
+    retry_failed=False,
+    allow_other_fmu=False,
+    progress=True,
+    on_result=None,
+    log=None,
+    runner="compiled",
+    cases_per_task=None,
+) -> SweepSummary:
     """Run the cases of `study` that have no row yet and write their rows.
 
     Where the cases run: serial=True in this process; client=<Client> on
@@ -170,23 +201,31 @@ def run_study(study, fmu_path, out_dir, *, client=None, scheduler=None, schedule
             clear_first = True
             existing = None
         elif not resume:
-            raise SweepError(f"{store.dir} already holds results; pass --resume to complete "
-                             "them or --overwrite to start again")
+            raise SweepError(
+                f"{store.dir} already holds results; pass --resume to complete "
+                "them or --overwrite to start again"
+            )
     done = {}
     if existing is not None:
-        for cid, status, sha in zip(existing.column("case_id").to_pylist(),
-                                    existing.column("status").to_pylist(),
-                                    existing.column("fmu_sha256").to_pylist()):
+        for cid, status, sha in zip(
+            existing.column("case_id").to_pylist(),
+            existing.column("status").to_pylist(),
+            existing.column("fmu_sha256").to_pylist(),
+        ):
             done[cid] = (status, sha)
     ids = {c.case_id for c in cases}
     other_fmu = sum(1 for cid, (_, sha) in done.items() if cid in ids and sha != fmu_sha)
     if other_fmu and not allow_other_fmu:
-        raise SweepError(f"{other_fmu} finished cases in {store.dir} were computed with another "
-                         "build of the FMU; use a new --out, --overwrite, or --allow-other-fmu")
+        raise SweepError(
+            f"{other_fmu} finished cases in {store.dir} were computed with another "
+            "build of the FMU; use a new --out, --overwrite, or --allow-other-fmu"
+        )
     stale = sum(1 for cid in done if cid not in ids)
     if stale:
-        log(f"note: {stale} rows in {store.dir} belong to no case of this study "
-            "(an earlier version of it?); they are kept but not used")
+        log(
+            f"note: {stale} rows in {store.dir} belong to no case of this study "
+            "(an earlier version of it?); they are kept but not used"
+        )
 
     def finished(c):
         st = done.get(c.case_id)
@@ -195,19 +234,34 @@ def run_study(study, fmu_path, out_dir, *, client=None, scheduler=None, schedule
     pending = [c for c in cases if not finished(c)]
     already = len(cases) - len(pending)
     if max_cases is not None:
-        pending = pending[:max(0, int(max_cases))]
+        pending = pending[: max(0, int(max_cases))]
 
     out_dir.mkdir(parents=True, exist_ok=True)
     if study.text:
         (out_dir / "study.toml").write_text(study.text, encoding="utf-8")
-    writer = BatchWriter(store, schema, batch_size=batch_size, extra={"fmu_sha256": fmu_sha},
-                         before_first_write=store.clear if clear_first else None)
+    writer = BatchWriter(
+        store,
+        schema,
+        batch_size=batch_size,
+        extra={"fmu_sha256": fmu_sha},
+        before_first_write=store.clear if clear_first else None,
+    )
     settings = study.settings()
-    summary = SweepSummary(study=study.name, out_dir=str(out_dir), mode="serial", workers=1,
-                           threads=1, total_cases=len(cases), already_done=already,
-                           submitted=len(pending), runner=runner)
-    log(f"study {study.name}: {len(cases)} cases, {already} already done, "
-        f"{len(pending)} to run; results in {store.dir}")
+    summary = SweepSummary(
+        study=study.name,
+        out_dir=str(out_dir),
+        mode="serial",
+        workers=1,
+        threads=1,
+        total_cases=len(cases),
+        already_done=already,
+        submitted=len(pending),
+        runner=runner,
+    )
+    log(
+        f"study {study.name}: {len(cases)} cases, {already} already done, "
+        f"{len(pending)} to run; results in {store.dir}"
+    )
 
     def record(row):
         summary.case_cpu_s += row.get("run_cpu_s") or 0.0
@@ -218,9 +272,13 @@ def run_study(study, fmu_path, out_dir, *, client=None, scheduler=None, schedule
         else:
             summary.failed += 1
             if len(summary.failures) < 20:
-                summary.failures.append((row["case_id"], {k: row.get(k) for k in
-                                        study.parameter_names() if row.get(k) is not None},
-                                        row["error"]))
+                summary.failures.append(
+                    (
+                        row["case_id"],
+                        {k: row.get(k) for k in study.parameter_names() if row.get(k) is not None},
+                        row["error"],
+                    )
+                )
         if on_result is not None:
             on_result(row, summary.ok + summary.failed)
 
@@ -230,10 +288,23 @@ def run_study(study, fmu_path, out_dir, *, client=None, scheduler=None, schedule
         elif serial:
             _run_serial(pending, settings, fmu_path, md, record, summary, progress)
         else:
-            _run_dask(pending, settings, fmu_bytes, fmu_sha, record, summary, progress,
-                      client=client, scheduler=scheduler, scheduler_file=scheduler_file,
-                      n_workers=n_workers, threads_per_worker=threads_per_worker,
-                      max_in_flight=max_in_flight, log=log, cases_per_task=cases_per_task)
+            _run_dask(
+                pending,
+                settings,
+                fmu_bytes,
+                fmu_sha,
+                record,
+                summary,
+                progress,
+                client=client,
+                scheduler=scheduler,
+                scheduler_file=scheduler_file,
+                n_workers=n_workers,
+                threads_per_worker=threads_per_worker,
+                max_in_flight=max_in_flight,
+                log=log,
+                cases_per_task=cases_per_task,
+            )
     except KeyboardInterrupt:
         summary.interrupted = True
         log("interrupted: the finished cases are saved; run again with --resume to complete")
@@ -272,9 +343,24 @@ def default_cases_per_task(n_cases: int, threads: int) -> int:
     return max(1, min(8, n_cases // (16 * max(1, threads))))
 
 
-def _run_dask(pending, settings, fmu_bytes, fmu_sha, record, summary, progress, *, client,
-              scheduler, scheduler_file, n_workers, threads_per_worker, max_in_flight, log,
-              cases_per_task=None):
+def _run_dask(
+    pending,
+    settings,
+    fmu_bytes,
+    fmu_sha,
+    record,
+    summary,
+    progress,
+    *,
+    client,
+    scheduler,
+    scheduler_file,
+    n_workers,
+    threads_per_worker,
+    max_in_flight,
+    log,
+    cases_per_task=None,
+):
     import dask
     from distributed import Client, LocalCluster, as_completed
 
@@ -288,21 +374,26 @@ def _run_dask(pending, settings, fmu_bytes, fmu_sha, record, summary, progress, 
             summary.mode = "scheduler"
             where = scheduler or f"the scheduler file {scheduler_file}"
             try:
-                client = Client(address=scheduler, scheduler_file=str(scheduler_file)
-                                if scheduler_file else None, timeout="30s")
+                client = Client(
+                    address=scheduler,
+                    scheduler_file=str(scheduler_file) if scheduler_file else None,
+                    timeout="30s",
+                )
             except (OSError, TimeoutError) as e:
                 raise SweepError(f"cannot reach the Dask scheduler at {where}: {e}") from None
             try:
                 client.wait_for_workers(1, timeout=120)
             except TimeoutError:
-                raise SweepError(f"the Dask scheduler at {where} has no workers "
-                                 "(none joined within 120 s)") from None
+                raise SweepError(
+                    f"the Dask scheduler at {where} has no workers (none joined within 120 s)"
+                ) from None
         else:
             summary.mode = "local"
             n = n_workers or _default_workers()
             with dask.config.set(LOCAL_WORKER_CONFIG):
-                cluster = LocalCluster(n_workers=n, threads_per_worker=threads_per_worker,
-                                       processes=True, dashboard_address=None)
+                cluster = LocalCluster(
+                    n_workers=n, threads_per_worker=threads_per_worker, processes=True, dashboard_address=None
+                )
             client = Client(cluster)
         if summary.mode in ("scheduler", "client"):
             check_workers(client)
@@ -311,15 +402,18 @@ def _run_dask(pending, settings, fmu_bytes, fmu_sha, record, summary, progress, 
         summary.workers = len(info)
         summary.threads = sum(w["nthreads"] for w in info.values())
         summary.cluster_start_s = time.perf_counter() - t_start
-        log(f"dask: {summary.mode} cluster at {client.scheduler.address}, {summary.workers} "
-            f"workers, {summary.threads} threads (ready in {summary.cluster_start_s:.1f} s)")
+        log(
+            f"dask: {summary.mode} cluster at {client.scheduler.address}, {summary.workers} "
+            f"workers, {summary.threads} threads (ready in {summary.cluster_start_s:.1f} s)"
+        )
 
         pname = plugin_name(fmu_sha)
         window = max_in_flight or max(4 * summary.threads, 64)
         k = cases_per_task or default_cases_per_task(len(pending), summary.threads)
         summary.cases_per_task = k
         batches = collections.deque(
-            [c.to_dict() for c in pending[i:i + k]] for i in range(0, len(pending), k))
+            [c.to_dict() for c in pending[i : i + k]] for i in range(0, len(pending), k)
+        )
         meta = {}
         ac = as_completed()
 
@@ -327,10 +421,16 @@ def _run_dask(pending, settings, fmu_bytes, fmu_sha, record, summary, progress, 
             if not batches:
                 return
             cds = batches.popleft()
-            f = client.submit(run_cases_task, cds, settings, pname, summary.runner,
-                              key=f"mrbd-cases-{cds[0]['case_id']}-{len(cds)}-"
-                                  f"{uuid.uuid4().hex[:8]}",
-                              pure=False, retries=0)
+            f = client.submit(
+                run_cases_task,
+                cds,
+                settings,
+                pname,
+                summary.runner,
+                key=f"mrbd-cases-{cds[0]['case_id']}-{len(cds)}-{uuid.uuid4().hex[:8]}",
+                pure=False,
+                retries=0,
+            )
             meta[f.key] = (cds, f)
             ac.add(f)
 
@@ -366,4 +466,3 @@ def _run_dask(pending, settings, fmu_bytes, fmu_sha, record, summary, progress, 
             client.close()
         if cluster is not None:
             cluster.close()
-

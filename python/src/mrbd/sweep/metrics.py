@@ -33,40 +33,69 @@ def _band_rms(fmin, fmax):
     def fn(t, s, memo):
         fs = sa.sample_rate(t)
         if fs < 2 * fmax:
-            raise ValueError(f"output interval too coarse for the {fmin:g}-{fmax:g} Hz band "
-                             f"(sampling {fs:g} Hz, Nyquist {fs / 2:g} Hz)")
+            raise ValueError(
+                f"output interval too coarse for the {fmin:g}-{fmax:g} Hz band "
+                f"(sampling {fs:g} Hz, Nyquist {fs / 2:g} Hz)"
+            )
         # One PSD of battery.a serves every band of the case.
         if "psd battery.a" not in memo:
             memo["psd battery.a"] = sa.psd(s["battery.a"], fs)
         f, S = memo["psd battery.a"]
         return float(np.sqrt(sa.band_integral(f, S, fmin, fmax)))
+
     return fn
 
 
 def _peak_pair(a, b):
     def fn(_t, s, _memo):
         return float(max(np.max(np.abs(s[a])), np.max(np.abs(s[b]))))
+
     return fn
 
 
-METRICS = {m.name: m for m in (
-    Metric("rms_a", "m/s2", "RMS of the battery acceleration battery.a",
-           ("battery.a",), True),
-    Metric("peak_a", "m/s2", "peak |battery.a|", ("battery.a",), True),
-    Metric("ptp_z", "m", "peak-to-peak battery displacement battery.z",
-           ("battery.z",), True),
-    Metric("rms_a_low", "m/s2", "RMS of battery.a in the paper's low band 0.1-10 Hz (Welch PSD)",
-           ("battery.a",), True),
-    Metric("rms_a_mid", "m/s2",
-           "RMS of battery.a in the paper's medium band 10-50 Hz (Welch PSD)",
-           ("battery.a",), True),
-    Metric("peak_force", "N", "peak |mount force| over the front and rear mounts "
-           "(the bolt reactions when bolted)", ("mount.front.force", "mount.rear.force"), True),
-    Metric("peak_deflection", "m", "peak |mount deflection| over the front and rear mounts "
-           "(0 when bolted)", ("mount.front.deflection", "mount.rear.deflection"), True),
-    Metric("energy", "J", "energy dissipated by the mounts since t = 0: mount.energy at the end",
-           ("mount.energy",), False),
-)}
+METRICS = {
+    m.name: m
+    for m in (
+        Metric("rms_a", "m/s2", "RMS of the battery acceleration battery.a", ("battery.a",), True),
+        Metric("peak_a", "m/s2", "peak |battery.a|", ("battery.a",), True),
+        Metric("ptp_z", "m", "peak-to-peak battery displacement battery.z", ("battery.z",), True),
+        Metric(
+            "rms_a_low",
+            "m/s2",
+            "RMS of battery.a in the paper's low band 0.1-10 Hz (Welch PSD)",
+            ("battery.a",),
+            True,
+        ),
+        Metric(
+            "rms_a_mid",
+            "m/s2",
+            "RMS of battery.a in the paper's medium band 10-50 Hz (Welch PSD)",
+            ("battery.a",),
+            True,
+        ),
+        Metric(
+            "peak_force",
+            "N",
+            "peak |mount force| over the front and rear mounts (the bolt reactions when bolted)",
+            ("mount.front.force", "mount.rear.force"),
+            True,
+        ),
+        Metric(
+            "peak_deflection",
+            "m",
+            "peak |mount deflection| over the front and rear mounts (0 when bolted)",
+            ("mount.front.deflection", "mount.rear.deflection"),
+            True,
+        ),
+        Metric(
+            "energy",
+            "J",
+            "energy dissipated by the mounts since t = 0: mount.energy at the end",
+            ("mount.energy",),
+            False,
+        ),
+    )
+}
 
 _FUNCTIONS = {
     "rms_a": lambda _t, s, _m: float(np.sqrt(np.mean(s["battery.a"] ** 2))),
@@ -116,6 +145,5 @@ def compute(result, names, metrics_from: float = 0.0) -> dict:
     out, memo = {}, {}
     for n in names:
         m = METRICS[n]
-        out[n] = (_FUNCTIONS[n](t_win, win, memo) if m.windowed
-                  else _FUNCTIONS[n](t_all, whole, {}))
+        out[n] = _FUNCTIONS[n](t_win, win, memo) if m.windowed else _FUNCTIONS[n](t_all, whole, {})
     return out

@@ -50,8 +50,12 @@ def _rows(table):
 
 
 def _same(a, b) -> bool:
-    if isinstance(a, (int, float)) and isinstance(b, (int, float)) \
-            and not isinstance(a, bool) and not isinstance(b, bool):
+    if (
+        isinstance(a, (int, float))
+        and isinstance(b, (int, float))
+        and not isinstance(a, bool)
+        and not isinstance(b, bool)
+    ):
         return math.isclose(float(a), float(b), rel_tol=1e-12, abs_tol=0.0) or a == b
     return a == b
 
@@ -80,8 +84,14 @@ def _label(v) -> str:
 
 
 #: Units of the usual swept parameters and derived columns, for axis labels.
-PARAM_UNITS = {"speed_kmh": "km/h", "speed": "m/s", "road.wavelength": "m",
-               "road.amplitude": "m", "current": "A", "f_road_hz": "Hz"}
+PARAM_UNITS = {
+    "speed_kmh": "km/h",
+    "speed": "m/s",
+    "road.wavelength": "m",
+    "road.amplitude": "m",
+    "current": "A",
+    "f_road_hz": "Hz",
+}
 
 
 def _unit(name) -> str:
@@ -111,8 +121,7 @@ def _with_baseline(rows, spec, study, metric):
         if _matches(r, base_spec):
             ref.setdefault(tuple(_key(r.get(k)) for k in match), []).append(float(r[metric]))
     scale = spec.get("scale", "db")
-    base_txt = ", ".join(str(v) if k == "variant" else f"{k} = {v}"
-                         for k, v in base_spec.items())
+    base_txt = ", ".join(str(v) if k == "variant" else f"{k} = {v}" for k, v in base_spec.items())
     out = []
     for r in ok:
         if _matches(r, base_spec) or not _matches(r, spec.get("where")):
@@ -130,16 +139,20 @@ def _with_baseline(rows, spec, study, metric):
         else:
             val = ratio
         out.append(dict(r, _value=val))
-    label = {"db": f"{metric} relative to {base_txt} [dB]",
-             "percent": f"{metric} change relative to {base_txt} [%]",
-             "ratio": f"{metric} / ({metric} at {base_txt})"}.get(scale, metric)
+    label = {
+        "db": f"{metric} relative to {base_txt} [dB]",
+        "percent": f"{metric} change relative to {base_txt} [%]",
+        "ratio": f"{metric} / ({metric} at {base_txt})",
+    }.get(scale, metric)
     return out, label
 
 
 def _plt():
     import matplotlib
+
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+
     return plt
 
 
@@ -169,11 +182,11 @@ def heatmap(table, spec, path, study):
     finite = np.concatenate([g[np.isfinite(g)] for g in grids]) if grids else np.array([])
     if spec.get("baseline") and finite.size:
         lim = float(np.max(np.abs(finite))) or 1.0
-        vmin, vmax = (-lim, lim) if spec.get("scale", "db") != "ratio" else \
-            (float(finite.min()), float(finite.max()))
+        vmin, vmax = (
+            (-lim, lim) if spec.get("scale", "db") != "ratio" else (float(finite.min()), float(finite.max()))
+        )
         center = 0.0 if spec.get("scale", "db") != "ratio" else 1.0
-        norm = TwoSlopeNorm(vcenter=center, vmin=min(vmin, center - 1e-9),
-                            vmax=max(vmax, center + 1e-9))
+        norm = TwoSlopeNorm(vcenter=center, vmin=min(vmin, center - 1e-9), vmax=max(vmax, center + 1e-9))
         cmap = "RdBu_r"
     else:
         norm, cmap = None, "viridis"
@@ -182,32 +195,46 @@ def heatmap(table, spec, path, study):
     nrow = math.ceil(n / ncol)
     cw = max(3.6, 0.42 * len(xs) + 1.4)
     ch = max(3.0, 0.36 * len(ys) + 1.2)
-    fig, axes = plt.subplots(nrow, ncol, figsize=(cw * ncol + 1.2, ch * nrow + 0.8),
-                             squeeze=False, constrained_layout=True)
+    fig, axes = plt.subplots(
+        nrow, ncol, figsize=(cw * ncol + 1.2, ch * nrow + 0.8), squeeze=False, constrained_layout=True
+    )
     annotate = spec.get("annotate", len(xs) <= 16 and len(ys) <= 16)
     im = None
     for i, (fv, z) in enumerate(zip(facets, grids)):
         ax = axes[i // ncol][i % ncol]
-        im = ax.imshow(np.ma.masked_invalid(z), origin="lower", aspect="auto", cmap=cmap,
-                       norm=norm, interpolation="nearest")
+        im = ax.imshow(
+            np.ma.masked_invalid(z),
+            origin="lower",
+            aspect="auto",
+            cmap=cmap,
+            norm=norm,
+            interpolation="nearest",
+        )
         ax.set_xticks(range(len(xs)), [_label(v) for v in xs], rotation=45, fontsize=8)
         ax.set_yticks(range(len(ys)), [_label(v) for v in ys], fontsize=8)
         ax.set_xlabel(f"{xn}{_unit(xn)}")
         ax.set_ylabel(f"{yn}{_unit(yn)}")
         if facet:
-            ax.set_title(f"{facet} = {_label(fv)}{_unit(facet).replace('[', '').replace(']', '')}",
-                         fontsize=10)
+            ax.set_title(
+                f"{facet} = {_label(fv)}{_unit(facet).replace('[', '').replace(']', '')}", fontsize=10
+            )
         if annotate:
             for (yi, xi), v in np.ndenumerate(z):
                 if np.isfinite(v):
-                    ax.text(xi, yi, f"{v:.3g}" if abs(v) < 1e3 else f"{v:.2e}",
-                            ha="center", va="center", fontsize=6)
+                    ax.text(
+                        xi,
+                        yi,
+                        f"{v:.3g}" if abs(v) < 1e3 else f"{v:.2e}",
+                        ha="center",
+                        va="center",
+                        fontsize=6,
+                    )
     for j in range(n, nrow * ncol):
         axes[j // ncol][j % ncol].set_visible(False)
     fig.colorbar(im, ax=axes.ravel().tolist(), label=clabel, shrink=0.9)
     title = spec.get("title") or f"{study.name}: {metric} over {xn} x {yn}" + (
-        " (" + ", ".join(f"{k} = {v}" for k, v in spec["where"].items()) + ")"
-        if spec.get("where") else "")
+        " (" + ", ".join(f"{k} = {v}" for k, v in spec["where"].items()) + ")" if spec.get("where") else ""
+    )
     if most > 1:
         title += f" (mean of up to {most} cases per cell)"
     fig.suptitle(_wrap(title, int(11 * (cw * ncol + 1.2))), fontsize=10)
@@ -215,8 +242,7 @@ def heatmap(table, spec, path, study):
 
 
 def _sort_key(v):
-    return (0, v, "") if isinstance(v, (int, float)) and not isinstance(v, bool) \
-        else (1, 0, str(v))
+    return (0, v, "") if isinstance(v, (int, float)) and not isinstance(v, bool) else (1, 0, str(v))
 
 
 def pareto_front(x, y) -> list[int]:
@@ -233,8 +259,9 @@ def pareto_front(x, y) -> list[int]:
 def _colors(rows, cname):
     """(values, colour spec, legend entries) for colouring by a column."""
     vals = [r.get(cname) for r in rows] if cname else [None] * len(rows)
-    numeric = cname and all(isinstance(v, (int, float)) and not isinstance(v, bool)
-                            for v in vals if v is not None)
+    numeric = cname and all(
+        isinstance(v, (int, float)) and not isinstance(v, bool) for v in vals if v is not None
+    )
     return vals, bool(numeric)
 
 
@@ -243,23 +270,36 @@ def _scatter_points(ax, plt, rows, xs, ys, cname, cbar_label):
     if cname and numeric and any(v is not None for v in vals):
         num = [v for v in vals if v is not None]
         idx_num = [i for i, v in enumerate(vals) if v is not None]
-        sc = ax.scatter([xs[i] for i in idx_num], [ys[i] for i in idx_num],
-                        c=[float(v) for v in num], cmap="viridis", s=22, alpha=0.85,
-                        edgecolors="none")
+        sc = ax.scatter(
+            [xs[i] for i in idx_num],
+            [ys[i] for i in idx_num],
+            c=[float(v) for v in num],
+            cmap="viridis",
+            s=22,
+            alpha=0.85,
+            edgecolors="none",
+        )
         plt.colorbar(sc, ax=ax, label=cbar_label)
         other = [i for i, v in enumerate(vals) if v is None]
         if other:
             groups = sorted({_label(rows[i].get("variant")) for i in other})
             for g, m in zip(groups, "sXD^v<>"):
                 ii = [i for i in other if _label(rows[i].get("variant")) == g]
-                ax.scatter([xs[i] for i in ii], [ys[i] for i in ii], marker=m, c="black",
-                           s=26, label=f"{g} ({cname} not set)")
+                ax.scatter(
+                    [xs[i] for i in ii],
+                    [ys[i] for i in ii],
+                    marker=m,
+                    c="black",
+                    s=26,
+                    label=f"{g} ({cname} not set)",
+                )
     elif cname:
         groups = sorted({_key(v) for v in vals}, key=_sort_key)
         for g in groups:
             ii = [i for i, v in enumerate(vals) if _key(v) == g]
-            ax.scatter([xs[i] for i in ii], [ys[i] for i in ii], s=22, alpha=0.85,
-                       label=f"{cname} = {_label(g)}")
+            ax.scatter(
+                [xs[i] for i in ii], [ys[i] for i in ii], s=22, alpha=0.85, label=f"{cname} = {_label(g)}"
+            )
     else:
         ax.scatter(xs, ys, s=22, alpha=0.85)
 
@@ -267,26 +307,37 @@ def _scatter_points(ax, plt, rows, xs, ys, cname, cbar_label):
 def pareto(table, spec, path, study):
     plt = _plt()
     xn, yn = spec["x"], spec["y"]
-    rows = [r for r in _rows(table) if r.get("status") == "ok" and r.get(xn) is not None
-            and r.get(yn) is not None and _matches(r, spec.get("where"))]
+    rows = [
+        r
+        for r in _rows(table)
+        if r.get("status") == "ok"
+        and r.get(xn) is not None
+        and r.get(yn) is not None
+        and _matches(r, spec.get("where"))
+    ]
     if not rows:
         raise ValueError(f"pareto of {yn} vs {xn}: no successful rows to plot")
     agg_txt = ""
     if spec.get("group_by"):
-        rows, agg_txt = _aggregate(rows, spec["group_by"], xn, yn,
-                                   spec.get("aggregate", ["mean", "mean"]))
+        rows, agg_txt = _aggregate(rows, spec["group_by"], xn, yn, spec.get("aggregate", ["mean", "mean"]))
     xs = [float(r[xn]) for r in rows]
     ys = [float(r[yn]) for r in rows]
     fig, ax = plt.subplots(figsize=(7.5, 5.2), constrained_layout=True)
-    _scatter_points(ax, plt, rows, xs, ys, spec.get("color"),
-                    f"{spec.get('color')}{_unit(spec.get('color'))}")
+    _scatter_points(
+        ax, plt, rows, xs, ys, spec.get("color"), f"{spec.get('color')}{_unit(spec.get('color'))}"
+    )
     front = pareto_front(xs, ys)
-    ax.plot([xs[i] for i in front], [ys[i] for i in front], "-", color="crimson", lw=1.2,
-            zorder=3)
-    ax.scatter([xs[i] for i in front], [ys[i] for i in front], s=60, facecolors="none",
-               edgecolors="crimson", linewidths=1.4, zorder=4,
-               label=f"Pareto front ({len(front)} of {len(rows)} "
-                     f"{'points' if spec.get('group_by') else 'cases'})")
+    ax.plot([xs[i] for i in front], [ys[i] for i in front], "-", color="crimson", lw=1.2, zorder=3)
+    ax.scatter(
+        [xs[i] for i in front],
+        [ys[i] for i in front],
+        s=60,
+        facecolors="none",
+        edgecolors="crimson",
+        linewidths=1.4,
+        zorder=4,
+        label=f"Pareto front ({len(front)} of {len(rows)} {'points' if spec.get('group_by') else 'cases'})",
+    )
     if spec.get("log_x"):
         ax.set_xscale("log")
     if spec.get("log_y"):
@@ -296,14 +347,20 @@ def pareto(table, spec, path, study):
     ax.set_ylabel(f"{agg[1]} {yn}{_unit(yn)}".strip())
     if spec.get("group_by"):
         for x, y, r in zip(xs, ys, rows):
-            ax.annotate(r["_group"], (x, y), textcoords="offset points", xytext=(5, 4),
-                        fontsize=7)
+            ax.annotate(r["_group"], (x, y), textcoords="offset points", xytext=(5, 4), fontsize=7)
     ax.grid(True, alpha=0.3)
     ax.legend(fontsize=8, loc="best")
     where = spec.get("where")
-    ax.set_title(_wrap(spec.get("title") or f"{study.name}: {yn} vs {xn}, both minimised"
-                       + (f" ({', '.join(f'{k} = {v}' for k, v in where.items())})"
-                          if where else "") + agg_txt, 80), fontsize=10)
+    ax.set_title(
+        _wrap(
+            spec.get("title")
+            or f"{study.name}: {yn} vs {xn}, both minimised"
+            + (f" ({', '.join(f'{k} = {v}' for k, v in where.items())})" if where else "")
+            + agg_txt,
+            80,
+        ),
+        fontsize=10,
+    )
     return _save(fig, path, plt)
 
 
@@ -326,16 +383,20 @@ def _aggregate(rows, group_by, xn, yn, how):
         first = dict(rs[0])
         first[xn] = float(_AGG[how[0]]([r[xn] for r in rs]))
         first[yn] = float(_AGG[how[1]]([r[yn] for r in rs]))
-        first["_group"] = ", ".join(str(v) if k == "variant" else f"{k} = {_label(v)}"
-                                    for k, v in zip(group_by, key) if v is not None)
+        first["_group"] = ", ".join(
+            str(v) if k == "variant" else f"{k} = {_label(v)}" for k, v in zip(group_by, key) if v is not None
+        )
         out.append(first)
     n = {len(rs) for rs in groups.values()}
-    return out, (f"; one point per {', '.join(group_by)} ({how[0]} / {how[1]} over "
-                 f"{'/'.join(str(k) for k in sorted(n))} cases each)")
+    return out, (
+        f"; one point per {', '.join(group_by)} ({how[0]} / {how[1]} over "
+        f"{'/'.join(str(k) for k in sorted(n))} cases each)"
+    )
 
 
 def _wrap(text, width):
     import textwrap
+
     return "\n".join(textwrap.wrap(text, width)) or text
 
 
@@ -349,8 +410,9 @@ def scatter(table, spec, path, study):
     xs = [float(r[xn]) for r in rows]
     ys = [r["_value"] for r in rows]
     fig, ax = plt.subplots(figsize=(7.5, 5.0), constrained_layout=True)
-    _scatter_points(ax, plt, rows, xs, ys, spec.get("color"),
-                    f"{spec.get('color')}{_unit(spec.get('color'))}")
+    _scatter_points(
+        ax, plt, rows, xs, ys, spec.get("color"), f"{spec.get('color')}{_unit(spec.get('color'))}"
+    )
     if spec.get("baseline") and spec.get("scale", "db") in ("db", "percent"):
         ax.axhline(0.0, color="black", lw=0.8)
     elif spec.get("baseline"):

@@ -54,26 +54,41 @@ def schema_for(study, cases) -> pa.Schema:
     """The Parquet schema of a study's rows (the same for every part)."""
     fields = [pa.field("case_id", pa.string(), nullable=False), pa.field("variant", pa.string())]
     for name in study.parameter_names():
-        fields.append(pa.field(name, _param_type([c.params.get(name) for c in cases]),
-                               metadata={"role": "parameter"}))
+        fields.append(
+            pa.field(name, _param_type([c.params.get(name) for c in cases]), metadata={"role": "parameter"})
+        )
     fields += [
-        pa.field("f_road_hz", pa.float64(), metadata={"unit": "Hz", "description":
-                 "excitation frequency of the sine road, speed / road.wavelength"}),
+        pa.field(
+            "f_road_hz",
+            pa.float64(),
+            metadata={
+                "unit": "Hz",
+                "description": "excitation frequency of the sine road, speed / road.wavelength",
+            },
+        ),
         pa.field("start_values", pa.string()),
         pa.field("status", pa.string()),
         pa.field("error", pa.string()),
         pa.field("fmu_log", pa.string()),
     ]
     for m in study.metrics:
-        fields.append(pa.field(m, pa.float64(), metadata={
-            "role": "metric", "unit": METRICS[m].unit, "description": METRICS[m].description}))
+        fields.append(
+            pa.field(
+                m,
+                pa.float64(),
+                metadata={"role": "metric", "unit": METRICS[m].unit, "description": METRICS[m].description},
+            )
+        )
     if study.keep:
         for n in ("time", *study.keep):
             fields.append(pa.field(f"ts:{n}", pa.list_(pa.float64()), metadata={"role": "series"}))
-    fields += [pa.field("fmu_sha256", pa.string()), pa.field("run_worker", pa.string()),
-               pa.field("run_wall_s", pa.float64(), metadata={"unit": "s"}),
-               pa.field("run_cpu_s", pa.float64(), metadata={"unit": "s"}),
-               pa.field("run_fmu_cpu_s", pa.float64(), metadata={"unit": "s"})]
+    fields += [
+        pa.field("fmu_sha256", pa.string()),
+        pa.field("run_worker", pa.string()),
+        pa.field("run_wall_s", pa.float64(), metadata={"unit": "s"}),
+        pa.field("run_cpu_s", pa.float64(), metadata={"unit": "s"}),
+        pa.field("run_fmu_cpu_s", pa.float64(), metadata={"unit": "s"}),
+    ]
     return pa.schema(fields, metadata={"format": FORMAT_VERSION, "study": study.name})
 
 
@@ -161,8 +176,9 @@ class BatchWriter:
     """Buffers rows and writes a part every `batch_size` rows or `max_age_s`
     seconds, and on flush()."""
 
-    def __init__(self, store: ResultStore, schema, batch_size=64, max_age_s=30.0, extra=None,
-                 before_first_write=None):
+    def __init__(
+        self, store: ResultStore, schema, batch_size=64, max_age_s=30.0, extra=None, before_first_write=None
+    ):
         self.store, self.schema = store, schema
         self.before_first_write = before_first_write
         self.batch_size, self.max_age_s = max(1, int(batch_size)), max_age_s
@@ -175,8 +191,7 @@ class BatchWriter:
         if not self.rows:
             self.t_first = time.monotonic()
         self.rows.append(row)
-        if (len(self.rows) >= self.batch_size
-                or time.monotonic() - self.t_first >= self.max_age_s):
+        if len(self.rows) >= self.batch_size or time.monotonic() - self.t_first >= self.max_age_s:
             self.flush()
 
     def flush(self):

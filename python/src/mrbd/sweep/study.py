@@ -58,8 +58,18 @@ GRID_SPECS = ("values", "linspace", "geomspace")
 DISTRIBUTIONS = ("uniform", "loguniform", "normal", "choice")
 PLOT_KINDS = ("heatmap", "pareto", "scatter")
 #: Result columns that are not parameters or metrics.
-RESERVED_COLUMNS = ("case_id", "variant", "f_road_hz", "start_values", "status", "error",
-                    "fmu_log", "fmu_sha256", "run_worker", "run_wall_s")
+RESERVED_COLUMNS = (
+    "case_id",
+    "variant",
+    "f_road_hz",
+    "start_values",
+    "status",
+    "error",
+    "fmu_log",
+    "fmu_sha256",
+    "run_worker",
+    "run_wall_s",
+)
 
 
 class StudyError(ValueError):
@@ -82,8 +92,13 @@ class Case:
     derived: dict
 
     def to_dict(self) -> dict:
-        return {"case_id": self.case_id, "variant": self.variant, "params": dict(self.params),
-                "start_values": dict(self.start_values), "derived": dict(self.derived)}
+        return {
+            "case_id": self.case_id,
+            "variant": self.variant,
+            "params": dict(self.params),
+            "start_values": dict(self.start_values),
+            "derived": dict(self.derived),
+        }
 
 
 @dataclass
@@ -107,11 +122,16 @@ class Study:
     # ------------------------------------------------------------------
     def settings(self) -> dict:
         """What a worker needs besides the case (plain, picklable)."""
-        return {"stop_time": self.stop_time, "output_interval": self.output_interval,
-                "metrics_from": self.metrics_from, "metrics": list(self.metrics),
-                "keep": list(self.keep), "keep_interval": self.keep_interval,
-                "outputs": needed_outputs(self.metrics)
-                + [k for k in self.keep if k not in needed_outputs(self.metrics)]}
+        return {
+            "stop_time": self.stop_time,
+            "output_interval": self.output_interval,
+            "metrics_from": self.metrics_from,
+            "metrics": list(self.metrics),
+            "keep": list(self.keep),
+            "keep_interval": self.keep_interval,
+            "outputs": needed_outputs(self.metrics)
+            + [k for k in self.keep if k not in needed_outputs(self.metrics)],
+        }
 
     def parameter_names(self) -> list[str]:
         """Every parameter column of the results, in study order."""
@@ -126,8 +146,11 @@ class Study:
         """All cases: grid points x Monte-Carlo samples x variant points, in
         that nesting (so the variants of one road condition are adjacent)."""
         variables = {v.name: v for v in model_description.modelVariables}
-        enums = {t.name: {i.name: int(i.value) for i in t.items}
-                 for t in model_description.typeDefinitions if t.type == "Enumeration"}
+        enums = {
+            t.name: {i.name: int(i.value) for i in t.items}
+            for t in model_description.typeDefinitions
+            if t.type == "Enumeration"
+        }
         for name in self.parameter_names():
             _fmu_variable(name, variables)
         for name in self.keep:
@@ -147,24 +170,30 @@ class Study:
                         sv = resolve(params, variables, enums)
                         cid = case_id(sv, settings)
                         if cid in seen:
-                            raise StudyError(f"two cases set the same start values {sv} "
-                                             f"({seen[cid]} and {params}); remove the duplicate")
+                            raise StudyError(
+                                f"two cases set the same start values {sv} "
+                                f"({seen[cid]} and {params}); remove the duplicate"
+                            )
                         seen[cid] = params
-                        out.append(Case(cid, var["name"], params, sv,
-                                        _derived(sv, variables)))
+                        out.append(Case(cid, var["name"], params, sv, _derived(sv, variables)))
         return out
 
     def _id_settings(self) -> dict:
-        return {"v": FORMAT_VERSION, "stop_time": float(self.stop_time),
-                "output_interval": float(self.output_interval),
-                "metrics_from": float(self.metrics_from), "metrics": list(self.metrics),
-                "keep": list(self.keep),
-                "keep_interval": None if self.keep_interval is None else float(self.keep_interval)}
+        return {
+            "v": FORMAT_VERSION,
+            "stop_time": float(self.stop_time),
+            "output_interval": float(self.output_interval),
+            "metrics_from": float(self.metrics_from),
+            "metrics": list(self.metrics),
+            "keep": list(self.keep),
+            "keep_interval": None if self.keep_interval is None else float(self.keep_interval),
+        }
 
 
 # ----------------------------------------------------------------------
 # Loading
 # ----------------------------------------------------------------------
+
 
 def load(path) -> Study:
     """Read and check a study file."""
@@ -224,8 +253,11 @@ def from_dict(data: dict, default_name: str = "study") -> Study:
             raise StudyError(f"[monte_carlo]: unknown key(s) {sorted(mc)}")
         if n < 1 or not params:
             raise StudyError("[monte_carlo] needs samples >= 1 and [monte_carlo.parameters]")
-        s.monte_carlo = {"samples": n, "seed": seed,
-                         "parameters": {k: _distribution(k, v) for k, v in params.items()}}
+        s.monte_carlo = {
+            "samples": n,
+            "seed": seed,
+            "parameters": {k: _distribution(k, v) for k, v in params.items()},
+        }
 
     for i, var in enumerate(data.get("variant", [])):
         var = _flatten(dict(var))
@@ -242,8 +274,11 @@ def from_dict(data: dict, default_name: str = "study") -> Study:
         raise StudyError("variant names must be distinct")
 
     # A parameter may be given in one place only.
-    places = [("fixed", s.fixed), ("grid", s.grid),
-              ("monte_carlo", s.monte_carlo["parameters"] if s.monte_carlo else {})]
+    places = [
+        ("fixed", s.fixed),
+        ("grid", s.grid),
+        ("monte_carlo", s.monte_carlo["parameters"] if s.monte_carlo else {}),
+    ]
     owner = {}
     for where, names in places:
         for n in names:
@@ -253,8 +288,7 @@ def from_dict(data: dict, default_name: str = "study") -> Study:
     for v in s.variants:
         for n in list(v["fixed"]) + list(v["grid"]):
             if n in owner:
-                raise StudyError(f"parameter {n!r} is given in [{owner[n]}] and in variant "
-                                 f"{v['name']!r}")
+                raise StudyError(f"parameter {n!r} is given in [{owner[n]}] and in variant {v['name']!r}")
     all_names = set(owner) | {n for v in s.variants for n in list(v["fixed"]) + list(v["grid"])}
     for n in all_names:
         if n in RESERVED_COLUMNS or n in METRICS or n.startswith("ts:"):
@@ -331,8 +365,7 @@ def _axis(name, v) -> list:
 
 def _distribution(name, v) -> dict:
     if not isinstance(v, dict):
-        raise StudyError(f"[monte_carlo.parameters] {name}: give a distribution, e.g. "
-                         "{uniform = [0, 2]}")
+        raise StudyError(f"[monte_carlo.parameters] {name}: give a distribution, e.g. {{uniform = [0, 2]}}")
     kinds = set(v) & set(DISTRIBUTIONS)
     if len(kinds) != 1 or set(v) - kinds - {"clip"}:
         raise StudyError(f"{name}: give one of {', '.join(DISTRIBUTIONS)} (normal may add clip)")
@@ -356,6 +389,7 @@ def _distribution(name, v) -> dict:
 # ----------------------------------------------------------------------
 # Expansion
 # ----------------------------------------------------------------------
+
 
 def _product(axes: dict) -> list[dict]:
     names = list(axes)
@@ -393,8 +427,10 @@ def _fmu_variable(name, variables):
     target = ALIASES[name][0] if name in ALIASES else name
     v = variables.get(target)
     if v is None:
-        raise StudyError(f"unknown parameter {name!r}: not a variable of the FMU "
-                         f"(nor one of the aliases {', '.join(ALIASES)})")
+        raise StudyError(
+            f"unknown parameter {name!r}: not a variable of the FMU "
+            f"(nor one of the aliases {', '.join(ALIASES)})"
+        )
     if v.causality not in ("parameter", "input"):
         raise StudyError(f"{name!r} is not settable (causality {v.causality})")
     return v
@@ -437,8 +473,9 @@ def resolve(params: dict, variables: dict, enums: dict) -> dict:
 
 
 def case_id(start_values: dict, settings: dict) -> str:
-    blob = json.dumps({"start_values": start_values, **settings}, sort_keys=True,
-                      separators=(",", ":"), allow_nan=True)
+    blob = json.dumps(
+        {"start_values": start_values, **settings}, sort_keys=True, separators=(",", ":"), allow_nan=True
+    )
     return hashlib.sha256(blob.encode("utf-8")).hexdigest()[:16]
 
 
@@ -447,6 +484,7 @@ def _derived(sv: dict, variables: dict) -> dict:
         if name in sv:
             return float(sv[name])
         return float(variables[name].start)
+
     speed, lam = value("speed"), value("road.wavelength")
     # Only the sine (road.profile = 1) has one excitation frequency.
     sine = "road.profile" not in variables or value("road.profile") == 1

@@ -51,8 +51,14 @@ def sha256_bytes(data: bytes) -> str:
 RUNNERS = ("compiled", "fmpy")
 
 
-def simulate_case(unzipdir, model_description, case: dict, settings: dict,
-                  worker_name: str = "serial", runner: str = "compiled") -> dict:
+def simulate_case(
+    unzipdir,
+    model_description,
+    case: dict,
+    settings: dict,
+    worker_name: str = "serial",
+    runner: str = "compiled",
+) -> dict:
     """Run one case; return its result row (a flat dict).
 
     case: Case.to_dict(); settings: Study.settings(); runner: one of RUNNERS.
@@ -81,13 +87,17 @@ def simulate_case(unzipdir, model_description, case: dict, settings: dict,
     try:
         if runner == "compiled":
             result = stepper.for_fmu(unzipdir, model_description).simulate(
-                case["start_values"], stop_time=settings["stop_time"],
-                output_interval=settings["output_interval"], outputs=settings["outputs"],
-                instance_name=instance_name)
+                case["start_values"],
+                stop_time=settings["stop_time"],
+                output_interval=settings["output_interval"],
+                outputs=settings["outputs"],
+                instance_name=instance_name,
+            )
             fmu_cpu_s = result.fmu_cpu_s
         else:
-            result = simulate_with_fmpy(unzipdir, model_description, case["start_values"],
-                                        settings, instance_name)
+            result = simulate_with_fmpy(
+                unzipdir, model_description, case["start_values"], settings, instance_name
+            )
         values = metrics_mod.compute(result, settings["metrics"], settings["metrics_from"])
     except Exception as exc:  # noqa: BLE001 - every failure becomes a recorded case
         fmu_errors = [text for status, text in messages if status >= 3]
@@ -100,8 +110,9 @@ def simulate_case(unzipdir, model_description, case: dict, settings: dict,
         fmi_logging.MESSAGES[:] = [m for m in fmi_logging.MESSAGES if m[0] != instance_name]
     row["status"] = "ok" if error is None else "failed"
     row["error"] = error
-    row["fmu_log"] = "\n".join(f"[{STATUS[s] if 0 <= s < len(STATUS) else s}] {text}"
-                               for s, text in messages) or None
+    row["fmu_log"] = (
+        "\n".join(f"[{STATUS[s] if 0 <= s < len(STATUS) else s}] {text}" for s, text in messages) or None
+    )
     row.update(values)
     if settings["keep"]:
         row.update(_kept_series(result if error is None else None, settings))
@@ -120,9 +131,12 @@ def simulate_with_fmpy(unzipdir, model_description, start_values, settings, inst
 
     from mrbd import fmi_logging
 
-    instance = FMU2Slave(guid=model_description.guid, unzipDirectory=str(unzipdir),
-                         modelIdentifier=model_description.coSimulation.modelIdentifier,
-                         instanceName=instance_name)
+    instance = FMU2Slave(
+        guid=model_description.guid,
+        unzipDirectory=str(unzipdir),
+        modelIdentifier=model_description.coSimulation.modelIdentifier,
+        instanceName=instance_name,
+    )
     try:
         instance.instantiate(callbacks=fmi_logging.callbacks())
     except Exception:
@@ -130,10 +144,15 @@ def simulate_with_fmpy(unzipdir, model_description, start_values, settings, inst
         raise
     try:
         return fmpy.simulate_fmu(
-            str(unzipdir), start_time=0.0, stop_time=settings["stop_time"],
-            output_interval=settings["output_interval"], start_values=dict(start_values),
-            output=list(settings["outputs"]), model_description=model_description,
-            fmu_instance=instance)
+            str(unzipdir),
+            start_time=0.0,
+            stop_time=settings["stop_time"],
+            output_interval=settings["output_interval"],
+            start_values=dict(start_values),
+            output=list(settings["outputs"]),
+            model_description=model_description,
+            fmu_instance=instance,
+        )
     finally:
         instance.freeInstance()
 
@@ -222,5 +241,7 @@ def run_cases_task(cases: list, settings: dict, plugin: str, runner: str = "comp
     p = w.plugins.get(plugin)
     if p is None or p.unzipdir is None:
         raise RuntimeError(f"worker {w.address} has no FMU plugin {plugin!r}")
-    return [simulate_case(p.unzipdir, p.model_description, case, settings,
-                          worker_name=w.address, runner=runner) for case in cases]
+    return [
+        simulate_case(p.unzipdir, p.model_description, case, settings, worker_name=w.address, runner=runner)
+        for case in cases
+    ]

@@ -34,15 +34,25 @@ class MRBDHalfCarPy(Fmi2Slave):
         super().__init__(**kwargs)
         self.parameters = {"speed": 20 / 3.6, "current": 2.0, "solver.tolerance": 1e-10}
         for name in self.parameters:
-            self.register_variable(Real(
-                name, causality=Fmi2Causality.parameter, variability=Fmi2Variability.fixed,
-                getter=lambda n=name: self.parameters[n],
-                setter=lambda v, n=name: self.parameters.__setitem__(n, float(v))))
+            self.register_variable(
+                Real(
+                    name,
+                    causality=Fmi2Causality.parameter,
+                    variability=Fmi2Variability.fixed,
+                    getter=lambda n=name: self.parameters[n],
+                    setter=lambda v, n=name: self.parameters.__setitem__(n, float(v)),
+                )
+            )
         self.values = dict.fromkeys(OUTPUTS, 0.0)
         for name in OUTPUTS:
-            self.register_variable(Real(
-                name, causality=Fmi2Causality.output, variability=Fmi2Variability.continuous,
-                getter=lambda n=name: self.values[n]))
+            self.register_variable(
+                Real(
+                    name,
+                    causality=Fmi2Causality.output,
+                    variability=Fmi2Variability.continuous,
+                    getter=lambda n=name: self.values[n],
+                )
+            )
         self.stop_time = math.inf
         self.solver = None
 
@@ -53,7 +63,9 @@ class MRBDHalfCarPy(Fmi2Slave):
 
     def exit_initialization_mode(self):
         p = self.parameters
-        self.setup = ref._make_setup(p["speed"], "mre", n_pad=2, amplitude=0.035, wavelength=2.0, vehicle=None)
+        self.setup = ref._make_setup(
+            p["speed"], "mre", n_pad=2, amplitude=0.035, wavelength=2.0, vehicle=None
+        )
         mre = ref.mre_params("optimized", p["current"])
         self.segments = [{"rear_on": on, "current": p["current"], "mre": mre} for on in (False, True)]
         self.t_entry = self.setup.wheelbase / self.setup.speed if self.setup.speed > 0 else math.inf
