@@ -1,7 +1,9 @@
-"""Shared fixtures: the packaged FMU, its model description, and a small
-driver (mrbd.fmu_driver) that steps it through fmpy's FMU2Slave while capturing
-log messages. The project's Python package mrbd is installed in the venv
-(validation/ensure_venv.sh); the tests import it like any user."""
+"""Shared fixtures: the packaged FMU, its model description, its library through
+ctypes (lib, guid), and a small driver (mrbd.fmu_driver) that steps it through
+fmpy's FMU2Slave while capturing log messages. Helpers that test modules share
+are in tests/support/, never in another test module. The project's Python
+package mrbd is installed in the venv (validation/ensure_venv.sh); the tests
+import it like any user."""
 
 import os
 from pathlib import Path
@@ -72,6 +74,19 @@ def unzipdir(fmu_path, tmp_path_factory):
     from fmpy import extract
 
     return extract(str(fmu_path), unzipdir=str(tmp_path_factory.mktemp("fmu")))
+
+
+@pytest.fixture(scope="session")
+def lib(unzipdir):
+    """The packaged FMU's linux64 library through ctypes (tests/support/fmi2_abi.py)."""
+    from support.fmi2_abi import load_library
+
+    return load_library(Path(unzipdir) / "binaries" / "linux64" / "MRBDHalfCar.so")
+
+
+@pytest.fixture(scope="session")
+def guid(model_description):
+    return model_description.guid
 
 
 @pytest.fixture()

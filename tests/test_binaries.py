@@ -12,7 +12,7 @@ import zipfile
 import pytest
 
 from conftest import ROOT
-from test_model_description import EXPORTED
+from support.exports import EXPORTED
 
 GLIBC = {"libc.so.6", "libm.so.6", "libdl.so.2", "libpthread.so.0"}
 # folder -> (ELF e_machine, the dynamic loader's name)

@@ -16,7 +16,7 @@ import zipfile
 
 import pytest
 
-from test_model_description import EXPORTED
+from support.exports import EXPORTED
 
 DYLIB = "binaries/darwin64/MRBDHalfCar.dylib"
 # Mach-O architecture -> the oldest macOS it is built for (packaging/src/darwin.rs, README).

@@ -465,7 +465,7 @@ def test_the_fmi3_systems_hold_the_fmi3_fmus_with_the_fmi2_connectors():
 def test_omsimulator_finds_no_algebraic_loop_with_the_fmi3_dependencies():
     """The graph of test_system_files.py over the FMI 3.0 lists (value
     references; time and the parameters are sources nothing drives)."""
-    from test_system_files import CONNECTIONS, algebraic_loops
+    from support.system_files import CONNECTIONS, algebraic_loops
 
     edges = [(f"{a}.{b}", f"{c}.{d}") for a, b, c, d in CONNECTIONS]
     for fmu in ("HalfCarBody", "MRBDPack"):

@@ -17,6 +17,8 @@ import numpy as np
 import pytest
 from fmpy.fmi1 import FMICallException
 
+from support.fmu_state import assert_bit_identical
+
 STEP = 1e-3
 LAST_SUCCESSFUL_TIME = 2
 
@@ -29,13 +31,6 @@ def outputs(model_description):
 def table(result, names):
     """A run as one array: time, then the outputs in `names` order."""
     return np.column_stack([result["time"]] + [result[n] for n in names])
-
-
-def assert_bit_identical(a, b):
-    assert a.shape == b.shape, (a.shape, b.shape)
-    assert a.dtype == b.dtype == np.float64
-    assert np.array_equal(a, b), f"first difference at row {np.argwhere(a != b)[0]}"
-    assert a.tobytes() == b.tobytes()  # also distinguishes -0.0 from 0.0
 
 
 def assert_not_trivial(run, outputs):

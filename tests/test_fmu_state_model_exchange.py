@@ -23,7 +23,7 @@ from fmpy.fmi1 import FMICallException
 from fmpy.fmi2 import FMU2Model, FMU2Slave
 
 from mrbd import fmi_logging
-from test_fmu_state import assert_bit_identical
+from support.fmu_state import assert_bit_identical
 
 STEP = 1e-3  # s, the host's RK4 step
 SAVE_AT = 0.2  # s, before the rear tyre's entry (at 0.405 s with the default speed)

@@ -20,7 +20,6 @@ end the instance must still compute the right-hand side of a fresh instance
 bit for bit.
 """
 
-import ctypes as C
 import math
 import random
 import sys
@@ -31,8 +30,8 @@ import pytest
 from fmpy import extract, read_model_description
 
 from mrbd.fmi_logging import MESSAGES
-from test_misuse import DISCARD, ERROR, OK, SIGNATURES, WARNING, doubles
-from test_misuse_model_exchange import MEInst, model_of, valid_states
+from support.fmi2_abi import DISCARD, ERROR, OK, WARNING, doubles, load_library
+from support.model_exchange import MEInst, model_of, valid_states
 
 FMUS = ("MRBDHalfCar", "MRBDPack", "HalfCarBody")
 CALLS_PER_FMU = 3000  # 0.6-0.8 s CPU per FMU on this 2-core machine (measured)
@@ -48,10 +47,7 @@ def fmu(request, fmu_path, tmp_path_factory):
     path = Path(fmu_path).with_name(f"{request.param}.fmu")
     md = read_model_description(str(path))
     unzipped = extract(str(path), unzipdir=str(tmp_path_factory.mktemp(request.param)))
-    lib = C.CDLL(str(Path(unzipped) / "binaries" / "linux64" / f"{md.modelExchange.modelIdentifier}.so"))
-    for name, (restype, argtypes) in SIGNATURES.items():
-        f = getattr(lib, name)
-        f.restype, f.argtypes = restype, argtypes
+    lib = load_library(Path(unzipped) / "binaries" / "linux64" / f"{md.modelExchange.modelIdentifier}.so")
     return lib, md.guid, model_of(md)
 
 

@@ -14,7 +14,7 @@ from mrbd import stepper
 from mrbd.sweep import study as study_mod
 from mrbd.sweep.engine import run_study
 from mrbd.sweep.store import load_results
-from test_sweep import STUDY_24, write_study
+from support.studies import STUDY_24, write_study
 
 #: Relative difference allowed per metric: |new - old| <= REL * max(|new|, |old|).
 #: Measured: 0 for every metric of every case (the two runners make the same FMI

@@ -25,6 +25,8 @@ import numpy as np
 import pytest
 from lxml import etree
 
+from support.system_files import CONNECTIONS, algebraic_loops
+
 ROOT = Path(__file__).resolve().parents[1]
 FMU_DIR = ROOT / "target" / "fmu"
 CO_SIMULATION = FMU_DIR / "MRBDSystem.ssp"
@@ -33,10 +35,6 @@ ANNOTATION = "ssd:Annotations/ssc:Annotation/oms:Annotations/oms:SimulationInfor
 OMS_NAMESPACE = "https://raw.githubusercontent.com/OpenModelica/OMSimulator/master/schema/oms.xsd"
 # xs:decimal's lexical space: no exponent.
 DECIMAL = re.compile(r"^[+-]?(\d+(\.\d*)?|\.\d+)$")
-CONNECTIONS = {
-    ("HalfCarBody", name, "MRBDPack", name)
-    for name in ("chassis.z", "chassis.theta", "chassis.v", "chassis.omega")
-} | {("MRBDPack", name, "HalfCarBody", name) for name in ("pack.force", "pack.moment")}
 
 
 def require(path):
@@ -253,24 +251,6 @@ def omsimulator_component_edges(fmu, graph, strip_dependencies=False):
             sources = [names[int(j) - 1] for j in unknown.get("dependencies").split()]
         edges += [(f"{fmu}.{s}", f"{fmu}.{target}") for s in sources]
     return edges
-
-
-def algebraic_loops(edges):
-    """Node sets of the strongly connected parts with more than one node:
-    exactly the sets whose edges form an SCC of size > 1 in OMSimulator's
-    edge graph (a self-dependency alone is no loop there)."""
-    from scipy.sparse import coo_matrix
-    from scipy.sparse.csgraph import connected_components
-
-    nodes = sorted({n for e in edges for n in e})
-    index = {n: i for i, n in enumerate(nodes)}
-    rows, cols = zip(*[(index[a], index[b]) for a, b in edges])
-    adjacency = coo_matrix((np.ones(len(rows)), (rows, cols)), shape=(len(nodes), len(nodes)))
-    _, labels = connected_components(adjacency, directed=True, connection="strong")
-    groups = {}
-    for node, label in zip(nodes, labels):
-        groups.setdefault(label, set()).add(node)
-    return [g for g in groups.values() if len(g) > 1]
 
 
 def system_edges(graph, strip_dependencies=False):

@@ -20,7 +20,7 @@ OBJDUMP = "x86_64-w64-mingw32-objdump"
 TOLERANCE = 1e-12
 
 from cross.compare_runs import run_check
-from test_model_description import EXPORTED  # the DLL must export these and nothing else
+from support.exports import EXPORTED  # the DLL must export these and nothing else
 
 # DLLs every Windows 10/11 installation has. Anything else, notably the
 # mingw-w64 runtime (libgcc_s_seh-1.dll, libwinpthread-1.dll,
