@@ -1,4 +1,4 @@
-"""mrbd.fit_identifiability: the Cramér–Rao bounds the README quotes, the
+"""mrbd_validation.fit_identifiability: the Cramér–Rao bounds the README quotes, the
 bound itself against the spread of scipy's least squares over noise draws,
 and (MRBD_SLOW_TESTS=1) mrbd-fit's spread over 40 draws against the bound."""
 
@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from conftest import ROOT
-from mrbd import fit_identifiability as fi
+from mrbd_validation import fit_identifiability as fi
 from mrbd import fit_reference as ref
 
 RECOVERY_SETS = ("recovery set 0", "recovery set 1", "recovery set 2")

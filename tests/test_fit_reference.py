@@ -45,7 +45,7 @@ def test_least_squares_optimum_agrees_with_scipy(fitted):
         assert ours["parameters_mm"][long] == pytest.approx(scipy["parameters_mm"][short], rel=2.5e-7), short
     # The truth is recovered as well as 2 000 noisy points allow: statistical
     # bounds of about 5 standard deviations of the Cramer-Rao bound (k0 1.08 %,
-    # c0 0.08 %; python -m mrbd.fit_identifiability); measured 0.94 % and 0.012 %.
+    # c0 0.08 %; python -m mrbd_validation.fit_identifiability); measured 0.94 % and 0.012 %.
     assert ours["parameters_mm"]["k0_n_per_mm"] == pytest.approx(ONE_A[0], rel=0.05)
     assert ours["parameters_mm"]["c0_n_s_per_mm"] == pytest.approx(ONE_A[1], rel=0.004)
 

@@ -3,7 +3,7 @@
 for bit (the issue's bound is 1e-9 of the peak), in the nine paper scenarios,
 semi-active and with external road, current, chassis and load inputs; as
 Model Exchange under CVode (rtol 1e-10) they agree with the accurate FMI 2.0
-Co-Simulation run (mrbd.model_exchange_agreement) to 1e-6 of the peak.
+Co-Simulation run (mrbd_validation.model_exchange_agreement) to 1e-6 of the peak.
 
 Both interfaces run three paper scenarios (one per speed) in the test
 command and all nine with MRBD_SLOW_TESTS=1 (about 1 s (CS) and 2 s (ME) of
@@ -16,7 +16,7 @@ import numpy as np
 import pytest
 from fmpy import simulate_fmu
 
-from mrbd.model_exchange_agreement import (
+from mrbd_validation.model_exchange_agreement import (
     PAPER,
     both,
     disagreement,

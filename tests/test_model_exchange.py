@@ -3,7 +3,7 @@ CVode (rtol 1e-10) they reproduce the Co-Simulation result of the same FMU,
 run with a tight internal tolerance so that it is the accurate side, in
 every paper scenario, with the controller, bolted, and with external road,
 chassis, load and current inputs (how the inputs are given to both:
-mrbd.model_exchange_agreement). fmpy's explicit Euler converges to
+mrbd_validation.model_exchange_agreement). fmpy's explicit Euler converges to
 it at first order; one scipy solver integrates HalfCarBody and MRBDPack
 together exactly (examples/model_exchange.py); the ABI's directional
 derivative is the Jacobian of fmi2GetDerivatives."""
@@ -17,7 +17,7 @@ from fmpy import extract, read_model_description, simulate_fmu
 from fmpy.fmi2 import FMU2Model
 
 from mrbd import fmi_logging
-from mrbd.model_exchange_agreement import (
+from mrbd_validation.model_exchange_agreement import (
     COMMANDS,
     CS_TOLERANCE,
     PAPER,

@@ -1,4 +1,4 @@
-"""The main job (mrbd-paper-scenarios, mrbd.paper.scenarios) on a short window: every file
+"""The main job (mrbd-paper-scenarios, mrbd_validation.paper.scenarios) on a short window: every file
 it promises is written, and its summary agrees with the data it wrote."""
 
 import csv
@@ -6,7 +6,7 @@ import csv
 import numpy as np
 import pytest
 
-from mrbd.paper import scenarios as paper_scenarios
+from mrbd_validation.paper import scenarios as paper_scenarios
 
 
 @pytest.fixture(scope="module")

@@ -312,7 +312,7 @@ def test_fmi3_co_simulation_drives_the_same_roads_bit_for_bit(fmu_path, case):
 def test_model_exchange_meets_the_bump_ends_as_time_events(fmu_path):
     """fmpy's CVode over the bump: the four kinks are time events, and the
     run agrees with the accurate Co-Simulation as on the sine."""
-    from mrbd.model_exchange_agreement import both, disagreement
+    from mrbd_validation.model_exchange_agreement import both, disagreement
 
     start, stop = ROAD_RUNS["bump-20kmh-mre-1A"]
     cs, me, names = both(fmu_path, stop, start)

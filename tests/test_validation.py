@@ -1,5 +1,5 @@
-"""The paper-comparison code (mrbd.signal_analysis, mrbd.paper.reproduction,
-mrbd.report): Table 3, the signal-analysis functions on signals with a known
+"""The paper-comparison code (mrbd.signal_analysis, mrbd_validation.paper.reproduction,
+mrbd_validation.report): Table 3, the signal-analysis functions on signals with a known
 answer, short FMU runs in both unit readings, and the report end to end."""
 
 import math
@@ -9,9 +9,10 @@ import numpy as np
 import pytest
 from fmpy import simulate_fmu
 
-from mrbd import report
+from mrbd import reference as rm
 from mrbd import signal_analysis as sa
-from mrbd.paper import reproduction as pr
+from mrbd_validation.paper import data, runs
+from mrbd_validation.report import main as report
 
 # ---------------------------------------------------------------------------
 # Table 3 (docs/mre-mount.md, docs/paper-differences.md)
@@ -20,25 +21,25 @@ from mrbd.paper import reproduction as pr
 
 @pytest.fixture(scope="module")
 def table3():
-    return {r["name"]: r for r in pr.table3()}
+    return {r["name"]: r for r in runs.table3()}
 
 
-@pytest.mark.parametrize("name", list(pr.TABLE3_PAPER))
+@pytest.mark.parametrize("name", list(data.TABLE3_PAPER))
 def test_table3_loop_area_within_half_a_percent(table3, name):
     r = table3[name]
-    printed = pr.TABLE3_PAPER[name][2]
+    printed = data.TABLE3_PAPER[name][2]
     assert r["area"] == pytest.approx(printed, rel=5e-3)
     # The sampled loop integral is the analytic pi*c0*omega*X^2 (sinh term elastic).
     assert r["area"] == pytest.approx(r["area_analytic"], rel=1e-6)
 
 
-@pytest.mark.parametrize("name", list(pr.TABLE3_PAPER))
+@pytest.mark.parametrize("name", list(data.TABLE3_PAPER))
 def test_table3_peak_force_residual_stays_in_the_known_band(table3, name):
     """Regression check of the unexplained residual (docs/paper-differences.md):
     on the offset-free amplitude (F_max - F_min)/2 the model is 2-5 % below the
     printed loop; each printed extreme is 1.5-6 % above the model's."""
     r = table3[name]
-    pmin, pmax, _ = pr.TABLE3_PAPER[name]
+    pmin, pmax, _ = data.TABLE3_PAPER[name]
     amplitude_residual = 100 * (1 - (r["F_max"] - r["F_min"]) / (pmax - pmin))
     assert 2.0 <= amplitude_residual <= 5.0
     assert 1.5 <= -r["F_max_err_pct"] <= 6.0
@@ -152,11 +153,11 @@ def test_steady_window_and_reduction():
 # ---------------------------------------------------------------------------
 
 
-@pytest.mark.parametrize("reading", pr.UNIT_READINGS)
+@pytest.mark.parametrize("reading", data.UNIT_READINGS)
 def test_short_runs_complete_in_both_unit_readings(fmu_path, reading):
-    sim = pr.simulate_all(fmu_path, reading, stop_time=2.0, output_interval=1e-3)
+    sim = runs.simulate_all(fmu_path, reading, stop_time=2.0, output_interval=1e-3)
     assert len(sim["runs"]) == 9
-    analysis = pr.analyse_runs(sim)
+    analysis = runs.analyse_runs(sim)
     for key, a in analysis.items():
         assert a["t_end"] == pytest.approx(2.0, rel=1e-12)
         assert math.isfinite(a["ptp_z"]) and a["ptp_z"] > 0
@@ -171,11 +172,11 @@ def test_short_runs_complete_in_both_unit_readings(fmu_path, reading):
 
 
 def test_fmu_modes_equal_the_reference(fmu_path):
-    modes = pr.fmu_modes(fmu_path, "optimized")
+    modes = runs.fmu_modes(fmu_path, "optimized")
     assert modes is not None, "the FMU has no modes.frequency[i] calculated parameters"
-    for cfg in pr.CONFIGS:
-        mount, cur = pr._mount_current(cfg)
-        f_ref, z_ref, _ = pr.rm.modal_analysis(mount, cur, "optimized")
+    for cfg in data.CONFIGS:
+        mount, cur = runs.mount_current(cfg)
+        f_ref, z_ref, _ = rm.modal_analysis(mount, cur, "optimized")
         n = len(f_ref)
         # Measured: 4.9e-13 at worst (relative).
         np.testing.assert_allclose(modes[cfg][0][:n], f_ref, rtol=5e-12)

@@ -27,7 +27,7 @@ import pytest
 
 from conftest import ROOT
 
-SCRIPTS = ("mrbd-sweep", "mrbd-paper-scenarios", "mrbd-report", "mrbd-reference-results")
+SCRIPTS = ("mrbd-sweep",)
 STUDY = """
 [study]
 name = "wheel"
@@ -122,7 +122,8 @@ def test_wheel_in_an_empty_venv_runs_the_console_scripts_and_a_dask_worker(tmp_p
         names = z.namelist()
         entry_points = next(z.read(n).decode() for n in names if n.endswith("entry_points.txt"))
     assert any(re.fullmatch(r"mrbd/_stepper\..*\.(so|pyd|dylib)", n) for n in names), names
-    assert "mrbd/bench/pythonfmu_model/mrbd_halfcar_py.py" in names
+    # The library alone: the study (validation/, mrbd_validation) is not in it.
+    assert not [n for n in names if n.startswith(("mrbd_validation", "mrbd/paper", "mrbd/bench"))], names
     assert all(f"{s} = " in entry_points for s in SCRIPTS), entry_points
 
     venv = tmp_path / "venv"

@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # Creates (or reuses) the project's Python venv at <repo>/.venv, installs
-# validation/requirements.txt into it and the project's package (python/, mrbd)
-# editable on top, which puts the console scripts (mrbd-sweep, ...) in .venv/bin
-# and builds the package's compiled stepping loop with cargo. Re-runs pip only
-# when the requirements or the package's build inputs change.
+# validation/requirements.txt into it and the project's two packages editable on
+# top: the library (python/, mrbd; cargo builds its compiled stepping loop) and
+# the study (validation/, mrbd_validation). That puts the console scripts
+# (mrbd-sweep, mrbd-paper-scenarios, ...) in .venv/bin. Re-runs pip only when the
+# requirements or a package's build inputs change.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 venv="$root/.venv"
@@ -44,7 +45,7 @@ if [ "$(cat "$stamp" 2>/dev/null || true)" != "$want" ]; then
     "$venv/bin/python" -m pip install --quiet --disable-pip-version-check --no-index \
         --find-links "$venv/wheels" -r "$requirements"
     echo "$want" > "$stamp"
-    rm -f "$venv/.mrbd.sha256"
+    rm -f "$venv/.mrbd.sha256" "$venv/.mrbd_validation.sha256"
 fi
 
 # The project's package, editable (--no-deps: the pins above are its dependencies),
@@ -58,5 +59,16 @@ if [ "$(cat "$stamp" 2>/dev/null || true)" != "$want" ] || ! "$venv/bin/python" 
     echo "ensure_venv: installing the mrbd package (python/, editable; cargo builds its stepping loop)" >&2
     "$venv/bin/python" -m pip install --quiet --disable-pip-version-check --no-deps --no-build-isolation \
         -e "$root/python"
+    echo "$want" > "$stamp"
+fi
+
+# The study's package, editable and --no-deps as well (it depends on mrbd and the pins above),
+# re-installed when its build configuration changes.
+stamp="$venv/.mrbd_validation.sha256"
+want="$(sha256sum "$root/validation/pyproject.toml" | cut -d' ' -f1)"
+if [ "$(cat "$stamp" 2>/dev/null || true)" != "$want" ] || ! "$venv/bin/python" -c "import mrbd_validation" 2>/dev/null; then
+    echo "ensure_venv: installing the mrbd_validation package (validation/, editable)" >&2
+    "$venv/bin/python" -m pip install --quiet --disable-pip-version-check --no-deps --no-build-isolation \
+        -e "$root/validation"
     echo "$want" > "$stamp"
 fi

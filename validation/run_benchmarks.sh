@@ -47,10 +47,10 @@ step "allocation test" allocations
 cargo test -p mrbd-fmu --test allocations > "$out/logs/allocations.log" 2>&1 \
     || echo "   the allocation test failed; see the table and the log" >&2
 step "peers: scipy, pythonfmu, fmpy" peers
-logged peers .venv/bin/python -m mrbd.bench.peers --out "$out"
+logged peers .venv/bin/python -m mrbd_validation.bench.peers --out "$out"
 step "sweep case: the FMU's CPU, the fmpy case, the compiled case; isolation_map on 1 and 2 workers" case_cost
-logged case_cost .venv/bin/python -m mrbd.bench.case_cost --out "$out"
+logged case_cost .venv/bin/python -m mrbd_validation.bench.case_cost --out "$out"
 step "fmpy's CVode run of the paper scenario: the FMU's part and fmpy's" me_share
-logged me_share .venv/bin/python -m mrbd.bench.model_exchange_share --out "$out" --criterion "$CRITERION_HOME"
+logged me_share .venv/bin/python -m mrbd_validation.bench.model_exchange_share --out "$out" --criterion "$CRITERION_HOME"
 
-.venv/bin/python -m mrbd.bench.table --out "$out" --criterion "$CRITERION_HOME" --elapsed $(( $(date +%s) - start ))
+.venv/bin/python -m mrbd_validation.bench.table --out "$out" --criterion "$CRITERION_HOME" --elapsed $(( $(date +%s) - start ))

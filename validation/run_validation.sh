@@ -4,7 +4,7 @@
 # then re-packages the FMU with that HTML inside as documentation/validation.html.
 # Packaging goes through validation/build_fmu.sh, so the FMU also keeps the
 # independent reference's results (extra/org.fmi-standard.fmi-ls-ref/).
-# Extra arguments go to mrbd-report (mrbd.report; e.g. --stop-time 5).
+# Extra arguments go to mrbd-report (mrbd_validation.report.main; e.g. --stop-time 5).
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$root"

@@ -15,7 +15,7 @@
 //!
 //! The differences (a call's own cost, the overhead per communication point,
 //! the ratios to one right-hand side of `--bench ode_floor`) are computed by
-//! mrbd.bench.table (part h). Each iteration of the per-call benches is
+//! mrbd_validation.bench.table (part h). Each iteration of the per-call benches is
 //! a batch of calls (BATCH), so the thread clock's resolution does not matter.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 

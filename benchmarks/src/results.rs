@@ -1,6 +1,6 @@
 //! Where the benches leave what criterion does not record (counts, scaling,
 //! skipped configurations): small JSON files that
-//! mrbd.bench.table (python/src/mrbd/bench/table.py) reads.
+//! mrbd_validation.bench.table (validation/src/mrbd_validation/bench/table.py) reads.
 
 use std::path::{Path, PathBuf};
 

@@ -97,7 +97,7 @@ fn recovers_known_parameters() {
         );
         // Measured at worst (of the three sets): k0 0.74 %, c0 0.03 %, alpha 1.5 %,
         // beta 0.26 %. Alpha's bound is set by the noise, not by mrbd-fit: its
-        // Cramér–Rao bound is 0.52–0.61 % (mrbd.fit_identifiability), so 1.5 % is
+        // Cramér–Rao bound is 0.52–0.61 % (mrbd_validation.fit_identifiability), so 1.5 % is
         // a 2.5-sigma draw and 2 % (3.3 sigma) the tightest honest bound.
         assert!(e[0] < 0.02 && e[1] < 0.003 && e[2] < 0.02, "set {i}: {e:?}");
         assert!(e[3] < 0.05, "set {i}: {e:?}");

@@ -2,7 +2,7 @@
 left behind: criterion's medians (CRITERION_HOME), the JSON files of the
 benches, of the allocation test and of peers.py (OUT). Marks each target of
 the issue met or missed; the table is also written to OUT/table.txt.
-Usage: python -m mrbd.bench.table [--out DIR] [--criterion DIR] [--elapsed SECONDS]
+Usage: python -m mrbd_validation.bench.table [--out DIR] [--criterion DIR] [--elapsed SECONDS]
 """
 
 import argparse
@@ -11,7 +11,6 @@ import os
 from pathlib import Path
 
 from mrbd import paths
-
 
 # The targets of issue 7; "stretch" values are reported, not required.
 A_1MS_MAX_S = 10e-3

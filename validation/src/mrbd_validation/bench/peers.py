@@ -11,7 +11,7 @@ benchmark's scenario (MRE 2 A, 20 km/h, 20 s, 1 ms output):
   default: that is "matched accuracy".
 
 Times are medians of REPEATS runs. Writes OUT/peers.json for table.py.
-Usage: python -m mrbd.bench.peers [--out DIR] [--fmu PATH]
+Usage: python -m mrbd_validation.bench.peers [--out DIR] [--fmu PATH]
 """
 
 import argparse
@@ -20,8 +20,8 @@ import statistics
 from pathlib import Path
 
 from mrbd import paths
-from mrbd.bench import accuracy, pythonfmu_peer
-from mrbd.bench.stepping import SteppableFmu
+from mrbd_validation.bench import accuracy, pythonfmu_peer
+from mrbd_validation.bench.stepping import SteppableFmu
 
 REPEATS = 3
 #: Relative tolerances tried for the peers, loosest first.

@@ -4,7 +4,7 @@ passive currents, with the MRBDHalfCar FMU: the validation report's section.
 At 10, 20 and 30 km/h on the default road: bolted (for reference), passive
 MRE at 1 A and 2 A, and semi-active (control.mode = semiActive, every
 control.* setting at its default; nothing is tuned). Metrics over the whole
-window 0..stop_time, start-up included (as mrbd.paper.scenarios.summarize):
+window 0..stop_time, start-up included (as mrbd_validation.paper.scenarios.summarize):
 RMS battery.a [m/s^2], peak-to-peak battery.z [mm], RMS mount force [N] (both
 mounts), mean coil current [A] (both mounts). The FMU's semi-active run at
 20 km/h is checked against the independent mrbd.controller_reference.
@@ -13,8 +13,8 @@ Physical units only (parameter set `optimized`); paper_units is left out
 because the controller's force demand (hundreds of N) has no meaning against
 mounts that carry a few N.
 
-Run on its own:  python -m mrbd.paper.control_comparison [--out DIR]
-mrbd.report calls compare() with its own passive runs and add_section().
+Run on its own:  python -m mrbd_validation.paper.control_comparison [--out DIR]
+mrbd_validation.report calls compare() with its own passive runs and add_section().
 """
 
 import argparse
@@ -26,12 +26,13 @@ import numpy as np
 
 from mrbd import controller_reference as cr
 from mrbd import paths
-from mrbd.paper import reproduction as pr
-from mrbd.paper import scenarios as ps
+from mrbd_validation.paper import data, runs
+from mrbd_validation.paper import figures as paper_figures
+from mrbd_validation.paper import scenarios as ps
 
 CONFIGS = ("bolted", "mre_1A", "mre_2A", "semi_active")
-LABEL = dict(pr.CONFIG_LABEL, semi_active="semi-active")
-STYLE = dict(pr.CONFIG_STYLE, semi_active=dict(color="tab:green", lw=1.2, ls="-"))
+LABEL = dict(data.CONFIG_LABEL, semi_active="semi-active")
+STYLE = dict(paper_figures.CONFIG_STYLE, semi_active=dict(color="tab:green", lw=1.2, ls="-"))
 SEMI_ACTIVE = 2  # control.mode enumeration value
 CHECKED = (
     "battery.a",
@@ -103,7 +104,7 @@ def compare(fmu=ps.DEFAULT_FMU, passive_runs=None, stop_time=20.0, output_interv
             )
             for sc in ps.scenarios()
         }
-    for v in pr.SPEEDS_KMH:
+    for v in runs.SPEEDS_KMH:
         key = (int(v), "semi_active")
         t0 = time.perf_counter()
         out["runs"][key] = _semi_active_run(fmu, v, stop_time, output_interval, messages.append)
@@ -114,7 +115,7 @@ def compare(fmu=ps.DEFAULT_FMU, passive_runs=None, stop_time=20.0, output_interv
             log(f"semi-active {v:g} km/h: {out['wall_s'][key]:.2f} s")
     out["metrics"] = {key: metrics(res, key[1]) for key, res in out["runs"].items()}
     out["demand"] = {
-        v: demand_shares(out["runs"][(v, "semi_active")]) for v in (int(x) for x in pr.SPEEDS_KMH)
+        v: demand_shares(out["runs"][(v, "semi_active")]) for v in (int(x) for x in runs.SPEEDS_KMH)
     }
     fmu_run = out["runs"][(20, "semi_active")]
     t = _col(fmu_run, "time")
@@ -129,7 +130,7 @@ def compare(fmu=ps.DEFAULT_FMU, passive_runs=None, stop_time=20.0, output_interv
 
 
 def compare_and_plot(fmu, passive_runs, out_dir, stop_time=20.0, output_interval=1e-3) -> dict:
-    """compare() and figure() into out_dir, for mrbd.report (one progress step)."""
+    """compare() and figure() into out_dir, for mrbd_validation.report (one progress step)."""
     result = compare(fmu, passive_runs, stop_time, output_interval)
     result["figure"] = figure(result, Path(out_dir) / FIGURE)
     return result
@@ -137,7 +138,7 @@ def compare_and_plot(fmu, passive_runs, out_dir, stop_time=20.0, output_interval
 
 def table_rows(result) -> list[list[str]]:
     rows = []
-    for v in pr.SPEEDS_KMH:
+    for v in runs.SPEEDS_KMH:
         base = result["metrics"][(int(v), "mre_2A")]["rms_a"]
         for cfg in CONFIGS:
             m = result["metrics"][(int(v), cfg)]
@@ -170,7 +171,7 @@ def findings(result) -> list[str]:
     """What the numbers show, computed (never typed in)."""
     m = result["metrics"]
     out = []
-    for v in (int(x) for x in pr.SPEEDS_KMH):
+    for v in (int(x) for x in runs.SPEEDS_KMH):
         sa = m[(v, "semi_active")]["rms_a"]
         passive = {cfg: m[(v, cfg)]["rms_a"] for cfg in ("mre_1A", "mre_2A")}
         best = min(passive, key=passive.get)
@@ -191,21 +192,21 @@ def findings(result) -> list[str]:
 def figure(result, path):
     """(a) RMS battery.a per speed and configuration; (b) battery.a and (c) the
     semi-active coil currents and commands over the last 1.5 s at 20 km/h."""
-    plt = pr._plt()
+    plt = paper_figures.pyplot()
     fig, axes = plt.subplots(3, 1, figsize=(10, 10))
     ax = axes[0]
     width = 0.2
     for j, cfg in enumerate(CONFIGS):
-        x = np.arange(len(pr.SPEEDS_KMH)) + (j - 1.5) * width
+        x = np.arange(len(runs.SPEEDS_KMH)) + (j - 1.5) * width
         ax.bar(
             x,
-            [result["metrics"][(int(v), cfg)]["rms_a"] for v in pr.SPEEDS_KMH],
+            [result["metrics"][(int(v), cfg)]["rms_a"] for v in runs.SPEEDS_KMH],
             width,
             label=LABEL[cfg],
             color=STYLE[cfg]["color"],
         )
-    ax.set_xticks(np.arange(len(pr.SPEEDS_KMH)))
-    ax.set_xticklabels([f"{v:g} km/h ({v / 3.6 / ps.ROAD_WAVELENGTH_M:.2f} Hz)" for v in pr.SPEEDS_KMH])
+    ax.set_xticks(np.arange(len(runs.SPEEDS_KMH)))
+    ax.set_xticklabels([f"{v:g} km/h ({v / 3.6 / ps.ROAD_WAVELENGTH_M:.2f} Hz)" for v in runs.SPEEDS_KMH])
     ax.set_ylabel("RMS battery.a [m/s²]")
     ax.set_title(f"(a) RMS battery acceleration, 0-{result['stop_time']:g} s", fontsize=10)
     ax.legend(fontsize=8)
@@ -250,7 +251,7 @@ def figure(result, path):
         fontsize=11,
     )
     fig.tight_layout()
-    return pr._save(fig, path)
+    return paper_figures.save_png(fig, path)
 
 
 def add_section(d, result, figure_name=FIGURE):

@@ -22,9 +22,9 @@ measured in compiled code (criterion medians of `model_exchange/*`):
 
 fmpy's part is the rest. Target: the FMU's part smaller than fmpy's.
 
-Usage: python -m mrbd.bench.model_exchange_share [--out target/bench] [--fmu PATH]
+Usage: python -m mrbd_validation.bench.model_exchange_share [--out target/bench] [--fmu PATH]
        [--criterion DIR]
-Writes OUT/model_exchange_share.json for mrbd.bench.table.
+Writes OUT/model_exchange_share.json for mrbd_validation.bench.table.
 """
 
 import argparse
@@ -90,7 +90,7 @@ def run(fmu_path, md, unzipdir, counts=None):
 
 def call_costs(criterion_home):
     """Cost per call [s] by function, from fmi_calls' criterion medians; None if they are missing."""
-    from mrbd.bench.table import criterion_medians
+    from mrbd_validation.bench.table import criterion_medians
 
     medians = criterion_medians(criterion_home)
     get = lambda what: medians.get(("model_exchange", what, "per call"))  # noqa: E731

@@ -17,7 +17,7 @@ would be extrapolated with its velocity input). Model Exchange records the
 rear tyre's entry (a time event) twice; the row after the event is the one
 compared (Co-Simulation reports the right limit there too).
 
-Run:    .venv/bin/python -m mrbd.model_exchange_agreement [FMU folder]   (about a minute)
+Run:    .venv/bin/python -m mrbd_validation.model_exchange_agreement [FMU folder]   (about a minute)
 """
 
 import sys

@@ -3,7 +3,7 @@
 FMU, integrated by scipy's DOP853 stepper, which carries its step size
 across communication points and interpolates to them with its dense output.
 
-Built at run time by mrbd.bench.pythonfmu_peer into target/bench/peers/;
+Built at run time by mrbd_validation.bench.pythonfmu_peer into target/bench/peers/;
 never committed as an .fmu. Only the MRE mount is modelled (the benchmark's
 scenario); parameters `speed`, `current`, `solver.tolerance` (relative; the
 absolute tolerance is 1e-3 of it, as in MRBDHalfCar).

@@ -10,8 +10,8 @@ the sample points; its diagonal's square roots over the parameters are the
 relative standard deviations this module reports. Velocity noise (the fit
 differentiates x) is ignored: x is noise-free here.
 
-    .venv/bin/python -m mrbd.fit_identifiability            # the bounds (instant)
-    .venv/bin/python -m mrbd.fit_identifiability --draws 40  # and mrbd-fit's spread (minutes)
+    .venv/bin/python -m mrbd_validation.fit_identifiability            # the bounds (instant)
+    .venv/bin/python -m mrbd_validation.fit_identifiability --draws 40  # and mrbd-fit's spread (minutes)
 
 The README's "How well it can work" quotes this command's output.
 """

@@ -1,9 +1,9 @@
 """The validation report's section on the example parameter study.
 
-mrbd.report calls add(doc, out_dir) (through its sweep_section());
+mrbd_validation.report calls add(doc, out_dir);
 it adds nothing unless the results of validation/studies/isolation_map.toml
 exist (validation/output/sweeps/isolation_map/results/, written by
-`.venv/bin/python validation/mrbd_sweep.py validation/studies/isolation_map.toml`).
+`.venv/bin/mrbd-sweep validation/studies/isolation_map.toml`).
 Every number in the text is computed from those results. Two of the study's
 figures go into the report (REPORT_FIGURES); all of them are in the sweep's plots/.
 """
@@ -13,8 +13,7 @@ import math
 from pathlib import Path
 
 from mrbd import paths
-
-from .cli import DEFAULT_FMU, DEFAULT_OUT_ROOT
+from mrbd.sweep.cli import DEFAULT_FMU, DEFAULT_OUT_ROOT
 
 STUDY_FILE = (paths.checkout() or Path.cwd()) / "validation" / "studies" / "isolation_map.toml"
 #: The study's figures that go into the report (all of them are in the sweep's plots/).
@@ -88,9 +87,9 @@ def add(doc, out_dir, results_dir=None) -> bool:
     try:
         import fmpy
 
-        from . import study as study_mod
-        from .plots import make_plots
-        from .store import load_results
+        from mrbd.sweep import study as study_mod
+        from mrbd.sweep.plots import make_plots
+        from mrbd.sweep.store import load_results
     except ImportError as e:  # pyarrow or the like missing: no section
         print(f"  sweep section skipped: {e}")
         return False
@@ -112,7 +111,7 @@ def add(doc, out_dir, results_dir=None) -> bool:
     status = table.column("status").to_pylist()
     n_ok = status.count("ok")
     shas = set(table.column("fmu_sha256").to_pylist())
-    from .worker import sha256_bytes
+    from mrbd.sweep.worker import sha256_bytes
 
     same_fmu = shas == {sha256_bytes(Path(DEFAULT_FMU).read_bytes())}
 

@@ -17,8 +17,8 @@ workers: cases per second from first submission to last result; target: 2
 workers at least TARGET_SCALING x one worker's rate. Wall-clock rates need the
 machine's cores: the load average is recorded with them.
 
-Usage: python -m mrbd.bench.case_cost [--out target/bench] [--fmu PATH] [--no-scaling]
-Writes OUT/case_cost.json for mrbd.bench.table.
+Usage: python -m mrbd_validation.bench.case_cost [--out target/bench] [--fmu PATH] [--no-scaling]
+Writes OUT/case_cost.json for mrbd_validation.bench.table.
 """
 
 import argparse

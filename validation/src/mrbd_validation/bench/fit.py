@@ -4,7 +4,7 @@ the same box and the same data, on this machine. Not a test: it prints the
 wall times, their ratio and both final RMSEs (the GA's own best, without
 mrbd-fit's local finish), and writes validation/output/bench_fit.json.
 
-    env -u OPENBLAS_CORETYPE -u OPENBLAS_L2_SIZE .venv/bin/python -m mrbd.bench.fit [--repeats 3]
+    env -u OPENBLAS_CORETYPE -u OPENBLAS_L2_SIZE .venv/bin/python -m mrbd_validation.bench.fit [--repeats 3]
 
 mrbd-fit's time is the whole process (start, CSV, estimates, GA, JSON);
 pymoo's is its `minimize` call alone. The objective's numpy work is

@@ -7,7 +7,7 @@ Prints one progress line per step.
 
 Run:  mrbd-report [--stop-time 20] [--out validation/out]   (in a checkout: it builds mrbd-linear)
 Build the FMU first: cargo run --release -p packaging (validation/run_validation.sh
-does everything). Nothing is tuned to the paper; see mrbd.paper.reproduction.
+does everything). Nothing is tuned to the paper; see mrbd_validation.paper.reproduction.
 """
 
 import argparse
@@ -25,11 +25,13 @@ import numpy as np
 
 from mrbd import paths
 from mrbd import reference as rm
-from mrbd import road_report
 from mrbd import signal_analysis as sa
-from mrbd.paper import control_comparison as cc
-from mrbd.paper import reproduction as pr
-from mrbd.paper import scenarios as ps
+from mrbd_validation import road_report
+from mrbd_validation import build
+from mrbd_validation.paper import control_comparison as cc
+from mrbd_validation.paper import comparison, data, runs
+from mrbd_validation.paper import figures as paper_figures
+from mrbd_validation.paper import scenarios as ps
 
 DEFAULT_OUT = (paths.checkout() or Path.cwd()) / "validation" / "out"
 FIGURE_CAPTION = {
@@ -214,18 +216,18 @@ def reference_cross_check(sim, parameter_set, stop_time, output_interval):
 def run_reading(prog, reading, fmu, exe, args, t3, out_dir):
     sim = prog.run(
         f"{reading}: simulate the nine scenarios with the FMU",
-        pr.simulate_all,
+        runs.simulate_all,
         fmu,
         reading,
         args.stop_time,
         args.output_interval,
     )
-    analysis = prog.run(f"{reading}: PSD, energy balance and peak tables", pr.analyse_runs, sim)
-    ptp_red = pr.ptp_reductions(analysis)
+    analysis = prog.run(f"{reading}: PSD, energy balance and peak tables", runs.analyse_runs, sim)
+    ptp_red = runs.ptp_reductions(analysis)
     e_fmu = {c: analysis[(20, c)]["energy"]["E_dis"] for c in ("mre_1A", "mre_2A")}
     road = prog.run(
         f"{reading}: road work at 20 km/h (reference energy audit)",
-        pr.road_work_fraction,
+        runs.road_work_fraction,
         reading,
         20,
         args.stop_time,
@@ -234,14 +236,14 @@ def run_reading(prog, reading, fmu, exe, args, t3, out_dir):
     )
     trans = prog.run(
         f"{reading}: transmissibility ({'mrbd-linear' if exe else 'reference only'})",
-        pr.transmissibility_all,
+        runs.transmissibility_all,
         reading,
         exe,
         out_dir / "transmissibility_csv",
     )
     modes = prog.run(
         f"{reading}: modes (FMU calculated parameters, mrbd-linear, reference)",
-        pr.modes_all,
+        runs.modes_all,
         fmu,
         reading,
         trans,
@@ -254,7 +256,7 @@ def run_reading(prog, reading, fmu, exe, args, t3, out_dir):
         args.stop_time,
         args.output_interval,
     )
-    figs = prog.run(f"{reading}: figures 7-12", pr.figures, out_dir, reading, t3, sim, analysis, trans)
+    figs = prog.run(f"{reading}: figures 7-12", paper_figures.figures, out_dir, reading, t3, sim, analysis, trans)
     return {
         "sim": sim,
         "analysis": analysis,
@@ -282,8 +284,8 @@ def _count(rows, reading):
 
 def _modes_rows(R):
     rows = []
-    for rd in pr.UNIT_READINGS:
-        for cfg in pr.CONFIGS:
+    for rd in data.UNIT_READINGS:
+        for cfg in data.CONFIGS:
             m = R[rd]["modes"][cfg]
             fr, zr = m["reference"]
             n = len(fr)
@@ -293,7 +295,7 @@ def _modes_rows(R):
                 rows.append(
                     [
                         rd,
-                        pr.CONFIG_LABEL[cfg],
+                        data.CONFIG_LABEL[cfg],
                         i + 1,
                         f"{fmu[0][i]:.4f}" if fmu else "not in FMU",
                         f"{fmu[1][i]:.4f}" if fmu else "",
@@ -306,7 +308,7 @@ def _modes_rows(R):
                 rows.append(
                     [
                         rd,
-                        pr.CONFIG_LABEL[cfg],
+                        data.CONFIG_LABEL[cfg],
                         "5-6",
                         " / ".join(f"{x:g}" for x in fmu[0][4:]),
                         " / ".join(f"{x:g}" for x in fmu[1][4:]),
@@ -321,8 +323,8 @@ def _modes_rows(R):
 def _modes_agreement(R):
     worst_f = worst_z = 0.0
     missing = False
-    for rd in pr.UNIT_READINGS:
-        for cfg in pr.CONFIGS:
+    for rd in data.UNIT_READINGS:
+        for cfg in data.CONFIGS:
             m = R[rd]["modes"][cfg]
             fr, zr = m["reference"]
             if m["fmu"] is None:
@@ -338,10 +340,10 @@ def derived(R) -> dict:
     """Numbers the prose quotes, computed from the results (never typed in)."""
     out = {}
     opt = R["optimized"]
-    ratios = [opt["analysis"][k]["steady_acc"] / v for k, v in pr.PAPER["steady_acc"].items()]
+    ratios = [opt["analysis"][k]["steady_acc"] / v for k, v in data.PAPER["steady_acc"].items()]
     out["acc_ratio"] = (min(ratios), max(ratios))
     cross, iso = [], []
-    for rd in pr.UNIT_READINGS:
+    for rd in data.UNIT_READINGS:
         for (v, cfg), e in R[rd]["trans"].items():
             if cfg == "bolted":
                 continue
@@ -355,7 +357,7 @@ def derived(R) -> dict:
     out["iso_factor"] = (min(iso), max(iso))
     bounce = [
         e["peaks_road"]["0.1-10 Hz"]["peaks"][-1][1]
-        for rd in pr.UNIT_READINGS
+        for rd in data.UNIT_READINGS
         for (v, cfg), e in R[rd]["trans"].items()
         if e["peaks_road"]["0.1-10 Hz"]["peaks"]
         and abs(e["peaks_road"]["0.1-10 Hz"]["peaks"][-1][0] - 0.73) < 0.1
@@ -363,13 +365,13 @@ def derived(R) -> dict:
     out["bounce_T"] = (min(bounce), max(bounce))
     dev = [
         abs(a["energy"]["E_total"] / a["energy"]["variance"] - 1)
-        for rd in pr.UNIT_READINGS
+        for rd in data.UNIT_READINGS
         for a in R[rd]["analysis"].values()
     ]
     out["etot_var_dev"] = max(dev)
     pu = R["paper_units"]["analysis"]
     out["pu_1A_below_2A"] = all(
-        pu[(int(v), "mre_1A")]["steady_acc"] < pu[(int(v), "mre_2A")]["steady_acc"] for v in pr.SPEEDS_KMH
+        pu[(int(v), "mre_1A")]["steady_acc"] < pu[(int(v), "mre_2A")]["steady_acc"] for v in runs.SPEEDS_KMH
     )
     return out
 
@@ -379,7 +381,7 @@ def build_document(R, args, prog, fmu, exe, md_info) -> Doc:
     t3 = R["table3"]
     rows = R["comparison"]
     opt, pu = R["optimized"], R["paper_units"]
-    C = pr.context(R)
+    C = comparison.context(R)
     stop = args.stop_time
     trans_src = "mrbd-linear (Rust)" if exe else "the Python reference ONLY (mrbd-linear was not available)"
     max_area = max(abs(r["area_err_pct"]) for r in t3)
@@ -388,9 +390,9 @@ def build_document(R, args, prog, fmu, exe, md_info) -> Doc:
     amp_err = [
         100 * ((r["F_max"] - r["F_min"]) / (r["paper"]["F_max"] - r["paper"]["F_min"]) - 1) for r in t3
     ]
-    t_rel = max(e["max_rel_diff"] for rd in pr.UNIT_READINGS for e in R[rd]["trans"].values())
+    t_rel = max(e["max_rel_diff"] for rd in data.UNIT_READINGS for e in R[rd]["trans"].values())
     wf, wz, modes_missing = _modes_agreement(R)
-    cnt = {rd: _count(rows, rd) for rd in pr.UNIT_READINGS}
+    cnt = {rd: _count(rows, rd) for rd in data.UNIT_READINGS}
     D = derived(R)
 
     d.h(1, "MRBDHalfCar: validation against the paper")
@@ -425,7 +427,7 @@ def build_document(R, args, prog, fmu, exe, md_info) -> Doc:
         f"reference's modal analysis (worst relative difference {wf:.1e} in frequency, {wz:.1e} in "
         f"damping ratio{'; some cases missing' if modes_missing else ''}); mrbd-linear's T_b(f) equals "
         f"the reference's within {t_rel:.1e}; the FMU's time response equals the reference's "
-        f"within {max(max(R[rd]['check'].values()) for rd in pr.UNIT_READINGS):.1e} (relative to "
+        f"within {max(max(R[rd]['check'].values()) for rd in data.UNIT_READINGS):.1e} (relative to "
         "the peak); its mount.energy equals the reference's energy audit.",
         f"With `paper_units`, the MRE mounts do reduce the battery's peak-to-peak displacement "
         f"({C['paper_units']['red_lo']:.1f}-{C['paper_units']['red_hi']:.1f} %, paper: up to 94.88 %) "
@@ -475,7 +477,7 @@ def build_document(R, args, prog, fmu, exe, md_info) -> Doc:
     d.p(
         f"Status counts over the {len(rows)} rows of the comparison table: "
         + "; ".join(
-            f"`{rd}`: " + ", ".join(f"{k} {v}" for k, v in sorted(cnt[rd].items())) for rd in pr.UNIT_READINGS
+            f"`{rd}`: " + ", ".join(f"{k} {v}" for k, v in sorted(cnt[rd].items())) for rd in data.UNIT_READINGS
         )
         + "."
     )
@@ -484,7 +486,7 @@ def build_document(R, args, prog, fmu, exe, md_info) -> Doc:
     d.h(2, "What was run")
     d.ul(
         [
-            f"The FMU `{fmu.name}` through fmpy (`mrbd.paper.scenarios.run_scenario`), nine scenarios per "
+            f"The FMU `{fmu.name}` through fmpy (`mrbd_validation.paper.scenarios.run_scenario`), nine scenarios per "
             "reading: 10/20/30 km/h × {bolted (WOMRBD), MRE 1 A, MRE 2 A}, all states zero at t = 0, "
             f"0-{stop:g} s, output every {args.output_interval:g} s.",
             "Time-domain maxima (peak to peak, Table 4) use the whole run, start-up transient "
@@ -559,21 +561,21 @@ def build_document(R, args, prog, fmu, exe, md_info) -> Doc:
         "loop at 30 km/h: the mounts deflect about 4 mm, twice the 2 mm amplitude at which "
         "Table 1 was identified, so the sinh term is used beyond its fitted range."
     )
-    for rd in pr.UNIT_READINGS:
+    for rd in data.UNIT_READINGS:
         d.img(R[rd]["figs"]["fig7"].name, f"{FIGURE_CAPTION['fig7']} Reading: {rd}.")
 
     # ---- 3.2/3.3 ----
     d.h(2, "3.2-3.3 Displacement and acceleration: Figs. 8-9")
     hdr = ["speed", "config"] + [
         f"{q} ({rd})"
-        for rd in pr.UNIT_READINGS
+        for rd in data.UNIT_READINGS
         for q in ("p2p z [mm]", "Δp2p vs bolted", "stable |a| [m/s²]")
     ]
     trows = []
-    for v in pr.SPEEDS_KMH:
-        for cfg in pr.CONFIGS:
-            row = [f"{v:g} km/h", pr.CONFIG_LABEL[cfg]]
-            for rd in pr.UNIT_READINGS:
+    for v in runs.SPEEDS_KMH:
+        for cfg in data.CONFIGS:
+            row = [f"{v:g} km/h", data.CONFIG_LABEL[cfg]]
+            for rd in data.UNIT_READINGS:
                 a = R[rd]["analysis"][(int(v), cfg)]
                 red = R[rd]["ptp_red"].get((int(v), cfg))
                 row += [
@@ -591,20 +593,20 @@ def build_document(R, args, prog, fmu, exe, md_info) -> Doc:
         "what remains is its free oscillation near 0.1 Hz (damping ratio ≈ 0.01), started at t = 0, "
         "which does not decay within the run."
     )
-    for rd in pr.UNIT_READINGS:
+    for rd in data.UNIT_READINGS:
         d.img(R[rd]["figs"]["fig8"].name, f"{FIGURE_CAPTION['fig8']} Reading: {rd}.")
-    for rd in pr.UNIT_READINGS:
+    for rd in data.UNIT_READINGS:
         d.img(R[rd]["figs"]["fig9"].name, f"{FIGURE_CAPTION['fig9']} Reading: {rd}.")
 
     # ---- 3.4 ----
     d.h(2, "3.4 Damping force vs velocity: Table 4 and Fig. 10")
     hdr = ["speed", "config", "paper restore (v, F)", "paper compress (v, F)"] + [
-        f"{ph} ({rd})" for rd in pr.UNIT_READINGS for ph in ("restore", "compress", "max |v|")
+        f"{ph} ({rd})" for rd in data.UNIT_READINGS for ph in ("restore", "compress", "max |v|")
     ]
     trows = []
-    for (v, cfg), (rest, comp) in pr.TABLE4_PAPER.items():
-        row = [f"{v} km/h", pr.CONFIG_LABEL[cfg], f"{rest}", f"{comp}"]
-        for rd in pr.UNIT_READINGS:
+    for (v, cfg), (rest, comp) in data.TABLE4_PAPER.items():
+        row = [f"{v} km/h", data.CONFIG_LABEL[cfg], f"{rest}", f"{comp}"]
+        for rd in data.UNIT_READINGS:
             a = R[rd]["analysis"][(v, cfg)]
             t4 = a["table4"]
             row += [
@@ -629,7 +631,7 @@ def build_document(R, args, prog, fmu, exe, md_info) -> Doc:
         "are of the order of "
         "the road's vertical velocity (0.31-0.92 m/s at 35 mm and 1.39-4.17 Hz)."
     )
-    for rd in pr.UNIT_READINGS:
+    for rd in data.UNIT_READINGS:
         d.img(R[rd]["figs"]["fig10"].name, f"{FIGURE_CAPTION['fig10']} Reading: {rd}.")
 
     # ---- 3.5 ----
@@ -647,13 +649,13 @@ def build_document(R, args, prog, fmu, exe, md_info) -> Doc:
     )
     hdr = ["speed", "config", "paper S_max @ f", "paper E_tot"] + [
         f"{q} ({rd})"
-        for rd in pr.UNIT_READINGS
+        for rd in data.UNIT_READINGS
         for q in ("S_max [dB re (m/s²)²/Hz] @ f", "E_total [(m/s²)²]", "E_dis [J]", "E_trans (mixed)")
     ]
     trows = []
-    for (v, cfg), (db, fp, et) in pr.TABLE5_PAPER.items():
-        row = [f"{v} km/h", pr.CONFIG_LABEL[cfg], f"{db} @ {fp} Hz", f"{et}"]
-        for rd in pr.UNIT_READINGS:
+    for (v, cfg), (db, fp, et) in data.TABLE5_PAPER.items():
+        row = [f"{v} km/h", data.CONFIG_LABEL[cfg], f"{db} @ {fp} Hz", f"{et}"]
+        for rd in data.UNIT_READINGS:
             e = R[rd]["analysis"][(v, cfg)]["energy"]
             row += [
                 f"{e['psd_peak']['db']:.2f} @ {e['psd_peak']['f_hz']:.2f} Hz",
@@ -666,7 +668,7 @@ def build_document(R, args, prog, fmu, exe, md_info) -> Doc:
     chk = max(
         abs(R[rd]["analysis"][k]["energy"]["E_dis"] - R[rd]["analysis"][k]["energy"]["E_dis_trapezoid"])
         / max(R[rd]["analysis"][k]["energy"]["E_dis"], 1e-300)
-        for rd in pr.UNIT_READINGS
+        for rd in data.UNIT_READINGS
         for k in R[rd]["analysis"]
         if k[1] != "bolted"
     )
@@ -682,7 +684,7 @@ def build_document(R, args, prog, fmu, exe, md_info) -> Doc:
         "is consistent with an FFT/Welch segment of 2.56 s; its 10 and 20 km/h MRBD rows are "
         "identical, which looks like a copy error."
     )
-    cand = pr.paper_efficiency_candidates()
+    cand = comparison.paper_efficiency_candidates()
     d.p(
         "The abstract's 'efficiencies' 51.4 % (MRBD 1A) and 39.3 % (MRBD 2A) at 20 km/h are not "
         "defined in the paper. Ratios of its own Table 5 at 20 km/h: "
@@ -690,20 +692,20 @@ def build_document(R, args, prog, fmu, exe, md_info) -> Doc:
         + " — none gives 51.4 % / 39.3 %. Two consistent counterparts from the FMU:"
     )
     erows = []
-    for rd in pr.UNIT_READINGS:
+    for rd in data.UNIT_READINGS:
         an = R[rd]["analysis"]
         for cfg in ("mre_1A", "mre_2A"):
             rw = R[rd]["road_work"][cfg]
             erows.append(
                 [
                     rd,
-                    pr.CONFIG_LABEL[cfg],
+                    data.CONFIG_LABEL[cfg],
                     f"{100 * an[(20, cfg)]['energy']['E_total'] / an[(20, 'bolted')]['energy']['E_total']:.3g} %",
                     f"{rw['E_dis_fmu']:.4g}",
                     f"{rw['E_dis_ref']:.4g}",
                     f"{rw['road_work']:.5g}",
                     f"{rw['pct']:.3g} %",
-                    f"{pr.PAPER['efficiency_pct'][cfg]} %",
+                    f"{data.PAPER['efficiency_pct'][cfg]} %",
                 ]
             )
     d.table(
@@ -724,7 +726,7 @@ def build_document(R, args, prog, fmu, exe, md_info) -> Doc:
         "energy audit (`mrbd.reference.energy_budget`), whose mount dissipation matches the FMU's. "
         "Most of the road's work is dissipated in the suspension dampers."
     )
-    for rd in pr.UNIT_READINGS:
+    for rd in data.UNIT_READINGS:
         d.img(R[rd]["figs"]["fig11"].name, f"{FIGURE_CAPTION['fig11']} Reading: {rd}.")
 
     # ---- 3.6 ----
@@ -743,7 +745,7 @@ def build_document(R, args, prog, fmu, exe, md_info) -> Doc:
         "paper Table 6 (f Hz: T)",
     ]
     trows = []
-    for rd in pr.UNIT_READINGS:
+    for rd in data.UNIT_READINGS:
         for (v, cfg), e in R[rd]["trans"].items():
             lo = e["peaks_road"]["0.1-10 Hz"]
             hi = e["peaks_road"]["10-50 Hz"]
@@ -751,11 +753,11 @@ def build_document(R, args, prog, fmu, exe, md_info) -> Doc:
                 [
                     rd,
                     f"{v} km/h",
-                    pr.CONFIG_LABEL[cfg],
+                    data.CONFIG_LABEL[cfg],
                     ", ".join(f"{f:.2f}: {T:.3g}" for f, T in lo["peaks"]) or "none",
                     ", ".join(f"{f:.2f}: {T:.3g}" for f, T in hi["peaks"])
                     or f"no peak; {hi['max'][0]:.1f}: {hi['max'][1]:.3g} (band edge)",
-                    ", ".join(f"{f}: {T}" for T, f in pr.TABLE6_PAPER[(v, cfg)]),
+                    ", ".join(f"{f}: {T}" for T, f in data.TABLE6_PAPER[(v, cfg)]),
                 ]
             )
     d.table(hdr, trows)
@@ -774,7 +776,7 @@ def build_document(R, args, prog, fmu, exe, md_info) -> Doc:
         f"10-50 Hz, and below it from {D['iso_from'][0]:.1f}-{D['iso_from'][1]:.1f} Hz on; this is "
         "the one qualitative claim of Sec. 3.6 the model supports."
     )
-    for rd in pr.UNIT_READINGS:
+    for rd in data.UNIT_READINGS:
         d.img(R[rd]["figs"]["fig12"].name, f"{FIGURE_CAPTION['fig12']} Reading: {rd}.")
 
     # ---- modes ----
@@ -835,7 +837,7 @@ def build_document(R, args, prog, fmu, exe, md_info) -> Doc:
     # ---- findings ----
     d.h(2, "Notes on the FMU, the tool and the paper")
     notes = []
-    msgs = sorted({m.split(": ", 1)[1] for rd in pr.UNIT_READINGS for m in R[rd]["sim"]["messages"]})
+    msgs = sorted({m.split(": ", 1)[1] for rd in data.UNIT_READINGS for m in R[rd]["sim"]["messages"]})
     notes.append(
         "FMU log messages during the runs: "
         + ("; ".join(f'"{m}"' for m in msgs) if msgs else "none")
@@ -865,7 +867,7 @@ def build_document(R, args, prog, fmu, exe, md_info) -> Doc:
 
     d.h(2, "Run times")
     d.table(["step", "wall time [s]"], [[t, f"{s:.2f}"] for t, s in prog.times])
-    for rd in pr.UNIT_READINGS:
+    for rd in data.UNIT_READINGS:
         w = R[rd]["sim"]["wall_s"]
         d.p(
             f"FMU runs ({rd}): {len(w)} runs of {stop:g} s, {sum(w.values()):.2f} s wall in total, "
@@ -882,16 +884,16 @@ def sweep_section(d, out_dir):
     """The example parameter study (validation/studies/isolation_map.toml), if its
     results exist in validation/output/sweeps/isolation_map/; else nothing."""
     try:
-        from mrbd.sweep import report_section
+        from mrbd_validation.report import sweep_section as section
     except ImportError as e:
         print(f"  sweep section skipped: {e}", flush=True)
         return
-    report_section.add(d, out_dir)
+    section.add(d, out_dir)
 
 
 def parse_args(argv=None):
     p = argparse.ArgumentParser(description="Write the paper-vs-FMU validation report.")
-    p.add_argument("--fmu", type=Path, default=pr.DEFAULT_FMU, help="the .fmu file")
+    p.add_argument("--fmu", type=Path, default=runs.DEFAULT_FMU, help="the .fmu file")
     p.add_argument("--out", type=Path, default=DEFAULT_OUT, help=f"output folder (default {DEFAULT_OUT})")
     p.add_argument("--stop-time", type=float, default=20.0, help="simulated time, s (default 20)")
     p.add_argument("--output-interval", type=float, default=1e-3, help="output interval, s (default 1e-3)")
@@ -921,18 +923,18 @@ def main(argv=None) -> int:
     md = fmpy.read_model_description(str(fmu))
     md_info = {"guid": md.guid, "date": md.generationDateAndTime}
     t_start = time.perf_counter()
-    prog = Progress(total=2 + 7 * len(pr.UNIT_READINGS) + 5)
-    R = {"table3": prog.run("Table 3: MRE element loops", pr.table3)}
+    prog = Progress(total=2 + 7 * len(data.UNIT_READINGS) + 5)
+    R = {"table3": prog.run("Table 3: MRE element loops", runs.table3)}
     exe = None
     if args.no_linear_tool:
         prog.run("mrbd-linear: skipped (--no-linear-tool)", lambda: None)
     else:
         exe = prog.run(
             "build mrbd-linear (cargo build --release -p mrbd-fmu --bin mrbd-linear)",
-            pr.build_linear_tool,
+            build.build_linear_tool,
             lambda m: print(f"  warning: {m}", flush=True),
         )
-    for rd in pr.UNIT_READINGS:
+    for rd in data.UNIT_READINGS:
         R[rd] = run_reading(prog, rd, fmu, exe, args, R["table3"], out_dir)
     R["control"] = prog.run(
         "semi-active controller vs passive currents (FMU; reference at 20 km/h)",
@@ -951,7 +953,7 @@ def main(argv=None) -> int:
         args.stop_time,
         args.output_interval,
     )
-    R["comparison"] = prog.run("comparison table", pr.comparison_rows, R)
+    R["comparison"] = prog.run("comparison table", comparison.comparison_rows, R)
     doc = prog.run("compose the report", build_document, R, args, prog, fmu, exe, md_info)
     md_path = out_dir / "report.md"
     html_path = out_dir / "validation.html"

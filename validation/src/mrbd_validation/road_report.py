@@ -125,7 +125,7 @@ def _figure(path, n, measured, gd0):
 
 
 def add(d, runs):
-    """The section in the report's document model (mrbd.report.Doc)."""
+    """The section in the report's document model (mrbd_validation.report.Doc)."""
     d.h(2, "Roads engineers use: ISO 8608 and a bump")
     d.p(
         f"ISO 8608 class {ISO_CLASS} (G_d(n0) = 256e-6 m³, w = 2, 0.011-2.83 cycles/m, seed {ISO_SEED}) at "
