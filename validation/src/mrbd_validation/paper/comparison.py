@@ -10,9 +10,11 @@ from mrbd import signal_analysis as sa
 from mrbd_validation.paper import scenarios as ps
 from mrbd_validation.paper.data import (
     CONFIG_LABEL,
+    EXCITATION_HZ,
     PAPER,
     TABLE4_PAPER,
     TABLE5_PAPER,
+    TABLE5_PEAK_FREQUENCIES,
     TABLE6_PAPER,
     UNIT_READINGS,
 )
@@ -190,7 +192,7 @@ def comparison_rows(R) -> list[dict]:
     add(
         "3.2",
         "excitation frequency 10/20/30 km/h [Hz]",
-        "1.39 / 2.78 / 4.17",
+        " / ".join(map(str, EXCITATION_HZ)),
         {rd: " / ".join(f"{v / 3.6 / ps.ROAD_WAVELENGTH_M:.3f}" for v in SPEEDS_KMH) for rd in UNIT_READINGS},
         {rd: "agrees" for rd in UNIT_READINGS},
         "same road: λ = 2 m, A = 35 mm (docs/road.md)",
@@ -204,10 +206,10 @@ def comparison_rows(R) -> list[dict]:
     add(
         "3.2",
         "peak-to-peak battery displacement reduction, MRBD vs WOMRBD [%]",
-        "94.88",
+        str(PAPER["ptp_reduction_pct"]),
         vals,
         sts,
-        f"optimized: battery modes {C['optimized']['bm_text']} lie in or above the 1.39-4.17 Hz "
+        f"optimized: battery modes {C['optimized']['bm_text']} lie in or above the {EXCITATION_HZ[0]}-{EXCITATION_HZ[-1]} Hz "
         f"excitation, so the MRE mounts amplify (negative = increase); paper_units: mounts "
         f"1000x too soft (modes {C['paper_units']['bm_lo']:.2f}-{C['paper_units']['bm_hi']:.2f} Hz) "
         "isolate, but the lightly damped free oscillation started at t = 0 remains",
@@ -268,7 +270,11 @@ def comparison_rows(R) -> list[dict]:
             )
             for rd in UNIT_READINGS
         }
-        note = " (Table 4 prints -52.13 N: the paper contradicts itself)" if cfg == "mre_2A" else ""
+        note = (
+            f" (Table 4 prints {TABLE4_PAPER[(v, cfg)][1][1]} N: the paper contradicts itself)"
+            if cfg == "mre_2A"
+            else ""
+        )
         add(
             "3.4 text",
             f"{v} km/h {CONFIG_LABEL[cfg]} max / min damping force [N]",
@@ -291,10 +297,10 @@ def comparison_rows(R) -> list[dict]:
     add(
         "3.5 text",
         "PSD rises up to about 1 Hz, then falls [Hz]",
-        "~1",
+        f"~{PAPER['psd_rise_to_hz']}",
         vals,
         {rd: "differs" for rd in UNIT_READINGS},
-        "FMU spectra peak at the excitation frequency (1.39/2.78/4.17 Hz); with paper_units "
+        f"FMU spectra peak at the excitation frequency ({'/'.join(map(str, EXCITATION_HZ))} Hz); with paper_units "
         "the displacement PSD peaks at the lowest bins (pack's free mode near 0.1 Hz)",
     )
     for (v, cfg), (db, fp, etot) in TABLE5_PAPER.items():
@@ -319,7 +325,8 @@ def comparison_rows(R) -> list[dict]:
             vals,
             sts,
             "FMU: PSD of battery.a peaks at the excitation frequency (Welch bin); the paper's "
-            "peaks at 5.9-21 Hz are not at any excitation or mode of the model; signal "
+            f"peaks at {TABLE5_PEAK_FREQUENCIES[0]}-{TABLE5_PEAK_FREQUENCIES[-1]} Hz are not at any "
+            "excitation or mode of the model; signal "
             "and reference of its dB not stated" + dup,
         )
         add(
@@ -397,9 +404,9 @@ def comparison_rows(R) -> list[dict]:
     add(
         "3.6 text",
         "natural frequency shared by WOMRBD and MRBD 1A [Hz]",
-        "12.7",
+        str(PAPER["shared_mode_hz"]),
         vals,
-        {rd: status(12.7, 12.19) for rd in UNIT_READINGS},
+        {rd: status(PAPER["shared_mode_hz"], 12.19) for rd in UNIT_READINGS},
         "the model's rear wheel-hop mode (12.19 Hz, ζ 0.36) is common to all configs, as the "
         "paper says, but it is no peak of the battery's T_b",
     )

@@ -97,4 +97,44 @@ PAPER = {
     "abstract_peak": (30, "mre_2A", 0.086, 13.4),
     # Abstract / Sec. 3.5: "efficiencies" at 20 km/h.
     "efficiency_pct": {"mre_1A": 51.4, "mre_2A": 39.3},
+    # Sec. 3.3: the response is "stable" from 12 s on.
+    "stable_from_s": 12,
+    # Sec. 3.5 text: the PSD rises up to about 1 Hz, then falls.
+    "psd_rise_to_hz": 1,
+    # Sec. 3.6 text: the natural frequency that WOMRBD and MRBD 1A share.
+    "shared_mode_hz": 12.7,
+    # Sec. 2.1: road amplitude A [m] and wavelength [m] (Sec. 3.2 uses A = 35 mm).
+    "sec21_road": (0.005, 0.3),
+    # Fig. 4: the GA's final fitness, 1 A and 2 A.
+    "ga_fitness": (224.265, 121.212),
 }
+
+# ---------------------------------------------------------------------------
+# The same numbers as the prose quotes them: taken from the tables above, never retyped
+# ---------------------------------------------------------------------------
+
+#: The excitation frequencies at 10, 20, 30 km/h [Hz].
+EXCITATION_HZ = tuple(PAPER["excitation_hz"].values())
+#: Sec. 3.3's "stable" accelerations, smallest and largest [m/s^2].
+STEADY_ACC_RANGE = (min(PAPER["steady_acc"].values()), max(PAPER["steady_acc"].values()))
+#: Table 4, the MRE mounts: the smallest and largest |F| [N] and |v| [m/s] of its peaks.
+TABLE4_MRE_FORCE_RANGE = (
+    min(abs(p[1]) for (_, cfg), pts in TABLE4_PAPER.items() if cfg != "bolted" for p in pts),
+    max(abs(p[1]) for (_, cfg), pts in TABLE4_PAPER.items() if cfg != "bolted" for p in pts),
+)
+TABLE4_MRE_VELOCITY_RANGE = (
+    min(abs(p[0]) for (_, cfg), pts in TABLE4_PAPER.items() if cfg != "bolted" for p in pts),
+    max(abs(p[0]) for (_, cfg), pts in TABLE4_PAPER.items() if cfg != "bolted" for p in pts),
+)
+#: Table 5's PSD peak frequencies, each once, ascending [Hz].
+TABLE5_PEAK_FREQUENCIES = tuple(sorted({f for _, f, _ in TABLE5_PAPER.values()}))
+
+
+def table6_at(speed, config, f_hz):
+    """Table 6's T at `f_hz` for (speed, config)."""
+    return next(T for T, f in TABLE6_PAPER[(speed, config)] if f == f_hz)
+
+
+def minus(x):
+    """x as printed, with a typographic minus sign."""
+    return f"{x:g}".replace("-", "\N{MINUS SIGN}")
