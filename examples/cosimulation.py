@@ -44,7 +44,6 @@ run_monolithic() and relative_errors().
 """
 
 import argparse
-import sys
 import tempfile
 from pathlib import Path
 

@@ -241,13 +241,15 @@ def main(argv=None):
         if not (args.fmu_dir / f"{name}.fmu").is_file():
             parser.error(f"{args.fmu_dir / name}.fmu is missing: build it with bash validation/build_fmu.sh")
     print(
-        f"integrating HalfCarBody + MRBDPack as one ODE over {args.stop_time:g} s (DOP853, rtol {args.rtol:g}) ..."
+        f"integrating HalfCarBody + MRBDPack as one ODE over {args.stop_time:g} s (DOP853, rtol "
+        f"{args.rtol:g}) ..."
     )
     coupled, rhs_calls = run_coupled(args.stop_time, args.fmu_dir, rtol=args.rtol)
     monolithic = run_monolithic(1e-3, args.stop_time, args.fmu_dir, tolerance=1e-10)
     print(f"{SPEED_KMH:g} km/h, {CURRENT_A:g} A, {args.stop_time:g} s: {rhs_calls} right-hand sides")
     print(
-        "largest difference from the monolithic FMU (Co-Simulation, solver.tolerance 1e-10), as a fraction of its peak:"
+        "largest difference from the monolithic FMU (Co-Simulation, solver.tolerance 1e-10), as a fraction "
+        "of its peak:"
     )
     for name, err in relative_errors(coupled, monolithic).items():
         print(f"  {name:12s} {err:.3e}")

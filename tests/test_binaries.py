@@ -69,7 +69,9 @@ def test_linux_binary_needs_only_the_c_runtime(linux_binary):
 def test_linux_binary_exports_exactly_the_fmi2_functions(linux_binary):
     folder, path = linux_binary
     # Defined global symbols of the dynamic table: "<addr> g    DF .text <size> <name>".
-    exports = [l.split()[-1] for l in objdump("-T", path).splitlines() if " g " in l and "*UND*" not in l]
+    exports = [
+        line.split()[-1] for line in objdump("-T", path).splitlines() if " g " in line and "*UND*" not in line
+    ]
     assert sorted(exports) == sorted(EXPORTED), (
         folder,
         sorted(set(exports) - set(EXPORTED)),

@@ -22,6 +22,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+
 from mrbd import reference as reference_model
 from mrbd.fmu_driver import Driver
 
@@ -205,7 +206,7 @@ def test_body_output_derivatives_are_its_rate_outputs(extracted):
     try:
         body.initialize({"speed": 20 / 3.6})
         pack_inputs = refs(body, ["pack.force", "pack.moment"])
-        for n in range(600):
+        for _ in range(600):
             # A pack force and moment of the size the pack gives.
             body.fmu.setReal(pack_inputs, [800 * np.sin(17.5 * body.time), 300 * np.cos(17.5 * body.time)])
             body.step(STEP)

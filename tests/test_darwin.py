@@ -80,7 +80,7 @@ def test_darwin64_is_one_universal_binary_of_x86_64_and_arm64(dylib):
 @pytest.mark.parametrize("arch", sorted(DEPLOYMENT))
 def test_darwin_exports_exactly_the_fmi2_functions(dylib, arch):
     lines = _tool("llvm-nm", "--extern-only", "--defined-only", f"--arch={arch}", str(dylib)).splitlines()
-    exports = [l.split()[2].removeprefix("_") for l in lines if len(l.split()) == 3]
+    exports = [line.split()[2].removeprefix("_") for line in lines if len(line.split()) == 3]
     assert sorted(exports) == sorted(EXPORTED), (
         arch,
         sorted(set(exports) - set(EXPORTED))[:10],
@@ -93,7 +93,9 @@ def private_headers(dylib, arch):
     text = _tool("llvm-objdump", "--macho", "--private-headers", f"--arch={arch}", str(dylib))
     commands = []
     for block in re.split(r"^Load command \d+$", text, flags=re.M)[1:]:
-        fields = dict(l.strip().split(None, 1) for l in block.strip().splitlines() if len(l.split()) >= 2)
+        fields = dict(
+            line.strip().split(None, 1) for line in block.strip().splitlines() if len(line.split()) >= 2
+        )
         commands.append(fields)
     return commands
 

@@ -8,8 +8,8 @@ import numpy as np
 import pytest
 
 from conftest import ROOT
-from mrbd_validation import fit_identifiability as fi
 from mrbd import fit_reference as ref
+from mrbd_validation import fit_identifiability as fi
 
 RECOVERY_SETS = ("recovery set 0", "recovery set 1", "recovery set 2")
 

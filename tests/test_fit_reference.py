@@ -8,8 +8,8 @@ import subprocess
 import numpy as np
 import pytest
 
-from mrbd import fit_reference as ref
 from conftest import ROOT
+from mrbd import fit_reference as ref
 
 # Not in Table 1.
 ONE_A = (12.0, 0.6, 1.2, 2.2)

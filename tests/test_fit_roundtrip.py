@@ -10,8 +10,8 @@ import zipfile
 import numpy as np
 import pytest
 
-from mrbd import fit_reference as ref
 from conftest import ROOT
+from mrbd import fit_reference as ref
 
 # Neither is in Table 1.
 SETS = [(1.0, (14.0, 0.65, 1.5, 2.1)), (2.0, (19.0, 1.0, 6.0, 1.6))]

@@ -53,17 +53,16 @@ def test_co_simulation_is_the_fmi2_result_bit_for_bit(pairs, case):
     names = outputs_of(fmi2)
     assert outputs_of(fmi3) == names
     signals = signal(stop, columns) if columns else None
-    run = lambda path: simulate_fmu(
-        str(path),
-        stop_time=stop,
-        output_interval=1e-3,
-        output=names,  # noqa: E731
-        start_values=start,
-        input=signals,
-    )
+
+    def run(path):
+        return simulate_fmu(
+            str(path), stop_time=stop, output_interval=1e-3, output=names, start_values=start, input=signals
+        )
+
     a, b = run(fmi2), run(fmi3)
     assert len(a) == len(b) == round(stop / 1e-3) + 1
-    # Measured: identical in every case (the same integrator behind both ABIs); the issue asks 1e-9 of the peak.
+    # Measured: identical in every case (the same integrator behind both ABIs); the issue asks 1e-9 of the
+    # peak.
     differing = [n for n in names if not np.array_equal(a[n], b[n])]
     assert differing == [], (label, [(n, float(np.max(np.abs(a[n] - b[n])))) for n in differing])
 

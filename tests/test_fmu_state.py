@@ -55,7 +55,7 @@ def test_replay_after_restore_is_bit_identical(make_instance, outputs):
     s = d.fmu.getFMUstate()
     first = run_to(d, 10.0, outputs)
     assert_not_trivial(first, outputs)
-    for attempt in range(2):  # a state can be restored more than once
+    for _ in range(2):  # a state can be restored more than once
         d.fmu.setFMUstate(s)
         assert d.fmu.getRealStatus(LAST_SUCCESSFUL_TIME) == t5
         d.time = t5

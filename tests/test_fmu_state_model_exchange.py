@@ -15,7 +15,7 @@ The companion of tests/test_fmu_state.py (Co-Simulation); known findings are
 strict xfails with their reason, as in tests/test_misuse_model_exchange.py.
 """
 
-from ctypes import POINTER, byref, c_double
+from ctypes import POINTER, c_double
 
 import numpy as np
 import pytest

@@ -181,9 +181,10 @@ def test_resealed_flips_never_crash(fmi3, interface):
                 outcomes["set"] += status == OK
                 assert inst.free_state(s) == OK
                 if status == OK and interface == ME:
-                    # The model evaluates the state it was given, or says why it cannot (never fmi3Fatal). Not in
-                    # Co-Simulation: a step from a state whose coil current was flipped from 2 A to 6.8e38 A takes
-                    # 11 s before it fails (measured), since restoring a state checks finiteness, not ranges.
+                    # The model evaluates the state it was given, or says why it cannot (never
+                    # fmi3Fatal). Not in Co-Simulation: a step from a state whose coil current was
+                    # flipped from 2 A to 6.8e38 A takes 11 s before it fails (measured), since
+                    # restoring a state checks finiteness, not ranges.
                     status = run_once(inst)
                     outcomes[f"run {status}"] = outcomes.get(f"run {status}", 0) + 1
                     assert status in (OK, F.WARNING, F.DISCARD, ERROR), status
@@ -252,7 +253,8 @@ def test_another_format_version_is_refused(fmi3, interface):
 
 @pytest.mark.parametrize("interface", [CS, ME])
 def test_a_state_of_the_other_interface_is_not_set(fmi3, interface):
-    """The bytes of the other interface's instance read as a state, which fmi3SetFMUState refuses with a message."""
+    """The bytes of the other interface's instance read as a state, which fmi3SetFMUState refuses with a
+    message."""
     lib, tokens = fmi3
     other = started(lib, tokens["MRBDHalfCar"], ME if interface == CS else CS)
     inst = started(lib, tokens["MRBDHalfCar"], interface)

@@ -111,7 +111,8 @@ def expected_set_states(model, n, x):
     if n != model.nx:
         return (
             ERROR,
-            f"fmi2SetContinuousStates: x has {n} elements, but {model.identifier} has {model.nx} continuous states",
+            f"fmi2SetContinuousStates: x has {n} elements, but {model.identifier} has {model.nx} continuous "
+            "states",
         )
     bad = [k for k, v in enumerate(x[:n]) if not math.isfinite(v)]
     if bad:
@@ -133,7 +134,8 @@ def expected_get_derivatives(model, n, null):
     if n != model.nx:
         return (
             ERROR,
-            f"fmi2GetDerivatives: derivatives has {n} elements, but {model.identifier} has {model.nx} continuous states",
+            f"fmi2GetDerivatives: derivatives has {n} elements, but {model.identifier} has {model.nx} "
+            "continuous states",
         )
     if null:
         return ERROR, f"fmi2GetDerivatives: derivatives is NULL but {n} values were announced"

@@ -121,7 +121,7 @@ def reference_ratio(f, kmh, current):
 def test_isolation_starts_at_the_crossover_frequency(current, low, high):
     grid = np.round(np.arange(low, high, 1e-3), 6)
     for kmh in SPEEDS_KMH:
-        crossover = brentq(lambda f: reference_ratio(f, kmh, current) - 1, low, high, xtol=1e-9)
+        crossover = brentq(lambda f, kmh=kmh: reference_ratio(f, kmh, current) - 1, low, high, xtol=1e-9)
         ratio = rust_ratio(grid, kmh, current)
         # The FMU's linear model crosses where the reference does, within the grid's 1 mHz ...
         below = grid[ratio < 1]

@@ -12,8 +12,8 @@ import shutil
 import zipfile
 
 import numpy as np
-from fmpy import read_model_description
 import pytest
+from fmpy import read_model_description
 
 from importers import fmutool_check
 from importers.common import (

@@ -19,8 +19,8 @@
 """
 
 import os
-import signal
 import shutil
+import signal
 import subprocess
 import sys
 from pathlib import Path
@@ -34,10 +34,10 @@ from importers.common import (
     HERE,
     STEP,
     STOP_TIME,
+    assert_agrees,
     check_covers_the_run,
     complaints,
     run_in_subprocess,
-    assert_agrees,
 )
 from importers.fmi_sim import FMI_SIM, copy_for_fmi_sim, description_for_fmi_sim, run_fmi_sim_columns
 
@@ -106,8 +106,8 @@ def test_fmi_sim_fmi3_co_simulation(fmus, fmi_sim_copies, model, tmp_path):
         "from fmpy's FMI 2.0 CS"
     )
     # Measured: FMI 3.0 0 (bit for bit) for all three; FMI 2.0 3.6e-13 for MRBDHalfCar and HalfCarBody
-    # (wheel.front.a), 0 for MRBDPack (at rest): fmi-sim's FMI 2.0 loop hands fmi2DoStep other communication points than its FMI 3.0 loop
-    # (within the FMU's 1e-9 s tolerance). The issue asks 1e-9.
+    # (wheel.front.a), 0 for MRBDPack (at rest): fmi-sim's FMI 2.0 loop hands fmi2DoStep other communication
+    # points than its FMI 3.0 loop (within the FMU's 1e-9 s tolerance). The issue asks 1e-9.
     assert worst < TOLERANCE, f"{model}: {where} differs by {worst:.2e} of its peak"
     assert worst2 < TOLERANCE, f"{model} (FMI 2.0): {where2} differs by {worst2:.2e} of its peak"
     assert_moves(model, header, rows)
@@ -139,8 +139,8 @@ def test_fmi_sim_model_exchange_is_euler(fmus, fmi_sim_copies, model, standard, 
 
 
 def assert_moves(model, header, rows):
-    """MRBDHalfCar and HalfCarBody ride the internal road; MRBDPack's inputs (the chassis motion) stay at their
-    start values, 0, so it rests exactly where it starts."""
+    """MRBDHalfCar and HalfCarBody ride the internal road; MRBDPack's inputs (the chassis motion) stay at
+    their start values, 0, so it rests exactly where it starts."""
     moving = [n for j, n in enumerate(header[1:], start=1) if np.ptp(rows[:, j]) > 0]
     if model == "MRBDPack":
         assert moving == [], moving
@@ -230,9 +230,9 @@ def test_fmutool_check_fmi3(fmus, model):
 
 
 def test_libcosim_cannot_load_fmi3(fmus, tmp_path):
-    """libcosimpy 0.0.6 (libcosim on FMI Library) has no FMI 3.0: it dies of SIGSEGV in add_local_slave, before
-    it opens the FMU's binary (LD_DEBUG=files shows no MRBDHalfCar.so). If a version loads it, this becomes
-    the FMI 2.0 test's comparison."""
+    """libcosimpy 0.0.6 (libcosim on FMI Library) has no FMI 3.0: it dies of SIGSEGV in add_local_slave,
+    before it opens the FMU's binary (LD_DEBUG=files shows no MRBDHalfCar.so). If a version loads it, this
+    becomes the FMI 2.0 test's comparison."""
     if importlib_spec("libcosimpy") is None:
         pytest.skip(f"libcosimpy is not installed: {INSTALL_HINT}")
     fmi2, fmi3 = fmus["MRBDHalfCar"]

@@ -22,7 +22,9 @@ def imported_modules(path):
             module = "." * node.level + (node.module or "")
             names.append(module)
             # `from . import x` / `from mrbd import x` may name a module too
-            names += [f"{module}.{alias.name}" if node.module else module + alias.name for alias in node.names]
+            names += [
+                f"{module}.{alias.name}" if node.module else module + alias.name for alias in node.names
+            ]
     return names
 
 

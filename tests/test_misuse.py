@@ -19,8 +19,8 @@ import ctypes as C
 import math
 import random
 import struct
+from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Callable, Optional
 
 import numpy as np
 import pytest
@@ -41,17 +41,17 @@ from support.fmi2_abi import (
     FORMAT_VERSION,
     INF,
     INTERFACE_WORD,
-    Inst,
     LAST_SUCCESSFUL_TIME,
     LIFECYCLE_WORD,
-    MODEL_EXCHANGE,
     MODE_WORD,
+    MODEL_EXCHANGE,
     NAN,
     OK,
     PARAMETER_WORD,
     PENDING_STATUS,
     STOP_WORD,
     TERMINATED,
+    Inst,
     assert_logged,
     assert_no_error_logged,
     doubles,
@@ -63,7 +63,6 @@ from support.fmi2_abi import (
     uints,
     unique_name,
 )
-
 
 # Value references: the position in modelDescription/src/variables.rs
 # (checked against the packaged modelDescription.xml below).
@@ -162,12 +161,12 @@ class Case:
     state: str
     call: Callable[[Inst], int]
     status: int
-    message: Optional[str] = None
+    message: str | None = None
     #: Run right after instantiation, before bring_to (e.g. to set a parameter).
-    pre: Optional[Callable[[Inst], None]] = None
+    pre: Callable[[Inst], None] | None = None
     #: Extra checks after the call.
-    post: Optional[Callable[[Inst], None]] = None
-    stop: Optional[float] = None
+    post: Callable[[Inst], None] | None = None
+    stop: float | None = None
 
 
 def run_case(make, lib, guid, case):
@@ -1069,15 +1068,15 @@ GOOD = object()  # placeholder for the model's GUID
 
 @dataclass
 class InstantiateCase:
-    name: Optional[str] = "inst"
+    name: str | None = "inst"
     fmu_type: int = CO_SIMULATION
     guid: object = GOOD
-    resource: Optional[str] = "file:///tmp/MRBDHalfCar/resources"
+    resource: str | None = "file:///tmp/MRBDHalfCar/resources"
     callbacks: str = "shared"  # "shared", "null", "no-logger"
     visible: int = 0
     logging_on: int = 0
     ok: bool = True
-    message: Optional[str] = None  # logged (or printed to stderr without a logger)
+    message: str | None = None  # logged (or printed to stderr without a logger)
 
 
 INSTANTIATE_CASES = [
@@ -1093,7 +1092,8 @@ INSTANTIATE_CASES = [
         InstantiateCase(
             guid="{00000000-0000-0000-0000-000000000000}",
             ok=False,
-            message="fmi2Instantiate: GUID {00000000-0000-0000-0000-000000000000} does not match this binary's (MRBDHalfCar {",
+            message="fmi2Instantiate: GUID {00000000-0000-0000-0000-000000000000} does not match "
+            "this binary's (MRBDHalfCar {",
         ),
         id="wrong-GUID",
     ),
@@ -1341,7 +1341,8 @@ DIRECTIONAL_MISUSE = {
         lambda i: i.lib.fmi2GetDirectionalDerivative(
             i.c, uints(BATTERY_Z), 1, uints(SPEED), 1, doubles(1.0), doubles(0.0)
         ),
-        "fmi2GetDirectionalDerivative: speed is not a known: directional derivatives are taken with respect to inputs",
+        "fmi2GetDirectionalDerivative: speed is not a known: directional derivatives are taken with respect "
+        "to inputs",
     ),
     "with-respect-to-a-state-in-co-simulation": (
         lambda i: i.lib.fmi2GetDirectionalDerivative(
@@ -1398,7 +1399,8 @@ def test_unsupported_function(make, lib, guid, function):
 DERIVATIVE_MISUSE = {
     "input-derivative-of-a-parameter": (
         lambda i: i.lib.fmi2SetRealInputDerivatives(i.c, uints(CURRENT), 1, ints(1), doubles(0.1)),
-        "fmi2SetRealInputDerivatives: current is not an input: fmi2SetRealInputDerivatives applies to Real inputs only",
+        "fmi2SetRealInputDerivatives: current is not an input: fmi2SetRealInputDerivatives applies to Real "
+        "inputs only",
     ),
     "input-derivative-NULL-arrays": (
         lambda i: i.lib.fmi2SetRealInputDerivatives(i.c, None, 5, None, None),
@@ -1557,7 +1559,8 @@ def deserialize_truncated(i):
 def truncated_message(i):
     assert_logged(
         i,
-        f"fmi2DeSerializeFMUstate: cannot read the state: the state declares {i.size} bytes but {i.size - 1} were given",
+        f"fmi2DeSerializeFMUstate: cannot read the state: the state declares {i.size} bytes but "
+        f"{i.size - 1} were given",
     )
 
 
@@ -1758,8 +1761,8 @@ STATE_CASES = [
             "stepped",
             deserialize_edited(lambda d: with_version(d, FORMAT_VERSION + 1)),
             ERROR,
-            DESER
-            + f"format version {FORMAT_VERSION + 1} is not supported (this FMU reads version {FORMAT_VERSION})",
+            DESER + f"format version {FORMAT_VERSION + 1} is not supported (this FMU reads version "
+            f"{FORMAT_VERSION})",
         ),
         id="DeSerializeFMUstate-next-format-version",
     ),

@@ -147,7 +147,7 @@ def assert_no_error_logged(inst):
 # -- 1. the state machine -------------------------------------------------------
 
 ME_ALL, CS_ALL = set(STATES[ME]), set(STATES[CS])
-I, N, E, CT, S, T, X = (
+INS, N, E, CT, S, T, X = (
     "instantiated",
     "initializationMode",
     "eventMode",
@@ -163,8 +163,8 @@ def both(me, cs):
 
 
 GETTERS = both({N, E, CT, T, X}, {N, S, T, X})
-CONTINUOUS_SETTERS = both({I, N, E, CT}, {I, N, S})
-DISCRETE_SETTERS = both({I, N, E}, {I, N, S})
+CONTINUOUS_SETTERS = both({INS, N, E, CT}, {INS, N, S})
+DISCRETE_SETTERS = both({INS, N, E}, {INS, N, S})
 ALL = both(ME_ALL, CS_ALL)
 NEVER = both(set(), set())
 FMU_STATE_COPIES = ALL
@@ -174,18 +174,18 @@ ROOM_IN_ERROR = both({X}, {X})
 STANDARD = {
     "fmi3SetDebugLogging": (ALL, None),
     "fmi3FreeInstance": (ALL, None),
-    "fmi3EnterInitializationMode": (both({I}, {I}), None),
+    "fmi3EnterInitializationMode": (both({INS}, {INS}), None),
     "fmi3ExitInitializationMode": (both({N}, {N}), None),
     "fmi3EnterEventMode": (both({CT}, set()), None),
     "fmi3Terminate": (both({E, CT}, {S}), None),
     "fmi3Reset": (ALL, None),
-    "fmi3GetFloat64": (GETTERS, both({I}, {I})),
-    "fmi3GetInt32": (GETTERS, both({I}, {I})),
-    "fmi3GetInt64": (GETTERS, both({I}, {I})),
+    "fmi3GetFloat64": (GETTERS, both({INS}, {INS})),
+    "fmi3GetInt32": (GETTERS, both({INS}, {INS})),
+    "fmi3GetInt64": (GETTERS, both({INS}, {INS})),
     "fmi3SetFloat64": (CONTINUOUS_SETTERS, None),
     "fmi3SetFloat32": (CONTINUOUS_SETTERS, None),
-    "fmi3SetInt32": (both({I, N}, {I, N}), None),
-    "fmi3SetInt64": (both({I, N}, {I, N}), None),
+    "fmi3SetInt32": (both({INS, N}, {INS, N}), None),
+    "fmi3SetInt64": (both({INS, N}, {INS, N}), None),
     "fmi3GetNumberOfVariableDependencies": (ALL, None),
     "fmi3GetVariableDependencies": (ALL, None),
     "fmi3GetFMUState": (both(ME_ALL - {X}, CS_ALL - {X}), ROOM_IN_ERROR),
@@ -209,7 +209,7 @@ STANDARD = {
     "fmi3GetContinuousStateDerivatives": (both({N, E, CT, T, X}, set()), None),
     "fmi3GetEventIndicators": (both({N, E, CT, T, X}, set()), None),
     "fmi3GetContinuousStates": (both({N, E, CT, T, X}, set()), None),
-    "fmi3GetNominalsOfContinuousStates": (both({N, E, CT, T, X}, set()), both({I}, set())),
+    "fmi3GetNominalsOfContinuousStates": (both({N, E, CT, T, X}, set()), both({INS}, set())),
     "fmi3GetNumberOfEventIndicators": (both(ME_ALL, set()), None),
     "fmi3GetNumberOfContinuousStates": (both(ME_ALL, set()), None),
     # Co-Simulation
@@ -230,7 +230,7 @@ NO_VARIABLE_TYPES = (
     "Binary",
 )
 for _t in NO_VARIABLE_TYPES:
-    STANDARD[f"fmi3Get{_t}"] = (GETTERS, both({I}, {I}))
+    STANDARD[f"fmi3Get{_t}"] = (GETTERS, both({INS}, {INS}))
     if _t != "Float32":
         STANDARD[f"fmi3Set{_t}"] = (DISCRETE_SETTERS, None)
 CLOCK_FUNCTIONS = (
@@ -278,12 +278,12 @@ SPECIAL = {
     (
         "fmi3EnterConfigurationMode",
         ME,
-        I,
+        INS,
     ): "fmi3EnterConfigurationMode: this FMU has no structural parameters",
     (
         "fmi3EnterConfigurationMode",
         CS,
-        I,
+        INS,
     ): "fmi3EnterConfigurationMode: this FMU has no structural parameters",
 }
 
@@ -294,7 +294,8 @@ def dependencies_of(inst, vr):
 
 
 def get_dependencies(inst):
-    # Known from <ModelStructure>: the acceleration output's knowns (its initial unknown's before initialisation ends).
+    # Known from <ModelStructure>: the acceleration output's knowns (its initial unknown's before
+    # initialisation ends).
     n = inst.expected_dependencies
     arrays = [(C.c_size_t * n)(), (C.c_uint * n)(), (C.c_size_t * n)(), (C.c_int * n)()]
     return inst.lib.fmi3GetVariableDependencies(inst.c, ACCELERATION, *arrays, n)
@@ -472,7 +473,8 @@ for _f in STANDARD:
 
 @pytest.fixture(scope="module")
 def fixtures_of(lib3, token, fmi3_md):
-    """Per interface: a serialised state, the number of states, the acceleration output's dependency counts."""
+    """Per interface: a serialised state, the number of states, the acceleration output's dependency
+    counts."""
     structure = {}
     for interface in (ME, CS):
         inst = Inst3(lib3, token, interface)
@@ -516,9 +518,10 @@ def matrix():
 
 
 MATRIX = list(matrix())
-#: The open cells (see the module's doc) are pinned to the FMU's choice, so that a change is seen: these functions
-#: work there (a clock call without references does nothing; the nominals are known from instantiation), the
-#: others (getters in Instantiated, fmi3GetFMUState and the derivatives after an error) are refused.
+#: The open cells (see the module's doc) are pinned to the FMU's choice, so that a change is seen: these
+#: functions work there (a clock call without references does nothing; the nominals are known from
+#: instantiation), the others (getters in Instantiated, fmi3GetFMUState and the derivatives after an
+#: error) are refused.
 OPEN_AND_TAKEN = set(CLOCK_FUNCTIONS) | {"fmi3GetNominalsOfContinuousStates"}
 
 
@@ -527,7 +530,7 @@ def test_state_machine(make, lib3, token, fixtures_of, interface, function, stat
     inst = make(interface)
     prepare(inst, fixtures_of)
     bring_to(inst, state)
-    if state in (I, N):
+    if state in (INS, N):
         inst.expected_dependencies = fixtures_of[3]
     else:
         inst.expected_dependencies = fixtures_of[2]
@@ -604,7 +607,8 @@ def run_case(make, lib3, token, fixtures, c):
 
 
 def call(function, *args):
-    """fmi3<function>(instance, *args), an argument given as a function of the instance evaluated at call time."""
+    """fmi3<function>(instance, *args), an argument given as a function of the instance evaluated at call
+    time."""
     return lambda i: getattr(i.lib, function)(i.c, *[a(i) if callable(a) else a for a in args])
 
 
@@ -759,7 +763,7 @@ BAD_INPUT_CASES = [
     case(
         "SetFloat64-NULL-vr",
         CS,
-        I,
+        INS,
         put("fmi3SetFloat64", F64, None, [1.0, 1.0], nvr=2),
         ERROR,
         "fmi3SetFloat64: valueReferences is NULL but 2 values were announced",
@@ -767,7 +771,7 @@ BAD_INPUT_CASES = [
     case(
         "SetFloat64-NULL-values",
         CS,
-        I,
+        INS,
         put("fmi3SetFloat64", F64, [SPEED, CURRENT], None, n=2),
         ERROR,
         "fmi3SetFloat64: values is NULL but 2 values were announced",
@@ -791,7 +795,7 @@ BAD_INPUT_CASES = [
     case(
         "SetInt32-NULL-values",
         CS,
-        I,
+        INS,
         put("fmi3SetInt32", I32, [N_PAD], None, n=1),
         ERROR,
         "fmi3SetInt32: values is NULL but 1 values were announced",
@@ -799,7 +803,7 @@ BAD_INPUT_CASES = [
     case(
         "SetInt64-NULL-vr",
         ME,
-        I,
+        INS,
         put("fmi3SetInt64", I64, None, [1], nvr=1),
         ERROR,
         "fmi3SetInt64: valueReferences is NULL but 1 values were announced",
@@ -850,7 +854,7 @@ BAD_INPUT_CASES = [
     case(
         "SetInt64-nValues-zero",
         CS,
-        I,
+        INS,
         put("fmi3SetInt64", I64, [MOUNT], [1], n=0),
         ERROR,
         "fmi3SetInt64: nValues = 0, but the 1 value references hold 1 values",
@@ -891,7 +895,7 @@ BAD_INPUT_CASES = [
     case(
         "SetInt32-unknown-vr",
         CS,
-        I,
+        INS,
         put("fmi3SetInt32", I32, [UNKNOWN_VR], [1]),
         ERROR,
         f"fmi3SetInt32: {UNKNOWN}",
@@ -940,7 +944,7 @@ BAD_INPUT_CASES = [
     case(
         "SetFloat64-time-in-Instantiated",
         CS,
-        I,
+        INS,
         put("fmi3SetFloat64", F64, [TIME], [0.0]),
         ERROR,
         f"fmi3SetFloat64: {TIME_SET}",
@@ -991,7 +995,7 @@ BAD_INPUT_CASES = [
     case(
         "SetFloat64-on-an-enumeration",
         CS,
-        I,
+        INS,
         put("fmi3SetFloat64", F64, [MOUNT], [1.0]),
         ERROR,
         "fmi3SetFloat64: value reference 2 (mount) is of type Int64, not Float64",
@@ -999,7 +1003,7 @@ BAD_INPUT_CASES = [
     case(
         "SetInt32-on-a-Float64",
         CS,
-        I,
+        INS,
         put("fmi3SetInt32", I32, [SPEED], [1]),
         ERROR,
         "fmi3SetInt32: value reference 0 (speed) is of type Float64, not Int32",
@@ -1015,7 +1019,7 @@ BAD_INPUT_CASES = [
     case(
         "SetString-on-an-enumeration",
         CS,
-        I,
+        INS,
         put("fmi3SetString", C.c_char_p, [MOUNT], [b"mre"]),
         ERROR,
         "fmi3SetString: value reference 2 (mount) is of type Int64, not String",
@@ -1040,7 +1044,7 @@ BAD_INPUT_CASES = [
     case(
         "SetInt64-enumeration-beyond-Int32",
         CS,
-        I,
+        INS,
         put("fmi3SetInt64", I64, [MOUNT], [1 << 40]),
         ERROR,
         f"fmi3SetInt64: mount = {1 << 40} is not a value of its enumeration",
@@ -1048,7 +1052,7 @@ BAD_INPUT_CASES = [
     case(
         "SetInt64-enumeration-minimum",
         ME,
-        I,
+        INS,
         put("fmi3SetInt64", I64, [MOUNT], [-(1 << 63)]),
         ERROR,
         f"fmi3SetInt64: mount = {-(1 << 63)} is not a value of its enumeration",
@@ -1056,12 +1060,12 @@ BAD_INPUT_CASES = [
     case(
         "SetInt64-not-an-item",
         CS,
-        I,
+        INS,
         put("fmi3SetInt64", I64, [MOUNT], [3]),
         ERROR,
         "fmi3SetInt64: mount = 3 is not one of 1 (bolted), 2 (mre)",
     ),
-    case("SetInt64-an-item-ok", CS, I, put("fmi3SetInt64", I64, [MOUNT], [1]), OK),
+    case("SetInt64-an-item-ok", CS, INS, put("fmi3SetInt64", I64, [MOUNT], [1]), OK),
     case(
         "SetInt32-below-min",
         CS,
@@ -1098,7 +1102,7 @@ BAD_INPUT_CASES = [
     case(
         "SetFloat64-calculated-array",
         CS,
-        I,
+        INS,
         put("fmi3SetFloat64", F64, [MODES_FREQUENCY], [1.0] * 6),
         ERROR,
         "fmi3SetFloat64: modes.frequency[1] is calculated and cannot be set",
@@ -1115,7 +1119,7 @@ BAD_INPUT_CASES = [
     case(
         "SetFloat64-NaN",
         CS,
-        I,
+        INS,
         put("fmi3SetFloat64", F64, [SPEED], [NAN]),
         ERROR,
         "fmi3SetFloat64: speed = NaN is not a finite number",
@@ -1140,7 +1144,7 @@ BAD_INPUT_CASES = [
     case(
         "EnterInitializationMode-start-NaN",
         CS,
-        I,
+        INS,
         call("fmi3EnterInitializationMode", False, 0.0, NAN, True, 1.0),
         ERROR,
         "fmi3EnterInitializationMode: startTime = NaN is not finite",
@@ -1148,7 +1152,7 @@ BAD_INPUT_CASES = [
     case(
         "EnterInitializationMode-stop-before-start",
         ME,
-        I,
+        INS,
         call("fmi3EnterInitializationMode", False, 0.0, 2.0, True, 1.0),
         ERROR,
         "fmi3EnterInitializationMode: stopTime = 1 must be finite and >= startTime = 2",
@@ -1156,7 +1160,7 @@ BAD_INPUT_CASES = [
     case(
         "EnterInitializationMode-undefined-NaN-stop-ok",
         CS,
-        I,
+        INS,
         call("fmi3EnterInitializationMode", False, NAN, 0.0, False, NAN),
         OK,
     ),
@@ -1294,7 +1298,8 @@ BAD_INPUT_CASES = [
         S,
         directional("fmi3GetDirectionalDerivative", seed=(1.0, 1.0)),
         ERROR,
-        "fmi3GetDirectionalDerivative: nSeed = 2 and nSensitivity = 1, but the references hold 1 and 1 values",
+        "fmi3GetDirectionalDerivative: nSeed = 2 and nSensitivity = 1, but the references hold 1 and 1 "
+        "values",
     ),
     case(
         "adjoint-array-unknown-needs-6-seeds",
@@ -1398,7 +1403,7 @@ BAD_INPUT_CASES = [
     case(
         "GetNumberOfContinuousStates-NULL",
         ME,
-        I,
+        INS,
         call("fmi3GetNumberOfContinuousStates", None),
         ERROR,
         "fmi3GetNumberOfContinuousStates: the output pointer is NULL",
@@ -1722,7 +1727,8 @@ INSTANTIATE_CASES = [
     pytest.param(instantiate(CS, early_return=True), None, id="CS-earlyReturnAllowed-ok-never-used"),
     pytest.param(
         instantiate(CS, token=b"{00000000-0000-0000-0000-000000000000}"),
-        "fmi3InstantiateCoSimulation: instantiationToken {00000000-0000-0000-0000-000000000000} does not match",
+        "fmi3InstantiateCoSimulation: instantiationToken {00000000-0000-0000-0000-000000000000} does not "
+        "match",
         id="CS-wrong-token",
     ),
     pytest.param(
@@ -1752,7 +1758,8 @@ INSTANTIATE_CASES = [
     ),
     pytest.param(
         instantiate(CS, n_intermediate=1),
-        "fmi3InstantiateCoSimulation: 1 required intermediate variables, but this FMU provides no intermediate update",
+        "fmi3InstantiateCoSimulation: 1 required intermediate variables, but this FMU provides no "
+        "intermediate update",
         id="CS-intermediate-variables",
     ),
     pytest.param(

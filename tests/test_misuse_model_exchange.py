@@ -29,15 +29,14 @@ the common ones through the five role constants below.
 
 import ctypes as C
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Callable, Optional, Union
 
 import numpy as np
 import pytest
 from fmpy.fmi2 import fmi2EventInfo
 
 from mrbd.fmi_logging import MESSAGES
-
 from support.fmi2_abi import (
     CO_SIMULATION,
     DISCARD,
@@ -217,7 +216,7 @@ def param(case, case_id):
 
 # ------------------------------------------------------------------ cases
 
-Message = Union[None, str, Callable[[Model], str]]
+Message = None | str | Callable[[Model], str]
 
 
 @dataclass
@@ -227,13 +226,13 @@ class Case:
     status: int
     message: Message = None
     #: Run right after instantiation, before bring_to (e.g. to set a parameter).
-    pre: Optional[Callable[[MEInst], None]] = None
+    pre: Callable[[MEInst], None] | None = None
     #: Extra checks after the call.
-    post: Optional[Callable[[MEInst], None]] = None
+    post: Callable[[MEInst], None] | None = None
     start: float = 0.0
-    stop: Optional[float] = None
+    stop: float | None = None
     #: Checks the message itself (for messages that are not one exact text).
-    check: Optional[Callable[[MEInst], None]] = None
+    check: Callable[[MEInst], None] | None = None
 
 
 def run_case(make_me, lib, guid, model, case):
@@ -339,7 +338,8 @@ SPECIAL_CELLS = {
     (
         f"fmi2SetReal-{TUNABLE}",
         "continuousTimeMode",
-    ): f"fmi2SetReal: {TUNABLE} is a tunable parameter: it can be set in event mode, not in continuous-time mode",
+    ): f"fmi2SetReal: {TUNABLE} is a tunable parameter: it can be set in event mode, "
+    "not in continuous-time mode",
     (f"fmi2SetReal-{FIXED_REAL}", "eventMode"): f"fmi2SetReal: {FIXED_REAL} {FIXED_AFTER_INIT}",
     (f"fmi2SetReal-{FIXED_REAL}", "continuousTimeMode"): f"fmi2SetReal: {FIXED_REAL} {FIXED_AFTER_INIT}",
     (f"fmi2SetInteger-{FIXED_INTEGER}", "eventMode"): f"fmi2SetInteger: {FIXED_INTEGER} {FIXED_AFTER_INIT}",
@@ -703,7 +703,10 @@ def length_cases():
         for label, n in LENGTHS.items():
 
             def message(m, function=function, argument=argument, n=n):
-                return f"{function}: {argument} has {n(m)} elements, but {m.identifier} has {m.nx} continuous states"
+                return (
+                    f"{function}: {argument} has {n(m)} elements, but {m.identifier} has {m.nx} "
+                    "continuous states"
+                )
 
             def post(i):
                 buffer_untouched(i)
@@ -755,7 +758,10 @@ def states_with(k, value):
 def not_finite_message(k, text):
     def message(m):
         index = k % m.nx
-        return f"fmi2SetContinuousStates: x[{index}] ({m.states[index]}) = {text} is not finite; the states are unchanged"
+        return (
+            f"fmi2SetContinuousStates: x[{index}] ({m.states[index]}) = {text} is not finite; "
+            "the states are unchanged"
+        )
 
     return message
 

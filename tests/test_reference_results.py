@@ -3,8 +3,8 @@ described by the manifest, and reproduced by the FMU itself through fmpy."""
 
 import csv
 import io
-import zipfile
 import xml.etree.ElementTree as ET
+import zipfile
 
 import numpy as np
 from fmpy import simulate_fmu

@@ -20,7 +20,8 @@ import pytest
 pytest.importorskip("distributed")
 pytest.importorskip("pyarrow")
 
-from mrbd.sweep import cli, study as study_mod  # noqa: E402
+from mrbd.sweep import cli  # noqa: E402
+from mrbd.sweep import study as study_mod
 from mrbd.sweep.engine import SweepError, run_study  # noqa: E402
 from mrbd.sweep.store import PROVENANCE_COLUMNS, ResultStore, load_results  # noqa: E402
 from support.studies import STUDY_24, write_study  # noqa: E402

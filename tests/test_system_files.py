@@ -151,7 +151,7 @@ def test_the_model_exchange_system_couples_the_same_fmus_with_the_same_connectio
     systems = {
         name: read_ssd(str(ssp)).system for name, ssp in (("CS", CO_SIMULATION), ("ME", MODEL_EXCHANGE))
     }
-    for (name, system), (ssp, implementation) in zip(
+    for (_name, system), (ssp, implementation) in zip(
         systems.items(), ((CO_SIMULATION, "CoSimulation"), (MODEL_EXCHANGE, "ModelExchange"))
     ):
         components = path(ssd_root(ssp), "ssd:System/ssd:Elements")

@@ -23,8 +23,6 @@ import time
 import zipfile
 from pathlib import Path
 
-import pytest
-
 from conftest import ROOT
 
 SCRIPTS = ("mrbd-sweep",)

@@ -13,14 +13,14 @@ from pathlib import Path
 
 import pytest
 
+from cross.compare_runs import run_check
+from support.exports import EXPORTED  # the DLL must export these and nothing else
+
 ROOT = Path(__file__).resolve().parents[1]
 SCRIPT = ROOT / "tests" / "win64" / "run_wine_test.sh"
 DLL = "binaries/win64/MRBDHalfCar.dll"
 OBJDUMP = "x86_64-w64-mingw32-objdump"
 TOLERANCE = 1e-12
-
-from cross.compare_runs import run_check
-from support.exports import EXPORTED  # the DLL must export these and nothing else
 
 # DLLs every Windows 10/11 installation has. Anything else, notably the
 # mingw-w64 runtime (libgcc_s_seh-1.dll, libwinpthread-1.dll,

@@ -202,7 +202,7 @@ def draw(out: Path):
 
     # Battery on its two MRE mounts (both behind the chassis CG).
     top = CHASSIS + CHASSIS_H
-    for x, label in ((-R_F, r"$F_1$: front mount"), (-R_R, r"$F_2$: rear mount")):
+    for x, _label in ((-R_F, r"$F_1$: front mount"), (-R_R, r"$F_2$: rear mount")):
         mre_mount(ax, x, top, BATTERY, "")
         ax.plot([x], [top], "o", color=BLUE, ms=3)
     ax.text(

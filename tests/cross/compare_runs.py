@@ -38,7 +38,9 @@ def run_check(script, args, timeout):
     )
     report = run.stdout + run.stderr
     if run.returncode == SKIP_EXIT:
-        pytest.skip(next((l for l in report.splitlines() if l.startswith("SKIP")), f"skipped by {script}"))
+        pytest.skip(
+            next((line for line in report.splitlines() if line.startswith("SKIP")), f"skipped by {script}")
+        )
     print(report)
     assert run.returncode == 0, report
     m = re.search(r"max relative difference \(to each output's peak\): (\S+)", report)

@@ -82,7 +82,8 @@ def description_for_fmi_sim(xml):
         return re.sub(r'\s(A|K)="', lambda a: f' {FMI3_BASE_UNIT_SPELLING[a.group(1)]}="', m.group(0))
 
     def float64(m):
-        return re.sub(r'\s(%s)="[^"]*"' % "|".join(FMI3_FLOAT64_ATTRIBUTES_REFUSED), "", m.group(0))
+        refused = "|".join(FMI3_FLOAT64_ATTRIBUTES_REFUSED)
+        return re.sub(rf'\s({refused})="[^"]*"', "", m.group(0))
 
     return re.sub(r"<Float64\b[^>]*>", float64, re.sub(r"<BaseUnit\b[^>]*>", base_unit, xml))
 

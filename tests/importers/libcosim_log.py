@@ -5,7 +5,8 @@ start value on the independent variable (time): FMI 2.0 section 2.2.7 forbids
 one there. It reports this as two lines, e.g.
 
     [info]    [FMI Library: FMI2XML] [Line:227] Detected during parsing:
-    [error]   [FMI Library: FMI2XML] Start attribute is required for this causality, variability and initial combination
+    [error]   [FMI Library: FMI2XML] Start attribute is required for this causality, variability and
+              initial combination   (one line in the log)
 
 and libcosim parses the file twice, so the pair appears twice. Only an error
 whose preceding line points into the independent variable's element is

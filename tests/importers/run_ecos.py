@@ -10,9 +10,8 @@ the outputs are read with get_real after each step instead.
 
 import sys
 
-from ecospy import EcosLib, EcosSimulation, EcosSimulationStructure
-
 from common import N_STEPS, OUTPUTS, STEP, save_result
+from ecospy import EcosLib, EcosSimulation, EcosSimulationStructure
 
 INSTANCE = "car"
 

@@ -6,9 +6,8 @@ fmpy's default logger prints the FMU's messages as "[WARNING] ...", "[ERROR] ...
 
 import sys
 
-from fmpy import simulate_fmu
-
 from common import N_STEPS, OUTPUTS, STEP, STOP_TIME, save_result
+from fmpy import simulate_fmu
 
 
 def simulate(fmu_path):

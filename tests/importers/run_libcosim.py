@@ -7,13 +7,12 @@ stdout as "[timestamp] [thread] [level] text".
 
 import sys
 
+from common import N_STEPS, OUTPUTS, STEP, save_result
 from libcosimpy.CosimEnums import CosimExecutionState
 from libcosimpy.CosimExecution import CosimExecution
 from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
 from libcosimpy.CosimObserver import CosimObserver
 from libcosimpy.CosimSlave import CosimLocalSlave
-
-from common import N_STEPS, OUTPUTS, STEP, save_result
 
 NANOSECONDS = 1_000_000_000  # libcosim's time unit
 

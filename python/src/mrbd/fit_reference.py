@@ -28,7 +28,7 @@ NAMES = ["k0", "c0", "alpha", "beta", "f0"]
 def read_records(path, current=None):
     """[(current, t, x, f)], one per run of rows at one current."""
     with open(path) as fh:
-        lines = [l for l in fh if l.strip() and not l.lstrip().startswith("#")]
+        lines = [line for line in fh if line.strip() and not line.lstrip().startswith("#")]
     header = [h.strip().lower() for h in lines[0].split(",")]
     data = np.loadtxt(lines[1:], delimiter=",", ndmin=2)
     col = {name: header.index(name) for name in header}
@@ -228,7 +228,8 @@ def main(argv=None):
         print(
             f"{current} A: least_squares RMSE {r_lsq:.6f} N"
             + (
-                f", pymoo GA {ga['rmse_n']:.6f} N in {ga['generations']} generations, {ga['wall_time_s']:.2f} s"
+                f", pymoo GA {ga['rmse_n']:.6f} N in {ga['generations']} generations, "
+                f"{ga['wall_time_s']:.2f} s"
                 if ga
                 else ""
             )

@@ -113,7 +113,8 @@ def main(argv=None):
         root = Path(a.root) if a.root else paths.require_checkout("the spread run (it builds mrbd-fit)")
         params = SETS[a.set]
         print(
-            f"mrbd-fit on {a.draws} noise draws of {a.set}, 50000 points (builds mrbd-fit, then fits; minutes) ...",
+            f"mrbd-fit on {a.draws} noise draws of {a.set}, 50000 points (builds mrbd-fit, then fits; "
+            "minutes) ...",
             flush=True,
         )
         spread, bias = fit_spread(params, a.draws, root, **LOOPS["50000 points"])

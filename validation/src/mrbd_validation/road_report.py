@@ -130,7 +130,8 @@ def add(d, runs):
     d.p(
         f"ISO 8608 class {ISO_CLASS} (G_d(n0) = 256e-6 m³, w = 2, 0.011-2.83 cycles/m, seed {ISO_SEED}) at "
         f"{ISO_KMH:g} km/h for {runs['stop_time']:g} s, and a {BUMP['road.bump.height']:g} m half-sine bump "
-        f"{BUMP['road.bump.length']:g} m long at {BUMP_KMH:g} km/h ({BUMP_STOP:g} s), each bolted and on the MRE "
+        f"{BUMP['road.bump.length']:g} m long at {BUMP_KMH:g} km/h ({BUMP_STOP:g} s), each bolted and on "
+        "the MRE "
         "mounts at 0, 1 and 2 A (docs/road.md). RMS and peak over the whole run."
     )
     d.table(
@@ -159,8 +160,10 @@ def add(d, runs):
     )
     cost = runs["cost"]
     d.p(
-        f"Measured PSD within {runs['psd_worst_db']:.2f} dB of the class line in all {runs['psd_bands']} third "
+        f"Measured PSD within {runs['psd_worst_db']:.2f} dB of the class line in all {runs['psd_bands']} "
+        "third "
         f"octaves. Cost of a 20 s run (MRE 2 A, 60 km/h, FMU CPU time, best of 3): sine road "
-        f"{cost['sine']:.3f} s, ISO 8608 road {cost['iso8608']:.3f} s ({cost['iso8608'] / cost['sine']:.1f}x: "
+        f"{cost['sine']:.3f} s, ISO 8608 road {cost['iso8608']:.3f} s "
+        f"({cost['iso8608'] / cost['sine']:.1f}x: "
         "193 cosines per tyre and right-hand side)."
     )

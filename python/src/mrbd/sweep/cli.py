@@ -17,9 +17,9 @@ from mrbd import paths
 
 from . import study as study_mod
 from .engine import SweepError, run_study
-from .worker import RUNNERS
 from .plots import make_plots
 from .store import load_results
+from .worker import RUNNERS
 
 DEFAULT_FMU = paths.default_fmu()
 DEFAULT_OUT_ROOT = paths.output_dir("sweeps")

@@ -57,7 +57,8 @@ def main():
     a = ap.parse_args()
     blas = {k: os.environ[k] for k in ("OPENBLAS_CORETYPE", "OPENBLAS_L2_SIZE") if k in os.environ}
     print(
-        f"machine: {os.cpu_count()} cores, load average {os.getloadavg()[0]:.2f}; OpenBLAS settings {blas or 'unset'}"
+        f"machine: {os.cpu_count()} cores, load average {os.getloadavg()[0]:.2f}; OpenBLAS settings "
+        f"{blas or 'unset'}"
     )
     exe = ref.mrbd_fit_command(paths.require_checkout("the mrbd-fit benchmark"), profile="release")
     tmp = Path(tempfile.mkdtemp(prefix="bench_fit_"))
@@ -75,7 +76,8 @@ def main():
         assert gens == 500, gens
         theirs.append((pwall, rmse))
         print(
-            f"run {k + 1}: mrbd-fit {wall:.3f} s (1 thread {ours_1t[-1]:.3f} s) RMSE {fit['ga']['rmse_n']:.7f} N | pymoo {pwall:.2f} s RMSE {rmse:.7f} N"
+            f"run {k + 1}: mrbd-fit {wall:.3f} s (1 thread {ours_1t[-1]:.3f} s) RMSE "
+            f"{fit['ga']['rmse_n']:.7f} N | pymoo {pwall:.2f} s RMSE {rmse:.7f} N"
         )
     optimum = ref.scipy_fit(x, v, f, ref.estimate(x, v, f, False))[1]
     t_ours = statistics.median(w for w, _ in ours)

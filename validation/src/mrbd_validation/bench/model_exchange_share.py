@@ -157,7 +157,8 @@ def main():
     (args.out / "model_exchange_share.json").write_text(json.dumps(result, indent=1))
     rhs = counts["fmi2GetDerivatives"]
     print(
-        f"model_exchange_share: {cpu * 1e3:.1f} ms CPU for {STOP_TIME:g} s under fmpy's CVode, {rhs} right-hand sides"
+        f"model_exchange_share: {cpu * 1e3:.1f} ms CPU for {STOP_TIME:g} s under fmpy's CVode, {rhs} "
+        "right-hand sides"
         + (
             ""
             if inside is None

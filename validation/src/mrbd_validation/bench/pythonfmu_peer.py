@@ -16,15 +16,13 @@ REFERENCE = HERE.parent / "reference.py"
 
 def check_libpython():
     """None if pythonfmu's binary can find the Python C API in this process, else why not."""
-    try:
-        ctypes.CDLL(None).Py_IsInitialized  # what the dynamic linker will resolve for pythonfmu
+    if hasattr(ctypes.CDLL(None), "Py_IsInitialized"):  # what the dynamic linker resolves for pythonfmu
         return None
-    except AttributeError:
-        return (
-            "this Python neither links libpython dynamically nor exports its symbols, so pythonfmu's "
-            "binary cannot bind the Python C API; build the venv from a shared-library Python "
-            "(Debian: apt-get install python3 python3-venv) or preload it (LD_PRELOAD=libpython3.X.so.1.0)"
-        )
+    return (
+        "this Python neither links libpython dynamically nor exports its symbols, so pythonfmu's "
+        "binary cannot bind the Python C API; build the venv from a shared-library Python "
+        "(Debian: apt-get install python3 python3-venv) or preload it (LD_PRELOAD=libpython3.X.so.1.0)"
+    )
 
 
 def build(out_dir):

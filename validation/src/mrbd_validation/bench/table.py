@@ -134,7 +134,8 @@ def floor_part(t, crit, floor, c_abi_times):
             "(b)",
             f"{label}: RHS per simulated s, tol {tol:g}, one call",
             f"{run['rhs_per_s_one_call']:.0f}",
-            f"{run['rhs_per_s_1ms'] / run['rhs_per_s_one_call']:.2f}× at 1 ms steps ({run['rhs_per_s_1ms']:.0f})",
+            f"{run['rhs_per_s_1ms'] / run['rhs_per_s_one_call']:.2f}× at 1 ms steps "
+            f"({run['rhs_per_s_1ms']:.0f})",
         )
         floor_s = None if ns is None else ns * 1e-9 * run["rhs_per_s_one_call"] * 20.0
         t.add("(b)", f"{label}: floor = RHS cost × RHS per 20 s", ms(floor_s))
@@ -214,7 +215,8 @@ def peers_part(t, peers, a_1ms):
         "(d)",
         f"pythonfmu FMU, rtol {pf['rtol']:.1e}{matched}: in fmi2DoStep",
         ms(pt["in_fmu_cpu_s"]) + " CPU",
-        f"{times(r)} ours under fmpy; {ms(pt['in_fmu_wall_s'])} wall ({times(ratio(pt['in_fmu_wall_s'], tim['in_fmu_wall_s']))})",
+        f"{times(r)} ours under fmpy; {ms(pt['in_fmu_wall_s'])} wall "
+        f"({times(ratio(pt['in_fmu_wall_s'], tim['in_fmu_wall_s']))})",
         f"≥ {VS_PYTHONFMU_MIN:g}×",
         None if r is None else r >= VS_PYTHONFMU_MIN and pf["matched"],
     )
@@ -256,7 +258,8 @@ def allocations_part(t, out):
     if me is not None:
         t.add(
             "(e)",
-            f"Model Exchange: allocations in {me['rhs']} RHS calls (RK4 host), outputs and {me['events']} event",
+            f"Model Exchange: allocations in {me['rhs']} RHS calls (RK4 host), outputs and {me['events']} "
+            "event",
             f"{me['allocations']}",
             "",
             "0",
@@ -283,7 +286,8 @@ def scaling_part(t, scaling):
             "(f)",
             f"{what}: simulated s per CPU s / per wall s",
             f"{s['per_cpu_s']:.0f} / {s['per_wall_s']:.0f}",
-            f"{times(r)} single (wall), {times(ratio(s['per_cpu_s'], single['per_cpu_s']))} (CPU); got {cores_got:.2f} cores",
+            f"{times(r)} single (wall), {times(ratio(s['per_cpu_s'], single['per_cpu_s']))} (CPU); got "
+            f"{cores_got:.2f} cores",
             f"≥ {SCALING_MIN}× on {scaling['cores']} cores" if last else "",
             (r >= SCALING_MIN) if last else None,
         )
@@ -498,11 +502,14 @@ def main():
         "MRBDHalfCar benchmark (issues 7, 15 and 18): 20 s simulated, 20 km/h sine road; "
         f"{os.cpu_count()} cores, load average {' '.join(start_load)} at start, {' '.join(end_load)} at end"
         + (f", {args.elapsed:.0f} s in all" if args.elapsed else ""),
-        f"FMU {c_abi['fmu']}, {c_abi['outputs']} Real outputs read after every step; default solver.tolerance "
+        f"FMU {c_abi['fmu']}, {c_abi['outputs']} Real outputs read after every step; default "
+        "solver.tolerance "
         f"{floor['default_tolerance']:g}",
         "(a)-(c) medians of criterion samples of the benchmarking thread's CPU time; (d), (f) medians of "
-        f"{scenario.get('repeats', 3)} runs (one instance in (f): 21); errors are max |x - x_ref| / peak |x_ref| against the Python reference at "
-        f"rtol {scenario.get('reference_rtol', 0):g}; peers matched to our FMU's errors at its default tolerance",
+        f"{scenario.get('repeats', 3)} runs (one instance in (f): 21); errors are max |x - x_ref| / peak "
+        "|x_ref| against the Python reference at "
+        f"rtol {scenario.get('reference_rtol', 0):g}; peers matched to our FMU's errors at its default "
+        "tolerance",
         "(g) medians of the running thread's CPU time over 9 (compiled) / 3 (fmpy) runs of one sweep case; "
         "cases per s from first submission to last result (wall clock: needs the cores free)",
         "",

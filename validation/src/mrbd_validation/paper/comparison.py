@@ -209,7 +209,8 @@ def comparison_rows(R) -> list[dict]:
         str(PAPER["ptp_reduction_pct"]),
         vals,
         sts,
-        f"optimized: battery modes {C['optimized']['bm_text']} lie in or above the {EXCITATION_HZ[0]}-{EXCITATION_HZ[-1]} Hz "
+        f"optimized: battery modes {C['optimized']['bm_text']} lie in or above the "
+        f"{EXCITATION_HZ[0]}-{EXCITATION_HZ[-1]} Hz "
         f"excitation, so the MRE mounts amplify (negative = increase); paper_units: mounts "
         f"1000x too soft (modes {C['paper_units']['bm_lo']:.2f}-{C['paper_units']['bm_hi']:.2f} Hz) "
         "isolate, but the lightly damped free oscillation started at t = 0 remains",
@@ -300,7 +301,8 @@ def comparison_rows(R) -> list[dict]:
         f"~{PAPER['psd_rise_to_hz']}",
         vals,
         {rd: "differs" for rd in UNIT_READINGS},
-        f"FMU spectra peak at the excitation frequency ({'/'.join(map(str, EXCITATION_HZ))} Hz); with paper_units "
+        f"FMU spectra peak at the excitation frequency ({'/'.join(map(str, EXCITATION_HZ))} Hz); with "
+        "paper_units "
         "the displacement PSD peaks at the lowest bins (pack's free mode near 0.1 Hz)",
     )
     for (v, cfg), (db, fp, etot) in TABLE5_PAPER.items():
@@ -386,7 +388,8 @@ def comparison_rows(R) -> list[dict]:
         e = R[rd]["trans"][(v, cfg)]
         mx = e["peaks_road"]["10-50 Hz"]["max"]
         vals[rd] = (
-            f"band max {mx[1]:.3g} @ {mx[0]:.1f} Hz (edge); at {fp} Hz {interp_loglog(e['f'], e['road'], fp):.3g}"
+            f"band max {mx[1]:.3g} @ {mx[0]:.1f} Hz (edge); at {fp} Hz "
+            f"{interp_loglog(e['f'], e['road'], fp):.3g}"
         )
         sts[rd] = status(T, interp_loglog(e["f"], e["road"], fp))
     add(

@@ -275,7 +275,7 @@ def write_summary_csv(path, rows: list[dict]) -> Path:
         w = csv.writer(f)
         w.writerow([h for _, h in SUMMARY_COLUMNS])
         for r in rows:
-            w.writerow([("%.17g" % r[k]) if isinstance(r[k], float) else r[k] for k, _ in SUMMARY_COLUMNS])
+            w.writerow([f"{r[k]:.17g}" if isinstance(r[k], float) else r[k] for k, _ in SUMMARY_COLUMNS])
     return path
 
 

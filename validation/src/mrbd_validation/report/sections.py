@@ -79,7 +79,8 @@ def summary(d, R, n):
         f"within {max(max(R[rd]['check'].values()) for rd in data.UNIT_READINGS):.1e} (relative to "
         "the peak); its mount.energy equals the reference's energy audit.",
         f"With `paper_units`, the MRE mounts do reduce the battery's peak-to-peak displacement "
-        f"({C['paper_units']['red_lo']:.1f}-{C['paper_units']['red_hi']:.1f} %, paper: up to {data.PAPER['ptp_reduction_pct']} %) "
+        f"({C['paper_units']['red_lo']:.1f}-{C['paper_units']['red_hi']:.1f} %, paper: up to "
+        f"{data.PAPER['ptp_reduction_pct']} %) "
         f"and the MRE accelerations are of the paper's order "
         f"({min(C['paper_units']['acc_mre']):.3g}-{max(C['paper_units']['acc_mre']):.3g} m/s², "
         f"paper: {data.STEADY_ACC_RANGE[0]:g}-{data.STEADY_ACC_RANGE[1]:g} m/s²)"
@@ -95,29 +96,35 @@ def summary(d, R, n):
     cannot = [
         f"**With physical units the MRE mounts do not isolate at the paper's excitation "
         f"frequencies.** The battery modes are at {C['optimized']['bm_text']}, i.e. in or "
-        f"just above the {data.EXCITATION_HZ[0]}-{data.EXCITATION_HZ[-1]} Hz excitation, so the MRE pack moves "
+        f"just above the {data.EXCITATION_HZ[0]}-{data.EXCITATION_HZ[-1]} Hz excitation, so the MRE pack "
+        "moves "
         f"{-C['optimized']['red_hi']:.1f}-{-C['optimized']['red_lo']:.1f} % MORE (peak to peak) "
         f"than the bolted one, and its accelerations are "
         f"{min(C['optimized']['acc_mre']):.2g}-{max(C['optimized']['acc_mre']):.2g} m/s², "
         f"{D['acc_ratio'][0]:.0f}-{D['acc_ratio'][1]:.0f} times the paper's Sec. 3.3 values. "
         f"The mounts isolate only above {D['iso_from'][0]:.1f}-{D['iso_from'][1]:.1f} Hz (Fig. 12).",
         f"Mount forces (Table 4): {min(C['optimized']['F_mre']):.0f}-{max(C['optimized']['F_mre']):.0f} N "
-        f"with physical units and {min(C['paper_units']['F_mre']):.2g}-{max(C['paper_units']['F_mre']):.2g} N "
+        f"with physical units and {min(C['paper_units']['F_mre']):.2g}-{max(C['paper_units']['F_mre']):.2g} "
+        "N "
         f"with paper_units, against the paper's {data.TABLE4_MRE_FORCE_RANGE[0]:.1f}-"
         f"{data.TABLE4_MRE_FORCE_RANGE[1]:.0f} N; neither reading reproduces Table 4. "
         "The paper's WOMRBD 'damping force' (~2 N at ~1 m/s) has no counterpart: a bolted pack's "
-        f"mounts carry its inertia ({min(C['optimized']['F_bolt']):.0f}-{max(C['optimized']['F_bolt']):.0f} N here).",
+        f"mounts carry its inertia ({min(C['optimized']['F_bolt']):.0f}-{max(C['optimized']['F_bolt']):.0f} "
+        "N here).",
         "Table 5 cannot be compared number for number: its dB/Hz values have no stated signal or "
         "reference, its E_tot is labelled kW/Hz although ∫S df of a motion signal is a mean square, "
         "and Eq. 57 subtracts joules (E_dis) from that. The FMU's acceleration PSD peaks at the "
         f"excitation frequency, not at the paper's {data.TABLE5_PEAK_FREQUENCIES[0]}-"
-        f"{data.TABLE5_PEAK_FREQUENCIES[-1]} Hz. The {eff['mre_1A']} % / {eff['mre_2A']} % 'efficiencies' are "
+        f"{data.TABLE5_PEAK_FREQUENCIES[-1]} Hz. The {eff['mre_1A']} % / {eff['mre_2A']} % 'efficiencies' "
+        "are "
         "not defined and no ratio of Table 5 gives them; the mounts dissipate "
-        f"{opt['road_work']['mre_1A']['pct']:.2f} % / {opt['road_work']['mre_2A']['pct']:.2f} % of the road's "
+        f"{opt['road_work']['mre_1A']['pct']:.2f} % / {opt['road_work']['mre_2A']['pct']:.2f} % of the "
+        "road's "
         "work at 20 km/h (physical units).",
         f"Table 6 and the abstract's {data.PAPER['abstract_peak'][2]} at {data.PAPER['abstract_peak'][3]} Hz "
         "cannot be reproduced by this model (by no "
-        "consistent linear model, docs/paper-differences.md): the battery's T_b(f) has a single resonance (chassis bounce, 0.73 Hz, "
+        "consistent linear model, docs/paper-differences.md): the battery's T_b(f) has a single resonance "
+        "(chassis bounce, 0.73 Hz, "
         f"T = {D['bounce_T'][0]:.2f}-{D['bounce_T'][1]:.2f}; "
         "with paper_units also the pack mode near 0.1 Hz) and falls monotonically above 10 Hz, where "
         "the paper lists up to six peaks per curve; the bolted model has only four modes in all.",
@@ -143,7 +150,8 @@ def method(d, R, n):
     d.h(2, "What was run")
     d.ul(
         [
-            f"The FMU `{n.fmu_name}` through fmpy (`mrbd_validation.paper.scenarios.run_scenario`), nine scenarios per "
+            f"The FMU `{n.fmu_name}` through fmpy (`mrbd_validation.paper.scenarios.run_scenario`), nine "
+            "scenarios per "
             "reading: 10/20/30 km/h × {bolted (WOMRBD), MRE 1 A, MRE 2 A}, all states zero at t = 0, "
             f"0-{stop:g} s, output every {n.output_interval:g} s.",
             "Time-domain maxima (peak to peak, Table 4) use the whole run, start-up transient "
@@ -357,12 +365,14 @@ def psd_and_energy(d, R, n):
         f"E_dis from `mount.energy` agrees with the trapezoidal integral of `mount.power` within "
         f"{chk:.1e} (relative). E_total matches the signal's variance within "
         f"{100 * D['etot_var_dev']:.0f} % (the Welch PSD integrates to the mean square; the record "
-        "is not stationary, and each segment is weighted by its Hann window). The FMU's acceleration PSD peaks at the "
+        "is not stationary, and each segment is weighted by its Hann window). The FMU's acceleration PSD "
+        "peaks at the "
         f"excitation frequency (the 0.244 Hz bin nearest to {'/'.join(map(str, data.EXCITATION_HZ))} Hz) "
         "in every case; "
         "the MRE's odd sinh term adds odd harmonics (3f, 5f, …) that are visible in Fig. 11, "
         "strongest for MRBD 1A. The paper's peak frequencies "
-        f"({', '.join(map(str, data.TABLE5_PEAK_FREQUENCIES))} Hz) are all within 0.01 Hz of multiples of 0.390625 Hz = 100 Hz/256, which "
+        f"({', '.join(map(str, data.TABLE5_PEAK_FREQUENCIES))} Hz) are all within 0.01 Hz of multiples of "
+        "0.390625 Hz = 100 Hz/256, which "
         "is consistent with an FFT/Welch segment of 2.56 s; its 10 and 20 km/h MRBD rows are "
         "identical, which looks like a copy error."
     )
@@ -372,18 +382,20 @@ def psd_and_energy(d, R, n):
         "20 km/h are not "
         "defined in the paper. Ratios of its own Table 5 at 20 km/h: "
         + "; ".join(f"{k} = {a:.1f} % / {b:.1f} %" for k, (a, b) in cand.items())
-        + f" — none gives {eff['mre_1A']} % / {eff['mre_2A']} %. Two consistent counterparts from the FMU:"
+        + f" — none gives {eff['mre_1A']} % / {eff['mre_2A']} %. Two consistent counterparts from the "
+        "FMU:"
     )
     erows = []
     for rd in data.UNIT_READINGS:
         an = R[rd]["analysis"]
         for cfg in ("mre_1A", "mre_2A"):
             rw = R[rd]["road_work"][cfg]
+            ratio = 100 * an[(20, cfg)]["energy"]["E_total"] / an[(20, "bolted")]["energy"]["E_total"]
             erows.append(
                 [
                     rd,
                     data.CONFIG_LABEL[cfg],
-                    f"{100 * an[(20, cfg)]['energy']['E_total'] / an[(20, 'bolted')]['energy']['E_total']:.3g} %",
+                    f"{ratio:.3g} %",
                     f"{rw['E_dis_fmu']:.4g}",
                     f"{rw['E_dis_ref']:.4g}",
                     f"{rw['road_work']:.5g}",
@@ -450,7 +462,8 @@ def transmissibility(d, R, n):
     d.table(hdr, trows)
     d.p(
         "The model has one resonance in the battery's transmissibility: the chassis bounce at "
-        f"0.73 Hz (T = {D['bounce_T'][0]:.2f}-{D['bounce_T'][1]:.2f} over speeds and mounts), plus, with paper_units, the pack's own "
+        f"0.73 Hz (T = {D['bounce_T'][0]:.2f}-{D['bounce_T'][1]:.2f} over speeds and mounts), plus, with "
+        "paper_units, the pack's own "
         "mode near 0.1 Hz (T ≈ 28, nearly undamped). The wheel-hop modes (9.47 Hz front, 12.19 Hz "
         "rear) exist in every configuration but are damped (ζ = 0.81 and 0.36 with the suspension "
         "damping of Table 2 on 30 kg wheels) and leave no peak. The paper lists six WOMRBD peaks "
@@ -503,7 +516,8 @@ def comparison_table(d, R, n):
     d.h(2, "Comparison table: every number of Sec. 3.1-3.6 and the abstract")
     d.p(
         "Status: 'agrees' = within 10 % (Table 3 areas: 0.5 %; Table 4 velocities: 20 %), "
-        "'residual' = Table 3's known, unexplained peak-force residual (docs/paper-differences.md), 'within x2' = "
+        "'residual' = Table 3's known, unexplained peak-force residual (docs/paper-differences.md), 'within "
+        "x2' = "
         "same sign and within a factor 2, 'differs' otherwise, 'n/a' = not "
         "comparable (different units). Table 6 values are the FMU's road-referenced T_b at the "
         "paper's frequency. Table 3's paper_units column takes the printed numbers as SI."
