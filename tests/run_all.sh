@@ -23,6 +23,10 @@ missing() {  # missing WHAT REASON: fails in CI, else says what is skipped
 }
 
 bash validation/ensure_venv.sh
+step "format and lint: cargo fmt --check, ruff check, ruff format --check (any finding fails the run)"
+cargo fmt --all --check
+.venv/bin/ruff check .
+.venv/bin/ruff format --check .
 step "cross toolchains: portable linux64, win64 (+ Wine), aarch64-linux (+ qemu), darwin (+ llvm)"
 bash packaging/install_toolchains.sh
 step "importers for tests/test_importers.py: libcosim, ecos, fmu-manipulation-toolbox"
