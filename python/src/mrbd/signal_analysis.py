@@ -1,7 +1,7 @@
 """Signal analysis used to compare the FMU with the paper's Sections 3.3-3.6.
 
 Everything here is a plain function of numpy arrays (SI units in, SI units out);
-nothing runs the FMU. mrbd_validation.paper.reproduction feeds it the FMU's outputs.
+nothing runs the FMU. mrbd_validation.paper.runs feeds it the FMU's outputs.
 
 Power spectral density (the paper's Fig. 11, Eq. 56)
     psd() is scipy.signal.welch with these fixed choices, stated once here and in

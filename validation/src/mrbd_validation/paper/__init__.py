@@ -1,3 +1,4 @@
-"""The paper's vehicle scenarios simulated with the FMU (scenarios: the main job), their
-comparison with the paper's tables and figures (reproduction), and the semi-active
-controller against the passive currents (control_comparison)."""
+"""The paper's vehicle scenarios simulated with the FMU (scenarios: the main job); the paper's
+printed numbers, once (data); their reproduction with the FMU (runs), as figures (figures) and as
+the paper-vs-FMU table (comparison); and the semi-active controller against the passive currents
+(control_comparison)."""

@@ -83,7 +83,7 @@ def compare(fmu=ps.DEFAULT_FMU, passive_runs=None, stop_time=20.0, output_interv
     """Runs what is missing and evaluates it.
 
     passive_runs: {(speed km/h, config): (Scenario, result)} for the bolted and
-    passive configs (reproduction.simulate_all()["runs"]); run here if None.
+    passive configs (paper.runs.simulate_all()["runs"]); run here if None.
     Returns {"runs": {(v, cfg): result}, "metrics": {(v, cfg): metrics()},
     "check": {output: max |FMU - reference| / peak at 20 km/h}, "wall_s": {...},
     "messages": [...], "stop_time", "output_interval"}."""
