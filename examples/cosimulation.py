@@ -224,27 +224,53 @@ def relative_errors(coupled, monolithic, names=COMPARED):
     return {n: float(np.max(np.abs(coupled[n] - ref[n])) / np.max(np.abs(ref[n]))) for n in names}
 
 
+#: Units of the compared outputs (the FMUs' modelDescription.xml) for the axes.
+UNITS = {"battery.a": "m/s²", "chassis.z": "m", "pack.force": "N"}
+#: The zoomed column shows the last ZOOM_S seconds, where a long run's oscillation, a solid band
+#: on the whole-run axis, is resolved.
+ZOOM_S = 1.0
+
+
 def plot(coupled, monolithic, path, title):
-    """Coupled over monolithic, one panel per compared variable, and the
-    difference of battery.a."""
+    """Coupled over monolithic, one row per compared variable, and the
+    difference of battery.a; the whole run on the left and, for a run longer
+    than 4 ZOOM_S, its last ZOOM_S seconds on the right."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    fig, axes = plt.subplots(len(COMPARED) + 1, 1, figsize=(10, 10), sharex=True)
-    for ax, name in zip(axes, COMPARED):
-        ax.plot(monolithic["time"], monolithic[name], "k-", lw=1.5, label="monolithic MRBDHalfCar")
-        ax.plot(coupled["time"], coupled[name], "r--", lw=1, label="HalfCarBody + MRBDPack")
-        ax.set_ylabel(name)
     reference = on_grid(monolithic, coupled["time"])
-    axes[-1].plot(coupled["time"], coupled["battery.a"] - reference["battery.a"], "r-", lw=0.8)
-    axes[-1].set_ylabel("battery.a: coupled −\nmonolithic [m/s2]")
-    for ax in axes:
-        ax.grid(True, alpha=0.3)
-    axes[0].legend(loc="upper right")
-    axes[0].set_title(title)
-    axes[-1].set_xlabel("time [s]")
+    t_end = float(coupled["time"][-1])
+    windows = [(None, "whole run")]
+    if t_end > 4 * ZOOM_S:
+        windows.append((t_end - ZOOM_S, f"last {ZOOM_S:g} s"))
+    fig, axes = plt.subplots(
+        len(COMPARED) + 1,
+        len(windows),
+        figsize=(10 + 5 * (len(windows) - 1), 10),
+        sharex="col",
+        squeeze=False,
+        gridspec_kw={"width_ratios": [2, 1][: len(windows)]},
+    )
+    for col, (t_from, what) in enumerate(windows):
+
+        def shown(run, t_from=t_from):
+            return slice(None) if t_from is None else run["time"] >= t_from
+
+        m, c = shown(monolithic), shown(coupled)
+        for ax, name in zip(axes[:, col], COMPARED):
+            ax.plot(monolithic["time"][m], monolithic[name][m], "k-", lw=1.5, label="monolithic MRBDHalfCar")
+            ax.plot(coupled["time"][c], coupled[name][c], "r--", lw=1, label="HalfCarBody + MRBDPack")
+            ax.set_ylabel(f"{name} [{UNITS[name]}]")
+        difference = coupled["battery.a"][c] - reference["battery.a"][c]
+        axes[-1, col].plot(coupled["time"][c], difference, "r-", lw=0.8)
+        axes[-1, col].set_ylabel("battery.a: coupled −\nmonolithic [m/s²]")
+        axes[-1, col].set_xlabel("time [s]")
+        axes[0, col].set_title(f"{title}: {what}" if col == 0 else what)
+        for ax in axes[:, col]:
+            ax.grid(True, alpha=0.3)
+    axes[0, 0].legend(loc="upper right")
     fig.tight_layout()
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)

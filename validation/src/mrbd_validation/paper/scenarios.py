@@ -437,8 +437,9 @@ def plot(results, out_dir, parameter_set: str = "optimized", zoom_s: float | Non
     in mm, battery acceleration in m/s^2, whole window),
     <out_dir>/battery_<parameter_set>_zoom.png (the same for the last
     zoom_s seconds, where the curves can be told apart; skipped if zoom_s is
-    None) and <out_dir>/mount_force_<parameter_set>.png (front mount force
-    in N). Rows are the speeds; bolted, MRE 1 A and MRE 2 A are overlaid.
+    None), <out_dir>/mount_force_<parameter_set>.png (front mount force
+    in N) and its _zoom.png. Rows are the speeds; bolted, MRE 1 A and MRE 2 A
+    are overlaid.
     Returns the paths written.
     """
     out_dir = Path(out_dir)
@@ -465,13 +466,26 @@ def plot(results, out_dir, parameter_set: str = "optimized", zoom_s: float | Non
                 t_from=t_end - zoom_s,
             )
         )
-    force = _grid_figure(
-        results,
-        [("Front mount force", "mount.front.force [N]", lambda r: r["mount.front.force"])],
-        f"MRBDHalfCar: front mount force on the battery (parameter set {parameter_set})",
-        out_dir / f"mount_force_{parameter_set}.png",
+    force_panels = [("Front mount force", "mount.front.force [N]", lambda r: r["mount.front.force"])]
+    paths.append(
+        _grid_figure(
+            results,
+            force_panels,
+            f"MRBDHalfCar: front mount force on the battery (parameter set {parameter_set})",
+            out_dir / f"mount_force_{parameter_set}.png",
+        )
     )
-    paths.append(force)
+    if zoom_s is not None and 0 < zoom_s < t_end:
+        paths.append(
+            _grid_figure(
+                results,
+                force_panels,
+                f"MRBDHalfCar: front mount force on the battery, last {zoom_s:g} s "
+                f"(parameter set {parameter_set})",
+                out_dir / f"mount_force_{parameter_set}_zoom.png",
+                t_from=t_end - zoom_s,
+            )
+        )
     return paths
 
 
