@@ -62,10 +62,12 @@ def anchors(text):
 
 
 def links(text):
-    """(line number, target) of every link outside code."""
-    for number, line in prose_lines(text):
-        for m in LINK.finditer(CODE_SPAN.sub("", line)):
-            yield number, m.group(1).strip("<>")
+    """(line number, target) of every link outside code; a link's text may span lines."""
+    lines = text.splitlines()
+    kept = dict(prose_lines(text))
+    prose = "\n".join(CODE_SPAN.sub("", kept[n]) if n in kept else "" for n in range(1, len(lines) + 1))
+    for m in LINK.finditer(prose):
+        yield prose.count("\n", 0, m.start(1)) + 1, m.group(1).strip("<>")
 
 
 def broken_links(page, root=ROOT):
@@ -134,11 +136,11 @@ def test_a_broken_link_or_anchor_is_reported(tmp_path):
         "# A\n\n## Here\n\n"
         "[ok](docs/b.md#known-heading) [ok](#here) [ok](https://example.org/x.md#y) `[code](gone.md)`\n"
         "[file](docs/gone.md) [anchor](docs/b.md#unknown) [self](#nowhere) ![img](docs/figures/x.svg)\n"
-        "[out](../outside.md)\n"
+        "[out](../outside.md) [two\nlines](docs/gone2.md)\n"
         "```\n[in a code block](gone.md)\n```\n"
     )
     broken = broken_links(page, root=tmp_path)
-    assert len(broken) == 5, broken
+    assert len(broken) == 6, broken
     assert "no file docs/gone.md" in broken[0] and "no heading #unknown" in broken[1], broken
     assert "no heading #nowhere" in broken[2] and "docs/figures/x.svg" in broken[3], broken
-    assert "leaves the repository" in broken[4], broken
+    assert "leaves the repository" in broken[4] and "README.md:8: docs/gone2.md" in broken[5], broken
