@@ -41,7 +41,7 @@ fn cases(model: &ModelInterface) -> Vec<ModelParameters> {
                 // that its dependencies do not vanish in a saturated tanh.
                 let gains = ControllerGains {
                     epsilon_h: 1e12,
-                    ..Default::default()
+                    ..ModelParameters::default().gains
                 };
                 let subsystem = binding::subsystem(model);
                 all.push(ModelParameters {

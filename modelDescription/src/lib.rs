@@ -8,6 +8,8 @@
 //! through this table and the packaging tool writes `modelDescription.xml`
 //! from it (feature `xml`), so the two cannot drift apart.
 
+#[macro_use]
+pub mod declarations;
 pub mod fmi3;
 pub mod guid;
 pub mod interface;
@@ -22,5 +24,5 @@ pub use interface::{
     MODEL_IDENTIFIER, PACK,
 };
 pub use variables::{
-    find_by_name, variable, Causality, Initial, Var, VarType, Variability, Variable, ENUMERATIONS, VARIABLES,
+    find_by_name, variable, Causality, Declared, DECLARED, Initial, Var, VarType, Variability, Variable, ENUMERATIONS, VARIABLES,
 };

@@ -5,8 +5,9 @@
 use super::dual::Real;
 use super::mre::{MreCoefficients, ParameterSet, I_MAX};
 
-/// The controller's settings; the defaults are those of docs/controller.md.
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// The controller's settings. All zero by `Default`: the defaults (docs/controller.md)
+/// are `ModelParameters::default().gains`, the variable table's start values.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct ControllerGains {
     /// λ_ss [1/s]: S = ż_b + λ_ss·z_b
     pub lambda: f64,
@@ -24,22 +25,6 @@ pub struct ControllerGains {
     pub epsilon_h: f64,
     /// τ_coil [s]
     pub coil_time_constant: f64,
-}
-
-impl Default for ControllerGains {
-    fn default() -> Self {
-        Self {
-            lambda: 10.0,
-            k: 10.0,
-            gamma: 1.0,
-            boundary_layer: 0.01,
-            sigma1: 1e-7,
-            sigma2: 1.0,
-            initial_mass_ratio: 1.2,
-            epsilon_h: 1e3,
-            coil_time_constant: 0.01,
-        }
-    }
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -204,7 +189,7 @@ mod tests {
 
     #[test]
     fn on_off_is_i_max_exactly_when_the_demand_is_in_the_force_direction() {
-        let g = ControllerGains::default();
+        let g = crate::model::ModelParameters::default().gains;
         // F_c/2 = 50 N, F_i = 20 N: u = 600 N² > 0.
         assert!(on_off_command(&g, 100.0, 20.0) > 0.5 * I_MAX);
         assert!(on_off_command(&g, 100.0, -20.0) < 0.5 * I_MAX);
@@ -218,7 +203,7 @@ mod tests {
     fn rho_hat_does_not_cross_its_floor() {
         let g = ControllerGains {
             sigma1: 1.0,
-            ..Default::default()
+            ..crate::model::ModelParameters::default().gains
         };
         let m_b = 200.0;
         let law = ControlLaw {

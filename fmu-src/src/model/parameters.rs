@@ -1,5 +1,6 @@
-//! Everything a user can set before a run, with the defaults of the paper
-//! and docs/parameters.md, and the checks that span more than one value.
+//! Everything a user can set before a run and the checks that span more than
+//! one value. The defaults (the paper's and docs/parameters.md's) are the variable
+//! table's start values: `ModelParameters::default()` comes from the table.
 
 use super::control::{ControlMode, ControllerGains, CurrentRule};
 use super::half_car::{HalfCar, Mount, Subsystem};
@@ -78,28 +79,31 @@ pub struct ModelParameters {
     pub subsystem: Subsystem,
 }
 
-impl Default for ModelParameters {
-    fn default() -> Self {
+impl ModelParameters {
+    /// A set whose values are placeholders, for the table to fill: the defaults,
+    /// `ModelParameters::default()`, are the start values of the variable table
+    /// (src/binding.rs), declared once with each variable.
+    pub(crate) fn blank() -> Self {
         Self {
-            speed: 20.0 / 3.6,
-            current: 2.0,
+            speed: 0.0,
+            current: 0.0,
             mount: Mount::Mre,
             parameter_set: ParameterSet::Optimized,
-            n_pad: 2,
-            road_amplitude: 0.035,
-            road_wavelength: 2.0,
+            n_pad: 0,
+            road_amplitude: 0.0,
+            road_wavelength: 0.0,
             road_profile: RoadProfile::Sine,
-            iso_class: 3,
-            iso_gd0: 256e-6,
-            iso_waviness: 2.0,
-            iso_n_min: 0.011,
-            iso_n_max: 2.83,
-            iso_seed: 1,
-            bump_height: 0.1,
-            bump_length: 0.5,
-            bump_position: 5.0,
+            iso_class: 0,
+            iso_gd0: 0.0,
+            iso_waviness: 0.0,
+            iso_n_min: 0.0,
+            iso_n_max: 0.0,
+            iso_seed: 0,
+            bump_height: 0.0,
+            bump_length: 0.0,
+            bump_position: 0.0,
             bump_shape: BumpShape::HalfSine,
-            tolerance: 1e-8,
+            tolerance: 0.0,
             vehicle: VehicleParameters::default(),
             external_road: false,
             control: ControlMode::Passive,
@@ -107,9 +111,7 @@ impl Default for ModelParameters {
             subsystem: Subsystem::Full,
         }
     }
-}
 
-impl ModelParameters {
     /// Checks the whole set; single values are range-checked when set.
     pub fn check(&self) -> Result<(), String> {
         self.vehicle.check()?;

@@ -1,7 +1,9 @@
 //! Vehicle data: Table 2 of the paper plus the inertias it does not give
 //! (docs/parameters.md). All SI.
 
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// All zero by `Default`: the defaults are `ModelParameters::default().vehicle`,
+/// the variable table's start values.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct VehicleParameters {
     /// Chassis mass [kg]
     pub m_s: f64,
@@ -32,36 +34,6 @@ pub struct VehicleParameters {
     pub k_t2: f64,
     pub c_t1: f64,
     pub c_t2: f64,
-}
-
-impl Default for VehicleParameters {
-    fn default() -> Self {
-        let (m_s, m_b, l_f, l_r) = (850.0, 200.0, 1.13, 1.12);
-        Self {
-            m_s,
-            m_u1: 30.0,
-            m_u2: 30.0,
-            m_b,
-            // Radius of gyration sqrt(l_f·l_r).
-            i_s: m_s * l_f * l_r,
-            // A 1.5 m × 0.2 m box.
-            i_b: m_b * (1.5 * 1.5 + 0.2 * 0.2) / 12.0,
-            l_f,
-            l_r,
-            r_f: 0.887,
-            r_r: 1.392,
-            r_1: 0.265,
-            r_2: 0.265,
-            k_s1: 16_000.0,
-            k_s2: 16_000.0,
-            c_s1: 2_500.0,
-            c_s2: 1_500.0,
-            k_t1: 90_000.0,
-            k_t2: 160_000.0,
-            c_t1: 180.0,
-            c_t2: 130.0,
-        }
-    }
 }
 
 impl VehicleParameters {

@@ -1,0 +1,599 @@
+//! The one declaration of every variable of the three FMUs.
+//!
+//! An entry is the whole truth of a variable:
+//!
+//! ```text
+//! var RoadIsoWaviness [HalfCar 108, Body 37] real(iso_waviness)
+//!     = param("road.iso.waviness", "Waviness w of G_d(n) = G_d(n0) (n/n0)^-w (ISO 8608: 2)")
+//!         .unit("1").start(2.0).min(0.0).max(5.0);
+//! ```
+//!
+//! - `var RoadIsoWaviness`: the quantity ([`crate::Var`], in this order: for
+//!   MRBDHalfCar the order is the value-reference order).
+//! - `[HalfCar 108, Body 37]`: the FMUs that have it and its value reference in
+//!   each. Value references never change: a new variable takes the next free one.
+//! - `real(iso_waviness)`: where the FMU binary finds it (fmu-src/src/binding.rs):
+//!   `real(path)` / `integer(field)` / `choice(field)` / `switch(field)` for a field
+//!   of `ModelParameters`; `output(field[i])` (computed with the forces),
+//!   `rate(field[i])` (with the rates), `state(field[i], SLOT)` (a continuous
+//!   state, read from slot `SLOT` of the state vector) for a field of `Outputs`;
+//!   `input(Input)` for a model input; `mode(row, index)` for a linear-analysis
+//!   result. A quantity can have several (the chassis motion is a state of the
+//!   half-car and an input of the pack).
+//! - `= param(...)...`: the row: name, description, unit, start, bounds,
+//!   dependencies and the state it is the derivative of (src/variables.rs has the
+//!   builders).
+//!
+//! `view` entries give a quantity another row in other FMUs (MRBDPack's chassis
+//! inputs, HalfCarBody's pack load); they reuse the quantity's binding.
+//!
+//! The list is a macro so that both crates read the same entries: the table
+//! (src/variables.rs) and the FMU binary's accessors (fmu-src/src/binding.rs) are
+//! written from it by a callback macro each. The tables are checked at compile
+//! time (value references unique, complete, in declaration order for MRBDHalfCar),
+//! and the accessors' matches are exhaustive over [`crate::Var`].
+
+/// Calls `$callback! { entries }` with every declaration (see the module docs).
+#[macro_export]
+macro_rules! with_declared_variables {
+    ($callback:ident) => {
+        $callback! {
+            var Speed [HalfCar 0, Body 0] real(speed)
+                = param("speed", "Vehicle speed over the road; 0 means the vehicle stands still")
+                    .unit("m/s").display("km/h").start(20.0 / 3.6).min(0.0);
+            var Current [HalfCar 1, Pack 0] real(current)
+                = param(
+                    "current",
+                    "Coil current of both MRE mounts when control.mode = passive; tunable: a new value acts at once on the mount forces",
+                )
+                    .unit("A").start(2.0).min(0.0).max(2.0).tunable();
+            var Mount [HalfCar 2] choice(mount)
+                = choice("mount", &MOUNT_TYPE, 2, "Battery attachment: bolted (4 DOF) or on MRE dampers (6 DOF)");
+            var MreParameterSet [HalfCar 3, Pack 1] choice(parameter_set)
+                = choice(
+                    "mre.parameterSet",
+                    &PARAMETER_SET_TYPE,
+                    1,
+                    "MRE parameter set of Table 1 and the units it is read in",
+                );
+            var MreNPad [HalfCar 4, Pack 2] integer(n_pad)
+                = integer("mre.nPad", "MRE pads per mount (the paper's four corner dampers lumped left and right)")
+                    .start(2.0).min(1.0);
+            var RoadAmplitude [HalfCar 5, Body 1] real(road_amplitude)
+                = param(
+                    "road.amplitude",
+                    "Amplitude A of the sinusoidal road z_r(x) = A sin(2 pi x / wavelength) (road.profile = sine)",
+                )
+                    .unit("m").display("mm").start(0.035).min(0.0);
+            var RoadWavelength [HalfCar 6, Body 2] real(road_wavelength)
+                = param("road.wavelength", "Wavelength of the sinusoidal road (road.profile = sine)")
+                    .unit("m").start(2.0).min(1e-6);
+            var SolverTolerance [HalfCar 7, Pack 3, Body 3] real(tolerance)
+                = param(
+                    "solver.tolerance",
+                    "Relative error tolerance of the internal adaptive Dormand-Prince 5(4) integrator",
+                )
+                    .start(1e-8).min(1e-14).max(1e-3);
+            var VehicleMs [HalfCar 8, Body 4] real(vehicle.m_s)
+                = vehicle("vehicle.m_s", "kg", 850.0, "Chassis (sprung) mass");
+            var VehicleMu1 [HalfCar 9, Body 5] real(vehicle.m_u1)
+                = vehicle("vehicle.m_u1", "kg", 30.0, "Front wheel (unsprung) mass");
+            var VehicleMu2 [HalfCar 10, Body 6] real(vehicle.m_u2)
+                = vehicle("vehicle.m_u2", "kg", 30.0, "Rear wheel (unsprung) mass");
+            var VehicleMb [HalfCar 11, Pack 4] real(vehicle.m_b)
+                = vehicle("vehicle.m_b", "kg", 200.0, "Battery pack mass");
+            var VehicleIs [HalfCar 12, Body 7] real(vehicle.i_s)
+                = vehicle(
+                    "vehicle.I_s",
+                    "kg.m2",
+                    850.0 * 1.13 * 1.12,
+                    "Chassis pitch inertia; default m_s*l_f*l_r (not given in the paper)",
+                );
+            var VehicleIb [HalfCar 13, Pack 5] real(vehicle.i_b)
+                = vehicle(
+                    "vehicle.I_b",
+                    "kg.m2",
+                    200.0 * (1.5 * 1.5 + 0.2 * 0.2) / 12.0,
+                    "Battery pitch inertia; default a 1.5 m x 0.2 m box (not given in the paper)",
+                );
+            var VehicleLf [HalfCar 14, Body 8] real(vehicle.l_f)
+                = vehicle("vehicle.l_f", "m", 1.13, "Distance from the chassis CG forward to the front wheel");
+            var VehicleLr [HalfCar 15, Body 9] real(vehicle.l_r)
+                = vehicle("vehicle.l_r", "m", 1.12, "Distance from the chassis CG back to the rear wheel");
+            var VehicleRf [HalfCar 16, Pack 6] real(vehicle.r_f)
+                = vehicle("vehicle.r_f", "m", 0.887, "Distance from the chassis CG back to the front mount");
+            var VehicleRr [HalfCar 17, Pack 7] real(vehicle.r_r)
+                = vehicle("vehicle.r_r", "m", 1.392, "Distance from the chassis CG back to the rear mount");
+            var VehicleR1 [HalfCar 18, Pack 8] real(vehicle.r_1)
+                = vehicle("vehicle.r_1", "m", 0.265, "Distance from the battery CG forward to its front attachment");
+            var VehicleR2 [HalfCar 19, Pack 9] real(vehicle.r_2)
+                = vehicle("vehicle.r_2", "m", 0.265, "Distance from the battery CG back to its rear attachment");
+            var VehicleKs1 [HalfCar 20, Body 10] real(vehicle.k_s1)
+                = vehicle("vehicle.k_s1", "N/m", 16_000.0, "Front suspension stiffness");
+            var VehicleKs2 [HalfCar 21, Body 11] real(vehicle.k_s2)
+                = vehicle("vehicle.k_s2", "N/m", 16_000.0, "Rear suspension stiffness");
+            var VehicleCs1 [HalfCar 22, Body 12] real(vehicle.c_s1)
+                = vehicle("vehicle.c_s1", "N.s/m", 2_500.0, "Front suspension damping");
+            var VehicleCs2 [HalfCar 23, Body 13] real(vehicle.c_s2)
+                = vehicle("vehicle.c_s2", "N.s/m", 1_500.0, "Rear suspension damping");
+            var VehicleKt1 [HalfCar 24, Body 14] real(vehicle.k_t1)
+                = vehicle("vehicle.k_t1", "N/m", 90_000.0, "Front tyre stiffness");
+            var VehicleKt2 [HalfCar 25, Body 15] real(vehicle.k_t2)
+                = vehicle("vehicle.k_t2", "N/m", 160_000.0, "Rear tyre stiffness");
+            var VehicleCt1 [HalfCar 26, Body 16] real(vehicle.c_t1)
+                = vehicle("vehicle.c_t1", "N.s/m", 180.0, "Front tyre damping");
+            var VehicleCt2 [HalfCar 27, Body 17] real(vehicle.c_t2)
+                = vehicle("vehicle.c_t2", "N.s/m", 130.0, "Rear tyre damping");
+            var BatteryZ [HalfCar 28, Pack 28] state(battery[0], Z_B)
+                = output("battery.z", "m", MM, "Battery CG vertical displacement from static equilibrium, up positive")
+                    .depending_on(&[Var::BatteryZ]).and_when_bolted(&[Var::ChassisZ, Var::ChassisTheta]).state(STATE_SCALE);
+            var BatteryV [HalfCar 29, Pack 29] state(battery[1], Z_B + N_DOF)
+                = output("battery.v", "m/s", Some("mm/s"), "Battery CG vertical velocity, up positive")
+                    .depending_on(&[Var::BatteryV])
+                    .and_when_bolted(&[Var::ChassisV, Var::ChassisOmega])
+                    .derivative_of(Var::BatteryZ)
+                    .state(STATE_SCALE);
+            var BatteryA [HalfCar 30, Pack 30] output(battery[2])
+                = output("battery.a", "m/s2", None, "Battery CG vertical acceleration (from the equations of motion)")
+                    .depending_on(MECHANICS).derivative_of(Var::BatteryV);
+            var BatteryTheta [HalfCar 31, Pack 31] state(battery[3], THETA_B)
+                = output("battery.theta", "rad", DEG, "Battery pitch angle, nose-down positive")
+                    .depending_on(&[Var::BatteryTheta]).and_when_bolted(&[Var::ChassisTheta]).state(STATE_SCALE);
+            var BatteryOmega [HalfCar 32, Pack 32] state(battery[4], THETA_B + N_DOF)
+                = output("battery.omega", "rad/s", None, "Battery pitch rate, nose-down positive")
+                    .depending_on(&[Var::BatteryOmega])
+                    .and_when_bolted(&[Var::ChassisOmega])
+                    .derivative_of(Var::BatteryTheta)
+                    .state(STATE_SCALE);
+            var ChassisZ [HalfCar 33, Body 20] state(chassis[0], Z_S) input(ChassisZ)
+                = output("chassis.z", "m", MM, "Chassis CG vertical displacement, up positive")
+                    .depending_on(&[Var::ChassisZ]).state(STATE_SCALE);
+            var ChassisV [HalfCar 34, Body 22] state(chassis[1], Z_S + N_DOF) input(ChassisV)
+                = output("chassis.v", "m/s", Some("mm/s"), "Chassis CG vertical velocity, up positive")
+                    .depending_on(&[Var::ChassisV]).derivative_of(Var::ChassisZ).state(STATE_SCALE);
+            var ChassisA [HalfCar 35, Body 24] output(chassis[2])
+                = output("chassis.a", "m/s2", None, "Chassis CG vertical acceleration (from the equations of motion)")
+                    .depending_on(CHASSIS_HEAVE_LOADS).derivative_of(Var::ChassisV);
+            var ChassisTheta [HalfCar 36, Body 21] state(chassis[3], THETA_S) input(ChassisTheta)
+                = output("chassis.theta", "rad", DEG, "Chassis pitch angle, nose-down positive")
+                    .depending_on(&[Var::ChassisTheta]).state(STATE_SCALE);
+            var WheelFrontZ [HalfCar 37, Body 25] state(wheel[0], Z_U1)
+                = output("wheel.front.z", "m", MM, "Front wheel vertical displacement, up positive")
+                    .depending_on(&[Var::WheelFrontZ]).state(STATE_SCALE);
+            var WheelRearZ [HalfCar 38, Body 26] state(wheel[1], Z_U2)
+                = output("wheel.rear.z", "m", MM, "Rear wheel vertical displacement, up positive")
+                    .depending_on(&[Var::WheelRearZ]).state(STATE_SCALE);
+            var RoadFrontHeight [HalfCar 39, Body 27] output(road[0])
+                = output(
+                    "road.front.height",
+                    "m",
+                    MM,
+                    "Road height under the front tyre as the model uses it (the profile, or the extrapolated input)",
+                )
+                    .depending_on(&[Var::RoadFrontZ]);
+            var RoadRearHeight [HalfCar 40, Body 28] output(road[1])
+                = output(
+                    "road.rear.height",
+                    "m",
+                    MM,
+                    "Road height under the rear tyre as the model uses it (0 until the rear tyre reaches the road)",
+                )
+                    .depending_on(&[Var::RoadRearZ]);
+            var MountFrontDeflection [HalfCar 41, Pack 33] output(mount_deflection[0])
+                = output(
+                    "mount.front.deflection",
+                    "m",
+                    MM,
+                    "Front mount deflection: chassis attachment minus battery attachment (0 when bolted)",
+                )
+                    .depending_on(MOUNT_DEFLECTIONS);
+            var MountRearDeflection [HalfCar 42, Pack 34] output(mount_deflection[1])
+                = output(
+                    "mount.rear.deflection",
+                    "m",
+                    MM,
+                    "Rear mount deflection: chassis attachment minus battery attachment (0 when bolted)",
+                )
+                    .depending_on(MOUNT_DEFLECTIONS);
+            var MountFrontDeflectionRate [HalfCar 43, Pack 35] output(mount_deflection_rate[0])
+                = output("mount.front.deflectionRate", "m/s", Some("mm/s"), "Time derivative of the front mount deflection")
+                    .depending_on(MOUNT_RATES);
+            var MountRearDeflectionRate [HalfCar 44, Pack 36] output(mount_deflection_rate[1])
+                = output("mount.rear.deflectionRate", "m/s", Some("mm/s"), "Time derivative of the rear mount deflection")
+                    .depending_on(MOUNT_RATES);
+            var MountFrontForce [HalfCar 45, Pack 37] output(mount_force[0])
+                = output(
+                    "mount.front.force",
+                    "N",
+                    None,
+                    "Front mount force on the battery, upward positive (the bolt reaction when bolted)",
+                )
+                    .depending_on(FRONT_MOUNT_LOAD);
+            var MountRearForce [HalfCar 46, Pack 38] output(mount_force[1])
+                = output(
+                    "mount.rear.force",
+                    "N",
+                    None,
+                    "Rear mount force on the battery, upward positive (the bolt reaction when bolted)",
+                )
+                    .depending_on(REAR_MOUNT_LOAD);
+            var MountFrontCurrent [HalfCar 47, Pack 39] output(mount_current[0])
+                = output("mount.front.current", "A", None, "Coil current of the front mount (0 when bolted)")
+                    .depending_on(&[Var::ControlFrontCoilCurrent]);
+            var MountRearCurrent [HalfCar 48, Pack 40] output(mount_current[1])
+                = output("mount.rear.current", "A", None, "Coil current of the rear mount (0 when bolted)")
+                    .depending_on(&[Var::ControlRearCoilCurrent]);
+            var MountPower [HalfCar 49, Pack 41] output(mount_power)
+                = output("mount.power", "W", None, "Power dissipated by the mounts: n_pad * sum c0 * deflectionRate^2")
+                    .depending_on(MOUNT_POWER_DEPENDS).derivative_of(Var::MountEnergy);
+            var MountEnergy [HalfCar 50, Pack 42] state(mount_energy, ENERGY)
+                = output("mount.energy", "J", None, "Energy dissipated by the mounts since the start")
+                    .depending_on(&[Var::MountEnergy]).state(STATE_SCALE);
+            var ModesFrequency1 [HalfCar 51] mode(0, 0)
+                = mode("modes.frequency[1]", "Hz", FREQUENCY);
+            var ModesFrequency2 [HalfCar 52] mode(0, 1)
+                = mode("modes.frequency[2]", "Hz", FREQUENCY);
+            var ModesFrequency3 [HalfCar 53] mode(0, 2)
+                = mode("modes.frequency[3]", "Hz", FREQUENCY);
+            var ModesFrequency4 [HalfCar 54] mode(0, 3)
+                = mode("modes.frequency[4]", "Hz", FREQUENCY);
+            var ModesFrequency5 [HalfCar 55] mode(0, 4)
+                = mode("modes.frequency[5]", "Hz", FREQUENCY);
+            var ModesFrequency6 [HalfCar 56] mode(0, 5)
+                = mode("modes.frequency[6]", "Hz", FREQUENCY);
+            var ModesDampingRatio1 [HalfCar 57] mode(1, 0)
+                = mode("modes.dampingRatio[1]", "1", DAMPING);
+            var ModesDampingRatio2 [HalfCar 58] mode(1, 1)
+                = mode("modes.dampingRatio[2]", "1", DAMPING);
+            var ModesDampingRatio3 [HalfCar 59] mode(1, 2)
+                = mode("modes.dampingRatio[3]", "1", DAMPING);
+            var ModesDampingRatio4 [HalfCar 60] mode(1, 3)
+                = mode("modes.dampingRatio[4]", "1", DAMPING);
+            var ModesDampingRatio5 [HalfCar 61] mode(1, 4)
+                = mode("modes.dampingRatio[5]", "1", DAMPING);
+            var ModesDampingRatio6 [HalfCar 62] mode(1, 5)
+                = mode("modes.dampingRatio[6]", "1", DAMPING);
+            var RoadSource [HalfCar 63] switch(external_road)
+                = choice("road.source", &ROAD_SOURCE_TYPE, 1, "What drives the tyres: the internal sine or the road.* inputs");
+            var ControlMode [HalfCar 64, Pack 10] choice(control)
+                = choice(
+                    "control.mode",
+                    &CONTROL_MODE_TYPE,
+                    1,
+                    "Source of the coil currents: the parameter current, the semi-active controller, or the inputs",
+                );
+            var ControlLambda [HalfCar 65, Pack 11] real(gains.lambda)
+                = param("control.lambda", "Sliding surface slope lambda_ss: S = battery.v + lambda_ss * battery.z")
+                    .unit("1/s").start(10.0).min(0.0).tunable();
+            var ControlK [HalfCar 66, Pack 12] real(gains.k)
+                = param("control.k", "Surface feedback gain k of U")
+                    .unit("1/s").start(10.0).min(0.0).tunable();
+            var ControlGamma [HalfCar 67, Pack 13] real(gains.gamma)
+                = param("control.Gamma", "Switching gain Gamma of the tanh(S/boundaryLayer) term of U")
+                    .unit("m/s2").start(1.0).min(0.0).tunable();
+            var ControlBoundaryLayer [HalfCar 68, Pack 14] real(gains.boundary_layer)
+                = param("control.boundaryLayer", "Boundary layer phi_bl of the switching term")
+                    .unit("m/s").start(0.01).min(1e-9).tunable();
+            var ControlSigma1 [HalfCar 69, Pack 15] real(gains.sigma1)
+                = param("control.sigma1", "Adaptation rate of rho_hat (rho_hat' = -sigma1*S*U/rho_hat, SI units)")
+                    .unit("s2/(kg2.m2)").start(1e-7).min(0.0).tunable();
+            var ControlSigma2 [HalfCar 70, Pack 16] real(gains.sigma2)
+                = param("control.sigma2", "Adaptation rate of g_hat (g_hat' = sigma2*S*phi, SI units)")
+                    .start(1.0).min(0.0).tunable();
+            var ControlInitialMassRatio [HalfCar 71, Pack 17] real(gains.initial_mass_ratio)
+                = param("control.initialMassRatio", "rho_hat(0) = 1/(initialMassRatio * m_b); rho_hat is kept >= 0.2/m_b")
+                    .unit("1").start(1.2).min(1e-3).tunable();
+            var ControlEpsilonH [HalfCar 72, Pack 18] real(gains.epsilon_h)
+                = param("control.epsilonH", "Smoothing of the on-off law: H(u) = (1 + tanh(u/epsilonH))/2")
+                    .unit("N2").start(1e3).min(1e-12).tunable();
+            var ControlCoilTimeConstant [HalfCar 73, Pack 19] real(gains.coil_time_constant)
+                = param(
+                    "control.coilTimeConstant",
+                    "Coil lag tau_coil: tau_coil * I' = I_cmd - I (semiActive and external modes)",
+                )
+                    .unit("s").start(0.01).min(1e-5).tunable();
+            var RoadFrontZ [HalfCar 74] input(RoadFrontZ)
+                = input(
+                    "road.front.z",
+                    "m",
+                    MM,
+                    "Road height under the front tyre when road.source = external; extrapolated in a step with road.front.v or its derivative",
+                );
+            var RoadRearZ [HalfCar 75] input(RoadRearZ)
+                = input(
+                    "road.rear.z",
+                    "m",
+                    MM,
+                    "Road height under the rear tyre when road.source = external; extrapolated in a step with road.rear.v or its derivative",
+                );
+            var RoadFrontV [HalfCar 76] input(RoadFrontV)
+                = input(
+                    "road.front.v",
+                    "m/s",
+                    Some("mm/s"),
+                    "Vertical velocity of the road under the front tyre when road.source = external",
+                );
+            var RoadRearV [HalfCar 77] input(RoadRearV)
+                = input(
+                    "road.rear.v",
+                    "m/s",
+                    Some("mm/s"),
+                    "Vertical velocity of the road under the rear tyre when road.source = external",
+                );
+            var MountFrontCurrentCommand [HalfCar 78, Pack 24] input(CommandFront)
+                = input(
+                    "mount.front.currentCommand",
+                    "A",
+                    None,
+                    "Commanded coil current of the front mount when control.mode = external; clamped to [0, 2] A",
+                );
+            var MountRearCurrentCommand [HalfCar 79, Pack 25] input(CommandRear)
+                = input(
+                    "mount.rear.currentCommand",
+                    "A",
+                    None,
+                    "Commanded coil current of the rear mount when control.mode = external; clamped to [0, 2] A",
+                );
+            var ChassisOmega [HalfCar 80, Body 23] state(chassis[4], THETA_S + N_DOF) input(ChassisOmega)
+                = output("chassis.omega", "rad/s", None, "Chassis pitch rate, nose-down positive")
+                    .depending_on(&[Var::ChassisOmega]).derivative_of(Var::ChassisTheta).state(STATE_SCALE);
+            var ControlSurface [HalfCar 81, Pack 43] output(control[0])
+                = output("control.surface", "m/s", None, "Sliding surface S = battery.v + lambda_ss * battery.z")
+                    .depending_on(SURFACE).and_when_bolted(CHASSIS_MOTION);
+            var ControlForceDemand [HalfCar 82, Pack 44] output(control[1])
+                = output(
+                    "control.forceDemand",
+                    "N",
+                    None,
+                    "Total mount force on the battery the controller asks for, F_c = -U/rho_hat (0 unless semiActive)",
+                )
+                    .depending_on(FORCE_DEMAND).and_when_bolted(CHASSIS_MOTION);
+            var ControlFrontCurrentCommand [HalfCar 83, Pack 45] output(current_command[0])
+                = output(
+                    "control.front.currentCommand",
+                    "A",
+                    None,
+                    "Current commanded to the front coil: I_max*H((F_c/2 - F_1)*F_1) when semiActive, the clamped input when external, current when passive",
+                )
+                    .depending_on(FRONT_COMMAND);
+            var ControlRearCurrentCommand [HalfCar 84, Pack 46] output(current_command[1])
+                = output(
+                    "control.rear.currentCommand",
+                    "A",
+                    None,
+                    "Current commanded to the rear coil (as control.front.currentCommand)",
+                )
+                    .depending_on(REAR_COMMAND);
+            var WheelFrontV [HalfCar 85, Body 29] state(wheel[2], Z_U1 + N_DOF)
+                = output("wheel.front.v", "m/s", Some("mm/s"), "Front wheel vertical velocity, up positive")
+                    .depending_on(&[Var::WheelFrontV]).derivative_of(Var::WheelFrontZ).state(STATE_SCALE);
+            var WheelRearV [HalfCar 86, Body 30] state(wheel[3], Z_U2 + N_DOF)
+                = output("wheel.rear.v", "m/s", Some("mm/s"), "Rear wheel vertical velocity, up positive")
+                    .depending_on(&[Var::WheelRearV]).derivative_of(Var::WheelRearZ).state(STATE_SCALE);
+            var WheelFrontA [HalfCar 87, Body 31] output(wheel[4])
+                = output(
+                    "wheel.front.a",
+                    "m/s2",
+                    None,
+                    "Front wheel vertical acceleration (from the equations of motion; jumps where the road's slope does)",
+                )
+                    .depending_on(FRONT_WHEEL_ACCELERATION).derivative_of(Var::WheelFrontV);
+            var WheelRearA [HalfCar 88, Body 32] output(wheel[5])
+                = output(
+                    "wheel.rear.a",
+                    "m/s2",
+                    None,
+                    "Rear wheel vertical acceleration (from the equations of motion; jumps when the rear tyre reaches the sine)",
+                )
+                    .depending_on(REAR_WHEEL_ACCELERATION).derivative_of(Var::WheelRearV);
+            var ChassisAlpha [HalfCar 89, Body 33] output(chassis[5])
+                = output(
+                    "chassis.alpha",
+                    "rad/s2",
+                    None,
+                    "Chassis pitch acceleration, nose-down positive (from the equations of motion)",
+                )
+                    .depending_on(CHASSIS_PITCH_LOADS).derivative_of(Var::ChassisOmega);
+            var BatteryAlpha [HalfCar 90, Pack 47] output(battery[5])
+                = output(
+                    "battery.alpha",
+                    "rad/s2",
+                    None,
+                    "Battery pitch acceleration, nose-down positive (from the equations of motion)",
+                )
+                    .depending_on(MECHANICS).derivative_of(Var::BatteryOmega);
+            var ControlRhoHat [HalfCar 91, Pack 48] state(controller[0], RHO_HAT)
+                = local(
+                    "control.rhoHat",
+                    "1/kg",
+                    "Controller estimate rho_hat of 1/m_b; starts at 1/(initialMassRatio*m_b), kept >= 0.2/m_b; frozen unless semiActive",
+                )
+                    .depending_on(&[Var::ControlRhoHat]).state(STATE_SCALE);
+            var ControlGHat1 [HalfCar 92, Pack 49] state(controller[1], G_HAT)
+                = local(
+                    "control.gHat[1]",
+                    "1/s",
+                    "Controller estimate g_hat, weight of battery.v in U; starts at 0; frozen unless semiActive",
+                )
+                    .depending_on(&[Var::ControlGHat1]).state(STATE_SCALE);
+            var ControlGHat2 [HalfCar 93, Pack 50] state(controller[2], G_HAT + 1)
+                = local(
+                    "control.gHat[2]",
+                    "m/(s.rad)",
+                    "Controller estimate g_hat, weight of battery.omega in U; starts at 0; frozen unless semiActive",
+                )
+                    .depending_on(&[Var::ControlGHat2]).state(STATE_SCALE);
+            var ControlGHat3 [HalfCar 94, Pack 51] state(controller[3], G_HAT + 2)
+                = local(
+                    "control.gHat[3]",
+                    "1/s2",
+                    "Controller estimate g_hat, weight of battery.z in U; starts at 0; frozen unless semiActive",
+                )
+                    .depending_on(&[Var::ControlGHat3]).state(STATE_SCALE);
+            var ControlGHat4 [HalfCar 95, Pack 52] state(controller[4], G_HAT + 3)
+                = local(
+                    "control.gHat[4]",
+                    "m/(s2.rad)",
+                    "Controller estimate g_hat, weight of battery.theta in U; starts at 0; frozen unless semiActive",
+                )
+                    .depending_on(&[Var::ControlGHat4]).state(STATE_SCALE);
+            var ControlFrontCoilCurrent [HalfCar 96, Pack 53] state(controller[5], COIL[0])
+                = local(
+                    "control.front.coilCurrent",
+                    "A",
+                    "State of the front coil's lag tau_coil*I' = I_cmd - I (semiActive, external); starts at 2 A, frozen when passive",
+                )
+                    .depending_on(&[Var::ControlFrontCoilCurrent]).state(STATE_SCALE);
+            var ControlRearCoilCurrent [HalfCar 97, Pack 54] state(controller[6], COIL[1])
+                = local(
+                    "control.rear.coilCurrent",
+                    "A",
+                    "State of the rear coil's lag tau_coil*I' = I_cmd - I (semiActive, external); starts at 2 A, frozen when passive",
+                )
+                    .depending_on(&[Var::ControlRearCoilCurrent]).state(STATE_SCALE);
+            var DerControlRhoHat [HalfCar 98, Pack 55] rate(controller_rates[0])
+                = local(
+                    "der(control.rhoHat)",
+                    "1/(kg.s)",
+                    "rho_hat' = -sigma1*S*U/rho_hat (0 at the floor when it would go lower, and unless semiActive)",
+                )
+                    .depending_on(FORCE_DEMAND).derivative_of(Var::ControlRhoHat).and_when_bolted(CHASSIS_MOTION);
+            var DerControlGHat1 [HalfCar 99, Pack 56] rate(controller_rates[1])
+                = local("der(control.gHat[1])", "1/s2", "g_hat_1' = sigma2*S*battery.v (0 unless semiActive)")
+                    .depending_on(G_HAT_RATE_V).derivative_of(Var::ControlGHat1).and_when_bolted(CHASSIS_MOTION);
+            var DerControlGHat2 [HalfCar 100, Pack 57] rate(controller_rates[2])
+                = local("der(control.gHat[2])", "m/(s2.rad)", "g_hat_2' = sigma2*S*battery.omega (0 unless semiActive)")
+                    .depending_on(G_HAT_RATE_OMEGA).derivative_of(Var::ControlGHat2).and_when_bolted(CHASSIS_MOTION);
+            var DerControlGHat3 [HalfCar 101, Pack 58] rate(controller_rates[3])
+                = local("der(control.gHat[3])", "1/s3", "g_hat_3' = sigma2*S*battery.z (0 unless semiActive)")
+                    .depending_on(G_HAT_RATE_V).derivative_of(Var::ControlGHat3).and_when_bolted(CHASSIS_MOTION);
+            var DerControlGHat4 [HalfCar 102, Pack 59] rate(controller_rates[4])
+                = local("der(control.gHat[4])", "m/(s3.rad)", "g_hat_4' = sigma2*S*battery.theta (0 unless semiActive)")
+                    .depending_on(G_HAT_RATE_THETA).derivative_of(Var::ControlGHat4).and_when_bolted(CHASSIS_MOTION);
+            var DerControlFrontCoilCurrent [HalfCar 103, Pack 60] rate(controller_rates[5])
+                = local(
+                    "der(control.front.coilCurrent)",
+                    "A/s",
+                    "(control.front.currentCommand - control.front.coilCurrent)/tau_coil (0 when passive)",
+                )
+                    .depending_on(FRONT_COIL_RATE).derivative_of(Var::ControlFrontCoilCurrent);
+            var DerControlRearCoilCurrent [HalfCar 104, Pack 61] rate(controller_rates[6])
+                = local(
+                    "der(control.rear.coilCurrent)",
+                    "A/s",
+                    "(control.rear.currentCommand - control.rear.coilCurrent)/tau_coil (0 when passive)",
+                )
+                    .depending_on(REAR_COIL_RATE).derivative_of(Var::ControlRearCoilCurrent);
+            var RoadProfile [HalfCar 105, Body 34] choice(road_profile)
+                = choice(
+                    "road.profile",
+                    &ROAD_PROFILE_TYPE,
+                    1,
+                    "Profile of the internal road: the sine, an ISO 8608 random road or a bump; each starts flat at the tyre's start",
+                );
+            var RoadIsoClass [HalfCar 106, Body 35] integer(iso_class)
+                = choice(
+                    "road.iso.class",
+                    &ISO_CLASS_TYPE,
+                    3,
+                    "ISO 8608 class A-H of the random road (road.profile = iso8608), or custom for road.iso.Gd0",
+                );
+            var RoadIsoGd0 [HalfCar 107, Body 36] real(iso_gd0)
+                = param("road.iso.Gd0", "G_d(n0), displacement PSD at n0 = 0.1 cycles/m, when road.iso.class = custom")
+                    .unit("m3").display("cm3").start(256e-6).min(0.0);
+            var RoadIsoWaviness [HalfCar 108, Body 37] real(iso_waviness)
+                = param("road.iso.waviness", "Waviness w of G_d(n) = G_d(n0) (n/n0)^-w (ISO 8608: 2)")
+                    .unit("1").start(2.0).min(0.0).max(5.0);
+            var RoadIsoNMin [HalfCar 109, Body 38] real(iso_n_min)
+                = param("road.iso.nMin", "Lowest spatial frequency of the random road [cycles/m] (ISO 8608's tables: 0.011)")
+                    .unit("1/m").start(0.011).min(1e-4).max(100.0);
+            var RoadIsoNMax [HalfCar 110, Body 39] real(iso_n_max)
+                = param(
+                    "road.iso.nMax",
+                    "Highest spatial frequency of the random road [cycles/m] (ISO 8608's tables: 2.83); at most 2^20 nMin",
+                )
+                    .unit("1/m").start(2.83).min(1e-4).max(100.0);
+            var RoadIsoSeed [HalfCar 111, Body 40] integer(iso_seed)
+                = integer(
+                    "road.iso.seed",
+                    "Seed of the random phases (SplitMix64): the same seed and band give the same road on every platform",
+                )
+                    .start(1.0).min(0.0).max(2_147_483_647.0);
+            var RoadBumpHeight [HalfCar 112, Body 41] real(bump_height)
+                = param("road.bump.height", "Height h of the bump (road.profile = bump); negative for a pothole")
+                    .unit("m").display("mm").start(0.1).min(-1.0).max(1.0);
+            var RoadBumpLength [HalfCar 113, Body 42] real(bump_length)
+                = param("road.bump.length", "Length l of the bump along the road")
+                    .unit("m").start(0.5).min(1e-3);
+            var RoadBumpPosition [HalfCar 114, Body 43] real(bump_position)
+                = param("road.bump.position", "Distance from the front tyre's start to the start of the bump")
+                    .unit("m").start(5.0).min(0.0);
+            var RoadBumpShape [HalfCar 115, Body 44] choice(bump_shape)
+                = choice("road.bump.shape", &BUMP_SHAPE_TYPE, 1, "Profile of the bump: half-sine or cosine (1 - cos)/2");
+            var RoadFrontHeightRate [HalfCar 116, Body 45] output(road_rate[0])
+                = output(
+                    "road.front.heightRate",
+                    "m/s",
+                    Some("mm/s"),
+                    "Time derivative of road.front.height: the road velocity in the front tyre's damping force",
+                )
+                    .depending_on(&[Var::RoadFrontV]);
+            var RoadRearHeightRate [HalfCar 117, Body 46] output(road_rate[1])
+                = output(
+                    "road.rear.heightRate",
+                    "m/s",
+                    Some("mm/s"),
+                    "Time derivative of road.rear.height: the road velocity in the rear tyre's damping force",
+                )
+                    .depending_on(&[Var::RoadRearV]);
+            var PackForce [Pack 26] output(pack[0]) input(PackForce)
+                = output(
+                    "pack.force",
+                    "N",
+                    None,
+                    "Force of the pack on the chassis, upward positive: -(mount.front.force + mount.rear.force)",
+                )
+                    .depending_on(MOUNT_FORCES);
+            var PackMoment [Pack 27] output(pack[1]) input(PackMoment)
+                = output(
+                    "pack.moment",
+                    "N.m",
+                    None,
+                    "Moment of the pack on the chassis about its CG, nose-down positive: -r_f*F_1 - r_r*F_2",
+                )
+                    .depending_on(MOUNT_FORCES);
+            view ChassisZ [Pack 20]
+                = input(
+                    "chassis.z",
+                    "m",
+                    MM,
+                    "Chassis CG vertical displacement, up positive; extrapolated in a step with chassis.v or its derivative",
+                );
+            view ChassisV [Pack 22]
+                = input("chassis.v", "m/s", Some("mm/s"), "Chassis CG vertical velocity, up positive");
+            view ChassisTheta [Pack 21]
+                = input(
+                    "chassis.theta",
+                    "rad",
+                    DEG,
+                    "Chassis pitch angle, nose-down positive; extrapolated in a step with chassis.omega or its derivative",
+                );
+            view ChassisOmega [Pack 23]
+                = input("chassis.omega", "rad/s", None, "Chassis pitch rate, nose-down positive");
+            view PackForce [Body 18]
+                = input(
+                    "pack.force",
+                    "N",
+                    None,
+                    "Force of the battery pack on the chassis, upward positive (MRBDPack's pack.force)",
+                );
+            view PackMoment [Body 19]
+                = input(
+                    "pack.moment",
+                    "N.m",
+                    None,
+                    "Moment of the battery pack on the chassis about its CG, nose-down positive (MRBDPack's pack.moment)",
+                );
+        }
+    };
+}
