@@ -30,7 +30,7 @@
 //! The list is a macro so that both crates read the same entries: the table
 //! (src/variables.rs) and the FMU binary's accessors (fmu-src/src/binding.rs) are
 //! written from it by a callback macro each. The tables are checked at compile
-//! time (value references unique, complete, in declaration order for MRBDHalfCar),
+//! time (value references unique and complete in each FMU),
 //! and the accessors' matches are exhaustive over [`crate::Var`].
 
 /// Calls `$callback! { entries }` with every declaration (see the module docs).

@@ -523,14 +523,14 @@ mod tests {
         // The half-car: time, and its rows with 2 * 5 array elements folded away.
         let half_car = &crate::HALF_CAR;
         assert_eq!(variables(half_car).count(), 1 + half_car.variables.len() - 10);
-        let frequency = lookup(half_car, Var::ModesFrequency1 as u32);
+        let frequency = lookup(half_car, half_car.vr(Var::ModesFrequency1).unwrap());
         assert_eq!(frequency.map(|v| (v.rows(), v.dimension)), Some((51..57, Some(6))));
         assert_eq!(
-            lookup(half_car, Var::Mount as u32).map(|v| v.fmi3_type.accessor()),
+            lookup(half_car, half_car.vr(Var::Mount).unwrap()).map(|v| v.fmi3_type.accessor()),
             Some("Int64")
         );
         assert_eq!(
-            lookup(half_car, Var::MreNPad as u32).map(|v| v.fmi3_type.accessor()),
+            lookup(half_car, half_car.vr(Var::MreNPad).unwrap()).map(|v| v.fmi3_type.accessor()),
             Some("Int32")
         );
     }

@@ -712,9 +712,9 @@ macro_rules! declare_rows {
         $( var $var:ident [$($model:ident $vr:literal),+] $($bind:ident $bind_args:tt)* = $row:expr; )*
         $( view $view:ident [$($view_model:ident $view_vr:literal),+] = $view_row:expr; )*
     ) => {
-        /// Identifies a quantity of the model, in declaration order (src/declarations.rs):
-        /// for MRBDHalfCar the discriminant is the value reference. The same quantity can
-        /// be an output of one FMU and an input of another (the chassis motion).
+        /// Identifies a quantity of the model, in declaration order (src/declarations.rs).
+        /// The same quantity can be an output of one FMU and an input of another (the
+        /// chassis motion); each FMU gives it its own value reference.
         #[repr(u32)]
         #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
         pub enum Var {
@@ -750,8 +750,7 @@ const fn row_count(model: ModelKind) -> usize {
 }
 
 /// The table of `model` in value-reference order. Evaluated at compile time:
-/// a value reference declared twice, out of range, or missing fails the build,
-/// and so does an MRBDHalfCar row out of declaration order.
+/// a value reference declared twice, out of range, or missing fails the build.
 const fn table<const N: usize>(model: ModelKind) -> [Variable; N] {
     let mut rows = [param("", ""); N];
     let mut filled = [false; N];
@@ -761,10 +760,6 @@ const fn table<const N: usize>(model: ModelKind) -> [Variable; N] {
             let vr = vr as usize;
             assert!(vr < N, "a value reference is beyond the table's end");
             assert!(!filled[vr], "two rows have the same value reference");
-            assert!(
-                !matches!(model, ModelKind::HalfCar) || DECLARED[i].row.var as usize == vr,
-                "an MRBDHalfCar value reference differs from its declaration order"
-            );
             rows[vr] = DECLARED[i].row;
             filled[vr] = true;
         }
@@ -796,12 +791,21 @@ mod tests {
     const TABLES: [&[Variable]; 3] = [HALF_CAR_VARIABLES, PACK_VARIABLES, BODY_VARIABLES];
 
     #[test]
-    fn the_half_car_lists_quantities_in_declaration_order() {
-        // Value references of MRBDHalfCar stay those of earlier releases.
-        for (i, v) in HALF_CAR_VARIABLES.iter().enumerate() {
-            assert_eq!(v.var as usize, i, "{} is out of place", v.name);
+    fn released_value_references_never_change() {
+        // Every variable of a released interface keeps its value reference and name
+        // (released-value-references.txt: FMU, value reference, name); new variables
+        // take new value references.
+        let released = include_str!("../released-value-references.txt");
+        let mut n = 0;
+        for line in released.lines().filter(|l| !l.starts_with('#') && !l.is_empty()) {
+            let fields: Vec<&str> = line.split_whitespace().collect();
+            let [identifier, vr, name] = fields[..] else { panic!("malformed line {line:?}") };
+            let model = crate::MODELS.iter().find(|m| m.identifier == identifier).unwrap();
+            let vr: u32 = vr.parse().unwrap();
+            assert_eq!(model.variable(vr).map(|v| v.name), Some(name), "{identifier} value reference {vr}");
+            n += 1;
         }
-        assert_eq!(HALF_CAR_VARIABLES.len(), Var::PackForce as usize);
+        assert!(n >= 227, "released-value-references.txt lost lines ({n})");
     }
 
     #[test]
