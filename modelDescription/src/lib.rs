@@ -24,5 +24,6 @@ pub use interface::{
     MODEL_IDENTIFIER, PACK,
 };
 pub use variables::{
-    find_by_name, variable, Causality, Declared, DECLARED, Initial, Var, VarType, Variability, Variable, ENUMERATIONS, VARIABLES,
+    find_by_name, variable, Causality, Declared, Initial, Var, VarType, Variability, Variable, DECLARED, ENUMERATIONS,
+    VARIABLES,
 };

@@ -184,7 +184,6 @@ pub const ENUMERATIONS: &[&Enumeration] = &[
     &BUMP_SHAPE_TYPE,
 ];
 
-
 impl Var {
     /// The positions that can be inputs extrapolated by a velocity input.
     pub const ALL_POSITIONS: [Var; 4] = [Var::RoadFrontZ, Var::RoadRearZ, Var::ChassisZ, Var::ChassisTheta];
@@ -201,7 +200,6 @@ impl Var {
         }
     }
 }
-
 
 #[derive(Debug, Clone, Copy)]
 pub struct Variable {
@@ -685,7 +683,6 @@ const REAR_WHEEL_ACCELERATION: &[Var] = &[
     Var::RoadRearV,
 ];
 
-
 /// A declared row with the value reference it has in each FMU
 /// (indexed by [`ModelKind`]; `None` where the FMU does not have it).
 #[derive(Debug, Clone, Copy)]
@@ -799,10 +796,16 @@ mod tests {
         let mut n = 0;
         for line in released.lines().filter(|l| !l.starts_with('#') && !l.is_empty()) {
             let fields: Vec<&str> = line.split_whitespace().collect();
-            let [identifier, vr, name] = fields[..] else { panic!("malformed line {line:?}") };
+            let [identifier, vr, name] = fields[..] else {
+                panic!("malformed line {line:?}")
+            };
             let model = crate::MODELS.iter().find(|m| m.identifier == identifier).unwrap();
             let vr: u32 = vr.parse().unwrap();
-            assert_eq!(model.variable(vr).map(|v| v.name), Some(name), "{identifier} value reference {vr}");
+            assert_eq!(
+                model.variable(vr).map(|v| v.name),
+                Some(name),
+                "{identifier} value reference {vr}"
+            );
             n += 1;
         }
         assert!(n >= 227, "released-value-references.txt lost lines ({n})");
