@@ -198,9 +198,14 @@ pub fn lookup(model: &ModelInterface, vr: u32) -> Option<Fmi3Variable> {
 }
 
 /// The FMI 3.0 variables in `<ModelVariables>` order: `time`, then the
-/// table's rows in table order with each array in place of its elements.
+/// table's rows in listing order (crate::listing: every state before its
+/// derivative) with each array in place of its elements.
 pub fn variables(model: &ModelInterface) -> impl Iterator<Item = Fmi3Variable> + '_ {
-    std::iter::once(time()).chain((0..model.variables.len()).filter_map(move |row| lookup(model, row as u32)))
+    std::iter::once(time()).chain(
+        crate::listing::listing_order(model)
+            .into_iter()
+            .filter_map(move |row| lookup(model, row as u32)),
+    )
 }
 
 /// The FMI 3.0 value reference of the variable that holds table row `row`
@@ -646,12 +651,10 @@ mod tests {
     fn model_structure_lists_have_the_fmi2_members() {
         for model in MODELS {
             let outputs: Vec<u32> = outputs(model).map(|v| v.value_reference).collect();
-            let fmi2_outputs: Vec<u32> = model
-                .variables
-                .iter()
-                .enumerate()
-                .filter(|(_, r)| r.causality == Causality::Output)
-                .map(|(i, _)| i as u32)
+            let fmi2_outputs: Vec<u32> = crate::listing::listing_order(model)
+                .into_iter()
+                .filter(|&row| model.variables[row].causality == Causality::Output)
+                .map(|row| row as u32)
                 .collect();
             assert_eq!(outputs, fmi2_outputs, "no output is an array");
             let derivatives: Vec<u32> = state_derivatives(model).map(|v| v.value_reference).collect();

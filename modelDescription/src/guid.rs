@@ -79,6 +79,8 @@ fn interface_text(model: &ModelInterface) -> String {
     for v in model.variables {
         text.push_str(&format!("{v:?}\n"));
     }
+    // The ScalarVariable indices an importer sees follow the listing order.
+    text.push_str(&format!("listed {:?}\n", crate::listing::listing_order(model)));
     shared_text(&mut text);
     text
 }

@@ -11,6 +11,7 @@
 pub mod fmi3;
 pub mod guid;
 pub mod interface;
+pub mod listing;
 pub mod mre_optimized;
 pub mod units;
 pub mod variables;

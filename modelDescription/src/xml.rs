@@ -2,10 +2,17 @@
 //! FMI 3.0 writer ([`fmi3`]) shares its units, log categories, default
 //! experiment and attribute values. The serde types mirror the XML schema;
 //! attributes carry serde's `@` prefix.
+//!
+//! `<ModelVariables>` lists the rows in the order of [`crate::listing`]:
+//! every state before its derivative, value references unchanged. The
+//! ScalarVariable indices of `<ModelStructure>` and of `derivative` are
+//! positions in that listing ([`crate::listing::positions`]), not value
+//! reference + 1.
 
 pub mod fmi3;
 
 use crate::interface::{ModelInterface, DEFAULT_EXPERIMENT, LOG_CATEGORIES};
+use crate::listing;
 use crate::units::UNITS;
 use crate::variables::{Causality, Initial, VarType, Variability, Variable, ENUMERATIONS};
 use serde::Serialize;
@@ -319,14 +326,14 @@ fn as_int(x: Option<f64>) -> Option<i32> {
     x.map(|v| v as i32)
 }
 
-fn scalar_variable(model: &ModelInterface, vr: usize, v: &Variable) -> ScalarVariable {
+fn scalar_variable(model: &ModelInterface, index: &[usize], vr: usize, v: &Variable) -> ScalarVariable {
     let (mut real, mut integer, mut enumeration) = (None, None, None);
     match v.var_type {
         VarType::Real => {
             let derivative = v
                 .derivative
                 .and_then(|state| model.vr(state))
-                .map(|state| state as usize + 1);
+                .and_then(|state| index.get(state as usize).copied());
             real = Some(RealXml {
                 unit: v.unit,
                 display_unit: v.display_unit,
@@ -364,38 +371,49 @@ fn scalar_variable(model: &ModelInterface, vr: usize, v: &Variable) -> ScalarVar
     }
 }
 
-/// The ScalarVariable indices (value reference + 1) of `vars`, as the attribute's list.
-fn index_list<'a>(model: &ModelInterface, vars: impl Iterator<Item = &'a Variable>) -> String {
-    let indices: Vec<String> = vars
+/// The ScalarVariable indices of `vars` (positions in the listing), ascending, as the attribute's list.
+fn index_list<'a>(model: &ModelInterface, index: &[usize], vars: impl Iterator<Item = &'a Variable>) -> String {
+    let mut indices: Vec<usize> = vars
         .filter_map(|v| model.vr(v.var))
-        .map(|vr| (vr + 1).to_string())
+        .filter_map(|vr| index.get(vr as usize).copied())
         .collect();
-    indices.join(" ")
+    indices.sort_unstable();
+    indices.iter().map(usize::to_string).collect::<Vec<_>>().join(" ")
 }
 
 fn model_structure(model: &ModelInterface) -> ModelStructure {
+    let index = listing::positions(model);
     let unknown = |v: &Variable, dependencies: String| UnknownXml {
-        index: model.vr(v.var).map_or(0, |vr| vr as usize + 1),
+        index: model
+            .vr(v.var)
+            .and_then(|vr| index.get(vr as usize).copied())
+            .unwrap_or(0),
         dependencies,
     };
-    let outputs = model
-        .variables
+    // Outputs and initial unknowns in listing order (ascending index, as FMI 2.0
+    // requires of <InitialUnknowns>); derivatives in the state vector's order.
+    let listed: Vec<&Variable> = listing::listing_order(model)
+        .into_iter()
+        .filter_map(|row| model.variables.get(row))
+        .collect();
+    let outputs = listed
         .iter()
+        .copied()
         .filter(|v| v.causality == Causality::Output)
-        .map(|v| unknown(v, index_list(model, model.knowns(v))))
+        .map(|v| unknown(v, index_list(model, &index, model.knowns(v))))
         .collect();
     let derivatives = model
         .states()
-        .map(|(_, d)| unknown(d, index_list(model, model.knowns(d))))
+        .map(|(_, d)| unknown(d, index_list(model, &index, model.knowns(d))))
         .collect();
     // Every output, calculated parameter, state and derivative is
     // initial="calculated": all are initial unknowns. At initialisation they
     // depend on the inputs they feed through from and on the parameters.
-    let initial_unknowns = model
-        .variables
+    let initial_unknowns = listed
         .iter()
+        .copied()
         .filter(|v| model.is_initial_unknown(v))
-        .map(|v| unknown(v, index_list(model, model.initial_knowns(v))))
+        .map(|v| unknown(v, index_list(model, &index, model.initial_knowns(v))))
         .collect();
     ModelStructure {
         outputs: Unknowns { unknowns: outputs },
@@ -529,15 +547,19 @@ fn model_description(model: &ModelInterface, guid: String, generation_date_and_t
         },
         log_categories: log_categories(str::to_string),
         default_experiment: default_experiment(),
-        model_variables: ModelVariables {
-            variables: model
-                .variables
-                .iter()
-                .enumerate()
-                .map(|(vr, v)| scalar_variable(model, vr, v))
-                .collect(),
-        },
+        model_variables: model_variables(model),
         model_structure: model_structure(model),
+    }
+}
+
+/// The rows in listing order, each with its value reference.
+fn model_variables(model: &ModelInterface) -> ModelVariables {
+    let index = listing::positions(model);
+    ModelVariables {
+        variables: listing::listing_order(model)
+            .into_iter()
+            .filter_map(|vr| model.variables.get(vr).map(|v| scalar_variable(model, &index, vr, v)))
+            .collect(),
     }
 }
 
@@ -591,7 +613,12 @@ mod tests {
     fn the_pack_declares_what_its_outputs_depend_on() -> Result<(), quick_xml::SeError> {
         let pack = &crate::PACK;
         let xml = model_description_xml(pack, "2026-01-01T00:00:00Z")?;
-        let idx = |name| pack.find(name).and_then(|v| pack.vr(v.var)).map_or(0, |vr| vr + 1);
+        let index = listing::positions(pack);
+        let idx = |name| {
+            pack.find(name)
+                .and_then(|v| pack.vr(v.var))
+                .map_or(0, |vr| index[vr as usize] as u32)
+        };
         // The force on the chassis: the chassis motion (inputs) and the battery's states, not the commands.
         let force = dependencies_of(&xml, "Outputs", idx("pack.force"));
         for name in [

@@ -212,11 +212,11 @@ fn model_structure_follows_the_view_and_references_declared_variables() {
         let s = &doc.structure;
         let table = |v: &Unknown| model.variable(v.vr).unwrap();
         let outputs: Vec<u32> = s.outputs.iter().map(|u| u.vr).collect();
-        let expected: Vec<u32> = model
-            .variables
-            .iter()
-            .filter(|r| r.causality == Causality::Output)
-            .filter_map(|r| model.vr(r.var))
+        // In <ModelVariables> order (crate::listing).
+        let expected: Vec<u32> = crate::listing::listing_order(model)
+            .into_iter()
+            .filter(|&row| model.variables[row].causality == Causality::Output)
+            .map(|row| row as u32)
             .collect();
         assert_eq!(outputs, expected, "{}: every output once", model.identifier);
         let derivatives: Vec<u32> = s.derivatives.iter().map(|u| u.vr).collect();
