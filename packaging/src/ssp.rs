@@ -5,7 +5,8 @@
 //! OMSimulator's fixed-step master); `MRBDSystemME.ssp` as Model Exchange FMUs
 //! that OMSimulator integrates as one ODE. Each holds `SystemStructure.ssd` at
 //! its root and both FMUs under `resources/`; OMSimulator's system type and
-//! solver ride in its vendor annotation (`oms_annotation`).
+//! solver, and its own experiment settings next to `ssd:DefaultExperiment`,
+//! ride in its vendor annotation (`oms_annotation`).
 
 mod fmu_interface;
 mod oms_annotation;
@@ -194,6 +195,9 @@ fn system_structure(
         ssd::DefaultExperiment {
             start_time: experiment.start_time,
             stop_time: experiment.stop_time,
+            annotations: ssd::Annotations {
+                annotations: vec![oms_annotation::Annotation::default_experiment(file.name)],
+            },
         },
     );
     ssd::to_xml(&document)

@@ -14,6 +14,18 @@
 //! `ssc:` and `oms:`, and it keeps the system type only if `description`
 //! names the solver. The attributes are those `schema/oms.xsd` requires, as
 //! xs:decimal numbers (no exponent).
+//!
+//! The same annotation under `ssd:DefaultExperiment` is where OMSimulator
+//! keeps its own experiment settings (Model::importFromSnapshot, SSP 1.0 and
+//! 2.0): `oms:SimulationInformation` with the attributes `resultFile`,
+//! `loggingInterval`, `bufferSize` and `signalFilter` (all optional in
+//! oms.xsd). A DefaultExperiment without it loads, but with the warning
+//! "Wrong/deprecated content detected but successfully loaded". It reads a
+//! missing attribute as empty or zero rather than as its default, so the
+//! annotation carries OMSimulator's own defaults: result file
+//! `<system name>_res.mat`, logging interval 0 (every step), buffer size 10;
+//! no signal filter (every signal is recorded), as OMSimulator writes it
+//! for a model without one.
 
 use serde::Serialize;
 
@@ -57,9 +69,16 @@ struct OmsAnnotations {
     simulation_information: SimulationInformation,
 }
 
-// oms.xsd's order: VariableStepSolver, then FixedStepMaster; one of them here.
+// oms.xsd's order: VariableStepSolver, then FixedStepMaster; one of them under
+// ssd:System, none and the experiment's attributes under ssd:DefaultExperiment.
 #[derive(Serialize)]
 struct SimulationInformation {
+    #[serde(rename = "@resultFile", skip_serializing_if = "Option::is_none")]
+    result_file: Option<String>,
+    #[serde(rename = "@loggingInterval", skip_serializing_if = "Option::is_none")]
+    logging_interval: Option<String>,
+    #[serde(rename = "@bufferSize", skip_serializing_if = "Option::is_none")]
+    buffer_size: Option<u32>,
     #[serde(rename = "oms:VariableStepSolver", skip_serializing_if = "Option::is_none")]
     variable_step_solver: Option<VariableStepSolver>,
     #[serde(rename = "oms:FixedStepMaster", skip_serializing_if = "Option::is_none")]
@@ -96,36 +115,23 @@ fn decimal(x: f64) -> String {
     format!("{x}")
 }
 
+impl SimulationInformation {
+    fn solver(variable_step_solver: Option<VariableStepSolver>, fixed_step_master: Option<FixedStepMaster>) -> Self {
+        Self {
+            result_file: None,
+            logging_interval: None,
+            buffer_size: None,
+            variable_step_solver,
+            fixed_step_master,
+        }
+    }
+}
+
+/// OMSimulator's defaults (Model.h): its buffer of result rows.
+const BUFFER_SIZE: u32 = 10;
+
 impl Annotation {
-    pub fn new(master: Master) -> Self {
-        let simulation_information = match master {
-            Master::FixedStep {
-                step_size,
-                relative_tolerance,
-            } => SimulationInformation {
-                variable_step_solver: None,
-                fixed_step_master: Some(FixedStepMaster {
-                    description: "oms-ma",
-                    step_size: decimal(step_size),
-                    relative_tolerance: decimal(relative_tolerance),
-                }),
-            },
-            Master::Cvode {
-                relative_tolerance,
-                minimum_step_size,
-                maximum_step_size,
-                initial_step_size,
-            } => SimulationInformation {
-                variable_step_solver: Some(VariableStepSolver {
-                    description: "cvode",
-                    relative_tolerance: decimal(relative_tolerance),
-                    minimum_step_size: decimal(minimum_step_size),
-                    maximum_step_size: decimal(maximum_step_size),
-                    initial_step_size: decimal(initial_step_size),
-                }),
-                fixed_step_master: None,
-            },
-        };
+    fn of(simulation_information: SimulationInformation) -> Self {
         Annotation {
             kind: ANNOTATION_TYPE,
             content: OmsAnnotations {
@@ -133,5 +139,49 @@ impl Annotation {
                 simulation_information,
             },
         }
+    }
+
+    /// The annotation of `ssd:System`: system type and solver.
+    pub fn new(master: Master) -> Self {
+        Self::of(match master {
+            Master::FixedStep {
+                step_size,
+                relative_tolerance,
+            } => SimulationInformation::solver(
+                None,
+                Some(FixedStepMaster {
+                    description: "oms-ma",
+                    step_size: decimal(step_size),
+                    relative_tolerance: decimal(relative_tolerance),
+                }),
+            ),
+            Master::Cvode {
+                relative_tolerance,
+                minimum_step_size,
+                maximum_step_size,
+                initial_step_size,
+            } => SimulationInformation::solver(
+                Some(VariableStepSolver {
+                    description: "cvode",
+                    relative_tolerance: decimal(relative_tolerance),
+                    minimum_step_size: decimal(minimum_step_size),
+                    maximum_step_size: decimal(maximum_step_size),
+                    initial_step_size: decimal(initial_step_size),
+                }),
+                None,
+            ),
+        })
+    }
+
+    /// The annotation of `ssd:DefaultExperiment` for the system `system_name`
+    /// (the SSD's name, which OMSimulator names the model after).
+    pub fn default_experiment(system_name: &str) -> Self {
+        Self::of(SimulationInformation {
+            result_file: Some(format!("{system_name}_res.mat")),
+            logging_interval: Some(decimal(0.0)),
+            buffer_size: Some(BUFFER_SIZE),
+            variable_step_solver: None,
+            fixed_step_master: None,
+        })
     }
 }

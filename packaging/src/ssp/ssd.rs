@@ -193,6 +193,9 @@ pub struct DefaultExperiment {
     pub start_time: f64,
     #[serde(rename = "@stopTime")]
     pub stop_time: f64,
+    /// OMSimulator's experiment settings (oms_annotation.rs).
+    #[serde(rename = "ssd:Annotations")]
+    pub annotations: Annotations,
 }
 
 /// The document with its XML declaration.

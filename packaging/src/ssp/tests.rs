@@ -239,6 +239,45 @@ struct ExperimentBack {
     start_time: f64,
     #[serde(rename = "@stopTime")]
     stop_time: f64,
+    #[serde(rename = "Annotations")]
+    annotations: ExperimentAnnotationsBack,
+}
+
+#[derive(Deserialize)]
+struct ExperimentAnnotationsBack {
+    #[serde(rename = "Annotation")]
+    annotations: Vec<ExperimentAnnotationBack>,
+}
+
+#[derive(Deserialize)]
+struct ExperimentAnnotationBack {
+    #[serde(rename = "@type")]
+    kind: String,
+    #[serde(rename = "Annotations")]
+    oms: ExperimentOmsBack,
+}
+
+#[derive(Deserialize)]
+struct ExperimentOmsBack {
+    #[serde(rename = "SimulationInformation")]
+    simulation_information: ExperimentInformationBack,
+}
+
+/// OMSimulator's experiment settings, every attribute as written.
+#[derive(Deserialize, Debug, PartialEq)]
+struct ExperimentInformationBack {
+    #[serde(rename = "@resultFile")]
+    result_file: Option<String>,
+    #[serde(rename = "@loggingInterval")]
+    logging_interval: Option<String>,
+    #[serde(rename = "@bufferSize")]
+    buffer_size: Option<String>,
+    #[serde(rename = "@signalFilter")]
+    signal_filter: Option<String>,
+    #[serde(rename = "FixedStepMaster")]
+    fixed_step_master: Option<SolverBack>,
+    #[serde(rename = "VariableStepSolver")]
+    variable_step_solver: Option<SolverBack>,
 }
 
 fn entry(archive: &mut zip::ZipArchive<std::fs::File>, name: &str) -> Vec<u8> {
@@ -477,6 +516,39 @@ fn the_model_exchange_system_couples_the_same_fmus_under_cvode() {
         entry(&mut archive, "resources/HalfCarBody.fmu"),
         fake_fmu(BODY_VARIABLES)
     );
+}
+
+#[test]
+fn the_default_experiment_carries_omsimulators_own_settings_at_their_defaults() {
+    let dir = Scratch::new("oms-experiment");
+    for file in [&CO_SIMULATION, &MODEL_EXCHANGE] {
+        let (xml, ssd) = ssd_of(&write_file(&dir, BODY_VARIABLES, PACK_VARIABLES, file).unwrap());
+        let annotations = &ssd.default_experiment.annotations.annotations;
+        assert_eq!(annotations.len(), 1, "{xml}");
+        assert_eq!(annotations[0].kind, "org.openmodelica");
+        // Model.h's defaults: <model>_res.mat, every step, 10 rows; no signal filter, no solver.
+        assert_eq!(
+            annotations[0].oms.simulation_information,
+            ExperimentInformationBack {
+                result_file: Some(format!("{}_res.mat", file.name)),
+                logging_interval: Some("0".into()),
+                buffer_size: Some("10".into()),
+                signal_filter: None,
+                fixed_step_master: None,
+                variable_step_solver: None,
+            }
+        );
+        // Where Model::importFromSnapshot looks, prefixes and all.
+        let experiment = &xml[xml.find("<ssd:DefaultExperiment ").unwrap()..];
+        assert!(
+            experiment.contains(&format!(
+                "<ssd:Annotations>\n      <ssc:Annotation type=\"org.openmodelica\">\n        \
+                 <oms:Annotations xmlns:oms=\"{}\">\n          <oms:SimulationInformation ",
+                oms_annotation::NAMESPACE
+            )),
+            "{experiment}"
+        );
+    }
 }
 
 /// A zip holding only an FMI 3.0 modelDescription.xml with `variables` as
