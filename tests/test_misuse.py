@@ -783,8 +783,9 @@ def test_value_references_match_the_model_description(model_description):
     vrs = {v.name: v.valueReference for v in model_description.modelVariables}
     assert {name: vrs[name] for name in EXPECTED_VRS} == EXPECTED_VRS
     assert UNKNOWN_VR not in vrs.values()
-    # The outputs of earlier releases keep their references; newer ones follow the table's end.
-    first = output_vrs(model_description)[:MODES_FREQUENCY_1 - BATTERY_Z]
+    # The outputs of earlier releases keep their references; newer ones follow the table's end
+    # (sorted: <ModelVariables> lists a derivative after its state, whatever its reference).
+    first = sorted(output_vrs(model_description))[:MODES_FREQUENCY_1 - BATTERY_Z]
     assert first == list(range(BATTERY_Z, MODES_FREQUENCY_1))
 
 

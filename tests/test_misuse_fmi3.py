@@ -543,6 +543,13 @@ def value_is(vr, expected):
     return check
 
 
+def finite_derivatives(i):
+    nx = i.nx()
+    dx = doubles(*[math.nan] * nx)
+    assert i.lib.fmi3GetContinuousStateDerivatives(i.c, dx, nx) == OK, [m[3] for m in i.logged()]
+    assert all(math.isfinite(v) for v in dx), list(dx)
+
+
 def step_with(h=0.01, at=None, null=None):
     """fmi3DoStep with one output pointer NULL (0-3: eventHandlingNeeded, terminateSimulation, earlyReturn,
     lastSuccessfulTime)."""
@@ -735,6 +742,8 @@ BAD_INPUT_CASES = [
     case("EnterInitializationMode-undefined-NaN-stop-ok", CS, I,
          call("fmi3EnterInitializationMode", False, NAN, 0.0, False, NAN), OK),
     case("SetTime-NaN", ME, CT, call("fmi3SetTime", NAN), ERROR, "fmi3SetTime: time = NaN s is not finite"),
+    # Model Exchange evaluates past the stop time (10 s), where a variable-step host overshoots.
+    case("SetTime-twice-stopTime-ok", ME, CT, call("fmi3SetTime", 20.0), OK, post=finite_derivatives),
     case("SetContinuousStates-NaN", ME, CT, with_states(lambda x: [NAN] + x[1:]), ERROR,
          "is not finite; the states are unchanged", post=states_unchanged),
     case("directional-seed-inf", CS, S, directional("fmi3GetDirectionalDerivative", seed=(INF,)), ERROR,

@@ -190,3 +190,99 @@ def test_the_example_integrates_body_and_pack_as_one_ode_exactly(fmu_path):
     # Measured 4.4e-10 of the peak for battery.a and pack.force (20 km/h, 2 A, 3 s); 10x that.
     assert errors["battery.a"] < 4.4e-9 and errors["pack.force"] < 4.4e-9, errors
     assert rhs_calls > 1000
+
+
+def test_an_overshooting_host_evaluates_the_model_past_the_stop_time(fmus, unzipped):
+    """A host whose solver is given no stop time (Reference-FMUs' fmusim with
+    CVODE) steps beyond the experiment's end and interpolates back to it. Here
+    the last stretch is integrated to twice the stop time (the rear tyre's
+    entry is handled as the time event it is): every fmi2SetTime and
+    fmi2GetDerivatives there is OK, the FMU says so once as information, and
+    the state interpolated back at the stop time is the Co-Simulation's. At
+    twice the stop time the right-hand side is that of an instance without a
+    stop time, bit for bit."""
+    from scipy.integrate import solve_ivp
+
+    stop = 1.0
+    path = fmus["MRBDHalfCar"]
+    md = read_model_description(str(path))
+    nx = len(md.derivatives)
+    states = [d.variable.derivative.name for d in md.derivatives]
+
+    def instance(name, stop_time):
+        fmu = FMU2Model(guid=md.guid, unzipDirectory=unzipped["MRBDHalfCar"],
+                        modelIdentifier=md.modelExchange.modelIdentifier, instanceName=name)
+        fmu.instantiate(callbacks=fmi_logging.callbacks())
+        fmu.setDebugLogging(True, ["logEvents"])
+        fmu.setupExperiment(startTime=0.0, stopTime=stop_time)
+        fmu.enterInitializationMode()
+        fmu.exitInitializationMode()
+        return fmu
+
+    def event_iteration(fmu):
+        while True:
+            needed, _, _, _, defined, next_time = fmu.newDiscreteStates()
+            if not needed:
+                break
+        fmu.enterContinuousTimeMode()
+        return next_time if defined else None
+
+    def rhs_of(fmu):
+        def rhs(t, x):
+            fmu.setTime(t)  # fmpy raises unless fmi2OK
+            fmu.setContinuousStates((C.c_double * nx)(*x), nx)
+            dx = (C.c_double * nx)()
+            fmu.getDerivatives(dx, nx)
+            rhs.latest = max(rhs.latest, t)
+            rhs.calls_past_stop += t > stop
+            return np.array(dx)
+
+        rhs.latest, rhs.calls_past_stop = 0.0, 0
+        return rhs
+
+    host = instance("overshoot", stop)
+    rhs = rhs_of(host)
+    next_event = event_iteration(host)
+    x0 = (C.c_double * nx)()
+    host.getContinuousStates(x0, nx)
+    t, x = 0.0, np.array(x0)
+    atol = 1e-12 * np.ones(nx)
+    while True:
+        last = next_event is None or next_event >= stop
+        t_end = 2 * stop if last else next_event
+        solution = solve_ivp(rhs, (t, t_end), x, method="DOP853", rtol=1e-11, atol=atol, dense_output=True)
+        assert solution.success, solution.message
+        if last:
+            at_stop = solution.sol(stop)
+            break
+        t, x = t_end, solution.y[:, -1]
+        rhs(t, x)
+        host.enterEventMode()
+        next_event = event_iteration(host)
+    assert rhs.latest == 2 * stop
+
+    told = [m for m in fmi_logging.MESSAGES if m[0] == "overshoot" and "past the stop time" in m[3]]
+    assert len(told) == 1 and told[0][1:3] == (0, "logEvents"), told  # fmi2OK, once
+
+    cs = simulate_fmu(str(path), stop_time=stop, output_interval=1e-3, output=states,
+                      start_values={"solver.tolerance": CS_TOLERANCE})
+    # Each state's error over its peak (a state that stays 0, such as a passive controller's, absolutely).
+    errors = {name: abs(at_stop[k] - cs[name][-1]) / (np.max(np.abs(cs[name])) or 1.0) for k, name in enumerate(states)}
+    worst = max(errors.values())
+    print(f"\nstate at the stop time, overshooting host vs Co-Simulation: {worst:.2e} of the peak "
+          f"({max(errors, key=errors.get)}); {rhs.calls_past_stop} right-hand sides past the stop time")
+    # Measured 4.3e-11 of the peak (wheel.rear.v; DOP853 at rtol 1e-11 against the CS integrator), with
+    # 4815 right-hand sides past the stop time; 10x that.
+    assert worst < 4.3e-10, errors
+    assert rhs.calls_past_stop > 100
+
+    # Twice the stop time: OK, finite, and the model as without a stop time (past
+    # every time event, both see the road after them).
+    free = instance("no-stop-time", None)
+    event_iteration(free)
+    x = solution.y[:, -1]
+    there, reference = rhs(2 * stop, x), rhs_of(free)(2 * stop, x)
+    assert np.all(np.isfinite(there)) and np.array_equal(there, reference)
+    for fmu in (host, free):
+        fmu.terminate()
+        fmu.freeInstance()

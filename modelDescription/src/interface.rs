@@ -236,7 +236,8 @@ pub const LOG_CATEGORIES: &[(&str, &str)] = &[
     ("logStatusFatal", "Fatal errors: the instance cannot continue"),
     (
         "logEvents",
-        "Lifecycle events: initialisation, reset, the wheels' arrivals at the road's kinks (entry, bump ends)",
+        "Lifecycle events: initialisation, reset, the wheels' arrivals at the road's kinks (entry, bump ends), \
+         Model Exchange time past the stop time (once)",
     ),
     ("logAll", "Everything, including one line per fmi2DoStep"),
 ];

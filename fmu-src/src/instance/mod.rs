@@ -81,6 +81,8 @@ pub struct Instance {
     inputs: Inputs,
     /// Whether the clamping of a current command has been reported.
     warned_clamp: bool,
+    /// Whether a Model Exchange time past the stop time has been reported.
+    told_past_stop: bool,
     /// Where the continuous states of this FMU sit in the model's state.
     states: StateMap,
 }
@@ -110,6 +112,7 @@ impl Instance {
             modes: None,
             inputs: Inputs::new(0.0),
             warned_clamp: false,
+            told_past_stop: false,
             states: StateMap::of(model).map_err(Failure::Fatal)?,
         })
     }

@@ -92,13 +92,17 @@ impl Instance {
             return error(format!("time = {t} s is before the start time {start} s"));
         }
         if let Some(stop) = self.stop_time {
-            // FMI 2.0, 2.1.6: past the stop time the FMU returns fmi2Error. A
-            // variable-step solver may evaluate up to one of its steps beyond it
-            // before interpolating there (fmpy's CVode steps at most 2 % of the
-            // experiment), so the refusal starts 2.5 % of the experiment later.
-            let margin = 0.025 * (stop - start) + 1e-9 * stop.abs().max(1.0);
-            if t > stop + margin {
-                return error(format!("time = {t} s is past the stop time {stop} s"));
+            // FMI 2.0 (2.1.6) and FMI 3.0 have the FMU return an error when the
+            // host computes past the stop time; Model Exchange accepts it
+            // deliberately: the model is defined there (the roads go on), and an
+            // integrator given no stop time (Reference-FMUs' fmusim with CVODE)
+            // steps beyond the end and interpolates back, as variable-step hosts
+            // do. Co-Simulation keeps refusing steps past it (co_simulation.rs).
+            if t > stop && !self.told_past_stop {
+                self.told_past_stop = true;
+                self.logger.event(&format!(
+                    "time = {t} s is past the stop time {stop} s; evaluated there (Model Exchange)"
+                ));
             }
         }
         self.running_simulation()?.set_time(t);
