@@ -11,6 +11,9 @@ checked against its importer's rules as read in its source
   oms:SimulationInformation, a child with a non-empty `description` deciding
   it (VariableStepSolver: strongly coupled; FixedStepMaster: weakly coupled);
   names are matched literally, prefixes included.
+- Model::importFromSnapshot: its own experiment settings come from the same
+  annotation under ssd:DefaultExperiment; without it OMSimulator warns
+  "Wrong/deprecated content detected but successfully loaded".
 - SystemWC/SystemSC::setSolverMethod: the solver names it knows.
 - ComponentFMUCS/ComponentFMUME::initializeDependencyGraph_initialUnknowns and
   _outputs, DirectedGraph::calculateSortedConnections: the dependency graphs,
@@ -115,6 +118,50 @@ def test_omsimulator_reads_the_system_type_and_solver_from_the_annotation(ssp, k
     assert qualified(system[-1]) == "ssd:Annotations"
     experiment = child(root, "ssd:DefaultExperiment")
     assert (float(experiment.get("startTime")), float(experiment.get("stopTime"))) == (0.0, 20.0)
+
+
+def omsimulator_default_experiment(root):
+    """Model::importFromSnapshot on ssd:DefaultExperiment (SSP 1.0): the experiment and
+    OMSimulator's own settings from its annotation, and how often it warns "Wrong/deprecated
+    content detected but successfully loaded"."""
+    experiment = child(root, "ssd:DefaultExperiment")
+    settings = {"startTime": float(experiment.get("startTime", 0.0)), "stopTime": float(experiment.get("stopTime", 1.0))}
+    warnings = 0
+    annotation = path(experiment, "ssd:Annotations/ssc:Annotation")
+    if annotation is None:  # "check for ssd:annotation to support older version"
+        annotation = path(experiment, "ssd:Annotations/ssd:Annotation")
+        warnings += 1
+    if annotation is not None and annotation.get("type") == "org.openmodelica":
+        oms = child(annotation, "oms:Annotations")
+        if oms is None:
+            oms, warnings = annotation, warnings + 1
+        information = child(oms, "oms:SimulationInformation")
+        if information is not None:
+            # pugixml's as_string() / as_double() / as_int() of an absent attribute: "", 0, 0.
+            settings.update(resultFile=information.get("resultFile", ""),
+                            loggingInterval=float(information.get("loggingInterval", 0)),
+                            bufferSize=int(information.get("bufferSize", 0)),
+                            signalFilter=information.get("signalFilter", ""))
+    return settings, warnings
+
+
+@pytest.mark.parametrize("ssp", [CO_SIMULATION, MODEL_EXCHANGE], ids=["CS", "ME"])
+def test_omsimulator_reads_its_experiment_settings_without_a_deprecation_warning(ssp):
+    root = ssd_root(ssp)
+    settings, warnings = omsimulator_default_experiment(root)
+    assert warnings == 0
+    # Its Model.h defaults: result file <model>_res.mat (the model is named after the SSD), every
+    # step logged, 10 rows buffered; no signal filter (every signal is recorded).
+    assert settings == {"startTime": 0.0, "stopTime": 20.0, "resultFile": f"{root.get('name')}_res.mat",
+                        "loggingInterval": 0.0, "bufferSize": 10, "signalFilter": ""}
+    information = path(child(root, "ssd:DefaultExperiment"), f"ssd:Annotations/ssc:Annotation/oms:Annotations/"
+                                                              f"oms:SimulationInformation")
+    assert information.nsmap["oms"] == OMS_NAMESPACE and len(information) == 0  # no solver here
+    assert DECIMAL.match(information.get("loggingInterval"))
+    # Without it OMSimulator warns once (what it printed for each file before).
+    experiment = child(root, "ssd:DefaultExperiment")
+    experiment.remove(child(experiment, "ssd:Annotations"))
+    assert omsimulator_default_experiment(root)[1] == 1
 
 
 def test_omsimulator_would_find_no_system_type_without_the_annotation():
