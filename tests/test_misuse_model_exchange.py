@@ -864,7 +864,8 @@ def past_stop_told_once(i):
     assert i.set_time(12.0) == OK and i.set_time(10.5) == OK and i.set_time(13.0) == OK
     hits = [m for m in i.logged() if "past the stop time" in m[3]]
     assert [(m[1], m[2]) for m in hits] == [(OK, "logEvents")], [m[3] for m in i.logged()]
-    assert hits[0][3] == "time = 11 s is past the stop time 10 s; evaluated there (Model Exchange)", hits[0][3]
+    told = "time = 11 s is past the stop time 10 s; evaluated there (Model Exchange)"
+    assert hits[0][3] == told, hits[0][3]
     assert_no_error_logged(i)
 
 

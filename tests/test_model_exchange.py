@@ -267,7 +267,8 @@ def test_an_overshooting_host_evaluates_the_model_past_the_stop_time(fmus, unzip
     cs = simulate_fmu(str(path), stop_time=stop, output_interval=1e-3, output=states,
                       start_values={"solver.tolerance": CS_TOLERANCE})
     # Each state's error over its peak (a state that stays 0, such as a passive controller's, absolutely).
-    errors = {name: abs(at_stop[k] - cs[name][-1]) / (np.max(np.abs(cs[name])) or 1.0) for k, name in enumerate(states)}
+    errors = {name: abs(at_stop[k] - cs[name][-1]) / (np.max(np.abs(cs[name])) or 1.0)
+              for k, name in enumerate(states)}
     worst = max(errors.values())
     print(f"\nstate at the stop time, overshooting host vs Co-Simulation: {worst:.2e} of the peak "
           f"({max(errors, key=errors.get)}); {rhs.calls_past_stop} right-hand sides past the stop time")

@@ -125,7 +125,8 @@ def omsimulator_default_experiment(root):
     OMSimulator's own settings from its annotation, and how often it warns "Wrong/deprecated
     content detected but successfully loaded"."""
     experiment = child(root, "ssd:DefaultExperiment")
-    settings = {"startTime": float(experiment.get("startTime", 0.0)), "stopTime": float(experiment.get("stopTime", 1.0))}
+    settings = {"startTime": float(experiment.get("startTime", 0.0)),
+                "stopTime": float(experiment.get("stopTime", 1.0))}
     warnings = 0
     annotation = path(experiment, "ssd:Annotations/ssc:Annotation")
     if annotation is None:  # "check for ssd:annotation to support older version"
@@ -154,8 +155,8 @@ def test_omsimulator_reads_its_experiment_settings_without_a_deprecation_warning
     # step logged, 10 rows buffered; no signal filter (every signal is recorded).
     assert settings == {"startTime": 0.0, "stopTime": 20.0, "resultFile": f"{root.get('name')}_res.mat",
                         "loggingInterval": 0.0, "bufferSize": 10, "signalFilter": ""}
-    information = path(child(root, "ssd:DefaultExperiment"), f"ssd:Annotations/ssc:Annotation/oms:Annotations/"
-                                                              f"oms:SimulationInformation")
+    information = path(child(root, "ssd:DefaultExperiment"),
+                       "ssd:Annotations/ssc:Annotation/oms:Annotations/oms:SimulationInformation")
     assert information.nsmap["oms"] == OMS_NAMESPACE and len(information) == 0  # no solver here
     assert DECIMAL.match(information.get("loggingInterval"))
     # Without it OMSimulator warns once (what it printed for each file before).

@@ -33,8 +33,8 @@ def state_positions(md, listed):
 
 def test_every_fmu_is_here():
     # The three FMUs in both standards (the FMI 3.0 ones under fmi3/).
-    assert [(f.parent.name, f.stem) for f in FMUS] == [
-        (standard, name) for standard in ("fmu", "fmi3") for name in ("HalfCarBody", "MRBDHalfCar", "MRBDPack")], FMUS
+    names = ("HalfCarBody", "MRBDHalfCar", "MRBDPack")
+    assert [(f.parent.name, f.stem) for f in FMUS] == [(d, n) for d in ("fmu", "fmi3") for n in names], FMUS
 
 
 @pytest.mark.parametrize("fmu", FMUS, ids=[f"{f.parent.name}-{f.stem}" for f in FMUS])
