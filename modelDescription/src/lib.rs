@@ -13,6 +13,7 @@ pub mod declarations;
 pub mod fmi3;
 pub mod guid;
 pub mod interface;
+pub mod listing;
 pub mod mre_optimized;
 pub mod units;
 pub mod variables;
