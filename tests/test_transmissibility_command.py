@@ -111,11 +111,13 @@ def test_a_missing_rust_tool_is_named(tmp_path, capsys):
 @pytest.mark.skipif(not LINEAR_TOOL.is_file(), reason=f"{LINEAR_TOOL} is not built ({tp.BUILD_COMMAND})")
 def test_rust_source_equals_the_python_reference(tmp_path):
     """mrbd-linear (the FMU's model code) against the independent reference on the same grid."""
-    common = ["--current", "0", "2", "--parameter-set", "paper_units", "--points", "60"]
-    _, rust = run(tmp_path, *common, "--source", "rust", "--mrbd-linear", str(LINEAR_TOOL), name="rust")
-    _, python = run(tmp_path, *common, name="python")
-    assert list(rust) == list(python)
-    assert np.array_equal(rust["frequency [Hz]"], python["frequency [Hz]"])
-    for name in list(rust)[1:]:
+    _, rust = run(tmp_path, "--source", "rust", "--mrbd-linear", str(LINEAR_TOOL), "--current", "0", "2",
+                  "--parameter-set", "paper_units", "--points", "60")
+    f = rust["frequency [Hz]"]
+    assert np.array_equal(f, np.geomspace(0.5, 30.0, 60))
+    assert list(rust)[1:] == ["T_b bolted [-]", "T_b MRE 0 A [-]", "T_b MRE 2 A [-]"]
+    for (mount, current), name in zip([("bolted", 0.0), ("mre", 0.0), ("mre", 2.0)], list(rust)[1:],
+                                      strict=True):
+        direct = rm.transmissibility(f, 20.0 / 3.6, mount=mount, current=current, parameter_set="paper_units")
         # Measured: at most 1.0e-15 (relative).
-        assert np.max(np.abs(rust[name] / python[name] - 1.0)) < 1e-12, name
+        assert np.max(np.abs(rust[name] / direct - 1.0)) < 1e-12, name

@@ -166,7 +166,7 @@ def plot(path, results, speed_kmh, parameter_set, source):
                    label=f"paper's excitation band {EXCITATION_BAND_HZ[0]:.2f}–"
                          f"{EXCITATION_BAND_HZ[1]:.2f} Hz (10–30 km/h)")
     ax.axhline(STATIC_LIMIT, color="grey", ls=":", lw=1.0, label="static limit 1/√2 ≈ 0.707 [-]")
-    for r, colour in zip(results, _colours(results)):
+    for r, colour in zip(results, _colours(results), strict=True):
         ax.plot(r.f_hz, r.t_b, color=colour, lw=1.4, label=r.config.label)
         shown = r.modes_hz[(r.modes_hz >= f_lo) & (r.modes_hz <= f_hi)]
         # On the curve, interpolated in log-log (the grid is log-spaced).
@@ -179,9 +179,9 @@ def plot(path, results, speed_kmh, parameter_set, source):
     ax.set_xlim(f_lo, f_hi)
     ax.set_xlabel("frequency f [Hz]")
     ax.set_ylabel(r"battery transmissibility $|T_b|$ [-]")
-    where = "mrbd-linear (FMU model code)" if source == "rust" else "Python reference"
-    ax.set_title(f"Battery transmissibility, {speed_kmh:g} km/h, parameter set {parameter_set} ({where})",
-                 fontsize=10)
+    where = "mrbd-linear, the FMU's model code" if source == "rust" else "the Python reference"
+    ax.set_title(f"Battery transmissibility at {speed_kmh:g} km/h, parameter set {parameter_set}; "
+                 f"from {where}", fontsize=10)
     ax.grid(True, which="both", alpha=0.3)
     ax.legend(fontsize=8, loc="lower left")
     fig.savefig(path, dpi=120)
@@ -205,17 +205,21 @@ def parse_args(argv=None):
                    help="vehicle speed in km/h; sets the front-rear delay (default 20)")
     p.add_argument("--parameter-set", default="optimized", choices=sorted(rm.PARAMETER_SETS),
                    help="MRE parameter set (default optimized)")
-    p.add_argument("--f-min", type=float, default=0.5, metavar="HZ", help="lowest frequency, Hz (default 0.5)")
-    p.add_argument("--f-max", type=float, default=30.0, metavar="HZ", help="highest frequency, Hz (default 30)")
+    p.add_argument("--f-min", type=float, default=0.5, metavar="HZ",
+                   help="lowest frequency, Hz (default 0.5)")
+    p.add_argument("--f-max", type=float, default=30.0, metavar="HZ",
+                   help="highest frequency, Hz (default 30)")
     p.add_argument("--points", type=int, default=400, metavar="N",
                    help="log-spaced frequencies (default 400)")
     p.add_argument("--source", choices=("python", "rust"), default="python",
                    help="python: the independent reference (default); rust: mrbd-linear, the FMU's code")
     p.add_argument("--mrbd-linear", type=Path, metavar="PATH",
                    help=f"the {LINEAR_BIN} binary for --source rust (default <checkout>/target/release/)")
-    p.add_argument("--out", type=Path, help="the PNG (default validation/output/transmissibility.png "
-                                            "in a checkout, else ./mrbd-output/transmissibility.png)")
-    p.add_argument("--csv", type=Path, help="the CSV (default: the PNG's path with .csv)")
+    p.add_argument("--out", type=Path, metavar="PATH.png",
+                   help="the PNG (default validation/output/transmissibility.png in a checkout, "
+                        "else ./mrbd-output/transmissibility.png)")
+    p.add_argument("--csv", type=Path, metavar="PATH.csv",
+                   help="the CSV (default: the PNG's path with .csv)")
     a = p.parse_args(argv)
     a.config = a.config or list(CONFIGS)
     if a.current is not None and "mre" not in a.config:
