@@ -109,8 +109,10 @@ def test_a_missing_rust_tool_is_named(tmp_path, capsys):
 
 
 @pytest.mark.skipif(not LINEAR_TOOL.is_file(), reason=f"{LINEAR_TOOL} is not built ({tp.BUILD_COMMAND})")
-def test_rust_source_equals_the_python_reference(tmp_path):
-    """mrbd-linear (the FMU's model code) against the independent reference on the same grid."""
+def test_rust_source_equals_the_python_reference(tmp_path, monkeypatch):
+    """mrbd-linear (the FMU's model code) against the independent reference on the same grid,
+    asked in three calls of 25, 25 and 10 frequencies."""
+    monkeypatch.setattr(tp, "_FREQUENCIES_PER_CALL", 25)
     _, rust = run(tmp_path, "--source", "rust", "--mrbd-linear", str(LINEAR_TOOL), "--current", "0", "2",
                   "--parameter-set", "paper_units", "--points", "60")
     f = rust["frequency [Hz]"]

@@ -100,9 +100,8 @@ def find_linear_tool(explicit=None) -> Path:
     return exe
 
 
-def rust_curve(exe, config, f_hz, speed_kmh, parameter_set, workdir) -> Curve:
-    """|T_b(f)| and the modes from mrbd-linear (the FMU's model code) at exactly f_hz."""
-    csv_path = Path(workdir) / f"{config.mount}_{config.current:g}A.csv"
+def _run_linear_tool(exe, config, f_hz, speed_kmh, parameter_set, csv_path):
+    """One call of mrbd-linear at the frequencies f_hz; returns (rows [f, road, wheel], modes Hz)."""
     cmd = [str(exe), "--mount", config.mount, "--parameter-set", parameter_set,
            "--speed-kmh", repr(float(speed_kmh)), "--csv", str(csv_path),
            "--frequencies", ",".join(repr(float(f)) for f in f_hz)]
@@ -121,7 +120,22 @@ def rust_curve(exe, config, f_hz, speed_kmh, parameter_set, workdir) -> Curve:
         raise CommandError(f"unexpected output from {LINEAR_BIN} in {csv_path} (header {header!r})")
     # mrbd-linear lists six modes; a bolted pack's entries 5-6 are 0 (it has four).
     modes = [float(m.group(2)) for m in map(_MODE_LINE.match, p.stdout.splitlines()) if m]
-    return Curve(config, rows[:, 0], rows[:, 1], np.array([f for f in modes if f > 0.0]))
+    return rows, np.array([f for f in modes if f > 0.0])
+
+
+#: Frequencies per mrbd-linear call: its --frequencies list is one argument, and Linux caps
+#: one argument at 128 kB (about 5000 numbers of up to 24 characters).
+_FREQUENCIES_PER_CALL = 2000
+
+
+def rust_curve(exe, config, f_hz, speed_kmh, parameter_set, workdir) -> Curve:
+    """|T_b(f)| and the modes from mrbd-linear (the FMU's model code) at exactly f_hz."""
+    csv_path = Path(workdir) / f"{config.mount}_{config.current:g}A.csv"
+    parts = [_run_linear_tool(exe, config, f_hz[i:i + _FREQUENCIES_PER_CALL], speed_kmh, parameter_set,
+                              csv_path)
+             for i in range(0, len(f_hz), _FREQUENCIES_PER_CALL)]
+    rows = np.concatenate([rows for rows, _ in parts])
+    return Curve(config, rows[:, 0], rows[:, 1], parts[0][1])
 
 
 def curves(configs, f_hz, speed_kmh, parameter_set, source="python", exe=None) -> list[Curve]:
