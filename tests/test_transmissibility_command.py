@@ -40,8 +40,13 @@ def test_the_figure_is_a_real_png(default_run):
 
 def test_the_csv_names_every_configuration_with_its_unit(default_run):
     _, columns = default_run
-    assert list(columns) == ["frequency [Hz]", "T_b bolted [-]", "T_b MRE 0 A [-]", "T_b MRE 1 A [-]",
-                             "T_b MRE 2 A [-]"]
+    assert list(columns) == [
+        "frequency [Hz]",
+        "T_b bolted [-]",
+        "T_b MRE 0 A [-]",
+        "T_b MRE 1 A [-]",
+        "T_b MRE 2 A [-]",
+    ]
     f = columns["frequency [Hz]"]
     assert len(f) == 1000 and f[0] == pytest.approx(0.01) and f[-1] == pytest.approx(30.0)
     assert np.allclose(np.diff(np.log(f)), math.log(3000.0) / 999)  # log-spaced
@@ -77,22 +82,41 @@ def test_the_mre_curve_is_the_reference_transmissibility(default_run):
 
 
 def test_speed_and_parameter_set_reach_the_curve(tmp_path):
-    _, columns = run(tmp_path, "--config", "mre", "--current", "1.5", "--speed", "30",
-                     "--parameter-set", "yu2016", "--f-min", "1", "--f-max", "20", "--points", "50")
-    direct = rm.transmissibility(columns["frequency [Hz]"], 30.0 / 3.6, mount="mre", current=1.5,
-                                 parameter_set="yu2016")
+    _, columns = run(
+        tmp_path,
+        "--config",
+        "mre",
+        "--current",
+        "1.5",
+        "--speed",
+        "30",
+        "--parameter-set",
+        "yu2016",
+        "--f-min",
+        "1",
+        "--f-max",
+        "20",
+        "--points",
+        "50",
+    )
+    direct = rm.transmissibility(
+        columns["frequency [Hz]"], 30.0 / 3.6, mount="mre", current=1.5, parameter_set="yu2016"
+    )
     assert list(columns) == ["frequency [Hz]", "T_b MRE 1.5 A [-]"]
     assert np.max(np.abs(columns["T_b MRE 1.5 A [-]"] / direct - 1.0)) < 1e-12
 
 
-@pytest.mark.parametrize("args,message", [
-    (["--current", "2.5"], "outside the valid range [0, 2] A"),
-    (["--current", "-0.1"], "outside the valid range [0, 2] A"),
-    (["--f-min", "10", "--f-max", "5"], "must be below --f-max"),
-    (["--config", "rubber"], "invalid choice: 'rubber'"),
-    (["--config", "bolted", "--current", "1"], "add --config mre"),
-    (["--speed", "0"], "--speed must be a positive"),
-])
+@pytest.mark.parametrize(
+    "args,message",
+    [
+        (["--current", "2.5"], "outside the valid range [0, 2] A"),
+        (["--current", "-0.1"], "outside the valid range [0, 2] A"),
+        (["--f-min", "10", "--f-max", "5"], "must be below --f-max"),
+        (["--config", "rubber"], "invalid choice: 'rubber'"),
+        (["--config", "bolted", "--current", "1"], "add --config mre"),
+        (["--speed", "0"], "--speed must be a positive"),
+    ],
+)
 def test_bad_input_is_refused_with_a_clear_message(tmp_path, capsys, args, message):
     with pytest.raises(SystemExit) as e:
         tp.main([*args, "--out", str(tmp_path / "x.png")])
@@ -113,13 +137,26 @@ def test_rust_source_equals_the_python_reference(tmp_path, monkeypatch):
     """mrbd-linear (the FMU's model code) against the independent reference on the same grid,
     asked in three calls of 25, 25 and 10 frequencies."""
     monkeypatch.setattr(tp, "_FREQUENCIES_PER_CALL", 25)
-    _, rust = run(tmp_path, "--source", "rust", "--mrbd-linear", str(LINEAR_TOOL), "--current", "0", "2",
-                  "--parameter-set", "paper_units", "--points", "60")
+    _, rust = run(
+        tmp_path,
+        "--source",
+        "rust",
+        "--mrbd-linear",
+        str(LINEAR_TOOL),
+        "--current",
+        "0",
+        "2",
+        "--parameter-set",
+        "paper_units",
+        "--points",
+        "60",
+    )
     f = rust["frequency [Hz]"]
     assert np.array_equal(f, np.geomspace(0.5, 30.0, 60))
     assert list(rust)[1:] == ["T_b bolted [-]", "T_b MRE 0 A [-]", "T_b MRE 2 A [-]"]
-    for (mount, current), name in zip([("bolted", 0.0), ("mre", 0.0), ("mre", 2.0)], list(rust)[1:],
-                                      strict=True):
+    for (mount, current), name in zip(
+        [("bolted", 0.0), ("mre", 0.0), ("mre", 2.0)], list(rust)[1:], strict=True
+    ):
         direct = rm.transmissibility(f, 20.0 / 3.6, mount=mount, current=current, parameter_set="paper_units")
         # Measured: at most 1.0e-15 (relative).
         assert np.max(np.abs(rust[name] / direct - 1.0)) < 1e-12, name

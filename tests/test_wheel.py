@@ -25,7 +25,7 @@ from pathlib import Path
 
 from conftest import ROOT
 
-SCRIPTS = ("mrbd-sweep",)
+SCRIPTS = ("mrbd-sweep", "mrbd-transmissibility")
 STUDY = """
 [study]
 name = "wheel"

@@ -50,8 +50,8 @@ class CommandError(RuntimeError):
 
 @dataclass(frozen=True)
 class Configuration:
-    mount: str             # "bolted" or "mre"
-    current: float = 0.0   # coil current of both MRE mounts, A (unused when bolted)
+    mount: str  # "bolted" or "mre"
+    current: float = 0.0  # coil current of both MRE mounts, A (unused when bolted)
 
     @property
     def label(self) -> str:
@@ -67,8 +67,8 @@ class Configuration:
 class Curve:
     config: Configuration
     f_hz: np.ndarray
-    t_b: np.ndarray        # |T_b| [-]
-    modes_hz: np.ndarray   # undamped natural frequencies, Hz
+    t_b: np.ndarray  # |T_b| [-]
+    modes_hz: np.ndarray  # undamped natural frequencies, Hz
 
     @property
     def peak(self) -> tuple[float, float, bool]:
@@ -81,6 +81,7 @@ class Curve:
 # ---------------------------------------------------------------------------
 # The two sources
 # ---------------------------------------------------------------------------
+
 
 def python_curve(config, f_hz, speed_kmh, parameter_set) -> Curve:
     """|T_b(f)| and the modes from the independent reference (mrbd.reference)."""
@@ -95,16 +96,28 @@ def find_linear_tool(explicit=None) -> Path:
     if os.name == "nt" and not explicit:
         exe = exe.with_suffix(".exe")
     if not exe.is_file():
-        raise CommandError(f"{LINEAR_BIN} not found at {exe}; build it in the checkout with "
-                           f"`{BUILD_COMMAND}`, name it with --mrbd-linear PATH, or use --source python")
+        raise CommandError(
+            f"{LINEAR_BIN} not found at {exe}; build it in the checkout with "
+            f"`{BUILD_COMMAND}`, name it with --mrbd-linear PATH, or use --source python"
+        )
     return exe
 
 
 def _run_linear_tool(exe, config, f_hz, speed_kmh, parameter_set, csv_path):
     """One call of mrbd-linear at the frequencies f_hz; returns (rows [f, road, wheel], modes Hz)."""
-    cmd = [str(exe), "--mount", config.mount, "--parameter-set", parameter_set,
-           "--speed-kmh", repr(float(speed_kmh)), "--csv", str(csv_path),
-           "--frequencies", ",".join(repr(float(f)) for f in f_hz)]
+    cmd = [
+        str(exe),
+        "--mount",
+        config.mount,
+        "--parameter-set",
+        parameter_set,
+        "--speed-kmh",
+        repr(float(speed_kmh)),
+        "--csv",
+        str(csv_path),
+        "--frequencies",
+        ",".join(repr(float(f)) for f in f_hz),
+    ]
     if config.mount == "mre":
         cmd[3:3] = ["--current", repr(float(config.current))]
     try:
@@ -131,9 +144,10 @@ _FREQUENCIES_PER_CALL = 2000
 def rust_curve(exe, config, f_hz, speed_kmh, parameter_set, workdir) -> Curve:
     """|T_b(f)| and the modes from mrbd-linear (the FMU's model code) at exactly f_hz."""
     csv_path = Path(workdir) / f"{config.mount}_{config.current:g}A.csv"
-    parts = [_run_linear_tool(exe, config, f_hz[i:i + _FREQUENCIES_PER_CALL], speed_kmh, parameter_set,
-                              csv_path)
-             for i in range(0, len(f_hz), _FREQUENCIES_PER_CALL)]
+    parts = [
+        _run_linear_tool(exe, config, f_hz[i : i + _FREQUENCIES_PER_CALL], speed_kmh, parameter_set, csv_path)
+        for i in range(0, len(f_hz), _FREQUENCIES_PER_CALL)
+    ]
     rows = np.concatenate([rows for rows, _ in parts])
     return Curve(config, rows[:, 0], rows[:, 1], parts[0][1])
 
@@ -149,6 +163,7 @@ def curves(configs, f_hz, speed_kmh, parameter_set, source="python", exe=None) -
 # Outputs
 # ---------------------------------------------------------------------------
 
+
 def write_csv(path, results):
     """One row per frequency: f [Hz] and |T_b| [-] per configuration, full precision."""
     with open(path, "w", newline="") as fh:
@@ -162,8 +177,9 @@ def _colours(results):
     import matplotlib
 
     cmap = matplotlib.colormaps["viridis"]
-    return ["black" if r.config.mount == "bolted" else cmap(0.8 * r.config.current / rm.I_MAX)
-            for r in results]
+    return [
+        "black" if r.config.mount == "bolted" else cmap(0.8 * r.config.current / rm.I_MAX) for r in results
+    ]
 
 
 def plot(path, results, speed_kmh, parameter_set, source):
@@ -176,9 +192,15 @@ def plot(path, results, speed_kmh, parameter_set, source):
     fig, ax = plt.subplots(figsize=(8.0, 5.0), layout="constrained")
     band_lo, band_hi = max(EXCITATION_BAND_HZ[0], f_lo), min(EXCITATION_BAND_HZ[1], f_hi)
     if band_lo < band_hi:
-        ax.axvspan(band_lo, band_hi, color="tab:orange", alpha=0.15, lw=0,
-                   label=f"paper's excitation band {EXCITATION_BAND_HZ[0]:.2f}–"
-                         f"{EXCITATION_BAND_HZ[1]:.2f} Hz (10–30 km/h)")
+        ax.axvspan(
+            band_lo,
+            band_hi,
+            color="tab:orange",
+            alpha=0.15,
+            lw=0,
+            label=f"paper's excitation band {EXCITATION_BAND_HZ[0]:.2f}–"
+            f"{EXCITATION_BAND_HZ[1]:.2f} Hz (10–30 km/h)",
+        )
     ax.axhline(STATIC_LIMIT, color="grey", ls=":", lw=1.0, label="static limit 1/√2 ≈ 0.707 [-]")
     for r, colour in zip(results, _colours(results), strict=True):
         ax.plot(r.f_hz, r.t_b, color=colour, lw=1.4, label=r.config.label)
@@ -186,16 +208,27 @@ def plot(path, results, speed_kmh, parameter_set, source):
         # On the curve, interpolated in log-log (the grid is log-spaced).
         at = np.exp(np.interp(np.log(shown), np.log(r.f_hz), np.log(r.t_b)))
         ax.plot(shown, at, ls="none", marker="o", ms=5, mfc="white", mec=colour, mew=1.3)
-    ax.plot([], [], ls="none", marker="o", ms=5, mfc="white", mec="black", mew=1.3,
-            label="natural frequencies (modal analysis)")
+    ax.plot(
+        [],
+        [],
+        ls="none",
+        marker="o",
+        ms=5,
+        mfc="white",
+        mec="black",
+        mew=1.3,
+        label="natural frequencies (modal analysis)",
+    )
     ax.set_xscale("log")
     ax.set_yscale("log")
     ax.set_xlim(f_lo, f_hi)
     ax.set_xlabel("frequency f [Hz]")
     ax.set_ylabel(r"battery transmissibility $|T_b|$ [-]")
     where = "mrbd-linear, the FMU's model code" if source == "rust" else "the Python reference"
-    ax.set_title(f"Battery transmissibility at {speed_kmh:g} km/h, parameter set {parameter_set}; "
-                 f"from {where}", fontsize=10)
+    ax.set_title(
+        f"Battery transmissibility at {speed_kmh:g} km/h, parameter set {parameter_set}; from {where}",
+        fontsize=10,
+    )
     ax.grid(True, which="both", alpha=0.3)
     ax.legend(fontsize=8, loc="lower left")
     fig.savefig(path, dpi=120)
@@ -206,34 +239,68 @@ def plot(path, results, speed_kmh, parameter_set, source):
 # Command line
 # ---------------------------------------------------------------------------
 
+
 def parse_args(argv=None):
     p = argparse.ArgumentParser(
         prog="mrbd-transmissibility",
         description="Draw the battery transmissibility |T_b(f)| of the linear analysis "
-                    "(road-referenced, docs/linear-analysis.md) for the bolted pack and the MRE mounts.")
-    p.add_argument("--config", action="append", choices=CONFIGS,
-                   help="configuration to draw; repeat for several (default: bolted and mre)")
-    p.add_argument("--current", type=float, nargs="+", metavar="A",
-                   help=f"MRE coil current(s) in A, 0..{rm.I_MAX:g} (default 0 1 2)")
-    p.add_argument("--speed", type=float, default=20.0, metavar="KM/H",
-                   help="vehicle speed in km/h; sets the front-rear delay (default 20)")
-    p.add_argument("--parameter-set", default="optimized", choices=sorted(rm.PARAMETER_SETS),
-                   help="MRE parameter set (default optimized)")
-    p.add_argument("--f-min", type=float, default=0.5, metavar="HZ",
-                   help="lowest frequency, Hz (default 0.5)")
-    p.add_argument("--f-max", type=float, default=30.0, metavar="HZ",
-                   help="highest frequency, Hz (default 30)")
-    p.add_argument("--points", type=int, default=400, metavar="N",
-                   help="log-spaced frequencies (default 400)")
-    p.add_argument("--source", choices=("python", "rust"), default="python",
-                   help="python: the independent reference (default); rust: mrbd-linear, the FMU's code")
-    p.add_argument("--mrbd-linear", type=Path, metavar="PATH",
-                   help=f"the {LINEAR_BIN} binary for --source rust (default <checkout>/target/release/)")
-    p.add_argument("--out", type=Path, metavar="PATH.png",
-                   help="the PNG (default validation/output/transmissibility.png in a checkout, "
-                        "else ./mrbd-output/transmissibility.png)")
-    p.add_argument("--csv", type=Path, metavar="PATH.csv",
-                   help="the CSV (default: the PNG's path with .csv)")
+        "(road-referenced, docs/linear-analysis.md) for the bolted pack and the MRE mounts.",
+    )
+    p.add_argument(
+        "--config",
+        action="append",
+        choices=CONFIGS,
+        help="configuration to draw; repeat for several (default: bolted and mre)",
+    )
+    p.add_argument(
+        "--current",
+        type=float,
+        nargs="+",
+        metavar="A",
+        help=f"MRE coil current(s) in A, 0..{rm.I_MAX:g} (default 0 1 2)",
+    )
+    p.add_argument(
+        "--speed",
+        type=float,
+        default=20.0,
+        metavar="KM/H",
+        help="vehicle speed in km/h; sets the front-rear delay (default 20)",
+    )
+    p.add_argument(
+        "--parameter-set",
+        default="optimized",
+        choices=sorted(rm.PARAMETER_SETS),
+        help="MRE parameter set (default optimized)",
+    )
+    p.add_argument(
+        "--f-min", type=float, default=0.5, metavar="HZ", help="lowest frequency, Hz (default 0.5)"
+    )
+    p.add_argument(
+        "--f-max", type=float, default=30.0, metavar="HZ", help="highest frequency, Hz (default 30)"
+    )
+    p.add_argument(
+        "--points", type=int, default=400, metavar="N", help="log-spaced frequencies (default 400)"
+    )
+    p.add_argument(
+        "--source",
+        choices=("python", "rust"),
+        default="python",
+        help="python: the independent reference (default); rust: mrbd-linear, the FMU's code",
+    )
+    p.add_argument(
+        "--mrbd-linear",
+        type=Path,
+        metavar="PATH",
+        help=f"the {LINEAR_BIN} binary for --source rust (default <checkout>/target/release/)",
+    )
+    p.add_argument(
+        "--out",
+        type=Path,
+        metavar="PATH.png",
+        help="the PNG (default validation/output/transmissibility.png in a checkout, "
+        "else ./mrbd-output/transmissibility.png)",
+    )
+    p.add_argument("--csv", type=Path, metavar="PATH.csv", help="the CSV (default: the PNG's path with .csv)")
     a = p.parse_args(argv)
     a.config = a.config or list(CONFIGS)
     if a.current is not None and "mre" not in a.config:
@@ -278,9 +345,11 @@ def main(argv=None) -> int:
         path.parent.mkdir(parents=True, exist_ok=True)
     write_csv(a.csv, results)
     plot(a.out, results, a.speed, a.parameter_set, a.source)
-    print(f"|T_b(f)| at {a.speed:g} km/h, parameter set {a.parameter_set}, "
-          f"{a.points} points from {a.f_min:g} to {a.f_max:g} Hz, "
-          f"source {'mrbd-linear ' + str(exe) if exe else 'Python reference'}")
+    print(
+        f"|T_b(f)| at {a.speed:g} km/h, parameter set {a.parameter_set}, "
+        f"{a.points} points from {a.f_min:g} to {a.f_max:g} Hz, "
+        f"source {'mrbd-linear ' + str(exe) if exe else 'Python reference'}"
+    )
     width = max(len(r.config.label) for r in results)
     print(f"{'configuration':<{width}}  peak |T_b| [-]  at f [Hz]  natural frequencies [Hz]")
     for r in results:
