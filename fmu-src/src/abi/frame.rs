@@ -2,28 +2,16 @@
 //! either standard: catch the panic, check the pointer and the state, hand
 //! over to the instance, log a failure with the function's name, and move to
 //! the error or fatal state. Each standard supplies its function enum and
-//! its state table through [`Standard`].
+//! its state table through [`Standard`] (state_table.rs).
 
 use super::logger::Category;
 use super::ptr;
+use super::state_table::Standard;
 use super::status::Status;
 use crate::instance::{Failure, Instance, Interface, Mode, Outcome};
 use std::any::Any;
 use std::ffi::c_void;
 use std::panic::{catch_unwind, AssertUnwindSafe};
-
-/// What the frame needs to know of a standard.
-pub trait Standard {
-    /// The standard's functions that take an instance.
-    type Function: Copy;
-    fn name(function: Self::Function) -> &'static str;
-    /// The interface a function belongs to, if only one.
-    fn interface_of(function: Self::Function) -> Option<Interface>;
-    /// Whether `function` may be called on an instance of `interface` in `mode`.
-    fn allowed(function: Self::Function, interface: Interface, mode: Mode) -> bool;
-    /// The standard's name of a state, for messages.
-    fn mode_name(mode: Mode) -> &'static str;
-}
 
 fn panic_message(payload: &(dyn Any + Send)) -> String {
     payload

@@ -3,12 +3,13 @@
 //! termination and reset.
 
 use super::call;
-use super::state::{self, Function};
+use super::state::{Fmi2, Function};
 use super::types::*;
 use crate::abi::categories;
 use crate::abi::frame::guard;
 use crate::abi::logger::{Logger, Sink};
 use crate::abi::ptr;
+use crate::abi::state_table::Standard;
 use crate::guid;
 use crate::instance::{Failure, Instance, Interface};
 use model_description::MODELS;
@@ -109,7 +110,7 @@ pub unsafe extern "C" fn fmi2FreeInstance(c: fmi2Component) {
     guard((), || {
         // SAFETY: checked by magic; the box came from fmi2Instantiate.
         if let Some(inst) = unsafe { ptr::instance(c) } {
-            if state::allowed(Function::FreeInstance, inst.interface, inst.mode) {
+            if Fmi2::allowed(Function::FreeInstance, inst.interface, inst.mode) {
                 inst.magic = 0;
                 // SAFETY: `c` is the pointer Box::into_raw gave out, freed once
                 // (the magic is cleared first, so a second free is ignored).

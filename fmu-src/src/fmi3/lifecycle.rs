@@ -3,12 +3,13 @@
 //! initialisation, event mode, termination and reset.
 
 use super::call;
-use super::state::{self, Function};
+use super::state::{Fmi3, Function};
 use super::types::*;
 use crate::abi::categories;
 use crate::abi::frame::guard;
 use crate::abi::logger::{Logger, Sink};
 use crate::abi::ptr;
+use crate::abi::state_table::Standard;
 use crate::guid;
 use crate::instance::{Failure, Instance, Interface};
 use model_description::MODELS;
@@ -157,7 +158,7 @@ pub unsafe extern "C" fn fmi3FreeInstance(instance: fmi3Instance) {
     guard((), || {
         // SAFETY: checked by magic; the box came from an instantiate function.
         if let Some(inst) = unsafe { ptr::instance(instance) } {
-            if state::allowed(Function::FreeInstance, inst.interface, inst.mode) {
+            if Fmi3::allowed(Function::FreeInstance, inst.interface, inst.mode) {
                 inst.magic = 0;
                 // SAFETY: the pointer Box::into_raw gave out, freed once (the
                 // magic is cleared first, so a second free is ignored).

@@ -1,7 +1,7 @@
 //! The state machines of FMI 3.0 Model Exchange (section 3.2) and
-//! Co-Simulation (section 4.2), as two tables indexed by a function enum:
-//! for each function that takes an instance, the modes in which it may be
-//! called. The instantiate functions and fmi3GetVersion need no instance.
+//! Co-Simulation (section 4.2), as one row per function that takes an
+//! instance: the modes in which each interface may call it. The instantiate
+//! functions and fmi3GetVersion need no instance.
 //!
 //! Readings where the standard leaves room, or where this FMU narrows it:
 //! - Co-Simulation without event mode (hasEventMode="false"): Event Mode is
@@ -15,26 +15,15 @@
 //!   lives (configuration mode: where the standard allows it) and then
 //!   refuse with a message saying why (a state error would mislead).
 
-use crate::abi::frame::Standard;
+use crate::abi::state_table::{standard, Row, Standard};
 use crate::instance::mode_bits::*;
-use crate::instance::{Interface, Mode};
+use crate::instance::Mode;
 
-macro_rules! functions {
-    ($($f:ident),* $(,)?) => {
-        #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-        pub enum Function { $($f),* }
+/// FMI 3.0 for the common call frame.
+pub struct Fmi3;
 
-        impl Function {
-            pub const ALL: &'static [Function] = &[$(Function::$f),*];
-
-            pub fn name(self) -> &'static str {
-                match self { $(Function::$f => concat!("fmi3", stringify!($f))),* }
-            }
-        }
-    };
-}
-
-functions! {
+standard! {
+    Fmi3, "fmi3", rows: row, mode_names: MODE_NAMES;
     // Both interfaces
     SetDebugLogging, FreeInstance, EnterInitializationMode, ExitInitializationMode, EnterEventMode, Terminate, Reset,
     GetFloat32, GetFloat64, GetInt8, GetUInt8, GetInt16, GetUInt16, GetInt32, GetUInt32, GetInt64, GetUInt64,
@@ -58,201 +47,96 @@ functions! {
     EnterStepMode, GetOutputDerivatives, DoStep,
 }
 
-const N: usize = Function::ALL.len();
-
-/// The masks of one interface: where an instance lives, where values are
-/// read, where Float64 and where discrete values are written, where the
-/// model has been initialised and not failed.
-struct Masks {
-    alive: u32,
-    readable: u32,
-    set_continuous: u32,
-    set_discrete: u32,
-    running: u32,
-}
-
-const fn common(m: Masks) -> [u32; N] {
-    let mut t = [0; N];
-    let mut i = 0;
-    while i < N {
-        t[i] = match Function::ALL[i] {
-            Function::SetDebugLogging | Function::Reset => m.alive,
-            Function::FreeInstance => m.alive | FATAL,
-            Function::EnterInitializationMode => INST,
-            Function::ExitInitializationMode => INIT,
-            Function::GetFloat32
-            | Function::GetFloat64
-            | Function::GetInt8
-            | Function::GetUInt8
-            | Function::GetInt16
-            | Function::GetUInt16
-            | Function::GetInt32
-            | Function::GetUInt32
-            | Function::GetInt64
-            | Function::GetUInt64
-            | Function::GetBoolean
-            | Function::GetString
-            | Function::GetBinary => m.readable,
-            Function::SetFloat32 | Function::SetFloat64 => m.set_continuous,
-            Function::SetInt8
-            | Function::SetUInt8
-            | Function::SetInt16
-            | Function::SetUInt16
-            | Function::SetInt32
-            | Function::SetUInt32
-            | Function::SetInt64
-            | Function::SetUInt64
-            | Function::SetBoolean
-            | Function::SetString
-            | Function::SetBinary => m.set_discrete,
-            Function::GetNumberOfVariableDependencies | Function::GetVariableDependencies => m.alive,
-            Function::GetFMUState => m.alive & !ERR,
-            Function::SetFMUState
-            | Function::FreeFMUState
-            | Function::SerializedFMUStateSize
-            | Function::SerializeFMUState
-            | Function::DeserializeFMUState => m.alive,
-            Function::GetDirectionalDerivative | Function::GetAdjointDerivative => INIT | m.running | TERM,
-            Function::EnterConfigurationMode => INST,
-            Function::ExitConfigurationMode => CONF,
-            // No clocks: each call with a value reference is refused by its body.
-            Function::GetClock
-            | Function::SetClock
-            | Function::GetIntervalDecimal
-            | Function::GetIntervalFraction
-            | Function::GetShiftDecimal
-            | Function::GetShiftFraction
-            | Function::SetIntervalDecimal
-            | Function::SetIntervalFraction
-            | Function::SetShiftDecimal
-            | Function::SetShiftFraction => m.alive,
-            Function::ActivateModelPartition => m.alive,
-            _ => 0,
-        };
-        i += 1;
-    }
-    t
-}
-
+/// Every state an instance can be in and still be talked to.
 const ME_ALIVE: u32 = INST | INIT | EVENT | CONT | TERM | ERR;
 const CS_ALIVE: u32 = INST | INIT | STEP | TERM | ERR;
+/// Where values are read.
+const ME_READABLE: u32 = INIT | EVENT | CONT | TERM | ERR;
+const CS_READABLE: u32 = INIT | STEP | TERM | ERR;
+/// Where the model has been initialised and not failed.
+const ME_RUNNING: u32 = EVENT | CONT;
+const CS_RUNNING: u32 = STEP;
 
-const MODEL_EXCHANGE: [u32; N] = {
-    let readable = INIT | EVENT | CONT | TERM | ERR;
-    let mut t = common(Masks {
-        alive: ME_ALIVE,
-        readable,
-        set_continuous: INST | INIT | EVENT | CONT,
-        set_discrete: INST | INIT | EVENT,
-        running: EVENT | CONT,
-    });
-    t[Function::EnterEventMode as usize] = CONT;
-    t[Function::Terminate as usize] = EVENT | CONT;
-    t[Function::EvaluateDiscreteStates as usize] = EVENT;
-    t[Function::UpdateDiscreteStates as usize] = EVENT;
-    t[Function::EnterContinuousTimeMode as usize] = EVENT;
-    t[Function::CompletedIntegratorStep as usize] = CONT;
-    t[Function::SetTime as usize] = EVENT | CONT;
-    t[Function::SetContinuousStates as usize] = CONT;
-    t[Function::GetContinuousStateDerivatives as usize] = readable;
-    t[Function::GetEventIndicators as usize] = readable;
-    t[Function::GetContinuousStates as usize] = readable;
-    t[Function::GetNominalsOfContinuousStates as usize] = ME_ALIVE;
-    t[Function::GetNumberOfEventIndicators as usize] = ME_ALIVE;
-    t[Function::GetNumberOfContinuousStates as usize] = ME_ALIVE;
-    t
-};
-
-const CO_SIMULATION: [u32; N] = {
-    let mut t = common(Masks {
-        alive: CS_ALIVE,
-        readable: INIT | STEP | TERM | ERR,
-        set_continuous: INST | INIT | STEP,
-        set_discrete: INST | INIT | STEP,
-        running: STEP,
-    });
-    t[Function::Terminate as usize] = STEP;
-    t[Function::GetOutputDerivatives as usize] = STEP | TERM | ERR;
-    t[Function::DoStep as usize] = STEP;
-    t
-};
-
-/// FMI 3.0 for the common call frame.
-pub struct Fmi3;
-
-impl Standard for Fmi3 {
-    type Function = Function;
-
-    fn name(function: Function) -> &'static str {
-        function.name()
-    }
-
-    fn interface_of(function: Function) -> Option<Interface> {
-        match function as usize {
-            i if i >= Function::EnterStepMode as usize => Some(Interface::CoSimulation),
-            i if i >= Function::EnterContinuousTimeMode as usize => Some(Interface::ModelExchange),
-            _ => None,
+const fn row(function: Function) -> Row {
+    use Function::*;
+    match function {
+        SetDebugLogging | Reset | GetNumberOfVariableDependencies | GetVariableDependencies => {
+            Row::both(ME_ALIVE, CS_ALIVE)
         }
-    }
-
-    fn allowed(function: Function, interface: Interface, mode: Mode) -> bool {
-        let table = match interface {
-            Interface::CoSimulation => &CO_SIMULATION,
-            Interface::ModelExchange => &MODEL_EXCHANGE,
-        };
-        table[function as usize] & mode.bit() != 0
-    }
-
-    fn mode_name(mode: Mode) -> &'static str {
-        match mode {
-            Mode::Instantiated => "Instantiated",
-            Mode::ConfigurationMode => "Configuration Mode",
-            Mode::InitializationMode => "Initialization Mode",
-            Mode::EventMode => "Event Mode",
-            Mode::ContinuousTimeMode => "Continuous-Time Mode",
-            Mode::StepMode => "Step Mode",
-            Mode::Terminated => "Terminated",
-            Mode::Error => "an error state (after fmi3Error)",
-            Mode::Fatal => "a fatal state (after fmi3Fatal)",
+        SetFMUState | FreeFMUState | SerializedFMUStateSize | SerializeFMUState | DeserializeFMUState => {
+            Row::both(ME_ALIVE, CS_ALIVE)
         }
+        GetFMUState => Row::both(ME_ALIVE & !ERR, CS_ALIVE & !ERR),
+        FreeInstance => Row::both(ME_ALIVE | FATAL, CS_ALIVE | FATAL),
+        EnterInitializationMode | EnterConfigurationMode => Row::both(INST, INST),
+        ExitInitializationMode => Row::both(INIT, INIT),
+        ExitConfigurationMode => Row::both(CONF, CONF),
+        EnterEventMode => Row::both(CONT, 0),
+        Terminate => Row::both(ME_RUNNING, CS_RUNNING),
+        EvaluateDiscreteStates | UpdateDiscreteStates => Row::both(EVENT, 0),
+        GetFloat32 | GetFloat64 | GetInt8 | GetUInt8 | GetInt16 | GetUInt16 | GetInt32 | GetUInt32 | GetInt64
+        | GetUInt64 | GetBoolean | GetString | GetBinary => Row::both(ME_READABLE, CS_READABLE),
+        SetFloat32 | SetFloat64 => Row::both(INST | INIT | EVENT | CONT, INST | INIT | STEP),
+        SetInt8 | SetUInt8 | SetInt16 | SetUInt16 | SetInt32 | SetUInt32 | SetInt64 | SetUInt64 | SetBoolean
+        | SetString | SetBinary => Row::both(INST | INIT | EVENT, INST | INIT | STEP),
+        GetDirectionalDerivative | GetAdjointDerivative => {
+            Row::both(INIT | ME_RUNNING | TERM, INIT | CS_RUNNING | TERM)
+        }
+        // No clocks: each call with a value reference is refused by its body.
+        GetClock
+        | SetClock
+        | GetIntervalDecimal
+        | GetIntervalFraction
+        | GetShiftDecimal
+        | GetShiftFraction
+        | SetIntervalDecimal
+        | SetIntervalFraction
+        | SetShiftDecimal
+        | SetShiftFraction
+        | ActivateModelPartition => Row::both(ME_ALIVE, CS_ALIVE),
+
+        EnterContinuousTimeMode => Row::model_exchange(EVENT),
+        CompletedIntegratorStep | SetContinuousStates => Row::model_exchange(CONT),
+        SetTime => Row::model_exchange(EVENT | CONT),
+        GetContinuousStateDerivatives | GetEventIndicators | GetContinuousStates => Row::model_exchange(ME_READABLE),
+        GetNominalsOfContinuousStates | GetNumberOfEventIndicators | GetNumberOfContinuousStates => {
+            Row::model_exchange(ME_ALIVE)
+        }
+
+        EnterStepMode => Row::co_simulation(0),
+        GetOutputDerivatives => Row::co_simulation(STEP | TERM | ERR),
+        DoStep => Row::co_simulation(STEP),
     }
 }
 
-/// Whether `function` may be called now (for fmi3FreeInstance, outside the frame).
-pub fn allowed(function: Function, interface: Interface, mode: Mode) -> bool {
-    Fmi3::allowed(function, interface, mode)
-}
+/// The states' names in the standard's text, in the order of [`Mode::ALL`].
+const MODE_NAMES: [&str; Mode::ALL.len()] = [
+    "Instantiated",
+    "Configuration Mode",
+    "Initialization Mode",
+    "Event Mode",
+    "Continuous-Time Mode",
+    "Step Mode",
+    "Terminated",
+    "an error state (after fmi3Error)",
+    "a fatal state (after fmi3Fatal)",
+];
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::instance::Interface;
 
     #[test]
     fn the_names_are_the_standard_s_and_unique() {
-        for (i, f) in Function::ALL.iter().enumerate() {
-            assert_eq!(*f as usize, i);
-            assert!(f.name().starts_with("fmi3"));
-        }
-        let names: std::collections::HashSet<_> = Function::ALL.iter().map(|f| f.name()).collect();
-        assert_eq!(names.len(), N);
-        assert_eq!(N, 71, "the functions of fmi3Functions.h that take an instance");
-    }
-
-    #[test]
-    fn interface_specific_functions_are_refused_by_the_other_interface() {
-        for &f in Function::ALL {
-            match Fmi3::interface_of(f) {
-                Some(Interface::CoSimulation) => assert_eq!(MODEL_EXCHANGE[f as usize], 0, "{}", f.name()),
-                Some(Interface::ModelExchange) => assert_eq!(CO_SIMULATION[f as usize], 0, "{}", f.name()),
-                None => {}
-            }
-        }
+        // The functions of fmi3Functions.h that take an instance.
+        crate::abi::state_table::check_names::<Fmi3>(Function::ALL, "fmi3", 71);
     }
 
     #[test]
     fn spot_checks_of_the_standard() {
-        let cs = |f, m| allowed(f, Interface::CoSimulation, m);
-        let me = |f, m| allowed(f, Interface::ModelExchange, m);
+        let cs = |f, m| Fmi3::allowed(f, Interface::CoSimulation, m);
+        let me = |f, m| Fmi3::allowed(f, Interface::ModelExchange, m);
         assert!(cs(Function::DoStep, Mode::StepMode));
         assert!(!cs(Function::DoStep, Mode::InitializationMode));
         assert!(!cs(Function::EnterStepMode, Mode::InitializationMode));
@@ -268,5 +152,11 @@ mod tests {
         assert!(me(Function::EnterEventMode, Mode::ContinuousTimeMode));
         assert!(!me(Function::DoStep, Mode::EventMode));
         assert!(!me(Function::GetFloat64, Mode::Instantiated));
+        assert_eq!(
+            Fmi3::interface_of(Function::EnterStepMode),
+            Some(Interface::CoSimulation)
+        );
+        assert_eq!(Fmi3::interface_of(Function::EnterEventMode), None);
+        assert_eq!(Fmi3::mode_name(Mode::ContinuousTimeMode), "Continuous-Time Mode");
     }
 }

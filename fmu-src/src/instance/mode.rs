@@ -1,6 +1,6 @@
 //! Where an instance is in its lifecycle, in terms common to both standards
-//! and both interfaces; each standard's state table (fmi2/state.rs) says
-//! which of its functions may be called in which mode.
+//! and both interfaces; each standard's state table (fmi2/state.rs,
+//! fmi3/state.rs) says which of its functions may be called in which mode.
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Mode {
