@@ -1,14 +1,47 @@
 //! The FMI 2.0 GUID and its FMI 3.0 successor, the instantiation token: a
 //! hash of the interface each standard's importers see, so it is stable
-//! across builds and changes whenever a variable, type or capability of that
-//! interface changes. Both are FNV-1a over a canonical text; the FMI 3.0 text
-//! is the FMI 2.0 text's content seen through the FMI 3.0 view (fmi3.rs), so
-//! the two differ.
+//! across builds, platforms and compiler releases and changes whenever a
+//! variable, type or capability of that interface changes. Both are the
+//! 128-bit FNV-1a hash of a canonical text written out field by field here
+//! (never through `Debug`, whose output Rust does not promise to keep).
+//!
+//! # The canonical text
+//! UTF-8, one record a line, each line ended by `\n`. A record is a keyword
+//! followed by fields `key=value`, all separated by one tab. Values are
+//! written as they are (no table text contains a tab or a line break: a test
+//! checks), an absent value as `-`, an integer in decimal, a flag as `true`
+//! or `false`, a real number as the 16 lowercase hexadecimal digits of its
+//! IEEE 754 binary64 bits (exact, and free of any float formatting), a list
+//! of value references ascending, comma-separated. In this order:
+//!
+//! 1. `fmi2` (FMI 2.0) or `fmi3` (FMI 3.0) with `modelIdentifier` and
+//!    `description`;
+//! 2. `capability` with `name` and `value`, one per flag of the standard (the
+//!    11 of FMI 2.0; FMI 3.0 all 18), the FMI 2.0 attribute names where the
+//!    two standards share a flag;
+//! 3. FMI 2.0: `variable` for each row of the table in value-reference order
+//!    (see [`write_row`]). FMI 3.0: `variable3` with `vr`, `name`, `type`
+//!    (Float64, Int32 or Enumeration), `declaredType`, `dimension`, `rows`
+//!    (`first+count`, `-` for time) for each FMI 3.0 variable, `time` first
+//!    and then by value reference, each followed by the `variable` records of
+//!    the rows it covers, with the FMI 3.0 dependencies;
+//! 4. what both share: `type` (`name`, `description`) and its `item`s (`type`,
+//!    `name`, `value`, `description`) for each enumeration; `unit` (`name` and
+//!    the exponents `kg m s A K mol cd rad`) and its `displayUnit`s (`unit`,
+//!    `name`, `factor`); `logCategory` (`name`, `description`); `mreOptimized`
+//!    (`k0 c0 alpha beta` at 1 A and at 2 A, test-rig units) and, for fitted
+//!    coefficients, `mreFitted` (`resultFile fitDate tool inputs rmse1A
+//!    rmse2A`).
 
-use crate::{fmi3, interface, units, variables, Capabilities, ModelInterface};
+use crate::interface::LOG_CATEGORIES;
+use crate::mre_optimized::{AT_1A_AND_2A, FITTED};
+use crate::units::UNITS;
+use crate::variables::{Causality, Initial, VarType, Variability, Variable, ENUMERATIONS};
+use crate::{fmi3, Capabilities, ModelInterface};
 
-/// FNV-1a, 128 bit: tiny, deterministic across platforms and Rust releases
-/// (unlike `std`'s `DefaultHasher`), and good enough for a change detector.
+/// FNV-1a, 128 bit (the FNV reference's parameters): tiny, specified, and
+/// the same on every platform and Rust release (unlike `std`'s
+/// `DefaultHasher`); good enough for a change detector.
 fn fnv1a_128(bytes: &[u8]) -> u128 {
     const OFFSET: u128 = 0x6c62_272e_07bb_0142_62b8_2175_6295_c58d;
     const PRIME: u128 = 0x0000_0000_0100_0000_0000_0000_0000_013b;
@@ -17,86 +50,321 @@ fn fnv1a_128(bytes: &[u8]) -> u128 {
         .fold(OFFSET, |h, b| (h ^ u128::from(*b)).wrapping_mul(PRIME))
 }
 
-/// The capability flags an FMI 2.0 importer sees, under the struct's old
-/// name, so that their `Debug` text (and with it every FMI 2.0 GUID) is what
-/// it was before the FMI 3.0 flags joined [`Capabilities`].
-mod fmi2 {
-    // Only its Debug text is used: that is its purpose.
-    #[allow(dead_code)]
-    #[derive(Debug)]
-    pub struct Capabilities {
-        pub can_handle_variable_communication_step_size: bool,
-        pub can_interpolate_inputs: bool,
-        pub max_output_derivative_order: u32,
-        pub can_run_asynchronuously: bool,
-        pub can_be_instantiated_only_once_per_process: bool,
-        pub can_not_use_memory_management_functions: bool,
-        pub can_get_and_set_fmu_state: bool,
-        pub can_serialize_fmu_state: bool,
-        pub provides_directional_derivative: bool,
-        pub needs_execution_tool: bool,
-        pub completed_integrator_step_not_needed: bool,
-    }
+/// The canonical text under construction: one record at a time.
+#[derive(Default)]
+struct Text(String);
 
-    impl From<super::Capabilities> for Capabilities {
-        fn from(c: super::Capabilities) -> Self {
-            Self {
-                can_handle_variable_communication_step_size: c.can_handle_variable_communication_step_size,
-                can_interpolate_inputs: c.can_interpolate_inputs,
-                max_output_derivative_order: c.max_output_derivative_order,
-                can_run_asynchronuously: c.can_run_asynchronuously,
-                can_be_instantiated_only_once_per_process: c.can_be_instantiated_only_once_per_process,
-                can_not_use_memory_management_functions: c.can_not_use_memory_management_functions,
-                can_get_and_set_fmu_state: c.can_get_and_set_fmu_state,
-                can_serialize_fmu_state: c.can_serialize_fmu_state,
-                provides_directional_derivative: c.provides_directional_derivative,
-                needs_execution_tool: c.needs_execution_tool,
-                completed_integrator_step_not_needed: c.completed_integrator_step_not_needed,
+impl Text {
+    fn record<K: AsRef<str>>(&mut self, keyword: &str, fields: &[(K, String)]) {
+        self.0.push_str(keyword);
+        for (key, value) in fields {
+            self.0.push('\t');
+            self.0.push_str(key.as_ref());
+            self.0.push('=');
+            self.0.push_str(value);
+        }
+        self.0.push('\n');
+    }
+}
+
+fn real(x: f64) -> String {
+    format!("{:016x}", x.to_bits())
+}
+
+fn text(s: &str) -> String {
+    s.to_string()
+}
+
+fn or_absent<T>(value: Option<T>, write: impl Fn(T) -> String) -> String {
+    value.map_or_else(|| "-".to_string(), write)
+}
+
+fn references(refs: impl IntoIterator<Item = u32>) -> String {
+    let list: Vec<String> = refs.into_iter().map(|r| r.to_string()).collect();
+    if list.is_empty() {
+        "-".to_string()
+    } else {
+        list.join(",")
+    }
+}
+
+fn causality(c: Causality) -> &'static str {
+    match c {
+        Causality::Parameter => "parameter",
+        Causality::Input => "input",
+        Causality::CalculatedParameter => "calculatedParameter",
+        Causality::Output => "output",
+        Causality::Local => "local",
+    }
+}
+
+fn variability(v: Variability) -> &'static str {
+    match v {
+        Variability::Fixed => "fixed",
+        Variability::Tunable => "tunable",
+        Variability::Continuous => "continuous",
+    }
+}
+
+fn initial(i: Initial) -> &'static str {
+    match i {
+        Initial::Exact => "exact",
+        Initial::Calculated => "calculated",
+    }
+}
+
+/// The FMI 2.0 type of a row and its declared type (an enumeration's name).
+fn row_type(t: VarType) -> (&'static str, Option<&'static str>) {
+    match t {
+        VarType::Real => ("Real", None),
+        VarType::Integer => ("Integer", None),
+        VarType::Enumeration(name) => ("Enumeration", Some(name)),
+    }
+}
+
+/// The `capability` records of the flags an FMI 2.0 importer sees.
+fn fmi2_capabilities(out: &mut Text, c: &Capabilities) {
+    let flags = [
+        (
+            "canHandleVariableCommunicationStepSize",
+            c.can_handle_variable_communication_step_size,
+        ),
+        ("canInterpolateInputs", c.can_interpolate_inputs),
+        ("canRunAsynchronuously", c.can_run_asynchronuously),
+        (
+            "canBeInstantiatedOnlyOncePerProcess",
+            c.can_be_instantiated_only_once_per_process,
+        ),
+        (
+            "canNotUseMemoryManagementFunctions",
+            c.can_not_use_memory_management_functions,
+        ),
+        ("canGetAndSetFMUstate", c.can_get_and_set_fmu_state),
+        ("canSerializeFMUstate", c.can_serialize_fmu_state),
+        ("providesDirectionalDerivative", c.provides_directional_derivative),
+        ("needsExecutionTool", c.needs_execution_tool),
+        (
+            "completedIntegratorStepNotNeeded",
+            c.completed_integrator_step_not_needed,
+        ),
+    ];
+    out.record(
+        "capability",
+        &[
+            ("name", text("maxOutputDerivativeOrder")),
+            ("value", c.max_output_derivative_order.to_string()),
+        ],
+    );
+    for (name, value) in flags {
+        out.record("capability", &[("name", text(name)), ("value", value.to_string())]);
+    }
+}
+
+/// The `capability` records of the flags only FMI 3.0 has.
+fn fmi3_capabilities(out: &mut Text, c: &Capabilities) {
+    let flags = [
+        ("providesAdjointDerivatives", c.provides_adjoint_derivatives),
+        ("providesPerElementDependencies", c.provides_per_element_dependencies),
+        ("providesEvaluateDiscreteStates", c.provides_evaluate_discrete_states),
+        ("providesIntermediateUpdate", c.provides_intermediate_update),
+        ("mightReturnEarlyFromDoStep", c.might_return_early_from_do_step),
+        (
+            "canReturnEarlyAfterIntermediateUpdate",
+            c.can_return_early_after_intermediate_update,
+        ),
+        ("hasEventMode", c.has_event_mode),
+    ];
+    for (name, value) in flags {
+        out.record("capability", &[("name", text(name)), ("value", value.to_string())]);
+    }
+}
+
+/// One `variable` record: the row with value reference `vr` and everything
+/// the importer sees of it, with the value references of the knowns it
+/// depends on (`dependencies`) and, for an initial unknown, depends on at
+/// initialisation (`initialDependencies`).
+fn write_row(out: &mut Text, model: &ModelInterface, vr: u32, row: &Variable, dependencies: &[u32], initial: &[u32]) {
+    let (type_name, declared) = row_type(row.var_type);
+    let derivative_of = row.derivative.and_then(|state| model.vr(state));
+    out.record(
+        "variable",
+        &[
+            ("vr", vr.to_string()),
+            ("name", text(row.name)),
+            ("type", text(type_name)),
+            ("declaredType", or_absent(declared, text)),
+            ("causality", text(causality(row.causality))),
+            ("variability", text(variability(row.variability))),
+            ("initial", or_absent(row.initial, |i| text(self::initial(i)))),
+            ("unit", or_absent(row.unit, text)),
+            ("displayUnit", or_absent(row.display_unit, text)),
+            ("start", or_absent(row.start, real)),
+            ("min", or_absent(row.min, real)),
+            ("max", or_absent(row.max, real)),
+            ("nominal", or_absent(row.nominal, real)),
+            ("derivative", or_absent(derivative_of, |s| s.to_string())),
+            ("dependencies", references(dependencies.iter().copied())),
+            ("initialDependencies", references(initial.iter().copied())),
+            ("description", text(row.description)),
+        ],
+    );
+}
+
+/// Value references of `knowns` (FMI 2.0: a row's index), ascending.
+fn fmi2_references<'a>(model: &ModelInterface, knowns: impl Iterator<Item = &'a Variable>) -> Vec<u32> {
+    let mut refs: Vec<u32> = knowns.filter_map(|k| model.vr(k.var)).collect();
+    refs.sort_unstable();
+    refs.dedup();
+    refs
+}
+
+/// Records 1 to 3 of the FMI 2.0 text.
+fn fmi2_model_text(out: &mut Text, model: &ModelInterface) {
+    out.record(
+        "fmi2",
+        &[
+            ("modelIdentifier", text(model.identifier)),
+            ("description", text(model.description)),
+        ],
+    );
+    fmi2_capabilities(out, &model.capabilities);
+    for (vr, row) in (0u32..).zip(model.variables) {
+        let dependencies = fmi2_references(model, model.knowns(row));
+        let initial = if model.is_initial_unknown(row) {
+            fmi2_references(model, model.initial_knowns(row))
+        } else {
+            Vec::new()
+        };
+        write_row(out, model, vr, row, &dependencies, &initial);
+    }
+}
+
+/// Records 1 to 3 of the FMI 3.0 text.
+fn fmi3_model_text(out: &mut Text, model: &ModelInterface) {
+    out.record(
+        "fmi3",
+        &[
+            ("modelIdentifier", text(model.identifier)),
+            ("description", text(model.description)),
+        ],
+    );
+    fmi2_capabilities(out, &model.capabilities);
+    fmi3_capabilities(out, &model.capabilities);
+    let by_reference = (0..model.variables.len()).filter_map(|row| fmi3::lookup(model, row as u32));
+    let variables = fmi3::lookup(model, fmi3::TIME_VALUE_REFERENCE)
+        .into_iter()
+        .chain(by_reference);
+    for v in variables {
+        let (type_name, declared) = match v.fmi3_type {
+            fmi3::Fmi3Type::Float64 => ("Float64", None),
+            fmi3::Fmi3Type::Int32 => ("Int32", None),
+            fmi3::Fmi3Type::Enumeration(name) => ("Enumeration", Some(name)),
+        };
+        let rows = match v.source {
+            fmi3::Source::Time => text("-"),
+            fmi3::Source::Rows { first, count } => format!("{first}+{count}"),
+        };
+        out.record(
+            "variable3",
+            &[
+                ("vr", v.value_reference.to_string()),
+                ("name", text(v.name)),
+                ("type", text(type_name)),
+                ("declaredType", or_absent(declared, text)),
+                ("dimension", or_absent(v.dimension, |n| n.to_string())),
+                ("rows", rows),
+            ],
+        );
+        for index in v.rows() {
+            if let Some(row) = model.variables.get(index) {
+                let dependencies = fmi3::dependencies(model, row);
+                let initial = if model.is_initial_unknown(row) {
+                    fmi3::initial_dependencies(model, row)
+                } else {
+                    Vec::new()
+                };
+                write_row(out, model, index as u32, row, &dependencies, &initial);
             }
         }
     }
 }
 
-/// What both standards share: enumerations, units, log categories and the
-/// MRE values built in.
-fn shared_text(text: &mut String) {
-    for e in variables::ENUMERATIONS {
-        text.push_str(&format!("{e:?}\n"));
+/// Record 4: what both standards share.
+fn shared_text(out: &mut Text) {
+    for e in ENUMERATIONS {
+        out.record("type", &[("name", text(e.name)), ("description", text(e.description))]);
+        for (name, value, description) in e.items {
+            out.record(
+                "item",
+                &[
+                    ("type", text(e.name)),
+                    ("name", text(name)),
+                    ("value", value.to_string()),
+                    ("description", text(description)),
+                ],
+            );
+        }
     }
-    for u in units::UNITS {
-        text.push_str(&format!("{} {:?}\n", u.name, u.base));
+    const BASE: [&str; 8] = ["kg", "m", "s", "A", "K", "mol", "cd", "rad"];
+    for u in UNITS {
+        let mut fields = vec![("name", text(u.name))];
+        fields.extend(BASE.iter().zip(u.base).map(|(b, e)| (*b, e.to_string())));
+        out.record("unit", &fields);
+        for d in u.display {
+            out.record(
+                "displayUnit",
+                &[
+                    ("unit", text(u.name)),
+                    ("name", text(d.name)),
+                    ("factor", real(d.factor)),
+                ],
+            );
+        }
     }
-    for (name, _) in interface::LOG_CATEGORIES {
-        text.push_str(name);
+    for (name, description) in LOG_CATEGORIES {
+        out.record(
+            "logCategory",
+            &[("name", text(name)), ("description", text(description))],
+        );
     }
-    text.push_str(&crate::mre_optimized::guid_text());
+    let coefficients = ["k0", "c0", "alpha", "beta"];
+    let mut fields = Vec::new();
+    for (current, values) in ["1A", "2A"].iter().zip(AT_1A_AND_2A) {
+        for (name, value) in coefficients.iter().zip(values) {
+            fields.push((format!("{name}{current}"), real(value)));
+        }
+    }
+    out.record("mreOptimized", &fields);
+    if let Some(f) = FITTED {
+        out.record(
+            "mreFitted",
+            &[
+                ("resultFile", text(f.result_file)),
+                ("fitDate", text(f.fit_date)),
+                ("tool", text(f.tool)),
+                ("inputs", text(f.inputs)),
+                ("rmse1A", real(f.rmse_n[0])),
+                ("rmse2A", real(f.rmse_n[1])),
+            ],
+        );
+    }
 }
 
 /// Everything an FMI 2.0 importer can see of the interface, as one canonical text.
-fn interface_text(model: &ModelInterface) -> String {
-    let capabilities: fmi2::Capabilities = model.capabilities.into();
-    let mut text = format!("{}\n{capabilities:?}\n", model.identifier);
-    for v in model.variables {
-        text.push_str(&format!("{v:?}\n"));
-    }
-    shared_text(&mut text);
-    text
+pub fn interface_text(model: &ModelInterface) -> String {
+    let mut out = Text::default();
+    fmi2_model_text(&mut out, model);
+    shared_text(&mut out);
+    out.0
 }
 
 /// Everything an FMI 3.0 importer can see: every capability flag, and each
 /// FMI 3.0 variable with its table rows and the dependencies it declares.
-fn fmi3_interface_text(model: &ModelInterface) -> String {
-    let capabilities: Capabilities = model.capabilities;
-    let mut text = format!("FMI 3.0\n{}\n{capabilities:?}\n", model.identifier);
-    for v in fmi3::variables(model) {
-        text.push_str(&format!("{v:?}\n"));
-        for row in &model.variables[v.rows()] {
-            let initial = fmi3::initial_dependencies(model, row);
-            text.push_str(&format!("{row:?} {:?} {initial:?}\n", fmi3::dependencies(model, row)));
-        }
-    }
-    shared_text(&mut text);
-    text
+pub fn fmi3_interface_text(model: &ModelInterface) -> String {
+    let mut out = Text::default();
+    fmi3_model_text(&mut out, model);
+    shared_text(&mut out);
+    out.0
 }
 
 /// `{xxxxxxxx-xxxx-xxxx-xxxx-xxxxxxxxxxxx}` of the text's hash.
@@ -125,6 +393,195 @@ pub fn instantiation_token(model: &ModelInterface) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::variables::Var;
+    use crate::{ModelKind, CAPABILITIES};
+
+    const fn row(var: Var, name: &'static str, causality: Causality, variability: Variability) -> Variable {
+        Variable {
+            var,
+            name,
+            var_type: VarType::Real,
+            causality,
+            variability,
+            initial: None,
+            start: None,
+            min: None,
+            max: None,
+            unit: None,
+            display_unit: None,
+            description: "",
+            depends_on: &[],
+            depends_when_bolted: &[],
+            derivative: None,
+            nominal: None,
+        }
+    }
+
+    /// A parameter, an input, a state and its derivative.
+    const SMALL_TABLE: &[Variable] = &[
+        Variable {
+            initial: Some(Initial::Exact),
+            start: Some(1.5),
+            min: Some(0.0),
+            unit: Some("kg"),
+            description: "mass",
+            ..row(Var::VehicleMs, "m", Causality::Parameter, Variability::Fixed)
+        },
+        Variable {
+            start: Some(0.0),
+            unit: Some("m"),
+            description: "road",
+            ..row(Var::RoadFrontZ, "u", Causality::Input, Variability::Continuous)
+        },
+        Variable {
+            initial: Some(Initial::Exact),
+            start: Some(-0.25),
+            unit: Some("m"),
+            display_unit: Some("mm"),
+            nominal: Some(0.01),
+            description: "position",
+            ..row(Var::ChassisZ, "x", Causality::Output, Variability::Continuous)
+        },
+        Variable {
+            initial: Some(Initial::Calculated),
+            unit: Some("m/s"),
+            depends_on: &[Var::ChassisZ, Var::RoadFrontZ],
+            derivative: Some(Var::ChassisZ),
+            description: "der(x)",
+            ..row(Var::ChassisV, "der(x)", Causality::Local, Variability::Continuous)
+        },
+    ];
+
+    const SMALL: ModelInterface = ModelInterface {
+        kind: ModelKind::Pack,
+        identifier: "Small",
+        description: "A small table",
+        variables: SMALL_TABLE,
+        capabilities: CAPABILITIES,
+    };
+
+    /// The records of the small table's variables, in either standard.
+    fn variable_records(text: &str) -> Vec<&str> {
+        text.lines().filter(|l| l.starts_with("variable")).collect()
+    }
+
+    #[test]
+    fn the_canonical_text_of_a_small_table_is_pinned() {
+        // A change here changes every GUID: make it on purpose, and say so in the CHANGELOG.
+        let fmi2 = interface_text(&SMALL);
+        let rows = [
+            "variable\tvr=0\tname=m\ttype=Real\tdeclaredType=-\tcausality=parameter\tvariability=fixed\t\
+             initial=exact\tunit=kg\tdisplayUnit=-\tstart=3ff8000000000000\tmin=0000000000000000\tmax=-\tnominal=-\t\
+             derivative=-\tdependencies=-\tinitialDependencies=-\tdescription=mass",
+            "variable\tvr=1\tname=u\ttype=Real\tdeclaredType=-\tcausality=input\tvariability=continuous\t\
+             initial=-\tunit=m\tdisplayUnit=-\tstart=0000000000000000\tmin=-\tmax=-\tnominal=-\t\
+             derivative=-\tdependencies=-\tinitialDependencies=-\tdescription=road",
+            "variable\tvr=2\tname=x\ttype=Real\tdeclaredType=-\tcausality=output\tvariability=continuous\t\
+             initial=exact\tunit=m\tdisplayUnit=mm\tstart=bfd0000000000000\tmin=-\tmax=-\tnominal=3f847ae147ae147b\t\
+             derivative=-\tdependencies=-\tinitialDependencies=0\tdescription=position",
+            "variable\tvr=3\tname=der(x)\ttype=Real\tdeclaredType=-\tcausality=local\tvariability=continuous\t\
+             initial=calculated\tunit=m/s\tdisplayUnit=-\tstart=-\tmin=-\tmax=-\tnominal=-\t\
+             derivative=2\tdependencies=1,2\tinitialDependencies=0,1\tdescription=der(x)",
+        ];
+        assert_eq!(variable_records(&fmi2), rows);
+        let head: Vec<&str> = fmi2.lines().take(3).collect();
+        assert_eq!(
+            head,
+            [
+                "fmi2\tmodelIdentifier=Small\tdescription=A small table",
+                "capability\tname=maxOutputDerivativeOrder\tvalue=0",
+                "capability\tname=canHandleVariableCommunicationStepSize\tvalue=true",
+            ]
+        );
+        let shared: Vec<&str> = fmi2.lines().filter(|l| !l.starts_with("variable")).collect();
+        assert_eq!(
+            shared[12],
+            "type\tname=MountType\tdescription=How the battery pack is attached to the chassis"
+        );
+        assert_eq!(
+            shared[13],
+            "item\ttype=MountType\tname=bolted\tvalue=1\tdescription=Bolted rigidly to the chassis (WOMRBD, 4 DOF)"
+        );
+        assert!(fmi2.contains("\nunit\tname=m\tkg=0\tm=1\ts=0\tA=0\tK=0\tmol=0\tcd=0\trad=0\ndisplayUnit\tunit=m\tname=mm\tfactor=408f400000000000\n"));
+        assert!(fmi2
+            .contains("\nlogCategory\tname=logStatusFatal\tdescription=Fatal errors: the instance cannot continue\n"));
+        assert!(
+            fmi2.ends_with(&format!(
+                "mreOptimized\tk01A={}\tc01A={}\talpha1A={}\tbeta1A={}\tk02A={}\tc02A={}\talpha2A={}\tbeta2A={}\n",
+                real(AT_1A_AND_2A[0][0]),
+                real(AT_1A_AND_2A[0][1]),
+                real(AT_1A_AND_2A[0][2]),
+                real(AT_1A_AND_2A[0][3]),
+                real(AT_1A_AND_2A[1][0]),
+                real(AT_1A_AND_2A[1][1]),
+                real(AT_1A_AND_2A[1][2]),
+                real(AT_1A_AND_2A[1][3]),
+            )) || FITTED.is_some()
+        );
+
+        let fmi3 = fmi3_interface_text(&SMALL);
+        assert!(fmi3.starts_with("fmi3\tmodelIdentifier=Small\tdescription=A small table\n"));
+        assert!(fmi3.contains("\ncapability\tname=hasEventMode\tvalue=false\n"));
+        let fmi3_variables: Vec<&str> = fmi3.lines().filter(|l| l.starts_with("variable3")).collect();
+        assert_eq!(
+            fmi3_variables,
+            [
+                "variable3\tvr=1000000\tname=time\ttype=Float64\tdeclaredType=-\tdimension=-\trows=-",
+                "variable3\tvr=0\tname=m\ttype=Float64\tdeclaredType=-\tdimension=-\trows=0+1",
+                "variable3\tvr=1\tname=u\ttype=Float64\tdeclaredType=-\tdimension=-\trows=1+1",
+                "variable3\tvr=2\tname=x\ttype=Float64\tdeclaredType=-\tdimension=-\trows=2+1",
+                "variable3\tvr=3\tname=der(x)\ttype=Float64\tdeclaredType=-\tdimension=-\trows=3+1",
+            ]
+        );
+        // The rows as in FMI 2.0 (no tunable parameter, no time dependency in this table).
+        assert_eq!(
+            fmi3.lines().filter(|l| l.starts_with("variable\t")).collect::<Vec<_>>(),
+            rows
+        );
+    }
+
+    #[test]
+    fn the_hash_of_the_small_table_s_records_is_pinned() {
+        // Records 1 to 3 only: the shared tables change with the model, this must not.
+        let mut fmi2 = Text::default();
+        fmi2_model_text(&mut fmi2, &SMALL);
+        let mut fmi3 = Text::default();
+        fmi3_model_text(&mut fmi3, &SMALL);
+        assert_eq!(registry_format(&fmi2.0), "{2c7eb39d-ff9e-31db-d6a5-b96dfe8f110e}");
+        assert_eq!(registry_format(&fmi3.0), "{fb7c2f15-6fd5-9287-eb27-d307dcccf947}");
+    }
+
+    #[test]
+    fn no_table_text_contains_a_separator() {
+        // A tab or a line break inside a value would make two texts alike.
+        for model in crate::MODELS {
+            for text in [interface_text(model), fmi3_interface_text(model)] {
+                for line in text.lines() {
+                    let keyword = line.split('\t').next().unwrap_or("");
+                    let known = [
+                        "fmi2",
+                        "fmi3",
+                        "capability",
+                        "variable",
+                        "variable3",
+                        "type",
+                        "item",
+                        "unit",
+                        "displayUnit",
+                        "logCategory",
+                        "mreOptimized",
+                        "mreFitted",
+                    ];
+                    assert!(known.contains(&keyword), "{line}");
+                    for field in line.split('\t').skip(1) {
+                        assert!(field.contains('='), "{line}");
+                    }
+                }
+                let rows = text.lines().filter(|l| l.starts_with("variable\t")).count();
+                assert_eq!(rows, model.variables.len(), "{}", model.identifier);
+            }
+        }
+    }
 
     #[test]
     fn fnv_matches_published_vectors() {
@@ -178,18 +635,5 @@ mod tests {
         };
         assert_ne!(guid(&no_states), guid(&crate::HALF_CAR));
         assert_ne!(instantiation_token(&no_states), instantiation_token(&crate::HALF_CAR));
-    }
-
-    #[test]
-    fn the_fmi2_capability_text_is_the_struct_s_former_debug_text() {
-        // The FMI 2.0 GUIDs of earlier releases hash this exact text.
-        let text = format!("{:?}", fmi2::Capabilities::from(crate::CAPABILITIES));
-        assert_eq!(
-            text,
-            "Capabilities { can_handle_variable_communication_step_size: true, can_interpolate_inputs: false, \
-             max_output_derivative_order: 0, can_run_asynchronuously: false, can_be_instantiated_only_once_per_process: false, \
-             can_not_use_memory_management_functions: true, can_get_and_set_fmu_state: true, can_serialize_fmu_state: true, \
-             provides_directional_derivative: true, needs_execution_tool: false, completed_integrator_step_not_needed: true }"
-        );
     }
 }

@@ -18,13 +18,3 @@ pub struct Fitted {
 }
 
 include!(concat!(env!("OUT_DIR"), "/mre_optimized.rs"));
-
-/// What the GUID must cover beyond the variable table: fitted values change
-/// the binary, so they must change the GUID too. Empty for Table 1, which
-/// keeps the default GUID as it was.
-pub fn guid_text() -> String {
-    match FITTED {
-        Some(f) => format!("{AT_1A_AND_2A:?} {f:?}\n"),
-        None => String::new(),
-    }
-}
