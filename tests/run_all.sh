@@ -29,6 +29,8 @@ step "importers for tests/test_importers.py: libcosim, ecos, fmu-manipulation-to
 bash tests/importers/install.sh
 step "headless chromium for tests/test_documentation_render.py"
 bash tests/install_chromium.sh
+step "libclang for bindgen (fmi-sys: fmu-src/tests/header_signatures.rs)"
+bash tests/install_libclang.sh
 if ! command -v valgrind >/dev/null && [ "$(id -u)" = 0 ] && command -v apt-get >/dev/null; then
     step "installing valgrind for the leak check"
     { apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq valgrind >/dev/null; } \

@@ -6,12 +6,14 @@
 //! - [`binding`]: maps the variable table of `model_description` to model fields.
 //! - [`instance`]: one FMU instance, whatever the standard and the interface.
 //! - [`abi`], [`fmi2`] and [`fmi3`]: the C ABIs, thin layers over the instance.
+//! - [`error`]: why a fallible function failed, with the message importers read.
 // The library name is the FMI model identifier, which the standard fixes.
 #![allow(non_snake_case)]
 #![cfg_attr(test, allow(clippy::unwrap_used, clippy::expect_used, clippy::panic))]
 
 pub mod abi;
 pub mod binding;
+pub mod error;
 pub mod fmi2;
 pub mod fmi3;
 pub mod guid;

@@ -3,6 +3,7 @@
 
 use super::logger::Logger;
 use super::ptr;
+use crate::error::{Error, Result};
 use std::ffi::c_char;
 
 /// # Safety
@@ -12,13 +13,13 @@ pub unsafe fn set_debug_logging(
     on: bool,
     n: usize,
     categories: *const *const c_char,
-) -> Result<(), String> {
+) -> Result<()> {
     let names = unsafe { ptr::slice(categories, n, "categories") }?;
     if names.is_empty() {
         logger.set_all(on);
     }
     for &name in names {
-        let name = unsafe { ptr::text(name) }.ok_or_else(|| "a category name is NULL".to_string())?;
+        let name = unsafe { ptr::text(name) }.ok_or(Error::NullCategory)?;
         logger.set_category(&name, on)?;
     }
     Ok(())

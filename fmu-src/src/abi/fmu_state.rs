@@ -85,8 +85,8 @@ pub unsafe fn free(state: *mut *mut c_void) -> Outcome {
 pub unsafe fn serialized_size(inst: &Instance, state: *mut c_void, size: *mut usize) -> Outcome {
     let bytes = unsafe { known(state) }?
         .to_bytes(guid::of(inst.model))
-        .map_err(Failure::Error)?;
-    unsafe { ptr::write(size, bytes.len()) }.map_err(Failure::Error)
+        .map_err(Failure::from)?;
+    unsafe { ptr::write(size, bytes.len()) }.map_err(Failure::from)
 }
 
 /// # Safety
@@ -94,14 +94,14 @@ pub unsafe fn serialized_size(inst: &Instance, state: *mut c_void, size: *mut us
 pub unsafe fn serialize(inst: &Instance, state: *mut c_void, out: *mut u8, size: usize) -> Outcome {
     let bytes = unsafe { known(state) }?
         .to_bytes(guid::of(inst.model))
-        .map_err(Failure::Error)?;
+        .map_err(Failure::from)?;
     if size < bytes.len() {
         return fail(format!(
             "the buffer holds {size} bytes but the state needs {}",
             bytes.len()
         ));
     }
-    let target = unsafe { ptr::slice_mut(out, bytes.len(), "serializedState") }.map_err(Failure::Error)?;
+    let target = unsafe { ptr::slice_mut(out, bytes.len(), "serializedState") }.map_err(Failure::from)?;
     target.copy_from_slice(&bytes);
     Ok(())
 }
@@ -117,9 +117,9 @@ pub unsafe fn deserialize(inst: &Instance, bytes: *const u8, size: usize, state:
     if bytes.is_null() {
         return fail("serializedState is NULL");
     }
-    let data = unsafe { ptr::slice(bytes, size, "serializedState") }.map_err(Failure::Error)?;
+    let data = unsafe { ptr::slice(bytes, size, "serializedState") }.map_err(Failure::from)?;
     let restored =
-        Snapshot::from_bytes(data, inst.model).map_err(|m| Failure::Error(format!("cannot read the state: {m}")))?;
+        Snapshot::from_bytes(data, inst.model).map_err(|e| Failure::Error(format!("cannot read the state: {e}")))?;
     // SAFETY: non-null, by contract readable and writable.
     match unsafe { snapshot(*state) } {
         // An existing state of ours is overwritten, as `get` does.

@@ -6,7 +6,7 @@
 
 use super::logger::Category;
 use super::ptr;
-use super::state_table::Standard;
+pub use super::state_table::Standard;
 use super::status::Status;
 use crate::instance::{Failure, Instance, Interface, Mode, Outcome};
 use std::any::Any;

@@ -4,9 +4,10 @@
 //! message as it is.
 
 use super::status::Status;
+use crate::error::Error;
 use model_description::interface::LOG_CATEGORIES_ON_BY_DEFAULT;
 use model_description::LOG_CATEGORIES;
-use std::ffi::{c_char, c_int, c_void, CString};
+use std::ffi::{c_char, c_uint, c_void, CString};
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Category {
@@ -21,9 +22,9 @@ const N_CATEGORIES: usize = 5;
 
 /// `fmi2CallbackLogger`: (componentEnvironment, instanceName, status, category, message, ...).
 pub type Fmi2LogCallback =
-    Option<unsafe extern "C" fn(*mut c_void, *const c_char, c_int, *const c_char, *const c_char, ...)>;
+    Option<unsafe extern "C" fn(*mut c_void, *const c_char, c_uint, *const c_char, *const c_char, ...)>;
 /// `fmi3LogMessageCallback`: (instanceEnvironment, status, category, message).
-pub type Fmi3LogCallback = Option<unsafe extern "C" fn(*mut c_void, c_int, *const c_char, *const c_char)>;
+pub type Fmi3LogCallback = Option<unsafe extern "C" fn(*mut c_void, c_uint, *const c_char, *const c_char)>;
 
 /// Where messages go: the importer's callback of the standard it uses.
 #[derive(Clone, Copy)]
@@ -79,11 +80,14 @@ impl Logger {
     }
 
     /// Turns one category, by its declared name, on or off.
-    pub fn set_category(&mut self, name: &str, on: bool) -> Result<(), String> {
+    pub fn set_category(&mut self, name: &str, on: bool) -> Result<(), Error> {
         let index = LOG_CATEGORIES
             .iter()
             .position(|(n, _)| *n == name)
-            .ok_or_else(|| format!("unknown log category \"{name}\"; declared: {}", category_list()))?;
+            .ok_or_else(|| Error::UnknownCategory {
+                name: name.to_string(),
+                declared: category_list(),
+            })?;
         self.enabled[index] = on;
         Ok(())
     }
@@ -114,12 +118,14 @@ impl Logger {
                 Sink::Fmi2(Some(callback)) => callback(
                     self.environment,
                     self.instance_name.as_ptr(),
-                    status as c_int,
+                    status as c_uint,
                     category_name,
                     c"%s".as_ptr(),
                     text.as_ptr(),
                 ),
-                Sink::Fmi3(Some(callback)) => callback(self.environment, status as c_int, category_name, text.as_ptr()),
+                Sink::Fmi3(Some(callback)) => {
+                    callback(self.environment, status as c_uint, category_name, text.as_ptr())
+                }
                 _ => {}
             }
         }

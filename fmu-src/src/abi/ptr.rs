@@ -1,6 +1,7 @@
 //! The only place that turns importer pointers into Rust references. Every
 //! helper checks for NULL and for the instance's magic number first.
 
+use crate::error::{Error, Result};
 use crate::instance::{Instance, INSTANCE_MAGIC};
 use std::ffi::{c_char, c_void, CStr};
 
@@ -23,12 +24,12 @@ pub unsafe fn instance<'a>(c: *mut c_void) -> Option<&'a mut Instance> {
 ///
 /// # Safety
 /// If `n > 0` and `p` is not NULL, `p` must point at `n` valid items.
-pub unsafe fn slice<'a, T>(p: *const T, n: usize, what: &str) -> Result<&'a [T], String> {
+pub unsafe fn slice<'a, T>(p: *const T, n: usize, what: &'static str) -> Result<&'a [T]> {
     if n == 0 {
         return Ok(&[]);
     }
     if p.is_null() {
-        return Err(format!("{what} is NULL but {n} values were announced"));
+        return Err(Error::NullArray { what, n });
     }
     // SAFETY: by contract.
     Ok(unsafe { std::slice::from_raw_parts(p, n) })
@@ -38,12 +39,12 @@ pub unsafe fn slice<'a, T>(p: *const T, n: usize, what: &str) -> Result<&'a [T],
 ///
 /// # Safety
 /// As for [`slice`], and nothing else may alias the items during the call.
-pub unsafe fn slice_mut<'a, T>(p: *mut T, n: usize, what: &str) -> Result<&'a mut [T], String> {
+pub unsafe fn slice_mut<'a, T>(p: *mut T, n: usize, what: &'static str) -> Result<&'a mut [T]> {
     if n == 0 {
         return Ok(&mut []);
     }
     if p.is_null() {
-        return Err(format!("{what} is NULL but {n} values were announced"));
+        return Err(Error::NullArray { what, n });
     }
     // SAFETY: by contract.
     Ok(unsafe { std::slice::from_raw_parts_mut(p, n) })
@@ -65,9 +66,9 @@ pub unsafe fn text(p: *const c_char) -> Option<String> {
 ///
 /// # Safety
 /// `p` must be NULL or valid for one write of `T`.
-pub unsafe fn write<T>(p: *mut T, value: T) -> Result<(), String> {
+pub unsafe fn write<T>(p: *mut T, value: T) -> Result<()> {
     if p.is_null() {
-        return Err("the output pointer is NULL".to_string());
+        return Err(Error::NullOutput);
     }
     // SAFETY: by contract.
     unsafe { p.write(value) };

@@ -15,11 +15,11 @@ pub unsafe fn given(
     inst: &mut Instance,
     p: *const f64,
     n: usize,
-    what: &str,
+    what: &'static str,
     f: impl FnOnce(&mut Instance, &[f64]) -> Outcome,
 ) -> Outcome {
     inst.check_state_count(n, what)?;
-    let values = unsafe { ptr::slice(p, n, what) }.map_err(Failure::Error)?;
+    let values = unsafe { ptr::slice(p, n, what) }.map_err(Failure::from)?;
     f(inst, values)
 }
 
@@ -32,10 +32,10 @@ pub unsafe fn filled(
     inst: &mut Instance,
     p: *mut f64,
     n: usize,
-    what: &str,
+    what: &'static str,
     f: impl FnOnce(&mut Instance, &mut [f64]) -> Outcome,
 ) -> Outcome {
     inst.check_state_count(n, what)?;
-    let values = unsafe { ptr::slice_mut(p, n, what) }.map_err(Failure::Error)?;
+    let values = unsafe { ptr::slice_mut(p, n, what) }.map_err(Failure::from)?;
     f(inst, values)
 }

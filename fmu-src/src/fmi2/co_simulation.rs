@@ -6,7 +6,6 @@ use super::types::*;
 use super::{call, fail, unsupported};
 use crate::abi::ptr;
 use crate::instance::{Failure, Outcome};
-use std::ffi::c_int;
 
 /// The value references and derivative orders of the two derivative calls.
 unsafe fn refs_and_orders<'a>(
@@ -17,8 +16,8 @@ unsafe fn refs_and_orders<'a>(
     // SAFETY: by contract `nvr` readable elements each, checked for NULL.
     unsafe {
         Ok((
-            ptr::slice(vr, nvr, "vr").map_err(Failure::Error)?,
-            ptr::slice(order, nvr, "order").map_err(Failure::Error)?,
+            ptr::slice(vr, nvr, "vr").map_err(Failure::from)?,
+            ptr::slice(order, nvr, "order").map_err(Failure::from)?,
         ))
     }
 }
@@ -34,7 +33,7 @@ pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
     unsafe {
         call(c, Function::SetRealInputDerivatives, |inst| {
             let (refs, orders) = refs_and_orders(vr, nvr, order)?;
-            let values = ptr::slice(value, nvr, "value").map_err(Failure::Error)?;
+            let values = ptr::slice(value, nvr, "value").map_err(Failure::from)?;
             inst.set_input_derivatives(refs, orders, values, "fmi2SetRealInputDerivatives")
         })
     }
@@ -51,7 +50,7 @@ pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(
     unsafe {
         call(c, Function::GetRealOutputDerivatives, |inst| {
             let (refs, orders) = refs_and_orders(vr, nvr, order)?;
-            let values = ptr::slice_mut(value, nvr, "value").map_err(Failure::Error)?;
+            let values = ptr::slice_mut(value, nvr, "value").map_err(Failure::from)?;
             inst.output_derivatives(refs, orders, values, "fmi2GetRealOutputDerivatives")
         })
     }
@@ -81,7 +80,7 @@ const NOT_ASYNCHRONOUS: &str =
     "fmi2DoStep never runs asynchronously (canRunAsynchronuously=\"false\"), so there is no such status";
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi2GetStatus(c: fmi2Component, _kind: fmi2StatusKind, _value: *mut c_int) -> fmi2Status {
+pub unsafe extern "C" fn fmi2GetStatus(c: fmi2Component, _kind: fmi2StatusKind, _value: *mut fmi2Status) -> fmi2Status {
     unsafe { unsupported(c, Function::GetStatus, NOT_ASYNCHRONOUS) }
 }
 
@@ -89,7 +88,7 @@ pub unsafe extern "C" fn fmi2GetStatus(c: fmi2Component, _kind: fmi2StatusKind, 
 pub unsafe extern "C" fn fmi2GetRealStatus(c: fmi2Component, kind: fmi2StatusKind, value: *mut fmi2Real) -> fmi2Status {
     unsafe {
         call(c, Function::GetRealStatus, |inst| match kind {
-            fmi2LastSuccessfulTime => ptr::write(value, inst.last_successful_time()).map_err(Failure::Error),
+            fmi2LastSuccessfulTime => ptr::write(value, inst.last_successful_time()).map_err(Failure::from),
             _ => fail(format!(
                 "status kind {kind} is not a Real status; fmi2LastSuccessfulTime (2) is"
             )),
@@ -115,7 +114,7 @@ pub unsafe extern "C" fn fmi2GetBooleanStatus(
     unsafe {
         call(c, Function::GetBooleanStatus, |_| match kind {
             // The model never asks to end the simulation early.
-            fmi2Terminated => ptr::write(value, fmi2False).map_err(Failure::Error),
+            fmi2Terminated => ptr::write(value, fmi2False).map_err(Failure::from),
             _ => fail(format!(
                 "status kind {kind} is not a Boolean status; fmi2Terminated (3) is"
             )),

@@ -130,7 +130,7 @@ pub unsafe extern "C" fn fmi2SetDebugLogging(
     unsafe {
         call(c, Function::SetDebugLogging, |inst| {
             categories::set_debug_logging(&mut inst.logger, logging_on != fmi2False, n_categories, categories)
-                .map_err(Failure::Error)
+                .map_err(Failure::from)
         })
     }
 }

@@ -28,7 +28,7 @@ pub unsafe extern "C" fn fmi2NewDiscreteStates(c: fmi2Component, event_info: *mu
                 nextEventTimeDefined: boolean(update.next_event_time.is_some()),
                 nextEventTime: update.next_event_time.unwrap_or(0.0),
             };
-            ptr::write(event_info, info).map_err(Failure::Error)
+            ptr::write(event_info, info).map_err(Failure::from)
         })
     }
 }
@@ -62,8 +62,8 @@ pub unsafe extern "C" fn fmi2CompletedIntegratorStep(
                     return Err(Failure::Error(format!("{name} is NULL")));
                 }
             }
-            ptr::write(enter_event_mode, fmi2False).map_err(Failure::Error)?;
-            ptr::write(terminate_simulation, fmi2False).map_err(Failure::Error)
+            ptr::write(enter_event_mode, fmi2False).map_err(Failure::from)?;
+            ptr::write(terminate_simulation, fmi2False).map_err(Failure::from)
         })
     }
 }

@@ -5,7 +5,7 @@
 //! be set in which mode (inputs in continuous-time mode, tunable parameters
 //! in event mode) is checked per variable by the instance.
 
-use crate::abi::state_table::{standard, Row, Standard};
+use crate::abi::state_table::{standard, Row};
 use crate::instance::mode_bits::*;
 use crate::instance::Mode;
 
@@ -86,6 +86,7 @@ const MODE_NAMES: [&str; Mode::ALL.len()] = [
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::abi::state_table::Standard;
     use crate::instance::Interface;
 
     #[test]

@@ -20,13 +20,14 @@ pub const fmi2False: fmi2Boolean = 0;
 /// The status codes are shared with FMI 3.0.
 pub use crate::abi::status::Status as fmi2Status;
 
-/// `fmi2Type`, taken as a plain int: an importer may pass any value.
-pub type fmi2Type = c_int;
+/// `fmi2Type`, a C enum (`unsigned int` as the header compiles), taken as
+/// the plain number: an importer may pass any value.
+pub type fmi2Type = c_uint;
 pub const fmi2ModelExchange: fmi2Type = 0;
 pub const fmi2CoSimulation: fmi2Type = 1;
 
-/// `fmi2StatusKind`, taken as a plain int for the same reason.
-pub type fmi2StatusKind = c_int;
+/// `fmi2StatusKind`, taken as the plain number for the same reason.
+pub type fmi2StatusKind = c_uint;
 pub const fmi2DoStepStatus: fmi2StatusKind = 0;
 pub const fmi2PendingStatus: fmi2StatusKind = 1;
 pub const fmi2LastSuccessfulTime: fmi2StatusKind = 2;
@@ -35,7 +36,7 @@ pub const fmi2Terminated: fmi2StatusKind = 3;
 pub type fmi2CallbackLogger = crate::abi::logger::Fmi2LogCallback;
 pub type fmi2CallbackAllocateMemory = Option<unsafe extern "C" fn(usize, usize) -> *mut c_void>;
 pub type fmi2CallbackFreeMemory = Option<unsafe extern "C" fn(*mut c_void)>;
-pub type fmi2StepFinished = Option<unsafe extern "C" fn(fmi2ComponentEnvironment, c_int)>;
+pub type fmi2StepFinished = Option<unsafe extern "C" fn(fmi2ComponentEnvironment, fmi2Status)>;
 
 /// What fmi2NewDiscreteStates reports (Model Exchange).
 #[repr(C)]

@@ -17,8 +17,8 @@ unsafe fn get_values<T>(
 ) -> fmi2Status {
     unsafe {
         call(c, function, |inst| {
-            let refs = ptr::slice(vr, nvr, "vr").map_err(Failure::Error)?;
-            let values = ptr::slice_mut(value, nvr, "value").map_err(Failure::Error)?;
+            let refs = ptr::slice(vr, nvr, "vr").map_err(Failure::from)?;
+            let values = ptr::slice_mut(value, nvr, "value").map_err(Failure::from)?;
             read(inst, refs, values)
         })
     }
@@ -35,8 +35,8 @@ unsafe fn set_values<T>(
 ) -> fmi2Status {
     unsafe {
         call(c, function, |inst| {
-            let refs = ptr::slice(vr, nvr, "vr").map_err(Failure::Error)?;
-            let values = ptr::slice(value, nvr, "value").map_err(Failure::Error)?;
+            let refs = ptr::slice(vr, nvr, "vr").map_err(Failure::from)?;
+            let values = ptr::slice(value, nvr, "value").map_err(Failure::from)?;
             write(inst, refs, values)
         })
     }
@@ -169,10 +169,10 @@ pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
             if !inst.model.capabilities.provides_directional_derivative {
                 return fail("directional derivatives are not provided (providesDirectionalDerivative=\"false\")");
             }
-            let unknowns = ptr::slice(unknown_refs, n_unknown, "vUnknown_ref").map_err(Failure::Error)?;
-            let knowns = ptr::slice(known_refs, n_known, "vKnown_ref").map_err(Failure::Error)?;
-            let seed = ptr::slice(dv_known, n_known, "dvKnown").map_err(Failure::Error)?;
-            let result = ptr::slice_mut(dv_unknown, n_unknown, "dvUnknown").map_err(Failure::Error)?;
+            let unknowns = ptr::slice(unknown_refs, n_unknown, "vUnknown_ref").map_err(Failure::from)?;
+            let knowns = ptr::slice(known_refs, n_known, "vKnown_ref").map_err(Failure::from)?;
+            let seed = ptr::slice(dv_known, n_known, "dvKnown").map_err(Failure::from)?;
+            let result = ptr::slice_mut(dv_unknown, n_unknown, "dvUnknown").map_err(Failure::from)?;
             inst.directional_derivative(unknowns, knowns, seed, result)
         })
     }

@@ -26,9 +26,9 @@ pub unsafe extern "C" fn fmi3GetOutputDerivatives(
 ) -> fmi3Status {
     unsafe {
         call(instance, Function::GetOutputDerivatives, |inst| {
-            let refs = ptr::slice(vr, nvr, "valueReferences").map_err(Failure::Error)?;
-            let orders = ptr::slice(orders, nvr, "orders").map_err(Failure::Error)?;
-            let out = ptr::slice_mut(values, n_values, "values").map_err(Failure::Error)?;
+            let refs = ptr::slice(vr, nvr, "valueReferences").map_err(Failure::from)?;
+            let orders = ptr::slice(orders, nvr, "orders").map_err(Failure::from)?;
+            let out = ptr::slice_mut(values, n_values, "values").map_err(Failure::from)?;
             for &r in refs {
                 let v = variable(inst, r, "Float64")?;
                 if v.dimension.is_some() || v.is_time() {

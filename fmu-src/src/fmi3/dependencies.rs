@@ -54,7 +54,7 @@ pub unsafe extern "C" fn fmi3GetNumberOfVariableDependencies(
     unsafe {
         call(instance, Function::GetNumberOfVariableDependencies, |inst| {
             let count = knowns(inst, vr)?.len();
-            ptr::write(n, count).map_err(Failure::Error)
+            ptr::write(n, count).map_err(Failure::from)
         })
     }
 }
@@ -80,11 +80,11 @@ pub unsafe extern "C" fn fmi3GetVariableDependencies(
             }
             let n = refs.len();
             let of_dependent =
-                ptr::slice_mut(element_indices_of_dependent, n, "elementIndicesOfDependent").map_err(Failure::Error)?;
-            let out = ptr::slice_mut(independents, n, "independents").map_err(Failure::Error)?;
+                ptr::slice_mut(element_indices_of_dependent, n, "elementIndicesOfDependent").map_err(Failure::from)?;
+            let out = ptr::slice_mut(independents, n, "independents").map_err(Failure::from)?;
             let of_independents = ptr::slice_mut(element_indices_of_independents, n, "elementIndicesOfIndependents")
-                .map_err(Failure::Error)?;
-            let kinds = ptr::slice_mut(dependency_kinds, n, "dependencyKinds").map_err(Failure::Error)?;
+                .map_err(Failure::from)?;
+            let kinds = ptr::slice_mut(dependency_kinds, n, "dependencyKinds").map_err(Failure::from)?;
             for (k, &r) in refs.iter().enumerate() {
                 (of_dependent[k], out[k], of_independents[k], kinds[k]) = (0, r, 0, fmi3Dependent);
             }

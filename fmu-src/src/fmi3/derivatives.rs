@@ -56,10 +56,10 @@ unsafe fn derivative_call(
                     inst.model.identifier
                 ));
             }
-            let unknown_refs = ptr::slice(unknowns, n_unknowns, "unknowns").map_err(Failure::Error)?;
-            let known_refs = ptr::slice(knowns, n_knowns, "knowns").map_err(Failure::Error)?;
-            let seed = ptr::slice(seed, n_seed, "seed").map_err(Failure::Error)?;
-            let result = ptr::slice_mut(sensitivity, n_sensitivity, "sensitivity").map_err(Failure::Error)?;
+            let unknown_refs = ptr::slice(unknowns, n_unknowns, "unknowns").map_err(Failure::from)?;
+            let known_refs = ptr::slice(knowns, n_knowns, "knowns").map_err(Failure::from)?;
+            let seed = ptr::slice(seed, n_seed, "seed").map_err(Failure::from)?;
+            let result = ptr::slice_mut(sensitivity, n_sensitivity, "sensitivity").map_err(Failure::from)?;
             let (unknown_rows, known_rows) = (rows(inst, unknown_refs, "unknowns")?, rows(inst, known_refs, "knowns")?);
             // Directional: the seed runs over the knowns, the result over the unknowns; adjoint the other way.
             let (seeded, resulting) = if adjoint {

@@ -177,8 +177,7 @@ pub unsafe extern "C" fn fmi3SetDebugLogging(
 ) -> fmi3Status {
     unsafe {
         call(instance, Function::SetDebugLogging, |inst| {
-            categories::set_debug_logging(&mut inst.logger, logging_on, n_categories, categories)
-                .map_err(Failure::Error)
+            categories::set_debug_logging(&mut inst.logger, logging_on, n_categories, categories).map_err(Failure::from)
         })
     }
 }

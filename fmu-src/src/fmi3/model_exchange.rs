@@ -13,7 +13,7 @@ unsafe fn write_flags(flags: &[(*mut fmi3Boolean, &str, bool)]) -> Outcome {
         return Err(Failure::Error(format!("{name} is NULL")));
     }
     for &(p, _, value) in flags {
-        unsafe { ptr::write(p, value) }.map_err(Failure::Error)?;
+        unsafe { ptr::write(p, value) }.map_err(Failure::from)?;
     }
     Ok(())
 }
@@ -57,7 +57,7 @@ pub unsafe extern "C" fn fmi3UpdateDiscreteStates(
                     update.next_event_time.is_some(),
                 ),
             ])?;
-            ptr::write(next_event_time, update.next_event_time.unwrap_or(0.0)).map_err(Failure::Error)
+            ptr::write(next_event_time, update.next_event_time.unwrap_or(0.0)).map_err(Failure::from)
         })
     }
 }
@@ -173,7 +173,7 @@ pub unsafe extern "C" fn fmi3GetNominalsOfContinuousStates(
 pub unsafe extern "C" fn fmi3GetNumberOfEventIndicators(instance: fmi3Instance, n: *mut usize) -> fmi3Status {
     unsafe {
         call(instance, Function::GetNumberOfEventIndicators, |_| {
-            ptr::write(n, 0).map_err(Failure::Error)
+            ptr::write(n, 0).map_err(Failure::from)
         })
     }
 }
@@ -182,7 +182,7 @@ pub unsafe extern "C" fn fmi3GetNumberOfEventIndicators(instance: fmi3Instance, 
 pub unsafe extern "C" fn fmi3GetNumberOfContinuousStates(instance: fmi3Instance, n: *mut usize) -> fmi3Status {
     unsafe {
         call(instance, Function::GetNumberOfContinuousStates, |inst| {
-            ptr::write(n, inst.state_count()).map_err(Failure::Error)
+            ptr::write(n, inst.state_count()).map_err(Failure::from)
         })
     }
 }

@@ -15,7 +15,7 @@
 //!   lives (configuration mode: where the standard allows it) and then
 //!   refuse with a message saying why (a state error would mislead).
 
-use crate::abi::state_table::{standard, Row, Standard};
+use crate::abi::state_table::{standard, Row};
 use crate::instance::mode_bits::*;
 use crate::instance::Mode;
 
@@ -125,6 +125,7 @@ const MODE_NAMES: [&str; Mode::ALL.len()] = [
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::abi::state_table::Standard;
     use crate::instance::Interface;
 
     #[test]

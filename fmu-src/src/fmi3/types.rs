@@ -1,7 +1,7 @@
 //! The C types of `fmi3PlatformTypes.h` and `fmi3FunctionTypes.h`.
 #![allow(non_camel_case_types, non_upper_case_globals)]
 
-use std::ffi::{c_char, c_int, c_uint, c_void};
+use std::ffi::{c_char, c_uint, c_void};
 
 pub type fmi3Instance = *mut c_void;
 pub type fmi3InstanceEnvironment = *mut c_void;
@@ -28,8 +28,8 @@ pub type fmi3Clock = bool;
 /// The status codes are shared with FMI 2.0 (FMI 3.0 has no Pending).
 pub use crate::abi::status::Status as fmi3Status;
 
-/// `fmi3DependencyKind`.
-pub type fmi3DependencyKind = c_int;
+/// `fmi3DependencyKind`, a C enum (`unsigned int` as the header compiles).
+pub type fmi3DependencyKind = c_uint;
 pub const fmi3Independent: fmi3DependencyKind = 0;
 pub const fmi3Constant: fmi3DependencyKind = 1;
 pub const fmi3Fixed: fmi3DependencyKind = 2;
@@ -37,8 +37,8 @@ pub const fmi3Tunable: fmi3DependencyKind = 3;
 pub const fmi3Discrete: fmi3DependencyKind = 4;
 pub const fmi3Dependent: fmi3DependencyKind = 5;
 
-/// `fmi3IntervalQualifier`.
-pub type fmi3IntervalQualifier = c_int;
+/// `fmi3IntervalQualifier`, a C enum as well.
+pub type fmi3IntervalQualifier = c_uint;
 
 pub type fmi3LogMessageCallback = crate::abi::logger::Fmi3LogCallback;
 /// (instanceEnvironment, intermediateUpdateTime, intermediateVariableSetRequested,

@@ -58,8 +58,8 @@ unsafe fn get_values<T>(
 ) -> fmi3Status {
     unsafe {
         call(instance, function, |inst| {
-            let refs = ptr::slice(vr, nvr, "valueReferences").map_err(Failure::Error)?;
-            let out = ptr::slice_mut(values, n_values, "values").map_err(Failure::Error)?;
+            let refs = ptr::slice(vr, nvr, "valueReferences").map_err(Failure::from)?;
+            let out = ptr::slice_mut(values, n_values, "values").map_err(Failure::from)?;
             check_count(inst, refs, n_values, accessor)?;
             let mut at = 0;
             for &r in refs {
@@ -90,8 +90,8 @@ unsafe fn set_values<T: Copy>(
 ) -> fmi3Status {
     unsafe {
         call(instance, function, |inst| {
-            let refs = ptr::slice(vr, nvr, "valueReferences").map_err(Failure::Error)?;
-            let given = ptr::slice(values, n_values, "values").map_err(Failure::Error)?;
+            let refs = ptr::slice(vr, nvr, "valueReferences").map_err(Failure::from)?;
+            let given = ptr::slice(values, n_values, "values").map_err(Failure::from)?;
             check_count(inst, refs, n_values, accessor)?;
             let (mut rows_on_stack, mut converted_on_stack) = ([0u32; SET_ON_STACK], [Value::Real(0.0); SET_ON_STACK]);
             let (mut rows_on_heap, mut converted_on_heap);
@@ -286,7 +286,7 @@ pub(super) unsafe fn no_variables(
 ) -> fmi3Status {
     unsafe {
         call(instance, function, |inst| {
-            let refs = ptr::slice(vr, nvr, "valueReferences").map_err(Failure::Error)?;
+            let refs = ptr::slice(vr, nvr, "valueReferences").map_err(Failure::from)?;
             match refs.first() {
                 Some(&r) => variable(inst, r, accessor).map(|_| ()),
                 None => Ok(()),

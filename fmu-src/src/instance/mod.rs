@@ -17,6 +17,7 @@ pub use states::StateMap;
 
 use crate::abi::logger::{Category, Logger};
 use crate::binding;
+use crate::error::Error;
 use crate::model::half_car::N_STATES;
 use crate::model::inputs::Inputs;
 use crate::model::outputs::OUTPUT_VALUES;
@@ -37,6 +38,13 @@ pub enum Failure {
     Discard(String),
     Error(String),
     Fatal(String),
+}
+
+/// A refused argument or saved state is an error of the call.
+impl From<Error> for Failure {
+    fn from(e: Error) -> Self {
+        Failure::Error(e.to_string())
+    }
 }
 
 pub type Outcome<T = ()> = Result<T, Failure>;
@@ -106,11 +114,11 @@ impl Instance {
             flat: [0.0; OUTPUT_VALUES],
             derivative: [0.0; N_STATES],
             depth: Depth::Nothing,
-            slots: values::slots(model).map_err(Failure::Fatal)?,
+            slots: values::slots(model).map_err(|e| Failure::Fatal(e.to_string()))?,
             modes: None,
             inputs: Inputs::new(0.0),
             warned_clamp: false,
-            states: StateMap::of(model).map_err(Failure::Fatal)?,
+            states: StateMap::of(model).map_err(|e| Failure::Fatal(e.to_string()))?,
         })
     }
 
@@ -153,8 +161,7 @@ impl Instance {
     /// A simulation of the parameters as set so far, at rest at the start
     /// time with the inputs set so far.
     fn fresh_simulation(&self) -> Outcome<Simulation> {
-        let mut sim =
-            Simulation::with_stepping(&self.parameters, self.start_time, self.stepping()).map_err(Failure::Error)?;
+        let mut sim = Simulation::with_stepping(&self.parameters, self.start_time, self.stepping())?;
         sim.set_inputs(&self.inputs);
         Ok(sim)
     }

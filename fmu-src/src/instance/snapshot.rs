@@ -7,6 +7,7 @@
 
 use super::{Interface, Mode};
 use crate::binding;
+use crate::error::Error;
 use crate::model::{ModelParameters, Simulation, Stepping};
 use model_description::{ModelInterface, VARIABLES};
 
@@ -63,7 +64,7 @@ impl Snapshot {
         self.magic = 0;
     }
 
-    fn payload(&self) -> Result<Vec<f64>, String> {
+    fn payload(&self) -> Result<Vec<f64>, Error> {
         let interface = match self.interface {
             Interface::ModelExchange => 0.0,
             Interface::CoSimulation => 1.0,
@@ -78,9 +79,7 @@ impl Snapshot {
         for v in VARIABLES.iter().filter(|v| v.is_parameter()) {
             let value = match binding::real_parameter(&mut p, v.var) {
                 Some(x) => *x,
-                None => {
-                    f64::from(binding::integer_parameter(&p, v.var).ok_or_else(|| format!("{} is not wired", v.name))?)
-                }
+                None => f64::from(binding::integer_parameter(&p, v.var).ok_or(Error::ParameterNotWired(v.name))?),
             };
             words.push(value);
         }
@@ -91,7 +90,7 @@ impl Snapshot {
         Ok(words)
     }
 
-    pub fn to_bytes(&self, guid: &str) -> Result<Vec<u8>, String> {
+    pub fn to_bytes(&self, guid: &str) -> Result<Vec<u8>, Error> {
         let words = self.payload()?;
         let length = 8 + 4 + 8 + 4 + guid.len() + 8 * words.len() + 8;
         let mut bytes = Vec::with_capacity(length);
@@ -109,46 +108,43 @@ impl Snapshot {
     }
 
     /// Parses bytes written by [`Snapshot::to_bytes`], checking every field.
-    pub fn from_bytes(bytes: &[u8], model: &ModelInterface) -> Result<Self, String> {
+    pub fn from_bytes(bytes: &[u8], model: &ModelInterface) -> Result<Self, Error> {
         let guid = &model_description::guid::guid(model);
-        let take = |at: usize, n: usize| {
-            bytes
-                .get(at..at + n)
-                .ok_or_else(|| format!("truncated: {} bytes", bytes.len()))
-        };
+        let take = |at: usize, n: usize| bytes.get(at..at + n).ok_or(Error::Truncated(bytes.len()));
         if take(0, 8)? != BYTES_MAGIC {
-            return Err("not a serialised MRBDHalfCar state (wrong magic bytes)".to_string());
+            return Err(Error::WrongMagic);
         }
         let u32_at = |at| take(at, 4).map(|b| u32::from_le_bytes([b[0], b[1], b[2], b[3]]));
         let u64_at = |at| take(at, 8).map(|b| u64::from_le_bytes(b.try_into().unwrap_or_default()));
         let version = u32_at(8)?;
         if version != FORMAT_VERSION {
-            return Err(format!(
-                "format version {version} is not supported (this FMU reads version {FORMAT_VERSION})"
-            ));
+            return Err(Error::UnsupportedVersion {
+                found: version,
+                supported: FORMAT_VERSION,
+            });
         }
         let length = u64_at(12)?;
         if length != bytes.len() as u64 {
-            return Err(format!(
-                "the state declares {length} bytes but {} were given",
-                bytes.len()
-            ));
+            return Err(Error::WrongLength {
+                declared: length,
+                given: bytes.len(),
+            });
         }
         let body_end = bytes.len() - 8;
         if u64_at(body_end)? != fnv1a_64(&bytes[..body_end]) {
-            return Err("checksum mismatch: the bytes are corrupt".to_string());
+            return Err(Error::Checksum);
         }
         let guid_len = u32_at(20)? as usize;
         let saved_guid = take(24, guid_len)?;
         if saved_guid != guid.as_bytes() {
-            return Err(format!(
-                "the state belongs to another FMU or build (GUID {}, this one is {guid})",
-                String::from_utf8_lossy(saved_guid)
-            ));
+            return Err(Error::ForeignState {
+                saved: String::from_utf8_lossy(saved_guid).into_owned(),
+                this: guid.to_string(),
+            });
         }
         let words_at = 24 + guid_len;
         if words_at > body_end || !(body_end - words_at).is_multiple_of(8) {
-            return Err("the payload is not a whole number of values".to_string());
+            return Err(Error::PartialValue);
         }
         let mut words = bytes[words_at..body_end]
             .chunks_exact(8)
@@ -156,27 +152,26 @@ impl Snapshot {
         Self::from_payload(&mut words, model)
     }
 
-    fn from_payload(words: &mut impl Iterator<Item = f64>, model: &ModelInterface) -> Result<Self, String> {
-        let truncated = || "the payload is truncated".to_string();
-        let interface = match words.next().ok_or_else(truncated)? {
+    fn from_payload(words: &mut impl Iterator<Item = f64>, model: &ModelInterface) -> Result<Self, Error> {
+        let interface = match words.next().ok_or(Error::PayloadTruncated)? {
             0.0 => Interface::ModelExchange,
             1.0 => Interface::CoSimulation,
-            _ => return Err("invalid interface".to_string()),
+            _ => return Err(Error::InvalidInterface),
         };
-        let mode_index = words.next().ok_or_else(truncated)?;
+        let mode_index = words.next().ok_or(Error::PayloadTruncated)?;
         // Only modes a state can be taken in.
         let mode = Mode::ALL
             .get(mode_index as usize)
             .copied()
             .filter(|m| mode_index.fract() == 0.0 && *m != Mode::Fatal)
-            .ok_or("invalid lifecycle state")?;
-        let start_time = words.next().filter(|t| t.is_finite()).ok_or("invalid start time")?;
-        let has_stop = words.next().ok_or_else(truncated)?;
-        let stop = words.next().ok_or_else(truncated)?;
+            .ok_or(Error::InvalidMode)?;
+        let start_time = words.next().filter(|t| t.is_finite()).ok_or(Error::InvalidStartTime)?;
+        let has_stop = words.next().ok_or(Error::PayloadTruncated)?;
+        let stop = words.next().ok_or(Error::PayloadTruncated)?;
         let stop_time = match has_stop {
             0.0 => None,
             1.0 if stop.is_finite() && stop >= start_time => Some(stop),
-            _ => return Err("invalid stop time".to_string()),
+            _ => return Err(Error::InvalidStopTime),
         };
         let mut parameters = ModelParameters {
             subsystem: binding::subsystem(model),
@@ -184,14 +179,14 @@ impl Snapshot {
         };
         // All quantities any model has, in MRBDHalfCar's order: one layout for the three FMUs.
         for v in VARIABLES.iter().filter(|v| v.is_parameter()) {
-            let value = words.next().ok_or_else(truncated)?;
+            let value = words.next().ok_or(Error::PayloadTruncated)?;
             v.check_value(value)?;
             match binding::real_parameter(&mut parameters, v.var) {
                 Some(slot) => *slot = value,
                 None => binding::set_integer_parameter(&mut parameters, v.var, value as i32)?,
             }
         }
-        let simulation = match words.next().ok_or_else(truncated)? {
+        let simulation = match words.next().ok_or(Error::PayloadTruncated)? {
             0.0 => None,
             1.0 => {
                 let stepping = match interface {
@@ -200,20 +195,21 @@ impl Snapshot {
                 };
                 Some(Simulation::restore(&parameters, stepping, words)?)
             }
-            _ => return Err("invalid simulation flag".to_string()),
+            _ => return Err(Error::InvalidSimulationFlag),
         };
         if let Some(sim) = &simulation {
             // A host's solver may look a little past the stop time; Co-Simulation never steps past it.
             let past_stop = interface == Interface::CoSimulation && stop_time.is_some_and(|stop| sim.time() > stop);
             if sim.start_time() != start_time || sim.time() < start_time || past_stop {
-                return Err(format!(
-                    "the saved time {} s lies outside the experiment [{start_time}, {stop_time:?}] s",
-                    sim.time()
-                ));
+                return Err(Error::OutsideExperiment {
+                    time: sim.time(),
+                    start: start_time,
+                    stop: stop_time,
+                });
             }
         }
         if words.next().is_some() {
-            return Err("unexpected data after the state".to_string());
+            return Err(Error::TrailingData);
         }
         // A running or terminated instance has a simulation; one before the end of initialisation has none.
         let runs = matches!(
@@ -225,16 +221,14 @@ impl Snapshot {
             Mode::Instantiated | Mode::ConfigurationMode | Mode::InitializationMode
         );
         if (runs && simulation.is_none()) || (before && simulation.is_some()) {
-            return Err(format!(
-                "the lifecycle state {mode:?} does not match the saved simulation"
-            ));
+            return Err(Error::ModeWithoutSimulation(mode));
         }
         let stepping_mode = match interface {
             Interface::ModelExchange => matches!(mode, Mode::StepMode),
             Interface::CoSimulation => matches!(mode, Mode::EventMode | Mode::ContinuousTimeMode),
         };
         if stepping_mode {
-            return Err(format!("the lifecycle state {mode:?} does not exist for {interface:?}"));
+            return Err(Error::ModeOfOtherInterface { mode, interface });
         }
         if mode != Mode::Instantiated && mode != Mode::InitializationMode {
             parameters.check()?;

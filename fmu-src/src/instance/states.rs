@@ -3,6 +3,7 @@
 //! fixed internal layout (model/half_car.rs), and their nominal values.
 
 use crate::binding;
+use crate::error::Error;
 use crate::model::half_car::{State, N_STATES};
 use model_description::{ModelInterface, ModelKind, BODY, HALF_CAR, PACK};
 
@@ -107,7 +108,7 @@ fn gather_model<const M: usize>(y: &State, x: &mut [f64]) -> bool {
 }
 
 impl StateMap {
-    pub fn of(model: &ModelInterface) -> Result<Self, String> {
+    pub fn of(model: &ModelInterface) -> Result<Self, Error> {
         type Scatter = fn(&[f64], &mut State) -> bool;
         type Gather = fn(&State, &mut [f64]) -> bool;
         let (scatter, gather, order): (Scatter, Gather, _) = match model.kind {
@@ -123,10 +124,15 @@ impl StateMap {
             gather,
         };
         for (state, _) in model.states() {
-            let i = binding::state_index(state.var)
-                .ok_or_else(|| format!("{} is not wired to a model state", state.name))?;
+            let i = binding::state_index(state.var).ok_or(Error::NotWired {
+                name: state.name,
+                what: "state",
+            })?;
             if map.len == N_STATES {
-                return Err(format!("{} declares more than {N_STATES} states", model.identifier));
+                return Err(Error::TooManyStates {
+                    model: model.identifier,
+                    max: N_STATES,
+                });
             }
             map.index[map.len] = i;
             map.nominal[map.len] = state.nominal.unwrap_or(1.0);
@@ -135,10 +141,7 @@ impl StateMap {
         // The compiled permutation must be the one the table declares (a
         // model built from another table than its kind's would differ).
         if order.0.get(..order.1) != Some(map.indices()) {
-            return Err(format!(
-                "{}: the compiled state order differs from the table's",
-                model.identifier
-            ));
+            return Err(Error::StateOrder(model.identifier));
         }
         Ok(map)
     }

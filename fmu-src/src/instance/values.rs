@@ -4,6 +4,7 @@
 
 use super::{as_f64, error, is_computed, Failure, Instance, Mode, Outcome, Value};
 use crate::binding;
+use crate::error::Error;
 use crate::model::inputs::Input;
 use crate::model::outputs::{Outputs, OUTPUT_VALUES};
 use crate::model::segment::Depth;
@@ -29,23 +30,27 @@ pub enum Slot {
 }
 
 /// The slots of a model's table, by value reference.
-pub fn slots(model: &ModelInterface) -> Result<Vec<Slot>, String> {
+pub fn slots(model: &ModelInterface) -> Result<Vec<Slot>, Error> {
     let numbered = Outputs::numbered();
     model
         .variables
         .iter()
         .map(|v| {
             Ok(match (v.causality, v.var_type) {
-                _ if is_computed(v) && binding::output_depth(v.var) == Depth::Nothing => Slot::State(
-                    binding::state_index(v.var).ok_or_else(|| format!("{} is not wired to a model state", v.name))?,
-                ),
+                _ if is_computed(v) && binding::output_depth(v.var) == Depth::Nothing => {
+                    Slot::State(binding::state_index(v.var).ok_or(Error::NotWired {
+                        name: v.name,
+                        what: "state",
+                    })?)
+                }
                 _ if is_computed(v) => Slot::Computed {
                     depth: binding::output_depth(v.var),
                     index: flat_index(v, &numbered)?,
                 },
-                (Causality::Input, _) => Slot::Input(
-                    binding::input(v.var).ok_or_else(|| format!("{} is not wired to a model input", v.name))?,
-                ),
+                (Causality::Input, _) => Slot::Input(binding::input(v.var).ok_or(Error::NotWired {
+                    name: v.name,
+                    what: "input",
+                })?),
                 (Causality::CalculatedParameter, _) => Slot::Calculated(v.var),
                 (Causality::Parameter, VarType::Real) => Slot::RealParameter(v.var),
                 _ => Slot::IntegerParameter(v.var),
@@ -57,15 +62,18 @@ pub fn slots(model: &ModelInterface) -> Result<Vec<Slot>, String> {
 /// Where `v` is in the flat layout: its reader applied to outputs that hold
 /// their own positions (`numbered`), so the readers in binding.rs stay the
 /// one mapping.
-fn flat_index(v: &Variable, numbered: &Outputs) -> Result<usize, String> {
-    let read = binding::output_reader(v.var).ok_or_else(|| format!("{} is not wired to a model output", v.name))?;
+fn flat_index(v: &Variable, numbered: &Outputs) -> Result<usize, Error> {
+    let read = binding::output_reader(v.var).ok_or(Error::NotWired {
+        name: v.name,
+        what: "output",
+    })?;
     let position = read(numbered);
     // A whole number below OUTPUT_VALUES (NaN and negatives fail the test).
     let k = position as usize;
     if (k as f64) == position && k < OUTPUT_VALUES {
         Ok(k)
     } else {
-        Err(format!("{} is read from outside the outputs' flat layout", v.name))
+        Err(Error::NotInFlatLayout(v.name))
     }
 }
 

@@ -11,6 +11,7 @@ use super::outputs::Outputs;
 use super::parameters::ModelParameters;
 use super::road::{Pieces, RoadEvent, MAX_EVENTS};
 use super::segment::Segment;
+use crate::error::Error;
 
 /// Who moves time and state: the FMU's own integrator, or the host's solver.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -59,12 +60,12 @@ pub struct Simulation {
 
 impl Simulation {
     /// A Co-Simulation at rest at time `t_start`.
-    pub fn new(parameters: &ModelParameters, t_start: f64) -> Result<Self, String> {
+    pub fn new(parameters: &ModelParameters, t_start: f64) -> Result<Self, Error> {
         Self::with_stepping(parameters, t_start, Stepping::CoSimulation)
     }
 
     /// A simulation at rest at time `t_start`, stepped by `stepping`.
-    pub fn with_stepping(parameters: &ModelParameters, t_start: f64, stepping: Stepping) -> Result<Self, String> {
+    pub fn with_stepping(parameters: &ModelParameters, t_start: f64, stepping: Stepping) -> Result<Self, Error> {
         parameters.check()?;
         let mut car = parameters.half_car();
         // Every declared state of a Model Exchange FMU evolves.
@@ -126,16 +127,15 @@ impl Simulation {
         parameters: &ModelParameters,
         stepping: Stepping,
         values: &mut impl Iterator<Item = f64>,
-    ) -> Result<Self, String> {
+    ) -> Result<Self, Error> {
         let mut sim = Self::with_stepping(parameters, 0.0, stepping)?;
-        let truncated = || "the saved simulation is truncated or invalid".to_string();
-        let mut next = || values.next().ok_or_else(truncated);
+        let mut next = || values.next().ok_or(Error::SimulationTruncated);
         let current = next()?;
         if !(0.0..=super::mre::I_MAX).contains(&current) {
-            return Err(format!(
-                "the saved current {current} A is outside [0, {}] A",
-                super::mre::I_MAX
-            ));
+            return Err(Error::CurrentOutOfRange {
+                current,
+                max: super::mre::I_MAX,
+            });
         }
         sim.set_current(current);
         sim.t_start = next()?;
@@ -151,16 +151,16 @@ impl Simulation {
             .chain(&sim.y_solver)
             .all(|v| v.is_finite());
         if !finite || sim.horizon.is_nan() {
-            return Err("the saved time or state is not finite".to_string());
+            return Err(Error::NotFinite);
         }
         if !(sim.t <= sim.t_solver && sim.t_solver <= sim.horizon.max(sim.t)) {
-            return Err("the saved integrator time is inconsistent with the communication time".to_string());
+            return Err(Error::InconsistentTime);
         }
-        sim.inputs = Inputs::restore(values).ok_or_else(truncated)?;
-        sim.solver = Dopri5::restore(values).ok_or_else(truncated)?;
+        sim.inputs = Inputs::restore(values).ok_or(Error::SimulationTruncated)?;
+        sim.solver = Dopri5::restore(values).ok_or(Error::SimulationTruncated)?;
         sim.events_handled = match values.next() {
             Some(n) if n.fract() == 0.0 && (0.0..=sim.n_events as f64).contains(&n) => n as usize,
-            _ => return Err(truncated()),
+            _ => return Err(Error::SimulationTruncated),
         };
         Ok(sim)
     }
