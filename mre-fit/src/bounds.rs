@@ -1,6 +1,7 @@
 //! The GA's search box: ±10 % around the initial estimates (paper Sec. 2.3),
 //! or explicit bounds from the command line.
 
+use crate::error::Error;
 use crate::model::{Params, GENE_NAMES};
 use serde::Serialize;
 
@@ -40,38 +41,42 @@ impl Bounds {
 
     /// Parses `k0=LO:HI,c0=LO:HI,alpha=LO:HI,beta=LO:HI[,f0=LO:HI]` (test-rig
     /// units). Every gene of the fit must be given, F0 exactly when fitted.
-    pub fn parse(spec: &str, with_offset: bool) -> Result<Self, String> {
+    pub fn parse(spec: &str, with_offset: bool) -> Result<Self, Error> {
         let n = if with_offset { 5 } else { 4 };
         let (mut lower, mut upper) = (vec![f64::NAN; n], vec![f64::NAN; n]);
         for item in spec.split(',') {
             let (name, range) = item
                 .split_once('=')
-                .ok_or_else(|| format!("bounds: `{item}` is not NAME=LO:HI"))?;
-            let i = GENE_NAMES[..n].iter().position(|g| *g == name.trim()).ok_or_else(|| {
-                format!(
-                    "bounds: unknown parameter `{}` (expected {})",
-                    name.trim(),
-                    GENE_NAMES[..n].join(", ")
-                )
-            })?;
+                .ok_or_else(|| Error::BoundsItem(item.to_string()))?;
+            let i = GENE_NAMES[..n]
+                .iter()
+                .position(|g| *g == name.trim())
+                .ok_or_else(|| Error::BoundsName {
+                    name: name.trim().to_string(),
+                    expected: GENE_NAMES[..n].join(", "),
+                })?;
             let (lo, hi) = range
                 .split_once(':')
-                .ok_or_else(|| format!("bounds: `{range}` is not LO:HI"))?;
+                .ok_or_else(|| Error::BoundsRange(range.to_string()))?;
             let value = |s: &str| {
                 s.trim()
                     .parse::<f64>()
                     .ok()
                     .filter(|v| v.is_finite())
-                    .ok_or_else(|| format!("bounds: `{s}` is not a number"))
+                    .ok_or_else(|| Error::BoundsNumber(s.to_string()))
             };
             let (lo, hi) = (value(lo)?, value(hi)?);
             if lo >= hi {
-                return Err(format!("bounds: {} needs LO < HI, got {lo}:{hi}", GENE_NAMES[i]));
+                return Err(Error::BoundsEmpty {
+                    gene: GENE_NAMES[i],
+                    lo,
+                    hi,
+                });
             }
             (lower[i], upper[i]) = (lo, hi);
         }
         if let Some(i) = lower.iter().position(|v| v.is_nan()) {
-            return Err(format!("bounds: `{}` is missing", GENE_NAMES[i]));
+            return Err(Error::BoundsMissing(GENE_NAMES[i]));
         }
         Ok(Self { lower, upper })
     }
@@ -108,12 +113,15 @@ mod tests {
         );
         assert!(Bounds::parse("k0=10:30,c0=0.5:1,alpha=2:6", false)
             .unwrap_err()
+            .to_string()
             .contains("`beta` is missing"));
         assert!(Bounds::parse("k0=30:10,c0=0.5:1,alpha=2:6,beta=1:2", false)
             .unwrap_err()
+            .to_string()
             .contains("LO < HI"));
         assert!(Bounds::parse("k0=1:2,c0=1:2,alpha=1:2,beta=1:2,f0=0:1", false)
             .unwrap_err()
+            .to_string()
             .contains("unknown parameter `f0`"));
         assert!(Bounds::parse("k0=1:x,c0=1:2,alpha=1:2,beta=1:2", false).is_err());
     }

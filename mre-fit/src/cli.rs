@@ -1,6 +1,7 @@
 //! The command line of `mrbd-fit`.
 
 use crate::bounds::Bounds;
+use crate::error::Error;
 use crate::fit::Settings;
 use std::path::PathBuf;
 
@@ -51,26 +52,28 @@ pub enum Command {
     Fit(Box<Options>),
 }
 
-fn value<T: std::str::FromStr>(flag: &str, text: Option<String>) -> Result<T, String> {
-    let text = text.ok_or_else(|| format!("{flag} needs a value"))?;
-    text.parse()
-        .map_err(|_| format!("{flag}: `{text}` is not a valid value"))
+fn value<T: std::str::FromStr>(flag: &str, text: Option<String>) -> Result<T, Error> {
+    let text = text.ok_or_else(|| Error::MissingValue(flag.to_string()))?;
+    text.parse().map_err(|_| Error::InvalidValue {
+        flag: flag.to_string(),
+        text: text.clone(),
+    })
 }
 
-fn current_bounds(spec: &str, with_offset: bool) -> Result<(Option<f64>, Bounds), String> {
+fn current_bounds(spec: &str, with_offset: bool) -> Result<(Option<f64>, Bounds), Error> {
     match spec.split_once('/') {
         Some((current, rest)) => {
             let i: f64 = current
                 .trim()
                 .parse()
-                .map_err(|_| format!("--bounds: `{current}` is not a current in A"))?;
+                .map_err(|_| Error::BoundsCurrent(current.to_string()))?;
             Ok((Some(i), Bounds::parse(rest, with_offset)?))
         }
         None => Ok((None, Bounds::parse(spec, with_offset)?)),
     }
 }
 
-pub fn parse(args: impl IntoIterator<Item = String>) -> Result<Command, String> {
+pub fn parse(args: impl IntoIterator<Item = String>) -> Result<Command, Error> {
     let mut args = args.into_iter();
     let mut s = Settings::default();
     let (mut inputs, mut current, mut bounds) = (vec![], None, vec![]);
@@ -82,7 +85,7 @@ pub fn parse(args: impl IntoIterator<Item = String>) -> Result<Command, String> 
             "--current" => {
                 let i: f64 = value(&arg, args.next())?;
                 if !(i.is_finite() && i >= 0.0) {
-                    return Err(format!("--current: {i} A must be finite and >= 0"));
+                    return Err(Error::InvalidCurrent(i));
                 }
                 current = Some(i);
             }
@@ -101,15 +104,15 @@ pub fn parse(args: impl IntoIterator<Item = String>) -> Result<Command, String> 
             "--sg-window" => s.velocity.window = value(&arg, args.next())?,
             "--sg-order" => s.velocity.order = value(&arg, args.next())?,
             "--quiet" => quiet = true,
-            flag if flag.starts_with("--") => return Err(format!("unknown option {flag}")),
+            flag if flag.starts_with("--") => return Err(Error::UnknownOption(flag.to_string())),
             file => inputs.push((PathBuf::from(file), current)),
         }
     }
     if inputs.is_empty() {
-        return Err("no CSV file given".to_string());
+        return Err(Error::NoInput);
     }
     if !(s.bound_fraction > 0.0 && s.bound_fraction < 1.0) {
-        return Err(format!("--bound-fraction must lie in (0, 1), not {}", s.bound_fraction));
+        return Err(Error::BoundFraction(s.bound_fraction));
     }
     s.bounds = bounds
         .iter()
@@ -190,16 +193,20 @@ mod tests {
     fn mistakes_are_named() {
         assert!(parse(args(&["--current"]))
             .unwrap_err()
+            .to_string()
             .contains("--current needs a value"));
         assert!(parse(args(&["--current", "x", "a.csv"]))
             .unwrap_err()
+            .to_string()
             .contains("`x` is not a valid value"));
         assert!(parse(args(&["--frobnicate", "a.csv"]))
             .unwrap_err()
+            .to_string()
             .contains("unknown option"));
-        assert!(parse(args(&[])).unwrap_err().contains("no CSV"));
+        assert!(parse(args(&[])).unwrap_err().to_string().contains("no CSV"));
         assert!(parse(args(&["--bounds", "k0=1:2", "a.csv"]))
             .unwrap_err()
+            .to_string()
             .contains("missing"));
         assert_eq!(parse(args(&["-h"])), Ok(Command::Help));
     }

@@ -7,6 +7,7 @@
 //! for jittered sampling it stays correct where the classic fixed
 //! coefficients would not.
 
+use crate::error::Error;
 use nalgebra::{DMatrix, DVector};
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -27,30 +28,27 @@ impl Default for SavitzkyGolay {
 }
 
 impl SavitzkyGolay {
-    pub fn check(&self, points: usize) -> Result<(), String> {
+    pub fn check(&self, points: usize) -> Result<(), Error> {
         if self.window % 2 == 0 || self.window < 3 {
-            return Err(format!(
-                "the Savitzky-Golay window must be an odd number >= 3, not {}",
-                self.window
-            ));
+            return Err(Error::SavitzkyGolayWindow(self.window));
         }
         if self.order == 0 || self.order >= self.window {
-            return Err(format!(
-                "the Savitzky-Golay order must be in 1..{}, not {}",
-                self.window, self.order
-            ));
+            return Err(Error::SavitzkyGolayOrder {
+                window: self.window,
+                order: self.order,
+            });
         }
         if self.window > points {
-            return Err(format!(
-                "the Savitzky-Golay window ({}) is longer than the record ({points} points)",
-                self.window
-            ));
+            return Err(Error::SavitzkyGolayTooLong {
+                window: self.window,
+                points,
+            });
         }
         Ok(())
     }
 
     /// dy/dt at every sample of `t` (strictly increasing).
-    pub fn derivative(&self, t: &[f64], y: &[f64]) -> Result<Vec<f64>, String> {
+    pub fn derivative(&self, t: &[f64], y: &[f64]) -> Result<Vec<f64>, Error> {
         self.check(t.len())?;
         let (n, w, half) = (t.len(), self.window, self.window / 2);
         let mut out = Vec::with_capacity(n);
@@ -60,7 +58,7 @@ impl SavitzkyGolay {
             let scale = 0.5 * (t[lo + w - 1] - t[lo]);
             let v = DMatrix::from_fn(w, self.order + 1, |r, c| ((t[lo + r] - t[i]) / scale).powi(c as i32));
             let rhs = DVector::from_column_slice(&y[lo..lo + w]);
-            let coefficients = v.svd(true, true).solve(&rhs, 1e-12)?;
+            let coefficients = v.svd(true, true).solve(&rhs, 1e-12).map_err(Error::Svd)?;
             out.push(coefficients[1] / scale);
         }
         Ok(out)

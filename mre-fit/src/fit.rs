@@ -5,6 +5,7 @@
 use crate::bounds::Bounds;
 use crate::data::Record;
 use crate::derivative::SavitzkyGolay;
+use crate::error::Error;
 use crate::ga::{self, Generation, Outcome};
 use crate::least_squares::{self, Scan};
 use crate::model::{Dataset, Params, GENE_NAMES};
@@ -81,12 +82,16 @@ pub fn group(records: &[Record]) -> Vec<(f64, Vec<&Record>)> {
 }
 
 /// Concatenates records; each record's velocity is its own derivative.
-pub fn dataset(records: &[&Record], velocity: &SavitzkyGolay) -> Result<Dataset, String> {
+pub fn dataset(records: &[&Record], velocity: &SavitzkyGolay) -> Result<Dataset, Error> {
     let mut data = Dataset::default();
     for r in records {
         let v = velocity
             .derivative(&r.time, &r.displacement)
-            .map_err(|e| format!("{} line {}: {e}", r.file, r.first_line))?;
+            .map_err(|e| Error::InRecord {
+                file: r.file.clone(),
+                line: r.first_line,
+                source: Box::new(e),
+            })?;
         data.x.extend_from_slice(&r.displacement);
         data.v.extend(v);
         data.f.extend_from_slice(&r.force);
@@ -109,10 +114,13 @@ pub fn fit_current(
     records: &[&Record],
     settings: &Settings,
     progress: &mut dyn FnMut(&Generation),
-) -> Result<CurrentFit, String> {
+) -> Result<CurrentFit, Error> {
     let start = Instant::now();
     let data = dataset(records, &settings.velocity)?;
-    let scan = least_squares::scan(&data, settings.with_offset).map_err(|e| format!("{current} A: {e}"))?;
+    let scan = least_squares::scan(&data, settings.with_offset).map_err(|e| Error::AtCurrent {
+        current,
+        source: Box::new(e),
+    })?;
     let explicit = explicit_bounds(current, settings);
     let bounds = match explicit {
         Some(b) => b.clone(),
@@ -124,10 +132,11 @@ pub fn fit_current(
         ),
     };
     if let Some(i) = bounds.lower.iter().zip(&bounds.upper).position(|(l, u)| l >= u) {
-        return Err(format!(
-            "{current} A: the estimate of {} is {}, so the ±10 % box is empty; give --bounds",
-            GENE_NAMES[i], bounds.lower[i]
-        ));
+        return Err(Error::EmptyBox {
+            current,
+            gene: GENE_NAMES[i],
+            estimate: bounds.lower[i],
+        });
     }
     let objective = |g: &[f64]| data.rmse(&Params::from_genes(g));
     let outcome = ga::run(objective, &bounds, &settings.ga, progress)?;
@@ -165,7 +174,7 @@ pub fn fit_all(
     records: &[Record],
     settings: &Settings,
     progress: &mut dyn FnMut(f64, &Generation),
-) -> Result<Vec<CurrentFit>, String> {
+) -> Result<Vec<CurrentFit>, Error> {
     group(records)
         .into_iter()
         .map(|(current, list)| fit_current(current, &list, settings, &mut |g| progress(current, g)))

@@ -3,6 +3,7 @@
 //! Liberation Sans under /usr/share/fonts (Debian: fonts-dejavu-core).
 //! Without one the plots are drawn without text.
 
+use crate::error::Error;
 use plotters::style::FontStyle;
 use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
@@ -28,32 +29,32 @@ fn search(dir: &Path, name: &str, depth: usize) -> Option<PathBuf> {
     subdirs.iter().find_map(|d| search(d, name, depth - 1))
 }
 
-fn find() -> Result<PathBuf, String> {
+fn find() -> Result<PathBuf, Error> {
     if let Some(path) = std::env::var_os("MRBD_FIT_FONT") {
         if path == "none" {
-            return Err("MRBD_FIT_FONT=none".to_string());
+            return Err(Error::FontOff);
         }
         return Ok(PathBuf::from(path));
     }
     WANTED
         .iter()
         .find_map(|name| ROOTS.iter().find_map(|root| search(Path::new(root), name, 4)))
-        .ok_or_else(|| "no DejaVu Sans or Liberation Sans under /usr/share/fonts (apt-get install fonts-dejavu-core, or set MRBD_FIT_FONT)".to_string())
+        .ok_or(Error::NoFont)
 }
 
 /// Registers the font as plotters' "sans-serif" once per process; Err says
 /// why there is none.
-pub fn register() -> Result<PathBuf, String> {
-    static REGISTERED: OnceLock<Result<PathBuf, String>> = OnceLock::new();
+pub fn register() -> Result<PathBuf, Error> {
+    static REGISTERED: OnceLock<Result<PathBuf, Error>> = OnceLock::new();
     REGISTERED.get_or_init(load).clone()
 }
 
-fn load() -> Result<PathBuf, String> {
+fn load() -> Result<PathBuf, Error> {
     let path = find()?;
-    let bytes = std::fs::read(&path).map_err(|e| format!("reading {}: {e}", path.display()))?;
+    let bytes = std::fs::read(&path).map_err(|e| Error::read(&path, e))?;
     // plotters keeps fonts for the life of the process.
     let bytes: &'static [u8] = Box::leak(bytes.into_boxed_slice());
     plotters::style::register_font("sans-serif", FontStyle::Normal, bytes)
-        .map_err(|_| format!("{} is not a usable TrueType font", path.display()))?;
+        .map_err(|_| Error::BadFont(path.display().to_string()))?;
     Ok(path)
 }

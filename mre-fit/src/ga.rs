@@ -9,6 +9,7 @@
 //! random draws happen on the calling thread, so a seed fixes the run.
 
 use crate::bounds::Bounds;
+use crate::error::Error;
 use crate::operators::{polynomial_mutation, sbx, Tournament};
 use crate::rng::Rng;
 use rayon::prelude::*;
@@ -139,18 +140,18 @@ fn offspring(pop: &[Individual], bounds: &Bounds, s: &Settings, rng: &mut Rng) -
     children
 }
 
-pub fn check(s: &Settings, bounds: &Bounds) -> Result<(), String> {
+pub fn check(s: &Settings, bounds: &Bounds) -> Result<(), Error> {
     if s.population < 2 {
-        return Err(format!("the population must be at least 2, not {}", s.population));
+        return Err(Error::Population(s.population));
     }
     if s.tournament_size < 1 {
-        return Err("the tournament size must be at least 1".to_string());
+        return Err(Error::Tournament);
     }
     if !(0.0..=1.0).contains(&s.p_c) || !(0.0..=1.0).contains(&s.p_m) {
-        return Err("p_c and p_m must lie in [0, 1]".to_string());
+        return Err(Error::Probabilities);
     }
     if s.ftol < 0.0 || s.ftol.is_nan() {
-        return Err("ftol must be >= 0".to_string());
+        return Err(Error::Ftol);
     }
     if bounds
         .lower
@@ -158,7 +159,7 @@ pub fn check(s: &Settings, bounds: &Bounds) -> Result<(), String> {
         .zip(&bounds.upper)
         .any(|(l, u)| l.partial_cmp(u) != Some(std::cmp::Ordering::Less))
     {
-        return Err(format!("every lower bound must lie below its upper bound: {bounds:?}"));
+        return Err(Error::BoundsOrder(bounds.clone()));
     }
     Ok(())
 }
@@ -169,7 +170,7 @@ pub fn run<F>(
     bounds: &Bounds,
     s: &Settings,
     progress: &mut dyn FnMut(&Generation),
-) -> Result<Outcome, String>
+) -> Result<Outcome, Error>
 where
     F: Fn(&[f64]) -> f64 + Sync,
 {
@@ -214,7 +215,7 @@ where
             }
         }
     }
-    let best = pop.first().ok_or("empty population")?;
+    let best = pop.first().ok_or(Error::EmptyPopulation)?;
     Ok(Outcome {
         best: best.genes.clone(),
         best_fitness: best.fitness,

@@ -4,6 +4,7 @@
 //! point is the GA's initial estimate) and then refined by golden-section
 //! search (the least-squares optimum the GA is judged against).
 
+use crate::error::Error;
 use crate::model::{sinh, Dataset, Params};
 use nalgebra::{DMatrix, DVector};
 
@@ -112,10 +113,10 @@ fn golden(data: &Dataset, mut lo: f64, mut hi: f64, with_offset: bool) -> f64 {
     0.5 * (lo + hi)
 }
 
-pub fn scan(data: &Dataset, with_offset: bool) -> Result<Scan, String> {
+pub fn scan(data: &Dataset, with_offset: bool) -> Result<Scan, Error> {
     let (x_peak, _) = data.peaks();
     if x_peak <= 0.0 || !x_peak.is_finite() {
-        return Err("the displacement is zero everywhere: nothing to fit".to_string());
+        return Err(Error::NoDisplacement);
     }
     let (lo, hi) = (BETA_X_RANGE.0 / x_peak, BETA_X_RANGE.1 / x_peak);
     let ratio = (hi / lo).powf(1.0 / (GRID_POINTS - 1) as f64);
@@ -124,7 +125,7 @@ pub fn scan(data: &Dataset, with_offset: bool) -> Result<Scan, String> {
     let best = (0..GRID_POINTS)
         .filter_map(|k| fits[k].map(|f| (k, f)))
         .min_by(|a, b| a.1.rmse.total_cmp(&b.1.rmse))
-        .ok_or("no β on the grid gives a finite least-squares fit")?;
+        .ok_or(Error::NoFiniteFit)?;
     let (k, estimate) = best;
     let beta = golden(
         data,

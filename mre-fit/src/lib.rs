@@ -7,12 +7,14 @@
 //! [`data`] reads the CSV, [`derivative`] gives the velocity, [`least_squares`]
 //! the initial estimates and the least-squares optimum, [`ga`] with
 //! [`operators`] is the GA, [`polish`] its local finish, [`fit`] ties them
-//! per current, [`report`] and [`plot`] write the JSON and PNGs.
+//! per current, [`report`] and [`plot`] write the JSON and PNGs; [`error`] says
+//! why a step failed.
 
 pub mod bounds;
 pub mod cli;
 pub mod data;
 pub mod derivative;
+pub mod error;
 pub mod fit;
 pub mod font;
 pub mod ga;

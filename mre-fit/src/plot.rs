@@ -2,6 +2,7 @@
 //! points (the paper's Fig. 7 analogue) and the best RMSE per generation
 //! (the Fig. 4 analogue).
 
+use crate::error::Error;
 use crate::fit::CurrentFit;
 use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
@@ -11,8 +12,8 @@ const SIZE_PER_PANEL: (u32, u32) = (640, 480);
 
 type Chart<'a> = ChartContext<'a, BitMapBackend<'a>, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
 
-fn err<E: std::fmt::Display>(e: E) -> String {
-    format!("drawing the plot: {e}")
+fn err<E: std::fmt::Display>(e: E) -> Error {
+    Error::Plot(e.to_string())
 }
 
 /// (lo, hi) of `values` widened by 5 % so nothing sits on the frame.
@@ -32,7 +33,7 @@ fn chart<'a>(
     desc: (&str, &str),
     x_decimals: usize,
     text: bool,
-) -> Result<Chart<'a>, String> {
+) -> Result<Chart<'a>, Error> {
     let mut builder = ChartBuilder::on(area);
     builder
         .margin(12)
@@ -53,7 +54,7 @@ fn chart<'a>(
     Ok(chart)
 }
 
-fn legend(chart: &mut Chart<'_>, text: bool) -> Result<(), String> {
+fn legend(chart: &mut Chart<'_>, text: bool) -> Result<(), Error> {
     if text {
         chart
             .configure_series_labels()
@@ -68,7 +69,7 @@ fn legend(chart: &mut Chart<'_>, text: bool) -> Result<(), String> {
 type Area<'a> = DrawingArea<BitMapBackend<'a>, plotters::coord::Shift>;
 
 /// Draws `panels` side by side into an RGB buffer and writes it as PNG.
-fn render(path: &Path, panels: usize, draw: impl FnOnce(&Area<'_>) -> Result<(), String>) -> Result<(), String> {
+fn render(path: &Path, panels: usize, draw: impl FnOnce(&Area<'_>) -> Result<(), Error>) -> Result<(), Error> {
     let (w, h) = (SIZE_PER_PANEL.0 * panels as u32, SIZE_PER_PANEL.1);
     let mut rgb = vec![0u8; 3 * w as usize * h as usize];
     {
@@ -77,8 +78,8 @@ fn render(path: &Path, panels: usize, draw: impl FnOnce(&Area<'_>) -> Result<(),
         draw(&root)?;
         root.present().map_err(err)?;
     }
-    let io = |e: std::io::Error| format!("writing {}: {e}", path.display());
-    let png_err = |e: png::EncodingError| format!("writing {}: {e}", path.display());
+    let io = |e: std::io::Error| Error::write(path, e);
+    let png_err = |e: png::EncodingError| Error::write(path, e);
     let mut encoder = png::Encoder::new(std::io::BufWriter::new(std::fs::File::create(path).map_err(io)?), w, h);
     encoder.set_color(png::ColorType::Rgb);
     encoder.set_depth(png::BitDepth::Eight);
@@ -87,7 +88,7 @@ fn render(path: &Path, panels: usize, draw: impl FnOnce(&Area<'_>) -> Result<(),
     writer.finish().map_err(png_err)
 }
 
-fn loops(root: &Area<'_>, fits: &[CurrentFit], text: bool) -> Result<(), String> {
+fn loops(root: &Area<'_>, fits: &[CurrentFit], text: bool) -> Result<(), Error> {
     for (area, fit) in root.split_evenly((1, fits.len())).iter().zip(fits) {
         let d = &fit.data;
         let model: Vec<f64> = (0..d.len()).map(|k| fit.params.force(d.x[k], d.v[k])).collect();
@@ -123,7 +124,7 @@ fn loops(root: &Area<'_>, fits: &[CurrentFit], text: bool) -> Result<(), String>
     Ok(())
 }
 
-fn convergence(root: &Area<'_>, fits: &[CurrentFit], text: bool) -> Result<(), String> {
+fn convergence(root: &Area<'_>, fits: &[CurrentFit], text: bool) -> Result<(), Error> {
     for (area, fit) in root.split_evenly((1, fits.len())).iter().zip(fits) {
         let h = &fit.outcome.history;
         let x = (0.0, h.len().max(2) as f64 - 1.0);
@@ -149,11 +150,11 @@ fn convergence(root: &Area<'_>, fits: &[CurrentFit], text: bool) -> Result<(), S
 
 /// Writes `fit_loops.png` and `convergence.png` into `dir`. Returns their
 /// paths and, when the plots carry no text, why.
-pub fn write(dir: &Path, fits: &[CurrentFit]) -> Result<(Vec<PathBuf>, Option<String>), String> {
+pub fn write(dir: &Path, fits: &[CurrentFit]) -> Result<(Vec<PathBuf>, Option<Error>), Error> {
     if fits.is_empty() {
         return Ok((vec![], None));
     }
-    std::fs::create_dir_all(dir).map_err(|e| format!("creating {}: {e}", dir.display()))?;
+    std::fs::create_dir_all(dir).map_err(|e| Error::create_dir(dir, e))?;
     let no_text = crate::font::register().err();
     let text = no_text.is_none();
     let (a, b) = (dir.join("fit_loops.png"), dir.join("convergence.png"));

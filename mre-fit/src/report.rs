@@ -3,6 +3,7 @@
 //! initial estimates, the box and the least-squares optimum for comparison.
 
 use crate::bounds::Bounds;
+use crate::error::Error;
 use crate::fit::{CurrentFit, Settings, Source};
 use crate::ga::{self, Generation};
 use crate::least_squares::LinearFit;
@@ -122,6 +123,6 @@ pub fn report(fits: &[CurrentFit], settings: &Settings, inputs: &[String]) -> Re
     }
 }
 
-pub fn to_json(report: &Report) -> Result<String, String> {
-    serde_json::to_string_pretty(report).map_err(|e| format!("writing the JSON: {e}"))
+pub fn to_json(report: &Report) -> Result<String, Error> {
+    serde_json::to_string_pretty(report).map_err(|e| Error::Json(e.to_string()))
 }

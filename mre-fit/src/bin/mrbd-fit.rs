@@ -1,13 +1,14 @@
 //! `mrbd-fit`: MRE parameters from measured loops; see `mrbd-fit --help`.
 
 use mrbd_fit::cli::{self, Command, Options};
+use mrbd_fit::error::Error;
 use mrbd_fit::{data, fit, plot, report};
 use std::process::ExitCode;
 
-fn run(o: &Options) -> Result<(), String> {
+fn run(o: &Options) -> Result<(), Error> {
     let mut records = vec![];
     for (path, current) in &o.inputs {
-        records.extend(data::read(path, *current).map_err(|e| e.to_string())?);
+        records.extend(data::read(path, *current)?);
     }
     if !o.seed_given {
         eprintln!(
@@ -28,9 +29,9 @@ fn run(o: &Options) -> Result<(), String> {
     let inputs: Vec<String> = o.inputs.iter().map(|(p, _)| p.display().to_string()).collect();
     let json = report::to_json(&report::report(&fits, &o.settings, &inputs))?;
     if let Some(dir) = o.out.parent().filter(|d| !d.as_os_str().is_empty()) {
-        std::fs::create_dir_all(dir).map_err(|e| format!("creating {}: {e}", dir.display()))?;
+        std::fs::create_dir_all(dir).map_err(|e| Error::create_dir(dir, e))?;
     }
-    std::fs::write(&o.out, json + "\n").map_err(|e| format!("writing {}: {e}", o.out.display()))?;
+    std::fs::write(&o.out, json + "\n").map_err(|e| Error::write(&o.out, e))?;
     println!("current [A]  k0 [N/mm]  c0 [N.s/mm]  alpha [N]  beta [1/mm]  F0 [N]  RMSE [N]  LSQ RMSE [N]  generations  time [s]");
     for f in &fits {
         let p = f.params;
@@ -67,7 +68,7 @@ fn main() -> ExitCode {
             println!("{}", cli::USAGE);
             return ExitCode::SUCCESS;
         }
-        Ok(Command::Fit(options)) => run(&options),
+        Ok(Command::Fit(options)) => run(&options).map_err(|e| e.to_string()),
         Err(e) => Err(format!("{e}\n{}", cli::USAGE)),
     };
     match result {
