@@ -69,7 +69,7 @@ fn main() {
                 println!("c_abi: {} skipped: {reason}", configuration.label);
                 skipped.push(object(&[
                     ("label", quoted(configuration.label)),
-                    ("reason", quoted(&reason)),
+                    ("reason", quoted(&reason.to_string())),
                 ]));
                 continue;
             }

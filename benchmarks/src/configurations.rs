@@ -3,6 +3,7 @@
 //! not declare is skipped with the reason, so a mode can be listed here
 //! before the FMU has it.
 
+use crate::error::Error;
 use crate::model_description_xml::ModelDescription;
 
 pub struct Configuration {
@@ -46,15 +47,15 @@ pub struct StartValues {
     pub reals: Vec<(u32, f64)>,
 }
 
-fn reference(md: &ModelDescription, name: &str) -> Result<u32, String> {
+fn reference(md: &ModelDescription, name: &str) -> Result<u32, Error> {
     md.find(name)
         .map(|v| v.vr)
-        .ok_or_else(|| format!("the FMU has no variable {name}"))
+        .ok_or_else(|| Error::NoVariable(name.to_string()))
 }
 
 impl StartValues {
     /// Adds a Real start value by name.
-    pub fn with_real(mut self, md: &ModelDescription, name: &str, value: f64) -> Result<Self, String> {
+    pub fn with_real(mut self, md: &ModelDescription, name: &str, value: f64) -> Result<Self, Error> {
         self.reals.push((reference(md, name)?, value));
         Ok(self)
     }
@@ -62,17 +63,17 @@ impl StartValues {
 
 impl Configuration {
     /// The start values in this FMU, or why it cannot run this configuration.
-    pub fn resolve(&self, md: &ModelDescription) -> Result<StartValues, String> {
+    pub fn resolve(&self, md: &ModelDescription) -> Result<StartValues, Error> {
         let integers = self
             .integers
             .iter()
             .map(|&(n, v)| Ok((reference(md, n)?, v)))
-            .collect::<Result<_, String>>()?;
+            .collect::<Result<_, Error>>()?;
         let reals = self
             .reals
             .iter()
             .map(|&(n, v)| Ok((reference(md, n)?, v)))
-            .collect::<Result<_, String>>()?;
+            .collect::<Result<_, Error>>()?;
         Ok(StartValues { integers, reals })
     }
 }

@@ -3,6 +3,7 @@
 //! and its modelDescription.xml. Nothing of the crate's own code is called.
 
 use crate::configurations::StartValues;
+use crate::error::Error;
 use crate::model_description_xml::ModelDescription;
 use crate::results::target_dir;
 use libloading::Library;
@@ -72,44 +73,47 @@ pub struct Fmu {
     _library: Library,
 }
 
-fn entry(archive: &mut zip::ZipArchive<std::fs::File>, name: &str) -> Result<Vec<u8>, String> {
-    let mut file = archive.by_name(name).map_err(|e| format!("{name}: {e}"))?;
+fn entry(archive: &mut zip::ZipArchive<std::fs::File>, name: &str) -> Result<Vec<u8>, Error> {
+    let mut file = archive.by_name(name).map_err(|e| Error::at(name, e))?;
     let mut bytes = Vec::new();
-    file.read_to_end(&mut bytes).map_err(|e| format!("{name}: {e}"))?;
+    file.read_to_end(&mut bytes).map_err(|e| Error::at(name, e))?;
     Ok(bytes)
 }
 
 /// A function of the library by its C name.
-fn symbol<T: Copy>(library: &Library, name: &str) -> Result<T, String> {
+fn symbol<T: Copy>(library: &Library, name: &str) -> Result<T, Error> {
     // SAFETY: each caller names an fmi2 function with the type of fmi2FunctionTypes.h.
     unsafe {
         library
             .get::<T>(name.as_bytes())
             .map(|s| *s)
-            .map_err(|e| format!("{name}: {e}"))
+            .map_err(|e| Error::at(name, e))
     }
 }
 
 impl Fmu {
     /// Opens the .fmu at `path`: reads its model description and loads its linux64 binary.
-    pub fn open(path: &Path) -> Result<Self, String> {
-        let file = std::fs::File::open(path)
-            .map_err(|e| format!("{}: {e} (build it with `bash validation/build_fmu.sh`)", path.display()))?;
-        let mut archive = zip::ZipArchive::new(file).map_err(|e| format!("{}: {e}", path.display()))?;
-        let xml = String::from_utf8(entry(&mut archive, "modelDescription.xml")?).map_err(|e| e.to_string())?;
+    pub fn open(path: &Path) -> Result<Self, Error> {
+        let file = std::fs::File::open(path).map_err(|e| Error::NoFmu {
+            path: path.display().to_string(),
+            message: e.to_string(),
+        })?;
+        let mut archive = zip::ZipArchive::new(file).map_err(|e| Error::at(path.display(), e))?;
+        let xml = String::from_utf8(entry(&mut archive, "modelDescription.xml")?)
+            .map_err(|e| Error::NotUtf8(e.to_string()))?;
         let description = ModelDescription::parse(&xml)?;
         // $MRBD_SO replaces the packaged binary (an unstripped build, for profiles).
         let so = match std::env::var_os("MRBD_SO") {
-            Some(p) => std::fs::read(&p).map_err(|e| format!("{}: {e}", PathBuf::from(&p).display()))?,
+            Some(p) => std::fs::read(&p).map_err(|e| Error::at(PathBuf::from(&p).display(), e))?,
             None => entry(&mut archive, "binaries/linux64/MRBDHalfCar.so")?,
         };
         // dlopen needs a file; one per process, removed once mapped.
         let dir = target_dir().join("bench");
-        std::fs::create_dir_all(&dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+        std::fs::create_dir_all(&dir).map_err(|e| Error::at(dir.display(), e))?;
         let so_path = dir.join(format!("MRBDHalfCar-{}.so", std::process::id()));
-        std::fs::write(&so_path, so).map_err(|e| format!("{}: {e}", so_path.display()))?;
+        std::fs::write(&so_path, so).map_err(|e| Error::at(so_path.display(), e))?;
         // SAFETY: the FMU's binary; its initialisers are those of a Rust cdylib.
-        let library = unsafe { Library::new(&so_path) }.map_err(|e| format!("{}: {e}", so_path.display()));
+        let library = unsafe { Library::new(&so_path) }.map_err(|e| Error::at(so_path.display(), e));
         std::fs::remove_file(&so_path).ok();
         let library = library?;
         Ok(Self {
@@ -131,7 +135,7 @@ impl Fmu {
         })
     }
 
-    fn model_exchange_functions(library: &Library) -> Result<ModelExchangeFunctions, String> {
+    fn model_exchange_functions(library: &Library) -> Result<ModelExchangeFunctions, Error> {
         Ok(ModelExchangeFunctions {
             new_discrete_states: symbol(library, "fmi2NewDiscreteStates")?,
             enter_continuous_time_mode: symbol(library, "fmi2EnterContinuousTimeMode")?,
@@ -148,14 +152,14 @@ impl Fmu {
     }
 
     /// The value references of the named Real variables.
-    pub fn references(&self, names: &[&str]) -> Result<Vec<u32>, String> {
+    pub fn references(&self, names: &[&str]) -> Result<Vec<u32>, Error> {
         names
             .iter()
             .map(|n| {
                 self.description
                     .find(n)
                     .map(|v| v.vr)
-                    .ok_or_else(|| format!("no variable {n}"))
+                    .ok_or_else(|| Error::UnknownName(n.to_string()))
             })
             .collect()
     }

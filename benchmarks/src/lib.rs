@@ -5,6 +5,7 @@
 
 pub mod configurations;
 pub mod cpu_clock;
+pub mod error;
 pub mod fmu_library;
 pub mod model_description_xml;
 pub mod results;

@@ -3,6 +3,7 @@
 //! benches take these from the .fmu rather than from the source tree, so
 //! they measure what the archive declares.
 
+use crate::error::Error;
 use quick_xml::events::{BytesStart, Event};
 use quick_xml::Reader;
 
@@ -23,14 +24,14 @@ pub struct ModelDescription {
     pub states: usize,
 }
 
-fn attribute(e: &BytesStart, key: &[u8]) -> Result<Option<String>, String> {
+fn attribute(e: &BytesStart, key: &[u8]) -> Result<Option<String>, Error> {
     for a in e.attributes() {
-        let a = a.map_err(|err| format!("bad attribute: {err}"))?;
+        let a = a.map_err(|err| Error::BadAttribute(err.to_string()))?;
         if a.key.as_ref() == key {
             return a
                 .unescape_value()
                 .map(|v| Some(v.into_owned()))
-                .map_err(|err| format!("bad attribute value: {err}"));
+                .map_err(|err| Error::BadAttributeValue(err.to_string()));
         }
     }
     Ok(None)
@@ -39,7 +40,7 @@ fn attribute(e: &BytesStart, key: &[u8]) -> Result<Option<String>, String> {
 const TYPES: [&[u8]; 5] = [b"Real", b"Integer", b"Enumeration", b"Boolean", b"String"];
 
 impl ModelDescription {
-    pub fn parse(xml: &str) -> Result<Self, String> {
+    pub fn parse(xml: &str) -> Result<Self, Error> {
         let mut reader = Reader::from_str(xml);
         let mut guid = None;
         let mut variables = Vec::new();
@@ -47,17 +48,17 @@ impl ModelDescription {
         let mut open: Option<(String, u32, String)> = None;
         let (mut in_derivatives, mut states) = (false, 0);
         loop {
-            match reader.read_event().map_err(|e| format!("modelDescription.xml: {e}"))? {
+            match reader.read_event().map_err(|e| Error::Xml(e.to_string()))? {
                 Event::End(e) if e.name().as_ref() == b"Derivatives" => in_derivatives = false,
                 Event::Start(e) | Event::Empty(e) => match e.name().as_ref() {
                     b"fmiModelDescription" => guid = attribute(&e, b"guid")?,
                     b"Derivatives" => in_derivatives = true,
                     b"Unknown" if in_derivatives => states += 1,
                     b"ScalarVariable" => {
-                        let name = attribute(&e, b"name")?.ok_or("a ScalarVariable without name")?;
+                        let name = attribute(&e, b"name")?.ok_or(Error::NoName)?;
                         let vr = attribute(&e, b"valueReference")?
                             .and_then(|v| v.parse().ok())
-                            .ok_or_else(|| format!("{name}: no valid valueReference"))?;
+                            .ok_or_else(|| Error::NoValueReference(name.clone()))?;
                         let causality = attribute(&e, b"causality")?.unwrap_or_else(|| "local".to_string());
                         open = Some((name, vr, causality));
                     }
@@ -78,7 +79,7 @@ impl ModelDescription {
                 _ => {}
             }
         }
-        let guid = guid.ok_or("modelDescription.xml has no guid")?;
+        let guid = guid.ok_or(Error::NoGuid)?;
         Ok(Self {
             guid,
             variables,
