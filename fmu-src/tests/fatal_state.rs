@@ -73,7 +73,7 @@ fn fmi2_fatal_refuses_everything_but_free() {
             } else {
                 assert_eq!(fmi2SetTime(c, 1e-3), fmi2Status::Error);
             }
-            every_function_is_refused::<Fmi2>(c, &Function::ALL, Function::FreeInstance);
+            every_function_is_refused::<Fmi2>(c, Function::ALL, Function::FreeInstance);
             fmi2FreeInstance(c);
         }
     }

@@ -33,10 +33,11 @@
 //!    coefficients, `mreFitted` (`resultFile fitDate tool inputs rmse1A
 //!    rmse2A`).
 
+use crate::attributes::{causality, initial, variability};
 use crate::interface::LOG_CATEGORIES;
 use crate::mre_optimized::{AT_1A_AND_2A, FITTED};
 use crate::units::UNITS;
-use crate::variables::{Causality, Initial, VarType, Variability, Variable, ENUMERATIONS};
+use crate::variables::{VarType, Variable, ENUMERATIONS};
 use crate::{fmi3, Capabilities, ModelInterface};
 
 /// FNV-1a, 128 bit (the FNV reference's parameters): tiny, specified, and
@@ -88,31 +89,6 @@ fn references(refs: impl IntoIterator<Item = u32>) -> String {
     }
 }
 
-fn causality(c: Causality) -> &'static str {
-    match c {
-        Causality::Parameter => "parameter",
-        Causality::Input => "input",
-        Causality::CalculatedParameter => "calculatedParameter",
-        Causality::Output => "output",
-        Causality::Local => "local",
-    }
-}
-
-fn variability(v: Variability) -> &'static str {
-    match v {
-        Variability::Fixed => "fixed",
-        Variability::Tunable => "tunable",
-        Variability::Continuous => "continuous",
-    }
-}
-
-fn initial(i: Initial) -> &'static str {
-    match i {
-        Initial::Exact => "exact",
-        Initial::Calculated => "calculated",
-    }
-}
-
 /// The FMI 2.0 type of a row and its declared type (an enumeration's name).
 fn row_type(t: VarType) -> (&'static str, Option<&'static str>) {
     match t {
@@ -122,68 +98,75 @@ fn row_type(t: VarType) -> (&'static str, Option<&'static str>) {
     }
 }
 
-/// The `capability` records of the flags an FMI 2.0 importer sees.
-fn fmi2_capabilities(out: &mut Text, c: &Capabilities) {
-    let flags = [
-        (
+/// How many of [`capabilities`] an FMI 2.0 importer sees (the first ones).
+const FMI2_CAPABILITIES: usize = 11;
+
+/// Every capability flag by its name in the standards' attributes: the FMI
+/// 2.0 ones first (FMI 3.0 names the shared ones alike, but for
+/// needsCompletedIntegratorStep, the negation of the last of them).
+fn capabilities(c: &Capabilities) -> [(&'static str, String); 18] {
+    let flag = |name, on: bool| (name, on.to_string());
+    [
+        ("maxOutputDerivativeOrder", c.max_output_derivative_order.to_string()),
+        flag(
             "canHandleVariableCommunicationStepSize",
             c.can_handle_variable_communication_step_size,
         ),
-        ("canInterpolateInputs", c.can_interpolate_inputs),
-        ("canRunAsynchronuously", c.can_run_asynchronuously),
-        (
+        flag("canInterpolateInputs", c.can_interpolate_inputs),
+        flag("canRunAsynchronuously", c.can_run_asynchronuously),
+        flag(
             "canBeInstantiatedOnlyOncePerProcess",
             c.can_be_instantiated_only_once_per_process,
         ),
-        (
+        flag(
             "canNotUseMemoryManagementFunctions",
             c.can_not_use_memory_management_functions,
         ),
-        ("canGetAndSetFMUstate", c.can_get_and_set_fmu_state),
-        ("canSerializeFMUstate", c.can_serialize_fmu_state),
-        ("providesDirectionalDerivative", c.provides_directional_derivative),
-        ("needsExecutionTool", c.needs_execution_tool),
-        (
+        flag("canGetAndSetFMUstate", c.can_get_and_set_fmu_state),
+        flag("canSerializeFMUstate", c.can_serialize_fmu_state),
+        flag("providesDirectionalDerivative", c.provides_directional_derivative),
+        flag("needsExecutionTool", c.needs_execution_tool),
+        flag(
             "completedIntegratorStepNotNeeded",
             c.completed_integrator_step_not_needed,
         ),
-    ];
-    out.record(
-        "capability",
-        &[
-            ("name", text("maxOutputDerivativeOrder")),
-            ("value", c.max_output_derivative_order.to_string()),
-        ],
-    );
-    for (name, value) in flags {
-        out.record("capability", &[("name", text(name)), ("value", value.to_string())]);
-    }
-}
-
-/// The `capability` records of the flags only FMI 3.0 has.
-fn fmi3_capabilities(out: &mut Text, c: &Capabilities) {
-    let flags = [
-        ("providesAdjointDerivatives", c.provides_adjoint_derivatives),
-        ("providesPerElementDependencies", c.provides_per_element_dependencies),
-        ("providesEvaluateDiscreteStates", c.provides_evaluate_discrete_states),
-        ("providesIntermediateUpdate", c.provides_intermediate_update),
-        ("mightReturnEarlyFromDoStep", c.might_return_early_from_do_step),
-        (
+        flag("providesAdjointDerivatives", c.provides_adjoint_derivatives),
+        flag("providesPerElementDependencies", c.provides_per_element_dependencies),
+        flag("providesEvaluateDiscreteStates", c.provides_evaluate_discrete_states),
+        flag("providesIntermediateUpdate", c.provides_intermediate_update),
+        flag("mightReturnEarlyFromDoStep", c.might_return_early_from_do_step),
+        flag(
             "canReturnEarlyAfterIntermediateUpdate",
             c.can_return_early_after_intermediate_update,
         ),
-        ("hasEventMode", c.has_event_mode),
-    ];
-    for (name, value) in flags {
-        out.record("capability", &[("name", text(name)), ("value", value.to_string())]);
+        flag("hasEventMode", c.has_event_mode),
+    ]
+}
+
+/// The `capability` records of the first `count` of [`capabilities`].
+fn capability_records(out: &mut Text, c: &Capabilities, count: usize) {
+    for (name, value) in capabilities(c).into_iter().take(count) {
+        out.record("capability", &[("name", text(name)), ("value", value)]);
     }
 }
 
 /// One `variable` record: the row with value reference `vr` and everything
 /// the importer sees of it, with the value references of the knowns it
 /// depends on (`dependencies`) and, for an initial unknown, depends on at
-/// initialisation (`initialDependencies`).
-fn write_row(out: &mut Text, model: &ModelInterface, vr: u32, row: &Variable, dependencies: &[u32], initial: &[u32]) {
+/// initialisation (`initial_dependencies`, asked only for those).
+fn write_row(
+    out: &mut Text,
+    model: &ModelInterface,
+    vr: u32,
+    row: &Variable,
+    dependencies: &[u32],
+    initial_dependencies: impl FnOnce() -> Vec<u32>,
+) {
+    let initial_dependencies = if model.is_initial_unknown(row) {
+        initial_dependencies()
+    } else {
+        Vec::new()
+    };
     let (type_name, declared) = row_type(row.var_type);
     let derivative_of = row.derivative.and_then(|state| model.vr(state));
     out.record(
@@ -195,7 +178,7 @@ fn write_row(out: &mut Text, model: &ModelInterface, vr: u32, row: &Variable, de
             ("declaredType", or_absent(declared, text)),
             ("causality", text(causality(row.causality))),
             ("variability", text(variability(row.variability))),
-            ("initial", or_absent(row.initial, |i| text(self::initial(i)))),
+            ("initial", or_absent(row.initial, |i| text(initial(i)))),
             ("unit", or_absent(row.unit, text)),
             ("displayUnit", or_absent(row.display_unit, text)),
             ("start", or_absent(row.start, real)),
@@ -204,7 +187,7 @@ fn write_row(out: &mut Text, model: &ModelInterface, vr: u32, row: &Variable, de
             ("nominal", or_absent(row.nominal, real)),
             ("derivative", or_absent(derivative_of, |s| s.to_string())),
             ("dependencies", references(dependencies.iter().copied())),
-            ("initialDependencies", references(initial.iter().copied())),
+            ("initialDependencies", references(initial_dependencies.iter().copied())),
             ("description", text(row.description)),
         ],
     );
@@ -218,38 +201,32 @@ fn fmi2_references<'a>(model: &ModelInterface, knowns: impl Iterator<Item = &'a 
     refs
 }
 
-/// Records 1 to 3 of the FMI 2.0 text.
-fn fmi2_model_text(out: &mut Text, model: &ModelInterface) {
+/// Record 1 (`standard` is `fmi2` or `fmi3`) and the standard's `count` capabilities.
+fn head(out: &mut Text, standard: &str, model: &ModelInterface, count: usize) {
     out.record(
-        "fmi2",
+        standard,
         &[
             ("modelIdentifier", text(model.identifier)),
             ("description", text(model.description)),
         ],
     );
-    fmi2_capabilities(out, &model.capabilities);
+    capability_records(out, &model.capabilities, count);
+}
+
+/// Records 1 to 3 of the FMI 2.0 text.
+fn fmi2_model_text(out: &mut Text, model: &ModelInterface) {
+    head(out, "fmi2", model, FMI2_CAPABILITIES);
     for (vr, row) in (0u32..).zip(model.variables) {
         let dependencies = fmi2_references(model, model.knowns(row));
-        let initial = if model.is_initial_unknown(row) {
+        write_row(out, model, vr, row, &dependencies, || {
             fmi2_references(model, model.initial_knowns(row))
-        } else {
-            Vec::new()
-        };
-        write_row(out, model, vr, row, &dependencies, &initial);
+        });
     }
 }
 
 /// Records 1 to 3 of the FMI 3.0 text.
 fn fmi3_model_text(out: &mut Text, model: &ModelInterface) {
-    out.record(
-        "fmi3",
-        &[
-            ("modelIdentifier", text(model.identifier)),
-            ("description", text(model.description)),
-        ],
-    );
-    fmi2_capabilities(out, &model.capabilities);
-    fmi3_capabilities(out, &model.capabilities);
+    head(out, "fmi3", model, capabilities(&model.capabilities).len());
     let by_reference = (0..model.variables.len()).filter_map(|row| fmi3::lookup(model, row as u32));
     let variables = fmi3::lookup(model, fmi3::TIME_VALUE_REFERENCE)
         .into_iter()
@@ -278,12 +255,9 @@ fn fmi3_model_text(out: &mut Text, model: &ModelInterface) {
         for index in v.rows() {
             if let Some(row) = model.variables.get(index) {
                 let dependencies = fmi3::dependencies(model, row);
-                let initial = if model.is_initial_unknown(row) {
+                write_row(out, model, index as u32, row, &dependencies, || {
                     fmi3::initial_dependencies(model, row)
-                } else {
-                    Vec::new()
-                };
-                write_row(out, model, index as u32, row, &dependencies, &initial);
+                });
             }
         }
     }
@@ -393,7 +367,7 @@ pub fn instantiation_token(model: &ModelInterface) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::variables::Var;
+    use crate::variables::{Causality, Initial, Var, Variability};
     use crate::{ModelKind, CAPABILITIES};
 
     const fn row(var: Var, name: &'static str, causality: Causality, variability: Variability) -> Variable {

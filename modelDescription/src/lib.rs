@@ -8,6 +8,7 @@
 //! through this table and the packaging tool writes `modelDescription.xml`
 //! from it (feature `xml`), so the two cannot drift apart.
 
+pub mod attributes;
 pub mod fmi3;
 pub mod guid;
 pub mod interface;

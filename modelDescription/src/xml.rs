@@ -5,9 +5,10 @@
 
 pub mod fmi3;
 
+use crate::attributes::{causality, initial, variability};
 use crate::interface::{ModelInterface, DEFAULT_EXPERIMENT, LOG_CATEGORIES};
 use crate::units::UNITS;
-use crate::variables::{Causality, Initial, VarType, Variability, Variable, ENUMERATIONS};
+use crate::variables::{Causality, VarType, Variable, ENUMERATIONS};
 use serde::Serialize;
 
 #[derive(Serialize)]
@@ -287,31 +288,6 @@ struct UnknownXml {
     index: usize,
     #[serde(rename = "@dependencies")]
     dependencies: String,
-}
-
-fn causality(c: Causality) -> &'static str {
-    match c {
-        Causality::Parameter => "parameter",
-        Causality::Input => "input",
-        Causality::CalculatedParameter => "calculatedParameter",
-        Causality::Output => "output",
-        Causality::Local => "local",
-    }
-}
-
-fn variability(v: Variability) -> &'static str {
-    match v {
-        Variability::Fixed => "fixed",
-        Variability::Tunable => "tunable",
-        Variability::Continuous => "continuous",
-    }
-}
-
-fn initial(i: Initial) -> &'static str {
-    match i {
-        Initial::Exact => "exact",
-        Initial::Calculated => "calculated",
-    }
 }
 
 /// Integer-valued attributes are held as f64 in the table; they are exact.
