@@ -8,6 +8,7 @@
 //! through this table and the packaging tool writes `modelDescription.xml`
 //! from it (feature `xml`), so the two cannot drift apart.
 
+pub mod attributes;
 #[macro_use]
 pub mod declarations;
 pub mod fmi3;
