@@ -25,6 +25,10 @@ struct ModelDescription {
     author: &'static str,
     #[serde(rename = "@version")]
     version: &'static str,
+    #[serde(rename = "@copyright")]
+    copyright: &'static str,
+    #[serde(rename = "@license")]
+    license: &'static str,
     #[serde(rename = "@generationTool")]
     generation_tool: String,
     #[serde(rename = "@generationDateAndTime")]
@@ -406,7 +410,10 @@ fn model_structure(model: &ModelInterface) -> ModelStructure {
     }
 }
 
-const AUTHOR: &str = "mrbd-fmu";
+/// The root element's `author` and `copyright`; its `version` and `license` are the workspace's
+/// (`[workspace.package]` in the root Cargo.toml), shared by every crate and the Python package.
+pub const AUTHOR: &str = "mrbd-fmu contributors";
+pub const COPYRIGHT: &str = "Copyright (c) 2026 mrbd-fmu contributors";
 
 fn generation_tool() -> String {
     format!("mrbd-fmu packaging {}", env!("CARGO_PKG_VERSION"))
@@ -479,6 +486,8 @@ fn model_description(model: &ModelInterface, guid: String, generation_date_and_t
         description: model.description.to_string(),
         author: AUTHOR,
         version: env!("CARGO_PKG_VERSION"),
+        copyright: COPYRIGHT,
+        license: env!("CARGO_PKG_LICENSE"),
         generation_tool: generation_tool(),
         generation_date_and_time: generation_date_and_time.to_string(),
         variable_naming_convention: "structured",

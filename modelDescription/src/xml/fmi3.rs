@@ -6,7 +6,7 @@
 
 use super::{
     as_int, causality, default_experiment, document, generation_tool, initial, log_categories, unit_definitions,
-    variability, DefaultExperiment, LogCategories, UnitDefinitions, AUTHOR,
+    variability, DefaultExperiment, LogCategories, UnitDefinitions, AUTHOR, COPYRIGHT,
 };
 use crate::fmi3::{self as view, Fmi3Type, Fmi3Variable};
 use crate::interface::ModelInterface;
@@ -28,6 +28,10 @@ struct ModelDescription {
     author: &'static str,
     #[serde(rename = "@version")]
     version: &'static str,
+    #[serde(rename = "@copyright")]
+    copyright: &'static str,
+    #[serde(rename = "@license")]
+    license: &'static str,
     #[serde(rename = "@generationTool")]
     generation_tool: String,
     #[serde(rename = "@generationDateAndTime")]
@@ -351,6 +355,8 @@ fn model_description(model: &ModelInterface, generation_date_and_time: &str) -> 
         description: model.description,
         author: AUTHOR,
         version: env!("CARGO_PKG_VERSION"),
+        copyright: COPYRIGHT,
+        license: env!("CARGO_PKG_LICENSE"),
         generation_tool: generation_tool(),
         generation_date_and_time: generation_date_and_time.to_string(),
         variable_naming_convention: "structured",
