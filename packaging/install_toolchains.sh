@@ -7,6 +7,7 @@
 #                       Debian's qemu-user, gcc-aarch64-linux-gnu and libc6-dev-arm64-cross
 #   darwin              Rust targets x86_64- and aarch64-apple-darwin, rustup's rust-lld, zig's
 #                       libSystem.tbd (ziglang); Debian's llvm (llvm-objdump, llvm-nm) to check them
+#   licences (all)      cargo-about, for the third-party notices in every FMU (install_license_tool.sh)
 # A toolchain that cannot be installed is reported on one line
 #   SKIP <platform>[/<test tool>]: <reason>
 # and the packaging tool then leaves that platform out (or its test skips).
@@ -28,6 +29,9 @@ if ! "$venv/bin/python" -m pip install --quiet --disable-pip-version-check -r "$
     skip "aarch64-linux: pip could not install cargo-zigbuild (packaging/requirements-build.txt)"
     skip "darwin: pip could not install ziglang, whose libSystem.tbd the darwin link needs"
 fi
+
+bash "$root/packaging/install_license_tool.sh" \
+    || skip "licences: cargo-about could not be installed (packaging/install_license_tool.sh), so the FMUs go without their third-party notices"
 
 # Rust targets, per platform.
 installed="$(rustup target list --installed 2>/dev/null || true)"

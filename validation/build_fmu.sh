@@ -6,5 +6,7 @@
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$root"
+# cargo-about for the FMUs' licence notices, only if missing (packaging warns without it, fails under CI).
+bash packaging/install_license_tool.sh || echo "build_fmu: cargo-about could not be installed"
 .venv/bin/mrbd-reference-results --out target/reference-results
 cargo run --release --quiet -p packaging -- --reference-results target/reference-results "$@"

@@ -224,6 +224,8 @@ to the chassis (WOMRBD, 4 degrees of freedom). The model follows the paper "Desi
 Magnetorheological Elastomer Battery Pack Dampers for Electric Vehicles" made self-consistent where the paper contradicts itself (<a href=\"paper-differences.html\">paper-differences.html</a>). {token_name} <code>{token}</code>.</p>
 {validation}
 {model_page}
+<p>Version {version}, {copyright}; MIT licence (<a href="licenses/license.txt">licenses/license.txt</a>). The licences of the
+third-party Rust crates linked into the binaries: <a href="licenses/third-party-licenses.html">licenses/third-party-licenses.html</a>.</p>
 
 <h2>Model</h2>
 <ul>
@@ -330,6 +332,8 @@ fmi2ExitInitializationMode on and recomputed when <code>current</code> changes.<
 {calculated}</table>
 </body></html>
 "#,
+        version = env!("CARGO_PKG_VERSION"),
+        copyright = model_description::xml::COPYRIGHT,
         enums = enumeration_list(),
         optimized = optimized_section(),
         validation = validation,

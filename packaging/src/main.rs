@@ -11,6 +11,8 @@ mod build;
 mod darwin;
 mod documentation;
 mod fmi3_doc;
+mod icon;
+mod licenses;
 mod markdown;
 mod model_docs;
 mod model_exchange_doc;
@@ -118,11 +120,15 @@ fn run() -> Result<PathBuf, String> {
     };
     let folder = out.parent().map(PathBuf::from).unwrap_or_default();
     let name = out.file_name().map(PathBuf::from).unwrap_or_default();
+    let licenses = licenses::entries(&root, &target)?;
     for standard in Standard::ALL {
         write_fmus(
             standard,
             &standard.folder(&folder).join(&name),
-            &built,
+            &Contents {
+                built: &built,
+                licenses: &licenses,
+            },
             report.as_deref(),
             reference_dir.as_deref(),
         )?;
@@ -130,16 +136,23 @@ fn run() -> Result<PathBuf, String> {
     Ok(out)
 }
 
+/// What every FMU of one packaging run carries besides its model description and documentation.
+struct Contents<'a> {
+    built: &'a [Built],
+    /// documentation/licenses/ (licenses.rs).
+    licenses: &'a [(String, Vec<u8>)],
+}
+
 /// The three FMUs of `standard` (MRBDHalfCar at `half_car`, the coupling FMUs
 /// beside it) and the systems of the two coupling FMUs.
 fn write_fmus(
     standard: Standard,
     half_car: &Path,
-    built: &[Built],
+    contents: &Contents,
     report: Option<&[u8]>,
     reference_dir: Option<&Path>,
 ) -> Result<(), String> {
-    let mut entries = fmu_entries(standard, &model_description::HALF_CAR, built, report.is_some())?;
+    let mut entries = fmu_entries(standard, &model_description::HALF_CAR, contents, report.is_some())?;
     if let Some(report) = report {
         entries.push(("documentation/validation.html".to_string(), report.to_vec()));
     }
@@ -154,7 +167,7 @@ fn write_fmus(
     let folder = half_car.parent().map(PathBuf::from).unwrap_or_default();
     for model in [&model_description::PACK, &model_description::BODY] {
         let path = folder.join(format!("{}.fmu", model.identifier));
-        archive::write_zip(&path, &fmu_entries(standard, model, built, false)?)?;
+        archive::write_zip(&path, &fmu_entries(standard, model, contents, false)?)?;
         println!("packaging: wrote {}", path.display());
     }
     // And the systems of the two, for SSP importers (Co-Simulation, Model Exchange).
@@ -169,20 +182,23 @@ fn write_fmus(
     Ok(())
 }
 
-/// modelDescription.xml, documentation and binaries of one FMU in `standard`.
+/// modelDescription.xml, icon, documentation, licences and binaries of one FMU in `standard`.
 fn fmu_entries(
     standard: Standard,
     model: &model_description::ModelInterface,
-    built: &[Built],
+    contents: &Contents,
     with_validation: bool,
 ) -> Result<Vec<(String, Vec<u8>)>, String> {
+    let built = contents.built;
     let generated = timestamp::generation_date_and_time();
     let xml = standard.model_description_xml(model, &generated)?;
     let html = documentation::index_html(model, standard, with_validation, built);
     let mut entries = vec![
         ("modelDescription.xml".to_string(), xml.into_bytes()),
+        (icon::path(standard).to_string(), icon::png(model).to_vec()),
         ("documentation/index.html".to_string(), html.into_bytes()),
     ];
+    entries.extend(contents.licenses.iter().cloned());
     // The model explained (docs/*.md as HTML, with the schematic), linked from index.html.
     entries.extend(model_docs::entries(&workspace_root(), model.identifier)?);
     // FMI 2.0: one binary per platform folder (on macOS the universal one);

@@ -1,0 +1,19 @@
+#!/usr/bin/env bash
+# Installs cargo-about, which writes the third-party licence notices packed into every FMU
+# (documentation/licenses/third-party-licenses.html; packaging/src/licenses.rs), only if it is missing.
+# Built from crates.io with its locked dependencies: about 6 minutes on 2 cores, once per machine.
+# Exits 1 with the reason if it cannot be installed; the caller decides whether that is fatal.
+set -uo pipefail
+version=0.9.3
+if cargo about --version 2>/dev/null | grep -qx "cargo-about $version"; then
+    exit 0
+fi
+echo "install_license_tool: cargo install cargo-about --version $version --locked --features cli"
+start=$(date +%s)
+# The binary needs the feature cli. Without cargo-about's fat LTO the build takes a third less time and
+# the tool runs as fast for a workspace of this size.
+if ! CARGO_PROFILE_RELEASE_LTO=false cargo install cargo-about --version "$version" --locked --features cli --quiet; then
+    echo "install_license_tool: cargo install cargo-about $version failed" >&2
+    exit 1
+fi
+echo "install_license_tool: cargo-about $version installed in $(( $(date +%s) - start )) s"
