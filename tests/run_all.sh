@@ -54,6 +54,7 @@ cargo test --release --workspace --all-features
 
 step "packaging (with the reference results inside)"
 bash validation/build_fmu.sh
+bash packaging/release_bundle.sh  # dist/mrbd-fmu-<version>/ and its .tar.gz, for tests/test_release_bundle.py
 
 # The leak check runs beside pytest: pytest keeps one core busy, valgrind the other.
 leak_pid=
