@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Installs cargo-about, which writes the third-party licence notices packed into every FMU
 # (documentation/licenses/third-party-licenses.html; packaging/src/licenses.rs), only if it is missing.
-# Built from crates.io with its locked dependencies: about 6 minutes on 2 cores, once per machine.
+# Built from crates.io with its locked dependencies, once per machine: 7 min 19 s of CPU time (measured;
+# about 4 minutes on 2 idle cores, estimated from it).
 # Exits 1 with the reason if it cannot be installed; the caller decides whether that is fatal.
 set -uo pipefail
 version=0.9.3
@@ -10,8 +11,8 @@ if cargo about --version 2>/dev/null | grep -qx "cargo-about $version"; then
 fi
 echo "install_license_tool: cargo install cargo-about --version $version --locked --features cli"
 start=$(date +%s)
-# The binary needs the feature cli. Without cargo-about's fat LTO the build takes a third less time and
-# the tool runs as fast for a workspace of this size.
+# The binary needs the feature cli. Its release profile's fat LTO is turned off: a long single-threaded
+# link, for a tool that runs 10 s per dependency graph either way.
 if ! CARGO_PROFILE_RELEASE_LTO=false cargo install cargo-about --version "$version" --locked --features cli --quiet; then
     echo "install_license_tool: cargo install cargo-about $version failed" >&2
     exit 1

@@ -29,25 +29,61 @@ fn cargo_about_installed() -> bool {
         .is_ok_and(|o| o.status.success())
 }
 
-/// The notices of the crates linked into fmu-src's cdylib, as HTML, written to `target/licenses/`.
+/// What the notices are made from: cargo-about's arguments and version, the locked dependency graph,
+/// the manifests, and cargo-about's configuration and template. Equal inputs give the last run's notices.
+fn inputs_key(root: &Path, config: &Path, args: &[std::ffi::OsString]) -> String {
+    use std::hash::{Hash, Hasher};
+    let mut hasher = std::collections::hash_map::DefaultHasher::new();
+    args.hash(&mut hasher);
+    let version = Command::new(cargo()).args(["about", "--version"]).output();
+    version.map(|o| o.stdout).unwrap_or_default().hash(&mut hasher);
+    for file in [
+        root.join("Cargo.lock"),
+        root.join("Cargo.toml"),
+        root.join("fmu-src").join("Cargo.toml"),
+        root.join("modelDescription").join("Cargo.toml"),
+        config.join("about.toml"),
+        config.join("about.hbs"),
+    ] {
+        std::fs::read(&file).unwrap_or_default().hash(&mut hasher);
+    }
+    format!("{:016x}", hasher.finish())
+}
+
+/// The notices of the crates linked into fmu-src's cdylib, as HTML, kept in `target/licenses/` and
+/// generated again when one of their inputs changes (cargo-about takes about 10 s).
 fn third_party_notices(root: &Path, target: &Path) -> Result<Vec<u8>, String> {
     let out = target.join("licenses").join(THIRD_PARTY);
     if let Some(dir) = out.parent() {
         std::fs::create_dir_all(dir).map_err(|e| format!("creating {}: {e}", dir.display()))?;
     }
     let config = root.join("packaging").join("licenses");
+    let args: Vec<std::ffi::OsString> = vec![
+        "about".into(),
+        "generate".into(),
+        "--fail".into(),
+        // No network (the build has fetched the crates): the licences come from the crates' own
+        // files and their SPDX expressions, at the versions of Cargo.lock.
+        "--frozen".into(),
+        "--manifest-path".into(),
+        root.join("fmu-src").join("Cargo.toml").into(),
+        "--config".into(),
+        config.join("about.toml").into(),
+        "--output-file".into(),
+        out.clone().into(),
+        config.join("about.hbs").into(),
+    ];
+    let key_file = out.with_extension("key");
+    let key = inputs_key(root, &config, &args);
+    if std::fs::read_to_string(&key_file).is_ok_and(|k| k == key) {
+        if let Ok(notices) = std::fs::read(&out) {
+            return Ok(notices);
+        }
+    }
+    std::fs::remove_file(&key_file).ok(); // a failed run must not leave the old key beside new notices
     let output = Command::new(cargo())
         .current_dir(root)
-        .arg("about")
-        .arg("generate")
-        .arg("--fail")
-        .arg("--manifest-path")
-        .arg(root.join("fmu-src").join("Cargo.toml"))
-        .arg("--config")
-        .arg(config.join("about.toml"))
-        .arg("--output-file")
-        .arg(&out)
-        .arg(config.join("about.hbs"))
+        .args(&args)
         .output()
         .map_err(|e| format!("cannot run cargo about: {e}"))?;
     if !output.status.success() {
@@ -57,6 +93,7 @@ fn third_party_notices(root: &Path, target: &Path) -> Result<Vec<u8>, String> {
             String::from_utf8_lossy(&output.stderr).trim()
         ));
     }
+    std::fs::write(&key_file, key).map_err(|e| format!("writing {}: {e}", key_file.display()))?;
     std::fs::read(&out).map_err(|e| format!("reading {}: {e}", out.display()))
 }
 
