@@ -107,8 +107,11 @@ def test_archive_layout_mirrors_the_fmi2_fmu(name):
     shared = [n for n in fmi2.namelist() if (n.startswith("documentation/") and n != "documentation/index.html")
               or n.startswith("extra/")]
     assert shared and all(fmi3.read(n) == fmi2.read(n) for n in shared)
-    assert {n for n in fmi3.namelist() if not n.startswith("binaries/")} == \
-        {n for n in fmi2.namelist() if not n.startswith("binaries/")}
+    # The icon: FMI 2.0's model.png is FMI 3.0's terminalsAndIcons/icon.png, the same PNG.
+    assert fmi3.read("terminalsAndIcons/icon.png") == fmi2.read("model.png")
+    icons = {"model.png", "terminalsAndIcons/icon.png"}
+    assert {n for n in fmi3.namelist() if not n.startswith("binaries/")} - icons == \
+        {n for n in fmi2.namelist() if not n.startswith("binaries/")} - icons
     if name == "MRBDHalfCar":
         assert "extra/org.fmi-standard.fmi-ls-ref/MRBDHalfCar_out.csv" in fmi3.namelist()
 
