@@ -99,6 +99,9 @@ def test_one_version_number_everywhere(bundle):
         assert package["version"] == {"workspace": True}, member
     python = tomllib.loads((ROOT / "python" / "pyproject.toml").read_text())["project"]["version"]
     assert python == VERSION
+    import mrbd
+
+    assert mrbd.__version__ == VERSION  # as installed in the venv
     for fmu in fmus(bundle):
         assert root_attributes(fmu)["version"] == VERSION, fmu
 
