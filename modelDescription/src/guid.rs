@@ -224,7 +224,10 @@ fn fmi2_model_text(out: &mut Text, model: &ModelInterface) {
         });
     }
     // The ScalarVariable indices an importer sees follow the listing order.
-    let order: Vec<String> = crate::listing::listing_order(model).iter().map(usize::to_string).collect();
+    let order: Vec<String> = crate::listing::listing_order(model)
+        .iter()
+        .map(usize::to_string)
+        .collect();
     out.record("listing", &[("order", order.join(","))]);
 }
 
