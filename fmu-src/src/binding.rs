@@ -4,6 +4,7 @@
 //! [`Var`], so a variable cannot be declared without being wired (or the other
 //! way round); a test checks that each is wired as its causality and type ask.
 
+use crate::error::{Error, Result};
 use crate::model::control::ControlMode;
 use crate::model::inputs::Input;
 use crate::model::linear::LinearModel;
@@ -65,11 +66,11 @@ macro_rules! integer_field {
     ($p:ident; $kind:ident $args:tt $($rest:tt)*) => { integer_field!($p; $($rest)*) };
 }
 macro_rules! set_integer_field {
-    ($p:ident, $v:ident, $var:ident;) => { return Err(format!("{:?} is not an Integer parameter", Var::$var)) };
+    ($p:ident, $v:ident, $var:ident;) => { return Err(Error::NotAnInteger(Var::$var)) };
     ($p:ident, $v:ident, $var:ident; integer($f:ident) $($rest:tt)*) => { $p.$f = $v };
     ($p:ident, $v:ident, $var:ident; choice($f:ident) $($rest:tt)*) => {
         $p.$f = Enumerated::from_value($v)
-            .ok_or_else(|| format!("{:?} = {} is not an item of its enumeration", Var::$var, $v))?
+            .ok_or(Error::NotAnItem { var: Var::$var, value: $v })?
     };
     ($p:ident, $v:ident, $var:ident; switch($f:ident) $($rest:tt)*) => { $p.$f = $v == 2 };
     ($p:ident, $v:ident, $var:ident; $kind:ident $args:tt $($rest:tt)*) => {
@@ -127,7 +128,7 @@ macro_rules! declare_bindings {
 
         /// Writes an Integer or Enumeration parameter; the value has been checked
         /// against the table (range, enumeration items) before.
-        pub fn set_integer_parameter(p: &mut ModelParameters, var: Var, value: i32) -> Result<(), String> {
+        pub fn set_integer_parameter(p: &mut ModelParameters, var: Var, value: i32) -> Result<()> {
             match var {
                 $( Var::$var => set_integer_field!(p, value, $var; $($bind $bind_args)*), )*
             }
@@ -185,10 +186,8 @@ pub fn output(o: &Outputs, var: Var) -> Option<f64> {
 /// (the bolted model has four).
 pub type ModeTable = [[f64; 6]; 2];
 
-pub fn mode_table(car: &HalfCar) -> Result<ModeTable, String> {
-    let modes = LinearModel::new(car)
-        .modes()
-        .ok_or("the mass matrix is not positive definite")?;
+pub fn mode_table(car: &HalfCar) -> Result<ModeTable> {
+    let modes = LinearModel::new(car).modes().ok_or(Error::NotPositiveDefinite)?;
     let mut table = [[0.0; 6]; 2];
     for (i, m) in modes.iter().take(6).enumerate() {
         table[0][i] = m.frequency;
@@ -215,9 +214,9 @@ impl Default for ModelParameters {
 }
 
 /// `p` with every parameter of `model` at its start value.
-fn with_starts(mut p: ModelParameters, model: &ModelInterface) -> Result<ModelParameters, String> {
+fn with_starts(mut p: ModelParameters, model: &ModelInterface) -> Result<ModelParameters> {
     for v in model.variables.iter().filter(|v| v.is_parameter()) {
-        let start = v.start.ok_or_else(|| format!("{} has no start value", v.name))?;
+        let start = v.start.ok_or(Error::NoStart(v.name))?;
         if let Some(slot) = real_parameter(&mut p, v.var) {
             *slot = start;
         } else {
@@ -229,7 +228,7 @@ fn with_starts(mut p: ModelParameters, model: &ModelInterface) -> Result<ModelPa
 
 /// Parameters at the table's start values for the FMU `model` (the half-car's
 /// where `model` does not have a parameter).
-pub fn parameters_from_table(model: &ModelInterface) -> Result<ModelParameters, String> {
+pub fn parameters_from_table(model: &ModelInterface) -> Result<ModelParameters> {
     let p = ModelParameters {
         subsystem: subsystem(model),
         ..Default::default()

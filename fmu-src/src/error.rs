@@ -74,8 +74,20 @@ pub enum Error {
     #[error("the saved integrator time is inconsistent with the communication time")]
     InconsistentTime,
 
-    /// A value refused by the variable table's or the parameters' own checks
-    /// (model_description, binding.rs, model/parameters.rs), with their message.
+    /// A value outside what its variable may hold (the table's check).
+    #[error(transparent)]
+    Value(#[from] model_description::ValueError),
+    #[error("{0:?} is not an Integer parameter")]
+    NotAnInteger(model_description::Var),
+    #[error("{var:?} = {value} is not an item of its enumeration")]
+    NotAnItem { var: model_description::Var, value: i32 },
+    #[error("{0} has no start value")]
+    NoStart(&'static str),
+    #[error("the mass matrix is not positive definite")]
+    NotPositiveDefinite,
+
+    /// A value refused by the parameters' own checks
+    /// (model/parameters.rs, model/vehicle.rs: the checks that span several values).
     #[error("{0}")]
     Invalid(String),
 }

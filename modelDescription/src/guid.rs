@@ -475,12 +475,13 @@ mod tests {
             ]
         );
         let shared: Vec<&str> = fmi2.lines().filter(|l| !l.starts_with("variable")).collect();
+        assert_eq!(shared[12], "listing\torder=0,1,2,3");
         assert_eq!(
-            shared[12],
+            shared[13],
             "type\tname=MountType\tdescription=How the battery pack is attached to the chassis"
         );
         assert_eq!(
-            shared[13],
+            shared[14],
             "item\ttype=MountType\tname=bolted\tvalue=1\tdescription=Bolted rigidly to the chassis (WOMRBD, 4 DOF)"
         );
         assert!(fmi2.contains("\nunit\tname=m\tkg=0\tm=1\ts=0\tA=0\tK=0\tmol=0\tcd=0\trad=0\ndisplayUnit\tunit=m\tname=mm\tfactor=408f400000000000\n"));
@@ -528,7 +529,7 @@ mod tests {
         fmi2_model_text(&mut fmi2, &SMALL);
         let mut fmi3 = Text::default();
         fmi3_model_text(&mut fmi3, &SMALL);
-        assert_eq!(registry_format(&fmi2.0), "{2c7eb39d-ff9e-31db-d6a5-b96dfe8f110e}");
+        assert_eq!(registry_format(&fmi2.0), "{20e5d3c7-c9dc-428e-6d35-6cca7744483c}");
         assert_eq!(registry_format(&fmi3.0), "{fb7c2f15-6fd5-9287-eb27-d307dcccf947}");
     }
 
@@ -545,6 +546,7 @@ mod tests {
                         "capability",
                         "variable",
                         "variable3",
+                        "listing",
                         "type",
                         "item",
                         "unit",

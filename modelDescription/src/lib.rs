@@ -11,6 +11,7 @@
 pub mod attributes;
 #[macro_use]
 pub mod declarations;
+pub mod error;
 pub mod fmi3;
 pub mod guid;
 pub mod interface;
@@ -21,6 +22,7 @@ pub mod variables;
 #[cfg(feature = "xml")]
 pub mod xml;
 
+pub use error::ValueError;
 pub use interface::{
     Capabilities, ModelInterface, ModelKind, BODY, CAPABILITIES, DEFAULT_EXPERIMENT, HALF_CAR, LOG_CATEGORIES, MODELS,
     MODEL_IDENTIFIER, PACK,

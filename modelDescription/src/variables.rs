@@ -7,6 +7,7 @@
 //! A [`Var`] names a quantity of the model; the same quantity can be an
 //! output of one FMU and an input of another (the chassis motion).
 
+use crate::error::ValueError;
 use crate::interface::ModelKind;
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -314,27 +315,30 @@ impl Variable {
     /// Whether `x` is a value this variable may hold: finite, within
     /// [min, max], and an item of its enumeration. The error names the
     /// variable, the value and the allowed range with units.
-    pub fn check_value(&self, x: f64) -> Result<(), String> {
-        // The unit is formatted only for a message: a valid value costs no allocation.
-        let unit = || self.unit.map_or(String::new(), |u| format!(" {u}"));
+    pub fn check_value(&self, x: f64) -> Result<(), ValueError> {
+        // The message is formatted only when it is shown: a valid value costs no allocation.
+        let name = self.name;
         if !x.is_finite() {
-            return Err(format!("{} = {x} is not a finite number", self.name));
+            return Err(ValueError::NotFinite { name, value: x });
         }
         if let Some(e) = self.enumeration() {
             if x.fract() != 0.0 || !e.contains(x as i32) {
                 let items: Vec<String> = e.items.iter().map(|(n, i, _)| format!("{i} ({n})")).collect();
-                return Err(format!("{} = {x} is not one of {}", self.name, items.join(", ")));
+                return Err(ValueError::NotAnItem {
+                    name,
+                    value: x,
+                    items: items.join(", "),
+                });
             }
         }
         if self.min.is_some_and(|m| x < m) || self.max.is_some_and(|m| x > m) {
-            let bound = |b: Option<f64>| b.map_or("..".to_string(), |b| b.to_string());
-            let unit = unit();
-            return Err(format!(
-                "{} = {x}{unit} is outside its range [{}, {}]{unit}",
-                self.name,
-                bound(self.min),
-                bound(self.max)
-            ));
+            return Err(ValueError::OutOfRange {
+                name,
+                value: x,
+                min: self.min,
+                max: self.max,
+                unit: self.unit,
+            });
         }
         Ok(())
     }

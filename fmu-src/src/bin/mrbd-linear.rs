@@ -46,17 +46,17 @@ fn set(p: &mut ModelParameters, name: &str, value: f64) -> Result<(), String> {
     let v = find_by_name(name)
         .filter(|v| v.is_parameter())
         .ok_or_else(|| format!("no parameter named {name}"))?;
-    v.check_value(value)?;
+    v.check_value(value).map_err(|e| e.to_string())?;
     match v.var_type {
         VarType::Real => *binding::real_parameter(p, v.var).ok_or("unwired parameter")? = value,
-        _ => binding::set_integer_parameter(p, v.var, value as i32)?,
+        _ => binding::set_integer_parameter(p, v.var, value as i32).map_err(|e| e.to_string())?,
     }
     Ok(())
 }
 
 fn parse(args: &[String]) -> Result<Options, String> {
     let mut o = Options {
-        parameters: binding::parameters_from_table(&model_description::HALF_CAR)?,
+        parameters: binding::parameters_from_table(&model_description::HALF_CAR).map_err(|e| e.to_string())?,
         csv: None,
         points: 400,
         frequencies: None,
@@ -98,7 +98,7 @@ fn parse(args: &[String]) -> Result<Options, String> {
             other => return Err(format!("unknown option {other}\n{USAGE}")),
         }
     }
-    o.parameters.check()?;
+    o.parameters.check().map_err(|e| e.to_string())?;
     Ok(o)
 }
 

@@ -102,7 +102,7 @@ fn is_computed(v: &Variable) -> bool {
 
 impl Instance {
     pub fn new(model: &'static ModelInterface, interface: Interface, logger: Logger) -> Outcome<Self> {
-        let parameters = binding::parameters_from_table(model).map_err(Failure::Fatal)?;
+        let parameters = binding::parameters_from_table(model).map_err(|e| Failure::Fatal(e.to_string()))?;
         Ok(Self {
             magic: INSTANCE_MAGIC,
             model,

@@ -110,7 +110,7 @@ impl Instance {
     fn check_set(&self, v: &Variable, value: Value) -> Outcome {
         match v.causality {
             Causality::Parameter => {}
-            Causality::Input => return v.check_value(as_f64(value)).map_err(Failure::Error),
+            Causality::Input => return v.check_value(as_f64(value)).map_err(|e| Failure::Error(e.to_string())),
             Causality::CalculatedParameter => return error(format!("{} is calculated and cannot be set", v.name)),
             Causality::Output => return error(format!("{} is an output and cannot be set", v.name)),
             Causality::Local => return error(format!("{} is computed by the model and cannot be set", v.name)),
@@ -127,7 +127,7 @@ impl Instance {
                 v.name
             ));
         }
-        v.check_value(as_f64(value)).map_err(Failure::Error)
+        v.check_value(as_f64(value)).map_err(|e| Failure::Error(e.to_string()))
     }
 
     /// Writes values after checking all of them: either all are set or none.
@@ -152,9 +152,7 @@ impl Instance {
                         .ok_or_else(|| Failure::Fatal(format!("{} is not wired to a model field", v.name)))?;
                     *slot = x;
                 }
-                Value::Integer(i) => {
-                    binding::set_integer_parameter(&mut self.parameters, v.var, i).map_err(Failure::Error)?
-                }
+                Value::Integer(i) => binding::set_integer_parameter(&mut self.parameters, v.var, i)?,
             }
             if let Some(sim) = self.simulation.as_mut() {
                 if v.var == Var::Current {
@@ -227,11 +225,10 @@ impl Instance {
         let table = match &self.simulation {
             Some(sim) => binding::mode_table(sim.car()),
             None => {
-                self.parameters.check().map_err(Failure::Error)?;
+                self.parameters.check()?;
                 binding::mode_table(&self.parameters.half_car())
             }
-        }
-        .map_err(Failure::Error)?;
+        }?;
         self.modes = Some(table);
         Ok(table)
     }

@@ -2,6 +2,8 @@
 //! one value. The defaults (the paper's and docs/parameters.md's) are the variable
 //! table's start values: `ModelParameters::default()` comes from the table.
 
+use crate::error::{Error, Result};
+
 use super::control::{ControlMode, ControllerGains, CurrentRule};
 use super::half_car::{HalfCar, Mount, Subsystem};
 use super::mre::{ParameterSet, I_MAX};
@@ -113,78 +115,101 @@ impl ModelParameters {
     }
 
     /// Checks the whole set; single values are range-checked when set.
-    pub fn check(&self) -> Result<(), String> {
+    pub fn check(&self) -> Result<()> {
         self.vehicle.check()?;
         if !(self.speed >= 0.0 && self.speed.is_finite()) {
-            return Err(format!("speed must be >= 0 m/s (got {})", self.speed));
+            return Err(Error::Invalid(format!("speed must be >= 0 m/s (got {})", self.speed)));
         }
         if !(0.0..=I_MAX).contains(&self.current) {
-            return Err(format!("current must be in [0, {I_MAX}] A (got {})", self.current));
+            return Err(Error::Invalid(format!(
+                "current must be in [0, {I_MAX}] A (got {})",
+                self.current
+            )));
         }
         if self.n_pad < 1 {
-            return Err(format!("mre.nPad must be >= 1 (got {})", self.n_pad));
+            return Err(Error::Invalid(format!("mre.nPad must be >= 1 (got {})", self.n_pad)));
         }
         if !(self.road_wavelength > 0.0 && self.road_wavelength.is_finite()) {
-            return Err(format!("road.wavelength must be > 0 m (got {})", self.road_wavelength));
+            return Err(Error::Invalid(format!(
+                "road.wavelength must be > 0 m (got {})",
+                self.road_wavelength
+            )));
         }
         self.check_road()?;
         if !(self.tolerance > 0.0 && self.tolerance < 1.0) {
-            return Err(format!("solver.tolerance must be in (0, 1) (got {})", self.tolerance));
+            return Err(Error::Invalid(format!(
+                "solver.tolerance must be in (0, 1) (got {})",
+                self.tolerance
+            )));
         }
         let g = &self.gains;
         if !(g.boundary_layer > 0.0 && g.epsilon_h > 0.0 && g.coil_time_constant > 0.0 && g.initial_mass_ratio > 0.0) {
-            return Err("control.boundaryLayer, control.epsilonH, control.coilTimeConstant and \
-                        control.initialMassRatio must be > 0"
-                .to_string());
+            return Err(Error::Invalid(
+                "control.boundaryLayer, control.epsilonH, control.coilTimeConstant and \
+                 control.initialMassRatio must be > 0"
+                    .to_string(),
+            ));
         }
         Ok(())
     }
 
     /// The parameters of the profile in use, together (each value's range is
     /// checked when it is set).
-    fn check_road(&self) -> Result<(), String> {
+    fn check_road(&self) -> Result<()> {
         match self.road_profile {
             RoadProfile::Sine => Ok(()),
             RoadProfile::Iso8608 => {
                 let (lo, hi) = (self.iso_n_min, self.iso_n_max);
                 if !(lo > 0.0 && hi.is_finite() && hi > lo) {
-                    return Err(format!(
+                    return Err(Error::Invalid(format!(
                         "road.iso.nMin = {lo} 1/m and road.iso.nMax = {hi} 1/m: the band needs 0 < nMin < nMax"
-                    ));
+                    )));
                 }
                 if hi / lo > iso8608::MAX_BAND_RATIO {
-                    return Err(format!(
+                    return Err(Error::Invalid(format!(
                         "road.iso.nMax / road.iso.nMin = {} is wider than 2^20 (20 octaves, {} lines)",
                         hi / lo,
                         iso8608::line_count(1.0, iso8608::MAX_BAND_RATIO)
-                    ));
+                    )));
                 }
                 if self.iso_class != ISO_CLASS_CUSTOM && iso8608::class_roughness(self.iso_class).is_none() {
-                    return Err(format!(
+                    return Err(Error::Invalid(format!(
                         "road.iso.class = {} is not 1 (A) … 8 (H) or 9 (custom)",
                         self.iso_class
-                    ));
+                    )));
                 }
                 if !(self.iso_gd0 >= 0.0 && self.iso_gd0.is_finite()) {
-                    return Err(format!("road.iso.Gd0 = {} m3 must be >= 0", self.iso_gd0));
+                    return Err(Error::Invalid(format!(
+                        "road.iso.Gd0 = {} m3 must be >= 0",
+                        self.iso_gd0
+                    )));
                 }
                 if !self.iso_waviness.is_finite() || self.iso_seed < 0 {
-                    return Err(format!(
+                    return Err(Error::Invalid(format!(
                         "road.iso.waviness = {} must be finite and road.iso.seed = {} >= 0",
                         self.iso_waviness, self.iso_seed
-                    ));
+                    )));
                 }
                 Ok(())
             }
             RoadProfile::Bump => {
                 if !(self.bump_length > 0.0 && self.bump_length.is_finite()) {
-                    return Err(format!("road.bump.length = {} m must be > 0", self.bump_length));
+                    return Err(Error::Invalid(format!(
+                        "road.bump.length = {} m must be > 0",
+                        self.bump_length
+                    )));
                 }
                 if !(self.bump_position >= 0.0 && self.bump_position.is_finite()) {
-                    return Err(format!("road.bump.position = {} m must be >= 0", self.bump_position));
+                    return Err(Error::Invalid(format!(
+                        "road.bump.position = {} m must be >= 0",
+                        self.bump_position
+                    )));
                 }
                 if !self.bump_height.is_finite() {
-                    return Err(format!("road.bump.height = {} m is not finite", self.bump_height));
+                    return Err(Error::Invalid(format!(
+                        "road.bump.height = {} m is not finite",
+                        self.bump_height
+                    )));
                 }
                 Ok(())
             }

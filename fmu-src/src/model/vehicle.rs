@@ -1,6 +1,8 @@
 //! Vehicle data: Table 2 of the paper plus the inertias it does not give
 //! (docs/parameters.md). All SI.
 
+use crate::error::{Error, Result};
+
 /// All zero by `Default`: the defaults are `ModelParameters::default().vehicle`,
 /// the variable table's start values.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -49,7 +51,7 @@ impl VehicleParameters {
     }
 
     /// Rejects data that makes the mass matrix singular or the model meaningless.
-    pub fn check(&self) -> Result<(), String> {
+    pub fn check(&self) -> Result<()> {
         let positive = [
             ("vehicle.m_s", self.m_s),
             ("vehicle.m_u1", self.m_u1),
@@ -60,11 +62,11 @@ impl VehicleParameters {
         ];
         for (name, value) in positive {
             if !(value > 0.0 && value.is_finite()) {
-                return Err(format!("{name} must be > 0 (got {value})"));
+                return Err(Error::Invalid(format!("{name} must be > 0 (got {value})")));
             }
         }
         if self.r_1 + self.r_2 <= 0.0 {
-            return Err("vehicle.r_1 + vehicle.r_2 must be > 0".to_string());
+            return Err(Error::Invalid("vehicle.r_1 + vehicle.r_2 must be > 0".to_string()));
         }
         Ok(())
     }
