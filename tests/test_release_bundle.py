@@ -15,7 +15,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 from fmpy import read_model_description, simulate_fmu
-from mrbd.model_exchange_agreement import signal, sine
+
+from mrbd_validation.model_exchange_agreement import signal, sine
 
 ROOT = Path(__file__).resolve().parents[1]
 VERSION = tomllib.loads((ROOT / "Cargo.toml").read_text())["workspace"]["package"]["version"]
