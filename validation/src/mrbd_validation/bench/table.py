@@ -499,7 +499,7 @@ def main():
     end_load = Path("/proc/loadavg").read_text().split()[:3]
     scenario = peers["scenario"] if peers else {}
     lines = [
-        "MRBDHalfCar benchmark (issues 7, 15 and 18): 20 s simulated, 20 km/h sine road; "
+        "MRBDHalfCar benchmark: 20 s simulated, 20 km/h sine road; "
         f"{os.cpu_count()} cores, load average {' '.join(start_load)} at start, {' '.join(end_load)} at end"
         + (f", {args.elapsed:.0f} s in all" if args.elapsed else ""),
         f"FMU {c_abi['fmu']}, {c_abi['outputs']} Real outputs read after every step; default "
