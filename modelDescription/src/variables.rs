@@ -460,208 +460,108 @@ const DEG: Option<&str> = Some("deg");
 // random states and inputs in every mode, perturbs each known and checks that
 // exactly these change (fmu-src/tests/dependencies.rs).
 const STATE_SCALE: f64 = 1e-3; // mm, mrad, mm/s, mJ, mA: the CS integrator's absolute scale
+/// `parts` one after the other, as one list of `N` (the lists below are built from shared parts).
+const fn joined<const N: usize>(parts: &[&[Var]]) -> [Var; N] {
+    let mut out = [Var::Speed; N];
+    let (mut n, mut p) = (0, 0);
+    while p < parts.len() {
+        let mut i = 0;
+        while i < parts[p].len() {
+            out[n] = parts[p][i];
+            n += 1;
+            i += 1;
+        }
+        p += 1;
+    }
+    assert!(n == N, "joined: the parts do not add up to N");
+    out
+}
+
+/// How many quantities `parts` hold together.
+const fn total(parts: &[&[Var]]) -> usize {
+    let (mut n, mut p) = (0, 0);
+    while p < parts.len() {
+        n += parts[p].len();
+        p += 1;
+    }
+    n
+}
+
+/// A dependency list made of shared parts, in their order.
+macro_rules! joined {
+    ($($part:expr),+ $(,)?) => {
+        &joined::<{ total(&[$($part),+]) }>(&[$($part),+])
+    };
+}
+
+/// The mechanical states: positions, then velocities (wheels, chassis, battery).
+const MOTION: &[Var] = &[
+    Var::WheelFrontZ,
+    Var::WheelRearZ,
+    Var::ChassisZ,
+    Var::ChassisTheta,
+    Var::BatteryZ,
+    Var::BatteryTheta,
+    Var::WheelFrontV,
+    Var::WheelRearV,
+    Var::ChassisV,
+    Var::ChassisOmega,
+    Var::BatteryV,
+    Var::BatteryOmega,
+];
+/// What a mount's deflection and rate see: the chassis and the battery motion.
+const MOUNT_MOTION: &[Var] = &[
+    Var::ChassisZ,
+    Var::ChassisTheta,
+    Var::ChassisV,
+    Var::ChassisOmega,
+    Var::BatteryZ,
+    Var::BatteryTheta,
+    Var::BatteryV,
+    Var::BatteryOmega,
+];
+const FRONT_COIL: &[Var] = &[Var::ControlFrontCoilCurrent];
+const REAR_COIL: &[Var] = &[Var::ControlRearCoilCurrent];
+const COILS: &[Var] = &[Var::ControlFrontCoilCurrent, Var::ControlRearCoilCurrent];
+/// The controller's estimates rho_hat and g_hat.
+const ESTIMATES: &[Var] = &[
+    Var::ControlRhoHat,
+    Var::ControlGHat1,
+    Var::ControlGHat2,
+    Var::ControlGHat3,
+    Var::ControlGHat4,
+];
+
 /// Every mechanical state and both coils: what an acceleration or a mount force can depend on.
-const MECHANICS: &[Var] = &[
-    Var::WheelFrontZ,
-    Var::WheelRearZ,
-    Var::ChassisZ,
-    Var::ChassisTheta,
-    Var::BatteryZ,
-    Var::BatteryTheta,
-    Var::WheelFrontV,
-    Var::WheelRearV,
-    Var::ChassisV,
-    Var::ChassisOmega,
-    Var::BatteryV,
-    Var::BatteryOmega,
-    Var::ControlFrontCoilCurrent,
-    Var::ControlRearCoilCurrent,
-];
+const MECHANICS: &[Var] = joined!(MOTION, COILS);
 /// The chassis's accelerations: suspensions, mounts, and the pack's load where it is an input.
-const CHASSIS_HEAVE_LOADS: &[Var] = &[
-    Var::WheelFrontZ,
-    Var::WheelRearZ,
-    Var::ChassisZ,
-    Var::ChassisTheta,
-    Var::BatteryZ,
-    Var::BatteryTheta,
-    Var::WheelFrontV,
-    Var::WheelRearV,
-    Var::ChassisV,
-    Var::ChassisOmega,
-    Var::BatteryV,
-    Var::BatteryOmega,
-    Var::ControlFrontCoilCurrent,
-    Var::ControlRearCoilCurrent,
-    Var::PackForce,
-];
-const CHASSIS_PITCH_LOADS: &[Var] = &[
-    Var::WheelFrontZ,
-    Var::WheelRearZ,
-    Var::ChassisZ,
-    Var::ChassisTheta,
-    Var::BatteryZ,
-    Var::BatteryTheta,
-    Var::WheelFrontV,
-    Var::WheelRearV,
-    Var::ChassisV,
-    Var::ChassisOmega,
-    Var::BatteryV,
-    Var::BatteryOmega,
-    Var::ControlFrontCoilCurrent,
-    Var::ControlRearCoilCurrent,
-    Var::PackMoment,
-];
+const CHASSIS_HEAVE_LOADS: &[Var] = joined!(MECHANICS, &[Var::PackForce]);
+const CHASSIS_PITCH_LOADS: &[Var] = joined!(MECHANICS, &[Var::PackMoment]);
 /// The mount forces with the MRE mounts: both attachments and both coils.
-const MOUNT_FORCES: &[Var] = &[
-    Var::ChassisZ,
-    Var::ChassisTheta,
-    Var::ChassisV,
-    Var::ChassisOmega,
-    Var::BatteryZ,
-    Var::BatteryTheta,
-    Var::BatteryV,
-    Var::BatteryOmega,
-    Var::ControlFrontCoilCurrent,
-    Var::ControlRearCoilCurrent,
-];
+const MOUNT_FORCES: &[Var] = joined!(MOUNT_MOTION, COILS);
 /// A mount's force: its attachments and coil, or (bolted) the bolt reaction of the chassis motion.
-const FRONT_MOUNT_LOAD: &[Var] = &[
-    Var::WheelFrontZ,
-    Var::WheelRearZ,
-    Var::ChassisZ,
-    Var::ChassisTheta,
-    Var::BatteryZ,
-    Var::BatteryTheta,
-    Var::WheelFrontV,
-    Var::WheelRearV,
-    Var::ChassisV,
-    Var::ChassisOmega,
-    Var::BatteryV,
-    Var::BatteryOmega,
-    Var::ControlFrontCoilCurrent,
-];
-const REAR_MOUNT_LOAD: &[Var] = &[
-    Var::WheelFrontZ,
-    Var::WheelRearZ,
-    Var::ChassisZ,
-    Var::ChassisTheta,
-    Var::BatteryZ,
-    Var::BatteryTheta,
-    Var::WheelFrontV,
-    Var::WheelRearV,
-    Var::ChassisV,
-    Var::ChassisOmega,
-    Var::BatteryV,
-    Var::BatteryOmega,
-    Var::ControlRearCoilCurrent,
-];
+const FRONT_MOUNT_LOAD: &[Var] = joined!(MOTION, FRONT_COIL);
+const REAR_MOUNT_LOAD: &[Var] = joined!(MOTION, REAR_COIL);
 const MOUNT_DEFLECTIONS: &[Var] = &[Var::ChassisZ, Var::ChassisTheta, Var::BatteryZ, Var::BatteryTheta];
 const MOUNT_RATES: &[Var] = &[Var::ChassisV, Var::ChassisOmega, Var::BatteryV, Var::BatteryOmega];
-const MOUNT_POWER_DEPENDS: &[Var] = &[
-    Var::ChassisV,
-    Var::ChassisOmega,
-    Var::BatteryV,
-    Var::BatteryOmega,
-    Var::ControlFrontCoilCurrent,
-    Var::ControlRearCoilCurrent,
-];
+const MOUNT_POWER_DEPENDS: &[Var] = joined!(MOUNT_RATES, COILS);
 /// The chassis motion, which the battery's follows when bolted.
 const CHASSIS_MOTION: &[Var] = &[Var::ChassisZ, Var::ChassisTheta, Var::ChassisV, Var::ChassisOmega];
 /// The sliding surface S = v_b + lambda z_b.
 const SURFACE: &[Var] = &[Var::BatteryZ, Var::BatteryV];
 /// F_c = -U/rho_hat: the battery's motion and the estimates.
-const FORCE_DEMAND: &[Var] = &[
-    Var::BatteryZ,
-    Var::BatteryTheta,
-    Var::BatteryV,
-    Var::BatteryOmega,
-    Var::ControlRhoHat,
-    Var::ControlGHat1,
-    Var::ControlGHat2,
-    Var::ControlGHat3,
-    Var::ControlGHat4,
-];
+const FORCE_DEMAND: &[Var] = joined!(
+    &[Var::BatteryZ, Var::BatteryTheta, Var::BatteryV, Var::BatteryOmega],
+    ESTIMATES
+);
 /// The current commands: on-off of F_c and the mount force (MRE), or the command input.
 /// Bolted, the commands are reported as 0.
-const FRONT_COMMAND: &[Var] = &[
-    Var::ChassisZ,
-    Var::ChassisTheta,
-    Var::ChassisV,
-    Var::ChassisOmega,
-    Var::BatteryZ,
-    Var::BatteryTheta,
-    Var::BatteryV,
-    Var::BatteryOmega,
-    Var::ControlFrontCoilCurrent,
-    Var::ControlRhoHat,
-    Var::ControlGHat1,
-    Var::ControlGHat2,
-    Var::ControlGHat3,
-    Var::ControlGHat4,
-    Var::MountFrontCurrentCommand,
-];
-const REAR_COMMAND: &[Var] = &[
-    Var::ChassisZ,
-    Var::ChassisTheta,
-    Var::ChassisV,
-    Var::ChassisOmega,
-    Var::BatteryZ,
-    Var::BatteryTheta,
-    Var::BatteryV,
-    Var::BatteryOmega,
-    Var::ControlRearCoilCurrent,
-    Var::ControlRhoHat,
-    Var::ControlGHat1,
-    Var::ControlGHat2,
-    Var::ControlGHat3,
-    Var::ControlGHat4,
-    Var::MountRearCurrentCommand,
-];
+const FRONT_COMMAND: &[Var] = joined!(MOUNT_MOTION, FRONT_COIL, ESTIMATES, &[Var::MountFrontCurrentCommand]);
+const REAR_COMMAND: &[Var] = joined!(MOUNT_MOTION, REAR_COIL, ESTIMATES, &[Var::MountRearCurrentCommand]);
 /// The coil lags I' = (I_cmd - I)/tau: the command, which bolted follows the
 /// bolt reactions (and so the wheels), and the coil itself.
-const FRONT_COIL_RATE: &[Var] = &[
-    Var::WheelFrontZ,
-    Var::WheelRearZ,
-    Var::ChassisZ,
-    Var::ChassisTheta,
-    Var::BatteryZ,
-    Var::BatteryTheta,
-    Var::WheelFrontV,
-    Var::WheelRearV,
-    Var::ChassisV,
-    Var::ChassisOmega,
-    Var::BatteryV,
-    Var::BatteryOmega,
-    Var::ControlFrontCoilCurrent,
-    Var::ControlRhoHat,
-    Var::ControlGHat1,
-    Var::ControlGHat2,
-    Var::ControlGHat3,
-    Var::ControlGHat4,
-    Var::MountFrontCurrentCommand,
-];
-const REAR_COIL_RATE: &[Var] = &[
-    Var::WheelFrontZ,
-    Var::WheelRearZ,
-    Var::ChassisZ,
-    Var::ChassisTheta,
-    Var::BatteryZ,
-    Var::BatteryTheta,
-    Var::WheelFrontV,
-    Var::WheelRearV,
-    Var::ChassisV,
-    Var::ChassisOmega,
-    Var::BatteryV,
-    Var::BatteryOmega,
-    Var::ControlRearCoilCurrent,
-    Var::ControlRhoHat,
-    Var::ControlGHat1,
-    Var::ControlGHat2,
-    Var::ControlGHat3,
-    Var::ControlGHat4,
-    Var::MountRearCurrentCommand,
-];
+const FRONT_COIL_RATE: &[Var] = joined!(MOTION, FRONT_COIL, ESTIMATES, &[Var::MountFrontCurrentCommand]);
+const REAR_COIL_RATE: &[Var] = joined!(MOTION, REAR_COIL, ESTIMATES, &[Var::MountRearCurrentCommand]);
 /// g_hat_k' = sigma2 S phi_k with phi = [v_b, omega_b, z_b, theta_b].
 const G_HAT_RATE_V: &[Var] = &[Var::BatteryZ, Var::BatteryV];
 const G_HAT_RATE_OMEGA: &[Var] = &[Var::BatteryZ, Var::BatteryV, Var::BatteryOmega];
