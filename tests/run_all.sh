@@ -47,7 +47,9 @@ if ! cargo clippy --version >/dev/null 2>&1 && command -v rustup >/dev/null; the
 fi
 if cargo clippy --version >/dev/null 2>&1; then
     step "cargo clippy (warnings are errors)"
-    cargo clippy --workspace --all-targets --all-features --quiet -- -D warnings
+    # --release: the build scripts and proc-macros it compiles (bindgen's among them) are the
+    # ones cargo test --release below reuses, instead of a second set in the dev profile.
+    cargo clippy --release --workspace --all-targets --all-features --quiet -- -D warnings
 else
     missing "cargo clippy" "it is not installed and rustup could not add it (rustup component add clippy)"
 fi
