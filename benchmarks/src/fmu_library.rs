@@ -70,7 +70,7 @@ pub struct Fmu {
     /// Model Exchange (None for an FMU built before it).
     model_exchange: Option<ModelExchangeFunctions>,
     /// Keeps the functions above mapped; dropped last.
-    _library: Library,
+    library: Library,
 }
 
 fn entry(archive: &mut zip::ZipArchive<std::fs::File>, name: &str) -> Result<Vec<u8>, Error> {
@@ -81,7 +81,7 @@ fn entry(archive: &mut zip::ZipArchive<std::fs::File>, name: &str) -> Result<Vec
 }
 
 /// A function of the library by its C name.
-fn symbol<T: Copy>(library: &Library, name: &str) -> Result<T, Error> {
+pub(crate) fn symbol<T: Copy>(library: &Library, name: &str) -> Result<T, Error> {
     // SAFETY: each caller names an fmi2 function with the type of fmi2FunctionTypes.h.
     unsafe {
         library
@@ -131,7 +131,7 @@ impl Fmu {
             get_real: symbol(&library, "fmi2GetReal")?,
             do_step: symbol(&library, "fmi2DoStep")?,
             model_exchange: Self::model_exchange_functions(&library).ok(),
-            _library: library,
+            library,
         })
     }
 
@@ -144,6 +144,11 @@ impl Fmu {
             get_continuous_states: symbol(library, "fmi2GetContinuousStates")?,
             get_derivatives: symbol(library, "fmi2GetDerivatives")?,
         })
+    }
+
+    /// The loaded binary, for the FMI 3.0 functions it also exports (fmu3_library.rs).
+    pub(crate) fn library(&self) -> &Library {
+        &self.library
     }
 
     /// Whether the binary exports the Model Exchange functions.

@@ -6,6 +6,7 @@
 pub mod configurations;
 pub mod cpu_clock;
 pub mod error;
+pub mod fmu3_library;
 pub mod fmu_library;
 pub mod model_description_xml;
 pub mod results;

@@ -15,7 +15,8 @@
 //! without fmi2SetTime), instantiate (1000 fmi2Instantiate +
 //! fmi2FreeInstance), rhs (4000 right-hand sides through the rlib, as
 //! benches/ode_floor.rs: the floor the ME calls are compared with), noop
-//! (only opening the .fmu: subtract it).
+//! (only opening the .fmu: subtract it); fmi3-get-all and fmi3-me-outputs
+//! are get-all and me-outputs through fmi3GetFloat64.
 //!
 //! With `--time N` the scenario runs N times and the fastest run's thread
 //! CPU time per point (per call) is printed: on a shared machine the minimum
@@ -149,6 +150,29 @@ fn run(fmu: &Fmu, scenario: &str, n: u32) {
                 }
             }
             black_box((&dx, &outputs));
+        }
+        // FMI 3.0's twins of get-all and me-outputs (fmi3GetFloat64).
+        "fmi3-get-all" | "fmi3-me-outputs" => {
+            let fmi3 = mrbd_bench::fmu3_library::Fmu3::of(fmu).unwrap();
+            let mut values = vec![0.0; fmu.outputs.len()];
+            if scenario == "fmi3-get-all" {
+                let mut instance = fmi3.start(&starts, SIMULATED);
+                instance.do_step(0.0, H);
+                for _ in 0..n {
+                    instance.get(black_box(&fmu.outputs), &mut values);
+                }
+            } else {
+                let mut instance = fmi3.start_model_exchange(&starts, SIMULATED);
+                let mut x = vec![0.0; fmu.description.states];
+                instance.states(&mut x);
+                let b: Vec<f64> = x.iter().map(|v| v + 1e-3).collect();
+                for k in 0..n {
+                    instance.set_time(1.0 + f64::from(k) * 1e-7);
+                    instance.set_states(if k % 2 == 0 { &x } else { &b });
+                    instance.get(&fmu.outputs, &mut values);
+                }
+            }
+            black_box(&values);
         }
         "rhs" => {
             use MRBDHalfCar::model::{half_car::N_STATES, Simulation};
