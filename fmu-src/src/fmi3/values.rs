@@ -9,7 +9,7 @@ use super::state::Function;
 use super::types::*;
 use super::{call, fail};
 use crate::abi::ptr;
-use crate::instance::{Failure, Instance, Outcome, Value};
+use crate::instance::{Failure, Instance, Outcome, Scalar3, Value};
 use model_description::fmi3::{self, Fmi3Variable};
 use std::slice::from_ref;
 
@@ -46,20 +46,42 @@ fn check_count(inst: &Instance, refs: &[u32], n_values: usize, accessor: &str) -
     Ok(())
 }
 
+/// The instance core's getter of scalars of one family, in FMI 2.0 references.
+type ReadScalars<T> = fn(&mut Instance, &[u32], &mut [T]) -> Outcome;
+/// An importer's value as the instance core takes it.
+type ToValue<T> = fn(T) -> Value;
+
+/// Whether a call with `refs` and `n_values` values is its FMI 2.0 twin's:
+/// one value per reference, each a scalar of `family`, whose FMI 3.0
+/// reference is its FMI 2.0 one. Every check of the general path then
+/// passes, and the instance core gets `refs` as they are.
+#[inline(always)]
+fn scalars_only(inst: &Instance, refs: &[u32], n_values: usize, family: Scalar3) -> bool {
+    refs.len() == n_values && inst.fmi3_scalars_of(refs, family)
+}
+
 /// The frame of every fmi3Get* with variables: checks the arrays and their
 /// lengths, then lets `read` fill each variable's values (no allocation).
+/// Scalars only, of a family with a getter in the instance core (`scalars`),
+/// are read in one call of it, as by the FMI 2.0 twin.
 unsafe fn get_values<T>(
     instance: fmi3Instance,
     function: Function,
     (vr, nvr): (*const fmi3ValueReference, usize),
     (values, n_values): (*mut T, usize),
     accessor: &'static str,
+    scalars: Option<(Scalar3, ReadScalars<T>)>,
     read: impl Fn(&mut Instance, Fmi3Variable, &mut [T]) -> Outcome,
 ) -> fmi3Status {
     unsafe {
         call(instance, function, |inst| {
             let refs = ptr::slice(vr, nvr, "valueReferences").map_err(Failure::from)?;
             let out = ptr::slice_mut(values, n_values, "values").map_err(Failure::from)?;
+            if let Some((family, read_scalars)) = scalars {
+                if scalars_only(inst, refs, n_values, family) {
+                    return read_scalars(inst, refs, out);
+                }
+            }
             check_count(inst, refs, n_values, accessor)?;
             let mut at = 0;
             for &r in refs {
@@ -79,19 +101,29 @@ const SET_ON_STACK: usize = 32;
 
 /// The frame of every fmi3Set* with variables: checks the arrays and their
 /// lengths, then writes all values or none (Instance::set is atomic). A
-/// master's input per step allocates nothing.
+/// master's input per step allocates nothing. Scalars only, of a family
+/// whose values convert without a check (`scalars`), go to the instance
+/// core as they are, as from the FMI 2.0 twin.
 unsafe fn set_values<T: Copy>(
     instance: fmi3Instance,
     function: Function,
     (vr, nvr): (*const fmi3ValueReference, usize),
     (values, n_values): (*const T, usize),
     accessor: &'static str,
+    scalars: Option<(Scalar3, ToValue<T>)>,
     convert: impl Fn(&Fmi3Variable, T) -> Outcome<Value>,
 ) -> fmi3Status {
+    // The FMI 2.0 accessor of the rows: Real for Float64, Integer for both integer kinds.
+    let fmi2_accessor = if accessor == "Float64" { "Real" } else { "Integer" };
     unsafe {
         call(instance, function, |inst| {
             let refs = ptr::slice(vr, nvr, "valueReferences").map_err(Failure::from)?;
             let given = ptr::slice(values, n_values, "values").map_err(Failure::from)?;
+            if let Some((family, value)) = scalars {
+                if scalars_only(inst, refs, n_values, family) {
+                    return inst.set(refs, given, fmi2_accessor, value);
+                }
+            }
             check_count(inst, refs, n_values, accessor)?;
             let (mut rows_on_stack, mut converted_on_stack) = ([0u32; SET_ON_STACK], [Value::Real(0.0); SET_ON_STACK]);
             let (mut rows_on_heap, mut converted_on_heap);
@@ -113,27 +145,19 @@ unsafe fn set_values<T: Copy>(
                     at += 1;
                 }
             }
-            // The FMI 2.0 accessor of the rows: Real for Float64, Integer for both integer kinds.
-            inst.set(
-                rows,
-                converted,
-                if accessor == "Float64" { "Real" } else { "Integer" },
-                |v: Value| v,
-            )
+            inst.set(rows, converted, fmi2_accessor, |v: Value| v)
         })
     }
 }
 
-/// Reads one variable's Float64 values: `time`, a scalar or an array's elements.
+/// Reads one variable's Float64 values: `time`, a scalar or an array's
+/// elements (its rows, in one call).
 fn read_float64(inst: &mut Instance, v: Fmi3Variable, out: &mut [f64]) -> Outcome {
     if v.is_time() {
         out[0] = inst.time();
         return Ok(());
     }
-    for (row, value) in v.rows().zip(out.iter_mut()) {
-        inst.get_real(from_ref(&(row as u32)), std::slice::from_mut(value))?;
-    }
-    Ok(())
+    inst.get_real_of(v.rows().map(|row| row as u32), out)
 }
 
 /// Reads one Integer or Enumeration variable (never an array, never time).
@@ -158,6 +182,7 @@ pub unsafe extern "C" fn fmi3GetFloat64(
             (vr, nvr),
             (values, n_values),
             "Float64",
+            Some((Scalar3::Float64, Instance::get_real)),
             read_float64,
         )
     }
@@ -178,6 +203,7 @@ pub unsafe extern "C" fn fmi3GetInt32(
             (vr, nvr),
             (values, n_values),
             "Int32",
+            Some((Scalar3::Int32, Instance::get_integer)),
             |inst, v, out| {
                 out[0] = read_integer(inst, v)?;
                 Ok(())
@@ -202,6 +228,7 @@ pub unsafe extern "C" fn fmi3GetInt64(
             (vr, nvr),
             (values, n_values),
             "Int64",
+            None,
             |inst, v, out| {
                 out[0] = i64::from(read_integer(inst, v)?);
                 Ok(())
@@ -225,6 +252,7 @@ pub unsafe extern "C" fn fmi3SetFloat64(
             (vr, nvr),
             (values, n_values),
             "Float64",
+            Some((Scalar3::Float64, Value::Real)),
             |_, x| Ok(Value::Real(x)),
         )
     }
@@ -245,6 +273,7 @@ pub unsafe extern "C" fn fmi3SetInt32(
             (vr, nvr),
             (values, n_values),
             "Int32",
+            Some((Scalar3::Int32, Value::Integer)),
             |_, x| Ok(Value::Integer(x)),
         )
     }
@@ -265,6 +294,7 @@ pub unsafe extern "C" fn fmi3SetInt64(
             (vr, nvr),
             (values, n_values),
             "Int64",
+            None,
             |v, x| {
                 i32::try_from(x)
                     .map(Value::Integer)

@@ -14,6 +14,7 @@ mod values;
 
 pub use mode::{bits as mode_bits, Interface, Mode};
 pub use states::StateMap;
+pub use values::Scalar3;
 
 use crate::abi::logger::{Category, Logger};
 use crate::binding;
@@ -83,6 +84,9 @@ pub struct Instance {
     depth: Depth,
     /// How each value reference is read and written, by value reference.
     slots: Vec<Slot>,
+    /// The FMI 3.0 accessor of each row that is a scalar variable of its
+    /// own, by value reference (values::fmi3_scalars).
+    fmi3_scalars: Vec<Option<Scalar3>>,
     /// The linear modes for the present parameters, computed on first read.
     modes: Option<binding::ModeTable>,
     /// Inputs set before the simulation exists.
@@ -117,6 +121,7 @@ impl Instance {
             derivative: [0.0; N_STATES],
             depth: Depth::Nothing,
             slots: values::slots(model).map_err(|e| Failure::Fatal(e.to_string()))?,
+            fmi3_scalars: values::fmi3_scalars(model),
             modes: None,
             inputs: Inputs::new(0.0),
             warned_clamp: false,

@@ -8,6 +8,7 @@ use crate::error::Error;
 use crate::model::inputs::Input;
 use crate::model::outputs::{Outputs, OUTPUT_VALUES};
 use crate::model::segment::Depth;
+use model_description::fmi3::{self, Fmi3Type};
 use model_description::{Causality, ModelInterface, Var, VarType, Variability, Variable};
 
 /// How a value reference is served.
@@ -59,6 +60,33 @@ pub fn slots(model: &ModelInterface) -> Result<Vec<Slot>, Error> {
         .collect()
 }
 
+/// The FMI 3.0 getter/setter family of a scalar variable.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Scalar3 {
+    Float64,
+    Int32,
+    /// Enumerations.
+    Int64,
+}
+
+/// By value reference: the family that serves each table row that is an
+/// FMI 3.0 variable of its own (a scalar: its FMI 3.0 reference is its
+/// row), `None` for an array's elements. Resolved once per instance, so
+/// that an fmi3Get/fmi3Set of scalars checks each reference with one load
+/// and then goes to the FMI 2.0 getters and setters below as its twin does.
+pub fn fmi3_scalars(model: &ModelInterface) -> Vec<Option<Scalar3>> {
+    (0..model.variables.len() as u32)
+        .map(|vr| {
+            let v = fmi3::lookup(model, vr).filter(|v| v.dimension.is_none() && !v.is_time())?;
+            Some(match v.fmi3_type {
+                Fmi3Type::Float64 => Scalar3::Float64,
+                Fmi3Type::Int32 => Scalar3::Int32,
+                Fmi3Type::Enumeration(_) => Scalar3::Int64,
+            })
+        })
+        .collect()
+}
+
 /// Where `v` is in the flat layout: its reader applied to outputs that hold
 /// their own positions (`numbered`), so the readers in binding.rs stay the
 /// one mapping.
@@ -99,6 +127,13 @@ impl Instance {
             ));
         }
         Ok(v)
+    }
+
+    /// Whether every one of `refs` is a scalar that `family` serves (values::fmi3_scalars).
+    #[inline(always)]
+    pub fn fmi3_scalars_of(&self, refs: &[u32], family: Scalar3) -> bool {
+        refs.iter()
+            .all(|&vr| self.fmi3_scalars.get(vr as usize) == Some(&Some(family)))
     }
 
     /// Whether initialisation has ended (the simulation runs).
@@ -234,7 +269,14 @@ impl Instance {
     }
 
     pub fn get_real(&mut self, refs: &[u32], values: &mut [f64]) -> Outcome {
-        for (&vr, value) in refs.iter().zip(values.iter_mut()) {
+        self.get_real_of(refs.iter().copied(), values)
+    }
+
+    /// [`Instance::get_real`] of references given one by one (an FMI 3.0
+    /// array's rows).
+    #[inline(always)]
+    pub fn get_real_of(&mut self, refs: impl Iterator<Item = u32>, values: &mut [f64]) -> Outcome {
+        for (vr, value) in refs.zip(values.iter_mut()) {
             // The two kinds a master reads after every step first, by plain
             // comparisons; everything else out of line.
             let slot = self.slots.get(vr as usize).copied();
