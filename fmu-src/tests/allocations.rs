@@ -374,3 +374,181 @@ fn model_exchange_calls_never_allocate() {
         assert_eq!(during, 0, "Model Exchange calls allocated, from: {}", sites.join(" | "));
     }
 }
+
+/// FMI 3.0's twins of the calls above, through their own functions.
+mod fmi3 {
+    use super::{allocations, an_input, outputs, report, TRAPPED, TRAPPING};
+    use model_description::{fmi3::TIME_VALUE_REFERENCE, Var, HALF_CAR};
+    use std::ffi::CString;
+    use std::ptr::{null, null_mut};
+    use MRBDHalfCar::fmi3::*;
+
+    fn token() -> CString {
+        CString::new(model_description::guid::instantiation_token(&HALF_CAR)).unwrap()
+    }
+
+    /// An initialised instance for 20 s, logging off.
+    unsafe fn started(model_exchange: bool) -> fmi3Instance {
+        let token = token();
+        unsafe {
+            let i = if model_exchange {
+                fmi3InstantiateModelExchange(
+                    c"alloc3".as_ptr(),
+                    token.as_ptr(),
+                    null(),
+                    false,
+                    false,
+                    null_mut(),
+                    None,
+                )
+            } else {
+                fmi3InstantiateCoSimulation(
+                    c"alloc3".as_ptr(),
+                    token.as_ptr(),
+                    null(),
+                    false,
+                    false,
+                    false,
+                    false,
+                    null(),
+                    0,
+                    null_mut(),
+                    None,
+                    None,
+                )
+            };
+            assert!(!i.is_null());
+            assert_eq!(
+                fmi3EnterInitializationMode(i, false, 0.0, 0.0, true, 20.0),
+                fmi3Status::OK
+            );
+            assert_eq!(fmi3ExitInitializationMode(i), fmi3Status::OK);
+            i
+        }
+    }
+
+    /// The event iteration of event mode; the next time event, if any.
+    unsafe fn settle_events(i: fmi3Instance) -> Option<f64> {
+        let (mut again, mut terminate, mut nominals, mut values, mut defined, mut next) =
+            (true, false, false, false, false, 0.0);
+        while again {
+            let status = unsafe {
+                fmi3UpdateDiscreteStates(
+                    i,
+                    &mut again,
+                    &mut terminate,
+                    &mut nominals,
+                    &mut values,
+                    &mut defined,
+                    &mut next,
+                )
+            };
+            assert_eq!(status, fmi3Status::OK);
+        }
+        defined.then_some(next)
+    }
+
+    /// Every output, an array (modes.frequency) and time: each kind of fmi3GetFloat64.
+    unsafe fn read_all(i: fmi3Instance, refs: &[u32], values: &mut [f64], array_and_time: &mut [f64; 7]) {
+        let others = [HALF_CAR.vr(Var::ModesFrequency1).unwrap(), TIME_VALUE_REFERENCE];
+        unsafe {
+            let status = fmi3GetFloat64(i, refs.as_ptr(), refs.len(), values.as_mut_ptr(), values.len());
+            assert_eq!(status, fmi3Status::OK);
+            let status = fmi3GetFloat64(i, others.as_ptr(), 2, array_and_time.as_mut_ptr(), 7);
+            assert_eq!(status, fmi3Status::OK);
+        }
+    }
+
+    #[test]
+    fn fmi3_set_float64_do_step_get_float64_and_model_exchange_never_allocate() {
+        const H: f64 = 1e-3;
+        let refs = outputs();
+        let (mut values, mut array_and_time) = (vec![0.0; refs.len()], [0.0; 7]);
+        let nx = HALF_CAR.states().count();
+        let (mut x, mut dx) = (vec![0.0; nx], vec![0.0; nx]);
+        unsafe {
+            // Co-Simulation: 20 s at 1 ms, an input set before and every output read after each step.
+            let i = started(false);
+            // The mode table (modes.frequency) is computed on its first read: not a per-step cost.
+            read_all(i, &refs, &mut values, &mut array_and_time);
+            TRAPPED.lock().unwrap().clear();
+            TRAPPING.with(|t| t.set(true));
+            let before = allocations();
+            let steps = (20.0 / H).round() as u32;
+            for k in 0..steps {
+                let (mut event, mut terminate, mut early, mut last) = (false, false, false, 0.0);
+                assert_eq!(fmi3SetFloat64(i, &an_input(), 1, &1.5, 1), fmi3Status::OK);
+                let t = f64::from(k) * H;
+                let status = fmi3DoStep(i, t, H, true, &mut event, &mut terminate, &mut early, &mut last);
+                assert_eq!(status, fmi3Status::OK);
+                read_all(i, &refs, &mut values, &mut array_and_time);
+            }
+            let co_simulation = allocations() - before;
+            assert!(
+                (array_and_time[6] - 20.0).abs() < 1e-9,
+                "time after 20 s: {}",
+                array_and_time[6]
+            );
+            fmi3FreeInstance(i);
+
+            // Model Exchange: an explicit Euler host at 1 ms over 5 s, the rear tyre's time event on the way.
+            let (i, mut next_event) = {
+                let i = started(true);
+                let next = settle_events(i);
+                assert_eq!(fmi3EnterContinuousTimeMode(i), fmi3Status::OK);
+                (i, next)
+            };
+            assert!(next_event.is_some(), "the rear tyre's entry is a time event");
+            assert_eq!(fmi3GetContinuousStates(i, x.as_mut_ptr(), nx), fmi3Status::OK);
+            read_all(i, &refs, &mut values, &mut array_and_time);
+            let before = allocations();
+            let (mut t, mut rhs, mut events) = (0.0, 0, 0);
+            while t < 5.0 - 1e-12 {
+                let h = next_event.map_or(H, |te| H.min(te - t));
+                assert_eq!(fmi3SetTime(i, t), fmi3Status::OK);
+                assert_eq!(fmi3SetFloat64(i, &an_input(), 1, &1.5, 1), fmi3Status::OK);
+                assert_eq!(fmi3SetContinuousStates(i, x.as_ptr(), nx), fmi3Status::OK);
+                assert_eq!(
+                    fmi3GetContinuousStateDerivatives(i, dx.as_mut_ptr(), nx),
+                    fmi3Status::OK
+                );
+                read_all(i, &refs, &mut values, &mut array_and_time);
+                rhs += 1;
+                for (xi, di) in x.iter_mut().zip(&dx) {
+                    *xi += h * di;
+                }
+                t += h;
+                if next_event.is_some_and(|te| t >= te) {
+                    assert_eq!(fmi3SetTime(i, t), fmi3Status::OK);
+                    assert_eq!(fmi3SetContinuousStates(i, x.as_ptr(), nx), fmi3Status::OK);
+                    assert_eq!(fmi3EnterEventMode(i), fmi3Status::OK);
+                    next_event = settle_events(i);
+                    assert_eq!(fmi3EnterContinuousTimeMode(i), fmi3Status::OK);
+                    assert_eq!(fmi3GetContinuousStates(i, x.as_mut_ptr(), nx), fmi3Status::OK);
+                    events += 1;
+                }
+            }
+            let model_exchange = allocations() - before;
+            TRAPPING.with(|t| t.set(false));
+            fmi3FreeInstance(i);
+            report(
+                "fmi3",
+                format!(
+                    "{{\"steps\": {steps}, \"co_simulation\": {co_simulation}, \"rhs\": {rhs}, \"events\": {events}, \
+                     \"model_exchange\": {model_exchange}}}"
+                ),
+            );
+            assert_eq!(events, 1, "the rear tyre's entry");
+            assert!(values.iter().all(|v| v.is_finite()) && values.iter().any(|&v| v != 0.0));
+            let mut sites = std::mem::take(&mut *TRAPPED.lock().unwrap());
+            sites.dedup();
+            sites.truncate(3);
+            assert_eq!(
+                (co_simulation, model_exchange),
+                (0, 0),
+                "FMI 3.0 calls allocated (Co-Simulation, Model Exchange), from: {}",
+                sites.join(" | ")
+            );
+        }
+    }
+}
