@@ -40,6 +40,8 @@ step "criterion: ODE floor" ode_floor
 logged ode_floor cargo bench -p mrbd-bench --bench ode_floor
 step "criterion: the cost of an FMI call (CS steps and reads, ME calls, instantiate)" fmi_calls
 logged fmi_calls cargo bench -p mrbd-bench --bench fmi_calls
+step "criterion: FMI 3.0's hot calls beside their FMI 2.0 twins" two_standards
+logged two_standards cargo bench -p mrbd-bench --bench two_standards
 step "1000 instances on all cores" scaling
 logged scaling cargo bench -p mrbd-bench --bench scaling
 step "allocation test" allocations

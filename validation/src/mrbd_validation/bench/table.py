@@ -31,6 +31,8 @@ POSITIONS_VS_ONE_CALL_MAX = 1.1
 ONE_POSITION_MAX_NS = 20.0
 ME_PAIR_VS_RHS_MAX = 1.3
 INSTANTIATE_FREE_MAX_NS = 20e3
+# FMI 3.0's hot calls against their FMI 2.0 twins in the same run (--bench two_standards).
+FMI3_VS_FMI2_MAX = 1.15
 
 
 def criterion_medians(home):
@@ -459,6 +461,58 @@ def fmi_calls_part(t, crit, label, share):
     )
 
 
+def two_standards_part(t, crit, out):
+    """(i): FMI 3.0's hot calls against their FMI 2.0 twins, measured side by side (--bench two_standards)."""
+    cs = lambda what, s: crit.get(("two_standards_cs", what, s))  # noqa: E731
+    me = lambda what, s: crit.get(("two_standards_me", what, s))  # noqa: E731
+    sub = lambda a, b, n=1: None if a is None or b is None else (a - b) / n  # noqa: E731
+    ns = lambda x: "n/a" if x is None else f"{x:.0f} ns"  # noqa: E731
+    life = lambda s: crit.get(("two_standards_lifecycle", "instantiate+free", s))  # noqa: E731
+    rows = {}
+    for s in ("FMI 2.0", "FMI 3.0"):
+        steps, call = cs("1 ms steps", s), cs("one call", s)
+        every, one = cs("1 ms steps+all outputs", s), cs("1 ms steps+one position", s)
+        at_state, set_states = me("set states+all outputs", s), me("set states", s)
+        rows[s] = [
+            ("20 s at 1 ms, nothing read / in one call", ratio(steps, call), times),
+            ("20 s at 1 ms, one position read / in one call", ratio(one, call), times),
+            ("20 s at 1 ms, every output read / in one call", ratio(every, call), times, True),
+            ("overhead per communication point", sub(steps, call, 20000)),
+            ("getter of every output after a step", sub(every, steps, 20000), ns, True),
+            ("getter of one position after a step", sub(one, steps, 20000)),
+            ("ME: SetContinuousStates + derivatives", me("states+derivatives", s), ns, True),
+            ("ME: SetTime + the pair", me("set states+derivatives", s), ns, True),
+            ("ME: getter of every output at a new state", sub(at_state, set_states)),
+            ("instantiate + free (Co-Simulation)", life(s)),
+        ]
+    # (what, value[, format, targeted]): nanoseconds and no target unless said.
+    rows = {s: [r + (ns, False)[len(r) - 2 :] for r in v] for s, v in rows.items()}
+    if all(v is None for _, v, _, _ in rows["FMI 3.0"]):
+        t.add("(i)", "two_standards", "n/a (no results)")
+        return
+    for (what, v2, fmt, targeted), (_, v3, _, _) in zip(rows["FMI 2.0"], rows["FMI 3.0"]):
+        r = ratio(v3, v2)
+        t.add(
+            "(i)",
+            f"{what}: FMI 3.0 / FMI 2.0",
+            f"{fmt(v3)} / {fmt(v2)}",
+            times(r),
+            f"≤ {FMI3_VS_FMI2_MAX:g}×" if targeted else "",
+            None if r is None else r <= FMI3_VS_FMI2_MAX,
+        )
+    alloc = load(out / "allocations_fmi3.json")
+    if alloc is not None:
+        t.add(
+            "(i)",
+            f"FMI 3.0: allocations in {alloc['steps']} CS steps and {alloc['rhs']} ME right-hand sides "
+            "(Set/GetFloat64 each)",
+            f"{alloc['co_simulation']} + {alloc['model_exchange']}",
+            "",
+            "0",
+            alloc["co_simulation"] == 0 and alloc["model_exchange"] == 0,
+        )
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--out", type=Path, default=paths.target_dir() / "bench")
@@ -492,6 +546,7 @@ def main():
     if case_cost:
         case_cost_part(t, case_cost)
     fmi_calls_part(t, crit, c_abi["reference_configuration"], me_share)
+    two_standards_part(t, crit, out)
 
     start_load = (
         (out / "loadavg_start").read_text().split()[:3] if (out / "loadavg_start").exists() else ["?"]
