@@ -484,6 +484,8 @@ mod fmi3 {
                 read_all(i, &refs, &mut values, &mut array_and_time);
             }
             let co_simulation = allocations() - before;
+            // Instantiation allocates (the instance): not traced.
+            TRAPPING.with(|t| t.set(false));
             assert!(
                 (array_and_time[6] - 20.0).abs() < 1e-9,
                 "time after 20 s: {}",
@@ -501,6 +503,7 @@ mod fmi3 {
             assert!(next_event.is_some(), "the rear tyre's entry is a time event");
             assert_eq!(fmi3GetContinuousStates(i, x.as_mut_ptr(), nx), fmi3Status::OK);
             read_all(i, &refs, &mut values, &mut array_and_time);
+            TRAPPING.with(|t| t.set(true));
             let before = allocations();
             let (mut t, mut rhs, mut events) = (0.0, 0, 0);
             while t < 5.0 - 1e-12 {
