@@ -9,7 +9,7 @@ use super::state::Function;
 use super::types::*;
 use super::{call, fail};
 use crate::abi::ptr;
-use crate::instance::{Failure, Instance, Outcome, Scalar3, Value};
+use crate::instance::{Failure, Fmi3Scalar, Instance, Outcome, Value};
 use model_description::fmi3::{self, Fmi3Variable};
 use std::slice::from_ref;
 
@@ -56,7 +56,7 @@ type ToValue<T> = fn(T) -> Value;
 /// reference is its FMI 2.0 one. Every check of the general path then
 /// passes, and the instance core gets `refs` as they are.
 #[inline(always)]
-fn scalars_only(inst: &Instance, refs: &[u32], n_values: usize, family: Scalar3) -> bool {
+fn scalars_only(inst: &Instance, refs: &[u32], n_values: usize, family: Fmi3Scalar) -> bool {
     refs.len() == n_values && inst.fmi3_scalars_of(refs, family)
 }
 
@@ -70,7 +70,7 @@ unsafe fn get_values<T>(
     (vr, nvr): (*const fmi3ValueReference, usize),
     (values, n_values): (*mut T, usize),
     accessor: &'static str,
-    scalars: Option<(Scalar3, ReadScalars<T>)>,
+    scalars: Option<(Fmi3Scalar, ReadScalars<T>)>,
     read: impl Fn(&mut Instance, Fmi3Variable, &mut [T]) -> Outcome,
 ) -> fmi3Status {
     unsafe {
@@ -110,7 +110,7 @@ unsafe fn set_values<T: Copy>(
     (vr, nvr): (*const fmi3ValueReference, usize),
     (values, n_values): (*const T, usize),
     accessor: &'static str,
-    scalars: Option<(Scalar3, ToValue<T>)>,
+    scalars: Option<(Fmi3Scalar, ToValue<T>)>,
     convert: impl Fn(&Fmi3Variable, T) -> Outcome<Value>,
 ) -> fmi3Status {
     // The FMI 2.0 accessor of the rows: Real for Float64, Integer for both integer kinds.
@@ -182,7 +182,7 @@ pub unsafe extern "C" fn fmi3GetFloat64(
             (vr, nvr),
             (values, n_values),
             "Float64",
-            Some((Scalar3::Float64, Instance::get_real)),
+            Some((Fmi3Scalar::Float64, Instance::get_real)),
             read_float64,
         )
     }
@@ -203,7 +203,7 @@ pub unsafe extern "C" fn fmi3GetInt32(
             (vr, nvr),
             (values, n_values),
             "Int32",
-            Some((Scalar3::Int32, Instance::get_integer)),
+            Some((Fmi3Scalar::Int32, Instance::get_integer)),
             |inst, v, out| {
                 out[0] = read_integer(inst, v)?;
                 Ok(())
@@ -252,7 +252,7 @@ pub unsafe extern "C" fn fmi3SetFloat64(
             (vr, nvr),
             (values, n_values),
             "Float64",
-            Some((Scalar3::Float64, Value::Real)),
+            Some((Fmi3Scalar::Float64, Value::Real)),
             |_, x| Ok(Value::Real(x)),
         )
     }
@@ -273,7 +273,7 @@ pub unsafe extern "C" fn fmi3SetInt32(
             (vr, nvr),
             (values, n_values),
             "Int32",
-            Some((Scalar3::Int32, Value::Integer)),
+            Some((Fmi3Scalar::Int32, Value::Integer)),
             |_, x| Ok(Value::Integer(x)),
         )
     }

@@ -14,7 +14,7 @@ mod values;
 
 pub use mode::{bits as mode_bits, Interface, Mode};
 pub use states::StateMap;
-pub use values::Scalar3;
+pub use values::Fmi3Scalar;
 
 use crate::abi::logger::{Category, Logger};
 use crate::binding;
@@ -86,7 +86,7 @@ pub struct Instance {
     slots: Vec<Slot>,
     /// The FMI 3.0 accessor of each row that is a scalar variable of its
     /// own, by value reference (values::fmi3_scalars).
-    fmi3_scalars: Vec<Option<Scalar3>>,
+    fmi3_scalars: Vec<Option<Fmi3Scalar>>,
     /// The linear modes for the present parameters, computed on first read.
     modes: Option<binding::ModeTable>,
     /// Inputs set before the simulation exists.

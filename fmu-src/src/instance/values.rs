@@ -62,7 +62,7 @@ pub fn slots(model: &ModelInterface) -> Result<Vec<Slot>, Error> {
 
 /// The FMI 3.0 getter/setter family of a scalar variable.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Scalar3 {
+pub enum Fmi3Scalar {
     Float64,
     Int32,
     /// Enumerations.
@@ -74,14 +74,14 @@ pub enum Scalar3 {
 /// row), `None` for an array's elements. Resolved once per instance, so
 /// that an fmi3Get/fmi3Set of scalars checks each reference with one load
 /// and then goes to the FMI 2.0 getters and setters below as its twin does.
-pub fn fmi3_scalars(model: &ModelInterface) -> Vec<Option<Scalar3>> {
+pub fn fmi3_scalars(model: &ModelInterface) -> Vec<Option<Fmi3Scalar>> {
     (0..model.variables.len() as u32)
         .map(|vr| {
             let v = fmi3::lookup(model, vr).filter(|v| v.dimension.is_none() && !v.is_time())?;
             Some(match v.fmi3_type {
-                Fmi3Type::Float64 => Scalar3::Float64,
-                Fmi3Type::Int32 => Scalar3::Int32,
-                Fmi3Type::Enumeration(_) => Scalar3::Int64,
+                Fmi3Type::Float64 => Fmi3Scalar::Float64,
+                Fmi3Type::Int32 => Fmi3Scalar::Int32,
+                Fmi3Type::Enumeration(_) => Fmi3Scalar::Int64,
             })
         })
         .collect()
@@ -131,7 +131,7 @@ impl Instance {
 
     /// Whether every one of `refs` is a scalar that `family` serves (values::fmi3_scalars).
     #[inline(always)]
-    pub fn fmi3_scalars_of(&self, refs: &[u32], family: Scalar3) -> bool {
+    pub fn fmi3_scalars_of(&self, refs: &[u32], family: Fmi3Scalar) -> bool {
         refs.iter()
             .all(|&vr| self.fmi3_scalars.get(vr as usize) == Some(&Some(family)))
     }
