@@ -235,6 +235,7 @@ impl ModelParameters {
                     seed: u64::try_from(self.iso_seed).unwrap_or(0),
                 },
                 wheelbase,
+                self.speed,
             )),
             RoadProfile::Bump => Profile::Bump(Bump {
                 height: self.bump_height,

@@ -14,8 +14,12 @@
 //! The road is smooth (C∞) for x > 0; its slope jumps at x = 0 only, where
 //! each tyre comes onto it. The cosines are computed by road/trig.rs in
 //! plain arithmetic: the same bits on every platform, and fast.
+//!
+//! The model reads the road from a table of it (road/table.rs) whose error
+//! against this sum is bounded (1e-9 m, 1e-8 m/s); `exact` evaluates the sum.
 
 use super::splitmix::SplitMix64;
+use super::table::Table;
 use super::trig::sin_cos;
 use super::Spatial;
 
@@ -46,16 +50,23 @@ pub struct IsoParameters {
 
 /// Lines are evaluated four at a time (the compiler packs the lanes into
 /// vector registers); the last block is padded with lines of amplitude 0.
-const LANES: usize = 4;
+pub(super) const LANES: usize = 4;
 
 /// Four cosines: wavenumbers k = 2πn [rad/m] and, per lane, the
 /// coefficients A, B of cos(kx) and sin(kx) and kA, kB for the slope, for the
 /// front tyre and for the rear one (whose phase is φ − kL).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
-struct Block {
-    k: [f64; LANES],
-    front: [[f64; LANES]; 4],
+pub(super) struct Block {
+    pub(super) k: [f64; LANES],
+    pub(super) front: [[f64; LANES]; 4],
     rear: [[f64; LANES]; 4],
+}
+
+impl Block {
+    /// a_i of lane `j` [m].
+    pub(super) fn amplitude(&self, j: usize) -> f64 {
+        self.front[0][j].hypot(self.front[1][j])
+    }
 }
 
 #[derive(Debug, Clone, PartialEq)]
@@ -63,6 +74,10 @@ pub struct Iso8608 {
     blocks: Vec<Block>,
     /// Σ a_i cos φ_i: the unshifted height at x = 0 [m].
     offset: f64,
+    /// L [m]
+    wheelbase: f64,
+    /// The road as the model reads it; None: the sum is evaluated directly.
+    table: Option<Table>,
 }
 
 /// The frequency n_i [cycles/m] and amplitude a_i [m] of each line.
@@ -89,8 +104,9 @@ pub fn line_count(n_min: f64, n_max: f64) -> usize {
 }
 
 impl Iso8608 {
-    /// The realisation for `p`, with the rear tyre `wheelbase` [m] behind the front.
-    pub fn new(p: &IsoParameters, wheelbase: f64) -> Self {
+    /// The realisation for `p`, with the rear tyre `wheelbase` [m] behind the
+    /// front, read from a table good for `speed` [m/s] where one pays.
+    pub fn new(p: &IsoParameters, wheelbase: f64, speed: f64) -> Self {
         let mut phases = SplitMix64::new(p.seed);
         let tau = 2.0 * std::f64::consts::PI;
         let lines = spectrum(p);
@@ -110,13 +126,42 @@ impl Iso8608 {
             block.k[lane] = k;
             offset += block.front[0][lane];
         }
-        Self { blocks, offset }
+        let table = Table::new(&blocks, speed);
+        Self {
+            blocks,
+            offset,
+            wheelbase,
+            table,
+        }
+    }
+
+    /// The table the model reads, if any.
+    pub fn table(&self) -> Option<&Table> {
+        self.table.as_ref()
     }
 
     /// Both tyres at the front tyre's distance `x` [m] (the rear is on the
-    /// road when `rear_on`): one sine and cosine per line serve both.
+    /// road when `rear_on`), from the table where there is one.
     #[inline]
     pub fn both(&self, x: f64, rear_on: bool) -> [Spatial; 2] {
+        if let Some(table) = &self.table {
+            let front = table.at(&self.blocks, self.offset, x);
+            let rear = if rear_on {
+                table.at(&self.blocks, self.offset, x - self.wheelbase)
+            } else {
+                Some(Spatial::default())
+            };
+            if let (Some(front), Some(rear)) = (front, rear) {
+                return [front, rear];
+            }
+        }
+        self.exact(x, rear_on)
+    }
+
+    /// Both tyres from the cosine sum itself: one sine and cosine per line
+    /// serve both.
+    #[inline]
+    pub fn exact(&self, x: f64, rear_on: bool) -> [Spatial; 2] {
         let mut sums = [[0.0; LANES]; 4];
         for b in &self.blocks {
             let mut sin = [0.0; LANES];
@@ -145,9 +190,9 @@ impl Iso8608 {
         [front, rear]
     }
 
-    /// At distance `x` [m] on the road.
+    /// At distance `x` [m] on the road, from the cosine sum.
     pub fn at(&self, x: f64) -> Spatial {
-        self.both(x, false)[0]
+        self.exact(x, false)[0]
     }
 }
 
@@ -195,7 +240,7 @@ mod tests {
 
     #[test]
     fn it_starts_at_zero_its_slope_is_the_derivative_and_the_rear_follows_at_l() {
-        let road = Iso8608::new(&class_c(7), 2.25);
+        let road = Iso8608::new(&class_c(7), 2.25, 0.0);
         assert!(road.at(0.0).z.abs() < 1e-17);
         let (x, h) = (13.37, 1e-6);
         let numeric = (road.at(x + h).z - road.at(x - h).z) / (2.0 * h);
@@ -204,18 +249,19 @@ mod tests {
             "{numeric} vs {}",
             road.at(x).slope
         );
-        let [_, rear] = road.both(x + 2.25, true);
+        let [_, rear] = road.exact(x + 2.25, true);
         let front = road.at(x);
         assert!((rear.z - front.z).abs() < 1e-15 && (rear.slope - front.slope).abs() < 1e-13);
+        assert!(road.exact(x, true)[1].z.abs() > 0.0 && road.exact(x, false)[1] == Spatial::default());
         assert!(road.both(x, true)[1].z.abs() > 0.0 && road.both(x, false)[1] == Spatial::default());
     }
 
     #[test]
     fn a_seed_is_one_road_and_another_seed_another() {
         let (a, b, c) = (
-            Iso8608::new(&class_c(3), 2.25),
-            Iso8608::new(&class_c(3), 2.25),
-            Iso8608::new(&class_c(4), 2.25),
+            Iso8608::new(&class_c(3), 2.25, 0.0),
+            Iso8608::new(&class_c(3), 2.25, 0.0),
+            Iso8608::new(&class_c(4), 2.25, 0.0),
         );
         assert_eq!(a, b);
         assert!((a.at(40.0).z - c.at(40.0).z).abs() > 1e-6);

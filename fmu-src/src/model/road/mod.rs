@@ -16,6 +16,7 @@ pub mod bump;
 pub mod iso8608;
 pub mod sine;
 mod splitmix;
+pub mod table;
 mod trig;
 
 use bump::Bump;
