@@ -1,12 +1,14 @@
 //! The ISO 8608 road as a table over the distance s (docs/road.md#how-the-random-road-is-evaluated):
-//! knots every h metres hold the height, slope and curvature of the cosine
-//! sum, and between two knots the road is their quintic Hermite
-//! interpolant. Its error against the sum is bounded by the sixth
-//! derivative, M6 = Σ a_i k_i⁶ ≥ max |z⁽⁶⁾|:
+//! knots every h metres hold the height and its first three derivatives of
+//! the cosine sum, and between two knots the road is their Hermite
+//! interpolant of degree 7. Its error against the sum is bounded by the
+//! eighth derivative, M8 = Σ a_i k_i⁸ ≥ max |z⁽⁸⁾|:
 //!
-//!   |Δz| ≤ M6 h⁶ / 46080,   |Δ dz/ds| ≤ M6 h⁵ / 1920,
+//!   |Δz| ≤ M8 h⁸ / 10 321 920,   |Δ dz/ds| ≤ M8 h⁷ / 322 560
 //!
-//! and h is chosen from M6 and the speed so that heights are within
+//! (the Hermite remainder f⁽⁸⁾ x⁴(x−h)⁴/8!; the slope's error vanishes three
+//! times at each knot and once in between, so it is f⁽⁸⁾ x³(x−c)(x−h)³/7!),
+//! and h is chosen from M8 and the speed so that heights are within
 //! HEIGHT_BOUND and rates (v·dz/ds) within RATE_BOUND of the sum.
 //!
 //! The knots are filled lazily, CHUNK intervals at a time, into a small
@@ -23,21 +25,21 @@ use super::Spatial;
 use std::cell::RefCell;
 
 /// Height error bound of the table [m].
-pub const HEIGHT_BOUND: f64 = 1e-9;
+pub const HEIGHT_BOUND: f64 = 1e-12;
 /// Rate error bound of the table [m/s].
-pub const RATE_BOUND: f64 = 1e-8;
+pub const RATE_BOUND: f64 = 1e-10;
 /// Intervals per chunk (a chunk holds CHUNK + 1 knots).
 pub const CHUNK: usize = 64;
 /// Chunks kept: enough for both tyres 2.25 m apart with knots every few mm.
 pub const SLOTS: usize = 16;
 /// Beyond this many knots per simulated second the table would cost more
-/// than it saves (its knots cost about a tenth of a direct evaluation each,
-/// the integrator evaluates ~10⁴ times a second on a rough road): the road
-/// is then evaluated directly.
+/// than it saves (a knot costs about a fifth of a direct evaluation, and the
+/// integrator evaluates the road 4000–6000 times a simulated second on the
+/// classes' roads): the road is then evaluated directly.
 pub const MAX_KNOTS_PER_SECOND: f64 = 50_000.0;
 
-/// Height, slope and curvature at one knot.
-type Knot = [f64; 3];
+/// Height and its first three derivatives at one knot.
+type Knot = [f64; 4];
 
 #[derive(Debug, Clone)]
 struct Slot {
@@ -69,28 +71,27 @@ impl PartialEq for Table {
     }
 }
 
-/// M6 = Σ a_i k_i⁶ [1/m⁵]: a bound on the sixth derivative of the road.
-pub fn sixth_derivative_bound(blocks: &[Block]) -> f64 {
+/// M8 = Σ a_i k_i⁸ [1/m⁷]: a bound on the eighth derivative of the road.
+pub(super) fn eighth_derivative_bound(blocks: &[Block]) -> f64 {
     blocks
         .iter()
-        .flat_map(|b| (0..LANES).map(|j| b.amplitude(j) * b.k[j].powi(6)))
+        .flat_map(|b| (0..LANES).map(|j| b.amplitude(j) * b.k[j].powi(8)))
         .sum()
 }
 
 /// The knot spacing [m] that keeps the table within its bounds at `speed`
-/// [m/s] for a road whose sixth derivative is at most `m6`.
-pub fn spacing(m6: f64, speed: f64) -> f64 {
-    let height = (46080.0 * HEIGHT_BOUND / m6).powf(1.0 / 6.0);
-    let slope = (1920.0 * RATE_BOUND / (speed * m6)).powf(1.0 / 5.0);
+/// [m/s] for a road whose eighth derivative is at most `m8`.
+pub fn spacing(m8: f64, speed: f64) -> f64 {
+    let height = (10_321_920.0 * HEIGHT_BOUND / m8).powf(1.0 / 8.0);
+    let slope = (322_560.0 * RATE_BOUND / (speed * m8)).powf(1.0 / 7.0);
     height.min(slope)
 }
 
 impl Table {
     /// The table for the lines `blocks` at `speed` [m/s], or None when a
     /// direct evaluation is cheaper (very rough or very fine roads, high speeds).
-    pub fn new(blocks: &[Block], speed: f64) -> Option<Self> {
-        let m6 = sixth_derivative_bound(blocks);
-        let h = spacing(m6, speed);
+    pub(super) fn new(blocks: &[Block], speed: f64) -> Option<Self> {
+        let h = spacing(eighth_derivative_bound(blocks), speed);
         if !(h.is_finite() && h > 0.0) || speed / h > MAX_KNOTS_PER_SECOND {
             return None;
         }
@@ -106,7 +107,7 @@ impl Table {
             .collect();
         let empty = Slot {
             chunk: u64::MAX,
-            knots: [[0.0; 3]; CHUNK + 1],
+            knots: [[0.0; 4]; CHUNK + 1],
         };
         Some(Self {
             h,
@@ -129,7 +130,7 @@ impl Table {
     /// does not serve (s < 0, or the cache is in use, which cannot happen
     /// within one thread's call).
     #[inline]
-    pub fn at(&self, blocks: &[Block], offset: f64, s: f64) -> Option<Spatial> {
+    pub(super) fn at(&self, blocks: &[Block], offset: f64, s: f64) -> Option<Spatial> {
         let u = s / self.h;
         if !(u >= 0.0 && u < 1e18) {
             return None;
@@ -144,59 +145,67 @@ impl Table {
             self.fill(blocks, offset, chunk, &mut slot.knots);
             slot.chunk = chunk;
         }
-        Some(quintic(&slot.knots[local], &slot.knots[local + 1], t, self.h))
+        Some(septic(&slot.knots[local], &slot.knots[local + 1], t, self.h))
     }
 
     /// The knots of `chunk`: one sin_cos per line at its start, then the
-    /// rotation through k·h per knot.
+    /// rotation through k·h per knot. Each line is carried as its phasor
+    /// (p, q) = (A cos ks + B sin ks, B cos ks − A sin ks): height p, slope
+    /// k·q, curvature −k²·p, third derivative −k³·q, and the rotation turns
+    /// (p, q) itself.
     fn fill(&self, blocks: &[Block], offset: f64, chunk: u64, knots: &mut [Knot; CHUNK + 1]) {
         let s0 = (chunk * CHUNK as u64) as f64 * self.h;
-        let mut sums = [[[0.0; LANES]; 3]; CHUNK + 1];
+        let mut sums = [[[0.0; LANES]; 4]; CHUNK + 1];
         for (b, r) in blocks.iter().zip(&self.rotations) {
-            let mut sin = [0.0; LANES];
-            let mut cos = [0.0; LANES];
-            for j in 0..LANES {
-                (sin[j], cos[j]) = sin_cos(b.k[j] * s0);
-            }
-            let [a, bs, ka, kb] = b.front;
+            let [a, bs, ..] = b.front;
+            let mut p = [0.0; LANES];
+            let mut q = [0.0; LANES];
             let mut k2 = [0.0; LANES];
+            let mut k3 = [0.0; LANES];
             for j in 0..LANES {
+                let (sin, cos) = sin_cos(b.k[j] * s0);
+                p[j] = a[j] * cos + bs[j] * sin;
+                q[j] = bs[j] * cos - a[j] * sin;
                 k2[j] = b.k[j] * b.k[j];
+                k3[j] = k2[j] * b.k[j];
             }
             for sum in sums.iter_mut() {
                 for j in 0..LANES {
-                    let z = a[j] * cos[j] + bs[j] * sin[j];
-                    sum[0][j] += z;
-                    sum[1][j] += kb[j] * cos[j] - ka[j] * sin[j];
-                    sum[2][j] -= k2[j] * z;
-                    let c = cos[j] * r.cos[j] - sin[j] * r.sin[j];
-                    sin[j] = sin[j] * r.cos[j] + cos[j] * r.sin[j];
-                    cos[j] = c;
+                    sum[0][j] += p[j];
+                    sum[1][j] += b.k[j] * q[j];
+                    sum[2][j] -= k2[j] * p[j];
+                    sum[3][j] -= k3[j] * q[j];
+                    let turned = r.cos[j] * p[j] + r.sin[j] * q[j];
+                    q[j] = r.cos[j] * q[j] - r.sin[j] * p[j];
+                    p[j] = turned;
                 }
             }
         }
         let total = |s: &[f64; LANES]| (s[0] + s[1]) + (s[2] + s[3]);
         for (knot, sum) in knots.iter_mut().zip(&sums) {
-            *knot = [total(&sum[0]) - offset, total(&sum[1]), total(&sum[2])];
+            *knot = [total(&sum[0]) - offset, total(&sum[1]), total(&sum[2]), total(&sum[3])];
         }
     }
 }
 
-/// The quintic matching height, slope and curvature at both ends of an
-/// interval of length `h`, at the fraction `t` of the way.
+/// The polynomial of degree 7 matching height and three derivatives at both
+/// ends of an interval of length `h`, at the fraction `t` of the way.
 #[inline(always)]
-fn quintic(p0: &Knot, p1: &Knot, t: f64, h: f64) -> Spatial {
-    let (d0, d1) = (p0[1] * h, p1[1] * h);
-    let (s0, s1) = (p0[2] * h * h, p1[2] * h * h);
-    let dz = p1[0] - p0[0] - d0 - 0.5 * s0;
-    let dd = d1 - d0 - s0;
-    let ds = s1 - s0;
-    let c3 = 10.0 * dz - 4.0 * dd + 0.5 * ds;
-    let c4 = -15.0 * dz + 7.0 * dd - ds;
-    let c5 = 6.0 * dz - 3.0 * dd + 0.5 * ds;
-    let c2 = 0.5 * s0;
-    let z = p0[0] + t * (d0 + t * (c2 + t * (c3 + t * (c4 + t * c5))));
-    let dzdt = d0 + t * (2.0 * c2 + t * (3.0 * c3 + t * (4.0 * c4 + t * 5.0 * c5)));
+fn septic(p0: &Knot, p1: &Knot, t: f64, h: f64) -> Spatial {
+    let (h2, h3) = (h * h, h * h * h);
+    // The Taylor part from the left knot, in powers of t.
+    let (c0, c1, c2, c3) = (p0[0], p0[1] * h, 0.5 * p0[2] * h2, p0[3] * h3 / 6.0);
+    // What it leaves to match at the right knot (value, t-derivatives 1 to 3).
+    let r0 = p1[0] - (c0 + c1 + c2 + c3);
+    let r1 = p1[1] * h - (c1 + 2.0 * c2 + 3.0 * c3);
+    let r2 = p1[2] * h2 - (2.0 * c2 + 6.0 * c3);
+    let r3 = p1[3] * h3 - 6.0 * c3;
+    let c4 = 35.0 * r0 - 15.0 * r1 + 2.5 * r2 - r3 / 6.0;
+    let c5 = -84.0 * r0 + 39.0 * r1 - 7.0 * r2 + 0.5 * r3;
+    let c6 = 70.0 * r0 - 34.0 * r1 + 6.5 * r2 - 0.5 * r3;
+    let c7 = -20.0 * r0 + 10.0 * r1 - 2.0 * r2 + r3 / 6.0;
+    let z = c0 + t * (c1 + t * (c2 + t * (c3 + t * (c4 + t * (c5 + t * (c6 + t * c7))))));
+    let dzdt = c1 + t * (2.0 * c2 + t * (3.0 * c3 + t * (4.0 * c4 + t * (5.0 * c5 + t * (6.0 * c6 + t * 7.0 * c7)))));
     Spatial { z, slope: dzdt / h }
 }
 
@@ -243,15 +252,16 @@ mod tests {
             let road = road(class, 11, speed);
             let table = road.table().unwrap();
             let (dz, dv) = worst(&road, speed);
-            // Measured: class C at 60 km/h (h = 7.6 mm) 1.4e-13 m, 1.03e-9 m/s;
-            // class H at 20 km/h (h = 4.7 mm) 9.7e-13 m, 1.04e-9 m/s. The rate
-            // is held to its bound (RATE_BOUND = 1e-8 m/s, a tenth of it
-            // reached: a few lines near n_max dominate M6), the height far below its own.
+            // Measured: class C at 60 km/h (h = 15.2 mm) 2.8e-14 m, 1.2e-11 m/s;
+            // class H at 20 km/h (h = 10.8 mm) 1.1e-12 m, 6.2e-11 m/s. Within
+            // the interpolation's bounds (1e-12 m, 1e-10 m/s) but for the
+            // rounding both evaluations carry far out (k·x has an ulp of
+            // 1e-11 rad at 4 km); 10x the measured values.
             println!(
                 "class {class} at {kmh} km/h, h = {} m: {dz:e} m, {dv:e} m/s",
                 table.spacing()
             );
-            assert!(dz <= 1e-11 && dv <= RATE_BOUND, "class {class}: {dz:e} m, {dv:e} m/s");
+            assert!(dz <= 1e-11 && dv <= 1e-9, "class {class}: {dz:e} m, {dv:e} m/s");
             // The rear reads the same table L behind.
             let (x, l) = (123.456, 2.25);
             let (front, rear) = (road.both(x, true)[0], road.both(x + l, true)[1]);
