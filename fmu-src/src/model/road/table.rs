@@ -57,8 +57,9 @@ struct Rotation {
 
 #[derive(Debug, Clone)]
 pub struct Table {
-    /// Knot spacing [m].
+    /// Knot spacing [m] and its inverse.
     h: f64,
+    per_metre: f64,
     rotations: Vec<Rotation>,
     slots: RefCell<Box<[Slot]>>,
 }
@@ -111,6 +112,7 @@ impl Table {
         };
         Some(Self {
             h,
+            per_metre: 1.0 / h,
             rotations,
             slots: RefCell::new(vec![empty; SLOTS].into_boxed_slice()),
         })
@@ -131,13 +133,13 @@ impl Table {
     /// within one thread's call).
     #[inline]
     pub(super) fn at(&self, blocks: &[Block], offset: f64, s: f64) -> Option<Spatial> {
-        let u = s / self.h;
-        if !(u >= 0.0 && u < 1e18) {
+        let u = s * self.per_metre;
+        if !(0.0..1e18).contains(&u) {
             return None;
         }
-        let m = u.floor();
-        let t = u - m;
-        let m = m as u64;
+        // u ≥ 0: truncation is the floor (without a call to libm's floor).
+        let m = u as u64;
+        let t = u - m as f64;
         let (chunk, local) = (m / CHUNK as u64, (m % CHUNK as u64) as usize);
         let mut slots = self.slots.try_borrow_mut().ok()?;
         let slot = &mut slots[(chunk % SLOTS as u64) as usize];
@@ -204,15 +206,17 @@ fn septic(p0: &Knot, p1: &Knot, t: f64, h: f64) -> Spatial {
     let c5 = -84.0 * r0 + 39.0 * r1 - 7.0 * r2 + 0.5 * r3;
     let c6 = 70.0 * r0 - 34.0 * r1 + 6.5 * r2 - 0.5 * r3;
     let c7 = -20.0 * r0 + 10.0 * r1 - 2.0 * r2 + r3 / 6.0;
-    let z = c0 + t * (c1 + t * (c2 + t * (c3 + t * (c4 + t * (c5 + t * (c6 + t * c7))))));
-    let dzdt = c1 + t * (2.0 * c2 + t * (3.0 * c3 + t * (4.0 * c4 + t * (5.0 * c5 + t * (6.0 * c6 + t * 7.0 * c7)))));
+    // Estrin's scheme: shorter chains of dependent operations than Horner's.
+    let (t2, t4) = (t * t, t * t * t * t);
+    let z = (c0 + c1 * t) + t2 * (c2 + c3 * t) + t4 * ((c4 + c5 * t) + t2 * (c6 + c7 * t));
+    let dzdt =
+        (c1 + 2.0 * c2 * t) + t2 * (3.0 * c3 + 4.0 * c4 * t) + t4 * ((5.0 * c5 + 6.0 * c6 * t) + t2 * (7.0 * c7));
     Spatial { z, slope: dzdt / h }
 }
 
 #[cfg(test)]
 mod tests {
     use super::super::iso8608::{class_roughness, Iso8608, IsoParameters};
-    use super::*;
 
     fn road(class: i32, seed: u64, speed: f64) -> Iso8608 {
         let p = IsoParameters {
