@@ -251,6 +251,39 @@ fn set_real_do_step_and_get_real_never_allocate() {
     );
 }
 
+/// An ISO 8608 road fills its table's chunks while stepping, into the cache
+/// allocated at instantiation: 20 s at 60 km/h (333 m of road) without an allocation.
+#[test]
+fn an_iso_road_never_allocates_while_stepping() {
+    unsafe {
+        let c = fmi2Instantiate(
+            c"alloc".as_ptr(),
+            fmi2CoSimulation,
+            guid().as_ptr(),
+            std::ptr::null(),
+            &NO_LOGGER,
+            0,
+            0,
+        );
+        assert!(!c.is_null());
+        assert_eq!(fmi2SetupExperiment(c, 0, 0.0, 0.0, 1, 20.0), fmi2Status::OK);
+        let md = &model_description::HALF_CAR;
+        let (profile, speed) = (md.vr(Var::RoadProfile).unwrap(), md.vr(Var::Speed).unwrap());
+        assert_eq!(fmi2SetInteger(c, &profile, 1, &2), fmi2Status::OK);
+        assert_eq!(fmi2SetReal(c, &speed, 1, &(60.0 / 3.6)), fmi2Status::OK);
+        assert_eq!(fmi2EnterInitializationMode(c), fmi2Status::OK);
+        assert_eq!(fmi2ExitInitializationMode(c), fmi2Status::OK);
+        let (steps, found) = allocating_steps(c, 1e-3);
+        fmi2FreeInstance(c);
+        let first = &found[..found.len().min(5)];
+        assert!(
+            found.is_empty(),
+            "{} of {steps} steps allocated, first (step, allocations): {first:?}",
+            found.len()
+        );
+    }
+}
+
 /// An initialised Model Exchange instance (MRE 2 A) in continuous-time mode,
 /// and the time of its next event.
 unsafe fn started_model_exchange() -> (fmi2Component, Option<f64>) {
