@@ -40,6 +40,8 @@ step "criterion: ODE floor" ode_floor
 logged ode_floor cargo bench -p mrbd-bench --bench ode_floor
 step "criterion: the cost of an FMI call (CS steps and reads, ME calls, instantiate)" fmi_calls
 logged fmi_calls cargo bench -p mrbd-bench --bench fmi_calls
+step "roads: CPU, RHS and steps per simulated s by profile and speed" road_cost
+logged road_cost cargo bench -p mrbd-bench --bench road_cost
 step "1000 instances on all cores" scaling
 logged scaling cargo bench -p mrbd-bench --bench scaling
 step "allocation test" allocations

@@ -92,11 +92,12 @@ fn main() {
             black_box(road.both(black_box(0.0), [1, 0]));
             let t6 = thread_cpu();
             let n = s.rhs_evaluations.max(1);
-            let pieces = [1, 1];
             let t3 = thread_cpu();
             let mut sum = 0.0;
             for k in 0..n {
-                let [f, r] = road.both(black_box(SIMULATED * k as f64 / n as f64), pieces);
+                let t = SIMULATED * k as f64 / n as f64;
+                // Each tyre on its piece, as the simulation has them (the rear on the flat until L/v).
+                let [f, r] = road.both(black_box(t), road.pieces_at(t));
                 sum += f.z + r.v;
             }
             black_box(sum);

@@ -12,6 +12,10 @@ Side by side, as medians of REPEATS runs of CPU time of the running thread:
 - the case now (runner "compiled": mrbd.stepper), instance, start values, metrics
   and the row included. Target: at most TARGET_VS_FMU x the FMU's CPU.
 
+The same for one case of validation/studies/iso_road_monte_carlo.toml (10 s at 60 km/h on an
+ISO 8608 class C road, MRE 2 A; compiled runner only), with the cases per second of both
+studies' cases run serially (1 / the case's CPU). Target: the same TARGET_VS_FMU.
+
 Then the whole study (384 cases) on a LocalCluster of 1 and of 2 single-threaded
 workers: cases per second from first submission to last result; target: 2
 workers at least TARGET_SCALING x one worker's rate. Wall-clock rates need the
@@ -34,13 +38,14 @@ TARGET_VS_FMU = 1.5
 TARGET_SCALING = 1.8
 REPEATS = {"compiled": 9, "fmpy": 3}
 CASE = {"speed_kmh": 20, "road.wavelength": 2.0, "mount": "mre", "current": 2.0}
+ISO_CASE = {"road.iso.class": "C", "road.iso.seed": 1, "mount": "mre", "current": 2.0}
 
 
-def study_file() -> Path:
-    return paths.require_checkout("the case-cost benchmark") / "validation" / "studies" / "isolation_map.toml"
+def study_file(name="isolation_map.toml") -> Path:
+    return paths.require_checkout("the case-cost benchmark") / "validation" / "studies" / name
 
 
-def case_costs(fmu, study):
+def case_costs(fmu, study, chosen=CASE, repeats=REPEATS):
     """{runner: {"case_cpu_s": median, "fmu_cpu_s": median or None, "runs": n}}, and the
     metrics of both runners (they must agree)."""
     import fmpy
@@ -48,16 +53,14 @@ def case_costs(fmu, study):
     from mrbd.sweep.worker import simulate_case
 
     md = fmpy.read_model_description(str(fmu))
-    case = next(c for c in study.cases(md) if all(c.params.get(k) == v for k, v in CASE.items()))
+    case = next(c for c in study.cases(md) if all(c.params.get(k) == v for k, v in chosen.items()))
     settings = study.settings()
     out, metrics = {}, {}
     with tempfile.TemporaryDirectory(prefix="mrbd_case_cost_") as tmp:
         unzipdir = fmpy.extract(str(fmu), unzipdir=tmp)
-        for runner, repeats in REPEATS.items():
+        for runner, n in repeats.items():
             simulate_case(unzipdir, md, case.to_dict(), settings, runner=runner)  # warm-up
-            rows = [
-                simulate_case(unzipdir, md, case.to_dict(), settings, runner=runner) for _ in range(repeats)
-            ]
+            rows = [simulate_case(unzipdir, md, case.to_dict(), settings, runner=runner) for _ in range(n)]
             bad = [r["error"] for r in rows if r["status"] != "ok"]
             if bad:
                 raise RuntimeError(f"the {runner} runner failed: {bad[0]}")
@@ -65,7 +68,7 @@ def case_costs(fmu, study):
             out[runner] = {
                 "case_cpu_s": statistics.median(r["run_cpu_s"] for r in rows),
                 "fmu_cpu_s": statistics.median(fmu_cpu) if fmu_cpu else None,
-                "runs": repeats,
+                "runs": n,
             }
             metrics[runner] = {m: rows[0][m] for m in settings["metrics"]}
     return case, out, metrics
@@ -122,7 +125,21 @@ def main(argv=None):
         f"(target <= {TARGET_VS_FMU}x)",
         flush=True,
     )
+    iso_study = study_mod.load(study_file("iso_road_monte_carlo.toml"))
+    iso_case, iso_costs, _ = case_costs(args.fmu, iso_study, ISO_CASE, {"compiled": REPEATS["compiled"]})
+    iso = iso_costs["compiled"]
+    iso["case"] = iso_case.params
+    iso["compiled_over_fmu"] = iso["case_cpu_s"] / iso["fmu_cpu_s"]
+    iso["cases_per_s"] = 1.0 / iso["case_cpu_s"]
+    print(
+        f"{iso_study.name} case ({iso_case.params}): FMU {iso['fmu_cpu_s'] * 1e3:.2f} ms CPU, case "
+        f"{iso['case_cpu_s'] * 1e3:.2f} ms = {iso['compiled_over_fmu']:.2f}x the FMU, "
+        f"{iso['cases_per_s']:.1f} cases/s serially (the sine study's: "
+        f"{1.0 / costs['compiled']['case_cpu_s']:.1f})",
+        flush=True,
+    )
     result = {
+        "iso_case": iso,
         "case": case.params,
         "settings": {k: v for k, v in study.settings().items()},
         "costs": costs,

@@ -351,6 +351,35 @@ def case_cost_part(t, cc):
         )
 
 
+def road_part(t, road, cc):
+    """(r): each road's cost (benchmarks/benches/road_cost.rs) and the ISO study's case."""
+    target = road["target_vs_sine"]
+    for r in road["runs"]:
+        iso_c = r["road"] == "ISO C"
+        t.add(
+            "(r)",
+            f"{r['road']} {r['speed_kmh']:g} km/h, 20 s in one call: CPU",
+            ms(r["cpu_s"]),
+            f"{times(r['vs_sine'])} sine; {r['rhs_per_s']:.0f} RHS/s, {r['steps_per_s']:.0f} steps/s, "
+            f"{r['ns_per_rhs']:.0f} ns/RHS (road alone {r['road_ns_per_evaluation']:.0f}); "
+            f"instantiation {r['new_us']:.1f} µs",
+            f"≤ {target:g}× sine" if iso_c else "",
+            r["vs_sine"] <= target if iso_c else None,
+        )
+    iso = (cc or {}).get("iso_case")
+    if iso:
+        r = iso["compiled_over_fmu"]
+        t.add(
+            "(r)",
+            "iso_road_monte_carlo case (10 s, ISO C 60 km/h, MRE 2 A): cases per s serially",
+            f"{iso['cases_per_s']:.1f}",
+            f"case {ms(iso['case_cpu_s'])} = {times(r)} FMU's {ms(iso['fmu_cpu_s'])}; isolation_map's "
+            f"{1.0 / cc['costs']['compiled']['case_cpu_s']:.1f}",
+            f"≤ {CASE_VS_FMU_MAX:g}× FMU",
+            r <= CASE_VS_FMU_MAX,
+        )
+
+
 def rhs_ratio(r):
     return "" if r is None else times(r) + " RHS"
 
@@ -492,6 +521,8 @@ def main():
     if case_cost:
         case_cost_part(t, case_cost)
     fmi_calls_part(t, crit, c_abi["reference_configuration"], me_share)
+    if load(out / "road.json"):
+        road_part(t, load(out / "road.json"), case_cost)
 
     start_load = (
         (out / "loadavg_start").read_text().split()[:3] if (out / "loadavg_start").exists() else ["?"]
