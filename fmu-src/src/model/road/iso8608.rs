@@ -65,7 +65,8 @@ pub(super) struct Block {
 impl Block {
     /// a_i of lane `j` [m].
     pub(super) fn amplitude(&self, j: usize) -> f64 {
-        self.front[0][j].hypot(self.front[1][j])
+        // √(a² cos² φ + a² sin² φ) by IEEE arithmetic (sqrt is exact-rounded; hypot is libm's).
+        (self.front[0][j] * self.front[0][j] + self.front[1][j] * self.front[1][j]).sqrt()
     }
 }
 

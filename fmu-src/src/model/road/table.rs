@@ -33,7 +33,7 @@ pub const CHUNK: usize = 64;
 /// Chunks kept: enough for both tyres 2.25 m apart with knots every few mm.
 pub const SLOTS: usize = 16;
 /// Beyond this many knots per simulated second the table would cost more
-/// than it saves (a knot costs about a fifth of a direct evaluation, and the
+/// than it saves (a knot costs about a tenth of a direct evaluation, and the
 /// integrator evaluates the road 4000–6000 times a simulated second on the
 /// classes' roads): the road is then evaluated directly.
 pub const MAX_KNOTS_PER_SECOND: f64 = 50_000.0;
@@ -76,16 +76,24 @@ impl PartialEq for Table {
 pub(super) fn eighth_derivative_bound(blocks: &[Block]) -> f64 {
     blocks
         .iter()
-        .flat_map(|b| (0..LANES).map(|j| b.amplitude(j) * b.k[j].powi(8)))
+        .flat_map(|b| {
+            (0..LANES).map(|j| {
+                let k2 = b.k[j] * b.k[j];
+                b.amplitude(j) * (k2 * k2) * (k2 * k2)
+            })
+        })
         .sum()
 }
 
 /// The knot spacing [m] that keeps the table within its bounds at `speed`
-/// [m/s] for a road whose eighth derivative is at most `m8`.
+/// [m/s] for a road whose eighth derivative is at most `m8`, rounded down
+/// to a multiple of 2⁻²⁰ m (about a micrometre): the knots stay at the same places on every
+/// platform even where the last bit of libm's powf differs.
 pub fn spacing(m8: f64, speed: f64) -> f64 {
     let height = (10_321_920.0 * HEIGHT_BOUND / m8).powf(1.0 / 8.0);
     let slope = (322_560.0 * RATE_BOUND / (speed * m8)).powf(1.0 / 7.0);
-    height.min(slope)
+    const QUANTUM: f64 = 1.0 / 1_048_576.0;
+    (height.min(slope) / QUANTUM).floor() * QUANTUM
 }
 
 impl Table {
