@@ -30,7 +30,10 @@ pub const HEIGHT_BOUND: f64 = 1e-12;
 pub const RATE_BOUND: f64 = 1e-10;
 /// Intervals per chunk (a chunk holds CHUNK + 1 knots).
 pub const CHUNK: usize = 64;
-/// Chunks kept: enough for both tyres 2.25 m apart with knots every few mm.
+/// Chunks kept (direct-mapped by chunk index): 16 chunks of 64 knot
+/// intervals span 9–22 m of the classes' roads, so the rear tyre 2.25 m
+/// behind finds the chunks the front filled (were the wheelbase a multiple
+/// of 16 chunks, the tyres would refill each other's slots: slower, the same values).
 pub const SLOTS: usize = 16;
 /// Beyond this many knots per simulated second the table would cost more
 /// than it saves (a knot costs about a tenth of a direct evaluation, and the
