@@ -42,6 +42,8 @@ step "criterion: the cost of an FMI call (CS steps and reads, ME calls, instanti
 logged fmi_calls cargo bench -p mrbd-bench --bench fmi_calls
 step "criterion: FMI 3.0's hot calls beside their FMI 2.0 twins" two_standards
 logged two_standards cargo bench -p mrbd-bench --bench two_standards
+step "roads: CPU, RHS and steps per simulated s by profile and speed" road_cost
+logged road_cost cargo bench -p mrbd-bench --bench road_cost
 step "1000 instances on all cores" scaling
 logged scaling cargo bench -p mrbd-bench --bench scaling
 step "allocation test" allocations
