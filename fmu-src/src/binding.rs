@@ -11,6 +11,7 @@ use crate::model::linear::LinearModel;
 use crate::model::parameters::RoadProfile;
 use crate::model::road::bump::BumpShape;
 use crate::model::segment::Depth;
+use crate::model::tyre::TyreContact;
 use crate::model::{HalfCar, ModelParameters, Mount, Outputs, ParameterSet};
 use model_description::{ModelInterface, Var};
 
@@ -32,7 +33,7 @@ macro_rules! enumerated {
         }
     )*};
 }
-enumerated!(ParameterSet, ControlMode, RoadProfile, BumpShape);
+enumerated!(ParameterSet, ControlMode, RoadProfile, BumpShape, TyreContact);
 
 impl Enumerated for Mount {
     fn from_value(value: i32) -> Option<Self> {
@@ -100,10 +101,11 @@ macro_rules! input_of {
     (input($i:ident) $($rest:tt)*) => { Some(Input::$i) };
     ($kind:ident $args:tt $($rest:tt)*) => { input_of!($($rest)*) };
 }
-macro_rules! mode_entry {
-    ($m:ident;) => { None };
-    ($m:ident; mode($row:literal, $i:literal) $($rest:tt)*) => { Some($m[$row][$i]) };
-    ($m:ident; $kind:ident $args:tt $($rest:tt)*) => { mode_entry!($m; $($rest)*) };
+macro_rules! calculation_of {
+    () => { None };
+    (mode($row:literal, $i:literal) $($rest:tt)*) => { Some(Calculation::Mode($row, $i)) };
+    (derived($f:ident) $($rest:tt)*) => { Some(Calculation::Derived($f)) };
+    ($kind:ident $args:tt $($rest:tt)*) => { calculation_of!($($rest)*) };
 }
 
 /// Writes the accessors from the declarations (the rows are the table's concern).
@@ -166,10 +168,10 @@ macro_rules! declare_bindings {
             }
         }
 
-        /// The calculated parameter behind `var`, if it is one.
-        pub fn calculated(modes: &ModeTable, var: Var) -> Option<f64> {
+        /// How the calculated parameter behind `var` is calculated, if it is one.
+        pub fn calculation(var: Var) -> Option<Calculation> {
             match var {
-                $( Var::$var => mode_entry!(modes; $($bind $bind_args)*), )*
+                $( Var::$var => calculation_of!($($bind $bind_args)*), )*
             }
         }
     };
@@ -180,6 +182,23 @@ model_description::with_declared_variables!(declare_bindings);
 #[inline]
 pub fn output(o: &Outputs, var: Var) -> Option<f64> {
     output_reader(var).map(|read| read(o))
+}
+
+/// Where a calculated parameter comes from.
+#[derive(Debug, Clone, Copy)]
+pub enum Calculation {
+    /// Entry (row, index) of the linear-analysis [`ModeTable`].
+    Mode(usize, usize),
+    /// A function of the parameters.
+    Derived(fn(&ModelParameters) -> f64),
+}
+
+fn front_static_load(p: &ModelParameters) -> f64 {
+    p.static_tyre_loads()[0]
+}
+
+fn rear_static_load(p: &ModelParameters) -> f64 {
+    p.static_tyre_loads()[1]
 }
 
 /// Frequencies [Hz] and damping ratios of up to six modes, zero-padded
@@ -245,13 +264,12 @@ mod tests {
     fn every_variable_is_wired_to_exactly_one_field_of_its_type() {
         let mut p = ModelParameters::default();
         let o = Outputs::default();
-        let modes = [[0.0; 6]; 2];
         for model in MODELS {
             for v in model.variables {
                 let real = real_parameter(&mut p, v.var).is_some();
                 let int = integer_parameter(&p, v.var).is_some();
                 let out = output(&o, v.var).is_some();
-                let calc = calculated(&modes, v.var).is_some();
+                let calc = calculation(v.var).is_some();
                 let inp = input(v.var).is_some();
                 let expected = match (v.causality, v.var_type) {
                     (Causality::Parameter, VarType::Real) => [true, false, false, false],

@@ -18,7 +18,8 @@
 //!   `rate(field[i])` (with the rates), `state(field[i], SLOT)` (a continuous
 //!   state, read from slot `SLOT` of the state vector) for a field of `Outputs`;
 //!   `input(Input)` for a model input; `mode(row, index)` for a linear-analysis
-//!   result. A quantity can have several (the chassis motion is a state of the
+//!   result; `derived(function)` for a parameter calculated from the others by
+//!   `function` of fmu-src/src/binding.rs. A quantity can have several (the chassis motion is a state of the
 //!   half-car and an input of the pack).
 //! - `= param(...)...`: the row: name, description, unit, start, bounds,
 //!   dependencies and the state it is the derivative of (src/variables.rs has the
@@ -546,6 +547,59 @@ macro_rules! with_declared_variables {
                     "Time derivative of road.rear.height: the road velocity in the rear tyre's damping force",
                 )
                     .depending_on(&[Var::RoadRearV]);
+            // Placeholders for the value references another branch declares (HalfCar 118-123),
+            // so that this branch's table has no gap: remove at merge.
+            var Reserved118 [HalfCar 118] output(road[0])
+                = local("reserved.vr118", "m", "Placeholder for a value reference another branch declares")
+                    .depending_on(&[Var::RoadFrontZ]);
+            var Reserved119 [HalfCar 119] output(road[0])
+                = local("reserved.vr119", "m", "Placeholder for a value reference another branch declares")
+                    .depending_on(&[Var::RoadFrontZ]);
+            var Reserved120 [HalfCar 120] output(road[0])
+                = local("reserved.vr120", "m", "Placeholder for a value reference another branch declares")
+                    .depending_on(&[Var::RoadFrontZ]);
+            var Reserved121 [HalfCar 121] output(road[0])
+                = local("reserved.vr121", "m", "Placeholder for a value reference another branch declares")
+                    .depending_on(&[Var::RoadFrontZ]);
+            var Reserved122 [HalfCar 122] output(road[0])
+                = local("reserved.vr122", "m", "Placeholder for a value reference another branch declares")
+                    .depending_on(&[Var::RoadFrontZ]);
+            var Reserved123 [HalfCar 123] output(road[0])
+                = local("reserved.vr123", "m", "Placeholder for a value reference another branch declares")
+                    .depending_on(&[Var::RoadFrontZ]);
+            var TyreContact [HalfCar 124, Body 47] choice(tyre_contact)
+                = choice(
+                    "tyre.contact",
+                    &TYRE_CONTACT_TYPE,
+                    1,
+                    "Tyre-road contact: linear (the paper's, never leaves the road) or unilateral (only pushes; the wheel can hop)",
+                );
+            var TyreFrontStaticLoad [HalfCar 125, Body 48] derived(front_static_load)
+                = derived(
+                    "tyre.front.staticLoad",
+                    "N",
+                    "Static load on the front tyre from the masses and lever arms (standard gravity); the tyre leaves the road where the dynamic force falls below minus this",
+                );
+            var TyreRearStaticLoad [HalfCar 126, Body 49] derived(rear_static_load)
+                = derived(
+                    "tyre.rear.staticLoad",
+                    "N",
+                    "Static load on the rear tyre from the masses and lever arms (standard gravity); the tyre leaves the road where the dynamic force falls below minus this",
+                );
+            var TyreFrontContact [HalfCar 127, Body 50] output(contact_indicator[0])
+                = local(
+                    "tyre.front.contactIndicator",
+                    "N",
+                    "tyre.front.staticLoad + k_t1 (z_r1 - z_u1) + c_t1 (dz_r1 - dz_u1), the unfloored total force: negative while a unilateral tyre is off the road (event indicator)",
+                )
+                    .depending_on(FRONT_TYRE);
+            var TyreRearContact [HalfCar 128, Body 51] output(contact_indicator[1])
+                = local(
+                    "tyre.rear.contactIndicator",
+                    "N",
+                    "tyre.rear.staticLoad + k_t2 (z_r2 - z_u2) + c_t2 (dz_r2 - dz_u2), the unfloored total force: negative while a unilateral tyre is off the road (event indicator)",
+                )
+                    .depending_on(REAR_TYRE);
             var PackForce [Pack 26] output(pack[0]) input(PackForce)
                 = output(
                     "pack.force",

@@ -87,6 +87,21 @@ impl ModelInterface {
         self.knowns(row).filter(|v| v.causality == Causality::Input)
     }
 
+    /// The event indicators in the order of fmi2GetEventIndicators (FMI 3.0
+    /// `<EventIndicator>`): each tyre's contact indicator, where the FMU has tyres.
+    /// They exist whatever `tyre.contact` says, since their number is fixed by
+    /// the model description (docs/model.md, "Tyres").
+    pub fn event_indicators(&self) -> impl Iterator<Item = &'static Variable> + '_ {
+        self.variables
+            .iter()
+            .filter(|v| matches!(v.var, Var::TyreFrontContact | Var::TyreRearContact))
+    }
+
+    /// How many event indicators there are (numberOfEventIndicators).
+    pub fn event_indicator_count(&self) -> usize {
+        self.event_indicators().count()
+    }
+
     /// Whether `row` is an unknown of initialisation (`<InitialUnknowns>`,
     /// FMI 3.0 `<InitialUnknown>`): every output, calculated parameter, state
     /// and derivative, all of them initial="calculated".

@@ -175,6 +175,23 @@ pub const BUMP_SHAPE_TYPE: Enumeration = Enumeration {
     ],
 };
 
+pub const TYRE_CONTACT_TYPE: Enumeration = Enumeration {
+    name: "TyreContact",
+    description: "How the tyres touch the road (documentation/model.html)",
+    items: &[
+        (
+            "linear",
+            1,
+            "The paper's: the tyre force k_t (z_r - z_u) + c_t (dz_r - dz_u) at any sign, so the tyre never leaves the road",
+        ),
+        (
+            "unilateral",
+            2,
+            "The tyre only pushes: total force max(0, static load + dynamic force); the wheel can leave the road",
+        ),
+    ],
+};
+
 pub const ENUMERATIONS: &[&Enumeration] = &[
     &MOUNT_TYPE,
     &PARAMETER_SET_TYPE,
@@ -183,6 +200,7 @@ pub const ENUMERATIONS: &[&Enumeration] = &[
     &ROAD_PROFILE_TYPE,
     &ISO_CLASS_TYPE,
     &BUMP_SHAPE_TYPE,
+    &TYRE_CONTACT_TYPE,
 ];
 
 impl Var {
@@ -432,6 +450,16 @@ const fn mode(name: &'static str, unit: &'static str, description: &'static str)
     }
 }
 
+/// A parameter the model calculates from the fixed parameters (the static tyre loads).
+const fn derived(name: &'static str, unit: &'static str, description: &'static str) -> Variable {
+    Variable {
+        variability: Variability::Fixed,
+        initial: Some(Initial::Calculated),
+        unit: Some(unit),
+        ..row(name, VarType::Real, Causality::CalculatedParameter, description)
+    }
+}
+
 /// A continuous Real input (start 0: the system at rest).
 const fn input(
     name: &'static str,
@@ -576,6 +604,9 @@ const FRONT_WHEEL_ACCELERATION: &[Var] = &[
     Var::RoadFrontZ,
     Var::RoadFrontV,
 ];
+/// A tyre's contact indicator: its wheel and the road under it.
+const FRONT_TYRE: &[Var] = &[Var::WheelFrontZ, Var::WheelFrontV, Var::RoadFrontZ, Var::RoadFrontV];
+const REAR_TYRE: &[Var] = &[Var::WheelRearZ, Var::WheelRearV, Var::RoadRearZ, Var::RoadRearV];
 const REAR_WHEEL_ACCELERATION: &[Var] = &[
     Var::WheelRearZ,
     Var::WheelRearV,

@@ -485,7 +485,7 @@ fn model_description(model: &ModelInterface, guid: String, generation_date_and_t
         generation_tool: generation_tool(),
         generation_date_and_time: generation_date_and_time.to_string(),
         variable_naming_convention: "structured",
-        number_of_event_indicators: 0,
+        number_of_event_indicators: model.event_indicator_count() as u32,
         model_exchange: ModelExchange {
             model_identifier: model.identifier,
             needs_execution_tool: c.needs_execution_tool,

@@ -1,7 +1,7 @@
 //! The host's state-sized arrays of Model Exchange (states, derivatives,
-//! nominals), for either standard: the count is checked against the number
-//! of continuous states before a slice is formed, so a slice longer than
-//! the host's array never exists.
+//! nominals, and the event indicators), for either standard: the count is
+//! checked against the number of continuous states (of event indicators)
+//! before a slice is formed, so a slice longer than the host's array never exists.
 
 use super::ptr;
 use crate::instance::{Failure, Instance, Outcome};
@@ -38,4 +38,15 @@ pub unsafe fn filled(
     inst.check_state_count(n, what)?;
     let values = unsafe { ptr::slice_mut(p, n, what) }.map_err(Failure::from)?;
     f(inst, values)
+}
+
+/// Lets the instance fill the `n` event indicators at `p`.
+///
+/// # Safety
+/// `p` must be NULL or writable for `n` values.
+#[inline(always)]
+pub unsafe fn event_indicators(inst: &mut Instance, p: *mut f64, n: usize, what: &'static str) -> Outcome {
+    inst.check_event_indicators(n)?;
+    let values = unsafe { ptr::slice_mut(p, n, what) }.map_err(Failure::from)?;
+    inst.get_event_indicators(values)
 }

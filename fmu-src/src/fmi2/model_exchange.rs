@@ -94,10 +94,14 @@ pub unsafe extern "C" fn fmi2GetDerivatives(c: fmi2Component, derivatives: *mut 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetEventIndicators(
     c: fmi2Component,
-    _event_indicators: *mut fmi2Real,
+    event_indicators: *mut fmi2Real,
     ni: usize,
 ) -> fmi2Status {
-    unsafe { call(c, Function::GetEventIndicators, |inst| inst.check_event_indicators(ni)) }
+    unsafe {
+        call(c, Function::GetEventIndicators, |inst| {
+            state_vectors::event_indicators(inst, event_indicators, ni, "eventIndicators")
+        })
+    }
 }
 
 #[no_mangle]

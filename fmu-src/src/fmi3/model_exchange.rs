@@ -132,12 +132,12 @@ pub unsafe extern "C" fn fmi3GetContinuousStateDerivatives(
 #[no_mangle]
 pub unsafe extern "C" fn fmi3GetEventIndicators(
     instance: fmi3Instance,
-    _indicators: *mut fmi3Float64,
+    indicators: *mut fmi3Float64,
     ni: usize,
 ) -> fmi3Status {
     unsafe {
         call(instance, Function::GetEventIndicators, |inst| {
-            inst.check_event_indicators(ni)
+            state_vectors::event_indicators(inst, indicators, ni, "eventIndicators")
         })
     }
 }
@@ -168,12 +168,12 @@ pub unsafe extern "C" fn fmi3GetNominalsOfContinuousStates(
     }
 }
 
-/// No event indicators: the only event is a time event.
+/// One event indicator per tyre (none for MRBDPack).
 #[no_mangle]
 pub unsafe extern "C" fn fmi3GetNumberOfEventIndicators(instance: fmi3Instance, n: *mut usize) -> fmi3Status {
     unsafe {
-        call(instance, Function::GetNumberOfEventIndicators, |_| {
-            ptr::write(n, 0).map_err(Failure::from)
+        call(instance, Function::GetNumberOfEventIndicators, |inst| {
+            ptr::write(n, inst.event_indicator_count()).map_err(Failure::from)
         })
     }
 }

@@ -193,13 +193,36 @@ impl Instance {
         Ok(())
     }
 
-    /// The model has no event indicators (numberOfEventIndicators = 0).
+    /// How many event indicators the model has (numberOfEventIndicators): one per
+    /// tyre, where it has tyres.
+    pub fn event_indicator_count(&self) -> usize {
+        self.model.event_indicator_count()
+    }
+
+    /// `n` (the size of the host's array) is the number of event indicators.
     pub fn check_event_indicators(&self, n: usize) -> Outcome {
-        if n != 0 {
+        let count = self.event_indicator_count();
+        if n != count {
             return error(format!(
-                "{} has no event indicators, but {n} were asked for",
+                "{} has {count} event indicators, but {n} were asked for",
                 self.model.identifier
             ));
+        }
+        Ok(())
+    }
+
+    /// The event indicators now (the tyres' contact indicators, front then rear; at rest
+    /// before initialisation has ended). `z` has event_indicator_count() elements.
+    pub fn get_event_indicators(&self, z: &mut [f64]) -> Outcome {
+        if z.is_empty() {
+            return Ok(());
+        }
+        let g = match &self.simulation {
+            Some(sim) => sim.contact_indicators(),
+            None => self.fresh_simulation()?.contact_indicators(),
+        };
+        for (out, value) in z.iter_mut().zip(g) {
+            *out = value;
         }
         Ok(())
     }

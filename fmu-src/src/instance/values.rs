@@ -281,12 +281,15 @@ impl Instance {
         Ok(self.fresh_simulation()?.state_output(i))
     }
 
-    /// A calculated parameter (a linear mode's frequency or damping), out
-    /// of line: the mode table is large and rarely read.
+    /// A calculated parameter (a linear mode's frequency or damping, or a
+    /// static tyre load), out of line: the mode table is large and rarely read.
     #[inline(never)]
     fn calculated(&mut self, var: Var) -> Outcome<f64> {
-        let modes = self.modes()?;
-        binding::calculated(&modes, var).ok_or_else(|| unwired(var))
+        match binding::calculation(var) {
+            Some(binding::Calculation::Mode(row, i)) => Ok(self.modes()?[row][i]),
+            Some(binding::Calculation::Derived(f)) => Ok(f(&self.parameters)),
+            None => Err(unwired(var)),
+        }
     }
 
     pub fn get_integer(&mut self, refs: &[u32], values: &mut [i32]) -> Outcome {

@@ -9,6 +9,7 @@ use super::control::{self, ControlLaw, ControlMode, ControllerGains, CurrentRule
 use super::dual::Real;
 use super::mre::MreCoefficients;
 use super::road::{Road, RoadPoint};
+use super::tyre::TyreContact;
 use super::vehicle::VehicleParameters;
 
 /// State vector: positions, velocities, the dissipated mount energy, and
@@ -86,10 +87,14 @@ impl<T: Real> Drive<T> {
 /// Index 0 is front, 1 is rear.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Elements<T = f64> {
-    /// Road minus wheel [m] and its rate [m/s]; force on the wheel [N].
+    /// Road minus wheel [m] and its rate [m/s]; dynamic force on the wheel [N]
+    /// (floored at minus the static load when the contact is unilateral).
     pub tyre_deflection: [T; 2],
     pub tyre_rate: [T; 2],
     pub tyre_force: [T; 2],
+    /// Static load plus the linear (unfloored) dynamic force [N]: negative where a
+    /// unilateral tyre is off the road; the event indicators of Model Exchange.
+    pub contact_indicator: [T; 2],
     /// Wheel minus chassis attachment [m]; force on the chassis [N].
     pub suspension_deflection: [T; 2],
     pub suspension_rate: [T; 2],
@@ -140,6 +145,9 @@ pub struct HalfCar {
     /// motion at x_b. Co-Simulation derives the bolted battery's motion from
     /// the chassis instead and leaves these slots at rest.
     pub bolted_battery_states: bool,
+    /// How the tyres touch the road, and their static loads [N] (front, rear).
+    pub contact: TyreContact,
+    pub static_load: [f64; 2],
 }
 
 impl HalfCar {
@@ -215,7 +223,9 @@ impl HalfCar {
         for i in 0..2 {
             e.tyre_deflection[i] = roads[i].z - y[wheels[i]];
             e.tyre_rate[i] = roads[i].v - v(wheels[i]);
-            e.tyre_force[i] = e.tyre_deflection[i] * k_t[i] + e.tyre_rate[i] * c_t[i];
+            let linear = e.tyre_deflection[i] * k_t[i] + e.tyre_rate[i] * c_t[i];
+            e.contact_indicator[i] = linear + self.static_load[i];
+            e.tyre_force[i] = self.contact.dynamic_force(linear, self.static_load[i]);
         }
 
         // Chassis attachments of the suspensions: front at +l_f, rear at −l_r.
@@ -239,6 +249,20 @@ impl HalfCar {
             }
         }
         e
+    }
+
+    /// Each tyre's contact indicator [N]: static load plus the linear (unfloored) dynamic
+    /// force, as in the elements; it crosses zero where a unilateral tyre leaves the road or
+    /// touches it again.
+    pub fn contact_indicators(&self, y: &State, road: &RoadInput) -> [f64; 2] {
+        let p = &self.vehicle;
+        let (k_t, c_t) = ([p.k_t1, p.k_t2], [p.c_t1, p.c_t2]);
+        let roads = [road.front, road.rear];
+        let wheels = [Z_U1, Z_U2];
+        std::array::from_fn(|i| {
+            let linear = (roads[i].z - y[wheels[i]]) * k_t[i] + (roads[i].v - y[wheels[i] + N_DOF]) * c_t[i];
+            linear + self.static_load[i]
+        })
     }
 
     /// Accelerations from the equations of motion, driven by the road only.

@@ -7,8 +7,14 @@
 //! each tyre at each end of a bump. Each is reported as a time event; until
 //! the host has handled it, the tyre stays on the piece before it up to and
 //! including that instant, so a solver that stops there integrates a smooth
-//! system on each side. The front tyre's entry is the start time itself. There are no state events (numberOfEventIndicators = 0): the
-//! rho_hat floor and the clamp of external commands are continuous.
+//! system on each side. The front tyre's entry is the start time itself.
+//!
+//! State events: each tyre's contact indicator (static load plus the linear dynamic force,
+//! Simulation::contact_indicators) is an event indicator. With `tyre.contact` = unilateral
+//! the tyre force has a kink where it crosses zero, and the host's solver stops there; the
+//! force itself is continuous, so event mode changes nothing. With linear the crossing is
+//! only a lift-off the model ignores. The rho_hat floor and the clamp of external commands
+//! are continuous.
 
 use super::half_car::State;
 use super::simulation::Simulation;

@@ -14,6 +14,8 @@ pub struct Outputs<T = f64> {
     pub road: [T; 2],
     /// Its time derivative [m/s], the road velocity in the tyre forces.
     pub road_rate: [T; 2],
+    /// Each tyre's static load plus its unfloored dynamic force [N] (the event indicators).
+    pub contact_indicator: [T; 2],
     pub mount_deflection: [T; 2],
     pub mount_deflection_rate: [T; 2],
     /// Force on the battery, upward [N] (bolt reactions when bolted).
@@ -46,6 +48,7 @@ impl<T: Copy> Outputs<T> {
             wheel: each(self.wheel, o.wheel, &f),
             road: each(self.road, o.road, &f),
             road_rate: each(self.road_rate, o.road_rate, &f),
+            contact_indicator: each(self.contact_indicator, o.contact_indicator, &f),
             mount_deflection: each(self.mount_deflection, o.mount_deflection, &f),
             mount_deflection_rate: each(self.mount_deflection_rate, o.mount_deflection_rate, &f),
             mount_force: each(self.mount_force, o.mount_force, &f),
@@ -125,6 +128,7 @@ flat_layout!(
     wheel,
     road,
     road_rate,
+    contact_indicator,
     mount_deflection,
     mount_deflection_rate,
     mount_force,

@@ -11,6 +11,7 @@ use super::road::bump::{Bump, BumpShape};
 use super::road::iso8608::{self, Iso8608, IsoParameters};
 use super::road::sine::Sine;
 use super::road::{Profile, Road};
+use super::tyre::TyreContact;
 use super::vehicle::VehicleParameters;
 
 /// Which profile the internal road has (docs/road.md).
@@ -79,6 +80,8 @@ pub struct ModelParameters {
     pub gains: ControllerGains,
     /// Which FMU: the whole half-car, the body or the pack.
     pub subsystem: Subsystem,
+    /// Whether the tyres can leave the road.
+    pub tyre_contact: TyreContact,
 }
 
 impl ModelParameters {
@@ -111,6 +114,7 @@ impl ModelParameters {
             control: ControlMode::Passive,
             gains: ControllerGains::default(),
             subsystem: Subsystem::Full,
+            tyre_contact: TyreContact::Linear,
         }
     }
 
@@ -265,6 +269,15 @@ impl ModelParameters {
             gains: self.gains,
             rule: CurrentRule::new(self.parameter_set),
             bolted_battery_states: false,
+            contact: self.tyre_contact,
+            static_load: self.static_tyre_loads(),
         }
+    }
+
+    /// The static loads [N] on the front and rear tyre (docs/model.md, "Static loads").
+    /// HalfCarBody has no battery parameters: the pack's at their defaults, which is
+    /// what MRBDPack carries unless told otherwise.
+    pub fn static_tyre_loads(&self) -> [f64; 2] {
+        self.vehicle.static_tyre_loads(self.mount == Mount::Bolted)
     }
 }

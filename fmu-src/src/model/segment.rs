@@ -116,6 +116,7 @@ impl Segment<'_> {
         out.wheel = [y[Z_U1], y[Z_U2], y[Z_U1 + n], y[Z_U2 + n], a[Z_U1], a[Z_U2]];
         out.road = [drive.road.front.z, drive.road.rear.z];
         out.road_rate = [drive.road.front.v, drive.road.rear.v];
+        out.contact_indicator = r.elements.contact_indicator;
         out.mount_deflection = r.elements.mount_deflection;
         out.mount_deflection_rate = r.elements.mount_rate;
         out.mount_force = r.battery_force;

@@ -11,6 +11,7 @@ use super::outputs::Outputs;
 use super::parameters::ModelParameters;
 use super::road::{Pieces, RoadEvent, MAX_EVENTS};
 use super::segment::Segment;
+use super::tyre::TyreContact;
 use crate::error::Error;
 
 /// Who moves time and state: the FMU's own integrator, or the host's solver.
@@ -335,6 +336,9 @@ impl Simulation {
             self.horizon.max(t_end)
         };
         let mut steps = 0u64;
+        // Where a unilateral tyre's contact changed inside the last step: the step is taken
+        // again up to there, so that no step straddles the kink of the tyre force.
+        let mut contact_limit: Option<f64> = None;
         // The integrator's time and state move in place: most calls of a
         // 1 ms communication grid take no step at all (advance resets them on error).
         while self.t_solver < t_end {
@@ -345,6 +349,7 @@ impl Simulation {
             }
             let kink = (0..self.n_events).map(|i| self.event_time(i)).find(|&te| t < te);
             let limit = kink.map_or(horizon, |te| te.min(horizon));
+            let limit = contact_limit.take().map_or(limit, |root| root.min(limit));
             // Field by field: self.segment() would borrow the solver as well.
             let segment = Segment {
                 car: &self.car,
@@ -353,8 +358,25 @@ impl Simulation {
                 inputs: self.uses_inputs.then_some(&self.inputs),
                 external_road: self.external_road,
             };
+            let (t0, y0) = (self.t_solver, self.y_solver);
             self.solver
                 .step(&segment, &mut self.t_solver, &mut self.y_solver, limit, &self.tolerance)?;
+            if self.car.contact == TyreContact::Unilateral {
+                let step = Step {
+                    t0,
+                    y0: &y0,
+                    t1: self.t_solver,
+                    y1: &self.y_solver,
+                };
+                if let Some(root) = contact_change(&segment, &self.solver, &step) {
+                    self.t_solver = t0;
+                    self.y_solver = y0;
+                    // The cached derivative is the rejected step's end.
+                    self.solver.invalidate();
+                    contact_limit = Some(root);
+                    continue;
+                }
+            }
             if kink == Some(self.t_solver) {
                 // A road velocity (or its slope) jumps here: the cached derivative is stale.
                 self.solver.invalidate();
@@ -368,6 +390,12 @@ impl Simulation {
         }
         self.t = t_end;
         Ok(())
+    }
+
+    /// The tyres' contact indicators at the present time and state (Model Exchange's event
+    /// indicators).
+    pub fn contact_indicators(&self) -> [f64; 2] {
+        self.car.contact_indicators(&self.y, &self.drive().road)
     }
 
     /// The state at `t_end` from the last step's interpolant; a passive run
@@ -408,4 +436,68 @@ impl Simulation {
     pub fn outputs_to(&self, depth: super::segment::Depth, out: &mut Outputs) {
         self.segment(self.t).outputs_to(self.t, &self.y, depth, out);
     }
+}
+
+/// One accepted step of the integrator, from (t0, y0) to (t1, y1).
+struct Step<'a> {
+    t0: f64,
+    y0: &'a State,
+    t1: f64,
+    y1: &'a State,
+}
+
+/// The wheels' positions and velocities lead the state vector: all a contact indicator needs.
+const MECHANICAL_STATES: usize = 2 * super::half_car::N_DOF;
+
+/// Where the first contact change (a contact indicator's sign change) lies inside `step`,
+/// found on the step's interpolant by the Illinois method: the end of the final bracket on
+/// the new side, so that a step taken again to there ends with the contact changed. None
+/// when no indicator changes sign, or when the change is at the step's start (the end of
+/// the step taken again to it) or at its end.
+fn contact_change(segment: &Segment<'_>, solver: &Dopri5<N_STATES>, step: &Step<'_>) -> Option<f64> {
+    let indicators = |t: f64, y: &State| segment.car.contact_indicators(y, &segment.drive(t).road);
+    let (g0, g1) = (indicators(step.t0, step.y0), indicators(step.t1, step.y1));
+    let scale = step.t1.abs().max(1.0);
+    let mut first: Option<f64> = None;
+    for i in 0..2 {
+        if (g0[i] > 0.0) == (g1[i] > 0.0) {
+            continue;
+        }
+        let at = |t: f64| {
+            let mut y = *step.y1;
+            solver.interpolate_into::<MECHANICAL_STATES>(t, &mut y);
+            indicators(t, &y)[i]
+        };
+        let (mut a, mut fa, mut b, mut fb) = (step.t0, g0[i], step.t1, g1[i]);
+        let mut kept = 0i8;
+        for _ in 0..200 {
+            if b - a <= 1e-13 * scale {
+                break;
+            }
+            let secant = b - fb * (b - a) / (fb - fa);
+            let c = if secant > a && secant < b {
+                secant
+            } else {
+                0.5 * (a + b)
+            };
+            let fc = at(c);
+            if (fc > 0.0) == (fb > 0.0) {
+                (b, fb) = (c, fc);
+                if kept == -1 {
+                    fa *= 0.5;
+                }
+                kept = -1;
+            } else {
+                (a, fa) = (c, fc);
+                if kept == 1 {
+                    fb *= 0.5;
+                }
+                kept = 1;
+            }
+        }
+        first = Some(first.map_or(b, |f: f64| f.min(b)));
+    }
+    // Within 1e-10 s of either end, the step already ends (or starts) at the change.
+    let resolution = 1e-10 * scale;
+    first.filter(|&root| root - step.t0 > resolution && step.t1 - root > resolution)
 }

@@ -225,6 +225,8 @@ struct ModelStructure {
     derivatives: Vec<UnknownXml>,
     #[serde(rename = "InitialUnknown")]
     initial_unknowns: Vec<UnknownXml>,
+    #[serde(rename = "EventIndicator")]
+    event_indicators: Vec<UnknownXml>,
 }
 
 /// fmi3Unknown: `dependencies` lists value references (FMI 3.0), an empty
@@ -320,6 +322,13 @@ fn model_structure(model: &ModelInterface) -> ModelStructure {
             .collect(),
         initial_unknowns: view::initial_unknowns(model)
             .map(|v| unknown(model, v, view::initial_dependencies))
+            .collect(),
+        event_indicators: view::variables(model)
+            .filter(|v| {
+                v.row(model)
+                    .is_some_and(|r| model.event_indicators().any(|e| e.var == r.var))
+            })
+            .map(|v| unknown(model, v, view::dependencies))
             .collect(),
     }
 }
