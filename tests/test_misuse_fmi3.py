@@ -75,6 +75,7 @@ from fmi3_ctypes import (
 )
 
 ACCELERATION = 30  # an output with many dependencies (body.a of the table)
+N_EVENT_INDICATORS = 2  # the tyres' contact indicators (test_event_indicators_in_every_state)
 
 
 @pytest.fixture(scope="session")
@@ -458,7 +459,9 @@ VALID_CALLS = {
     "fmi3SetTime": lambda i: i.lib.fmi3SetTime(i.c, i.time + 0.001),
     "fmi3SetContinuousStates": set_states,
     "fmi3GetContinuousStateDerivatives": state_vector("fmi3GetContinuousStateDerivatives"),
-    "fmi3GetEventIndicators": lambda i: i.lib.fmi3GetEventIndicators(i.c, None, 0),
+    "fmi3GetEventIndicators": lambda i: i.lib.fmi3GetEventIndicators(
+        i.c, doubles(*[0.0] * N_EVENT_INDICATORS), N_EVENT_INDICATORS
+    ),
     "fmi3GetContinuousStates": state_vector("fmi3GetContinuousStates"),
     "fmi3GetNominalsOfContinuousStates": state_vector("fmi3GetNominalsOfContinuousStates"),
     "fmi3GetNumberOfEventIndicators": lambda i: i.lib.fmi3GetNumberOfEventIndicators(i.c, C.byref(SIZE())),
@@ -1402,12 +1405,28 @@ BAD_INPUT_CASES = [
         "fmi3GetContinuousStates: continuousStates is NULL",
     ),
     case(
-        "GetEventIndicators-one-of-none",
+        "GetEventIndicators-one-of-two",
         ME,
         CT,
         call("fmi3GetEventIndicators", doubles(0.0), 1),
         ERROR,
-        "fmi3GetEventIndicators: ",
+        "fmi3GetEventIndicators: MRBDHalfCar has 2 event indicators, but 1 were asked for",
+    ),
+    case(
+        "GetEventIndicators-none-of-two",
+        ME,
+        E,
+        call("fmi3GetEventIndicators", None, 0),
+        ERROR,
+        "fmi3GetEventIndicators: MRBDHalfCar has 2 event indicators, but 0 were asked for",
+    ),
+    case(
+        "GetEventIndicators-NULL",
+        ME,
+        CT,
+        call("fmi3GetEventIndicators", None, 2),
+        ERROR,
+        "fmi3GetEventIndicators: eventIndicators is NULL",
     ),
     case(
         "GetNumberOfContinuousStates-NULL",
@@ -1857,3 +1876,39 @@ def test_clock_functions_refuse_any_reference(make, lib3, token, fixtures_of, in
     text = inst.logged()[0][3]
     assert f"value reference {vr}" in text or "illegal call in state" in text, text
     assert_fresh_instance_works(lib3, token)
+
+
+def test_event_indicators_in_every_state(make, fmi3_md):
+    """Two event indicators, declared and reported; in every state that may read them they are
+    the tyres' static loads plus the dynamic forces (at rest, the static loads), and they are
+    refused in the states that may not."""
+    by_vr = {v.valueReference: v.name for v in fmi3_md.modelVariables}
+    declared = [by_vr[e.variable.valueReference] for e in fmi3_md.eventIndicators]
+    assert declared == ["tyre.front.contactIndicator", "tyre.rear.contactIndicator"]
+    vr = {v.name: v.valueReference for v in fmi3_md.modelVariables}
+    allowed = STANDARD["fmi3GetEventIndicators"][0][ME]
+    for state in F.STATES[ME]:
+        inst = make(ME)
+        bring_to(inst, state)
+        n = F.SIZE(0)
+        assert inst.lib.fmi3GetNumberOfEventIndicators(inst.c, C.byref(n)) == OK
+        assert n.value == N_EVENT_INDICATORS
+        z = doubles(0.0, 0.0)
+        status = inst.lib.fmi3GetEventIndicators(inst.c, z, 2)
+        if state not in allowed:
+            assert status == ERROR, state
+            continue
+        assert status == OK, state
+        if state == "error":
+            continue
+        status, loads = inst.get_float64([vr["tyre.front.staticLoad"], vr["tyre.rear.staticLoad"]])
+        assert status == OK
+        # docs/model.md "Static loads": 4 426.5 N and 6 458.9 N with the default data.
+        assert loads == pytest.approx([4426.5, 6458.9], abs=0.1)
+        status, named = inst.get_float64([vr[name] for name in declared])
+        assert status == OK and list(z) == named, state
+        if state in ("instantiated", "initializationMode", "eventMode"):
+            assert list(z) == loads  # at rest, before the first Euler step
+        else:
+            # The Euler steps moved the wheels a little: near the static loads, not at them.
+            assert list(z) != loads and list(z) == pytest.approx(loads, rel=0.2)

@@ -92,7 +92,7 @@ def test_the_roles_match_the_model_description(model_description, model):
     assert {n: (by_name[n].causality, by_name[n].variability) for n in ROLES} == ROLES
     assert OUTPUT in model.states
     assert model_description.modelExchange is not None and model.nx > 0
-    assert model.n_event_indicators == 0  # the cases below rely on "no event indicators"
+    assert model.n_event_indicators == 2  # the tyres' contact indicators: the cases below use both
 
 
 # ------------------------------------------------------------ the instance
@@ -391,7 +391,9 @@ VALID_CALLS = {
     "fmi2SetTime": lambda i: i.set_time(i.time + EULER_STEP),
     "fmi2SetContinuousStates": lambda i: i.set_states(valid_states(i.m)),
     "fmi2GetDerivatives": lambda i: i.get_derivatives()[0],
-    "fmi2GetEventIndicators": lambda i: i.lib.fmi2GetEventIndicators(i.c, None, i.m.n_event_indicators),
+    "fmi2GetEventIndicators": lambda i: i.lib.fmi2GetEventIndicators(
+        i.c, doubles(*[0.0] * i.m.n_event_indicators), i.m.n_event_indicators
+    ),
     "fmi2GetContinuousStates": lambda i: i.get_states()[0],
     "fmi2GetNominalsOfContinuousStates": lambda i: i.get_nominals()[0],
     "fmi2SetDebugLogging": lambda i: i.lib.fmi2SetDebugLogging(i.c, 0, 0, None),
@@ -632,8 +634,13 @@ NULL_CASES = [
         "GetNominalsOfContinuousStates-NULL-x_nominal",
     ),
     param(
-        Case("continuousTimeMode", lambda i: i.lib.fmi2GetEventIndicators(i.c, None, 0), OK),
-        "GetEventIndicators-NULL-with-ni-0-ok",
+        Case(
+            "continuousTimeMode",
+            lambda i: i.lib.fmi2GetEventIndicators(i.c, None, i.m.n_event_indicators),
+            ERROR,
+            lambda m: f"fmi2GetEventIndicators: eventIndicators is NULL but {m.n_event_indicators} values were announced",
+        ),
+        "GetEventIndicators-NULL",
     ),
     param(
         Case(
@@ -729,8 +736,8 @@ def test_wrong_lengths(make_me, lib, guid, model, case):
     run_case(make_me, lib, guid, model, case)
 
 
-def test_event_indicators_of_an_fmu_without_any(make_me, lib, guid, model):
-    for n in (1, model.nx, HUGE_N):
+def test_event_indicators_other_than_two_are_refused(make_me, lib, guid, model):
+    for n in (0, 1, 3, model.nx, HUGE_N):
         run_case(
             make_me,
             lib,
@@ -740,9 +747,42 @@ def test_event_indicators_of_an_fmu_without_any(make_me, lib, guid, model):
                 "continuousTimeMode",
                 lambda i, n=n: i.lib.fmi2GetEventIndicators(i.c, doubles(0.0), n),
                 ERROR,
-                f"fmi2GetEventIndicators: {model.identifier} has no event indicators, but {n} were asked for",
+                f"fmi2GetEventIndicators: {model.identifier} has 2 event indicators, but {n} were asked for",
             ),
         )
+
+
+def test_event_indicators_in_every_state(make_me, model):
+    """The two indicators in every state: refused where the standard forbids them, else the tyres'
+    static loads plus their dynamic forces, the values of tyre.*.contactIndicator (at rest: the
+    static loads, 4 426.5 N and 6 458.9 N by docs/model.md "Static loads"); a wheel lifted 0.1 m
+    above the road unloads the front tyre below zero (90 kN/m x 0.1 m > 4 426.5 N)."""
+    names = ["tyre.front.contactIndicator", "tyre.rear.contactIndicator"]
+    loads = ["tyre.front.staticLoad", "tyre.rear.staticLoad"]
+    for state in ME_STATES:
+        i = make_me(state)
+        bring_to(i, state)
+        z = doubles(0.0, 0.0)
+        status = i.lib.fmi2GetEventIndicators(i.c, z, 2)
+        if state not in ALLOWED_BY_THE_STANDARD["fmi2GetEventIndicators"]:
+            assert status == ERROR, state
+            continue
+        assert status == OK, state
+        if state == "error":
+            continue
+        assert i.get_real(i.vrs(*names)) == (OK, list(z))
+        status, static = i.get_real(i.vrs(*loads))
+        assert status == OK and static == pytest.approx([4426.5, 6458.9], abs=0.1)
+        if state in ("initializationMode", "eventMode"):
+            assert list(z) == static
+        else:
+            assert list(z) != static and list(z) == pytest.approx(static, rel=0.2), state
+        if state == "continuousTimeMode":
+            x = i.get_states()[1]
+            x[model.states.index("wheel.front.z")] += 0.1
+            assert i.set_states(x) == OK
+            assert i.lib.fmi2GetEventIndicators(i.c, z, 2) == OK
+            assert z[0] < 0.0 < z[1]
 
 
 # -- 5. values: NaN, infinities, huge, denormal -------------------------------------------

@@ -50,7 +50,7 @@ def test_header_and_default_experiment(model_description):
     assert md.variableNamingConvention == "structured"
     assert md.coSimulation.modelIdentifier == "MRBDHalfCar"
     assert md.modelExchange.modelIdentifier == "MRBDHalfCar"
-    assert md.numberOfEventIndicators == 0
+    assert md.numberOfEventIndicators == 2  # the tyres' contact indicators
     de = md.defaultExperiment
     assert (float(de.startTime), float(de.stopTime), float(de.stepSize)) == (0.0, 20.0, 1e-3)
     # xs:dateTime, here always in UTC.

@@ -12,6 +12,7 @@ import numpy as np
 import pytest
 
 from mrbd import reference as rm
+from mrbd import road
 
 V20 = 20 / 3.6  # m/s
 
@@ -88,6 +89,23 @@ def test_energy_balance(kwargs):
         assert np.max(b["dissipated_mount"]) > 1e-3 * scale
     # Measured: 1.6e-13 of the scale.
     assert np.max(np.abs(b["residual"])) < 2e-12 * scale
+
+
+def test_energy_balance_with_the_unilateral_tyre():
+    """Over a 0.2 m bump at 80 km/h both wheels leave the road: the balance still closes, with the
+    tyre's potential a function of its deflection alone (k d^2/2, then the work of minus the static
+    load below -F0/k) and its dissipation (F - F_spring) * rate never negative."""
+    t = np.linspace(0.0, 1.0, 1001)
+    kwargs = dict(speed=80 / 3.6, road=road.Bump(0.2, 0.5, 2.0), tyre_contact="unilateral")
+    b = rm.energy_budget(t, **kwargs)
+    sim = rm.simulate(t, **kwargs)
+    assert all(np.any(sim[n] < 0.0) for n in rm.CONTACT_KEYS)  # both wheels were off the road
+    scale = np.max(np.abs(b["road_work"]))
+    assert scale > 1.0
+    assert np.all(np.diff(b["dissipated_tyre"]) >= -1e-12 * scale)
+    # Measured: 2.3e-11 of the scale (3.2e-12 with the linear tyre over the same bump, 9e-13 at
+    # rtol 1e-12: the integrator's error over the violent impact, not a term missing).
+    assert np.max(np.abs(b["residual"])) < 2e-10 * scale
 
 
 def test_energy_balance_sees_sinh_potential():

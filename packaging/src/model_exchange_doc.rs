@@ -30,17 +30,17 @@ fn has(model: &ModelInterface, var: Var) -> bool {
 }
 
 /// The model-structure names that differ between the standards: the list of
-/// state derivatives, the absence of state events, the integrator-step flag.
+/// state derivatives, where the event indicators are declared, the integrator-step flag.
 fn names(standard: Standard) -> [&'static str; 3] {
     match standard {
         Standard::Fmi2 => [
             "<code>&lt;ModelStructure&gt;&lt;Derivatives&gt;</code>",
-            "(<code>numberOfEventIndicators</code> = 0)",
+            "(<code>numberOfEventIndicators</code>)",
             "(<code>completedIntegratorStepNotNeeded</code>)",
         ],
         Standard::Fmi3 => [
             "<code>&lt;ModelStructure&gt;&lt;ContinuousStateDerivative&gt;</code> elements",
-            "(no <code>&lt;EventIndicator&gt;</code>)",
+            "(<code>&lt;EventIndicator&gt;</code> elements)",
             "(<code>needsCompletedIntegratorStep</code> = false)",
         ],
     }
@@ -48,7 +48,20 @@ fn names(standard: Standard) -> [&'static str; 3] {
 
 pub fn section(model: &ModelInterface, standard: Standard) -> String {
     let n = model.states().count();
-    let [derivatives, no_indicators, no_completed_step] = names(standard);
+    let [derivatives, indicators_declared, no_completed_step] = names(standard);
+    let indicators = if model.event_indicator_count() > 0 {
+        format!(
+            "<li>Two state events {indicators_declared}: the tyres' contact indicators <code>tyre.front.contactIndicator</code>
+and <code>tyre.rear.contactIndicator</code> (static load plus the linear dynamic tyre force). With
+<code>tyre.contact</code> = unilateral the tyre force has a kink where one crosses zero (a wheel leaves the road or
+lands); the event update changes nothing there. The floor of rho_hat and the clamp of external current commands are
+continuous; the solver steps through them under its error control, as the Co-Simulation integrator does.</li>"
+        )
+    } else {
+        "<li>No state events: the floor of rho_hat and the clamp of external current commands are continuous; the
+solver steps through them under its error control, as the Co-Simulation integrator does.</li>"
+            .to_string()
+    };
     let events = if has(model, Var::Speed) {
         "<li>One time event: the rear tyre's entry onto the sine at start time + L/v (its road velocity jumps there).
 It is announced with <code>nextEventTimeDefined</code> from the first <code>fmi2NewDiscreteStates</code> on; until the
@@ -87,9 +100,7 @@ tolerances.</p>
 {rows}</table>
 <ul>
 {events}
-<li>No state events {no_indicators}: the floor of rho_hat and the clamp of external
-current commands are continuous; the solver steps through them under its error control, as the Co-Simulation
-integrator does.</li>
+{indicators}
 {bolted}
 {controller}
 <li>Inputs hold the value set last (the host's solver evaluates its own inputs at the times it chooses); in

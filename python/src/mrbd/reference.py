@@ -11,7 +11,8 @@ Public API:
     TABLE1, PARAMETER_SETS, VEHICLE_DEFAULTS, VEHICLE_KEYS, OUTPUT_KEYS
     mre_params(parameter_set, current)
     simulate(t_eval, speed, mount, current, parameter_set, n_pad, amplitude,
-             wavelength, vehicle, current_schedule, rtol, atol)
+             wavelength, vehicle, current_schedule, rtol, atol, road, tyre_contact)
+    static_tyre_loads(vehicle, mount)
     energy_budget(t_eval, **simulate_kwargs)       (energy audit for the tests)
     linear_matrices(mount, current, parameter_set, n_pad, vehicle)
     frequency_response(f_hz, speed, mount, current, parameter_set, n_pad, vehicle)
@@ -157,6 +158,35 @@ def vehicle_params(vehicle=None):
     return with_overrides(VEHICLE_DEFAULTS, vehicle, "vehicle")
 
 
+#: Standard gravity g_n [m/s^2], for the static loads only (docs/model.md "Static loads").
+STANDARD_GRAVITY = 9.80665
+
+#: The outputs simulate() gives besides OUTPUT_KEYS: each tyre's static load plus its
+#: linear dynamic force [N], negative where a unilateral tyre is off the road.
+CONTACT_KEYS = ("tyre.front.contactIndicator", "tyre.rear.contactIndicator")
+
+TYRE_CONTACTS = ("linear", "unilateral")
+
+
+def static_tyre_loads(vehicle=None, mount="mre"):
+    """Static loads (front, rear) [N] on the tyres, docs/model.md "Static loads": the battery's
+    weight reaches the chassis through the mounts in the ratio r_2 : r_1 (half each when
+    bolted), the suspensions carry chassis and battery in moment balance about the chassis
+    CG, and each tyre carries its suspension and its wheel."""
+    p = vehicle_params(vehicle)
+    g = STANDARD_GRAVITY
+    w_b = p["m_b"] * g
+    if mount == "bolted":
+        fm1 = fm2 = w_b / 2.0
+    else:
+        fm1 = w_b * p["r_2"] / (p["r_1"] + p["r_2"])
+        fm2 = w_b * p["r_1"] / (p["r_1"] + p["r_2"])
+    ft1 = ((p["m_s"] + p["m_b"]) * g * p["l_r"] - fm1 * p["r_f"] - fm2 * p["r_r"]) / (p["l_f"] + p["l_r"])
+    ft1 += p["m_u1"] * g
+    ft2 = (p["m_s"] + p["m_b"] + p["m_u1"] + p["m_u2"]) * g - ft1
+    return ft1, ft2
+
+
 def battery_cg_on_chassis(par):
     """Battery CG position x_b [m] on the chassis for the bolted pack (docs/bolted.md)."""
     return -(par["r_f"] + par["r_r"]) / 2.0
@@ -212,6 +242,8 @@ class _Setup:
     speed: float  # m/s
     x_b: float  # battery CG on the chassis (bolted), m
     profile: object = None  # a mrbd.road profile instead of the sine above
+    unilateral: bool = False  # the tyres only push (tyre_contact = "unilateral")
+    static: tuple = (0.0, 0.0)  # static tyre loads, N
 
     @property
     def ndof(self):
@@ -266,6 +298,18 @@ def _evaluate(t, y, s, seg, xp):
     dt2, dt2d = zr2 - zu2, vr2 - vu2
     Ft1 = p["k_t1"] * dt1 + p["c_t1"] * dt1d
     Ft2 = p["k_t2"] * dt2 + p["c_t2"] * dt2d
+    # Static load plus dynamic force: the total force, while it is positive.
+    g1, g2 = s.static[0] + Ft1, s.static[1] + Ft2
+    # The same for the spring part alone: where it crosses zero the audit's tyre potential has a kink.
+    h1, h2 = s.static[0] + p["k_t1"] * dt1, s.static[1] + p["k_t2"] * dt2
+    # The spring's part of the force, a function of the deflection alone (its potential in
+    # the energy audit); the rest is the tyre's dissipation.
+    Fe1, Fe2 = p["k_t1"] * dt1, p["k_t2"] * dt2
+    if s.unilateral:
+        # The tyre only pushes: the dynamic force never falls below minus the static load.
+        floor = max if xp is math else np.maximum
+        Ft1, Ft2 = floor(Ft1, -s.static[0]), floor(Ft2, -s.static[1])
+        Fe1, Fe2 = floor(Fe1, -s.static[0]), floor(Fe2, -s.static[1])
     # Suspensions: wheel minus chassis point (front at +l_f, rear at -l_r).
     ds1, ds1d = zu1 - (zs - p["l_f"] * ths), vu1 - (vs - p["l_f"] * ws)
     ds2, ds2d = zu2 - (zs + p["l_r"] * ths), vu2 - (vs + p["l_r"] * ws)
@@ -279,6 +323,12 @@ def _evaluate(t, y, s, seg, xp):
         "vr2": vr2,
         "Ft1": Ft1,
         "Ft2": Ft2,
+        "g1": g1,
+        "g2": g2,
+        "h1": h1,
+        "h2": h2,
+        "Fe1": Fe1,
+        "Fe2": Fe2,
         "Fs1": Fs1,
         "Fs2": Fs2,
         "dt1": dt1,
@@ -362,16 +412,19 @@ def _rhs_factory(s, seg, audit):
             d.append(ev["P_mount"])
         if audit:
             d.append(ev["Ft1"] * ev["vr1"] + ev["Ft2"] * ev["vr2"])
-            d.append(p["c_t1"] * ev["dt1d"] ** 2 + p["c_t2"] * ev["dt2d"] ** 2)
+            # (F - F_spring) * deflection rate: c_t * rate^2 on the road; >= 0 off it too.
+            d.append((ev["Ft1"] - ev["Fe1"]) * ev["dt1d"] + (ev["Ft2"] - ev["Fe2"]) * ev["dt2d"])
             d.append(p["c_s1"] * ev["ds1d"] ** 2 + p["c_s2"] * ev["ds2d"] ** 2)
         return d
 
     return rhs
 
 
-def _make_setup(speed, mount, n_pad, amplitude, wavelength, vehicle, road=None):
+def _make_setup(speed, mount, n_pad, amplitude, wavelength, vehicle, road=None, tyre_contact="linear"):
     if mount not in ("mre", "bolted"):
         raise ValueError(f"mount must be 'mre' or 'bolted', not {mount!r}")
+    if tyre_contact not in TYRE_CONTACTS:
+        raise ValueError(f"tyre_contact must be 'linear' or 'unilateral', not {tyre_contact!r}")
     speed = float(speed)
     if not speed >= 0.0 or not math.isfinite(speed):
         raise ValueError("speed must be finite and >= 0 m/s")
@@ -389,6 +442,8 @@ def _make_setup(speed, mount, n_pad, amplitude, wavelength, vehicle, road=None):
         speed=speed,
         x_b=battery_cg_on_chassis(par),
         profile=road,
+        unilateral=(tyre_contact == "unilateral"),
+        static=static_tyre_loads(par, mount),
     )
 
 
@@ -416,13 +471,15 @@ def _integrate(
     atol,
     audit,
     road=None,
+    tyre_contact="linear",
 ):
-    """Integrate piecewise.
+    """Integrate piecewise; with the unilateral tyre, each segment is cut again at each
+    contact change (a root of a contact indicator), so no step straddles its kink.
 
     Returns (setup, unique sorted times, states at them, segment of each
     time, inverse index mapping the unique times back to t_eval).
     """
-    s = _make_setup(speed, mount, n_pad, amplitude, wavelength, vehicle, road)
+    s = _make_setup(speed, mount, n_pad, amplitude, wavelength, vehicle, road, tyre_contact)
     t_eval = np.asarray(t_eval, dtype=float)
     if t_eval.ndim != 1 or t_eval.size == 0:
         raise ValueError("t_eval must be a non-empty 1-D array")
@@ -456,6 +513,9 @@ def _integrate(
     y_out = np.zeros((n_state, uniq.size))
     seg_of_point = [None] * uniq.size
     y0 = np.zeros(n_state)
+    # At rest every tyre carries its static load; the last two are the audit's spring parts.
+    on_road = [True, True, True, True]
+    contact_changes = []  # (time, tyre, on the road after it)
 
     for i in range(len(edges) - 1):  # t_end = 0 gives the single empty [0, 0]
         a, b = edges[i], edges[i + 1]
@@ -484,15 +544,48 @@ def _integrate(
             continue
         pts = uniq[idx]
         te = pts if (pts.size and pts[-1] == b) else np.append(pts, b)
-        sol = solve_ivp(
-            _rhs_factory(s, seg, audit), (a, b), y0, method="DOP853", t_eval=te, rtol=rtol, atol=atol
-        )
-        if sol.status != 0:
-            raise RuntimeError(f"integration failed on [{a}, {b}]: {sol.message}")
-        y_out[:, idx] = sol.y[:, : idx.size]
-        y0 = sol.y[:, -1].copy()
+        rhs = _rhs_factory(s, seg, audit)
+        events = _contact_events(s, seg, on_road, audit) if s.unilateral else None
+        t_from, done = a, 0
+        while True:
+            sol = solve_ivp(
+                rhs, (t_from, b), y0, method="DOP853", t_eval=te[done:], rtol=rtol, atol=atol, events=events
+            )
+            if sol.status == -1:
+                raise RuntimeError(f"integration failed on [{t_from}, {b}]: {sol.message}")
+            n_new = min(sol.t.size, idx.size - done)
+            y_out[:, idx[done : done + n_new]] = sol.y[:, :n_new]
+            done += sol.t.size
+            if sol.status == 0:
+                y0 = sol.y[:, -1].copy()
+                break
+            # A tyre left the road or touched it again: go on from there, watching it the other way.
+            hit = min((i for i in range(len(events)) if sol.t_events[i].size), key=lambda i: sol.t_events[i][0])
+            t_from, y0 = float(sol.t_events[hit][0]), sol.y_events[hit][0].copy()
+            on_road[hit] = not on_road[hit]
+            if hit < 2:
+                contact_changes.append((t_from, hit, on_road[hit]))
+            events = _contact_events(s, seg, on_road, audit)
 
-    return s, uniq, y_out, seg_of_point, inverse
+    return s, uniq, y_out, seg_of_point, inverse, contact_changes
+
+
+def _contact_events(s, seg, on_road, audit):
+    """solve_ivp's terminal events: each tyre's contact indicator (static load plus linear
+    dynamic force), watched falling while the tyre is on the road and rising while it is off;
+    for the energy audit also each spring part's (static load plus k_t times the deflection),
+    where the audit's tyre potential has its kink."""
+    keys = ("g1", "g2", "h1", "h2") if audit else ("g1", "g2")
+
+    def indicator(i):
+        def g(t, y):
+            return _evaluate(t, y.tolist(), s, seg, math)[keys[i]]
+
+        g.terminal = True
+        g.direction = -1.0 if on_road[i] else 1.0
+        return g
+
+    return [indicator(i) for i in range(len(keys))]
 
 
 def _post_process(s, times, y, segs):
@@ -522,19 +615,21 @@ def simulate(
     rtol=1e-11,
     atol=1e-13,
     road=None,
+    tyre_contact="linear",
 ):
     """Time response over the sinusoidal road (docs/model.md, docs/road.md),
     or over `road`, a profile of mrbd.road (Sine, Iso8608, Bump) instead.
+    tyre_contact: "linear" (the paper's) or "unilateral" (the tyres only push).
 
     t_eval [s] (>= 0, any order), speed [m/s], current [A] in [0, 2],
     amplitude and wavelength [m], vehicle: dict overriding VEHICLE_KEYS,
     current_schedule: [(t_switch s, current A), ...] stepwise changes.
-    Returns a dict of numpy arrays (length of t_eval) keyed by OUTPUT_KEYS:
+    Returns a dict of numpy arrays (length of t_eval) keyed by OUTPUT_KEYS and CONTACT_KEYS:
     z in m, v in m/s, a in m/s^2, theta in rad (positive nose-down),
     deflection in m, force in N (on the battery, upward), current in A,
     power in W, energy in J.
     """
-    s, uniq, y, segs, inverse = _integrate(
+    s, uniq, y, segs, inverse, _ = _integrate(
         t_eval,
         speed,
         mount,
@@ -549,9 +644,10 @@ def simulate(
         atol,
         audit=False,
         road=road,
+        tyre_contact=tyre_contact,
     )
     nu = uniq.size
-    cols_out = {key: np.zeros(nu) for key in OUTPUT_KEYS}
+    cols_out = {key: np.zeros(nu) for key in OUTPUT_KEYS + CONTACT_KEYS}
     cols_out["time"] = uniq.copy()
     for cols, ev, seg in _post_process(s, uniq, y, segs).values():
         for key, val in _output_values(s, y[:, cols], ev, seg).items():
@@ -594,6 +690,8 @@ def _output_values(s, yc, ev, seg):
         "mount.rear.current": cur,
         "mount.power": ev["P_mount"],
         "mount.energy": energy,
+        "tyre.front.contactIndicator": ev["g1"],
+        "tyre.rear.contactIndicator": ev["g2"],
     }
 
 
@@ -621,12 +719,14 @@ def energy_budget(t_eval, **kwargs):
         current_schedule=None,
         rtol=1e-11,
         atol=1e-13,
+        road=None,
+        tyre_contact="linear",
     )
     unknown = set(kwargs) - set(args)
     if unknown:
         raise TypeError(f"unexpected argument(s) {sorted(unknown)}")
     args.update(kwargs)
-    s, uniq, y, segs, inverse = _integrate(t_eval, audit=True, **args)
+    s, uniq, y, segs, inverse, _ = _integrate(t_eval, audit=True, **args)
     p = s.par
     n = s.ndof
     out = {
@@ -643,12 +743,9 @@ def energy_budget(t_eval, **kwargs):
     for cols, ev, seg in _post_process(s, uniq, y, segs).values():
         yc = y[:, cols]
         qd = yc[n : 2 * n]
-        pot = 0.5 * (
-            p["k_t1"] * ev["dt1"] ** 2
-            + p["k_t2"] * ev["dt2"] ** 2
-            + p["k_s1"] * ev["ds1"] ** 2
-            + p["k_s2"] * ev["ds2"] ** 2
-        )
+        pot = _tyre_potential(ev["dt1"], p["k_t1"], s.static[0], s.unilateral)
+        pot += _tyre_potential(ev["dt2"], p["k_t2"], s.static[1], s.unilateral)
+        pot += 0.5 * (p["k_s1"] * ev["ds1"] ** 2 + p["k_s2"] * ev["ds2"] ** 2)
         kin = 0.5 * (p["m_u1"] * qd[0] ** 2 + p["m_u2"] * qd[1] ** 2)
         if s.mre:
             kin += 0.5 * (
@@ -685,6 +782,17 @@ def energy_budget(t_eval, **kwargs):
         - out["dissipated_mount"]
     )
     return {key: val[inverse] for key, val in out.items()}
+
+
+def _tyre_potential(d, k, static, unilateral):
+    """Potential [J] of the tyre's spring part at deflection d (road minus wheel): k d^2 / 2,
+    and unilateral, below d = -static/k (where the spring force would pull harder than the
+    static load) the work of the constant force -static: continuous, a function of d alone."""
+    quadratic = 0.5 * k * d**2
+    if not unilateral:
+        return quadratic
+    d0 = -static / k
+    return np.where(d >= d0, quadratic, 0.5 * k * d0**2 - static * (d - d0))
 
 
 # --------------------------------------------------------------------------

@@ -1,0 +1,123 @@
+"""The tyre that can leave the road (docs/model.md "Tyres"): tyre.contact = unilateral floors the
+total tyre force at zero. Over a large bump at speed both wheels hop, briefly:
+
+- Co-Simulation (the FMU's integrator, which steps to each contact change) against the independent
+  reference (mrbd.reference, which restarts scipy at each root of a contact indicator);
+- Model Exchange under fmpy's CVode, whose event indicators are the contact indicators, against the
+  accurate Co-Simulation;
+- without lift-off (the paper's scenarios) unilateral gives linear's results bit for bit.
+
+The reference's energy audit with the unilateral tyre is in tests/test_reference_model.py.
+"""
+
+import os
+
+import numpy as np
+import pytest
+
+from mrbd import reference, road
+from mrbd.stepper import CosimStepper
+
+BUMP, UNILATERAL, LINEAR = 3, 2, 1
+KMH_80 = 80 / 3.6
+#: A 0.2 m half-sine bump, 0.5 m long, 2 m ahead, at 80 km/h: each wheel leaves the road once
+#: for a few tens of milliseconds, and the run costs a fraction of a second.
+HOP = {
+    "speed": KMH_80,
+    "road.profile": BUMP,
+    "road.bump.height": 0.2,
+    "road.bump.length": 0.5,
+    "road.bump.position": 2.0,
+    "tyre.contact": UNILATERAL,
+}
+HOP_ROAD = road.Bump(0.2, 0.5, 2.0)
+STOP = 1.0
+INDICATORS = ("tyre.front.contactIndicator", "tyre.rear.contactIndicator")
+COMPARED = (
+    "battery.a",
+    "battery.z",
+    "chassis.z",
+    "wheel.front.z",
+    "wheel.rear.z",
+    "mount.front.force",
+    *INDICATORS,
+)
+PAPER = [(kmh, mount, current) for kmh in (10, 20, 30) for mount, current in (("bolted", 2.0), ("mre", 1.0), ("mre", 2.0))]
+
+
+@pytest.fixture(scope="module")
+def stepper(unzipdir, model_description):
+    return CosimStepper(unzipdir, model_description)
+
+
+def lift_offs(g):
+    """How often a contact indicator falls through zero (a wheel leaves the road)."""
+    return int(np.sum((g[:-1] > 0.0) & (g[1:] <= 0.0)))
+
+
+def test_co_simulation_matches_the_reference_over_the_hop(stepper):
+    run = stepper.simulate({**HOP, "solver.tolerance": 1e-10}, stop_time=STOP, output_interval=1e-3, outputs=COMPARED)
+    ref = reference.simulate(run["time"], speed=KMH_80, road=HOP_ROAD, tyre_contact="unilateral")
+    # Both wheels hop once each: the run is the case it claims to be.
+    assert [lift_offs(ref[n]) for n in INDICATORS] == [1, 1]
+    assert [lift_offs(run[n]) for n in INDICATORS] == [1, 1]
+    worst = {}
+    for name in COMPARED:
+        peak = np.max(np.abs(ref[name]))
+        worst[name] = np.max(np.abs(run[name] - ref[name])) / peak
+    print({k: f"{v:.1e}" for k, v in worst.items()})
+    # Measured: at most 2e-8 of the peak (battery.a); the limit asked is 1e-6.
+    assert max(worst.values()) < 1e-6, worst
+    # The linear tyre pulls the wheels back where the unilateral one lets them fly.
+    linear = reference.simulate(run["time"], speed=KMH_80, road=HOP_ROAD)
+    assert np.max(np.abs(linear["wheel.front.z"] - ref["wheel.front.z"])) > 1e-2
+
+
+def test_model_exchange_locates_the_contact_changes_as_state_events(fmu_path):
+    """fmpy's CVode with the two event indicators against the accurate Co-Simulation."""
+    from mrbd_validation.model_exchange_agreement import both, disagreement
+
+    cs, me, names = both(fmu_path, STOP, HOP)
+    worst, output = disagreement(cs, me, names)
+    print(f"ME vs CS: {worst:.2e} of the peak ({output})")
+    # Measured: 3e-8 of the peak; the limit asked is 1e-6.
+    assert worst < 1e-6, f"{output} {worst:.2e}"
+
+
+def paper_runs(stepper, cases, stop):
+    names = ["battery.a", "battery.z", "mount.front.force", "wheel.front.z", *INDICATORS]
+    for kmh, mount, current in cases:
+        values = {"speed": kmh / 3.6, "mount": 1 if mount == "bolted" else 2, "current": current}
+        linear, unilateral = (
+            stepper.simulate({**values, "tyre.contact": c}, stop_time=stop, output_interval=1e-3, outputs=names)
+            for c in (LINEAR, UNILATERAL)
+        )
+        # The tyres stay on the road throughout, with a margin.
+        for g in INDICATORS:
+            assert np.min(linear[g]) > 0.1 * linear[g][0], (kmh, mount, g)
+        assert [n for n in names if linear[n].tobytes() != unilateral[n].tobytes()] == [], (kmh, mount)
+
+
+def test_without_lift_off_unilateral_is_linear_bit_for_bit(stepper):
+    """Three of the paper's nine scenarios over 5 s (all nine over 20 s behind MRBD_SLOW_TESTS=1)."""
+    paper_runs(stepper, [PAPER[0], PAPER[4], PAPER[8]], 5.0)
+
+
+@pytest.mark.skip_allowed_in_ci("one of the exhaustive checks, behind MRBD_SLOW_TESTS=1")
+@pytest.mark.skipif(not os.environ.get("MRBD_SLOW_TESTS"), reason="slow: set MRBD_SLOW_TESTS=1")
+def test_the_nine_paper_scenarios_are_the_same_with_unilateral_tyres(stepper):
+    paper_runs(stepper, PAPER, 20.0)
+
+
+def test_the_static_loads_are_the_documented_ones(stepper):
+    run = stepper.simulate(
+        {"tyre.contact": UNILATERAL},
+        stop_time=0.0,
+        output_interval=1e-3,
+        outputs=["tyre.front.staticLoad", "tyre.rear.staticLoad", *INDICATORS],
+    )
+    mine = reference.static_tyre_loads()
+    assert [run["tyre.front.staticLoad"][0], run["tyre.rear.staticLoad"][0]] == pytest.approx(mine, rel=1e-14)
+    # At rest the indicators are the static loads; docs/model.md gives 4 426.5 N and 6 458.9 N.
+    assert [run[n][0] for n in INDICATORS] == [run["tyre.front.staticLoad"][0], run["tyre.rear.staticLoad"][0]]
+    assert mine == pytest.approx((4426.5, 6458.9), abs=0.05)
