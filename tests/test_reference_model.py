@@ -196,13 +196,15 @@ def test_speed_zero_gives_all_zeros():
     t = np.linspace(0.0, 2.0, 201)
     for mount in ("mre", "bolted"):
         r = rm.simulate(t, speed=0.0, mount=mount)
-        assert set(r) == set(rm.OUTPUT_KEYS)
+        assert set(r) == set(rm.OUTPUT_KEYS + rm.CONTACT_KEYS)
         for key, val in r.items():
             assert val.shape == t.shape
             if key == "time":
                 assert np.array_equal(val, t)
             elif key.endswith("current"):
                 assert np.all(val == (2.0 if mount == "mre" else 0.0))
+            elif key in rm.CONTACT_KEYS:  # at rest: the static loads
+                assert np.all(val == rm.static_tyre_loads(mount=mount)[rm.CONTACT_KEYS.index(key)])
             else:
                 assert np.all(val == 0.0), key
 
