@@ -754,8 +754,8 @@ def test_event_indicators_other_than_two_are_refused(make_me, lib, guid, model):
 
 def test_event_indicators_in_every_state(make_me, model):
     """The two indicators in every state: refused where the standard forbids them, else the tyres'
-    static loads plus their dynamic forces, the values of tyre.*.contactIndicator (at rest: the
-    static loads, 4 426.5 N and 6 458.9 N by docs/model.md "Static loads"); a wheel lifted 0.1 m
+    static loads plus their dynamic forces, the values of tyre.*.contactIndicator (static loads
+    4 426.5 N and 6 458.9 N by docs/model.md "Static loads"); a wheel lifted 0.1 m
     above the road unloads the front tyre below zero (90 kN/m x 0.1 m > 4 426.5 N)."""
     names = ["tyre.front.contactIndicator", "tyre.rear.contactIndicator"]
     loads = ["tyre.front.staticLoad", "tyre.rear.staticLoad"]
@@ -774,7 +774,10 @@ def test_event_indicators_in_every_state(make_me, model):
         status, static = i.get_real(i.vrs(*loads))
         assert status == OK and static == pytest.approx([4426.5, 6458.9], abs=0.1)
         if state in ("initializationMode", "eventMode"):
-            assert list(z) == static
+            # At rest on the sine at t = 0: the road's velocity acts through the tyre damping.
+            status, rate = i.get_real(i.vrs("road.front.heightRate", "road.rear.heightRate"))
+            damping = [model.start["vehicle.c_t1"], model.start["vehicle.c_t2"]]
+            assert list(z) == pytest.approx([s + c * v for s, c, v in zip(static, damping, rate)], rel=1e-12)
         else:
             assert list(z) != static and list(z) == pytest.approx(static, rel=0.2), state
         if state == "continuousTimeMode":

@@ -501,3 +501,48 @@ fn contact_change(segment: &Segment<'_>, solver: &Dopri5<N_STATES>, step: &Step<
     let resolution = 1e-10 * scale;
     first.filter(|&root| root - step.t0 > resolution && step.t1 - root > resolution)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::parameters::RoadProfile;
+
+    #[test]
+    fn unilateral_steps_end_on_the_contact_changes() {
+        // Both wheels hop over a 0.2 m bump at 80 km/h (docs/model.md, "Tyres").
+        let p = ModelParameters {
+            road_profile: RoadProfile::Bump,
+            bump_height: 0.2,
+            bump_length: 0.5,
+            bump_position: 2.0,
+            speed: 80.0 / 3.6,
+            tyre_contact: TyreContact::Unilateral,
+            ..Default::default()
+        };
+        let mut sim = Simulation::new(&p, 0.0).unwrap();
+        // Communication points far closer than the steps (0.1 µs): every step end is seen.
+        let mut ends: Vec<(f64, [f64; 2])> = vec![];
+        for k in 1..=3_000_000 {
+            sim.advance(f64::from(k) * 1e-7).unwrap();
+            let t = sim.t_solver;
+            if ends.last().is_none_or(|e| e.0 != t) {
+                let road = sim.segment(t).drive(t).road;
+                ends.push((t, sim.car.contact_indicators(&sim.y_solver, &road)));
+            }
+        }
+        let mut changes = 0;
+        for w in ends.windows(2) {
+            for i in 0..2 {
+                if (w[0].1[i] > 0.0) != (w[1].1[i] > 0.0) {
+                    changes += 1;
+                    // A step ends on the crossing (measured: below 1e-6 N; a step end that
+                    // happened to fall near it would be tens of newtons away, of ~1e4 N).
+                    let nearest = w[0].1[i].abs().min(w[1].1[i].abs());
+                    assert!(nearest < 1e-3, "tyre {i} at t = {} s: {nearest} N", w[1].0);
+                }
+            }
+        }
+        // Each wheel off and on again.
+        assert!(changes >= 4, "{changes}");
+    }
+}
