@@ -163,7 +163,7 @@ def test_model_structure_lists_every_output_and_initial_unknown(model_descriptio
     calculated = [x for x in variables if x.causality == "calculatedParameter"]
     listed = [u.variable for u in model_description.outputs]
     assert listed == outputs
-    assert len(calculated) == 12
+    assert len(calculated) == 14  # the 12 modal results and the two static tyre loads
     # The 20 continuous states of the MRBD half-car (6 DOF positions and
     # velocities, the dissipated energy, the controller's rho_hat, g_hat[1..4]
     # and two coil currents), each with its derivative.

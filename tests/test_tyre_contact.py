@@ -66,8 +66,9 @@ def test_co_simulation_matches_the_reference_over_the_hop(stepper):
         peak = np.max(np.abs(ref[name]))
         worst[name] = np.max(np.abs(run[name] - ref[name])) / peak
     print({k: f"{v:.1e}" for k, v in worst.items()})
-    # Measured: at most 2e-8 of the peak (battery.a); the limit asked is 1e-6.
-    assert max(worst.values()) < 1e-6, worst
+    # Measured: at most 8.6e-11 of the peak (battery.a; 5e-12 to 9e-11 over the others); the
+    # limit asked is 1e-6.
+    assert max(worst.values()) < 1e-9, worst
     # The linear tyre pulls the wheels back where the unilateral one lets them fly.
     linear = reference.simulate(run["time"], speed=KMH_80, road=HOP_ROAD)
     assert np.max(np.abs(linear["wheel.front.z"] - ref["wheel.front.z"])) > 1e-3  # measured: 8.6 mm
@@ -103,8 +104,8 @@ def test_model_exchange_locates_the_contact_changes_as_state_events(fmu_path):
     assert np.all(np.min(np.abs([crossing[n] for n in INDICATORS]), axis=0) < 1e-3)  # N, of 1e4
     worst, output = disagreement(cs, rows, names + list(INDICATORS))
     print(f"ME vs CS: {worst:.2e} of the peak ({output}); state events at {events}")
-    # Measured: 3e-8 of the peak; the limit asked is 1e-6.
-    assert worst < 1e-6, f"{output} {worst:.2e}"
+    # Measured: 7.4e-9 of the peak (mount.power); the limit asked is 1e-6.
+    assert worst < 1e-7, f"{output} {worst:.2e}"
 
 
 def paper_runs(stepper, cases, stop):
