@@ -1912,7 +1912,9 @@ def test_event_indicators_in_every_state(make, fmi3_md):
             # through the tyre damping, c_t1 = 180 and c_t2 = 130 N.s/m.
             status, rate = inst.get_float64([vr["road.front.heightRate"], vr["road.rear.heightRate"]])
             assert status == OK
-            assert list(z) == pytest.approx([s + c * v for s, c, v in zip(loads, (180.0, 130.0), rate)], rel=1e-12)
+            assert list(z) == pytest.approx(
+                [s + c * v for s, c, v in zip(loads, (180.0, 130.0), rate)], rel=1e-12
+            )
         else:
             # The Euler steps moved the wheels a little: near the static loads, not at them.
             assert list(z) != loads and list(z) == pytest.approx(loads, rel=0.2)

@@ -638,7 +638,10 @@ NULL_CASES = [
             "continuousTimeMode",
             lambda i: i.lib.fmi2GetEventIndicators(i.c, None, i.m.n_event_indicators),
             ERROR,
-            lambda m: f"fmi2GetEventIndicators: eventIndicators is NULL but {m.n_event_indicators} values were announced",
+            lambda m: (
+                "fmi2GetEventIndicators: eventIndicators is NULL "
+                f"but {m.n_event_indicators} values were announced"
+            ),
         ),
         "GetEventIndicators-NULL",
     ),

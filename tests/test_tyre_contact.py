@@ -42,7 +42,11 @@ COMPARED = (
     "mount.front.force",
     *INDICATORS,
 )
-PAPER = [(kmh, mount, current) for kmh in (10, 20, 30) for mount, current in (("bolted", 2.0), ("mre", 1.0), ("mre", 2.0))]
+PAPER = [
+    (kmh, mount, current)
+    for kmh in (10, 20, 30)
+    for mount, current in (("bolted", 2.0), ("mre", 1.0), ("mre", 2.0))
+]
 
 
 @pytest.fixture(scope="module")
@@ -56,7 +60,9 @@ def lift_offs(g):
 
 
 def test_co_simulation_matches_the_reference_over_the_hop(stepper):
-    run = stepper.simulate({**HOP, "solver.tolerance": 1e-10}, stop_time=STOP, output_interval=1e-3, outputs=COMPARED)
+    run = stepper.simulate(
+        {**HOP, "solver.tolerance": 1e-10}, stop_time=STOP, output_interval=1e-3, outputs=COMPARED
+    )
     ref = reference.simulate(run["time"], speed=KMH_80, road=HOP_ROAD, tyre_contact="unilateral")
     # Both wheels hop once each: the run is the case it claims to be.
     assert [lift_offs(ref[n]) for n in INDICATORS] == [1, 1]
@@ -79,15 +85,24 @@ def test_model_exchange_locates_the_contact_changes_as_state_events(fmu_path):
     each state event as two rows at its time (before and after): those are the contact changes,
     left out of the comparison on the 1 ms grid."""
     from fmpy import simulate_fmu
+
     from mrbd_validation.model_exchange_agreement import CS_TOLERANCE, ME_RTOL, disagreement, outputs_of
 
     names = outputs_of(fmu_path)
     common = dict(stop_time=STOP, output_interval=1e-3, output=names + list(INDICATORS))
     cs = simulate_fmu(
-        str(fmu_path), fmi_type="CoSimulation", start_values={**HOP, "solver.tolerance": CS_TOLERANCE}, **common
+        str(fmu_path),
+        fmi_type="CoSimulation",
+        start_values={**HOP, "solver.tolerance": CS_TOLERANCE},
+        **common,
     )
     me = simulate_fmu(
-        str(fmu_path), fmi_type="ModelExchange", solver="CVode", relative_tolerance=ME_RTOL, start_values=HOP, **common
+        str(fmu_path),
+        fmi_type="ModelExchange",
+        solver="CVode",
+        relative_tolerance=ME_RTOL,
+        start_values=HOP,
+        **common,
     )
     on_grid = np.abs(me["time"] * 1e3 - np.round(me["time"] * 1e3)) < 1e-6
     # The bump's ends under each tyre are time events; the rest of the extra rows are state events.
@@ -113,7 +128,9 @@ def paper_runs(stepper, cases, stop):
     for kmh, mount, current in cases:
         values = {"speed": kmh / 3.6, "mount": 1 if mount == "bolted" else 2, "current": current}
         linear, unilateral = (
-            stepper.simulate({**values, "tyre.contact": c}, stop_time=stop, output_interval=1e-3, outputs=names)
+            stepper.simulate(
+                {**values, "tyre.contact": c}, stop_time=stop, output_interval=1e-3, outputs=names
+            )
             for c in (LINEAR, UNILATERAL)
         )
         # The tyres stay on the road throughout, with a margin.
@@ -143,5 +160,8 @@ def test_the_static_loads_are_the_documented_ones(stepper):
     mine = reference.static_tyre_loads()
     assert [run["tyre.front.staticLoad"][0], run["tyre.rear.staticLoad"][0]] == pytest.approx(mine, rel=1e-14)
     # At rest the indicators are the static loads; docs/model.md gives 4 426.5 N and 6 458.9 N.
-    assert [run[n][0] for n in INDICATORS] == [run["tyre.front.staticLoad"][0], run["tyre.rear.staticLoad"][0]]
+    assert [run[n][0] for n in INDICATORS] == [
+        run["tyre.front.staticLoad"][0],
+        run["tyre.rear.staticLoad"][0],
+    ]
     assert mine == pytest.approx((4426.5, 6458.9), abs=0.05)

@@ -273,3 +273,18 @@ pub const DEFAULT_EXPERIMENT: DefaultExperiment = DefaultExperiment {
     step_size: 1e-3,
     tolerance: 1e-8,
 };
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_models_with_tyres_have_their_contact_indicators_as_event_indicators() {
+        for model in [&HALF_CAR, &BODY] {
+            let names: Vec<&str> = model.event_indicators().map(|v| v.name).collect();
+            assert_eq!(names, ["tyre.front.contactIndicator", "tyre.rear.contactIndicator"]);
+            assert_eq!(model.event_indicator_count(), 2);
+        }
+        assert_eq!(PACK.event_indicator_count(), 0);
+    }
+}

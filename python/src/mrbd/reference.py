@@ -560,7 +560,9 @@ def _integrate(
                 y0 = sol.y[:, -1].copy()
                 break
             # A tyre left the road or touched it again: go on from there, watching it the other way.
-            hit = min((i for i in range(len(events)) if sol.t_events[i].size), key=lambda i: sol.t_events[i][0])
+            hit = min(
+                (i for i in range(len(events)) if sol.t_events[i].size), key=lambda i: sol.t_events[i][0]
+            )
             t_from, y0 = float(sol.t_events[hit][0]), sol.y_events[hit][0].copy()
             on_road[hit] = not on_road[hit]
             if hit < 2:
