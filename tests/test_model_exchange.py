@@ -125,7 +125,8 @@ def euler_error(path, h, stop=0.5):
             step_size=h,
             output_interval=h,
             output=names,
-        )
+        ),
+        interval=h,
     )
     keep = np.isin(np.round(euler["time"] * 1e6), np.round(cs["time"] * 1e6))
     return disagreement(cs, euler[keep], names)[0]

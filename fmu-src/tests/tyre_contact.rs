@@ -3,6 +3,7 @@
 //! change instead of across it.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
+use MRBDHalfCar::model::half_car::Subsystem;
 use MRBDHalfCar::model::parameters::RoadProfile;
 use MRBDHalfCar::model::tyre::TyreContact;
 use MRBDHalfCar::model::{ModelParameters, Simulation};
@@ -107,5 +108,20 @@ fn the_integrator_lands_on_each_contact_change() {
             (fine[k] - coarse[k]).abs() <= 1e-7 * fine[k].abs().max(1.0),
             "{k}: {fine:?} {coarse:?}"
         );
+    }
+}
+
+#[test]
+fn half_car_body_has_the_same_unilateral_tyres() {
+    // HalfCarBody with the pack's load at zero: its wheels hop over the bump too.
+    let p = ModelParameters {
+        subsystem: Subsystem::Body,
+        ..hop(TyreContact::Unilateral)
+    };
+    let s = p.static_tyre_loads();
+    let rows = run(&p, 1.0);
+    assert!(rows.iter().all(|(_, f, _)| (0..2).all(|i| s[i] + f[i] >= 0.0)));
+    for (off, on) in crossings(&rows) {
+        assert!(off >= 1 && off == on);
     }
 }

@@ -15,7 +15,9 @@ Co-Simulation loop here sets the same staircase at every step with a zero
 input derivative, which holds it there too (without one, a position input
 would be extrapolated with its velocity input). Model Exchange records the
 rear tyre's entry (a time event) twice; the row after the event is the one
-compared (Co-Simulation reports the right limit there too).
+compared (Co-Simulation reports the right limit there too). Events between
+output points (a bump's ends, the tyres' contact changes, which are state
+events) add rows off the grid: those are left out.
 
 Run:    .venv/bin/python -m mrbd_validation.model_exchange_agreement [FMU folder]   (about a minute)
 """
@@ -47,8 +49,14 @@ def outputs_of(path):
     return [v.name for v in read_model_description(str(path)).modelVariables if v.causality == "output"]
 
 
-def after_events(result):
-    """Drops the first of two rows at the same time (before an event)."""
+def after_events(result, interval=1e-3):
+    """The rows on the output grid (`interval`), after any event there: fmpy also records each
+    event off the grid (a bump's end, a tyre's contact change: the state events of the contact
+    indicators) as two rows, and each event on it as two rows at the same time; the first of
+    two rows at one time is dropped (before the event)."""
+    t = result["time"]
+    steps = t / interval
+    result = result[np.abs(steps - np.round(steps)) < 1e-6]
     t = result["time"]
     return result[np.r_[t[1:] != t[:-1], True]]
 
