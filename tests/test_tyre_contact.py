@@ -80,8 +80,10 @@ def test_co_simulation_matches_the_reference_over_the_hop(stepper):
     assert np.max(np.abs(linear["wheel.front.z"] - ref["wheel.front.z"])) > 1e-3  # measured: 8.6 mm
 
 
-def test_model_exchange_locates_the_contact_changes_as_state_events(fmu_path):
-    """fmpy's CVode with the two event indicators against the accurate Co-Simulation. fmpy records
+@pytest.mark.parametrize("standard", ["fmi2", "fmi3"])
+def test_model_exchange_locates_the_contact_changes_as_state_events(fmu_path, standard):
+    """fmpy's CVode with the two event indicators (FMI 2.0 numberOfEventIndicators, FMI 3.0
+    <EventIndicator>) against the accurate FMI 2.0 Co-Simulation. fmpy records
     each state event as two rows at its time (before and after): those are the contact changes,
     left out of the comparison on the 1 ms grid."""
     from fmpy import simulate_fmu
@@ -96,8 +98,9 @@ def test_model_exchange_locates_the_contact_changes_as_state_events(fmu_path):
         start_values={**HOP, "solver.tolerance": CS_TOLERANCE},
         **common,
     )
+    me_path = fmu_path if standard == "fmi2" else fmu_path.parent / "fmi3" / fmu_path.name
     me = simulate_fmu(
-        str(fmu_path),
+        str(me_path),
         fmi_type="ModelExchange",
         solver="CVode",
         relative_tolerance=ME_RTOL,
@@ -119,7 +122,7 @@ def test_model_exchange_locates_the_contact_changes_as_state_events(fmu_path):
     assert np.all(np.min(np.abs([crossing[n] for n in INDICATORS]), axis=0) < 1e-3)  # N, of 1e4
     worst, output = disagreement(cs, rows, names + list(INDICATORS))
     print(f"ME vs CS: {worst:.2e} of the peak ({output}); state events at {events}")
-    # Measured: 7.4e-9 of the peak (mount.power); the limit asked is 1e-6.
+    # Measured: 7.4e-9 of the peak (mount.power), FMI 2.0 and 3.0 alike; the limit asked is 1e-6.
     assert worst < 1e-7, f"{output} {worst:.2e}"
 
 

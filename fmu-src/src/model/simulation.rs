@@ -371,8 +371,11 @@ impl Simulation {
                 if let Some(root) = contact_change(&segment, &self.solver, &step) {
                     self.t_solver = t0;
                     self.y_solver = y0;
-                    // The cached derivative is the rejected step's end.
+                    // The cached derivative is the rejected step's end, and the step counts as rejected.
                     self.solver.invalidate();
+                    let stats = &mut self.solver.stats;
+                    stats.accepted_steps = stats.accepted_steps.saturating_sub(1);
+                    stats.rejected_steps = stats.rejected_steps.saturating_add(1);
                     contact_limit = Some(root);
                     continue;
                 }
