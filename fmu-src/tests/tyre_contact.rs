@@ -92,9 +92,9 @@ fn without_lift_off_unilateral_is_linear_bit_for_bit() {
 }
 
 #[test]
-fn the_integrator_lands_on_each_contact_change() {
-    // Stepped coarsely (one call to the end), the steps end where the indicators cross:
-    // the same answer as on a fine grid, to the integrator's tolerance.
+fn the_steps_to_the_contact_changes_do_not_depend_on_the_communication_points() {
+    // The integrator's steps follow its error control and the contact changes, not the
+    // communication points: one call to the end gives what 600 calls of 1 ms give, bit for bit.
     let p = ModelParameters {
         tolerance: 1e-10,
         ..hop(TyreContact::Unilateral)
@@ -102,13 +102,7 @@ fn the_integrator_lands_on_each_contact_change() {
     let fine = run(&p, 0.6).last().unwrap().2;
     let mut sim = Simulation::new(&p, 0.0).unwrap();
     sim.advance(0.6).unwrap();
-    let coarse = sim.outputs().battery;
-    for k in 0..6 {
-        assert!(
-            (fine[k] - coarse[k]).abs() <= 1e-7 * fine[k].abs().max(1.0),
-            "{k}: {fine:?} {coarse:?}"
-        );
-    }
+    assert_eq!(sim.outputs().battery, fine);
 }
 
 #[test]

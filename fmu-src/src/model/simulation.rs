@@ -538,10 +538,10 @@ mod tests {
             for i in 0..2 {
                 if (w[0].1[i] > 0.0) != (w[1].1[i] > 0.0) {
                     changes += 1;
-                    // A step ends on the crossing (measured: below 1e-6 N; a step end that
-                    // happened to fall near it would be tens of newtons away, of ~1e4 N).
+                    // A step ends on the crossing (measured: 2e-5 to 3.6e-4 N; without the
+                    // location the nearest step end is 4.5 N away or more, of ~1e4 N).
                     let nearest = w[0].1[i].abs().min(w[1].1[i].abs());
-                    assert!(nearest < 1e-3, "tyre {i} at t = {} s: {nearest} N", w[1].0);
+                    assert!(nearest < 4e-3, "tyre {i} at t = {} s: {nearest} N", w[1].0);
                 }
             }
         }
