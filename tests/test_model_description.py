@@ -50,7 +50,7 @@ def test_header_and_default_experiment(model_description):
     assert md.variableNamingConvention == "structured"
     assert md.coSimulation.modelIdentifier == "MRBDHalfCar"
     assert md.modelExchange.modelIdentifier == "MRBDHalfCar"
-    assert md.numberOfEventIndicators == 0
+    assert md.numberOfEventIndicators == 2  # the tyres' contact indicators
     de = md.defaultExperiment
     assert (float(de.startTime), float(de.stopTime), float(de.stepSize)) == (0.0, 20.0, 1e-3)
     # xs:dateTime, here always in UTC.
@@ -163,7 +163,7 @@ def test_model_structure_lists_every_output_and_initial_unknown(model_descriptio
     calculated = [x for x in variables if x.causality == "calculatedParameter"]
     listed = [u.variable for u in model_description.outputs]
     assert listed == outputs
-    assert len(calculated) == 12
+    assert len(calculated) == 14  # the 12 modal results and the two static tyre loads
     # The 20 continuous states of the MRBD half-car (6 DOF positions and
     # velocities, the dissipated energy, the controller's rho_hat, g_hat[1..4]
     # and two coil currents), each with its derivative.

@@ -12,6 +12,7 @@ import numpy as np
 import pytest
 
 from mrbd import reference as rm
+from mrbd import road
 
 V20 = 20 / 3.6  # m/s
 
@@ -88,6 +89,23 @@ def test_energy_balance(kwargs):
         assert np.max(b["dissipated_mount"]) > 1e-3 * scale
     # Measured: 1.6e-13 of the scale.
     assert np.max(np.abs(b["residual"])) < 2e-12 * scale
+
+
+def test_energy_balance_with_the_unilateral_tyre():
+    """Over a 0.2 m bump at 80 km/h both wheels leave the road: the balance still closes, with the
+    tyre's potential a function of its deflection alone (k d^2/2, then the work of minus the static
+    load below -F0/k) and its dissipation (F - F_spring) * rate never negative."""
+    t = np.linspace(0.0, 1.0, 1001)
+    kwargs = dict(speed=80 / 3.6, road=road.Bump(0.2, 0.5, 2.0), tyre_contact="unilateral")
+    b = rm.energy_budget(t, **kwargs)
+    sim = rm.simulate(t, **kwargs)
+    assert all(np.any(sim[n] < 0.0) for n in rm.CONTACT_KEYS)  # both wheels were off the road
+    scale = np.max(np.abs(b["road_work"]))
+    assert scale > 1.0
+    assert np.all(np.diff(b["dissipated_tyre"]) >= -1e-12 * scale)
+    # Measured: 2.3e-11 of the scale (3.2e-12 with the linear tyre over the same bump, 9e-13 at
+    # rtol 1e-12: the integrator's error over the violent impact, not a term missing).
+    assert np.max(np.abs(b["residual"])) < 2e-10 * scale
 
 
 def test_energy_balance_sees_sinh_potential():
@@ -178,13 +196,15 @@ def test_speed_zero_gives_all_zeros():
     t = np.linspace(0.0, 2.0, 201)
     for mount in ("mre", "bolted"):
         r = rm.simulate(t, speed=0.0, mount=mount)
-        assert set(r) == set(rm.OUTPUT_KEYS)
+        assert set(r) == set(rm.OUTPUT_KEYS + rm.CONTACT_KEYS)
         for key, val in r.items():
             assert val.shape == t.shape
             if key == "time":
                 assert np.array_equal(val, t)
             elif key.endswith("current"):
                 assert np.all(val == (2.0 if mount == "mre" else 0.0))
+            elif key in rm.CONTACT_KEYS:  # at rest: the static loads
+                assert np.all(val == rm.static_tyre_loads(mount=mount)[rm.CONTACT_KEYS.index(key)])
             else:
                 assert np.all(val == 0.0), key
 
