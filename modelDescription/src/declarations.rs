@@ -546,6 +546,62 @@ macro_rules! with_declared_variables {
                     "Time derivative of road.rear.height: the road velocity in the rear tyre's damping force",
                 )
                     .depending_on(&[Var::RoadRearV]);
+            // Placeholders for the value references other branches declare (HalfCar 118-135,
+            // Body 47-54, Pack 62-67), so that this branch's tables have no gap: remove at merge.
+            var Reserved118 [HalfCar 118, Body 47, Pack 62] output(road[0])
+                = local("reserved.vr118", "m", "Placeholder for a value reference another branch declares")
+                    .depending_on(&[Var::RoadFrontZ]);
+            var Reserved119 [HalfCar 119, Body 48, Pack 63] output(road[0])
+                = local("reserved.vr119", "m", "Placeholder for a value reference another branch declares")
+                    .depending_on(&[Var::RoadFrontZ]);
+            var Reserved120 [HalfCar 120, Body 49, Pack 64] output(road[0])
+                = local("reserved.vr120", "m", "Placeholder for a value reference another branch declares")
+                    .depending_on(&[Var::RoadFrontZ]);
+            var Reserved121 [HalfCar 121, Body 50, Pack 65] output(road[0])
+                = local("reserved.vr121", "m", "Placeholder for a value reference another branch declares")
+                    .depending_on(&[Var::RoadFrontZ]);
+            var Reserved122 [HalfCar 122, Body 51, Pack 66] output(road[0])
+                = local("reserved.vr122", "m", "Placeholder for a value reference another branch declares")
+                    .depending_on(&[Var::RoadFrontZ]);
+            var Reserved123 [HalfCar 123, Body 52, Pack 67] output(road[0])
+                = local("reserved.vr123", "m", "Placeholder for a value reference another branch declares")
+                    .depending_on(&[Var::RoadFrontZ]);
+            var Reserved124 [HalfCar 124, Body 53] output(road[0])
+                = local("reserved.vr124", "m", "Placeholder for a value reference another branch declares")
+                    .depending_on(&[Var::RoadFrontZ]);
+            var Reserved125 [HalfCar 125, Body 54] output(road[0])
+                = local("reserved.vr125", "m", "Placeholder for a value reference another branch declares")
+                    .depending_on(&[Var::RoadFrontZ]);
+            var Reserved126 [HalfCar 126] output(road[0])
+                = local("reserved.vr126", "m", "Placeholder for a value reference another branch declares")
+                    .depending_on(&[Var::RoadFrontZ]);
+            var Reserved127 [HalfCar 127] output(road[0])
+                = local("reserved.vr127", "m", "Placeholder for a value reference another branch declares")
+                    .depending_on(&[Var::RoadFrontZ]);
+            var Reserved128 [HalfCar 128] output(road[0])
+                = local("reserved.vr128", "m", "Placeholder for a value reference another branch declares")
+                    .depending_on(&[Var::RoadFrontZ]);
+            var Reserved129 [HalfCar 129] output(road[0])
+                = local("reserved.vr129", "m", "Placeholder for a value reference another branch declares")
+                    .depending_on(&[Var::RoadFrontZ]);
+            var Reserved130 [HalfCar 130] output(road[0])
+                = local("reserved.vr130", "m", "Placeholder for a value reference another branch declares")
+                    .depending_on(&[Var::RoadFrontZ]);
+            var Reserved131 [HalfCar 131] output(road[0])
+                = local("reserved.vr131", "m", "Placeholder for a value reference another branch declares")
+                    .depending_on(&[Var::RoadFrontZ]);
+            var Reserved132 [HalfCar 132] output(road[0])
+                = local("reserved.vr132", "m", "Placeholder for a value reference another branch declares")
+                    .depending_on(&[Var::RoadFrontZ]);
+            var Reserved133 [HalfCar 133] output(road[0])
+                = local("reserved.vr133", "m", "Placeholder for a value reference another branch declares")
+                    .depending_on(&[Var::RoadFrontZ]);
+            var Reserved134 [HalfCar 134] output(road[0])
+                = local("reserved.vr134", "m", "Placeholder for a value reference another branch declares")
+                    .depending_on(&[Var::RoadFrontZ]);
+            var Reserved135 [HalfCar 135] output(road[0])
+                = local("reserved.vr135", "m", "Placeholder for a value reference another branch declares")
+                    .depending_on(&[Var::RoadFrontZ]);
             var PackForce [Pack 26] output(pack[0]) input(PackForce)
                 = output(
                     "pack.force",
