@@ -27,7 +27,7 @@ def test_aarch64_results_under_qemu_match_linux64(fmu_path, unzipdir, model_desc
     report, worst = run_check(
         SCRIPT, ["--fmu", fmu_path, "--so", so, "--arm-so", Path(unzipdir) / ARM_SO], timeout=600
     )
-    outputs = sum(v.causality == "output" for v in model_description.modelVariables)
+    outputs = sum(v.causality == "output" and v.type == "Real" for v in model_description.modelVariables)
     assert report.count(f"2000 steps, {outputs} outputs, ") == 2 and ", 0 non-OK statuses" in report, report
     assert worst <= TOLERANCE, report
 

@@ -169,7 +169,7 @@ def test_header_capabilities_and_token(name, pair):
         "providesEvaluateDiscreteStates": "false",
         "modelIdentifier": name,
     }
-    assert dict(root.find("ModelExchange").attrib) == {**common, "needsCompletedIntegratorStep": "false"}
+    assert dict(root.find("ModelExchange").attrib) == {**common, "needsCompletedIntegratorStep": "true"}
     assert dict(root.find("CoSimulation").attrib) == {
         **common,
         "canHandleVariableCommunicationStepSize": "true",

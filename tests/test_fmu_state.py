@@ -25,7 +25,7 @@ LAST_SUCCESSFUL_TIME = 2
 
 @pytest.fixture(scope="module")
 def outputs(model_description):
-    return [v.name for v in model_description.modelVariables if v.causality == "output"]
+    return [v.name for v in model_description.modelVariables if v.causality == "output" and v.type == "Real"]
 
 
 def table(result, names):

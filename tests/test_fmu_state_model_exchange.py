@@ -42,7 +42,9 @@ class Host:
         self.md = md
         self.name = name
         self.nx = len(md.derivatives)
-        self.outputs = [v.valueReference for v in md.modelVariables if v.causality == "output"]
+        self.outputs = [
+            v.valueReference for v in md.modelVariables if v.causality == "output" and v.type == "Real"
+        ]
         self.fmu = FMU2Model(
             guid=md.guid,
             unzipDirectory=unzipdir,

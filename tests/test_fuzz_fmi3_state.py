@@ -182,9 +182,9 @@ def test_resealed_flips_never_crash(fmi3, interface):
                 assert inst.free_state(s) == OK
                 if status == OK and interface == ME:
                     # The model evaluates the state it was given, or says why it cannot (never
-                    # fmi3Fatal). Not in Co-Simulation: a step from a state whose coil current was
-                    # flipped from 2 A to 6.8e38 A takes 11 s before it fails (measured), since
-                    # restoring a state checks finiteness, not ranges.
+                    # fmi3Fatal). Not in Co-Simulation: restoring checks the declared ranges (a coil
+                    # current flipped to 6.8e38 A is refused, test below), but the positions and
+                    # velocities declare none, and a step from a flipped one can take seconds.
                     status = run_once(inst)
                     outcomes[f"run {status}"] = outcomes.get(f"run {status}", 0) + 1
                     assert status in (OK, F.WARNING, F.DISCARD, ERROR), status
@@ -196,6 +196,29 @@ def test_resealed_flips_never_crash(fmi3, interface):
         # the values are read (a changed float is still a float).
         print(f"{interface}: {len(data)} bytes, resealed flips: {outcomes}")
         assert outcomes["refused"] >= 10 and outcomes["read"] >= 10, outcomes
+    finally:
+        inst.free()
+
+
+@pytest.mark.parametrize("interface", [CS, ME])
+def test_a_coil_current_outside_its_declared_range_is_refused(fmi3, interface, model_description):
+    """A resealed state whose front coil current is 6.8e38 A (a flip of 2 A's exponent) is refused by
+    name: before the range check, a step from it took 11 s (measured)."""
+    lib, tokens = fmi3
+    inst = started(lib, tokens["MRBDHalfCar"], interface)
+    try:
+        data = blob_of(inst)
+        (guid_len,) = struct.unpack_from("<I", data, 20)
+        # Payload: 5 header words, the parameters, the simulation flag, current, t_start, t, the
+        # integrator's time, the horizon, then the 20 states (the front coil at slot 18).
+        n_parameters = sum(v.causality == "parameter" for v in model_description.modelVariables)
+        at = 24 + guid_len + 8 * (5 + n_parameters + 1 + 5 + 18)
+        assert struct.unpack_from("<d", data, at)[0] == 2.0
+        crafted = bytearray(data)
+        struct.pack_into("<d", crafted, at, 6.8e38)
+        message = refused(inst, reseal(bytes(crafted)), "coil current 6.8e38 A")
+        assert "control.front.coilCurrent = 6.8e38 A, outside its declared range [0, 2]" in message, message
+        back_to_work(inst)
     finally:
         inst.free()
 

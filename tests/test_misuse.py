@@ -1217,7 +1217,11 @@ def test_null_logger_sends_messages_to_stderr(lib, guid, make, capfd):
 
 
 def output_vrs(model_description):
-    return [v.valueReference for v in model_description.modelVariables if v.causality == "output"]
+    return [
+        v.valueReference
+        for v in model_description.modelVariables
+        if v.causality == "output" and v.type == "Real"
+    ]
 
 
 @pytest.fixture(scope="session")
@@ -1894,7 +1898,7 @@ DEBUG_CASES = [
             lambda i: i.lib.fmi2SetDebugLogging(i.c, 1, 1, strings("noSuchCategory")),
             ERROR,
             'fmi2SetDebugLogging: unknown log category "noSuchCategory"; declared: logStatusWarning, '
-            "logStatusError, logStatusFatal, logEvents, logAll",
+            "logStatusError, logStatusFatal, logValidity, logEvents, logAll",
         ),
         id="unknown-category",
     ),

@@ -678,8 +678,7 @@ def test_null_pointers(make_me, lib, guid, model, case):
 
 
 def test_completed_integrator_step_reports_no_event(make_me):
-    """completedIntegratorStepNotNeeded="true": a host that calls it anyway
-    is told 'no event, carry on'."""
+    """fmi2CompletedIntegratorStep at rest: no validity episode, so 'no event, carry on'."""
     i = make_me("completed-step")
     bring_to(i, "continuousTimeMode")
     assert i.completed_integrator_step() == (OK, 0, 0)

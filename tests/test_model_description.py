@@ -95,10 +95,10 @@ def test_capability_flags_match_what_the_binary_does(model_description, make_ins
     d.fmu.getRealOutputDerivatives([vr["battery.z"]], [1])
     with pytest.raises(FMICallException):
         d.fmu.getRealOutputDerivatives([vr["battery.z"]], [2])
-    # Model Exchange: needsCompletedIntegratorStep="false": derivatives need no
-    # fmi2CompletedIntegratorStep (tests/test_model_exchange.py integrates without
-    # it); its states can be got and set like Co-Simulation's.
-    assert not me.needsCompletedIntegratorStep
+    # Model Exchange: needsCompletedIntegratorStep="true": the validity monitors watch
+    # each accepted step (the physics does not need it: tests/test_model_exchange.py
+    # integrates without it); its states can be got and set like Co-Simulation's.
+    assert me.needsCompletedIntegratorStep
     m = FMU2Model(
         guid=model_description.guid,
         unzipDirectory=unzipdir,

@@ -33,7 +33,7 @@ def test_nine_csvs_a_summary_and_figures_are_written(job, model_description):
     assert header[0] == "time [s]"
     for v in model_description.modelVariables:
         if v.causality == "output":
-            assert f"{v.name} [{v.unit}]" in header
+            assert f"{v.name} [{v.unit or '1'}]" in header
     assert data["time"][-1] == pytest.approx(3.0, rel=1e-12) and len(data["time"]) == 3001
 
 

@@ -173,7 +173,9 @@ def test_a_run_started_at_t0_is_the_run_from_0_shifted_by_t0(make_instance, mode
     """README, Modelling choices: the front tyre reaches the sine at the
     experiment's start time, so the whole run moves with it (the rear tyre's
     entry too, 0.49 s later at 20 km/h)."""
-    outputs = [v.name for v in model_description.modelVariables if v.causality == "output"]
+    outputs = [
+        v.name for v in model_description.modelVariables if v.causality == "output" and v.type == "Real"
+    ]
     values = start_values(20, CONFIGS["mre_2A"])
     runs = []
     for start in (0.0, t0):

@@ -11,6 +11,7 @@ use crate::model::linear::LinearModel;
 use crate::model::parameters::RoadProfile;
 use crate::model::road::bump::BumpShape;
 use crate::model::segment::Depth;
+use crate::model::validity::Monitor;
 use crate::model::{HalfCar, ModelParameters, Mount, Outputs, ParameterSet};
 use model_description::{ModelInterface, Var};
 
@@ -100,6 +101,11 @@ macro_rules! input_of {
     (input($i:ident) $($rest:tt)*) => { Some(Input::$i) };
     ($kind:ident $args:tt $($rest:tt)*) => { input_of!($($rest)*) };
 }
+macro_rules! count_of {
+    () => { None };
+    (count($m:ident) $($rest:tt)*) => { Some(Monitor::$m) };
+    ($kind:ident $args:tt $($rest:tt)*) => { count_of!($($rest)*) };
+}
 macro_rules! mode_entry {
     ($m:ident;) => { None };
     ($m:ident; mode($row:literal, $i:literal) $($rest:tt)*) => { Some($m[$row][$i]) };
@@ -163,6 +169,13 @@ macro_rules! declare_bindings {
         pub fn input(var: Var) -> Option<Input> {
             match var {
                 $( Var::$var => input_of!($($bind $bind_args)*), )*
+            }
+        }
+
+        /// The validity monitor whose episode count `var` is, if it is one.
+        pub fn counter(var: Var) -> Option<Monitor> {
+            match var {
+                $( Var::$var => count_of!($($bind $bind_args)*), )*
             }
         }
 
@@ -258,6 +271,10 @@ mod tests {
                     (Causality::Parameter, _) => [false, true, false, false],
                     (Causality::Output | Causality::Local, VarType::Real) => [false, false, true, false],
                     (Causality::CalculatedParameter, VarType::Real) => [false, false, false, true],
+                    (Causality::Output, VarType::Integer) => {
+                        assert!(counter(v.var).is_some(), "{} is not wired to a counter", v.name);
+                        [false, false, false, false]
+                    }
                     (Causality::Input, VarType::Real) => {
                         assert!(inp, "{} is not wired to a model input", v.name);
                         [false, false, out, false]
@@ -313,6 +330,7 @@ mod tests {
                         .variables
                         .iter()
                         .filter(|v| matches!(v.causality, Causality::Output | Causality::Local))
+                        .filter(|v| v.var_type == VarType::Real)
                     {
                         let a = match output_depth(v.var) {
                             // A state output is read from the state, at every depth.

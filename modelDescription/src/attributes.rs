@@ -18,6 +18,7 @@ pub fn variability(v: Variability) -> &'static str {
     match v {
         Variability::Fixed => "fixed",
         Variability::Tunable => "tunable",
+        Variability::Discrete => "discrete",
         Variability::Continuous => "continuous",
     }
 }

@@ -228,7 +228,7 @@ macro_rules! with_declared_variables {
                     .depending_on(MOUNT_POWER_DEPENDS).derivative_of(Var::MountEnergy);
             var MountEnergy [HalfCar 50, Pack 42] state(mount_energy, ENERGY)
                 = output("mount.energy", "J", None, "Energy dissipated by the mounts since the start")
-                    .depending_on(&[Var::MountEnergy]).state(STATE_SCALE);
+                    .min(0.0).depending_on(&[Var::MountEnergy]).state(STATE_SCALE);
             var ModesFrequency1 [HalfCar 51] mode(0, 0)
                 = mode("modes.frequency[1]", "Hz", FREQUENCY);
             var ModesFrequency2 [HalfCar 52] mode(0, 1)
@@ -408,7 +408,7 @@ macro_rules! with_declared_variables {
                     "1/kg",
                     "Controller estimate rho_hat of 1/m_b; starts at 1/(initialMassRatio*m_b), kept >= 0.2/m_b; frozen unless semiActive",
                 )
-                    .depending_on(&[Var::ControlRhoHat]).state(STATE_SCALE);
+                    .min(0.0).depending_on(&[Var::ControlRhoHat]).state(STATE_SCALE);
             var ControlGHat1 [HalfCar 92, Pack 49] state(controller[1], G_HAT)
                 = local(
                     "control.gHat[1]",
@@ -443,14 +443,14 @@ macro_rules! with_declared_variables {
                     "A",
                     "State of the front coil's lag tau_coil*I' = I_cmd - I (semiActive, external); starts at 2 A, frozen when passive",
                 )
-                    .depending_on(&[Var::ControlFrontCoilCurrent]).state(STATE_SCALE);
+                    .min(0.0).max(2.0).depending_on(&[Var::ControlFrontCoilCurrent]).state(STATE_SCALE);
             var ControlRearCoilCurrent [HalfCar 97, Pack 54] state(controller[6], COIL[1])
                 = local(
                     "control.rear.coilCurrent",
                     "A",
                     "State of the rear coil's lag tau_coil*I' = I_cmd - I (semiActive, external); starts at 2 A, frozen when passive",
                 )
-                    .depending_on(&[Var::ControlRearCoilCurrent]).state(STATE_SCALE);
+                    .min(0.0).max(2.0).depending_on(&[Var::ControlRearCoilCurrent]).state(STATE_SCALE);
             var DerControlRhoHat [HalfCar 98, Pack 55] rate(controller_rates[0])
                 = local(
                     "der(control.rhoHat)",
@@ -602,6 +602,38 @@ macro_rules! with_declared_variables {
             var Reserved135 [HalfCar 135] output(road[0])
                 = local("reserved.vr135", "m", "Placeholder for a value reference another branch declares")
                     .depending_on(&[Var::RoadFrontZ]);
+            var VehicleSuspensionTravel [HalfCar 136, Body 55] real(vehicle.suspension_travel)
+                = param(
+                    "vehicle.suspensionTravel",
+                    "Suspension travel from static equilibrium, each way, beyond which validity.suspensionTravel counts an episode",
+                )
+                    .unit("m").display("mm").start(0.1).min(1e-3);
+            var ValidityTyreLiftOff [HalfCar 137, Body 56] count(TyreLiftOff)
+                = counter(
+                    "validity.tyreLiftOff",
+                    "Episodes since the start in which a tyre's total force (static load plus the linear tyre's force) reached zero, both tyres",
+                );
+            var ValiditySuspensionTravel [HalfCar 138, Body 57] count(SuspensionTravel)
+                = counter(
+                    "validity.suspensionTravel",
+                    "Episodes since the start in which a suspension deflection exceeded vehicle.suspensionTravel, both suspensions",
+                );
+            var ValidityMreDeflection [HalfCar 139, Pack 68] count(MreDeflection)
+                = counter(
+                    "validity.mreDeflection",
+                    "Episodes since the start in which an MRE mount's deflection left the range its parameter set was identified over",
+                );
+            var ValidityMreRate [HalfCar 140, Pack 69] count(MreRate)
+                = counter(
+                    "validity.mreRate",
+                    "Episodes since the start in which an MRE mount's deflection rate left the range its parameter set was identified over",
+                );
+            var MreRangeFactor [HalfCar 141, Pack 70] real(mre_range_factor)
+                = param(
+                    "mre.rangeFactor",
+                    "Factor on the pads' identified range (2 mm, 50.3 mm/s) beyond which validity.mreDeflection and validity.mreRate count; 1: the identified range itself",
+                )
+                    .unit("1").start(3.0).min(1.0);
             var PackForce [Pack 26] output(pack[0]) input(PackForce)
                 = output(
                     "pack.force",

@@ -529,8 +529,8 @@ mod tests {
         fmi2_model_text(&mut fmi2, &SMALL);
         let mut fmi3 = Text::default();
         fmi3_model_text(&mut fmi3, &SMALL);
-        assert_eq!(registry_format(&fmi2.0), "{20e5d3c7-c9dc-428e-6d35-6cca7744483c}");
-        assert_eq!(registry_format(&fmi3.0), "{fb7c2f15-6fd5-9287-eb27-d307dcccf947}");
+        assert_eq!(registry_format(&fmi2.0), "{9f586390-097f-731c-862e-e3508edc5217}");
+        assert_eq!(registry_format(&fmi3.0), "{1b459f16-ffdf-9f60-584c-0f6fc5ac99ea}");
     }
 
     #[test]

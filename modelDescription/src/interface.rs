@@ -203,7 +203,7 @@ pub const CAPABILITIES: Capabilities = Capabilities {
     provides_directional_derivative: true,
     needs_execution_tool: false,
     // Nothing happens at the end of an integrator step.
-    completed_integrator_step_not_needed: true,
+    completed_integrator_step_not_needed: false,
     // The chain rule of the directional derivatives, transposed (MRBDPack's
     // sensitivities of the force and moment to the chassis motion).
     provides_adjoint_derivatives: true,
@@ -235,6 +235,11 @@ pub const LOG_CATEGORIES: &[(&str, &str)] = &[
     ),
     ("logStatusFatal", "Fatal errors: the instance cannot continue"),
     (
+        "logValidity",
+        "Validity warnings: a tyre lifts off, a suspension exceeds its travel, an MRE mount leaves its \
+         identified range (one per episode); parameters without effect in the chosen configuration",
+    ),
+    (
         "logEvents",
         "Lifecycle events: initialisation, reset, the wheels' arrivals at the road's kinks (entry, bump ends), \
          Model Exchange time past the stop time (once)",
@@ -243,7 +248,7 @@ pub const LOG_CATEGORIES: &[(&str, &str)] = &[
 ];
 
 /// Number of categories that are enabled right after `fmi2Instantiate`.
-pub const LOG_CATEGORIES_ON_BY_DEFAULT: usize = 3;
+pub const LOG_CATEGORIES_ON_BY_DEFAULT: usize = 4;
 
 pub struct DefaultExperiment {
     pub start_time: f64,

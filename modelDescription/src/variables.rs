@@ -26,6 +26,8 @@ pub enum Causality {
 pub enum Variability {
     Fixed,
     Tunable,
+    /// Changes only at events (the Integer outputs).
+    Discrete,
     Continuous,
 }
 
@@ -411,6 +413,16 @@ const fn output(
         unit: Some(unit),
         display_unit,
         ..row(name, VarType::Real, Causality::Output, description)
+    }
+}
+
+/// An Integer output that changes only at events (Model Exchange) or inside a step
+/// (Co-Simulation): a count kept by the model (the validity monitors).
+const fn counter(name: &'static str, description: &'static str) -> Variable {
+    Variable {
+        variability: Variability::Discrete,
+        initial: Some(Initial::Calculated),
+        ..row(name, VarType::Integer, Causality::Output, description)
     }
 }
 

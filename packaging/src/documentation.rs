@@ -61,6 +61,7 @@ fn variable_rows(model: &ModelInterface, standard: Standard, causality: Causalit
         let variability = match v.variability {
             Variability::Fixed => "fixed",
             Variability::Tunable => "tunable",
+            Variability::Discrete => "discrete",
             Variability::Continuous => "continuous",
         };
         let unit = match (v.unit, v.display_unit) {
@@ -296,8 +297,8 @@ this FMU with that file in <code>binaries/linux64/</code>, which the project's p
 <li>Without a logger callback, messages go to the standard error stream.</li>
 <li>Any <code>fmi2Error</code> moves the instance to the error state, where only reading values, fmi2Terminate,
 fmi2Reset, fmi2SetFMUstate and fmi2FreeInstance are accepted.</li>
-<li>Log categories <code>logStatusWarning</code>, <code>logStatusError</code> and <code>logStatusFatal</code> are on from
-instantiation; <code>logEvents</code> and <code>logAll</code> (one line per step) with debug logging.</li>
+<li>Log categories <code>logStatusWarning</code>, <code>logStatusError</code>, <code>logStatusFatal</code> and
+<code>logValidity</code> (the validity warnings) are on from instantiation; <code>logEvents</code> and <code>logAll</code> (one line per step) with debug logging.</li>
 </ul>
 
 {model_exchange}{fmi3_section}

@@ -36,12 +36,12 @@ fn names(standard: Standard) -> [&'static str; 3] {
         Standard::Fmi2 => [
             "<code>&lt;ModelStructure&gt;&lt;Derivatives&gt;</code>",
             "(<code>numberOfEventIndicators</code> = 0)",
-            "(<code>completedIntegratorStepNotNeeded</code>)",
+            "(<code>completedIntegratorStepNotNeeded</code> = false)",
         ],
         Standard::Fmi3 => [
             "<code>&lt;ModelStructure&gt;&lt;ContinuousStateDerivative&gt;</code> elements",
             "(no <code>&lt;EventIndicator&gt;</code>)",
-            "(<code>needsCompletedIntegratorStep</code> = false)",
+            "(<code>needsCompletedIntegratorStep</code> = true)",
         ],
     }
 }
@@ -95,8 +95,11 @@ integrator does.</li>
 <li>Inputs hold the value set last (the host's solver evaluates its own inputs at the times it chooses); in
 Co-Simulation a position input is extrapolated with its velocity input inside a step.</li>
 <li>Tunable parameters (<code>current</code> and the controller's gains) can be set in event mode; in
-continuous-time mode only inputs can be set. <code>fmi2CompletedIntegratorStep</code> need not be called
-{no_completed_step}.</li>
+continuous-time mode only inputs can be set. <code>fmi2CompletedIntegratorStep</code> is to be called after every
+accepted step {no_completed_step}: the validity monitors watch it, and when an episode starts it asks for event
+mode (<code>enterEventMode</code>), where the <code>validity.*</code> counts change (Integer outputs are
+discrete). The physics does not need it: a host that skips it gets the same trajectory, and the monitors then
+watch the event instants only.</li>
 <li><code>fmi2GetDirectionalDerivative</code> is exact (one evaluation of the equations in dual numbers): outputs,
 state derivatives and local values with respect to the inputs and the continuous states; with respect to
 parameters it is not provided. A state derivative that is not finite at a trial state (far outside the model's

@@ -52,7 +52,8 @@ def outputs(model_description, out):
     root = ET.parse(model_description).getroot()
     with open(out, "w") as f:
         for v in root.find("ModelVariables"):
-            if v.get("causality") == "output":
+            # Real outputs only: the driver reads them with fmi2GetReal (the validity.* counts are Integer).
+            if v.get("causality") == "output" and (v.find("Real") is not None or v.tag == "Float64"):
                 f.write(f"{v.get('valueReference')} {v.get('name')}\n")
     print(root.get("guid") or root.get("instantiationToken"))
 

@@ -24,7 +24,7 @@ class Model:
     vr: dict  # name -> value reference
     start: dict  # name -> start value
     n_event_indicators: int
-    outputs: tuple  # value references of every output
+    outputs: tuple  # value references of every Real output
 
     def index(self, state):
         return self.states.index(state)
@@ -43,7 +43,7 @@ def model_of(md):
         vr={v.name: v.valueReference for v in variables},
         start={v.name: float(v.start) for v in variables if v.start is not None},
         n_event_indicators=md.numberOfEventIndicators,
-        outputs=tuple(v.valueReference for v in variables if v.causality == "output"),
+        outputs=tuple(v.valueReference for v in variables if v.causality == "output" and v.type == "Real"),
     )
 
 

@@ -14,11 +14,12 @@ pub enum Category {
     Warning = 0,
     Error = 1,
     Fatal = 2,
-    Events = 3,
-    All = 4,
+    Validity = 3,
+    Events = 4,
+    All = 5,
 }
 
-const N_CATEGORIES: usize = 5;
+const N_CATEGORIES: usize = 6;
 
 /// `fmi2CallbackLogger`: (componentEnvironment, instanceName, status, category, message, ...).
 pub type Fmi2LogCallback =
@@ -137,6 +138,12 @@ impl Logger {
 
     pub fn warning(&self, message: &str) {
         self.log(Status::Warning, Category::Warning, message);
+    }
+
+    /// A validity warning: the model is outside the range it is valid in, or a
+    /// parameter has no effect (status warning, category logValidity).
+    pub fn validity(&self, message: &str) {
+        self.log(Status::Warning, Category::Validity, message);
     }
 
     pub fn event(&self, message: &str) {

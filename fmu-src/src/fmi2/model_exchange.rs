@@ -42,9 +42,10 @@ pub unsafe extern "C" fn fmi2EnterContinuousTimeMode(c: fmi2Component) -> fmi2St
     }
 }
 
-/// Nothing happens at the end of an integrator step (the XML says
-/// completedIntegratorStepNotNeeded="true"); hosts that call it anyway get
-/// "no event, carry on".
+/// The end of an accepted step: the validity monitors watch it, and a new episode
+/// asks for event mode, where its count (an Integer output) changes. A host that does
+/// not call it (completedIntegratorStepNotNeeded="true": the physics does not need it)
+/// sees the episodes at its next event instead.
 #[no_mangle]
 pub unsafe extern "C" fn fmi2CompletedIntegratorStep(
     c: fmi2Component,
@@ -53,7 +54,7 @@ pub unsafe extern "C" fn fmi2CompletedIntegratorStep(
     terminate_simulation: *mut fmi2Boolean,
 ) -> fmi2Status {
     unsafe {
-        call(c, Function::CompletedIntegratorStep, |_| {
+        call(c, Function::CompletedIntegratorStep, |inst| {
             for (p, name) in [
                 (enter_event_mode, "enterEventMode"),
                 (terminate_simulation, "terminateSimulation"),
@@ -62,7 +63,8 @@ pub unsafe extern "C" fn fmi2CompletedIntegratorStep(
                     return Err(Failure::Error(format!("{name} is NULL")));
                 }
             }
-            ptr::write(enter_event_mode, fmi2False).map_err(Failure::from)?;
+            let episode = inst.completed_integrator_step()?;
+            ptr::write(enter_event_mode, if episode { fmi2True } else { fmi2False }).map_err(Failure::from)?;
             ptr::write(terminate_simulation, fmi2False).map_err(Failure::from)
         })
     }

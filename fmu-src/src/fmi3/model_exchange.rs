@@ -79,8 +79,10 @@ pub unsafe extern "C" fn fmi3EnterContinuousTimeMode(instance: fmi3Instance) -> 
     }
 }
 
-/// Nothing happens at the end of an integrator step (needsCompletedIntegratorStep="false");
-/// hosts that call it anyway get "no event, carry on".
+/// The end of an accepted step: the validity monitors watch it, and a new episode
+/// asks for event mode, where its count (an Integer output) changes. A host that does
+/// not call it (needsCompletedIntegratorStep="false": the physics does not need it)
+/// sees the episodes at its next event instead.
 #[no_mangle]
 pub unsafe extern "C" fn fmi3CompletedIntegratorStep(
     instance: fmi3Instance,
@@ -89,9 +91,16 @@ pub unsafe extern "C" fn fmi3CompletedIntegratorStep(
     terminate_simulation: *mut fmi3Boolean,
 ) -> fmi3Status {
     unsafe {
-        call(instance, Function::CompletedIntegratorStep, |_| {
+        call(instance, Function::CompletedIntegratorStep, |inst| {
+            if enter_event_mode.is_null() || terminate_simulation.is_null() {
+                return write_flags(&[
+                    (enter_event_mode, "enterEventMode", false),
+                    (terminate_simulation, "terminateSimulation", false),
+                ]);
+            }
+            let episode = inst.completed_integrator_step()?;
             write_flags(&[
-                (enter_event_mode, "enterEventMode", false),
+                (enter_event_mode, "enterEventMode", episode),
                 (terminate_simulation, "terminateSimulation", false),
             ])
         })

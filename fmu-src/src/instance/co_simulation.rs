@@ -97,6 +97,7 @@ impl Instance {
             ));
         }
         self.depth = Depth::Nothing;
+        self.log_validity();
         // Formatted only when someone listens: the step path must not allocate.
         if self.log_events() {
             if let Some(sim) = self.simulation.as_ref() {

@@ -10,6 +10,7 @@ mod mode;
 mod model_exchange;
 pub mod snapshot;
 mod states;
+mod unused;
 mod values;
 
 pub use mode::{bits as mode_bits, Interface, Mode};
@@ -182,6 +183,12 @@ impl Instance {
                  reproduce the paper's vehicle-level figures.",
             );
         }
+        for warning in unused::unused_parameter_warnings(self.model, p) {
+            self.logger.validity(&warning);
+        }
+        if let Some(warning) = unused::standstill_warning(p) {
+            self.logger.validity(warning);
+        }
         self.logger.event(&format!(
             "initialised at t = {} s: speed {} m/s, mount {:?}, parameter set {:?}, current {} A; rear wheel reaches the road at {}",
             self.start_time,
@@ -242,6 +249,26 @@ impl Instance {
     /// The number of continuous states the host sees (nx).
     pub fn state_count(&self) -> usize {
         self.states.len()
+    }
+
+    /// Logs the validity episodes not yet logged, one warning each (allocates only
+    /// when there are some).
+    fn log_validity(&mut self) {
+        let Some(sim) = self.simulation.as_mut() else {
+            return;
+        };
+        if !sim.validity().has_unlogged() {
+            return;
+        }
+        let (episodes, more) = sim.validity_mut().drain_log();
+        for e in episodes {
+            self.logger.validity(&e.message());
+        }
+        if more > 0 {
+            self.logger.validity(&format!(
+                "{more} more validity episodes started in the same call (counted in validity.*)"
+            ));
+        }
     }
 
     fn log_events(&self) -> bool {

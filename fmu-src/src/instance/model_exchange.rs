@@ -54,9 +54,21 @@ impl Instance {
     }
 
     /// Event mode: handles what is due now and names the next time event.
+    /// The end of an accepted step of the host's solver: the validity monitors watch
+    /// it. Returns whether an episode started: its count changes at the event the host
+    /// is asked to enter (an Integer output is discrete).
+    pub fn completed_integrator_step(&mut self) -> Outcome<bool> {
+        let started = self.running_simulation()?.observe_validity();
+        self.log_validity();
+        Ok(started)
+    }
+
     pub fn new_discrete_states(&mut self) -> Outcome<EventUpdate> {
         let log_events = self.log_events();
         let sim = self.running_simulation()?;
+        // Event mode: the monitors watch this instant too, and what they saw is shown.
+        sim.observe_validity();
+        sim.validity_mut().commit();
         let handled = sim.update_discrete_states();
         let (t, next) = (sim.time(), sim.next_event_time());
         let events: Vec<_> = if log_events {
@@ -64,6 +76,7 @@ impl Instance {
         } else {
             vec![]
         };
+        self.log_validity();
         if !handled.is_empty() {
             self.depth = Depth::Nothing;
             for e in events {

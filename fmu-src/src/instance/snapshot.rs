@@ -198,6 +198,7 @@ impl Snapshot {
             _ => return Err(Error::InvalidSimulationFlag),
         };
         if let Some(sim) = &simulation {
+            check_state_ranges(sim)?;
             // A host's solver may look a little past the stop time; Co-Simulation never steps past it.
             let past_stop = interface == Interface::CoSimulation && stop_time.is_some_and(|stop| sim.time() > stop);
             if sim.start_time() != start_time || sim.time() < start_time || past_stop {
@@ -237,4 +238,46 @@ impl Snapshot {
             interface, mode, parameters, start_time, stop_time, simulation,
         ))
     }
+}
+
+/// The states of a restored simulation within the ranges the variable table declares
+/// (the coil currents in [0, 2] A, the energy and rho_hat >= 0), to a margin of 1e-3
+/// of the range for a solver's overshoot: a crafted state is refused before a step
+/// integrates it (a coil current of 6.8e38 A would make the next step run for seconds).
+fn check_state_ranges(sim: &Simulation) -> Result<(), Error> {
+    for v in VARIABLES {
+        let Some(slot) = binding::state_index(v.var) else {
+            continue;
+        };
+        if v.min.is_none() && v.max.is_none() {
+            continue;
+        }
+        let span = match (v.min, v.max) {
+            (Some(lo), Some(hi)) => hi - lo,
+            (Some(b), None) | (None, Some(b)) => b.abs(),
+            (None, None) => 0.0,
+        };
+        let margin = 1e-3 * span.max(1.0);
+        for y in sim.saved_states() {
+            let x = y.get(slot).copied().unwrap_or(f64::NAN);
+            let below = v.min.is_some_and(|lo| x < lo - margin);
+            let above = v.max.is_some_and(|hi| x > hi + margin);
+            if below || above {
+                // Exponent notation for the huge values a crafted state holds.
+                let shown = if x.abs() >= 1e6 {
+                    format!("{x:e}")
+                } else {
+                    format!("{x}")
+                };
+                return Err(Error::Invalid(format!(
+                    "the state holds {} = {shown} {}, outside its declared range [{}, {}]",
+                    v.name,
+                    v.unit.unwrap_or(""),
+                    v.min.map_or("-inf".to_string(), |m| m.to_string()),
+                    v.max.map_or("inf".to_string(), |m| m.to_string()),
+                )));
+            }
+        }
+    }
+    Ok(())
 }

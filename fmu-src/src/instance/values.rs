@@ -8,6 +8,7 @@ use crate::error::Error;
 use crate::model::inputs::Input;
 use crate::model::outputs::{Outputs, OUTPUT_VALUES};
 use crate::model::segment::Depth;
+use crate::model::validity::Monitor;
 use model_description::{Causality, ModelInterface, Var, VarType, Variability, Variable};
 
 /// How a value reference is served.
@@ -27,6 +28,8 @@ pub enum Slot {
     Calculated(Var),
     /// Integer and Enumeration parameters.
     IntegerParameter(Var),
+    /// An Integer output: a validity monitor's episode count.
+    Count(Monitor),
 }
 
 /// The slots of a model's table, by value reference.
@@ -37,6 +40,12 @@ pub fn slots(model: &ModelInterface) -> Result<Vec<Slot>, Error> {
         .iter()
         .map(|v| {
             Ok(match (v.causality, v.var_type) {
+                (Causality::Output, VarType::Integer) => {
+                    Slot::Count(binding::counter(v.var).ok_or(Error::NotWired {
+                        name: v.name,
+                        what: "counter",
+                    })?)
+                }
                 _ if is_computed(v) && binding::output_depth(v.var) == Depth::Nothing => {
                     Slot::State(binding::state_index(v.var).ok_or(Error::NotWired {
                         name: v.name,
@@ -295,6 +304,10 @@ impl Instance {
                 Some(&Slot::IntegerParameter(var)) => {
                     binding::integer_parameter(&self.parameters, var).ok_or_else(|| unwired(var))?
                 }
+                // 0 before initialisation has ended: nothing has been watched yet.
+                Some(&Slot::Count(monitor)) => self.simulation.as_ref().map_or(0, |sim| {
+                    i32::try_from(sim.validity().count(monitor)).unwrap_or(i32::MAX)
+                }),
                 _ => return self.lookup(vr, "Integer").and_then(|v| Err(unwired(v.var))),
             };
         }

@@ -203,6 +203,11 @@ impl HalfCar {
         self.elements_with(y, &Drive::road(*road), &self.coils(y).1)
     }
 
+    /// The elements at state `y` under the whole drive (the pack's chassis motion included).
+    pub fn elements_driven(&self, y: &State, drive: &Drive) -> Elements {
+        self.elements_with(y, drive, &self.coils(y).1)
+    }
+
     fn elements_with<T: Real>(&self, y: &State<T>, drive: &Drive<T>, mre: &[MreCoefficients<T>; 2]) -> Elements<T> {
         let road = &drive.road;
         let p = &self.vehicle;

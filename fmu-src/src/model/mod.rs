@@ -14,6 +14,7 @@ pub mod road;
 pub mod segment;
 pub mod sensitivities;
 pub mod simulation;
+pub mod validity;
 pub mod vehicle;
 
 pub use half_car::{HalfCar, Mount};

@@ -53,6 +53,8 @@ pub struct ModelParameters {
     pub parameter_set: ParameterSet,
     /// MRE pads per mount
     pub n_pad: i32,
+    /// Factor on the pads' identified range for the validity monitors (model/validity.rs)
+    pub mre_range_factor: f64,
     /// Road amplitude [m] and wavelength [m]
     pub road_amplitude: f64,
     pub road_wavelength: f64,
@@ -92,6 +94,7 @@ impl ModelParameters {
             mount: Mount::Mre,
             parameter_set: ParameterSet::Optimized,
             n_pad: 0,
+            mre_range_factor: 0.0,
             road_amplitude: 0.0,
             road_wavelength: 0.0,
             road_profile: RoadProfile::Sine,

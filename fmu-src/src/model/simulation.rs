@@ -11,6 +11,7 @@ use super::outputs::Outputs;
 use super::parameters::ModelParameters;
 use super::road::{Pieces, RoadEvent, MAX_EVENTS};
 use super::segment::Segment;
+use super::validity::{Limits, Monitors};
 use crate::error::Error;
 
 /// Who moves time and state: the FMU's own integrator, or the host's solver.
@@ -56,6 +57,8 @@ pub struct Simulation {
     /// event is, its tyre stays on the piece before it up to and including
     /// the event's time (the left limit of the kink).
     pub(super) events_handled: usize,
+    /// The validity monitors: they watch each accepted instant (model/validity.rs).
+    pub(super) validity: Monitors,
 }
 
 impl Simulation {
@@ -103,6 +106,7 @@ impl Simulation {
             car,
             stepping,
             events_handled: 0,
+            validity: Monitors::new(Limits::of(parameters)),
         })
     }
 
@@ -120,6 +124,7 @@ impl Simulation {
         self.inputs.save(out);
         self.solver.save(out);
         out.push(self.events_handled as f64);
+        self.validity.save(out);
     }
 
     /// The inverse of [`Simulation::save`], for the same parameters.
@@ -162,6 +167,7 @@ impl Simulation {
             Some(n) if n.fract() == 0.0 && (0.0..=sim.n_events as f64).contains(&n) => n as usize,
             _ => return Err(Error::SimulationTruncated),
         };
+        sim.validity = Monitors::restore(Limits::of(parameters), values).ok_or(Error::SimulationTruncated)?;
         Ok(sim)
     }
 
@@ -176,6 +182,12 @@ impl Simulation {
 
     pub fn state(&self) -> &State {
         &self.y
+    }
+
+    /// Both copies of the state an FMU state holds: the communication point's and
+    /// the integrator's.
+    pub fn saved_states(&self) -> [&State; 2] {
+        [&self.y, &self.y_solver]
     }
 
     /// The output that is internal state `i`: the state itself, except the
@@ -259,6 +271,22 @@ impl Simulation {
         self.horizon = stop;
     }
 
+    /// The validity monitors: their counts and the episodes not yet logged.
+    pub fn validity(&self) -> &Monitors {
+        &self.validity
+    }
+
+    pub fn validity_mut(&mut self) -> &mut Monitors {
+        &mut self.validity
+    }
+
+    /// Model Exchange: watches the host's present time and state. Returns whether an
+    /// episode started (its count waits for the next event: Integer outputs are discrete).
+    pub fn observe_validity(&mut self) -> bool {
+        let elements = self.car.elements_driven(&self.y, &self.drive());
+        self.validity.observe(self.t, &elements)
+    }
+
     /// The rear tyre's arrival at x = 0, as absolute time (none when the
     /// road is external or not part of the model, or at standstill).
     pub fn rear_entry_time(&self) -> Option<f64> {
@@ -316,8 +344,11 @@ impl Simulation {
     /// is interpolated inside the step that covers it. On error the state
     /// and time are those of the last successful call.
     pub fn advance(&mut self, t_end: f64) -> Result<(), IntegratorError> {
+        let validity = self.validity;
         let result = self.integrate_to(t_end);
         if result.is_err() {
+            // What the monitors saw in the steps undone is undone with them.
+            self.validity = validity;
             // The integrator may have stepped on: start again from the kept point.
             self.t_solver = self.t;
             self.y_solver = self.y;
@@ -355,6 +386,11 @@ impl Simulation {
             };
             self.solver
                 .step(&segment, &mut self.t_solver, &mut self.y_solver, limit, &self.tolerance)?;
+            // Co-Simulation shows an episode at once: its counts may change inside a step.
+            let elements = self.car.elements_driven(&self.y_solver, &segment.drive(self.t_solver));
+            if self.validity.observe(self.t_solver, &elements) {
+                self.validity.commit();
+            }
             if kink == Some(self.t_solver) {
                 // A road velocity (or its slope) jumps here: the cached derivative is stale.
                 self.solver.invalidate();

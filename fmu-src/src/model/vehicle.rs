@@ -40,6 +40,9 @@ pub struct VehicleParameters {
     pub k_t2: f64,
     pub c_t1: f64,
     pub c_t2: f64,
+    /// Suspension travel [m]: the |deflection| from static equilibrium beyond which a
+    /// suspension would reach its bump or rebound stop (a validity limit only, model/validity.rs)
+    pub suspension_travel: f64,
 }
 
 impl VehicleParameters {
@@ -95,6 +98,12 @@ impl VehicleParameters {
             if !(value > 0.0 && value.is_finite()) {
                 return Err(Error::Invalid(format!("{name} must be > 0 (got {value})")));
             }
+        }
+        if self.suspension_travel.is_nan() || self.suspension_travel <= 0.0 {
+            return Err(Error::Invalid(format!(
+                "vehicle.suspensionTravel must be > 0 (got {})",
+                self.suspension_travel
+            )));
         }
         if self.r_1 + self.r_2 <= 0.0 {
             return Err(Error::Invalid("vehicle.r_1 + vehicle.r_2 must be > 0".to_string()));

@@ -113,11 +113,13 @@ def communication_points(
 class Run(dict):
     """The recorded outputs by name (and "time"), plus what the run cost."""
 
-    def __init__(self, columns, fmu_cpu_s):
+    def __init__(self, columns, fmu_cpu_s, validity=None):
         super().__init__(columns)
         #: CPU time of this thread inside the compiled loop, i.e. in the FMU's
         #: fmi2DoStep and fmi2GetReal (s).
         self.fmu_cpu_s = fmu_cpu_s
+        #: The FMU's validity.* counts at the end of the run (Integer outputs), by name.
+        self.validity = dict(validity or {})
 
 
 class CosimStepper:
@@ -130,6 +132,12 @@ class CosimStepper:
         if model_description.coSimulation is None:
             raise ValueError(f"{unzipdir}: the FMU has no Co-Simulation interface")
         self.variables = {v.name: v for v in model_description.modelVariables}
+        #: The validity monitors' episode counts the FMU has (Integer outputs validity.*).
+        self.validity = [
+            v
+            for v in model_description.modelVariables
+            if v.name.startswith("validity.") and v.type == "Integer"
+        ]
         self.variable_step = bool(model_description.coSimulation.canHandleVariableCommunicationStepSize)
         experiment = model_description.defaultExperiment
         self.tolerance = (
@@ -244,13 +252,15 @@ class CosimStepper:
                 raise FMICallException(
                     function=FAILED_CALL.get(outcome.failed_call, "?"), status=outcome.status
                 )
+            counts = slave.getInteger([v.valueReference for v in self.validity]) if self.validity else []
+            validity = {v.name: int(n) for v, n in zip(self.validity, counts)}
             slave.terminate()
         finally:
             slave.fmi2FreeInstance(slave.component)
         columns = {"time": times}
         for j, name in enumerate(outputs):
             columns[name] = values[j]
-        return Run(columns, fmu_cpu_s)
+        return Run(columns, fmu_cpu_s, validity)
 
 
 _STEPPERS = {}

@@ -44,7 +44,11 @@ def start_values(mount, kmh):
 
 
 def outputs_of(path):
-    return [v.name for v in read_model_description(str(path)).modelVariables if v.causality == "output"]
+    return [
+        v.name
+        for v in read_model_description(str(path)).modelVariables
+        if v.causality == "output" and v.type == "Real"
+    ]
 
 
 def after_events(result):

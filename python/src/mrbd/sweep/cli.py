@@ -17,6 +17,7 @@ from mrbd import paths
 
 from . import study as study_mod
 from .engine import SweepError, run_study
+from .metrics import VALIDITY, left_valid_range
 from .plots import make_plots
 from .store import load_results
 from .worker import RUNNERS
@@ -150,6 +151,16 @@ def _print_table_summary(table, study, out=print):
         vals = [r[m] for r in ok if r.get(m) is not None]
         if vals:
             out(f"  {m:<16} min {min(vals):.4g}  max {max(vals):.4g}")
+    out(validity_line(ok))
+
+
+def validity_line(ok_rows) -> str:
+    """How many of the successful cases left the model's valid range, by monitor."""
+    left = [r for r in ok_rows if left_valid_range(r)]
+    by = ", ".join(
+        f"{name.split('.', 1)[1]} {sum((r.get(name) or 0) > 0 for r in ok_rows)}" for name in VALIDITY
+    )
+    return f"valid range: {len(left)} of {len(ok_rows)} ok cases left it (cases per monitor: {by})"
 
 
 def main(argv=None) -> int:

@@ -147,3 +147,30 @@ def compute(result, names, metrics_from: float = 0.0) -> dict:
         m = METRICS[n]
         out[n] = _FUNCTIONS[n](t_win, win, memo) if m.windowed else _FUNCTIONS[n](t_all, whole, {})
     return out
+
+
+#: The FMU's validity monitors (docs/model.md, "Where the model stops being valid"): episodes
+#: since the start, carried in every row so that a sweep can tell valid cases from the rest.
+VALIDITY = ("validity.tyreLiftOff", "validity.suspensionTravel", "validity.mreDeflection", "validity.mreRate")
+
+
+def validity_counts(result) -> dict:
+    """{count name: episodes} of one run: the stepper's counts (Run.validity), or the last
+    sample of recorded Integer outputs (fmpy); None for a count the FMU does not have."""
+    counts = getattr(result, "validity", None)
+    out = {}
+    for name in VALIDITY:
+        if counts is not None:
+            value = counts.get(name)
+        else:
+            try:
+                value = int(result[name][-1])
+            except (KeyError, ValueError, IndexError, TypeError):
+                value = None
+        out[name] = value
+    return out
+
+
+def left_valid_range(row) -> bool:
+    """Whether a case's row counts any validity episode."""
+    return any((row.get(name) or 0) > 0 for name in VALIDITY)

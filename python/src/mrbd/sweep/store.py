@@ -16,7 +16,10 @@ file, null where a case does not set it, e.g. current for the bolted
 variant), f_road_hz (speed / road.wavelength, Hz), start_values (JSON of what
 was set in the FMU), status ('ok' or 'failed'), error (the FMU's error
 messages, or the exception), fmu_log (everything the FMU logged), one float
-column per metric (unit and description in the field metadata), ts:time and
+column per metric (unit and description in the field metadata), one integer column
+per validity monitor (validity.tyreLiftOff, validity.suspensionTravel,
+validity.mreDeflection, validity.mreRate: the FMU's episode counts at the end;
+null for a failed case or an FMU without the count), ts:time and
 ts:<output> list columns for kept outputs, fmu_sha256, and the provenance
 columns run_worker (Dask worker address or 'serial'), run_wall_s, run_cpu_s (the
 case's CPU time on its thread) and run_fmu_cpu_s (of that, inside the FMU's
@@ -33,7 +36,7 @@ import pyarrow as pa
 import pyarrow.parquet as pq
 
 from . import FORMAT_VERSION
-from .metrics import METRICS
+from .metrics import METRICS, VALIDITY
 
 #: Columns that describe where and how fast a case ran, not what it computed.
 PROVENANCE_COLUMNS = ("run_worker", "run_wall_s", "run_cpu_s", "run_fmu_cpu_s")
@@ -77,6 +80,14 @@ def schema_for(study, cases) -> pa.Schema:
                 m,
                 pa.float64(),
                 metadata={"role": "metric", "unit": METRICS[m].unit, "description": METRICS[m].description},
+            )
+        )
+    for name in VALIDITY:
+        fields.append(
+            pa.field(
+                name,
+                pa.int64(),
+                metadata={"role": "validity", "description": "episodes the FMU's validity monitor counted"},
             )
         )
     if study.keep:

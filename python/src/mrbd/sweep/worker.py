@@ -99,10 +99,12 @@ def simulate_case(
                 unzipdir, model_description, case["start_values"], settings, instance_name
             )
         values = metrics_mod.compute(result, settings["metrics"], settings["metrics_from"])
+        values.update(metrics_mod.validity_counts(result))
     except Exception as exc:  # noqa: BLE001 - every failure becomes a recorded case
         fmu_errors = [text for status, text in messages if status >= 3]
         error = "; ".join(fmu_errors) if fmu_errors else f"{type(exc).__name__}: {exc}"
         values = {m: None for m in settings["metrics"]}
+        values.update(dict.fromkeys(metrics_mod.VALIDITY))
     finally:
         fmi_logging.remove_sink(sink)
         # fmi_logging keeps every message of the process; a long-lived worker
@@ -142,6 +144,11 @@ def simulate_with_fmpy(unzipdir, model_description, start_values, settings, inst
     except Exception:
         instance.freeLibrary()
         raise
+    counts = [
+        v.name
+        for v in model_description.modelVariables
+        if v.name in metrics_mod.VALIDITY and v.type == "Integer"
+    ]
     try:
         return fmpy.simulate_fmu(
             str(unzipdir),
@@ -149,7 +156,7 @@ def simulate_with_fmpy(unzipdir, model_description, start_values, settings, inst
             stop_time=settings["stop_time"],
             output_interval=settings["output_interval"],
             start_values=dict(start_values),
-            output=list(settings["outputs"]),
+            output=list(settings["outputs"]) + counts,
             model_description=model_description,
             fmu_instance=instance,
         )
@@ -177,6 +184,7 @@ def failed_row(case: dict, settings: dict, message: str) -> dict:
     row["start_values"] = json.dumps(case["start_values"], sort_keys=True)
     row.update({"status": "failed", "error": message, "fmu_log": None})
     row.update({m: None for m in settings["metrics"]})
+    row.update(dict.fromkeys(metrics_mod.VALIDITY))
     if settings["keep"]:
         row.update(_kept_series(None, settings))
     row.update({"run_worker": None, "run_wall_s": None, "run_cpu_s": None, "run_fmu_cpu_s": None})
