@@ -43,13 +43,13 @@ def test_the_paper_scenarios_are_silent(make_instance, kmh, mount):
     start = {"speed": kmh / 3.6, "mount": 1 if mount == "bolted" else 2, "mre.parameterSet": 1}
     if mount != "bolted":
         start["current"] = float(mount[4])
-    d = run(make_instance, f"paper-{kmh}-{mount}", start, 3.0)
+    d = run(make_instance, f"validity-paper-{kmh}-{mount}", start, 3.0)
     assert validity_messages(d) == []
     assert counts(d) == dict.fromkeys(COUNTS, 0)
 
 
 def test_a_wheel_hop_is_counted_and_logged(make_instance):
-    d = run(make_instance, "hop", HOP, 2.0)
+    d = run(make_instance, "validity-hop", HOP, 2.0)
     c = counts(d)
     # Measured: both tyres lift off once (front at 0.197 s, rear at 0.277 s), the rear
     # suspension exceeds 100 mm once, a pad's deflection once and its rate 8 times.
@@ -69,12 +69,12 @@ def test_a_wheel_hop_is_counted_and_logged(make_instance):
 
 
 def test_the_counts_are_zero_before_initialisation_ends_and_the_limits_are_parameters(make_instance):
-    d = make_instance("before")
+    d = make_instance("validity-before")
     d.fmu.setupExperiment(startTime=0.0)
     d.fmu.enterInitializationMode()
     assert counts(d) == dict.fromkeys(COUNTS, 0)
     # A travel limit of 1 m and a range factor of 100: the same hop leaves only the tyres.
-    d = run(make_instance, "wide", {**HOP, "vehicle.suspensionTravel": 1.0, "mre.rangeFactor": 100.0}, 2.0)
+    d = run(make_instance, "validity-wide", {**HOP, "vehicle.suspensionTravel": 1.0, "mre.rangeFactor": 100.0}, 2.0)
     assert counts(d) == {**dict.fromkeys(COUNTS, 0), "validity.tyreLiftOff": 2}
 
 
@@ -82,9 +82,9 @@ def test_results_are_unchanged_by_the_monitors(make_instance):
     # The monitors only observe: a hop run with every monitor tripping and one that trips
     # none (limits moved away) give the same trajectory bit for bit.
     names = ["battery.z", "battery.a", "wheel.front.z", "mount.front.force"]
-    tripped = make_instance("tripped")
+    tripped = make_instance("validity-tripped")
     tripped.initialize(HOP, stop_time=1.0)
-    quiet = make_instance("quiet")
+    quiet = make_instance("validity-quiet")
     quiet.initialize({**HOP, "vehicle.suspensionTravel": 1.0, "mre.rangeFactor": 100.0}, stop_time=1.0)
     a, b = (x.run(1.0, 1e-3, names) for x in (tripped, quiet))
     for n in names:
@@ -95,28 +95,28 @@ def test_results_are_unchanged_by_the_monitors(make_instance):
 def test_a_parameter_without_effect_is_named(make_instance):
     # Away from the start value (0.1 m) only: an importer that writes every start value
     # must not be told about nineteen parameters it never chose.
-    d = make_instance("bump-on-sine")
+    d = make_instance("validity-bump-on-sine")
     d.initialize({"road.bump.height": 0.2})
     (warning,) = validity_messages(d)
     assert warning[0] == WARNING
     assert warning[1].startswith("road.bump.height = 0.2 is set") and "not the bump" in warning[1], warning
-    d = make_instance("gains-passive")
+    d = make_instance("validity-gains-passive")
     d.initialize({"control.k": 20.0, "mount": 1, "current": 1.0})
     texts = sorted(t for _, t in validity_messages(d))
     assert len(texts) == 2 and texts[0].startswith("control.k = 20") and texts[1].startswith("current = 1")
     assert "mount = bolted" in texts[1]
     # Used, or left at the start value: silent.
-    d = make_instance("used")
+    d = make_instance("validity-used")
     d.initialize({"road.profile": 3, "road.bump.height": 0.1, "control.mode": 2, "control.k": 20.0})
     assert validity_messages(d) == []
 
 
 def test_a_standstill_on_the_internal_road_is_named(make_instance):
-    d = make_instance("standstill")
+    d = make_instance("validity-standstill")
     d.initialize({"speed": 0.0})
     (warning,) = validity_messages(d)
     assert warning[1].startswith("speed = 0 on the internal road"), warning
-    d = make_instance("standstill-external")
+    d = make_instance("validity-standstill-external")
     d.initialize({"speed": 0.0, "road.source": 2})
     assert validity_messages(d) == []
 
@@ -154,7 +154,7 @@ def test_model_exchange_asks_for_a_step_event_and_counts_in_event_mode(lib, guid
 
 
 def test_a_state_with_a_coil_current_outside_its_range_is_refused(make_instance, model_description):
-    d = make_instance("crafted")
+    d = make_instance("validity-crafted")
     d.initialize({"control.mode": 2})
     d.run(0.1, 1e-2, ["battery.z"])
     state = d.fmu.serializeFMUstate(d.fmu.getFMUstate())
@@ -171,7 +171,7 @@ def test_a_state_with_a_coil_current_outside_its_range_is_refused(make_instance,
         "control.front.coilCurrent = 6.8e38" in t and "declared range [0, 2]" in t for t in d.messages()
     )
     # Within the range (a solver's overshoot of 1 uA included): accepted.
-    d2 = make_instance("crafted-ok")
+    d2 = make_instance("validity-crafted-ok")
     d2.initialize({"control.mode": 2})
     d2.fmu.setFMUstate(d2.fmu.deSerializeFMUstate(patch_word(state, coil, 2.0 + 1e-6)))
     d2.time = 0.1

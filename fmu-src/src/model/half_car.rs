@@ -203,9 +203,32 @@ impl HalfCar {
         self.elements_with(y, &Drive::road(*road), &self.coils(y).1)
     }
 
-    /// The elements at state `y` under the whole drive (the pack's chassis motion included).
-    pub fn elements_driven(&self, y: &State, drive: &Drive) -> Elements {
-        self.elements_with(y, drive, &self.coils(y).1)
+    /// The elements' deflections and rates at state `y` under the whole drive (the pack's
+    /// chassis motion included), without their forces: what the validity monitors watch,
+    /// after every step. The same geometry as `elements_with` (a test holds them equal).
+    pub fn deflections(&self, y: &State, drive: &Drive) -> Elements {
+        let p = &self.vehicle;
+        let v = |i: usize| y[i + N_DOF];
+        let mut e = Elements::default();
+        let roads = [drive.road.front, drive.road.rear];
+        let wheels = [Z_U1, Z_U2];
+        let x_susp = [p.l_f, -p.l_r];
+        for i in 0..2 {
+            e.tyre_deflection[i] = roads[i].z - y[wheels[i]];
+            e.tyre_rate[i] = roads[i].v - v(wheels[i]);
+            e.suspension_deflection[i] = y[wheels[i]] - (y[Z_S] - y[THETA_S] * x_susp[i]);
+            e.suspension_rate[i] = v(wheels[i]) - (v(Z_S) - v(THETA_S) * x_susp[i]);
+        }
+        if self.mount == Mount::Mre && self.subsystem != Subsystem::Body {
+            let [zs, ths, vs, ws] = self.chassis_motion(y, drive);
+            let x_chassis = [-p.r_f, -p.r_r];
+            let x_battery = [p.r_1, -p.r_2];
+            for i in 0..2 {
+                e.mount_deflection[i] = (zs - ths * x_chassis[i]) - (y[Z_B] - y[THETA_B] * x_battery[i]);
+                e.mount_rate[i] = (vs - ws * x_chassis[i]) - (v(Z_B) - v(THETA_B) * x_battery[i]);
+            }
+        }
+        e
     }
 
     fn elements_with<T: Real>(&self, y: &State<T>, drive: &Drive<T>, mre: &[MreCoefficients<T>; 2]) -> Elements<T> {

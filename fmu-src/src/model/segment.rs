@@ -12,6 +12,7 @@ use super::inputs::{Input, Inputs};
 use super::integrator::Ode;
 use super::outputs::Outputs;
 use super::road::Pieces;
+use std::cell::Cell;
 
 /// How much of the outputs a read needs: nothing (an output that is a
 /// state, read from the state itself: Simulation::state_output), the forces
@@ -32,9 +33,20 @@ pub struct Segment<'a> {
     /// The inputs, when the model uses any.
     pub inputs: Option<&'a Inputs>,
     pub external_road: bool,
+    /// The time and drive of the last right-hand side: an integrator step ends with one
+    /// at its new point, which the validity monitors then reuse (model/validity.rs).
+    pub last_drive: Cell<Option<(f64, Drive)>>,
 }
 
 impl Segment<'_> {
+    /// The drive at `t`: the one the last right-hand side used if it was at `t`.
+    pub fn drive_at(&self, t: f64) -> Drive {
+        match self.last_drive.get() {
+            Some((at, drive)) if at == t => drive,
+            _ => self.drive(t),
+        }
+    }
+
     pub fn drive(&self, t: f64) -> Drive {
         let mut drive = self.inputs.map_or_else(Drive::default, |i| i.drive(t));
         if !self.external_road {
@@ -134,7 +146,9 @@ impl Segment<'_> {
 
 impl Ode<N_STATES> for Segment<'_> {
     fn rhs(&self, t: f64, y: &State, dy: &mut State) {
-        self.car.derivative_driven(y, &self.drive(t), dy);
+        let drive = self.drive(t);
+        self.last_drive.set(Some((t, drive)));
+        self.car.derivative_driven(y, &drive, dy);
     }
 
     fn dimension(&self) -> usize {

@@ -283,7 +283,7 @@ impl Simulation {
     /// Model Exchange: watches the host's present time and state. Returns whether an
     /// episode started (its count waits for the next event: Integer outputs are discrete).
     pub fn observe_validity(&mut self) -> bool {
-        let elements = self.car.elements_driven(&self.y, &self.drive());
+        let elements = self.car.deflections(&self.y, &self.drive());
         self.validity.observe(self.t, &elements)
     }
 
@@ -335,6 +335,7 @@ impl Simulation {
             pieces: self.pieces(from),
             inputs: self.uses_inputs.then_some(&self.inputs),
             external_road: self.external_road,
+            last_drive: Default::default(),
         }
     }
 
@@ -383,11 +384,13 @@ impl Simulation {
                 pieces: self.pieces(t),
                 inputs: self.uses_inputs.then_some(&self.inputs),
                 external_road: self.external_road,
+                last_drive: Default::default(),
             };
             self.solver
                 .step(&segment, &mut self.t_solver, &mut self.y_solver, limit, &self.tolerance)?;
             // Co-Simulation shows an episode at once: its counts may change inside a step.
-            let elements = self.car.elements_driven(&self.y_solver, &segment.drive(self.t_solver));
+            // The step's last right-hand side was at its new point: its drive is reused.
+            let elements = self.car.deflections(&self.y_solver, &segment.drive_at(self.t_solver));
             if self.validity.observe(self.t_solver, &elements) {
                 self.validity.commit();
             }
