@@ -74,7 +74,8 @@ def test_the_counts_are_zero_before_initialisation_ends_and_the_limits_are_param
     d.fmu.enterInitializationMode()
     assert counts(d) == dict.fromkeys(COUNTS, 0)
     # A travel limit of 1 m and a range factor of 100: the same hop leaves only the tyres.
-    d = run(make_instance, "validity-wide", {**HOP, "vehicle.suspensionTravel": 1.0, "mre.rangeFactor": 100.0}, 2.0)
+    wide = {**HOP, "vehicle.suspensionTravel": 1.0, "mre.rangeFactor": 100.0}
+    d = run(make_instance, "validity-wide", wide, 2.0)
     assert counts(d) == {**dict.fromkeys(COUNTS, 0), "validity.tyreLiftOff": 2}
 
 
