@@ -70,7 +70,7 @@ unsafe fn start(c: fmi2Component, speed: f64) -> fmi2Component {
 fn output_refs() -> Vec<u32> {
     (0u32..)
         .zip(VARIABLES)
-        .filter(|(_, v)| v.causality == Causality::Output)
+        .filter(|(_, v)| v.causality == Causality::Output && v.var_type == VarType::Real)
         .map(|(vr, _)| vr)
         .collect()
 }
@@ -359,7 +359,13 @@ fn integer_and_enumeration_types_are_told_apart_from_reals() {
                 assert!(x.is_finite(), "{} = {x}", v.name);
             } else {
                 integers += 1;
-                assert_eq!(v.start.map(|x| x as c_int), Some(i), "{}", v.name);
+                // A parameter reads back its start; a count (validity.*) starts at 0.
+                let expected = if v.causality == Causality::Output {
+                    Some(0)
+                } else {
+                    v.start.map(|x| x as c_int)
+                };
+                assert_eq!(expected, Some(i), "{}", v.name);
             }
         }
         assert!(

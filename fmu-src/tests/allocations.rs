@@ -14,7 +14,7 @@
 mod common;
 
 use common::{guid, NO_LOGGER};
-use model_description::{Causality, Var, VARIABLES};
+use model_description::{Causality, Var, VarType, VARIABLES};
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::backtrace::Backtrace;
 use std::cell::Cell;
@@ -89,7 +89,7 @@ const MAX_INSTANCE_BYTES: i64 = 16 * 1024;
 fn outputs() -> Vec<u32> {
     (0u32..)
         .zip(VARIABLES)
-        .filter(|(_, v)| v.causality == Causality::Output)
+        .filter(|(_, v)| v.causality == Causality::Output && v.var_type == VarType::Real)
         .map(|(vr, _)| vr)
         .collect()
 }

@@ -11,7 +11,7 @@
 mod common;
 
 use common::Lcg;
-use model_description::{Causality, ModelInterface, ModelKind, Var, MODELS};
+use model_description::{Causality, ModelInterface, ModelKind, Var, VarType, MODELS};
 use std::collections::{BTreeMap, BTreeSet};
 use MRBDHalfCar::binding;
 use MRBDHalfCar::model::control::{ControlMode, ControllerGains};
@@ -108,7 +108,7 @@ fn observed(model: &'static ModelInterface) -> BTreeMap<&'static str, BTreeSet<S
     let computed: Vec<_> = model
         .variables
         .iter()
-        .filter(|v| matches!(v.causality, Causality::Output | Causality::Local))
+        .filter(|v| matches!(v.causality, Causality::Output | Causality::Local) && v.var_type == VarType::Real)
         .collect();
     let mut rng = Lcg::new(7);
     for p in cases(model) {
@@ -138,7 +138,7 @@ fn declared_dependencies_are_exactly_those_of_the_equations() {
         for v in model
             .variables
             .iter()
-            .filter(|v| matches!(v.causality, Causality::Output | Causality::Local))
+            .filter(|v| matches!(v.causality, Causality::Output | Causality::Local) && v.var_type == VarType::Real)
         {
             let declared: BTreeSet<String> = model.knowns(v).map(|k| format!("{:?}", k.var)).collect();
             let found = &seen[v.name];

@@ -4,7 +4,7 @@
 //! actually reaches.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
-use model_description::{Causality, ModelInterface, Var, MODELS};
+use model_description::{Causality, ModelInterface, Var, VarType, MODELS};
 use MRBDHalfCar::binding;
 use MRBDHalfCar::model::control::ControlMode;
 use MRBDHalfCar::model::half_car::{Mount, N_STATES};
@@ -76,7 +76,7 @@ fn flat(o: &Outputs, model: &ModelInterface) -> Vec<f64> {
     model
         .variables
         .iter()
-        .filter(|v| matches!(v.causality, Causality::Output | Causality::Local))
+        .filter(|v| matches!(v.causality, Causality::Output | Causality::Local) && v.var_type == VarType::Real)
         .map(|v| binding::output(o, v.var).unwrap())
         .collect()
 }
