@@ -77,3 +77,44 @@ def test_communication_points_are_simulate_fmus():
     assert t.size == 12 and t[-1] == 1.05 and t[-2] == 10 * 0.1
     assert stepper.communication_points(0.0, 1.05, 0.1, False).size == 11
     assert stepper.communication_points(1.0, 1.0, 0.1, True).tolist() == [1.0]
+
+
+HOP_STUDY = """
+[study]
+name = "hop"
+stop_time = 2.0
+output_interval = 1e-3
+metrics = ["rms_a"]
+
+[fixed]
+"road.profile" = "bump"
+current = 1.0
+speed_kmh = 100
+
+[grid]
+"road.bump.height" = [0.01, 0.25]
+"""
+
+
+@pytest.mark.parametrize("runner", ["compiled", "fmpy"])
+def test_rows_carry_the_validity_counts_and_the_summary_counts_the_cases(tmp_path, fmu_path, runner):
+    """A 0.25 m bump at 100 km/h makes the wheels hop; a 10 mm one stays inside every range."""
+    import fmpy
+
+    from mrbd.sweep.cli import validity_line
+
+    study = study_mod.load(write_study(tmp_path, HOP_STUDY))
+    s = run_study(study, fmu_path, tmp_path / "out", serial=True, progress=False, runner=runner)
+    assert (s.ok, s.failed) == (2, 0), s.failures
+    rows = load_results(tmp_path / "out", study.cases(fmpy.read_model_description(str(fmu_path)))).to_pylist()
+    small, large = sorted(rows, key=lambda r: r["road.bump.height"])
+    counts = (
+        "validity.tyreLiftOff",
+        "validity.suspensionTravel",
+        "validity.mreDeflection",
+        "validity.mreRate",
+    )
+    assert [small[c] for c in counts] == [0, 0, 0, 0]
+    # Measured (tests/test_validity.py, the same case): 2, 1, 1 and 8 episodes.
+    assert [large[c] for c in counts] == [2, 1, 1, 8]
+    assert validity_line(rows).startswith("valid range: 1 of 2 ok cases left it")
