@@ -47,7 +47,7 @@ def outputs_of(path):
     return [
         v.name
         for v in read_model_description(str(path)).modelVariables
-        if v.causality == "output" and v.type == "Real"
+        if v.causality == "output" and v.type in ("Real", "Float64")
     ]
 
 
