@@ -271,13 +271,14 @@ def payload(data):
     return struct.unpack_from(f"<{(len(data) - payload_offset(data) - 8) // 8}d", data, payload_offset(data))
 
 
-# Payload words (format version 3): 0 interface (0 Model Exchange, 1
+# Payload words (format version 4): 0 interface (0 Model Exchange, 1
 # Co-Simulation), 1 lifecycle state (the index in MODE_WORD), 2 start time, 3-4
 # stop time (defined flag, value), then the parameters in value-reference order
 # (the first 28 are vr 0-27), then the has-simulation flag, current, t_start, t,
 # the integrator time, the horizon, the states at t and at the integrator time,
-# the inputs, the solver, the rear tyre's entry flag.
-FORMAT_VERSION = 3
+# the inputs, the solver, the road events handled, then per validity monitor the
+# front and rear outside flags, the count shown and the count pending.
+FORMAT_VERSION = 4
 INTERFACE_WORD, LIFECYCLE_WORD, START_WORD, STOP_WORD = 0, 1, 2, 3
 PARAMETER_WORD = 5
 MODE_WORD = {

@@ -15,7 +15,9 @@ const MAGIC: u64 = 0x4d52_4244_5374_6174; // "MRBDStat", marks a live in-memory 
 const BYTES_MAGIC: &[u8; 8] = b"MRBDFMUS";
 // 2: the integrator's own time and state and its dense-output step.
 // 3: the interface, the modes of both standards, the rear tyre's entry event.
-const FORMAT_VERSION: u32 = 3;
+// 4: the validity monitors (per monitor: the front and rear outside flags, the count
+//    shown, the count pending), after the road events handled.
+const FORMAT_VERSION: u32 = 4;
 
 /// A copy of everything that evolves in an instance.
 #[derive(Clone)]
