@@ -178,3 +178,40 @@ def test_a_state_with_a_coil_current_outside_its_range_is_refused(make_instance,
     d2.time = 0.1
     d2.step(1e-2)
     assert math.isfinite(d2.get(["battery.z"])[0])
+
+
+def test_the_subsystems_watch_their_own_elements(fmu_path):
+    import fmpy
+    import numpy as np
+
+    body = fmpy.simulate_fmu(
+        str(fmu_path.parent / "HalfCarBody.fmu"),
+        stop_time=2.0,
+        start_values={"speed": 100 / 3.6, "road.profile": 3, "road.bump.height": 0.25},
+        output=["validity.tyreLiftOff", "validity.suspensionTravel"],
+    )
+    # Measured: as the whole half-car on the same bump (the pack's load left at 0).
+    assert (int(body["validity.tyreLiftOff"][-1]), int(body["validity.suspensionTravel"][-1])) == (2, 1)
+    t = np.linspace(0.0, 2.0, 2001)
+
+    def pack(amplitude):
+        w = 2 * np.pi * 8.0
+        heave = np.zeros(t.size, dtype=[("time", float), ("chassis.z", float), ("chassis.v", float)])
+        heave["time"], heave["chassis.z"], heave["chassis.v"] = (
+            t,
+            amplitude * np.sin(w * t),
+            amplitude * w * np.cos(w * t),
+        )
+        r = fmpy.simulate_fmu(
+            str(fmu_path.parent / "MRBDPack.fmu"),
+            stop_time=2.0,
+            input=heave,
+            output=["validity.mreDeflection", "validity.mreRate"],
+        )
+        return int(r["validity.mreDeflection"][-1]), int(r["validity.mreRate"][-1])
+
+    # A 20 mm chassis heave at 8 Hz: the pads deflect up to 11 mm; measured 68 and 106 episodes,
+    # about one per half cycle and pad. A 1 mm heave stays inside.
+    deflection, rate = pack(0.02)
+    assert deflection > 30 and rate > 30, (deflection, rate)
+    assert pack(0.001) == (0, 0)
