@@ -43,9 +43,9 @@ pub unsafe extern "C" fn fmi2EnterContinuousTimeMode(c: fmi2Component) -> fmi2St
 }
 
 /// The end of an accepted step: the validity monitors watch it, and a new episode
-/// asks for event mode, where its count (an Integer output) changes. A host that does
-/// not call it (completedIntegratorStepNotNeeded="true": the physics does not need it)
-/// sees the episodes at its next event instead.
+/// asks for event mode, where its count (an Integer output) changes
+/// (completedIntegratorStepNotNeeded="false"). The physics does not need it: a host
+/// that skips it gets the same trajectory and sees the episodes at its events only.
 #[no_mangle]
 pub unsafe extern "C" fn fmi2CompletedIntegratorStep(
     c: fmi2Component,

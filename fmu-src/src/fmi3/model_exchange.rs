@@ -80,9 +80,9 @@ pub unsafe extern "C" fn fmi3EnterContinuousTimeMode(instance: fmi3Instance) -> 
 }
 
 /// The end of an accepted step: the validity monitors watch it, and a new episode
-/// asks for event mode, where its count (an Integer output) changes. A host that does
-/// not call it (needsCompletedIntegratorStep="false": the physics does not need it)
-/// sees the episodes at its next event instead.
+/// asks for event mode, where its count (an Integer output) changes
+/// (needsCompletedIntegratorStep="true"). The physics does not need it: a host that
+/// skips it gets the same trajectory and sees the episodes at its events only.
 #[no_mangle]
 pub unsafe extern "C" fn fmi3CompletedIntegratorStep(
     instance: fmi3Instance,

@@ -53,7 +53,6 @@ impl Instance {
         Ok(())
     }
 
-    /// Event mode: handles what is due now and names the next time event.
     /// The end of an accepted step of the host's solver: the validity monitors watch
     /// it. Returns whether an episode started: its count changes at the event the host
     /// is asked to enter (an Integer output is discrete).
@@ -63,6 +62,7 @@ impl Instance {
         Ok(started)
     }
 
+    /// Event mode: handles what is due now and names the next time event.
     pub fn new_discrete_states(&mut self) -> Outcome<EventUpdate> {
         let log_events = self.log_events();
         let sim = self.running_simulation()?;
