@@ -202,7 +202,7 @@ pub const CAPABILITIES: Capabilities = Capabilities {
     // the continuous states.
     provides_directional_derivative: true,
     needs_execution_tool: false,
-    // Nothing happens at the end of an integrator step.
+    // The validity monitors watch each accepted step of the host (the physics does not need it).
     completed_integrator_step_not_needed: false,
     // The chain rule of the directional derivatives, transposed (MRBDPack's
     // sensitivities of the force and moment to the chassis motion).
