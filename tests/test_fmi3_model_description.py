@@ -311,10 +311,12 @@ def test_model_structure_is_the_fmi2_one_plus_time_and_tunable_parameters(pair):
 
 
 def unknowns(fmi3):
-    """FMI 3.0 value reference -> declared dependencies, for the outputs and state derivatives."""
+    """FMI 3.0 value reference -> declared dependencies, for the Float64 outputs and the state
+    derivatives (the Int32 validity.* counts are discrete: they change at events, with no dependency)."""
     return {
         u.variable.valueReference: set(fmi2_dependencies(u))
         for u in list(fmi3.outputs) + list(fmi3.derivatives)
+        if u.variable.type == "Float64"
     }
 
 
