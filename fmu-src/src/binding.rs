@@ -12,6 +12,7 @@ use crate::model::parameters::RoadProfile;
 use crate::model::road::bump::BumpShape;
 use crate::model::segment::Depth;
 use crate::model::tyre::TyreContact;
+use crate::model::validity::Monitor;
 use crate::model::{HalfCar, ModelParameters, Mount, Outputs, ParameterSet};
 use model_description::{ModelInterface, Var};
 
@@ -107,6 +108,11 @@ macro_rules! calculation_of {
     (derived($f:ident) $($rest:tt)*) => { Some(Calculation::Derived($f)) };
     ($kind:ident $args:tt $($rest:tt)*) => { calculation_of!($($rest)*) };
 }
+macro_rules! count_of {
+    () => { None };
+    (count($m:ident) $($rest:tt)*) => { Some(Monitor::$m) };
+    ($kind:ident $args:tt $($rest:tt)*) => { count_of!($($rest)*) };
+}
 
 /// Writes the accessors from the declarations (the rows are the table's concern).
 macro_rules! declare_bindings {
@@ -165,6 +171,13 @@ macro_rules! declare_bindings {
         pub fn input(var: Var) -> Option<Input> {
             match var {
                 $( Var::$var => input_of!($($bind $bind_args)*), )*
+            }
+        }
+
+        /// The validity monitor whose episode count `var` is, if it is one.
+        pub fn counter(var: Var) -> Option<Monitor> {
+            match var {
+                $( Var::$var => count_of!($($bind $bind_args)*), )*
             }
         }
 
@@ -276,6 +289,10 @@ mod tests {
                     (Causality::Parameter, _) => [false, true, false, false],
                     (Causality::Output | Causality::Local, VarType::Real) => [false, false, true, false],
                     (Causality::CalculatedParameter, VarType::Real) => [false, false, false, true],
+                    (Causality::Output, VarType::Integer) => {
+                        assert!(counter(v.var).is_some(), "{} is not wired to a counter", v.name);
+                        [false, false, false, false]
+                    }
                     (Causality::Input, VarType::Real) => {
                         assert!(inp, "{} is not wired to a model input", v.name);
                         [false, false, out, false]
@@ -331,6 +348,7 @@ mod tests {
                         .variables
                         .iter()
                         .filter(|v| matches!(v.causality, Causality::Output | Causality::Local))
+                        .filter(|v| v.var_type == VarType::Real)
                     {
                         let a = match output_depth(v.var) {
                             // A state output is read from the state, at every depth.

@@ -229,7 +229,7 @@ macro_rules! with_declared_variables {
                     .depending_on(MOUNT_POWER_DEPENDS).derivative_of(Var::MountEnergy);
             var MountEnergy [HalfCar 50, Pack 42] state(mount_energy, ENERGY)
                 = output("mount.energy", "J", None, "Energy dissipated by the mounts since the start")
-                    .depending_on(&[Var::MountEnergy]).state(STATE_SCALE);
+                    .min(0.0).depending_on(&[Var::MountEnergy]).state(STATE_SCALE);
             var ModesFrequency1 [HalfCar 51] mode(0, 0)
                 = mode("modes.frequency[1]", "Hz", FREQUENCY);
             var ModesFrequency2 [HalfCar 52] mode(0, 1)
@@ -409,7 +409,7 @@ macro_rules! with_declared_variables {
                     "1/kg",
                     "Controller estimate rho_hat of 1/m_b; starts at 1/(initialMassRatio*m_b), kept >= 0.2/m_b; frozen unless semiActive",
                 )
-                    .depending_on(&[Var::ControlRhoHat]).state(STATE_SCALE);
+                    .min(0.0).depending_on(&[Var::ControlRhoHat]).state(STATE_SCALE);
             var ControlGHat1 [HalfCar 92, Pack 49] state(controller[1], G_HAT)
                 = local(
                     "control.gHat[1]",
@@ -444,14 +444,14 @@ macro_rules! with_declared_variables {
                     "A",
                     "State of the front coil's lag tau_coil*I' = I_cmd - I (semiActive, external); starts at 2 A, frozen when passive",
                 )
-                    .depending_on(&[Var::ControlFrontCoilCurrent]).state(STATE_SCALE);
+                    .min(0.0).max(2.0).depending_on(&[Var::ControlFrontCoilCurrent]).state(STATE_SCALE);
             var ControlRearCoilCurrent [HalfCar 97, Pack 54] state(controller[6], COIL[1])
                 = local(
                     "control.rear.coilCurrent",
                     "A",
                     "State of the rear coil's lag tau_coil*I' = I_cmd - I (semiActive, external); starts at 2 A, frozen when passive",
                 )
-                    .depending_on(&[Var::ControlRearCoilCurrent]).state(STATE_SCALE);
+                    .min(0.0).max(2.0).depending_on(&[Var::ControlRearCoilCurrent]).state(STATE_SCALE);
             var DerControlRhoHat [HalfCar 98, Pack 55] rate(controller_rates[0])
                 = local(
                     "der(control.rhoHat)",
@@ -547,59 +547,76 @@ macro_rules! with_declared_variables {
                     "Time derivative of road.rear.height: the road velocity in the rear tyre's damping force",
                 )
                     .depending_on(&[Var::RoadRearV]);
-            // Placeholders for the value references another branch declares (HalfCar 118-123),
-            // so that this branch's table has no gap: remove at merge.
-            var Reserved118 [HalfCar 118] output(road[0])
-                = local("reserved.vr118", "m", "Placeholder for a value reference another branch declares")
-                    .depending_on(&[Var::RoadFrontZ]);
-            var Reserved119 [HalfCar 119] output(road[0])
-                = local("reserved.vr119", "m", "Placeholder for a value reference another branch declares")
-                    .depending_on(&[Var::RoadFrontZ]);
-            var Reserved120 [HalfCar 120] output(road[0])
-                = local("reserved.vr120", "m", "Placeholder for a value reference another branch declares")
-                    .depending_on(&[Var::RoadFrontZ]);
-            var Reserved121 [HalfCar 121] output(road[0])
-                = local("reserved.vr121", "m", "Placeholder for a value reference another branch declares")
-                    .depending_on(&[Var::RoadFrontZ]);
-            var Reserved122 [HalfCar 122] output(road[0])
-                = local("reserved.vr122", "m", "Placeholder for a value reference another branch declares")
-                    .depending_on(&[Var::RoadFrontZ]);
-            var Reserved123 [HalfCar 123] output(road[0])
-                = local("reserved.vr123", "m", "Placeholder for a value reference another branch declares")
-                    .depending_on(&[Var::RoadFrontZ]);
-            var TyreContact [HalfCar 124, Body 47] choice(tyre_contact)
+            // Temporary: the controller's two (merged next).
+            var Reserved118 [HalfCar 118, Pack 62] output(road[0])
+                = local("reserved.vr118", "m", "Placeholder").depending_on(&[Var::RoadFrontZ]);
+            var Reserved119 [HalfCar 119, Pack 63] output(road[0])
+                = local("reserved.vr119", "m", "Placeholder").depending_on(&[Var::RoadFrontZ]);
+            var TyreContact [HalfCar 120, Body 47] choice(tyre_contact)
                 = choice(
                     "tyre.contact",
                     &TYRE_CONTACT_TYPE,
                     1,
                     "Tyre-road contact: linear (the paper's, never leaves the road) or unilateral (only pushes; the wheel can hop)",
                 );
-            var TyreFrontStaticLoad [HalfCar 125, Body 48] derived(front_static_load)
+            var TyreFrontStaticLoad [HalfCar 121, Body 48] derived(front_static_load)
                 = derived(
                     "tyre.front.staticLoad",
                     "N",
                     "Static load on the front tyre from the masses and lever arms (standard gravity); the tyre leaves the road where the dynamic force falls below minus this",
                 );
-            var TyreRearStaticLoad [HalfCar 126, Body 49] derived(rear_static_load)
+            var TyreRearStaticLoad [HalfCar 122, Body 49] derived(rear_static_load)
                 = derived(
                     "tyre.rear.staticLoad",
                     "N",
                     "Static load on the rear tyre from the masses and lever arms (standard gravity); the tyre leaves the road where the dynamic force falls below minus this",
                 );
-            var TyreFrontContact [HalfCar 127, Body 50] output(contact_indicator[0])
+            var TyreFrontContact [HalfCar 123, Body 50] output(contact_indicator[0])
                 = local(
                     "tyre.front.contactIndicator",
                     "N",
                     "tyre.front.staticLoad + k_t1 (z_r1 - z_u1) + c_t1 (dz_r1 - dz_u1), the unfloored total force: negative while a unilateral tyre is off the road (event indicator)",
                 )
                     .depending_on(FRONT_TYRE);
-            var TyreRearContact [HalfCar 128, Body 51] output(contact_indicator[1])
+            var TyreRearContact [HalfCar 124, Body 51] output(contact_indicator[1])
                 = local(
                     "tyre.rear.contactIndicator",
                     "N",
                     "tyre.rear.staticLoad + k_t2 (z_r2 - z_u2) + c_t2 (dz_r2 - dz_u2), the unfloored total force: negative while a unilateral tyre is off the road (event indicator)",
                 )
                     .depending_on(REAR_TYRE);
+            var VehicleSuspensionTravel [HalfCar 125, Body 52] real(vehicle.suspension_travel)
+                = param(
+                    "vehicle.suspensionTravel",
+                    "Suspension travel from static equilibrium, each way, beyond which validity.suspensionTravel counts an episode",
+                )
+                    .unit("m").display("mm").start(0.1).min(1e-3);
+            var ValidityTyreLiftOff [HalfCar 126, Body 53] count(TyreLiftOff)
+                = counter(
+                    "validity.tyreLiftOff",
+                    "Episodes since the start in which a tyre's total force (static load plus the linear tyre's force) reached zero, both tyres",
+                );
+            var ValiditySuspensionTravel [HalfCar 127, Body 54] count(SuspensionTravel)
+                = counter(
+                    "validity.suspensionTravel",
+                    "Episodes since the start in which a suspension deflection exceeded vehicle.suspensionTravel, both suspensions",
+                );
+            var ValidityMreDeflection [HalfCar 128, Pack 64] count(MreDeflection)
+                = counter(
+                    "validity.mreDeflection",
+                    "Episodes since the start in which an MRE mount's deflection left the range its parameter set was identified over",
+                );
+            var ValidityMreRate [HalfCar 129, Pack 65] count(MreRate)
+                = counter(
+                    "validity.mreRate",
+                    "Episodes since the start in which an MRE mount's deflection rate left the range its parameter set was identified over",
+                );
+            var MreRangeFactor [HalfCar 130, Pack 66] real(mre_range_factor)
+                = param(
+                    "mre.rangeFactor",
+                    "Factor on the pads' identified range (2 mm, 50.3 mm/s) beyond which validity.mreDeflection and validity.mreRate count; 1: the identified range itself",
+                )
+                    .unit("1").start(3.0).min(1.0);
             var PackForce [Pack 26] output(pack[0]) input(PackForce)
                 = output(
                     "pack.force",

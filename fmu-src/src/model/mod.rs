@@ -15,6 +15,7 @@ pub mod segment;
 pub mod sensitivities;
 pub mod simulation;
 pub mod tyre;
+pub mod validity;
 pub mod vehicle;
 
 pub use half_car::{HalfCar, Mount};
