@@ -5,7 +5,7 @@
 //! way round); a test checks that each is wired as its causality and type ask.
 
 use crate::error::{Error, Result};
-use crate::model::control::ControlMode;
+use crate::model::control::{Adaptation, ControlMode};
 use crate::model::inputs::Input;
 use crate::model::linear::LinearModel;
 use crate::model::parameters::RoadProfile;
@@ -32,7 +32,7 @@ macro_rules! enumerated {
         }
     )*};
 }
-enumerated!(ParameterSet, ControlMode, RoadProfile, BumpShape);
+enumerated!(ParameterSet, ControlMode, Adaptation, RoadProfile, BumpShape);
 
 impl Enumerated for Mount {
     fn from_value(value: i32) -> Option<Self> {
@@ -61,15 +61,15 @@ macro_rules! real_field {
 macro_rules! integer_field {
     ($p:ident;) => { None };
     ($p:ident; integer($f:ident) $($rest:tt)*) => { Some($p.$f) };
-    ($p:ident; choice($f:ident) $($rest:tt)*) => { Some(Enumerated::value($p.$f)) };
+    ($p:ident; choice($($f:ident).+) $($rest:tt)*) => { Some(Enumerated::value($p.$($f).+)) };
     ($p:ident; switch($f:ident) $($rest:tt)*) => { Some(if $p.$f { 2 } else { 1 }) };
     ($p:ident; $kind:ident $args:tt $($rest:tt)*) => { integer_field!($p; $($rest)*) };
 }
 macro_rules! set_integer_field {
     ($p:ident, $v:ident, $var:ident;) => { return Err(Error::NotAnInteger(Var::$var)) };
     ($p:ident, $v:ident, $var:ident; integer($f:ident) $($rest:tt)*) => { $p.$f = $v };
-    ($p:ident, $v:ident, $var:ident; choice($f:ident) $($rest:tt)*) => {
-        $p.$f = Enumerated::from_value($v)
+    ($p:ident, $v:ident, $var:ident; choice($($f:ident).+) $($rest:tt)*) => {
+        $p.$($f).+ = Enumerated::from_value($v)
             .ok_or(Error::NotAnItem { var: Var::$var, value: $v })?
     };
     ($p:ident, $v:ident, $var:ident; switch($f:ident) $($rest:tt)*) => { $p.$f = $v == 2 };

@@ -292,6 +292,19 @@ macro_rules! with_declared_variables {
                     "Coil lag tau_coil: tau_coil * I' = I_cmd - I (semiActive and external modes)",
                 )
                     .unit("s").start(0.01).min(1e-5).tunable();
+            var ControlAdaptation [HalfCar 118, Pack 62] choice(gains.adaptation)
+                = choice(
+                    "control.adaptation",
+                    &ADAPTATION_TYPE,
+                    1,
+                    "Adaptation law of rho_hat and g_hat in semiActive mode: the paper's (drifts on long drives) or with leakage",
+                );
+            var ControlLeakage [HalfCar 119, Pack 63] real(gains.leakage)
+                = param(
+                    "control.leakage",
+                    "Leakage sigma_l of the robust adaptation: g_hat' -= sigma_l*g_hat, rho_hat' -= sigma_l*(rho_hat - rho_hat(0))",
+                )
+                    .unit("1/s").start(0.1).min(0.0).tunable();
             var RoadFrontZ [HalfCar 74] input(RoadFrontZ)
                 = input(
                     "road.front.z",

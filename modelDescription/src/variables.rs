@@ -124,6 +124,23 @@ pub const CONTROL_MODE_TYPE: Enumeration = Enumeration {
     ],
 };
 
+pub const ADAPTATION_TYPE: Enumeration = Enumeration {
+    name: "Adaptation",
+    description: "The adaptation law of the semi-active controller's estimates (documentation/controller.html)",
+    items: &[
+        (
+            "paper",
+            1,
+            "The paper's gradient law: its estimates drift without bound on a long drive",
+        ),
+        (
+            "leakage",
+            2,
+            "The paper's law with sigma-modification (leakage control.leakage): bounded estimates",
+        ),
+    ],
+};
+
 pub const ROAD_PROFILE_TYPE: Enumeration = Enumeration {
     name: "RoadProfile",
     description: "The internal road's profile (documentation/road.html)",
@@ -180,6 +197,7 @@ pub const ENUMERATIONS: &[&Enumeration] = &[
     &PARAMETER_SET_TYPE,
     &ROAD_SOURCE_TYPE,
     &CONTROL_MODE_TYPE,
+    &ADAPTATION_TYPE,
     &ROAD_PROFILE_TYPE,
     &ISO_CLASS_TYPE,
     &BUMP_SHAPE_TYPE,

@@ -182,6 +182,16 @@ impl Instance {
                  reproduce the paper's vehicle-level figures.",
             );
         }
+        if p.control == crate::model::control::ControlMode::SemiActive
+            && p.gains.adaptation == crate::model::control::Adaptation::Paper
+        {
+            self.logger.warning(
+                "control.adaptation = paper: the paper's gradient adaptation has no leakage or projection, so \
+                 under a persistent road excitation control.gHat and control.rhoHat drift without bound and, \
+                 after a few minutes of driving, the battery acceleration exceeds the passive car's. Use \
+                 control.adaptation = leakage for long drives (documentation/controller.html).",
+            );
+        }
         self.logger.event(&format!(
             "initialised at t = {} s: speed {} m/s, mount {:?}, parameter set {:?}, current {} A; rear wheel reaches the road at {}",
             self.start_time,

@@ -25,6 +25,39 @@ pub struct ControllerGains {
     pub epsilon_h: f64,
     /// τ_coil [s]
     pub coil_time_constant: f64,
+    /// Which adaptation law drives ρ̂ and ĝ.
+    pub adaptation: Adaptation,
+    /// σ_ℓ [1/s]: the leakage rate of the robust law.
+    pub leakage: f64,
+}
+
+/// The adaptation law of ρ̂ and ĝ (docs/controller.md, "Adaptation").
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Adaptation {
+    /// The paper's gradient law (Eq. 46–47, with the stabilising sign of ρ̂'):
+    /// under a persistent disturbance its estimates drift without bound.
+    #[default]
+    Paper,
+    /// The paper's law with σ-modification: a leakage σ_ℓ pulls each
+    /// estimate towards its initial value, so it stays bounded.
+    Leakage,
+}
+
+impl Adaptation {
+    pub fn from_value(value: i32) -> Option<Self> {
+        match value {
+            1 => Some(Self::Paper),
+            2 => Some(Self::Leakage),
+            _ => None,
+        }
+    }
+
+    pub fn value(self) -> i32 {
+        match self {
+            Self::Paper => 1,
+            Self::Leakage => 2,
+        }
+    }
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -104,6 +137,8 @@ pub struct ControlLaw<T = f64> {
     pub u: T,
     /// φ = [ż_b, θ̇_b, z_b, θ_b]
     pub regressor: [T; 4],
+    /// ĝ, the estimates the law was computed with (the leakage acts on them).
+    pub estimates: [T; 4],
 }
 
 /// The adaptive sliding-mode law for the battery motion [z_b, ż_b, θ_b, θ̇_b],
@@ -130,6 +165,7 @@ pub fn control_law<T: Real>(
         force_demand: -u / rho,
         u,
         regressor,
+        estimates: *g_hat,
     }
 }
 
@@ -139,14 +175,24 @@ pub fn rho_floor(m_b: f64) -> f64 {
 }
 
 /// ρ̂' and ĝ' (docs/controller.md, with the stabilising sign); ρ̂ stops
-/// at its floor rather than cross it.
+/// at its floor rather than cross it. The robust law adds the leakage
+/// −σ_ℓ·(ρ̂ − ρ̂(0)) and −σ_ℓ·ĝ (ĝ(0) = 0).
 pub fn adaptation<T: Real>(g: &ControllerGains, law: &ControlLaw<T>, rho_hat: T, m_b: f64) -> (T, [T; 4]) {
     let floor = rho_floor(m_b);
     let mut rho_dot = law.surface * -g.sigma1 * law.u / rho_hat.max_constant(floor);
+    let mut g_dot = law.regressor.map(|phi| law.surface * g.sigma2 * phi);
+    if g.adaptation == Adaptation::Leakage {
+        let rho_0 = 1.0 / (g.initial_mass_ratio * m_b);
+        rho_dot = rho_dot - (rho_hat - rho_0) * g.leakage;
+        let g_hat = law.estimates;
+        for (rate, estimate) in g_dot.iter_mut().zip(g_hat) {
+            *rate = *rate - estimate * g.leakage;
+        }
+    }
     if rho_hat.re() <= floor && rho_dot.re() < 0.0 {
         rho_dot = T::constant(0.0);
     }
-    (rho_dot, law.regressor.map(|phi| law.surface * g.sigma2 * phi))
+    (rho_dot, g_dot)
 }
 
 /// The clipped on-off law, smoothed: I_max·H((F_c/2 − F_i)·F_i) with
@@ -215,5 +261,70 @@ mod tests {
         assert_eq!(rho_dot, 0.0);
         let (rho_dot, _) = adaptation(&g, &law, 1.0, m_b);
         assert!(rho_dot < 0.0);
+    }
+
+    fn leaky_gains() -> ControllerGains {
+        ControllerGains {
+            adaptation: Adaptation::Leakage,
+            leakage: 0.1,
+            ..crate::model::ModelParameters::default().gains
+        }
+    }
+
+    #[test]
+    fn leakage_pulls_the_estimates_towards_their_initial_values() {
+        let g = leaky_gains();
+        let m_b = 200.0;
+        let rho_0 = 1.0 / (g.initial_mass_ratio * m_b);
+        // No surface error: only the leakage acts, −σ_ℓ·ĝ and −σ_ℓ·(ρ̂ − ρ̂(0)).
+        let law = ControlLaw {
+            estimates: [2.0, -3.0, 0.5, 0.0],
+            ..Default::default()
+        };
+        let (rho_dot, g_dot) = adaptation(&g, &law, 2.0 * rho_0, m_b);
+        for (rate, expected) in g_dot.iter().zip([-0.2, 0.3, -0.05, 0.0]) {
+            assert!((rate - expected).abs() <= 1e-15, "{g_dot:?}");
+        }
+        assert!((rho_dot + 0.1 * rho_0).abs() <= 1e-18, "{rho_dot}");
+        // The paper's law, same point: nothing moves.
+        let paper = ControllerGains {
+            adaptation: Adaptation::Paper,
+            ..g
+        };
+        assert_eq!(adaptation(&paper, &law, 2.0 * rho_0, m_b), (0.0, [0.0; 4]));
+    }
+
+    #[test]
+    fn with_leakage_a_persistent_excitation_leaves_the_estimates_bounded() {
+        // S·φ_1 = ż_b·S has a positive mean under any excitation: the paper's ĝ_1
+        // grows by σ_2·mean(S·φ_1) per second, the leaky one settles at σ_2·mean/σ_ℓ.
+        let m_b = 200.0;
+        let (dt, steps) = (1e-3, 400_000);
+        let run = |g: &ControllerGains| {
+            let (mut rho, mut g_hat) = (1.0 / (g.initial_mass_ratio * m_b), [0.0; 4]);
+            for n in 0..steps {
+                let t = n as f64 * dt;
+                let (s, c) = (t * 20.0).sin_cos();
+                let battery = [0.005 * s, 0.1 * c, 0.001 * s, 0.02 * c];
+                let law = control_law(g, battery, rho, &g_hat, m_b);
+                let (rho_dot, g_dot) = adaptation(g, &law, rho, m_b);
+                rho += dt * rho_dot;
+                for (x, d) in g_hat.iter_mut().zip(g_dot) {
+                    *x += dt * d;
+                }
+            }
+            (rho, g_hat)
+        };
+        let g = leaky_gains();
+        let (rho, g_hat) = run(&g);
+        // mean(S·ż_b) = 0.1²/2 = 5e-3 m²/s²: the bound σ_2·5e-3/σ_ℓ = 0.05 (measured 0.0500).
+        assert!((g_hat[0] - 0.05).abs() < 1e-3, "{g_hat:?}");
+        assert!(rho > rho_floor(m_b) && rho < 2.0 / m_b, "{rho}");
+        let (_, drifted) = run(&ControllerGains {
+            adaptation: Adaptation::Paper,
+            ..g
+        });
+        // The paper's law over the same 400 s: 5e-3·400 = 2 (measured 2.00).
+        assert!((drifted[0] - 2.0).abs() < 0.05, "{drifted:?}");
     }
 }
