@@ -168,6 +168,27 @@ def test_adaptation_laws_with_the_corrected_sign(semi_active):
     assert rho[-1] < rho[0]  # S*U > 0 on average: the estimate falls (the printed sign would raise it)
 
 
+def test_leakage_law_from_the_outputs():
+    """With control.adaptation = 2: g_hat' = sigma2 S phi - sigma_l g_hat and
+    rho_hat' = sigma1 S F_c - sigma_l (rho_hat - rho_hat(0)), integrated from the outputs."""
+    sigma_l = 2.0  # 1/s: large, so the leakage is most of the change over 1.5 s
+    t = np.arange(15001) * 1e-4
+    r = cr.simulate(t, control={"adaptation": 2, "leakage": sigma_l}, **FAST)
+    S = r["control.surface"]
+    phi = [r["battery.v"], r["battery.omega"], r["battery.z"], r["battery.theta"]]
+    for j, x in enumerate(phi):
+        g = r[f"control.gHat[{j + 1}]"]
+        expected = cumulative_trapezoid(S * x - sigma_l * g, t, initial=0.0)
+        # Measured: at most 1e-7 of the peak.
+        assert np.max(np.abs(g - expected)) < 1e-6 * np.max(np.abs(g)), j
+    rho = r["control.rhoHat"]
+    rate = 1e-7 * S * r["control.forceDemand"] - sigma_l * (rho - rho[0])
+    change = cumulative_trapezoid(rate, t, initial=0.0)
+    assert np.max(np.abs(rho - rho[0] - change)) < 1e-6 * np.max(np.abs(rho - rho[0]))
+    paper = cr.simulate(t[::100], **FAST)
+    assert abs(r["control.gHat[1]"][-1]) < 0.5 * abs(paper["control.gHat[1]"][-1])
+
+
 def test_rho_hat_is_kept_above_its_floor():
     t = np.linspace(0.0, 3.0, 3001)
     r = cr.simulate(t, control={"sigma1": 1e-4}, **FAST)

@@ -28,8 +28,10 @@ not, one of these is the reason):
   * "rho_hat is kept >= 0.2/m_b" is a projection of the adaptation law: at or
     below the floor a decreasing rho_hat' is set to 0 (the state never goes
     below it); F_c divides by max(rho_hat, floor) to be safe against round-off.
-    With the default sigma1 = 1e-7 the floor is never reached (rho_hat drifts
-    by ~1 % in 20 s), so this choice only matters for large sigma1.
+    With the default sigma1 = 1e-7 and the paper's law rho_hat drifts by ~1 % in
+    20 s and reaches the floor after about 500 s of the default road.
+  * control adaptation 2 (leakage) adds -leakage*(rho_hat - rho_hat(0)) to
+    rho_hat' (before the floor's projection) and -leakage*g_hat to g_hat'.
   * At rest (u = 0) the smoothed H is exactly 1/2, so a vehicle at rest has
     I_cmd = I_max/2 and the coils decay from I(0) = 2 A to 1 A: "at rest it
     stays at rest" holds for the motion, not for the currents.
@@ -65,7 +67,10 @@ CONTROL_DEFAULTS = {
     "initialMassRatio": 1.2,  # rho_hat(0) = 1/(ratio m_b)
     "epsilonH": 1e3,  # N^2
     "coilTimeConstant": 0.01,  # s
+    "adaptation": 1.0,  # 1 = the paper's law, 2 = with leakage (the FMU's Enumeration values)
+    "leakage": 0.1,  # 1/s, sigma_l of the law with leakage
 }
+ADAPTATION_PAPER, ADAPTATION_LEAKAGE = 1, 2
 RHO_FLOOR_FACTOR = 0.2  # rho_hat >= 0.2/m_b
 
 OUTPUT_KEYS = (
@@ -120,6 +125,10 @@ def _control_params(control, par):
     c = rm.with_overrides(CONTROL_DEFAULTS, control, "control")
     c["rho_floor"] = RHO_FLOOR_FACTOR / par["m_b"]
     c["rho0"] = 1.0 / (c["initialMassRatio"] * par["m_b"])
+    if c["adaptation"] not in (ADAPTATION_PAPER, ADAPTATION_LEAKAGE):
+        raise ValueError(f"control adaptation must be 1 (paper) or 2 (leakage), not {c['adaptation']}")
+    # The paper's law has no leakage at all.
+    c["sigma_l"] = c["leakage"] if c["adaptation"] == ADAPTATION_LEAKAGE else 0.0
     return c
 
 
@@ -191,6 +200,7 @@ def _rhs_factory(s, seg, c, parameter_set, commands, audit):
     p = s.par
     tau = c["coilTimeConstant"]
     eps = c["epsilonH"]
+    sigma_l, rho0 = c["sigma_l"], c["rho0"]
     rule = current_rule(parameter_set)
 
     def rhs(t, y):
@@ -205,11 +215,11 @@ def _rhs_factory(s, seg, c, parameter_set, commands, audit):
             cmd2 = I_MAX * 0.5 * (1.0 + math.tanh(u2 / eps))
         else:
             cmd1, cmd2 = commands[0](t), commands[1](t)
-        rho_dot = -c["sigma1"] * S * U / rho
+        rho_dot = -c["sigma1"] * S * U / rho - sigma_l * (rho - rho0)
         if rho <= c["rho_floor"] and rho_dot < 0.0:
             rho_dot = 0.0  # projection onto rho_hat >= floor
         d = yl[6:12] + list(ev["acc"]) + [ev["P_mount"], rho_dot]
-        d += [c["sigma2"] * S * x for x in phi]
+        d += [c["sigma2"] * S * x - sigma_l * gi for x, gi in zip(phi, g)]
         d += [(cmd1 - I1) / tau, (cmd2 - I2) / tau]
         if audit:
             d.append(ev["Ft1"] * ev["vr1"] + ev["Ft2"] * ev["vr2"])
