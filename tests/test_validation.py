@@ -190,7 +190,8 @@ def test_fmu_modes_equal_the_reference(fmu_path):
 
 
 def test_report_end_to_end_on_a_short_run(fmu_path, tmp_path, capsys):
-    assert report.main(["--fmu", str(fmu_path), "--out", str(tmp_path), "--stop-time", "2"]) == 0
+    argv = ["--fmu", str(fmu_path), "--out", str(tmp_path), "--stop-time", "2", "--long-drive", "2"]
+    assert report.main(argv) == 0
     printed = capsys.readouterr().out
     assert re.search(r"\[report 1/\d+\]", printed) and "report.md" in printed
     md = (tmp_path / "report.md").read_text(encoding="utf-8")
@@ -202,6 +203,7 @@ def test_report_end_to_end_on_a_short_run(fmu_path, tmp_path, capsys):
     paper_figures = [name for name in images if not name.startswith(("sweep_", "control_", "road_"))]
     assert len(paper_figures) == 12
     assert "## Roads engineers use: ISO 8608 and a bump" in md and "road_iso8608_psd.png" in images
+    assert "## Long drives: the adaptation laws over 2 s" in md
     assert (
         "## Semi-active controller (Sec. 2.6, docs/controller.md)" in md
         and "control_comparison.png" in images

@@ -52,5 +52,7 @@ step "sweep case: the FMU's CPU, the fmpy case, the compiled case; isolation_map
 logged case_cost .venv/bin/python -m mrbd_validation.bench.case_cost --out "$out"
 step "fmpy's CVode run of the paper scenario: the FMU's part and fmpy's" me_share
 logged me_share .venv/bin/python -m mrbd_validation.bench.model_exchange_share --out "$out" --criterion "$CRITERION_HOME"
+step "the semi-active car over a 1200 s drive: CPU per simulated second per 100 s window" long_drive
+logged long_drive .venv/bin/python -m mrbd_validation.bench.long_drive_cost --out "$out"
 
 .venv/bin/python -m mrbd_validation.bench.table --out "$out" --criterion "$CRITERION_HOME" --elapsed $(( $(date +%s) - start ))

@@ -459,6 +459,20 @@ def fmi_calls_part(t, crit, label, share):
     )
 
 
+def long_drive_part(t, r):
+    """(i) the CPU per simulated second of the semi-active car, per 100 s window (bench.long_drive_cost)."""
+    for name, per_window in r["cpu_per_simulated_s"].items():
+        t.add(
+            "(i)",
+            f"{r['stop_time']:g} s drive, {name}: CPU per simulated s, "
+            f"first / last / max {r['window']:g} s window",
+            f"{ms(per_window[0])} / {ms(per_window[-1])} / {ms(max(per_window))}",
+            f"max/min {r['spread'][name]:.2f}",
+            f"max/min ≤ {r['spread_max']:g}" if name == "leakage" else "",
+            r["spread"][name] <= r["spread_max"] if name == "leakage" else None,
+        )
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--out", type=Path, default=paths.target_dir() / "bench")
@@ -477,6 +491,7 @@ def main():
     scaling = load(out / "scaling.json")
     case_cost = load(out / "case_cost.json")
     me_share = load(out / "model_exchange_share.json")
+    long_drive = load(out / "long_drive_cost.json")
     errors_default = peers["ours"]["errors"] if peers else {}
 
     t = Table()
@@ -492,6 +507,8 @@ def main():
     if case_cost:
         case_cost_part(t, case_cost)
     fmi_calls_part(t, crit, c_abi["reference_configuration"], me_share)
+    if long_drive:
+        long_drive_part(t, long_drive)
 
     start_load = (
         (out / "loadavg_start").read_text().split()[:3] if (out / "loadavg_start").exists() else ["?"]

@@ -25,8 +25,8 @@ from mrbd_validation import build, road_report
 from mrbd_validation.paper import comparison, data, runs
 from mrbd_validation.paper import control_comparison as cc
 from mrbd_validation.paper import scenarios as ps
+from mrbd_validation.report import long_drive_section, sections, steps
 from mrbd_validation.report import numbers as num
-from mrbd_validation.report import sections, steps
 
 DEFAULT_OUT = (paths.checkout() or Path.cwd()) / "validation" / "out"
 
@@ -38,6 +38,12 @@ def parse_args(argv=None):
     p.add_argument("--stop-time", type=float, default=20.0, help="simulated time, s (default 20)")
     p.add_argument("--output-interval", type=float, default=1e-3, help="output interval, s (default 1e-3)")
     p.add_argument(
+        "--long-drive",
+        type=float,
+        default=1200.0,
+        help="simulated time of each long drive of the section 'Long drives', s (default 1200)",
+    )
+    p.add_argument(
         "--no-linear-tool",
         action="store_true",
         help="do not build/use mrbd-linear (transmissibility from the Python reference)",
@@ -45,6 +51,8 @@ def parse_args(argv=None):
     args = p.parse_args(argv)
     if not (args.stop_time > 0 and math.isfinite(args.stop_time)):
         p.error("--stop-time must be positive")
+    if not (args.long_drive > 0 and math.isfinite(args.long_drive)):
+        p.error("--long-drive must be positive")
     if not 0 < args.output_interval <= args.stop_time / 8:
         p.error("--output-interval must be > 0 and at most stop-time/8")
     return args
@@ -63,7 +71,7 @@ def main(argv=None) -> int:
     md = fmpy.read_model_description(str(fmu))
     md_info = {"guid": md.guid, "date": md.generationDateAndTime}
     t_start = time.perf_counter()
-    prog = steps.Progress(total=2 + 7 * len(data.UNIT_READINGS) + 5)
+    prog = steps.Progress(total=2 + 7 * len(data.UNIT_READINGS) + 6)
     R = {"table3": prog.run("Table 3: MRE element loops", runs.table3)}
     exe = None
     if args.no_linear_tool:
@@ -92,6 +100,12 @@ def main(argv=None) -> int:
         out_dir,
         args.stop_time,
         args.output_interval,
+    )
+    R["long_drive"] = prog.run(
+        "long drives: 1200 s, sine and ISO C, bolted, MRE 0/1/2 A, both adaptation laws (FMU)",
+        long_drive_section.run,
+        fmu,
+        args.long_drive,
     )
     R["comparison"] = prog.run("comparison table", comparison.comparison_rows, R)
     n = num.compute(

@@ -9,6 +9,7 @@ from mrbd import signal_analysis as sa
 from mrbd_validation import road_report
 from mrbd_validation.paper import comparison, data, runs
 from mrbd_validation.paper import control_comparison as cc
+from mrbd_validation.report import long_drive_section
 from mrbd_validation.report import numbers as num
 from mrbd_validation.report.document import Doc
 
@@ -593,6 +594,11 @@ def roads(d, R, n):
     road_report.add(d, R["roads"])
 
 
+def long_drives(d, R, n):
+    """The adaptation laws over 1 200 s (mrbd_validation.report.long_drive_section)."""
+    long_drive_section.add(d, R["long_drive"])
+
+
 def sweep(d, R, n, out_dir):
     """The example parameter study (validation/studies/isolation_map.toml), if its results exist
     in validation/output/sweeps/isolation_map/; else nothing."""
@@ -637,6 +643,7 @@ def build_document(R, n, out_dir, step_times) -> Doc:
         control,
         notes,
         roads,
+        long_drives,
     ):
         section(d, R, n)
     sweep(d, R, n, out_dir)
