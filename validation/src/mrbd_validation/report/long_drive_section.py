@@ -93,7 +93,8 @@ def add(d, runs):
             f"Over the whole drive: the best passive current is {best} (RMS {rms[best]:.3f} m/s²), "
             f"bolted {rms['bolted']:.3f} m/s², the paper's law {rms[paper]:.3f} m/s² (its worst window "
             f"{100 * worst[paper]:+.1f} % against its first), the leakage {rms[leaky]:.3f} m/s² (worst "
-            f"window {100 * worst[leaky]:+.1f} % against its first). The CPU of the windows: within a "
+            f"window {100 * worst[leaky]:+.1f} % against its first; "
+            f"{100 * (rms[leaky] / rms[best] - 1):+.1f} % against {best}). The CPU of the windows: within a "
             f"factor {spread[leaky]:.2f} of each other with the leakage, {spread[paper]:.2f} with the "
             "paper's law."
         )
