@@ -83,7 +83,7 @@ def test_the_reference_reproduces_the_long_drive(unzipdir, model_description, la
     # Measured (the same runs, 10 ms outputs): leakage at most 8.6e-9 relative at 1 200 s (8e-8 at
     # most at any 100 s mark); the paper's law 5.8e-8 at 300 s, 4.6e-6 at 400 s and 1.4e-5 at 500 s,
     # growing once rho_hat sits on its floor and the switching stiffens (the reference then costs
-    # about 2 s of CPU per simulated second).
+    # about 1.6 s of CPU per simulated second from 300 s on).
     fmu = fmu_run(unzipdir, model_description, {"control.adaptation": law}, 1200.0, f"long-{law}")
     ref = cr.simulate(fmu["time"], speed=V20, control={"adaptation": law}, **REF_TOL)
     for name in ESTIMATES:
