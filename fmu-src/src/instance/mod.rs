@@ -194,6 +194,16 @@ impl Instance {
         if let Some(warning) = unused::standstill_warning(p) {
             self.logger.validity(warning);
         }
+        if p.control == crate::model::control::ControlMode::SemiActive
+            && p.gains.adaptation == crate::model::control::Adaptation::Paper
+        {
+            self.logger.validity(
+                "control.adaptation = paper: the paper's gradient adaptation has no leakage or projection, so \
+                 under a persistent road excitation control.gHat and control.rhoHat drift without bound and, \
+                 after a few minutes of driving, the battery acceleration exceeds the passive car's. Use \
+                 control.adaptation = leakage for long drives (documentation/controller.html).",
+            );
+        }
         self.logger.event(&format!(
             "initialised at t = {} s: speed {} m/s, mount {:?}, parameter set {:?}, current {} A; rear wheel reaches the road at {}",
             self.start_time,
