@@ -3,7 +3,7 @@
 //! a warning, with why it has no effect; so is a standstill on an internal road.
 
 use crate::binding;
-use crate::model::control::ControlMode;
+use crate::model::control::{Adaptation, ControlMode};
 use crate::model::half_car::Subsystem;
 use crate::model::parameters::{RoadProfile, ISO_CLASS_CUSTOM};
 use crate::model::{ModelParameters, Mount};
@@ -47,9 +47,14 @@ pub fn why_unused(var: Var, p: &ModelParameters) -> Option<&'static str> {
         | Var::ControlSigma2
         | Var::ControlInitialMassRatio
         | Var::ControlEpsilonH
+        | Var::ControlAdaptation
+        | Var::ControlLeakage
             if !pads || p.control != ControlMode::SemiActive =>
         {
             Some("the semi-active controller is not in use (control.mode or mount)")
+        }
+        Var::ControlLeakage if p.gains.adaptation == Adaptation::Paper => {
+            Some("the paper's adaptation has no leakage (control.adaptation = paper)")
         }
         Var::ControlCoilTimeConstant if !pads || p.control == ControlMode::Passive => {
             Some("the coils have no lag in passive mode (control.mode or mount)")
@@ -137,6 +142,12 @@ mod tests {
         let w = warnings(&p);
         assert!(w.len() == 1 && w[0].starts_with("control.k = 20"), "{w:?}");
         p.control = ControlMode::SemiActive;
+        assert!(warnings(&p).is_empty());
+        // The leakage rate acts only with the leakage law.
+        p.gains.leakage = 0.5;
+        let w = warnings(&p);
+        assert!(w.len() == 1 && w[0].starts_with("control.leakage = 0.5"), "{w:?}");
+        p.gains.adaptation = Adaptation::Leakage;
         assert!(warnings(&p).is_empty());
     }
 
