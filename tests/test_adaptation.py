@@ -35,7 +35,7 @@ def test_the_paper_law_warns_once_that_it_drifts_and_the_leakage_does_not(unzipd
     for law, expected in ((PAPER, 1), (LEAKAGE, 0)):
         name = f"warn-{law}"
         fmu_run(unzipdir, model_description, {"control.adaptation": law}, 0.1, name)
-        drift = [m for m in MESSAGES if m[0] == name and m[2] == "logStatusWarning" and "drift" in m[3]]
+        drift = [m for m in MESSAGES if m[0] == name and m[2] == "logValidity" and "drift" in m[3]]
         assert len(drift) == expected, drift
 
 

@@ -108,6 +108,8 @@ def test_libcosim(fmu_path, reference, tmp_path):
         "road.profile",
         "road.iso.class",
         "road.bump.shape",
+        "tyre.contact",
+        "control.adaptation",
     }
     # libcosim initialises the FMU in its first step: its first sample is at 1 ms.
     check_importer("libcosim", result, log, reference, first_time=STEP)

@@ -123,6 +123,14 @@ def test_fmi_sim_model_exchange_is_euler(fmus, fmi_sim_copies, model, standard, 
     fmi2, _ = fmus[model]
     fmu = fmi2 if standard == "fmi2" else fmi_sim_copies[model]
     header, rows = fmi_sim(fmu, tmp_path, "model-exchange")
+    if model != "MRBDPack":
+        # fmi-sim 0.7.0's Euler keeps its previous event indicators at 0 before the first step (its
+        # reset() reads them into the current ones), so with event indicators (the tyres' contact) it
+        # sees a crossing at its first step and handles a state event there that changes nothing: the
+        # row at t = 1 ms is written twice, equal. fmpy's Euler does not; drop the copy.
+        (first,) = np.nonzero(rows[:, 0] == STEP)
+        assert len(first) == 2 and np.array_equal(rows[first[0]], rows[first[1]]), rows[first]
+        rows = np.delete(rows, first[1], axis=0)
     euler = simulate_fmu(
         str(fmi2),
         fmi_type="ModelExchange",
@@ -181,7 +189,7 @@ def test_the_rewrite_touches_only_what_fmi_sim_refuses():
 
 def test_ecos_fmi3(fmus, tmp_path):
     """ecos through fmi4c: the FMI 3.0 MRBDHalfCar against fmpy's FMI 2.0 run (the outputs of
-    tests/test_importers.py). ecos skips the seven Enumeration parameters with a warning each (it reads no FMI
+    tests/test_importers.py). ecos skips the nine Enumeration parameters with a warning each (it reads no FMI
     3.0 enumerations), so they keep their start values, which is the scenario; every other line is clean.
     fmi4c also prints 'Function "fmi3GetVersion" is not provided by this FMU.' from its placeholder, before it
     binds the binary's functions (the export is there: tests/test_misuse_fmi3.py::test_version)."""
@@ -201,6 +209,8 @@ def test_ecos_fmi3(fmus, tmp_path):
             "road.profile",
             "road.iso.class",
             "road.bump.shape",
+            "tyre.contact",
+            "control.adaptation",
         )
     ]
     found = [

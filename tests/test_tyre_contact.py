@@ -11,10 +11,12 @@ The reference's energy audit with the unilateral tyre is in tests/test_reference
 """
 
 import os
+import shutil
 
 import numpy as np
 import pytest
 
+from importers.fmi_sim import FMI_SIM, run_fmi_sim_columns
 from mrbd import reference, road
 from mrbd.stepper import CosimStepper
 
@@ -168,3 +170,35 @@ def test_the_static_loads_are_the_documented_ones(stepper):
         run["tyre.rear.staticLoad"][0],
     ]
     assert mine == pytest.approx((4426.5, 6458.9), abs=0.05)
+
+
+def crossings(t, g):
+    """The times at which g changes sign, linearly interpolated."""
+    i = np.nonzero(np.sign(g[:-1]) != np.sign(g[1:]))[0]
+    return t[i] - g[i] * (t[i + 1] - t[i]) / (g[i + 1] - g[i])
+
+
+@pytest.mark.skip_allowed_in_ci("fmi-sim is not installed by the test command (about 11 min of CPU to build)")
+def test_fmi_sim_stops_at_the_contact_changes_in_model_exchange(fmu_path, tmp_path):
+    """fmi-sim's Model Exchange (explicit Euler at the experiment's 1 ms) over the hop: it sees the
+    contact indicators change sign and handles each as a state event (a repeated row at the event),
+    touch-downs included, where no time or step event falls, and counts the two lift-offs."""
+    if shutil.which(FMI_SIM) is None:
+        pytest.skip(f"{FMI_SIM} is not installed: tests/importers/install.sh --with-fmi-sim")
+    stop = 0.4
+    header, rows, log, _ = run_fmi_sim_columns(
+        fmu_path, tmp_path, "model-exchange", start_values=HOP, stop_time=stop
+    )
+    assert "ERROR" not in log, log[-2000:]
+    col = {name: rows[:, j] for j, name in enumerate(header)}
+    assert col["validity.tyreLiftOff"][-1] == 2
+    t_ref = np.linspace(0.0, stop, 40001)
+    ref = reference.simulate(t_ref, speed=KMH_80, road=HOP_ROAD, tyre_contact="unilateral")
+    changes = np.sort(np.concatenate([crossings(t_ref, ref[name]) for name in INDICATORS]))
+    assert len(changes) == 4, changes  # each wheel off and on once
+    t = col["time"]
+    events = t[1:][np.diff(t) == 0.0]
+    # Measured: each change's state event 1.1-2.7 ms after the reference's (Euler's drift at 1 ms, and
+    # the event is seen at the end of the step that crosses).
+    late = [events[events >= tc].min(initial=np.inf) - tc for tc in changes]
+    assert max(late) < 0.01, (changes, events)

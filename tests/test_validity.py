@@ -108,7 +108,16 @@ def test_a_parameter_without_effect_is_named(make_instance):
     assert "mount = bolted" in texts[1]
     # Used, or left at the start value: silent.
     d = make_instance("validity-used")
-    d.initialize({"road.profile": 3, "road.bump.height": 0.1, "control.mode": 2, "control.k": 20.0})
+    d.initialize(
+        # The leakage law: the paper's has its own warning (it drifts; tests/test_adaptation.py).
+        {
+            "road.profile": 3,
+            "road.bump.height": 0.1,
+            "control.mode": 2,
+            "control.adaptation": 2,
+            "control.k": 20.0,
+        }
+    )
     assert validity_messages(d) == []
 
 

@@ -101,18 +101,23 @@ def copy_for_fmi_sim(fmu_path, out_path):
     return Path(out_path)
 
 
-def run_fmi_sim_columns(fmu_path, workdir, mode="co-simulation", timeout=600):
+def run_fmi_sim_columns(
+    fmu_path, workdir, mode="co-simulation", timeout=600, start_values=None, stop_time=None
+):
     """(header, rows, log, seconds) of fmi-sim in `mode` ("co-simulation" or "model-exchange") on the
-    FMU's default experiment; rows is an array, one column per header entry (time first, then every
-    output). Model Exchange is fmi-sim's forward Euler with the experiment's step, one row per step and one
-    more at an event."""
+    FMU's default experiment, with `start_values` ({name: value}, through --init-values) and `stop_time`
+    if given; rows is an array, one column per header entry (time first, then every output). Model
+    Exchange is fmi-sim's forward Euler with the experiment's step, one row per step and one more at an
+    event."""
     fmu_path = Path(fmu_path).resolve()
     workdir = Path(workdir).resolve()
     workdir.mkdir(parents=True, exist_ok=True)
     out = workdir / f"fmi-sim-{mode}.csv"
     start = time.monotonic()
     proc = subprocess.run(
-        [FMI_SIM, "--model", str(fmu_path), "-o", str(out), mode],
+        [FMI_SIM, "--model", str(fmu_path), "-o", str(out), mode]
+        + [f"--init-values={k}={v!r}" for k, v in (start_values or {}).items()]
+        + ([] if stop_time is None else ["-f", repr(stop_time)]),
         cwd=workdir,
         env=dict(os.environ, RUST_LOG="info"),
         capture_output=True,

@@ -15,6 +15,7 @@
 use super::half_car::{Elements, Mount, Subsystem};
 use super::mre::ParameterSet;
 use super::parameters::ModelParameters;
+use super::tyre::TyreContact;
 
 /// What is watched, in the order of the counters.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -61,6 +62,9 @@ pub struct Limits {
     pub mre_rate: f64,
     /// Which monitors apply to this FMU and mount.
     pub watched: [bool; N_MONITORS],
+    /// Whether the tyres can leave the road (tyre.contact = unilateral): lift-off is then
+    /// part of the model, and its message says so.
+    pub unilateral: bool,
 }
 
 impl Limits {
@@ -78,6 +82,7 @@ impl Limits {
             mre_deflection,
             mre_rate,
             watched: [wheels, wheels, mounts, mounts],
+            unilateral: p.tyre_contact == TyreContact::Unilateral,
         }
     }
 
@@ -126,9 +131,16 @@ pub struct Episode {
     pub limit: f64,
     /// The last episode of its monitor that is logged (LOGGED_PER_MONITOR).
     pub last_logged: bool,
+    /// The tyres can leave the road (Limits::unilateral).
+    pub unilateral: bool,
 }
 
 impl Episode {
+    #[cfg(test)]
+    fn message_with(&self, unilateral: bool) -> String {
+        Episode { unilateral, ..*self }.message()
+    }
+
     /// The log message: time, element, value against its limit, with units.
     pub fn message(&self) -> String {
         let text = self.what();
@@ -143,6 +155,12 @@ impl Episode {
         let side = ["front", "rear"][self.side.min(1)];
         let t = self.time;
         match self.monitor {
+            Monitor::TyreLiftOff if self.unilateral => format!(
+                "t = {t:.6} s: the {side} wheel leaves the road: its total force (static load plus the linear \
+                 tyre's force) is {:.1} N <= 0 N; the unilateral tyre (tyre.contact) lets it hop \
+                 (validity.tyreLiftOff)",
+                self.value
+            ),
             Monitor::TyreLiftOff => format!(
                 "t = {t:.6} s: the {side} tyre lifts off: its total force (static load plus the linear tyre's \
                  force) is {:.1} N <= 0 N; the linear tyre holds the wheel on the road, so the results are \
@@ -234,6 +252,7 @@ impl Monitors {
                         value,
                         limit: self.limits.limit(m),
                         last_logged: self.logged[k] == LOGGED_PER_MONITOR,
+                        unilateral: self.limits.unilateral,
                     };
                     match self.log.get_mut(self.n_log) {
                         Some(slot) => {
@@ -386,6 +405,9 @@ mod tests {
             log[1].message()
         );
         assert!(!m.has_unlogged());
+        // With the unilateral tyre the hop is part of the model: the message says so.
+        let unilateral = log[1].message_with(true);
+        assert!(unilateral.contains("front wheel leaves the road") && !unilateral.contains("not physical"));
     }
 
     #[test]
