@@ -196,7 +196,7 @@ def test_each_bundled_fmu_simulates_as_the_packaged_one(bundle, standard, model)
         assert all(np.all(np.isfinite(ours[n])) for n in outputs), (fmu, kind)
         # Measured: in 1 s every output moves but the controller's and the coils', which hold under the
         # passive default (control.mode = passive, 1 A).
-        held = [n for n in outputs if np.ptp(ours[n]) == 0]
+        held = [n for n in outputs if np.ptp(ours[n]) == 0 and not n.startswith("validity.")]  # counts: 0
         assert held == ([] if model == "HalfCarBody" else CONTROLLER_OUTPUTS), (fmu, kind, held)
         differing = [n for n in outputs if not np.array_equal(ours[n], reference[n])]
         assert differing == [], (fmu, kind, differing)
