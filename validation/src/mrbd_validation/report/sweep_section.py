@@ -13,7 +13,7 @@ import math
 from pathlib import Path
 
 from mrbd import paths
-from mrbd.sweep.cli import DEFAULT_FMU, DEFAULT_OUT_ROOT
+from mrbd.sweep.cli import DEFAULT_FMU, DEFAULT_OUT_ROOT, validity_line
 
 STUDY_FILE = (paths.checkout() or Path.cwd()) / "validation" / "studies" / "isolation_map.toml"
 #: The study's figures that go into the report (all of them are in the sweep's plots/).
@@ -142,6 +142,16 @@ def add(doc, out_dir, results_dir=None) -> bool:
             else " **These results were computed with another build of the "
             "FMU than the one this report describes;** re-run the study to refresh them."
         )
+    )
+    ok_rows = [
+        r
+        for r in table.select([c for c in table.column_names if not c.startswith("ts:")]).to_pylist()
+        if r["status"] == "ok"
+    ]
+    doc.p(
+        "The FMU's validity monitors (the model pages' \"Where the model stops being valid\"): "
+        + validity_line(ok_rows)
+        + "."
     )
     rows = isolation_table(study, table)
     doc.table(
