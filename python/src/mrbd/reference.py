@@ -254,6 +254,17 @@ class _Setup:
         return self.par["l_f"] + self.par["l_r"]
 
 
+def _math_sinh(x):
+    """math.sinh, but +/-inf beyond its range, as numpy's sinh: a trial step that the solver will
+    reject may ask for a deflection far outside any physical one (the semi-active controller's
+    switching over a long drive), and an exception there would end the integration instead of
+    shrinking the step."""
+    try:
+        return math.sinh(x)
+    except OverflowError:
+        return math.copysign(math.inf, x)
+
+
 def _evaluate(t, y, s, seg, xp):
     """Forces, accelerations and powers at time(s) t for state(s) y.
 
@@ -352,8 +363,9 @@ def _evaluate(t, y, s, seg, xp):
         # One parameter dict for both mounts, or a (front, rear) pair when
         # each mount has its own coil current (mrbd.controller_reference).
         m1, m2 = seg["mre"] if isinstance(seg["mre"], tuple) else (seg["mre"],) * 2
-        F1 = s.n_pad * (m1["k0"] * d1 + m1["c0"] * d1d + m1["alpha"] * xp.sinh(m1["beta"] * d1))
-        F2 = s.n_pad * (m2["k0"] * d2 + m2["c0"] * d2d + m2["alpha"] * xp.sinh(m2["beta"] * d2))
+        sinh = _math_sinh if xp is math else np.sinh
+        F1 = s.n_pad * (m1["k0"] * d1 + m1["c0"] * d1d + m1["alpha"] * sinh(m1["beta"] * d1))
+        F2 = s.n_pad * (m2["k0"] * d2 + m2["c0"] * d2d + m2["alpha"] * sinh(m2["beta"] * d2))
         as_ = (Fs1 + Fs2 - F1 - F2) / p["m_s"]
         als = (-p["l_f"] * Fs1 + p["l_r"] * Fs2 - p["r_f"] * F1 - p["r_r"] * F2) / p["I_s"]
         ab = (F1 + F2) / p["m_b"]
