@@ -86,5 +86,7 @@ def test_the_reference_reproduces_the_long_drive(unzipdir, model_description, la
     # about 1.6 s of CPU per simulated second from 300 s on).
     fmu = fmu_run(unzipdir, model_description, {"control.adaptation": law}, 1200.0, f"long-{law}")
     ref = cr.simulate(fmu["time"], speed=V20, control={"adaptation": law}, **REF_TOL)
+    worst = {name: relative(fmu[name][-1], ref[name][-1]) for name in ESTIMATES}
+    print(f"law {law}: relative difference at 1 200 s", {n: f"{w:.1e}" for n, w in worst.items()})
     for name in ESTIMATES:
-        assert relative(fmu[name][-1], ref[name][-1]) < 1e-3, name
+        assert worst[name] < 1e-3, name
