@@ -198,7 +198,9 @@ def test_fmi_sim_stops_at_the_contact_changes_in_model_exchange(fmu_path, tmp_pa
     assert len(changes) == 4, changes  # each wheel off and on once
     t = col["time"]
     events = t[1:][np.diff(t) == 0.0]
-    # Measured: each change's state event 1.1-2.7 ms after the reference's (Euler's drift at 1 ms, and
-    # the event is seen at the end of the step that crosses).
+    # Measured: 0.76 and 0.09 ms after the lift-offs (the validity monitor's step event in the same
+    # step; the state event follows a step later), 2.65 and 2.71 ms after the touch-downs, where only
+    # the state event falls (Euler's drift at 1 ms). 10 ms, not 10x: the bump's and the monitors' other
+    # events lie within 27 ms of some change.
     late = [events[events >= tc].min(initial=np.inf) - tc for tc in changes]
     assert max(late) < 0.01, (changes, events)
