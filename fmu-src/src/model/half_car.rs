@@ -213,13 +213,19 @@ impl HalfCar {
 
     /// The elements' deflections and rates at state `y` under the whole drive (the pack's
     /// chassis motion included), without their forces: what the validity monitors watch,
-    /// after every step. The same geometry as `elements_with` (a test holds them equal).
+    /// after every step.
     pub fn deflections(&self, y: &State, drive: &Drive) -> Elements {
+        self.kinematics(y, drive)
+    }
+
+    /// Every element's deflection and rate (the geometry of docs/model.md), forces left at zero.
+    fn kinematics<T: Real>(&self, y: &State<T>, drive: &Drive<T>) -> Elements<T> {
         let p = &self.vehicle;
         let v = |i: usize| y[i + N_DOF];
         let mut e = Elements::default();
         let roads = [drive.road.front, drive.road.rear];
         let wheels = [Z_U1, Z_U2];
+        // Chassis attachments of the suspensions: front at +l_f, rear at −l_r.
         let x_susp = [p.l_f, -p.l_r];
         for i in 0..2 {
             e.tyre_deflection[i] = roads[i].z - y[wheels[i]];
@@ -228,6 +234,7 @@ impl HalfCar {
             e.suspension_rate[i] = v(wheels[i]) - (v(Z_S) - v(THETA_S) * x_susp[i]);
         }
         if self.mount == Mount::Mre && self.subsystem != Subsystem::Body {
+            // Mounts on the chassis at −r_f and −r_r; on the battery at +r_1 and −r_2.
             let [zs, ths, vs, ws] = self.chassis_motion(y, drive);
             let x_chassis = [-p.r_f, -p.r_r];
             let x_battery = [p.r_1, -p.r_2];
@@ -240,39 +247,18 @@ impl HalfCar {
     }
 
     fn elements_with<T: Real>(&self, y: &State<T>, drive: &Drive<T>, mre: &[MreCoefficients<T>; 2]) -> Elements<T> {
-        let road = &drive.road;
         let p = &self.vehicle;
-        let v = |i: usize| y[i + N_DOF];
-        let mut e = Elements::default();
-
-        let roads = [road.front, road.rear];
-        let wheels = [Z_U1, Z_U2];
+        let mut e = self.kinematics(y, drive);
         let (k_t, c_t) = ([p.k_t1, p.k_t2], [p.c_t1, p.c_t2]);
+        let (k_s, c_s) = ([p.k_s1, p.k_s2], [p.c_s1, p.c_s2]);
         for i in 0..2 {
-            e.tyre_deflection[i] = roads[i].z - y[wheels[i]];
-            e.tyre_rate[i] = roads[i].v - v(wheels[i]);
             let linear = e.tyre_deflection[i] * k_t[i] + e.tyre_rate[i] * c_t[i];
             e.contact_indicator[i] = linear + self.static_load[i];
             e.tyre_force[i] = self.contact.dynamic_force(linear, self.static_load[i]);
-        }
-
-        // Chassis attachments of the suspensions: front at +l_f, rear at −l_r.
-        let x_susp = [p.l_f, -p.l_r];
-        let (k_s, c_s) = ([p.k_s1, p.k_s2], [p.c_s1, p.c_s2]);
-        for i in 0..2 {
-            e.suspension_deflection[i] = y[wheels[i]] - (y[Z_S] - y[THETA_S] * x_susp[i]);
-            e.suspension_rate[i] = v(wheels[i]) - (v(Z_S) - v(THETA_S) * x_susp[i]);
             e.suspension_force[i] = e.suspension_deflection[i] * k_s[i] + e.suspension_rate[i] * c_s[i];
         }
-
         if self.mount == Mount::Mre && self.subsystem != Subsystem::Body {
-            // Mounts on the chassis at −r_f and −r_r; on the battery at +r_1 and −r_2.
-            let [zs, ths, vs, ws] = self.chassis_motion(y, drive);
-            let x_chassis = [-p.r_f, -p.r_r];
-            let x_battery = [p.r_1, -p.r_2];
             for i in 0..2 {
-                e.mount_deflection[i] = (zs - ths * x_chassis[i]) - (y[Z_B] - y[THETA_B] * x_battery[i]);
-                e.mount_rate[i] = (vs - ws * x_chassis[i]) - (v(Z_B) - v(THETA_B) * x_battery[i]);
                 e.mount_force[i] = mre[i].force(e.mount_deflection[i], e.mount_rate[i]) * self.n_pad;
             }
         }

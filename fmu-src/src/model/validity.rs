@@ -336,40 +336,6 @@ mod tests {
     }
 
     #[test]
-    fn the_monitors_deflections_are_the_elements_of_the_equations() {
-        use crate::model::half_car::{Drive, RoadInput, State};
-        use crate::model::road::RoadPoint;
-        for subsystem in [Subsystem::Full, Subsystem::Pack, Subsystem::Body] {
-            let p = ModelParameters {
-                subsystem,
-                ..Default::default()
-            };
-            let car = p.half_car();
-            let y: State = std::array::from_fn(|i| 1e-3 * (i as f64 + 1.0).sin());
-            let drive = Drive {
-                road: RoadInput {
-                    front: RoadPoint { z: 0.01, v: -0.2 },
-                    rear: RoadPoint { z: -0.02, v: 0.3 },
-                },
-                chassis: [0.004, -0.002, 0.05, 0.1],
-                ..Default::default()
-            };
-            let (a, b) = (car.deflections(&y, &drive), car.respond(&y, &drive).elements);
-            let pairs = [
-                (a.tyre_deflection, b.tyre_deflection),
-                (a.tyre_rate, b.tyre_rate),
-                (a.suspension_deflection, b.suspension_deflection),
-                (a.suspension_rate, b.suspension_rate),
-                (a.mount_deflection, b.mount_deflection),
-                (a.mount_rate, b.mount_rate),
-            ];
-            for (k, (x, z)) in pairs.iter().enumerate() {
-                assert_eq!(x, z, "{subsystem:?}, quantity {k}");
-            }
-        }
-    }
-
-    #[test]
     fn the_identified_range_is_the_rigs_2_mm_at_4_hz() {
         let (x, v) = identified_range(ParameterSet::Optimized);
         assert_eq!(x, 2e-3);
