@@ -412,52 +412,12 @@ fn model_exchange_calls_never_allocate() {
 mod fmi3 {
     use super::{allocations, an_input, outputs, report, TRAPPED, TRAPPING};
     use model_description::{fmi3::TIME_VALUE_REFERENCE, Var, HALF_CAR};
-    use std::ffi::CString;
-    use std::ptr::{null, null_mut};
     use MRBDHalfCar::fmi3::*;
-
-    fn token() -> CString {
-        CString::new(model_description::guid::instantiation_token(&HALF_CAR)).unwrap()
-    }
 
     /// An initialised instance for 20 s, logging off.
     unsafe fn started(model_exchange: bool) -> fmi3Instance {
-        let token = token();
-        unsafe {
-            let i = if model_exchange {
-                fmi3InstantiateModelExchange(
-                    c"alloc3".as_ptr(),
-                    token.as_ptr(),
-                    null(),
-                    false,
-                    false,
-                    null_mut(),
-                    None,
-                )
-            } else {
-                fmi3InstantiateCoSimulation(
-                    c"alloc3".as_ptr(),
-                    token.as_ptr(),
-                    null(),
-                    false,
-                    false,
-                    false,
-                    false,
-                    null(),
-                    0,
-                    null_mut(),
-                    None,
-                    None,
-                )
-            };
-            assert!(!i.is_null());
-            assert_eq!(
-                fmi3EnterInitializationMode(i, false, 0.0, 0.0, true, 20.0),
-                fmi3Status::OK
-            );
-            assert_eq!(fmi3ExitInitializationMode(i), fmi3Status::OK);
-            i
-        }
+        // SAFETY: forwarded to the caller.
+        unsafe { super::common::fmi3_initialized(&HALF_CAR, c"alloc3", model_exchange, 20.0) }
     }
 
     /// The event iteration of event mode; the next time event, if any.

@@ -83,42 +83,10 @@ fn fmi2_fatal_refuses_everything_but_free() {
 fn fmi3_fatal_refuses_everything_but_free() {
     use fmi3::state::{Fmi3, Function};
     use fmi3::*;
-    let token = CString::new(model_description::guid::instantiation_token(&HALF_CAR)).unwrap();
     for cs in [true, false] {
         // SAFETY: the FMI 3.0 calling sequence with valid arguments.
         unsafe {
-            let i = if cs {
-                fmi3InstantiateCoSimulation(
-                    c"fatal".as_ptr(),
-                    token.as_ptr(),
-                    null(),
-                    false,
-                    false,
-                    false,
-                    false,
-                    null(),
-                    0,
-                    null_mut(),
-                    None,
-                    None,
-                )
-            } else {
-                fmi3InstantiateModelExchange(
-                    c"fatal".as_ptr(),
-                    token.as_ptr(),
-                    null(),
-                    false,
-                    false,
-                    null_mut(),
-                    None,
-                )
-            };
-            assert!(!i.is_null());
-            assert_eq!(
-                fmi3EnterInitializationMode(i, false, 0.0, 0.0, true, 10.0),
-                fmi3Status::OK
-            );
-            assert_eq!(fmi3ExitInitializationMode(i), fmi3Status::OK);
+            let i = common::fmi3_initialized(&HALF_CAR, c"fatal", !cs, 10.0);
             inject_fault::<Fmi3>(i, Function::GetFloat64);
             let vr = HALF_CAR.vr(Var::BatteryZ).unwrap();
             let mut x = f64::NAN;

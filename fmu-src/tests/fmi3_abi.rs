@@ -10,6 +10,8 @@ use std::ffi::CString;
 use std::ptr::{null, null_mut};
 use MRBDHalfCar::fmi3::*;
 
+mod common;
+
 fn token(model: &ModelInterface) -> CString {
     CString::new(model_description::guid::instantiation_token(model)).unwrap()
 }
@@ -19,44 +21,13 @@ fn vr(model: &ModelInterface, var: Var) -> u32 {
 }
 
 unsafe fn model_exchange(model: &ModelInterface) -> fmi3Instance {
-    let token = token(model);
-    unsafe {
-        let i = fmi3InstantiateModelExchange(c"me".as_ptr(), token.as_ptr(), null(), false, false, null_mut(), None);
-        assert!(!i.is_null());
-        assert_eq!(
-            fmi3EnterInitializationMode(i, false, 0.0, 0.0, true, 10.0),
-            fmi3Status::OK
-        );
-        assert_eq!(fmi3ExitInitializationMode(i), fmi3Status::OK);
-        i
-    }
+    // SAFETY: forwarded to the caller.
+    unsafe { common::fmi3_initialized(model, c"me", true, 10.0) }
 }
 
 unsafe fn co_simulation(model: &ModelInterface) -> fmi3Instance {
-    let token = token(model);
-    unsafe {
-        let i = fmi3InstantiateCoSimulation(
-            c"cs".as_ptr(),
-            token.as_ptr(),
-            null(),
-            false,
-            false,
-            false,
-            false,
-            null(),
-            0,
-            null_mut(),
-            None,
-            None,
-        );
-        assert!(!i.is_null());
-        assert_eq!(
-            fmi3EnterInitializationMode(i, false, 0.0, 0.0, true, 10.0),
-            fmi3Status::OK
-        );
-        assert_eq!(fmi3ExitInitializationMode(i), fmi3Status::OK);
-        i
-    }
+    // SAFETY: forwarded to the caller.
+    unsafe { common::fmi3_initialized(model, c"cs", false, 10.0) }
 }
 
 #[test]
@@ -245,22 +216,8 @@ unsafe fn instance_fmi2() -> MRBDHalfCar::fmi2::fmi2Component {
 #[test]
 fn enumerations_are_int64_and_integers_int32() {
     let (mount, n_pad) = (vr(&HALF_CAR, Var::Mount), vr(&HALF_CAR, Var::MreNPad));
-    let token = token(&HALF_CAR);
     unsafe {
-        let i = fmi3InstantiateCoSimulation(
-            c"cs".as_ptr(),
-            token.as_ptr(),
-            null(),
-            false,
-            false,
-            false,
-            false,
-            null(),
-            0,
-            null_mut(),
-            None,
-            None,
-        );
+        let i = common::fmi3_instantiate(&HALF_CAR, c"cs", false);
         assert_eq!(fmi3SetInt64(i, &mount, 1, &1, 1), fmi3Status::OK);
         assert_eq!(
             fmi3EnterInitializationMode(i, false, 0.0, 0.0, false, 0.0),
@@ -277,20 +234,7 @@ fn enumerations_are_int64_and_integers_int32() {
             "an enumeration is not an Int32"
         );
         fmi3FreeInstance(i);
-        let i = fmi3InstantiateCoSimulation(
-            c"cs".as_ptr(),
-            token.as_ptr(),
-            null(),
-            false,
-            false,
-            false,
-            false,
-            null(),
-            0,
-            null_mut(),
-            None,
-            None,
-        );
+        let i = common::fmi3_instantiate(&HALF_CAR, c"cs", false);
         assert_eq!(
             fmi3SetInt64(i, &mount, 1, &(1i64 << 40), 1),
             fmi3Status::Error,

@@ -258,8 +258,8 @@ impl HalfCar {
             e.suspension_force[i] = e.suspension_deflection[i] * k_s[i] + e.suspension_rate[i] * c_s[i];
         }
         if self.mount == Mount::Mre && self.subsystem != Subsystem::Body {
-            for i in 0..2 {
-                e.mount_force[i] = mre[i].force(e.mount_deflection[i], e.mount_rate[i]) * self.n_pad;
+            for (i, m) in mre.iter().enumerate() {
+                e.mount_force[i] = m.force(e.mount_deflection[i], e.mount_rate[i]) * self.n_pad;
             }
         }
         e
