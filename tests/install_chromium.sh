@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs Debian's headless-capable Chromium and a math font for
-# tests/test_documentation_render.py, as root with apt-get, when missing.
+# tests/test_documentation_render.py and tests/test_explorer_page.py, as root
+# with apt-get, when missing.
 # Without root or apt-get it only says what is missing; the test then skips
 # (or fails, in CI). Idempotent: with everything there it takes well under a second.
 set -euo pipefail

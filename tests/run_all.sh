@@ -31,7 +31,7 @@ step "cross toolchains: portable linux64, win64 (+ Wine), aarch64-linux (+ qemu)
 bash packaging/install_toolchains.sh
 step "importers for tests/test_importers.py: libcosim, ecos, fmu-manipulation-toolbox"
 bash tests/importers/install.sh
-step "headless chromium for tests/test_documentation_render.py"
+step "headless chromium for tests/test_documentation_render.py and tests/test_explorer_page.py"
 bash tests/install_chromium.sh
 step "libclang for bindgen (fmi-sys: fmu-src/tests/header_signatures.rs)"
 bash tests/install_libclang.sh

@@ -282,6 +282,7 @@
         el.textContent = "–";
       });
       drawAll();
+      showMessages(e && e.messages || []); // what the model logged before it refused
       showError(e && e.message ? e.message : String(e));
       state.runs += 1;
       document.body.dataset.runs = String(state.runs);
