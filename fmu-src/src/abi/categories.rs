@@ -1,9 +1,9 @@
 //! fmi2SetDebugLogging / fmi3SetDebugLogging once the frame has checked the
 //! instance: no categories means all of them.
 
-use super::logger::Logger;
 use super::ptr;
 use crate::error::{Error, Result};
+use crate::logger::Logger;
 use std::ffi::c_char;
 
 /// # Safety

@@ -4,11 +4,11 @@
 //! the error or fatal state. Each standard supplies its function enum and
 //! its state table through [`Standard`] (state_table.rs).
 
-use super::logger::Category;
 use super::ptr;
 pub use super::state_table::Standard;
-use super::status::Status;
 use crate::instance::{Failure, Instance, Interface, Mode, Outcome};
+use crate::logger::Category;
+use crate::status::Status;
 use std::any::Any;
 use std::ffi::c_void;
 use std::panic::{catch_unwind, AssertUnwindSafe};

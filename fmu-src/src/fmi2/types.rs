@@ -18,7 +18,7 @@ pub const fmi2True: fmi2Boolean = 1;
 pub const fmi2False: fmi2Boolean = 0;
 
 /// The status codes are shared with FMI 3.0.
-pub use crate::abi::status::Status as fmi2Status;
+pub use crate::status::Status as fmi2Status;
 
 /// `fmi2Type`, a C enum (`unsigned int` as the header compiles), taken as
 /// the plain number: an importer may pass any value.
@@ -33,7 +33,7 @@ pub const fmi2PendingStatus: fmi2StatusKind = 1;
 pub const fmi2LastSuccessfulTime: fmi2StatusKind = 2;
 pub const fmi2Terminated: fmi2StatusKind = 3;
 
-pub type fmi2CallbackLogger = crate::abi::logger::Fmi2LogCallback;
+pub type fmi2CallbackLogger = crate::logger::Fmi2LogCallback;
 pub type fmi2CallbackAllocateMemory = Option<unsafe extern "C" fn(usize, usize) -> *mut c_void>;
 pub type fmi2CallbackFreeMemory = Option<unsafe extern "C" fn(*mut c_void)>;
 pub type fmi2StepFinished = Option<unsafe extern "C" fn(fmi2ComponentEnvironment, fmi2Status)>;

@@ -26,7 +26,7 @@ pub type fmi3Binary = *const fmi3Byte;
 pub type fmi3Clock = bool;
 
 /// The status codes are shared with FMI 2.0 (FMI 3.0 has no Pending).
-pub use crate::abi::status::Status as fmi3Status;
+pub use crate::status::Status as fmi3Status;
 
 /// `fmi3DependencyKind`, a C enum (`unsigned int` as the header compiles).
 pub type fmi3DependencyKind = c_uint;
@@ -40,7 +40,7 @@ pub const fmi3Dependent: fmi3DependencyKind = 5;
 /// `fmi3IntervalQualifier`, a C enum as well.
 pub type fmi3IntervalQualifier = c_uint;
 
-pub type fmi3LogMessageCallback = crate::abi::logger::Fmi3LogCallback;
+pub type fmi3LogMessageCallback = crate::logger::Fmi3LogCallback;
 /// (instanceEnvironment, intermediateUpdateTime, intermediateVariableSetRequested,
 /// intermediateVariableGetAllowed, intermediateStepFinished, canReturnEarly,
 /// earlyReturnRequested, earlyReturnTime)

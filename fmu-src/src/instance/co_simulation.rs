@@ -2,10 +2,10 @@
 //! derivatives and give output derivatives.
 
 use super::{causality_name, error, Failure, Instance, Outcome};
-use crate::abi::logger::Category;
-use crate::abi::status::Status;
 use crate::binding;
+use crate::logger::Category;
 use crate::model::segment::Depth;
+use crate::status::Status;
 use model_description::{Causality, Variable};
 
 impl Instance {

@@ -17,9 +17,9 @@ pub use mode::{bits as mode_bits, Interface, Mode};
 pub use states::StateMap;
 pub use values::Fmi3Scalar;
 
-use crate::abi::logger::{Category, Logger};
 use crate::binding;
 use crate::error::Error;
+use crate::logger::{Category, Logger};
 use crate::model::half_car::N_STATES;
 use crate::model::inputs::Inputs;
 use crate::model::outputs::OUTPUT_VALUES;
@@ -254,6 +254,11 @@ impl Instance {
         self.depth = Depth::Nothing;
         self.modes = None;
         Ok(())
+    }
+
+    /// The parameters as set so far.
+    pub fn parameters(&self) -> &ModelParameters {
+        &self.parameters
     }
 
     /// The instance's time: the simulation's, or the start time before there is one.

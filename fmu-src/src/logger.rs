@@ -1,13 +1,16 @@
-//! Messages to the importer's logger, for either standard. The FMI 2.0
-//! logger is printf-like: the message is always passed as the argument of a
-//! "%s" format, never as the format itself. The FMI 3.0 logger takes the
-//! message as it is.
+//! Messages to the importer's logger, for either standard, or kept for a
+//! host that reads them afterwards (the explorer). The FMI 2.0 logger is
+//! printf-like: the message is always passed as the argument of a "%s"
+//! format, never as the format itself. The FMI 3.0 logger takes the message
+//! as it is.
 
-use super::status::Status;
 use crate::error::Error;
+use crate::status::Status;
 use model_description::interface::LOG_CATEGORIES_ON_BY_DEFAULT;
 use model_description::LOG_CATEGORIES;
+use std::cell::RefCell;
 use std::ffi::{c_char, c_uint, c_void, CString};
+use std::rc::Rc;
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Category {
@@ -27,11 +30,14 @@ pub type Fmi2LogCallback =
 /// `fmi3LogMessageCallback`: (instanceEnvironment, status, category, message).
 pub type Fmi3LogCallback = Option<unsafe extern "C" fn(*mut c_void, c_uint, *const c_char, *const c_char)>;
 
-/// Where messages go: the importer's callback of the standard it uses.
-#[derive(Clone, Copy)]
+/// Where messages go: the importer's callback of the standard it uses, or a
+/// list the host reads after the call.
+#[derive(Clone)]
 pub enum Sink {
     Fmi2(Fmi2LogCallback),
     Fmi3(Fmi3LogCallback),
+    /// Each message as "[category] text", in the order logged.
+    Collect(Rc<RefCell<Vec<String>>>),
 }
 
 impl Sink {
@@ -39,6 +45,7 @@ impl Sink {
         match self {
             Sink::Fmi2(f) => f.is_some(),
             Sink::Fmi3(f) => f.is_some(),
+            Sink::Collect(_) => true,
         }
     }
 }
@@ -110,13 +117,18 @@ impl Logger {
             );
             return;
         }
+        if let Sink::Collect(list) = &self.sink {
+            let name = self.category_names[category as usize].to_string_lossy();
+            list.borrow_mut().push(format!("[{name}] {message}"));
+            return;
+        }
         let text = c_string(message);
         let category_name = self.category_names[category as usize].as_ptr();
         // SAFETY: the callback is the importer's logger, called as its
         // standard prescribes; every pointer passed lives across the call.
         unsafe {
-            match self.sink {
-                Sink::Fmi2(Some(callback)) => callback(
+            match &self.sink {
+                Sink::Fmi2(Some(callback)) => (*callback)(
                     self.environment,
                     self.instance_name.as_ptr(),
                     status as c_uint,
@@ -125,7 +137,7 @@ impl Logger {
                     text.as_ptr(),
                 ),
                 Sink::Fmi3(Some(callback)) => {
-                    callback(self.environment, status as c_uint, category_name, text.as_ptr())
+                    (*callback)(self.environment, status as c_uint, category_name, text.as_ptr())
                 }
                 _ => {}
             }
