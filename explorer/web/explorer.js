@@ -367,7 +367,7 @@
 
   function tickLabel(x) {
     var a = Math.abs(x);
-    if (a !== 0 && (a >= 1e5 || a < 1e-3)) return x.toExponential(1);
+    if (a !== 0 && (a >= 1e5 || a < 1e-3)) return x.toExponential(1).replace(".0e", "e");
     return String(Number(x.toPrecision(6)));
   }
 

@@ -1,0 +1,320 @@
+"""The explorer page (explorer/web/, the model compiled to WebAssembly) as a user opens it: from
+file:// of the packaged FMU's documentation/explorer/, in Debian's headless Chromium
+(tests/install_chromium.sh), with every request off the machine blocked.
+
+The figures the page shows must equal the native FMU's, run through fmpy with the same settings
+(20 s at 1 ms), for the paper's nine scenarios, an ISO 8608 road, a bump and the semi-active
+controller. One screenshot per case goes to target/explorer-screenshots/. The driver is the
+project's own (tests/headless_chromium.py: the DevTools protocol over a pipe, standard library
+only), with the flags of a browser that cannot reach the network.
+
+Without chromium, or in an FMU built without the WebAssembly target, the tests skip; under
+CI=true they fail (tests/conftest.py).
+"""
+
+import base64
+import json
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from headless_chromium import HeadlessChromium, find_chromium
+from mrbd_validation.paper import scenarios as paper
+
+ROOT = Path(__file__).resolve().parents[1]
+SCREENSHOTS = ROOT / "target" / "explorer-screenshots"
+VIEWPORT = {"width": 1280, "height": 800, "deviceScaleFactor": 1, "mobile": False}
+# Every scheme that could leave the machine; the page may use only file:, data: and blob:.
+BLOCKED = ["http://*", "https://*", "ws://*", "wss://*", "ftp://*"]
+STOP_TIME = 20.0
+OUTPUT_INTERVAL = 1e-3
+# Measured: the figures equal the FMU's to 0 (bit for bit) with the rms's different summation order
+# allowed for; 1e-12 is the capability's promise.
+RTOL = 1e-12
+# Measured in this machine's chromium: see test_a_simulation_takes_well_under_a_second.
+PAGE_SECONDS = 0.2
+
+FIGURES = ("fig-ptp-z", "fig-rms-a", "fig-peak-a", "fig-peak-front-force", "fig-peak-rear-force")
+SINE = {"road-profile": "1", "road-amplitude": "35", "road-wavelength": "2"}  # the FMU's default road
+
+
+def _paper_case(s):
+    controls = {
+        "config": "bolted" if s.mount == paper.MOUNT_BOLTED else "mre",
+        "speed": f"{s.speed_kmh:g}",
+        **SINE,
+    }
+    if s.current_a is not None:
+        controls["current"] = f"{s.current_a:g}"
+    parameters = {
+        "speed": s.speed_kmh / 3.6,
+        "mount": s.mount,
+        "road.profile": 1,
+        "road.amplitude": 0.035,
+        "road.wavelength": 2.0,
+    }
+    if s.mount == paper.MOUNT_MRE:
+        parameters.update({"control.mode": 1, "current": s.current_a})
+    return pytest.param(controls, parameters, s, id=s.name)
+
+
+CASES = [_paper_case(s) for s in paper.scenarios()] + [
+    pytest.param(
+        {
+            "config": "mre",
+            "current": "1",
+            "speed": "30",
+            "road-profile": "2",
+            "road-iso-class": "4",
+            "road-iso-seed": "7",
+        },
+        {
+            "speed": 30 / 3.6,
+            "mount": 2,
+            "control.mode": 1,
+            "current": 1.0,
+            "road.profile": 2,
+            "road.iso.class": 4,
+            "road.iso.seed": 7,
+        },
+        None,
+        id="30kmh_mre_1A_iso_D_seed7",
+    ),
+    pytest.param(
+        {
+            "config": "bolted",
+            "speed": "20",
+            "road-profile": "3",
+            "road-bump-height": "50",
+            "road-bump-length": "0.8",
+        },
+        {"speed": 20 / 3.6, "mount": 1, "road.profile": 3, "road.bump.height": 0.05, "road.bump.length": 0.8},
+        None,
+        id="20kmh_bolted_bump_50mm",
+    ),
+    pytest.param(
+        {"config": "semiActive", "speed": "20", **SINE},
+        {
+            "speed": 20 / 3.6,
+            "mount": 2,
+            "control.mode": 2,
+            "road.profile": 1,
+            "road.amplitude": 0.035,
+            "road.wavelength": 2.0,
+        },
+        None,
+        id="20kmh_semi_active",
+    ),
+]
+
+# Sets the controls as a user would (value, then a change event), waits for the run it triggers
+# and returns what the page shows.
+APPLY = """(async (settings) => {
+    const before = Number(document.body.dataset.runs);
+    for (const [id, value] of Object.entries(settings)) {
+        const el = document.getElementById(id);
+        el.value = value;
+        el.dispatchEvent(new Event('change', {bubbles: true}));
+    }
+    const deadline = performance.now() + 30000;
+    while (Number(document.body.dataset.runs) === before || document.body.dataset.state === 'running') {
+        if (performance.now() > deadline) throw new Error('the page did not simulate again');
+        await new Promise(resolve => setTimeout(resolve, 10));
+    }
+    return SHOWN();
+})"""
+
+# Defines SHOWN(): the state, the error and the figures (full precision) the page shows.
+SHOWN = """window.SHOWN = () => ({
+    runs: Number(document.body.dataset.runs),
+    state: document.body.dataset.state,
+    error: document.getElementById('error').hidden ? '' : document.getElementById('error').textContent,
+    figures: Object.fromEntries([...document.querySelectorAll('#figures output')].map(
+        o => [o.id, o.dataset.value === '' ? null : Number(o.dataset.value)])),
+    parameters: explorer.last ? explorer.last.parameters : null,
+})"""
+
+
+class Explorer:
+    """One tab with the explorer page, opened offline; `requests` is every URL it asked for."""
+
+    def __init__(self, browser, url):
+        self.browser = browser
+        self.page = browser.open("about:blank")
+        self.page.call("Network.setBlockedURLs", {"urls": BLOCKED})
+        self.page.call("Emulation.setDeviceMetricsOverride", VIEWPORT)
+        self.page.call("Page.navigate", {"url": url})
+        self.browser.wait_for("Page.loadEventFired", self.page._session, time.monotonic() + 60)
+        self.page.evaluate(SHOWN)
+        self.wait_until_settled()
+
+    @property
+    def requests(self):
+        # The driver keeps the protocol's events it did not wait for; these are this tab's requests.
+        return [
+            e["params"]["request"]["url"]
+            for e in self.browser._events
+            if e.get("method") == "Network.requestWillBeSent" and e.get("sessionId") == self.page._session
+        ]
+
+    def wait_until_settled(self, timeout=60.0):
+        deadline = time.monotonic() + timeout
+        while self.page.evaluate("document.body.dataset.state") in ("loading", "running"):
+            if time.monotonic() > deadline:
+                raise TimeoutError("the page did not finish loading and simulating")
+            time.sleep(0.05)
+        return self.page.evaluate("SHOWN()")
+
+    def apply(self, controls):
+        return self.page.evaluate(f"({APPLY})({json.dumps(controls)})")
+
+    def trace(self, name):
+        """The last run's samples of one output (or of time), as the page holds them."""
+        what = "time" if name == "time" else f"values[{json.dumps(name)}]"
+        return np.array(self.page.evaluate(f"Array.from(explorer.last.result.{what})"))
+
+    def screenshot(self, path):
+        shot = self.page.call("Page.captureScreenshot", {"format": "png"})
+        path.parent.mkdir(parents=True, exist_ok=True)
+        path.write_bytes(base64.b64decode(shot["data"]))
+        return path
+
+
+@pytest.fixture(scope="module")
+def site(unzipdir):
+    page = Path(unzipdir) / "documentation" / "explorer" / "index.html"
+    if not page.is_file():
+        pytest.skip(
+            "the FMU has no documentation/explorer/ (packaged without the wasm32-unknown-unknown target: "
+            "rustup target add wasm32-unknown-unknown, then bash validation/build_fmu.sh)"
+        )
+    return page
+
+
+@pytest.fixture(scope="module")
+def explorer(site):
+    if find_chromium() is None:
+        pytest.skip("chromium is not installed (as root: bash tests/install_chromium.sh)")
+    with HeadlessChromium() as browser:
+        yield Explorer(browser, site.as_uri())
+
+
+# What each control that names a variable shows: value, bounds, unit, options.
+CONTROLS = """Object.fromEntries([...document.querySelectorAll('[data-variable]')].map(el => {
+    const unit = el.closest('label').querySelector('.unit');
+    return [el.dataset.variable, {
+        value: el.value, min: el.min, max: el.max, unit: unit ? unit.textContent : '',
+        options: el.tagName === 'SELECT' ? [...el.options].map(o => o.textContent) : null}];
+}))"""
+
+
+def remote(urls):
+    return [u for u in urls if not u.startswith(("file:", "data:", "blob:", "about:"))]
+
+
+def fmu_figures(unzipdir, model_description, parameters, scenario):
+    """The page's figures, computed from the native FMU's run (fmpy) with the same settings."""
+    if scenario is not None:  # the paper's own run of its scenario
+        result = paper.run_scenario(
+            unzipdir, scenario, model_description=model_description, log=lambda m: None
+        )
+    else:
+        result = paper.run_fmu(
+            unzipdir,
+            parameters,
+            "explorer",
+            STOP_TIME,
+            OUTPUT_INTERVAL,
+            model_description,
+            log=lambda m: None,
+        )
+    # summarize() takes the scenario for its labels only.
+    summary = paper.summarize(scenario or paper.Scenario(0.0, paper.MOUNT_BOLTED, None), result)
+    return result, {
+        "fig-ptp-z": summary["ptp_z_mm"],
+        "fig-rms-a": summary["rms_a"],
+        "fig-peak-a": summary["peak_a"],
+        "fig-peak-front-force": float(np.max(np.abs(result["mount.front.force"]))),
+        "fig-peak-rear-force": float(np.max(np.abs(result["mount.rear.force"]))),
+    }
+
+
+def test_the_fmu_documentation_links_the_explorer(unzipdir, site):
+    index = (Path(unzipdir) / "documentation" / "index.html").read_text(encoding="utf-8")
+    assert 'href="explorer/index.html"' in index
+
+
+def test_the_page_loads_offline_and_simulates(explorer):
+    shown = explorer.wait_until_settled()
+    assert shown["state"] == "done", shown["error"]
+    assert shown["runs"] == 1
+    assert all(isinstance(shown["figures"][f], float) and shown["figures"][f] > 0 for f in FIGURES), shown
+    assert remote(explorer.requests) == []
+    assert any(u.endswith("/explorer/index.html") for u in explorer.requests)
+
+
+def test_the_controls_come_from_the_variable_table(explorer, model_description):
+    variables = {v.name: v for v in model_description.modelVariables}
+    controls = explorer.page.evaluate(CONTROLS)
+    speed = variables["speed"]
+    assert controls["speed"]["unit"] == f"[{speed.displayUnit}]" == "[km/h]"
+    assert float(controls["speed"]["value"]) == pytest.approx(float(speed.start) * 3.6, rel=1e-12)
+    assert controls["current"]["max"] == str(float(variables["current"].max)).removesuffix(".0")
+    assert controls["road.amplitude"]["value"] == "35" and controls["road.amplitude"]["unit"] == "[mm]"
+    iso = [item.name for item in variables["road.iso.class"].declaredType.items]
+    assert controls["road.iso.class"]["options"] == iso
+    profiles = [item.name for item in variables["road.profile"].declaredType.items]
+    assert controls["road.profile"]["options"] == profiles == ["sine", "iso8608", "bump"]
+
+
+@pytest.mark.parametrize(("controls", "parameters", "scenario"), CASES)
+def test_the_figures_equal_the_fmus(
+    explorer, unzipdir, model_description, controls, parameters, scenario, request
+):
+    before = explorer.page.evaluate("Number(document.body.dataset.runs)")
+    shown = explorer.apply({**controls, "stop-time": "20"})
+    assert shown["state"] == "done", shown["error"]
+    assert shown["runs"] == before + 1  # the scripted change simulated again, once
+    assert shown["parameters"] == parameters
+    case = request.node.callspec.id
+    explorer.screenshot(SCREENSHOTS / f"{case}.png")
+
+    result, expected = fmu_figures(unzipdir, model_description, parameters, scenario)
+    errors = {f: abs(shown["figures"][f] - expected[f]) / abs(expected[f]) for f in FIGURES}
+    print(
+        f"{case}: page {shown['figures']['fig-simulation-time']:.3f} s, worst relative difference "
+        f"{max(errors.values()):.1e}"
+    )
+    assert max(errors.values()) <= RTOL, (errors, shown["figures"], expected)
+    # The samples themselves: the same time grid and the same battery displacement.
+    np.testing.assert_array_equal(explorer.trace("time"), result["time"])
+    z = result["battery.z"]
+    np.testing.assert_allclose(explorer.trace("battery.z"), z, rtol=0, atol=RTOL * np.max(np.abs(z)))
+
+
+def test_a_simulation_takes_well_under_a_second(explorer):
+    """20 s at 1 ms in the page; the best of three (the machine is shared)."""
+    explorer.apply({"config": "mre", "current": "2", "speed": "20", **SINE, "stop-time": "20"})
+    seconds = [
+        explorer.page.evaluate(
+            "explorer.run(), Number(document.getElementById('fig-simulation-time').dataset.value)"
+        )
+        for _ in range(3)
+    ]
+    print(f"20 s at 1 ms in the page: {', '.join(f'{s:.3f}' for s in seconds)} s")
+    assert min(seconds) <= PAGE_SECONDS
+
+
+def test_a_bad_value_shows_the_models_error(explorer):
+    shown = explorer.apply({"config": "mre", "current": "3"})
+    assert shown["state"] == "error"
+    assert "current = 3 A is outside its range [0, 2] A" in shown["error"]  # the FMU's wording
+    assert all(shown["figures"][f] is None for f in FIGURES)  # no stale figures beside the error
+    shown = explorer.apply({"current": "2"})
+    assert shown["state"] == "done" and shown["error"] == ""
+
+
+def test_nothing_left_the_machine(explorer):
+    assert remote(explorer.requests) == []
