@@ -357,7 +357,7 @@
     if (!(span > 0)) return [lo];
     var raw = span / n;
     var mag = Math.pow(10, Math.floor(Math.log10(raw)));
-    var step = [1, 2, 5, 10].map(function (m) { return m * mag; }).filter(function (s) { return s >= raw; })[0];
+    var step = [1, 2, 2.5, 5, 10].map(function (m) { return m * mag; }).filter(function (s) { return s >= raw; })[0];
     var ticks = [];
     for (var t = Math.ceil(lo / step) * step; t <= hi + step * 1e-9; t += step) {
       ticks.push(Math.abs(t) < step * 1e-9 ? 0 : Number(t.toPrecision(12)));
@@ -454,7 +454,7 @@
     var yOf = function (v) { return MARGIN.top + (hi - v) / (hi - lo) * g.ph; };
     var labelled = function (ticks) { return ticks.map(function (t) { var o = new Number(t); o.label = tickLabel(t); return o; }); };
     var xTicks = labelled(niceTicks(range[0], range[1], Math.max(2, Math.floor(g.pw / 80))));
-    var yTicks = labelled(niceTicks(lo, hi, Math.max(2, Math.floor(g.ph / 24))));
+    var yTicks = labelled(niceTicks(lo, hi, Math.max(3, Math.floor(g.ph / 22))));
     drawFrame(g, xTicks, yTicks, xOf, yOf, style.title + " [" + style.unit + "]", "time [s]");
     var ctx = g.ctx;
     ctx.save();
