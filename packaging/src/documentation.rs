@@ -200,12 +200,24 @@ Model Exchange).",
 }
 
 /// The page of `model` in `standard`. `with_validation`: the archive also
-/// carries documentation/validation.html.
-pub fn index_html(model: &ModelInterface, standard: Standard, with_validation: bool, binaries: &[Built]) -> String {
+/// carries documentation/validation.html; `with_explorer`: documentation/explorer/.
+pub fn index_html(
+    model: &ModelInterface,
+    standard: Standard,
+    with_validation: bool,
+    with_explorer: bool,
+    binaries: &[Built],
+) -> String {
     let (token_name, token) = standard.token(model);
     let validation = if with_validation {
         "<p>How this FMU compares with the paper and with the independent reference: \
          <a href=\"validation.html\">validation report</a>.</p>"
+    } else {
+        ""
+    };
+    let explorer = if with_explorer {
+        "<p>Simulate MRBDHalfCar in the browser (its model compiled to WebAssembly; works offline): \
+         <a href=\"explorer/index.html\">explorer</a>.</p>"
     } else {
         ""
     };
@@ -223,7 +235,7 @@ code,pre{{background:#f4f4f4}}pre{{padding:.6em}}</style></head><body>
 magnetorheological-elastomer (MRE) battery-pack dampers (MRBD, 6 degrees of freedom), or is bolted
 to the chassis (WOMRBD, 4 degrees of freedom). The model follows the paper "Design and Dynamic Modeling of
 Magnetorheological Elastomer Battery Pack Dampers for Electric Vehicles" made self-consistent where the paper contradicts itself (<a href=\"paper-differences.html\">paper-differences.html</a>). {token_name} <code>{token}</code>.</p>
-{validation}
+{validation}{explorer}
 {model_page}
 <p>Version {version}, {copyright}; MIT licence (<a href="licenses/license.txt">licenses/license.txt</a>). The licences of the
 third-party Rust crates linked into the binaries: <a href="licenses/third-party-licenses.html">licenses/third-party-licenses.html</a>.</p>
@@ -338,6 +350,7 @@ fmi2ExitInitializationMode on and recomputed when <code>current</code> changes.<
         enums = enumeration_list(),
         optimized = optimized_section(),
         validation = validation,
+        explorer = explorer,
         model_page = crate::model_docs::index_link(),
         binaries = binary_list(standard, binaries),
         id = model.identifier,
@@ -367,6 +380,7 @@ mod tests {
         index_html(
             model,
             standard,
+            false,
             false,
             &[crate::standard::tests::built(crate::build::Platform::Linux64)],
         )

@@ -10,6 +10,7 @@ mod binary_checks;
 mod build;
 mod darwin;
 mod documentation;
+mod explorer;
 mod fmi3_doc;
 mod icon;
 mod licenses;
@@ -39,6 +40,8 @@ and the same as FMI 3.0 under fmi3/ beside it.\n\
                              binaries/linux64/, where fmpy 0.3 and FMI Library look on ARM (builds\n\
                              aarch64-linux only; the FMI 3.0 FMUs keep it in binaries/aarch64-linux/)\n\
   --validation-html FILE     add FILE as documentation/validation.html\n\
+  --explorer DIR             put the explorer's site folder DIR (explorer/build.sh) into every FMU as\n\
+                             documentation/explorer/, linked from documentation/index.html\n\
   --reference-results DIR    add DIR/MRBDHalfCar_out.csv (from mrbd-reference-results)\n\
                              under extra/org.fmi-standard.fmi-ls-ref/ with its manifest\n\
   --mre-params FILE          an mrbd-fit result (JSON): parameter set 'optimized' gets its 1 A and 2 A\n\
@@ -65,7 +68,7 @@ fn run() -> Result<PathBuf, String> {
     let mut out = target
         .join("fmu")
         .join(format!("{}.fmu", model_description::MODEL_IDENTIFIER));
-    let (mut validation_html, mut reference_dir, mut platforms) = (None, None, None);
+    let (mut validation_html, mut reference_dir, mut platforms, mut explorer_dir) = (None, None, None, None);
     let mut aarch64_in_linux64 = false;
     let all: Vec<String> = std::env::args().skip(1).collect();
     if all.iter().any(|a| a == "--mre-params") && !all.iter().any(|a| a == "-h" || a == "--help") {
@@ -89,6 +92,7 @@ fn run() -> Result<PathBuf, String> {
                 );
             }
             "--aarch64-in-linux64" => aarch64_in_linux64 = true,
+            "--explorer" => explorer_dir = Some(PathBuf::from(args.next().ok_or("--explorer needs a folder")?)),
             "--reference-results" => {
                 reference_dir = Some(PathBuf::from(args.next().ok_or("--reference-results needs a folder")?))
             }
@@ -121,6 +125,10 @@ fn run() -> Result<PathBuf, String> {
     let folder = out.parent().map(PathBuf::from).unwrap_or_default();
     let name = out.file_name().map(PathBuf::from).unwrap_or_default();
     let licenses = licenses::entries(&root, &target)?;
+    let explorer = match explorer_dir {
+        Some(dir) => explorer::entries(&dir)?,
+        None => Vec::new(),
+    };
     for standard in Standard::ALL {
         write_fmus(
             standard,
@@ -128,6 +136,7 @@ fn run() -> Result<PathBuf, String> {
             &Contents {
                 built: &built,
                 licenses: &licenses,
+                explorer: &explorer,
             },
             report.as_deref(),
             reference_dir.as_deref(),
@@ -141,6 +150,8 @@ struct Contents<'a> {
     built: &'a [Built],
     /// documentation/licenses/ (licenses.rs).
     licenses: &'a [(String, Vec<u8>)],
+    /// documentation/explorer/ (explorer.rs), or nothing.
+    explorer: &'a [(String, Vec<u8>)],
 }
 
 /// The three FMUs of `standard` (MRBDHalfCar at `half_car`, the coupling FMUs
@@ -192,13 +203,15 @@ fn fmu_entries(
     let built = contents.built;
     let generated = timestamp::generation_date_and_time();
     let xml = standard.model_description_xml(model, &generated)?;
-    let html = documentation::index_html(model, standard, with_validation, built);
+    let with_explorer = !contents.explorer.is_empty();
+    let html = documentation::index_html(model, standard, with_validation, with_explorer, built);
     let mut entries = vec![
         ("modelDescription.xml".to_string(), xml.into_bytes()),
         (icon::path(standard).to_string(), icon::png(model).to_vec()),
         ("documentation/index.html".to_string(), html.into_bytes()),
     ];
     entries.extend(contents.licenses.iter().cloned());
+    entries.extend(contents.explorer.iter().cloned());
     // The model explained (docs/*.md as HTML, with the schematic), linked from index.html.
     entries.extend(model_docs::entries(&workspace_root(), model.identifier)?);
     // FMI 2.0: one binary per platform folder (on macOS the universal one);

@@ -1,0 +1,178 @@
+"""The explorer's model (explorer/: the FMU's model core as WebAssembly, driven
+through explorer/web/model.js) in node against the packaged FMU through fmpy,
+with the same settings, 20 s at 1 ms: the nine paper scenarios, one ISO 8608
+road, one bump and the semi-active mode, each output to 1e-12 of its peak
+where the two libms allow it (CONTRACT, BEYOND_CONTRACT below). Its
+transmissibility is checked against the independent Python reference
+(mrbd.reference.transmissibility).
+
+Needs the site folder (explorer/build.sh, run by validation/build_fmu.sh) and
+node; without either it skips, which fails under CI=true (tests/run_all.sh
+installs both)."""
+
+import json
+import shutil
+import subprocess
+from pathlib import Path
+
+import numpy as np
+import pytest
+from mrbd_validation.paper.scenarios import scenarios
+
+from mrbd import reference
+
+ROOT = Path(__file__).resolve().parents[1]
+SITE = ROOT / "target" / "explorer" / "site"
+RUNNER = ROOT / "explorer" / "tests" / "run.js"
+
+OUTPUTS = ["battery.z", "battery.a", "mount.front.force", "mount.rear.force"]
+STOP_TIME = 20.0
+INTERVAL = 1e-3
+
+#: The contract: each output within 1e-12 of its peak. Measured (x86-64, glibc 2.36): at most 6.5e-13
+#: for eight of the nine paper scenarios and 3.1e-13 on the ISO road.
+CONTRACT = 1e-12
+
+#: The cases that miss the contract, each bounded at about 10x its measured difference. The cause
+#: is libm, not the model: the wasm's sin, exp, powf, sinh, tanh, ... are the Rust libm crate's
+#: (musl's algorithms), the native FMU's are glibc's, and they differ by an ulp for 0.05-10 % of
+#: arguments. The explorer crate built natively equals the FMU bit for bit (0.0) in these cases. An
+#: ulp changes one of the adaptive integrator's step-size decisions, after which the two runs take
+#: different, equally valid steps and differ at the level of solver.tolerance (1e-8): at 1e-10 the
+#: 30 km/h case's 2.2e-9 falls to 4e-11.
+BEYOND_CONTRACT = {
+    "30kmh_mre_1A": 2e-8,  # measured 2.24e-9 (battery.a)
+    "bump": 2e-10,  # measured 1.7e-11 (battery.z)
+    "semi_active": 4e-7,  # measured 3.97e-8 (mount.front.force); the on-off switching amplifies most
+}
+
+
+def _cases():
+    cases = {}
+    for s in scenarios():
+        start = {"speed": s.speed_ms, "mount": s.mount, "mre.parameterSet": 1}
+        if s.current_a is not None:
+            start["current"] = s.current_a
+        cases[s.name] = start
+    cases["iso_C_seed7"] = {"speed": 20 / 3.6, "road.profile": 2, "road.iso.class": 3, "road.iso.seed": 7}
+    cases["bump"] = {"speed": 20 / 3.6, "road.profile": 3}
+    cases["semi_active"] = {"speed": 20 / 3.6, "control.mode": 2}
+    return cases
+
+
+CASES = _cases()
+
+
+def _node():
+    node = shutil.which("node")
+    if node is None:
+        pytest.skip("node is not installed (tests/run_all.sh installs it: apt-get install nodejs)")
+    return node
+
+
+def _site():
+    if not (SITE / "model-wasm.js").is_file():
+        pytest.skip(f"{SITE} is not built: bash explorer/build.sh (needs rustup target add wasm32-unknown-unknown)")
+    return SITE
+
+
+def run_node(job):
+    job = {"site": str(_site()), **job}
+    done = subprocess.run(
+        [_node(), str(RUNNER)], input=json.dumps(job), capture_output=True, text=True, timeout=300, check=False
+    )
+    assert done.returncode == 0, done.stderr
+    return json.loads(done.stdout)
+
+
+@pytest.fixture(scope="module")
+def explorer_runs():
+    runs = [
+        {"parameters": start, "stopTime": STOP_TIME, "outputInterval": INTERVAL, "outputs": OUTPUTS}
+        for start in CASES.values()
+    ]
+    out = run_node({"runs": runs})["runs"]
+    return dict(zip(CASES, out))
+
+
+@pytest.fixture(scope="module")
+def fmu_runs(fmu_path, model_description):
+    import fmpy
+
+    return {
+        case: fmpy.simulate_fmu(
+            str(fmu_path),
+            start_time=0.0,
+            stop_time=STOP_TIME,
+            output_interval=INTERVAL,
+            start_values=start,
+            output=OUTPUTS,
+            model_description=model_description,
+            logger=lambda *args: None,
+        )
+        for case, start in CASES.items()
+    }
+
+
+def differences(case, explorer_runs, fmu_runs):
+    """The largest difference of each output, relative to the FMU's peak."""
+    page, fmu = explorer_runs[case], fmu_runs[case]
+    assert "error" not in page, page
+    assert np.array_equal(np.asarray(page["time"]), fmu["time"])
+    worst = {}
+    for name in OUTPUTS:
+        a, b = np.asarray(page["values"][name]), np.asarray(fmu[name])
+        peak = np.max(np.abs(b))
+        assert peak > 0.0, name
+        worst[name] = float(np.max(np.abs(a - b)) / peak)
+    print(f"{case}: largest difference relative to the peak {worst}")
+    return max(worst.values())
+
+
+@pytest.mark.parametrize(
+    "case",
+    [
+        c
+        if c not in BEYOND_CONTRACT
+        else pytest.param(c, marks=pytest.mark.xfail(strict=True, reason="libm: wasm's differs from glibc's"))
+        for c in CASES
+    ],
+)
+def test_the_explorer_simulates_what_the_fmu_does(case, explorer_runs, fmu_runs):
+    assert differences(case, explorer_runs, fmu_runs) <= CONTRACT
+
+
+@pytest.mark.parametrize("case", list(BEYOND_CONTRACT))
+def test_where_libm_differs_the_explorer_stays_within_the_solver_s_tolerance(case, explorer_runs, fmu_runs):
+    assert differences(case, explorer_runs, fmu_runs) <= BEYOND_CONTRACT[case]
+
+
+def test_a_refused_value_throws_the_model_s_message():
+    out = run_node({"runs": [{"parameters": {"mount": 3}, "stopTime": 1.0}]})["runs"][0]
+    assert out == {"error": "mount = 3 is not one of 1 (bolted), 2 (mre)"}
+
+
+#: Measured: 2.4e-15 relative (nalgebra's LU against numpy's LAPACK solve).
+T_TOLERANCE = 1e-13
+
+
+@pytest.mark.parametrize(
+    "parameters, linearised_at",
+    [
+        ({"mount": 1}, {"mount": "bolted"}),
+        ({"mount": 2, "current": 1.0}, {"mount": "mre", "current": 1.0}),
+        ({"mount": 2, "current": 2.0}, {"mount": "mre", "current": 2.0}),
+        ({"mount": 2, "current": 0.3, "mre.nPad": 3}, {"mount": "mre", "current": 0.3, "n_pad": 3}),
+        # The semi-active car about static equilibrium: the on-off command stays at I_max/2 (session.rs).
+        ({"mount": 2, "control.mode": 2, "current": 2.0}, {"mount": "mre", "current": 1.0}),
+    ],
+)
+def test_the_transmissibility_is_the_reference_s(parameters, linearised_at):
+    f = np.geomspace(0.1, 30.0, 200)
+    speed = 20 / 3.6
+    out = run_node({"transmissibility": [{"parameters": {"speed": speed, **parameters}, "frequencies": list(f)}]})
+    page = np.asarray(out["transmissibility"][0])
+    ref = reference.transmissibility(f, speed, parameter_set="optimized", **linearised_at)
+    worst = float(np.max(np.abs(page - ref) / ref))
+    print(f"{parameters}: largest relative difference {worst:.2e}")
+    assert worst <= T_TOLERANCE
