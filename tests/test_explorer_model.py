@@ -72,14 +72,21 @@ def _node():
 
 def _site():
     if not (SITE / "model-wasm.js").is_file():
-        pytest.skip(f"{SITE} is not built: bash explorer/build.sh (needs rustup target add wasm32-unknown-unknown)")
+        pytest.skip(
+            f"{SITE} is not built: bash explorer/build.sh (needs rustup target add wasm32-unknown-unknown)"
+        )
     return SITE
 
 
 def run_node(job):
     job = {"site": str(_site()), **job}
     done = subprocess.run(
-        [_node(), str(RUNNER)], input=json.dumps(job), capture_output=True, text=True, timeout=300, check=False
+        [_node(), str(RUNNER)],
+        input=json.dumps(job),
+        capture_output=True,
+        text=True,
+        timeout=300,
+        check=False,
     )
     assert done.returncode == 0, done.stderr
     return json.loads(done.stdout)
@@ -170,7 +177,9 @@ T_TOLERANCE = 1e-13
 def test_the_transmissibility_is_the_reference_s(parameters, linearised_at):
     f = np.geomspace(0.1, 30.0, 200)
     speed = 20 / 3.6
-    out = run_node({"transmissibility": [{"parameters": {"speed": speed, **parameters}, "frequencies": list(f)}]})
+    out = run_node(
+        {"transmissibility": [{"parameters": {"speed": speed, **parameters}, "frequencies": list(f)}]}
+    )
     page = np.asarray(out["transmissibility"][0])
     ref = reference.transmissibility(f, speed, parameter_set="optimized", **linearised_at)
     worst = float(np.max(np.abs(page - ref) / ref))
