@@ -17,9 +17,9 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from mrbd_validation.paper.scenarios import scenarios
 
 from mrbd import reference
+from mrbd_validation.paper.scenarios import scenarios
 
 ROOT = Path(__file__).resolve().parents[1]
 SITE = ROOT / "target" / "explorer" / "site"
