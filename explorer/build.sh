@@ -14,6 +14,7 @@ case "${CI:-}" in true | 1 | yes) ci=true ;; esac
 
 if ! rustup target list --installed 2>/dev/null | grep -qx wasm32-unknown-unknown; then
     echo "SKIP explorer: the Rust target wasm32-unknown-unknown is not installed (rustup target add wasm32-unknown-unknown)"
+    rm -rf "$site" # so that no stale site is packaged
     if $ci; then
         echo "explorer: CI=true promises the explorer; failing" >&2
         exit 1

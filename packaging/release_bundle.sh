@@ -5,6 +5,7 @@
 #   fmi2/  MRBDHalfCar.fmu, MRBDPack.fmu, HalfCarBody.fmu (FMI 2.0, Model Exchange and Co-Simulation),
 #          MRBDSystem.ssp (Co-Simulation) and MRBDSystemME.ssp (Model Exchange)
 #   fmi3/  the same five as FMI 3.0
+#   explorer/  the explorer's site folder (explorer/build.sh, which build_fmu.sh runs): open index.html
 #   README.md, CHANGELOG.md, LICENSE, and SHA256SUMS over every file (check with sha256sum -c SHA256SUMS)
 # <version> is the workspace's ([workspace.package] in Cargo.toml); every FMU's modelDescription.xml must
 # carry it. A platform whose binary is missing from the FMUs (its toolchain was not installed) is named;
@@ -69,6 +70,12 @@ if [ -n "$missing" ]; then
     [ "$ci" = 0 ] || fail "CI=$CI and the bundle promises every platform"
 fi
 
+site="${CARGO_TARGET_DIR:-$root/target}/explorer/site"
+if [ ! -f "$site/model-wasm.js" ]; then
+    echo "release_bundle: no explorer in the bundle: $site is not built (bash explorer/build.sh)"
+    [ "$ci" = 0 ] || fail "CI=$CI and the bundle promises the explorer"
+fi
+
 dist="$root/dist"
 out="$dist/$name"
 rm -rf "$out" "$out.tar.gz"
@@ -78,6 +85,9 @@ for file in "${fmus[@]}"; do
     cp target/fmu/fmi3/"$file" "$out/fmi3/"
 done
 cp README.md CHANGELOG.md LICENSE "$out/"
+if [ -f "$site/model-wasm.js" ]; then
+    cp -R "$site" "$out/explorer"
+fi
 (cd "$out" && find . -type f ! -name SHA256SUMS -printf '%P\n' | LC_ALL=C sort | xargs sha256sum > SHA256SUMS)
 
 epoch="${SOURCE_DATE_EPOCH:-$(git log -1 --format=%ct 2>/dev/null || echo 0)}"

@@ -45,6 +45,20 @@ if ! cargo clippy --version >/dev/null 2>&1 && command -v rustup >/dev/null; the
     step "installing clippy (rustup component add clippy)"
     rustup component add clippy >/dev/null 2>&1 || true
 fi
+# The explorer: its WebAssembly build (explorer/build.sh, run by validation/build_fmu.sh) and node
+# for tests/test_explorer_model.py.
+wasm_installed() { rustup target list --installed 2>/dev/null | grep -qx wasm32-unknown-unknown; }
+if ! wasm_installed && command -v rustup >/dev/null; then
+    step "installing the wasm32-unknown-unknown target for the explorer (rustup target add)"
+    rustup target add wasm32-unknown-unknown >/dev/null 2>&1 || true
+fi
+wasm_installed || missing "the explorer" "the Rust target wasm32-unknown-unknown is not installed and rustup could not add it"
+if ! command -v node >/dev/null && [ "$(id -u)" = 0 ] && command -v apt-get >/dev/null; then
+    step "installing node for the explorer's model test"
+    { apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq nodejs >/dev/null; } \
+        || echo "== apt-get could not install nodejs"
+fi
+
 if cargo clippy --version >/dev/null 2>&1; then
     step "cargo clippy (warnings are errors)"
     # --release: the build scripts and proc-macros it compiles (bindgen's among them) are the

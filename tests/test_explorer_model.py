@@ -103,22 +103,37 @@ def explorer_runs():
 
 
 @pytest.fixture(scope="module")
-def fmu_runs(fmu_path, model_description):
+def fmu_runs(unzipdir, model_description):
+    """Each case through fmpy.simulate_fmu, on an instance logging to the project's one callback
+    struct (mrbd.fmi_logging says why not simulate_fmu(logger=...))."""
     import fmpy
+    from fmpy.fmi2 import FMU2Slave
 
-    return {
-        case: fmpy.simulate_fmu(
-            str(fmu_path),
-            start_time=0.0,
-            stop_time=STOP_TIME,
-            output_interval=INTERVAL,
-            start_values=start,
-            output=OUTPUTS,
-            model_description=model_description,
-            logger=lambda *args: None,
+    from mrbd import fmi_logging
+
+    runs = {}
+    for case, start in CASES.items():
+        instance = FMU2Slave(
+            guid=model_description.guid,
+            unzipDirectory=unzipdir,
+            modelIdentifier=model_description.coSimulation.modelIdentifier,
+            instanceName=case,
         )
-        for case, start in CASES.items()
-    }
+        instance.instantiate(callbacks=fmi_logging.callbacks())
+        try:
+            runs[case] = fmpy.simulate_fmu(
+                unzipdir,
+                start_time=0.0,
+                stop_time=STOP_TIME,
+                output_interval=INTERVAL,
+                start_values=start,
+                output=OUTPUTS,
+                model_description=model_description,
+                fmu_instance=instance,
+            )
+        finally:
+            instance.freeInstance()
+    return runs
 
 
 def differences(case, explorer_runs, fmu_runs):

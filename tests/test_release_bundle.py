@@ -3,7 +3,7 @@ user receives it: dist/mrbd-fmu-<version>.tar.gz unpacked into an empty folder, 
 with sha256sum -c, and every FMU found in it simulated by fmpy for 1 s in each interface it declares,
 against the same FMU under target/fmu/ (bit for bit). Also: one version number everywhere (the
 workspace, every crate, the Python package, every modelDescription.xml), the legal attributes, the
-icon and the licence notices inside each FMU."""
+icon and the licence notices inside each FMU, and the explorer's site folder."""
 
 import re
 import subprocess
@@ -22,6 +22,7 @@ ROOT = Path(__file__).resolve().parents[1]
 VERSION = tomllib.loads((ROOT / "Cargo.toml").read_text())["workspace"]["package"]["version"]
 NAME = f"mrbd-fmu-{VERSION}"
 ARCHIVE = ROOT / "dist" / f"{NAME}.tar.gz"
+SITE = ROOT / "target" / "explorer" / "site"
 FILES = ["MRBDHalfCar.fmu", "MRBDPack.fmu", "HalfCarBody.fmu", "MRBDSystem.ssp", "MRBDSystemME.ssp"]
 STOP = 1.0
 
@@ -79,13 +80,19 @@ def root_attributes(fmu):
 
 def test_the_bundle_holds_both_standards_and_the_project_files(bundle):
     present = sorted(str(p.relative_to(bundle)) for p in bundle.rglob("*") if p.is_file())
+    # The explorer's site folder (explorer/build.sh), when it was built (release_bundle.sh fails without
+    # it under CI=true).
+    site = sorted(str(p.relative_to(SITE)) for p in SITE.rglob("*") if p.is_file()) if SITE.is_dir() else []
     expected = sorted(
         ["README.md", "CHANGELOG.md", "LICENSE", "SHA256SUMS"]
         + [f"{standard}/{file}" for standard in ("fmi2", "fmi3") for file in FILES]
+        + [f"explorer/{file}" for file in site]
     )
     assert present == expected
     for file in ("README.md", "CHANGELOG.md", "LICENSE"):
         assert (bundle / file).read_bytes() == (ROOT / file).read_bytes(), file
+    for file in site:
+        assert (bundle / "explorer" / file).read_bytes() == (SITE / file).read_bytes(), file
     # Each FMU and system is the one packaging wrote, in its standard's folder.
     for standard, packaged in (("fmi2", ROOT / "target" / "fmu"), ("fmi3", ROOT / "target" / "fmu" / "fmi3")):
         for file in FILES:
@@ -104,7 +111,8 @@ def test_sha256sums_lists_every_file_and_each_checks_out(bundle):
         ["sha256sum", "-c", "--strict", "SHA256SUMS"], cwd=bundle, capture_output=True, text=True
     )
     assert check.returncode == 0, check.stdout + check.stderr
-    assert check.stdout.count(": OK") == len(files) == 13
+    site = len([p for p in SITE.rglob("*") if p.is_file()]) if SITE.is_dir() else 0
+    assert check.stdout.count(": OK") == len(files) == 13 + site
 
 
 def test_one_version_number_everywhere(bundle):
