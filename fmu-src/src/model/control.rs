@@ -108,7 +108,7 @@ impl CurrentRule {
         Self {
             at_1a,
             at_2a,
-            exponent: (at_2a.alpha / at_1a.alpha).log2(),
+            exponent: libm::log2(at_2a.alpha / at_1a.alpha),
         }
     }
 

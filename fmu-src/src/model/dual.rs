@@ -63,15 +63,15 @@ impl Real for f64 {
     }
     #[inline]
     fn exp(self) -> Self {
-        f64::exp(self)
+        libm::exp(self)
     }
     #[inline]
     fn tanh(self) -> Self {
-        f64::tanh(self)
+        libm::tanh(self)
     }
     #[inline]
     fn powf(self, p: f64) -> Self {
-        f64::powf(self, p)
+        libm::pow(self, p)
     }
     #[inline]
     fn max_constant(self, floor: f64) -> Self {
@@ -166,19 +166,22 @@ impl Real for Dual {
         Self::new(1.0 / self.re, -self.eps / (self.re * self.re))
     }
     fn exp(self) -> Self {
-        let e = self.re.exp();
+        let e = libm::exp(self.re);
         Self::new(e, e * self.eps)
     }
     fn tanh(self) -> Self {
-        let t = self.re.tanh();
+        let t = libm::tanh(self.re);
         Self::new(t, (1.0 - t * t) * self.eps)
     }
     fn powf(self, p: f64) -> Self {
         if self.re == 0.0 {
             // d(x^p)/dx at 0 is 0 for p > 1, the only exponents the current rule uses.
-            return Self::new(self.re.powf(p), if p > 1.0 { 0.0 } else { f64::INFINITY * self.eps });
+            return Self::new(
+                libm::pow(self.re, p),
+                if p > 1.0 { 0.0 } else { f64::INFINITY * self.eps },
+            );
         }
-        Self::new(self.re.powf(p), p * self.re.powf(p - 1.0) * self.eps)
+        Self::new(libm::pow(self.re, p), p * libm::pow(self.re, p - 1.0) * self.eps)
     }
 }
 

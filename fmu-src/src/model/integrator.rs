@@ -231,7 +231,7 @@ impl<const N: usize> Dopri5<N> {
         let h1 = if d1.max(d2) <= 1e-15 {
             (h0 * 1e-3).max(1e-6)
         } else {
-            (0.01 / d1.max(d2)).powf(0.2)
+            libm::pow(0.01 / d1.max(d2), 0.2)
         };
         let h = (100.0 * h0).min(h1).min(span);
         // A derivative that overflows at the trial point gives h = 0; start
@@ -355,7 +355,7 @@ impl<const N: usize> Dopri5<N> {
                 }
                 continue;
             }
-            let factor = (SAFETY * norm.powf(-0.2)).clamp(MIN_FACTOR, MAX_FACTOR);
+            let factor = (SAFETY * libm::pow(norm, -0.2)).clamp(MIN_FACTOR, MAX_FACTOR);
             if norm > 1.0 {
                 self.stats.rejected_steps = self.stats.rejected_steps.saturating_add(1);
                 rejected += 1;

@@ -58,7 +58,7 @@ impl MreCoefficients {
         let stiffening = if self.beta == 0.0 {
             0.0
         } else {
-            self.alpha * ((self.beta * d).cosh() - 1.0) / self.beta
+            self.alpha * (libm::cosh(self.beta * d) - 1.0) / self.beta
         };
         0.5 * self.k0 * d * d + stiffening
     }
@@ -144,11 +144,11 @@ impl ParameterSet {
     pub fn at_current(self, current: f64) -> MreCoefficients {
         let [p1, p2] = self.at_1a_and_2a();
         let linear = |a: f64, b: f64| a + (current - 1.0) * (b - a);
-        let exponent = (p2.alpha / p1.alpha).log2();
+        let exponent = libm::log2(p2.alpha / p1.alpha);
         MreCoefficients {
             k0: linear(p1.k0, p2.k0),
             c0: linear(p1.c0, p2.c0),
-            alpha: p1.alpha * current.powf(exponent),
+            alpha: p1.alpha * libm::pow(current, exponent),
             beta: linear(p1.beta, p2.beta),
         }
     }

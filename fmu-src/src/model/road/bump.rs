@@ -60,14 +60,14 @@ impl Bump {
         let pi_l = std::f64::consts::PI / self.length;
         match self.shape {
             BumpShape::HalfSine => {
-                let (sin, cos) = (pi_l * s).sin_cos();
+                let (sin, cos) = (libm::sin(pi_l * s), libm::cos(pi_l * s));
                 Spatial {
                     z: self.height * sin,
                     slope: self.height * pi_l * cos,
                 }
             }
             BumpShape::Cosine => {
-                let (sin, cos) = (2.0 * pi_l * s).sin_cos();
+                let (sin, cos) = (libm::sin(2.0 * pi_l * s), libm::cos(2.0 * pi_l * s));
                 Spatial {
                     z: 0.5 * self.height * (1.0 - cos),
                     slope: self.height * pi_l * sin,

@@ -20,7 +20,7 @@ impl Sine {
         Self {
             amplitude,
             wavelength,
-            rear_lag: (k * wheelbase).sin_cos(),
+            rear_lag: (libm::sin(k * wheelbase), libm::cos(k * wheelbase)),
         }
     }
 
@@ -42,7 +42,7 @@ impl Sine {
     #[inline]
     pub fn both(&self, x: f64, rear_on: bool) -> [Spatial; 2] {
         let k = self.wavenumber();
-        let (s, c) = (k * x).sin_cos();
+        let (s, c) = (libm::sin(k * x), libm::cos(k * x));
         let front = self.point(k, s, c);
         if rear_on {
             let (sl, cl) = self.rear_lag;
@@ -55,7 +55,7 @@ impl Sine {
     /// At distance `x` [m] on the sine.
     pub fn at(&self, x: f64) -> Spatial {
         let k = self.wavenumber();
-        let (s, c) = (k * x).sin_cos();
+        let (s, c) = (libm::sin(k * x), libm::cos(k * x));
         self.point(k, s, c)
     }
 }

@@ -93,8 +93,8 @@ pub(super) fn eighth_derivative_bound(blocks: &[Block]) -> f64 {
 /// to a multiple of 2⁻²⁰ m (about a micrometre): the knots stay at the same places on every
 /// platform even where the last bit of libm's powf differs.
 pub fn spacing(m8: f64, speed: f64) -> f64 {
-    let height = (10_321_920.0 * HEIGHT_BOUND / m8).powf(1.0 / 8.0);
-    let slope = (322_560.0 * RATE_BOUND / (speed * m8)).powf(1.0 / 7.0);
+    let height = libm::pow(10_321_920.0 * HEIGHT_BOUND / m8, 1.0 / 8.0);
+    let slope = libm::pow(322_560.0 * RATE_BOUND / (speed * m8), 1.0 / 7.0);
     const QUANTUM: f64 = 1.0 / 1_048_576.0;
     (height.min(slope) / QUANTUM).floor() * QUANTUM
 }
