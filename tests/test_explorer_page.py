@@ -30,10 +30,10 @@ VIEWPORT = {"width": 1280, "height": 800, "deviceScaleFactor": 1, "mobile": Fals
 BLOCKED = ["http://*", "https://*", "ws://*", "wss://*", "ftp://*"]
 STOP_TIME = 20.0
 OUTPUT_INTERVAL = 1e-3
-# Measured: the figures equal the FMU's to 0 (bit for bit) with the rms's different summation order
-# allowed for; 1e-12 is the capability's promise.
+# The capability's promise. Measured: the samples equal the FMU's bit for bit, the figures to at most
+# 1.8e-14 (the RMS: JavaScript sums the squares in order, numpy pairwise).
 RTOL = 1e-12
-# Measured in this machine's chromium: see test_a_simulation_takes_well_under_a_second.
+# The capability's target for 20 s at 1 ms. Measured: 0.05-0.07 s (best of three, 2 shared cores).
 PAGE_SECONDS = 0.2
 
 FIGURES = ("fig-ptp-z", "fig-rms-a", "fig-peak-a", "fig-peak-front-force", "fig-peak-rear-force")
