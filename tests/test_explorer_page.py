@@ -307,6 +307,28 @@ def test_a_simulation_takes_well_under_a_second(explorer):
     assert min(seconds) <= PAGE_SECONDS
 
 
+def test_dragging_across_a_plot_zooms_all_four_in_time(explorer):
+    explorer.apply({"config": "mre", "current": "2", "speed": "20", **SINE, "stop-time": "20"})
+    box = explorer.page.evaluate(
+        "(() => { const r = document.getElementById('plot-battery-a').getBoundingClientRect();"
+        " return {x: r.left, y: r.top, w: r.width, h: r.height}; })()"
+    )
+    left, right, y = box["x"] + 62, box["x"] + box["w"] - 12, box["y"] + box["h"] / 2  # the frame
+    mouse = lambda kind, x, clicks=1: explorer.page.call(  # noqa: E731
+        "Input.dispatchMouseEvent", {"type": kind, "x": x, "y": y, "button": "left", "clickCount": clicks}
+    )
+    mouse("mousePressed", left + 0.25 * (right - left))
+    mouse("mouseMoved", left + 0.4 * (right - left))
+    mouse("mouseReleased", left + 0.5 * (right - left))
+    zoom = explorer.page.evaluate("explorer.zoom")
+    assert zoom == pytest.approx([5.0, 10.0], abs=0.05)  # a quarter to half of 0..20 s
+    explorer.screenshot(SCREENSHOTS / "zoomed.png")
+    for clicks in (1, 2):
+        mouse("mousePressed", left + 10, clicks)
+        mouse("mouseReleased", left + 10, clicks)
+    assert explorer.page.evaluate("explorer.zoom") is None
+
+
 def test_a_bad_value_shows_the_models_error(explorer):
     shown = explorer.apply({"config": "mre", "current": "3"})
     assert shown["state"] == "error"

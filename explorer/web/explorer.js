@@ -611,9 +611,10 @@
       canvas._selection[1] = xIn(e);
       drawTimePlot(canvas);
     });
-    window.addEventListener("mouseup", function () {
+    window.addEventListener("mouseup", function (e) {
       var sel = canvas._selection;
       if (!sel) return;
+      sel[1] = xIn(e);
       canvas._selection = null;
       if (Math.abs(sel[1] - sel[0]) >= 4) {
         var a = timeAt(Math.min(sel[0], sel[1])), b = timeAt(Math.max(sel[0], sel[1]));
