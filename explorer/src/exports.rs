@@ -248,3 +248,55 @@ pub unsafe extern "C" fn mrbd_text_ptr(h: *const Handle) -> *const u8 {
 pub unsafe extern "C" fn mrbd_text_len(h: *const Handle) -> usize {
     unsafe { h.as_ref() }.map_or(0, |h| h.text.len())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn text(h: *const Handle) -> String {
+        unsafe { String::from_utf8_lossy(slice(mrbd_text_ptr(h), mrbd_text_len(h))).into_owned() }
+    }
+
+    #[test]
+    fn a_run_through_the_exports_gives_column_major_results() {
+        let h = mrbd_new();
+        let name = b"speed";
+        unsafe {
+            assert_eq!(mrbd_set_by_name(h, name.as_ptr(), name.len(), 5.0), OK);
+            let vrs = [model_description::HALF_CAR
+                .variables
+                .iter()
+                .position(|v| v.name == "battery.z")
+                .unwrap() as u32];
+            assert_eq!(mrbd_run(h, 0.01, 0.005, vrs.as_ptr(), 1), OK);
+            assert_eq!(mrbd_result_rows(h), 3);
+            let all = slice(mrbd_result_ptr(h), 6);
+            assert_eq!(&all[..3], &[0.0, 0.005, 0.01]);
+            assert_eq!(mrbd_messages(h), OK);
+            assert_eq!(text(h), "[]");
+            mrbd_delete(h);
+        }
+    }
+
+    #[test]
+    fn failures_come_back_as_statuses_with_the_message() {
+        unsafe {
+            assert_eq!(mrbd_set_by_vr(std::ptr::null_mut(), 0, 1.0), NO_HANDLE);
+            assert_eq!(mrbd_run(std::ptr::null_mut(), 1.0, 0.1, std::ptr::null(), 0), NO_HANDLE);
+            let h = mrbd_new();
+            let bad = [0xff_u8, 0xfe];
+            assert_eq!(mrbd_set_by_name(h, bad.as_ptr(), bad.len(), 1.0), ERROR);
+            assert_eq!(text(h), "the variable name is not UTF-8");
+            assert_eq!(mrbd_set_by_vr(h, 1_000_000, 1.0), ERROR);
+            assert_eq!(text(h), "unknown value reference 1000000");
+            assert_eq!(mrbd_run(h, 1.0, 0.0, std::ptr::null(), 0), ERROR);
+            assert!(text(h).contains("output interval"), "{}", text(h));
+            assert_eq!(mrbd_result_rows(h), 0);
+            let f = [1.0];
+            assert_eq!(mrbd_transmissibility(h, f.as_ptr(), 1, std::ptr::null_mut()), ERROR);
+            mrbd_delete(h);
+            mrbd_free(mrbd_alloc(24), 24);
+            assert!(mrbd_alloc(0).is_null());
+        }
+    }
+}

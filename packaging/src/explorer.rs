@@ -46,6 +46,7 @@ fn add(dir: &Path, prefix: &str, out: &mut Vec<(String, Vec<u8>)>) -> Result<(),
 }
 
 #[cfg(test)]
+#[allow(clippy::unwrap_used)]
 mod tests {
     #[test]
     fn the_site_goes_under_documentation_explorer_in_name_order() {
