@@ -13,6 +13,9 @@
 //                   outputs: ["battery.z", ...]})
 //       -> {time: Float64Array, values: {name: Float64Array}, messages: [string]}
 //   model.transmissibility({parameters}, frequenciesHz) -> Float64Array   |T_b(f)|
+//       road-referenced (docs/linear-analysis.md), of the linear model at the `current` parameter;
+//       semi-active: at the on-off law's rest command, 1 A on both coils (explorer/src/session.rs);
+//       control.mode = external throws (its currents come from the inputs)
 //
 // Parameters are FMI names with SI values; an Enumeration also takes an item's
 // name ("mre"). A refused value throws an Error with the model's own message
