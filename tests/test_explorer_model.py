@@ -2,7 +2,7 @@
 through explorer/web/model.js) in node against the packaged FMU through fmpy,
 with the same settings, 20 s at 1 ms: the nine paper scenarios, one ISO 8608
 road, one bump and the semi-active mode, each output to 1e-12 of its peak
-where the two libms allow it (CONTRACT, BEYOND_CONTRACT below). Its
+(CONTRACT below). Its
 transmissibility is checked against the independent Python reference
 (mrbd.reference.transmissibility).
 
@@ -29,22 +29,12 @@ OUTPUTS = ["battery.z", "battery.a", "mount.front.force", "mount.rear.force"]
 STOP_TIME = 20.0
 INTERVAL = 1e-3
 
-#: The contract: each output within 1e-12 of its peak. Measured (x86-64, glibc 2.36): at most 6.5e-13
-#: for eight of the nine paper scenarios and 3.1e-13 on the ISO road.
+#: The contract: each output within 1e-12 of its peak. Measured (x86-64, glibc 2.36): 0.0 in every
+#: case. The model's elementary functions (sin, exp, pow, tanh, ...) are the libm crate's on every
+#: target (fmu-src/Cargo.toml), so the wasm and the native FMU compute the same; with std's (glibc's
+#: natively) one ulp changed an adaptive step and 30 km/h MRE 1 A differed by 2.2e-9, the bump by
+#: 1.7e-11, semi-active by 4.0e-8.
 CONTRACT = 1e-12
-
-#: The cases that miss the contract, each bounded at about 10x its measured difference. The cause
-#: is libm, not the model: the wasm's sin, exp, powf, sinh, tanh, ... are the Rust libm crate's
-#: (musl's algorithms), the native FMU's are glibc's, and they differ by an ulp for 0.05-10 % of
-#: arguments. The explorer crate built natively equals the FMU bit for bit (0.0) in these cases. An
-#: ulp changes one of the adaptive integrator's step-size decisions, after which the two runs take
-#: different, equally valid steps and differ at the level of solver.tolerance (1e-8): at 1e-10 the
-#: 30 km/h case's 2.2e-9 falls to 4e-11.
-BEYOND_CONTRACT = {
-    "30kmh_mre_1A": 2e-8,  # measured 2.24e-9 (battery.a)
-    "bump": 2e-10,  # measured 1.7e-11 (battery.z)
-    "semi_active": 4e-7,  # measured 3.97e-8 (mount.front.force); the on-off switching amplifies most
-}
 
 
 def _cases():
@@ -151,22 +141,9 @@ def differences(case, explorer_runs, fmu_runs):
     return max(worst.values())
 
 
-@pytest.mark.parametrize(
-    "case",
-    [
-        c
-        if c not in BEYOND_CONTRACT
-        else pytest.param(c, marks=pytest.mark.xfail(strict=True, reason="libm: wasm's differs from glibc's"))
-        for c in CASES
-    ],
-)
+@pytest.mark.parametrize("case", list(CASES))
 def test_the_explorer_simulates_what_the_fmu_does(case, explorer_runs, fmu_runs):
     assert differences(case, explorer_runs, fmu_runs) <= CONTRACT
-
-
-@pytest.mark.parametrize("case", list(BEYOND_CONTRACT))
-def test_where_libm_differs_the_explorer_stays_within_the_solver_s_tolerance(case, explorer_runs, fmu_runs):
-    assert differences(case, explorer_runs, fmu_runs) <= BEYOND_CONTRACT[case]
 
 
 def test_a_refused_value_throws_the_model_s_message():
