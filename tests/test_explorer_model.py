@@ -34,12 +34,13 @@ INTERVAL = 1e-3
 CONTRACT = 1e-12
 
 #: The cases that miss the contract, each bounded at about 10x its measured difference. The cause
-#: is libm, not the model: the wasm's sin, exp, powf, sinh, tanh, ... are the Rust libm crate's
+#: is libm, not the model: the wasm's exp, powf, tanh, sin_cos, ... are the Rust libm crate's
 #: (musl's algorithms), the native FMU's are glibc's, and they differ by an ulp for 0.05-10 % of
-#: arguments. The explorer crate built natively equals the FMU bit for bit (0.0) in these cases. An
-#: ulp changes one of the adaptive integrator's step-size decisions, after which the two runs take
-#: different, equally valid steps and differ at the level of solver.tolerance (1e-8): at 1e-10 the
-#: 30 km/h case's 2.2e-9 falls to 4e-11.
+#: arguments. An ulp changes one of the adaptive integrator's step-size decisions, after which the
+#: two runs take different, equally valid steps and differ at the level of solver.tolerance (1e-8):
+#: at 1e-10 the 30 km/h case's 2.2e-9 falls to 4e-11. Built natively with fmu-src's feature
+#: portable-math (the libm crate's functions, fmu-src/src/model/math.rs) the model equals the wasm
+#: bit for bit in every case; an FMU built so turns these strict xfails into failures to remove.
 BEYOND_CONTRACT = {
     "30kmh_mre_1A": 2e-8,  # measured 2.24e-9 (battery.a)
     "bump": 2e-10,  # measured 1.7e-11 (battery.z)

@@ -3,6 +3,7 @@
 //! law, or external commands; and the coil's first-order lag.
 
 use super::dual::Real;
+use super::math;
 use super::mre::{MreCoefficients, ParameterSet, I_MAX};
 
 /// The controller's settings. All zero by `Default`: the defaults (docs/controller.md)
@@ -108,7 +109,7 @@ impl CurrentRule {
         Self {
             at_1a,
             at_2a,
-            exponent: (at_2a.alpha / at_1a.alpha).log2(),
+            exponent: math::log2(at_2a.alpha / at_1a.alpha),
         }
     }
 

@@ -10,6 +10,7 @@
 //! the generic bounds of num-dual (Signed, Display, Sum, ... and a trait
 //! that changed shape between 0.14 and 0.15) would cost more than they save.
 
+use super::math;
 use std::fmt::Debug;
 use std::ops::{Add, Div, Mul, Neg, Sub};
 
@@ -63,15 +64,15 @@ impl Real for f64 {
     }
     #[inline]
     fn exp(self) -> Self {
-        f64::exp(self)
+        math::exp(self)
     }
     #[inline]
     fn tanh(self) -> Self {
-        f64::tanh(self)
+        math::tanh(self)
     }
     #[inline]
     fn powf(self, p: f64) -> Self {
-        f64::powf(self, p)
+        math::powf(self, p)
     }
     #[inline]
     fn max_constant(self, floor: f64) -> Self {
@@ -166,19 +167,22 @@ impl Real for Dual {
         Self::new(1.0 / self.re, -self.eps / (self.re * self.re))
     }
     fn exp(self) -> Self {
-        let e = self.re.exp();
+        let e = math::exp(self.re);
         Self::new(e, e * self.eps)
     }
     fn tanh(self) -> Self {
-        let t = self.re.tanh();
+        let t = math::tanh(self.re);
         Self::new(t, (1.0 - t * t) * self.eps)
     }
     fn powf(self, p: f64) -> Self {
         if self.re == 0.0 {
             // d(x^p)/dx at 0 is 0 for p > 1, the only exponents the current rule uses.
-            return Self::new(self.re.powf(p), if p > 1.0 { 0.0 } else { f64::INFINITY * self.eps });
+            return Self::new(
+                math::powf(self.re, p),
+                if p > 1.0 { 0.0 } else { f64::INFINITY * self.eps },
+            );
         }
-        Self::new(self.re.powf(p), p * self.re.powf(p - 1.0) * self.eps)
+        Self::new(math::powf(self.re, p), p * math::powf(self.re, p - 1.0) * self.eps)
     }
 }
 

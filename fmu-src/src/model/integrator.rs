@@ -5,6 +5,8 @@
 //! changed, and interpolates inside its last step (dense output), so the
 //! solution between communication points costs nothing. It never allocates.
 
+use super::math;
+
 /// A system y' = f(t, y) with N states.
 pub trait Ode<const N: usize> {
     fn rhs(&self, t: f64, y: &[f64; N], dy: &mut [f64; N]);
@@ -231,7 +233,7 @@ impl<const N: usize> Dopri5<N> {
         let h1 = if d1.max(d2) <= 1e-15 {
             (h0 * 1e-3).max(1e-6)
         } else {
-            (0.01 / d1.max(d2)).powf(0.2)
+            math::powf(0.01 / d1.max(d2), 0.2)
         };
         let h = (100.0 * h0).min(h1).min(span);
         // A derivative that overflows at the trial point gives h = 0; start
@@ -355,7 +357,7 @@ impl<const N: usize> Dopri5<N> {
                 }
                 continue;
             }
-            let factor = (SAFETY * norm.powf(-0.2)).clamp(MIN_FACTOR, MAX_FACTOR);
+            let factor = (SAFETY * math::powf(norm, -0.2)).clamp(MIN_FACTOR, MAX_FACTOR);
             if norm > 1.0 {
                 self.stats.rejected_steps = self.stats.rejected_steps.saturating_add(1);
                 rejected += 1;

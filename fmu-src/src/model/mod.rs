@@ -6,6 +6,7 @@ pub mod half_car;
 pub mod inputs;
 pub mod integrator;
 pub mod linear;
+pub mod math;
 pub mod model_exchange;
 pub mod mre;
 pub mod outputs;

@@ -2,6 +2,7 @@
 //! parameter sets of Table 1 (docs/mre-mount.md).
 
 use super::dual::Real;
+use super::math;
 
 /// Maximum coil current; the current rule is valid on [0, I_MAX].
 pub const I_MAX: f64 = 2.0;
@@ -58,7 +59,7 @@ impl MreCoefficients {
         let stiffening = if self.beta == 0.0 {
             0.0
         } else {
-            self.alpha * ((self.beta * d).cosh() - 1.0) / self.beta
+            self.alpha * (math::cosh(self.beta * d) - 1.0) / self.beta
         };
         0.5 * self.k0 * d * d + stiffening
     }
@@ -144,11 +145,11 @@ impl ParameterSet {
     pub fn at_current(self, current: f64) -> MreCoefficients {
         let [p1, p2] = self.at_1a_and_2a();
         let linear = |a: f64, b: f64| a + (current - 1.0) * (b - a);
-        let exponent = (p2.alpha / p1.alpha).log2();
+        let exponent = math::log2(p2.alpha / p1.alpha);
         MreCoefficients {
             k0: linear(p1.k0, p2.k0),
             c0: linear(p1.c0, p2.c0),
-            alpha: p1.alpha * current.powf(exponent),
+            alpha: p1.alpha * math::powf(current, exponent),
             beta: linear(p1.beta, p2.beta),
         }
     }

@@ -5,6 +5,7 @@
 //! simulation stops at each tyre's arrival at them (model/road/mod.rs).
 
 use super::Spatial;
+use crate::model::math;
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum BumpShape {
@@ -60,14 +61,14 @@ impl Bump {
         let pi_l = std::f64::consts::PI / self.length;
         match self.shape {
             BumpShape::HalfSine => {
-                let (sin, cos) = (pi_l * s).sin_cos();
+                let (sin, cos) = math::sin_cos(pi_l * s);
                 Spatial {
                     z: self.height * sin,
                     slope: self.height * pi_l * cos,
                 }
             }
             BumpShape::Cosine => {
-                let (sin, cos) = (2.0 * pi_l * s).sin_cos();
+                let (sin, cos) = math::sin_cos(2.0 * pi_l * s);
                 Spatial {
                     z: 0.5 * self.height * (1.0 - cos),
                     slope: self.height * pi_l * sin,

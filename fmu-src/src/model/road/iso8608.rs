@@ -22,6 +22,7 @@ use super::splitmix::SplitMix64;
 use super::table::Table;
 use super::trig::sin_cos;
 use super::Spatial;
+use crate::model::math;
 
 /// The reference spatial frequency of ISO 8608 [cycles/m].
 pub const N0: f64 = 0.1;
@@ -84,15 +85,15 @@ pub struct Iso8608 {
 /// The frequency n_i [cycles/m] and amplitude a_i [m] of each line.
 pub fn spectrum(p: &IsoParameters) -> Vec<(f64, f64)> {
     let count = line_count(p.n_min, p.n_max);
-    let ratio = (p.n_max / p.n_min).powf(1.0 / count as f64);
-    let ln_r = ratio.ln();
+    let ratio = math::powf(p.n_max / p.n_min, 1.0 / count as f64);
+    let ln_r = math::ln(ratio);
     let u = (1.0 - p.waviness) * ln_r;
     // ∫ over [n_a, r·n_a] of G0 (n/n0)^-w dn = G0 n0 (n_a/n0)^(1-w) ln r · expm1(u)/u.
-    let shape = if u == 0.0 { ln_r } else { ln_r * u.exp_m1() / u };
+    let shape = if u == 0.0 { ln_r } else { ln_r * math::exp_m1(u) / u };
     (0..count)
         .map(|i| {
             let n_a = p.n_min * ratio.powi(i as i32);
-            let power = p.roughness * N0 * (n_a / N0).powf(1.0 - p.waviness) * shape;
+            let power = p.roughness * N0 * math::powf(n_a / N0, 1.0 - p.waviness) * shape;
             (n_a * ratio.sqrt(), (2.0 * power).sqrt())
         })
         .collect()
@@ -101,7 +102,7 @@ pub fn spectrum(p: &IsoParameters) -> Vec<(f64, f64)> {
 /// The number of lines for the band [n_min, n_max].
 pub fn line_count(n_min: f64, n_max: f64) -> usize {
     // A band a hair over a whole number of 24ths of an octave does not get a line more.
-    ((LINES_PER_OCTAVE * (n_max / n_min).log2() - 1e-9).ceil() as usize).max(1)
+    ((LINES_PER_OCTAVE * math::log2(n_max / n_min) - 1e-9).ceil() as usize).max(1)
 }
 
 impl Iso8608 {

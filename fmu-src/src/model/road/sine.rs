@@ -2,6 +2,7 @@
 //! flat before.
 
 use super::Spatial;
+use crate::model::math;
 
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Sine {
@@ -20,7 +21,7 @@ impl Sine {
         Self {
             amplitude,
             wavelength,
-            rear_lag: (k * wheelbase).sin_cos(),
+            rear_lag: math::sin_cos(k * wheelbase),
         }
     }
 
@@ -42,7 +43,7 @@ impl Sine {
     #[inline]
     pub fn both(&self, x: f64, rear_on: bool) -> [Spatial; 2] {
         let k = self.wavenumber();
-        let (s, c) = (k * x).sin_cos();
+        let (s, c) = math::sin_cos(k * x);
         let front = self.point(k, s, c);
         if rear_on {
             let (sl, cl) = self.rear_lag;
@@ -55,7 +56,7 @@ impl Sine {
     /// At distance `x` [m] on the sine.
     pub fn at(&self, x: f64) -> Spatial {
         let k = self.wavenumber();
-        let (s, c) = (k * x).sin_cos();
+        let (s, c) = math::sin_cos(k * x);
         self.point(k, s, c)
     }
 }

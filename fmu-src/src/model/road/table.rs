@@ -22,6 +22,7 @@
 use super::iso8608::{Block, LANES};
 use super::trig::sin_cos;
 use super::Spatial;
+use crate::model::math;
 use std::cell::RefCell;
 
 /// Height error bound of the table [m].
@@ -93,8 +94,8 @@ pub(super) fn eighth_derivative_bound(blocks: &[Block]) -> f64 {
 /// to a multiple of 2⁻²⁰ m (about a micrometre): the knots stay at the same places on every
 /// platform even where the last bit of libm's powf differs.
 pub fn spacing(m8: f64, speed: f64) -> f64 {
-    let height = (10_321_920.0 * HEIGHT_BOUND / m8).powf(1.0 / 8.0);
-    let slope = (322_560.0 * RATE_BOUND / (speed * m8)).powf(1.0 / 7.0);
+    let height = math::powf(10_321_920.0 * HEIGHT_BOUND / m8, 1.0 / 8.0);
+    let slope = math::powf(322_560.0 * RATE_BOUND / (speed * m8), 1.0 / 7.0);
     const QUANTUM: f64 = 1.0 / 1_048_576.0;
     (height.min(slope) / QUANTUM).floor() * QUANTUM
 }
