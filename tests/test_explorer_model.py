@@ -30,10 +30,10 @@ STOP_TIME = 20.0
 INTERVAL = 1e-3
 
 #: The contract: each output within 1e-12 of its peak. Measured (x86-64, glibc 2.36): 0.0 in every
-#: case. The model's elementary functions (sin, exp, pow, tanh, ...) are the libm crate's on every
-#: target (fmu-src/Cargo.toml), so the wasm and the native FMU compute the same; with std's (glibc's
-#: natively) one ulp changed an adaptive step and 30 km/h MRE 1 A differed by 2.2e-9, the bump by
-#: 1.7e-11, semi-active by 4.0e-8.
+#: case. The model's exp, powf, tanh, sin_cos, ... are the libm crate's in the FMUs as in the wasm
+#: (fmu-src's default feature portable-math, fmu-src/src/model/math.rs); with glibc's in the FMU an
+#: ulp changed an adaptive step and 30 km/h MRE 1 A differed by 2.2e-9, the bump by 1.7e-11,
+#: semi-active by 4.0e-8.
 CONTRACT = 1e-12
 
 

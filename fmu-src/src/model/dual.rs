@@ -10,6 +10,7 @@
 //! the generic bounds of num-dual (Signed, Display, Sum, ... and a trait
 //! that changed shape between 0.14 and 0.15) would cost more than they save.
 
+use super::math;
 use std::fmt::Debug;
 use std::ops::{Add, Div, Mul, Neg, Sub};
 
@@ -63,15 +64,15 @@ impl Real for f64 {
     }
     #[inline]
     fn exp(self) -> Self {
-        libm::exp(self)
+        math::exp(self)
     }
     #[inline]
     fn tanh(self) -> Self {
-        libm::tanh(self)
+        math::tanh(self)
     }
     #[inline]
     fn powf(self, p: f64) -> Self {
-        libm::pow(self, p)
+        math::powf(self, p)
     }
     #[inline]
     fn max_constant(self, floor: f64) -> Self {
@@ -166,22 +167,22 @@ impl Real for Dual {
         Self::new(1.0 / self.re, -self.eps / (self.re * self.re))
     }
     fn exp(self) -> Self {
-        let e = libm::exp(self.re);
+        let e = math::exp(self.re);
         Self::new(e, e * self.eps)
     }
     fn tanh(self) -> Self {
-        let t = libm::tanh(self.re);
+        let t = math::tanh(self.re);
         Self::new(t, (1.0 - t * t) * self.eps)
     }
     fn powf(self, p: f64) -> Self {
         if self.re == 0.0 {
             // d(x^p)/dx at 0 is 0 for p > 1, the only exponents the current rule uses.
             return Self::new(
-                libm::pow(self.re, p),
+                math::powf(self.re, p),
                 if p > 1.0 { 0.0 } else { f64::INFINITY * self.eps },
             );
         }
-        Self::new(libm::pow(self.re, p), p * libm::pow(self.re, p - 1.0) * self.eps)
+        Self::new(math::powf(self.re, p), p * math::powf(self.re, p - 1.0) * self.eps)
     }
 }
 
