@@ -67,6 +67,9 @@ fn third_party_notices(root: &Path, target: &Path) -> Result<Vec<u8>, String> {
         "--frozen".into(),
         "--manifest-path".into(),
         root.join("fmu-src").join("Cargo.toml").into(),
+        // With what the explorer's WebAssembly (documentation/explorer/, explorer/Cargo.toml) links too.
+        "--features".into(),
+        "portable-math".into(),
         "--config".into(),
         config.join("about.toml").into(),
         "--output-file".into(),
