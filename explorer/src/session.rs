@@ -25,6 +25,9 @@ fn isclose(a: f64, b: f64) -> bool {
     a == b || (a - b).abs() <= 1e-9 * a.abs().max(b.abs())
 }
 
+/// The most values (times and outputs) one run may return.
+pub const MAX_VALUES: f64 = 2e7;
+
 pub struct Session {
     instance: Instance,
     messages: Rc<RefCell<Vec<String>>>,
@@ -110,9 +113,13 @@ impl Session {
             return Err(format!("the stop time {stop_time} s must be finite and > 0"));
         }
         let steps = (stop_time / interval).ceil();
-        if steps > 1e7 {
+        // The result is held twice for a moment (here and in the export's buffer): 20 million
+        // values are 160 MB each, well inside wasm32's 4 GB, so an allocation cannot fail.
+        let values = (steps + 1.0) * (outputs.len() + 1) as f64;
+        if values > MAX_VALUES {
             return Err(format!(
-                "{stop_time} s at {interval} s is {steps} steps; the explorer keeps to 10 million"
+                "{stop_time} s at {interval} s with {} outputs is {values} values; the explorer keeps to {MAX_VALUES}",
+                outputs.len()
             ));
         }
         self.ran = true;
@@ -203,6 +210,17 @@ mod tests {
         let out = s.run(0.01, 0.003, &[]).unwrap();
         // As Python computes them: 3 * 0.003 is 0.009000000000000001.
         assert_eq!(out.time, vec![0.0, 0.003, 2.0 * 0.003, 3.0 * 0.003, 0.01]);
+    }
+
+    #[test]
+    fn a_run_too_long_to_hold_is_refused_before_it_starts() {
+        let vr = |name| HALF_CAR.variables.iter().position(|v| v.name == name).unwrap() as u32;
+        let outputs = [vr("battery.z"), vr("battery.a")];
+        let mut s = Session::new().unwrap();
+        let e = s.run(1e4, 1e-4, &outputs).unwrap_err();
+        assert!(e.contains("the explorer keeps to"), "{e}");
+        let out = s.run(0.01, 1e-3, &outputs);
+        assert!(out.is_ok(), "{out:?}");
     }
 
     #[test]

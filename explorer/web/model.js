@@ -37,7 +37,8 @@
     return bytes;
   }
 
-  function Model(instance) {
+  function Model(module, instance) {
+    this.module = module;
     this.exports = instance.exports;
     var h = this.exports.mrbd_new();
     try {
@@ -114,7 +115,33 @@
     return h;
   };
 
+  // The exports return errors and never panic; should the module trap all the same (a
+  // WebAssembly.RuntimeError), its memory may be inconsistent, so a fresh instance replaces it.
+  Model.prototype._guard = function (call) {
+    try {
+      return call.call(this);
+    } catch (error) {
+      if (error instanceof WebAssembly.RuntimeError) {
+        this.exports = new WebAssembly.Instance(this.module, {}).exports;
+        throw new Error("the model stopped (" + error.message + "); it has been restarted");
+      }
+      throw error;
+    }
+  };
+
   Model.prototype.simulate = function (options) {
+    return this._guard(function () {
+      return this._simulate(options);
+    });
+  };
+
+  Model.prototype.transmissibility = function (options, frequenciesHz) {
+    return this._guard(function () {
+      return this._transmissibility(options, frequenciesHz);
+    });
+  };
+
+  Model.prototype._simulate = function (options) {
     options = options || {};
     var e = this.exports;
     var stopTime = options.stopTime === undefined ? 20 : Number(options.stopTime);
@@ -151,7 +178,7 @@
     }
   };
 
-  Model.prototype.transmissibility = function (options, frequenciesHz) {
+  Model.prototype._transmissibility = function (options, frequenciesHz) {
     var e = this.exports;
     var f = Float64Array.from(frequenciesHz);
     var n = f.length;
@@ -182,7 +209,7 @@
           return Promise.reject(new Error("model-wasm.js is not loaded (MRBD_WASM_BASE64 is missing)"));
         }
         loading = WebAssembly.instantiate(bytesFromBase64(root.MRBD_WASM_BASE64), {}).then(function (r) {
-          return new Model(r.instance);
+          return new Model(r.module, r.instance);
         });
       }
       return loading;
