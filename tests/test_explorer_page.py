@@ -33,7 +33,7 @@ OUTPUT_INTERVAL = 1e-3
 # The capability's promise. Measured: the samples equal the FMU's bit for bit, the figures to at most
 # 1.8e-14 (the RMS: JavaScript sums the squares in order, numpy pairwise).
 RTOL = 1e-12
-# The capability's target for 20 s at 1 ms. Measured: 0.05-0.07 s (best of three, 2 shared cores).
+# The capability's target for 20 s at 1 ms. Measured: 0.025-0.07 s (best of three, 2 shared cores).
 PAGE_SECONDS = 0.2
 
 FIGURES = ("fig-ptp-z", "fig-rms-a", "fig-peak-a", "fig-peak-front-force", "fig-peak-rear-force")
