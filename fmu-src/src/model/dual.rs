@@ -182,7 +182,9 @@ impl Real for Dual {
                 if p > 1.0 { 0.0 } else { f64::INFINITY * self.eps },
             );
         }
-        Self::new(math::powf(self.re, p), p * math::powf(self.re, p - 1.0) * self.eps)
+        // p x^(p-1) = p x^p / x: one power, not two.
+        let power = math::powf(self.re, p);
+        Self::new(power, p * power / self.re * self.eps)
     }
 }
 
