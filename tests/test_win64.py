@@ -20,7 +20,11 @@ ROOT = Path(__file__).resolve().parents[1]
 SCRIPT = ROOT / "tests" / "win64" / "run_wine_test.sh"
 DLL = "binaries/win64/MRBDHalfCar.dll"
 OBJDUMP = "x86_64-w64-mingw32-objdump"
-TOLERANCE = 1e-12
+# Bit for bit: the model's transcendental functions are the libm crate's on every platform
+# (fmu-src/src/model/math.rs), and Rust contracts no a*b + c into an FMA, so the DLL under Wine
+# computes what the linux64 binary does (measured: 0 difference in all 36 outputs; with Windows'
+# own libm the runs differ by up to 6.1e-14 of a peak).
+TOLERANCE = 0.0
 
 # DLLs every Windows 10/11 installation has. Anything else, notably the
 # mingw-w64 runtime (libgcc_s_seh-1.dll, libwinpthread-1.dll,
@@ -105,10 +109,9 @@ def test_win64_results_under_wine_match_linux64(fmu_path, win64_dll, unzipdir):
 
 def test_fmi3_win64_results_under_wine_match_linux64(fmu_path, win64_dll, unzipdir):
     """The FMI 3.0 FMU's x86_64-windows DLL under Wine against its x86_64-linux binary, through FMI 3.0
-    Co-Simulation (tests/cross/driver_fmi3.c: 2000 steps of 1 ms): within 1e-12 of each output's peak, and
-    each platform's FMI 3.0 run is the FMI 2.0 run of the same platform bit for bit (one binary, one
-    integrator; Windows' libm rounds a few transcendental functions differently from glibc, which moves 29
-    of the 34 outputs by at most 6.1e-14 of their peak under either standard, measured)."""
+    Co-Simulation (tests/cross/driver_fmi3.c: 2000 steps of 1 ms): bit for bit (TOLERANCE), and each
+    platform's FMI 3.0 run is the FMI 2.0 run of the same platform bit for bit (one binary, one
+    integrator)."""
     fmu3 = fmu_path.parent / "fmi3" / "MRBDHalfCar.fmu"
     if "binaries/x86_64-windows/MRBDHalfCar.dll" not in zipfile.ZipFile(fmu3).namelist():
         pytest.skip(f"{fmu3} has no binaries/x86_64-windows/MRBDHalfCar.dll")
