@@ -5,7 +5,8 @@
 #   fmi2/  MRBDHalfCar.fmu, MRBDPack.fmu, HalfCarBody.fmu (FMI 2.0, Model Exchange and Co-Simulation),
 #          MRBDSystem.ssp (Co-Simulation) and MRBDSystemME.ssp (Model Exchange)
 #   fmi3/  the same five as FMI 3.0
-#   explorer/  the explorer's site folder (explorer/build.sh, which build_fmu.sh runs): open index.html
+#   explorer/  the explorer's site folder (explorer/build.sh, which build_fmu.sh runs): open index.html;
+#              licenses/ holds the licence notices of what its WebAssembly links
 #   README.md, CHANGELOG.md, LICENSE, and SHA256SUMS over every file (check with sha256sum -c SHA256SUMS)
 # <version> is the workspace's ([workspace.package] in Cargo.toml); every FMU's modelDescription.xml must
 # carry it. A platform whose binary is missing from the FMUs (its toolchain was not installed) is named;
@@ -87,6 +88,17 @@ done
 cp README.md CHANGELOG.md LICENSE "$out/"
 if [ -f "$site/model-wasm.js" ]; then
     cp -R "$site" "$out/explorer"
+    # The WebAssembly links the same third-party crates as the FMU binaries: the FMUs' notices
+    # (documentation/licenses/, which cover the explorer's build too) go with the folder.
+    mkdir -p "$out/explorer/licenses"
+    python3 - target/fmu/MRBDHalfCar.fmu "$out/explorer/licenses" <<'EOF'
+import sys, zipfile
+from pathlib import Path
+with zipfile.ZipFile(sys.argv[1]) as fmu:
+    for name in fmu.namelist():
+        if name.startswith("documentation/licenses/") and not name.endswith("/"):
+            (Path(sys.argv[2]) / Path(name).name).write_bytes(fmu.read(name))
+EOF
 fi
 (cd "$out" && find . -type f ! -name SHA256SUMS -printf '%P\n' | LC_ALL=C sort | xargs sha256sum > SHA256SUMS)
 

@@ -23,6 +23,7 @@ VERSION = tomllib.loads((ROOT / "Cargo.toml").read_text())["workspace"]["package
 NAME = f"mrbd-fmu-{VERSION}"
 ARCHIVE = ROOT / "dist" / f"{NAME}.tar.gz"
 SITE = ROOT / "target" / "explorer" / "site"
+LICENCE_FILES = ("license.txt", "third-party-licenses.html")
 FILES = ["MRBDHalfCar.fmu", "MRBDPack.fmu", "HalfCarBody.fmu", "MRBDSystem.ssp", "MRBDSystemME.ssp"]
 STOP = 1.0
 
@@ -87,12 +88,19 @@ def test_the_bundle_holds_both_standards_and_the_project_files(bundle):
         ["README.md", "CHANGELOG.md", "LICENSE", "SHA256SUMS"]
         + [f"{standard}/{file}" for standard in ("fmi2", "fmi3") for file in FILES]
         + [f"explorer/{file}" for file in site]
+        + ([f"explorer/licenses/{file}" for file in LICENCE_FILES] if site else [])
     )
     assert present == expected
     for file in ("README.md", "CHANGELOG.md", "LICENSE"):
         assert (bundle / file).read_bytes() == (ROOT / file).read_bytes(), file
     for file in site:
         assert (bundle / "explorer" / file).read_bytes() == (SITE / file).read_bytes(), file
+    if site:
+        # The explorer's licence notices are the FMUs' (which cover what its WebAssembly links).
+        with zipfile.ZipFile(ROOT / "target" / "fmu" / "MRBDHalfCar.fmu") as fmu:
+            for file in LICENCE_FILES:
+                notice = fmu.read(f"documentation/licenses/{file}")
+                assert (bundle / "explorer" / "licenses" / file).read_bytes() == notice, file
     # Each FMU and system is the one packaging wrote, in its standard's folder.
     for standard, packaged in (("fmi2", ROOT / "target" / "fmu"), ("fmi3", ROOT / "target" / "fmu" / "fmi3")):
         for file in FILES:
@@ -112,7 +120,8 @@ def test_sha256sums_lists_every_file_and_each_checks_out(bundle):
     )
     assert check.returncode == 0, check.stdout + check.stderr
     site = len([p for p in SITE.rglob("*") if p.is_file()]) if SITE.is_dir() else 0
-    assert check.stdout.count(": OK") == len(files) == 13 + site
+    licences = len(LICENCE_FILES) if site else 0
+    assert check.stdout.count(": OK") == len(files) == 13 + site + licences
 
 
 def test_one_version_number_everywhere(bundle):
