@@ -13,7 +13,7 @@ from pathlib import Path
 
 import pytest
 
-from headless_chromium import HeadlessChromium, find_chromium
+from mrbd_validation.headless_chromium import HeadlessChromium, find_chromium
 
 ROOT = Path(__file__).resolve().parents[1]
 SCREENSHOTS = ROOT / "target" / "documentation-screenshots"

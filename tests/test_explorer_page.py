@@ -5,36 +5,30 @@ file:// of the packaged FMU's documentation/explorer/, in Debian's headless Chro
 The figures the page shows must equal the native FMU's, run through fmpy with the same settings
 (20 s at 1 ms), for the paper's nine scenarios, an ISO 8608 road, a bump and the semi-active
 controller. One screenshot per case goes to target/explorer-screenshots/. The driver is the
-project's own (tests/headless_chromium.py: the DevTools protocol over a pipe, standard library
-only), with the flags of a browser that cannot reach the network.
+project's own (mrbd_validation.headless_chromium: the DevTools protocol over a pipe, standard
+library only; mrbd_validation.explorer_page drives the page), with the flags of a browser that
+cannot reach the network.
 
 Without chromium, or in an FMU built without the WebAssembly target, the tests skip; under
 CI=true they fail (tests/conftest.py).
 """
 
-import base64
-import json
-import time
 from pathlib import Path
 
 import numpy as np
 import pytest
 
-from headless_chromium import HeadlessChromium, find_chromium
+from mrbd_validation.explorer_page import Explorer
+from mrbd_validation.headless_chromium import HeadlessChromium, find_chromium
 from mrbd_validation.paper import scenarios as paper
 
 ROOT = Path(__file__).resolve().parents[1]
 SCREENSHOTS = ROOT / "target" / "explorer-screenshots"
-VIEWPORT = {"width": 1280, "height": 800, "deviceScaleFactor": 1, "mobile": False}
-# Every scheme that could leave the machine; the page may use only file:, data: and blob:.
-BLOCKED = ["http://*", "https://*", "ws://*", "wss://*", "ftp://*"]
 STOP_TIME = 20.0
 OUTPUT_INTERVAL = 1e-3
 # The capability's promise. Measured: the samples equal the FMU's bit for bit, the figures to at most
 # 1.8e-14 (the RMS: JavaScript sums the squares in order, numpy pairwise).
 RTOL = 1e-12
-# The capability's target for 20 s at 1 ms. Measured: 0.025-0.07 s (best of three, 2 shared cores).
-PAGE_SECONDS = 0.2
 
 FIGURES = ("fig-ptp-z", "fig-rms-a", "fig-peak-a", "fig-peak-front-force", "fig-peak-rear-force")
 SINE = {"road-profile": "1", "road-amplitude": "35", "road-wavelength": "2"}  # the FMU's default road
@@ -108,78 +102,6 @@ CASES = [_paper_case(s) for s in paper.scenarios()] + [
         id="20kmh_semi_active",
     ),
 ]
-
-# Sets the controls as a user would (value, then a change event), waits for the run it triggers
-# and returns what the page shows.
-APPLY = """(async (settings) => {
-    const before = Number(document.body.dataset.runs);
-    for (const [id, value] of Object.entries(settings)) {
-        const el = document.getElementById(id);
-        el.value = value;
-        el.dispatchEvent(new Event('change', {bubbles: true}));
-    }
-    const deadline = performance.now() + 30000;
-    while (Number(document.body.dataset.runs) === before || document.body.dataset.state === 'running') {
-        if (performance.now() > deadline) throw new Error('the page did not simulate again');
-        await new Promise(resolve => setTimeout(resolve, 10));
-    }
-    return SHOWN();
-})"""
-
-# Defines SHOWN(): the state, the error and the figures (full precision) the page shows.
-SHOWN = """window.SHOWN = () => ({
-    runs: Number(document.body.dataset.runs),
-    state: document.body.dataset.state,
-    error: document.getElementById('error').hidden ? '' : document.getElementById('error').textContent,
-    figures: Object.fromEntries([...document.querySelectorAll('#figures output')].map(
-        o => [o.id, o.dataset.value === '' ? null : Number(o.dataset.value)])),
-    parameters: explorer.last ? explorer.last.parameters : null,
-})"""
-
-
-class Explorer:
-    """One tab with the explorer page, opened offline; `requests` is every URL it asked for."""
-
-    def __init__(self, browser, url):
-        self.browser = browser
-        self.page = browser.open("about:blank")
-        self.page.call("Network.setBlockedURLs", {"urls": BLOCKED})
-        self.page.call("Emulation.setDeviceMetricsOverride", VIEWPORT)
-        self.page.call("Page.navigate", {"url": url})
-        self.browser.wait_for("Page.loadEventFired", self.page._session, time.monotonic() + 60)
-        self.page.evaluate(SHOWN)
-        self.wait_until_settled()
-
-    @property
-    def requests(self):
-        # The driver keeps the protocol's events it did not wait for; these are this tab's requests.
-        return [
-            e["params"]["request"]["url"]
-            for e in self.browser._events
-            if e.get("method") == "Network.requestWillBeSent" and e.get("sessionId") == self.page._session
-        ]
-
-    def wait_until_settled(self, timeout=60.0):
-        deadline = time.monotonic() + timeout
-        while self.page.evaluate("document.body.dataset.state") in ("loading", "running"):
-            if time.monotonic() > deadline:
-                raise TimeoutError("the page did not finish loading and simulating")
-            time.sleep(0.05)
-        return self.page.evaluate("SHOWN()")
-
-    def apply(self, controls):
-        return self.page.evaluate(f"({APPLY})({json.dumps(controls)})")
-
-    def trace(self, name):
-        """The last run's samples of one output (or of time), as the page holds them."""
-        what = "time" if name == "time" else f"values[{json.dumps(name)}]"
-        return np.array(self.page.evaluate(f"Array.from(explorer.last.result.{what})"))
-
-    def screenshot(self, path):
-        shot = self.page.call("Page.captureScreenshot", {"format": "png"})
-        path.parent.mkdir(parents=True, exist_ok=True)
-        path.write_bytes(base64.b64decode(shot["data"]))
-        return path
 
 
 @pytest.fixture(scope="module")
@@ -292,19 +214,6 @@ def test_the_figures_equal_the_fmus(
     np.testing.assert_array_equal(explorer.trace("time"), result["time"])
     z = result["battery.z"]
     np.testing.assert_allclose(explorer.trace("battery.z"), z, rtol=0, atol=RTOL * np.max(np.abs(z)))
-
-
-def test_a_simulation_takes_well_under_a_second(explorer):
-    """20 s at 1 ms in the page; the best of three (the machine is shared)."""
-    explorer.apply({"config": "mre", "current": "2", "speed": "20", **SINE, "stop-time": "20"})
-    seconds = [
-        explorer.page.evaluate(
-            "explorer.run(), Number(document.getElementById('fig-simulation-time').dataset.value)"
-        )
-        for _ in range(3)
-    ]
-    print(f"20 s at 1 ms in the page: {', '.join(f'{s:.3f}' for s in seconds)} s")
-    assert min(seconds) <= PAGE_SECONDS
 
 
 def test_dragging_across_a_plot_zooms_all_four_in_time(explorer):

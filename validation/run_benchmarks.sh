@@ -58,5 +58,7 @@ step "fmpy's CVode run of the paper scenario: the FMU's part and fmpy's" me_shar
 logged me_share .venv/bin/python -m mrbd_validation.bench.model_exchange_share --out "$out" --criterion "$CRITERION_HOME"
 step "the semi-active car over a 1200 s drive: CPU per simulated second per 100 s window" long_drive
 logged long_drive .venv/bin/python -m mrbd_validation.bench.long_drive_cost --out "$out"
+step "the explorer page: 20 s at 1 ms simulated in headless Chromium" explorer_page
+logged explorer_page .venv/bin/python -m mrbd_validation.bench.explorer_page_cost --out "$out"
 
 .venv/bin/python -m mrbd_validation.bench.table --out "$out" --criterion "$CRITERION_HOME" --elapsed $(( $(date +%s) - start ))

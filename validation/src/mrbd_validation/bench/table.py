@@ -556,6 +556,19 @@ def long_drive_part(t, r):
         )
 
 
+def explorer_page_part(t, r):
+    """(k) 20 s at 1 ms output in the explorer page, headless Chromium (bench.explorer_page_cost)."""
+    for name, best in r["best"].items():
+        t.add(
+            "(k)",
+            f"explorer page, 20 s at 1 ms: {name}",
+            ms(best),
+            f"best of {len(r['seconds'][name])}",
+            f"≤ {ms(r['target_s'])}",
+            best <= r["target_s"],
+        )
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--out", type=Path, default=paths.target_dir() / "bench")
@@ -575,6 +588,7 @@ def main():
     case_cost = load(out / "case_cost.json")
     me_share = load(out / "model_exchange_share.json")
     long_drive = load(out / "long_drive_cost.json")
+    explorer_page = load(out / "explorer_page_cost.json")
     errors_default = peers["ours"]["errors"] if peers else {}
 
     t = Table()
@@ -595,6 +609,8 @@ def main():
         road_part(t, load(out / "road.json"), case_cost)
     if long_drive:
         long_drive_part(t, long_drive)
+    if explorer_page:
+        explorer_page_part(t, explorer_page)
 
     start_load = (
         (out / "loadavg_start").read_text().split()[:3] if (out / "loadavg_start").exists() else ["?"]
