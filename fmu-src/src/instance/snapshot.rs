@@ -109,9 +109,9 @@ impl Snapshot {
         Ok(bytes)
     }
 
-    /// Parses bytes written by [`Snapshot::to_bytes`], checking every field.
-    pub fn from_bytes(bytes: &[u8], model: &ModelInterface) -> Result<Self, Error> {
-        let guid = &model_description::guid::guid(model);
+    /// Parses bytes written by [`Snapshot::to_bytes`] with `guid` (the model's, known at build
+    /// time: computing it from the table takes milliseconds), checking every field.
+    pub fn from_bytes(bytes: &[u8], model: &ModelInterface, guid: &str) -> Result<Self, Error> {
         let take = |at: usize, n: usize| bytes.get(at..at + n).ok_or(Error::Truncated(bytes.len()));
         if take(0, 8)? != BYTES_MAGIC {
             return Err(Error::WrongMagic);

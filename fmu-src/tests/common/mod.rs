@@ -14,8 +14,10 @@ pub const NO_LOGGER: fmi2CallbackFunctions = fmi2CallbackFunctions {
 };
 
 #[allow(dead_code)]
+/// MRBDHalfCar's GUID as the binary holds it (computed at build time; computing it from the
+/// table takes milliseconds, which thousands of instantiations would pay).
 pub fn guid() -> CString {
-    CString::new(model_description::guid::guid(&model_description::HALF_CAR)).unwrap()
+    CString::new(MRBDHalfCar::guid::of(&model_description::HALF_CAR)).unwrap()
 }
 
 /// A small deterministic generator for test states (no dependency).
@@ -55,7 +57,7 @@ pub unsafe fn fmi3_instantiate(
 ) -> MRBDHalfCar::fmi3::fmi3Instance {
     use std::ptr::{null, null_mut};
     use MRBDHalfCar::fmi3::*;
-    let token = CString::new(model_description::guid::instantiation_token(model)).unwrap();
+    let token = CString::new(MRBDHalfCar::guid::instantiation_token(model)).unwrap();
     // SAFETY: valid strings and no callbacks; the FMU copies what it keeps.
     unsafe {
         if model_exchange {
