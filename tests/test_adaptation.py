@@ -85,7 +85,10 @@ def test_the_reference_reproduces_the_long_drive(unzipdir, model_description, la
     # growing once rho_hat sits on its floor and the switching stiffens (the reference then costs
     # about 1.6 s of CPU per simulated second from 300 s on).
     fmu = fmu_run(unzipdir, model_description, {"control.adaptation": law}, 1200.0, f"long-{law}")
-    ref = cr.simulate(fmu["time"], speed=V20, control={"adaptation": law}, **REF_TOL)
+    # Once the paper law's rho_hat sits on its floor the switching is stiff: DOP853 then needs about
+    # 190 000 right-hand sides per simulated second (4.5 s of CPU), LSODA 8x less CPU.
+    method = "LSODA" if law == PAPER else "DOP853"
+    ref = cr.simulate(fmu["time"], speed=V20, control={"adaptation": law}, method=method, **REF_TOL)
     worst = {name: relative(fmu[name][-1], ref[name][-1]) for name in ESTIMATES}
     print(f"law {law}: relative difference at 1 200 s", {n: f"{w:.1e}" for n, w in worst.items()})
     for name in ESTIMATES:

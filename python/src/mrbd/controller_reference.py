@@ -275,6 +275,7 @@ def simulate(
     rtol=1e-10,
     atol=1e-12,
     audit=False,
+    method="DOP853",
 ):
     """Time response with the controller in the loop (MRE mounts only).
 
@@ -286,7 +287,10 @@ def simulate(
     audit: "road_work", "dissipated_tyre", "dissipated_suspension",
     "field_work" (work of the coil current on the mounts' elastic energy),
     "kinetic", "potential", "residual" = road + field work - kinetic -
-    potential - all dissipation [J].
+    potential - all dissipation [J]. method: scipy's solve_ivp method; "LSODA"
+    switches to a stiff method where the paper's adaptation has driven rho_hat
+    to its floor and the on-off switching stiffens (8x less CPU than DOP853
+    there, measured at 600 s of the default semi-active drive).
     """
     s = rm._make_setup(speed, "mre", n_pad, amplitude, wavelength, vehicle)
     c = _control_params(control, s.par)
@@ -319,7 +323,7 @@ def simulate(
             _rhs_factory(s, seg, c, parameter_set, commands, audit),
             (a, b),
             y0,
-            method="DOP853",
+            method=method,
             t_eval=te,
             rtol=rtol,
             atol=atol,
