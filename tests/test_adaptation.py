@@ -81,9 +81,9 @@ def test_the_leakage_keeps_the_estimates_bounded_where_the_paper_law_drifts(unzi
 def test_the_reference_reproduces_the_long_drive(unzipdir, model_description, law):
     """The whole 1 200 s drive: the FMU's estimates and the reference's within 1e-3 relative."""
     # Measured (the same runs, 10 ms outputs): leakage at most 8.6e-9 relative at 1 200 s (8e-8 at
-    # most at any 100 s mark); the paper's law 5.8e-8 at 300 s, 4.6e-6 at 400 s and 1.4e-5 at 500 s,
-    # growing once rho_hat sits on its floor and the switching stiffens (the reference then costs
-    # about 1.6 s of CPU per simulated second from 300 s on).
+    # most at any 100 s mark); the paper's law 2.6e-7 at 1 200 s (2.1e-6 at most at any 100 s mark;
+    # the reference costs 650 s of CPU, the FMU 52 s). The bound is the capability's 1e-3: the
+    # drift itself moves the FMU's estimates by up to 2.3e-6 between solver tolerances 1e-8 and 1e-10.
     fmu = fmu_run(unzipdir, model_description, {"control.adaptation": law}, 1200.0, f"long-{law}")
     # Once the paper law's rho_hat sits on its floor the switching is stiff: DOP853 then needs about
     # 190 000 right-hand sides per simulated second (4.5 s of CPU), LSODA 8x less CPU.
