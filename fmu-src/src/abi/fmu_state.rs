@@ -118,8 +118,8 @@ pub unsafe fn deserialize(inst: &Instance, bytes: *const u8, size: usize, state:
         return fail("serializedState is NULL");
     }
     let data = unsafe { ptr::slice(bytes, size, "serializedState") }.map_err(Failure::from)?;
-    let restored =
-        Snapshot::from_bytes(data, inst.model, guid::of(inst.model)).map_err(|e| Failure::Error(format!("cannot read the state: {e}")))?;
+    let restored = Snapshot::from_bytes(data, inst.model, guid::of(inst.model))
+        .map_err(|e| Failure::Error(format!("cannot read the state: {e}")))?;
     // SAFETY: non-null, by contract readable and writable.
     match unsafe { snapshot(*state) } {
         // An existing state of ours is overwritten, as `get` does.
