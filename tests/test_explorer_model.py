@@ -94,36 +94,13 @@ def explorer_runs():
 
 @pytest.fixture(scope="module")
 def fmu_runs(unzipdir, model_description):
-    """Each case through fmpy.simulate_fmu, on an instance logging to the project's one callback
-    struct (mrbd.fmi_logging says why not simulate_fmu(logger=...))."""
-    import fmpy
-    from fmpy.fmi2 import FMU2Slave
+    """Each case through fmpy.simulate_fmu, every output recorded (mrbd_validation.paper.run_fmu)."""
+    from mrbd_validation.paper import scenarios as paper
 
-    from mrbd import fmi_logging
-
-    runs = {}
-    for case, start in CASES.items():
-        instance = FMU2Slave(
-            guid=model_description.guid,
-            unzipDirectory=unzipdir,
-            modelIdentifier=model_description.coSimulation.modelIdentifier,
-            instanceName=case,
-        )
-        instance.instantiate(callbacks=fmi_logging.callbacks())
-        try:
-            runs[case] = fmpy.simulate_fmu(
-                unzipdir,
-                start_time=0.0,
-                stop_time=STOP_TIME,
-                output_interval=INTERVAL,
-                start_values=start,
-                output=OUTPUTS,
-                model_description=model_description,
-                fmu_instance=instance,
-            )
-        finally:
-            instance.freeInstance()
-    return runs
+    return {
+        case: paper.run_fmu(unzipdir, start, case, STOP_TIME, INTERVAL, model_description, log=lambda m: None)
+        for case, start in CASES.items()
+    }
 
 
 def differences(case, explorer_runs, fmu_runs):
