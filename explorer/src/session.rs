@@ -67,11 +67,10 @@ impl Session {
     /// Sets the variable called `name` (its FMI name) to `value` (SI).
     pub fn set_by_name(&mut self, name: &str, value: f64) -> Result<(), String> {
         let vr = HALF_CAR
-            .variables
-            .iter()
-            .position(|v| v.name == name)
+            .find(name)
+            .and_then(|v| HALF_CAR.vr(v.var))
             .ok_or_else(|| format!("MRBDHalfCar has no variable called \"{name}\""))?;
-        self.set(vr as u32, value)
+        self.set(vr, value)
     }
 
     /// Sets the variable of value reference `vr` through the instance's setter
