@@ -18,7 +18,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from mrbd_validation.explorer_page import Explorer
+from mrbd_validation.explorer_page import SINE, Explorer
 from mrbd_validation.headless_chromium import HeadlessChromium, find_chromium
 from mrbd_validation.paper import scenarios as paper
 
@@ -31,7 +31,6 @@ OUTPUT_INTERVAL = 1e-3
 RTOL = 1e-12
 
 FIGURES = ("fig-ptp-z", "fig-rms-a", "fig-peak-a", "fig-peak-front-force", "fig-peak-rear-force")
-SINE = {"road-profile": "1", "road-amplitude": "35", "road-wavelength": "2"}  # the FMU's default road
 
 
 def _paper_case(s):

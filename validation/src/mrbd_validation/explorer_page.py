@@ -10,6 +10,8 @@ import time
 import numpy as np
 
 VIEWPORT = {"width": 1280, "height": 800, "deviceScaleFactor": 1, "mobile": False}
+# The page's controls for the FMU's default road (the sine, 35 mm, 2 m).
+SINE = {"road-profile": "1", "road-amplitude": "35", "road-wavelength": "2"}
 # Every scheme that could leave the machine; the page may use only file:, data: and blob:.
 BLOCKED = ["http://*", "https://*", "ws://*", "wss://*", "ftp://*"]
 

@@ -13,11 +13,10 @@ import zipfile
 from pathlib import Path
 
 from mrbd import paths
-from mrbd_validation.explorer_page import Explorer
+from mrbd_validation.explorer_page import SINE, Explorer
 from mrbd_validation.headless_chromium import HeadlessChromium, find_chromium
 
 TARGET_S = 0.2
-SINE = {"road-profile": "1", "road-amplitude": "35", "road-wavelength": "2"}
 CONFIGURATIONS = {
     "MRE 2 A, sine, 20 km/h": {"config": "mre", "current": "2", "speed": "20", **SINE},
     "bolted, sine, 20 km/h": {"config": "bolted", "speed": "20", **SINE},
