@@ -36,14 +36,16 @@ pub const CONTROLLER_STATES: [usize; 7] = [RHO_HAT, G_HAT, G_HAT + 1, G_HAT + 2,
 /// The states a passive run integrates (the controller's stay constant).
 pub const N_PASSIVE_STATES: usize = 13;
 
-/// Which part of the half-car is simulated.
+/// Which part of the car is simulated (the half car's or the full car's, model/full_car.rs).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Subsystem {
-    /// Wheels, chassis and battery (MRBDHalfCar).
+    /// Wheels, chassis and battery (MRBDHalfCar, MRBDFullCar).
     Full,
-    /// Wheels and chassis, loaded by the pack's force and moment (HalfCarBody).
+    /// Wheels and chassis, loaded by the pack (HalfCarBody: its force and moment; FullCarBody:
+    /// the four pad forces).
     Body,
-    /// The battery on its mounts, the chassis motion prescribed (MRBDPack).
+    /// The battery on its mounts, the chassis motion prescribed (MRBDPack: the chassis CG's;
+    /// MRBDPack4: its four attachment points').
     Pack,
 }
 

@@ -2,6 +2,7 @@
 
 pub mod control;
 pub mod dual;
+pub mod full_car;
 pub mod half_car;
 pub mod inputs;
 pub mod integrator;
@@ -18,6 +19,7 @@ pub mod tyre;
 pub mod validity;
 pub mod vehicle;
 
+pub use full_car::FullCar;
 pub use half_car::{HalfCar, Mount};
 pub use mre::{MreCoefficients, ParameterSet};
 pub use outputs::Outputs;
