@@ -202,6 +202,14 @@ fn the_mapping_halves_the_axle_values_and_keeps_the_bodies() {
         [v.m_s, v.i_s, v.m_b, v.i_b, v.l_f, v.l_r, v.r_f, v.r_r, v.r_1, v.r_2]
     );
     assert!(p.check().is_ok());
+    // The bolts share the roll moment over ±y_p; the roll inertias divide.
+    for bad in [
+        FullCarParameters { y_p: 0.0, ..p },
+        FullCarParameters { i_sx: 0.0, ..p },
+        FullCarParameters { i_bx: f64::NAN, ..p },
+    ] {
+        assert!(bad.check().is_err(), "{bad:?}");
+    }
     let half = half_car(Mount::Mre, ControlMode::Passive, TyreContact::Linear);
     assert_eq!(FullCar::from_half_car(&half).n_pad, 1.0);
 }
