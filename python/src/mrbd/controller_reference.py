@@ -42,7 +42,9 @@ not, one of these is the reason):
 
 Public API:
     CONTROL_DEFAULTS, RHO_FLOOR_FACTOR, OUTPUT_KEYS
-    heaviside(u, epsilon_h)
+    heaviside(u, epsilon_h), on_off_command(u, epsilon_h)
+    control_params(control, par), sliding_mode_demand(...), adaptation_rates(...),
+    command_functions(mode, command, names)   (the law's parts, shared with mrbd.full_car_reference)
     simulate(t_eval, speed, mode, command, control, parameter_set, n_pad,
              amplitude, wavelength, vehicle, rtol, atol, audit)
 """
@@ -121,7 +123,10 @@ def heaviside(u, epsilon_h):
     return 0.5 * (1.0 + np.tanh(u / epsilon_h))
 
 
-def _control_params(control, par):
+def control_params(control, par):
+    """The control.* settings (CONTROL_DEFAULTS overridden by `control`, FMU names without
+    "control.") with what follows from them and par["m_b"]: rho_floor, rho0 and sigma_l (the
+    leakage in force, 0 with the paper's law)."""
     c = rm.with_overrides(CONTROL_DEFAULTS, control, "control")
     c["rho_floor"] = RHO_FLOOR_FACTOR / par["m_b"]
     c["rho0"] = 1.0 / (c["initialMassRatio"] * par["m_b"])
@@ -160,10 +165,10 @@ def _mre_current_slope(parameter_set, current):
     return out
 
 
-def _law(zb, thb, vb, wb, rho, g, F1, F2, c, xp):
-    """Sliding surface, control law and the clipped on-off commands (docs/controller.md).
-
-    Floats (xp = math) or arrays (xp = numpy). Returns S, U, F_c, (u_1, u_2)."""
+def sliding_mode_demand(zb, thb, vb, wb, rho, g, c, xp):
+    """Sliding surface S, control law U, total force demand F_c and regressor phi
+    (docs/controller.md) from the battery's heave and pitch, rho_hat, g_hat and the settings c of
+    control_params(). Floats (xp = math) or arrays (xp = numpy). Returns S, U, F_c, phi."""
     phi = (vb, wb, zb, thb)
     S = vb + c["lambda"] * zb
     U = (
@@ -176,19 +181,44 @@ def _law(zb, thb, vb, wb, rho, g, F1, F2, c, xp):
         + c["Gamma"] * xp.tanh(S / c["boundaryLayer"])
     )
     Fc = -U / xp.maximum(rho, c["rho_floor"]) if xp is np else -U / max(rho, c["rho_floor"])
+    return S, U, Fc, phi
+
+
+def _law(zb, thb, vb, wb, rho, g, F1, F2, c, xp):
+    """Sliding surface, control law and the clipped on-off commands' arguments u_i (docs/controller.md).
+
+    Floats (xp = math) or arrays (xp = numpy). Returns S, U, F_c, (u_1, u_2), phi."""
+    S, U, Fc, phi = sliding_mode_demand(zb, thb, vb, wb, rho, g, c, xp)
     return S, U, Fc, ((0.5 * Fc - F1) * F1, (0.5 * Fc - F2) * F2), phi
 
 
-def _command_functions(mode, command):
-    """(front, rear) callables t -> clamped external command [A], or None."""
+def on_off_command(u, epsilon_h):
+    """The clipped on-off command I_max H(u) [A] on a float u (math.tanh; heaviside() for arrays)."""
+    return I_MAX * 0.5 * (1.0 + math.tanh(u / epsilon_h))
+
+
+def adaptation_rates(S, U, rho, g, phi, c):
+    """rho_hat' and the four g_hat' (docs/controller.md, with the leakage sigma_l of c) on floats;
+    a decreasing rho_hat' at or below the floor is set to 0 (the projection onto rho_hat >= floor)."""
+    rho_dot = -c["sigma1"] * S * U / rho - c["sigma_l"] * (rho - c["rho0"])
+    if rho <= c["rho_floor"] and rho_dot < 0.0:
+        rho_dot = 0.0  # projection onto rho_hat >= floor
+    return rho_dot, [c["sigma2"] * S * x - c["sigma_l"] * gi for x, gi in zip(phi, g)]
+
+
+def command_functions(mode, command, names=("front", "rear")):
+    """One callable t -> clamped external command [A] per name (the mounts, or the full car's
+    pads), or None in semiActive mode."""
     if mode == "semiActive":
         if command is not None:
             raise ValueError("command is only used with mode='external'")
         return None
     if mode != "external":
         raise ValueError(f"mode must be 'semiActive' or 'external', not {mode!r}")
-    if command is None or len(command) != 2:
-        raise ValueError("mode='external' needs command=(front, rear): constants [A] or callables of t")
+    if command is None or len(command) != len(names):
+        raise ValueError(
+            f"mode='external' needs command=({', '.join(names)}): constants [A] or callables of t"
+        )
 
     def clamp(f):
         return lambda t: min(max(float(f(t) if callable(f) else f), 0.0), I_MAX)
@@ -200,7 +230,6 @@ def _rhs_factory(s, seg, c, parameter_set, commands, audit):
     p = s.par
     tau = c["coilTimeConstant"]
     eps = c["epsilonH"]
-    sigma_l, rho0 = c["sigma_l"], c["rho0"]
     rule = current_rule(parameter_set)
 
     def rhs(t, y):
@@ -211,15 +240,11 @@ def _rhs_factory(s, seg, c, parameter_set, commands, audit):
         rho, g = yl[_I_RHO], yl[_I_G : _I_G + 4]
         S, U, _Fc, (u1, u2), phi = _law(yl[4], yl[5], yl[10], yl[11], rho, g, ev["F1"], ev["F2"], c, math)
         if commands is None:
-            cmd1 = I_MAX * 0.5 * (1.0 + math.tanh(u1 / eps))
-            cmd2 = I_MAX * 0.5 * (1.0 + math.tanh(u2 / eps))
+            cmd1, cmd2 = on_off_command(u1, eps), on_off_command(u2, eps)
         else:
             cmd1, cmd2 = commands[0](t), commands[1](t)
-        rho_dot = -c["sigma1"] * S * U / rho - sigma_l * (rho - rho0)
-        if rho <= c["rho_floor"] and rho_dot < 0.0:
-            rho_dot = 0.0  # projection onto rho_hat >= floor
-        d = yl[6:12] + list(ev["acc"]) + [ev["P_mount"], rho_dot]
-        d += [c["sigma2"] * S * x - sigma_l * gi for x, gi in zip(phi, g)]
+        rho_dot, g_dot = adaptation_rates(S, U, rho, g, phi, c)
+        d = yl[6:12] + list(ev["acc"]) + [ev["P_mount"], rho_dot] + g_dot
         d += [(cmd1 - I1) / tau, (cmd2 - I2) / tau]
         if audit:
             d.append(ev["Ft1"] * ev["vr1"] + ev["Ft2"] * ev["vr2"])
@@ -289,8 +314,8 @@ def simulate(
     potential - all dissipation [J].
     """
     s = rm._make_setup(speed, "mre", n_pad, amplitude, wavelength, vehicle)
-    c = _control_params(control, s.par)
-    commands = _command_functions(mode, command)
+    c = control_params(control, s.par)
+    commands = command_functions(mode, command)
     t_eval = np.asarray(t_eval, dtype=float)
     if t_eval.ndim != 1 or t_eval.size == 0 or t_eval[0] < 0.0 or np.any(np.diff(t_eval) < 0):
         raise ValueError("t_eval must be a non-empty, sorted 1-D array of times >= 0 s")

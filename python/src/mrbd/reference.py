@@ -9,7 +9,7 @@ equilibrium (gravity is not modelled) and every state starts at zero at t = 0.
 
 Public API:
     TABLE1, PARAMETER_SETS, VEHICLE_DEFAULTS, VEHICLE_KEYS, OUTPUT_KEYS
-    mre_params(parameter_set, current)
+    mre_params(parameter_set, current), mre_pad_force(delta, delta_dot, params, sinh), math_sinh(x)
     simulate(t_eval, speed, mount, current, parameter_set, n_pad, amplitude,
              wavelength, vehicle, current_schedule, rtol, atol, road, tyre_contact)
     static_tyre_loads(vehicle, mount)
@@ -220,9 +220,10 @@ def mre_params(parameter_set: str, current: float) -> dict:
     return out
 
 
-def mre_pad_force(delta, delta_dot, params):
-    """Force of one pad [N] for deflection [m] and deflection rate [m/s]."""
-    return params["k0"] * delta + params["c0"] * delta_dot + params["alpha"] * np.sinh(params["beta"] * delta)
+def mre_pad_force(delta, delta_dot, params, sinh=np.sinh):
+    """Force of one pad [N] for deflection [m] and deflection rate [m/s]; `sinh` = math_sinh is
+    the faster choice on plain floats (inside a right-hand side)."""
+    return params["k0"] * delta + params["c0"] * delta_dot + params["alpha"] * sinh(params["beta"] * delta)
 
 
 # --------------------------------------------------------------------------
@@ -254,7 +255,7 @@ class _Setup:
         return self.par["l_f"] + self.par["l_r"]
 
 
-def _math_sinh(x):
+def math_sinh(x):
     """math.sinh, but +/-inf beyond its range, as numpy's sinh: a trial step that the solver will
     reject may ask for a deflection far outside any physical one (the semi-active controller's
     switching over a long drive), and an exception there would end the integration instead of
@@ -363,7 +364,7 @@ def _evaluate(t, y, s, seg, xp):
         # One parameter dict for both mounts, or a (front, rear) pair when
         # each mount has its own coil current (mrbd.controller_reference).
         m1, m2 = seg["mre"] if isinstance(seg["mre"], tuple) else (seg["mre"],) * 2
-        sinh = _math_sinh if xp is math else np.sinh
+        sinh = math_sinh if xp is math else np.sinh
         F1 = s.n_pad * (m1["k0"] * d1 + m1["c0"] * d1d + m1["alpha"] * sinh(m1["beta"] * d1))
         F2 = s.n_pad * (m2["k0"] * d2 + m2["c0"] * d2d + m2["alpha"] * sinh(m2["beta"] * d2))
         as_ = (Fs1 + Fs2 - F1 - F2) / p["m_s"]
