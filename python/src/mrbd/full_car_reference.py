@@ -609,13 +609,10 @@ def simulate(
             # A tyre left the road or touched it again: go on from there, watching it the other way.
             hit = min((j for j in range(4) if sol.t_events[j].size), key=lambda j: sol.t_events[j][0])
             t_from, y0 = float(sol.t_events[hit][0]), sol.y_events[hit][0].copy()
-            # A left and a right tyre on the same road cross together (their states are the same bit
-            # for bit), and solve_ivp reports the first one only: both change.
-            g = [event(t_from, y0) for event in events]
-            watched = on_road[hit]
-            for j in range(4):
-                if on_road[j] == watched and g[j] == g[hit]:
-                    on_road[j] = not watched
+            # With the same road on both sides a left and a right tyre cross together and only the
+            # first is reported: the other's kink is where the first one's is, so the steps still
+            # stop at it.
+            on_road[hit] = not on_road[hit]
 
     out = {key: np.zeros(uniq.size) for key in output_keys(mount, mode)}
     out["time"] = uniq.copy()
