@@ -3,6 +3,7 @@
 Modules:
   reference             the independent reference model (the equations in Python, scipy DOP853)
   controller_reference  the semi-active controller of docs/controller.md, independently
+  full_car_reference    the full car of docs/full-car.md (heave, pitch, roll; four pads), independently
   road                  the road profiles (sine, ISO 8608 random, bump, recorded) as the FMU sees them
   fmi_logging           the one process-wide FMI 2 logger callback that every instance shares
   fmu_driver            steps the packaged FMU call by call through fmpy (tests, notebooks)
