@@ -17,7 +17,7 @@ State on the MRE pads: [q (10), q' (10), E_pads, (controller) rho_hat, g_hat (4)
 Bolted: [q (7), q' (7), (audit) ...], q = [z_u1..z_u4, z_s, theta_s, phi_s].
 
 Public API:
-    CORNERS, VEHICLE_DEFAULTS, OUTPUT_KEYS (for the mode), output_keys(mount, mode)
+    CORNERS, VEHICLE_DEFAULTS, OUTPUT_KEYS (passive, on the pads), output_keys(mount, mode)
     simulate(t_eval, speed, mount, mode, current, command, control, parameter_set, road,
              vehicle, n_pad, tyre_contact, rtol, atol, audit)
     static_loads(vehicle=None, mount="mre")                   (4 corners, N)
