@@ -297,7 +297,10 @@ def test_bolt_reactions_solve_the_battery_with_the_minimum_norm(quarter_phase):
             p["vehicle.I_bx"] * run["battery.rollAcceleration"],
         ]
     )
-    A = fc.bolt_reaction_matrix()
+    # The battery's equations in its four bolts at (r_1, +-y_p), (-r_2, +-y_p), written from the page.
+    r1, r2, yp = p["vehicle.r_1"], p["vehicle.r_2"], p["vehicle.y_p"]
+    A = np.array([[1.0, 1.0, 1.0, 1.0], [-r1, -r1, r2, r2], [yp, -yp, yp, -yp]])
+    assert np.array_equal(fc.bolt_reaction_matrix(), A)
     residual = A @ forces - needed
     for row in range(3):
         # Measured: 1.1e-16, 2.8e-17, 4.4e-17 of the peak.
