@@ -85,6 +85,9 @@ pub enum Error {
     NoStart(&'static str),
     #[error("the mass matrix is not positive definite")]
     NotPositiveDefinite,
+    /// The full car's right track (model/road/tracks.rs).
+    #[error("road.phaseLeftRight = {0} rad is outside [0, 2 pi)")]
+    PhaseLeftRight(f64),
 
     /// A value refused by the parameters' own checks
     /// (model/parameters.rs, model/vehicle.rs: the checks that span several values).

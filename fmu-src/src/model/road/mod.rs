@@ -11,12 +11,16 @@
 //! breakpoint; Model Exchange reports each as a time event), never by
 //! comparing floats inside the equations: the stages before a kink must
 //! see its left limit.
+//!
+//! The full car has one such road under each side (tracks.rs), the right
+//! one possibly starting a distance behind the left.
 
 pub mod bump;
 pub mod iso8608;
 pub mod sine;
 mod splitmix;
 pub mod table;
+pub mod tracks;
 mod trig;
 
 use bump::Bump;
@@ -93,9 +97,10 @@ pub struct Road {
 }
 
 impl Road {
-    /// How far behind the front tyre each tyre is [m].
-    fn lags(&self) -> [f64; 2] {
-        [0.0, self.wheelbase]
+    /// How far behind the start of the profile each tyre is at t = 0 [m],
+    /// the front tyre `delay` behind it.
+    fn lags(&self, delay: f64) -> [f64; 2] {
+        [delay, delay + self.wheelbase]
     }
 
     /// What reaching each breakpoint of the profile means, in order.
@@ -122,6 +127,12 @@ impl Road {
     /// The arrivals still ahead at the start, in time order (front first at
     /// equal times), and how many there are; none at standstill.
     pub fn events(&self) -> ([RoadEvent; MAX_EVENTS], usize) {
+        self.events_delayed(0.0)
+    }
+
+    /// The arrivals, the front tyre starting `delay` [m] before the start
+    /// of the profile (the full car's right track, model/road/tracks.rs).
+    pub fn events_delayed(&self, delay: f64) -> ([RoadEvent; MAX_EVENTS], usize) {
         let mut events = [RoadEvent {
             time: f64::INFINITY,
             tyre: 0,
@@ -130,7 +141,7 @@ impl Road {
         let mut count = 0;
         if self.speed > 0.0 {
             let d = self.breakpoint_distances();
-            for (tyre, lag) in self.lags().into_iter().enumerate() {
+            for (tyre, lag) in self.lags(delay).into_iter().enumerate() {
                 for (i, &what) in self.breakpoints().iter().enumerate() {
                     if d[i] + lag > 0.0 {
                         events[count] = RoadEvent {
@@ -150,10 +161,18 @@ impl Road {
     /// Both tyres `t` [s] after the start, each on its piece.
     #[inline]
     pub fn both(&self, t: f64, pieces: Pieces) -> [RoadPoint; 2] {
-        let x = self.speed * t;
+        self.at_distance(self.speed * t, pieces)
+    }
+
+    /// Both tyres, each on its piece, with the front tyre at distance `x`
+    /// [m] along the profile (the rear at x − L). While the front tyre is on
+    /// the flat approach (piece 0), so is the rear.
+    #[inline]
+    pub fn at_distance(&self, x: f64, pieces: Pieces) -> [RoadPoint; 2] {
         let [front, rear] = match &self.profile {
-            Profile::Sine(s) => s.both(x, pieces[1] > 0),
-            Profile::Iso8608(r) => r.both(x, pieces[1] > 0),
+            Profile::Sine(s) if pieces[0] > 0 => s.both(x, pieces[1] > 0),
+            Profile::Iso8608(r) if pieces[0] > 0 => r.both(x, pieces[1] > 0),
+            Profile::Sine(_) | Profile::Iso8608(_) => [Spatial::default(); 2],
             Profile::Bump(b) => [b.at(x, pieces[0]), b.at(x - self.wheelbase, pieces[1])],
         };
         [front, rear].map(|p| RoadPoint {
@@ -165,10 +184,16 @@ impl Road {
     /// The pieces by distance at `t` (for tests and tools: the simulation
     /// decides them per segment instead).
     pub fn pieces_at(&self, t: f64) -> Pieces {
+        self.pieces_delayed(t, 0.0)
+    }
+
+    /// The pieces by distance at `t`, the front tyre starting `delay` [m]
+    /// before the start of the profile.
+    pub fn pieces_delayed(&self, t: f64, delay: f64) -> Pieces {
         let d = self.breakpoint_distances();
         let n = self.breakpoints().len();
         let x = self.speed * t;
-        self.lags()
+        self.lags(delay)
             .map(|lag| d[..n].iter().filter(|&&b| b + lag <= x).count() as u8)
     }
 
