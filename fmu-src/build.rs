@@ -11,12 +11,15 @@ fn main() -> Result<(), String> {
     let out = PathBuf::from(std::env::var_os("OUT_DIR").ok_or("OUT_DIR is not set")?).join("guids.rs");
     let guid = model_description::guid::guid;
     let text = format!(
-        "pub const HALF_CAR: &str = {:?};\npub const PACK: &str = {:?};\npub const BODY: &str = {:?};\n",
+        "pub const HALF_CAR: &str = {:?};\npub const PACK: &str = {:?};\npub const BODY: &str = {:?};\n\
+         pub const FULL_CAR: &str = {:?};\n",
         guid(&model_description::HALF_CAR),
         guid(&model_description::PACK),
-        guid(&model_description::BODY)
+        guid(&model_description::BODY),
+        guid(&model_description::FULL_CAR)
     ) + &format!(
-        "pub const TOKENS: [&str; 3] = {:?};\n",
+        "pub const TOKENS: [&str; {}] = {:?};\n",
+        model_description::N_MODELS,
         model_description::MODELS.map(model_description::guid::instantiation_token)
     );
     std::fs::write(&out, text).map_err(|e| format!("writing {}: {e}", out.display()))

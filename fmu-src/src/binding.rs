@@ -8,8 +8,9 @@ use crate::error::{Error, Result};
 use crate::model::control::{Adaptation, ControlMode};
 use crate::model::inputs::Input;
 use crate::model::linear::LinearModel;
-use crate::model::parameters::RoadProfile;
+use crate::model::parameters::{CarLayout, RoadProfile};
 use crate::model::road::bump::BumpShape;
+use crate::model::road::tracks::BumpSides;
 use crate::model::segment::Depth;
 use crate::model::tyre::TyreContact;
 use crate::model::validity::Monitor;
@@ -40,6 +41,7 @@ enumerated!(
     Adaptation,
     RoadProfile,
     BumpShape,
+    BumpSides,
     TyreContact
 );
 
@@ -168,6 +170,7 @@ macro_rules! declare_bindings {
 
         /// The model's state slot behind a continuous-state quantity.
         pub const fn state_index(var: Var) -> Option<usize> {
+            use crate::model::full_car as full;
             use crate::model::half_car::{COIL, ENERGY, G_HAT, N_DOF, RHO_HAT, THETA_B, THETA_S, Z_B, Z_S, Z_U1, Z_U2};
             match var {
                 $( Var::$var => state_slot!($($bind $bind_args)*), )*
@@ -221,6 +224,27 @@ fn rear_static_load(p: &ModelParameters) -> f64 {
     p.static_tyre_loads()[1]
 }
 
+/// The full car's static load of corner `j` (docs/full-car.md, "Static loads").
+fn corner_static_load(p: &ModelParameters, j: usize) -> f64 {
+    p.full_car_parameters().static_tyre_loads(p.mount == Mount::Bolted)[j]
+}
+
+fn corner_static_load_0(p: &ModelParameters) -> f64 {
+    corner_static_load(p, 0)
+}
+
+fn corner_static_load_1(p: &ModelParameters) -> f64 {
+    corner_static_load(p, 1)
+}
+
+fn corner_static_load_2(p: &ModelParameters) -> f64 {
+    corner_static_load(p, 2)
+}
+
+fn corner_static_load_3(p: &ModelParameters) -> f64 {
+    corner_static_load(p, 3)
+}
+
 /// Frequencies [Hz] and damping ratios of up to six modes, zero-padded
 /// (the bolted model has four).
 pub type ModeTable = [[f64; 6]; 2];
@@ -241,6 +265,15 @@ pub fn subsystem(model: &ModelInterface) -> crate::model::half_car::Subsystem {
         model_description::ModelKind::HalfCar => Subsystem::Full,
         model_description::ModelKind::Pack => Subsystem::Pack,
         model_description::ModelKind::Body => Subsystem::Body,
+        model_description::ModelKind::FullCar => Subsystem::Full,
+    }
+}
+
+/// Which car the FMU `model` simulates.
+pub fn layout(model: &ModelInterface) -> CarLayout {
+    match model.kind {
+        model_description::ModelKind::FullCar => CarLayout::Full,
+        _ => CarLayout::Half,
     }
 }
 
@@ -270,6 +303,7 @@ fn with_starts(mut p: ModelParameters, model: &ModelInterface) -> Result<ModelPa
 pub fn parameters_from_table(model: &ModelInterface) -> Result<ModelParameters> {
     let p = ModelParameters {
         subsystem: subsystem(model),
+        layout: layout(model),
         ..Default::default()
     };
     with_starts(p, model)
@@ -343,7 +377,8 @@ mod tests {
                     mount,
                     control: crate::model::control::ControlMode::SemiActive,
                     subsystem: subsystem(model),
-                    ..Default::default()
+                    layout: layout(model),
+                    ..parameters_from_table(model).unwrap()
                 };
                 let mut sim = Simulation::with_stepping(&p, 0.0, Stepping::CoSimulation).unwrap();
                 sim.advance(0.7).unwrap();

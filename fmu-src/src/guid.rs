@@ -12,6 +12,7 @@ pub fn of(model: &ModelInterface) -> &'static str {
         ModelKind::HalfCar => generated::HALF_CAR,
         ModelKind::Pack => generated::PACK,
         ModelKind::Body => generated::BODY,
+        ModelKind::FullCar => generated::FULL_CAR,
     }
 }
 

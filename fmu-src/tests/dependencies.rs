@@ -50,7 +50,8 @@ fn cases(model: &ModelInterface) -> Vec<ModelParameters> {
                     control,
                     gains,
                     subsystem,
-                    ..Default::default()
+                    layout: binding::layout(model),
+                    ..binding::parameters_from_table(model).unwrap()
                 });
             }
         }
@@ -64,7 +65,16 @@ fn random_simulation(p: &ModelParameters, stepping: Stepping, rng: &mut Lcg) -> 
     let mut sim = Simulation::with_stepping(p, 0.0, stepping).unwrap();
     for input in Input::ALL {
         // Commands inside (0, 2) A, where the clamp passes them on.
-        let value = if matches!(input, Input::CommandFront | Input::CommandRear) {
+        let command = matches!(
+            input,
+            Input::CommandFront
+                | Input::CommandRear
+                | Input::CommandFrontLeft
+                | Input::CommandFrontRight
+                | Input::CommandRearLeft
+                | Input::CommandRearRight
+        );
+        let value = if command {
             0.5 + rng.uniform()
         } else {
             1e-3 * rng.normal()
@@ -151,10 +161,10 @@ fn declared_dependencies_are_exactly_those_of_the_equations() {
                 ));
             }
         }
-        // The three FMUs: nothing is left unchecked.
+        // Every FMU: nothing is left unchecked.
         assert!(matches!(
             model.kind,
-            ModelKind::HalfCar | ModelKind::Pack | ModelKind::Body
+            ModelKind::HalfCar | ModelKind::Pack | ModelKind::Body | ModelKind::FullCar
         ));
     }
     assert!(wrong.is_empty(), "\n{}", wrong.join("\n"));

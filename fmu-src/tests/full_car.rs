@@ -106,7 +106,7 @@ fn full_slots(i: usize) -> Vec<usize> {
 
 fn symmetric_state(yh: &half_car::State) -> State4 {
     let mut y = [0.0; full_car::N_STATES];
-    for (i, &value) in yh.iter().enumerate() {
+    for (i, &value) in yh.iter().enumerate().take(half_car::N_HALF_STATES) {
         for j in full_slots(i) {
             y[j] = value;
         }
@@ -165,7 +165,7 @@ fn with_the_same_road_on_both_sides_the_full_car_is_the_half_car() {
             full.derivative_driven(&y, &drive, &mut df);
             let r = full.respond(&y, &drive);
             lifted += r.elements.contact_indicator.iter().filter(|g| **g < 0.0).count();
-            for (i, &expected) in dh.iter().enumerate() {
+            for (i, &expected) in dh.iter().enumerate().take(half_car::N_HALF_STATES) {
                 for j in full_slots(i) {
                     let what = format!("{mount:?} {control:?} {contact:?}: slot {i} -> {j}");
                     // Measured: at most 5.0e-16 relative.

@@ -27,7 +27,8 @@ fn cases(model: &ModelInterface) -> Vec<ModelParameters> {
                 control,
                 external_road,
                 subsystem: binding::subsystem(model),
-                ..Default::default()
+                layout: binding::layout(model),
+                ..binding::parameters_from_table(model).unwrap()
             });
         }
     }
@@ -55,6 +56,18 @@ fn reached(p: &ModelParameters, stepping: Stepping) -> Simulation {
             (Input::PackMoment, -200.0 * c),
             (Input::CommandFront, 1.0 + 0.5 * s),
             (Input::CommandRear, 1.0 - 0.5 * c),
+            (Input::RoadFrontLeftZ, 0.035 * s),
+            (Input::RoadFrontLeftV, 0.035 * w * c),
+            (Input::RoadFrontRightZ, 0.02 * c),
+            (Input::RoadFrontRightV, -0.02 * w * s),
+            (Input::RoadRearLeftZ, 0.035 * c),
+            (Input::RoadRearLeftV, -0.035 * w * s),
+            (Input::RoadRearRightZ, -0.02 * s),
+            (Input::RoadRearRightV, -0.02 * w * c),
+            (Input::CommandFrontLeft, 1.0 + 0.5 * s),
+            (Input::CommandFrontRight, 1.0 + 0.4 * c),
+            (Input::CommandRearLeft, 1.0 - 0.5 * c),
+            (Input::CommandRearRight, 1.0 - 0.3 * s),
         ] {
             sim.set_input(input, value);
         }

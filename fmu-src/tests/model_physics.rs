@@ -213,7 +213,7 @@ fn small_amplitude_time_response_equals_the_frequency_response() {
             }
             let scale = 2.0 / f64::from(periods * per_period);
             let measured = nalgebra::Complex::new(a * scale, b * scale) / amplitude;
-            let predicted = battery_response(sim.car(), omega).unwrap();
+            let predicted = battery_response(sim.car().half().unwrap(), omega).unwrap();
             let error = (measured - predicted).norm() / predicted.norm();
             eprintln!(
                 "small amplitude {mount:?} {kmh} km/h: |H| = {:.6}, rel. error {error:.2e}",

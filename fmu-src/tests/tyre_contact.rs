@@ -28,8 +28,12 @@ fn run(p: &ModelParameters, stop: f64) -> Vec<([f64; 2], [f64; 2], [f64; 6])> {
     (1..=n)
         .map(|k| {
             sim.advance(k as f64 * 1e-3).unwrap();
-            let r = sim.response();
-            (sim.contact_indicators(), r.elements.tyre_force, sim.outputs().battery)
+            let r = sim.response().unwrap();
+            (
+                [sim.contact_indicators()[0], sim.contact_indicators()[1]],
+                r.elements.tyre_force,
+                sim.outputs().battery,
+            )
         })
         .collect()
 }

@@ -2,7 +2,9 @@
 //! the workspace with their identifiers, variable tables, capability flags,
 //! log categories and default experiments.
 
-use crate::variables::{Causality, Var, Variable, BODY_VARIABLES, HALF_CAR_VARIABLES, PACK_VARIABLES};
+use crate::variables::{
+    Causality, Var, Variable, BODY_VARIABLES, FULL_CAR_VARIABLES, HALF_CAR_VARIABLES, PACK_VARIABLES,
+};
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum ModelKind {
@@ -12,7 +14,12 @@ pub enum ModelKind {
     Pack,
     /// The half-car without the pack, loaded by the pack's force and moment (HalfCarBody).
     Body,
+    /// The full car (heave, pitch, roll; four wheels) with its pack on four pads (MRBDFullCar).
+    FullCar,
 }
+
+/// How many FMUs the workspace builds.
+pub const N_MODELS: usize = 4;
 
 #[derive(Debug)]
 pub struct ModelInterface {
@@ -92,9 +99,17 @@ impl ModelInterface {
     /// They exist whatever `tyre.contact` says, since their number is fixed by
     /// the model description (docs/model.md, "Tyres").
     pub fn event_indicators(&self) -> impl Iterator<Item = &'static Variable> + '_ {
-        self.variables
-            .iter()
-            .filter(|v| matches!(v.var, Var::TyreFrontContact | Var::TyreRearContact))
+        self.variables.iter().filter(|v| {
+            matches!(
+                v.var,
+                Var::TyreFrontContact
+                    | Var::TyreRearContact
+                    | Var::TyreFrontLeftContact
+                    | Var::TyreFrontRightContact
+                    | Var::TyreRearLeftContact
+                    | Var::TyreRearRightContact
+            )
+        })
     }
 
     /// How many event indicators there are (numberOfEventIndicators).
@@ -161,7 +176,21 @@ sine, ISO 8608 random road or bump), loaded by the pack's force and moment; stan
     },
 };
 
-pub const MODELS: [&ModelInterface; 3] = [&HALF_CAR, &PACK, &BODY];
+pub const FULL_CAR: ModelInterface = ModelInterface {
+    kind: ModelKind::FullCar,
+    identifier: "MRBDFullCar",
+    description: "Full-vehicle electric car (heave, pitch and roll; four wheels) whose battery pack heaves, pitches \
+and rolls on four semi-active magnetorheological-elastomer pads, or is bolted to the chassis, driven over a sine with a \
+left-right phase, ISO 8608 random roads per side, a bump on one or both sides, or by four road inputs",
+    variables: FULL_CAR_VARIABLES,
+    capabilities: Capabilities {
+        max_output_derivative_order: 1,
+        can_interpolate_inputs: true,
+        ..CAPABILITIES
+    },
+};
+
+pub const MODELS: [&ModelInterface; N_MODELS] = [&HALF_CAR, &PACK, &BODY, &FULL_CAR];
 
 pub const MODEL_IDENTIFIER: &str = HALF_CAR.identifier;
 

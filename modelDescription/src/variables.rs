@@ -8,6 +8,7 @@
 //! output of one FMU and an input of another (the chassis motion).
 
 use crate::error::ValueError;
+use crate::full_car_dependencies::*;
 use crate::interface::ModelKind;
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -181,6 +182,16 @@ pub const ISO_CLASS_TYPE: Enumeration = Enumeration {
     ],
 };
 
+pub const BUMP_SIDES_TYPE: Enumeration = Enumeration {
+    name: "BumpSides",
+    description: "The tracks of the full car the bump lies on",
+    items: &[
+        ("both", 1, "Under the left and the right tyres"),
+        ("left", 2, "Under the left tyres only; the right track is flat"),
+        ("right", 3, "Under the right tyres only; the left track is flat"),
+    ],
+};
+
 pub const BUMP_SHAPE_TYPE: Enumeration = Enumeration {
     name: "BumpShape",
     description: "Profile of the bump over its length l (s from its start)",
@@ -220,12 +231,22 @@ pub const ENUMERATIONS: &[&Enumeration] = &[
     &ROAD_PROFILE_TYPE,
     &ISO_CLASS_TYPE,
     &BUMP_SHAPE_TYPE,
+    &BUMP_SIDES_TYPE,
     &TYRE_CONTACT_TYPE,
 ];
 
 impl Var {
     /// The positions that can be inputs extrapolated by a velocity input.
-    pub const ALL_POSITIONS: [Var; 4] = [Var::RoadFrontZ, Var::RoadRearZ, Var::ChassisZ, Var::ChassisTheta];
+    pub const ALL_POSITIONS: [Var; 8] = [
+        Var::RoadFrontZ,
+        Var::RoadRearZ,
+        Var::ChassisZ,
+        Var::ChassisTheta,
+        Var::RoadFrontLeftZ,
+        Var::RoadFrontRightZ,
+        Var::RoadRearLeftZ,
+        Var::RoadRearRightZ,
+    ];
 
     /// The velocity input that extrapolates this position input inside a
     /// Co-Simulation step (see fmu-src/src/model/inputs.rs).
@@ -235,6 +256,10 @@ impl Var {
             Var::RoadRearZ => Some(Var::RoadRearV),
             Var::ChassisZ => Some(Var::ChassisV),
             Var::ChassisTheta => Some(Var::ChassisOmega),
+            Var::RoadFrontLeftZ => Some(Var::RoadFrontLeftV),
+            Var::RoadFrontRightZ => Some(Var::RoadFrontRightV),
+            Var::RoadRearLeftZ => Some(Var::RoadRearLeftV),
+            Var::RoadRearRightZ => Some(Var::RoadRearRightV),
             _ => None,
         }
     }
@@ -653,12 +678,12 @@ const REAR_WHEEL_ACCELERATION: &[Var] = &[
 #[derive(Debug, Clone, Copy)]
 pub struct Declared {
     pub row: Variable,
-    pub vr: [Option<u32>; 3],
+    pub vr: [Option<u32>; crate::interface::N_MODELS],
 }
 
 /// The value references of one declaration, indexed by [`ModelKind`].
-const fn value_references(list: &[(ModelKind, u32)]) -> [Option<u32>; 3] {
-    let mut vr = [None; 3];
+const fn value_references(list: &[(ModelKind, u32)]) -> [Option<u32>; crate::interface::N_MODELS] {
+    let mut vr = [None; crate::interface::N_MODELS];
     let mut i = 0;
     while i < list.len() {
         vr[list[i].0 as usize] = Some(list[i].1);
@@ -733,6 +758,7 @@ const fn table<const N: usize>(model: ModelKind) -> [Variable; N] {
 pub const HALF_CAR_VARIABLES: &[Variable] = &table::<{ row_count(ModelKind::HalfCar) }>(ModelKind::HalfCar);
 pub const PACK_VARIABLES: &[Variable] = &table::<{ row_count(ModelKind::Pack) }>(ModelKind::Pack);
 pub const BODY_VARIABLES: &[Variable] = &table::<{ row_count(ModelKind::Body) }>(ModelKind::Body);
+pub const FULL_CAR_VARIABLES: &[Variable] = &table::<{ row_count(ModelKind::FullCar) }>(ModelKind::FullCar);
 
 /// The MRBDHalfCar table under its historical name.
 pub const VARIABLES: &[Variable] = HALF_CAR_VARIABLES;
@@ -750,7 +776,7 @@ mod tests {
     use super::*;
     use std::collections::HashSet;
 
-    const TABLES: [&[Variable]; 3] = [HALF_CAR_VARIABLES, PACK_VARIABLES, BODY_VARIABLES];
+    const TABLES: [&[Variable]; 4] = [HALF_CAR_VARIABLES, PACK_VARIABLES, BODY_VARIABLES, FULL_CAR_VARIABLES];
 
     #[test]
     fn released_value_references_never_change() {

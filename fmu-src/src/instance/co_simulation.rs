@@ -102,8 +102,12 @@ impl Instance {
         if self.log_events() {
             if let Some(sim) = self.simulation.as_ref() {
                 for e in sim.road_events().filter(|e| t < e.time && e.time <= t_end) {
-                    self.logger
-                        .event(&format!("the {} wheel {} at t = {} s", e.tyre_name(), e.what, e.time));
+                    self.logger.event(&format!(
+                        "the {} wheel {} at t = {} s",
+                        sim.car().tyre_name(e.tyre),
+                        e.what,
+                        e.time
+                    ));
                 }
             }
         }

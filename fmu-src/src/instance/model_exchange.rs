@@ -72,19 +72,20 @@ impl Instance {
         let handled = sim.update_discrete_states();
         let (t, next) = (sim.time(), sim.next_event_time());
         let events: Vec<_> = if log_events {
-            handled.clone().filter_map(|i| sim.road_event(i)).collect()
+            handled
+                .clone()
+                .filter_map(|i| sim.road_event(i))
+                .map(|e| (sim.car().tyre_name(e.tyre), e.what))
+                .collect()
         } else {
             vec![]
         };
         self.log_validity();
         if !handled.is_empty() {
             self.depth = Depth::Nothing;
-            for e in events {
-                self.logger.event(&format!(
-                    "the {} wheel {} at t = {t} s (time event)",
-                    e.tyre_name(),
-                    e.what
-                ));
+            for (tyre, what) in events {
+                self.logger
+                    .event(&format!("the {tyre} wheel {what} at t = {t} s (time event)"));
             }
         }
         Ok(EventUpdate {

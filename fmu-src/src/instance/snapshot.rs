@@ -8,8 +8,9 @@
 use super::{Interface, Mode};
 use crate::binding;
 use crate::error::Error;
+use crate::model::parameters::CarLayout;
 use crate::model::{ModelParameters, Simulation, Stepping};
-use model_description::{ModelInterface, VARIABLES};
+use model_description::{ModelInterface, Variable, FULL_CAR, VARIABLES};
 
 const MAGIC: u64 = 0x4d52_4244_5374_6174; // "MRBDStat", marks a live in-memory state
 const BYTES_MAGIC: &[u8; 8] = b"MRBDFMUS";
@@ -17,7 +18,20 @@ const BYTES_MAGIC: &[u8; 8] = b"MRBDFMUS";
 // 3: the interface, the modes of both standards, the rear tyre's entry event.
 // 4: the validity monitors (per monitor: the front and rear outside flags, the count
 //    shown, the count pending), after the road events handled.
-const FORMAT_VERSION: u32 = 4;
+// 5: the state vector of the full car's length (30), four sides per validity monitor, the
+//    full car's own parameters after MRBDHalfCar's.
+const FORMAT_VERSION: u32 = 5;
+
+/// The parameters an FMU state holds: all quantities any model has, MRBDHalfCar's in its order,
+/// then, for the full car, those only MRBDFullCar has, in its order.
+fn saved_parameters(layout: CarLayout) -> impl Iterator<Item = &'static Variable> {
+    let half = VARIABLES.iter().filter(|v| v.is_parameter());
+    let full_only = FULL_CAR
+        .variables
+        .iter()
+        .filter(move |v| layout == CarLayout::Full && v.is_parameter() && !VARIABLES.iter().any(|h| h.var == v.var));
+    half.chain(full_only)
+}
 
 /// A copy of everything that evolves in an instance.
 #[derive(Clone)]
@@ -78,7 +92,7 @@ impl Snapshot {
             self.stop_time.unwrap_or(0.0),
         ]);
         let mut p = self.parameters.clone();
-        for v in VARIABLES.iter().filter(|v| v.is_parameter()) {
+        for v in saved_parameters(p.layout) {
             let value = match binding::real_parameter(&mut p, v.var) {
                 Some(x) => *x,
                 None => f64::from(binding::integer_parameter(&p, v.var).ok_or(Error::ParameterNotWired(v.name))?),
@@ -177,10 +191,10 @@ impl Snapshot {
         };
         let mut parameters = ModelParameters {
             subsystem: binding::subsystem(model),
+            layout: binding::layout(model),
             ..Default::default()
         };
-        // All quantities any model has, in MRBDHalfCar's order: one layout for the three FMUs.
-        for v in VARIABLES.iter().filter(|v| v.is_parameter()) {
+        for v in saved_parameters(parameters.layout) {
             let value = words.next().ok_or(Error::PayloadTruncated)?;
             v.check_value(value)?;
             match binding::real_parameter(&mut parameters, v.var) {

@@ -5,7 +5,7 @@
 use crate::binding;
 use crate::error::Error;
 use crate::model::half_car::{State, N_STATES};
-use model_description::{ModelInterface, ModelKind, BODY, HALF_CAR, PACK};
+use model_description::{ModelInterface, ModelKind, BODY, FULL_CAR, HALF_CAR, N_MODELS, PACK};
 
 /// Position k of the host's state vector is internal state `index[k]`.
 #[derive(Debug, Clone, Copy)]
@@ -41,8 +41,13 @@ const fn host_order(model: &ModelInterface) -> ([usize; N_STATES], usize) {
     (index, len)
 }
 
-/// In the order of ModelKind: HalfCar, Pack, Body.
-const ORDERS: [([usize; N_STATES], usize); 3] = [host_order(&HALF_CAR), host_order(&PACK), host_order(&BODY)];
+/// In the order of ModelKind: HalfCar, Pack, Body, FullCar.
+const ORDERS: [([usize; N_STATES], usize); N_MODELS] = [
+    host_order(&HALF_CAR),
+    host_order(&PACK),
+    host_order(&BODY),
+    host_order(&FULL_CAR),
+];
 
 const fn orders_are_valid() -> bool {
     let mut m = 0;
@@ -115,6 +120,7 @@ impl StateMap {
             ModelKind::HalfCar => (scatter_model::<0>, gather_model::<0>, ORDERS[0]),
             ModelKind::Pack => (scatter_model::<1>, gather_model::<1>, ORDERS[1]),
             ModelKind::Body => (scatter_model::<2>, gather_model::<2>, ORDERS[2]),
+            ModelKind::FullCar => (scatter_model::<3>, gather_model::<3>, ORDERS[3]),
         };
         let mut map = Self {
             len: 0,

@@ -267,7 +267,10 @@ impl Instance {
             return Ok(m);
         }
         let table = match &self.simulation {
-            Some(sim) => binding::mode_table(sim.car()),
+            Some(sim) => sim
+                .car()
+                .half()
+                .map_or(Err(Error::NotPositiveDefinite), binding::mode_table),
             None => {
                 self.parameters.check()?;
                 binding::mode_table(&self.parameters.half_car())

@@ -26,8 +26,9 @@ pub const CORNERS: [&str; 4] = ["frontLeft", "frontRight", "rearLeft", "rearRigh
 /// controller's states (ρ̂, ĝ, the four coil currents). The bolted car leaves the battery
 /// slots at zero; the pack alone leaves the wheel and chassis slots at zero (the motion of its
 /// attachment points is an input); the body alone leaves the battery slots at zero.
-pub const N_STATES: usize = 30;
+pub const N_STATES: usize = super::half_car::N_STATES;
 pub type State4<T = f64> = [T; N_STATES];
+const _: () = assert!(N_STATES == 30, "the full car's layout fills the shared state vector");
 
 /// Position indices; the velocity of position i is at `i + N_DOF`.
 pub const Z_U: [usize; 4] = [0, 1, 2, 3];

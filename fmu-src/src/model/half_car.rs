@@ -15,8 +15,11 @@ use super::vehicle::VehicleParameters;
 /// State vector: positions, velocities, the dissipated mount energy, and
 /// the controller's states (ρ̂, ĝ, the two coil currents). The bolted model
 /// leaves the battery slots (z_b, θ_b) at zero; the pack alone leaves the
-/// wheel and chassis slots at zero (its chassis motion is an input).
-pub const N_STATES: usize = 20;
+/// wheel and chassis slots at zero (its chassis motion is an input). The vector has
+/// the full car's length (model/full_car.rs), so that one simulation carries either
+/// car; the half car uses its first `N_HALF_STATES` slots.
+pub const N_STATES: usize = 30;
+pub const N_HALF_STATES: usize = 20;
 pub type State<T = f64> = [T; N_STATES];
 
 /// Position indices; the velocity of position i is at `i + N_DOF`.
@@ -185,7 +188,7 @@ impl HalfCar {
     /// How many leading states the integrator must carry.
     pub fn active_states(&self) -> usize {
         if self.control.has_coil_states() {
-            N_STATES
+            N_HALF_STATES
         } else {
             N_PASSIVE_STATES
         }

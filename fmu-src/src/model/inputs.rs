@@ -1,4 +1,4 @@
-//! The continuous inputs of the three FMUs and how they vary inside a step.
+//! The continuous inputs of the FMUs and how they vary inside a step.
 //!
 //! Each input is a straight line anchored where it was last set: value at
 //! the anchor time plus a slope. The slope of a position (road height,
@@ -9,6 +9,7 @@
 
 use super::control::clamp_command;
 use super::dual::Real;
+use super::full_car::Drive4;
 use super::half_car::{Drive, RoadInput};
 use super::road::RoadPoint;
 
@@ -26,9 +27,36 @@ pub enum Input {
     ChassisOmega,
     PackForce,
     PackMoment,
+    // The full car's (model/full_car.rs), in corner order: road heights and rates, coil
+    // commands, attachment-point positions and velocities (the pack alone), pad loads (the
+    // body alone).
+    RoadFrontLeftZ,
+    RoadFrontRightZ,
+    RoadRearLeftZ,
+    RoadRearRightZ,
+    RoadFrontLeftV,
+    RoadFrontRightV,
+    RoadRearLeftV,
+    RoadRearRightV,
+    CommandFrontLeft,
+    CommandFrontRight,
+    CommandRearLeft,
+    CommandRearRight,
+    AttachmentFrontLeftZ,
+    AttachmentFrontRightZ,
+    AttachmentRearLeftZ,
+    AttachmentRearRightZ,
+    AttachmentFrontLeftV,
+    AttachmentFrontRightV,
+    AttachmentRearLeftV,
+    AttachmentRearRightV,
+    LoadFrontLeft,
+    LoadFrontRight,
+    LoadRearLeft,
+    LoadRearRight,
 }
 
-pub const N_INPUTS: usize = 12;
+pub const N_INPUTS: usize = 36;
 
 impl Input {
     pub const ALL: [Input; N_INPUTS] = [
@@ -44,6 +72,30 @@ impl Input {
         Input::ChassisOmega,
         Input::PackForce,
         Input::PackMoment,
+        Input::RoadFrontLeftZ,
+        Input::RoadFrontRightZ,
+        Input::RoadRearLeftZ,
+        Input::RoadRearRightZ,
+        Input::RoadFrontLeftV,
+        Input::RoadFrontRightV,
+        Input::RoadRearLeftV,
+        Input::RoadRearRightV,
+        Input::CommandFrontLeft,
+        Input::CommandFrontRight,
+        Input::CommandRearLeft,
+        Input::CommandRearRight,
+        Input::AttachmentFrontLeftZ,
+        Input::AttachmentFrontRightZ,
+        Input::AttachmentRearLeftZ,
+        Input::AttachmentRearRightZ,
+        Input::AttachmentFrontLeftV,
+        Input::AttachmentFrontRightV,
+        Input::AttachmentRearLeftV,
+        Input::AttachmentRearRightV,
+        Input::LoadFrontLeft,
+        Input::LoadFrontRight,
+        Input::LoadRearLeft,
+        Input::LoadRearRight,
     ];
 
     pub fn index(self) -> usize {
@@ -57,18 +109,32 @@ impl Input {
             Input::RoadRearZ => Some(Input::RoadRearV),
             Input::ChassisZ => Some(Input::ChassisV),
             Input::ChassisTheta => Some(Input::ChassisOmega),
+            Input::RoadFrontLeftZ => Some(Input::RoadFrontLeftV),
+            Input::RoadFrontRightZ => Some(Input::RoadFrontRightV),
+            Input::RoadRearLeftZ => Some(Input::RoadRearLeftV),
+            Input::RoadRearRightZ => Some(Input::RoadRearRightV),
+            Input::AttachmentFrontLeftZ => Some(Input::AttachmentFrontLeftV),
+            Input::AttachmentFrontRightZ => Some(Input::AttachmentFrontRightV),
+            Input::AttachmentRearLeftZ => Some(Input::AttachmentRearLeftV),
+            Input::AttachmentRearRightZ => Some(Input::AttachmentRearRightV),
             _ => None,
         }
     }
 }
 
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Inputs {
     value: [f64; N_INPUTS],
     /// When each value was set [s].
     anchor: [f64; N_INPUTS],
     /// The derivative set for each input; NaN when none is set.
     derivative: [f64; N_INPUTS],
+}
+
+impl Default for Inputs {
+    fn default() -> Self {
+        Self::new(0.0)
+    }
 }
 
 impl Inputs {
@@ -158,6 +224,35 @@ impl Inputs {
                 clamp_command(x(Input::CommandFront)),
                 clamp_command(x(Input::CommandRear)),
             ],
+        }
+    }
+
+    /// The full car's drive these inputs give at time `t`. Commands are clamped here.
+    pub fn drive4(&self, t: f64) -> Drive4 {
+        self.drive4_with(t, |i: Input| self.value[i.index()])
+    }
+
+    /// The full car's drive with the inputs' values given by `value` (see [`Inputs::line`]).
+    pub fn drive4_with<T: Real>(&self, t: f64, value: impl Fn(Input) -> T) -> Drive4<T> {
+        use Input::*;
+        let x = |input| self.line(input, t, &value);
+        let point = |z, v| RoadPoint { z: x(z), v: x(v) };
+        Drive4 {
+            road: [
+                point(RoadFrontLeftZ, RoadFrontLeftV),
+                point(RoadFrontRightZ, RoadFrontRightV),
+                point(RoadRearLeftZ, RoadRearLeftV),
+                point(RoadRearRightZ, RoadRearRightV),
+            ],
+            attachments: [
+                [x(AttachmentFrontLeftZ), x(AttachmentFrontLeftV)],
+                [x(AttachmentFrontRightZ), x(AttachmentFrontRightV)],
+                [x(AttachmentRearLeftZ), x(AttachmentRearLeftV)],
+                [x(AttachmentRearRightZ), x(AttachmentRearRightV)],
+            ],
+            load: [x(LoadFrontLeft), x(LoadFrontRight), x(LoadRearLeft), x(LoadRearRight)],
+            commands: [CommandFrontLeft, CommandFrontRight, CommandRearLeft, CommandRearRight]
+                .map(|c| clamp_command(x(c))),
         }
     }
 

@@ -1,5 +1,6 @@
 //! The physics, in pure Rust: no FFI, no `unsafe`.
 
+pub mod car;
 pub mod control;
 pub mod dual;
 pub mod full_car;

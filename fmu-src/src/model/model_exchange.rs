@@ -67,7 +67,7 @@ impl Simulation {
     }
 
     /// Road event `i` (absolute time).
-    pub fn road_event(&self, i: usize) -> Option<super::road::RoadEvent> {
+    pub fn road_event(&self, i: usize) -> Option<super::road::tracks::RoadEvent4> {
         self.road_events().nth(i)
     }
 }

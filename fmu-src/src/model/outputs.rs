@@ -33,6 +33,32 @@ pub struct Outputs<T = f64> {
     /// their time derivatives.
     pub controller: [T; 7],
     pub controller_rates: [T; 7],
+    // The full car's own (model/full_car.rs; corners in the order front-left, front-right,
+    // rear-left, rear-right). It reports `battery`, `chassis`, `mount_power`, `mount_energy`,
+    // `control` and the estimates `controller[0..5]` as the half car does.
+    /// Chassis and battery roll [rad], roll rate [rad/s], roll acceleration [rad/s²].
+    pub chassis_roll: [T; 3],
+    pub battery_roll: [T; 3],
+    /// Each wheel's displacement [m], then velocity [m/s], then acceleration [m/s²].
+    pub wheel4: [T; 12],
+    /// Road height [m] and its rate [m/s] under each tyre.
+    pub road4: [T; 4],
+    pub road_rate4: [T; 4],
+    pub contact_indicator4: [T; 4],
+    /// Each pad's deflection [m], rate [m/s], force on the battery [N] (the bolt reaction
+    /// when bolted), coil current [A] and command [A].
+    pub pad_deflection: [T; 4],
+    pub pad_deflection_rate: [T; 4],
+    pub pad_force: [T; 4],
+    pub pad_current: [T; 4],
+    pub pad_command: [T; 4],
+    /// The four coil-current states [A] and their rates [A/s].
+    pub coil: [T; 4],
+    pub coil_rates: [T; 4],
+    /// Each pad's chassis attachment point: position [m], then velocity [m/s].
+    pub attachment: [T; 8],
+    /// Force of each pad on the chassis at its attachment point, upward [N].
+    pub pad_load: [T; 4],
 }
 
 impl<T: Copy> Outputs<T> {
@@ -60,6 +86,21 @@ impl<T: Copy> Outputs<T> {
             pack: each(self.pack, o.pack, &f),
             controller: each(self.controller, o.controller, &f),
             controller_rates: each(self.controller_rates, o.controller_rates, &f),
+            chassis_roll: each(self.chassis_roll, o.chassis_roll, &f),
+            battery_roll: each(self.battery_roll, o.battery_roll, &f),
+            wheel4: each(self.wheel4, o.wheel4, &f),
+            road4: each(self.road4, o.road4, &f),
+            road_rate4: each(self.road_rate4, o.road_rate4, &f),
+            contact_indicator4: each(self.contact_indicator4, o.contact_indicator4, &f),
+            pad_deflection: each(self.pad_deflection, o.pad_deflection, &f),
+            pad_deflection_rate: each(self.pad_deflection_rate, o.pad_deflection_rate, &f),
+            pad_force: each(self.pad_force, o.pad_force, &f),
+            pad_current: each(self.pad_current, o.pad_current, &f),
+            pad_command: each(self.pad_command, o.pad_command, &f),
+            coil: each(self.coil, o.coil, &f),
+            coil_rates: each(self.coil_rates, o.coil_rates, &f),
+            attachment: each(self.attachment, o.attachment, &f),
+            pad_load: each(self.pad_load, o.pad_load, &f),
         }
     }
 }
@@ -140,6 +181,21 @@ flat_layout!(
     pack,
     controller,
     controller_rates,
+    chassis_roll,
+    battery_roll,
+    wheel4,
+    road4,
+    road_rate4,
+    contact_indicator4,
+    pad_deflection,
+    pad_deflection_rate,
+    pad_force,
+    pad_current,
+    pad_command,
+    coil,
+    coil_rates,
+    attachment,
+    pad_load,
 );
 
 #[cfg(test)]

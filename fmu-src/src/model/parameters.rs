@@ -4,12 +4,15 @@
 
 use crate::error::{Error, Result};
 
+use super::car::Car;
 use super::control::{ControlMode, ControllerGains, CurrentRule};
+use super::full_car::{FullCar, FullCarParameters};
 use super::half_car::{HalfCar, Mount, Subsystem};
 use super::mre::{ParameterSet, I_MAX};
 use super::road::bump::{Bump, BumpShape};
 use super::road::iso8608::{self, Iso8608, IsoParameters};
 use super::road::sine::Sine;
+use super::road::tracks::{BumpSides, TrackSettings, Tracks};
 use super::road::{Profile, Road};
 use super::tyre::TyreContact;
 use super::vehicle::VehicleParameters;
@@ -39,6 +42,14 @@ impl RoadProfile {
             Self::Bump => 3,
         }
     }
+}
+
+/// Which car: the half car (MRBDHalfCar, MRBDPack, HalfCarBody) or the full car
+/// (MRBDFullCar).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum CarLayout {
+    Half,
+    Full,
 }
 
 /// `road.iso.class` of a road whose G_d(n0) is `road.iso.Gd0`.
@@ -84,6 +95,16 @@ pub struct ModelParameters {
     pub subsystem: Subsystem,
     /// Whether the tyres can leave the road.
     pub tyre_contact: TyreContact,
+    /// The half car or the full car.
+    pub layout: CarLayout,
+    /// The full car's own data (per-wheel values, tracks, roll inertias, the pads' lateral
+    /// position); the bodies' masses, pitch inertias and lever arms are `vehicle`'s.
+    pub full: FullCarParameters,
+    /// The full car's roads: the right track's phase behind the left [rad], the right
+    /// track's ISO 8608 seed, the tracks the bump lies on.
+    pub phase_left_right: f64,
+    pub iso_seed_right: i32,
+    pub bump_sides: BumpSides,
 }
 
 impl ModelParameters {
@@ -118,12 +139,29 @@ impl ModelParameters {
             gains: ControllerGains::default(),
             subsystem: Subsystem::Full,
             tyre_contact: TyreContact::Linear,
+            layout: CarLayout::Half,
+            full: FullCarParameters::default(),
+            phase_left_right: 0.0,
+            iso_seed_right: 0,
+            bump_sides: BumpSides::Both,
         }
     }
 
     /// Checks the whole set; single values are range-checked when set.
     pub fn check(&self) -> Result<()> {
         self.vehicle.check()?;
+        if self.layout == CarLayout::Full {
+            self.full_car_parameters().check()?;
+            if self.iso_seed_right < 0 {
+                return Err(Error::Invalid(format!(
+                    "road.iso.seedRight = {} must be >= 0",
+                    self.iso_seed_right
+                )));
+            }
+            if !(0.0..std::f64::consts::TAU).contains(&self.phase_left_right) {
+                return Err(Error::PhaseLeftRight(self.phase_left_right));
+            }
+        }
         if !(self.speed >= 0.0 && self.speed.is_finite()) {
             return Err(Error::Invalid(format!("speed must be >= 0 m/s (got {})", self.speed)));
         }
@@ -233,28 +271,99 @@ impl ModelParameters {
         let wheelbase = self.vehicle.wheelbase();
         let profile = match self.road_profile {
             RoadProfile::Sine => Profile::Sine(Sine::new(self.road_amplitude, self.road_wavelength, wheelbase)),
-            RoadProfile::Iso8608 => Profile::Iso8608(Iso8608::new(
-                &IsoParameters {
-                    roughness: self.iso_gd0_in_use(),
-                    waviness: self.iso_waviness,
-                    n_min: self.iso_n_min,
-                    n_max: self.iso_n_max,
-                    seed: u64::try_from(self.iso_seed).unwrap_or(0),
-                },
-                wheelbase,
-                self.speed,
-            )),
-            RoadProfile::Bump => Profile::Bump(Bump {
-                height: self.bump_height,
-                length: self.bump_length,
-                position: self.bump_position,
-                shape: self.bump_shape,
-            }),
+            RoadProfile::Iso8608 => Profile::Iso8608(Iso8608::new(&self.iso_parameters(), wheelbase, self.speed)),
+            RoadProfile::Bump => Profile::Bump(self.bump()),
         };
         Road {
             speed: self.speed,
             wheelbase,
             profile,
+        }
+    }
+
+    /// The full car's data: its own, with the bodies and lever arms of `vehicle`.
+    pub fn full_car_parameters(&self) -> FullCarParameters {
+        let v = &self.vehicle;
+        FullCarParameters {
+            m_s: v.m_s,
+            i_s: v.i_s,
+            m_b: v.m_b,
+            i_b: v.i_b,
+            l_f: v.l_f,
+            l_r: v.l_r,
+            r_f: v.r_f,
+            r_r: v.r_r,
+            r_1: v.r_1,
+            r_2: v.r_2,
+            suspension_travel: v.suspension_travel,
+            ..self.full
+        }
+    }
+
+    /// The full car's two tracks (docs/full-car.md, "Roads").
+    pub fn tracks(&self) -> Result<Tracks> {
+        Tracks::new(&TrackSettings {
+            profile: self.road_profile,
+            amplitude: self.road_amplitude,
+            wavelength: self.road_wavelength,
+            phase_left_right: self.phase_left_right,
+            iso: self.iso_parameters(),
+            iso_seed_right: u64::try_from(self.iso_seed_right).unwrap_or(0),
+            bump: self.bump(),
+            bump_sides: self.bump_sides,
+            speed: self.speed,
+            wheelbase: self.vehicle.wheelbase(),
+        })
+    }
+
+    fn iso_parameters(&self) -> IsoParameters {
+        IsoParameters {
+            roughness: self.iso_gd0_in_use(),
+            waviness: self.iso_waviness,
+            n_min: self.iso_n_min,
+            n_max: self.iso_n_max,
+            seed: u64::try_from(self.iso_seed).unwrap_or(0),
+        }
+    }
+
+    fn bump(&self) -> Bump {
+        Bump {
+            height: self.bump_height,
+            length: self.bump_length,
+            position: self.bump_position,
+            shape: self.bump_shape,
+        }
+    }
+
+    /// The car these parameters describe, at `self.current`, with its road.
+    pub fn car(&self) -> Result<Car> {
+        Ok(match self.layout {
+            CarLayout::Half => Car::Half(self.half_car()),
+            CarLayout::Full => Car::Full {
+                car: self.full_car(),
+                tracks: self.tracks()?,
+            },
+        })
+    }
+
+    /// The full car these parameters describe, at `self.current` (its roads are `tracks`).
+    pub fn full_car(&self) -> FullCar {
+        let mre = self.parameter_set.at_current(self.current);
+        let vehicle = self.full_car_parameters();
+        FullCar {
+            vehicle,
+            mount: self.mount,
+            n_pad: f64::from(self.n_pad),
+            mre: [mre; 4],
+            current: self.current,
+            subsystem: self.subsystem,
+            control: self.control,
+            gains: self.gains,
+            rule: CurrentRule::new(self.parameter_set),
+            bolted_battery_states: false,
+            contact: self.tyre_contact,
+            static_load: vehicle.static_tyre_loads(self.mount == Mount::Bolted),
+            battery_pads: vehicle.battery_pad_points(),
         }
     }
 

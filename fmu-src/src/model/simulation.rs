@@ -2,14 +2,15 @@
 //! the integrator. `advance` is what one fmi2DoStep does; the host's solver
 //! moves time and state in Model Exchange (model_exchange.rs).
 
+use super::car::{AnyDrive, Car};
 use super::control::ControllerGains;
-use super::half_car::{Drive, HalfCar, Response, RoadInput, State, Subsystem, N_PASSIVE_STATES, N_STATES};
+use super::half_car::{State, Subsystem, N_HALF_STATES, N_PASSIVE_STATES, N_STATES};
 use super::inputs::{Input, Inputs};
 use super::integrator::{Dopri5, IntegratorError, Ode, Statistics, Tolerance, MAX_STEPS as MAX_STEPS_PER_CALL};
 use super::mre::ParameterSet;
 use super::outputs::Outputs;
 use super::parameters::ModelParameters;
-use super::road::{Pieces, RoadEvent, MAX_EVENTS};
+use super::road::tracks::{Pieces4, RoadEvent4, MAX_EVENTS4};
 use super::segment::Segment;
 use super::tyre::TyreContact;
 use super::validity::{Limits, Monitors};
@@ -24,7 +25,7 @@ pub enum Stepping {
 
 #[derive(Debug, Clone, PartialEq)]
 pub struct Simulation {
-    pub(super) car: HalfCar,
+    pub(super) car: Car,
     parameter_set: ParameterSet,
     current: f64,
     /// The time at which the front tyre reaches the road (the start time).
@@ -46,9 +47,9 @@ pub struct Simulation {
     /// The tyres' arrivals at the road's breakpoints (kinks), after the
     /// start, in time order; `n_events` of them (none with an external road
     /// or without one), and the pieces the tyres start on.
-    events: [RoadEvent; MAX_EVENTS],
+    events: [RoadEvent4; MAX_EVENTS4],
     pub(super) n_events: usize,
-    initial_pieces: Pieces,
+    initial_pieces: Pieces4,
     /// Whether any input drives the equations: then the integrator stops
     /// at every communication point, where the inputs change.
     uses_inputs: bool,
@@ -71,16 +72,12 @@ impl Simulation {
     /// A simulation at rest at time `t_start`, stepped by `stepping`.
     pub fn with_stepping(parameters: &ModelParameters, t_start: f64, stepping: Stepping) -> Result<Self, Error> {
         parameters.check()?;
-        let mut car = parameters.half_car();
+        let mut car = parameters.car()?;
         // Every declared state of a Model Exchange FMU evolves.
-        car.bolted_battery_states = stepping == Stepping::ModelExchange;
+        car.set_bolted_battery_states(stepping == Stepping::ModelExchange);
         let external_road = parameters.external_road && parameters.subsystem == Subsystem::Full;
         let has_road = !external_road && parameters.subsystem != Subsystem::Pack;
-        let (events, n_events) = if has_road {
-            car.road.events()
-        } else {
-            Default::default()
-        };
+        let (events, n_events) = car.road_events(has_road);
         Ok(Self {
             parameter_set: parameters.parameter_set,
             current: parameters.current,
@@ -99,7 +96,7 @@ impl Simulation {
             inputs: Inputs::new(t_start),
             events,
             n_events,
-            initial_pieces: car.road.initial_pieces(),
+            initial_pieces: car.initial_pieces(),
             uses_inputs: parameters.external_road
                 || parameters.control == super::control::ControlMode::External
                 || parameters.subsystem != Subsystem::Full,
@@ -196,21 +193,10 @@ impl Simulation {
     /// at x_b (HalfCar::battery_motion). No equations are evaluated.
     #[inline]
     pub fn state_output(&self, i: usize) -> f64 {
-        use super::half_car::{N_DOF, THETA_B, Z_B};
-        if self.car.battery_follows_chassis() {
-            let [z, v, theta, omega] = self.car.battery_motion(&self.y);
-            match i {
-                Z_B => return z,
-                THETA_B => return theta,
-                i if i == Z_B + N_DOF => return v,
-                i if i == THETA_B + N_DOF => return omega,
-                _ => {}
-            }
-        }
-        self.y.get(i).copied().unwrap_or(f64::NAN)
+        self.car.state_output(&self.y, i)
     }
 
-    pub fn car(&self) -> &HalfCar {
+    pub fn car(&self) -> &Car {
         &self.car
     }
 
@@ -222,17 +208,15 @@ impl Simulation {
     pub fn set_current(&mut self, current: f64) {
         if current != self.current {
             self.current = current;
-            let c = self.parameter_set.at_current(current);
-            self.car.mre = [c, c];
-            self.car.current = current;
+            self.car.set_current(current, self.parameter_set.at_current(current));
             self.restart_at_communication_point();
         }
     }
 
     /// New controller gains; they act from now on.
     pub fn set_gains(&mut self, gains: ControllerGains) {
-        if gains != self.car.gains {
-            self.car.gains = gains;
+        if gains != *self.car.gains() {
+            self.car.set_gains(gains);
             self.restart_at_communication_point();
         }
     }
@@ -284,22 +268,23 @@ impl Simulation {
     /// Model Exchange: watches the host's present time and state. Returns whether an
     /// episode started (its count waits for the next event: Integer outputs are discrete).
     pub fn observe_validity(&mut self) -> bool {
-        let elements = self.car.deflections(&self.y, &self.drive());
-        self.validity.observe(self.t, &elements)
+        let segment = self.segment(self.t);
+        let watched = segment.watched(&self.y, &segment.drive(self.t));
+        self.validity.observe(self.t, &watched)
     }
 
     /// The rear tyre's arrival at x = 0, as absolute time (none when the
     /// road is external or not part of the model, or at standstill).
     pub fn rear_entry_time(&self) -> Option<f64> {
-        if self.external_road || self.car.subsystem == Subsystem::Pack {
+        if self.external_road || self.car.subsystem() == Subsystem::Pack {
             return None;
         }
-        self.car.road.rear_entry_time().map(|dt| self.t_start + dt)
+        self.car.rear_entry_delay().map(|dt| self.t_start + dt)
     }
 
     /// The tyres' arrivals at the road's kinks, as absolute times.
-    pub fn road_events(&self) -> impl Iterator<Item = RoadEvent> + '_ {
-        self.events[..self.n_events].iter().map(|e| RoadEvent {
+    pub fn road_events(&self) -> impl Iterator<Item = RoadEvent4> + '_ {
+        self.events[..self.n_events].iter().map(|e| RoadEvent4 {
             time: self.t_start + e.time,
             ..*e
         })
@@ -315,7 +300,7 @@ impl Simulation {
     /// every event); Model Exchange by the events handled, so that the
     /// host's solver sees the piece before an event up to its time and the
     /// next one after it.
-    pub(super) fn pieces(&self, from: f64) -> Pieces {
+    pub(super) fn pieces(&self, from: f64) -> Pieces4 {
         let mut pieces = self.initial_pieces;
         for i in 0..self.n_events {
             let passed = match self.stepping {
@@ -394,7 +379,7 @@ impl Simulation {
             let (t0, y0) = (self.t_solver, self.y_solver);
             self.solver
                 .step(&segment, &mut self.t_solver, &mut self.y_solver, limit, &self.tolerance)?;
-            if self.car.contact == TyreContact::Unilateral {
+            if self.car.contact() == TyreContact::Unilateral {
                 let step = Step {
                     t0,
                     y0: &y0,
@@ -415,8 +400,8 @@ impl Simulation {
             }
             // Co-Simulation shows an episode at once: its counts may change inside a step.
             // The step's last right-hand side was at its new point: its drive is reused.
-            let elements = self.car.deflections(&self.y_solver, &segment.drive_at(self.t_solver));
-            if self.validity.observe(self.t_solver, &elements) {
+            let watched = segment.watched(&self.y_solver, &segment.drive_at(self.t_solver));
+            if self.validity.observe(self.t_solver, &watched) {
                 self.validity.commit();
             }
             if kink == Some(self.t_solver) {
@@ -436,17 +421,19 @@ impl Simulation {
 
     /// The tyres' contact indicators at the present time and state (Model Exchange's event
     /// indicators).
-    pub fn contact_indicators(&self) -> [f64; 2] {
-        self.car.contact_indicators(&self.y, &self.drive().road)
+    pub fn contact_indicators(&self) -> [f64; 4] {
+        self.segment(self.t).contact_indicators(self.t, &self.y)
     }
 
     /// The state at `t_end` from the last step's interpolant; a passive run
     /// interpolates only the states that move (its controller's are constant).
     fn interpolate_communication_point(&mut self, t_end: f64) -> bool {
-        if self.car.active_states() == N_PASSIVE_STATES {
-            self.solver.interpolate_into::<N_PASSIVE_STATES>(t_end, &mut self.y)
-        } else {
-            self.solver.interpolate_into::<N_STATES>(t_end, &mut self.y)
+        use super::full_car::N_PASSIVE_STATES as N_PASSIVE_STATES_4;
+        match self.car.active_states() {
+            N_PASSIVE_STATES => self.solver.interpolate_into::<N_PASSIVE_STATES>(t_end, &mut self.y),
+            N_HALF_STATES => self.solver.interpolate_into::<N_HALF_STATES>(t_end, &mut self.y),
+            N_PASSIVE_STATES_4 => self.solver.interpolate_into::<N_PASSIVE_STATES_4>(t_end, &mut self.y),
+            _ => self.solver.interpolate_into::<N_STATES>(t_end, &mut self.y),
         }
     }
 
@@ -457,17 +444,25 @@ impl Simulation {
     }
 
     /// Drive at the present time, as the next segment sees it.
-    pub(super) fn drive(&self) -> Drive {
+    pub fn drive(&self) -> AnyDrive {
         self.segment(self.t).drive(self.t)
     }
 
-    /// Road input at the present time, as the next segment sees it.
-    pub fn road_input(&self) -> RoadInput {
-        self.drive().road
+    /// The half car's road input at the present time, as the next segment sees it (the
+    /// default for the full car).
+    pub fn road_input(&self) -> super::half_car::RoadInput {
+        match self.drive() {
+            AnyDrive::Half(d) => d.road,
+            AnyDrive::Full(_) => Default::default(),
+        }
     }
 
-    pub fn response(&self) -> Response {
-        self.car.respond(&self.y, &self.drive())
+    /// The half car's response at the present time (None for the full car).
+    pub fn response(&self) -> Option<super::half_car::Response> {
+        match (&self.car, self.drive()) {
+            (Car::Half(c), AnyDrive::Half(d)) => Some(c.respond(&self.y, &d)),
+            _ => None,
+        }
     }
 
     pub fn outputs(&self) -> Outputs {
@@ -488,26 +483,28 @@ struct Step<'a> {
     y1: &'a State,
 }
 
-/// The wheels' positions and velocities lead the state vector: all a contact indicator needs.
-const MECHANICAL_STATES: usize = 2 * super::half_car::N_DOF;
-
 /// Where the first contact change (a contact indicator's sign change) lies inside `step`,
 /// found on the step's interpolant by the Illinois method: the end of the final bracket on
 /// the new side, so that a step taken again to there ends with the contact changed. None
 /// when no indicator changes sign, or when the change is at the step's start (the end of
 /// the step taken again to it) or at its end.
 fn contact_change(segment: &Segment<'_>, solver: &Dopri5<N_STATES>, step: &Step<'_>) -> Option<f64> {
-    let indicators = |t: f64, y: &State| segment.car.contact_indicators(y, &segment.drive(t).road);
+    let indicators = |t: f64, y: &State| segment.contact_indicators(t, y);
+    let mechanical = segment.car.mechanical_states();
     let (g0, g1) = (indicators(step.t0, step.y0), indicators(step.t1, step.y1));
     let scale = step.t1.abs().max(1.0);
     let mut first: Option<f64> = None;
-    for i in 0..2 {
+    for i in 0..segment.car.tyres() {
         if (g0[i] > 0.0) == (g1[i] > 0.0) {
             continue;
         }
         let at = |t: f64| {
             let mut y = *step.y1;
-            solver.interpolate_into::<MECHANICAL_STATES>(t, &mut y);
+            if mechanical == 2 * super::half_car::N_DOF {
+                solver.interpolate_into::<{ 2 * super::half_car::N_DOF }>(t, &mut y);
+            } else {
+                solver.interpolate_into::<{ 2 * super::full_car::N_DOF }>(t, &mut y);
+            }
             indicators(t, &y)[i]
         };
         let (mut a, mut fa, mut b, mut fb) = (step.t0, g0[i], step.t1, g1[i]);
@@ -563,13 +560,12 @@ mod tests {
         };
         let mut sim = Simulation::new(&p, 0.0).unwrap();
         // Communication points far closer than the steps (0.1 µs): every step end is seen.
-        let mut ends: Vec<(f64, [f64; 2])> = vec![];
+        let mut ends: Vec<(f64, [f64; 4])> = vec![];
         for k in 1..=3_000_000 {
             sim.advance(f64::from(k) * 1e-7).unwrap();
             let t = sim.t_solver;
             if ends.last().is_none_or(|e| e.0 != t) {
-                let road = sim.segment(t).drive(t).road;
-                ends.push((t, sim.car.contact_indicators(&sim.y_solver, &road)));
+                ends.push((t, sim.segment(t).contact_indicators(t, &sim.y_solver)));
             }
         }
         let mut changes = 0;

@@ -12,8 +12,10 @@
 //! An episode starts when an element goes outside and ends when it is back inside;
 //! each start counts once (the `validity.*` outputs) and is reported once (the log).
 
+use super::full_car::Elements4;
 use super::half_car::{Elements, Mount, Subsystem};
 use super::mre::ParameterSet;
+use super::parameters::CarLayout;
 use super::parameters::ModelParameters;
 use super::tyre::TyreContact;
 
@@ -48,13 +50,50 @@ pub fn identified_range(set: ParameterSet) -> (f64, f64) {
     }
 }
 
+/// What the monitors watch at one instant, per side: front and rear (the half car, in the
+/// first two slots) or the four corners (the full car).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Watched {
+    pub tyre_deflection: [f64; 4],
+    pub tyre_rate: [f64; 4],
+    pub suspension_deflection: [f64; 4],
+    pub mount_deflection: [f64; 4],
+    pub mount_rate: [f64; 4],
+}
+
+impl Watched {
+    pub fn from_half(e: &Elements) -> Self {
+        let two = |a: [f64; 2]| [a[0], a[1], 0.0, 0.0];
+        Self {
+            tyre_deflection: two(e.tyre_deflection),
+            tyre_rate: two(e.tyre_rate),
+            suspension_deflection: two(e.suspension_deflection),
+            mount_deflection: two(e.mount_deflection),
+            mount_rate: two(e.mount_rate),
+        }
+    }
+
+    pub fn from_full(e: &Elements4) -> Self {
+        Self {
+            tyre_deflection: e.tyre_deflection,
+            tyre_rate: e.tyre_rate,
+            suspension_deflection: e.suspension_deflection,
+            mount_deflection: e.pad_deflection,
+            mount_rate: e.pad_rate,
+        }
+    }
+}
+
 /// The limits of one configuration.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Limits {
-    /// Static load of the front and rear tyre [N] (VehicleParameters::static_tyre_loads).
-    pub static_tyre_load: [f64; 2],
-    pub k_t: [f64; 2],
-    pub c_t: [f64; 2],
+    /// How many sides are watched: 2 (front, rear) or 4 (the corners).
+    pub sides: usize,
+    /// Static load of each tyre [N] (VehicleParameters::static_tyre_loads,
+    /// FullCarParameters::static_tyre_loads).
+    pub static_tyre_load: [f64; 4],
+    pub k_t: [f64; 4],
+    pub c_t: [f64; 4],
     /// Allowed |suspension deflection| [m].
     pub suspension_travel: f64,
     /// Identified |pad deflection| [m] and |pad deflection rate| [m/s].
@@ -74,10 +113,33 @@ impl Limits {
         let (mre_deflection, mre_rate) = (deflection * p.mre_range_factor, rate * p.mre_range_factor);
         let wheels = p.subsystem != Subsystem::Pack;
         let mounts = p.mount == Mount::Mre && p.subsystem != Subsystem::Body;
+        let bolted = p.mount == Mount::Bolted;
+        let (sides, static_tyre_load, k_t, c_t) = match p.layout {
+            CarLayout::Half => {
+                let [f, r] = v.static_tyre_loads(bolted);
+                (
+                    2,
+                    [f, r, 0.0, 0.0],
+                    [v.k_t1, v.k_t2, 0.0, 0.0],
+                    [v.c_t1, v.c_t2, 0.0, 0.0],
+                )
+            }
+            CarLayout::Full => {
+                let full = p.full_car_parameters();
+                let corners = full.corners();
+                (
+                    4,
+                    full.static_tyre_loads(bolted),
+                    corners.map(|c| c.k_t),
+                    corners.map(|c| c.c_t),
+                )
+            }
+        };
         Self {
-            static_tyre_load: v.static_tyre_loads(p.mount == Mount::Bolted),
-            k_t: [v.k_t1, v.k_t2],
-            c_t: [v.c_t1, v.c_t2],
+            sides,
+            static_tyre_load,
+            k_t,
+            c_t,
             suspension_travel: v.suspension_travel,
             mre_deflection,
             mre_rate,
@@ -87,7 +149,7 @@ impl Limits {
     }
 
     /// The value monitor `m` watches on side `i` and whether it is outside its range.
-    fn check(&self, m: Monitor, i: usize, e: &Elements) -> (f64, bool) {
+    fn check(&self, m: Monitor, i: usize, e: &Watched) -> (f64, bool) {
         match m {
             Monitor::TyreLiftOff => {
                 // The linear tyre's force, not e.tyre_force (a contact model may clamp that).
@@ -124,8 +186,10 @@ impl Limits {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Episode {
     pub monitor: Monitor,
-    /// 0 front, 1 rear.
+    /// 0 front, 1 rear (the half car); the corner in corner order (the full car).
     pub side: usize,
+    /// How many sides the car has (Limits::sides).
+    pub sides: usize,
     pub time: f64,
     pub value: f64,
     pub limit: f64,
@@ -152,7 +216,11 @@ impl Episode {
     }
 
     fn what(&self) -> String {
-        let side = ["front", "rear"][self.side.min(1)];
+        let side = if self.sides == 4 {
+            ["front-left", "front-right", "rear-left", "rear-right"][self.side.min(3)]
+        } else {
+            ["front", "rear"][self.side.min(1)]
+        };
         let t = self.time;
         match self.monitor {
             Monitor::TyreLiftOff if self.unilateral => format!(
@@ -202,7 +270,7 @@ pub const LOGGED_PER_MONITOR: u32 = 20;
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Monitors {
     limits: Limits,
-    outside: [[bool; 2]; N_MONITORS],
+    outside: [[bool; 4]; N_MONITORS],
     counts: [u32; N_MONITORS],
     pending: [u32; N_MONITORS],
     log: [Option<Episode>; LOG_CAPACITY],
@@ -216,7 +284,7 @@ impl Monitors {
     pub fn new(limits: Limits) -> Self {
         Self {
             limits,
-            outside: [[false; 2]; N_MONITORS],
+            outside: [[false; 4]; N_MONITORS],
             counts: [0; N_MONITORS],
             pending: [0; N_MONITORS],
             log: [None; LOG_CAPACITY],
@@ -228,14 +296,14 @@ impl Monitors {
 
     /// Watches the elements `e` at the accepted instant `t`. Returns whether an episode
     /// started (its count is pending until [`Monitors::commit`]).
-    pub fn observe(&mut self, t: f64, e: &Elements) -> bool {
+    pub fn observe(&mut self, t: f64, e: &Watched) -> bool {
         let mut started = false;
         for m in MONITORS {
             let k = m as usize;
             if !self.limits.watched[k] {
                 continue;
             }
-            for i in 0..2 {
+            for i in 0..self.limits.sides {
                 let (value, out) = self.limits.check(m, i, e);
                 if out && !self.outside[k][i] {
                     started = true;
@@ -248,6 +316,7 @@ impl Monitors {
                     let episode = Episode {
                         monitor: m,
                         side: i,
+                        sides: self.limits.sides,
                         time: t,
                         value,
                         limit: self.limits.limit(m),
@@ -304,12 +373,8 @@ impl Monitors {
     /// What evolves, as numbers (part of an FMU state).
     pub fn save(&self, out: &mut Vec<f64>) {
         for k in 0..N_MONITORS {
-            out.extend([
-                f64::from(u8::from(self.outside[k][0])),
-                f64::from(u8::from(self.outside[k][1])),
-                f64::from(self.counts[k]),
-                f64::from(self.pending[k]),
-            ]);
+            out.extend(self.outside[k].map(|o| f64::from(u8::from(o))));
+            out.extend([f64::from(self.counts[k]), f64::from(self.pending[k])]);
         }
     }
 
@@ -319,7 +384,9 @@ impl Monitors {
         let flag = |x: f64| (x == 0.0 || x == 1.0).then_some(x == 1.0);
         let count = |x: f64| (x.fract() == 0.0 && (0.0..=f64::from(u32::MAX)).contains(&x)).then_some(x as u32);
         for k in 0..N_MONITORS {
-            m.outside[k] = [flag(values.next()?)?, flag(values.next()?)?];
+            for o in m.outside[k].iter_mut() {
+                *o = flag(values.next()?)?;
+            }
             m.counts[k] = count(values.next()?)?;
             m.pending[k] = count(values.next()?)?;
         }
@@ -347,18 +414,18 @@ mod tests {
     fn an_episode_counts_once_until_the_element_is_back_inside() {
         let mut m = Monitors::new(limits());
         let mut e = Elements::default();
-        assert!(!m.observe(0.0, &e));
+        assert!(!m.observe(0.0, &Watched::from_half(&e)));
         // Front tyre: static load 4 426.5 N, k_t1 = 90 kN/m: lift-off below -49.2 mm.
         e.tyre_deflection[0] = -0.05;
-        assert!(m.observe(0.1, &e));
-        assert!(!m.observe(0.2, &e), "still the same episode");
+        assert!(m.observe(0.1, &Watched::from_half(&e)));
+        assert!(!m.observe(0.2, &Watched::from_half(&e)), "still the same episode");
         assert_eq!(m.count(Monitor::TyreLiftOff), 0, "pending until committed");
         m.commit();
         assert_eq!(m.count(Monitor::TyreLiftOff), 1);
         e.tyre_deflection[0] = -0.04;
-        assert!(!m.observe(0.3, &e));
+        assert!(!m.observe(0.3, &Watched::from_half(&e)));
         e.tyre_deflection[0] = -0.06;
-        assert!(m.observe(0.4, &e), "a second hop");
+        assert!(m.observe(0.4, &Watched::from_half(&e)), "a second hop");
         m.commit();
         assert_eq!(m.count(Monitor::TyreLiftOff), 2);
         let (log, more) = m.drain_log();
@@ -383,11 +450,14 @@ mod tests {
         e.suspension_deflection[1] = 0.0999;
         e.mount_deflection[0] = 5.99e-3;
         e.mount_rate[1] = -0.15;
-        assert!(!m.observe(0.0, &e), "inside: 0.1 m travel, 3 x 2 mm and 3 x 50.3 mm/s");
+        assert!(
+            !m.observe(0.0, &Watched::from_half(&e)),
+            "inside: 0.1 m travel, 3 x 2 mm and 3 x 50.3 mm/s"
+        );
         e.suspension_deflection[1] = -0.1001;
         e.mount_deflection[0] = 6.01e-3;
         e.mount_rate[1] = -0.151;
-        assert!(m.observe(0.1, &e));
+        assert!(m.observe(0.1, &Watched::from_half(&e)));
         m.commit();
         let counts = MONITORS.map(|k| m.count(k));
         assert_eq!(counts, [0, 1, 1, 1]);
@@ -404,7 +474,7 @@ mod tests {
             mount_deflection: [1.0; 2],
             ..Default::default()
         };
-        assert!(!m.observe(0.0, &e), "no pads when bolted");
+        assert!(!m.observe(0.0, &Watched::from_half(&e)), "no pads when bolted");
     }
 
     #[test]
@@ -416,8 +486,8 @@ mod tests {
             ..Default::default()
         };
         for k in 0..6 {
-            m.observe(f64::from(k), &outside);
-            m.observe(f64::from(k) + 0.5, &inside);
+            m.observe(f64::from(k), &Watched::from_half(&outside));
+            m.observe(f64::from(k) + 0.5, &Watched::from_half(&inside));
         }
         m.commit();
         assert_eq!(m.count(Monitor::SuspensionTravel), 12);
@@ -425,8 +495,8 @@ mod tests {
         assert_eq!((log.len(), more), (LOG_CAPACITY, 12 - LOG_CAPACITY as u32));
         // After LOGGED_PER_MONITOR episodes of a monitor, the rest are counted only.
         for k in 0..30 {
-            m.observe(f64::from(k), &outside);
-            m.observe(f64::from(k) + 0.5, &inside);
+            m.observe(f64::from(k), &Watched::from_half(&outside));
+            m.observe(f64::from(k) + 0.5, &Watched::from_half(&inside));
             let _ = m.drain_log();
         }
         m.commit();
@@ -441,7 +511,7 @@ mod tests {
             mount_rate: [1.0; 2],
             ..Default::default()
         };
-        m.observe(0.0, &e);
+        m.observe(0.0, &Watched::from_half(&e));
         m.commit();
         let mut saved = vec![];
         m.save(&mut saved);
@@ -450,9 +520,9 @@ mod tests {
             (back.outside, back.counts, back.pending),
             (m.outside, m.counts, m.pending)
         );
-        saved[2] = 6.8e38;
+        saved[4] = 6.8e38;
         assert!(Monitors::restore(limits(), &mut saved.iter().copied()).is_none());
-        saved[2] = 0.5;
+        saved[4] = 0.5;
         assert!(Monitors::restore(limits(), &mut saved.iter().copied()).is_none());
     }
 }
