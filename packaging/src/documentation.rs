@@ -178,6 +178,16 @@ fmi2GetDirectionalDerivative their sensitivities to the inputs.</p>", extrapolat
 sinusoidal road), loaded at the chassis CG by <code>pack.force</code> (up) and <code>pack.moment</code> (nose-down); it \
 stands in for a user's vehicle model. fmi2GetRealOutputDerivatives gives the chassis velocities and accelerations.</p>"
             .to_string(),
+        ModelKind::FullCar => "<p><b>MRBDFullCar</b> is the full vehicle: the chassis heaves, pitches and rolls on four \
+wheels, and the battery pack heaves, pitches and rolls on four MRE pads, one at each corner (or is bolted). Each side \
+has its own track: the sine with <code>road.phaseLeftRight</code>, ISO 8608 roads with <code>road.iso.seed</code> \
+(left) and <code>road.iso.seedRight</code>, the bump on <code>road.bump.sides</code>, or the road inputs \
+<code>road.frontLeft.z</code> &hellip; With the same road on both sides and each corner half of MRBDHalfCar's axle \
+values (the defaults), its heave and pitch are MRBDHalfCar's and its roll stays zero. Names mean what they mean in \
+MRBDHalfCar; where the half car has a front and a rear, the full car has <code>.frontLeft</code>, \
+<code>.frontRight</code>, <code>.rearLeft</code>, <code>.rearRight</code>; roll is <code>chassis.phi</code> and \
+<code>battery.phi</code>, left side up positive.</p>"
+            .to_string(),
     }
 }
 

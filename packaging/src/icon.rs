@@ -19,6 +19,7 @@ pub fn png(model: &ModelInterface) -> &'static [u8] {
         ModelKind::HalfCar => include_bytes!("../assets/MRBDHalfCar.png"),
         ModelKind::Pack => include_bytes!("../assets/MRBDPack.png"),
         ModelKind::Body => include_bytes!("../assets/HalfCarBody.png"),
+        ModelKind::FullCar => include_bytes!("../assets/MRBDFullCar.png"),
     }
 }
 

@@ -1,9 +1,9 @@
 //! `cargo run --release -p packaging`: builds the FMU's cdylib and writes
-//! `target/fmu/MRBDHalfCar.fmu`, and beside it `MRBDPack.fmu` and
-//! `HalfCarBody.fmu` (the same binary under their model identifiers), and
-//! the systems of the two: `MRBDSystem.ssp` (Co-Simulation) and
-//! `MRBDSystemME.ssp` (Model Exchange). The same five files as FMI 3.0 go
-//! to `target/fmu/fmi3/` (standard.rs).
+//! `target/fmu/MRBDHalfCar.fmu`, and beside it `MRBDPack.fmu`,
+//! `HalfCarBody.fmu` and `MRBDFullCar.fmu` (the same binary under their model
+//! identifiers), and the systems of the pack and the body: `MRBDSystem.ssp`
+//! (Co-Simulation) and `MRBDSystemME.ssp` (Model Exchange). The same six files
+//! as FMI 3.0 go to `target/fmu/fmi3/` (standard.rs).
 
 mod archive;
 mod binary_checks;
@@ -174,9 +174,9 @@ fn write_fmus(
     if standard != Standard::Fmi2 {
         println!("packaging: wrote {}", half_car.display()); // FMI 2.0's is reported last, as before
     }
-    // The coupling FMUs go beside it.
+    // The coupling FMUs and the full car go beside it.
     let folder = half_car.parent().map(PathBuf::from).unwrap_or_default();
-    for model in [&model_description::PACK, &model_description::BODY] {
+    for model in [&model_description::PACK, &model_description::BODY, &model_description::FULL_CAR] {
         let path = folder.join(format!("{}.fmu", model.identifier));
         archive::write_zip(&path, &fmu_entries(standard, model, contents, false)?)?;
         println!("packaging: wrote {}", path.display());
