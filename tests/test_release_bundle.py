@@ -24,7 +24,14 @@ NAME = f"mrbd-fmu-{VERSION}"
 ARCHIVE = ROOT / "dist" / f"{NAME}.tar.gz"
 SITE = ROOT / "target" / "explorer" / "site"
 LICENCE_FILES = ("license.txt", "third-party-licenses.html")
-FILES = ["MRBDHalfCar.fmu", "MRBDPack.fmu", "HalfCarBody.fmu", "MRBDSystem.ssp", "MRBDSystemME.ssp"]
+FILES = [
+    "MRBDHalfCar.fmu",
+    "MRBDPack.fmu",
+    "HalfCarBody.fmu",
+    "MRBDFullCar.fmu",
+    "MRBDSystem.ssp",
+    "MRBDSystemME.ssp",
+]
 STOP = 1.0
 
 # The coupling FMUs are driven at their inputs (the pack by a chassis motion, the body by pack loads),
