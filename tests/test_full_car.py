@@ -11,9 +11,8 @@ import pytest
 from fmpy import simulate_fmu
 from fmpy.validation import validate_fmu
 
-from mrbd import full_car_reference as fc
-
 from conftest import ROOT
+from mrbd import full_car_reference as fc
 
 FULL = {
     "fmi2": ROOT / "target" / "fmu" / "MRBDFullCar.fmu",
