@@ -694,7 +694,7 @@ macro_rules! with_declared_variables {
                     "road.phaseLeftRight",
                     "Phase of the right track's sine behind the left's, in [0, 2 pi) (road.profile = sine): the right track is the left one delayed by wavelength*phase/(2 pi)",
                 )
-                    .unit("rad").display("deg").start(0.0).min(0.0).max(6.283185307179586);
+                    .unit("rad").display("deg").start(0.0).min(0.0).max(std::f64::consts::TAU);
             var TyreFrontLeftStaticLoad [FullCar 63] derived(corner_static_load_0)
                 = derived(
                     "tyre.frontLeft.staticLoad",

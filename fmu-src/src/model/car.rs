@@ -11,6 +11,8 @@ use super::road::tracks::{Pieces4, RoadEvent4, Tracks, MAX_EVENTS4};
 use super::road::RoadEvent;
 use super::tyre::TyreContact;
 
+// One per simulation and read on every right-hand side: kept inline, not boxed.
+#[allow(clippy::large_enum_variant)]
 #[derive(Debug, Clone, PartialEq)]
 pub enum Car {
     Half(HalfCar),

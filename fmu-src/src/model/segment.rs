@@ -241,9 +241,9 @@ fn assemble_full<T: Real>(
         Subsystem::Pack => drive.attachments,
         _ => car.attachment_motion(y),
     };
-    for j in 0..4 {
-        out.attachment[j] = attachments[j][0];
-        out.attachment[4 + j] = attachments[j][1];
+    for (j, [z, v]) in attachments.into_iter().enumerate() {
+        out.attachment[j] = z;
+        out.attachment[4 + j] = v;
     }
     out.pad_load = r.pack_load;
     for (k, i) in [RHO_HAT, G_HAT, G_HAT + 1, G_HAT + 2, G_HAT + 3]
