@@ -3,7 +3,9 @@
 //! every output after every step (issue 7, parts a and c):
 //! - `c_abi_20s/<configuration>/<step>`: each configuration of
 //!   benchmarks/src/configurations.rs at 0.1, 1 and 10 ms communication steps;
-//! - `tolerance_1ms/<configuration>/<solver.tolerance>`: the accuracy sweep.
+//! - `tolerance_1ms/<configuration>/<solver.tolerance>`: the accuracy sweep;
+//! - `full_car_20s/<FMU>/<configuration>/1 ms`: MRBDFullCar (target/fmu/MRBDFullCar.fmu, beside the
+//!   half car's) next to MRBDHalfCar, both on their default sine road.
 //!
 //! Only the stepping loop is timed (instantiation and initialisation take
 //! microseconds), as CPU time of the benchmarking thread.
@@ -98,6 +100,23 @@ fn main() {
             BenchmarkId::new(REFERENCE_CONFIGURATION, format!("{tolerance:e}")),
             |b| b.iter_custom(|iterations| runs(&fmu, &starts, 1e-3, iterations)),
         );
+    }
+    group.finish();
+
+    // The full car beside the half car: the same configurations at 1 ms, every Real output read.
+    let full_car = Fmu::open(&fmu.path.with_file_name("MRBDFullCar.fmu")).unwrap_or_else(|e| panic!("{e}"));
+    let mut group = c.benchmark_group("full_car_20s");
+    group.sampling_mode(SamplingMode::Flat);
+    for (name, model) in [("MRBDHalfCar", &fmu), ("MRBDFullCar", &full_car)] {
+        for configuration in CONFIGURATIONS {
+            let starts = configuration
+                .resolve(&model.description)
+                .unwrap_or_else(|e| panic!("{e}"));
+            group.measurement_time(budget(runs(model, &starts, 1e-3, 1)));
+            group.bench_function(BenchmarkId::new(name, configuration.label), |b| {
+                b.iter_custom(|iterations| runs(model, &starts, 1e-3, iterations))
+            });
+        }
     }
     group.finish();
 

@@ -102,15 +102,17 @@ impl Fmu {
         let xml = String::from_utf8(entry(&mut archive, "modelDescription.xml")?)
             .map_err(|e| Error::NotUtf8(e.to_string()))?;
         let description = ModelDescription::parse(&xml)?;
+        // The model identifier is the archive's name (MRBDHalfCar.fmu, MRBDFullCar.fmu).
+        let identifier = path.file_stem().and_then(|s| s.to_str()).unwrap_or("MRBDHalfCar");
         // $MRBD_SO replaces the packaged binary (an unstripped build, for profiles).
         let so = match std::env::var_os("MRBD_SO") {
             Some(p) => std::fs::read(&p).map_err(|e| Error::at(PathBuf::from(&p).display(), e))?,
-            None => entry(&mut archive, "binaries/linux64/MRBDHalfCar.so")?,
+            None => entry(&mut archive, &format!("binaries/linux64/{identifier}.so"))?,
         };
         // dlopen needs a file; one per process, removed once mapped.
         let dir = target_dir().join("bench");
         std::fs::create_dir_all(&dir).map_err(|e| Error::at(dir.display(), e))?;
-        let so_path = dir.join(format!("MRBDHalfCar-{}.so", std::process::id()));
+        let so_path = dir.join(format!("{identifier}-{}.so", std::process::id()));
         std::fs::write(&so_path, so).map_err(|e| Error::at(so_path.display(), e))?;
         // SAFETY: the FMU's binary; its initialisers are those of a Rust cdylib.
         let library = unsafe { Library::new(&so_path) }.map_err(|e| Error::at(so_path.display(), e));
