@@ -278,7 +278,7 @@ def payload(data):
 # the integrator time, the horizon, the states at t and at the integrator time,
 # the inputs, the solver, the road events handled, then per validity monitor the
 # front and rear outside flags, the count shown and the count pending.
-FORMAT_VERSION = 4
+FORMAT_VERSION = 5
 INTERFACE_WORD, LIFECYCLE_WORD, START_WORD, STOP_WORD = 0, 1, 2, 3
 PARAMETER_WORD = 5
 MODE_WORD = {
