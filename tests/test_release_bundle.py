@@ -128,7 +128,7 @@ def test_sha256sums_lists_every_file_and_each_checks_out(bundle):
     assert check.returncode == 0, check.stdout + check.stderr
     site = len([p for p in SITE.rglob("*") if p.is_file()]) if SITE.is_dir() else 0
     licences = len(LICENCE_FILES) if site else 0
-    assert check.stdout.count(": OK") == len(files) == 13 + site + licences
+    assert check.stdout.count(": OK") == len(files) == 3 + 2 * len(FILES) + site + licences
 
 
 def test_one_version_number_everywhere(bundle):
@@ -168,7 +168,7 @@ def test_every_fmu_has_its_icon_and_the_licences(bundle):
             if "documentation/licenses/third-party-licenses.html" in names:
                 notices[fmu] = archive.read("documentation/licenses/third-party-licenses.html").decode()
     # One icon per model, the same in both standards.
-    assert all(len(pngs) == 1 for pngs in icons.values()) and len({p for s in icons.values() for p in s}) == 3
+    assert all(len(pngs) == 1 for pngs in icons.values()) and len({p for s in icons.values() for p in s}) == 4
     if not notices:
         pytest.skip(
             "the FMUs have no third-party notices: cargo-about was not installed at packaging "
