@@ -174,7 +174,7 @@ def test_every_fmu_has_its_icon_and_the_licences(bundle):
             "the FMUs have no third-party notices: cargo-about was not installed at packaging "
             "(bash packaging/install_license_tool.sh)"
         )
-    assert len(notices) == 6 and len(set(notices.values())) == 1, sorted(notices)
+    assert len(notices) == 2 * 4 and len(set(notices.values())) == 1, sorted(notices)
     text = next(iter(notices.values()))
     # nalgebra and its own dependencies are what the binary links from crates.io.
     for crate in ("nalgebra", "num-traits", "simba"):
