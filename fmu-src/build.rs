@@ -12,11 +12,13 @@ fn main() -> Result<(), String> {
     let guid = model_description::guid::guid;
     let text = format!(
         "pub const HALF_CAR: &str = {:?};\npub const PACK: &str = {:?};\npub const BODY: &str = {:?};\n\
-         pub const FULL_CAR: &str = {:?};\n",
+         pub const FULL_CAR: &str = {:?};\npub const PACK4: &str = {:?};\npub const FULL_BODY: &str = {:?};\n",
         guid(&model_description::HALF_CAR),
         guid(&model_description::PACK),
         guid(&model_description::BODY),
-        guid(&model_description::FULL_CAR)
+        guid(&model_description::FULL_CAR),
+        guid(&model_description::PACK4),
+        guid(&model_description::FULL_BODY)
     ) + &format!(
         "pub const TOKENS: [&str; {}] = {:?};\n",
         model_description::N_MODELS,

@@ -266,13 +266,17 @@ pub fn subsystem(model: &ModelInterface) -> crate::model::half_car::Subsystem {
         model_description::ModelKind::Pack => Subsystem::Pack,
         model_description::ModelKind::Body => Subsystem::Body,
         model_description::ModelKind::FullCar => Subsystem::Full,
+        model_description::ModelKind::Pack4 => Subsystem::Pack,
+        model_description::ModelKind::FullBody => Subsystem::Body,
     }
 }
 
 /// Which car the FMU `model` simulates.
 pub fn layout(model: &ModelInterface) -> CarLayout {
     match model.kind {
-        model_description::ModelKind::FullCar => CarLayout::Full,
+        model_description::ModelKind::FullCar
+        | model_description::ModelKind::Pack4
+        | model_description::ModelKind::FullBody => CarLayout::Full,
         _ => CarLayout::Half,
     }
 }
@@ -298,13 +302,19 @@ fn with_starts(mut p: ModelParameters, model: &ModelInterface) -> Result<ModelPa
     Ok(p)
 }
 
-/// Parameters at the table's start values for the FMU `model` (the half-car's
+/// Parameters at the table's start values for the FMU `model` (MRBDHalfCar's or MRBDFullCar's
 /// where `model` does not have a parameter).
 pub fn parameters_from_table(model: &ModelInterface) -> Result<ModelParameters> {
     let p = ModelParameters {
         subsystem: subsystem(model),
         layout: layout(model),
         ..Default::default()
+    };
+    // The full car's parts take MRBDFullCar's values for what they do not have (its chassis for
+    // the pack alone, its pack for the body alone), as the half car's parts take MRBDHalfCar's.
+    let p = match layout(model) {
+        CarLayout::Full => with_starts(p, &model_description::FULL_CAR)?,
+        CarLayout::Half => p,
     };
     with_starts(p, model)
 }

@@ -13,6 +13,8 @@ pub fn of(model: &ModelInterface) -> &'static str {
         ModelKind::Pack => generated::PACK,
         ModelKind::Body => generated::BODY,
         ModelKind::FullCar => generated::FULL_CAR,
+        ModelKind::Pack4 => generated::PACK4,
+        ModelKind::FullBody => generated::FULL_BODY,
     }
 }
 

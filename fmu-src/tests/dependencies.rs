@@ -164,7 +164,12 @@ fn declared_dependencies_are_exactly_those_of_the_equations() {
         // Every FMU: nothing is left unchecked.
         assert!(matches!(
             model.kind,
-            ModelKind::HalfCar | ModelKind::Pack | ModelKind::Body | ModelKind::FullCar
+            ModelKind::HalfCar
+                | ModelKind::Pack
+                | ModelKind::Body
+                | ModelKind::FullCar
+                | ModelKind::Pack4
+                | ModelKind::FullBody
         ));
     }
     assert!(wrong.is_empty(), "\n{}", wrong.join("\n"));

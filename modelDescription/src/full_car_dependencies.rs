@@ -1,13 +1,21 @@
-//! The dependencies of MRBDFullCar's computed rows (modelDescription/src/declarations.rs): the
-//! continuous states and inputs each depends on, joined over its modes (the mounts, the control
-//! modes, the road sources); fmu-src/tests/dependencies.rs checks them against the equations'
-//! exact derivatives.
+//! The dependencies of the full car's computed rows (MRBDFullCar, MRBDPack4, FullCarBody;
+//! modelDescription/src/declarations.rs): the continuous states and inputs each depends on, joined
+//! over its FMUs and modes (the mounts, the control modes, the road sources); each FMU declares the
+//! ones it has. fmu-src/tests/dependencies.rs checks them against the equations' exact derivatives.
 
 use crate::variables::Var;
 
 pub(crate) const FULL_BATTERY_Z: &[Var] = &[Var::FullBatteryZ, Var::FullChassisTheta, Var::FullChassisZ];
 pub(crate) const FULL_BATTERY_V: &[Var] = &[Var::FullBatteryV, Var::FullChassisOmega, Var::FullChassisV];
 pub(crate) const FULL_BATTERY_A: &[Var] = &[
+    Var::AttachmentFrontLeftV,
+    Var::AttachmentFrontLeftZ,
+    Var::AttachmentFrontRightV,
+    Var::AttachmentFrontRightZ,
+    Var::AttachmentRearLeftV,
+    Var::AttachmentRearLeftZ,
+    Var::AttachmentRearRightV,
+    Var::AttachmentRearRightZ,
     Var::ControlFrontLeftCoilCurrent,
     Var::ControlFrontRightCoilCurrent,
     Var::ControlRearLeftCoilCurrent,
@@ -36,6 +44,14 @@ pub(crate) const FULL_BATTERY_A: &[Var] = &[
 pub(crate) const FULL_BATTERY_THETA: &[Var] = &[Var::FullBatteryTheta, Var::FullChassisTheta];
 pub(crate) const FULL_BATTERY_OMEGA: &[Var] = &[Var::FullBatteryOmega, Var::FullChassisOmega];
 pub(crate) const FULL_BATTERY_ALPHA: &[Var] = &[
+    Var::AttachmentFrontLeftV,
+    Var::AttachmentFrontLeftZ,
+    Var::AttachmentFrontRightV,
+    Var::AttachmentFrontRightZ,
+    Var::AttachmentRearLeftV,
+    Var::AttachmentRearLeftZ,
+    Var::AttachmentRearRightV,
+    Var::AttachmentRearRightZ,
     Var::ControlFrontLeftCoilCurrent,
     Var::ControlFrontRightCoilCurrent,
     Var::ControlRearLeftCoilCurrent,
@@ -64,6 +80,14 @@ pub(crate) const FULL_BATTERY_ALPHA: &[Var] = &[
 pub(crate) const FULL_BATTERY_PHI: &[Var] = &[Var::FullBatteryPhi, Var::FullChassisPhi];
 pub(crate) const FULL_BATTERY_ROLL_RATE: &[Var] = &[Var::FullBatteryRollRate, Var::FullChassisRollRate];
 pub(crate) const FULL_BATTERY_ROLL_ACCELERATION: &[Var] = &[
+    Var::AttachmentFrontLeftV,
+    Var::AttachmentFrontLeftZ,
+    Var::AttachmentFrontRightV,
+    Var::AttachmentFrontRightZ,
+    Var::AttachmentRearLeftV,
+    Var::AttachmentRearLeftZ,
+    Var::AttachmentRearRightV,
+    Var::AttachmentRearRightZ,
     Var::ControlFrontLeftCoilCurrent,
     Var::ControlFrontRightCoilCurrent,
     Var::ControlRearLeftCoilCurrent,
@@ -262,6 +286,8 @@ pub(crate) const FULL_TYRE_REAR_RIGHT_CONTACT: &[Var] = &[
     Var::WheelRearRightZ,
 ];
 pub(crate) const FULL_MOUNT_FRONT_LEFT_DEFLECTION: &[Var] = &[
+    Var::AttachmentFrontLeftV,
+    Var::AttachmentFrontLeftZ,
     Var::FullBatteryPhi,
     Var::FullBatteryTheta,
     Var::FullBatteryZ,
@@ -270,6 +296,8 @@ pub(crate) const FULL_MOUNT_FRONT_LEFT_DEFLECTION: &[Var] = &[
     Var::FullChassisZ,
 ];
 pub(crate) const FULL_MOUNT_FRONT_RIGHT_DEFLECTION: &[Var] = &[
+    Var::AttachmentFrontRightV,
+    Var::AttachmentFrontRightZ,
     Var::FullBatteryPhi,
     Var::FullBatteryTheta,
     Var::FullBatteryZ,
@@ -278,6 +306,8 @@ pub(crate) const FULL_MOUNT_FRONT_RIGHT_DEFLECTION: &[Var] = &[
     Var::FullChassisZ,
 ];
 pub(crate) const FULL_MOUNT_REAR_LEFT_DEFLECTION: &[Var] = &[
+    Var::AttachmentRearLeftV,
+    Var::AttachmentRearLeftZ,
     Var::FullBatteryPhi,
     Var::FullBatteryTheta,
     Var::FullBatteryZ,
@@ -286,6 +316,8 @@ pub(crate) const FULL_MOUNT_REAR_LEFT_DEFLECTION: &[Var] = &[
     Var::FullChassisZ,
 ];
 pub(crate) const FULL_MOUNT_REAR_RIGHT_DEFLECTION: &[Var] = &[
+    Var::AttachmentRearRightV,
+    Var::AttachmentRearRightZ,
     Var::FullBatteryPhi,
     Var::FullBatteryTheta,
     Var::FullBatteryZ,
@@ -294,6 +326,7 @@ pub(crate) const FULL_MOUNT_REAR_RIGHT_DEFLECTION: &[Var] = &[
     Var::FullChassisZ,
 ];
 pub(crate) const FULL_MOUNT_FRONT_LEFT_DEFLECTION_RATE: &[Var] = &[
+    Var::AttachmentFrontLeftV,
     Var::FullBatteryOmega,
     Var::FullBatteryRollRate,
     Var::FullBatteryV,
@@ -302,6 +335,7 @@ pub(crate) const FULL_MOUNT_FRONT_LEFT_DEFLECTION_RATE: &[Var] = &[
     Var::FullChassisV,
 ];
 pub(crate) const FULL_MOUNT_FRONT_RIGHT_DEFLECTION_RATE: &[Var] = &[
+    Var::AttachmentFrontRightV,
     Var::FullBatteryOmega,
     Var::FullBatteryRollRate,
     Var::FullBatteryV,
@@ -310,6 +344,7 @@ pub(crate) const FULL_MOUNT_FRONT_RIGHT_DEFLECTION_RATE: &[Var] = &[
     Var::FullChassisV,
 ];
 pub(crate) const FULL_MOUNT_REAR_LEFT_DEFLECTION_RATE: &[Var] = &[
+    Var::AttachmentRearLeftV,
     Var::FullBatteryOmega,
     Var::FullBatteryRollRate,
     Var::FullBatteryV,
@@ -318,6 +353,7 @@ pub(crate) const FULL_MOUNT_REAR_LEFT_DEFLECTION_RATE: &[Var] = &[
     Var::FullChassisV,
 ];
 pub(crate) const FULL_MOUNT_REAR_RIGHT_DEFLECTION_RATE: &[Var] = &[
+    Var::AttachmentRearRightV,
     Var::FullBatteryOmega,
     Var::FullBatteryRollRate,
     Var::FullBatteryV,
@@ -326,6 +362,8 @@ pub(crate) const FULL_MOUNT_REAR_RIGHT_DEFLECTION_RATE: &[Var] = &[
     Var::FullChassisV,
 ];
 pub(crate) const FULL_MOUNT_FRONT_LEFT_FORCE: &[Var] = &[
+    Var::AttachmentFrontLeftV,
+    Var::AttachmentFrontLeftZ,
     Var::ControlFrontLeftCoilCurrent,
     Var::FullBatteryOmega,
     Var::FullBatteryPhi,
@@ -349,6 +387,8 @@ pub(crate) const FULL_MOUNT_FRONT_LEFT_FORCE: &[Var] = &[
     Var::WheelRearRightZ,
 ];
 pub(crate) const FULL_MOUNT_FRONT_RIGHT_FORCE: &[Var] = &[
+    Var::AttachmentFrontRightV,
+    Var::AttachmentFrontRightZ,
     Var::ControlFrontRightCoilCurrent,
     Var::FullBatteryOmega,
     Var::FullBatteryPhi,
@@ -372,6 +412,8 @@ pub(crate) const FULL_MOUNT_FRONT_RIGHT_FORCE: &[Var] = &[
     Var::WheelRearRightZ,
 ];
 pub(crate) const FULL_MOUNT_REAR_LEFT_FORCE: &[Var] = &[
+    Var::AttachmentRearLeftV,
+    Var::AttachmentRearLeftZ,
     Var::ControlRearLeftCoilCurrent,
     Var::FullBatteryOmega,
     Var::FullBatteryPhi,
@@ -395,6 +437,8 @@ pub(crate) const FULL_MOUNT_REAR_LEFT_FORCE: &[Var] = &[
     Var::WheelRearRightZ,
 ];
 pub(crate) const FULL_MOUNT_REAR_RIGHT_FORCE: &[Var] = &[
+    Var::AttachmentRearRightV,
+    Var::AttachmentRearRightZ,
     Var::ControlRearRightCoilCurrent,
     Var::FullBatteryOmega,
     Var::FullBatteryPhi,
@@ -422,6 +466,10 @@ pub(crate) const FULL_MOUNT_FRONT_RIGHT_CURRENT: &[Var] = &[Var::ControlFrontRig
 pub(crate) const FULL_MOUNT_REAR_LEFT_CURRENT: &[Var] = &[Var::ControlRearLeftCoilCurrent];
 pub(crate) const FULL_MOUNT_REAR_RIGHT_CURRENT: &[Var] = &[Var::ControlRearRightCoilCurrent];
 pub(crate) const FULL_MOUNT_POWER: &[Var] = &[
+    Var::AttachmentFrontLeftV,
+    Var::AttachmentFrontRightV,
+    Var::AttachmentRearLeftV,
+    Var::AttachmentRearRightV,
     Var::ControlFrontLeftCoilCurrent,
     Var::ControlFrontRightCoilCurrent,
     Var::ControlRearLeftCoilCurrent,
@@ -458,6 +506,8 @@ pub(crate) const FULL_CONTROL_FORCE_DEMAND: &[Var] = &[
     Var::FullControlRhoHat,
 ];
 pub(crate) const FULL_CONTROL_FRONT_LEFT_CURRENT_COMMAND: &[Var] = &[
+    Var::AttachmentFrontLeftV,
+    Var::AttachmentFrontLeftZ,
     Var::ControlFrontLeftCoilCurrent,
     Var::FullBatteryOmega,
     Var::FullBatteryPhi,
@@ -479,6 +529,8 @@ pub(crate) const FULL_CONTROL_FRONT_LEFT_CURRENT_COMMAND: &[Var] = &[
     Var::MountFrontLeftCurrentCommand,
 ];
 pub(crate) const FULL_CONTROL_FRONT_RIGHT_CURRENT_COMMAND: &[Var] = &[
+    Var::AttachmentFrontRightV,
+    Var::AttachmentFrontRightZ,
     Var::ControlFrontRightCoilCurrent,
     Var::FullBatteryOmega,
     Var::FullBatteryPhi,
@@ -500,6 +552,8 @@ pub(crate) const FULL_CONTROL_FRONT_RIGHT_CURRENT_COMMAND: &[Var] = &[
     Var::MountFrontRightCurrentCommand,
 ];
 pub(crate) const FULL_CONTROL_REAR_LEFT_CURRENT_COMMAND: &[Var] = &[
+    Var::AttachmentRearLeftV,
+    Var::AttachmentRearLeftZ,
     Var::ControlRearLeftCoilCurrent,
     Var::FullBatteryOmega,
     Var::FullBatteryPhi,
@@ -521,6 +575,8 @@ pub(crate) const FULL_CONTROL_REAR_LEFT_CURRENT_COMMAND: &[Var] = &[
     Var::MountRearLeftCurrentCommand,
 ];
 pub(crate) const FULL_CONTROL_REAR_RIGHT_CURRENT_COMMAND: &[Var] = &[
+    Var::AttachmentRearRightV,
+    Var::AttachmentRearRightZ,
     Var::ControlRearRightCoilCurrent,
     Var::FullBatteryOmega,
     Var::FullBatteryPhi,
@@ -600,6 +656,8 @@ pub(crate) const FULL_DER_FULL_CONTROL_G_HAT_4: &[Var] = &[
     Var::FullChassisZ,
 ];
 pub(crate) const FULL_DER_CONTROL_FRONT_LEFT_COIL_CURRENT: &[Var] = &[
+    Var::AttachmentFrontLeftV,
+    Var::AttachmentFrontLeftZ,
     Var::ControlFrontLeftCoilCurrent,
     Var::FullBatteryOmega,
     Var::FullBatteryPhi,
@@ -629,6 +687,8 @@ pub(crate) const FULL_DER_CONTROL_FRONT_LEFT_COIL_CURRENT: &[Var] = &[
     Var::WheelRearRightZ,
 ];
 pub(crate) const FULL_DER_CONTROL_FRONT_RIGHT_COIL_CURRENT: &[Var] = &[
+    Var::AttachmentFrontRightV,
+    Var::AttachmentFrontRightZ,
     Var::ControlFrontRightCoilCurrent,
     Var::FullBatteryOmega,
     Var::FullBatteryPhi,
@@ -658,6 +718,8 @@ pub(crate) const FULL_DER_CONTROL_FRONT_RIGHT_COIL_CURRENT: &[Var] = &[
     Var::WheelRearRightZ,
 ];
 pub(crate) const FULL_DER_CONTROL_REAR_LEFT_COIL_CURRENT: &[Var] = &[
+    Var::AttachmentRearLeftV,
+    Var::AttachmentRearLeftZ,
     Var::ControlRearLeftCoilCurrent,
     Var::FullBatteryOmega,
     Var::FullBatteryPhi,
@@ -687,6 +749,8 @@ pub(crate) const FULL_DER_CONTROL_REAR_LEFT_COIL_CURRENT: &[Var] = &[
     Var::WheelRearRightZ,
 ];
 pub(crate) const FULL_DER_CONTROL_REAR_RIGHT_COIL_CURRENT: &[Var] = &[
+    Var::AttachmentRearRightV,
+    Var::AttachmentRearRightZ,
     Var::ControlRearRightCoilCurrent,
     Var::FullBatteryOmega,
     Var::FullBatteryPhi,
@@ -706,6 +770,117 @@ pub(crate) const FULL_DER_CONTROL_REAR_RIGHT_COIL_CURRENT: &[Var] = &[
     Var::FullControlGHat4,
     Var::FullControlRhoHat,
     Var::MountRearRightCurrentCommand,
+    Var::WheelFrontLeftV,
+    Var::WheelFrontLeftZ,
+    Var::WheelFrontRightV,
+    Var::WheelFrontRightZ,
+    Var::WheelRearLeftV,
+    Var::WheelRearLeftZ,
+    Var::WheelRearRightV,
+    Var::WheelRearRightZ,
+];
+pub(crate) const FULL_PACK_FRONT_LEFT_FORCE: &[Var] = &[
+    Var::AttachmentFrontLeftV,
+    Var::AttachmentFrontLeftZ,
+    Var::ControlFrontLeftCoilCurrent,
+    Var::FullBatteryOmega,
+    Var::FullBatteryPhi,
+    Var::FullBatteryRollRate,
+    Var::FullBatteryTheta,
+    Var::FullBatteryV,
+    Var::FullBatteryZ,
+];
+pub(crate) const FULL_PACK_FRONT_RIGHT_FORCE: &[Var] = &[
+    Var::AttachmentFrontRightV,
+    Var::AttachmentFrontRightZ,
+    Var::ControlFrontRightCoilCurrent,
+    Var::FullBatteryOmega,
+    Var::FullBatteryPhi,
+    Var::FullBatteryRollRate,
+    Var::FullBatteryTheta,
+    Var::FullBatteryV,
+    Var::FullBatteryZ,
+];
+pub(crate) const FULL_PACK_REAR_LEFT_FORCE: &[Var] = &[
+    Var::AttachmentRearLeftV,
+    Var::AttachmentRearLeftZ,
+    Var::ControlRearLeftCoilCurrent,
+    Var::FullBatteryOmega,
+    Var::FullBatteryPhi,
+    Var::FullBatteryRollRate,
+    Var::FullBatteryTheta,
+    Var::FullBatteryV,
+    Var::FullBatteryZ,
+];
+pub(crate) const FULL_PACK_REAR_RIGHT_FORCE: &[Var] = &[
+    Var::AttachmentRearRightV,
+    Var::AttachmentRearRightZ,
+    Var::ControlRearRightCoilCurrent,
+    Var::FullBatteryOmega,
+    Var::FullBatteryPhi,
+    Var::FullBatteryRollRate,
+    Var::FullBatteryTheta,
+    Var::FullBatteryV,
+    Var::FullBatteryZ,
+];
+pub(crate) const FULL_ATTACHMENT_FRONT_LEFT_Z: &[Var] =
+    &[Var::FullChassisPhi, Var::FullChassisTheta, Var::FullChassisZ];
+pub(crate) const FULL_ATTACHMENT_FRONT_RIGHT_Z: &[Var] =
+    &[Var::FullChassisPhi, Var::FullChassisTheta, Var::FullChassisZ];
+pub(crate) const FULL_ATTACHMENT_REAR_LEFT_Z: &[Var] = &[Var::FullChassisPhi, Var::FullChassisTheta, Var::FullChassisZ];
+pub(crate) const FULL_ATTACHMENT_REAR_RIGHT_Z: &[Var] =
+    &[Var::FullChassisPhi, Var::FullChassisTheta, Var::FullChassisZ];
+pub(crate) const FULL_ATTACHMENT_FRONT_LEFT_V: &[Var] =
+    &[Var::FullChassisOmega, Var::FullChassisRollRate, Var::FullChassisV];
+pub(crate) const FULL_ATTACHMENT_FRONT_RIGHT_V: &[Var] =
+    &[Var::FullChassisOmega, Var::FullChassisRollRate, Var::FullChassisV];
+pub(crate) const FULL_ATTACHMENT_REAR_LEFT_V: &[Var] =
+    &[Var::FullChassisOmega, Var::FullChassisRollRate, Var::FullChassisV];
+pub(crate) const FULL_ATTACHMENT_REAR_RIGHT_V: &[Var] =
+    &[Var::FullChassisOmega, Var::FullChassisRollRate, Var::FullChassisV];
+pub(crate) const FULL_BODY_CHASSIS_A: &[Var] = &[
+    Var::FullChassisOmega,
+    Var::FullChassisTheta,
+    Var::FullChassisV,
+    Var::FullChassisZ,
+    Var::PackFrontLeftForce,
+    Var::PackFrontRightForce,
+    Var::PackRearLeftForce,
+    Var::PackRearRightForce,
+    Var::WheelFrontLeftV,
+    Var::WheelFrontLeftZ,
+    Var::WheelFrontRightV,
+    Var::WheelFrontRightZ,
+    Var::WheelRearLeftV,
+    Var::WheelRearLeftZ,
+    Var::WheelRearRightV,
+    Var::WheelRearRightZ,
+];
+pub(crate) const FULL_BODY_CHASSIS_ALPHA: &[Var] = &[
+    Var::FullChassisOmega,
+    Var::FullChassisTheta,
+    Var::FullChassisV,
+    Var::FullChassisZ,
+    Var::PackFrontLeftForce,
+    Var::PackFrontRightForce,
+    Var::PackRearLeftForce,
+    Var::PackRearRightForce,
+    Var::WheelFrontLeftV,
+    Var::WheelFrontLeftZ,
+    Var::WheelFrontRightV,
+    Var::WheelFrontRightZ,
+    Var::WheelRearLeftV,
+    Var::WheelRearLeftZ,
+    Var::WheelRearRightV,
+    Var::WheelRearRightZ,
+];
+pub(crate) const FULL_BODY_CHASSIS_ROLL_ACCELERATION: &[Var] = &[
+    Var::FullChassisPhi,
+    Var::FullChassisRollRate,
+    Var::PackFrontLeftForce,
+    Var::PackFrontRightForce,
+    Var::PackRearLeftForce,
+    Var::PackRearRightForce,
     Var::WheelFrontLeftV,
     Var::WheelFrontLeftZ,
     Var::WheelFrontRightV,

@@ -1,9 +1,10 @@
-//! Model-level facts shared by the binary and the XML: the three FMUs of
+//! Model-level facts shared by the binary and the XML: the six FMUs of
 //! the workspace with their identifiers, variable tables, capability flags,
 //! log categories and default experiments.
 
 use crate::variables::{
-    Causality, Var, Variable, BODY_VARIABLES, FULL_CAR_VARIABLES, HALF_CAR_VARIABLES, PACK_VARIABLES,
+    Causality, Var, Variable, BODY_VARIABLES, FULL_BODY_VARIABLES, FULL_CAR_VARIABLES, HALF_CAR_VARIABLES,
+    PACK4_VARIABLES, PACK_VARIABLES,
 };
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -16,10 +17,14 @@ pub enum ModelKind {
     Body,
     /// The full car (heave, pitch, roll; four wheels) with its pack on four pads (MRBDFullCar).
     FullCar,
+    /// The four-pad pack alone, driven by its four chassis attachment points (MRBDPack4).
+    Pack4,
+    /// The full car without its pack, loaded by the four pad forces (FullCarBody).
+    FullBody,
 }
 
 /// How many FMUs the workspace builds.
-pub const N_MODELS: usize = 4;
+pub const N_MODELS: usize = 6;
 
 #[derive(Debug)]
 pub struct ModelInterface {
@@ -190,7 +195,36 @@ left-right phase, ISO 8608 random roads per side, a bump on one or both sides, o
     },
 };
 
-pub const MODELS: [&ModelInterface; N_MODELS] = [&HALF_CAR, &PACK, &BODY, &FULL_CAR];
+pub const PACK4: ModelInterface = ModelInterface {
+    kind: ModelKind::Pack4,
+    identifier: "MRBDPack4",
+    description: "The battery pack of MRBDFullCar on its four MRE pads, driven by the vertical motion of its four \
+chassis attachment points; returns each pad's force on the chassis at its point, for coupling to a full-vehicle or \
+multibody model",
+    variables: PACK4_VARIABLES,
+    capabilities: Capabilities {
+        max_output_derivative_order: 1,
+        can_interpolate_inputs: true,
+        ..CAPABILITIES
+    },
+};
+
+pub const FULL_BODY: ModelInterface = ModelInterface {
+    kind: ModelKind::FullBody,
+    identifier: "FullCarBody",
+    description:
+        "The full car of MRBDFullCar without its battery pack (chassis heave, pitch and roll on four wheels, a \
+road per side), loaded by the four pad forces at the pack's attachment points, whose motion it returns; stands in for \
+a user's full-vehicle model",
+    variables: FULL_BODY_VARIABLES,
+    capabilities: Capabilities {
+        max_output_derivative_order: 1,
+        can_interpolate_inputs: true,
+        ..CAPABILITIES
+    },
+};
+
+pub const MODELS: [&ModelInterface; N_MODELS] = [&HALF_CAR, &PACK, &BODY, &FULL_CAR, &PACK4, &FULL_BODY];
 
 pub const MODEL_IDENTIFIER: &str = HALF_CAR.identifier;
 

@@ -1,6 +1,6 @@
 #![cfg_attr(test, allow(clippy::unwrap_used, clippy::expect_used, clippy::panic))]
 //! The single source of truth for the interfaces of the workspace's FMUs
-//! (`MRBDHalfCar`, `MRBDPack`, `HalfCarBody`, `MRBDFullCar`).
+//! (`MRBDHalfCar`, `MRBDPack`, `HalfCarBody`, `MRBDFullCar`, `MRBDPack4`, `FullCarBody`).
 //!
 //! [`variables::VARIABLES`] lists every scalar variable with its value
 //! reference, name, type, causality, variability, initial, start, bounds,
@@ -25,8 +25,8 @@ pub mod xml;
 
 pub use error::ValueError;
 pub use interface::{
-    Capabilities, ModelInterface, ModelKind, BODY, CAPABILITIES, DEFAULT_EXPERIMENT, FULL_CAR, HALF_CAR,
-    LOG_CATEGORIES, MODELS, MODEL_IDENTIFIER, N_MODELS, PACK,
+    Capabilities, ModelInterface, ModelKind, BODY, CAPABILITIES, DEFAULT_EXPERIMENT, FULL_BODY, FULL_CAR, HALF_CAR,
+    LOG_CATEGORIES, MODELS, MODEL_IDENTIFIER, N_MODELS, PACK, PACK4,
 };
 pub use variables::{
     find_by_name, variable, Causality, Declared, Initial, Var, VarType, Variability, Variable, DECLARED, ENUMERATIONS,

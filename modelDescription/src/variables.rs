@@ -237,7 +237,7 @@ pub const ENUMERATIONS: &[&Enumeration] = &[
 
 impl Var {
     /// The positions that can be inputs extrapolated by a velocity input.
-    pub const ALL_POSITIONS: [Var; 8] = [
+    pub const ALL_POSITIONS: [Var; 12] = [
         Var::RoadFrontZ,
         Var::RoadRearZ,
         Var::ChassisZ,
@@ -246,6 +246,10 @@ impl Var {
         Var::RoadFrontRightZ,
         Var::RoadRearLeftZ,
         Var::RoadRearRightZ,
+        Var::AttachmentFrontLeftZ,
+        Var::AttachmentFrontRightZ,
+        Var::AttachmentRearLeftZ,
+        Var::AttachmentRearRightZ,
     ];
 
     /// The velocity input that extrapolates this position input inside a
@@ -260,6 +264,10 @@ impl Var {
             Var::RoadFrontRightZ => Some(Var::RoadFrontRightV),
             Var::RoadRearLeftZ => Some(Var::RoadRearLeftV),
             Var::RoadRearRightZ => Some(Var::RoadRearRightV),
+            Var::AttachmentFrontLeftZ => Some(Var::AttachmentFrontLeftV),
+            Var::AttachmentFrontRightZ => Some(Var::AttachmentFrontRightV),
+            Var::AttachmentRearLeftZ => Some(Var::AttachmentRearLeftV),
+            Var::AttachmentRearRightZ => Some(Var::AttachmentRearRightV),
             _ => None,
         }
     }
@@ -759,6 +767,8 @@ pub const HALF_CAR_VARIABLES: &[Variable] = &table::<{ row_count(ModelKind::Half
 pub const PACK_VARIABLES: &[Variable] = &table::<{ row_count(ModelKind::Pack) }>(ModelKind::Pack);
 pub const BODY_VARIABLES: &[Variable] = &table::<{ row_count(ModelKind::Body) }>(ModelKind::Body);
 pub const FULL_CAR_VARIABLES: &[Variable] = &table::<{ row_count(ModelKind::FullCar) }>(ModelKind::FullCar);
+pub const PACK4_VARIABLES: &[Variable] = &table::<{ row_count(ModelKind::Pack4) }>(ModelKind::Pack4);
+pub const FULL_BODY_VARIABLES: &[Variable] = &table::<{ row_count(ModelKind::FullBody) }>(ModelKind::FullBody);
 
 /// The MRBDHalfCar table under its historical name.
 pub const VARIABLES: &[Variable] = HALF_CAR_VARIABLES;
@@ -776,7 +786,14 @@ mod tests {
     use super::*;
     use std::collections::HashSet;
 
-    const TABLES: [&[Variable]; 4] = [HALF_CAR_VARIABLES, PACK_VARIABLES, BODY_VARIABLES, FULL_CAR_VARIABLES];
+    const TABLES: [&[Variable]; 6] = [
+        HALF_CAR_VARIABLES,
+        PACK_VARIABLES,
+        BODY_VARIABLES,
+        FULL_CAR_VARIABLES,
+        PACK4_VARIABLES,
+        FULL_BODY_VARIABLES,
+    ];
 
     #[test]
     fn released_value_references_never_change() {

@@ -176,7 +176,11 @@ fn write_fmus(
     }
     // The coupling FMUs and the full car go beside it.
     let folder = half_car.parent().map(PathBuf::from).unwrap_or_default();
-    for model in [&model_description::PACK, &model_description::BODY, &model_description::FULL_CAR] {
+    for model in [
+        &model_description::PACK,
+        &model_description::BODY,
+        &model_description::FULL_CAR,
+    ] {
         let path = folder.join(format!("{}.fmu", model.identifier));
         archive::write_zip(&path, &fmu_entries(standard, model, contents, false)?)?;
         println!("packaging: wrote {}", path.display());

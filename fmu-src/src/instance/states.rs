@@ -5,7 +5,7 @@
 use crate::binding;
 use crate::error::Error;
 use crate::model::half_car::{State, N_STATES};
-use model_description::{ModelInterface, ModelKind, BODY, FULL_CAR, HALF_CAR, N_MODELS, PACK};
+use model_description::{ModelInterface, ModelKind, BODY, FULL_BODY, FULL_CAR, HALF_CAR, N_MODELS, PACK, PACK4};
 
 /// Position k of the host's state vector is internal state `index[k]`.
 #[derive(Debug, Clone, Copy)]
@@ -41,12 +41,14 @@ const fn host_order(model: &ModelInterface) -> ([usize; N_STATES], usize) {
     (index, len)
 }
 
-/// In the order of ModelKind: HalfCar, Pack, Body, FullCar.
+/// In the order of ModelKind: HalfCar, Pack, Body, FullCar, Pack4, FullBody.
 const ORDERS: [([usize; N_STATES], usize); N_MODELS] = [
     host_order(&HALF_CAR),
     host_order(&PACK),
     host_order(&BODY),
     host_order(&FULL_CAR),
+    host_order(&PACK4),
+    host_order(&FULL_BODY),
 ];
 
 const fn orders_are_valid() -> bool {
@@ -121,6 +123,8 @@ impl StateMap {
             ModelKind::Pack => (scatter_model::<1>, gather_model::<1>, ORDERS[1]),
             ModelKind::Body => (scatter_model::<2>, gather_model::<2>, ORDERS[2]),
             ModelKind::FullCar => (scatter_model::<3>, gather_model::<3>, ORDERS[3]),
+            ModelKind::Pack4 => (scatter_model::<4>, gather_model::<4>, ORDERS[4]),
+            ModelKind::FullBody => (scatter_model::<5>, gather_model::<5>, ORDERS[5]),
         };
         let mut map = Self {
             len: 0,

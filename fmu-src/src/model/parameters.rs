@@ -52,6 +52,32 @@ pub enum CarLayout {
     Full,
 }
 
+/// The pads' points on the battery (ξ, η) from its CG [m], as MRBDPack4 is given them (its
+/// `pad.*.x`, `pad.*.y`); the full car's own are its geometry's.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct PadPoints {
+    pub front_left_x: f64,
+    pub front_left_y: f64,
+    pub front_right_x: f64,
+    pub front_right_y: f64,
+    pub rear_left_x: f64,
+    pub rear_left_y: f64,
+    pub rear_right_x: f64,
+    pub rear_right_y: f64,
+}
+
+impl PadPoints {
+    /// In corner order.
+    pub fn points(&self) -> [[f64; 2]; 4] {
+        [
+            [self.front_left_x, self.front_left_y],
+            [self.front_right_x, self.front_right_y],
+            [self.rear_left_x, self.rear_left_y],
+            [self.rear_right_x, self.rear_right_y],
+        ]
+    }
+}
+
 /// `road.iso.class` of a road whose G_d(n0) is `road.iso.Gd0`.
 pub const ISO_CLASS_CUSTOM: i32 = 9;
 
@@ -105,6 +131,8 @@ pub struct ModelParameters {
     pub phase_left_right: f64,
     pub iso_seed_right: i32,
     pub bump_sides: BumpSides,
+    /// MRBDPack4's pad points on the battery.
+    pub pads: PadPoints,
 }
 
 impl ModelParameters {
@@ -144,6 +172,7 @@ impl ModelParameters {
             phase_left_right: 0.0,
             iso_seed_right: 0,
             bump_sides: BumpSides::Both,
+            pads: PadPoints::default(),
         }
     }
 
@@ -363,7 +392,11 @@ impl ModelParameters {
             bolted_battery_states: false,
             contact: self.tyre_contact,
             static_load: vehicle.static_tyre_loads(self.mount == Mount::Bolted),
-            battery_pads: vehicle.battery_pad_points(),
+            // The pack alone is given its pads' points; the whole car has its geometry's.
+            battery_pads: match self.subsystem {
+                Subsystem::Pack => self.pads.points(),
+                _ => vehicle.battery_pad_points(),
+            },
         }
     }
 
