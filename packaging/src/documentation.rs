@@ -188,6 +188,19 @@ MRBDHalfCar; where the half car has a front and a rear, the full car has <code>.
 <code>.frontRight</code>, <code>.rearLeft</code>, <code>.rearRight</code>; roll is <code>chassis.phi</code> and \
 <code>battery.phi</code>, left side up positive.</p>"
             .to_string(),
+        ModelKind::Pack4 => format!("<p><b>MRBDPack4</b> is the full car's battery pack on its four MRE pads, for \
+attaching to a full-vehicle or multibody model by points: give it the vertical position and velocity of each pad's \
+chassis attachment point (<code>attachment.frontLeft.z</code>, <code>attachment.frontLeft.v</code>, &hellip;, world \
+frame, from static equilibrium) and apply each <code>pack.frontLeft.force</code> &hellip; to the chassis at that point \
+(upward positive). The pads' points on the battery are the parameters <code>pad.frontLeft.x</code>, \
+<code>pad.frontLeft.y</code>, &hellip; Coupled with FullCarBody it reproduces MRBDFullCar. {} \
+fmi2GetDirectionalDerivative gives the forces' sensitivities to the inputs.</p>", extrapolation(standard)),
+        ModelKind::FullBody => "<p><b>FullCarBody</b> is the full car without its battery pack (chassis heave, pitch \
+and roll on four wheels, a road per side), loaded at the pads' chassis attachment points by \
+<code>pack.frontLeft.force</code> &hellip; (upward positive), whose motion it returns as \
+<code>attachment.frontLeft.z</code>, <code>attachment.frontLeft.v</code>, &hellip;; it stands in for a user's \
+full-vehicle model.</p>"
+            .to_string(),
     }
 }
 

@@ -20,6 +20,8 @@ pub fn png(model: &ModelInterface) -> &'static [u8] {
         ModelKind::Pack => include_bytes!("../assets/MRBDPack.png"),
         ModelKind::Body => include_bytes!("../assets/HalfCarBody.png"),
         ModelKind::FullCar => include_bytes!("../assets/MRBDFullCar.png"),
+        ModelKind::Pack4 => include_bytes!("../assets/MRBDPack4.png"),
+        ModelKind::FullBody => include_bytes!("../assets/FullCarBody.png"),
     }
 }
 

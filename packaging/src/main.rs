@@ -1,9 +1,10 @@
 //! `cargo run --release -p packaging`: builds the FMU's cdylib and writes
-//! `target/fmu/MRBDHalfCar.fmu`, and beside it `MRBDPack.fmu`,
-//! `HalfCarBody.fmu` and `MRBDFullCar.fmu` (the same binary under their model
-//! identifiers), and the systems of the pack and the body: `MRBDSystem.ssp`
-//! (Co-Simulation) and `MRBDSystemME.ssp` (Model Exchange). The same six files
-//! as FMI 3.0 go to `target/fmu/fmi3/` (standard.rs).
+//! `target/fmu/MRBDHalfCar.fmu`, and beside it `MRBDPack.fmu`, `HalfCarBody.fmu`,
+//! `MRBDFullCar.fmu`, `MRBDPack4.fmu` and `FullCarBody.fmu` (the same binary under
+//! their model identifiers), and the systems of each body and its pack:
+//! `MRBDSystem.ssp`, `MRBDFullSystem.ssp` (Co-Simulation) and `MRBDSystemME.ssp`,
+//! `MRBDFullSystemME.ssp` (Model Exchange). The same ten files as FMI 3.0 go to
+//! `target/fmu/fmi3/` (standard.rs).
 
 mod archive;
 mod binary_checks;
@@ -180,15 +181,17 @@ fn write_fmus(
         &model_description::PACK,
         &model_description::BODY,
         &model_description::FULL_CAR,
+        &model_description::PACK4,
+        &model_description::FULL_BODY,
     ] {
         let path = folder.join(format!("{}.fmu", model.identifier));
         archive::write_zip(&path, &fmu_entries(standard, model, contents, false)?)?;
         println!("packaging: wrote {}", path.display());
     }
-    // And the systems of the two, for SSP importers (Co-Simulation, Model Exchange).
-    let body = folder.join(format!("{}.fmu", model_description::BODY.identifier));
-    let pack = folder.join(format!("{}.fmu", model_description::PACK.identifier));
-    for file in &ssp::SYSTEM_FILES {
+    // And the systems of each pair, for SSP importers (Co-Simulation, Model Exchange).
+    for file in ssp::SYSTEM_FILES.iter().chain(&ssp::FULL_SYSTEM_FILES) {
+        let body = folder.join(format!("{}.fmu", file.pair.body));
+        let pack = folder.join(format!("{}.fmu", file.pair.pack));
         println!(
             "packaging: wrote {}",
             ssp::write_ssp(&folder, &body, &pack, file)?.display()
