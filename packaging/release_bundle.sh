@@ -2,10 +2,10 @@
 # Writes the release bundle dist/mrbd-fmu-<version>/ and dist/mrbd-fmu-<version>.tar.gz from what
 # packaging already wrote (bash validation/build_fmu.sh, or packaging/build_multiplatform.sh for every
 # platform): it copies, it does not build.
-#   fmi2/  MRBDHalfCar.fmu, MRBDPack.fmu, HalfCarBody.fmu, MRBDFullCar.fmu (FMI 2.0, Model Exchange and
-#          Co-Simulation),
+#   fmi2/  MRBDHalfCar.fmu, MRBDPack.fmu, HalfCarBody.fmu, MRBDFullCar.fmu, MRBDPack4.fmu, FullCarBody.fmu
+#          (FMI 2.0, Model Exchange and Co-Simulation), MRBDFullSystem.ssp and MRBDFullSystemME.ssp,
 #          MRBDSystem.ssp (Co-Simulation) and MRBDSystemME.ssp (Model Exchange)
-#   fmi3/  the same six as FMI 3.0
+#   fmi3/  the same ten as FMI 3.0
 #   explorer/  the explorer's site folder (explorer/build.sh, which build_fmu.sh runs): open index.html;
 #              licenses/ holds the licence notices of what its WebAssembly links
 #   README.md, CHANGELOG.md, LICENSE, and SHA256SUMS over every file (check with sha256sum -c SHA256SUMS)
@@ -29,7 +29,8 @@ name="mrbd-fmu-$version"
 for file in README.md CHANGELOG.md LICENSE; do
     [ -f "$file" ] || fail "$file is missing at the repository root; the bundle ships it"
 done
-fmus=(MRBDHalfCar.fmu MRBDPack.fmu HalfCarBody.fmu MRBDFullCar.fmu MRBDSystem.ssp MRBDSystemME.ssp)
+fmus=(MRBDHalfCar.fmu MRBDPack.fmu HalfCarBody.fmu MRBDFullCar.fmu MRBDPack4.fmu FullCarBody.fmu MRBDSystem.ssp
+      MRBDSystemME.ssp MRBDFullSystem.ssp MRBDFullSystemME.ssp)
 for standard in fmi2 fmi3; do
     folder=target/fmu
     [ "$standard" = fmi3 ] && folder=target/fmu/fmi3
@@ -50,7 +51,7 @@ version = sys.argv[1]
 expected = {"target/fmu": ["linux64", "win64", "aarch64-linux", "darwin64"],
             "target/fmu/fmi3": ["x86_64-linux", "x86_64-windows", "aarch64-linux", "x86_64-darwin", "aarch64-darwin"]}
 for folder, platforms in expected.items():
-    for model in ("MRBDHalfCar", "MRBDPack", "HalfCarBody", "MRBDFullCar"):
+    for model in ("MRBDHalfCar", "MRBDPack", "HalfCarBody", "MRBDFullCar", "MRBDPack4", "FullCarBody"):
         path = f"{folder}/{model}.fmu"
         with zipfile.ZipFile(path) as fmu:
             names = fmu.namelist()

@@ -44,8 +44,9 @@ def peak_error(a, b):
 
 
 @pytest.mark.parametrize("standard", ["fmi2", "fmi3"])
-def test_fmpy_validates_the_full_car(standard):
-    assert validate_fmu(str(FULL[standard])) == []
+@pytest.mark.parametrize("model", ["MRBDFullCar", "MRBDPack4", "FullCarBody"])
+def test_fmpy_validates_the_full_car_and_its_parts(standard, model):
+    assert validate_fmu(str(FULL[standard].with_name(f"{model}.fmu"))) == []
 
 
 @pytest.mark.parametrize(

@@ -29,8 +29,12 @@ FILES = [
     "MRBDPack.fmu",
     "HalfCarBody.fmu",
     "MRBDFullCar.fmu",
+    "MRBDPack4.fmu",
+    "FullCarBody.fmu",
     "MRBDSystem.ssp",
     "MRBDSystemME.ssp",
+    "MRBDFullSystem.ssp",
+    "MRBDFullSystemME.ssp",
 ]
 STOP = 1.0
 
@@ -168,13 +172,13 @@ def test_every_fmu_has_its_icon_and_the_licences(bundle):
             if "documentation/licenses/third-party-licenses.html" in names:
                 notices[fmu] = archive.read("documentation/licenses/third-party-licenses.html").decode()
     # One icon per model, the same in both standards.
-    assert all(len(pngs) == 1 for pngs in icons.values()) and len({p for s in icons.values() for p in s}) == 4
+    assert all(len(pngs) == 1 for pngs in icons.values()) and len({p for s in icons.values() for p in s}) == 6
     if not notices:
         pytest.skip(
             "the FMUs have no third-party notices: cargo-about was not installed at packaging "
             "(bash packaging/install_license_tool.sh)"
         )
-    assert len(notices) == 2 * 4 and len(set(notices.values())) == 1, sorted(notices)
+    assert len(notices) == 2 * 6 and len(set(notices.values())) == 1, sorted(notices)
     text = next(iter(notices.values()))
     # nalgebra and its own dependencies are what the binary links from crates.io.
     for crate in ("nalgebra", "num-traits", "simba"):

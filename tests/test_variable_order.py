@@ -35,8 +35,8 @@ def state_positions(md, listed):
 
 
 def test_every_fmu_is_here():
-    # The four FMUs in both standards (the FMI 3.0 ones under fmi3/).
-    names = ("HalfCarBody", "MRBDFullCar", "MRBDHalfCar", "MRBDPack")
+    # The six FMUs in both standards (the FMI 3.0 ones under fmi3/).
+    names = ("FullCarBody", "HalfCarBody", "MRBDFullCar", "MRBDHalfCar", "MRBDPack", "MRBDPack4")
     assert [(f.parent.name, f.stem) for f in FMUS] == [(d, n) for d in ("fmu", "fmi3") for n in names], FMUS
 
 
