@@ -413,7 +413,8 @@ impl HalfCar {
             dy[i + N_DOF] = T::default();
         }
         dy[ENERGY] = r.mount_power;
-        dy[RHO_HAT..].fill(T::default());
+        // The slots past the half car's are not its own: left as they are.
+        dy[RHO_HAT..N_HALF_STATES].fill(T::default());
         if self.control == ControlMode::SemiActive {
             let (rho_dot, g_dot) = control::adaptation(&self.gains, &r.control, y[RHO_HAT], self.vehicle.m_b);
             dy[RHO_HAT] = rho_dot;

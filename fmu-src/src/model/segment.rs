@@ -260,13 +260,21 @@ fn assemble_full<T: Real>(
 }
 
 impl Ode<N_STATES> for Segment<'_> {
+    #[inline]
     fn rhs(&self, t: f64, y: &State, dy: &mut State) {
-        let drive = self.drive(t);
-        self.last_drive.set(Some((t, drive)));
-        match (self.car, &drive) {
-            (Car::Half(car), AnyDrive::Half(d)) => car.derivative_driven(y, d, dy),
-            (Car::Full { car, .. }, AnyDrive::Full(d)) => car.derivative_driven(y, d, dy),
-            _ => dy.fill(f64::NAN),
+        let value = |i: Input| self.inputs.map_or(0.0, |inputs| inputs.value(i));
+        // Each car on its own path: the half car's equations inline as they did before the full car.
+        match self.car {
+            Car::Half(car) => {
+                let drive = self.half_drive(car, t, value);
+                self.last_drive.set(Some((t, AnyDrive::Half(drive))));
+                car.derivative_driven(y, &drive, dy);
+            }
+            Car::Full { car, tracks } => {
+                let drive = self.full_drive(tracks, t, value);
+                self.last_drive.set(Some((t, AnyDrive::Full(drive))));
+                car.derivative_driven(y, &drive, dy);
+            }
         }
     }
 
