@@ -222,6 +222,8 @@ impl Episode {
             ["front", "rear"][self.side.min(1)]
         };
         let t = self.time;
+        // The full car's corners each have a pad; the half car's ends a mount (two pads).
+        let pad = if self.sides == 4 { "pad" } else { "mount" };
         match self.monitor {
             Monitor::TyreLiftOff if self.unilateral => format!(
                 "t = {t:.6} s: the {side} wheel leaves the road: its total force (static load plus the linear \
@@ -242,13 +244,13 @@ impl Episode {
                 self.limit * 1e3
             ),
             Monitor::MreDeflection => format!(
-                "t = {t:.6} s: the {side} MRE mount's deflection {:.3} mm is outside +/-{:.3} mm, mre.rangeFactor \
+                "t = {t:.6} s: the {side} MRE {pad}'s deflection {:.3} mm is outside +/-{:.3} mm, mre.rangeFactor \
                  times the range its parameter set was identified over (validity.mreDeflection)",
                 self.value * 1e3,
                 self.limit * 1e3
             ),
             Monitor::MreRate => format!(
-                "t = {t:.6} s: the {side} MRE mount's deflection rate {:.1} mm/s is outside +/-{:.1} mm/s, \
+                "t = {t:.6} s: the {side} MRE {pad}'s deflection rate {:.1} mm/s is outside +/-{:.1} mm/s, \
                  mre.rangeFactor times the range its parameter set was identified over (validity.mreRate)",
                 self.value * 1e3,
                 self.limit * 1e3
@@ -461,6 +463,29 @@ mod tests {
         m.commit();
         let counts = MONITORS.map(|k| m.count(k));
         assert_eq!(counts, [0, 1, 1, 1]);
+    }
+
+    #[test]
+    fn the_full_car_watches_four_corners_by_name() {
+        let p = crate::binding::parameters_from_table(&model_description::FULL_CAR).unwrap();
+        let mut m = Monitors::new(Limits::of(&p));
+        // The rear-right pad (slot 3) past 3 x 2 mm, and the front-left tyre: its corner's static
+        // load is 2 213.3 N on k_t = 45 kN/m, so it lifts off below -49.2 mm.
+        let mut w = Watched::default();
+        w.mount_deflection[3] = 6.01e-3;
+        w.tyre_deflection[0] = -0.0493;
+        assert!(m.observe(0.5, &w));
+        m.commit();
+        assert_eq!(MONITORS.map(|k| m.count(k)), [1, 0, 1, 0]);
+        let (log, _) = m.drain_log();
+        let messages: Vec<String> = log.iter().map(Episode::message).collect();
+        assert!(messages[0].contains("the front-left tyre lifts off"), "{messages:?}");
+        assert!(messages[1].contains("the rear-right MRE pad's deflection 6.010 mm"), "{messages:?}");
+        // Inside again, and the mirror corner alone: a new episode on another side.
+        w = Watched::default();
+        assert!(!m.observe(0.6, &w));
+        w.tyre_deflection[1] = -0.0493;
+        assert!(m.observe(0.7, &w));
     }
 
     #[test]
