@@ -68,6 +68,18 @@ fn reached(p: &ModelParameters, stepping: Stepping) -> Simulation {
             (Input::CommandFrontRight, 1.0 + 0.4 * c),
             (Input::CommandRearLeft, 1.0 - 0.5 * c),
             (Input::CommandRearRight, 1.0 - 0.3 * s),
+            (Input::AttachmentFrontLeftZ, 0.01 * s),
+            (Input::AttachmentFrontLeftV, 0.01 * w * c),
+            (Input::AttachmentFrontRightZ, 0.008 * c),
+            (Input::AttachmentFrontRightV, -0.008 * w * s),
+            (Input::AttachmentRearLeftZ, -0.01 * s),
+            (Input::AttachmentRearLeftV, -0.01 * w * c),
+            (Input::AttachmentRearRightZ, 0.006 * c),
+            (Input::AttachmentRearRightV, -0.006 * w * s),
+            (Input::LoadFrontLeft, 150.0 * s),
+            (Input::LoadFrontRight, -120.0 * c),
+            (Input::LoadRearLeft, 100.0 * c),
+            (Input::LoadRearRight, -90.0 * s),
         ] {
             sim.set_input(input, value);
         }
