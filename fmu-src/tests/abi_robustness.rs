@@ -375,3 +375,71 @@ fn integer_and_enumeration_types_are_told_apart_from_reals() {
         fmi2FreeInstance(s);
     }
 }
+
+/// Every FMU, each with its own state layout, takes back the state it serialised after stepping
+/// (a range check once read every state through MRBDHalfCar's table and refused the full car's).
+#[test]
+fn every_model_restores_its_own_stepped_state() {
+    for model in model_description::MODELS {
+        let guid = CString::new(MRBDHalfCar::guid::of(model)).unwrap();
+        let refs: Vec<u32> = (0u32..)
+            .zip(model.variables)
+            .filter(|(_, v)| v.causality == Causality::Output && v.var_type == VarType::Real)
+            .map(|(vr, _)| vr)
+            .collect();
+        unsafe {
+            let make = |name: &str| {
+                let name = CString::new(name).unwrap();
+                let c = fmi2Instantiate(
+                    name.as_ptr(),
+                    fmi2CoSimulation,
+                    guid.as_ptr(),
+                    std::ptr::null(),
+                    &NO_LOGGER,
+                    0,
+                    0,
+                );
+                assert!(!c.is_null(), "{}", model.identifier);
+                assert_eq!(fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), fmi2Status::OK);
+                assert_eq!(fmi2EnterInitializationMode(c), fmi2Status::OK);
+                assert_eq!(fmi2ExitInitializationMode(c), fmi2Status::OK);
+                c
+            };
+            let steps = |c: fmi2Component, t0: f64| {
+                let mut all = vec![];
+                for k in 0..50 {
+                    let t = t0 + f64::from(k) * 1e-2;
+                    assert_eq!(fmi2DoStep(c, t, 1e-2, 0), fmi2Status::OK, "{}", model.identifier);
+                    let mut values = vec![0.0; refs.len()];
+                    assert_eq!(
+                        fmi2GetReal(c, refs.as_ptr(), refs.len(), values.as_mut_ptr()),
+                        fmi2Status::OK
+                    );
+                    all.extend(values);
+                }
+                all
+            };
+            let c = make("stepped");
+            steps(c, 0.0); // to t = 0.5 s: the car moves, its coils and estimates too
+            let mut state: fmi2FMUstate = std::ptr::null_mut();
+            assert_eq!(fmi2GetFMUstate(c, &mut state), fmi2Status::OK);
+            let bytes = serialize(c, state);
+            let first = steps(c, 0.5);
+            let fresh = make("fresh");
+            let mut restored: fmi2FMUstate = std::ptr::null_mut();
+            assert_eq!(
+                fmi2DeSerializeFMUstate(fresh, bytes.as_ptr().cast(), bytes.len(), &mut restored),
+                fmi2Status::OK,
+                "{} refuses its own stepped state",
+                model.identifier
+            );
+            assert_eq!(fmi2SetFMUstate(fresh, restored), fmi2Status::OK);
+            assert_eq!(steps(fresh, 0.5), first, "{}", model.identifier);
+            for (inst, mut s) in [(c, state), (fresh, restored)] {
+                assert_eq!(fmi2FreeFMUstate(inst, &mut s), fmi2Status::OK);
+            }
+            fmi2FreeInstance(c);
+            fmi2FreeInstance(fresh);
+        }
+    }
+}

@@ -214,7 +214,7 @@ impl Snapshot {
             _ => return Err(Error::InvalidSimulationFlag),
         };
         if let Some(sim) = &simulation {
-            check_state_ranges(sim)?;
+            check_state_ranges(sim, model)?;
             // A host's solver may look a little past the stop time; Co-Simulation never steps past it.
             let past_stop = interface == Interface::CoSimulation && stop_time.is_some_and(|stop| sim.time() > stop);
             if sim.start_time() != start_time || sim.time() < start_time || past_stop {
@@ -260,8 +260,9 @@ impl Snapshot {
 /// (the coil currents in [0, 2] A, the energy and rho_hat >= 0), to a margin of 1e-3
 /// of the range for a solver's overshoot: a crafted state is refused before a step
 /// integrates it (a coil current of 6.8e38 A would make the next step run for seconds).
-fn check_state_ranges(sim: &Simulation) -> Result<(), Error> {
-    for v in VARIABLES {
+fn check_state_ranges(sim: &Simulation, model: &ModelInterface) -> Result<(), Error> {
+    // The model's own table: each car has its own state layout.
+    for v in model.variables {
         let Some(slot) = binding::state_index(v.var) else {
             continue;
         };
