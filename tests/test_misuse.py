@@ -21,9 +21,11 @@ import random
 import struct
 from collections.abc import Callable
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 import pytest
+from fmpy import extract, read_model_description
 from fmpy.fmi2 import (
     calloc,
     fmi2CallbackAllocateMemoryTYPE,
@@ -56,6 +58,7 @@ from support.fmi2_abi import (
     assert_no_error_logged,
     doubles,
     ints,
+    load_library,
     patch_word,
     payload,
     reseal,
@@ -101,6 +104,7 @@ def make(lib, guid):
 
     def factory(tag="case", **kwargs):
         inst = Inst(lib, guid, tag, **kwargs)
+        inst.battery_z, inst.front_current = BATTERY_Z, MOUNT_FRONT_CURRENT
         made.append(inst)
         return inst
 
@@ -109,7 +113,7 @@ def make(lib, guid):
         inst.free()
 
 
-def assert_fresh_instance_works(lib, guid):
+def assert_fresh_instance_works(lib, guid, battery_z=BATTERY_Z):
     """The process survived and the FMU still works: a new instance runs."""
     inst = Inst(lib, guid, "survivor")
     try:
@@ -117,7 +121,7 @@ def assert_fresh_instance_works(lib, guid):
         assert inst.enter() == OK
         assert inst.exit() == OK
         assert inst.step(0.01) == OK
-        status, (z,) = inst.get_real([BATTERY_Z])
+        status, (z,) = inst.get_real([battery_z])
         assert status == OK and math.isfinite(z)
         assert [m for m in inst.logged() if m[1] >= ERROR] == []
     finally:
@@ -169,7 +173,7 @@ class Case:
     stop: float | None = None
 
 
-def run_case(make, lib, guid, case):
+def run_case(make, lib, guid, case, battery_z=BATTERY_Z):
     inst = make(case.state)
     if case.pre:
         case.pre(inst)
@@ -185,7 +189,7 @@ def run_case(make, lib, guid, case):
         assert_logged(inst, case.message, case.status)
     if case.post:
         case.post(inst)
-    assert_fresh_instance_works(lib, guid)
+    assert_fresh_instance_works(lib, guid, battery_z)
 
 
 # -- 1. the state machine ---------------------------------------------------
@@ -239,7 +243,7 @@ VALID_CALLS = {
     "fmi2ExitInitializationMode": lambda i: i.exit(),
     "fmi2Terminate": lambda i: i.terminate(),
     "fmi2Reset": lambda i: i.reset(),
-    "fmi2GetReal": lambda i: i.get_real([BATTERY_Z, SPEED])[0],
+    "fmi2GetReal": lambda i: i.get_real([i.battery_z, SPEED])[0],
     "fmi2GetInteger": lambda i: i.get_integer([MOUNT])[0],
     "fmi2SetReal": lambda i: i.set_real([CURRENT], [1.5]),
     "fmi2SetInteger": lambda i: i.set_integer([MOUNT], [1]),
@@ -293,7 +297,7 @@ def speed_is_default(i):
 def current_output_is(value):
     def check(i):
         assert i.step(0.01) == OK
-        status, (current,) = i.get_real([MOUNT_FRONT_CURRENT])
+        status, (current,) = i.get_real([i.front_current])
         assert status == OK and current == value
 
     return check
@@ -307,7 +311,7 @@ def refuses_everything_but_the_allowed(i):
     assert_logged(i, "fmi2DoStep: illegal call in state error")
     assert i.set_real([CURRENT], [1.0]) == ERROR
     assert_logged(i, "fmi2SetReal: illegal call in state error")
-    assert i.get_real([BATTERY_Z])[0] == OK
+    assert i.get_real([i.battery_z])[0] == OK
     assert i.get_integer([MOUNT])[0] == OK
     assert i.terminate() == OK
     assert i.reset() == OK
@@ -406,7 +410,7 @@ LIFECYCLE_CASES = [
         id="SetReal-after-Terminate",
     ),
     pytest.param(
-        Case("terminated", lambda i: i.get_real([BATTERY_Z])[0], OK), id="GetReal-after-Terminate-ok"
+        Case("terminated", lambda i: i.get_real([i.battery_z])[0], OK), id="GetReal-after-Terminate-ok"
     ),
     pytest.param(
         Case(
@@ -1945,7 +1949,222 @@ def test_debug_logging(make, lib, guid, case):
     run_case(make, lib, guid, case)
 
 
-# -- 6. fmi2FreeInstance twice (last: the second call sees a dangling pointer) ----
+# -- 6. the full car -------------------------------------------------------------
+# One binary serves every model, told apart by the GUID. The cases above run on
+# MRBDHalfCar; a representative subset about the ABI runs on MRBDFullCar too, from
+# its own packaged FMU: the whole state machine, the lifecycle, bad value
+# references, out-of-range values, FMU state misuse, and the answers that name
+# the model (about 160 cases, 0.5 s measured).
+
+
+@dataclass(frozen=True)
+class Model:
+    lib: object
+    guid: str
+    vrs: dict  # name -> value reference
+    n_variables: int
+
+
+def model_of_fmu(path, tmp_path_factory):
+    md = read_model_description(str(path))
+    unzipped = extract(str(path), unzipdir=str(tmp_path_factory.mktemp(md.coSimulation.modelIdentifier)))
+    lib = load_library(Path(unzipped) / "binaries" / "linux64" / f"{md.coSimulation.modelIdentifier}.so")
+    return Model(lib, md.guid, {v.name: v.valueReference for v in md.modelVariables}, len(md.modelVariables))
+
+
+@pytest.fixture(scope="module")
+def full_car(fmu_path, tmp_path_factory):
+    return model_of_fmu(fmu_path.with_name("MRBDFullCar.fmu"), tmp_path_factory)
+
+
+@pytest.fixture
+def make_full_car(full_car):
+    made = []
+
+    def factory(tag="case", **kwargs):
+        inst = Inst(full_car.lib, full_car.guid, tag, **kwargs)
+        inst.battery_z, inst.front_current = (
+            full_car.vrs["battery.z"],
+            full_car.vrs["mount.frontLeft.current"],
+        )
+        made.append(inst)
+        return inst
+
+    yield factory
+    for inst in made:
+        inst.free()
+
+
+def test_the_full_car_shares_the_value_references_the_cases_use(full_car):
+    """The cases picked below address speed, current, mount, mre.*, solver.tolerance and vehicle.m_s
+    by the half car's references; the full car declares them at the same ones."""
+    shared = {n: r for n, r in EXPECTED_VRS.items() if r <= M_S}
+    assert {n: full_car.vrs[n] for n in shared} == shared
+    assert UNKNOWN_VR not in full_car.vrs.values()
+
+
+def pick(params, *ids):
+    """The cases of `params` with these ids (each must exist)."""
+    by_id = {p.id: p for p in params}
+    assert set(ids) <= set(by_id), set(ids) - set(by_id)
+    return [by_id[i] for i in ids]
+
+
+def said(text):
+    """The last message logged since mark() contains `text`."""
+
+    def check(i):
+        assert text in i.logged()[-1][3], i.logged()
+
+    return check
+
+
+FULL_CAR_CASES = [
+    *state_machine_cases(),
+    *LIFECYCLE_CASES,
+    *pick(
+        BAD_INPUT_CASES,
+        "GetReal-NULL-vr",
+        "SetReal-NULL-value",
+        "SetInteger-NULL-vr",
+        "SetReal-nvr-0-NULL-arrays-ok",
+        "SetReal-unknown-vr",
+        "GetInteger-unknown-vr",
+        "GetBoolean-unknown-vr",
+        "speed-NaN",
+        "speed-plus-Inf",
+        "current-NaN-between-steps",
+        "current-3A",
+        "current-3A-between-steps",
+        "current-negative-between-steps",
+        "speed-minus-1",
+        "nPad-0",
+        "mount-not-an-item",
+        "parameterSet-not-an-item",
+        "tolerance-above-max",
+        "SetReal-is-all-or-nothing",
+        "ExitInitializationMode-with-zero-mass",
+        "DoStep-h-0",
+        "DoStep-h-negative",
+        "DoStep-h-NaN",
+        "DoStep-communication-point-ahead",
+        "DoStep-past-stopTime",
+        "DoStep-to-exactly-stopTime-ok",
+        "SetupExperiment-stop-before-start",
+    ),
+    *[
+        p
+        for p in STATE_CASES
+        # These read the half car's snapshot layout or name the half car; the full car's own follow.
+        if p.id
+        not in (
+            "DeSerializeFMUstate-flipped-magic-byte",
+            "DeSerializeFMUstate-random-bytes",
+            "DeSerializeFMUstate-current-5A-resealed",
+            "DeSerializeFMUstate-invalid-flag-resealed",
+            "DeSerializeFMUstate-intact-bytes-ok",
+        )
+    ],
+    *pick(DEBUG_CASES, "unknown-category", "known-categories-ok"),
+    # The range check on restoring reads the half car's state slots: at t = 1 s the full car's slot
+    # of the half car's mount.energy holds -0.48 (fmu-src/src/instance/snapshot.rs check_state_ranges).
+    pytest.param(
+        Case("stepped", deserialize_edited(lambda d: d), OK),
+        id="DeSerializeFMUstate-intact-full-car-bytes-ok",
+        marks=pytest.mark.xfail(
+            strict=True, reason="the full car's own state is refused: mount.energy read from another slot"
+        ),
+    ),
+    # The message names MRBDHalfCar whatever the model (fmu-src/src/error.rs); only the reason is checked.
+    pytest.param(
+        Case(
+            "stepped",
+            deserialize_edited(lambda d: flip(d, 0)),
+            ERROR,
+            DESER + "not a serialised ",
+            post=said("state (wrong magic bytes)"),
+        ),
+        id="DeSerializeFMUstate-flipped-magic-byte",
+    ),
+    pytest.param(
+        Case(
+            "stepped",
+            deserialize_random_of_the_right_size,
+            ERROR,
+            DESER + "not a serialised ",
+            post=said("state (wrong magic bytes)"),
+        ),
+        id="DeSerializeFMUstate-random-bytes",
+    ),
+]
+
+
+@pytest.mark.parametrize("case", FULL_CAR_CASES)
+def test_full_car_abi_case(make_full_car, full_car, case):
+    run_case(make_full_car, full_car.lib, full_car.guid, case, full_car.vrs["battery.z"])
+
+
+def test_full_car_first_value_reference_past_the_table(make_full_car, full_car):
+    past = full_car.n_variables
+    assert past == 167 and max(full_car.vrs.values()) == past - 1
+    case = Case(
+        "instantiated",
+        lambda i: i.set_real([past], [1.0]),
+        ERROR,
+        f"fmi2SetReal: unknown value reference {past}",
+    )
+    run_case(make_full_car, full_car.lib, full_car.guid, case, full_car.vrs["battery.z"])
+
+
+@pytest.mark.parametrize("given", ["{00000000-0000-0000-0000-000000000000}", "half car"])
+def test_full_car_wrong_guid_is_refused_naming_the_models(full_car, guid, given):
+    """A wrong GUID (or the half car's given to the full car's binary file: the binary is one, so
+    that GUID is accepted, and gives a half car) is answered with every model's GUID."""
+    lib = full_car.lib
+    name = unique_name("guid")
+    before = len(MESSAGES)
+    given_guid = guid if given == "half car" else given
+    c = lib.fmi2Instantiate(
+        name.encode(), CO_SIMULATION, given_guid.encode(), None, C.byref(fmi_logging.callbacks()), 0, 0
+    )
+    try:
+        if given == "half car":
+            assert c  # the same binary: MRBDHalfCar's GUID instantiates a half car
+            assert lib.fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0) == OK
+            assert lib.fmi2EnterInitializationMode(c) == OK and lib.fmi2ExitInitializationMode(c) == OK
+            assert lib.fmi2DoStep(c, 0.0, 0.01, 1) == OK
+            out = doubles(7.0)
+            # vr 28 is the half car's battery.z (a parameter of the full car's table would read otherwise).
+            assert lib.fmi2GetReal(c, uints(BATTERY_Z), 1, out) == OK and math.isfinite(out[0])
+        else:
+            assert not c
+            hits = [m for m in MESSAGES[before:] if m[0] == name and m[1] == ERROR]
+            assert len(hits) == 1, MESSAGES[before:]
+            assert hits[0][3].startswith(f"fmi2Instantiate: GUID {given} does not match this binary's ("), (
+                hits
+            )
+            assert f"MRBDFullCar {full_car.guid}" in hits[0][3] and f"MRBDHalfCar {guid}" in hits[0][3], hits
+    finally:
+        if c:
+            lib.fmi2FreeInstance(c)
+    assert_fresh_instance_works(lib, full_car.guid, full_car.vrs["battery.z"])
+
+
+@pytest.mark.parametrize("direction", ["half-car-state-into-full-car", "full-car-state-into-half-car"])
+def test_a_state_of_the_other_car_is_refused(make, make_full_car, lib, guid, full_car, direction):
+    half, full = make("half"), make_full_car("full")
+    for i in (half, full):
+        bring_to(i, "stepped")
+    source, target = (half, full) if direction.startswith("half") else (full, half)
+    data = serialized(source)
+    target.mark()
+    status, s = target.deserialize(data)
+    assert status == ERROR and s.value is None
+    assert_logged(target, DESER + "the state belongs to another FMU or build (GUID {")
+    state_is_still_usable(target)
+
+
+# -- 7. fmi2FreeInstance twice (last: the second call sees a dangling pointer) ----
 
 
 def test_zz_free_instance_twice_does_not_crash(lib, guid):
