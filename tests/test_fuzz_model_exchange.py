@@ -1,7 +1,7 @@
 """Seeded fuzzing of what a host's solver sends a Model Exchange FMU at every
 right-hand side: fmi2SetContinuousStates, fmi2SetTime and fmi2GetDerivatives
 with random finite and non-finite vectors, random lengths and magnitudes from
-denormals to 1e308, on each of the three FMUs.
+denormals to 1e308, on each of the four FMUs.
 
 Every call must end in one of the outcomes the standard allows, predicted
 here from the arguments alone:
@@ -33,7 +33,7 @@ from mrbd.fmi_logging import MESSAGES
 from support.fmi2_abi import DISCARD, ERROR, OK, WARNING, doubles, load_library
 from support.model_exchange import MEInst, model_of, valid_states
 
-FMUS = ("MRBDHalfCar", "MRBDPack", "HalfCarBody")
+FMUS = ("MRBDHalfCar", "MRBDPack", "HalfCarBody", "MRBDFullCar")
 CALLS_PER_FMU = 3000  # 0.6-0.8 s CPU per FMU on this 2-core machine (measured)
 SEED = 20261217
 MAX_DOUBLE = sys.float_info.max
@@ -230,7 +230,7 @@ def test_fuzz_states_time_and_derivatives(fmu):
     # Every outcome class was exercised. Measured (3000 calls each): MRBDHalfCar SetContinuousStates
     # OK 499 / Error 546, SetTime OK 845 / Error 172, GetDerivatives OK 521 / Discard 116 / Error 301;
     # MRBDPack 462 / 527, 796 / 203, 561 / 98 / 353; HalfCarBody (linear: only states near 1e300
-    # overflow) 449 / 542, 823 / 226, 625 / 17 / 318.
+    # overflow) 449 / 542, 823 / 226, 625 / 17 / 318; MRBDFullCar 441 / 534, 820 / 200, 541 / 133 / 331.
     for key in [
         ("fmi2SetContinuousStates", "OK"),
         ("fmi2SetContinuousStates", "Error"),
