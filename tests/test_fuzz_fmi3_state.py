@@ -17,14 +17,25 @@ import random
 import struct
 
 import pytest
-from fmpy import extract
+from fmpy import extract, read_model_description
 
 import fmi3_ctypes as F
 from fmi3_ctypes import CS, ERROR, ME, OK, Inst3, bring_to, doubles
 
 SLOW = os.environ.get("MRBD_SLOW_TESTS") == "1"
-MODELS = ("MRBDHalfCar", "MRBDPack", "HalfCarBody")
-OUTPUTS = list(range(28, 51))  # MRBDHalfCar's 23 outputs (vr 28-50)
+MODELS = ("MRBDHalfCar", "MRBDPack", "HalfCarBody", "MRBDFullCar")
+#: The models whose own blobs are fuzzed (the binary is one; the full car's state is the largest).
+FUZZED = ("MRBDHalfCar", "MRBDFullCar")
+#: The tests that need the intact blob read back: MRBDFullCar's own stepped state is refused (the range
+#: check on restoring reads the half car's state slots: "mount.energy = -0.419 J" at t = 1 s in
+#: Co-Simulation, "control.front.coilCurrent = -0.035 A" at t = 0.1 s in Model Exchange).
+READ_BACK = (
+    "MRBDHalfCar",
+    pytest.param(
+        "MRBDFullCar",
+        marks=pytest.mark.xfail(strict=True, reason="MRBDFullCar refuses its own serialised state"),
+    ),
+)
 
 
 @pytest.fixture(scope="module")
@@ -32,6 +43,19 @@ def fmi3(fmu_path, tmp_path_factory):
     folder = fmu_path.parent / "fmi3"
     lib = F.load(extract(str(folder / "MRBDHalfCar.fmu"), unzipdir=str(tmp_path_factory.mktemp("fmi3fuzz"))))
     return lib, {m: F.token_of(folder / f"{m}.fmu") for m in MODELS}
+
+
+@pytest.fixture(scope="module")
+def outputs(fmu_path):
+    """Each fuzzed model's Float64 outputs (MRBDHalfCar: 23, vr 28-50; MRBDFullCar: 89)."""
+    return {
+        m: [
+            v.valueReference
+            for v in read_model_description(str(fmu_path.parent / "fmi3" / f"{m}.fmu")).modelVariables
+            if v.causality == "output" and v.type == "Float64"
+        ]
+        for m in FUZZED
+    }
 
 
 def fnv1a_64(data):
@@ -92,11 +116,13 @@ def assert_steps(inst):
         assert inst.lib.fmi3GetContinuousStateDerivatives(inst.c, doubles(*[0.0] * n), n) == OK
 
 
+@pytest.mark.parametrize("model", READ_BACK)
 @pytest.mark.parametrize("interface", [CS, ME])
-def test_round_trip_is_bit_identical(fmi3, interface):
+def test_round_trip_is_bit_identical(fmi3, outputs, interface, model):
     lib, tokens = fmi3
-    a = started(lib, tokens["MRBDHalfCar"], interface)
-    b = Inst3(lib, tokens["MRBDHalfCar"], interface)
+    OUTPUTS = outputs[model]
+    a = started(lib, tokens[model], interface)
+    b = Inst3(lib, tokens[model], interface)
     try:
         data = blob_of(a)
         status, s = b.deserialize(data)
@@ -121,10 +147,11 @@ def test_round_trip_is_bit_identical(fmi3, interface):
         b.free()
 
 
+@pytest.mark.parametrize("model", FUZZED)
 @pytest.mark.parametrize("interface", [CS, ME])
-def test_every_truncation_is_refused(fmi3, interface):
+def test_every_truncation_is_refused(fmi3, interface, model):
     lib, tokens = fmi3
-    inst = started(lib, tokens["MRBDHalfCar"], interface)
+    inst = started(lib, tokens[model], interface)
     try:
         data = blob_of(inst)
         for n in range(len(data)):
@@ -136,11 +163,12 @@ def test_every_truncation_is_refused(fmi3, interface):
         inst.free()
 
 
+@pytest.mark.parametrize("model", FUZZED)
 @pytest.mark.parametrize("interface", [CS, ME])
-def test_bit_flips_are_refused(fmi3, interface):
+def test_bit_flips_are_refused(fmi3, interface, model):
     """Any flipped bit is caught (by the magic, version, length, checksum or the checksum itself)."""
     lib, tokens = fmi3
-    inst = started(lib, tokens["MRBDHalfCar"], interface)
+    inst = started(lib, tokens[model], interface)
     rng = random.Random(14)
     try:
         data = bytearray(blob_of(inst))
@@ -154,13 +182,14 @@ def test_bit_flips_are_refused(fmi3, interface):
         inst.free()
 
 
+@pytest.mark.parametrize("model", READ_BACK)
 @pytest.mark.parametrize("interface", [CS, ME])
-def test_resealed_flips_never_crash(fmi3, interface):
+def test_resealed_flips_never_crash(fmi3, interface, model):
     """With the checksum recomputed, a flip reaches the parser: it is refused, or read as a state whose every
     value the parser accepted; fmi3SetFMUState then takes it or refuses it with a message, and the instance
     still works after restoring the state saved before."""
     lib, tokens = fmi3
-    inst = started(lib, tokens["MRBDHalfCar"], interface)
+    inst = started(lib, tokens[model], interface)
     rng = random.Random(1414)
     outcomes = {"refused": 0, "read": 0, "set": 0}
     try:
@@ -223,10 +252,11 @@ def test_a_coil_current_outside_its_declared_range_is_refused(fmi3, interface, m
         inst.free()
 
 
+@pytest.mark.parametrize("model", FUZZED)
 @pytest.mark.parametrize("interface", [CS, ME])
-def test_random_bytes_are_refused(fmi3, interface):
+def test_random_bytes_are_refused(fmi3, interface, model):
     lib, tokens = fmi3
-    inst = started(lib, tokens["MRBDHalfCar"], interface)
+    inst = started(lib, tokens[model], interface)
     rng = random.Random(3)
     try:
         data = blob_of(inst)
@@ -242,12 +272,21 @@ def test_random_bytes_are_refused(fmi3, interface):
         inst.free()
 
 
-@pytest.mark.parametrize("other", ["MRBDPack", "HalfCarBody"])
+@pytest.mark.parametrize(
+    "other,model",
+    [
+        ("MRBDPack", "MRBDHalfCar"),
+        ("HalfCarBody", "MRBDHalfCar"),
+        ("MRBDFullCar", "MRBDHalfCar"),
+        ("MRBDHalfCar", "MRBDFullCar"),
+        ("MRBDPack", "MRBDFullCar"),
+    ],
+)
 @pytest.mark.parametrize("interface", [CS, ME])
-def test_a_state_of_another_model_is_refused(fmi3, interface, other):
+def test_a_state_of_another_model_is_refused(fmi3, interface, other, model):
     lib, tokens = fmi3
     source = started(lib, tokens[other], interface)
-    inst = started(lib, tokens["MRBDHalfCar"], interface)
+    inst = started(lib, tokens[model], interface)
     try:
         message = refused(inst, blob_of(source), f"a state of {other}")
         assert "the state belongs to another FMU or build" in message, message
@@ -257,10 +296,11 @@ def test_a_state_of_another_model_is_refused(fmi3, interface, other):
         inst.free()
 
 
+@pytest.mark.parametrize("model", FUZZED)
 @pytest.mark.parametrize("interface", [CS, ME])
-def test_another_format_version_is_refused(fmi3, interface):
+def test_another_format_version_is_refused(fmi3, interface, model):
     lib, tokens = fmi3
-    inst = started(lib, tokens["MRBDHalfCar"], interface)
+    inst = started(lib, tokens[model], interface)
     try:
         data = blob_of(inst)
         (version,) = struct.unpack_from("<I", data, 8)
