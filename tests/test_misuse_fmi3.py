@@ -115,13 +115,13 @@ def make(lib3, token):
         inst.free()
 
 
-def assert_fresh_instance_works(lib3, token):
+def assert_fresh_instance_works(lib3, token, battery_z=BATTERY_Z):
     """The process survived and the binary still works: a new instance steps."""
     inst = Inst3(lib3, token, CS)
     try:
         assert inst.enter() == OK and inst.exit() == OK
         assert inst.step(0.01) == OK
-        status, (z,) = inst.get_float64([BATTERY_Z])
+        status, (z,) = inst.get_float64([battery_z])
         assert status == OK and math.isfinite(z)
         assert [m for m in inst.logged() if m[1] >= ERROR] == []
     finally:
@@ -476,6 +476,10 @@ for _f in STANDARD:
 
 @pytest.fixture(scope="module")
 def fixtures_of(lib3, token, fmi3_md):
+    return structure_of(lib3, token, fmi3_md, ACCELERATION)
+
+
+def structure_of(lib3, token, md, acceleration):
     """Per interface: a serialised state, the number of states, the acceleration output's dependency
     counts."""
     structure = {}
@@ -487,9 +491,9 @@ def fixtures_of(lib3, token, fmi3_md):
         assert inst.free_state(s) == OK
         inst.free()
         structure[interface] = blob
-    outputs = {u.variable.valueReference: len(u.dependencies) for u in fmi3_md.outputs}
-    initial = {u.variable.valueReference: len(u.dependencies) for u in fmi3_md.initialUnknowns}
-    return structure, len(fmi3_md.derivatives), outputs[ACCELERATION], initial[ACCELERATION]
+    outputs = {u.variable.valueReference: len(u.dependencies) for u in md.outputs}
+    initial = {u.variable.valueReference: len(u.dependencies) for u in md.initialUnknowns}
+    return structure, len(md.derivatives), outputs[acceleration], initial[acceleration]
 
 
 def prepare(inst, fixtures):
@@ -530,6 +534,11 @@ OPEN_AND_TAKEN = set(CLOCK_FUNCTIONS) | {"fmi3GetNominalsOfContinuousStates"}
 
 @pytest.mark.parametrize("interface,function,state,verdict", MATRIX)
 def test_state_machine(make, lib3, token, fixtures_of, interface, function, state, verdict):
+    check_cell(make, lib3, token, fixtures_of, VALID_CALLS, BATTERY_Z, interface, function, state, verdict)
+
+
+def check_cell(make, lib3, token, fixtures_of, calls, battery_z, interface, function, state, verdict):
+    """One cell of the matrix: `function` called validly (calls[function]) in `state`."""
     inst = make(interface)
     prepare(inst, fixtures_of)
     bring_to(inst, state)
@@ -542,7 +551,7 @@ def test_state_machine(make, lib3, token, fixtures_of, interface, function, stat
         inst.copy = inst.copy.value
         assert status == OK or state == X
     inst.mark()
-    status = VALID_CALLS[function](inst)
+    status = calls[function](inst)
     logged = [m[3] for m in inst.logged()]
     if verdict == "allowed":
         assert status == OK, f"returned {status}, expected OK; logged: {logged}"
@@ -570,7 +579,7 @@ def test_state_machine(make, lib3, token, fixtures_of, interface, function, stat
         run_after_reset(inst)
     if inst.copy:
         assert inst.free_state(C.c_void_p(inst.copy)) in (OK, ERROR)
-    assert_fresh_instance_works(lib3, token)
+    assert_fresh_instance_works(lib3, token, battery_z)
 
 
 # -- 2. bad input -----------------------------------------------------------------
@@ -1918,3 +1927,315 @@ def test_event_indicators_in_every_state(make, fmi3_md):
         else:
             # The Euler steps moved the wheels a little: near the static loads, not at them.
             assert list(z) != loads and list(z) == pytest.approx(loads, rel=0.2)
+
+
+# -- 6. the full car ----------------------------------------------------------------
+# One binary serves every model, told apart by the token. The cases above run on MRBDHalfCar; on
+# MRBDFullCar (its own packaged FMU) run the state machine for the functions that touch variables,
+# states, event indicators and FMU states (the rows of the types without variables and of the clocks do
+# not depend on the model), and, on both models, the answers about the ABI that name the model or its
+# variables: instantiation with a wrong token, unknown value references, out-of-range values, FMU states
+# of the other car. (About 470 cases, 1.2 s measured.)
+
+MODEL_INDEPENDENT_ROWS = {f"fmi3Get{t}" for t in NO_VARIABLE_TYPES} | {
+    f"fmi3Set{t}" for t in NO_VARIABLE_TYPES
+}
+MODEL_INDEPENDENT_ROWS |= set(CLOCK_FUNCTIONS) | {"fmi3EnterConfigurationMode", "fmi3ExitConfigurationMode"}
+
+
+class Model:
+    """One packaged FMI 3.0 FMU: its library, token, model description and value references."""
+
+    def __init__(self, fmu, tmp_path_factory):
+        self.md = read_model_description(str(fmu))
+        self.name = self.md.modelName
+        self.lib = F.load(extract(str(fmu), unzipdir=str(tmp_path_factory.mktemp(self.name))), self.name)
+        self.token = F.token_of(fmu)
+        self.vr = {v.name: v.valueReference for v in self.md.modelVariables}
+        # The table's length: its references run from 0, then the time variable (TIME).
+        self.n_variables = max(r for r in self.vr.values() if r != TIME) + 1
+        self.battery_z = self.vr["battery.z"]
+        # The front (front-left) road height: a continuous input of both cars.
+        self.road_z = self.vr.get("road.front.z", self.vr.get("road.frontLeft.z"))
+
+
+@pytest.fixture(scope="module")
+def models(fmi3_fmu, tmp_path_factory):
+    return {
+        m: Model(fmi3_fmu.with_name(f"{m}.fmu"), tmp_path_factory) for m in ("MRBDHalfCar", "MRBDFullCar")
+    }
+
+
+@pytest.fixture(params=["MRBDHalfCar", "MRBDFullCar"])
+def model(request, models):
+    return models[request.param]
+
+
+@pytest.fixture(scope="module")
+def full_car(models):
+    return models["MRBDFullCar"]
+
+
+@pytest.fixture(scope="module")
+def full_car_fixtures(full_car):
+    return structure_of(full_car.lib, full_car.token, full_car.md, full_car.vr["battery.a"])
+
+
+def make_for(model, made):
+    def factory(interface=CS, **kwargs):
+        inst = Inst3(model.lib, model.token, interface, **kwargs)
+        made.append(inst)
+        return inst
+
+    return factory
+
+
+@pytest.fixture
+def make_model(model):
+    made = []
+    yield make_for(model, made)
+    for inst in made:
+        inst.free()
+
+
+@pytest.fixture
+def make_full_car(full_car):
+    made = []
+    yield make_for(full_car, made)
+    for inst in made:
+        inst.free()
+
+
+def test_the_full_car_declares_what_the_cases_assume(full_car):
+    """speed, current, mount and mre.nPad at the half car's references; four event indicators."""
+    assert [full_car.vr[n] for n in ("speed", "current", "mount", "mre.nPad")] == [
+        SPEED,
+        CURRENT,
+        MOUNT,
+        N_PAD,
+    ]
+    assert full_car.md.numberOfEventIndicators == 4 and full_car.n_variables == 167
+    assert len(full_car.vr) == 168 and full_car.vr["time"] == TIME
+    assert UNKNOWN_VR not in full_car.vr.values()
+
+
+def full_car_calls(m):
+    """VALID_CALLS with the full car's variables and sizes."""
+    acceleration, n_indicators = m.vr["battery.a"], m.md.numberOfEventIndicators
+
+    def derivative_of(function):
+        return lambda i: getattr(i.lib, function)(
+            i.c, uints(acceleration), 1, uints(m.road_z), 1, doubles(1.0), 1, doubles(0.0), 1
+        )
+
+    def dependencies(i):
+        n = i.expected_dependencies
+        arrays = [(C.c_size_t * n)(), (C.c_uint * n)(), (C.c_size_t * n)(), (C.c_int * n)()]
+        return i.lib.fmi3GetVariableDependencies(i.c, acceleration, *arrays, n)
+
+    return {
+        **VALID_CALLS,
+        "fmi3GetFloat64": get_typed(
+            "fmi3GetFloat64", C.c_double, [m.battery_z, m.vr["chassis.phi"], TIME], 3
+        ),
+        "fmi3SetFloat64": set_typed("fmi3SetFloat64", C.c_double, [m.road_z], [0.001]),
+        "fmi3GetNumberOfVariableDependencies": lambda i: dependencies_of(i, acceleration)[0],
+        "fmi3GetVariableDependencies": dependencies,
+        "fmi3GetDirectionalDerivative": derivative_of("fmi3GetDirectionalDerivative"),
+        "fmi3GetAdjointDerivative": derivative_of("fmi3GetAdjointDerivative"),
+        "fmi3GetEventIndicators": lambda i: i.lib.fmi3GetEventIndicators(
+            i.c, doubles(*[0.0] * n_indicators), n_indicators
+        ),
+        "fmi3GetOutputDerivatives": lambda i: i.lib.fmi3GetOutputDerivatives(
+            i.c, uints(m.battery_z), 1, (C.c_int * 1)(1), doubles(math.nan), 1
+        ),
+    }
+
+
+FULL_CAR_MATRIX = [p for p in MATRIX if p.values[1] not in MODEL_INDEPENDENT_ROWS]
+
+
+@pytest.mark.parametrize("interface,function,state,verdict", FULL_CAR_MATRIX)
+def test_full_car_state_machine(
+    make_full_car, full_car, full_car_fixtures, interface, function, state, verdict
+):
+    calls = full_car_calls(full_car)
+    check_cell(
+        make_full_car,
+        full_car.lib,
+        full_car.token,
+        full_car_fixtures,
+        calls,
+        full_car.battery_z,
+        interface,
+        function,
+        state,
+        verdict,
+    )
+
+
+@pytest.mark.parametrize("interface", [CS, ME])
+@pytest.mark.parametrize("given", [b"{00000000-0000-0000-0000-000000000000}", False])
+def test_a_wrong_token_is_refused_naming_every_model(models, model, interface, given):
+    start = len(F.MESSAGES3)
+    c = instantiate(interface, token=given)(model.lib, model.token)
+    logged = [m[3] for m in F.MESSAGES3[start:] if m[0] == ENV and m[1] == ERROR]
+    try:
+        assert not c
+        function = "fmi3InstantiateCoSimulation" if interface == CS else "fmi3InstantiateModelExchange"
+        shown = "NULL" if given is False else given.decode()
+        assert len(logged) == 1 and logged[0].startswith(
+            f"{function}: instantiationToken {shown} does not match"
+        ), logged
+        for other in models.values():
+            assert f"{other.name} {other.token}" in logged[0], logged
+    finally:
+        if c:
+            model.lib.fmi3FreeInstance(c)
+    assert_fresh_instance_works(model.lib, model.token, model.battery_z)
+
+
+def bad_value_cases(m):
+    """(id, interface, state, call, message) about references and values, with m's own names."""
+    unknown = f"value reference {UNKNOWN_VR} is not a variable of {m.name} (FMI 3.0)"
+    past = m.n_variables
+    road = "road.front.z" if m.name == "MRBDHalfCar" else "road.frontLeft.z"
+    return [
+        ("GetFloat64-unknown-vr", CS, S, get("fmi3GetFloat64", F64, [m.battery_z, UNKNOWN_VR], 2), unknown),
+        ("SetFloat64-unknown-vr", ME, CT, put("fmi3SetFloat64", F64, [UNKNOWN_VR], [1.0]), unknown),
+        (
+            "GetFloat64-first-vr-past-the-table",
+            CS,
+            S,
+            get("fmi3GetFloat64", F64, [past], 1),
+            f"value reference {past} is not a variable of {m.name} (FMI 3.0)",
+        ),
+        ("GetInt64-unknown-vr", ME, E, get("fmi3GetInt64", I64, [UNKNOWN_VR], 1), unknown),
+        (
+            "SetFloat64-above-max",
+            CS,
+            S,
+            put("fmi3SetFloat64", F64, [CURRENT], [3.0]),
+            "fmi3SetFloat64: current = 3 A is outside its range [0, 2] A",
+        ),
+        (
+            "SetFloat64-NaN",
+            CS,
+            INS,
+            put("fmi3SetFloat64", F64, [SPEED], [NAN]),
+            "fmi3SetFloat64: speed = NaN is not a finite number",
+        ),
+        (
+            "SetFloat64-road-input-inf",
+            ME,
+            CT,
+            put("fmi3SetFloat64", F64, [m.road_z], [INF]),
+            f"fmi3SetFloat64: {road} = inf is not a finite number",
+        ),
+        (
+            "SetInt32-below-min",
+            CS,
+            N,
+            put("fmi3SetInt32", I32, [N_PAD], [0]),
+            "fmi3SetInt32: mre.nPad = 0 is outside its range [1, ..]",
+        ),
+        (
+            "SetInt64-not-an-item",
+            ME,
+            INS,
+            put("fmi3SetInt64", I64, [MOUNT], [3]),
+            "fmi3SetInt64: mount = 3 is not one of 1 (bolted), 2 (mre)",
+        ),
+        (
+            "GetEventIndicators-one-short",
+            ME,
+            CT,
+            lambda i: i.lib.fmi3GetEventIndicators(
+                i.c, doubles(*[0.0] * 8), m.md.numberOfEventIndicators - 1
+            ),
+            f"fmi3GetEventIndicators: {m.name} has {m.md.numberOfEventIndicators} event indicators, but "
+            f"{m.md.numberOfEventIndicators - 1} were asked for",
+        ),
+        (
+            "SetContinuousStates-one-short",
+            ME,
+            CT,
+            lambda i: i.lib.fmi3SetContinuousStates(i.c, doubles(*[0.0] * 64), len(m.md.derivatives) - 1),
+            f"fmi3SetContinuousStates: continuousStates has {len(m.md.derivatives) - 1} elements, but "
+            f"{m.name} has {len(m.md.derivatives)} continuous states",
+        ),
+        (
+            "DeserializeFMUState-truncated",
+            CS,
+            S,
+            lambda i: i.deserialize(i.serialize(i.saved)[:-1])[0],
+            "fmi3DeserializeFMUState: cannot read the state: the state declares ",
+        ),
+        (
+            "DeserializeFMUState-flipped-magic",
+            ME,
+            CT,
+            lambda i: i.deserialize(b"\xff" + i.serialize(i.saved)[1:])[0],
+            "fmi3DeserializeFMUState: cannot read the state: not a serialised ",
+        ),
+        (
+            "SetFMUState-NULL",
+            ME,
+            E,
+            call("fmi3SetFMUState", None),
+            "fmi3SetFMUState: FMUstate is NULL or not a state of this FMU",
+        ),
+    ]
+
+
+BAD_VALUE_IDS = (
+    "GetFloat64-unknown-vr",
+    "SetFloat64-unknown-vr",
+    "GetFloat64-first-vr-past-the-table",
+    "GetInt64-unknown-vr",
+    "SetFloat64-above-max",
+    "SetFloat64-NaN",
+    "SetFloat64-road-input-inf",
+    "SetInt32-below-min",
+    "SetInt64-not-an-item",
+    "GetEventIndicators-one-short",
+    "SetContinuousStates-one-short",
+    "DeserializeFMUState-truncated",
+    "DeserializeFMUState-flipped-magic",
+    "SetFMUState-NULL",
+)
+
+
+@pytest.mark.parametrize("which", BAD_VALUE_IDS)
+def test_bad_values_on_each_model(make_model, model, which):
+    cases = {c[0]: c[1:] for c in bad_value_cases(model)}
+    assert tuple(cases) == BAD_VALUE_IDS
+    interface, state, run, message = cases[which]
+    inst = make_model(interface)
+    bring_to(inst, state)
+    inst.mark()
+    status = run(inst)
+    assert status == ERROR, [m[3] for m in inst.logged()]
+    assert_logged(inst, message)
+    assert_fresh_instance_works(model.lib, model.token, model.battery_z)
+
+
+@pytest.mark.parametrize("interface", [CS, ME])
+@pytest.mark.parametrize("source", ["MRBDHalfCar", "MRBDFullCar"])
+def test_a_state_of_the_other_car_is_refused(models, source, interface):
+    """The binary is one, but a state keeps its model's token: the other car refuses it."""
+    a = models[source]
+    b = next(m for n, m in models.items() if n != source)
+    src, dst = Inst3(a.lib, a.token, interface), Inst3(b.lib, b.token, interface)
+    try:
+        bring_to(src, "stepMode" if interface == CS else "continuousTimeMode")
+        bring_to(dst, "stepMode" if interface == CS else "continuousTimeMode")
+        dst.mark()
+        status, s = dst.deserialize(src.serialize(src.saved))
+        assert status == ERROR and s.value is None
+        assert_logged(dst, "fmi3DeserializeFMUState: cannot read the state: the state belongs to another FMU")
+        assert dst.lib.fmi3SetFMUState(dst.c, dst.saved) == OK
+    finally:
+        src.free()
+        dst.free()
+    assert_fresh_instance_works(b.lib, b.token, b.battery_z)
