@@ -74,6 +74,20 @@ ROLES = {
     OUTPUT: ("output", "continuous"),
 }
 
+#: The full car's names of the half car's variables the cases use (front: front-left).
+FULL_CAR_NAMES = {
+    INPUT: "road.frontLeft.z",
+    "wheel.front.v": "wheel.frontLeft.v",
+    "vehicle.k_t1": "vehicle.front.k_t",
+    "vehicle.m_u1": "vehicle.front.m_u",
+}
+
+
+def role(m, name):
+    """The variable of model m that plays the half car's `name`."""
+    return name if name in m.vr else FULL_CAR_NAMES[name]
+
+
 HUGE_N = 1 << 40  # an array length no host has: nx is "provided for checking purposes"
 EULER_STEP = 1e-3  # s: how bring_to() moves a continuous-time instance off its rest state
 EULER_STEPS = 10
@@ -402,9 +416,9 @@ VALID_CALLS = {
     "fmi2ExitInitializationMode": lambda i: i.exit(),
     "fmi2Terminate": lambda i: i.terminate(),
     "fmi2Reset": lambda i: i.reset(),
-    "fmi2GetReal": lambda i: i.get_real(i.vrs(OUTPUT, TUNABLE, INPUT))[0],
+    "fmi2GetReal": lambda i: i.get_real(i.vrs(OUTPUT, TUNABLE, role(i.m, INPUT)))[0],
     "fmi2GetFMUstate": get_state_and_free,
-    f"fmi2SetReal-{INPUT}": lambda i: i.set_real(i.vrs(INPUT), [0.001]),
+    f"fmi2SetReal-{INPUT}": lambda i: i.set_real(i.vrs(role(i.m, INPUT)), [0.001]),
     f"fmi2SetReal-{TUNABLE}": lambda i: i.set_real(i.vrs(TUNABLE), [1.5]),
     f"fmi2SetReal-{FIXED_REAL}": lambda i: i.set_real(i.vrs(FIXED_REAL), [10.0]),
     f"fmi2SetInteger-{FIXED_INTEGER}": lambda i: i.set_integer(i.vrs(FIXED_INTEGER), [1]),
@@ -412,7 +426,7 @@ VALID_CALLS = {
 POST = {
     "fmi2Reset": runs_after_reset,
     "fmi2ExitInitializationMode": is_in_event_mode,
-    f"fmi2SetReal-{INPUT}": new_value_of(INPUT, 0.001),
+    f"fmi2SetReal-{INPUT}": lambda i: new_value_of(role(i.m, INPUT), 0.001)(i),
     f"fmi2SetReal-{TUNABLE}": new_value_of(TUNABLE, 1.5),
 }
 
@@ -446,7 +460,7 @@ CS_CALLS = {
     "fmi2DoStep": lambda i: i.lib.fmi2DoStep(i.c, i.time, 0.01, 1),
     "fmi2CancelStep": lambda i: i.lib.fmi2CancelStep(i.c),
     "fmi2SetRealInputDerivatives": lambda i: i.lib.fmi2SetRealInputDerivatives(
-        i.c, uints(*i.vrs(INPUT)), 1, ints(1), doubles(0.1)
+        i.c, uints(*i.vrs(role(i.m, INPUT))), 1, ints(1), doubles(0.1)
     ),
     "fmi2GetRealOutputDerivatives": lambda i: i.lib.fmi2GetRealOutputDerivatives(
         i.c, uints(*i.vrs(OUTPUT)), 1, ints(1), doubles(0.0)
@@ -1061,17 +1075,17 @@ def input_acts_at_once(i):
     acceleration by k_t1 * dz / m_u1 (the model's Eq. for the unsprung mass)."""
     before = evaluate(i)
     dz = 0.001
-    assert i.set_real(i.vrs(INPUT), [dz]) == OK
+    assert i.set_real(i.vrs(role(i.m, INPUT)), [dz]) == OK
     after = evaluate(i)
-    k = i.m.index("wheel.front.v")
-    expected = i.m.start["vehicle.k_t1"] * dz / i.m.start["vehicle.m_u1"]
+    k = i.m.index(role(i.m, "wheel.front.v"))
+    expected = i.m.start[role(i.m, "vehicle.k_t1")] * dz / i.m.start[role(i.m, "vehicle.m_u1")]
     assert after[k] - before[k] == pytest.approx(expected, rel=1e-14)  # measured: exact
     others = [a - b for j, (a, b) in enumerate(zip(after, before)) if j != k]
     assert others == [0.0] * (i.m.nx - 1)  # nothing else depends on the road directly
 
 
 def input_then_outputs(i):
-    return i.set_real(i.vrs(INPUT), [0.0])
+    return i.set_real(i.vrs(role(i.m, INPUT)), [0.0])
 
 
 SETTING_CASES = [
@@ -1102,9 +1116,9 @@ SETTING_CASES = [
     param(
         Case(
             "continuousTimeMode",
-            lambda i: i.set_real(i.vrs(INPUT), [NAN]),
+            lambda i: i.set_real(i.vrs(role(i.m, INPUT)), [NAN]),
             ERROR,
-            f"fmi2SetReal: {INPUT} = NaN is not a finite number",
+            lambda m: f"fmi2SetReal: {role(m, INPUT)} = NaN is not a finite number",
             post=unchanged,
         ),
         "SetReal-input-NaN-in-continuousTimeMode",
@@ -1218,3 +1232,100 @@ def test_inconsistent_co_simulation_state(make_me, lib, guid, model):
     i = make_me("cs-inconsistent", fmu_type=CO_SIMULATION)
     assert deserialize_inconsistent("stepComplete")(i) == ERROR
     assert_logged(i, DESER)
+
+
+# -- 10. the full car ---------------------------------------------------------------
+# One binary serves every model, told apart by the GUID. The cases above run on MRBDHalfCar; the ones
+# about the ABI run on MRBDFullCar too (its own packaged FMU, 30 states, four event indicators), with
+# its names for the half car's front input, wheel and tyre (FULL_CAR_NAMES): the state machine, the
+# other interface's functions, NULL pointers, wrong lengths, non-finite states, fmi2SetTime, setting
+# variables and inconsistent FMU states. (About 200 cases, 0.4 s measured.)
+
+
+@pytest.fixture(scope="module")
+def full_car(fmu_path, tmp_path_factory):
+    """(library, GUID, Model) of the packaged MRBDFullCar.fmu."""
+    from pathlib import Path
+
+    from fmpy import extract, read_model_description
+
+    from support.fmi2_abi import load_library
+
+    path = fmu_path.with_name("MRBDFullCar.fmu")
+    md = read_model_description(str(path))
+    unzipped = extract(str(path), unzipdir=str(tmp_path_factory.mktemp("MRBDFullCar")))
+    return load_library(Path(unzipped) / "binaries" / "linux64" / "MRBDFullCar.so"), md.guid, model_of(md)
+
+
+@pytest.fixture
+def make_full_car(full_car):
+    lib, guid, model = full_car
+    made = []
+
+    def factory(tag="me", **kwargs):
+        inst = MEInst(lib, guid, model, tag, **kwargs)
+        made.append(inst)
+        return inst
+
+    yield factory
+    for inst in made:
+        inst.free()
+
+
+def test_the_full_car_is_what_the_cases_assume(full_car):
+    _, _, model = full_car
+    assert model.identifier == "MRBDFullCar" and model.nx == 30 and model.n_event_indicators == 4
+    assert all(role(model, n) in model.vr for n in (*ROLES, *FULL_CAR_NAMES))
+    assert OUTPUT in model.states
+
+
+FULL_CAR_CASES = [
+    *state_machine_cases(),
+    *wrong_interface_cases(),
+    *NULL_CASES,
+    *length_cases(),
+    *VALUE_CASES,
+    *TIME_CASES,
+    *SETTING_CASES,
+    *INCONSISTENT_STATE_CASES,
+]
+
+
+@pytest.mark.parametrize("case", FULL_CAR_CASES)
+def test_full_car_case(make_full_car, full_car, case):
+    run_case(make_full_car, *full_car, case)
+
+
+def test_full_car_event_indicators_other_than_four_are_refused(make_full_car, full_car):
+    lib, guid, model = full_car
+    for n in (0, 2, 3, 5, model.nx, HUGE_N):
+        run_case(
+            make_full_car,
+            lib,
+            guid,
+            model,
+            Case(
+                "continuousTimeMode",
+                lambda i, n=n: i.lib.fmi2GetEventIndicators(i.c, doubles(*[SENTINEL] * 8), n),
+                ERROR,
+                f"fmi2GetEventIndicators: MRBDFullCar has 4 event indicators, but {n} were asked for",
+            ),
+        )
+
+
+def test_full_car_event_indicators_are_its_four_tyres(make_full_car, full_car):
+    """In continuous-time mode the four indicators are tyre.<corner>.contactIndicator, near the
+    static loads (the Euler steps moved the wheels a little)."""
+    _, _, model = full_car
+    corners = ("frontLeft", "frontRight", "rearLeft", "rearRight")
+    i = make_full_car("indicators")
+    bring_to(i, "continuousTimeMode")
+    z = doubles(*[SENTINEL] * 4)
+    assert i.lib.fmi2GetEventIndicators(i.c, z, 4) == OK
+    status, named = i.get_real(i.vrs(*[f"tyre.{c}.contactIndicator" for c in corners]))
+    assert status == OK and list(z) == named
+    status, loads = i.get_real(i.vrs(*[f"tyre.{c}.staticLoad" for c in corners]))
+    assert status == OK
+    # The half car's 4 426.5 N and 6 458.9 N (docs/model.md "Static loads") shared by two tyres each.
+    assert loads == pytest.approx([2213.25, 2213.25, 3229.45, 3229.45], abs=0.1)
+    assert list(z) != loads and list(z) == pytest.approx(loads, rel=0.2)
