@@ -1,6 +1,7 @@
 """The packaged FMU in other importers: each simulates the default experiment
 (20 s at 1 ms, the FMU's start values: 20 km/h, MRE mount, 2 A) and must
 match fmpy's result to 1e-9 of the peak, and print no warning or error.
+MRBDFullCar likewise over its first 2 s (below).
 
 Several of these tools print errors but exit 0, so their output is read.
 Install the importers with `bash tests/importers/install.sh`; the glue of each
@@ -18,6 +19,9 @@ from fmpy import read_model_description
 from importers import fmutool_check
 from importers.common import (
     FMI_SIM_TOLERANCE,
+    FULL_CAR_OUTPUTS,
+    FULL_CAR_ROLL,
+    FULL_CAR_STOP_TIME,
     STEP,
     TOLERANCE,
     assert_agrees,
@@ -26,7 +30,7 @@ from importers.common import (
     run_in_subprocess,
     tail,
 )
-from importers.fmi_sim import FMI_SIM, run_fmi_sim
+from importers.fmi_sim import FMI_SIM, run_fmi_sim, run_fmi_sim_columns
 from importers.libcosim_log import SPURIOUS, drop_enumeration_warnings, drop_spurious_time_start_errors
 
 INSTALL_HINT = "run `bash tests/importers/install.sh`"
@@ -145,6 +149,115 @@ def test_fmi_sim(fmu_path, reference, tmp_path):
     result, log, seconds = run_fmi_sim(fmu_path, tmp_path)
     print(f"fmi-sim: {seconds:.1f} s")
     check_importer("fmi-sim", result, log, reference, first_time=0.0, tolerance=FMI_SIM_TOLERANCE)
+
+
+# -- MRBDFullCar ----------------------------------------------------------------
+# Its first 2 s (importers.common.FULL_CAR_STOP_TIME) in each importer, Co-Simulation, against fmpy's
+# run of the same. fmpy's run itself is held to the half car's: with the same road under both sides the
+# full car is the half car (docs/full-car.md), each pad carrying half its axle's mount force, and every
+# roll output exactly 0. (Measured: 2.3 s in all, fmi-sim 0.2 s of it.)
+
+FULL_CAR_COMPARED = tuple(n for n in FULL_CAR_OUTPUTS if n not in FULL_CAR_ROLL)
+FULL_CAR_ENUMERATIONS = {
+    "mount",
+    "mre.parameterSet",
+    "road.source",
+    "control.mode",
+    "control.adaptation",
+    "road.profile",
+    "road.iso.class",
+    "road.bump.shape",
+    "road.bump.sides",
+    "tyre.contact",
+}
+
+
+@pytest.fixture(scope="module")
+def full_car_fmu(fmu_path):
+    return fmu_path.with_name("MRBDFullCar.fmu")
+
+
+@pytest.fixture(scope="module")
+def full_car_fmpy_run(full_car_fmu, tmp_path_factory):
+    return run_in_subprocess("run_fmpy.py", full_car_fmu, tmp_path_factory.mktemp("fmpy-full-car"))
+
+
+@pytest.fixture(scope="module")
+def full_car_reference(full_car_fmpy_run):
+    return full_car_fmpy_run[0]
+
+
+def check_full_car(importer, result, log, reference, first_time, tolerance=TOLERANCE):
+    """As check_importer, over the full car's 2 s; its roll outputs are exactly 0 in every importer."""
+    check_covers_the_run(result, first_time, FULL_CAR_STOP_TIME)
+    try:
+        for name in FULL_CAR_ROLL:
+            assert np.all(result[name] == 0.0), f"{importer}: {name} is not 0 on the same road both sides"
+        assert_agrees(result, reference, importer, tolerance, FULL_CAR_COMPARED)
+    finally:
+        assert_quiet(log, importer)
+
+
+def test_full_car_fmpy_is_the_half_car(full_car_fmpy_run, fmu_path):
+    from fmpy import simulate_fmu
+
+    result, log, seconds = full_car_fmpy_run
+    print(f"fmpy MRBDFullCar: {seconds:.1f} s")
+    assert_quiet(log, "fmpy")
+    check_covers_the_run(result, 0.0, FULL_CAR_STOP_TIME)
+    for name in FULL_CAR_ROLL:
+        assert np.all(result[name] == 0.0), name
+    half = simulate_fmu(
+        str(fmu_path),
+        stop_time=FULL_CAR_STOP_TIME,
+        output_interval=STEP,
+        output=["battery.z", "battery.a", "chassis.a", "mount.front.force", "mount.rear.force"],
+    )
+    pairs = {
+        "battery.z": half["battery.z"],
+        "battery.a": half["battery.a"],
+        "chassis.a": half["chassis.a"],
+        "mount.frontLeft.force": half["mount.front.force"] / 2,
+        "mount.rearRight.force": half["mount.rear.force"] / 2,
+    }
+    errors = {n: float(np.max(np.abs(result[n] - h)) / np.max(np.abs(h))) for n, h in pairs.items()}
+    print("MRBDFullCar vs MRBDHalfCar, of the peak:", {n: f"{e:.1e}" for n, e in errors.items()})
+    # Measured at the default solver.tolerance: 8.7e-11 (battery.z) to 4.5e-9 (chassis.a), the two
+    # integrators' own step choices; 5e-8 is ten times that.
+    assert max(errors.values()) < 5e-8, errors
+    # Not a quiet run: measured 26.6 mm peak to peak (battery.z), 5.1 m/s2 (battery.a).
+    assert np.ptp(result["battery.z"]) == pytest.approx(0.02662, abs=1e-4)
+
+
+def test_full_car_libcosim(full_car_fmu, full_car_reference, tmp_path):
+    require_module("libcosimpy")
+    result, log, seconds = run_in_subprocess("run_libcosim.py", full_car_fmu, tmp_path)
+    print(f"libcosim MRBDFullCar: {seconds:.1f} s")
+    log = drop_spurious_time_start_errors(log, full_car_fmu)
+    log, ignored = drop_enumeration_warnings(log)
+    assert sorted(ignored) == sorted(FULL_CAR_ENUMERATIONS), ignored
+    check_full_car("libcosim", result, log, full_car_reference, first_time=STEP)
+
+
+def test_full_car_ecos(full_car_fmu, full_car_reference, tmp_path):
+    require_module("ecospy")
+    result, log, seconds = run_in_subprocess("run_ecos.py", full_car_fmu, tmp_path)
+    print(f"ecos MRBDFullCar: {seconds:.1f} s")
+    check_full_car("ecos", result, log, full_car_reference, first_time=0.0)
+
+
+def test_full_car_fmutool_check_reports_no_error(full_car_fmu):
+    test_fmutool_check_reports_no_error(full_car_fmu)
+
+
+@pytest.mark.skip_allowed_in_ci("fmi-sim is not installed by the test command (about 11 min of CPU to build)")
+def test_full_car_fmi_sim(full_car_fmu, full_car_reference, tmp_path):
+    if shutil.which(FMI_SIM) is None:
+        pytest.skip(f"{FMI_SIM} is not installed: `cargo install fmi-sim --locked`")
+    header, rows, log, seconds = run_fmi_sim_columns(full_car_fmu, tmp_path, stop_time=FULL_CAR_STOP_TIME)
+    print(f"fmi-sim MRBDFullCar: {seconds:.1f} s")
+    result = {name: rows[:, j] for j, name in enumerate(header)}
+    check_full_car("fmi-sim", result, log, full_car_reference, first_time=0.0, tolerance=FMI_SIM_TOLERANCE)
 
 
 # The log reading itself, on lines these tools printed here.

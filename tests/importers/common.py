@@ -2,14 +2,17 @@
 how it is compared with fmpy's, and how a tool's output is read.
 
 Each importer runs in its own Python process (see run_in_subprocess) and
-leaves its result in an .npz file with the arrays 'time' and one per name in
-OUTPUTS; its log is what that process printed.
+leaves its result in an .npz file with the arrays 'time' and one per output
+of the FMU's scenario (scenario_of: OUTPUTS over 20 s for MRBDHalfCar,
+FULL_CAR_OUTPUTS over 2 s for MRBDFullCar); its log is what that process
+printed.
 """
 
 import re
 import subprocess
 import sys
 import time
+import zipfile
 from pathlib import Path
 
 import numpy as np
@@ -22,6 +25,33 @@ STOP_TIME = 20.0
 STEP = 1e-3
 N_STEPS = 20000
 OUTPUTS = ("battery.z", "battery.a", "mount.front.force", "mount.rear.force")
+
+#: MRBDFullCar's scenario: the first 2 s of its default experiment (the same sine under both sides, so
+#: every roll output stays exactly 0: FULL_CAR_ROLL), both axles on the road (the rear tyres reach it
+#: at (l_f + l_r) / v = 0.405 s), a tenth of the 20 s run's cost.
+FULL_CAR_STOP_TIME = 2.0
+FULL_CAR_ROLL = ("battery.phi", "chassis.phi")
+FULL_CAR_OUTPUTS = (
+    "battery.z",
+    "battery.a",
+    "chassis.a",
+    "mount.frontLeft.force",
+    "mount.rearRight.force",
+) + FULL_CAR_ROLL
+
+
+def model_name(fmu_path):
+    """The modelName of an FMU's modelDescription.xml (FMI 2.0 or 3.0)."""
+    xml = zipfile.ZipFile(fmu_path).read("modelDescription.xml").decode()
+    return re.search(r'modelName="([^"]*)"', xml).group(1)
+
+
+def scenario_of(fmu_path):
+    """(stop time, outputs) an importer runs for this FMU: the full car's, else the half car's."""
+    if model_name(fmu_path) == "MRBDFullCar":
+        return FULL_CAR_STOP_TIME, FULL_CAR_OUTPUTS
+    return STOP_TIME, OUTPUTS
+
 
 #: The agreement the issue asks for: max |diff| / max |fmpy| below this.
 #: Measured: libcosim 6.1e-10, ecos 6.4e-10 (both step from their own
@@ -41,17 +71,17 @@ _ANSI = re.compile(r"\x1b\[[0-9;]*[A-Za-z]")
 
 
 def save_result(path, time_points, columns):
-    """Write one importer's samples: time_points, and columns[name] for name in OUTPUTS."""
+    """Write one importer's samples: time_points, and columns[name] for each output."""
     np.savez(
         path,
         time=np.asarray(time_points, dtype=float),
-        **{name: np.asarray(columns[name], dtype=float) for name in OUTPUTS},
+        **{name: np.asarray(values, dtype=float) for name, values in columns.items()},
     )
 
 
 def load_result(path):
     with np.load(path) as data:
-        return {name: data[name] for name in ("time",) + OUTPUTS}
+        return {name: data[name] for name in data.files}
 
 
 def run_in_subprocess(script, fmu_path, workdir, timeout=600):
@@ -92,24 +122,24 @@ def tail(text, lines=40):
     return "\n".join(text.splitlines()[-lines:])
 
 
-def check_covers_the_run(result, first_time):
-    """The importer reported every step from first_time to STOP_TIME."""
+def check_covers_the_run(result, first_time, stop_time=STOP_TIME):
+    """The importer reported every step from first_time to stop_time."""
     t = result["time"]
-    expected = int(round((STOP_TIME - first_time) / STEP)) + 1
+    expected = int(round((stop_time - first_time) / STEP)) + 1
     assert len(t) == expected, f"{len(t)} samples, expected {expected}"
     # 1e-9 s: a tool that accumulates t += h over 20 000 steps may drift by up
     # to ~7e-11 s (20 000 ulps of 20 s); measured 3.6e-15 s.
-    assert abs(t[0] - first_time) < 1e-9 and abs(t[-1] - STOP_TIME) < 1e-9, (t[0], t[-1])
+    assert abs(t[0] - first_time) < 1e-9 and abs(t[-1] - stop_time) < 1e-9, (t[0], t[-1])
     assert np.all(np.abs(np.diff(t) - STEP) < 1e-9), "time points are not on the 1 ms grid"
 
 
-def peak_relative_diffs(result, reference):
+def peak_relative_diffs(result, reference, outputs=OUTPUTS):
     """For each output: max |result - reference| / max |reference|, taken at
     the importer's time points (matched to fmpy's by index on the 1 ms grid)."""
     idx = np.rint(result["time"] / STEP).astype(int)
     assert np.all(np.abs(reference["time"][idx] - result["time"]) < 1e-9), "time points differ"
     diffs = {}
-    for name in OUTPUTS:
+    for name in outputs:
         ref = reference[name]
         peak = np.max(np.abs(ref))
         assert peak > 0, f"fmpy's {name} is identically 0"
@@ -117,8 +147,8 @@ def peak_relative_diffs(result, reference):
     return diffs
 
 
-def assert_agrees(result, reference, importer, tolerance=TOLERANCE):
-    diffs = peak_relative_diffs(result, reference)
+def assert_agrees(result, reference, importer, tolerance=TOLERANCE, outputs=OUTPUTS):
+    diffs = peak_relative_diffs(result, reference, outputs)
     report = ", ".join(f"{n} {d:.1e}" for n, d in diffs.items())
     print(f"{importer}: max |diff| / max |fmpy| = {max(diffs.values()):.2e} ({report})")
     bad = {n: d for n, d in diffs.items() if not d < tolerance}

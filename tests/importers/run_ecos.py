@@ -1,4 +1,4 @@
-"""ecos (through ecospy) on the FMU's default experiment.
+"""ecos (through ecospy) on the FMU's default experiment (the full car: its first 2 s).
 
 Usage: python run_ecos.py FMU OUT.npz
 ecos writes its log to stdout as "[timestamp] [ecos] [level] text".
@@ -10,13 +10,14 @@ the outputs are read with get_real after each step instead.
 
 import sys
 
-from common import N_STEPS, OUTPUTS, STEP, save_result
+from common import STEP, save_result, scenario_of
 from ecospy import EcosLib, EcosSimulation, EcosSimulationStructure
 
 INSTANCE = "car"
 
 
 def simulate(fmu_path):
+    stop_time, outputs = scenario_of(fmu_path)
     # "debug", because ecos relays the FMU's own messages, errors included
     # ("fmi2Error fmi2SetReal: ..."), at its debug level: "info" would hide them.
     EcosLib.set_log_level("debug")
@@ -26,17 +27,17 @@ def simulate(fmu_path):
         with EcosSimulation(structure=structure, step_size=STEP) as sim:
             # No parameter set: the FMU's own start values are the scenario.
             assert sim.init(), f"init failed: {EcosLib.get_last_error()}"
-            times, rows = [sim.get_time()], [read_outputs(sim)]
-            for _ in range(N_STEPS):
+            times, rows = [sim.get_time()], [read_outputs(sim, outputs)]
+            for _ in range(round(stop_time / STEP)):
                 times.append(sim.step(1))
-                rows.append(read_outputs(sim))
+                rows.append(read_outputs(sim, outputs))
             sim.terminate()
-    columns = {name: [row[i] for row in rows] for i, name in enumerate(OUTPUTS)}
+    columns = {name: [row[i] for row in rows] for i, name in enumerate(outputs)}
     return times, columns
 
 
-def read_outputs(sim):
-    return [sim.get_real(f"{INSTANCE}::{name}") for name in OUTPUTS]
+def read_outputs(sim, outputs):
+    return [sim.get_real(f"{INSTANCE}::{name}") for name in outputs]
 
 
 if __name__ == "__main__":

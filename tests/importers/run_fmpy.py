@@ -1,4 +1,5 @@
-"""fmpy's simulate_fmu on the FMU's default experiment: the reference result.
+"""fmpy's simulate_fmu on the FMU's default experiment (the full car: its first 2 s): the reference
+result.
 
 Usage: python run_fmpy.py FMU OUT.npz
 fmpy's default logger prints the FMU's messages as "[WARNING] ...", "[ERROR] ...".
@@ -6,17 +7,18 @@ fmpy's default logger prints the FMU's messages as "[WARNING] ...", "[ERROR] ...
 
 import sys
 
-from common import N_STEPS, OUTPUTS, STEP, STOP_TIME, save_result
+from common import STEP, save_result, scenario_of
 from fmpy import simulate_fmu
 
 
 def simulate(fmu_path):
+    stop_time, outputs = scenario_of(fmu_path)
     # No start values: the FMU's own defaults are the scenario.
     result = simulate_fmu(
-        str(fmu_path), start_time=0.0, stop_time=STOP_TIME, output_interval=STEP, output=list(OUTPUTS)
+        str(fmu_path), start_time=0.0, stop_time=stop_time, output_interval=STEP, output=list(outputs)
     )
-    assert len(result) == N_STEPS + 1, len(result)
-    return result["time"], {name: result[name] for name in OUTPUTS}
+    assert len(result) == round(stop_time / STEP) + 1, len(result)
+    return result["time"], {name: result[name] for name in outputs}
 
 
 if __name__ == "__main__":

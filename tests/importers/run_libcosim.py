@@ -1,4 +1,4 @@
-"""OSP libcosim (through libcosimpy) on the FMU's default experiment.
+"""OSP libcosim (through libcosimpy) on the FMU's default experiment (the full car: its first 2 s).
 
 Usage: python run_libcosim.py FMU OUT.npz
 libcosim writes its log (and the FMU's messages, relayed by FMI Library) to
@@ -7,7 +7,7 @@ stdout as "[timestamp] [thread] [level] text".
 
 import sys
 
-from common import N_STEPS, OUTPUTS, STEP, save_result
+from common import STEP, save_result, scenario_of
 from libcosimpy.CosimEnums import CosimExecutionState
 from libcosimpy.CosimExecution import CosimExecution
 from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
@@ -17,14 +17,15 @@ from libcosimpy.CosimSlave import CosimLocalSlave
 NANOSECONDS = 1_000_000_000  # libcosim's time unit
 
 
-def value_references(execution, slave):
+def value_references(execution, slave, outputs):
     by_name = {v.name.decode(): v.reference for v in execution.slave_variables(slave)}
-    missing = [n for n in OUTPUTS if n not in by_name]
+    missing = [n for n in outputs if n not in by_name]
     assert not missing, f"libcosim does not see the outputs {missing}"
-    return [by_name[n] for n in OUTPUTS]
+    return [by_name[n] for n in outputs]
 
 
 def simulate(fmu_path):
+    stop_time, outputs = scenario_of(fmu_path)
     # INFO and above: every warning and error is kept, but not the debug
     # trace of each FMI call and the FMU's one logAll line per step.
     log_output_level(CosimLogLevel.INFO)
@@ -33,18 +34,18 @@ def simulate(fmu_path):
     assert slave >= 0, "libcosim could not load the FMU"
     observer = CosimObserver.create_last_value()
     assert execution.add_observer(observer)
-    refs = value_references(execution, slave)
+    refs = value_references(execution, slave, outputs)
 
     # No initial values: the FMU's own start values are the scenario. libcosim
     # initialises the FMU in its first step, so the first sample is at 1 ms.
     times, rows = [], []
-    for _ in range(N_STEPS):
+    for _ in range(round(stop_time / STEP)):
         assert execution.step(1), f"step failed: {execution.status()}"
         times.append(execution.status().current_time / NANOSECONDS)
         rows.append(observer.last_real_values(slave, refs))
     status = execution.status()
     assert status.state != CosimExecutionState.ERROR.value and status.error_code == 0, status
-    columns = {name: [row[i] for row in rows] for i, name in enumerate(OUTPUTS)}
+    columns = {name: [row[i] for row in rows] for i, name in enumerate(outputs)}
     return times, columns
 
 
