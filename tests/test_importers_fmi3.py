@@ -1,9 +1,9 @@
 """The FMI 3.0 FMUs, and Model Exchange, in importers other than fmpy
 (tests/test_importers.py does FMI 2.0 Co-Simulation of MRBDHalfCar).
 
-- fmi-sim 0.7.0 runs each of the three FMUs as FMI 2.0 Model Exchange and as
+- fmi-sim 0.7.0 runs each of the four FMUs as FMI 2.0 Model Exchange and as
   FMI 3.0 Co-Simulation and Model Exchange, on the default experiment (20 s,
-  1 ms). Its FMI 3.0 reader refuses valid descriptions (two bugs of its
+  1 ms; MRBDFullCar its first 2 s). Its FMI 3.0 reader refuses valid descriptions (two bugs of its
   fmi-schema 0.8.0, see importers/fmi_sim.py), so it gets a copy of each FMI
   3.0 FMU with the description rewritten; test_fmi_sim_still_needs_the_rewrite
   fails once fmi-sim reads the real one. Its Co-Simulation must agree with
@@ -11,8 +11,8 @@
   forward Euler with one step per output point, so it must equal fmpy's Euler
   solver at the same step bit for bit, for both standards. fmi-sim is not
   built by the test command (about 11 min of CPU), so these tests skip without it.
-- ecos (ecospy 0.7.2) runs the FMI 3.0 MRBDHalfCar like the FMI 2.0 one.
-- fmu-manipulation-toolbox's `fmutool -check` checks the three FMI 3.0 FMUs.
+- ecos (ecospy 0.7.2) runs the FMI 3.0 MRBDHalfCar and MRBDFullCar like the FMI 2.0 ones.
+- fmu-manipulation-toolbox's `fmutool -check` checks the four FMI 3.0 FMUs.
 - libcosimpy 0.0.6 cannot load an FMI 3.0 FMU: it crashes (SIGSEGV) in
   add_local_slave before it opens the FMU's binary; recorded as an expected
   failure that turns into a comparison once it can.
@@ -31,7 +31,11 @@ from fmpy import simulate_fmu
 
 from importers import fmutool_check
 from importers.common import (
+    FULL_CAR_OUTPUTS,
+    FULL_CAR_ROLL,
+    FULL_CAR_STOP_TIME,
     HERE,
+    OUTPUTS,
     STEP,
     STOP_TIME,
     assert_agrees,
@@ -41,7 +45,9 @@ from importers.common import (
 )
 from importers.fmi_sim import FMI_SIM, copy_for_fmi_sim, description_for_fmi_sim, run_fmi_sim_columns
 
-MODELS = ("MRBDHalfCar", "MRBDPack", "HalfCarBody")
+MODELS = ("MRBDHalfCar", "MRBDPack", "HalfCarBody", "MRBDFullCar")
+#: How long fmi-sim runs each model: the default experiment, the full car's first 2 s.
+STOP = {m: STOP_TIME for m in MODELS} | {"MRBDFullCar": FULL_CAR_STOP_TIME}
 INSTALL_HINT = "run `bash tests/importers/install.sh`"
 NO_FMI_SIM = "fmi-sim is not installed by the test command (about 11 min of CPU to build)"
 #: Agreement with fmpy the issue asks for, of each output's peak.
@@ -67,8 +73,8 @@ def fmi_sim_copies(fmus, tmp_path_factory):
     return {m: copy_for_fmi_sim(fmi3, folder / f"{m}.fmu") for m, (_, fmi3) in fmus.items()}
 
 
-def fmi_sim(fmu, workdir, mode):
-    header, rows, log, seconds = run_fmi_sim_columns(fmu, workdir, mode)
+def fmi_sim(fmu, workdir, mode, stop_time=None):
+    header, rows, log, seconds = run_fmi_sim_columns(fmu, workdir, mode, stop_time=stop_time)
     print(f"fmi-sim {mode} {Path(fmu).name}: {seconds:.1f} s")
     found = complaints(log)
     assert not found, "fmi-sim printed warnings or errors:\n" + "\n".join(found)
@@ -92,12 +98,13 @@ def worst_relative(header, rows, reference):
 def test_fmi_sim_fmi3_co_simulation(fmus, fmi_sim_copies, model, tmp_path):
     require_fmi_sim()
     fmi2, _ = fmus[model]
-    header, rows = fmi_sim(fmi_sim_copies[model], tmp_path / "fmi3", "co-simulation")
-    header2, rows2 = fmi_sim(fmi2, tmp_path / "fmi2", "co-simulation")
+    stop = STOP[model] if model == "MRBDFullCar" else None  # None: the default experiment
+    header, rows = fmi_sim(fmi_sim_copies[model], tmp_path / "fmi3", "co-simulation", stop)
+    header2, rows2 = fmi_sim(fmi2, tmp_path / "fmi2", "co-simulation", stop)
     assert header == header2 and len(header) > 1
-    assert rows.shape == (round(STOP_TIME / STEP) + 1, len(header))
+    assert rows.shape == (round(STOP[model] / STEP) + 1, len(header))
     assert np.array_equal(rows[:, 0], rows2[:, 0])
-    reference = simulate_fmu(str(fmi2), stop_time=STOP_TIME, output_interval=STEP, output=header[1:])
+    reference = simulate_fmu(str(fmi2), stop_time=STOP[model], output_interval=STEP, output=header[1:])
     assert np.array_equal(reference["time"], rows[:, 0])
     worst, where = worst_relative(header, rows, reference)
     worst2, where2 = worst_relative(header, rows2, reference)
@@ -105,9 +112,10 @@ def test_fmi_sim_fmi3_co_simulation(fmus, fmi_sim_copies, model, tmp_path):
         f"fmi-sim CS {model}: FMI 3.0 {worst:.2e} ({where}), FMI 2.0 {worst2:.2e} ({where2}) of the peak "
         "from fmpy's FMI 2.0 CS"
     )
-    # Measured: FMI 3.0 0 (bit for bit) for all three; FMI 2.0 3.6e-13 for MRBDHalfCar and HalfCarBody
-    # (wheel.front.a), 0 for MRBDPack (at rest): fmi-sim's FMI 2.0 loop hands fmi2DoStep other communication
-    # points than its FMI 3.0 loop (within the FMU's 1e-9 s tolerance). The issue asks 1e-9.
+    # Measured: FMI 3.0 0 (bit for bit) for all four; FMI 2.0 3.6e-13 for MRBDHalfCar and HalfCarBody
+    # (wheel.front.a), 3.3e-14 for MRBDFullCar (wheel.frontLeft.a, 2 s), 0 for MRBDPack (at rest):
+    # fmi-sim's FMI 2.0 loop hands fmi2DoStep other communication points than its FMI 3.0 loop (within
+    # the FMU's 1e-9 s tolerance). The issue asks 1e-9.
     assert worst < TOLERANCE, f"{model}: {where} differs by {worst:.2e} of its peak"
     assert worst2 < TOLERANCE, f"{model} (FMI 2.0): {where2} differs by {worst2:.2e} of its peak"
     assert_moves(model, header, rows)
@@ -122,7 +130,8 @@ def test_fmi_sim_model_exchange_is_euler(fmus, fmi_sim_copies, model, standard, 
     require_fmi_sim()
     fmi2, _ = fmus[model]
     fmu = fmi2 if standard == "fmi2" else fmi_sim_copies[model]
-    header, rows = fmi_sim(fmu, tmp_path, "model-exchange")
+    stop = STOP[model] if model == "MRBDFullCar" else None  # None: the default experiment
+    header, rows = fmi_sim(fmu, tmp_path, "model-exchange", stop)
     if model != "MRBDPack":
         # fmi-sim 0.7.0's Euler keeps its previous event indicators at 0 before the first step (its
         # reset() reads them into the current ones), so with event indicators (the tyres' contact) it
@@ -137,23 +146,27 @@ def test_fmi_sim_model_exchange_is_euler(fmus, fmi_sim_copies, model, standard, 
         solver="Euler",
         step_size=STEP,
         output_interval=STEP,
-        stop_time=STOP_TIME,
+        stop_time=STOP[model],
         output=header[1:],
     )
-    assert rows.shape[0] == len(euler) >= round(STOP_TIME / STEP) + 1
+    assert rows.shape[0] == len(euler) >= round(STOP[model] / STEP) + 1
     differing = [n for j, n in enumerate(["time"] + header[1:]) if not np.array_equal(rows[:, j], euler[n])]
     assert differing == [], (model, standard, differing[:5])
     assert_moves(model, header, rows)
 
 
 def assert_moves(model, header, rows):
-    """MRBDHalfCar and HalfCarBody ride the internal road; MRBDPack's inputs (the chassis motion) stay at
-    their start values, 0, so it rests exactly where it starts."""
+    """MRBDHalfCar, HalfCarBody and MRBDFullCar ride the internal road; MRBDPack's inputs (the chassis
+    motion) stay at their start values, 0, so it rests exactly where it starts. The full car has the
+    same sine under both sides: it does not roll at all."""
     moving = [n for j, n in enumerate(header[1:], start=1) if np.ptp(rows[:, j]) > 0]
     if model == "MRBDPack":
         assert moving == [], moving
     else:
         assert "chassis.z" in moving and len(moving) >= 10, moving
+    if model == "MRBDFullCar":
+        roll = [n for n in header[1:] if n.rsplit(".", 1)[-1] in ("phi", "rollRate", "rollAcceleration")]
+        assert len(roll) == 6 and all(np.all(rows[:, header.index(n)] == 0.0) for n in roll), roll
 
 
 @pytest.mark.skip_allowed_in_ci(NO_FMI_SIM)
@@ -187,38 +200,47 @@ def test_the_rewrite_touches_only_what_fmi_sim_refuses():
     )
 
 
-def test_ecos_fmi3(fmus, tmp_path):
-    """ecos through fmi4c: the FMI 3.0 MRBDHalfCar against fmpy's FMI 2.0 run (the outputs of
-    tests/test_importers.py). ecos skips the nine Enumeration parameters with a warning each (it reads no FMI
-    3.0 enumerations), so they keep their start values, which is the scenario; every other line is clean.
-    fmi4c also prints 'Function "fmi3GetVersion" is not provided by this FMU.' from its placeholder, before it
-    binds the binary's functions (the export is there: tests/test_misuse_fmi3.py::test_version)."""
+#: The Enumeration parameters of each model ecos runs (it skips each with a warning).
+ENUMERATIONS = (
+    "mount",
+    "mre.parameterSet",
+    "road.source",
+    "control.mode",
+    "road.profile",
+    "road.iso.class",
+    "road.bump.shape",
+    "tyre.contact",
+    "control.adaptation",
+)
+ECOS_ENUMERATIONS = {"MRBDHalfCar": ENUMERATIONS, "MRBDFullCar": ENUMERATIONS + ("road.bump.sides",)}
+
+
+@pytest.mark.parametrize("model", ECOS_ENUMERATIONS)
+def test_ecos_fmi3(fmus, tmp_path, model):
+    """ecos through fmi4c: the FMI 3.0 MRBDHalfCar (MRBDFullCar: its first 2 s) against fmpy's FMI 2.0
+    run (the outputs of tests/test_importers.py). ecos skips the nine (ten) Enumeration parameters with a
+    warning each (it reads no FMI 3.0 enumerations), so they keep their start values, which is the
+    scenario; every other line is clean. fmi4c also prints 'Function "fmi3GetVersion" is not provided by
+    this FMU.' from its placeholder, before it binds the binary's functions (the export is there:
+    tests/test_misuse_fmi3.py::test_version)."""
     if importlib_spec("ecospy") is None:
         pytest.skip(f"ecospy is not installed: {INSTALL_HINT}")
-    fmi2, fmi3 = fmus["MRBDHalfCar"]
+    fmi2, fmi3 = fmus[model]
     reference, _, _ = run_in_subprocess("run_fmpy.py", fmi2, tmp_path / "fmpy")
     result, log, seconds = run_in_subprocess("run_ecos.py", fmi3, tmp_path / "ecos")
-    print(f"ecos FMI 3.0: {seconds:.1f} s")
-    skipped = [
-        f"Variable named '{n}' is of unsupported type, skipping."
-        for n in (
-            "mount",
-            "mre.parameterSet",
-            "road.source",
-            "control.mode",
-            "road.profile",
-            "road.iso.class",
-            "road.bump.shape",
-            "tyre.contact",
-            "control.adaptation",
-        )
-    ]
+    print(f"ecos FMI 3.0 {model}: {seconds:.1f} s")
+    skipped = [f"Variable named '{n}' is of unsupported type, skipping." for n in ECOS_ENUMERATIONS[model]]
     found = [
         line for line in complaints(log) if not any(line.endswith(s) and "[warning]" in line for s in skipped)
     ]
     assert len(complaints(log)) - len(found) == len(skipped), complaints(log)
-    check_covers_the_run(result, first_time=0.0)
-    assert_agrees(result, reference, "ecos FMI 3.0")
+    check_covers_the_run(result, first_time=0.0, stop_time=STOP[model])
+    if model == "MRBDFullCar":
+        assert all(np.all(result[n] == 0.0) for n in FULL_CAR_ROLL)  # the same road under both sides
+        compared = tuple(n for n in FULL_CAR_OUTPUTS if n not in FULL_CAR_ROLL)
+    else:
+        compared = OUTPUTS
+    assert_agrees(result, reference, f"ecos FMI 3.0 {model}", outputs=compared)
     assert not found, "ecos printed warnings or errors:\n" + "\n".join(found)
 
 
