@@ -4,14 +4,34 @@
  * Exchange cycles of instantiate, initialise, event mode, continuous-time
  * mode, 100 right-hand sides of an explicit Euler host (set time, set states,
  * get derivatives, get outputs), the one time event on the way, and free.
- * Run under valgrind by tests/leak/leak_check.sh.
- * Usage: driver <library.so> <guid> <cycles> <number of continuous states> */
+ * Run under valgrind by tests/leak/leak_check.sh, once per model.
+ * Usage: driver <library.so> <guid> <cycles> <number of continuous states>
+ *               <output value references, comma-separated> <states: "stepped" or "start">
+ * "start" takes the Co-Simulation FMU state right after initialisation (and restores it after the
+ * steps) instead of after the steps. */
 #include <dlfcn.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include "../fmi2_abi.h"
+
+#define MAX_OUTPUTS 256
+
+/* Parses "28,29,30" into vrs; returns the count, or -1 if malformed or too many. */
+static int parse_vrs(const char *text, fmi2ValueReference *vrs) {
+    int n = 0;
+    for (const char *p = text; *p;) {
+        char *end;
+        unsigned long v = strtoul(p, &end, 10);
+        if (end == p || n == MAX_OUTPUTS) return -1;
+        vrs[n++] = (fmi2ValueReference)v;
+        p = *end == ',' ? end + 1 : end;
+        if (*end && *end != ',') return -1;
+    }
+    return n;
+}
 
 static unsigned long messages = 0;
 
@@ -31,8 +51,8 @@ static void logger(void *env, const char *name, fmi2Status status, const char *c
     if (!name) { fprintf(stderr, "missing %s\n", #name); return 2; }
 
 int main(int argc, char **argv) {
-    if (argc != 5) {
-        fprintf(stderr, "usage: %s <library.so> <guid> <cycles> <nx>\n", argv[0]);
+    if (argc != 7 || (strcmp(argv[6], "stepped") != 0 && strcmp(argv[6], "start") != 0)) {
+        fprintf(stderr, "usage: %s <library.so> <guid> <cycles> <nx> <output vrs> <stepped|start>\n", argv[0]);
         return 2;
     }
     void *lib = dlopen(argv[1], RTLD_NOW | RTLD_LOCAL);
@@ -63,9 +83,11 @@ int main(int argc, char **argv) {
 
     const int cycles = atoi(argv[3]);
     fmi2CallbackFunctions callbacks = {logger, NULL, NULL, NULL, NULL};
-    fmi2ValueReference outputs[23];
-    for (int i = 0; i < 23; i++) outputs[i] = 28 + i; /* battery.z ... mount.energy */
-    double values[23], bad_current = 3.0;
+    fmi2ValueReference outputs[MAX_OUTPUTS];
+    const int n_outputs = parse_vrs(argv[5], outputs);
+    if (n_outputs <= 0) { fprintf(stderr, "bad output list %s\n", argv[5]); return 2; }
+    const int state_at_start = strcmp(argv[6], "start") == 0;
+    double values[MAX_OUTPUTS], bad_current = 3.0;
     fmi2ValueReference current = 1;
     int failures = 0;
     for (int cycle = 0; cycle < cycles; cycle++) {
@@ -74,13 +96,14 @@ int main(int argc, char **argv) {
         failures += fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0) != 0;
         failures += fmi2EnterInitializationMode(c) != 0;
         failures += fmi2ExitInitializationMode(c) != 0;
+        fmi2FMUstate state = NULL, copy = NULL;
+        if (state_at_start) failures += fmi2GetFMUstate(c, &state) != 0;
         for (int n = 0; n < 100; n++) {
             failures += fmi2DoStep(c, n * 1e-3, 1e-3, 1) != 0;
-            failures += fmi2GetReal(c, outputs, 23, values) != 0;
+            failures += fmi2GetReal(c, outputs, n_outputs, values) != 0;
         }
-        fmi2FMUstate state = NULL, copy = NULL;
         size_t size = 0;
-        failures += fmi2GetFMUstate(c, &state) != 0;
+        if (!state_at_start) failures += fmi2GetFMUstate(c, &state) != 0;
         failures += fmi2SerializedFMUstateSize(c, state, &size) != 0;
         char *bytes = malloc(size);
         failures += fmi2SerializeFMUstate(c, state, bytes, size) != 0;
@@ -118,7 +141,7 @@ int main(int argc, char **argv) {
             me_failures += fmi2SetTime(c, t) != 0;
             me_failures += fmi2SetContinuousStates(c, x, nx) != 0;
             me_failures += fmi2GetDerivatives(c, dx, nx) != 0;
-            me_failures += fmi2GetReal(c, outputs, 23, values) != 0;
+            me_failures += fmi2GetReal(c, outputs, n_outputs, values) != 0;
             me_failures += fmi2CompletedIntegratorStep(c, 1, &enter, &terminate) != 0 || enter || terminate;
             const int event_now = info.nextEventTimeDefined && t + h >= info.nextEventTime;
             const double step = event_now ? info.nextEventTime - t : h;

@@ -8,13 +8,19 @@
  * an explicit Euler host (set time, set states, get derivatives, get outputs,
  * completed integrator step), the one time event on the way, an FMU state
  * round trip, and free. One cycle in ten ends in an error instead of
- * fmi3Terminate. Run under valgrind by tests/leak/leak_check.sh.
- * Usage: driver_fmi3 <library.so> <instantiation token> <cycles> <number of continuous states> */
+ * fmi3Terminate. Run under valgrind by tests/leak/leak_check.sh, once per model.
+ * Usage: driver_fmi3 <library.so> <instantiation token> <cycles> <number of continuous states>
+ *                    <output value references, comma-separated> <modes.frequency's vr, or - if none>
+ *                    <an output's vr> <an input's vr> <states: "stepped" or "start">
+ * (the derivatives are of that output with respect to that input). "start" takes the FMU state round
+ * trips right after initialisation (Co-Simulation) and entering continuous-time mode (Model
+ * Exchange), instead of after the steps. */
 #include <dlfcn.h>
 #include <stdbool.h>
 #include <stddef.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 
 /* The few types of fmi3PlatformTypes.h / fmi3FunctionTypes.h this driver needs. */
 typedef void *fmi3Instance;
@@ -24,6 +30,22 @@ typedef int fmi3Status; /* fmi3OK = 0, fmi3Error = 3 */
 typedef void (*fmi3LogMessageCallback)(void *env, fmi3Status status, const char *category, const char *message);
 
 static unsigned long messages = 0;
+
+#define MAX_OUTPUTS 256
+
+/* Parses "28,29,30" into vrs; returns the count, or -1 if malformed or too many. */
+static int parse_vrs(const char *text, fmi3ValueReference *vrs) {
+    int n = 0;
+    for (const char *p = text; *p;) {
+        char *end;
+        unsigned long v = strtoul(p, &end, 10);
+        if (end == p || n == MAX_OUTPUTS) return -1;
+        vrs[n++] = (fmi3ValueReference)v;
+        p = *end == ',' ? end + 1 : end;
+        if (*end && *end != ',') return -1;
+    }
+    return n;
+}
 
 static void logger(void *env, fmi3Status status, const char *category, const char *message) {
     (void)env; (void)status; (void)category; (void)message;
@@ -35,8 +57,9 @@ static void logger(void *env, fmi3Status status, const char *category, const cha
     if (!name) { fprintf(stderr, "missing %s\n", #name); return 2; }
 
 int main(int argc, char **argv) {
-    if (argc != 5) {
-        fprintf(stderr, "usage: %s <library.so> <token> <cycles> <nx>\n", argv[0]);
+    if (argc != 10 || (strcmp(argv[9], "stepped") != 0 && strcmp(argv[9], "start") != 0)) {
+        fprintf(stderr, "usage: %s <library.so> <token> <cycles> <nx> <output vrs> <array vr> <output vr> <input vr> "
+                "<stepped|start>\n", argv[0]);
         return 2;
     }
     void *lib = dlopen(argv[1], RTLD_NOW | RTLD_LOCAL);
@@ -73,12 +96,18 @@ int main(int argc, char **argv) {
 
     const int cycles = atoi(argv[3]);
     const char *token = argv[2];
-    fmi3ValueReference outputs[23];
-    for (int i = 0; i < 23; i++) outputs[i] = 28 + i; /* battery.z ... mount.energy */
-    const fmi3ValueReference arrays[2] = {51, 1000000}; /* modes.frequency (6 values) and time */
-    const fmi3ValueReference unknown = 30, known = 74;  /* an acceleration output, road.front.z */
+    fmi3ValueReference outputs[MAX_OUTPUTS];
+    const int n_outputs = parse_vrs(argv[5], outputs);
+    if (n_outputs <= 0) { fprintf(stderr, "bad output list %s\n", argv[5]); return 2; }
+    const size_t n_values = (size_t)n_outputs;
+    /* The array (modes.frequency: 6 values) and time, or time alone. */
+    const int has_array = strcmp(argv[6], "-") != 0;
+    const fmi3ValueReference arrays[2] = {has_array ? (fmi3ValueReference)atol(argv[6]) : 0, 1000000};
+    /* An acceleration output and a road input. */
+    const fmi3ValueReference unknown = (fmi3ValueReference)atol(argv[7]), known = (fmi3ValueReference)atol(argv[8]);
+    const int state_at_start = strcmp(argv[9], "start") == 0;
     const fmi3ValueReference current = 1;
-    double values[23], modes[7], seed = 1.0, sensitivity = 0.0, bad_current = 3.0;
+    double values[MAX_OUTPUTS], modes[7], seed = 1.0, sensitivity = 0.0, bad_current = 3.0;
     int failures = 0;
 
     /* One FMU-state round trip: get, serialise, deserialise, set, free both. */
@@ -103,16 +132,17 @@ int main(int argc, char **argv) {
         if (!c) { fprintf(stderr, "fmi3InstantiateCoSimulation failed\n"); return 1; }
         failures += fmi3EnterInitializationMode(c, false, 0.0, 0.0, false, 0.0) != 0;
         failures += fmi3ExitInitializationMode(c) != 0;
+        if (state_at_start) ROUND_TRIP(c, failures);
         double t = 0.0;
         for (int n = 0; n < 100; n++) {
             bool event = true, terminate = true, early = true;
             failures += fmi3DoStep(c, t, 1e-3, true, &event, &terminate, &early, &t) != 0 || event || terminate || early;
-            failures += fmi3GetFloat64(c, outputs, 23, values, 23) != 0;
+            failures += fmi3GetFloat64(c, outputs, n_values, values, n_values) != 0;
         }
-        failures += fmi3GetFloat64(c, arrays, 2, modes, 7) != 0;
+        failures += (has_array ? fmi3GetFloat64(c, arrays, 2, modes, 7) : fmi3GetFloat64(c, arrays + 1, 1, modes, 1)) != 0;
         failures += fmi3GetDirectionalDerivative(c, &unknown, 1, &known, 1, &seed, 1, &sensitivity, 1) != 0;
         failures += fmi3GetAdjointDerivative(c, &unknown, 1, &known, 1, &seed, 1, &sensitivity, 1) != 0;
-        ROUND_TRIP(c, failures);
+        if (!state_at_start) ROUND_TRIP(c, failures);
         /* An error path too: it logs and moves the instance to the error state. */
         if (cycle % 10 == 0) failures += fmi3SetFloat64(c, &current, 1, &bad_current, 1) != 3;
         else failures += fmi3Terminate(c) != 0;
@@ -135,13 +165,14 @@ int main(int argc, char **argv) {
         me_failures += fmi3UpdateDiscreteStates(c, &update, &terminate, &nominals, &changed, &defined, &next) != 0 || !defined;
         me_failures += fmi3EnterContinuousTimeMode(c) != 0;
         me_failures += fmi3GetContinuousStates(c, x, nx) != 0;
+        if (state_at_start) ROUND_TRIP(c, me_failures);
         double t = 0.0;
         for (int n = 0; n < 100; n++) {
             bool enter = true, stop = true;
             me_failures += fmi3SetTime(c, t) != 0;
             me_failures += fmi3SetContinuousStates(c, x, nx) != 0;
             me_failures += fmi3GetContinuousStateDerivatives(c, dx, nx) != 0;
-            me_failures += fmi3GetFloat64(c, outputs, 23, values, 23) != 0;
+            me_failures += fmi3GetFloat64(c, outputs, n_values, values, n_values) != 0;
             me_failures += fmi3CompletedIntegratorStep(c, true, &enter, &stop) != 0 || enter || stop;
             const int event_now = defined && t + h >= next;
             const double step = event_now ? next - t : h;
@@ -156,7 +187,7 @@ int main(int argc, char **argv) {
                 events++;
             }
         }
-        ROUND_TRIP(c, me_failures);
+        if (!state_at_start) ROUND_TRIP(c, me_failures);
         /* An error path too: a state vector of the wrong length. */
         if (cycle % 10 == 0) me_failures += fmi3SetContinuousStates(c, x, nx - 1) != 3;
         else me_failures += fmi3Terminate(c) != 0;
