@@ -35,7 +35,7 @@ FILES = [
 STOP = 1.0
 
 # The coupling FMUs are driven at their inputs (the pack by a chassis motion, the body by pack loads),
-# so that each output moves; MRBDHalfCar runs its default road.
+# so that each output moves; MRBDHalfCar and MRBDFullCar run their default road.
 z, v = sine(0.01, 2.8)
 theta, omega = sine(0.004, 2.8, 1.2)
 force, _ = sine(400.0, 3.1)
@@ -52,6 +52,7 @@ INPUTS = {
         "mount.rear.currentCommand": np.zeros_like,
     },
     "HalfCarBody": {"pack.force": force, "pack.moment": moment},
+    "MRBDFullCar": None,
 }
 
 CONTROLLER_OUTPUTS = [
@@ -60,6 +61,15 @@ CONTROLLER_OUTPUTS = [
     "control.forceDemand",
     "control.front.currentCommand",
     "control.rear.currentCommand",
+]
+CORNERS = ("frontLeft", "frontRight", "rearLeft", "rearRight")
+FULL_CAR_CONTROLLER_OUTPUTS = (
+    [f"mount.{c}.current" for c in CORNERS]
+    + ["control.forceDemand"]
+    + [f"control.{c}.currentCommand" for c in CORNERS]
+)
+FULL_CAR_ROLL = [
+    f"{body}.{n}" for body in ("battery", "chassis") for n in ("phi", "rollRate", "rollAcceleration")
 ]
 
 
@@ -182,6 +192,18 @@ def test_every_fmu_has_its_icon_and_the_licences(bundle):
     assert "Permission is hereby granted" in text and "Apache License" in text
 
 
+def expected_held(model, kind):
+    """The outputs that hold in 1 s under the passive default: none of the body's, the controller's and
+    the coils' of the others. The full car has the same sine under both sides: in Co-Simulation (its own
+    integrator) it does not roll at all."""
+    if model == "HalfCarBody":
+        return []
+    if model == "MRBDFullCar":
+        roll = FULL_CAR_ROLL if kind == "CoSimulation" else []
+        return roll + FULL_CAR_CONTROLLER_OUTPUTS
+    return CONTROLLER_OUTPUTS
+
+
 def interfaces(fmu):
     md = read_model_description(str(fmu))
     return [
@@ -206,7 +228,7 @@ def simulate(fmu, fmi_type):
 
 
 @pytest.mark.parametrize("standard", ["fmi2", "fmi3"])
-@pytest.mark.parametrize("model", ["MRBDHalfCar", "MRBDPack", "HalfCarBody"])
+@pytest.mark.parametrize("model", ["MRBDHalfCar", "MRBDPack", "HalfCarBody", "MRBDFullCar"])
 def test_each_bundled_fmu_simulates_as_the_packaged_one(bundle, standard, model):
     fmu = bundle / standard / f"{model}.fmu"
     packaged = ROOT / "target" / "fmu" / ("fmi3" if standard == "fmi3" else "") / f"{model}.fmu"
@@ -221,6 +243,9 @@ def test_each_bundled_fmu_simulates_as_the_packaged_one(bundle, standard, model)
         # Measured: in 1 s every output moves but the controller's and the coils', which hold under the
         # passive default (control.mode = passive, 1 A).
         held = [n for n in outputs if np.ptp(ours[n]) == 0 and not n.startswith("validity.")]  # counts: 0
-        assert held == ([] if model == "HalfCarBody" else CONTROLLER_OUTPUTS), (fmu, kind, held)
+        assert held == expected_held(model, kind), (fmu, kind, held)
+        if model == "MRBDFullCar" and kind == "ModelExchange":
+            # fmpy's CVode rolls the car by round-off only (measured: 3.6e-17 rad, 1.9e-14 rad/s2 at most).
+            assert max(np.max(np.abs(ours[n])) for n in FULL_CAR_ROLL) < 2e-13
         differing = [n for n in outputs if not np.array_equal(ours[n], reference[n])]
         assert differing == [], (fmu, kind, differing)
