@@ -26,16 +26,8 @@ SLOW = os.environ.get("MRBD_SLOW_TESTS") == "1"
 MODELS = ("MRBDHalfCar", "MRBDPack", "HalfCarBody", "MRBDFullCar")
 #: The models whose own blobs are fuzzed (the binary is one; the full car's state is the largest).
 FUZZED = ("MRBDHalfCar", "MRBDFullCar")
-#: The tests that need the intact blob read back: MRBDFullCar's own stepped state is refused (the range
-#: check on restoring reads the half car's state slots: "mount.energy = -0.419 J" at t = 1 s in
-#: Co-Simulation, "control.front.coilCurrent = -0.035 A" at t = 0.1 s in Model Exchange).
-READ_BACK = (
-    "MRBDHalfCar",
-    pytest.param(
-        "MRBDFullCar",
-        marks=pytest.mark.xfail(strict=True, reason="MRBDFullCar refuses its own serialised state"),
-    ),
-)
+#: The models whose intact blob is read back.
+READ_BACK = ("MRBDHalfCar", "MRBDFullCar")
 
 
 @pytest.fixture(scope="module")

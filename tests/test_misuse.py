@@ -2066,14 +2066,9 @@ FULL_CAR_CASES = [
         )
     ],
     *pick(DEBUG_CASES, "unknown-category", "known-categories-ok"),
-    # The range check on restoring reads the half car's state slots: at t = 1 s the full car's slot
-    # of the half car's mount.energy holds -0.48 (fmu-src/src/instance/snapshot.rs check_state_ranges).
     pytest.param(
         Case("stepped", deserialize_edited(lambda d: d), OK),
         id="DeSerializeFMUstate-intact-full-car-bytes-ok",
-        marks=pytest.mark.xfail(
-            strict=True, reason="the full car's own state is refused: mount.energy read from another slot"
-        ),
     ),
     # The message names MRBDHalfCar whatever the model (fmu-src/src/error.rs); only the reason is checked.
     pytest.param(

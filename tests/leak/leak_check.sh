@@ -48,6 +48,4 @@ check() {
 }
 
 check MRBDHalfCar "$cycles" "$cycles3" stepped
-# The full car's round trips are taken at the start: its stepped states are refused when read back
-# (the range check on restoring reads the half car's state slots), which is not a leak.
-check MRBDFullCar "$(( cycles / 10 > 0 ? cycles / 10 : 1 ))" "$(( cycles3 / 10 > 0 ? cycles3 / 10 : 1 ))" start
+check MRBDFullCar "$(( cycles / 10 > 0 ? cycles / 10 : 1 ))" "$(( cycles3 / 10 > 0 ? cycles3 / 10 : 1 ))" stepped
