@@ -7,6 +7,7 @@ use crate::binding;
 use crate::error::Error;
 use crate::model::inputs::Input;
 use crate::model::outputs::{Outputs, OUTPUT_VALUES};
+use crate::model::parameters::CarLayout;
 use crate::model::segment::Depth;
 use crate::model::validity::Monitor;
 use model_description::fmi3::{self, Fmi3Type};
@@ -256,7 +257,7 @@ impl Instance {
             Some(sim) => sim.outputs_to(depth, &mut outputs),
             None => self.fresh_simulation()?.outputs_to(depth, &mut outputs),
         }
-        outputs.flatten(&mut self.flat);
+        outputs.flatten(&mut self.flat, self.parameters.layout == CarLayout::Full);
         self.depth = depth;
         Ok(())
     }

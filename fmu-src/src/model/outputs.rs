@@ -141,14 +141,20 @@ impl<const K: usize> Flat for [f64; K] {
     }
 }
 
-/// Every field once, in one order: the flat layout of the instance's cache.
+/// Every field once, in one order: the flat layout of the instance's cache. The half car's
+/// fields (and those both cars report) come first, the full car's own after them: a half-car
+/// instance copies only the first part.
 macro_rules! flat_layout {
-    ($($field:ident),* $(,)?) => {
+    (both: [$($field:ident),* $(,)?], full: [$($full:ident),* $(,)?]) => {
         impl Outputs {
-            /// All values in the flat layout, so that a read is one index.
-            pub fn flatten(&self, out: &mut [f64; OUTPUT_VALUES]) {
+            /// All values in the flat layout, so that a read is one index; the full car's own
+            /// fields only with `full` (a half car never fills or reads them).
+            pub fn flatten(&self, out: &mut [f64; OUTPUT_VALUES], full: bool) {
                 let mut at = 0;
                 $( Flat::write(&self.$field, out, &mut at); )*
+                if full {
+                    $( Flat::write(&self.$full, out, &mut at); )*
+                }
             }
 
             /// Outputs whose every value is its own position in the flat layout:
@@ -157,6 +163,7 @@ macro_rules! flat_layout {
                 let mut o = Self::default();
                 let mut at = 0;
                 $( Flat::number(&mut o.$field, &mut at); )*
+                $( Flat::number(&mut o.$full, &mut at); )*
                 o
             }
         }
@@ -164,38 +171,42 @@ macro_rules! flat_layout {
 }
 
 flat_layout!(
-    battery,
-    chassis,
-    wheel,
-    road,
-    road_rate,
-    contact_indicator,
-    mount_deflection,
-    mount_deflection_rate,
-    mount_force,
-    mount_current,
-    mount_power,
-    mount_energy,
-    control,
-    current_command,
-    pack,
-    controller,
-    controller_rates,
-    chassis_roll,
-    battery_roll,
-    wheel4,
-    road4,
-    road_rate4,
-    contact_indicator4,
-    pad_deflection,
-    pad_deflection_rate,
-    pad_force,
-    pad_current,
-    pad_command,
-    coil,
-    coil_rates,
-    attachment,
-    pad_load,
+    both: [
+        battery,
+        chassis,
+        wheel,
+        road,
+        road_rate,
+        contact_indicator,
+        mount_deflection,
+        mount_deflection_rate,
+        mount_force,
+        mount_current,
+        mount_power,
+        mount_energy,
+        control,
+        current_command,
+        pack,
+        controller,
+        controller_rates,
+    ],
+    full: [
+        chassis_roll,
+        battery_roll,
+        wheel4,
+        road4,
+        road_rate4,
+        contact_indicator4,
+        pad_deflection,
+        pad_deflection_rate,
+        pad_force,
+        pad_current,
+        pad_command,
+        coil,
+        coil_rates,
+        attachment,
+        pad_load,
+    ]
 );
 
 #[cfg(test)]
@@ -206,7 +217,7 @@ mod tests {
     fn the_flat_layout_covers_every_value_once() {
         let numbered = Outputs::numbered();
         let mut flat = [f64::NAN; OUTPUT_VALUES];
-        numbered.flatten(&mut flat);
+        numbered.flatten(&mut flat, true);
         // Every position holds its own index: none skipped, none twice, none past the end.
         for (k, v) in flat.iter().enumerate() {
             assert_eq!(*v, k as f64);
