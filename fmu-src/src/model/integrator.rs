@@ -299,9 +299,11 @@ impl<const N: usize> Dopri5<N> {
         let (mut k2, mut k3, mut k4, mut k5, mut k6, mut k7) =
             ([0.0; N], [0.0; N], [0.0; N], [0.0; N], [0.0; N], [0.0; N]);
         // The constant trailing states ride along unchanged (derivative 0).
-        let n = sys.dimension();
-        let mut ys = [0.0; N];
-        let mut y_new = [0.0; N];
+        let n = sys.dimension().min(N);
+        // The states past `n` stay at their values: the stages work on the first n only
+        // (the full car's length is the vector's, the half car uses 13 or 20 of its 30).
+        let mut ys = yc;
+        let mut y_new = yc;
         let mut err = [0.0; N];
         let mut rejected = 0u64;
         loop {
@@ -316,33 +318,33 @@ impl<const N: usize> Dopri5<N> {
                 return Err(IntegratorError::StepSizeUnderflow { t: t0, h });
             }
 
-            for i in 0..N {
+            for i in 0..n {
                 ys[i] = yc[i] + h * A21 * k1[i];
             }
             sys.rhs(t0 + C2 * h, &ys, &mut k2);
-            for i in 0..N {
+            for i in 0..n {
                 ys[i] = yc[i] + h * (A31 * k1[i] + A32 * k2[i]);
             }
             sys.rhs(t0 + C3 * h, &ys, &mut k3);
-            for i in 0..N {
+            for i in 0..n {
                 ys[i] = yc[i] + h * (A41 * k1[i] + A42 * k2[i] + A43 * k3[i]);
             }
             sys.rhs(t0 + C4 * h, &ys, &mut k4);
-            for i in 0..N {
+            for i in 0..n {
                 ys[i] = yc[i] + h * (A51 * k1[i] + A52 * k2[i] + A53 * k3[i] + A54 * k4[i]);
             }
             sys.rhs(t0 + C5 * h, &ys, &mut k5);
-            for i in 0..N {
+            for i in 0..n {
                 ys[i] = yc[i] + h * (A61 * k1[i] + A62 * k2[i] + A63 * k3[i] + A64 * k4[i] + A65 * k5[i]);
             }
             let t_new = if last { t_limit } else { t0 + h };
             sys.rhs(t_new, &ys, &mut k6);
-            for i in 0..N {
+            for i in 0..n {
                 y_new[i] = yc[i] + h * (A71 * k1[i] + A73 * k3[i] + A74 * k4[i] + A75 * k5[i] + A76 * k6[i]);
             }
             sys.rhs(t_new, &y_new, &mut k7);
             self.stats.rhs_evaluations = self.stats.rhs_evaluations.saturating_add(6);
-            for i in 0..N {
+            for i in 0..n {
                 err[i] = h * (E1 * k1[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] + E7 * k7[i]);
             }
             let norm = error_norm(n, &err, &yc, &y_new, tol);
@@ -374,7 +376,7 @@ impl<const N: usize> Dopri5<N> {
             // Filled in place: the interpolant is the largest thing the solver holds.
             self.dense
                 .get_or_insert_with(DenseStep::empty)
-                .fill(t0, h, &yc, &y_new, [&k1, &k3, &k4, &k5, &k6, &k7]);
+                .fill(t0, h, n, &yc, &y_new, [&k1, &k3, &k4, &k5, &k6, &k7]);
             *t = t_new;
             *y = y_new;
             self.k1 = Some(k7);
@@ -442,11 +444,18 @@ impl<const N: usize> DenseStep<N> {
     }
 
     /// From the step's start and end and its stages k1, k3, k4, k5, k6, k7.
-    fn fill(&mut self, t0: f64, h: f64, y0: &[f64; N], y1: &[f64; N], k: [&[f64; N]; 6]) {
+    fn fill(&mut self, t0: f64, h: f64, n: usize, y0: &[f64; N], y1: &[f64; N], k: [&[f64; N]; 6]) {
         let [k1, k3, k4, k5, k6, k7] = k;
         (self.t0, self.h) = (t0, h);
         let r = &mut self.r;
-        for i in 0..N {
+        // The states past `n` do not move: their interpolant is their value.
+        for i in n..N {
+            r[0][i] = y0[i];
+            for row in &mut r[1..] {
+                row[i] = 0.0;
+            }
+        }
+        for i in 0..n {
             let dy = y1[i] - y0[i];
             let bspl = h * k1[i] - dy;
             r[0][i] = y0[i];
