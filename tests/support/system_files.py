@@ -1,12 +1,24 @@
-"""The two-FMU system of MRBDSystem.ssp: its connections and the algebraic loops of a
-dependency graph (tests/test_system_files.py, test_fmi3_model_description.py)."""
+"""The two-FMU systems of MRBDSystem.ssp (half car) and MRBDFullSystem.ssp (full car): their
+connections and the algebraic loops of a dependency graph (tests/test_system_files.py,
+test_fmi3_model_description.py)."""
 
 import numpy as np
 
+#: (start component, its output, end component, its input) of the half car's system.
 CONNECTIONS = {
     ("HalfCarBody", name, "MRBDPack", name)
     for name in ("chassis.z", "chassis.theta", "chassis.v", "chassis.omega")
 } | {("MRBDPack", name, "HalfCarBody", name) for name in ("pack.force", "pack.moment")}
+
+CORNERS = ("frontLeft", "frontRight", "rearLeft", "rearRight")
+
+#: The full car's: each pad's chassis attachment point's motion to the pack, each pad's force
+#: back to the body.
+FULL_CONNECTIONS = {
+    ("FullCarBody", f"attachment.{corner}.{quantity}", "MRBDPack4", f"attachment.{corner}.{quantity}")
+    for corner in CORNERS
+    for quantity in ("z", "v")
+} | {("MRBDPack4", f"pack.{corner}.force", "FullCarBody", f"pack.{corner}.force") for corner in CORNERS}
 
 
 def algebraic_loops(edges):
