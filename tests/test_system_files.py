@@ -1,5 +1,7 @@
-"""The two system files, MRBDSystem.ssp (Co-Simulation) and MRBDSystemME.ssp
-(Model Exchange), as the SSP 1.0 schema, fmpy and OMSimulator read them.
+"""The system files, as the SSP 1.0 schema, fmpy and OMSimulator read them: two per pair,
+Co-Simulation and Model Exchange, of the half car (MRBDSystem.ssp and MRBDSystemME.ssp:
+HalfCarBody + MRBDPack) and of the full car (MRBDFullSystem.ssp and MRBDFullSystemME.ssp:
+FullCarBody + MRBDPack4).
 
 OMSimulator cannot be installed here (its PyPI package fetches its binaries
 from OpenModelica's own server at install time), so what it would do is
@@ -22,18 +24,72 @@ checked against its importer's rules as read in its source
 
 import re
 import zipfile
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 import pytest
 from lxml import etree
 
-from support.system_files import CONNECTIONS, algebraic_loops
+from support.system_files import CONNECTIONS, FULL_CONNECTIONS, algebraic_loops
 
 ROOT = Path(__file__).resolve().parents[1]
 FMU_DIR = ROOT / "target" / "fmu"
-CO_SIMULATION = FMU_DIR / "MRBDSystem.ssp"
-MODEL_EXCHANGE = FMU_DIR / "MRBDSystemME.ssp"
+
+
+@dataclass(frozen=True)
+class Pair:
+    """A body FMU and its pack FMU, and the two system files that couple them."""
+
+    name: str
+    body: str
+    pack: str
+    co_simulation: Path
+    model_exchange: Path
+    connections: frozenset
+    #: (component, output) declared as connectors without a connection, for the master to record.
+    monitored: tuple
+
+    def connectors(self):
+        """(component, connector, kind) of every connector the system declares."""
+        return (
+            {(a, b, "output") for a, b, _, _ in self.connections}
+            | {(c, d, "input") for _, _, c, d in self.connections}
+            | {(component, output, "output") for component, output in self.monitored}
+        )
+
+
+HALF_CAR = Pair(
+    "half_car",
+    "HalfCarBody",
+    "MRBDPack",
+    FMU_DIR / "MRBDSystem.ssp",
+    FMU_DIR / "MRBDSystemME.ssp",
+    frozenset(CONNECTIONS),
+    (("MRBDPack", "battery.z"), ("MRBDPack", "battery.a"), ("HalfCarBody", "chassis.a")),
+)
+FULL_CAR = Pair(
+    "full_car",
+    "FullCarBody",
+    "MRBDPack4",
+    FMU_DIR / "MRBDFullSystem.ssp",
+    FMU_DIR / "MRBDFullSystemME.ssp",
+    frozenset(FULL_CONNECTIONS),
+    (
+        ("MRBDPack4", "battery.z"),
+        ("MRBDPack4", "battery.a"),
+        ("MRBDPack4", "battery.phi"),
+        ("FullCarBody", "chassis.phi"),
+    ),
+)
+PAIRS = [HALF_CAR, FULL_CAR]
+# Every system file, with its pair: half_car-CS, half_car-ME, full_car-CS, full_car-ME.
+SYSTEM_FILES = [
+    pytest.param(pair, ssp, id=f"{pair.name}-{interface}")
+    for pair in PAIRS
+    for ssp, interface in ((pair.co_simulation, "CS"), (pair.model_exchange, "ME"))
+]
+by_pair = pytest.mark.parametrize("pair", PAIRS, ids=lambda pair: pair.name)
 ANNOTATION = "ssd:Annotations/ssc:Annotation/oms:Annotations/oms:SimulationInformation"
 OMS_NAMESPACE = "https://raw.githubusercontent.com/OpenModelica/OMSimulator/master/schema/oms.xsd"
 # xs:decimal's lexical space: no exponent.
@@ -90,25 +146,26 @@ def omsimulator_system_type(system):
     return "tlm", None  # an annotation without a named solver makes a TLM system
 
 
-@pytest.mark.parametrize("ssp", [CO_SIMULATION, MODEL_EXCHANGE], ids=["CS", "ME"])
-def test_both_systems_validate_against_the_ssp_1_0_schema(ssp):
+@pytest.mark.parametrize("pair, ssp", SYSTEM_FILES)
+def test_every_system_validates_against_the_ssp_1_0_schema(pair, ssp):
     from fmpy.ssp.ssd import read_ssd, validate_tree
 
     validate_tree(ssd_root(ssp), "SystemStructureDescription.xsd")  # raises on any schema error
     ssd = read_ssd(str(ssp))
     assert ssd.version == "1.0"
     assert {c.name: c.source for c in ssd.system.elements} == {
-        "HalfCarBody": "resources/HalfCarBody.fmu",
-        "MRBDPack": "resources/MRBDPack.fmu",
+        pair.body: f"resources/{pair.body}.fmu",
+        pair.pack: f"resources/{pair.pack}.fmu",
     }
 
 
+@by_pair
 @pytest.mark.parametrize(
-    "ssp, kind, description, attributes",
+    "interface, kind, description, attributes",
     [
-        (CO_SIMULATION, "wc", "oms-ma", {"stepSize": 1e-3, "relativeTolerance": 1e-8}),
+        ("co_simulation", "wc", "oms-ma", {"stepSize": 1e-3, "relativeTolerance": 1e-8}),
         (
-            MODEL_EXCHANGE,
+            "model_exchange",
             "sc",
             "cvode",
             {
@@ -121,8 +178,10 @@ def test_both_systems_validate_against_the_ssp_1_0_schema(ssp):
     ],
     ids=["CS", "ME"],
 )
-def test_omsimulator_reads_the_system_type_and_solver_from_the_annotation(ssp, kind, description, attributes):
-    root = ssd_root(ssp)
+def test_omsimulator_reads_the_system_type_and_solver_from_the_annotation(
+    pair, interface, kind, description, attributes
+):
+    root = ssd_root(getattr(pair, interface))
     system = child(root, "ssd:System")
     found = omsimulator_system_type(system)
     assert found is not None and found[0] == kind, found
@@ -172,11 +231,12 @@ def omsimulator_default_experiment(root):
     return settings, warnings
 
 
-@pytest.mark.parametrize("ssp", [CO_SIMULATION, MODEL_EXCHANGE], ids=["CS", "ME"])
-def test_omsimulator_reads_its_experiment_settings_without_a_deprecation_warning(ssp):
+@pytest.mark.parametrize("pair, ssp", SYSTEM_FILES)
+def test_omsimulator_reads_its_experiment_settings_without_a_deprecation_warning(pair, ssp):
     root = ssd_root(ssp)
     settings, warnings = omsimulator_default_experiment(root)
     assert warnings == 0
+    assert root.get("name") == ssp.stem
     # Its Model.h defaults: result file <model>_res.mat (the model is named after the SSD), every
     # step logged, 10 rows buffered; no signal filter (every signal is recorded).
     assert settings == {
@@ -200,57 +260,69 @@ def test_omsimulator_reads_its_experiment_settings_without_a_deprecation_warning
 
 
 def test_omsimulator_would_find_no_system_type_without_the_annotation():
-    system = child(ssd_root(CO_SIMULATION), "ssd:System")
+    system = child(ssd_root(HALF_CAR.co_simulation), "ssd:System")
     system.remove(child(system, "ssd:Annotations"))
     assert omsimulator_system_type(system) is None
 
 
-def test_the_model_exchange_system_couples_the_same_fmus_with_the_same_connections():
+@by_pair
+def test_the_model_exchange_system_couples_the_same_fmus_with_the_same_connections(pair):
     from fmpy.ssp.ssd import read_ssd
 
-    systems = {
-        name: read_ssd(str(ssp)).system for name, ssp in (("CS", CO_SIMULATION), ("ME", MODEL_EXCHANGE))
-    }
-    for (_name, system), (ssp, implementation) in zip(
-        systems.items(), ((CO_SIMULATION, "CoSimulation"), (MODEL_EXCHANGE, "ModelExchange"))
-    ):
+    files = ((pair.co_simulation, "CoSimulation"), (pair.model_exchange, "ModelExchange"))
+    for ssp, implementation in files:
         components = path(ssd_root(ssp), "ssd:System/ssd:Elements")
         assert [c.get("implementation") for c in components] == [implementation] * 2
+        system = read_ssd(str(ssp)).system
         assert {
             (c.startElement, c.startConnector, c.endElement, c.endConnector) for c in system.connections
-        } == CONNECTIONS
+        } == pair.connections
+        assert {
+            (component.name, connector.name, connector.kind)
+            for component in system.elements
+            for connector in component.connectors
+        } == pair.connectors()
     # Connector by connector, with type and unit (fmpy keeps only name and kind).
     connectors = [
         [
             (c.get("name"), etree.tostring(child(c, "ssd:Connectors")))
             for c in path(ssd_root(ssp), "ssd:System/ssd:Elements")
         ]
-        for ssp in (CO_SIMULATION, MODEL_EXCHANGE)
+        for ssp, _ in files
     ]
     assert connectors[0] == connectors[1]
-    assert (
-        sum(
-            len(child(c, "ssd:Connectors")) for c in path(ssd_root(MODEL_EXCHANGE), "ssd:System/ssd:Elements")
-        )
-        == 15
-    )
-    archives = [zipfile.ZipFile(require(ssp)) for ssp in (CO_SIMULATION, MODEL_EXCHANGE)]
-    for fmu in ("resources/HalfCarBody.fmu", "resources/MRBDPack.fmu"):
+    archives = [zipfile.ZipFile(require(ssp)) for ssp, _ in files]
+    for fmu in (f"resources/{pair.body}.fmu", f"resources/{pair.pack}.fmu"):
         assert archives[0].read(fmu) == archives[1].read(fmu)
         assert archives[0].read(fmu) == (FMU_DIR / Path(fmu).name).read_bytes()
 
 
-def test_fmpy_ignores_the_annotation_and_runs_both_files_alike():
+@pytest.mark.parametrize(
+    "pair, moving",
+    [
+        (HALF_CAR, ("MRBDPack.battery.a", "HalfCarBody.chassis.z", "MRBDPack.pack.force")),
+        (
+            FULL_CAR,
+            ("MRBDPack4.battery.a", "FullCarBody.attachment.rearLeft.z", "MRBDPack4.pack.frontRight.force"),
+        ),
+    ],
+    ids=[pair.name for pair in PAIRS],
+)
+def test_fmpy_ignores_the_annotation_and_runs_both_files_alike(pair, moving):
     """fmpy's SSP master instantiates every component as Co-Simulation and
     skips annotations it does not know, so the ME file gives the same numbers."""
     from fmpy.ssp.simulation import simulate_ssp
 
     cs, me = (
         simulate_ssp(str(require(ssp)), stop_time=0.5, step_size=1e-3)
-        for ssp in (CO_SIMULATION, MODEL_EXCHANGE)
+        for ssp in (pair.co_simulation, pair.model_exchange)
     )
-    for name in ("MRBDPack.battery.a", "HalfCarBody.chassis.z", "MRBDPack.pack.force"):
+    # It records every connector, the monitored outputs among them.
+    assert set(cs.dtype.names) == {"time"} | {f"{c}.{n}" for c, n, _ in pair.connectors()}
+    assert cs.dtype.names == me.dtype.names
+    for name in moving:
         assert np.max(np.abs(cs[name])) > 0, name
+    for name in cs.dtype.names:
         assert np.array_equal(cs[name], me[name]), name
 
 
@@ -313,16 +385,17 @@ def omsimulator_component_edges(fmu, graph, strip_dependencies=False):
     return edges
 
 
-def system_edges(graph, strip_dependencies=False):
-    edges = [(f"{a}.{b}", f"{c}.{d}") for a, b, c, d in CONNECTIONS]
-    for fmu in ("HalfCarBody", "MRBDPack"):
+def system_edges(pair, graph, strip_dependencies=False):
+    edges = [(f"{a}.{b}", f"{c}.{d}") for a, b, c, d in pair.connections]
+    for fmu in (pair.body, pair.pack):
         edges += omsimulator_component_edges(fmu, graph, strip_dependencies)
     return edges
 
 
+@by_pair
 @pytest.mark.parametrize("graph", ["initialization", "simulation"])
-def test_omsimulator_finds_no_algebraic_loop_between_the_two_fmus(graph):
-    edges = system_edges(graph)
+def test_omsimulator_finds_no_algebraic_loop_between_the_two_fmus(pair, graph):
+    edges = system_edges(pair, graph)
     # The parameters' entries are sources that nothing drives: no loop
     # can run through them.
     parameters = [a for a, _ in edges if a.endswith(("vehicle.m_b", "vehicle.m_s"))]
@@ -330,15 +403,15 @@ def test_omsimulator_finds_no_algebraic_loop_between_the_two_fmus(graph):
     assert algebraic_loops(edges) == []
 
 
-def test_without_the_dependencies_omsimulator_would_report_a_loop_at_initialisation():
+@by_pair
+def test_without_the_dependencies_omsimulator_would_report_a_loop_at_initialisation(pair):
     """What the InitialUnknowns' dependencies buy: without them every initial
-    unknown depends on every input, and the chassis position that MRBDPack
-    reads depends on the force it returns."""
-    loops = algebraic_loops(system_edges("initialization", strip_dependencies=True))
+    unknown depends on every input, and the chassis motion the pack reads
+    depends on the forces it returns. Measured: one loop through every
+    connected connector and nothing else (12 nodes for the half car's six
+    connections, 24 for the full car's twelve)."""
+    loops = algebraic_loops(system_edges(pair, "initialization", strip_dependencies=True))
     assert len(loops) == 1
-    assert {
-        "HalfCarBody.chassis.z",
-        "MRBDPack.chassis.z",
-        "MRBDPack.pack.force",
-        "HalfCarBody.pack.force",
-    } <= loops[0]
+    assert loops[0] == {f"{a}.{b}" for a, b, _, _ in pair.connections} | {
+        f"{c}.{d}" for _, _, c, d in pair.connections
+    }
