@@ -26,6 +26,7 @@ import re
 import zipfile
 from dataclasses import dataclass
 from pathlib import Path
+from types import SimpleNamespace
 
 import numpy as np
 import pytest
@@ -298,28 +299,43 @@ def test_the_model_exchange_system_couples_the_same_fmus_with_the_same_connectio
 
 
 @pytest.mark.parametrize(
-    "pair, moving",
+    "pair, parameters, moving",
     [
-        (HALF_CAR, ("MRBDPack.battery.a", "HalfCarBody.chassis.z", "MRBDPack.pack.force")),
+        (HALF_CAR, {}, ("MRBDPack.battery.a", "HalfCarBody.chassis.z", "MRBDPack.pack.force")),
+        # The right track 90 degrees behind the left, so that every corner moves on its own and
+        # a connection crossed between corners would change the numbers (the default road is
+        # the same on both sides: no roll, left and right alike).
         (
             FULL_CAR,
-            ("MRBDPack4.battery.a", "FullCarBody.attachment.rearLeft.z", "MRBDPack4.pack.frontRight.force"),
+            {"FullCarBody.road.phaseLeftRight": np.pi / 2},
+            (
+                "MRBDPack4.battery.a",
+                "MRBDPack4.battery.phi",
+                "FullCarBody.chassis.phi",
+                "FullCarBody.attachment.rearLeft.z",
+                "MRBDPack4.pack.frontRight.force",
+            ),
         ),
     ],
     ids=[pair.name for pair in PAIRS],
 )
-def test_fmpy_ignores_the_annotation_and_runs_both_files_alike(pair, moving):
+def test_fmpy_ignores_the_annotation_and_runs_both_files_alike(pair, parameters, moving):
     """fmpy's SSP master instantiates every component as Co-Simulation and
     skips annotations it does not know, so the ME file gives the same numbers."""
     from fmpy.ssp.simulation import simulate_ssp
 
+    # fmpy's SSV parameter set reduced to what simulate_ssp reads of it.
+    parameter_set = SimpleNamespace(
+        parameters=[SimpleNamespace(name=name, value=value) for name, value in parameters.items()]
+    )
     cs, me = (
-        simulate_ssp(str(require(ssp)), stop_time=0.5, step_size=1e-3)
+        simulate_ssp(str(require(ssp)), stop_time=0.5, step_size=1e-3, parameter_set=parameter_set)
         for ssp in (pair.co_simulation, pair.model_exchange)
     )
     # It records every connector, the monitored outputs among them.
     assert set(cs.dtype.names) == {"time"} | {f"{c}.{n}" for c, n, _ in pair.connectors()}
     assert cs.dtype.names == me.dtype.names
+    # Measured peaks over the 0.5 s: roll 0.015 rad (chassis), 0.016 rad (battery).
     for name in moving:
         assert np.max(np.abs(cs[name])) > 0, name
     for name in cs.dtype.names:
@@ -403,15 +419,17 @@ def test_omsimulator_finds_no_algebraic_loop_between_the_two_fmus(pair, graph):
     assert algebraic_loops(edges) == []
 
 
-@by_pair
-def test_without_the_dependencies_omsimulator_would_report_a_loop_at_initialisation(pair):
+@pytest.mark.parametrize("pair, size", [(HALF_CAR, 12), (FULL_CAR, 24)], ids=[pair.name for pair in PAIRS])
+def test_without_the_dependencies_omsimulator_would_report_a_loop_at_initialisation(pair, size):
     """What the InitialUnknowns' dependencies buy: without them every initial
     unknown depends on every input, and the chassis motion the pack reads
-    depends on the forces it returns. Measured: one loop through every
-    connected connector and nothing else (12 nodes for the half car's six
-    connections, 24 for the full car's twelve)."""
+    depends on the forces it returns. Measured: one loop through both ends of
+    every connection and nothing else (the half car's six connections: 12
+    nodes; the full car's twelve: 24, its four corners' attachment.z and .v
+    and pack.force on either side)."""
     loops = algebraic_loops(system_edges(pair, "initialization", strip_dependencies=True))
     assert len(loops) == 1
+    assert len(loops[0]) == size
     assert loops[0] == {f"{a}.{b}" for a, b, _, _ in pair.connections} | {
         f"{c}.{d}" for _, _, c, d in pair.connections
     }
