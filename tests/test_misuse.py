@@ -19,6 +19,7 @@ import ctypes as C
 import math
 import random
 import struct
+from collections import defaultdict
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
@@ -66,6 +67,8 @@ from support.fmi2_abi import (
     uints,
     unique_name,
 )
+from support.parts import PART_NAMES, drive
+from support.parts import ROLES as PART_ROLES
 
 # Value references: the position in modelDescription/src/variables.rs
 # (checked against the packaged modelDescription.xml below).
@@ -1963,13 +1966,19 @@ class Model:
     guid: str
     vrs: dict  # name -> value reference
     n_variables: int
+    outputs: tuple = ()  # value references of the Real outputs
 
 
 def model_of_fmu(path, tmp_path_factory):
     md = read_model_description(str(path))
     unzipped = extract(str(path), unzipdir=str(tmp_path_factory.mktemp(md.coSimulation.modelIdentifier)))
     lib = load_library(Path(unzipped) / "binaries" / "linux64" / f"{md.coSimulation.modelIdentifier}.so")
-    return Model(lib, md.guid, {v.name: v.valueReference for v in md.modelVariables}, len(md.modelVariables))
+    outputs = tuple(
+        v.valueReference for v in md.modelVariables if v.causality == "output" and v.type == "Real"
+    )
+    return Model(
+        lib, md.guid, {v.name: v.valueReference for v in md.modelVariables}, len(md.modelVariables), outputs
+    )
 
 
 @pytest.fixture(scope="module")
@@ -2159,7 +2168,312 @@ def test_a_state_of_the_other_car_is_refused(make, make_full_car, lib, guid, ful
     state_is_still_usable(target)
 
 
-# -- 7. fmi2FreeInstance twice (last: the second call sees a dangling pointer) ----
+# -- 7. the pack alone and the body alone --------------------------------------
+# MRBDPack4 and FullCarBody come from the same binary too, each with its own table. A
+# representative subset about the ABI runs on each, from its own packaged FMU, with the variables
+# of support.parts.ROLES: unknown value references and the first one past the table, out-of-range
+# and non-finite values, the lifecycle's refusals, FMU states edited, taken after steps and set back,
+# the states of the other models and a wrong GUID refused. (56 cases, 0.2 s measured.)
+
+
+@pytest.fixture(scope="module")
+def parts(fmu_path, tmp_path_factory):
+    return {name: model_of_fmu(fmu_path.with_name(f"{name}.fmu"), tmp_path_factory) for name in PART_NAMES}
+
+
+def part_factory(model, output, made):
+    """Instances of `model` whose survivor reads `output` (a continuous state)."""
+
+    def factory(tag="case", **kwargs):
+        inst = Inst(model.lib, model.guid, tag, **kwargs)
+        inst.battery_z = model.vrs[output]
+        made.append(inst)
+        return inst
+
+    return factory
+
+
+@pytest.fixture
+def made():
+    instances = []
+    yield instances
+    for inst in instances:
+        inst.free()
+
+
+@pytest.mark.parametrize("name", PART_NAMES)
+def test_each_part_declares_what_the_cases_assume(parts, name):
+    model, roles = parts[name], PART_ROLES[name]
+    assert model.n_variables == roles["n_variables"] and max(model.vrs.values()) == model.n_variables - 1
+    assert UNKNOWN_VR not in model.vrs.values()
+    names = [roles[r] for r in ("output", "roll", "input")]
+    names += [roles[r][0] for r in ("mass", "above_max", "below_min", "not_an_item")]
+    assert set(names) <= set(model.vrs), set(names) - set(model.vrs)
+
+
+def part_cases(name, vrs):
+    """{id: Case} of the subset, with the part's own variables."""
+    roles = PART_ROLES[name]
+    past = roles["n_variables"]
+    (mass_name, mass_default), inp = roles["mass"], vrs[roles["input"]]
+    high, high_value, high_text = roles["above_max"]
+    low, low_value, low_text = roles["below_min"]
+    enum, item, items = roles["not_an_item"]
+    mass = vrs[mass_name]
+
+    def mass_is_default(i):
+        status, (value,) = i.get_real([mass])
+        assert status == OK and value == mass_default
+
+    return {
+        "SetReal-unknown-vr": Case(
+            "instantiated",
+            lambda i: i.set_real([UNKNOWN_VR], [1.0]),
+            ERROR,
+            f"fmi2SetReal: unknown value reference {UNKNOWN_VR}",
+        ),
+        "GetReal-first-vr-past-the-table": Case(
+            "stepped",
+            lambda i: i.get_real([i.battery_z, past])[0],
+            ERROR,
+            f"fmi2GetReal: unknown value reference {past}",
+        ),
+        "SetReal-first-vr-past-the-table": Case(
+            "instantiated",
+            lambda i: i.set_real([past], [1.0]),
+            ERROR,
+            f"fmi2SetReal: unknown value reference {past}",
+        ),
+        "GetInteger-unknown-vr": Case(
+            "stepped",
+            lambda i: i.get_integer([UNKNOWN_VR])[0],
+            ERROR,
+            f"fmi2GetInteger: unknown value reference {UNKNOWN_VR}",
+        ),
+        "input-NaN-between-steps": Case(
+            "stepped",
+            lambda i: i.set_real([inp], [NAN]),
+            ERROR,
+            f"fmi2SetReal: {roles['input']} = NaN is not a finite number",
+        ),
+        "input-between-steps-ok": Case("stepped", lambda i: i.set_real([inp], [0.001]), OK),
+        "Real-above-max": Case(
+            "instantiated",
+            lambda i: i.set_real([vrs[high]], [high_value]),
+            ERROR,
+            "fmi2SetReal: " + high_text,
+        ),
+        "Integer-below-min": Case(
+            "instantiated",
+            lambda i: i.set_integer([vrs[low]], [low_value]),
+            ERROR,
+            "fmi2SetInteger: " + low_text,
+        ),
+        "enumeration-not-an-item": Case(
+            "instantiated", lambda i: i.set_integer([vrs[enum]], [item]), ERROR, "fmi2SetInteger: " + items
+        ),
+        "tolerance-above-max": Case(
+            "instantiated",
+            lambda i: i.set_real([vrs["solver.tolerance"]], [1.0]),
+            ERROR,
+            "fmi2SetReal: solver.tolerance = 1 is outside its range [0.00000000000001, 0.001]",
+        ),
+        "SetReal-is-all-or-nothing": Case(
+            "instantiated",
+            lambda i: i.set_real([mass, vrs[high]], [123.0, high_value]),
+            ERROR,
+            "fmi2SetReal: " + high_text,
+            post=mass_is_default,
+        ),
+        "fixed-parameter-after-init": Case(
+            "stepped",
+            lambda i: i.set_real([mass], [1.0]),
+            ERROR,
+            f"fmi2SetReal: {mass_name} is a fixed parameter and cannot be set after initialisation",
+        ),
+        "ExitInitializationMode-with-zero-mass": Case(
+            "initializationMode",
+            lambda i: i.exit(),
+            ERROR,
+            f"fmi2ExitInitializationMode: {mass_name} must be > 0 (got 0)",
+            pre=lambda i: i.set_real([mass], [0.0]),
+        ),
+        "DoStep-before-init": Case(
+            "instantiated", lambda i: i.step(0.1), ERROR, "fmi2DoStep: illegal call in state instantiated"
+        ),
+        "DoStep-h-0": Case(
+            "stepped",
+            lambda i: i.step(0.0),
+            ERROR,
+            "fmi2DoStep: communicationStepSize = 0 s must be finite and > 0",
+        ),
+        "DoStep-after-Terminate": Case(
+            "terminated", lambda i: i.step(0.25), ERROR, "fmi2DoStep: illegal call in state terminated"
+        ),
+        "after-an-error-only-the-allowed-calls-work": Case(
+            "error", lambda i: OK, OK, post=refuses_everything_but_the_allowed_of(inp)
+        ),
+        "SetFMUstate-recovers-from-an-error": Case(
+            "instantiated",
+            save_state_at_one_second_then_fail,
+            ERROR,
+            "fmi2DoStep: communicationStepSize = 0 s must be finite and > 0",
+            post=restore_after_error,
+        ),
+        "DeSerializeFMUstate-flipped-magic-byte": Case(
+            "stepped", deserialize_edited(lambda d: flip(d, 0)), ERROR, DESER + "not a serialised "
+        ),
+        "DeSerializeFMUstate-truncated": Case(
+            "stepped", deserialize_truncated, ERROR, DESER, post=truncated_message
+        ),
+        "DeSerializeFMUstate-intact-bytes-ok": Case("stepped", deserialize_edited(lambda d: d), OK),
+    }
+
+
+def refuses_everything_but_the_allowed_of(inp):
+    """refuses_everything_but_the_allowed with a part's own variables."""
+
+    def check(i):
+        i.mark()
+        assert i.step(0.01) == ERROR
+        assert_logged(i, "fmi2DoStep: illegal call in state error")
+        assert i.set_real([inp], [0.0]) == ERROR
+        assert_logged(i, "fmi2SetReal: illegal call in state error")
+        assert i.get_real([i.battery_z])[0] == OK
+        assert i.terminate() == OK and i.reset() == OK
+        run_after_reset(i)
+
+    return check
+
+
+PART_CASE_IDS = tuple(part_cases("MRBDPack4", defaultdict(int)))
+
+
+@pytest.mark.parametrize("which", PART_CASE_IDS)
+@pytest.mark.parametrize("name", PART_NAMES)
+def test_part_abi_case(parts, made, name, which):
+    model = parts[name]
+    case = part_cases(name, model.vrs)[which]
+    output = PART_ROLES[name]["output"]
+    run_case(part_factory(model, output, made), model.lib, model.guid, case, model.vrs[output])
+
+
+def drive_part(i, name, vrs, t):
+    """The pack's attachment points moved (support.parts.drive); the body runs on its default road."""
+    if name == "MRBDPack4":
+        inputs = drive(t)
+        assert i.set_real([vrs[n] for n in inputs], list(inputs.values())) == OK
+
+
+def outputs_of(i, model):
+    status, values = i.get_real(sorted(model.outputs))
+    assert status == OK
+    return np.array(values)
+
+
+#: The pack's pad coordinates are not in the serialised FMU state: the parameters it holds are
+#: MRBDHalfCar's and MRBDFullCar's (fmu-src/src/instance/snapshot.rs, saved_parameters).
+PAD_COORDINATES_NOT_SERIALISED = (
+    "MRBDPack4's pad.<corner>.x/.y are not in the serialised FMU state: after DeSerializeFMUstate and "
+    "SetFMUstate they read 0 (defaults +-0.265 m, +-0.5 m), so the steps after it differ"
+)
+
+
+def stepped_for_one_second(model, name, made, h):
+    """An instance after 1 s of steps of h (the pack driven by support.parts.drive)."""
+    i = part_factory(model, PART_ROLES[name]["output"], made)("round-trip")
+    assert i.setup() == OK and i.enter() == OK and i.exit() == OK
+    for k in range(round(1.0 / h)):
+        drive_part(i, name, model.vrs, k * h)
+        assert i.step(h, at=k * h) == OK
+    status, (roll,) = i.get_real([model.vrs[PART_ROLES[name]["roll"]]])
+    # Measured at 1 s: battery.phi -5.1e-3 rad (the pack driven), chassis.phi 0 (the same road on
+    # both sides).
+    assert status == OK and (abs(roll) > 5e-4 if name == "MRBDPack4" else roll == 0.0)
+    return i
+
+
+def next_steps(i, model, name, h, n=2):
+    """The outputs after the next n steps from 1 s."""
+    first = round(1.0 / h)
+    for k in range(first, first + n):
+        drive_part(i, name, model.vrs, k * h)
+        assert i.step(h, at=k * h) == OK
+    return outputs_of(i, model)
+
+
+@pytest.mark.parametrize(
+    "name,through",
+    [
+        ("MRBDPack4", "memory"),
+        ("FullCarBody", "memory"),
+        ("FullCarBody", "bytes"),
+        pytest.param(
+            "MRBDPack4", "bytes", marks=pytest.mark.xfail(strict=True, reason=PAD_COORDINATES_NOT_SERIALISED)
+        ),
+    ],
+)
+def test_a_part_takes_back_its_stepped_state(parts, made, name, through):
+    """A state taken after 1 s of steps and set back (as it is, or through its bytes) gives the
+    steps after it bit for bit."""
+    model, h = parts[name], 0.05
+    i = stepped_for_one_second(model, name, made, h)
+    status, s = i.get_state()
+    assert status == OK
+    if through == "bytes":
+        status, t = i.deserialize(i.serialize(s))
+        assert status == OK and i.free_state(s) == OK
+        s = t
+    ahead = next_steps(i, model, name, h)
+    assert i.lib.fmi2SetFMUstate(i.c, s) == OK
+    again = next_steps(i, model, name, h)
+    assert i.free_state(s) == OK
+    assert np.any(ahead != 0.0)
+    assert ahead.tobytes() == again.tobytes(), np.abs(ahead - again).max()
+    assert_no_error_logged(i)
+
+
+OTHER_MODEL_PAIRS = [
+    ("MRBDPack4", "MRBDFullCar"),
+    ("MRBDFullCar", "MRBDPack4"),
+    ("FullCarBody", "MRBDFullCar"),
+    ("MRBDFullCar", "FullCarBody"),
+    ("MRBDPack4", "FullCarBody"),
+    ("FullCarBody", "MRBDPack4"),
+]
+
+
+@pytest.mark.parametrize("source,target", OTHER_MODEL_PAIRS)
+def test_a_state_of_another_model_is_refused(parts, full_car, made, source, target):
+    models = {**parts, "MRBDFullCar": full_car}
+    outputs = {**{n: r["output"] for n, r in PART_ROLES.items()}, "MRBDFullCar": "battery.z"}
+    src, dst = (part_factory(models[n], outputs[n], made)(n) for n in (source, target))
+    for i in (src, dst):
+        bring_to(i, "stepped")
+    dst.mark()
+    status, s = dst.deserialize(serialized(src))
+    assert status == ERROR and s.value is None
+    assert_logged(dst, DESER + "the state belongs to another FMU or build (GUID {")
+    state_is_still_usable(dst)
+
+
+@pytest.mark.parametrize("name", PART_NAMES)
+def test_a_wrong_guid_is_refused_naming_the_part(parts, name):
+    model = parts[name]
+    given = "{00000000-0000-0000-0000-000000000000}"
+    inst_name = unique_name("guid")
+    before = len(MESSAGES)
+    c = model.lib.fmi2Instantiate(
+        inst_name.encode(), CO_SIMULATION, given.encode(), None, C.byref(fmi_logging.callbacks()), 0, 0
+    )
+    assert not c
+    hits = [m for m in MESSAGES[before:] if m[0] == inst_name and m[1] == ERROR]
+    assert len(hits) == 1 and hits[0][3].startswith(f"fmi2Instantiate: GUID {given} does not match"), hits
+    assert f"{name} {model.guid}" in hits[0][3], hits
+    assert_fresh_instance_works(model.lib, model.guid, model.vrs[PART_ROLES[name]["output"]])
+
+
+# -- 8. fmi2FreeInstance twice (last: the second call sees a dangling pointer) ----
 
 
 def test_zz_free_instance_twice_does_not_crash(lib, guid):
