@@ -73,6 +73,8 @@ from fmi3_ctypes import (
     doubles,
     uints,
 )
+from support.parts import CORNERS, PART_NAMES, drive
+from support.parts import ROLES as PART_ROLES
 
 ACCELERATION = 30  # an output with many dependencies (body.a of the table)
 N_EVENT_INDICATORS = 2  # the tyres' contact indicators (test_event_indicators_in_every_state)
@@ -1954,16 +1956,16 @@ class Model:
         self.vr = {v.name: v.valueReference for v in self.md.modelVariables}
         # The table's length: its references run from 0, then the time variable (TIME).
         self.n_variables = max(r for r in self.vr.values() if r != TIME) + 1
-        self.battery_z = self.vr["battery.z"]
+        # A continuous output (a state), read by the survivor: the body has no battery.
+        self.battery_z = self.vr.get("battery.z", self.vr.get("chassis.z"))
         # The front (front-left) road height: a continuous input of both cars.
         self.road_z = self.vr.get("road.front.z", self.vr.get("road.frontLeft.z"))
 
 
 @pytest.fixture(scope="module")
 def models(fmi3_fmu, tmp_path_factory):
-    return {
-        m: Model(fmi3_fmu.with_name(f"{m}.fmu"), tmp_path_factory) for m in ("MRBDHalfCar", "MRBDFullCar")
-    }
+    names = ("MRBDHalfCar", "MRBDFullCar", *PART_NAMES)
+    return {m: Model(fmi3_fmu.with_name(f"{m}.fmu"), tmp_path_factory) for m in names}
 
 
 @pytest.fixture(params=["MRBDHalfCar", "MRBDFullCar"])
@@ -2239,3 +2241,276 @@ def test_a_state_of_the_other_car_is_refused(models, source, interface):
         src.free()
         dst.free()
     assert_fresh_instance_works(b.lib, b.token, b.battery_z)
+
+
+# -- 7. the pack alone and the body alone ----------------------------------------------
+# MRBDPack4 and FullCarBody come from the same binary too, each with its own table and token. On
+# each (its own packaged FMU, the variables of support.parts.ROLES): a wrong token, unknown value
+# references and the first one past the table, out-of-range and non-finite values, the event
+# indicators (the body's four tyres, none for the pack), the state vector's length, FMU states
+# edited, taken after steps and set back, and the other models' states refused. (56 cases,
+# 0.1 s measured.)
+
+
+@pytest.fixture(params=PART_NAMES)
+def part(request, models):
+    return models[request.param]
+
+
+@pytest.fixture
+def make_part(part):
+    made = []
+    yield make_for(part, made)
+    for inst in made:
+        inst.free()
+
+
+def test_each_part_declares_what_the_cases_assume(part):
+    roles = PART_ROLES[part.name]
+    assert part.n_variables == roles["n_variables"] and len(part.vr) == roles["n_variables"] + 1
+    assert part.vr["time"] == TIME and UNKNOWN_VR not in part.vr.values()
+    assert part.md.numberOfEventIndicators == roles["n_event_indicators"]
+    assert len(part.md.derivatives) == roles["nx"]
+    assert part.battery_z == part.vr[roles["output"]]
+
+
+def part_bad_value_cases(m):
+    """{id: (interface, state, call, message)} about references and values, with m's own names."""
+    roles, vr, name = PART_ROLES[m.name], m.vr, m.name
+    past, n_indicators, nx = roles["n_variables"], roles["n_event_indicators"], roles["nx"]
+    high, high_value, high_text = roles["above_max"]
+    low, low_value, low_text = roles["below_min"]
+    enum, item, items = roles["not_an_item"]
+    unknown = f"value reference {UNKNOWN_VR} is not a variable of {name} (FMI 3.0)"
+    return {
+        "GetFloat64-unknown-vr": (CS, S, get("fmi3GetFloat64", F64, [m.battery_z, UNKNOWN_VR], 2), unknown),
+        "SetFloat64-unknown-vr": (ME, CT, put("fmi3SetFloat64", F64, [UNKNOWN_VR], [1.0]), unknown),
+        "GetFloat64-first-vr-past-the-table": (
+            CS,
+            S,
+            get("fmi3GetFloat64", F64, [past], 1),
+            f"value reference {past} is not a variable of {name} (FMI 3.0)",
+        ),
+        "SetFloat64-first-vr-past-the-table": (
+            ME,
+            INS,
+            put("fmi3SetFloat64", F64, [past], [1.0]),
+            f"value reference {past} is not a variable of {name} (FMI 3.0)",
+        ),
+        "GetInt32-unknown-vr": (ME, E, get("fmi3GetInt32", I32, [UNKNOWN_VR], 1), unknown),
+        "SetFloat64-input-NaN": (
+            CS,
+            S,
+            put("fmi3SetFloat64", F64, [vr[roles["input"]]], [NAN]),
+            f"fmi3SetFloat64: {roles['input']} = NaN is not a finite number",
+        ),
+        "SetFloat64-input-inf": (
+            ME,
+            CT,
+            put("fmi3SetFloat64", F64, [vr[roles["input"]]], [INF]),
+            f"fmi3SetFloat64: {roles['input']} = inf is not a finite number",
+        ),
+        "SetFloat64-above-max": (CS, INS, put("fmi3SetFloat64", F64, [vr[high]], [high_value]), high_text),
+        "SetInt32-below-min": (ME, N, put("fmi3SetInt32", I32, [vr[low]], [low_value]), low_text),
+        "SetInt64-not-an-item": (CS, INS, put("fmi3SetInt64", I64, [vr[enum]], [item]), items),
+        "SetFloat64-fixed-after-init": (
+            CS,
+            S,
+            put("fmi3SetFloat64", F64, [vr[roles["mass"][0]]], [1.0]),
+            f"fmi3SetFloat64: {roles['mass'][0]} is a fixed parameter",
+        ),
+        "GetEventIndicators-one-more": (
+            ME,
+            CT,
+            lambda i: i.lib.fmi3GetEventIndicators(i.c, doubles(*[0.0] * 8), n_indicators + 1),
+            f"fmi3GetEventIndicators: {name} has {n_indicators} event indicators, but "
+            f"{n_indicators + 1} were asked for",
+        ),
+        "SetContinuousStates-one-short": (
+            ME,
+            CT,
+            lambda i: i.lib.fmi3SetContinuousStates(i.c, doubles(*[0.0] * 64), nx - 1),
+            f"fmi3SetContinuousStates: continuousStates has {nx - 1} elements, but {name} has {nx} "
+            "continuous states",
+        ),
+        "DeserializeFMUState-truncated": (
+            CS,
+            S,
+            lambda i: i.deserialize(i.serialize(i.saved)[:-1])[0],
+            "fmi3DeserializeFMUState: cannot read the state: the state declares ",
+        ),
+        "DeserializeFMUState-flipped-magic": (
+            ME,
+            CT,
+            lambda i: i.deserialize(b"\xff" + i.serialize(i.saved)[1:])[0],
+            "fmi3DeserializeFMUState: cannot read the state: not a serialised ",
+        ),
+        "DoStep-on-a-Model-Exchange-instance": (
+            ME,
+            CT,
+            lambda i: i.step(0.01),
+            "fmi3DoStep: ",
+        ),
+    }
+
+
+PART_BAD_VALUE_IDS = (
+    "GetFloat64-unknown-vr",
+    "SetFloat64-unknown-vr",
+    "GetFloat64-first-vr-past-the-table",
+    "SetFloat64-first-vr-past-the-table",
+    "GetInt32-unknown-vr",
+    "SetFloat64-input-NaN",
+    "SetFloat64-input-inf",
+    "SetFloat64-above-max",
+    "SetInt32-below-min",
+    "SetInt64-not-an-item",
+    "SetFloat64-fixed-after-init",
+    "GetEventIndicators-one-more",
+    "SetContinuousStates-one-short",
+    "DeserializeFMUState-truncated",
+    "DeserializeFMUState-flipped-magic",
+    "DoStep-on-a-Model-Exchange-instance",
+)
+
+
+@pytest.mark.parametrize("which", PART_BAD_VALUE_IDS)
+def test_bad_values_on_each_part(make_part, part, which):
+    cases = part_bad_value_cases(part)
+    assert tuple(cases) == PART_BAD_VALUE_IDS
+    interface, state, run, message = cases[which]
+    inst = make_part(interface)
+    bring_to(inst, state)
+    inst.mark()
+    status = run(inst)
+    assert status == ERROR, [m[3] for m in inst.logged()]
+    assert_logged(inst, message)
+    assert_fresh_instance_works(part.lib, part.token, part.battery_z)
+
+
+def test_the_event_indicators_of_each_part(make_part, part):
+    """All of them in one call in Continuous-Time Mode (none for the pack): the body's are its tyres'
+    contact indicators."""
+    n = PART_ROLES[part.name]["n_event_indicators"]
+    inst = make_part(ME)
+    bring_to(inst, CT)
+    z = doubles(*[math.nan] * max(n, 1))
+    assert inst.lib.fmi3GetEventIndicators(inst.c, z, n) == OK
+    if n:
+        status, named = inst.get_float64([part.vr[f"tyre.{c}.contactIndicator"] for c in CORNERS])
+        assert status == OK and list(z) == named
+        # Near the static loads (2 213.3 N front, 3 229.4 N rear), not at them after the steps.
+        assert list(z) == pytest.approx([2213.25, 2213.25, 3229.45, 3229.45], rel=0.2)
+    else:
+        assert math.isnan(z[0])  # nothing written
+    assert_no_error_logged(inst)
+
+
+def drive_part3(inst, m, t):
+    if m.name == "MRBDPack4":
+        inputs = drive(t)
+        vrs = uints(*[m.vr[n] for n in inputs])
+        assert inst.lib.fmi3SetFloat64(inst.c, vrs, len(inputs), doubles(*inputs.values()), len(inputs)) == OK
+
+
+def outputs3(inst, m):
+    vrs = [v.valueReference for v in m.md.modelVariables if v.causality == "output" and v.type == "Float64"]
+    status, values = inst.get_float64(vrs)
+    assert status == OK
+    return values
+
+
+@pytest.mark.parametrize(
+    "name,through",
+    [
+        ("MRBDPack4", "memory"),
+        ("FullCarBody", "memory"),
+        ("FullCarBody", "bytes"),
+        pytest.param(
+            "MRBDPack4",
+            "bytes",
+            marks=pytest.mark.xfail(
+                strict=True,
+                reason="MRBDPack4's pad.<corner>.x/.y are not in the serialised FMU state: after "
+                "DeserializeFMUState and SetFMUState they read 0 (defaults +-0.265 m, +-0.5 m)",
+            ),
+        ),
+    ],
+)
+def test_a_part_takes_back_its_stepped_state(models, name, through):
+    """After 1 s of Co-Simulation steps of 50 ms (the pack driven by support.parts.drive), a state set
+    back (as it is, or through its bytes) gives the steps after it bit for bit."""
+    m, h = models[name], 0.05
+    inst = Inst3(m.lib, m.token, CS)
+    try:
+        assert inst.enter() == OK and inst.exit() == OK
+        for k in range(20):
+            drive_part3(inst, m, k * h)
+            assert inst.step(h, at=k * h) == OK
+        status, s = inst.get_state()
+        assert status == OK
+        if through == "bytes":
+            status, t = inst.deserialize(inst.serialize(s))
+            assert status == OK and inst.free_state(s) == OK
+            s = t
+
+        def next_steps():
+            for k in (20, 21):
+                drive_part3(inst, m, k * h)
+                assert inst.step(h, at=k * h) == OK
+            return outputs3(inst, m)
+
+        ahead = next_steps()
+        assert inst.lib.fmi3SetFMUState(inst.c, s) == OK
+        again = next_steps()
+        assert inst.free_state(s) == OK
+        assert any(v != 0.0 for v in ahead) and ahead == again
+        assert_no_error_logged(inst)
+    finally:
+        inst.free()
+
+
+@pytest.mark.parametrize("interface", [CS, ME])
+@pytest.mark.parametrize(
+    "source,target",
+    [
+        ("MRBDPack4", "MRBDFullCar"),
+        ("MRBDFullCar", "MRBDPack4"),
+        ("FullCarBody", "MRBDFullCar"),
+        ("MRBDFullCar", "FullCarBody"),
+        ("MRBDPack4", "FullCarBody"),
+        ("FullCarBody", "MRBDPack4"),
+    ],
+)
+def test_a_state_of_another_model_is_refused_by_each_part(models, source, target, interface):
+    a, b = models[source], models[target]
+    src, dst = Inst3(a.lib, a.token, interface), Inst3(b.lib, b.token, interface)
+    try:
+        bring_to(src, S if interface == CS else CT)
+        bring_to(dst, S if interface == CS else CT)
+        dst.mark()
+        status, s = dst.deserialize(src.serialize(src.saved))
+        assert status == ERROR and s.value is None
+        assert_logged(dst, "fmi3DeserializeFMUState: cannot read the state: the state belongs to another FMU")
+        assert dst.lib.fmi3SetFMUState(dst.c, dst.saved) == OK
+    finally:
+        src.free()
+        dst.free()
+    assert_fresh_instance_works(b.lib, b.token, b.battery_z)
+
+
+@pytest.mark.parametrize("interface", [CS, ME])
+def test_a_wrong_token_is_refused_naming_each_part(models, part, interface):
+    given = b"{00000000-0000-0000-0000-000000000000}"
+    start = len(F.MESSAGES3)
+    c = instantiate(interface, token=given)(part.lib, part.token)
+    logged = [m[3] for m in F.MESSAGES3[start:] if m[0] == ENV and m[1] == ERROR]
+    try:
+        assert not c
+        assert len(logged) == 1 and f"instantiationToken {given.decode()} does not match" in logged[0], logged
+        for other in models.values():
+            assert f"{other.name} {other.token}" in logged[0], logged
+    finally:
+        if c:
+            part.lib.fmi3FreeInstance(c)
+    assert_fresh_instance_works(part.lib, part.token, part.battery_z)
