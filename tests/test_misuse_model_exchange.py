@@ -39,6 +39,7 @@ import numpy as np
 import pytest
 from fmpy.fmi2 import fmi2EventInfo
 
+from mrbd import fmi_logging
 from mrbd.fmi_logging import MESSAGES
 from support.fmi2_abi import (
     CO_SIMULATION,
@@ -59,6 +60,8 @@ from support.fmi2_abi import (
     uints,
 )
 from support.model_exchange import SENTINEL, MEInst, Model, model_of, valid_states
+from support.parts import CORNERS, PART_NAMES
+from support.parts import ROLES as PART_ROLES
 
 # The variables the cases use, by the role they play (checked against the XML below).
 INPUT = "road.front.z"  # causality input, variability continuous
@@ -85,6 +88,8 @@ FULL_CAR_NAMES = {
 
 def role(m, name):
     """The variable of model m that plays the half car's `name`."""
+    if m.identifier in PART_ROLES and name in (INPUT, OUTPUT):
+        return PART_ROLES[m.identifier]["input" if name == INPUT else "output"]
     return name if name in m.vr else FULL_CAR_NAMES[name]
 
 
@@ -161,7 +166,7 @@ def assert_fresh_me_instance_works(lib, guid, model):
         assert inst.setup() == OK and inst.enter() == OK and inst.exit() == OK
         run_to_continuous_time_mode(inst)
         euler(inst, steps=2)
-        status, (z,) = inst.get_real(inst.vrs(OUTPUT))
+        status, (z,) = inst.get_real(inst.vrs(role(model, OUTPUT)))
         assert status == OK and math.isfinite(z)
         assert_no_error_logged(inst)
     finally:
@@ -1329,3 +1334,231 @@ def test_full_car_event_indicators_are_its_four_tyres(make_full_car, full_car):
     # The half car's 4 426.5 N and 6 458.9 N (docs/model.md "Static loads") shared by two tyres each.
     assert loads == pytest.approx([2213.25, 2213.25, 3229.45, 3229.45], abs=0.1)
     assert list(z) != loads and list(z) == pytest.approx(loads, rel=0.2)
+
+
+# -- 11. the pack alone and the body alone -------------------------------------------------
+# MRBDPack4 (16 states, no event indicators) and FullCarBody (14 states, its four tyres' contact
+# indicators) from their own packaged FMUs: the cases above that need no half-car variable, with
+# each part's input and output (support.parts.ROLES), then the event indicators, bad value
+# references, FMU states taken and set back, the other models' states and a wrong GUID. (About 360
+# cases, 0.5 s measured.)
+
+
+@pytest.fixture(scope="module")
+def parts(fmu_path, tmp_path_factory):
+    """{name: (library, GUID, Model)} of the packaged MRBDPack4.fmu and FullCarBody.fmu."""
+    from pathlib import Path
+
+    from fmpy import extract, read_model_description
+
+    from support.fmi2_abi import load_library
+
+    loaded = {}
+    for name in PART_NAMES:
+        path = fmu_path.with_name(f"{name}.fmu")
+        md = read_model_description(str(path))
+        unzipped = extract(str(path), unzipdir=str(tmp_path_factory.mktemp(name)))
+        loaded[name] = (
+            load_library(Path(unzipped) / "binaries" / "linux64" / f"{name}.so"),
+            md.guid,
+            model_of(md),
+        )
+    return loaded
+
+
+@pytest.fixture
+def made():
+    instances = []
+    yield instances
+    for inst in instances:
+        inst.free()
+
+
+def part_factory(lib, guid, model, made):
+    def factory(tag="me", **kwargs):
+        inst = MEInst(lib, guid, model, tag, **kwargs)
+        made.append(inst)
+        return inst
+
+    return factory
+
+
+# The cases above that name no half-car variable the parts lack (speed, mount, current, the front
+# wheel), less three whose premise the part does not have: the body's equations are linear (huge
+# states give huge, finite derivatives: no fmi2Discard), the pack has no event indicators (a NULL
+# array for none is no error), fmi2GetRealOutputDerivatives reads battery.z.
+NOT_FOR_THE_PARTS = ("-speed-", "-mount-", "-current-", "fmi2GetReal-in-", "OutputDerivatives")
+NOT_FOR = {
+    "FullCarBody": (
+        "SetContinuousStates-1e300-then-GetDerivatives-discards",
+        "SetContinuousStates-minus-1e300-then-GetDerivatives-discards",
+    ),
+    "MRBDPack4": ("GetEventIndicators-NULL",),
+}
+PART_CASES = [
+    pytest.param(name, p.values[0], id=f"{name}-{p.id}", marks=p.marks)
+    for name in PART_NAMES
+    for p in [
+        *state_machine_cases(),
+        *wrong_interface_cases(),
+        *NULL_CASES,
+        *length_cases(),
+        *VALUE_CASES,
+        *TIME_CASES,
+        *INCONSISTENT_STATE_CASES,
+    ]
+    if not any(word in p.id for word in NOT_FOR_THE_PARTS) and p.id not in NOT_FOR[name]
+]
+
+
+@pytest.mark.parametrize("name,case", PART_CASES)
+def test_part_case(parts, made, name, case):
+    lib, guid, model = parts[name]
+    run_case(part_factory(lib, guid, model, made), lib, guid, model, case)
+
+
+def test_each_part_is_what_the_cases_assume(parts):
+    for name, (_, _, model) in parts.items():
+        roles = PART_ROLES[name]
+        assert model.identifier == name and model.nx == roles["nx"]
+        assert model.n_event_indicators == roles["n_event_indicators"]
+        assert role(model, OUTPUT) in model.states and role(model, INPUT) in model.vr
+
+
+@pytest.mark.parametrize("name", PART_NAMES)
+def test_event_indicators_of_another_count_are_refused_by_each_part(parts, made, name):
+    lib, guid, model = parts[name]
+    n_own = model.n_event_indicators
+    for n in sorted({0, 1, 2, 3, 5, model.nx, HUGE_N} - {n_own}):
+        run_case(
+            part_factory(lib, guid, model, made),
+            lib,
+            guid,
+            model,
+            Case(
+                "continuousTimeMode",
+                lambda i, n=n: i.lib.fmi2GetEventIndicators(i.c, doubles(*[SENTINEL] * 8), n),
+                ERROR,
+                f"fmi2GetEventIndicators: {name} has {n_own} event indicators, but {n} were asked for",
+            ),
+        )
+    i = part_factory(lib, guid, model, made)("indicators")
+    bring_to(i, "continuousTimeMode")
+    z = doubles(*[SENTINEL] * 4)
+    assert i.lib.fmi2GetEventIndicators(i.c, z, n_own) == OK
+    if name == "FullCarBody":
+        status, named = i.get_real(i.vrs(*[f"tyre.{c}.contactIndicator" for c in CORNERS]))
+        assert status == OK and list(z) == named
+        # Near the static loads (2 213.3 N front, 3 229.4 N rear) after the Euler steps, not at them.
+        assert list(z) != [2213.25, 2213.25, 3229.45, 3229.45]
+        assert list(z) == pytest.approx([2213.25, 2213.25, 3229.45, 3229.45], rel=0.2)
+    else:
+        assert list(z) == [SENTINEL] * 4  # nothing to write
+
+
+@pytest.mark.parametrize("name", PART_NAMES)
+@pytest.mark.parametrize("vr", ["unknown", "first-past-the-table"])
+def test_bad_value_references_are_refused_by_each_part(parts, made, name, vr):
+    lib, guid, model = parts[name]
+    bad = PART_ROLES[name]["n_variables"] if vr != "unknown" else 9999
+    for call, text in (
+        (lambda i: i.get_real([bad])[0], f"fmi2GetReal: unknown value reference {bad}"),
+        (lambda i: i.set_real([bad], [0.0]), f"fmi2SetReal: unknown value reference {bad}"),
+    ):
+        run_case(
+            part_factory(lib, guid, model, made),
+            lib,
+            guid,
+            model,
+            Case("continuousTimeMode", call, ERROR, text),
+        )
+
+
+@pytest.mark.parametrize(
+    "name,through",
+    [
+        ("MRBDPack4", "memory"),
+        ("FullCarBody", "memory"),
+        ("FullCarBody", "bytes"),
+        pytest.param(
+            "MRBDPack4",
+            "bytes",
+            marks=pytest.mark.xfail(
+                strict=True,
+                reason="MRBDPack4's pad.<corner>.x/.y are not in the serialised FMU state: after "
+                "DeSerializeFMUstate and SetFMUstate they read 0 (defaults +-0.265 m, +-0.5 m)",
+            ),
+        ),
+    ],
+)
+def test_a_part_takes_back_its_state_in_continuous_time_mode(parts, made, name, through):
+    """A state taken after ten Euler steps and set back (as it is, or through its bytes) after ten
+    more gives the derivatives it gave, bit for bit; the pack with its attachment points displaced."""
+    lib, guid, model = parts[name]
+    i = part_factory(lib, guid, model, made)("round-trip")
+    if name == "MRBDPack4":  # the right-hand points up, the left down: the battery heaves and rolls
+        assert (
+            i.set_real(i.vrs(*[f"attachment.{c}.z" for c in CORNERS]), [-0.002, 0.002, -0.002, 0.002]) == OK
+        )
+    bring_to(i, "continuousTimeMode")
+    before = evaluate(i)
+    assert any(d != 0.0 for d in before)
+    status, s = i.get_state()
+    assert status == OK
+    if through == "bytes":
+        status, t = i.deserialize(i.serialize(s))
+        assert status == OK and i.free_state(s) == OK
+        s = t
+    euler(i)
+    assert evaluate(i) != before
+    assert i.lib.fmi2SetFMUstate(i.c, s) == OK and i.free_state(s) == OK
+    assert np.array(evaluate(i)).tobytes() == np.array(before).tobytes()
+    assert_no_error_logged(i)
+
+
+@pytest.mark.parametrize(
+    "source,target",
+    [
+        ("MRBDPack4", "FullCarBody"),
+        ("FullCarBody", "MRBDPack4"),
+        ("MRBDPack4", "MRBDFullCar"),
+        ("MRBDFullCar", "FullCarBody"),
+    ],
+)
+def test_a_state_of_another_model_is_refused_by_each_part(parts, full_car, made, source, target):
+    models = {**parts, "MRBDFullCar": full_car}
+    src, dst = (part_factory(*models[n], made)(n) for n in (source, target))
+    for i in (src, dst):
+        bring_to(i, "continuousTimeMode")
+    status, s = src.get_state()
+    data = src.serialize(s)
+    assert status == OK and src.free_state(s) == OK
+    dst.mark()
+    status, s = dst.deserialize(data)
+    assert status == ERROR and s.value is None
+    assert_logged(
+        dst, "fmi2DeSerializeFMUstate: cannot read the state: the state belongs to another FMU or build"
+    )
+    evaluate(dst)
+
+
+@pytest.mark.parametrize("name", PART_NAMES)
+def test_a_wrong_guid_is_refused_by_each_part(parts, name):
+    lib, guid, model = parts[name]
+    before = len(MESSAGES)
+    c = lib.fmi2Instantiate(
+        b"wrong-guid",
+        MODEL_EXCHANGE,
+        b"{00000000-0000-0000-0000-000000000000}",
+        None,
+        C.byref(fmi_logging.callbacks()),
+        0,
+        0,
+    )
+    assert not c
+    hits = [m[3] for m in MESSAGES[before:] if m[0] == "wrong-guid" and m[1] == ERROR]
+    assert len(hits) == 1 and hits[0].startswith(
+        "fmi2Instantiate: GUID {00000000-0000-0000-0000-000000000000}"
+    ), hits
+    assert f"{name} {guid}" in hits[0], hits
+    assert_fresh_me_instance_works(lib, guid, model)
