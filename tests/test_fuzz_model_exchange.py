@@ -33,7 +33,7 @@ from mrbd.fmi_logging import MESSAGES
 from support.fmi2_abi import DISCARD, ERROR, OK, WARNING, doubles, load_library
 from support.model_exchange import MEInst, model_of, valid_states
 
-FMUS = ("MRBDHalfCar", "MRBDPack", "HalfCarBody", "MRBDFullCar")
+FMUS = ("MRBDHalfCar", "MRBDPack", "HalfCarBody", "MRBDFullCar", "MRBDPack4", "FullCarBody")
 CALLS_PER_FMU = 3000  # 0.6-0.8 s CPU per FMU on this 2-core machine (measured)
 SEED = 20261217
 MAX_DOUBLE = sys.float_info.max
@@ -230,7 +230,9 @@ def test_fuzz_states_time_and_derivatives(fmu):
     # Every outcome class was exercised. Measured (3000 calls each): MRBDHalfCar SetContinuousStates
     # OK 499 / Error 546, SetTime OK 845 / Error 172, GetDerivatives OK 521 / Discard 116 / Error 301;
     # MRBDPack 462 / 527, 796 / 203, 561 / 98 / 353; HalfCarBody (linear: only states near 1e300
-    # overflow) 449 / 542, 823 / 226, 625 / 17 / 318; MRBDFullCar 441 / 534, 820 / 200, 541 / 133 / 331.
+    # overflow) 449 / 542, 823 / 226, 625 / 17 / 318; MRBDFullCar 441 / 534, 820 / 200, 541 / 133 / 331;
+    # MRBDPack4 468 / 532, 816 / 184, 571 / 111 / 318; FullCarBody (linear) 445 / 522, 798 / 215,
+    # 655 / 31 / 334.
     for key in [
         ("fmi2SetContinuousStates", "OK"),
         ("fmi2SetContinuousStates", "Error"),
