@@ -18,6 +18,7 @@ from fmpy import read_model_description
 
 from importers import fmutool_check
 from importers.common import (
+    BODY_ROLL,
     FMI_SIM_TOLERANCE,
     FULL_CAR_OUTPUTS,
     FULL_CAR_ROLL,
@@ -28,10 +29,12 @@ from importers.common import (
     check_covers_the_run,
     complaints,
     run_in_subprocess,
+    scenario_of,
     tail,
 )
-from importers.fmi_sim import FMI_SIM, run_fmi_sim, run_fmi_sim_columns
+from importers.fmi_sim import FMI_SIM, run_fmi_sim, run_fmi_sim_columns, write_inputs
 from importers.libcosim_log import SPURIOUS, drop_enumeration_warnings, drop_spurious_time_start_errors
+from support.parts import PART_NAMES
 
 INSTALL_HINT = "run `bash tests/importers/install.sh`"
 
@@ -258,6 +261,107 @@ def test_full_car_fmi_sim(full_car_fmu, full_car_reference, tmp_path):
     print(f"fmi-sim MRBDFullCar: {seconds:.1f} s")
     result = {name: rows[:, j] for j, name in enumerate(header)}
     check_full_car("fmi-sim", result, log, full_car_reference, first_time=0.0, tolerance=FMI_SIM_TOLERANCE)
+
+
+# -- MRBDPack4 and FullCarBody -----------------------------------------------------
+# Each part's first 2 s (importers.common.scenario_of) in each importer, Co-Simulation, against fmpy's
+# run of the same: the pack with its attachment points driven (common.inputs_of: 4 mm at 2.8 Hz, the
+# right-hand points a quarter period behind), set by each importer at every communication point; the
+# body on its default road with the pack forces at 0, its roll exactly 0. (Measured: 4.7 s in all; each
+# importer agrees with fmpy to 2.5e-13 of the peak or better.)
+
+PART_ENUMERATIONS = {
+    "MRBDPack4": {"mre.parameterSet", "control.mode", "control.adaptation"},
+    "FullCarBody": {"road.profile", "road.iso.class", "road.bump.shape", "road.bump.sides", "tyre.contact"},
+}
+
+
+@pytest.fixture(scope="module", params=PART_NAMES)
+def part_fmu(request, fmu_path):
+    return fmu_path.with_name(f"{request.param}.fmu")
+
+
+@pytest.fixture(scope="module")
+def part_fmpy_run(part_fmu, tmp_path_factory):
+    return run_in_subprocess("run_fmpy.py", part_fmu, tmp_path_factory.mktemp(f"fmpy-{part_fmu.stem}"))
+
+
+def check_part(importer, fmu, result, log, reference, first_time, tolerance=TOLERANCE):
+    """As check_importer, over the part's 2 s and its outputs; the body's roll is exactly 0."""
+    stop_time, outputs = scenario_of(fmu)
+    check_covers_the_run(result, first_time, stop_time)
+    try:
+        if fmu.stem == "FullCarBody":
+            for name in BODY_ROLL:
+                assert np.all(result[name] == 0.0), f"{importer}: {name} is not 0 on the same road both sides"
+        compared = tuple(n for n in outputs if n not in BODY_ROLL)
+        assert_agrees(result, reference, importer, tolerance, compared)
+    finally:
+        assert_quiet(log, importer)
+
+
+def test_part_fmpy(part_fmpy_run, part_fmu):
+    result, log, seconds = part_fmpy_run
+    print(f"fmpy {part_fmu.stem}: {seconds:.1f} s")
+    assert_quiet(log, "fmpy")
+    stop_time, outputs = scenario_of(part_fmu)
+    check_covers_the_run(result, 0.0, stop_time)
+    assert set(result) == {"time", *outputs}
+    for name, values in result.items():
+        assert np.all(np.isfinite(values)), name
+    if part_fmu.stem == "MRBDPack4":
+        # The battery follows the points: it heaves about their 4 mm and rolls, the right-hand points
+        # lagging. Measured: battery.z 7.97 mm peak to peak, battery.phi 13.3 mrad.
+        assert np.ptp(result["battery.z"]) == pytest.approx(7.969e-3, abs=1e-5)
+        assert np.ptp(result["battery.phi"]) == pytest.approx(13.34e-3, abs=1e-4)
+        # The right-hand pads start 4 mm compressed (their points at sin(-pi/2)): measured peaks
+        # 74.8 N (front-left pad on the battery), 313.6 N (rear-right pad on the chassis), at 0 s.
+        assert np.max(np.abs(result["mount.frontLeft.force"])) == pytest.approx(74.81, abs=0.5)
+        assert np.max(np.abs(result["pack.rearRight.force"])) == pytest.approx(313.6, abs=2)
+    else:
+        for name in BODY_ROLL:
+            assert np.all(result[name] == 0.0), name
+        # Measured: chassis.z 25.6 mm peak to peak on the 35 mm sine (no pack: 200 kg lighter).
+        assert np.ptp(result["chassis.z"]) == pytest.approx(25.61e-3, abs=1e-4)
+
+
+def test_part_libcosim(part_fmu, part_fmpy_run, tmp_path):
+    require_module("libcosimpy")
+    result, log, seconds = run_in_subprocess("run_libcosim.py", part_fmu, tmp_path)
+    print(f"libcosim {part_fmu.stem}: {seconds:.1f} s")
+    log = drop_spurious_time_start_errors(log, part_fmu)
+    log, ignored = drop_enumeration_warnings(log)
+    assert sorted(ignored) == sorted(PART_ENUMERATIONS[part_fmu.stem]), ignored
+    check_part("libcosim", part_fmu, result, log, part_fmpy_run[0], first_time=STEP)
+
+
+def test_part_ecos(part_fmu, part_fmpy_run, tmp_path):
+    require_module("ecospy")
+    result, log, seconds = run_in_subprocess("run_ecos.py", part_fmu, tmp_path)
+    print(f"ecos {part_fmu.stem}: {seconds:.1f} s")
+    # With inputs ecos's first sample is at 1 ms (run_ecos.py).
+    first = STEP if part_fmu.stem == "MRBDPack4" else 0.0
+    check_part("ecos", part_fmu, result, log, part_fmpy_run[0], first_time=first)
+
+
+def test_part_fmutool_check_reports_no_error(part_fmu):
+    test_fmutool_check_reports_no_error(part_fmu)
+
+
+@pytest.mark.skip_allowed_in_ci("fmi-sim is not installed by the test command (about 11 min of CPU to build)")
+def test_part_fmi_sim(part_fmu, part_fmpy_run, tmp_path):
+    if shutil.which(FMI_SIM) is None:
+        pytest.skip(f"{FMI_SIM} is not installed: `cargo install fmi-sim --locked`")
+    stop_time, _ = scenario_of(part_fmu)
+    inputs = write_inputs(part_fmu, tmp_path / "inputs.csv")
+    header, rows, log, seconds = run_fmi_sim_columns(
+        part_fmu, tmp_path, stop_time=stop_time, input_file=inputs
+    )
+    print(f"fmi-sim {part_fmu.stem}: {seconds:.1f} s")
+    result = {name: rows[:, j] for j, name in enumerate(header)}
+    check_part(
+        "fmi-sim", part_fmu, result, log, part_fmpy_run[0], first_time=0.0, tolerance=FMI_SIM_TOLERANCE
+    )
 
 
 # The log reading itself, on lines these tools printed here.

@@ -4,8 +4,9 @@ how it is compared with fmpy's, and how a tool's output is read.
 Each importer runs in its own Python process (see run_in_subprocess) and
 leaves its result in an .npz file with the arrays 'time' and one per output
 of the FMU's scenario (scenario_of: OUTPUTS over 20 s for MRBDHalfCar,
-FULL_CAR_OUTPUTS over 2 s for MRBDFullCar); its log is what that process
-printed.
+FULL_CAR_OUTPUTS over 2 s for MRBDFullCar, PACK4_OUTPUTS and BODY_OUTPUTS over
+2 s for MRBDPack4 driven by inputs_of and FullCarBody); its log is what that
+process printed.
 """
 
 import re
@@ -40,6 +41,25 @@ FULL_CAR_OUTPUTS = (
 ) + FULL_CAR_ROLL
 
 
+#: MRBDPack4's scenario: 2 s with its attachment points driven by support.parts.drive (4 mm at 2.8 Hz,
+#: the right-hand points a quarter period behind: the battery heaves, pitches not, rolls), the inputs
+#: set at every communication point from the step's index, so that every importer sets the same ones.
+PACK4_STOP_TIME = 2.0
+PACK4_OUTPUTS = (
+    "battery.z",
+    "battery.a",
+    "battery.phi",
+    "battery.rollAcceleration",
+    "mount.frontLeft.force",
+    "pack.rearRight.force",
+)
+#: FullCarBody's scenario: its default road (the same sine under both sides) with the pack forces at
+#: their start value 0, 2 s; its roll stays exactly 0 (BODY_ROLL).
+BODY_STOP_TIME = 2.0
+BODY_ROLL = ("chassis.phi",)
+BODY_OUTPUTS = ("chassis.z", "chassis.a", "wheel.frontLeft.z", "attachment.rearRight.z") + BODY_ROLL
+
+
 def model_name(fmu_path):
     """The modelName of an FMU's modelDescription.xml (FMI 2.0 or 3.0)."""
     xml = zipfile.ZipFile(fmu_path).read("modelDescription.xml").decode()
@@ -47,10 +67,31 @@ def model_name(fmu_path):
 
 
 def scenario_of(fmu_path):
-    """(stop time, outputs) an importer runs for this FMU: the full car's, else the half car's."""
-    if model_name(fmu_path) == "MRBDFullCar":
-        return FULL_CAR_STOP_TIME, FULL_CAR_OUTPUTS
-    return STOP_TIME, OUTPUTS
+    """(stop time, outputs) an importer runs for this FMU: the full car's, the pack's or the body's,
+    else the half car's."""
+    return {
+        "MRBDFullCar": (FULL_CAR_STOP_TIME, FULL_CAR_OUTPUTS),
+        "MRBDPack4": (PACK4_STOP_TIME, PACK4_OUTPUTS),
+        "FullCarBody": (BODY_STOP_TIME, BODY_OUTPUTS),
+    }.get(model_name(fmu_path), (STOP_TIME, OUTPUTS))
+
+
+def inputs_of(fmu_path):
+    """(names, values) an importer sets before the step from k * STEP, values[k] for k = 0 ... n:
+    MRBDPack4's attachment drive and coil commands; no inputs (names ()) for the other FMUs."""
+    if model_name(fmu_path) != "MRBDPack4":
+        return (), np.zeros((0, 0))
+    sys.path.insert(0, str(HERE.parent))  # tests/, for support.parts
+    from support.parts import drive
+
+    stop_time, _ = scenario_of(fmu_path)
+    # The coil commands too (0, unused in the default passive mode): fmpy warns of an input not given.
+    commands = {
+        f"mount.{c}.currentCommand": 0.0 for c in ("frontLeft", "frontRight", "rearLeft", "rearRight")
+    }
+    samples = [drive(k * STEP) | commands for k in range(round(stop_time / STEP) + 1)]
+    names = tuple(samples[0])
+    return names, np.array([[d[n] for n in names] for d in samples])
 
 
 #: The agreement the issue asks for: max |diff| / max |fmpy| below this.

@@ -101,21 +101,40 @@ def copy_for_fmi_sim(fmu_path, out_path):
     return Path(out_path)
 
 
+def write_inputs(fmu_path, path):
+    """The scenario's inputs (common.inputs_of) as fmi-sim's input CSV at `path` (time, then one column
+    per input, full precision); None when the FMU's scenario has none. fmi-sim interpolates linearly
+    between the rows: at the communication points it sets the samples."""
+    from .common import STEP, inputs_of
+
+    names, values = inputs_of(fmu_path)
+    if not names:
+        return None
+    with open(path, "w", newline="") as f:
+        out = csv.writer(f)
+        out.writerow(("time", *names))
+        for k, row in enumerate(values):
+            out.writerow([repr(k * STEP), *(repr(float(v)) for v in row)])
+    return Path(path)
+
+
 def run_fmi_sim_columns(
-    fmu_path, workdir, mode="co-simulation", timeout=600, start_values=None, stop_time=None
+    fmu_path, workdir, mode="co-simulation", timeout=600, start_values=None, stop_time=None, input_file=None
 ):
     """(header, rows, log, seconds) of fmi-sim in `mode` ("co-simulation" or "model-exchange") on the
-    FMU's default experiment, with `start_values` ({name: value}, through --init-values) and `stop_time`
-    if given; rows is an array, one column per header entry (time first, then every output). Model
-    Exchange is fmi-sim's forward Euler with the experiment's step, one row per step and one more at an
-    event."""
+    FMU's default experiment, with `start_values` ({name: value}, through --init-values), `stop_time` and
+    the inputs of `input_file` (write_inputs) if given; rows is an array, one column per header entry
+    (time first, then every output). Model Exchange is fmi-sim's forward Euler with the experiment's
+    step, one row per step and one more at an event."""
     fmu_path = Path(fmu_path).resolve()
     workdir = Path(workdir).resolve()
     workdir.mkdir(parents=True, exist_ok=True)
     out = workdir / f"fmi-sim-{mode}.csv"
     start = time.monotonic()
     proc = subprocess.run(
-        [FMI_SIM, "--model", str(fmu_path), "-o", str(out), mode]
+        [FMI_SIM, "--model", str(fmu_path), "-o", str(out)]
+        + ([] if input_file is None else ["-i", str(Path(input_file).resolve())])
+        + [mode]
         + [f"--init-values={k}={v!r}" for k, v in (start_values or {}).items()]
         + ([] if stop_time is None else ["-f", repr(stop_time)]),
         cwd=workdir,

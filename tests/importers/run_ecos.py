@@ -1,4 +1,5 @@
-"""ecos (through ecospy) on the FMU's default experiment (the full car: its first 2 s).
+"""ecos (through ecospy) on the FMU's default experiment (the full car, the pack and the body: their
+first 2 s, the pack driven by common.inputs_of).
 
 Usage: python run_ecos.py FMU OUT.npz
 ecos writes its log to stdout as "[timestamp] [ecos] [level] text".
@@ -10,7 +11,7 @@ the outputs are read with get_real after each step instead.
 
 import sys
 
-from common import STEP, save_result, scenario_of
+from common import STEP, inputs_of, save_result, scenario_of
 from ecospy import EcosLib, EcosSimulation, EcosSimulationStructure
 
 INSTANCE = "car"
@@ -27,8 +28,18 @@ def simulate(fmu_path):
         with EcosSimulation(structure=structure, step_size=STEP) as sim:
             # No parameter set: the FMU's own start values are the scenario.
             assert sim.init(), f"init failed: {EcosLib.get_last_error()}"
-            times, rows = [sim.get_time()], [read_outputs(sim, outputs)]
-            for _ in range(round(stop_time / STEP)):
+            names, values = inputs_of(fmu_path)
+
+            def set_inputs(k):
+                for j, name in enumerate(names):
+                    sim.set_real(f"{INSTANCE}::{name}", float(values[k, j]))
+
+            # With inputs, the first sample is at 1 ms: at 0, ecos returns the outputs it read at
+            # initialisation, before any input was set (those that depend on the inputs directly are
+            # then 0).
+            times, rows = ([], []) if names else ([sim.get_time()], [read_outputs(sim, outputs)])
+            for k in range(round(stop_time / STEP)):
+                set_inputs(k)
                 times.append(sim.step(1))
                 rows.append(read_outputs(sim, outputs))
             sim.terminate()

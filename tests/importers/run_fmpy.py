@@ -1,5 +1,5 @@
-"""fmpy's simulate_fmu on the FMU's default experiment (the full car: its first 2 s): the reference
-result.
+"""fmpy's simulate_fmu on the FMU's default experiment (the full car, the pack and the body: their
+first 2 s, the pack driven by common.inputs_of): the reference result.
 
 Usage: python run_fmpy.py FMU OUT.npz
 fmpy's default logger prints the FMU's messages as "[WARNING] ...", "[ERROR] ...".
@@ -7,15 +7,35 @@ fmpy's default logger prints the FMU's messages as "[WARNING] ...", "[ERROR] ...
 
 import sys
 
-from common import STEP, save_result, scenario_of
+import numpy as np
+from common import STEP, inputs_of, save_result, scenario_of
 from fmpy import simulate_fmu
+
+
+def input_signals(fmu_path, stop_time):
+    """fmpy's input table of the scenario's inputs (None without), on the 1 ms grid: fmpy applies it at
+    each communication point, where its linear interpolation returns the samples."""
+    names, values = inputs_of(fmu_path)
+    if not names:
+        return None
+    n = values.shape[0]
+    table = np.zeros(n, dtype=[("time", float)] + [(name, float) for name in names])
+    table["time"] = np.arange(n) * STEP
+    for j, name in enumerate(names):
+        table[name] = values[:, j]
+    return table
 
 
 def simulate(fmu_path):
     stop_time, outputs = scenario_of(fmu_path)
     # No start values: the FMU's own defaults are the scenario.
     result = simulate_fmu(
-        str(fmu_path), start_time=0.0, stop_time=stop_time, output_interval=STEP, output=list(outputs)
+        str(fmu_path),
+        start_time=0.0,
+        stop_time=stop_time,
+        output_interval=STEP,
+        output=list(outputs),
+        input=input_signals(fmu_path, stop_time),
     )
     assert len(result) == round(stop_time / STEP) + 1, len(result)
     return result["time"], {name: result[name] for name in outputs}

@@ -1,4 +1,5 @@
-"""OSP libcosim (through libcosimpy) on the FMU's default experiment (the full car: its first 2 s).
+"""OSP libcosim (through libcosimpy) on the FMU's default experiment (the full car, the pack and
+the body: their first 2 s, the pack driven by common.inputs_of).
 
 Usage: python run_libcosim.py FMU OUT.npz
 libcosim writes its log (and the FMU's messages, relayed by FMI Library) to
@@ -7,10 +8,11 @@ stdout as "[timestamp] [thread] [level] text".
 
 import sys
 
-from common import STEP, save_result, scenario_of
+from common import STEP, inputs_of, save_result, scenario_of
 from libcosimpy.CosimEnums import CosimExecutionState
 from libcosimpy.CosimExecution import CosimExecution
 from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
+from libcosimpy.CosimManipulator import CosimManipulator
 from libcosimpy.CosimObserver import CosimObserver
 from libcosimpy.CosimSlave import CosimLocalSlave
 
@@ -35,11 +37,20 @@ def simulate(fmu_path):
     observer = CosimObserver.create_last_value()
     assert execution.add_observer(observer)
     refs = value_references(execution, slave, outputs)
+    names, values = inputs_of(fmu_path)
+    if names:
+        # The inputs through an override manipulator, set before each step (libcosim applies them
+        # when it steps).
+        manipulator = CosimManipulator.create_override()
+        assert execution.add_manipulator(manipulator)
+        input_refs = value_references(execution, slave, names)
 
     # No initial values: the FMU's own start values are the scenario. libcosim
     # initialises the FMU in its first step, so the first sample is at 1 ms.
     times, rows = [], []
-    for _ in range(round(stop_time / STEP)):
+    for k in range(round(stop_time / STEP)):
+        if names:
+            assert manipulator.slave_real_values(slave, input_refs, [float(v) for v in values[k]])
         assert execution.step(1), f"step failed: {execution.status()}"
         times.append(execution.status().current_time / NANOSECONDS)
         rows.append(observer.last_real_values(slave, refs))
