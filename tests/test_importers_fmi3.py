@@ -1,18 +1,21 @@
 """The FMI 3.0 FMUs, and Model Exchange, in importers other than fmpy
 (tests/test_importers.py does FMI 2.0 Co-Simulation of MRBDHalfCar).
 
-- fmi-sim 0.7.0 runs each of the four FMUs as FMI 2.0 Model Exchange and as
+- fmi-sim 0.7.0 runs each of the six FMUs as FMI 2.0 Model Exchange and as
   FMI 3.0 Co-Simulation and Model Exchange, on the default experiment (20 s,
-  1 ms; MRBDFullCar its first 2 s). Its FMI 3.0 reader refuses valid descriptions (two bugs of its
-  fmi-schema 0.8.0, see importers/fmi_sim.py), so it gets a copy of each FMI
-  3.0 FMU with the description rewritten; test_fmi_sim_still_needs_the_rewrite
+  1 ms; MRBDFullCar, MRBDPack4 and FullCarBody their first 2 s, MRBDPack4 with
+  its attachment points driven from an input file, importers.common.inputs_of).
+  Its FMI 3.0 reader refuses valid descriptions (two bugs of its fmi-schema
+  0.8.0, see importers/fmi_sim.py), so it gets a copy of each FMI 3.0 FMU
+  with the description rewritten; test_fmi_sim_still_needs_the_rewrite
   fails once fmi-sim reads the real one. Its Co-Simulation must agree with
   fmpy's FMI 2.0 run to 1e-9 of each output's peak; its Model Exchange is
   forward Euler with one step per output point, so it must equal fmpy's Euler
   solver at the same step bit for bit, for both standards. fmi-sim is not
   built by the test command (about 11 min of CPU), so these tests skip without it.
-- ecos (ecospy 0.7.2) runs the FMI 3.0 MRBDHalfCar and MRBDFullCar like the FMI 2.0 ones.
-- fmu-manipulation-toolbox's `fmutool -check` checks the four FMI 3.0 FMUs.
+- ecos (ecospy 0.7.2) runs the FMI 3.0 MRBDHalfCar, MRBDFullCar, MRBDPack4 and FullCarBody like the
+  FMI 2.0 ones.
+- fmu-manipulation-toolbox's `fmutool -check` checks the six FMI 3.0 FMUs.
 - libcosimpy 0.0.6 cannot load an FMI 3.0 FMU: it crashes (SIGSEGV) in
   add_local_slave before it opens the FMU's binary; recorded as an expected
   failure that turns into a comparison once it can.
@@ -31,23 +34,32 @@ from fmpy import simulate_fmu
 
 from importers import fmutool_check
 from importers.common import (
-    FULL_CAR_OUTPUTS,
+    BODY_ROLL,
     FULL_CAR_ROLL,
     FULL_CAR_STOP_TIME,
     HERE,
-    OUTPUTS,
     STEP,
     STOP_TIME,
     assert_agrees,
     check_covers_the_run,
     complaints,
+    input_signals,
     run_in_subprocess,
+    scenario_of,
 )
-from importers.fmi_sim import FMI_SIM, copy_for_fmi_sim, description_for_fmi_sim, run_fmi_sim_columns
+from importers.fmi_sim import (
+    FMI_SIM,
+    copy_for_fmi_sim,
+    description_for_fmi_sim,
+    run_fmi_sim_columns,
+    write_inputs,
+)
 
-MODELS = ("MRBDHalfCar", "MRBDPack", "HalfCarBody", "MRBDFullCar")
-#: How long fmi-sim runs each model: the default experiment, the full car's first 2 s.
-STOP = {m: STOP_TIME for m in MODELS} | {"MRBDFullCar": FULL_CAR_STOP_TIME}
+MODELS = ("MRBDHalfCar", "MRBDPack", "HalfCarBody", "MRBDFullCar", "MRBDPack4", "FullCarBody")
+#: How long fmi-sim runs each model: the default experiment; the full car and its parts their first 2 s.
+STOP = {m: STOP_TIME for m in MODELS} | {
+    m: FULL_CAR_STOP_TIME for m in ("MRBDFullCar", "MRBDPack4", "FullCarBody")
+}
 INSTALL_HINT = "run `bash tests/importers/install.sh`"
 NO_FMI_SIM = "fmi-sim is not installed by the test command (about 11 min of CPU to build)"
 #: Agreement with fmpy the issue asks for, of each output's peak.
@@ -73,8 +85,16 @@ def fmi_sim_copies(fmus, tmp_path_factory):
     return {m: copy_for_fmi_sim(fmi3, folder / f"{m}.fmu") for m, (_, fmi3) in fmus.items()}
 
 
-def fmi_sim(fmu, workdir, mode, stop_time=None):
-    header, rows, log, seconds = run_fmi_sim_columns(fmu, workdir, mode, stop_time=stop_time)
+def fmi_sim(fmu, workdir, mode, stop_time=None, inputs_of_fmu=None):
+    """fmi-sim's (header, rows), clean; with the inputs of the scenario of `inputs_of_fmu` (MRBDPack4's
+    attachment drive, importers.common.inputs_of) if it has any."""
+    inputs = None
+    if inputs_of_fmu is not None:
+        Path(workdir).mkdir(parents=True, exist_ok=True)
+        inputs = write_inputs(inputs_of_fmu, Path(workdir) / "inputs.csv")
+    header, rows, log, seconds = run_fmi_sim_columns(
+        fmu, workdir, mode, stop_time=stop_time, input_file=inputs
+    )
     print(f"fmi-sim {mode} {Path(fmu).name}: {seconds:.1f} s")
     found = complaints(log)
     assert not found, "fmi-sim printed warnings or errors:\n" + "\n".join(found)
@@ -98,13 +118,19 @@ def worst_relative(header, rows, reference):
 def test_fmi_sim_fmi3_co_simulation(fmus, fmi_sim_copies, model, tmp_path):
     require_fmi_sim()
     fmi2, _ = fmus[model]
-    stop = STOP[model] if model == "MRBDFullCar" else None  # None: the default experiment
-    header, rows = fmi_sim(fmi_sim_copies[model], tmp_path / "fmi3", "co-simulation", stop)
-    header2, rows2 = fmi_sim(fmi2, tmp_path / "fmi2", "co-simulation", stop)
+    stop = STOP[model] if STOP[model] != STOP_TIME else None  # None: the default experiment
+    header, rows = fmi_sim(fmi_sim_copies[model], tmp_path / "fmi3", "co-simulation", stop, fmi2)
+    header2, rows2 = fmi_sim(fmi2, tmp_path / "fmi2", "co-simulation", stop, fmi2)
     assert header == header2 and len(header) > 1
     assert rows.shape == (round(STOP[model] / STEP) + 1, len(header))
     assert np.array_equal(rows[:, 0], rows2[:, 0])
-    reference = simulate_fmu(str(fmi2), stop_time=STOP[model], output_interval=STEP, output=header[1:])
+    reference = simulate_fmu(
+        str(fmi2),
+        stop_time=STOP[model],
+        output_interval=STEP,
+        output=header[1:],
+        input=input_signals(fmi2, STOP[model]),
+    )
     assert np.array_equal(reference["time"], rows[:, 0])
     worst, where = worst_relative(header, rows, reference)
     worst2, where2 = worst_relative(header, rows2, reference)
@@ -115,7 +141,8 @@ def test_fmi_sim_fmi3_co_simulation(fmus, fmi_sim_copies, model, tmp_path):
     # Measured: FMI 3.0 0 (bit for bit) for all four; FMI 2.0 3.6e-13 for MRBDHalfCar and HalfCarBody
     # (wheel.front.a), 3.3e-14 for MRBDFullCar (wheel.frontLeft.a, 2 s), 0 for MRBDPack (at rest):
     # fmi-sim's FMI 2.0 loop hands fmi2DoStep other communication points than its FMI 3.0 loop (within
-    # the FMU's 1e-9 s tolerance). The issue asks 1e-9.
+    # the FMU's 1e-9 s tolerance). MRBDPack4 (driven, 2 s): 0 and 8.1e-15 (mount.frontLeft.deflection);
+    # FullCarBody (2 s): 0 and 3.8e-14 (wheel.frontLeft.a). The issue asks 1e-9.
     assert worst < TOLERANCE, f"{model}: {where} differs by {worst:.2e} of its peak"
     assert worst2 < TOLERANCE, f"{model} (FMI 2.0): {where2} differs by {worst2:.2e} of its peak"
     assert_moves(model, header, rows)
@@ -130,9 +157,9 @@ def test_fmi_sim_model_exchange_is_euler(fmus, fmi_sim_copies, model, standard, 
     require_fmi_sim()
     fmi2, _ = fmus[model]
     fmu = fmi2 if standard == "fmi2" else fmi_sim_copies[model]
-    stop = STOP[model] if model == "MRBDFullCar" else None  # None: the default experiment
-    header, rows = fmi_sim(fmu, tmp_path, "model-exchange", stop)
-    if model != "MRBDPack":
+    stop = STOP[model] if STOP[model] != STOP_TIME else None  # None: the default experiment
+    header, rows = fmi_sim(fmu, tmp_path, "model-exchange", stop, fmi2)
+    if model not in ("MRBDPack", "MRBDPack4"):
         # fmi-sim 0.7.0's Euler keeps its previous event indicators at 0 before the first step (its
         # reset() reads them into the current ones), so with event indicators (the tyres' contact) it
         # sees a crossing at its first step and handles a state event there that changes nothing: the
@@ -148,25 +175,40 @@ def test_fmi_sim_model_exchange_is_euler(fmus, fmi_sim_copies, model, standard, 
         output_interval=STEP,
         stop_time=STOP[model],
         output=header[1:],
+        input=input_signals(fmi2, STOP[model]),
     )
     assert rows.shape[0] == len(euler) >= round(STOP[model] / STEP) + 1
     differing = [n for j, n in enumerate(["time"] + header[1:]) if not np.array_equal(rows[:, j], euler[n])]
+    if model == "MRBDPack4":
+        # Its inputs are interpolated by each tool in its input table, at times a rounding apart: the
+        # outputs that depend on them directly differ by an ulp now and then (measured: 1.5e-16 of the
+        # peak at most, mount.frontLeft.deflection); the states agree bit for bit.
+        worst = max(
+            np.max(np.abs(rows[:, header.index(n)] - euler[n])) / np.max(np.abs(euler[n])) for n in differing
+        )
+        assert worst < 2e-15 and not {"battery.z", "battery.phi"} & set(differing), (worst, differing)
+        differing = []
     assert differing == [], (model, standard, differing[:5])
     assert_moves(model, header, rows)
 
 
 def assert_moves(model, header, rows):
-    """MRBDHalfCar, HalfCarBody and MRBDFullCar ride the internal road; MRBDPack's inputs (the chassis
-    motion) stay at their start values, 0, so it rests exactly where it starts. The full car has the
-    same sine under both sides: it does not roll at all."""
+    """MRBDHalfCar, HalfCarBody, MRBDFullCar and FullCarBody ride the internal road; MRBDPack's inputs
+    (the chassis motion) stay at their start values, 0, so it rests exactly where it starts, MRBDPack4's
+    are driven. The full car and its body have the same sine under both sides: they do not roll at
+    all."""
     moving = [n for j, n in enumerate(header[1:], start=1) if np.ptp(rows[:, j]) > 0]
+    roll = [n for n in header[1:] if n.rsplit(".", 1)[-1] in ("phi", "rollRate", "rollAcceleration")]
     if model == "MRBDPack":
         assert moving == [], moving
+    elif model == "MRBDPack4":
+        # Driven at its attachment points (importers.common.inputs_of): it heaves and rolls.
+        assert "battery.z" in moving and set(roll) <= set(moving) and len(roll) == 3, (moving, roll)
     else:
         assert "chassis.z" in moving and len(moving) >= 10, moving
-    if model == "MRBDFullCar":
-        roll = [n for n in header[1:] if n.rsplit(".", 1)[-1] in ("phi", "rollRate", "rollAcceleration")]
-        assert len(roll) == 6 and all(np.all(rows[:, header.index(n)] == 0.0) for n in roll), roll
+    if model in ("MRBDFullCar", "FullCarBody"):
+        expected = 6 if model == "MRBDFullCar" else 3
+        assert len(roll) == expected and all(np.all(rows[:, header.index(n)] == 0.0) for n in roll), roll
 
 
 @pytest.mark.skip_allowed_in_ci(NO_FMI_SIM)
@@ -212,7 +254,12 @@ ENUMERATIONS = (
     "tyre.contact",
     "control.adaptation",
 )
-ECOS_ENUMERATIONS = {"MRBDHalfCar": ENUMERATIONS, "MRBDFullCar": ENUMERATIONS + ("road.bump.sides",)}
+ECOS_ENUMERATIONS = {
+    "MRBDHalfCar": ENUMERATIONS,
+    "MRBDFullCar": ENUMERATIONS + ("road.bump.sides",),
+    "MRBDPack4": ("mre.parameterSet", "control.mode", "control.adaptation"),
+    "FullCarBody": ("road.profile", "road.iso.class", "road.bump.shape", "road.bump.sides", "tyre.contact"),
+}
 
 
 @pytest.mark.parametrize("model", ECOS_ENUMERATIONS)
@@ -234,12 +281,14 @@ def test_ecos_fmi3(fmus, tmp_path, model):
         line for line in complaints(log) if not any(line.endswith(s) and "[warning]" in line for s in skipped)
     ]
     assert len(complaints(log)) - len(found) == len(skipped), complaints(log)
-    check_covers_the_run(result, first_time=0.0, stop_time=STOP[model])
-    if model == "MRBDFullCar":
-        assert all(np.all(result[n] == 0.0) for n in FULL_CAR_ROLL)  # the same road under both sides
-        compared = tuple(n for n in FULL_CAR_OUTPUTS if n not in FULL_CAR_ROLL)
+    # With inputs ecos's first sample is at 1 ms (importers/run_ecos.py).
+    check_covers_the_run(result, first_time=STEP if model == "MRBDPack4" else 0.0, stop_time=STOP[model])
+    if model in ("MRBDFullCar", "FullCarBody"):
+        roll = FULL_CAR_ROLL if model == "MRBDFullCar" else BODY_ROLL
+        assert all(np.all(result[n] == 0.0) for n in roll)  # the same road under both sides
+        compared = tuple(n for n in scenario_of(fmi2)[1] if n not in roll)
     else:
-        compared = OUTPUTS
+        compared = scenario_of(fmi2)[1]
     assert_agrees(result, reference, f"ecos FMI 3.0 {model}", outputs=compared)
     assert not found, "ecos printed warnings or errors:\n" + "\n".join(found)
 

@@ -94,6 +94,20 @@ def inputs_of(fmu_path):
     return names, np.array([[d[n] for n in names] for d in samples])
 
 
+def input_signals(fmu_path, stop_time):
+    """fmpy's input table of the scenario's inputs (None without), on the 1 ms grid: fmpy applies it at
+    each communication point, where its linear interpolation returns the samples."""
+    names, values = inputs_of(fmu_path)
+    if not names:
+        return None
+    n = values.shape[0]
+    table = np.zeros(n, dtype=[("time", float)] + [(name, float) for name in names])
+    table["time"] = np.arange(n) * STEP
+    for j, name in enumerate(names):
+        table[name] = values[:, j]
+    return table
+
+
 #: The agreement the issue asks for: max |diff| / max |fmpy| below this.
 #: Measured: libcosim 6.1e-10, ecos 6.4e-10 (both step from their own
 #: accumulated time); fmi-sim 6.0e-14, which FMI_SIM_TOLERANCE holds to.

@@ -7,23 +7,8 @@ fmpy's default logger prints the FMU's messages as "[WARNING] ...", "[ERROR] ...
 
 import sys
 
-import numpy as np
-from common import STEP, inputs_of, save_result, scenario_of
+from common import STEP, input_signals, save_result, scenario_of
 from fmpy import simulate_fmu
-
-
-def input_signals(fmu_path, stop_time):
-    """fmpy's input table of the scenario's inputs (None without), on the 1 ms grid: fmpy applies it at
-    each communication point, where its linear interpolation returns the samples."""
-    names, values = inputs_of(fmu_path)
-    if not names:
-        return None
-    n = values.shape[0]
-    table = np.zeros(n, dtype=[("time", float)] + [(name, float) for name in names])
-    table["time"] = np.arange(n) * STEP
-    for j, name in enumerate(names):
-        table[name] = values[:, j]
-    return table
 
 
 def simulate(fmu_path):
