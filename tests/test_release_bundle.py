@@ -38,12 +38,23 @@ FILES = [
 ]
 STOP = 1.0
 
-# The coupling FMUs are driven at their inputs (the pack by a chassis motion, the body by pack loads),
-# so that each output moves; MRBDHalfCar and MRBDFullCar run their default road.
+# The coupling FMUs are driven at their inputs (the packs by a chassis motion, the bodies by pack
+# loads), so that each output moves; MRBDHalfCar and MRBDFullCar run their default road.
 z, v = sine(0.01, 2.8)
 theta, omega = sine(0.004, 2.8, 1.2)
 force, _ = sine(400.0, 3.1)
 moment, _ = sine(250.0, 1.7, 0.4)
+CORNERS = ("frontLeft", "frontRight", "rearLeft", "rearRight")
+ATTACHMENT = {
+    c: sine(0.004, 2.8, -(np.pi / 2 if c.endswith("Right") else 0.0) - (1.0 if c.startswith("rear") else 0.0))
+    for c in CORNERS
+}
+PAD_FORCE = {
+    "frontLeft": sine(400.0, 3.1)[0],
+    "frontRight": sine(300.0, 3.1, 0.7)[0],
+    "rearLeft": sine(250.0, 1.7, 0.4)[0],
+    "rearRight": sine(350.0, 2.3, 1.1)[0],
+}
 INPUTS = {
     "MRBDHalfCar": None,
     "MRBDPack": {
@@ -57,6 +68,16 @@ INPUTS = {
     },
     "HalfCarBody": {"pack.force": force, "pack.moment": moment},
     "MRBDFullCar": None,
+    # The four-pad pack by its attachment points, the right-hand ones a quarter period behind the left,
+    # the rear ones 1 rad behind the front (so that it rolls and pitches; 4 mm keeps the pads inside the
+    # range their law was identified over).
+    "MRBDPack4": {
+        **{f"attachment.{c}.z": ATTACHMENT[c][0] for c in CORNERS},
+        **{f"attachment.{c}.v": ATTACHMENT[c][1] for c in CORNERS},
+        **{f"mount.{c}.currentCommand": np.zeros_like for c in CORNERS},
+    },
+    # The full car's body by four pad loads of their own (it heaves, pitches and rolls).
+    "FullCarBody": {f"pack.{c}.force": PAD_FORCE[c] for c in CORNERS},
 }
 
 CONTROLLER_OUTPUTS = [
@@ -66,7 +87,6 @@ CONTROLLER_OUTPUTS = [
     "control.front.currentCommand",
     "control.rear.currentCommand",
 ]
-CORNERS = ("frontLeft", "frontRight", "rearLeft", "rearRight")
 FULL_CAR_CONTROLLER_OUTPUTS = (
     [f"mount.{c}.current" for c in CORNERS]
     + ["control.forceDemand"]
@@ -197,14 +217,17 @@ def test_every_fmu_has_its_icon_and_the_licences(bundle):
 
 
 def expected_held(model, kind):
-    """The outputs that hold in 1 s under the passive default: none of the body's, the controller's and
+    """The outputs that hold in 1 s under the passive default: none of the bodies', the controller's and
     the coils' of the others. The full car has the same sine under both sides: in Co-Simulation (its own
-    integrator) it does not roll at all."""
-    if model == "HalfCarBody":
+    integrator) it does not roll at all. (Measured, both standards, both interfaces: MRBDPack4 holds its
+    nine controller and coil outputs and moves every other, FullCarBody moves all 41.)"""
+    if model in ("HalfCarBody", "FullCarBody"):
         return []
     if model == "MRBDFullCar":
         roll = FULL_CAR_ROLL if kind == "CoSimulation" else []
         return roll + FULL_CAR_CONTROLLER_OUTPUTS
+    if model == "MRBDPack4":
+        return FULL_CAR_CONTROLLER_OUTPUTS
     return CONTROLLER_OUTPUTS
 
 
@@ -232,7 +255,9 @@ def simulate(fmu, fmi_type):
 
 
 @pytest.mark.parametrize("standard", ["fmi2", "fmi3"])
-@pytest.mark.parametrize("model", ["MRBDHalfCar", "MRBDPack", "HalfCarBody", "MRBDFullCar"])
+@pytest.mark.parametrize(
+    "model", ["MRBDHalfCar", "MRBDPack", "HalfCarBody", "MRBDFullCar", "MRBDPack4", "FullCarBody"]
+)
 def test_each_bundled_fmu_simulates_as_the_packaged_one(bundle, standard, model):
     fmu = bundle / standard / f"{model}.fmu"
     packaged = ROOT / "target" / "fmu" / ("fmi3" if standard == "fmi3" else "") / f"{model}.fmu"
