@@ -51,8 +51,9 @@ static void logger(void *env, const char *name, fmi2Status status, const char *c
     if (!name) { fprintf(stderr, "missing %s\n", #name); return 2; }
 
 int main(int argc, char **argv) {
-    if (argc != 7 || (strcmp(argv[6], "stepped") != 0 && strcmp(argv[6], "start") != 0)) {
-        fprintf(stderr, "usage: %s <library.so> <guid> <cycles> <nx> <output vrs> <stepped|start>\n", argv[0]);
+    if (argc != 8 || (strcmp(argv[6], "stepped") != 0 && strcmp(argv[6], "start") != 0)) {
+        fprintf(stderr, "usage: %s <library.so> <guid> <cycles> <nx> <output vrs> <stepped|start> "
+                "<time events per cycle: 1, or 0 without a road>\n", argv[0]);
         return 2;
     }
     void *lib = dlopen(argv[1], RTLD_NOW | RTLD_LOCAL);
@@ -87,6 +88,8 @@ int main(int argc, char **argv) {
     const int n_outputs = parse_vrs(argv[5], outputs);
     if (n_outputs <= 0) { fprintf(stderr, "bad output list %s\n", argv[5]); return 2; }
     const int state_at_start = strcmp(argv[6], "start") == 0;
+    /* The rear tyres' entry onto the road, once per cycle (MRBDPack4 has no road: none). */
+    const int events_per_cycle = atoi(argv[7]);
     double values[MAX_OUTPUTS], bad_current = 3.0;
     fmi2ValueReference current = 1;
     int failures = 0;
@@ -132,7 +135,7 @@ int main(int argc, char **argv) {
         me_failures += fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0) != 0;
         me_failures += fmi2EnterInitializationMode(c) != 0;
         me_failures += fmi2ExitInitializationMode(c) != 0;
-        me_failures += fmi2NewDiscreteStates(c, &info) != 0 || !info.nextEventTimeDefined;
+        me_failures += fmi2NewDiscreteStates(c, &info) != 0 || info.nextEventTimeDefined != (events_per_cycle > 0);
         me_failures += fmi2EnterContinuousTimeMode(c) != 0;
         me_failures += fmi2GetContinuousStates(c, x, nx) != 0;
         double t = 0.0;
@@ -166,5 +169,5 @@ int main(int argc, char **argv) {
     dlclose(lib);
     printf("%d Model Exchange cycles, %d time events, %lu log messages, %d unexpected statuses\n", cycles, events,
            messages - me_messages, me_failures);
-    return failures + me_failures != 0 || events != cycles;
+    return failures + me_failures != 0 || events != cycles * events_per_cycle;
 }

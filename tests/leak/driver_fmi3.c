@@ -57,9 +57,9 @@ static void logger(void *env, fmi3Status status, const char *category, const cha
     if (!name) { fprintf(stderr, "missing %s\n", #name); return 2; }
 
 int main(int argc, char **argv) {
-    if (argc != 10 || (strcmp(argv[9], "stepped") != 0 && strcmp(argv[9], "start") != 0)) {
+    if (argc != 11 || (strcmp(argv[9], "stepped") != 0 && strcmp(argv[9], "start") != 0)) {
         fprintf(stderr, "usage: %s <library.so> <token> <cycles> <nx> <output vrs> <array vr> <output vr> <input vr> "
-                "<stepped|start>\n", argv[0]);
+                "<stepped|start> <time events per cycle: 1, or 0 without a road>\n", argv[0]);
         return 2;
     }
     void *lib = dlopen(argv[1], RTLD_NOW | RTLD_LOCAL);
@@ -103,9 +103,11 @@ int main(int argc, char **argv) {
     /* The array (modes.frequency: 6 values) and time, or time alone. */
     const int has_array = strcmp(argv[6], "-") != 0;
     const fmi3ValueReference arrays[2] = {has_array ? (fmi3ValueReference)atol(argv[6]) : 0, 1000000};
-    /* An acceleration output and a road input. */
+    /* An acceleration output and an input (the road, or the part's coupling input). */
     const fmi3ValueReference unknown = (fmi3ValueReference)atol(argv[7]), known = (fmi3ValueReference)atol(argv[8]);
     const int state_at_start = strcmp(argv[9], "start") == 0;
+    /* The rear tyres' entry onto the road, once per cycle (MRBDPack4 has no road: none). */
+    const int events_per_cycle = atoi(argv[10]);
     const fmi3ValueReference current = 1;
     double values[MAX_OUTPUTS], modes[7], seed = 1.0, sensitivity = 0.0, bad_current = 3.0;
     int failures = 0;
@@ -162,7 +164,8 @@ int main(int argc, char **argv) {
         double next = 0.0;
         me_failures += fmi3EnterInitializationMode(c, false, 0.0, 0.0, false, 0.0) != 0;
         me_failures += fmi3ExitInitializationMode(c) != 0;
-        me_failures += fmi3UpdateDiscreteStates(c, &update, &terminate, &nominals, &changed, &defined, &next) != 0 || !defined;
+        me_failures += fmi3UpdateDiscreteStates(c, &update, &terminate, &nominals, &changed, &defined, &next) != 0 ||
+                       defined != (events_per_cycle > 0);
         me_failures += fmi3EnterContinuousTimeMode(c) != 0;
         me_failures += fmi3GetContinuousStates(c, x, nx) != 0;
         if (state_at_start) ROUND_TRIP(c, me_failures);
@@ -198,5 +201,5 @@ int main(int argc, char **argv) {
     dlclose(lib);
     printf("%d FMI 3.0 Model Exchange cycles, %d time events, %lu log messages, %d unexpected statuses\n", cycles, events,
            messages - me_messages, me_failures);
-    return failures + me_failures != 0 || events != cycles;
+    return failures + me_failures != 0 || events != cycles * events_per_cycle;
 }

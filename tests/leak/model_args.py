@@ -1,8 +1,11 @@
-"""The model-specific arguments of the leak drivers, from an FMU's modelDescription.xml, one a line:
-FMI 2.0: GUID, number of continuous states, the Real outputs' value references (comma-separated);
+"""The arguments of the leak drivers that depend on the model, from an FMU's modelDescription.xml, one
+a line:
+FMI 2.0: GUID, number of continuous states, the Real outputs' value references (comma-separated), the
+time events per cycle (1: the rear tyres' entry onto the road; 0 for MRBDPack4, which has no road);
 FMI 3.0: instantiation token, number of continuous states, the Float64 outputs' value references,
-modes.frequency's (- for a model without it), battery.a's and the front (front-left) road input's value
-reference.
+modes.frequency's (- for a model without it), an acceleration's (battery.a, the body's chassis.a) and an
+input's value reference (the front or front-left road, the pack's front-left attachment point, the
+body's front-left pad force), the time events per cycle.
 
 Usage: python model_args.py FMU"""
 
@@ -19,7 +22,12 @@ def fmi2(root):
         if v.get("causality") == "output" and v.find("Real") is not None
     ]
     nx = len(root.find("ModelStructure").find("Derivatives"))
-    return [root.get("guid"), str(nx), ",".join(outputs)]
+    return [root.get("guid"), str(nx), ",".join(outputs), events_per_cycle(root.iter("ScalarVariable"))]
+
+
+def events_per_cycle(variables):
+    """1 for a model with a road (the rear tyres' entry is a time event), else 0."""
+    return "1" if any(v.get("name") == "road.profile" for v in variables) else "0"
 
 
 def fmi3(root):
@@ -27,14 +35,16 @@ def fmi3(root):
     vr = {v.get("name"): v.get("valueReference") for v in variables}
     outputs = [v.get("valueReference") for v in variables.iter("Float64") if v.get("causality") == "output"]
     nx = len(root.find("ModelStructure").findall("ContinuousStateDerivative"))
-    road = vr.get("road.front.z", vr.get("road.frontLeft.z"))
+    inputs = {v.get("name") for v in variables.iter("Float64") if v.get("causality") == "input"}
+    wanted = ("road.front.z", "road.frontLeft.z", "attachment.frontLeft.z", "pack.frontLeft.force")
     return [
         root.get("instantiationToken"),
         str(nx),
         ",".join(outputs),
         vr.get("modes.frequency", "-"),
-        vr["battery.a"],
-        road,
+        vr.get("battery.a", vr.get("chassis.a")),
+        next(vr[n] for n in wanted if n in inputs),
+        events_per_cycle(variables),
     ]
 
 
