@@ -29,20 +29,7 @@ MODELS = ("MRBDHalfCar", "MRBDPack", "HalfCarBody", "MRBDFullCar", "MRBDPack4", 
 FUZZED = ("MRBDHalfCar", "MRBDFullCar", "MRBDPack4", "FullCarBody")
 #: The models whose intact blob is read back.
 READ_BACK = ("MRBDHalfCar", "MRBDFullCar", "MRBDPack4", "FullCarBody")
-#: The pack's intact blob reads back, but without its pad coordinates.
-ROUND_TRIP = [
-    pytest.param(
-        m,
-        marks=pytest.mark.xfail(
-            strict=True,
-            reason="MRBDPack4's pad.<corner>.x/.y are not in the serialised FMU state: restored from its "
-            "bytes they read 0 (defaults +-0.265 m, +-0.5 m), the battery without pitch or roll moments",
-        )
-        if m == "MRBDPack4"
-        else (),
-    )
-    for m in READ_BACK
-]
+ROUND_TRIP = READ_BACK
 #: The pack's attachment points displaced before it starts (at rest it would give zero outputs): the
 #: left-hand ones 2 mm down, the right-hand ones 2 mm up, so that the battery heaves and rolls.
 PACK_DISPLACEMENT = {"frontLeft": -0.002, "frontRight": 0.002, "rearLeft": -0.002, "rearRight": 0.002}

@@ -2371,14 +2371,6 @@ def outputs_of(i, model):
     return np.array(values)
 
 
-#: The pack's pad coordinates are not in the serialised FMU state: the parameters it holds are
-#: MRBDHalfCar's and MRBDFullCar's (fmu-src/src/instance/snapshot.rs, saved_parameters).
-PAD_COORDINATES_NOT_SERIALISED = (
-    "MRBDPack4's pad.<corner>.x/.y are not in the serialised FMU state: after DeSerializeFMUstate and "
-    "SetFMUstate they read 0 (defaults +-0.265 m, +-0.5 m), so the steps after it differ"
-)
-
-
 def stepped_for_one_second(model, name, made, h):
     """An instance after 1 s of steps of h (the pack driven by support.parts.drive)."""
     i = part_factory(model, PART_ROLES[name]["output"], made)("round-trip")
@@ -2408,9 +2400,7 @@ def next_steps(i, model, name, h, n=2):
         ("MRBDPack4", "memory"),
         ("FullCarBody", "memory"),
         ("FullCarBody", "bytes"),
-        pytest.param(
-            "MRBDPack4", "bytes", marks=pytest.mark.xfail(strict=True, reason=PAD_COORDINATES_NOT_SERIALISED)
-        ),
+        ("MRBDPack4", "bytes"),
     ],
 )
 def test_a_part_takes_back_its_stepped_state(parts, made, name, through):

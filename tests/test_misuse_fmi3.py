@@ -2426,15 +2426,7 @@ def outputs3(inst, m):
         ("MRBDPack4", "memory"),
         ("FullCarBody", "memory"),
         ("FullCarBody", "bytes"),
-        pytest.param(
-            "MRBDPack4",
-            "bytes",
-            marks=pytest.mark.xfail(
-                strict=True,
-                reason="MRBDPack4's pad.<corner>.x/.y are not in the serialised FMU state: after "
-                "DeserializeFMUState and SetFMUState they read 0 (defaults +-0.265 m, +-0.5 m)",
-            ),
-        ),
+        ("MRBDPack4", "bytes"),
     ],
 )
 def test_a_part_takes_back_its_stepped_state(models, name, through):

@@ -1480,15 +1480,7 @@ def test_bad_value_references_are_refused_by_each_part(parts, made, name, vr):
         ("MRBDPack4", "memory"),
         ("FullCarBody", "memory"),
         ("FullCarBody", "bytes"),
-        pytest.param(
-            "MRBDPack4",
-            "bytes",
-            marks=pytest.mark.xfail(
-                strict=True,
-                reason="MRBDPack4's pad.<corner>.x/.y are not in the serialised FMU state: after "
-                "DeSerializeFMUstate and SetFMUstate they read 0 (defaults +-0.265 m, +-0.5 m)",
-            ),
-        ),
+        ("MRBDPack4", "bytes"),
     ],
 )
 def test_a_part_takes_back_its_state_in_continuous_time_mode(parts, made, name, through):

@@ -419,7 +419,20 @@ fn every_model_restores_its_own_stepped_state() {
                 }
                 all
             };
+            // Each input a different small constant (its value reference times 1 mm, 1 N, 1 mA…),
+            // so that a part driven only by its inputs moves, pitches and rolls too.
+            let inputs: Vec<(u32, f64)> = (0u32..)
+                .zip(model.variables)
+                .filter(|(_, v)| v.causality == Causality::Input)
+                .map(|(vr, _)| (vr, 1e-3 * f64::from(vr % 7 + 1)))
+                .collect();
+            let drive = |c: fmi2Component| {
+                for &(vr, value) in &inputs {
+                    assert_eq!(fmi2SetReal(c, &vr, 1, &value), fmi2Status::OK);
+                }
+            };
             let c = make("stepped");
+            drive(c);
             steps(c, 0.0); // to t = 0.5 s: the car moves, its coils and estimates too
             let mut state: fmi2FMUstate = std::ptr::null_mut();
             assert_eq!(fmi2GetFMUstate(c, &mut state), fmi2Status::OK);
@@ -434,6 +447,7 @@ fn every_model_restores_its_own_stepped_state() {
                 model.identifier
             );
             assert_eq!(fmi2SetFMUstate(fresh, restored), fmi2Status::OK);
+            // The inputs are part of the state (set again, they would restart their lines).
             assert_eq!(steps(fresh, 0.5), first, "{}", model.identifier);
             for (inst, mut s) in [(c, state), (fresh, restored)] {
                 assert_eq!(fmi2FreeFMUstate(inst, &mut s), fmi2Status::OK);

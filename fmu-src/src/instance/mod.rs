@@ -204,15 +204,24 @@ impl Instance {
                  control.adaptation = leakage for long drives (documentation/controller.html).",
             );
         }
-        self.logger.event(&format!(
-            "initialised at t = {} s: speed {} m/s, mount {:?}, parameter set {:?}, current {} A; rear wheel reaches the road at {}",
-            self.start_time,
-            p.speed,
-            p.mount,
-            p.parameter_set,
-            p.current,
-            simulation.rear_entry_time().map_or("never (standstill)".to_string(), |t| format!("t = {t} s")),
-        ));
+        let message = if p.subsystem == crate::model::half_car::Subsystem::Pack {
+            // The pack alone has no speed, mount or road: its chassis motion is an input.
+            format!(
+                "initialised at t = {} s: the pack alone, parameter set {:?}, current {} A; driven by its chassis inputs",
+                self.start_time, p.parameter_set, p.current,
+            )
+        } else {
+            format!(
+                "initialised at t = {} s: speed {} m/s, mount {:?}, parameter set {:?}, current {} A; rear wheel reaches the road at {}",
+                self.start_time,
+                p.speed,
+                p.mount,
+                p.parameter_set,
+                p.current,
+                simulation.rear_entry_time().map_or("never (standstill)".to_string(), |t| format!("t = {t} s")),
+            )
+        };
+        self.logger.event(&message);
         self.simulation = Some(simulation);
         self.depth = Depth::Nothing;
         self.mode = match self.interface {

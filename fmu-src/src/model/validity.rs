@@ -480,7 +480,10 @@ mod tests {
         let (log, _) = m.drain_log();
         let messages: Vec<String> = log.iter().map(Episode::message).collect();
         assert!(messages[0].contains("the front-left tyre lifts off"), "{messages:?}");
-        assert!(messages[1].contains("the rear-right MRE pad's deflection 6.010 mm"), "{messages:?}");
+        assert!(
+            messages[1].contains("the rear-right MRE pad's deflection 6.010 mm"),
+            "{messages:?}"
+        );
         // Inside again, and the mirror corner alone: a new episode on another side.
         w = Watched::default();
         assert!(!m.observe(0.6, &w));
