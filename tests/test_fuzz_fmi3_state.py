@@ -17,21 +17,48 @@ import random
 import struct
 
 import pytest
-from fmpy import extract
+from fmpy import extract, read_model_description
 
 import fmi3_ctypes as F
 from fmi3_ctypes import CS, ERROR, ME, OK, Inst3, bring_to, doubles
 
 SLOW = os.environ.get("MRBD_SLOW_TESTS") == "1"
-MODELS = ("MRBDHalfCar", "MRBDPack", "HalfCarBody")
-OUTPUTS = list(range(28, 51))  # MRBDHalfCar's 23 outputs (vr 28-50)
+MODELS = ("MRBDHalfCar", "MRBDPack", "HalfCarBody", "MRBDFullCar", "MRBDPack4", "FullCarBody")
+#: The models whose own blobs are fuzzed (the binary is one; the full car's state is the largest, the
+#: four-pad pack and the full car's body have tables of their own).
+FUZZED = ("MRBDHalfCar", "MRBDFullCar", "MRBDPack4", "FullCarBody")
+#: The models whose intact blob is read back.
+READ_BACK = ("MRBDHalfCar", "MRBDFullCar", "MRBDPack4", "FullCarBody")
+ROUND_TRIP = READ_BACK
+#: The pack's attachment points displaced before it starts (at rest it would give zero outputs): the
+#: left-hand ones 2 mm down, the right-hand ones 2 mm up, so that the battery heaves and rolls.
+PACK_DISPLACEMENT = {"frontLeft": -0.002, "frontRight": 0.002, "rearLeft": -0.002, "rearRight": 0.002}
 
 
 @pytest.fixture(scope="module")
 def fmi3(fmu_path, tmp_path_factory):
     folder = fmu_path.parent / "fmi3"
     lib = F.load(extract(str(folder / "MRBDHalfCar.fmu"), unzipdir=str(tmp_path_factory.mktemp("fmi3fuzz"))))
-    return lib, {m: F.token_of(folder / f"{m}.fmu") for m in MODELS}
+    tokens = {m: F.token_of(folder / f"{m}.fmu") for m in MODELS}
+    vr = {
+        v.name: v.valueReference for v in read_model_description(str(folder / "MRBDPack4.fmu")).modelVariables
+    }
+    inputs = {"MRBDPack4": [(vr[f"attachment.{c}.z"], z) for c, z in PACK_DISPLACEMENT.items()]}
+    return lib, tokens, inputs
+
+
+@pytest.fixture(scope="module")
+def outputs(fmu_path):
+    """Each fuzzed model's Float64 outputs (MRBDHalfCar: 23, vr 28-50; MRBDFullCar: 89; MRBDPack4: 37;
+    FullCarBody: 41)."""
+    return {
+        m: [
+            v.valueReference
+            for v in read_model_description(str(fmu_path.parent / "fmi3" / f"{m}.fmu")).modelVariables
+            if v.causality == "output" and v.type == "Float64"
+        ]
+        for m in FUZZED
+    }
 
 
 def fnv1a_64(data):
@@ -46,8 +73,10 @@ def reseal(data):
     return data[:-8] + struct.pack("<Q", fnv1a_64(data[:-8]))
 
 
-def started(lib, token, interface, state=None):
+def started(lib, token, interface, state=None, inputs=None):
     inst = Inst3(lib, token, interface)
+    for vr, value in inputs or []:
+        assert lib.fmi3SetFloat64(inst.c, F.uints(vr), 1, doubles(value), 1) == OK
     bring_to(inst, state or ("stepMode" if interface == CS else "continuousTimeMode"))
     return inst
 
@@ -92,11 +121,13 @@ def assert_steps(inst):
         assert inst.lib.fmi3GetContinuousStateDerivatives(inst.c, doubles(*[0.0] * n), n) == OK
 
 
+@pytest.mark.parametrize("model", ROUND_TRIP)
 @pytest.mark.parametrize("interface", [CS, ME])
-def test_round_trip_is_bit_identical(fmi3, interface):
-    lib, tokens = fmi3
-    a = started(lib, tokens["MRBDHalfCar"], interface)
-    b = Inst3(lib, tokens["MRBDHalfCar"], interface)
+def test_round_trip_is_bit_identical(fmi3, outputs, interface, model):
+    lib, tokens, inputs = fmi3
+    OUTPUTS = outputs[model]
+    a = started(lib, tokens[model], interface, inputs=inputs.get(model))
+    b = Inst3(lib, tokens[model], interface)
     try:
         data = blob_of(a)
         status, s = b.deserialize(data)
@@ -121,10 +152,11 @@ def test_round_trip_is_bit_identical(fmi3, interface):
         b.free()
 
 
+@pytest.mark.parametrize("model", FUZZED)
 @pytest.mark.parametrize("interface", [CS, ME])
-def test_every_truncation_is_refused(fmi3, interface):
-    lib, tokens = fmi3
-    inst = started(lib, tokens["MRBDHalfCar"], interface)
+def test_every_truncation_is_refused(fmi3, interface, model):
+    lib, tokens, inputs = fmi3
+    inst = started(lib, tokens[model], interface, inputs=inputs.get(model))
     try:
         data = blob_of(inst)
         for n in range(len(data)):
@@ -136,11 +168,12 @@ def test_every_truncation_is_refused(fmi3, interface):
         inst.free()
 
 
+@pytest.mark.parametrize("model", FUZZED)
 @pytest.mark.parametrize("interface", [CS, ME])
-def test_bit_flips_are_refused(fmi3, interface):
+def test_bit_flips_are_refused(fmi3, interface, model):
     """Any flipped bit is caught (by the magic, version, length, checksum or the checksum itself)."""
-    lib, tokens = fmi3
-    inst = started(lib, tokens["MRBDHalfCar"], interface)
+    lib, tokens, inputs = fmi3
+    inst = started(lib, tokens[model], interface, inputs=inputs.get(model))
     rng = random.Random(14)
     try:
         data = bytearray(blob_of(inst))
@@ -154,13 +187,14 @@ def test_bit_flips_are_refused(fmi3, interface):
         inst.free()
 
 
+@pytest.mark.parametrize("model", READ_BACK)
 @pytest.mark.parametrize("interface", [CS, ME])
-def test_resealed_flips_never_crash(fmi3, interface):
+def test_resealed_flips_never_crash(fmi3, interface, model):
     """With the checksum recomputed, a flip reaches the parser: it is refused, or read as a state whose every
     value the parser accepted; fmi3SetFMUState then takes it or refuses it with a message, and the instance
     still works after restoring the state saved before."""
-    lib, tokens = fmi3
-    inst = started(lib, tokens["MRBDHalfCar"], interface)
+    lib, tokens, inputs = fmi3
+    inst = started(lib, tokens[model], interface, inputs=inputs.get(model))
     rng = random.Random(1414)
     outcomes = {"refused": 0, "read": 0, "set": 0}
     try:
@@ -204,7 +238,7 @@ def test_resealed_flips_never_crash(fmi3, interface):
 def test_a_coil_current_outside_its_declared_range_is_refused(fmi3, interface, model_description):
     """A resealed state whose front coil current is 6.8e38 A (a flip of 2 A's exponent) is refused by
     name: before the range check, a step from it took 11 s (measured)."""
-    lib, tokens = fmi3
+    lib, tokens, inputs = fmi3
     inst = started(lib, tokens["MRBDHalfCar"], interface)
     try:
         data = blob_of(inst)
@@ -223,10 +257,11 @@ def test_a_coil_current_outside_its_declared_range_is_refused(fmi3, interface, m
         inst.free()
 
 
+@pytest.mark.parametrize("model", FUZZED)
 @pytest.mark.parametrize("interface", [CS, ME])
-def test_random_bytes_are_refused(fmi3, interface):
-    lib, tokens = fmi3
-    inst = started(lib, tokens["MRBDHalfCar"], interface)
+def test_random_bytes_are_refused(fmi3, interface, model):
+    lib, tokens, inputs = fmi3
+    inst = started(lib, tokens[model], interface, inputs=inputs.get(model))
     rng = random.Random(3)
     try:
         data = blob_of(inst)
@@ -242,12 +277,26 @@ def test_random_bytes_are_refused(fmi3, interface):
         inst.free()
 
 
-@pytest.mark.parametrize("other", ["MRBDPack", "HalfCarBody"])
+@pytest.mark.parametrize(
+    "other,model",
+    [
+        ("MRBDPack", "MRBDHalfCar"),
+        ("HalfCarBody", "MRBDHalfCar"),
+        ("MRBDFullCar", "MRBDHalfCar"),
+        ("MRBDHalfCar", "MRBDFullCar"),
+        ("MRBDPack", "MRBDFullCar"),
+        ("MRBDPack4", "MRBDFullCar"),
+        ("MRBDFullCar", "FullCarBody"),
+        ("MRBDPack4", "FullCarBody"),
+        ("FullCarBody", "MRBDPack4"),
+        ("MRBDPack", "MRBDPack4"),
+    ],
+)
 @pytest.mark.parametrize("interface", [CS, ME])
-def test_a_state_of_another_model_is_refused(fmi3, interface, other):
-    lib, tokens = fmi3
-    source = started(lib, tokens[other], interface)
-    inst = started(lib, tokens["MRBDHalfCar"], interface)
+def test_a_state_of_another_model_is_refused(fmi3, interface, other, model):
+    lib, tokens, inputs = fmi3
+    source = started(lib, tokens[other], interface, inputs=inputs.get(other))
+    inst = started(lib, tokens[model], interface, inputs=inputs.get(model))
     try:
         message = refused(inst, blob_of(source), f"a state of {other}")
         assert "the state belongs to another FMU or build" in message, message
@@ -257,10 +306,11 @@ def test_a_state_of_another_model_is_refused(fmi3, interface, other):
         inst.free()
 
 
+@pytest.mark.parametrize("model", FUZZED)
 @pytest.mark.parametrize("interface", [CS, ME])
-def test_another_format_version_is_refused(fmi3, interface):
-    lib, tokens = fmi3
-    inst = started(lib, tokens["MRBDHalfCar"], interface)
+def test_another_format_version_is_refused(fmi3, interface, model):
+    lib, tokens, inputs = fmi3
+    inst = started(lib, tokens[model], interface, inputs=inputs.get(model))
     try:
         data = blob_of(inst)
         (version,) = struct.unpack_from("<I", data, 8)
@@ -278,7 +328,7 @@ def test_another_format_version_is_refused(fmi3, interface):
 def test_a_state_of_the_other_interface_is_not_set(fmi3, interface):
     """The bytes of the other interface's instance read as a state, which fmi3SetFMUState refuses with a
     message."""
-    lib, tokens = fmi3
+    lib, tokens, inputs = fmi3
     other = started(lib, tokens["MRBDHalfCar"], ME if interface == CS else CS)
     inst = started(lib, tokens["MRBDHalfCar"], interface)
     try:

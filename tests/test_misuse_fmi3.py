@@ -73,6 +73,8 @@ from fmi3_ctypes import (
     doubles,
     uints,
 )
+from support.parts import CORNERS, PART_NAMES, drive
+from support.parts import ROLES as PART_ROLES
 
 ACCELERATION = 30  # an output with many dependencies (body.a of the table)
 N_EVENT_INDICATORS = 2  # the tyres' contact indicators (test_event_indicators_in_every_state)
@@ -115,13 +117,13 @@ def make(lib3, token):
         inst.free()
 
 
-def assert_fresh_instance_works(lib3, token):
+def assert_fresh_instance_works(lib3, token, battery_z=BATTERY_Z):
     """The process survived and the binary still works: a new instance steps."""
     inst = Inst3(lib3, token, CS)
     try:
         assert inst.enter() == OK and inst.exit() == OK
         assert inst.step(0.01) == OK
-        status, (z,) = inst.get_float64([BATTERY_Z])
+        status, (z,) = inst.get_float64([battery_z])
         assert status == OK and math.isfinite(z)
         assert [m for m in inst.logged() if m[1] >= ERROR] == []
     finally:
@@ -476,6 +478,10 @@ for _f in STANDARD:
 
 @pytest.fixture(scope="module")
 def fixtures_of(lib3, token, fmi3_md):
+    return structure_of(lib3, token, fmi3_md, ACCELERATION)
+
+
+def structure_of(lib3, token, md, acceleration):
     """Per interface: a serialised state, the number of states, the acceleration output's dependency
     counts."""
     structure = {}
@@ -487,9 +493,9 @@ def fixtures_of(lib3, token, fmi3_md):
         assert inst.free_state(s) == OK
         inst.free()
         structure[interface] = blob
-    outputs = {u.variable.valueReference: len(u.dependencies) for u in fmi3_md.outputs}
-    initial = {u.variable.valueReference: len(u.dependencies) for u in fmi3_md.initialUnknowns}
-    return structure, len(fmi3_md.derivatives), outputs[ACCELERATION], initial[ACCELERATION]
+    outputs = {u.variable.valueReference: len(u.dependencies) for u in md.outputs}
+    initial = {u.variable.valueReference: len(u.dependencies) for u in md.initialUnknowns}
+    return structure, len(md.derivatives), outputs[acceleration], initial[acceleration]
 
 
 def prepare(inst, fixtures):
@@ -530,6 +536,11 @@ OPEN_AND_TAKEN = set(CLOCK_FUNCTIONS) | {"fmi3GetNominalsOfContinuousStates"}
 
 @pytest.mark.parametrize("interface,function,state,verdict", MATRIX)
 def test_state_machine(make, lib3, token, fixtures_of, interface, function, state, verdict):
+    check_cell(make, lib3, token, fixtures_of, VALID_CALLS, BATTERY_Z, interface, function, state, verdict)
+
+
+def check_cell(make, lib3, token, fixtures_of, calls, battery_z, interface, function, state, verdict):
+    """One cell of the matrix: `function` called validly (calls[function]) in `state`."""
     inst = make(interface)
     prepare(inst, fixtures_of)
     bring_to(inst, state)
@@ -542,7 +553,7 @@ def test_state_machine(make, lib3, token, fixtures_of, interface, function, stat
         inst.copy = inst.copy.value
         assert status == OK or state == X
     inst.mark()
-    status = VALID_CALLS[function](inst)
+    status = calls[function](inst)
     logged = [m[3] for m in inst.logged()]
     if verdict == "allowed":
         assert status == OK, f"returned {status}, expected OK; logged: {logged}"
@@ -570,7 +581,7 @@ def test_state_machine(make, lib3, token, fixtures_of, interface, function, stat
         run_after_reset(inst)
     if inst.copy:
         assert inst.free_state(C.c_void_p(inst.copy)) in (OK, ERROR)
-    assert_fresh_instance_works(lib3, token)
+    assert_fresh_instance_works(lib3, token, battery_z)
 
 
 # -- 2. bad input -----------------------------------------------------------------
@@ -1918,3 +1929,580 @@ def test_event_indicators_in_every_state(make, fmi3_md):
         else:
             # The Euler steps moved the wheels a little: near the static loads, not at them.
             assert list(z) != loads and list(z) == pytest.approx(loads, rel=0.2)
+
+
+# -- 6. the full car ----------------------------------------------------------------
+# One binary serves every model, told apart by the token. The cases above run on MRBDHalfCar; on
+# MRBDFullCar (its own packaged FMU) run the state machine for the functions that touch variables,
+# states, event indicators and FMU states (the rows of the types without variables and of the clocks do
+# not depend on the model), and, on both models, the answers about the ABI that name the model or its
+# variables: instantiation with a wrong token, unknown value references, out-of-range values, FMU states
+# of the other car. (About 470 cases, 1.2 s measured.)
+
+MODEL_INDEPENDENT_ROWS = {f"fmi3Get{t}" for t in NO_VARIABLE_TYPES} | {
+    f"fmi3Set{t}" for t in NO_VARIABLE_TYPES
+}
+MODEL_INDEPENDENT_ROWS |= set(CLOCK_FUNCTIONS) | {"fmi3EnterConfigurationMode", "fmi3ExitConfigurationMode"}
+
+
+class Model:
+    """One packaged FMI 3.0 FMU: its library, token, model description and value references."""
+
+    def __init__(self, fmu, tmp_path_factory):
+        self.md = read_model_description(str(fmu))
+        self.name = self.md.modelName
+        self.lib = F.load(extract(str(fmu), unzipdir=str(tmp_path_factory.mktemp(self.name))), self.name)
+        self.token = F.token_of(fmu)
+        self.vr = {v.name: v.valueReference for v in self.md.modelVariables}
+        # The table's length: its references run from 0, then the time variable (TIME).
+        self.n_variables = max(r for r in self.vr.values() if r != TIME) + 1
+        # A continuous output (a state), read by the survivor: the body has no battery.
+        self.battery_z = self.vr.get("battery.z", self.vr.get("chassis.z"))
+        # The front (front-left) road height: a continuous input of both cars.
+        self.road_z = self.vr.get("road.front.z", self.vr.get("road.frontLeft.z"))
+
+
+@pytest.fixture(scope="module")
+def models(fmi3_fmu, tmp_path_factory):
+    names = ("MRBDHalfCar", "MRBDFullCar", *PART_NAMES)
+    return {m: Model(fmi3_fmu.with_name(f"{m}.fmu"), tmp_path_factory) for m in names}
+
+
+@pytest.fixture(params=["MRBDHalfCar", "MRBDFullCar"])
+def model(request, models):
+    return models[request.param]
+
+
+@pytest.fixture(scope="module")
+def full_car(models):
+    return models["MRBDFullCar"]
+
+
+@pytest.fixture(scope="module")
+def full_car_fixtures(full_car):
+    return structure_of(full_car.lib, full_car.token, full_car.md, full_car.vr["battery.a"])
+
+
+def make_for(model, made):
+    def factory(interface=CS, **kwargs):
+        inst = Inst3(model.lib, model.token, interface, **kwargs)
+        made.append(inst)
+        return inst
+
+    return factory
+
+
+@pytest.fixture
+def make_model(model):
+    made = []
+    yield make_for(model, made)
+    for inst in made:
+        inst.free()
+
+
+@pytest.fixture
+def make_full_car(full_car):
+    made = []
+    yield make_for(full_car, made)
+    for inst in made:
+        inst.free()
+
+
+def test_the_full_car_declares_what_the_cases_assume(full_car):
+    """speed, current, mount and mre.nPad at the half car's references; four event indicators."""
+    assert [full_car.vr[n] for n in ("speed", "current", "mount", "mre.nPad")] == [
+        SPEED,
+        CURRENT,
+        MOUNT,
+        N_PAD,
+    ]
+    assert full_car.md.numberOfEventIndicators == 4 and full_car.n_variables == 167
+    assert len(full_car.vr) == 168 and full_car.vr["time"] == TIME
+    assert UNKNOWN_VR not in full_car.vr.values()
+
+
+def full_car_calls(m):
+    """VALID_CALLS with the full car's variables and sizes."""
+    acceleration, n_indicators = m.vr["battery.a"], m.md.numberOfEventIndicators
+
+    def derivative_of(function):
+        return lambda i: getattr(i.lib, function)(
+            i.c, uints(acceleration), 1, uints(m.road_z), 1, doubles(1.0), 1, doubles(0.0), 1
+        )
+
+    def dependencies(i):
+        n = i.expected_dependencies
+        arrays = [(C.c_size_t * n)(), (C.c_uint * n)(), (C.c_size_t * n)(), (C.c_int * n)()]
+        return i.lib.fmi3GetVariableDependencies(i.c, acceleration, *arrays, n)
+
+    return {
+        **VALID_CALLS,
+        "fmi3GetFloat64": get_typed(
+            "fmi3GetFloat64", C.c_double, [m.battery_z, m.vr["chassis.phi"], TIME], 3
+        ),
+        "fmi3SetFloat64": set_typed("fmi3SetFloat64", C.c_double, [m.road_z], [0.001]),
+        "fmi3GetNumberOfVariableDependencies": lambda i: dependencies_of(i, acceleration)[0],
+        "fmi3GetVariableDependencies": dependencies,
+        "fmi3GetDirectionalDerivative": derivative_of("fmi3GetDirectionalDerivative"),
+        "fmi3GetAdjointDerivative": derivative_of("fmi3GetAdjointDerivative"),
+        "fmi3GetEventIndicators": lambda i: i.lib.fmi3GetEventIndicators(
+            i.c, doubles(*[0.0] * n_indicators), n_indicators
+        ),
+        "fmi3GetOutputDerivatives": lambda i: i.lib.fmi3GetOutputDerivatives(
+            i.c, uints(m.battery_z), 1, (C.c_int * 1)(1), doubles(math.nan), 1
+        ),
+    }
+
+
+FULL_CAR_MATRIX = [p for p in MATRIX if p.values[1] not in MODEL_INDEPENDENT_ROWS]
+
+
+@pytest.mark.parametrize("interface,function,state,verdict", FULL_CAR_MATRIX)
+def test_full_car_state_machine(
+    make_full_car, full_car, full_car_fixtures, interface, function, state, verdict
+):
+    calls = full_car_calls(full_car)
+    check_cell(
+        make_full_car,
+        full_car.lib,
+        full_car.token,
+        full_car_fixtures,
+        calls,
+        full_car.battery_z,
+        interface,
+        function,
+        state,
+        verdict,
+    )
+
+
+@pytest.mark.parametrize("interface", [CS, ME])
+@pytest.mark.parametrize("given", [b"{00000000-0000-0000-0000-000000000000}", False])
+def test_a_wrong_token_is_refused_naming_every_model(models, model, interface, given):
+    start = len(F.MESSAGES3)
+    c = instantiate(interface, token=given)(model.lib, model.token)
+    logged = [m[3] for m in F.MESSAGES3[start:] if m[0] == ENV and m[1] == ERROR]
+    try:
+        assert not c
+        function = "fmi3InstantiateCoSimulation" if interface == CS else "fmi3InstantiateModelExchange"
+        shown = "NULL" if given is False else given.decode()
+        assert len(logged) == 1 and logged[0].startswith(
+            f"{function}: instantiationToken {shown} does not match"
+        ), logged
+        for other in models.values():
+            assert f"{other.name} {other.token}" in logged[0], logged
+    finally:
+        if c:
+            model.lib.fmi3FreeInstance(c)
+    assert_fresh_instance_works(model.lib, model.token, model.battery_z)
+
+
+def bad_value_cases(m):
+    """(id, interface, state, call, message) about references and values, with m's own names."""
+    unknown = f"value reference {UNKNOWN_VR} is not a variable of {m.name} (FMI 3.0)"
+    past = m.n_variables
+    road = "road.front.z" if m.name == "MRBDHalfCar" else "road.frontLeft.z"
+    return [
+        ("GetFloat64-unknown-vr", CS, S, get("fmi3GetFloat64", F64, [m.battery_z, UNKNOWN_VR], 2), unknown),
+        ("SetFloat64-unknown-vr", ME, CT, put("fmi3SetFloat64", F64, [UNKNOWN_VR], [1.0]), unknown),
+        (
+            "GetFloat64-first-vr-past-the-table",
+            CS,
+            S,
+            get("fmi3GetFloat64", F64, [past], 1),
+            f"value reference {past} is not a variable of {m.name} (FMI 3.0)",
+        ),
+        ("GetInt64-unknown-vr", ME, E, get("fmi3GetInt64", I64, [UNKNOWN_VR], 1), unknown),
+        (
+            "SetFloat64-above-max",
+            CS,
+            S,
+            put("fmi3SetFloat64", F64, [CURRENT], [3.0]),
+            "fmi3SetFloat64: current = 3 A is outside its range [0, 2] A",
+        ),
+        (
+            "SetFloat64-NaN",
+            CS,
+            INS,
+            put("fmi3SetFloat64", F64, [SPEED], [NAN]),
+            "fmi3SetFloat64: speed = NaN is not a finite number",
+        ),
+        (
+            "SetFloat64-road-input-inf",
+            ME,
+            CT,
+            put("fmi3SetFloat64", F64, [m.road_z], [INF]),
+            f"fmi3SetFloat64: {road} = inf is not a finite number",
+        ),
+        (
+            "SetInt32-below-min",
+            CS,
+            N,
+            put("fmi3SetInt32", I32, [N_PAD], [0]),
+            "fmi3SetInt32: mre.nPad = 0 is outside its range [1, ..]",
+        ),
+        (
+            "SetInt64-not-an-item",
+            ME,
+            INS,
+            put("fmi3SetInt64", I64, [MOUNT], [3]),
+            "fmi3SetInt64: mount = 3 is not one of 1 (bolted), 2 (mre)",
+        ),
+        (
+            "GetEventIndicators-one-short",
+            ME,
+            CT,
+            lambda i: i.lib.fmi3GetEventIndicators(
+                i.c, doubles(*[0.0] * 8), m.md.numberOfEventIndicators - 1
+            ),
+            f"fmi3GetEventIndicators: {m.name} has {m.md.numberOfEventIndicators} event indicators, but "
+            f"{m.md.numberOfEventIndicators - 1} were asked for",
+        ),
+        (
+            "SetContinuousStates-one-short",
+            ME,
+            CT,
+            lambda i: i.lib.fmi3SetContinuousStates(i.c, doubles(*[0.0] * 64), len(m.md.derivatives) - 1),
+            f"fmi3SetContinuousStates: continuousStates has {len(m.md.derivatives) - 1} elements, but "
+            f"{m.name} has {len(m.md.derivatives)} continuous states",
+        ),
+        (
+            "DeserializeFMUState-truncated",
+            CS,
+            S,
+            lambda i: i.deserialize(i.serialize(i.saved)[:-1])[0],
+            "fmi3DeserializeFMUState: cannot read the state: the state declares ",
+        ),
+        (
+            "DeserializeFMUState-flipped-magic",
+            ME,
+            CT,
+            lambda i: i.deserialize(b"\xff" + i.serialize(i.saved)[1:])[0],
+            "fmi3DeserializeFMUState: cannot read the state: not a serialised ",
+        ),
+        (
+            "SetFMUState-NULL",
+            ME,
+            E,
+            call("fmi3SetFMUState", None),
+            "fmi3SetFMUState: FMUstate is NULL or not a state of this FMU",
+        ),
+    ]
+
+
+BAD_VALUE_IDS = (
+    "GetFloat64-unknown-vr",
+    "SetFloat64-unknown-vr",
+    "GetFloat64-first-vr-past-the-table",
+    "GetInt64-unknown-vr",
+    "SetFloat64-above-max",
+    "SetFloat64-NaN",
+    "SetFloat64-road-input-inf",
+    "SetInt32-below-min",
+    "SetInt64-not-an-item",
+    "GetEventIndicators-one-short",
+    "SetContinuousStates-one-short",
+    "DeserializeFMUState-truncated",
+    "DeserializeFMUState-flipped-magic",
+    "SetFMUState-NULL",
+)
+
+
+@pytest.mark.parametrize("which", BAD_VALUE_IDS)
+def test_bad_values_on_each_model(make_model, model, which):
+    cases = {c[0]: c[1:] for c in bad_value_cases(model)}
+    assert tuple(cases) == BAD_VALUE_IDS
+    interface, state, run, message = cases[which]
+    inst = make_model(interface)
+    bring_to(inst, state)
+    inst.mark()
+    status = run(inst)
+    assert status == ERROR, [m[3] for m in inst.logged()]
+    assert_logged(inst, message)
+    assert_fresh_instance_works(model.lib, model.token, model.battery_z)
+
+
+@pytest.mark.parametrize("interface", [CS, ME])
+@pytest.mark.parametrize("source", ["MRBDHalfCar", "MRBDFullCar"])
+def test_a_state_of_the_other_car_is_refused(models, source, interface):
+    """The binary is one, but a state keeps its model's token: the other car refuses it."""
+    a = models[source]
+    b = next(m for n, m in models.items() if n != source)
+    src, dst = Inst3(a.lib, a.token, interface), Inst3(b.lib, b.token, interface)
+    try:
+        bring_to(src, "stepMode" if interface == CS else "continuousTimeMode")
+        bring_to(dst, "stepMode" if interface == CS else "continuousTimeMode")
+        dst.mark()
+        status, s = dst.deserialize(src.serialize(src.saved))
+        assert status == ERROR and s.value is None
+        assert_logged(dst, "fmi3DeserializeFMUState: cannot read the state: the state belongs to another FMU")
+        assert dst.lib.fmi3SetFMUState(dst.c, dst.saved) == OK
+    finally:
+        src.free()
+        dst.free()
+    assert_fresh_instance_works(b.lib, b.token, b.battery_z)
+
+
+# -- 7. the pack alone and the body alone ----------------------------------------------
+# MRBDPack4 and FullCarBody come from the same binary too, each with its own table and token. On
+# each (its own packaged FMU, the variables of support.parts.ROLES): a wrong token, unknown value
+# references and the first one past the table, out-of-range and non-finite values, the event
+# indicators (the body's four tyres, none for the pack), the state vector's length, FMU states
+# edited, taken after steps and set back, and the other models' states refused. (56 cases,
+# 0.1 s measured.)
+
+
+@pytest.fixture(params=PART_NAMES)
+def part(request, models):
+    return models[request.param]
+
+
+@pytest.fixture
+def make_part(part):
+    made = []
+    yield make_for(part, made)
+    for inst in made:
+        inst.free()
+
+
+def test_each_part_declares_what_the_cases_assume(part):
+    roles = PART_ROLES[part.name]
+    assert part.n_variables == roles["n_variables"] and len(part.vr) == roles["n_variables"] + 1
+    assert part.vr["time"] == TIME and UNKNOWN_VR not in part.vr.values()
+    assert part.md.numberOfEventIndicators == roles["n_event_indicators"]
+    assert len(part.md.derivatives) == roles["nx"]
+    assert part.battery_z == part.vr[roles["output"]]
+
+
+def part_bad_value_cases(m):
+    """{id: (interface, state, call, message)} about references and values, with m's own names."""
+    roles, vr, name = PART_ROLES[m.name], m.vr, m.name
+    past, n_indicators, nx = roles["n_variables"], roles["n_event_indicators"], roles["nx"]
+    high, high_value, high_text = roles["above_max"]
+    low, low_value, low_text = roles["below_min"]
+    enum, item, items = roles["not_an_item"]
+    unknown = f"value reference {UNKNOWN_VR} is not a variable of {name} (FMI 3.0)"
+    return {
+        "GetFloat64-unknown-vr": (CS, S, get("fmi3GetFloat64", F64, [m.battery_z, UNKNOWN_VR], 2), unknown),
+        "SetFloat64-unknown-vr": (ME, CT, put("fmi3SetFloat64", F64, [UNKNOWN_VR], [1.0]), unknown),
+        "GetFloat64-first-vr-past-the-table": (
+            CS,
+            S,
+            get("fmi3GetFloat64", F64, [past], 1),
+            f"value reference {past} is not a variable of {name} (FMI 3.0)",
+        ),
+        "SetFloat64-first-vr-past-the-table": (
+            ME,
+            INS,
+            put("fmi3SetFloat64", F64, [past], [1.0]),
+            f"value reference {past} is not a variable of {name} (FMI 3.0)",
+        ),
+        "GetInt32-unknown-vr": (ME, E, get("fmi3GetInt32", I32, [UNKNOWN_VR], 1), unknown),
+        "SetFloat64-input-NaN": (
+            CS,
+            S,
+            put("fmi3SetFloat64", F64, [vr[roles["input"]]], [NAN]),
+            f"fmi3SetFloat64: {roles['input']} = NaN is not a finite number",
+        ),
+        "SetFloat64-input-inf": (
+            ME,
+            CT,
+            put("fmi3SetFloat64", F64, [vr[roles["input"]]], [INF]),
+            f"fmi3SetFloat64: {roles['input']} = inf is not a finite number",
+        ),
+        "SetFloat64-above-max": (CS, INS, put("fmi3SetFloat64", F64, [vr[high]], [high_value]), high_text),
+        "SetInt32-below-min": (ME, N, put("fmi3SetInt32", I32, [vr[low]], [low_value]), low_text),
+        "SetInt64-not-an-item": (CS, INS, put("fmi3SetInt64", I64, [vr[enum]], [item]), items),
+        "SetFloat64-fixed-after-init": (
+            CS,
+            S,
+            put("fmi3SetFloat64", F64, [vr[roles["mass"][0]]], [1.0]),
+            f"fmi3SetFloat64: {roles['mass'][0]} is a fixed parameter",
+        ),
+        "GetEventIndicators-one-more": (
+            ME,
+            CT,
+            lambda i: i.lib.fmi3GetEventIndicators(i.c, doubles(*[0.0] * 8), n_indicators + 1),
+            f"fmi3GetEventIndicators: {name} has {n_indicators} event indicators, but "
+            f"{n_indicators + 1} were asked for",
+        ),
+        "SetContinuousStates-one-short": (
+            ME,
+            CT,
+            lambda i: i.lib.fmi3SetContinuousStates(i.c, doubles(*[0.0] * 64), nx - 1),
+            f"fmi3SetContinuousStates: continuousStates has {nx - 1} elements, but {name} has {nx} "
+            "continuous states",
+        ),
+        "DeserializeFMUState-truncated": (
+            CS,
+            S,
+            lambda i: i.deserialize(i.serialize(i.saved)[:-1])[0],
+            "fmi3DeserializeFMUState: cannot read the state: the state declares ",
+        ),
+        "DeserializeFMUState-flipped-magic": (
+            ME,
+            CT,
+            lambda i: i.deserialize(b"\xff" + i.serialize(i.saved)[1:])[0],
+            "fmi3DeserializeFMUState: cannot read the state: not a serialised ",
+        ),
+        "DoStep-on-a-Model-Exchange-instance": (
+            ME,
+            CT,
+            lambda i: i.step(0.01),
+            "fmi3DoStep: ",
+        ),
+    }
+
+
+PART_BAD_VALUE_IDS = (
+    "GetFloat64-unknown-vr",
+    "SetFloat64-unknown-vr",
+    "GetFloat64-first-vr-past-the-table",
+    "SetFloat64-first-vr-past-the-table",
+    "GetInt32-unknown-vr",
+    "SetFloat64-input-NaN",
+    "SetFloat64-input-inf",
+    "SetFloat64-above-max",
+    "SetInt32-below-min",
+    "SetInt64-not-an-item",
+    "SetFloat64-fixed-after-init",
+    "GetEventIndicators-one-more",
+    "SetContinuousStates-one-short",
+    "DeserializeFMUState-truncated",
+    "DeserializeFMUState-flipped-magic",
+    "DoStep-on-a-Model-Exchange-instance",
+)
+
+
+@pytest.mark.parametrize("which", PART_BAD_VALUE_IDS)
+def test_bad_values_on_each_part(make_part, part, which):
+    cases = part_bad_value_cases(part)
+    assert tuple(cases) == PART_BAD_VALUE_IDS
+    interface, state, run, message = cases[which]
+    inst = make_part(interface)
+    bring_to(inst, state)
+    inst.mark()
+    status = run(inst)
+    assert status == ERROR, [m[3] for m in inst.logged()]
+    assert_logged(inst, message)
+    assert_fresh_instance_works(part.lib, part.token, part.battery_z)
+
+
+def test_the_event_indicators_of_each_part(make_part, part):
+    """All of them in one call in Continuous-Time Mode (none for the pack): the body's are its tyres'
+    contact indicators."""
+    n = PART_ROLES[part.name]["n_event_indicators"]
+    inst = make_part(ME)
+    bring_to(inst, CT)
+    z = doubles(*[math.nan] * max(n, 1))
+    assert inst.lib.fmi3GetEventIndicators(inst.c, z, n) == OK
+    if n:
+        status, named = inst.get_float64([part.vr[f"tyre.{c}.contactIndicator"] for c in CORNERS])
+        assert status == OK and list(z) == named
+        # Near the static loads (2 213.3 N front, 3 229.4 N rear), not at them after the steps.
+        assert list(z) == pytest.approx([2213.25, 2213.25, 3229.45, 3229.45], rel=0.2)
+    else:
+        assert math.isnan(z[0])  # nothing written
+    assert_no_error_logged(inst)
+
+
+def drive_part3(inst, m, t):
+    if m.name == "MRBDPack4":
+        inputs = drive(t)
+        vrs = uints(*[m.vr[n] for n in inputs])
+        assert inst.lib.fmi3SetFloat64(inst.c, vrs, len(inputs), doubles(*inputs.values()), len(inputs)) == OK
+
+
+def outputs3(inst, m):
+    vrs = [v.valueReference for v in m.md.modelVariables if v.causality == "output" and v.type == "Float64"]
+    status, values = inst.get_float64(vrs)
+    assert status == OK
+    return values
+
+
+@pytest.mark.parametrize(
+    "name,through",
+    [
+        ("MRBDPack4", "memory"),
+        ("FullCarBody", "memory"),
+        ("FullCarBody", "bytes"),
+        ("MRBDPack4", "bytes"),
+    ],
+)
+def test_a_part_takes_back_its_stepped_state(models, name, through):
+    """After 1 s of Co-Simulation steps of 50 ms (the pack driven by support.parts.drive), a state set
+    back (as it is, or through its bytes) gives the steps after it bit for bit."""
+    m, h = models[name], 0.05
+    inst = Inst3(m.lib, m.token, CS)
+    try:
+        assert inst.enter() == OK and inst.exit() == OK
+        for k in range(20):
+            drive_part3(inst, m, k * h)
+            assert inst.step(h, at=k * h) == OK
+        status, s = inst.get_state()
+        assert status == OK
+        if through == "bytes":
+            status, t = inst.deserialize(inst.serialize(s))
+            assert status == OK and inst.free_state(s) == OK
+            s = t
+
+        def next_steps():
+            for k in (20, 21):
+                drive_part3(inst, m, k * h)
+                assert inst.step(h, at=k * h) == OK
+            return outputs3(inst, m)
+
+        ahead = next_steps()
+        assert inst.lib.fmi3SetFMUState(inst.c, s) == OK
+        again = next_steps()
+        assert inst.free_state(s) == OK
+        assert any(v != 0.0 for v in ahead) and ahead == again
+        assert_no_error_logged(inst)
+    finally:
+        inst.free()
+
+
+@pytest.mark.parametrize("interface", [CS, ME])
+@pytest.mark.parametrize(
+    "source,target",
+    [
+        ("MRBDPack4", "MRBDFullCar"),
+        ("MRBDFullCar", "MRBDPack4"),
+        ("FullCarBody", "MRBDFullCar"),
+        ("MRBDFullCar", "FullCarBody"),
+        ("MRBDPack4", "FullCarBody"),
+        ("FullCarBody", "MRBDPack4"),
+    ],
+)
+def test_a_state_of_another_model_is_refused_by_each_part(models, source, target, interface):
+    a, b = models[source], models[target]
+    src, dst = Inst3(a.lib, a.token, interface), Inst3(b.lib, b.token, interface)
+    try:
+        bring_to(src, S if interface == CS else CT)
+        bring_to(dst, S if interface == CS else CT)
+        dst.mark()
+        status, s = dst.deserialize(src.serialize(src.saved))
+        assert status == ERROR and s.value is None
+        assert_logged(dst, "fmi3DeserializeFMUState: cannot read the state: the state belongs to another FMU")
+        assert dst.lib.fmi3SetFMUState(dst.c, dst.saved) == OK
+    finally:
+        src.free()
+        dst.free()
+    assert_fresh_instance_works(b.lib, b.token, b.battery_z)
+
+
+@pytest.mark.parametrize("interface", [CS, ME])
+def test_a_wrong_token_is_refused_naming_each_part(models, part, interface):
+    given = b"{00000000-0000-0000-0000-000000000000}"
+    start = len(F.MESSAGES3)
+    c = instantiate(interface, token=given)(part.lib, part.token)
+    logged = [m[3] for m in F.MESSAGES3[start:] if m[0] == ENV and m[1] == ERROR]
+    try:
+        assert not c
+        assert len(logged) == 1 and f"instantiationToken {given.decode()} does not match" in logged[0], logged
+        for other in models.values():
+            assert f"{other.name} {other.token}" in logged[0], logged
+    finally:
+        if c:
+            part.lib.fmi3FreeInstance(c)
+    assert_fresh_instance_works(part.lib, part.token, part.battery_z)

@@ -39,6 +39,7 @@ import numpy as np
 import pytest
 from fmpy.fmi2 import fmi2EventInfo
 
+from mrbd import fmi_logging
 from mrbd.fmi_logging import MESSAGES
 from support.fmi2_abi import (
     CO_SIMULATION,
@@ -59,6 +60,8 @@ from support.fmi2_abi import (
     uints,
 )
 from support.model_exchange import SENTINEL, MEInst, Model, model_of, valid_states
+from support.parts import CORNERS, PART_NAMES
+from support.parts import ROLES as PART_ROLES
 
 # The variables the cases use, by the role they play (checked against the XML below).
 INPUT = "road.front.z"  # causality input, variability continuous
@@ -73,6 +76,22 @@ ROLES = {
     FIXED_INTEGER: ("parameter", "fixed"),
     OUTPUT: ("output", "continuous"),
 }
+
+#: The full car's names of the half car's variables the cases use (front: front-left).
+FULL_CAR_NAMES = {
+    INPUT: "road.frontLeft.z",
+    "wheel.front.v": "wheel.frontLeft.v",
+    "vehicle.k_t1": "vehicle.front.k_t",
+    "vehicle.m_u1": "vehicle.front.m_u",
+}
+
+
+def role(m, name):
+    """The variable of model m that plays the half car's `name`."""
+    if m.identifier in PART_ROLES and name in (INPUT, OUTPUT):
+        return PART_ROLES[m.identifier]["input" if name == INPUT else "output"]
+    return name if name in m.vr else FULL_CAR_NAMES[name]
+
 
 HUGE_N = 1 << 40  # an array length no host has: nx is "provided for checking purposes"
 EULER_STEP = 1e-3  # s: how bring_to() moves a continuous-time instance off its rest state
@@ -147,7 +166,7 @@ def assert_fresh_me_instance_works(lib, guid, model):
         assert inst.setup() == OK and inst.enter() == OK and inst.exit() == OK
         run_to_continuous_time_mode(inst)
         euler(inst, steps=2)
-        status, (z,) = inst.get_real(inst.vrs(OUTPUT))
+        status, (z,) = inst.get_real(inst.vrs(role(model, OUTPUT)))
         assert status == OK and math.isfinite(z)
         assert_no_error_logged(inst)
     finally:
@@ -402,9 +421,9 @@ VALID_CALLS = {
     "fmi2ExitInitializationMode": lambda i: i.exit(),
     "fmi2Terminate": lambda i: i.terminate(),
     "fmi2Reset": lambda i: i.reset(),
-    "fmi2GetReal": lambda i: i.get_real(i.vrs(OUTPUT, TUNABLE, INPUT))[0],
+    "fmi2GetReal": lambda i: i.get_real(i.vrs(OUTPUT, TUNABLE, role(i.m, INPUT)))[0],
     "fmi2GetFMUstate": get_state_and_free,
-    f"fmi2SetReal-{INPUT}": lambda i: i.set_real(i.vrs(INPUT), [0.001]),
+    f"fmi2SetReal-{INPUT}": lambda i: i.set_real(i.vrs(role(i.m, INPUT)), [0.001]),
     f"fmi2SetReal-{TUNABLE}": lambda i: i.set_real(i.vrs(TUNABLE), [1.5]),
     f"fmi2SetReal-{FIXED_REAL}": lambda i: i.set_real(i.vrs(FIXED_REAL), [10.0]),
     f"fmi2SetInteger-{FIXED_INTEGER}": lambda i: i.set_integer(i.vrs(FIXED_INTEGER), [1]),
@@ -412,7 +431,7 @@ VALID_CALLS = {
 POST = {
     "fmi2Reset": runs_after_reset,
     "fmi2ExitInitializationMode": is_in_event_mode,
-    f"fmi2SetReal-{INPUT}": new_value_of(INPUT, 0.001),
+    f"fmi2SetReal-{INPUT}": lambda i: new_value_of(role(i.m, INPUT), 0.001)(i),
     f"fmi2SetReal-{TUNABLE}": new_value_of(TUNABLE, 1.5),
 }
 
@@ -446,7 +465,7 @@ CS_CALLS = {
     "fmi2DoStep": lambda i: i.lib.fmi2DoStep(i.c, i.time, 0.01, 1),
     "fmi2CancelStep": lambda i: i.lib.fmi2CancelStep(i.c),
     "fmi2SetRealInputDerivatives": lambda i: i.lib.fmi2SetRealInputDerivatives(
-        i.c, uints(*i.vrs(INPUT)), 1, ints(1), doubles(0.1)
+        i.c, uints(*i.vrs(role(i.m, INPUT))), 1, ints(1), doubles(0.1)
     ),
     "fmi2GetRealOutputDerivatives": lambda i: i.lib.fmi2GetRealOutputDerivatives(
         i.c, uints(*i.vrs(OUTPUT)), 1, ints(1), doubles(0.0)
@@ -1061,17 +1080,17 @@ def input_acts_at_once(i):
     acceleration by k_t1 * dz / m_u1 (the model's Eq. for the unsprung mass)."""
     before = evaluate(i)
     dz = 0.001
-    assert i.set_real(i.vrs(INPUT), [dz]) == OK
+    assert i.set_real(i.vrs(role(i.m, INPUT)), [dz]) == OK
     after = evaluate(i)
-    k = i.m.index("wheel.front.v")
-    expected = i.m.start["vehicle.k_t1"] * dz / i.m.start["vehicle.m_u1"]
+    k = i.m.index(role(i.m, "wheel.front.v"))
+    expected = i.m.start[role(i.m, "vehicle.k_t1")] * dz / i.m.start[role(i.m, "vehicle.m_u1")]
     assert after[k] - before[k] == pytest.approx(expected, rel=1e-14)  # measured: exact
     others = [a - b for j, (a, b) in enumerate(zip(after, before)) if j != k]
     assert others == [0.0] * (i.m.nx - 1)  # nothing else depends on the road directly
 
 
 def input_then_outputs(i):
-    return i.set_real(i.vrs(INPUT), [0.0])
+    return i.set_real(i.vrs(role(i.m, INPUT)), [0.0])
 
 
 SETTING_CASES = [
@@ -1102,9 +1121,9 @@ SETTING_CASES = [
     param(
         Case(
             "continuousTimeMode",
-            lambda i: i.set_real(i.vrs(INPUT), [NAN]),
+            lambda i: i.set_real(i.vrs(role(i.m, INPUT)), [NAN]),
             ERROR,
-            f"fmi2SetReal: {INPUT} = NaN is not a finite number",
+            lambda m: f"fmi2SetReal: {role(m, INPUT)} = NaN is not a finite number",
             post=unchanged,
         ),
         "SetReal-input-NaN-in-continuousTimeMode",
@@ -1218,3 +1237,320 @@ def test_inconsistent_co_simulation_state(make_me, lib, guid, model):
     i = make_me("cs-inconsistent", fmu_type=CO_SIMULATION)
     assert deserialize_inconsistent("stepComplete")(i) == ERROR
     assert_logged(i, DESER)
+
+
+# -- 10. the full car ---------------------------------------------------------------
+# One binary serves every model, told apart by the GUID. The cases above run on MRBDHalfCar; the ones
+# about the ABI run on MRBDFullCar too (its own packaged FMU, 30 states, four event indicators), with
+# its names for the half car's front input, wheel and tyre (FULL_CAR_NAMES): the state machine, the
+# other interface's functions, NULL pointers, wrong lengths, non-finite states, fmi2SetTime, setting
+# variables and inconsistent FMU states. (About 200 cases, 0.4 s measured.)
+
+
+@pytest.fixture(scope="module")
+def full_car(fmu_path, tmp_path_factory):
+    """(library, GUID, Model) of the packaged MRBDFullCar.fmu."""
+    from pathlib import Path
+
+    from fmpy import extract, read_model_description
+
+    from support.fmi2_abi import load_library
+
+    path = fmu_path.with_name("MRBDFullCar.fmu")
+    md = read_model_description(str(path))
+    unzipped = extract(str(path), unzipdir=str(tmp_path_factory.mktemp("MRBDFullCar")))
+    return load_library(Path(unzipped) / "binaries" / "linux64" / "MRBDFullCar.so"), md.guid, model_of(md)
+
+
+@pytest.fixture
+def make_full_car(full_car):
+    lib, guid, model = full_car
+    made = []
+
+    def factory(tag="me", **kwargs):
+        inst = MEInst(lib, guid, model, tag, **kwargs)
+        made.append(inst)
+        return inst
+
+    yield factory
+    for inst in made:
+        inst.free()
+
+
+def test_the_full_car_is_what_the_cases_assume(full_car):
+    _, _, model = full_car
+    assert model.identifier == "MRBDFullCar" and model.nx == 30 and model.n_event_indicators == 4
+    assert all(role(model, n) in model.vr for n in (*ROLES, *FULL_CAR_NAMES))
+    assert OUTPUT in model.states
+
+
+FULL_CAR_CASES = [
+    *state_machine_cases(),
+    *wrong_interface_cases(),
+    *NULL_CASES,
+    *length_cases(),
+    *VALUE_CASES,
+    *TIME_CASES,
+    *SETTING_CASES,
+    *INCONSISTENT_STATE_CASES,
+]
+
+
+@pytest.mark.parametrize("case", FULL_CAR_CASES)
+def test_full_car_case(make_full_car, full_car, case):
+    run_case(make_full_car, *full_car, case)
+
+
+def test_full_car_event_indicators_other_than_four_are_refused(make_full_car, full_car):
+    lib, guid, model = full_car
+    for n in (0, 2, 3, 5, model.nx, HUGE_N):
+        run_case(
+            make_full_car,
+            lib,
+            guid,
+            model,
+            Case(
+                "continuousTimeMode",
+                lambda i, n=n: i.lib.fmi2GetEventIndicators(i.c, doubles(*[SENTINEL] * 8), n),
+                ERROR,
+                f"fmi2GetEventIndicators: MRBDFullCar has 4 event indicators, but {n} were asked for",
+            ),
+        )
+
+
+def test_full_car_event_indicators_are_its_four_tyres(make_full_car, full_car):
+    """In continuous-time mode the four indicators are tyre.<corner>.contactIndicator, near the
+    static loads (the Euler steps moved the wheels a little)."""
+    _, _, model = full_car
+    corners = ("frontLeft", "frontRight", "rearLeft", "rearRight")
+    i = make_full_car("indicators")
+    bring_to(i, "continuousTimeMode")
+    z = doubles(*[SENTINEL] * 4)
+    assert i.lib.fmi2GetEventIndicators(i.c, z, 4) == OK
+    status, named = i.get_real(i.vrs(*[f"tyre.{c}.contactIndicator" for c in corners]))
+    assert status == OK and list(z) == named
+    status, loads = i.get_real(i.vrs(*[f"tyre.{c}.staticLoad" for c in corners]))
+    assert status == OK
+    # The half car's 4 426.5 N and 6 458.9 N (docs/model.md "Static loads") shared by two tyres each.
+    assert loads == pytest.approx([2213.25, 2213.25, 3229.45, 3229.45], abs=0.1)
+    assert list(z) != loads and list(z) == pytest.approx(loads, rel=0.2)
+
+
+# -- 11. the pack alone and the body alone -------------------------------------------------
+# MRBDPack4 (16 states, no event indicators) and FullCarBody (14 states, its four tyres' contact
+# indicators) from their own packaged FMUs: the cases above that need no half-car variable, with
+# each part's input and output (support.parts.ROLES), then the event indicators, bad value
+# references, FMU states taken and set back, the other models' states and a wrong GUID. (About 360
+# cases, 0.5 s measured.)
+
+
+@pytest.fixture(scope="module")
+def parts(fmu_path, tmp_path_factory):
+    """{name: (library, GUID, Model)} of the packaged MRBDPack4.fmu and FullCarBody.fmu."""
+    from pathlib import Path
+
+    from fmpy import extract, read_model_description
+
+    from support.fmi2_abi import load_library
+
+    loaded = {}
+    for name in PART_NAMES:
+        path = fmu_path.with_name(f"{name}.fmu")
+        md = read_model_description(str(path))
+        unzipped = extract(str(path), unzipdir=str(tmp_path_factory.mktemp(name)))
+        loaded[name] = (
+            load_library(Path(unzipped) / "binaries" / "linux64" / f"{name}.so"),
+            md.guid,
+            model_of(md),
+        )
+    return loaded
+
+
+@pytest.fixture
+def made():
+    instances = []
+    yield instances
+    for inst in instances:
+        inst.free()
+
+
+def part_factory(lib, guid, model, made):
+    def factory(tag="me", **kwargs):
+        inst = MEInst(lib, guid, model, tag, **kwargs)
+        made.append(inst)
+        return inst
+
+    return factory
+
+
+# The cases above that name no half-car variable the parts lack (speed, mount, current, the front
+# wheel), less three whose premise the part does not have: the body's equations are linear (huge
+# states give huge, finite derivatives: no fmi2Discard), the pack has no event indicators (a NULL
+# array for none is no error), fmi2GetRealOutputDerivatives reads battery.z.
+NOT_FOR_THE_PARTS = ("-speed-", "-mount-", "-current-", "fmi2GetReal-in-", "OutputDerivatives")
+NOT_FOR = {
+    "FullCarBody": (
+        "SetContinuousStates-1e300-then-GetDerivatives-discards",
+        "SetContinuousStates-minus-1e300-then-GetDerivatives-discards",
+    ),
+    "MRBDPack4": ("GetEventIndicators-NULL",),
+}
+PART_CASES = [
+    pytest.param(name, p.values[0], id=f"{name}-{p.id}", marks=p.marks)
+    for name in PART_NAMES
+    for p in [
+        *state_machine_cases(),
+        *wrong_interface_cases(),
+        *NULL_CASES,
+        *length_cases(),
+        *VALUE_CASES,
+        *TIME_CASES,
+        *INCONSISTENT_STATE_CASES,
+    ]
+    if not any(word in p.id for word in NOT_FOR_THE_PARTS) and p.id not in NOT_FOR[name]
+]
+
+
+@pytest.mark.parametrize("name,case", PART_CASES)
+def test_part_case(parts, made, name, case):
+    lib, guid, model = parts[name]
+    run_case(part_factory(lib, guid, model, made), lib, guid, model, case)
+
+
+def test_each_part_is_what_the_cases_assume(parts):
+    for name, (_, _, model) in parts.items():
+        roles = PART_ROLES[name]
+        assert model.identifier == name and model.nx == roles["nx"]
+        assert model.n_event_indicators == roles["n_event_indicators"]
+        assert role(model, OUTPUT) in model.states and role(model, INPUT) in model.vr
+
+
+@pytest.mark.parametrize("name", PART_NAMES)
+def test_event_indicators_of_another_count_are_refused_by_each_part(parts, made, name):
+    lib, guid, model = parts[name]
+    n_own = model.n_event_indicators
+    for n in sorted({0, 1, 2, 3, 5, model.nx, HUGE_N} - {n_own}):
+        run_case(
+            part_factory(lib, guid, model, made),
+            lib,
+            guid,
+            model,
+            Case(
+                "continuousTimeMode",
+                lambda i, n=n: i.lib.fmi2GetEventIndicators(i.c, doubles(*[SENTINEL] * 8), n),
+                ERROR,
+                f"fmi2GetEventIndicators: {name} has {n_own} event indicators, but {n} were asked for",
+            ),
+        )
+    i = part_factory(lib, guid, model, made)("indicators")
+    bring_to(i, "continuousTimeMode")
+    z = doubles(*[SENTINEL] * 4)
+    assert i.lib.fmi2GetEventIndicators(i.c, z, n_own) == OK
+    if name == "FullCarBody":
+        status, named = i.get_real(i.vrs(*[f"tyre.{c}.contactIndicator" for c in CORNERS]))
+        assert status == OK and list(z) == named
+        # Near the static loads (2 213.3 N front, 3 229.4 N rear) after the Euler steps, not at them.
+        assert list(z) != [2213.25, 2213.25, 3229.45, 3229.45]
+        assert list(z) == pytest.approx([2213.25, 2213.25, 3229.45, 3229.45], rel=0.2)
+    else:
+        assert list(z) == [SENTINEL] * 4  # nothing to write
+
+
+@pytest.mark.parametrize("name", PART_NAMES)
+@pytest.mark.parametrize("vr", ["unknown", "first-past-the-table"])
+def test_bad_value_references_are_refused_by_each_part(parts, made, name, vr):
+    lib, guid, model = parts[name]
+    bad = PART_ROLES[name]["n_variables"] if vr != "unknown" else 9999
+    for call, text in (
+        (lambda i: i.get_real([bad])[0], f"fmi2GetReal: unknown value reference {bad}"),
+        (lambda i: i.set_real([bad], [0.0]), f"fmi2SetReal: unknown value reference {bad}"),
+    ):
+        run_case(
+            part_factory(lib, guid, model, made),
+            lib,
+            guid,
+            model,
+            Case("continuousTimeMode", call, ERROR, text),
+        )
+
+
+@pytest.mark.parametrize(
+    "name,through",
+    [
+        ("MRBDPack4", "memory"),
+        ("FullCarBody", "memory"),
+        ("FullCarBody", "bytes"),
+        ("MRBDPack4", "bytes"),
+    ],
+)
+def test_a_part_takes_back_its_state_in_continuous_time_mode(parts, made, name, through):
+    """A state taken after ten Euler steps and set back (as it is, or through its bytes) after ten
+    more gives the derivatives it gave, bit for bit; the pack with its attachment points displaced."""
+    lib, guid, model = parts[name]
+    i = part_factory(lib, guid, model, made)("round-trip")
+    if name == "MRBDPack4":  # the right-hand points up, the left down: the battery heaves and rolls
+        assert (
+            i.set_real(i.vrs(*[f"attachment.{c}.z" for c in CORNERS]), [-0.002, 0.002, -0.002, 0.002]) == OK
+        )
+    bring_to(i, "continuousTimeMode")
+    before = evaluate(i)
+    assert any(d != 0.0 for d in before)
+    status, s = i.get_state()
+    assert status == OK
+    if through == "bytes":
+        status, t = i.deserialize(i.serialize(s))
+        assert status == OK and i.free_state(s) == OK
+        s = t
+    euler(i)
+    assert evaluate(i) != before
+    assert i.lib.fmi2SetFMUstate(i.c, s) == OK and i.free_state(s) == OK
+    assert np.array(evaluate(i)).tobytes() == np.array(before).tobytes()
+    assert_no_error_logged(i)
+
+
+@pytest.mark.parametrize(
+    "source,target",
+    [
+        ("MRBDPack4", "FullCarBody"),
+        ("FullCarBody", "MRBDPack4"),
+        ("MRBDPack4", "MRBDFullCar"),
+        ("MRBDFullCar", "FullCarBody"),
+    ],
+)
+def test_a_state_of_another_model_is_refused_by_each_part(parts, full_car, made, source, target):
+    models = {**parts, "MRBDFullCar": full_car}
+    src, dst = (part_factory(*models[n], made)(n) for n in (source, target))
+    for i in (src, dst):
+        bring_to(i, "continuousTimeMode")
+    status, s = src.get_state()
+    data = src.serialize(s)
+    assert status == OK and src.free_state(s) == OK
+    dst.mark()
+    status, s = dst.deserialize(data)
+    assert status == ERROR and s.value is None
+    assert_logged(
+        dst, "fmi2DeSerializeFMUstate: cannot read the state: the state belongs to another FMU or build"
+    )
+    evaluate(dst)
+
+
+@pytest.mark.parametrize("name", PART_NAMES)
+def test_a_wrong_guid_is_refused_by_each_part(parts, name):
+    lib, guid, model = parts[name]
+    before = len(MESSAGES)
+    c = lib.fmi2Instantiate(
+        b"wrong-guid",
+        MODEL_EXCHANGE,
+        b"{00000000-0000-0000-0000-000000000000}",
+        None,
+        C.byref(fmi_logging.callbacks()),
+        0,
+        0,
+    )
+    assert not c
+    hits = [m[3] for m in MESSAGES[before:] if m[0] == "wrong-guid" and m[1] == ERROR]
+    assert len(hits) == 1 and hits[0].startswith(
+        "fmi2Instantiate: GUID {00000000-0000-0000-0000-000000000000}"
+    ), hits
+    assert f"{name} {guid}" in hits[0], hits
+    assert_fresh_me_instance_works(lib, guid, model)

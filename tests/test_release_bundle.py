@@ -24,15 +24,37 @@ NAME = f"mrbd-fmu-{VERSION}"
 ARCHIVE = ROOT / "dist" / f"{NAME}.tar.gz"
 SITE = ROOT / "target" / "explorer" / "site"
 LICENCE_FILES = ("license.txt", "third-party-licenses.html")
-FILES = ["MRBDHalfCar.fmu", "MRBDPack.fmu", "HalfCarBody.fmu", "MRBDSystem.ssp", "MRBDSystemME.ssp"]
+FILES = [
+    "MRBDHalfCar.fmu",
+    "MRBDPack.fmu",
+    "HalfCarBody.fmu",
+    "MRBDFullCar.fmu",
+    "MRBDPack4.fmu",
+    "FullCarBody.fmu",
+    "MRBDSystem.ssp",
+    "MRBDSystemME.ssp",
+    "MRBDFullSystem.ssp",
+    "MRBDFullSystemME.ssp",
+]
 STOP = 1.0
 
-# The coupling FMUs are driven at their inputs (the pack by a chassis motion, the body by pack loads),
-# so that each output moves; MRBDHalfCar runs its default road.
+# The coupling FMUs are driven at their inputs (the packs by a chassis motion, the bodies by pack
+# loads), so that each output moves; MRBDHalfCar and MRBDFullCar run their default road.
 z, v = sine(0.01, 2.8)
 theta, omega = sine(0.004, 2.8, 1.2)
 force, _ = sine(400.0, 3.1)
 moment, _ = sine(250.0, 1.7, 0.4)
+CORNERS = ("frontLeft", "frontRight", "rearLeft", "rearRight")
+ATTACHMENT = {
+    c: sine(0.004, 2.8, -(np.pi / 2 if c.endswith("Right") else 0.0) - (1.0 if c.startswith("rear") else 0.0))
+    for c in CORNERS
+}
+PAD_FORCE = {
+    "frontLeft": sine(400.0, 3.1)[0],
+    "frontRight": sine(300.0, 3.1, 0.7)[0],
+    "rearLeft": sine(250.0, 1.7, 0.4)[0],
+    "rearRight": sine(350.0, 2.3, 1.1)[0],
+}
 INPUTS = {
     "MRBDHalfCar": None,
     "MRBDPack": {
@@ -45,6 +67,17 @@ INPUTS = {
         "mount.rear.currentCommand": np.zeros_like,
     },
     "HalfCarBody": {"pack.force": force, "pack.moment": moment},
+    "MRBDFullCar": None,
+    # The four-pad pack by its attachment points, the right-hand ones a quarter period behind the left,
+    # the rear ones 1 rad behind the front (so that it rolls and pitches; 4 mm keeps the pads inside the
+    # range their law was identified over).
+    "MRBDPack4": {
+        **{f"attachment.{c}.z": ATTACHMENT[c][0] for c in CORNERS},
+        **{f"attachment.{c}.v": ATTACHMENT[c][1] for c in CORNERS},
+        **{f"mount.{c}.currentCommand": np.zeros_like for c in CORNERS},
+    },
+    # The full car's body by four pad loads of their own (it heaves, pitches and rolls).
+    "FullCarBody": {f"pack.{c}.force": PAD_FORCE[c] for c in CORNERS},
 }
 
 CONTROLLER_OUTPUTS = [
@@ -53,6 +86,14 @@ CONTROLLER_OUTPUTS = [
     "control.forceDemand",
     "control.front.currentCommand",
     "control.rear.currentCommand",
+]
+FULL_CAR_CONTROLLER_OUTPUTS = (
+    [f"mount.{c}.current" for c in CORNERS]
+    + ["control.forceDemand"]
+    + [f"control.{c}.currentCommand" for c in CORNERS]
+)
+FULL_CAR_ROLL = [
+    f"{body}.{n}" for body in ("battery", "chassis") for n in ("phi", "rollRate", "rollAcceleration")
 ]
 
 
@@ -121,7 +162,7 @@ def test_sha256sums_lists_every_file_and_each_checks_out(bundle):
     assert check.returncode == 0, check.stdout + check.stderr
     site = len([p for p in SITE.rglob("*") if p.is_file()]) if SITE.is_dir() else 0
     licences = len(LICENCE_FILES) if site else 0
-    assert check.stdout.count(": OK") == len(files) == 13 + site + licences
+    assert check.stdout.count(": OK") == len(files) == 3 + 2 * len(FILES) + site + licences
 
 
 def test_one_version_number_everywhere(bundle):
@@ -161,18 +202,33 @@ def test_every_fmu_has_its_icon_and_the_licences(bundle):
             if "documentation/licenses/third-party-licenses.html" in names:
                 notices[fmu] = archive.read("documentation/licenses/third-party-licenses.html").decode()
     # One icon per model, the same in both standards.
-    assert all(len(pngs) == 1 for pngs in icons.values()) and len({p for s in icons.values() for p in s}) == 3
+    assert all(len(pngs) == 1 for pngs in icons.values()) and len({p for s in icons.values() for p in s}) == 6
     if not notices:
         pytest.skip(
             "the FMUs have no third-party notices: cargo-about was not installed at packaging "
             "(bash packaging/install_license_tool.sh)"
         )
-    assert len(notices) == 6 and len(set(notices.values())) == 1, sorted(notices)
+    assert len(notices) == 2 * 6 and len(set(notices.values())) == 1, sorted(notices)
     text = next(iter(notices.values()))
     # nalgebra and its own dependencies are what the binary links from crates.io.
     for crate in ("nalgebra", "num-traits", "simba"):
         assert f"<li>{crate} " in text, crate
     assert "Permission is hereby granted" in text and "Apache License" in text
+
+
+def expected_held(model, kind):
+    """The outputs that hold in 1 s under the passive default: none of the bodies', the controller's and
+    the coils' of the others. The full car has the same sine under both sides: in Co-Simulation (its own
+    integrator) it does not roll at all. (Measured, both standards, both interfaces: MRBDPack4 holds its
+    nine controller and coil outputs and moves every other, FullCarBody moves all 41.)"""
+    if model in ("HalfCarBody", "FullCarBody"):
+        return []
+    if model == "MRBDFullCar":
+        roll = FULL_CAR_ROLL if kind == "CoSimulation" else []
+        return roll + FULL_CAR_CONTROLLER_OUTPUTS
+    if model == "MRBDPack4":
+        return FULL_CAR_CONTROLLER_OUTPUTS
+    return CONTROLLER_OUTPUTS
 
 
 def interfaces(fmu):
@@ -199,7 +255,9 @@ def simulate(fmu, fmi_type):
 
 
 @pytest.mark.parametrize("standard", ["fmi2", "fmi3"])
-@pytest.mark.parametrize("model", ["MRBDHalfCar", "MRBDPack", "HalfCarBody"])
+@pytest.mark.parametrize(
+    "model", ["MRBDHalfCar", "MRBDPack", "HalfCarBody", "MRBDFullCar", "MRBDPack4", "FullCarBody"]
+)
 def test_each_bundled_fmu_simulates_as_the_packaged_one(bundle, standard, model):
     fmu = bundle / standard / f"{model}.fmu"
     packaged = ROOT / "target" / "fmu" / ("fmi3" if standard == "fmi3" else "") / f"{model}.fmu"
@@ -214,6 +272,9 @@ def test_each_bundled_fmu_simulates_as_the_packaged_one(bundle, standard, model)
         # Measured: in 1 s every output moves but the controller's and the coils', which hold under the
         # passive default (control.mode = passive, 1 A).
         held = [n for n in outputs if np.ptp(ours[n]) == 0 and not n.startswith("validity.")]  # counts: 0
-        assert held == ([] if model == "HalfCarBody" else CONTROLLER_OUTPUTS), (fmu, kind, held)
+        assert held == expected_held(model, kind), (fmu, kind, held)
+        if model == "MRBDFullCar" and kind == "ModelExchange":
+            # fmpy's CVode rolls the car by round-off only (measured: 3.6e-17 rad, 1.9e-14 rad/s2 at most).
+            assert max(np.max(np.abs(ours[n])) for n in FULL_CAR_ROLL) < 2e-13
         differing = [n for n in outputs if not np.array_equal(ours[n], reference[n])]
         assert differing == [], (fmu, kind, differing)

@@ -12,6 +12,9 @@ pub fn of(model: &ModelInterface) -> &'static str {
         ModelKind::HalfCar => generated::HALF_CAR,
         ModelKind::Pack => generated::PACK,
         ModelKind::Body => generated::BODY,
+        ModelKind::FullCar => generated::FULL_CAR,
+        ModelKind::Pack4 => generated::PACK4,
+        ModelKind::FullBody => generated::FULL_BODY,
     }
 }
 

@@ -178,6 +178,29 @@ fmi2GetDirectionalDerivative their sensitivities to the inputs.</p>", extrapolat
 sinusoidal road), loaded at the chassis CG by <code>pack.force</code> (up) and <code>pack.moment</code> (nose-down); it \
 stands in for a user's vehicle model. fmi2GetRealOutputDerivatives gives the chassis velocities and accelerations.</p>"
             .to_string(),
+        ModelKind::FullCar => "<p><b>MRBDFullCar</b> is the full vehicle: the chassis heaves, pitches and rolls on four \
+wheels, and the battery pack heaves, pitches and rolls on four MRE pads, one at each corner (or is bolted). Each side \
+has its own track: the sine with <code>road.phaseLeftRight</code>, ISO 8608 roads with <code>road.iso.seed</code> \
+(left) and <code>road.iso.seedRight</code>, the bump on <code>road.bump.sides</code>, or the road inputs \
+<code>road.frontLeft.z</code> &hellip; With the same road on both sides and each corner half of MRBDHalfCar's axle \
+values (the defaults), its heave and pitch are MRBDHalfCar's and its roll stays zero. Names mean what they mean in \
+MRBDHalfCar; where the half car has a front and a rear, the full car has <code>.frontLeft</code>, \
+<code>.frontRight</code>, <code>.rearLeft</code>, <code>.rearRight</code>; roll is <code>chassis.phi</code> and \
+<code>battery.phi</code>, left side up positive.</p>"
+            .to_string(),
+        ModelKind::Pack4 => format!("<p><b>MRBDPack4</b> is the full car's battery pack on its four MRE pads, for \
+attaching to a full-vehicle or multibody model by points: give it the vertical position and velocity of each pad's \
+chassis attachment point (<code>attachment.frontLeft.z</code>, <code>attachment.frontLeft.v</code>, &hellip;, world \
+frame, from static equilibrium) and apply each <code>pack.frontLeft.force</code> &hellip; to the chassis at that point \
+(upward positive). The pads' points on the battery are the parameters <code>pad.frontLeft.x</code>, \
+<code>pad.frontLeft.y</code>, &hellip; Coupled with FullCarBody it reproduces MRBDFullCar. {} \
+fmi2GetDirectionalDerivative gives the forces' sensitivities to the inputs.</p>", extrapolation(standard)),
+        ModelKind::FullBody => "<p><b>FullCarBody</b> is the full car without its battery pack (chassis heave, pitch \
+and roll on four wheels, a road per side), loaded at the pads' chassis attachment points by \
+<code>pack.frontLeft.force</code> &hellip; (upward positive), whose motion it returns as \
+<code>attachment.frontLeft.z</code>, <code>attachment.frontLeft.v</code>, &hellip;; it stands in for a user's \
+full-vehicle model.</p>"
+            .to_string(),
     }
 }
 

@@ -8,8 +8,9 @@
 use super::{Interface, Mode};
 use crate::binding;
 use crate::error::Error;
+use crate::model::parameters::CarLayout;
 use crate::model::{ModelParameters, Simulation, Stepping};
-use model_description::{ModelInterface, VARIABLES};
+use model_description::{ModelInterface, Variable, FULL_BODY, FULL_CAR, PACK4, VARIABLES};
 
 const MAGIC: u64 = 0x4d52_4244_5374_6174; // "MRBDStat", marks a live in-memory state
 const BYTES_MAGIC: &[u8; 8] = b"MRBDFMUS";
@@ -17,7 +18,31 @@ const BYTES_MAGIC: &[u8; 8] = b"MRBDFMUS";
 // 3: the interface, the modes of both standards, the rear tyre's entry event.
 // 4: the validity monitors (per monitor: the front and rear outside flags, the count
 //    shown, the count pending), after the road events handled.
-const FORMAT_VERSION: u32 = 4;
+// 5: the state vector of the full car's length (30), four sides per validity monitor, the
+//    full car's own parameters after MRBDHalfCar's.
+const FORMAT_VERSION: u32 = 5;
+
+/// The parameters an FMU state holds: all quantities any model has, MRBDHalfCar's in its order,
+/// then, for the full car and its parts, those only they have (MRBDFullCar's, then MRBDPack4's and
+/// FullCarBody's own), each once, in table order.
+fn saved_parameters(layout: CarLayout) -> impl Iterator<Item = &'static Variable> {
+    let half = VARIABLES.iter().filter(|v| v.is_parameter());
+    let full_tables = [&FULL_CAR, &PACK4, &FULL_BODY]
+        .into_iter()
+        .flat_map(|m| m.variables.iter());
+    let full_only = full_tables.enumerate().filter(move |&(k, v)| {
+        layout == CarLayout::Full
+            && v.is_parameter()
+            && !VARIABLES.iter().any(|h| h.var == v.var)
+            // The first of a quantity's rows in the full tables.
+            && ![&FULL_CAR, &PACK4, &FULL_BODY]
+                .into_iter()
+                .flat_map(|m| m.variables.iter())
+                .take(k)
+                .any(|earlier| earlier.var == v.var)
+    });
+    half.chain(full_only.map(|(_, v)| v))
+}
 
 /// A copy of everything that evolves in an instance.
 #[derive(Clone)]
@@ -78,7 +103,7 @@ impl Snapshot {
             self.stop_time.unwrap_or(0.0),
         ]);
         let mut p = self.parameters.clone();
-        for v in VARIABLES.iter().filter(|v| v.is_parameter()) {
+        for v in saved_parameters(p.layout) {
             let value = match binding::real_parameter(&mut p, v.var) {
                 Some(x) => *x,
                 None => f64::from(binding::integer_parameter(&p, v.var).ok_or(Error::ParameterNotWired(v.name))?),
@@ -177,10 +202,10 @@ impl Snapshot {
         };
         let mut parameters = ModelParameters {
             subsystem: binding::subsystem(model),
+            layout: binding::layout(model),
             ..Default::default()
         };
-        // All quantities any model has, in MRBDHalfCar's order: one layout for the three FMUs.
-        for v in VARIABLES.iter().filter(|v| v.is_parameter()) {
+        for v in saved_parameters(parameters.layout) {
             let value = words.next().ok_or(Error::PayloadTruncated)?;
             v.check_value(value)?;
             match binding::real_parameter(&mut parameters, v.var) {
@@ -200,7 +225,7 @@ impl Snapshot {
             _ => return Err(Error::InvalidSimulationFlag),
         };
         if let Some(sim) = &simulation {
-            check_state_ranges(sim)?;
+            check_state_ranges(sim, model)?;
             // A host's solver may look a little past the stop time; Co-Simulation never steps past it.
             let past_stop = interface == Interface::CoSimulation && stop_time.is_some_and(|stop| sim.time() > stop);
             if sim.start_time() != start_time || sim.time() < start_time || past_stop {
@@ -246,8 +271,9 @@ impl Snapshot {
 /// (the coil currents in [0, 2] A, the energy and rho_hat >= 0), to a margin of 1e-3
 /// of the range for a solver's overshoot: a crafted state is refused before a step
 /// integrates it (a coil current of 6.8e38 A would make the next step run for seconds).
-fn check_state_ranges(sim: &Simulation) -> Result<(), Error> {
-    for v in VARIABLES {
+fn check_state_ranges(sim: &Simulation, model: &ModelInterface) -> Result<(), Error> {
+    // The model's own table: each car has its own state layout.
+    for v in model.variables {
         let Some(slot) = binding::state_index(v.var) else {
             continue;
         };

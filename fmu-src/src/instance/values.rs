@@ -7,6 +7,7 @@ use crate::binding;
 use crate::error::Error;
 use crate::model::inputs::Input;
 use crate::model::outputs::{Outputs, OUTPUT_VALUES};
+use crate::model::parameters::CarLayout;
 use crate::model::segment::Depth;
 use crate::model::validity::Monitor;
 use model_description::fmi3::{self, Fmi3Type};
@@ -256,7 +257,7 @@ impl Instance {
             Some(sim) => sim.outputs_to(depth, &mut outputs),
             None => self.fresh_simulation()?.outputs_to(depth, &mut outputs),
         }
-        outputs.flatten(&mut self.flat);
+        outputs.flatten(&mut self.flat, self.parameters.layout == CarLayout::Full);
         self.depth = depth;
         Ok(())
     }
@@ -267,7 +268,10 @@ impl Instance {
             return Ok(m);
         }
         let table = match &self.simulation {
-            Some(sim) => binding::mode_table(sim.car()),
+            Some(sim) => sim
+                .car()
+                .half()
+                .map_or(Err(Error::NotPositiveDefinite), binding::mode_table),
             None => {
                 self.parameters.check()?;
                 binding::mode_table(&self.parameters.half_car())

@@ -15,8 +15,11 @@ use super::vehicle::VehicleParameters;
 /// State vector: positions, velocities, the dissipated mount energy, and
 /// the controller's states (ρ̂, ĝ, the two coil currents). The bolted model
 /// leaves the battery slots (z_b, θ_b) at zero; the pack alone leaves the
-/// wheel and chassis slots at zero (its chassis motion is an input).
-pub const N_STATES: usize = 20;
+/// wheel and chassis slots at zero (its chassis motion is an input). The vector has
+/// the full car's length (model/full_car.rs), so that one simulation carries either
+/// car; the half car uses its first `N_HALF_STATES` slots.
+pub const N_STATES: usize = 30;
+pub const N_HALF_STATES: usize = 20;
 pub type State<T = f64> = [T; N_STATES];
 
 /// Position indices; the velocity of position i is at `i + N_DOF`.
@@ -36,14 +39,16 @@ pub const CONTROLLER_STATES: [usize; 7] = [RHO_HAT, G_HAT, G_HAT + 1, G_HAT + 2,
 /// The states a passive run integrates (the controller's stay constant).
 pub const N_PASSIVE_STATES: usize = 13;
 
-/// Which part of the half-car is simulated.
+/// Which part of the car is simulated (the half car's or the full car's, model/full_car.rs).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Subsystem {
-    /// Wheels, chassis and battery (MRBDHalfCar).
+    /// Wheels, chassis and battery (MRBDHalfCar, MRBDFullCar).
     Full,
-    /// Wheels and chassis, loaded by the pack's force and moment (HalfCarBody).
+    /// Wheels and chassis, loaded by the pack (HalfCarBody: its force and moment; FullCarBody:
+    /// the four pad forces).
     Body,
-    /// The battery on its mounts, the chassis motion prescribed (MRBDPack).
+    /// The battery on its mounts, the chassis motion prescribed (MRBDPack: the chassis CG's;
+    /// MRBDPack4: its four attachment points').
     Pack,
 }
 
@@ -183,7 +188,7 @@ impl HalfCar {
     /// How many leading states the integrator must carry.
     pub fn active_states(&self) -> usize {
         if self.control.has_coil_states() {
-            N_STATES
+            N_HALF_STATES
         } else {
             N_PASSIVE_STATES
         }
@@ -408,7 +413,8 @@ impl HalfCar {
             dy[i + N_DOF] = T::default();
         }
         dy[ENERGY] = r.mount_power;
-        dy[RHO_HAT..].fill(T::default());
+        // The slots past the half car's are not its own: left as they are.
+        dy[RHO_HAT..N_HALF_STATES].fill(T::default());
         if self.control == ControlMode::SemiActive {
             let (rho_dot, g_dot) = control::adaptation(&self.gains, &r.control, y[RHO_HAT], self.vehicle.m_b);
             dy[RHO_HAT] = rho_dot;

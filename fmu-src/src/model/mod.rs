@@ -1,7 +1,9 @@
 //! The physics, in pure Rust: no FFI, no `unsafe`.
 
+pub mod car;
 pub mod control;
 pub mod dual;
+pub mod full_car;
 pub mod half_car;
 pub mod inputs;
 pub mod integrator;
@@ -19,6 +21,7 @@ pub mod tyre;
 pub mod validity;
 pub mod vehicle;
 
+pub use full_car::FullCar;
 pub use half_car::{HalfCar, Mount};
 pub use mre::{MreCoefficients, ParameterSet};
 pub use outputs::Outputs;
