@@ -152,24 +152,27 @@ def run_coupled(step, mode, stop_time, fmu_dir=FMU_DIR, speed_kmh=SPEED_KMH, cur
             pack.free()
 
 
-def _master_loop(body, pack, step, mode, n_steps):
-    body_out = CHASSIS + ["chassis.a"]
-    pack_out = PACK + ["battery.a", "battery.z"]
+def _master_loop(body, pack, step, mode, n_steps, motion=CHASSIS, loads=PACK, body_out=None, pack_out=None):
+    """The Jacobi master: the body sends `motion`, the pack returns `loads` (the half car's chassis
+    motion and pack force and moment by default; the full car's pair exchanges its attachment points
+    and pad forces). Records `body_out` and `pack_out`, which start with `motion` and `loads`."""
+    body_out = body_out or CHASSIS + ["chassis.a"]
+    pack_out = pack_out or PACK + ["battery.a", "battery.z"]
     rows = []
     for n in range(n_steps + 1):
         body_values, pack_values = body.get(body_out), pack.get(pack_out)
         rows.append(np.concatenate([body_values, pack_values]))
         if n == n_steps:
             break
-        chassis, forces = body_values[:4], pack_values[:2]
+        chassis, forces = body_values[: len(motion)], pack_values[: len(loads)]
         if mode == "derivatives":
-            d_chassis, d_forces = body.output_derivatives(CHASSIS), pack.output_derivatives(PACK)
+            d_chassis, d_forces = body.output_derivatives(motion), pack.output_derivatives(loads)
         elif mode == "held":
-            d_chassis, d_forces = np.zeros(4), np.zeros(2)
+            d_chassis, d_forces = np.zeros(len(motion)), np.zeros(len(loads))
         else:
             d_chassis = d_forces = None
-        pack.set_inputs(CHASSIS, chassis, d_chassis)
-        body.set_inputs(PACK, forces, d_forces)
+        pack.set_inputs(motion, chassis, d_chassis)
+        body.set_inputs(loads, forces, d_forces)
         # Time as n·h, never accumulated; both FMUs step from the same values.
         t, h = n * step, (n + 1) * step - n * step
         body.fmu.doStep(currentCommunicationPoint=t, communicationStepSize=h)

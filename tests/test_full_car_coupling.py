@@ -154,29 +154,12 @@ def run_co_simulation(step, mode, stop=STOP, road=ROAD):
         try:
             body.initialize(road)
             pack.initialize({})
-            rows = []
-            for n in range(n_steps + 1):
-                body_values, pack_values = body.get(BODY_OUT), pack.get(PACK_OUT)
-                rows.append(np.concatenate([body_values, pack_values]))
-                if n == n_steps:
-                    break
-                motion, forces = body_values[: len(ATTACHMENTS)], pack_values[: len(FORCES)]
-                if mode == "derivatives":
-                    d_motion, d_forces = body.output_derivatives(ATTACHMENTS), pack.output_derivatives(FORCES)
-                else:
-                    d_motion = d_forces = None
-                pack.set_inputs(ATTACHMENTS, motion, d_motion)
-                body.set_inputs(FORCES, forces, d_forces)
-                t, h = n * step, (n + 1) * step - n * step
-                body.fmu.doStep(currentCommunicationPoint=t, communicationStepSize=h)
-                pack.fmu.doStep(currentCommunicationPoint=t, communicationStepSize=h)
+            return cosimulation._master_loop(
+                body, pack, step, mode, n_steps, ATTACHMENTS, FORCES, BODY_OUT, PACK_OUT
+            )
         finally:
             body.free()
             pack.free()
-    data = np.array(rows)
-    out = {name: data[:, i] for i, name in enumerate(BODY_OUT + PACK_OUT)}
-    out["time"] = np.arange(n_steps + 1) * step
-    return out
 
 
 def test_the_co_simulation_with_derivative_exchange_converges_at_second_order():
