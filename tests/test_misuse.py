@@ -1751,7 +1751,7 @@ STATE_CASES = [
             "stepped",
             deserialize_edited(lambda d: flip(d, 0)),
             ERROR,
-            DESER + "not a serialised MRBDHalfCar state (wrong magic bytes)",
+            DESER + "not a serialised state of these FMUs (wrong magic bytes)",
         ),
         id="DeSerializeFMUstate-flipped-magic-byte",
     ),
@@ -1764,7 +1764,7 @@ STATE_CASES = [
             "stepped",
             deserialize_random_of_the_right_size,
             ERROR,
-            DESER + "not a serialised MRBDHalfCar state (wrong magic bytes)",
+            DESER + "not a serialised state of these FMUs (wrong magic bytes)",
         ),
         id="DeSerializeFMUstate-random-bytes",
     ),
@@ -2079,14 +2079,14 @@ FULL_CAR_CASES = [
         Case("stepped", deserialize_edited(lambda d: d), OK),
         id="DeSerializeFMUstate-intact-full-car-bytes-ok",
     ),
-    # The message names MRBDHalfCar whatever the model (fmu-src/src/error.rs); only the reason is checked.
+    # The message is the same for every model (fmu-src/src/error.rs); only the reason is checked.
     pytest.param(
         Case(
             "stepped",
             deserialize_edited(lambda d: flip(d, 0)),
             ERROR,
             DESER + "not a serialised ",
-            post=said("state (wrong magic bytes)"),
+            post=said("of these FMUs (wrong magic bytes)"),
         ),
         id="DeSerializeFMUstate-flipped-magic-byte",
     ),
@@ -2096,7 +2096,7 @@ FULL_CAR_CASES = [
             deserialize_random_of_the_right_size,
             ERROR,
             DESER + "not a serialised ",
-            post=said("state (wrong magic bytes)"),
+            post=said("of these FMUs (wrong magic bytes)"),
         ),
         id="DeSerializeFMUstate-random-bytes",
     ),

@@ -33,7 +33,7 @@ pub enum Error {
     // A serialised FMU state (instance/snapshot.rs, model/simulation.rs).
     #[error("truncated: {0} bytes")]
     Truncated(usize),
-    #[error("not a serialised MRBDHalfCar state (wrong magic bytes)")]
+    #[error("not a serialised state of these FMUs (wrong magic bytes)")]
     WrongMagic,
     #[error("format version {found} is not supported (this FMU reads version {supported})")]
     UnsupportedVersion { found: u32, supported: u32 },

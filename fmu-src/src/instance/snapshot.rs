@@ -10,7 +10,7 @@ use crate::binding;
 use crate::error::Error;
 use crate::model::parameters::CarLayout;
 use crate::model::{ModelParameters, Simulation, Stepping};
-use model_description::{ModelInterface, Variable, FULL_BODY, FULL_CAR, PACK4, VARIABLES};
+use model_description::{ModelInterface, Variable, FULL_BODY, FULL_CAR, HALF_CAR, PACK4, VARIABLES};
 
 const MAGIC: u64 = 0x4d52_4244_5374_6174; // "MRBDStat", marks a live in-memory state
 const BYTES_MAGIC: &[u8; 8] = b"MRBDFMUS";
@@ -23,25 +23,23 @@ const BYTES_MAGIC: &[u8; 8] = b"MRBDFMUS";
 const FORMAT_VERSION: u32 = 5;
 
 /// The parameters an FMU state holds: all quantities any model has, MRBDHalfCar's in its order,
-/// then, for the full car and its parts, those only they have (MRBDFullCar's, then MRBDPack4's and
-/// FullCarBody's own), each once, in table order.
+/// then, for the full car and its parts, those only they have: MRBDFullCar's, then MRBDPack4's and
+/// FullCarBody's own, each once, in table order.
 fn saved_parameters(layout: CarLayout) -> impl Iterator<Item = &'static Variable> {
     let half = VARIABLES.iter().filter(|v| v.is_parameter());
-    let full_tables = [&FULL_CAR, &PACK4, &FULL_BODY]
-        .into_iter()
-        .flat_map(|m| m.variables.iter());
-    let full_only = full_tables.enumerate().filter(move |&(k, v)| {
-        layout == CarLayout::Full
-            && v.is_parameter()
-            && !VARIABLES.iter().any(|h| h.var == v.var)
-            // The first of a quantity's rows in the full tables.
-            && ![&FULL_CAR, &PACK4, &FULL_BODY]
-                .into_iter()
-                .flat_map(|m| m.variables.iter())
-                .take(k)
-                .any(|earlier| earlier.var == v.var)
-    });
-    half.chain(full_only.map(|(_, v)| v))
+    let in_table = |m: &ModelInterface, var| m.variables.iter().any(|v| v.var == var);
+    let full_only = FULL_CAR
+        .variables
+        .iter()
+        .chain(PACK4.variables.iter().filter(move |v| !in_table(&FULL_CAR, v.var)))
+        .chain(
+            FULL_BODY
+                .variables
+                .iter()
+                .filter(move |v| !in_table(&FULL_CAR, v.var) && !in_table(&PACK4, v.var)),
+        )
+        .filter(move |v| layout == CarLayout::Full && v.is_parameter() && !in_table(&HALF_CAR, v.var));
+    half.chain(full_only)
 }
 
 /// A copy of everything that evolves in an instance.
