@@ -1992,8 +1992,8 @@ def make_for(model, made):
     return factory
 
 
-@pytest.fixture
-def make_model(model):
+def instances_of(model):
+    """Yields make_for(model) and frees what it made afterwards (the body of the instance fixtures)."""
     made = []
     yield make_for(model, made)
     for inst in made:
@@ -2001,11 +2001,13 @@ def make_model(model):
 
 
 @pytest.fixture
+def make_model(model):
+    yield from instances_of(model)
+
+
+@pytest.fixture
 def make_full_car(full_car):
-    made = []
-    yield make_for(full_car, made)
-    for inst in made:
-        inst.free()
+    yield from instances_of(full_car)
 
 
 def test_the_full_car_declares_what_the_cases_assume(full_car):
@@ -2259,10 +2261,7 @@ def part(request, models):
 
 @pytest.fixture
 def make_part(part):
-    made = []
-    yield make_for(part, made)
-    for inst in made:
-        inst.free()
+    yield from instances_of(part)
 
 
 def test_each_part_declares_what_the_cases_assume(part):

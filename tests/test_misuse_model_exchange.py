@@ -117,19 +117,19 @@ def test_the_roles_match_the_model_description(model_description, model):
 # ------------------------------------------------------------ the instance
 
 
+def instances(lib, guid, model):
+    """Yields a factory of raw Model Exchange (or, with fmu_type, Co-Simulation) instances of
+    `model` and frees them afterwards (the body of the instance fixtures)."""
+    made = []
+    yield part_factory(lib, guid, model, made)
+    for inst in made:
+        inst.free()
+
+
 @pytest.fixture
 def make_me(lib, guid, model):
     """Factory for raw Model Exchange (or, with fmu_type, Co-Simulation) instances."""
-    made = []
-
-    def factory(tag="me", **kwargs):
-        inst = MEInst(lib, guid, model, tag, **kwargs)
-        made.append(inst)
-        return inst
-
-    yield factory
-    for inst in made:
-        inst.free()
+    yield from instances(lib, guid, model)
 
 
 def evaluate(i):
@@ -1264,17 +1264,7 @@ def full_car(fmu_path, tmp_path_factory):
 
 @pytest.fixture
 def make_full_car(full_car):
-    lib, guid, model = full_car
-    made = []
-
-    def factory(tag="me", **kwargs):
-        inst = MEInst(lib, guid, model, tag, **kwargs)
-        made.append(inst)
-        return inst
-
-    yield factory
-    for inst in made:
-        inst.free()
+    yield from instances(*full_car)
 
 
 def test_the_full_car_is_what_the_cases_assume(full_car):
@@ -1375,6 +1365,8 @@ def made():
 
 
 def part_factory(lib, guid, model, made):
+    """A factory of raw instances of `model`, each added to `made` (which the caller frees)."""
+
     def factory(tag="me", **kwargs):
         inst = MEInst(lib, guid, model, tag, **kwargs)
         made.append(inst)
