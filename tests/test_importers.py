@@ -23,7 +23,9 @@ from importers.common import (
     FULL_CAR_OUTPUTS,
     FULL_CAR_ROLL,
     FULL_CAR_STOP_TIME,
+    OUTPUTS,
     STEP,
+    STOP_TIME,
     TOLERANCE,
     assert_agrees,
     check_covers_the_run,
@@ -51,12 +53,25 @@ def assert_quiet(log, importer):
     assert not found, f"{importer} printed warnings or errors:\n" + "\n".join(found)
 
 
-def check_importer(importer, result, log, reference, first_time, tolerance=TOLERANCE):
-    """The importer covered the run, agrees with fmpy and printed no complaint.
-    Agreement is checked (and its figure printed) even when the log is not clean."""
-    check_covers_the_run(result, first_time)
+def check_importer(
+    importer,
+    result,
+    log,
+    reference,
+    first_time,
+    tolerance=TOLERANCE,
+    stop_time=STOP_TIME,
+    outputs=OUTPUTS,
+    zero=(),
+):
+    """The importer covered the run to stop_time, holds the outputs `zero` at exactly 0, agrees with
+    fmpy on `outputs` and printed no complaint. Agreement is checked (and its figure printed) even when
+    the log is not clean."""
+    check_covers_the_run(result, first_time, stop_time)
     try:
-        assert_agrees(result, reference, importer, tolerance)
+        for name in zero:
+            assert np.all(result[name] == 0.0), f"{importer}: {name} is not 0 on the same road both sides"
+        assert_agrees(result, reference, importer, tolerance, outputs)
     finally:
         assert_quiet(log, importer)
 
@@ -192,13 +207,17 @@ def full_car_reference(full_car_fmpy_run):
 
 def check_full_car(importer, result, log, reference, first_time, tolerance=TOLERANCE):
     """As check_importer, over the full car's 2 s; its roll outputs are exactly 0 in every importer."""
-    check_covers_the_run(result, first_time, FULL_CAR_STOP_TIME)
-    try:
-        for name in FULL_CAR_ROLL:
-            assert np.all(result[name] == 0.0), f"{importer}: {name} is not 0 on the same road both sides"
-        assert_agrees(result, reference, importer, tolerance, FULL_CAR_COMPARED)
-    finally:
-        assert_quiet(log, importer)
+    check_importer(
+        importer,
+        result,
+        log,
+        reference,
+        first_time,
+        tolerance,
+        FULL_CAR_STOP_TIME,
+        FULL_CAR_COMPARED,
+        FULL_CAR_ROLL,
+    )
 
 
 def test_full_car_fmpy_is_the_half_car(full_car_fmpy_run, fmu_path):
@@ -289,15 +308,9 @@ def part_fmpy_run(part_fmu, tmp_path_factory):
 def check_part(importer, fmu, result, log, reference, first_time, tolerance=TOLERANCE):
     """As check_importer, over the part's 2 s and its outputs; the body's roll is exactly 0."""
     stop_time, outputs = scenario_of(fmu)
-    check_covers_the_run(result, first_time, stop_time)
-    try:
-        if fmu.stem == "FullCarBody":
-            for name in BODY_ROLL:
-                assert np.all(result[name] == 0.0), f"{importer}: {name} is not 0 on the same road both sides"
-        compared = tuple(n for n in outputs if n not in BODY_ROLL)
-        assert_agrees(result, reference, importer, tolerance, compared)
-    finally:
-        assert_quiet(log, importer)
+    zero = BODY_ROLL if fmu.stem == "FullCarBody" else ()
+    compared = tuple(n for n in outputs if n not in BODY_ROLL)
+    check_importer(importer, result, log, reference, first_time, tolerance, stop_time, compared, zero)
 
 
 def test_part_fmpy(part_fmpy_run, part_fmu):
