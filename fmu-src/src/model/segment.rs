@@ -51,7 +51,12 @@ impl Segment<'_> {
     }
 
     pub fn drive(&self, t: f64) -> AnyDrive {
-        self.drive_with(t, |i| self.inputs.map_or(0.0, |inputs| inputs.value(i)))
+        self.drive_with(t, self.input_values())
+    }
+
+    /// The inputs' values as set (0 where the model uses none).
+    fn input_values(&self) -> impl Fn(Input) -> f64 + '_ {
+        |i| self.inputs.map_or(0.0, |inputs| inputs.value(i))
     }
 
     /// The drive at time `t` with the inputs' values given by `value` (dual
@@ -262,7 +267,7 @@ fn assemble_full<T: Real>(
 impl Ode<N_STATES> for Segment<'_> {
     #[inline]
     fn rhs(&self, t: f64, y: &State, dy: &mut State) {
-        let value = |i: Input| self.inputs.map_or(0.0, |inputs| inputs.value(i));
+        let value = self.input_values();
         // Each car on its own path: the half car's equations inline as they did before the full car.
         match self.car {
             Car::Half(car) => {
